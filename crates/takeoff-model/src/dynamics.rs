@@ -1,0 +1,488 @@
+//! The equations of motion of a model with fixed parameters.
+//!
+//! State layout (absolute Cartesian coordinates, origin at the ball of the
+//! foot at touch-down): `[x1, y1, vx1, vy1]` for the body mass m1, then
+//! `[x, y, vx, vy]` for each point mass an effect adds, then the effects'
+//! internal states, then (when energy tracking is on) the accumulated
+//! non-conservative work W.
+//!
+//! Newton in absolute coordinates (derived in `docs/physics.md`, where it is
+//! shown equal to the paper's polar Eqs. 8a–d once r2 is read as the swing
+//! mass's current radial position):
+//!
+//! - every extra mass i receives from the leg the force F_i its effect
+//!   computes: m_i a_i = F_i − m_i g ŷ;
+//! - the leg is massless and pinned at the pivot C, so the moments about C of
+//!   all forces it carries cancel: the body mass receives the force along the
+//!   leg F_leg e_r plus the normal force N e_t with
+//!   N r1 (e_r × e_t) = −Σ (p_i − C) × F_i, i.e. N = Σ (p_i − C) × F_i / r1;
+//! - m1 a1 = F_leg e_r + N e_t − m1 g ŷ;
+//! - the ground reaction force on the jumper is what the leg transmits:
+//!   GRF = F_leg e_r + N e_t + Σ F_i = Σ m (a + g ŷ).
+
+use crate::effect::{Leg, Own, Pivot, Point, RestLength, Setup, Snapshot};
+use crate::integrate::OdeSystem;
+use crate::model::{Model, MAX_BODIES};
+use crate::touchdown::{TouchDown, TOUCHDOWN_LEN};
+use crate::vec2::Vec2;
+
+/// Standard gravity (m/s²), ISO 80000-3.
+pub const GRAVITY: f64 = 9.806_65;
+
+/// What one evaluation of the equations of motion yields besides the derivative.
+#[derive(Debug, Clone, Copy)]
+pub struct Eval {
+    /// Ground reaction force on the jumper (N).
+    pub grf: Vec2,
+    /// Force along the leg on the body mass (N, + pushing); the take-off event.
+    pub leg_force: f64,
+    /// Normal force on the body mass from the leg (N, along e_t).
+    pub normal_force: f64,
+    /// Leg geometry.
+    pub leg: Leg,
+    /// Relaxed leg length.
+    pub rest: RestLength,
+    /// Pivot (centre of pressure).
+    pub pivot: Pivot,
+}
+
+/// One effect with the positions of its parameters, bodies and states.
+#[derive(Debug, Clone)]
+struct Slot {
+    effect: std::sync::Arc<dyn crate::Effect>,
+    params: std::ops::Range<usize>,
+    bodies: std::ops::Range<usize>,
+    states: std::ops::Range<usize>,
+}
+
+/// A model with its parameters fixed and its touch-down setup resolved.
+#[derive(Debug, Clone)]
+pub struct Dynamics {
+    model: Model,
+    slots: Vec<Slot>,
+    pivot_slots: Vec<Slot>,
+    rest_slots: Vec<Slot>,
+    force_slots: Vec<Slot>,
+    state_slots: Vec<Slot>,
+    params: Vec<f64>,
+    setup: Setup,
+    masses: [f64; MAX_BODIES],
+    inv_masses: [f64; MAX_BODIES],
+    inv_body_mass: f64,
+    n_bodies: usize,
+    track_energy: bool,
+    dim: usize,
+}
+
+impl Dynamics {
+    /// Resolves the touch-down setup for `params` (already checked) and
+    /// returns the dynamics with the initial state.
+    pub fn new(model: Model, params: Vec<f64>, track_energy: bool) -> (Dynamics, Vec<f64>) {
+        let td = TouchDown::from_slice(&params);
+        let m = td.mass_kg;
+        let a0 = td.angle_of_attack_deg.to_radians();
+        let cg = Vec2::new(-td.leg_length_m * a0.cos(), td.leg_length_m * a0.sin());
+        let v_cg = Vec2::new(td.vx_m_s, td.vy_m_s);
+
+        let mut pivot = Pivot::default();
+        for (e, r) in model.effects().iter().zip(model.param_ranges()) {
+            e.pivot(&params[r.clone()], 0.0, &mut pivot);
+        }
+        let rel = cg - pivot.pos;
+        let r_cg = rel.norm();
+        let dir = (1.0 / r_cg) * rel;
+
+        let nb = model.n_bodies();
+        let mut masses = [0.0; MAX_BODIES];
+        let mut fractions = [0.0; MAX_BODIES];
+        let mut vels = [Vec2::ZERO; MAX_BODIES];
+        for ((e, pr), br) in model
+            .effects()
+            .iter()
+            .zip(model.param_ranges())
+            .zip(model.body_ranges())
+        {
+            for (k, i) in br.clone().enumerate() {
+                let spec = e.body(&params[pr.clone()], k);
+                masses[i] = m * spec.mass_share;
+                fractions[i] = spec.leg_fraction;
+                vels[i] = spec.velocity;
+            }
+        }
+        let m_extra: f64 = masses[..nb].iter().sum();
+        let m1 = m - m_extra;
+        // Whole-body c.g. on the leg line at r_cg: m r_cg = m1 r1 + Σ m_i λ_i r1.
+        let weighted: f64 = masses[..nb]
+            .iter()
+            .zip(&fractions[..nb])
+            .map(|(a, b)| a * b)
+            .sum();
+        let r1 = m * r_cg / (m1 + weighted);
+        let mut p_total = m * v_cg;
+        for i in 0..nb {
+            p_total -= masses[i] * vels[i];
+        }
+        let v1 = (1.0 / m1) * p_total;
+        let setup = Setup {
+            mass: m,
+            body_mass: m1,
+            leg0: r1,
+            angle0: dir.y.atan2(-dir.x),
+            gravity: GRAVITY,
+        };
+        let dim = 4 + 4 * nb + model.n_states() + usize::from(track_energy);
+        let mut y0 = vec![0.0; dim];
+        let p1 = pivot.pos + r1 * dir;
+        y0[..4].copy_from_slice(&[p1.x, p1.y, v1.x, v1.y]);
+        for i in 0..nb {
+            let pi = pivot.pos + (fractions[i] * r1) * dir;
+            y0[4 + 4 * i..8 + 4 * i].copy_from_slice(&[pi.x, pi.y, vels[i].x, vels[i].y]);
+        }
+        let s0 = 4 + 4 * nb;
+        for ((e, pr), sr) in model
+            .effects()
+            .iter()
+            .zip(model.param_ranges())
+            .zip(model.state_ranges())
+        {
+            e.initial_states(
+                &params[pr.clone()],
+                &setup,
+                &mut y0[s0 + sr.start..s0 + sr.end],
+            );
+        }
+        let slots: Vec<Slot> = model
+            .effects()
+            .iter()
+            .zip(model.param_ranges())
+            .zip(model.body_ranges().iter().zip(model.state_ranges()))
+            .map(|((e, pr), (br, sr))| Slot {
+                effect: e.clone(),
+                params: pr.clone(),
+                bodies: br.clone(),
+                states: sr.clone(),
+            })
+            .collect();
+        let pick = |f: fn(&crate::effect::Hooks) -> bool| -> Vec<Slot> {
+            slots
+                .iter()
+                .filter(|s: &&Slot| f(&s.effect.hooks()))
+                .cloned()
+                .collect()
+        };
+        let pivot_slots = pick(|h| h.pivot);
+        let rest_slots = pick(|h| h.rest_length);
+        let force_slots = pick(|h| h.forces);
+        let state_slots = pick(|h| h.states);
+        let mut inv_masses = [0.0; MAX_BODIES];
+        for i in 0..nb {
+            inv_masses[i] = 1.0 / masses[i];
+        }
+        let dynamics = Dynamics {
+            model,
+            slots,
+            pivot_slots,
+            rest_slots,
+            force_slots,
+            state_slots,
+            params,
+            setup,
+            masses,
+            inv_masses,
+            inv_body_mass: 1.0 / m1,
+            n_bodies: nb,
+            track_energy,
+            dim,
+        };
+        (dynamics, y0)
+    }
+
+    /// The model.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The parameter vector.
+    pub fn params(&self) -> &[f64] {
+        &self.params
+    }
+
+    /// Touch-down constants.
+    pub fn setup(&self) -> &Setup {
+        &self.setup
+    }
+
+    /// Masses of the extra point masses (kg), in state order.
+    pub fn extra_masses(&self) -> &[f64] {
+        &self.masses[..self.n_bodies]
+    }
+
+    /// Number of extra point masses.
+    pub fn n_bodies(&self) -> usize {
+        self.n_bodies
+    }
+
+    /// True when the last state variable is the accumulated non-conservative work.
+    pub fn tracks_energy(&self) -> bool {
+        self.track_energy
+    }
+
+    /// The body mass m1's point in a state vector.
+    pub fn body(&self, y: &[f64]) -> Point {
+        point(y, 0)
+    }
+
+    /// Extra point mass `i` in a state vector.
+    pub fn extra_body(&self, y: &[f64], i: usize) -> Point {
+        point(y, 4 + 4 * i)
+    }
+
+    /// Whole-body centre of gravity (position, velocity) of a state.
+    pub fn centre_of_gravity(&self, y: &[f64]) -> Point {
+        let b = self.body(y);
+        let mut pos = self.setup.body_mass * b.pos;
+        let mut vel = self.setup.body_mass * b.vel;
+        for i in 0..self.n_bodies {
+            let p = self.extra_body(y, i);
+            pos += self.masses[i] * p.pos;
+            vel += self.masses[i] * p.vel;
+        }
+        let inv = 1.0 / self.setup.mass;
+        Point {
+            pos: inv * pos,
+            vel: inv * vel,
+        }
+    }
+
+    /// Mechanical energy of a state: kinetic + gravitational + every effect's
+    /// stored energy (J).
+    pub fn energy(&self, t: f64, y: &[f64]) -> f64 {
+        let g = self.setup.gravity;
+        let b = self.body(y);
+        let mut e =
+            0.5 * self.setup.body_mass * b.vel.dot(b.vel) + self.setup.body_mass * g * b.pos.y;
+        for i in 0..self.n_bodies {
+            let p = self.extra_body(y, i);
+            e += 0.5 * self.masses[i] * p.vel.dot(p.vel) + self.masses[i] * g * p.pos.y;
+        }
+        self.with_snapshot(t, y, |snap, bodies| {
+            for slot in &self.slots {
+                let own = self.own(y, bodies, slot);
+                e += slot
+                    .effect
+                    .energy(&self.params[slot.params.clone()], snap, &own)
+                    .stored;
+            }
+        });
+        e
+    }
+
+    /// Accumulated non-conservative work W (J) of a state, when tracked.
+    pub fn work(&self, y: &[f64]) -> Option<f64> {
+        self.track_energy.then(|| y[self.dim - 1])
+    }
+
+    /// Every effect's reported outputs at a state.
+    pub fn outputs(&self, t: f64, y: &[f64]) -> Vec<(&'static str, f64)> {
+        let mut out = Vec::new();
+        self.with_snapshot(t, y, |snap, bodies| {
+            for slot in &self.slots {
+                let own = self.own(y, bodies, slot);
+                out.extend(
+                    slot.effect
+                        .outputs(&self.params[slot.params.clone()], snap, &own),
+                );
+            }
+        });
+        out
+    }
+
+    #[inline]
+    fn own<'a>(&'a self, y: &'a [f64], bodies: &'a [Point], slot: &Slot) -> Own<'a> {
+        let s0 = 4 + 4 * self.n_bodies;
+        Own {
+            bodies: &bodies[slot.bodies.clone()],
+            state: &y[s0 + slot.states.start..s0 + slot.states.end],
+            masses: &self.masses[slot.bodies.clone()],
+        }
+    }
+
+    /// Builds the snapshot (pivot, leg, rest length) of a state and hands it
+    /// to `f` with the extra bodies' points.
+    #[inline]
+    fn with_snapshot<R>(
+        &self,
+        t: f64,
+        y: &[f64],
+        f: impl FnOnce(&Snapshot<'_>, &[Point]) -> R,
+    ) -> R {
+        let mut pivot = Pivot::default();
+        for slot in &self.pivot_slots {
+            slot.effect
+                .pivot(&self.params[slot.params.clone()], t, &mut pivot);
+        }
+        let body = point(y, 0);
+        let rel = body.pos - pivot.pos;
+        let vrel = body.vel - pivot.vel;
+        let r = rel.norm();
+        let inv_r = 1.0 / r;
+        let e_r = inv_r * rel;
+        let e_t = Vec2::new(e_r.y, -e_r.x);
+        let leg = Leg {
+            length: r,
+            rate: vrel.dot(e_r),
+            angle: rel.y.atan2(-rel.x),
+            angle_rate: vrel.dot(e_t) * inv_r,
+            e_r,
+            e_t,
+        };
+        let mut rest = RestLength {
+            value: self.setup.leg0,
+            rate: 0.0,
+        };
+        for slot in &self.rest_slots {
+            slot.effect.rest_length(
+                &self.params[slot.params.clone()],
+                &leg,
+                &self.setup,
+                &mut rest,
+            );
+        }
+        let mut bodies = [Point::default(); MAX_BODIES];
+        for (i, b) in bodies.iter_mut().enumerate().take(self.n_bodies) {
+            *b = point(y, 4 + 4 * i);
+        }
+        let snap = Snapshot {
+            t,
+            setup: &self.setup,
+            pivot,
+            body,
+            leg,
+            rest,
+        };
+        f(&snap, &bodies[..self.n_bodies])
+    }
+
+    /// Evaluates the equations of motion: writes dy/dt and returns the
+    /// forces and geometry of the instant.
+    #[inline]
+    pub fn evaluate(&self, t: f64, y: &[f64], dy: &mut [f64]) -> Eval {
+        let g = self.setup.gravity;
+        let nb = self.n_bodies;
+        self.with_snapshot(t, y, |snap, bodies| {
+            let mut leg_force = 0.0;
+            let mut forces = [Vec2::ZERO; MAX_BODIES];
+            for slot in &self.force_slots {
+                let own = self.own(y, bodies, slot);
+                slot.effect.forces(
+                    &self.params[slot.params.clone()],
+                    snap,
+                    &own,
+                    &mut leg_force,
+                    &mut forces[slot.bodies.clone()],
+                );
+            }
+            // Moment balance of the massless leg about the pivot.
+            let c = snap.pivot.pos;
+            let mut moment = 0.0;
+            for i in 0..nb {
+                moment += (bodies[i].pos - c).cross(forces[i]);
+            }
+            let leg = &snap.leg;
+            // e_r × e_t = −1 in this frame (x forward, α measured from −x).
+            let normal = if nb > 0 { moment / leg.length } else { 0.0 };
+            let f1 = leg_force * leg.e_r + normal * leg.e_t;
+            let mut grf = f1;
+            let inv_m1 = self.inv_body_mass;
+            dy[0] = snap.body.vel.x;
+            dy[1] = snap.body.vel.y;
+            dy[2] = f1.x * inv_m1;
+            dy[3] = f1.y * inv_m1 - g;
+            for i in 0..nb {
+                let o = 4 + 4 * i;
+                grf += forces[i];
+                dy[o] = bodies[i].vel.x;
+                dy[o + 1] = bodies[i].vel.y;
+                dy[o + 2] = forces[i].x * self.inv_masses[i];
+                dy[o + 3] = forces[i].y * self.inv_masses[i] - g;
+            }
+            if self.model.n_states() > 0 {
+                let s0 = 4 + 4 * nb;
+                for slot in &self.state_slots {
+                    let sr = slot.states.clone();
+                    if sr.is_empty() {
+                        continue;
+                    }
+                    let own = self.own(y, bodies, slot);
+                    let mut d = [0.0; crate::integrate::MAX_DIM];
+                    slot.effect.state_derivatives(
+                        &self.params[slot.params.clone()],
+                        snap,
+                        &own,
+                        &mut d[..sr.len()],
+                    );
+                    dy[s0 + sr.start..s0 + sr.end].copy_from_slice(&d[..sr.len()]);
+                }
+            }
+            if self.track_energy {
+                // Non-conservative power: each effect's, plus the work of the
+                // ground force at a moving point of application.
+                let mut power = grf.dot(snap.pivot.vel);
+                for slot in &self.slots {
+                    let own = self.own(y, bodies, slot);
+                    power += slot
+                        .effect
+                        .energy(&self.params[slot.params.clone()], snap, &own)
+                        .power;
+                }
+                dy[self.dim - 1] = power;
+            }
+            Eval {
+                grf,
+                leg_force,
+                normal_force: normal,
+                leg: snap.leg,
+                rest: snap.rest,
+                pivot: snap.pivot,
+            }
+        })
+    }
+
+    /// Touch-down parameters of this dynamics.
+    pub fn touchdown(&self) -> TouchDown {
+        TouchDown::from_slice(&self.params[..TOUCHDOWN_LEN])
+    }
+}
+
+#[inline]
+fn point(y: &[f64], o: usize) -> Point {
+    Point {
+        pos: Vec2::new(y[o], y[o + 1]),
+        vel: Vec2::new(y[o + 2], y[o + 3]),
+    }
+}
+
+impl OdeSystem for Dynamics {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+    #[inline]
+    fn eval(&self, t: f64, y: &[f64], dy: &mut [f64]) -> f64 {
+        self.evaluate(t, y, dy).leg_force
+    }
+    fn check(&self, t: f64, y: &[f64]) -> Option<&'static str> {
+        let b = point(y, 0);
+        if b.pos.y <= 0.0 {
+            return Some("the body mass reached the ground: the leg collapsed");
+        }
+        let mut pivot = Pivot::default();
+        for slot in &self.pivot_slots {
+            slot.effect
+                .pivot(&self.params[slot.params.clone()], t, &mut pivot);
+        }
+        if (b.pos - pivot.pos).norm() < 0.2 * self.setup.leg0 {
+            return Some("the leg shortened to less than 20% of its length: it collapsed");
+        }
+        None
+    }
+}

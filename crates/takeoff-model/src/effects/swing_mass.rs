@@ -1,0 +1,249 @@
+//! `swing-mass`: a distal mass m2 coupled to the leg by nonlinear
+//! visco-elastic elements (paper Eqs. 6–9), which produces the passive
+//! impact peak.
+//!
+//! Geometry (Fig. 7): the body mass m1 glides on a massless rod from the
+//! pivot; m2 is attached to the rod at the fixed distance r2(t0) = λ r1(t0)
+//! from the pivot, displaced from that attachment point by Δq along the rod
+//! and Δs across it. Each direction has the coupling force
+//!
+//! F(Δ, Δ̇) = −(c sgn Δ + d Δ̇) |Δ|^ν        (Eq. 6, applied as Eq. 9 with |Δ|)
+//!
+//! with the same c, d, ν in both directions, as the paper assumes. The leg
+//! applies F_q e_r + F_s e_t to m2 (Δ̇ is measured in the rotating leg frame);
+//! its reaction loads the rod, whose torque balance the core resolves.
+//!
+//! Masses: μ = m2/m1 with m1 + m2 = m, so m2 = m μ/(1 + μ). At touch-down both
+//! masses are on the leg line and the whole-body c.g. is where it was measured;
+//! m2 moves with speed `v2` at `v2_angle_deg` below the horizontal (forward),
+//! and m1 with the velocity that keeps the total momentum.
+//!
+//! Energy: the c-part is elastic, storing c |Δ|^(ν+1)/(ν+1) per direction; the
+//! d-part dissipates d Δ̇² |Δ|^ν per direction.
+
+use crate::effect::{BodySpec, Effect, EnergyTerms, Hooks, Own, Snapshot};
+use crate::param::{ParamSpec, Scale};
+use crate::vec2::Vec2;
+
+/// The paper's distal swing mass with nonlinear visco-elastic coupling.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SwingMass;
+
+const PARAMS: [ParamSpec; 7] = [
+    ParamSpec {
+        name: "mu",
+        unit: "1",
+        description: "mass ratio m2/m1 (m1 + m2 = m)",
+        default: 0.269,
+        default_source: "Table 1 model mean (0.269)",
+        // Down to a vanishing swing mass, so that the limit μ → 0 (the
+        // spring–mass model with lengthening) can be approached.
+        lower: 1e-9,
+        upper: 1.0,
+        scale: Scale::Linear,
+        neutral: Some(0.0),
+    },
+    ParamSpec {
+        name: "lambda",
+        unit: "1",
+        description: "position of the swing mass on the leg at touch-down, r2/r1",
+        default: 0.252,
+        default_source: "Table 1 model mean (0.252)",
+        lower: 0.05,
+        upper: 0.95,
+        scale: Scale::Linear,
+        neutral: None,
+    },
+    ParamSpec {
+        name: "c",
+        unit: "N/m^nu",
+        description: "elastic constant of the coupling",
+        default: 0.0,
+        default_source: "not in Table 1; 0 (purely viscous coupling)",
+        lower: 0.0,
+        upper: 2e8,
+        scale: Scale::Linear,
+        neutral: None,
+    },
+    ParamSpec {
+        name: "d",
+        unit: "N s/m^(nu+1)",
+        description: "viscous constant of the coupling (Table 1 gives log10 d)",
+        // Table 1: log d = 7.45 ± 0.55, i.e. d = 10^7.45 in SI.
+        default: 28_183_829.312_644_54,
+        default_source: "Table 1 model mean (log10 d = 7.45)",
+        lower: 1e5,
+        upper: 1e10,
+        scale: Scale::Log,
+        neutral: None,
+    },
+    ParamSpec {
+        name: "nu",
+        unit: "1",
+        description: "exponent of the coupling (paper: about 2.5-4.5)",
+        default: 3.0,
+        default_source: "paper Sec. 3.3 (2.5-4.5); 3",
+        lower: 1.0,
+        upper: 6.0,
+        scale: Scale::Linear,
+        neutral: None,
+    },
+    ParamSpec {
+        name: "v2",
+        unit: "m/s",
+        description: "speed of the swing mass at touch-down",
+        default: 5.31,
+        default_source: "Table 1 model mean (5.31 m/s)",
+        lower: 0.0,
+        upper: 15.0,
+        scale: Scale::Linear,
+        neutral: None,
+    },
+    ParamSpec {
+        name: "v2_angle_deg",
+        unit: "deg",
+        description: "direction of the swing mass's velocity at touch-down, below the horizontal",
+        default: 32.7,
+        default_source: "Table 1 model mean (32.7 deg)",
+        lower: -30.0,
+        upper: 90.0,
+        scale: Scale::Linear,
+        neutral: None,
+    },
+];
+
+/// |x|^ν, with a fast path for integer exponents (the default ν = 3).
+#[inline]
+fn abs_pow(x: f64, nu: f64) -> f64 {
+    let a = x.abs();
+    if nu == 3.0 {
+        a * a * a
+    } else if nu.fract() == 0.0 && nu.abs() < 32.0 {
+        a.powi(nu as i32)
+    } else {
+        a.powf(nu)
+    }
+}
+
+/// The coupling force of paper Eq. 6 for displacement `x` (m) and rate `xd` (m/s):
+/// F = −(c sgn x + d ẋ) |x|^ν (N).
+#[inline]
+pub fn coupling_force(x: f64, xd: f64, c: f64, d: f64, nu: f64) -> f64 {
+    let sgn = if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    };
+    -(c * sgn + d * xd) * abs_pow(x, nu)
+}
+
+/// Displacements of m2 from its attachment point in the leg frame, and their
+/// rates measured in the rotating frame: (Δq, Δs, Δq̇, Δṡ).
+#[inline]
+fn displacements(p: &[f64], snap: &Snapshot<'_>, m2: &crate::effect::Point) -> [f64; 4] {
+    let lambda = p[1];
+    let leg = &snap.leg;
+    let a0 = lambda * snap.setup.leg0;
+    let attach = snap.pivot.pos + a0 * leg.e_r;
+    let attach_vel = snap.pivot.vel + (a0 * leg.angle_rate) * leg.e_t;
+    let rel = m2.pos - attach;
+    let rel_vel = m2.vel - attach_vel;
+    let dq = rel.dot(leg.e_r);
+    let ds = rel.dot(leg.e_t);
+    // d/dt (rel · e_r) with de_r/dt = α̇ e_t and de_t/dt = −α̇ e_r.
+    let dq_dot = rel_vel.dot(leg.e_r) + leg.angle_rate * ds;
+    let ds_dot = rel_vel.dot(leg.e_t) - leg.angle_rate * dq;
+    [dq, ds, dq_dot, ds_dot]
+}
+
+impl Effect for SwingMass {
+    fn name(&self) -> &'static str {
+        "swing-mass"
+    }
+    fn description(&self) -> &'static str {
+        "Distal swing mass (paper Eqs. 6-9): m2 = m mu/(1+mu) attached to the leg at lambda r1(t0), \
+         coupled radially and tangentially by F = -(c sgn D + d dD/dt)|D|^nu; produces the passive peak."
+    }
+    fn params(&self) -> &[ParamSpec] {
+        &PARAMS
+    }
+    fn hooks(&self) -> Hooks {
+        Hooks {
+            forces: true,
+            ..Hooks::NONE
+        }
+    }
+    fn validate(&self, p: &[f64]) -> Result<(), String> {
+        if p[0] <= 0.0 {
+            return Err("mu must be positive: a swing mass of zero mass has no dynamics".into());
+        }
+        Ok(())
+    }
+    fn bodies(&self) -> usize {
+        1
+    }
+    fn body(&self, p: &[f64], _index: usize) -> BodySpec {
+        let (mu, lambda, v2, angle) = (p[0], p[1], p[5], p[6].to_radians());
+        BodySpec {
+            mass_share: mu / (1.0 + mu),
+            leg_fraction: lambda,
+            velocity: Vec2::new(v2 * angle.cos(), -v2 * angle.sin()),
+        }
+    }
+    #[inline]
+    fn forces(
+        &self,
+        p: &[f64],
+        snap: &Snapshot<'_>,
+        own: &Own<'_>,
+        _leg_force: &mut f64,
+        body_forces: &mut [Vec2],
+    ) {
+        let (c, d, nu) = (p[2], p[3], p[4]);
+        let [dq, ds, dq_dot, ds_dot] = displacements(p, snap, &own.bodies[0]);
+        let fq = coupling_force(dq, dq_dot, c, d, nu);
+        let fs = coupling_force(ds, ds_dot, c, d, nu);
+        body_forces[0] = fq * snap.leg.e_r + fs * snap.leg.e_t;
+    }
+    fn energy(&self, p: &[f64], snap: &Snapshot<'_>, own: &Own<'_>) -> EnergyTerms {
+        let (c, d, nu) = (p[2], p[3], p[4]);
+        let [dq, ds, dq_dot, ds_dot] = displacements(p, snap, &own.bodies[0]);
+        let stored = c * (abs_pow(dq, nu + 1.0) + abs_pow(ds, nu + 1.0)) / (nu + 1.0);
+        let power = -d * (dq_dot * dq_dot * abs_pow(dq, nu) + ds_dot * ds_dot * abs_pow(ds, nu));
+        EnergyTerms { stored, power }
+    }
+    fn output_names(&self) -> &[&'static str] {
+        &["swing_dq_m", "swing_ds_m"]
+    }
+    fn outputs(&self, p: &[f64], snap: &Snapshot<'_>, own: &Own<'_>) -> Vec<(&'static str, f64)> {
+        let [dq, ds, _, _] = displacements(p, snap, &own.bodies[0]);
+        vec![("swing_dq_m", dq), ("swing_ds_m", ds)]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn coupling_force_opposes_displacement_and_motion() {
+        // Source: Eq. 6 by hand. c = 1e6, d = 0, nu = 3, x = 0.01 → F = −1e6·1e-6 = −1 N.
+        assert!((coupling_force(0.01, 0.0, 1e6, 0.0, 3.0) + 1.0).abs() < 1e-12);
+        assert!((coupling_force(-0.01, 0.0, 1e6, 0.0, 3.0) - 1.0).abs() < 1e-12);
+        // Viscous part: d = 1e7, x = 0.02, ẋ = 2 → F = −1e7·2·8e-6 = −160 N, either sign of x.
+        assert!((coupling_force(0.02, 2.0, 0.0, 1e7, 3.0) + 160.0).abs() < 1e-9);
+        assert!((coupling_force(-0.02, 2.0, 0.0, 1e7, 3.0) + 160.0).abs() < 1e-9);
+        assert_eq!(coupling_force(0.0, 5.0, 1e6, 1e7, 3.0), 0.0);
+    }
+
+    #[test]
+    fn integer_fast_path_agrees_with_powf() {
+        for &x in &[0.013, -0.2, 1.7] {
+            assert!((abs_pow(x, 3.0) - x.abs().powf(3.0)).abs() < 1e-15);
+            assert!((abs_pow(x, 4.0) - x.abs().powf(4.0)).abs() < 1e-14);
+            assert!((abs_pow(x, 2.5) - x.abs().powf(2.5)).abs() < 1e-15);
+        }
+    }
+}

@@ -1,0 +1,816 @@
+//! Explicit Runge–Kutta integration with dense output and event location.
+//!
+//! Written by hand on purpose: a take-off is simulated millions of times in a
+//! fit, with a state of 4–16 variables. The integrator keeps that state in
+//! fixed-size stack arrays (no allocation per step), locates the take-off
+//! event on the step's own interpolant, runs forwards or backwards in time,
+//! and stores the dense-output coefficients so that ground reaction forces
+//! can be sampled at any force-plate instant afterwards. The Rust ODE crates
+//! we looked at either allocate per step for dynamically sized states or
+//! bring a generic vector/matrix layer whose overhead dominates at this size.
+//!
+//! Methods (a closed choice, see [`Method`]):
+//! - Dormand–Prince 5(4) with the PI step-size controller and the 4th-order
+//!   continuous extension of Hairer, Nørsett & Wanner, *Solving Ordinary
+//!   Differential Equations I*, 2nd ed., Sec. II.5 and II.6 (the DOPRI5 code).
+//! - the same tableau at a fixed step (to measure its order of convergence);
+//! - the classical fourth-order Runge–Kutta method at a fixed step, the method
+//!   the paper used (Sec. 2.3), with cubic Hermite dense output.
+
+use serde::{Deserialize, Serialize};
+
+/// Largest state dimension the integrator supports. A model with more state
+/// variables is rejected when it is built ([`crate::ModelError::TooManyStates`]).
+pub const MAX_DIM: usize = 32;
+
+/// The integration method and its settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "method", rename_all = "kebab-case")]
+pub enum Method {
+    /// Adaptive Dormand–Prince 5(4). Tolerances apply per component to
+    /// positions (m), velocities (m/s) and any effect state.
+    DormandPrince {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance.
+        atol: f64,
+    },
+    /// Dormand–Prince 5th-order tableau at a fixed step `dt` (s).
+    FixedDormandPrince {
+        /// Step (s).
+        dt: f64,
+    },
+    /// Classical fourth-order Runge–Kutta at a fixed step `dt` (s), as in the paper.
+    Rk4 {
+        /// Step (s).
+        dt: f64,
+    },
+}
+
+impl Method {
+    /// Default for simulations and fits: GRF accurate to about 1e-7 relative
+    /// (measured in `docs/performance.md`).
+    pub const DEFAULT: Method = Method::DormandPrince {
+        rtol: 1e-8,
+        atol: 1e-10,
+    };
+
+    /// Tight tolerances for reference solutions and invariant tests.
+    pub const PRECISE: Method = Method::DormandPrince {
+        rtol: 1e-12,
+        atol: 1e-14,
+    };
+
+    /// Checks that the settings make sense.
+    pub fn validate(&self) -> Result<(), String> {
+        match *self {
+            Method::DormandPrince { rtol, atol } => {
+                if !(rtol > 0.0 && rtol < 1.0 && atol > 0.0 && atol.is_finite()) {
+                    return Err(format!(
+                        "tolerances must satisfy 0 < rtol < 1 and atol > 0 (got rtol {rtol}, atol {atol})"
+                    ));
+                }
+            }
+            Method::FixedDormandPrince { dt } | Method::Rk4 { dt } => {
+                if !(dt > 0.0 && dt.is_finite()) {
+                    return Err(format!("the fixed step must be positive (got {dt} s)"));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A first-order system `y' = f(t, y)` with one scalar event function.
+///
+/// `eval` writes the derivative into `dy` and returns the event function's
+/// value at `(t, y)`; integration stops where it crosses from positive to
+/// non-positive (for a take-off: the leg force returning to zero).
+pub trait OdeSystem {
+    /// Number of state variables (at most [`MAX_DIM`]).
+    fn dim(&self) -> usize;
+    /// Evaluates the derivative and returns the event function.
+    fn eval(&self, t: f64, y: &[f64], dy: &mut [f64]) -> f64;
+    /// A terminal condition checked after every accepted step (for example,
+    /// the leg collapsing). Returning `Some(reason)` ends the integration.
+    fn check(&self, _t: f64, _y: &[f64]) -> Option<&'static str> {
+        None
+    }
+}
+
+/// Limits that keep any input from hanging the integrator.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Limits {
+    /// Integration stops (outcome `TimeLimit`) when |t − t0| exceeds this (s).
+    pub max_duration: f64,
+    /// Integration stops (outcome `StepLimit`) after this many steps.
+    pub max_steps: usize,
+    /// Smallest step (s) the adaptive method may take before giving up.
+    pub min_step: f64,
+    /// Largest step (s).
+    pub max_step: f64,
+}
+
+impl Limits {
+    /// Defaults suited to a stance of 0.05–0.5 s.
+    pub const DEFAULT: Limits = Limits {
+        max_duration: 1.0,
+        max_steps: 200_000,
+        min_step: 1e-12,
+        max_step: 0.01,
+    };
+}
+
+/// Why an integration ended.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Stop {
+    /// The event function crossed zero at `t`.
+    Event {
+        /// Located event time (s).
+        t: f64,
+    },
+    /// The system's own terminal check fired.
+    Terminal {
+        /// Time of the step at which it fired (s).
+        t: f64,
+        /// Reason given by the system.
+        reason: &'static str,
+    },
+    /// The duration limit was reached.
+    TimeLimit {
+        /// Time reached (s).
+        t: f64,
+    },
+    /// The step count limit was reached.
+    StepLimit {
+        /// Time reached (s).
+        t: f64,
+    },
+    /// The adaptive step fell below the minimum.
+    StepTooSmall {
+        /// Time reached (s).
+        t: f64,
+    },
+    /// A derivative or state became NaN or infinite.
+    NonFinite {
+        /// Time of the last good state (s).
+        t: f64,
+    },
+    /// The event function went negative before it was ever positive (for a
+    /// take-off: the leg was never loaded).
+    NegativeStart {
+        /// Time of the step at which it was seen (s).
+        t: f64,
+    },
+    /// The integration reached its requested end time without an event.
+    Reached {
+        /// End time (s).
+        t: f64,
+    },
+}
+
+/// The dense solution of one integration: the accepted steps with their
+/// interpolation coefficients.
+#[derive(Debug, Clone)]
+pub struct Solution {
+    dim: usize,
+    /// Start time of each step.
+    t0: Vec<f64>,
+    /// Signed length of each step.
+    h: Vec<f64>,
+    /// Five coefficient vectors per step, `5 * dim` numbers each.
+    coef: Vec<f64>,
+    /// Initial time and state.
+    t_start: f64,
+    y_start: Vec<f64>,
+    /// End time (after truncation at an event) and its state.
+    t_end: f64,
+    y_end: Vec<f64>,
+    /// Why it stopped.
+    stop: Stop,
+    /// Number of right-hand-side evaluations.
+    evaluations: usize,
+    /// Number of rejected steps.
+    rejected: usize,
+}
+
+impl Solution {
+    /// State dimension.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+    /// Time at which integration started.
+    pub fn t_start(&self) -> f64 {
+        self.t_start
+    }
+    /// Time at which integration ended (the event time if an event fired).
+    pub fn t_end(&self) -> f64 {
+        self.t_end
+    }
+    /// State at the start.
+    pub fn y_start(&self) -> &[f64] {
+        &self.y_start
+    }
+    /// State at the end.
+    pub fn y_end(&self) -> &[f64] {
+        &self.y_end
+    }
+    /// Why integration ended.
+    pub fn stop(&self) -> Stop {
+        self.stop
+    }
+    /// Number of accepted steps.
+    pub fn steps(&self) -> usize {
+        self.t0.len()
+    }
+    /// Number of rejected steps.
+    pub fn rejected_steps(&self) -> usize {
+        self.rejected
+    }
+    /// Number of right-hand-side evaluations, including event location.
+    pub fn evaluations(&self) -> usize {
+        self.evaluations
+    }
+    /// Start times of the accepted steps, and their end times, in order.
+    pub fn step_times(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        self.t0
+            .iter()
+            .zip(&self.h)
+            .map(|(&t, &h)| (t, t + h))
+            .enumerate()
+            .map(move |(i, (a, b))| {
+                if i + 1 == self.t0.len() {
+                    (a, self.t_end)
+                } else {
+                    (a, b)
+                }
+            })
+    }
+
+    /// Start time of step `i`.
+    pub fn step_start(&self, i: usize) -> f64 {
+        self.t0[i]
+    }
+
+    /// Index of the step that contains `t` (clamped to the solution's span).
+    pub fn step_index(&self, t: f64) -> usize {
+        let n = self.t0.len();
+        if n <= 1 {
+            return 0;
+        }
+        let forward = self.h[0] > 0.0;
+        // Binary search on the step start times (monotone in the direction of integration).
+        let (mut lo, mut hi) = (0usize, n - 1);
+        while lo < hi {
+            let mid = (lo + hi).div_ceil(2);
+            let after = if forward {
+                self.t0[mid] <= t
+            } else {
+                self.t0[mid] >= t
+            };
+            if after {
+                lo = mid;
+            } else {
+                hi = mid - 1;
+            }
+        }
+        lo
+    }
+
+    /// Interpolated state at time `t`, written into `out` (length `dim`).
+    /// Times outside the solution's span are clamped to its ends.
+    pub fn state_at(&self, t: f64, out: &mut [f64]) {
+        if self.t0.is_empty() {
+            out.copy_from_slice(&self.y_start);
+            return;
+        }
+        let (lo, hi) = if self.t_end >= self.t_start {
+            (self.t_start, self.t_end)
+        } else {
+            (self.t_end, self.t_start)
+        };
+        let t = t.clamp(lo, hi);
+        let i = self.step_index(t);
+        self.state_in_step(i, t, out);
+    }
+
+    /// Interpolated state at `t` using step `i`'s coefficients.
+    pub fn state_in_step(&self, i: usize, t: f64, out: &mut [f64]) {
+        let n = self.dim;
+        let theta = (t - self.t0[i]) / self.h[i];
+        let c = &self.coef[i * 5 * n..(i + 1) * 5 * n];
+        dense_eval(c, n, theta, out);
+    }
+}
+
+/// Evaluates the continuous extension
+/// `y(θ) = r1 + θ (r2 + (1−θ)(r3 + θ (r4 + (1−θ) r5)))` (Hairer's form).
+#[inline]
+fn dense_eval(c: &[f64], n: usize, theta: f64, out: &mut [f64]) {
+    let th1 = 1.0 - theta;
+    for j in 0..n {
+        let (r1, r2, r3, r4, r5) = (c[j], c[n + j], c[2 * n + j], c[3 * n + j], c[4 * n + j]);
+        out[j] = r1 + theta * (r2 + th1 * (r3 + theta * (r4 + th1 * r5)));
+    }
+}
+
+// Dormand–Prince 5(4) coefficients (Hairer, Nørsett & Wanner, Table II.5.2).
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+// Error estimate: 5th-order minus embedded 4th-order weights.
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+// Dense output (DOPRI5 `d` coefficients).
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+type Vector = [f64; MAX_DIM];
+
+/// Integrates `sys` from `(t0, y0)` towards `t_end` (which may lie before
+/// `t0`: integration then runs backwards). Stops at the first event crossing
+/// (positive to non-positive) after the start, located on the interpolant to
+/// about 1e-13 s.
+///
+/// # Panics
+/// If `y0.len() != sys.dim()` or the dimension exceeds [`MAX_DIM`]; both are
+/// checked when a model is built, so they indicate a programming error.
+pub fn integrate<S: OdeSystem>(
+    sys: &S,
+    t0: f64,
+    y0: &[f64],
+    t_end: f64,
+    method: Method,
+    limits: &Limits,
+) -> Solution {
+    let n = sys.dim();
+    assert!(n <= MAX_DIM, "state dimension {n} exceeds MAX_DIM");
+    assert_eq!(y0.len(), n, "initial state has the wrong length");
+    let dir = if t_end >= t0 { 1.0 } else { -1.0 };
+    let t_final = {
+        let span = (t_end - t0).abs().min(limits.max_duration);
+        t0 + dir * span
+    };
+    let mut sol = Solution {
+        dim: n,
+        t0: Vec::with_capacity(64),
+        h: Vec::with_capacity(64),
+        coef: Vec::with_capacity(64 * 5 * n),
+        t_start: t0,
+        y_start: y0.to_vec(),
+        t_end: t0,
+        y_end: y0.to_vec(),
+        stop: Stop::Reached { t: t0 },
+        evaluations: 0,
+        rejected: 0,
+    };
+
+    let mut y: Vector = [0.0; MAX_DIM];
+    y[..n].copy_from_slice(y0);
+    let mut k1: Vector = [0.0; MAX_DIM];
+    let mut g_prev = sys.eval(t0, &y[..n], &mut k1[..n]);
+    sol.evaluations += 1;
+    if !all_finite(&k1[..n]) || !all_finite(&y[..n]) {
+        sol.stop = Stop::NonFinite { t: t0 };
+        return sol;
+    }
+    let mut t = t0;
+    let mut k2: Vector = [0.0; MAX_DIM];
+    let mut k3: Vector = [0.0; MAX_DIM];
+    let mut k4: Vector = [0.0; MAX_DIM];
+    let mut k5: Vector = [0.0; MAX_DIM];
+    let mut k6: Vector = [0.0; MAX_DIM];
+    let mut k7: Vector = [0.0; MAX_DIM];
+    let mut ynew: Vector = [0.0; MAX_DIM];
+    let mut ytmp: Vector = [0.0; MAX_DIM];
+    let mut coef = [0.0; 5 * MAX_DIM];
+
+    let (adaptive, rtol, atol, mut h, rk4) = match method {
+        Method::DormandPrince { rtol, atol } => {
+            let h0 = initial_step(sys, t0, &y[..n], &k1[..n], dir, rtol, atol, limits);
+            sol.evaluations += 1;
+            (true, rtol, atol, h0, false)
+        }
+        Method::FixedDormandPrince { dt } => (false, 0.0, 0.0, dir * dt, false),
+        Method::Rk4 { dt } => (false, 0.0, 0.0, dir * dt, true),
+    };
+    let mut err_old: f64 = 1e-4;
+    let mut last_rejected = false;
+    // An event crossing counts only once the event function has been positive
+    // (a leg starts relaxed: its force is exactly zero at touch-down).
+    let mut armed = g_prev > 0.0;
+
+    loop {
+        if sol.t0.len() >= limits.max_steps {
+            sol.stop = Stop::StepLimit { t };
+            break;
+        }
+        let remaining = t_final - t;
+        if remaining * dir <= 1e-15 * t.abs().max(1.0) {
+            sol.stop = if (t_end - t0).abs() > limits.max_duration {
+                Stop::TimeLimit { t }
+            } else {
+                Stop::Reached { t }
+            };
+            break;
+        }
+        let mut hh = h;
+        if (hh * dir) > remaining * dir {
+            hh = remaining;
+        }
+        if adaptive && hh.abs() > limits.max_step {
+            hh = dir * limits.max_step;
+        }
+
+        // One step from (t, y) with step hh; derivative at (t, y) is k1.
+        let g_new;
+        if rk4 {
+            for j in 0..n {
+                ytmp[j] = y[j] + 0.5 * hh * k1[j];
+            }
+            sys.eval(t + 0.5 * hh, &ytmp[..n], &mut k2[..n]);
+            for j in 0..n {
+                ytmp[j] = y[j] + 0.5 * hh * k2[j];
+            }
+            sys.eval(t + 0.5 * hh, &ytmp[..n], &mut k3[..n]);
+            for j in 0..n {
+                ytmp[j] = y[j] + hh * k3[j];
+            }
+            sys.eval(t + hh, &ytmp[..n], &mut k4[..n]);
+            for j in 0..n {
+                ynew[j] = y[j] + hh / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
+            }
+            g_new = sys.eval(t + hh, &ynew[..n], &mut k7[..n]);
+            sol.evaluations += 4;
+            // Cubic Hermite continuous extension in the DOPRI5 form with r5 = 0.
+            for j in 0..n {
+                let d = ynew[j] - y[j];
+                let r3 = hh * k1[j] - d;
+                coef[j] = y[j];
+                coef[n + j] = d;
+                coef[2 * n + j] = r3;
+                coef[3 * n + j] = d - hh * k7[j] - r3;
+                coef[4 * n + j] = 0.0;
+            }
+        } else {
+            for j in 0..n {
+                ytmp[j] = y[j] + hh * A21 * k1[j];
+            }
+            sys.eval(t + C2 * hh, &ytmp[..n], &mut k2[..n]);
+            for j in 0..n {
+                ytmp[j] = y[j] + hh * (A31 * k1[j] + A32 * k2[j]);
+            }
+            sys.eval(t + C3 * hh, &ytmp[..n], &mut k3[..n]);
+            for j in 0..n {
+                ytmp[j] = y[j] + hh * (A41 * k1[j] + A42 * k2[j] + A43 * k3[j]);
+            }
+            sys.eval(t + C4 * hh, &ytmp[..n], &mut k4[..n]);
+            for j in 0..n {
+                ytmp[j] = y[j] + hh * (A51 * k1[j] + A52 * k2[j] + A53 * k3[j] + A54 * k4[j]);
+            }
+            sys.eval(t + C5 * hh, &ytmp[..n], &mut k5[..n]);
+            for j in 0..n {
+                ytmp[j] = y[j]
+                    + hh * (A61 * k1[j] + A62 * k2[j] + A63 * k3[j] + A64 * k4[j] + A65 * k5[j]);
+            }
+            sys.eval(t + hh, &ytmp[..n], &mut k6[..n]);
+            for j in 0..n {
+                ynew[j] = y[j]
+                    + hh * (A71 * k1[j] + A73 * k3[j] + A74 * k4[j] + A75 * k5[j] + A76 * k6[j]);
+            }
+            g_new = sys.eval(t + hh, &ynew[..n], &mut k7[..n]);
+            sol.evaluations += 6;
+
+            if !all_finite(&ynew[..n]) || !all_finite(&k7[..n]) {
+                if adaptive && hh.abs() > limits.min_step {
+                    // A blow-up inside the step: retry smaller before giving up.
+                    h = hh * 0.25;
+                    sol.rejected += 1;
+                    last_rejected = true;
+                    continue;
+                }
+                sol.stop = Stop::NonFinite { t };
+                break;
+            }
+
+            if adaptive {
+                let mut sum = 0.0;
+                for j in 0..n {
+                    let sk = atol + rtol * y[j].abs().max(ynew[j].abs());
+                    let e = hh
+                        * (E1 * k1[j]
+                            + E3 * k3[j]
+                            + E4 * k4[j]
+                            + E5 * k5[j]
+                            + E6 * k6[j]
+                            + E7 * k7[j]);
+                    sum += (e / sk) * (e / sk);
+                }
+                let err = (sum / n as f64).sqrt();
+                // PI controller (Hairer's DOPRI5: beta = 0.04, safety 0.9).
+                const BETA: f64 = 0.04;
+                const EXPO: f64 = 0.2 - BETA * 0.75;
+                if err > 1.0 || !err.is_finite() {
+                    let fac = if err.is_finite() {
+                        (0.9 / err.powf(EXPO)).clamp(0.2, 1.0)
+                    } else {
+                        0.1
+                    };
+                    h = hh * fac;
+                    sol.rejected += 1;
+                    last_rejected = true;
+                    if h.abs() < limits.min_step {
+                        sol.stop = Stop::StepTooSmall { t };
+                        break;
+                    }
+                    continue;
+                }
+                let fac11 = err.powf(EXPO);
+                let mut fac = fac11 / err_old.powf(BETA) / 0.9;
+                fac = fac.clamp(1.0 / 10.0, 1.0 / 0.2);
+                let mut hnew = hh / fac;
+                if last_rejected && hnew.abs() > hh.abs() {
+                    hnew = hh;
+                }
+                err_old = err.max(1e-4);
+                last_rejected = false;
+                h = hnew;
+            }
+            for j in 0..n {
+                let d = ynew[j] - y[j];
+                let bspl = hh * k1[j] - d;
+                coef[j] = y[j];
+                coef[n + j] = d;
+                coef[2 * n + j] = bspl;
+                coef[3 * n + j] = d - hh * k7[j] - bspl;
+                coef[4 * n + j] = hh
+                    * (D1 * k1[j] + D3 * k3[j] + D4 * k4[j] + D5 * k5[j] + D6 * k6[j] + D7 * k7[j]);
+            }
+        }
+        if rk4 && (!all_finite(&ynew[..n]) || !all_finite(&k7[..n])) {
+            sol.stop = Stop::NonFinite { t };
+            break;
+        }
+
+        // Accept the step.
+        sol.t0.push(t);
+        sol.h.push(hh);
+        sol.coef.extend_from_slice(&coef[..5 * n]);
+
+        if armed && g_new <= 0.0 {
+            // The event lies inside this step: find it on the interpolant.
+            let te = locate_event(
+                sys,
+                &coef[..5 * n],
+                n,
+                t,
+                hh,
+                g_prev,
+                g_new,
+                &mut sol.evaluations,
+            );
+            sol.t_end = te;
+            let mut ye = [0.0; MAX_DIM];
+            dense_eval(&coef[..5 * n], n, (te - t) / hh, &mut ye[..n]);
+            sol.y_end = ye[..n].to_vec();
+            sol.stop = Stop::Event { t: te };
+            return sol;
+        }
+        if g_new > 0.0 {
+            armed = true;
+        } else if !armed && g_new < 0.0 {
+            sol.stop = Stop::NegativeStart { t: t + hh };
+            t += hh;
+            y[..n].copy_from_slice(&ynew[..n]);
+            break;
+        }
+        g_prev = g_new;
+        t += hh;
+        y[..n].copy_from_slice(&ynew[..n]);
+        k1[..n].copy_from_slice(&k7[..n]);
+        if let Some(reason) = sys.check(t, &y[..n]) {
+            sol.stop = Stop::Terminal { t, reason };
+            break;
+        }
+    }
+    sol.t_end = t;
+    sol.y_end = y[..n].to_vec();
+    sol
+}
+
+/// Hairer's starting-step heuristic (HINIT in DOPRI5), one extra evaluation.
+#[allow(clippy::too_many_arguments)]
+fn initial_step<S: OdeSystem>(
+    sys: &S,
+    t0: f64,
+    y0: &[f64],
+    f0: &[f64],
+    dir: f64,
+    rtol: f64,
+    atol: f64,
+    limits: &Limits,
+) -> f64 {
+    let n = y0.len();
+    let (mut dnf, mut dny) = (0.0, 0.0);
+    for j in 0..n {
+        let sk = atol + rtol * y0[j].abs();
+        dnf += (f0[j] / sk).powi(2);
+        dny += (y0[j] / sk).powi(2);
+    }
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    };
+    h = h.min(limits.max_step);
+    let mut y1 = [0.0; MAX_DIM];
+    let mut f1 = [0.0; MAX_DIM];
+    for j in 0..n {
+        y1[j] = y0[j] + dir * h * f0[j];
+    }
+    sys.eval(t0 + dir * h, &y1[..n], &mut f1[..n]);
+    let mut der2 = 0.0;
+    for j in 0..n {
+        let sk = atol + rtol * y0[j].abs();
+        der2 += ((f1[j] - f0[j]) / sk).powi(2);
+    }
+    let der2 = der2.sqrt() / h;
+    let der12 = der2.max(dnf.sqrt());
+    let h1 = if der12 <= 1e-15 {
+        (h * 1e-3).max(1e-6)
+    } else {
+        (0.01 / der12).powf(1.0 / 5.0)
+    };
+    dir * (100.0 * h)
+        .min(h1)
+        .min(limits.max_step)
+        .max(limits.min_step * 10.0)
+}
+
+/// Finds the event time inside a step by the Illinois variant of regula falsi
+/// on the interpolated event function, to 1e-14 relative in time.
+#[allow(clippy::too_many_arguments)]
+fn locate_event<S: OdeSystem>(
+    sys: &S,
+    coef: &[f64],
+    n: usize,
+    t: f64,
+    h: f64,
+    g0: f64,
+    g1: f64,
+    evaluations: &mut usize,
+) -> f64 {
+    let mut y = [0.0; MAX_DIM];
+    let mut dy = [0.0; MAX_DIM];
+    let (mut a, mut b) = (0.0f64, 1.0f64);
+    let (mut ga, mut gb) = (g0, g1);
+    if gb == 0.0 {
+        // Exactly zero at the step end: still search for an earlier crossing
+        // below, but the end is a valid answer.
+        gb = -f64::MIN_POSITIVE;
+    }
+    let mut side = 0i8;
+    for _ in 0..100 {
+        if (b - a) * h.abs() < 1e-14 * (1.0 + t.abs()) {
+            break;
+        }
+        let c = (a * gb - b * ga) / (gb - ga);
+        let c = if c.is_finite() && c > a && c < b {
+            c
+        } else {
+            0.5 * (a + b)
+        };
+        dense_eval(coef, n, c, &mut y[..n]);
+        let gc = sys.eval(t + c * h, &y[..n], &mut dy[..n]);
+        *evaluations += 1;
+        if gc > 0.0 {
+            a = c;
+            ga = gc;
+            if side == -1 {
+                gb *= 0.5;
+            }
+            side = -1;
+        } else {
+            b = c;
+            gb = if gc == 0.0 { -f64::MIN_POSITIVE } else { gc };
+            if side == 1 {
+                ga *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    t + b * h
+}
+
+#[inline]
+fn all_finite(v: &[f64]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Harmonic oscillator y'' = -y with event y = 0 crossing downwards.
+    struct Oscillator;
+    impl OdeSystem for Oscillator {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn eval(&self, _t: f64, y: &[f64], dy: &mut [f64]) -> f64 {
+            dy[0] = y[1];
+            dy[1] = -y[0];
+            y[0]
+        }
+    }
+
+    #[test]
+    fn event_of_the_oscillator_is_at_pi() {
+        // Source: analytic, y = sin t crosses zero downwards at t = pi.
+        let lim = Limits {
+            max_duration: 10.0,
+            ..Limits::DEFAULT
+        };
+        let sol = integrate(&Oscillator, 0.0, &[0.0, 1.0], 10.0, Method::PRECISE, &lim);
+        match sol.stop() {
+            Stop::Event { t } => assert!((t - std::f64::consts::PI).abs() < 1e-11, "t = {t}"),
+            other => panic!("no event: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn dense_output_matches_the_analytic_solution_between_steps() {
+        // Source: analytic, y = sin t.
+        let lim = Limits {
+            max_duration: 10.0,
+            max_step: 0.5,
+            ..Limits::DEFAULT
+        };
+        let sol = integrate(&Oscillator, 0.0, &[0.0, 1.0], 3.0, Method::PRECISE, &lim);
+        let mut y = [0.0; 2];
+        for i in 0..300 {
+            let t = i as f64 * 0.01;
+            sol.state_at(t, &mut y);
+            assert!(
+                (y[0] - t.sin()).abs() < 1e-10,
+                "t {t}: {} vs {}",
+                y[0],
+                t.sin()
+            );
+        }
+    }
+
+    #[test]
+    fn backwards_integration_returns_to_the_start() {
+        let lim = Limits {
+            max_duration: 10.0,
+            ..Limits::DEFAULT
+        };
+        struct NoEvent;
+        impl OdeSystem for NoEvent {
+            fn dim(&self) -> usize {
+                2
+            }
+            fn eval(&self, _t: f64, y: &[f64], dy: &mut [f64]) -> f64 {
+                dy[0] = y[1];
+                dy[1] = -y[0];
+                1.0
+            }
+        }
+        let fwd = integrate(&NoEvent, 0.0, &[0.3, 1.0], 2.0, Method::PRECISE, &lim);
+        let back = integrate(&NoEvent, 2.0, fwd.y_end(), 0.0, Method::PRECISE, &lim);
+        assert!((back.t_end()).abs() < 1e-15);
+        assert!((back.y_end()[0] - 0.3).abs() < 1e-11);
+        assert!((back.y_end()[1] - 1.0).abs() < 1e-11);
+    }
+}

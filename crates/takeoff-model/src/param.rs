@@ -1,0 +1,134 @@
+//! Parameters as data: every effect declares what it needs, with units,
+//! physical bounds and the scale on which a fitter should search.
+//!
+//! The fitter, the reports and the command line never name a parameter in
+//! code; they read these declarations.
+
+use serde::{Deserialize, Serialize};
+
+/// How a fitter should move through a parameter's range.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Scale {
+    /// Search on the value itself.
+    Linear,
+    /// Search on log10 of the value (the bounds must be positive). The paper
+    /// reports the coupling constant d this way ("log d" in Table 1).
+    Log,
+}
+
+/// The declaration of one model parameter.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ParamSpec {
+    /// Unique name, used the same way in the CLI, JSON and reports (e.g. `k`).
+    pub name: &'static str,
+    /// Unit of the value as the user reads and writes it (e.g. `N/m`, `m/deg`).
+    pub unit: &'static str,
+    /// One-line physical meaning.
+    pub description: &'static str,
+    /// Value used when the user sets none; the source is given in `default_source`.
+    pub default: f64,
+    /// Where the default comes from (e.g. "Table 1 model mean").
+    pub default_source: &'static str,
+    /// Lowest physically admissible value.
+    pub lower: f64,
+    /// Highest physically admissible value.
+    pub upper: f64,
+    /// Search scale for fitting.
+    pub scale: Scale,
+    /// Value at which the effect has no influence at all, if there is one
+    /// (e.g. `eps = 0`). Diagnosis uses it to test whether an effect is missing.
+    pub neutral: Option<f64>,
+}
+
+impl ParamSpec {
+    /// True when `value` lies within the declared bounds (inclusive).
+    pub fn contains(&self, value: f64) -> bool {
+        value.is_finite() && value >= self.lower && value <= self.upper
+    }
+
+    /// Maps a value to the search coordinate (identity or log10).
+    pub fn to_search(&self, value: f64) -> f64 {
+        match self.scale {
+            Scale::Linear => value,
+            Scale::Log => value.log10(),
+        }
+    }
+
+    /// Inverse of [`ParamSpec::to_search`].
+    pub fn from_search(&self, u: f64) -> f64 {
+        match self.scale {
+            Scale::Linear => u,
+            Scale::Log => 10f64.powf(u),
+        }
+    }
+}
+
+/// Checks a list of parameter declarations for internal consistency: unique
+/// names, ordered bounds, defaults inside bounds, positive bounds on log scale.
+pub(crate) fn validate_specs(specs: &[ParamSpec]) -> Result<(), String> {
+    for (i, s) in specs.iter().enumerate() {
+        if specs[..i].iter().any(|o| o.name == s.name) {
+            return Err(format!("parameter name `{}` is declared twice", s.name));
+        }
+        if !(s.lower < s.upper) {
+            return Err(format!(
+                "parameter `{}` has bounds [{}, {}]: the lower must be below the upper",
+                s.name, s.lower, s.upper
+            ));
+        }
+        if !s.contains(s.default) {
+            return Err(format!(
+                "parameter `{}` default {} lies outside [{}, {}]",
+                s.name, s.default, s.lower, s.upper
+            ));
+        }
+        if s.scale == Scale::Log && s.lower <= 0.0 {
+            return Err(format!(
+                "parameter `{}` is on log scale but its lower bound {} is not positive",
+                s.name, s.lower
+            ));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(name: &'static str, scale: Scale, lower: f64, upper: f64, default: f64) -> ParamSpec {
+        ParamSpec {
+            name,
+            unit: "1",
+            description: "test",
+            default,
+            default_source: "test",
+            lower,
+            upper,
+            scale,
+            neutral: None,
+        }
+    }
+
+    #[test]
+    fn log_scale_round_trips() {
+        let s = spec("d", Scale::Log, 1e5, 1e10, 10f64.powf(7.45));
+        let u = s.to_search(s.default);
+        assert!((u - 7.45).abs() < 1e-12);
+        assert!((s.from_search(u) / s.default - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn validation_rejects_bad_declarations() {
+        assert!(validate_specs(&[spec("a", Scale::Linear, 0.0, 1.0, 0.5)]).is_ok());
+        assert!(validate_specs(&[
+            spec("a", Scale::Linear, 0.0, 1.0, 0.5),
+            spec("a", Scale::Linear, 0.0, 1.0, 0.5)
+        ])
+        .is_err());
+        assert!(validate_specs(&[spec("a", Scale::Linear, 1.0, 0.0, 0.5)]).is_err());
+        assert!(validate_specs(&[spec("a", Scale::Linear, 0.0, 1.0, 2.0)]).is_err());
+        assert!(validate_specs(&[spec("a", Scale::Log, 0.0, 1.0, 0.5)]).is_err());
+    }
+}

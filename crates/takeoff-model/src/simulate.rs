@@ -1,0 +1,545 @@
+//! One simulated take-off: outcome, dense solution, sampled forces, summary.
+
+use crate::dynamics::{Dynamics, Eval};
+use crate::effect::Point;
+use crate::integrate::{integrate, Limits, Method, Solution, Stop, MAX_DIM};
+use crate::model::Model;
+use crate::signal::{golden_max, passive_phase};
+use crate::vec2::Vec2;
+use serde::{Deserialize, Serialize};
+
+/// Numerical settings of a simulation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SimSettings {
+    /// Integration method and tolerances.
+    pub method: Method,
+    /// Time, step and step-count limits (no input can hang a simulation).
+    pub limits: Limits,
+    /// Integrate the non-conservative work alongside the motion, so that the
+    /// energy balance can be checked ([`Simulation::energy_balance`]).
+    pub track_energy: bool,
+}
+
+impl SimSettings {
+    /// Defaults for simulation and fitting ([`Method::DEFAULT`], [`Limits::DEFAULT`]).
+    pub const DEFAULT: SimSettings = SimSettings {
+        method: Method::DEFAULT,
+        limits: Limits::DEFAULT,
+        track_energy: false,
+    };
+    /// Tight tolerances with energy tracking, for verification.
+    pub const PRECISE: SimSettings = SimSettings {
+        method: Method::PRECISE,
+        limits: Limits::DEFAULT,
+        track_energy: true,
+    };
+}
+
+/// How a simulated stance ended. Only `TookOff` gives a jump.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Outcome {
+    /// The leg force returned to zero while the leg extended.
+    TookOff {
+        /// Take-off time after touch-down (s).
+        time_s: f64,
+    },
+    /// The leg collapsed or the body reached the ground.
+    Collapsed {
+        /// When (s).
+        time_s: f64,
+        /// What happened.
+        reason: String,
+    },
+    /// The leg force never became positive: the body left the foot at once.
+    NeverLoaded {
+        /// When it was detected (s).
+        time_s: f64,
+    },
+    /// The stance lasted longer than the limit.
+    TimeLimit {
+        /// Time reached (s).
+        time_s: f64,
+    },
+    /// The integrator needed more steps than allowed.
+    StepLimit {
+        /// Time reached (s).
+        time_s: f64,
+    },
+    /// The solution diverged (non-finite values or a vanishing step).
+    Diverged {
+        /// Time of the last good state (s).
+        time_s: f64,
+        /// What happened.
+        reason: String,
+    },
+}
+
+impl Outcome {
+    /// True for `TookOff`.
+    pub fn took_off(&self) -> bool {
+        matches!(self, Outcome::TookOff { .. })
+    }
+    /// The time at which the stance ended, whatever the reason (s).
+    pub fn time_s(&self) -> f64 {
+        match *self {
+            Outcome::TookOff { time_s }
+            | Outcome::Collapsed { time_s, .. }
+            | Outcome::NeverLoaded { time_s }
+            | Outcome::TimeLimit { time_s }
+            | Outcome::StepLimit { time_s }
+            | Outcome::Diverged { time_s, .. } => time_s,
+        }
+    }
+    /// A short sentence for reports.
+    pub fn describe(&self) -> String {
+        match self {
+            Outcome::TookOff { time_s } => format!("took off after {:.1} ms", time_s * 1e3),
+            Outcome::Collapsed { time_s, reason } => format!("{reason} at {:.1} ms", time_s * 1e3),
+            Outcome::NeverLoaded { .. } => {
+                "the leg was never loaded: the body moved away from the foot at touch-down".into()
+            }
+            Outcome::TimeLimit { time_s } => format!("no take-off within {time_s:.2} s"),
+            Outcome::StepLimit { time_s } => {
+                format!("step limit reached at {:.1} ms", time_s * 1e3)
+            }
+            Outcome::Diverged { time_s, reason } => format!("{reason} at {:.1} ms", time_s * 1e3),
+        }
+    }
+}
+
+/// Everything about one instant of the stance.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Instant {
+    /// Time since touch-down (s).
+    pub time_s: f64,
+    /// Horizontal ground reaction force on the jumper (N, − braking).
+    pub fx_n: f64,
+    /// Vertical ground reaction force (N).
+    pub fy_n: f64,
+    /// Whole-body c.g. position and velocity (m, m/s).
+    pub cg: Point,
+    /// Length of the leg spring r: pivot to body mass m1 (m).
+    pub leg_length_m: f64,
+    /// Relaxed leg length ℓ(α) (m).
+    pub rest_length_m: f64,
+    /// Leg shortening Δr = ℓ − r (m).
+    pub shortening_m: f64,
+    /// Leg angle α (deg).
+    pub leg_angle_deg: f64,
+    /// Force along the leg on the body mass (N).
+    pub leg_force_n: f64,
+    /// Dynamic leg stiffness k_dyn = |F_G| / Δr (paper Eq. 4), N/m; `None`
+    /// where the leg is not compressed (Δr ≤ 0.1 mm).
+    pub k_dyn_n_per_m: Option<f64>,
+    /// Centre of pressure (pivot) x position (m).
+    pub cop_x_m: f64,
+    /// Effect outputs (for example the swing mass's displacements).
+    pub outputs: Vec<(&'static str, f64)>,
+}
+
+/// Summary of a take-off, the numbers the paper reports.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// How the stance ended.
+    pub outcome: Outcome,
+    /// True when the jumper took off.
+    pub took_off: bool,
+    /// Contact time (s).
+    pub contact_time_s: Option<f64>,
+    /// Whole-body c.g. velocity at take-off [vx, vy] (m/s).
+    pub takeoff_velocity_m_s: Option<[f64; 2]>,
+    /// Take-off speed (m/s).
+    pub takeoff_speed_m_s: Option<f64>,
+    /// Take-off angle above the horizontal (deg).
+    pub takeoff_angle_deg: Option<f64>,
+    /// c.g. height at take-off (m).
+    pub takeoff_height_m: Option<f64>,
+    /// Leg angle at take-off α_E (deg).
+    pub takeoff_leg_angle_deg: Option<f64>,
+    /// c.g. distance from the foot at take-off, r_E (m).
+    pub takeoff_leg_length_m: Option<f64>,
+    /// Jump distance x_JUMP: where the c.g.'s ballistic path meets y = 0 (m, from the ball of the foot).
+    pub x_jump_m: Option<f64>,
+    /// Maximum leg shortening Δr_MAX (m).
+    pub dr_max_m: f64,
+    /// Time of Δr_MAX (s).
+    pub dr_max_time_s: f64,
+    /// Active peak of the resultant GRF |F_G|, after the passive phase (N).
+    pub f_max_n: f64,
+    /// Time of the active peak (s).
+    pub f_max_time_s: f64,
+    /// Largest resultant GRF over the whole stance (N).
+    pub peak_force_n: f64,
+    /// Largest vertical GRF (N).
+    pub fy_max_n: f64,
+    /// Passive (impact) peak of Fy, if the force has one (N).
+    pub passive_peak_n: Option<f64>,
+    /// Its time (s).
+    pub passive_peak_time_s: Option<f64>,
+    /// End of the passive phase: the trough of Fy after the passive peak (s).
+    pub passive_end_time_s: Option<f64>,
+    /// Vertical impulse of the passive phase as a share of the stance's.
+    pub passive_impulse_share: Option<f64>,
+    /// Impulse of the GRF over the stance [x, y] (N s).
+    pub impulse_n_s: [f64; 2],
+    /// Stiffness of paper Eq. 3: |F_G| at the instant of Δr_MAX divided by Δr_MAX (N/m).
+    pub stiffness_eq3_n_per_m: f64,
+    /// Accepted integration steps.
+    pub steps: usize,
+    /// Right-hand-side evaluations.
+    pub evaluations: usize,
+}
+
+/// A simulated take-off.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    dynamics: Dynamics,
+    solution: Solution,
+    outcome: Outcome,
+}
+
+impl Simulation {
+    pub(crate) fn run(model: Model, params: Vec<f64>, settings: &SimSettings) -> Simulation {
+        let (dynamics, y0) = Dynamics::new(model, params, settings.track_energy);
+        let solution = integrate(
+            &dynamics,
+            0.0,
+            &y0,
+            settings.limits.max_duration,
+            settings.method,
+            &settings.limits,
+        );
+        let outcome = match solution.stop() {
+            Stop::Event { t } => Outcome::TookOff { time_s: t },
+            Stop::NegativeStart { t } => Outcome::NeverLoaded { time_s: t },
+            Stop::Terminal { t, reason } => Outcome::Collapsed {
+                time_s: t,
+                reason: reason.to_string(),
+            },
+            Stop::TimeLimit { t } | Stop::Reached { t } => Outcome::TimeLimit { time_s: t },
+            Stop::StepLimit { t } => Outcome::StepLimit { time_s: t },
+            Stop::StepTooSmall { t } => Outcome::Diverged {
+                time_s: t,
+                reason: "the step size fell below its minimum (stiff or singular dynamics)".into(),
+            },
+            Stop::NonFinite { t } => Outcome::Diverged {
+                time_s: t,
+                reason: "the state became NaN or infinite".into(),
+            },
+        };
+        Simulation {
+            dynamics,
+            solution,
+            outcome,
+        }
+    }
+
+    /// How the stance ended.
+    pub fn outcome(&self) -> &Outcome {
+        &self.outcome
+    }
+    /// True when the jumper took off.
+    pub fn took_off(&self) -> bool {
+        self.outcome.took_off()
+    }
+    /// Take-off time, if the jumper took off (s).
+    pub fn takeoff_time(&self) -> Option<f64> {
+        match self.outcome {
+            Outcome::TookOff { time_s } => Some(time_s),
+            _ => None,
+        }
+    }
+    /// End of the simulated stance, whatever the outcome (s).
+    pub fn end_time(&self) -> f64 {
+        self.solution.t_end()
+    }
+    /// The equations of motion with their parameters.
+    pub fn dynamics(&self) -> &Dynamics {
+        &self.dynamics
+    }
+    /// The dense solution.
+    pub fn solution(&self) -> &Solution {
+        &self.solution
+    }
+    /// The model.
+    pub fn model(&self) -> &Model {
+        self.dynamics.model()
+    }
+    /// The parameter vector.
+    pub fn params(&self) -> &[f64] {
+        self.dynamics.params()
+    }
+
+    /// The interpolated state at `t` (clamped to the stance).
+    pub fn state_at(&self, t: f64) -> Vec<f64> {
+        let mut y = vec![0.0; self.solution.dim()];
+        self.solution.state_at(t, &mut y);
+        y
+    }
+
+    #[inline]
+    fn eval_at(&self, t: f64) -> (Eval, [f64; MAX_DIM]) {
+        let n = self.solution.dim();
+        let mut y = [0.0; MAX_DIM];
+        let mut dy = [0.0; MAX_DIM];
+        self.solution.state_at(t, &mut y[..n]);
+        let e = self.dynamics.evaluate(t, &y[..n], &mut dy[..n]);
+        (e, y)
+    }
+
+    fn in_contact(&self, t: f64) -> bool {
+        t >= 0.0 && t <= self.solution.t_end()
+    }
+
+    /// Ground reaction force on the jumper at time `t` (N): zero before
+    /// touch-down and after the stance ends.
+    pub fn grf_at(&self, t: f64) -> Vec2 {
+        if !self.in_contact(t) {
+            return Vec2::ZERO;
+        }
+        self.eval_at(t).0.grf
+    }
+
+    /// GRF at many times (N), zero outside the stance. Sorted times are
+    /// handled in one pass; any order is accepted.
+    pub fn sample_grf(&self, times: &[f64], out: &mut [Vec2]) {
+        let n = self.solution.dim();
+        let mut y = [0.0; MAX_DIM];
+        let mut dy = [0.0; MAX_DIM];
+        let mut step = 0usize;
+        let steps = self.solution.steps();
+        let mut last = f64::NEG_INFINITY;
+        for (t, o) in times.iter().zip(out.iter_mut()) {
+            let t = *t;
+            if !self.in_contact(t) || steps == 0 {
+                *o = Vec2::ZERO;
+                continue;
+            }
+            if t < last {
+                step = 0;
+            }
+            last = t;
+            // Advance the cursor to the step containing t.
+            while step + 1 < steps && self.solution.step_start(step + 1) <= t {
+                step += 1;
+            }
+            self.solution.state_in_step(step, t, &mut y[..n]);
+            *o = self.dynamics.evaluate(t, &y[..n], &mut dy[..n]).grf;
+        }
+    }
+
+    /// Everything about the instant `t` (clamped to the stance).
+    pub fn instant(&self, t: f64) -> Instant {
+        let t = t.clamp(0.0, self.solution.t_end());
+        let (e, y) = self.eval_at(t);
+        let n = self.solution.dim();
+        let cg = self.dynamics.centre_of_gravity(&y[..n]);
+        let dr = e.rest.value - e.leg.length;
+        let f = e.grf.norm();
+        Instant {
+            time_s: t,
+            fx_n: e.grf.x,
+            fy_n: e.grf.y,
+            cg,
+            leg_length_m: e.leg.length,
+            rest_length_m: e.rest.value,
+            shortening_m: dr,
+            leg_angle_deg: e.leg.angle.to_degrees(),
+            leg_force_n: e.leg_force,
+            k_dyn_n_per_m: (dr > 1e-4).then(|| f / dr),
+            cop_x_m: e.pivot.pos.x,
+            outputs: self.dynamics.outputs(t, &y[..n]),
+        }
+    }
+
+    /// The stance sampled every `dt` seconds from touch-down to its end.
+    pub fn time_series(&self, dt: f64) -> Vec<Instant> {
+        let end = self.solution.t_end();
+        let count = (end / dt + 1e-9).floor() as usize;
+        (0..=count).map(|i| self.instant(i as f64 * dt)).collect()
+    }
+
+    /// Whole-body c.g. at the end of the stance (position, velocity).
+    pub fn final_cg(&self) -> Point {
+        self.dynamics.centre_of_gravity(self.solution.y_end())
+    }
+
+    /// Jump distance x_JUMP (m from the ball of the foot), if the jumper took
+    /// off: the c.g. follows a parabola from its take-off state until y = 0.
+    pub fn jump_distance(&self) -> Option<f64> {
+        if !self.took_off() {
+            return None;
+        }
+        let cg = self.final_cg();
+        let g = self.dynamics.setup().gravity;
+        let (y, vy) = (cg.pos.y, cg.vel.y);
+        let disc = vy * vy + 2.0 * g * y;
+        if disc < 0.0 {
+            return None;
+        }
+        let t_flight = (vy + disc.sqrt()) / g;
+        Some(cg.pos.x + cg.vel.x * t_flight)
+    }
+
+    /// Impulse of the GRF between `a` and `b` (N s), by 5-point
+    /// Gauss–Legendre quadrature on every step of the dense solution.
+    pub fn impulse(&self, a: f64, b: f64) -> Vec2 {
+        let (a, b) = (a.max(0.0), b.min(self.solution.t_end()));
+        let mut total = Vec2::ZERO;
+        if b <= a {
+            return total;
+        }
+        for (t0, t1) in self.solution.step_times() {
+            let (lo, hi) = (t0.max(a), t1.min(b));
+            if hi <= lo {
+                continue;
+            }
+            let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+            for (x, w) in GAUSS5 {
+                total += (w * half) * self.eval_at(mid + x * half).0.grf;
+            }
+        }
+        total
+    }
+
+    /// Sample times at every step end and midpoint (for locating extrema).
+    fn scan_times(&self) -> Vec<f64> {
+        let mut ts = Vec::with_capacity(2 * self.solution.steps() + 1);
+        ts.push(0.0);
+        for (t0, t1) in self.solution.step_times() {
+            ts.push(0.5 * (t0 + t1));
+            ts.push(t1);
+        }
+        ts
+    }
+
+    /// Maximum of `f(instant eval)` over [a, b]: scan, then golden-section refinement.
+    fn maximum(&self, a: f64, b: f64, f: impl Fn(&Eval) -> f64) -> (f64, f64) {
+        let ts: Vec<f64> = self
+            .scan_times()
+            .into_iter()
+            .filter(|&t| t >= a && t <= b)
+            .collect();
+        if ts.is_empty() {
+            let t = 0.5 * (a + b);
+            return (t, f(&self.eval_at(t).0));
+        }
+        let vals: Vec<f64> = ts.iter().map(|&t| f(&self.eval_at(t).0)).collect();
+        let (i, _) = vals
+            .iter()
+            .enumerate()
+            .fold(
+                (0, f64::NEG_INFINITY),
+                |acc, (i, &v)| if v > acc.1 { (i, v) } else { acc },
+            );
+        let lo = if i == 0 { ts[0] } else { ts[i - 1] };
+        let hi = if i + 1 == ts.len() { ts[i] } else { ts[i + 1] };
+        golden_max(|t| f(&self.eval_at(t).0), lo, hi, 1e-10)
+    }
+
+    /// The maximum leg shortening (time, Δr_MAX).
+    pub fn max_shortening(&self) -> (f64, f64) {
+        self.maximum(0.0, self.solution.t_end(), |e| e.rest.value - e.leg.length)
+    }
+
+    /// The passive phase of Fy: (peak time, peak force, trough time), if the
+    /// vertical force has an impact peak followed by a dip within 80 ms.
+    pub fn passive_phase(&self) -> Option<(f64, f64, f64)> {
+        let end = self.solution.t_end().min(0.08);
+        let dt = 2.5e-4;
+        let n = (end / dt) as usize;
+        if n < 8 {
+            return None;
+        }
+        let ts: Vec<f64> = (0..=n).map(|i| i as f64 * dt).collect();
+        let fy: Vec<f64> = ts.iter().map(|&t| self.eval_at(t).0.grf.y).collect();
+        let (ip, it) = passive_phase(&fy)?;
+        let (tp, fp) = golden_max(
+            |t| self.eval_at(t).0.grf.y,
+            ts[ip.saturating_sub(1)],
+            ts[(ip + 1).min(n)],
+            1e-10,
+        );
+        let (tt, _) = golden_max(
+            |t| -self.eval_at(t).0.grf.y,
+            ts[it.saturating_sub(1)],
+            ts[(it + 1).min(n)],
+            1e-10,
+        );
+        Some((tp, fp, tt))
+    }
+
+    /// The summary of the take-off.
+    pub fn summary(&self) -> Summary {
+        let end = self.solution.t_end();
+        let took_off = self.took_off();
+        let cg = self.final_cg();
+        let (t_dr, dr_max) = self.max_shortening();
+        let passive = self.passive_phase();
+        let active_from = passive.map(|p| p.2).unwrap_or(0.0);
+        let (t_f, f_max) = self.maximum(active_from, end, |e| e.grf.norm());
+        let (_, peak_force) = self.maximum(0.0, end, |e| e.grf.norm());
+        let (_, fy_max) = self.maximum(0.0, end, |e| e.grf.y);
+        let impulse = self.impulse(0.0, end);
+        let passive_share = passive.map(|(_, _, tt)| self.impulse(0.0, tt).y / impulse.y);
+        let f_at_dr = self.eval_at(t_dr).0.grf.norm();
+        let end_eval = self.eval_at(end).0;
+        let speed = cg.vel.norm();
+        Summary {
+            outcome: self.outcome.clone(),
+            took_off,
+            contact_time_s: took_off.then_some(end),
+            takeoff_velocity_m_s: took_off.then_some([cg.vel.x, cg.vel.y]),
+            takeoff_speed_m_s: took_off.then_some(speed),
+            takeoff_angle_deg: took_off.then(|| cg.vel.y.atan2(cg.vel.x).to_degrees()),
+            takeoff_height_m: took_off.then_some(cg.pos.y),
+            takeoff_leg_angle_deg: took_off.then(|| end_eval.leg.angle.to_degrees()),
+            takeoff_leg_length_m: took_off.then(|| (cg.pos - end_eval.pivot.pos).norm()),
+            x_jump_m: self.jump_distance(),
+            dr_max_m: dr_max,
+            dr_max_time_s: t_dr,
+            f_max_n: f_max,
+            f_max_time_s: t_f,
+            peak_force_n: peak_force,
+            fy_max_n: fy_max,
+            passive_peak_n: passive.map(|p| p.1),
+            passive_peak_time_s: passive.map(|p| p.0),
+            passive_end_time_s: passive.map(|p| p.2),
+            passive_impulse_share: passive_share,
+            impulse_n_s: [impulse.x, impulse.y],
+            stiffness_eq3_n_per_m: if dr_max > 0.0 {
+                f_at_dr / dr_max
+            } else {
+                f64::NAN
+            },
+            steps: self.solution.steps(),
+            evaluations: self.solution.evaluations(),
+        }
+    }
+
+    /// Energy balance at time `t` (requires `track_energy`): returns
+    /// (E(t) − E(0), W(t)), the change of mechanical energy and the
+    /// non-conservative work done on the system. They agree when the
+    /// equations are right.
+    pub fn energy_balance(&self, t: f64) -> Option<(f64, f64)> {
+        if !self.dynamics.tracks_energy() {
+            return None;
+        }
+        let y0 = self.solution.y_start();
+        let y = self.state_at(t);
+        let e0 = self.dynamics.energy(0.0, y0);
+        let e = self.dynamics.energy(t, &y);
+        Some((e - e0, self.dynamics.work(&y).unwrap_or(0.0)))
+    }
+}
+
+/// Nodes and weights of 5-point Gauss–Legendre quadrature on [−1, 1]
+/// (Abramowitz & Stegun, Table 25.4).
+const GAUSS5: [(f64, f64); 5] = [
+    (0.0, 0.568_888_888_888_888_9),
+    (-0.538_469_310_105_683_1, 0.478_628_670_499_366_47),
+    (0.538_469_310_105_683_1, 0.478_628_670_499_366_47),
+    (-0.906_179_845_938_664, 0.236_926_885_056_189_08),
+    (0.906_179_845_938_664, 0.236_926_885_056_189_08),
+];
