@@ -10,6 +10,10 @@
 //! | [`LegLengthening`] | Eq. 2, ℓ(α) = ℓ0 + ε(α − α0) | `eps` (m/deg) |
 //! | [`SwingMass`] | Eqs. 6–9, distal mass with nonlinear visco-elastic coupling | `mu`, `lambda`, `c`, `d`, `nu`, `v2`, `v2_angle_deg` |
 //!
+//! | [`CopShift`] | Sec. 3.5, the centre of pressure rolls heel to ball | `cop_shift_m`, `cop_shift_time_s` |
+//! | [`LegDamping`] | viscous element parallel to the leg spring | `b` (N s/m) |
+//! | [`StiffeningSpring`] | stiffness grows with compression | `k2` (N/m²) |
+//!
 //! and the presets `spring-mass`, `spring-mass-lengthening` and `two-mass`
 //! ([`PRESETS`]). A [`Model`] is a list of effects; its parameter vector is
 //! the touch-down state ([`TOUCHDOWN_PARAMS`]) followed by every effect's
@@ -70,7 +74,7 @@ pub use dynamics::{Dynamics, GRAVITY};
 pub use effect::{
     BodySpec, Effect, EnergyTerms, Hooks, Leg, Own, Pivot, Point, RestLength, Setup, Snapshot,
 };
-pub use effects::{LegLengthening, LegSpring, SwingMass};
+pub use effects::{CopShift, LegDamping, LegLengthening, LegSpring, StiffeningSpring, SwingMass};
 pub use error::ModelError;
 pub use integrate::{Limits, Method};
 pub use model::{Model, MAX_BODIES};

@@ -123,8 +123,8 @@ impl Model {
     }
 
     /// A model from effect names looked up in `registry`. The `leg-spring`
-    /// (or an effect that pushes along the leg in its place, registered by the
-    /// user) must be among them: without it nothing holds the jumper up.
+    /// must be among them: without it nothing holds the jumper up. (A user
+    /// effect that replaces the spring builds its model with [`Model::new`].)
     pub fn from_effect_names<S: AsRef<str>>(
         names: &[S],
         registry: &Registry,
@@ -133,10 +133,7 @@ impl Model {
             .iter()
             .map(|n| registry.get(n.as_ref().trim()))
             .collect::<Result<Vec<_>, _>>()?;
-        let has_spring = effects
-            .iter()
-            .any(|e| e.name() == "leg-spring" || e.name().ends_with("spring"));
-        if !has_spring {
+        if !effects.iter().any(|e| e.name() == "leg-spring") {
             return Err(ModelError::NoLegSpring);
         }
         let name = names

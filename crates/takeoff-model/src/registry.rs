@@ -1,7 +1,7 @@
 //! Effects and presets by name.
 
 use crate::effect::Effect;
-use crate::effects::{LegLengthening, LegSpring, SwingMass};
+use crate::effects::{CopShift, LegDamping, LegLengthening, LegSpring, StiffeningSpring, SwingMass};
 use crate::error::ModelError;
 use std::sync::Arc;
 
@@ -24,13 +24,16 @@ pub struct Registry {
 }
 
 impl Registry {
-    /// The built-in effects.
+    /// The built-in effects: the paper's three, then the library beyond it.
     pub fn builtin() -> Registry {
         Registry {
             effects: vec![
                 Arc::new(LegSpring),
                 Arc::new(LegLengthening),
                 Arc::new(SwingMass),
+                Arc::new(CopShift),
+                Arc::new(LegDamping),
+                Arc::new(StiffeningSpring),
             ],
         }
     }

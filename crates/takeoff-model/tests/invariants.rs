@@ -57,6 +57,37 @@ fn energy_balance_closes_for_lengthening_and_coupling() {
 }
 
 #[test]
+fn energy_balance_closes_for_the_effects_beyond_the_paper() {
+    // Source: as above; damping feeds F_d ṙ, the stiffening spring stores
+    // k2 Δr³/3, a moving centre of pressure does the work F_G · ẋ_C.
+    let registry = takeoff_model::Registry::builtin();
+    for (extra, overrides) in [
+        ("leg-damping", vec![("b", 300.0)]),
+        ("stiffening-spring", vec![("k2", 8e4)]),
+        ("cop-shift", vec![("cop_shift_m", 0.06), ("cop_shift_time_s", 0.05)]),
+    ] {
+        let model = Model::from_effect_names(&["leg-spring", "leg-lengthening", extra], &registry).unwrap();
+        let mut p = common::paper_params(&model);
+        for (n, v) in &overrides {
+            model.set(&mut p, n, *v).unwrap();
+        }
+        let sim = model.simulate(&p, &SimSettings::PRECISE).unwrap();
+        assert!(sim.took_off(), "{extra}: {:?}", sim.outcome());
+        let e0 = sim.dynamics().energy(0.0, sim.solution().y_start());
+        let te = sim.takeoff_time().unwrap();
+        for i in 0..=40 {
+            let t = te * i as f64 / 40.0;
+            let (de, w) = sim.energy_balance(t).unwrap();
+            assert!((de - w).abs() / e0 < 1e-7, "{extra} t = {t}: ΔE {de} vs W {w}");
+        }
+        // Newton holds with the moving pivot too.
+        let j = sim.impulse(0.0, te) - Vec2::new(0.0, 75.0 * GRAVITY * te);
+        let dv = sim.final_cg().vel - Vec2::new(8.2, 0.0);
+        assert!((j - 75.0 * dv).norm() / sim.impulse(0.0, te).norm() < 1e-9, "{extra}");
+    }
+}
+
+#[test]
 fn impulse_equals_momentum_change_for_all_presets() {
     // Source: Newton, ∫(F_G − m g ŷ) dt = m Δv_cg. The GRF is integrated by
     // Gauss–Legendre quadrature on the dense output, independently of the
