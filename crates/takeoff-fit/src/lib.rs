@@ -1,1 +1,67 @@
-//! placeholder
+//! # takeoff-fit
+//!
+//! Identification of take-off model parameters from measured ground
+//! reaction forces, the paper's method made into a tool: "the parameter set
+//! was estimated which fulfils the least-square criterion between measured
+//! and calculated ground reaction forces" (Sec. 2.3), with a genetic
+//! algorithm, then refined by Levenberg–Marquardt.
+//!
+//! * [`Measurement`]: the measured Fx, Fy of one contact (arrays; this crate
+//!   knows nothing of files).
+//! * [`FitProblem`]: a model, which parameters are free, the residuals in
+//!   body weights (Fx and Fy, weighted), bounds from the effects' declarations.
+//! * [`fit()`]: seeded GA ([`ga`]) → Levenberg–Marquardt from the best few
+//!   ([`lm`]) → uncertainty ([`uncertainty`]: Jacobian covariance and a
+//!   moving-block bootstrap) → [`FitResult`].
+//! * [`experimental`]: Table 1's experimental values from the forces alone.
+//! * [`table1`]: the paper's Table 1 beside a squad.
+//! * [`synth`]: synthetic trials of known truth.
+//!
+//! Same seed, same result to the last bit at any thread count: all random
+//! draws happen in order on one thread, only pure evaluations run in parallel.
+//!
+//! ```
+//! use takeoff_fit::{fit, FitOptions, FitProblem, Measurement, Weights};
+//! use takeoff_fit::synth::{record, Recording};
+//! use takeoff_model::{Model, SimSettings};
+//!
+//! let model = Model::preset("spring-mass").unwrap();
+//! let mut truth = model.defaults();
+//! model.set(&mut truth, "k", 17_000.0).unwrap();
+//! let trial = record(&model, &truth, &Recording::new(1)).unwrap();
+//! let meas = Measurement {
+//!     time_s: trial.time_s.iter().map(|t| t - trial.touchdown_s).collect(),
+//!     fx_n: trial.fx_n.clone(),
+//!     fy_n: trial.fy_n.clone(),
+//!     contact_time_s: trial.contact_time_s,
+//!     mass_kg: 75.0,
+//!     checksum: "example".into(),
+//! };
+//! let problem = FitProblem::new(model.clone(), model.defaults(), &["k"], meas, Weights::EQUAL, 0.03, SimSettings::DEFAULT).unwrap();
+//! let mut opts = FitOptions::new(7);
+//! opts.bootstrap = 0;
+//! let result = fit(&problem, &opts, &|_| {});
+//! let k = result.parameters.value("k").unwrap();
+//! assert!((k / 17_000.0 - 1.0).abs() < 0.01);
+//! ```
+
+mod error;
+pub mod experimental;
+mod fit;
+pub mod ga;
+pub mod lm;
+mod measurement;
+mod problem;
+mod result;
+pub mod synth;
+pub mod table1;
+pub mod uncertainty;
+
+pub use error::FitError;
+pub use experimental::Experimental;
+pub use fit::{fit, FitOptions, FitProgress};
+pub use ga::GaSettings;
+pub use measurement::Measurement;
+pub use problem::{Evaluation, FitProblem, Weights};
+pub use result::{Correlation, CorrelatedPair, FitResult, FitSettingsRecord, ModelSummary, ParamResult, Parameters, StartReport};
+pub use table1::Table1;

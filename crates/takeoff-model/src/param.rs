@@ -34,6 +34,9 @@ pub struct ParamSpec {
     pub lower: f64,
     /// Highest physically admissible value.
     pub upper: f64,
+    /// The range in which values usually lie (inside the bounds): where a
+    /// global search starts looking. A fit may still leave it, up to the bounds.
+    pub typical: (f64, f64),
     /// Search scale for fitting.
     pub scale: Scale,
     /// Value at which the effect has no influence at all, if there is one
@@ -83,6 +86,12 @@ pub(crate) fn validate_specs(specs: &[ParamSpec]) -> Result<(), String> {
                 s.name, s.default, s.lower, s.upper
             ));
         }
+        if !(s.typical.0 >= s.lower && s.typical.1 <= s.upper && s.typical.0 < s.typical.1) {
+            return Err(format!(
+                "parameter `{}` typical range [{}, {}] must be ordered and lie inside [{}, {}]",
+                s.name, s.typical.0, s.typical.1, s.lower, s.upper
+            ));
+        }
         if s.scale == Scale::Log && s.lower <= 0.0 {
             return Err(format!(
                 "parameter `{}` is on log scale but its lower bound {} is not positive",
@@ -106,6 +115,7 @@ mod tests {
             default_source: "test",
             lower,
             upper,
+            typical: (lower, upper),
             scale,
             neutral: None,
         }

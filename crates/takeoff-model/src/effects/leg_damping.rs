@@ -32,6 +32,7 @@ const PARAMS: [ParamSpec; 1] = [ParamSpec {
     default_source: "not in the paper; a moderate running-model value",
     lower: 0.0,
     upper: 3_000.0,
+    typical: (0.0, 800.0),
     scale: Scale::Linear,
     neutral: Some(0.0),
 }];

@@ -30,6 +30,7 @@ const PARAMS: [ParamSpec; 1] = [ParamSpec {
     default_source: "not in the paper; doubles a 15 kN/m leg's stiffness at 15 cm",
     lower: 0.0,
     upper: 1_000_000.0,
+    typical: (0.0, 300_000.0),
     scale: Scale::Linear,
     neutral: Some(0.0),
 }];

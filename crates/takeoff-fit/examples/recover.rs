@@ -1,0 +1,46 @@
+//! Recovers known parameters from a synthetic two-mass trial with 1% body
+//! weight noise and prints truth, estimate, intervals and timing.
+//!
+//! Run: `cargo run --release -p takeoff-fit --example recover [SEED]`
+
+use takeoff_fit::synth::{record, Recording};
+use takeoff_fit::{fit, FitOptions, FitProblem, Measurement, Weights};
+use takeoff_model::{Model, SimSettings};
+
+fn main() {
+    let seed: u64 = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(1);
+    let model = Model::preset("two-mass").unwrap();
+    let mut truth = model.defaults();
+    for (n, v) in [("k", 16_500.0), ("eps", 0.0029), ("mu", 0.24), ("lambda", 0.27), ("d", 10f64.powf(7.6)), ("v2", 5.0), ("v2_angle_deg", 35.0)] {
+        model.set(&mut truth, n, v).unwrap();
+    }
+    let trial = record(&model, &truth, &Recording::new(seed)).unwrap();
+    let meas = Measurement {
+        time_s: trial.time_s.iter().map(|t| t - trial.touchdown_s).collect(),
+        fx_n: trial.fx_n.clone(),
+        fy_n: trial.fy_n.clone(),
+        contact_time_s: trial.contact_time_s,
+        mass_kg: 75.0,
+        checksum: "synthetic".into(),
+    };
+    let free: Vec<&str> = if std::env::var("NOC").is_ok() { vec!["k", "eps", "mu", "lambda", "d", "nu", "v2", "v2_angle_deg"] } else { vec!["k", "eps", "mu", "lambda", "c", "d", "nu", "v2", "v2_angle_deg"] };
+    let rtol: f64 = std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(1e-8);
+    let boot: usize = std::env::args().nth(3).and_then(|s| s.parse().ok()).unwrap_or(40);
+    let settings = SimSettings { method: takeoff_model::Method::DormandPrince { rtol, atol: rtol * 1e-2 }, ..SimSettings::DEFAULT };
+    let problem = FitProblem::new(model.clone(), model.defaults(), &free, meas, Weights::EQUAL, 0.03, settings).unwrap();
+    let mut opts = FitOptions::new(seed);
+    opts.record_timing = true;
+    opts.bootstrap = boot;
+    let t0 = std::time::Instant::now();
+    let r = fit(&problem, &opts, &|_| {});
+    println!("wall {:.2} s, evaluations {}, failed {}, converged {} ({})", t0.elapsed().as_secs_f64(), r.n_evaluations, r.n_failed_simulations, r.converged, r.termination);
+    println!("rmse {:.2} N ({:.4} BW) noise {:.2} N", r.rmse_n, r.rmse_bw, 0.01 * 75.0 * 9.80665);
+    for name in free.iter().copied() {
+        let p = r.parameters.get(name).unwrap();
+        let t = truth[model.index_of(name).unwrap()];
+        println!("{name:>14}: truth {t:12.5e} fit {:12.5e} ({:+6.2}%) ci {:?} boot {:?} {}", p.value, 100.0 * (p.value / t - 1.0), p.ci95, p.ci95_bootstrap, p.note.clone().unwrap_or_default());
+    }
+    println!("flagged {:?}", r.correlation.flagged);
+    println!("GA history {:?}", r.ga_history.iter().map(|c| format!("{c:.3}")).collect::<Vec<_>>());
+    for s in &r.starts { println!("start {:.4} -> {:.4} {} ({} evaluations)", s.start_cost, s.cost, s.termination, s.evaluations); }
+}

@@ -1,0 +1,95 @@
+//! "Experimental" values from the measured forces alone, as in Table 1's
+//! right-hand column: the c.g. path from integrating the GRF twice from the
+//! given touch-down state, then the leg length r(t) from the ball of the
+//! foot, the leg lengthening ε = (r_E − r0)/(α_E − α0) (Eq. 1–2), the leg
+//! shortening Δr(t) = ℓ(α) − r, and the stiffness k = F/Δr at maximum
+//! shortening (Eq. 3).
+
+use crate::measurement::Measurement;
+use serde::{Deserialize, Serialize};
+use takeoff_model::{TouchDown, GRAVITY};
+
+/// Values derived from the measurement and the touch-down state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Experimental {
+    /// Leg stiffness of Eq. 3: |F_G| at maximum shortening / Δr_MAX (N/m).
+    pub k_n_per_m: f64,
+    /// Leg lengthening constant (m/deg).
+    pub eps_m_per_deg: f64,
+    /// Maximum leg shortening (m).
+    pub dr_max_m: f64,
+    /// Leg length at take-off r_E (m).
+    pub takeoff_leg_length_m: f64,
+    /// Leg angle at take-off α_E (deg).
+    pub takeoff_leg_angle_deg: f64,
+    /// c.g. velocity at take-off from the integrated GRF [vx, vy] (m/s).
+    pub takeoff_velocity_m_s: [f64; 2],
+    /// Jump distance of the c.g. parabola from that take-off state (m).
+    pub x_jump_m: f64,
+    /// Vertical impulse of the passive phase as a share of the stance's (trough window).
+    pub passive_phase_impulse_share: Option<f64>,
+}
+
+/// Integrates the measured GRF over the contact (trapezoidal rule on the
+/// samples between touch-down and the detected take-off).
+pub fn derive(m: &Measurement, td: &TouchDown) -> Option<Experimental> {
+    let mass = td.mass_kg;
+    let a0 = td.angle_of_attack_deg.to_radians();
+    let (mut x, mut y) = (-td.leg_length_m * a0.cos(), td.leg_length_m * a0.sin());
+    let (mut vx, mut vy) = (td.vx_m_s, td.vy_m_s);
+    let idx: Vec<usize> = (0..m.time_s.len())
+        .filter(|&i| m.time_s[i] >= -1e-12 && m.time_s[i] <= m.contact_time_s + 1e-12)
+        .collect();
+    if idx.len() < 5 {
+        return None;
+    }
+    let mut path = Vec::with_capacity(idx.len());
+    path.push((m.time_s[idx[0]], x, y, (m.fx_n[idx[0]].powi(2) + m.fy_n[idx[0]].powi(2)).sqrt()));
+    for w in idx.windows(2) {
+        let (i, j) = (w[0], w[1]);
+        let dt = m.time_s[j] - m.time_s[i];
+        let ax0 = m.fx_n[i] / mass;
+        let ay0 = m.fy_n[i] / mass - GRAVITY;
+        let ax1 = m.fx_n[j] / mass;
+        let ay1 = m.fy_n[j] / mass - GRAVITY;
+        let (nvx, nvy) = (vx + 0.5 * dt * (ax0 + ax1), vy + 0.5 * dt * (ay0 + ay1));
+        // Position from the trapezoid of the velocity (exact for linear acceleration up to O(dt³)).
+        x += dt * vx + dt * dt * (ax0 / 3.0 + ax1 / 6.0);
+        y += dt * vy + dt * dt * (ay0 / 3.0 + ay1 / 6.0);
+        vx = nvx;
+        vy = nvy;
+        path.push((m.time_s[j], x, y, (m.fx_n[j].powi(2) + m.fy_n[j].powi(2)).sqrt()));
+    }
+    let r0 = td.leg_length_m;
+    let (_, xe, ye, _) = *path.last()?;
+    let r_e = (xe * xe + ye * ye).sqrt();
+    let alpha_e = ye.atan2(-xe);
+    let dalpha_deg = (alpha_e - a0).to_degrees();
+    let eps = if dalpha_deg.abs() > 1e-6 { (r_e - r0) / dalpha_deg } else { 0.0 };
+    let mut best = (0.0, 0.0);
+    for &(_, x, y, f) in &path {
+        let r = (x * x + y * y).sqrt();
+        let alpha = y.atan2(-x);
+        let dr = r0 + eps * (alpha - a0).to_degrees() - r;
+        if dr > best.0 {
+            best = (dr, f);
+        }
+    }
+    let t_flight = (vy + (vy * vy + 2.0 * GRAVITY * ye).max(0.0).sqrt()) / GRAVITY;
+    let fy: Vec<f64> = idx.iter().map(|&i| m.fy_n[i]).collect();
+    let passive = takeoff_model::signal::passive_phase(&fy).map(|(_, trough)| {
+        let part: f64 = fy[..=trough].windows(2).map(|w| 0.5 * (w[0] + w[1])).sum();
+        let all: f64 = fy.windows(2).map(|w| 0.5 * (w[0] + w[1])).sum();
+        part / all
+    });
+    Some(Experimental {
+        k_n_per_m: if best.0 > 0.0 { best.1 / best.0 } else { f64::NAN },
+        eps_m_per_deg: eps,
+        dr_max_m: best.0,
+        takeoff_leg_length_m: r_e,
+        takeoff_leg_angle_deg: alpha_e.to_degrees(),
+        takeoff_velocity_m_s: [vx, vy],
+        x_jump_m: xe + vx * t_flight,
+        passive_phase_impulse_share: passive,
+    })
+}

@@ -1,0 +1,254 @@
+//! A seeded, real-coded genetic algorithm for the global search.
+//!
+//! Written here rather than taken from a crate: it must evaluate each
+//! generation in parallel yet give bit-identical results for a seed at any
+//! thread count (all random draws happen on one thread, in order; only the
+//! pure cost evaluations run in parallel), and respect the parameter bounds
+//! exactly. The operators are the standard ones for real-coded GAs:
+//! binary tournament selection, simulated binary crossover (SBX) and
+//! polynomial mutation (Deb & Agrawal 1995, *Complex Systems* 9:115–148),
+//! with elitism, on genes u ∈ [0, 1] that map linearly onto each parameter's
+//! search range.
+
+use crate::problem::FitProblem;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Settings of the genetic algorithm.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GaSettings {
+    /// Individuals per generation.
+    pub population: usize,
+    /// Number of generations after the initial one.
+    pub generations: usize,
+    /// Best individuals copied unchanged into the next generation.
+    pub elite: usize,
+    /// Tournament size for selection.
+    pub tournament: usize,
+    /// Probability that a pair is recombined.
+    pub crossover_probability: f64,
+    /// SBX distribution index (larger: children closer to the parents).
+    pub crossover_eta: f64,
+    /// Polynomial-mutation distribution index.
+    pub mutation_eta: f64,
+    /// Stop after this many generations without improvement of the best.
+    pub stall_generations: usize,
+}
+
+impl GaSettings {
+    /// Defaults that find the basin of the two-mass model's nine parameters
+    /// on the shipped synthetic trials (measured in docs/performance.md).
+    pub const DEFAULT: GaSettings = GaSettings {
+        population: 48,
+        generations: 40,
+        elite: 2,
+        tournament: 2,
+        crossover_probability: 0.9,
+        crossover_eta: 10.0,
+        mutation_eta: 20.0,
+        stall_generations: 12,
+    };
+
+    /// Checks the settings.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.population < 4 {
+            return Err(format!("population {} is too small (at least 4)", self.population));
+        }
+        if self.elite >= self.population {
+            return Err("the elite must be smaller than the population".into());
+        }
+        if self.tournament == 0 {
+            return Err("tournament size must be at least 1".into());
+        }
+        if !(0.0..=1.0).contains(&self.crossover_probability) {
+            return Err("crossover probability must lie in [0, 1]".into());
+        }
+        Ok(())
+    }
+}
+
+/// A candidate solution.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Individual {
+    /// Genes u ∈ [0, 1], one per free parameter.
+    pub genes: Vec<f64>,
+    /// Sum of squared residuals.
+    pub cost: f64,
+}
+
+/// What the GA did.
+#[derive(Debug, Clone)]
+pub struct GaOutcome {
+    /// The final population, best first.
+    pub population: Vec<Individual>,
+    /// Generations run (after the initial one).
+    pub generations: usize,
+    /// Best cost after each generation (index 0: the initial population).
+    pub history: Vec<f64>,
+}
+
+/// Runs the GA. `start` (genes) joins the initial population if given.
+/// `progress(generation, best_cost)` is called after every generation.
+pub fn run(
+    problem: &FitProblem,
+    settings: &GaSettings,
+    seed: u64,
+    start: Option<&[f64]>,
+    progress: &(dyn Fn(usize, f64) + Sync),
+) -> GaOutcome {
+    let n = problem.n_free();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let np = settings.population;
+    // Latin hypercube initial population over each parameter's typical
+    // range: that range is cut into np strata and each is used exactly once.
+    // Offspring may leave it, up to the physical bounds.
+    let mut genes: Vec<Vec<f64>> = vec![vec![0.0; n]; np];
+    for j in 0..n {
+        let (glo, ghi) = problem.typical_genes(j);
+        let mut strata: Vec<usize> = (0..np).collect();
+        for i in (1..np).rev() {
+            let k = rng.random_range(0..=i);
+            strata.swap(i, k);
+        }
+        for (i, g) in genes.iter_mut().enumerate() {
+            g[j] = glo + (ghi - glo) * (strata[i] as f64 + rng.random::<f64>()) / np as f64;
+        }
+    }
+    if let Some(s) = start {
+        genes[0] = s.to_vec();
+    }
+    let mut pop = evaluate(problem, genes);
+    sort(&mut pop);
+    let mut history = vec![pop[0].cost];
+    progress(0, pop[0].cost);
+    let mut stall = 0;
+    let mut gens = 0;
+    for gen in 1..=settings.generations {
+        let mut children: Vec<Vec<f64>> = Vec::with_capacity(np);
+        for e in pop.iter().take(settings.elite) {
+            children.push(e.genes.clone());
+        }
+        while children.len() < np {
+            let a = tournament(&pop, settings.tournament, &mut rng);
+            let b = tournament(&pop, settings.tournament, &mut rng);
+            let (mut c1, mut c2) = (pop[a].genes.clone(), pop[b].genes.clone());
+            if rng.random::<f64>() < settings.crossover_probability {
+                sbx(&mut c1, &mut c2, settings.crossover_eta, &mut rng);
+            }
+            let pm = 1.0 / n as f64;
+            mutate(&mut c1, pm, settings.mutation_eta, &mut rng);
+            mutate(&mut c2, pm, settings.mutation_eta, &mut rng);
+            children.push(c1);
+            if children.len() < np {
+                children.push(c2);
+            }
+        }
+        // The elite are not re-evaluated: their costs are known.
+        let elite: Vec<Individual> = pop.iter().take(settings.elite).cloned().collect();
+        let mut next = elite;
+        next.extend(evaluate(problem, children.split_off(settings.elite)));
+        sort(&mut next);
+        let improved = next[0].cost < pop[0].cost * (1.0 - 1e-9);
+        pop = next;
+        history.push(pop[0].cost);
+        progress(gen, pop[0].cost);
+        gens = gen;
+        stall = if improved { 0 } else { stall + 1 };
+        if stall >= settings.stall_generations {
+            break;
+        }
+    }
+    GaOutcome {
+        population: pop,
+        generations: gens,
+        history,
+    }
+}
+
+/// Evaluates genes in parallel; the order of the result is the order of the input.
+fn evaluate(problem: &FitProblem, genes: Vec<Vec<f64>>) -> Vec<Individual> {
+    genes
+        .into_par_iter()
+        .map(|g| {
+            let cost = problem.evaluate_search(&problem.search_from_genes(&g)).cost();
+            Individual {
+                genes: g,
+                cost: if cost.is_finite() { cost } else { f64::MAX },
+            }
+        })
+        .collect()
+}
+
+/// Stable sort by cost (ties keep their order, so the result is deterministic).
+fn sort(pop: &mut [Individual]) {
+    pop.sort_by(|a, b| a.cost.total_cmp(&b.cost));
+}
+
+fn tournament(pop: &[Individual], k: usize, rng: &mut ChaCha8Rng) -> usize {
+    let mut best = rng.random_range(0..pop.len());
+    for _ in 1..k {
+        let c = rng.random_range(0..pop.len());
+        if pop[c].cost < pop[best].cost {
+            best = c;
+        }
+    }
+    best
+}
+
+/// Simulated binary crossover, gene by gene with probability ½, clamped to [0, 1].
+fn sbx(a: &mut [f64], b: &mut [f64], eta: f64, rng: &mut ChaCha8Rng) {
+    for j in 0..a.len() {
+        if rng.random::<f64>() < 0.5 {
+            continue;
+        }
+        let u: f64 = rng.random();
+        let beta = if u <= 0.5 {
+            (2.0 * u).powf(1.0 / (eta + 1.0))
+        } else {
+            (1.0 / (2.0 * (1.0 - u))).powf(1.0 / (eta + 1.0))
+        };
+        let (x1, x2) = (a[j], b[j]);
+        a[j] = (0.5 * ((1.0 + beta) * x1 + (1.0 - beta) * x2)).clamp(0.0, 1.0);
+        b[j] = (0.5 * ((1.0 - beta) * x1 + (1.0 + beta) * x2)).clamp(0.0, 1.0);
+    }
+}
+
+/// Polynomial mutation of each gene with probability `pm`, clamped to [0, 1].
+fn mutate(g: &mut [f64], pm: f64, eta: f64, rng: &mut ChaCha8Rng) {
+    for x in g.iter_mut() {
+        if rng.random::<f64>() >= pm {
+            continue;
+        }
+        let u: f64 = rng.random();
+        let delta = if u < 0.5 {
+            (2.0 * u).powf(1.0 / (eta + 1.0)) - 1.0
+        } else {
+            1.0 - (2.0 * (1.0 - u)).powf(1.0 / (eta + 1.0))
+        };
+        *x = (*x + delta).clamp(0.0, 1.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn operators_stay_inside_the_unit_box_and_are_seeded() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let (mut a, mut b) = (vec![0.0, 0.5, 1.0], vec![1.0, 0.5, 0.0]);
+        for _ in 0..1000 {
+            sbx(&mut a, &mut b, 10.0, &mut rng);
+            mutate(&mut a, 1.0, 20.0, &mut rng);
+            assert!(a.iter().chain(&b).all(|x| (0.0..=1.0).contains(x)));
+        }
+        let mut r1 = ChaCha8Rng::seed_from_u64(3);
+        let mut r2 = ChaCha8Rng::seed_from_u64(3);
+        let (mut x, mut y) = (vec![0.2; 4], vec![0.2; 4]);
+        mutate(&mut x, 1.0, 20.0, &mut r1);
+        mutate(&mut y, 1.0, 20.0, &mut r2);
+        assert_eq!(x, y);
+    }
+}

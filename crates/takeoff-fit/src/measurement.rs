@@ -1,0 +1,70 @@
+//! The measured ground reaction forces a fit compares the model with.
+
+use crate::error::FitError;
+use serde::{Deserialize, Serialize};
+
+/// Measured GRF of one contact, in the model's axes and SI units, on a time
+/// base whose zero is the detected touch-down.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Measurement {
+    /// Sample times relative to touch-down (s), increasing and uniform.
+    pub time_s: Vec<f64>,
+    /// Horizontal GRF on the jumper (N, + in the running direction).
+    pub fx_n: Vec<f64>,
+    /// Vertical GRF (N, + up).
+    pub fy_n: Vec<f64>,
+    /// Detected contact time: take-off relative to touch-down (s).
+    pub contact_time_s: f64,
+    /// Body mass (kg), for body-weight units.
+    pub mass_kg: f64,
+    /// A checksum of the input data (recorded in the result).
+    pub checksum: String,
+}
+
+impl Measurement {
+    /// Checks lengths, finiteness, ordering and the contact time.
+    pub fn validate(&self) -> Result<(), FitError> {
+        let n = self.time_s.len();
+        if n < 10 {
+            return Err(FitError::Measurement(format!("only {n} samples; a contact needs at least 10")));
+        }
+        if self.fx_n.len() != n || self.fy_n.len() != n {
+            return Err(FitError::Measurement("time, fx and fy have different lengths".into()));
+        }
+        if !(self.mass_kg > 0.0 && self.mass_kg.is_finite()) {
+            return Err(FitError::Measurement(format!("body mass {} kg is not positive", self.mass_kg)));
+        }
+        if !(self.contact_time_s > 0.0 && self.contact_time_s.is_finite()) {
+            return Err(FitError::Measurement(format!("contact time {} s is not positive", self.contact_time_s)));
+        }
+        for w in self.time_s.windows(2) {
+            if !(w[1] > w[0]) {
+                return Err(FitError::Measurement("sample times must increase".into()));
+            }
+        }
+        if self.fx_n.iter().chain(&self.fy_n).chain(&self.time_s).any(|v| !v.is_finite()) {
+            return Err(FitError::Measurement("a sample is NaN or infinite".into()));
+        }
+        Ok(())
+    }
+
+    /// Body weight m g (N).
+    pub fn body_weight(&self) -> f64 {
+        self.mass_kg * takeoff_model::GRAVITY
+    }
+
+    /// Mean sampling interval (s).
+    pub fn dt(&self) -> f64 {
+        let n = self.time_s.len();
+        (self.time_s[n - 1] - self.time_s[0]) / (n - 1) as f64
+    }
+
+    /// Indices of the samples from touch-down to take-off plus `margin_s`
+    /// (so that a model whose stance lasts too long is penalised).
+    pub fn window(&self, margin_s: f64) -> std::ops::Range<usize> {
+        let end = self.contact_time_s + margin_s;
+        let a = self.time_s.iter().position(|&t| t >= -1e-12).unwrap_or(0);
+        let b = self.time_s.iter().rposition(|&t| t <= end + 1e-12).map_or(a, |i| i + 1);
+        a..b.max(a)
+    }
+}

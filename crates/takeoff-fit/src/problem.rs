@@ -1,0 +1,326 @@
+//! The least-squares problem: a model, which of its parameters are free, and
+//! the measured forces it must reproduce.
+//!
+//! Free parameters are searched on their declared scale (linear, or log10 for
+//! `d`) between their declared bounds. The genetic algorithm works on genes
+//! u ∈ [0, 1]; Levenberg–Marquardt on unbounded z through the smooth bound
+//! transform s = lo + (hi − lo)(1 + sin z)/2 (as MINUIT does), so neither can
+//! leave the physical range.
+
+use crate::error::FitError;
+use crate::measurement::Measurement;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use takeoff_model::{Model, ParamSpec, SimSettings, Vec2};
+
+/// Weights of the horizontal and vertical residuals.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Weights {
+    /// Weight of Fx residuals.
+    pub fx: f64,
+    /// Weight of Fy residuals.
+    pub fy: f64,
+}
+
+impl Weights {
+    /// Equal weights (the default).
+    pub const EQUAL: Weights = Weights { fx: 1.0, fy: 1.0 };
+}
+
+/// A fitting problem. Evaluations are `&self` and thread-safe, so a
+/// population can be evaluated in parallel; the count of evaluations and of
+/// failed simulations is kept in atomics.
+#[derive(Debug)]
+pub struct FitProblem {
+    model: Model,
+    base: Vec<f64>,
+    free: Vec<usize>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    times: Vec<f64>,
+    fx: Vec<f64>,
+    fy: Vec<f64>,
+    bw: f64,
+    weights: Weights,
+    settings: SimSettings,
+    margin_s: f64,
+    measurement: Measurement,
+    evaluations: AtomicUsize,
+    failures: AtomicUsize,
+}
+
+/// One evaluation: the residual vector and whether the simulation took off.
+#[derive(Debug, Clone)]
+pub struct Evaluation {
+    /// Residuals (model − measured) / body weight × weight: Fx samples, then Fy samples.
+    pub residuals: Vec<f64>,
+    /// True when the simulation ran through the compared window (took off,
+    /// or was still in contact at its end); false when it failed.
+    pub took_off: bool,
+}
+
+impl Evaluation {
+    /// Sum of squared residuals.
+    pub fn cost(&self) -> f64 {
+        self.residuals.iter().map(|r| r * r).sum()
+    }
+}
+
+impl FitProblem {
+    /// Builds the problem: `base` holds every parameter (fixed values and
+    /// starting values of the free ones), `free` names the parameters to fit.
+    /// Samples from touch-down to the measured take-off plus `margin_s` are compared.
+    pub fn new(
+        model: Model,
+        base: Vec<f64>,
+        free: &[&str],
+        measurement: Measurement,
+        weights: Weights,
+        margin_s: f64,
+        settings: SimSettings,
+    ) -> Result<FitProblem, FitError> {
+        measurement.validate()?;
+        model.check(&base)?;
+        if free.is_empty() {
+            return Err(FitError::NothingFree);
+        }
+        let mut idx = Vec::new();
+        for name in free {
+            let i = model.index_of(name)?;
+            if idx.contains(&i) {
+                return Err(FitError::DuplicateFree(name.to_string()));
+            }
+            idx.push(i);
+        }
+        if !(weights.fx >= 0.0 && weights.fy >= 0.0 && weights.fx + weights.fy > 0.0) {
+            return Err(FitError::Settings("component weights must be non-negative and not both zero".into()));
+        }
+        let w = measurement.window(margin_s);
+        let times = measurement.time_s[w.clone()].to_vec();
+        let fx = measurement.fx_n[w.clone()].to_vec();
+        let fy = measurement.fy_n[w].to_vec();
+        if 2 * times.len() <= idx.len() + 1 {
+            return Err(FitError::TooFewSamples {
+                samples: 2 * times.len(),
+                free: idx.len(),
+            });
+        }
+        // Nothing after the compared window matters: stop simulating there,
+        // and bound the work a pathological parameter set can cause.
+        let window_end = times.last().copied().unwrap_or(0.0);
+        let mut settings = settings;
+        settings.limits.max_duration = settings.limits.max_duration.min(window_end + 0.01);
+        settings.limits.max_steps = settings.limits.max_steps.min(20_000);
+        let specs = model.params();
+        let lo = idx.iter().map(|&i| specs[i].to_search(specs[i].lower)).collect();
+        let hi = idx.iter().map(|&i| specs[i].to_search(specs[i].upper)).collect();
+        Ok(FitProblem {
+            bw: measurement.body_weight(),
+            model,
+            base,
+            free: idx,
+            lo,
+            hi,
+            times,
+            fx,
+            fy,
+            weights,
+            settings,
+            margin_s,
+            measurement,
+            evaluations: AtomicUsize::new(0),
+            failures: AtomicUsize::new(0),
+        })
+    }
+
+    /// The model.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+    /// Every parameter value with the free ones at their starting values.
+    pub fn base(&self) -> &[f64] {
+        &self.base
+    }
+    /// Indices of the free parameters in the model's parameter vector.
+    pub fn free(&self) -> &[usize] {
+        &self.free
+    }
+    /// Declarations of the free parameters.
+    pub fn free_specs(&self) -> Vec<&ParamSpec> {
+        self.free.iter().map(|&i| &self.model.params()[i]).collect()
+    }
+    /// Number of free parameters.
+    pub fn n_free(&self) -> usize {
+        self.free.len()
+    }
+    /// Number of compared samples per component.
+    pub fn n_samples(&self) -> usize {
+        self.times.len()
+    }
+    /// Number of residuals (2 × samples).
+    pub fn n_residuals(&self) -> usize {
+        2 * self.times.len()
+    }
+    /// Compared sample times (s from touch-down).
+    pub fn times(&self) -> &[f64] {
+        &self.times
+    }
+    /// Compared measured Fx (N).
+    pub fn fx(&self) -> &[f64] {
+        &self.fx
+    }
+    /// Compared measured Fy (N).
+    pub fn fy(&self) -> &[f64] {
+        &self.fy
+    }
+    /// Body weight (N).
+    pub fn body_weight(&self) -> f64 {
+        self.bw
+    }
+    /// The residual weights.
+    pub fn weights(&self) -> Weights {
+        self.weights
+    }
+    /// Samples after the measured take-off that are compared too (s).
+    pub fn margin_s(&self) -> f64 {
+        self.margin_s
+    }
+    /// The simulation settings.
+    pub fn settings(&self) -> &SimSettings {
+        &self.settings
+    }
+    /// The measurement.
+    pub fn measurement(&self) -> &Measurement {
+        &self.measurement
+    }
+    /// Simulations run so far.
+    pub fn evaluations(&self) -> usize {
+        self.evaluations.load(Ordering::Relaxed)
+    }
+    /// Simulations that did not take off (or diverged) so far.
+    pub fn failures(&self) -> usize {
+        self.failures.load(Ordering::Relaxed)
+    }
+
+    /// A copy of this problem with other measured forces on the same time
+    /// base (for the bootstrap): counters start at zero.
+    pub fn with_data(&self, fx: Vec<f64>, fy: Vec<f64>) -> FitProblem {
+        FitProblem {
+            model: self.model.clone(),
+            base: self.base.clone(),
+            free: self.free.clone(),
+            lo: self.lo.clone(),
+            hi: self.hi.clone(),
+            times: self.times.clone(),
+            fx,
+            fy,
+            bw: self.bw,
+            weights: self.weights,
+            settings: self.settings,
+            margin_s: self.margin_s,
+            measurement: self.measurement.clone(),
+            evaluations: AtomicUsize::new(0),
+            failures: AtomicUsize::new(0),
+        }
+    }
+
+    /// Genes of the typical range of free parameter `j` (where the global
+    /// search starts), as (low, high) in [0, 1].
+    pub fn typical_genes(&self, j: usize) -> (f64, f64) {
+        let spec = &self.model.params()[self.free[j]];
+        let (lo, hi) = (self.lo[j], self.hi[j]);
+        let g = |v: f64| ((spec.to_search(v) - lo) / (hi - lo)).clamp(0.0, 1.0);
+        (g(spec.typical.0), g(spec.typical.1))
+    }
+
+    /// Search coordinate range of free parameter `j`.
+    pub fn search_range(&self, j: usize) -> (f64, f64) {
+        (self.lo[j], self.hi[j])
+    }
+
+    /// Full parameter vector from search coordinates of the free parameters.
+    pub fn params_from_search(&self, s: &[f64]) -> Vec<f64> {
+        let mut p = self.base.clone();
+        let specs = self.model.params();
+        for ((&i, &v), (&lo, &hi)) in self.free.iter().zip(s).zip(self.lo.iter().zip(&self.hi)) {
+            let v = v.clamp(lo, hi);
+            p[i] = specs[i].from_search(v).clamp(specs[i].lower, specs[i].upper);
+        }
+        p
+    }
+
+    /// Search coordinates of the free parameters of a full vector.
+    pub fn search_from_params(&self, p: &[f64]) -> Vec<f64> {
+        let specs = self.model.params();
+        self.free.iter().map(|&i| specs[i].to_search(p[i])).collect()
+    }
+
+    /// Search coordinates from genes u ∈ [0, 1].
+    pub fn search_from_genes(&self, u: &[f64]) -> Vec<f64> {
+        u.iter()
+            .zip(self.lo.iter().zip(&self.hi))
+            .map(|(&u, (&lo, &hi))| lo + u.clamp(0.0, 1.0) * (hi - lo))
+            .collect()
+    }
+
+    /// Genes u ∈ [0, 1] from search coordinates.
+    pub fn genes_from_search(&self, s: &[f64]) -> Vec<f64> {
+        s.iter()
+            .zip(self.lo.iter().zip(&self.hi))
+            .map(|(&s, (&lo, &hi))| ((s - lo) / (hi - lo)).clamp(0.0, 1.0))
+            .collect()
+    }
+
+    /// Model GRF at the compared sample times for a full parameter vector,
+    /// and whether it took off. `None` when the parameters are invalid.
+    pub fn model_forces(&self, p: &[f64]) -> Option<(Vec<Vec2>, bool, takeoff_model::Simulation)> {
+        let sim = self.model.simulate(p, &self.settings).ok()?;
+        let mut f = vec![Vec2::ZERO; self.times.len()];
+        sim.sample_grf(&self.times, &mut f);
+        // A stance still going at the end of the compared window is a valid
+        // prediction (a contact longer than measured), not a failure.
+        let ok = match sim.outcome() {
+            takeoff_model::Outcome::TookOff { .. } | takeoff_model::Outcome::TimeLimit { .. } => true,
+            _ => false,
+        };
+        Some((f, ok, sim))
+    }
+
+    /// Evaluates the residuals for a full parameter vector. A simulation that
+    /// does not take off still yields residuals (its force is zero after the
+    /// stance ends) and is counted as a failure.
+    pub fn evaluate(&self, p: &[f64]) -> Evaluation {
+        self.evaluations.fetch_add(1, Ordering::Relaxed);
+        let n = self.times.len();
+        let mut r = vec![0.0; 2 * n];
+        match self.model_forces(p) {
+            Some((f, took_off, _)) => {
+                let (wx, wy) = (self.weights.fx / self.bw, self.weights.fy / self.bw);
+                for i in 0..n {
+                    r[i] = wx * (f[i].x - self.fx[i]);
+                    r[n + i] = wy * (f[i].y - self.fy[i]);
+                }
+                if !took_off || r.iter().any(|v| !v.is_finite()) {
+                    self.failures.fetch_add(1, Ordering::Relaxed);
+                    for v in r.iter_mut().filter(|v| !v.is_finite()) {
+                        *v = 1e3;
+                    }
+                }
+                Evaluation { residuals: r, took_off }
+            }
+            None => {
+                self.failures.fetch_add(1, Ordering::Relaxed);
+                let (wx, wy) = (self.weights.fx / self.bw, self.weights.fy / self.bw);
+                for i in 0..n {
+                    r[i] = -wx * self.fx[i];
+                    r[n + i] = -wy * self.fy[i];
+                }
+                Evaluation { residuals: r, took_off: false }
+            }
+        }
+    }
+
+    /// Evaluates at search coordinates of the free parameters.
+    pub fn evaluate_search(&self, s: &[f64]) -> Evaluation {
+        self.evaluate(&self.params_from_search(s))
+    }
+}

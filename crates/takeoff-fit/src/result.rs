@@ -1,0 +1,235 @@
+//! The result of a fit, serialisable (schema in docs/formats.md).
+
+use crate::experimental::Experimental;
+use serde::{Deserialize, Serialize};
+
+/// One parameter of a fitted model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ParamResult {
+    /// Value in the declared unit.
+    pub value: f64,
+    /// Declared unit.
+    pub unit: String,
+    /// True when fitted, false when held fixed.
+    pub free: bool,
+    /// Standard error from the Jacobian (assumes white residuals); `null`
+    /// when fixed, at a bound, or not identifiable.
+    pub stderr: Option<f64>,
+    /// 95% interval from the Jacobian (±1.96 standard errors on the search scale).
+    pub ci95: Option<[f64; 2]>,
+    /// 95% interval from the moving-block bootstrap (percentiles), if run.
+    pub ci95_bootstrap: Option<[f64; 2]>,
+    /// True when the value lies on (within 1e-4 of the range of) a bound.
+    pub at_bound: bool,
+    /// Why there is no error bar, or other remarks.
+    pub note: Option<String>,
+}
+
+/// Parameters in the model's order, serialised as a JSON object name → result.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Parameters(pub Vec<(String, ParamResult)>);
+
+impl Parameters {
+    /// The result of parameter `name`.
+    pub fn get(&self, name: &str) -> Option<&ParamResult> {
+        self.0.iter().find(|(n, _)| n == name).map(|(_, r)| r)
+    }
+    /// Value of parameter `name`.
+    pub fn value(&self, name: &str) -> Option<f64> {
+        self.get(name).map(|r| r.value)
+    }
+    /// Values in order.
+    pub fn values(&self) -> Vec<f64> {
+        self.0.iter().map(|(_, r)| r.value).collect()
+    }
+}
+
+impl Serialize for Parameters {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(self.0.len()))?;
+        for (k, v) in &self.0 {
+            m.serialize_entry(k, v)?;
+        }
+        m.end()
+    }
+}
+
+impl<'de> Deserialize<'de> for Parameters {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = Parameters;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("an object of parameter results")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut a: A) -> Result<Parameters, A::Error> {
+                let mut out = Vec::new();
+                while let Some((k, v)) = a.next_entry::<String, ParamResult>()? {
+                    out.push((k, v));
+                }
+                Ok(Parameters(out))
+            }
+        }
+        d.deserialize_map(V)
+    }
+}
+
+/// A pair of strongly correlated free parameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CorrelatedPair {
+    /// First parameter.
+    pub a: String,
+    /// Second parameter.
+    pub b: String,
+    /// Correlation coefficient.
+    pub rho: f64,
+}
+
+/// Correlations of the free, interior parameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+pub struct Correlation {
+    /// Parameter names (rows and columns).
+    pub names: Vec<String>,
+    /// Correlation matrix (row-major, as nested arrays).
+    pub matrix: Vec<Vec<f64>>,
+    /// Pairs with |ρ| > 0.9.
+    pub flagged: Vec<CorrelatedPair>,
+}
+
+/// One local refinement start.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StartReport {
+    /// Cost (sum of squared residuals in body weights) at the GA individual.
+    pub start_cost: f64,
+    /// Cost after Levenberg–Marquardt.
+    pub cost: f64,
+    /// Residual evaluations of this refinement.
+    pub evaluations: usize,
+    /// Why it stopped.
+    pub termination: String,
+    /// Converged?
+    pub converged: bool,
+}
+
+/// The settings a fit ran with (recorded so that a rerun can be verified).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FitSettingsRecord {
+    /// GA settings.
+    pub ga: crate::ga::GaSettings,
+    /// Number of Levenberg–Marquardt starts from the best GA individuals.
+    pub lm_starts: usize,
+    /// Bootstrap replicates (0: none).
+    pub bootstrap_replicates: usize,
+    /// Bootstrap block length (s).
+    pub bootstrap_block_s: f64,
+    /// Residual weights.
+    pub weights: crate::problem::Weights,
+    /// Samples after the measured take-off that are compared too (s).
+    pub margin_s: f64,
+    /// Integrator settings.
+    pub simulation: takeoff_model::SimSettings,
+}
+
+/// Summary numbers of the fitted model's simulation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModelSummary {
+    /// Did the fitted model take off?
+    pub took_off: bool,
+    /// Model contact time (s).
+    pub contact_time_s: Option<f64>,
+    /// Model jump distance (m).
+    pub x_jump_m: Option<f64>,
+    /// Model take-off velocity [vx, vy] (m/s).
+    pub takeoff_velocity_m_s: Option<[f64; 2]>,
+    /// Maximum leg shortening (m).
+    pub dr_max_m: f64,
+    /// Active peak (N).
+    #[serde(rename = "f_max_N")]
+    pub f_max_n: f64,
+    /// Passive peak (N).
+    #[serde(rename = "passive_peak_N")]
+    pub passive_peak_n: Option<f64>,
+}
+
+/// Everything a fit produced.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FitResult {
+    /// Tool that produced it.
+    pub tool: String,
+    /// Its version.
+    pub tool_version: String,
+    /// Model name.
+    pub model: String,
+    /// Its effects, in order.
+    pub effects: Vec<String>,
+    /// Random seed of the GA and the bootstrap.
+    pub seed: u64,
+    /// Checksum of the input data.
+    pub input_checksum: String,
+    /// Every parameter, fixed and free.
+    pub parameters: Parameters,
+    /// Names of the free parameters.
+    pub free: Vec<String>,
+    /// Correlations of the free parameters.
+    pub correlation: Correlation,
+    /// Which interval reports show first, and why.
+    pub uncertainty_shown_first: String,
+    /// Root-mean-square error over both components (N).
+    #[serde(rename = "rmse_N")]
+    pub rmse_n: f64,
+    /// The same in body weights.
+    pub rmse_bw: f64,
+    /// RMSE of Fx (N).
+    #[serde(rename = "rmse_fx_N")]
+    pub rmse_fx_n: f64,
+    /// RMSE of Fy (N).
+    #[serde(rename = "rmse_fy_N")]
+    pub rmse_fy_n: f64,
+    /// RMSE of Fx in body weights.
+    pub rmse_fx_bw: f64,
+    /// RMSE of Fy in body weights.
+    pub rmse_fy_bw: f64,
+    /// Coefficient of determination over both components.
+    pub r_squared: f64,
+    /// Akaike information criterion (Gaussian likelihood of the weighted residuals).
+    pub aic: f64,
+    /// Bayesian information criterion.
+    pub bic: f64,
+    /// Compared samples per component.
+    pub n_samples: usize,
+    /// Free parameters.
+    pub n_free: usize,
+    /// True when the best local refinement converged.
+    pub converged: bool,
+    /// Why the best refinement stopped.
+    pub termination: String,
+    /// Simulations run.
+    pub n_evaluations: usize,
+    /// Simulations that did not take off or diverged.
+    pub n_failed_simulations: usize,
+    /// GA generations run.
+    pub ga_generations: usize,
+    /// Best GA cost per generation.
+    pub ga_history: Vec<f64>,
+    /// The local refinements.
+    pub starts: Vec<StartReport>,
+    /// Settings.
+    pub settings: FitSettingsRecord,
+    /// Measured contact time (s).
+    pub measured_contact_time_s: f64,
+    /// The fitted model's take-off.
+    pub model_summary: ModelSummary,
+    /// Values derived from the measured forces alone (Table 1, right column).
+    pub experimental: Option<Experimental>,
+    /// Wall time (s); present only when asked for, since it differs between
+    /// runs and would break byte-identical results.
+    pub wall_time_s: Option<f64>,
+}
+
+impl FitResult {
+    /// The full parameter vector.
+    pub fn values(&self) -> Vec<f64> {
+        self.parameters.values()
+    }
+}
