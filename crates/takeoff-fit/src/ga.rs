@@ -15,6 +15,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use takeoff_model::SimSettings;
 
 /// Settings of the genetic algorithm.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -35,20 +36,25 @@ pub struct GaSettings {
     pub mutation_eta: f64,
     /// Stop after this many generations without improvement of the best.
     pub stall_generations: usize,
+    /// Relative tolerance of the integrator during the search: coarse, since
+    /// ranking candidates needs far less accuracy than the refinement.
+    pub rtol: f64,
 }
 
 impl GaSettings {
     /// Defaults that find the basin of the two-mass model's nine parameters
-    /// on the shipped synthetic trials (measured in docs/performance.md).
+    /// from far starts (measured: population 48 × 40 generations found it for
+    /// 2 of 3 far truths, 100 × 80 for 3 of 3; docs/performance.md).
     pub const DEFAULT: GaSettings = GaSettings {
-        population: 48,
-        generations: 40,
+        population: 100,
+        generations: 80,
         elite: 2,
         tournament: 2,
         crossover_probability: 0.9,
         crossover_eta: 10.0,
         mutation_eta: 20.0,
-        stall_generations: 12,
+        stall_generations: 15,
+        rtol: 1e-4,
     };
 
     /// Checks the settings.
@@ -119,7 +125,8 @@ pub fn run(
     if let Some(s) = start {
         genes[0] = s.to_vec();
     }
-    let mut pop = evaluate(problem, genes);
+    let sim = problem.coarse_settings(settings.rtol);
+    let mut pop = evaluate(problem, genes, &sim);
     sort(&mut pop);
     let mut history = vec![pop[0].cost];
     progress(0, pop[0].cost);
@@ -148,7 +155,7 @@ pub fn run(
         // The elite are not re-evaluated: their costs are known.
         let elite: Vec<Individual> = pop.iter().take(settings.elite).cloned().collect();
         let mut next = elite;
-        next.extend(evaluate(problem, children.split_off(settings.elite)));
+        next.extend(evaluate(problem, children.split_off(settings.elite), &sim));
         sort(&mut next);
         let improved = next[0].cost < pop[0].cost * (1.0 - 1e-9);
         pop = next;
@@ -168,11 +175,12 @@ pub fn run(
 }
 
 /// Evaluates genes in parallel; the order of the result is the order of the input.
-fn evaluate(problem: &FitProblem, genes: Vec<Vec<f64>>) -> Vec<Individual> {
+fn evaluate(problem: &FitProblem, genes: Vec<Vec<f64>>, sim: &SimSettings) -> Vec<Individual> {
     genes
         .into_par_iter()
         .map(|g| {
-            let cost = problem.evaluate_search(&problem.search_from_genes(&g)).cost();
+            let p = problem.params_from_search(&problem.search_from_genes(&g));
+            let cost = problem.evaluate_with(&p, sim).cost();
             Individual {
                 genes: g,
                 cost: if cost.is_finite() { cost } else { f64::MAX },

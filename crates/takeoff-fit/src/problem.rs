@@ -273,7 +273,17 @@ impl FitProblem {
     /// Model GRF at the compared sample times for a full parameter vector,
     /// and whether it took off. `None` when the parameters are invalid.
     pub fn model_forces(&self, p: &[f64]) -> Option<(Vec<Vec2>, bool, takeoff_model::Simulation)> {
-        let sim = self.model.simulate(p, &self.settings).ok()?;
+        self.model_forces_with(p, &self.settings)
+    }
+
+    /// As [`FitProblem::model_forces`] with other integrator settings (the
+    /// global search uses coarser tolerances than the refinement).
+    pub fn model_forces_with(
+        &self,
+        p: &[f64],
+        settings: &SimSettings,
+    ) -> Option<(Vec<Vec2>, bool, takeoff_model::Simulation)> {
+        let sim = self.model.simulate(p, settings).ok()?;
         let mut f = vec![Vec2::ZERO; self.times.len()];
         sim.sample_grf(&self.times, &mut f);
         // A stance still going at the end of the compared window is a valid
@@ -289,10 +299,23 @@ impl FitProblem {
     /// does not take off still yields residuals (its force is zero after the
     /// stance ends) and is counted as a failure.
     pub fn evaluate(&self, p: &[f64]) -> Evaluation {
+        self.evaluate_with(p, &self.settings)
+    }
+
+    /// Settings for the global search: the refinement's tolerances relaxed
+    /// to `rtol` (GRF error about `rtol` relative: enough to rank candidates).
+    pub fn coarse_settings(&self, rtol: f64) -> SimSettings {
+        let mut s = self.settings;
+        s.method = takeoff_model::Method::DormandPrince { rtol, atol: rtol * 1e-2 };
+        s
+    }
+
+    /// As [`FitProblem::evaluate`] with other integrator settings.
+    pub fn evaluate_with(&self, p: &[f64], settings: &SimSettings) -> Evaluation {
         self.evaluations.fetch_add(1, Ordering::Relaxed);
         let n = self.times.len();
         let mut r = vec![0.0; 2 * n];
-        match self.model_forces(p) {
+        match self.model_forces_with(p, settings) {
             Some((f, took_off, _)) => {
                 let (wx, wy) = (self.weights.fx / self.bw, self.weights.fy / self.bw);
                 for i in 0..n {
