@@ -154,7 +154,7 @@ pub fn fit(problem: &FitProblem, opts: &FitOptions, progress: &(dyn Fn(FitProgre
     };
 
     let model = problem.model();
-    let specs = model.params();
+    let specs = problem.specs();
     let free_names: Vec<String> = problem.free().iter().map(|&i| specs[i].name.to_string()).collect();
     let mut params = Vec::new();
     for (i, spec) in specs.iter().enumerate() {
@@ -198,7 +198,7 @@ pub fn fit(problem: &FitProblem, opts: &FitOptions, progress: &(dyn Fn(FitProgre
                     spec.unit
                 ));
             }
-            if !boot.is_empty() {
+            if !boot.is_empty() && !r.at_bound {
                 let mut v: Vec<f64> = boot.iter().map(|b| b[j]).collect();
                 let lo = uncertainty::quantile(&mut v, 0.025);
                 let hi = uncertainty::quantile(&mut v, 0.975);
@@ -265,6 +265,12 @@ pub fn fit(problem: &FitProblem, opts: &FitOptions, progress: &(dyn Fn(FitProgre
         passive_peak_n: summary.as_ref().and_then(|s| s.passive_peak_n),
     };
     let td = TouchDown::from_slice(&p_best[..TOUCHDOWN_LEN]);
+    // The experimental values on the fitted touch-down time base.
+    let shift = p_best[model.len()];
+    let mut aligned = problem.measurement().clone();
+    for t in aligned.time_s.iter_mut() {
+        *t -= shift;
+    }
     FitResult {
         tool: "takeoff".into(),
         tool_version: env!("CARGO_PKG_VERSION").into(),
@@ -309,7 +315,7 @@ pub fn fit(problem: &FitProblem, opts: &FitOptions, progress: &(dyn Fn(FitProgre
         },
         measured_contact_time_s: problem.measurement().contact_time_s,
         model_summary,
-        experimental: experimental::derive(problem.measurement(), &td),
+        experimental: experimental::derive(&aligned, &td),
         wall_time_s: opts.record_timing.then(|| clock.elapsed().as_secs_f64()),
     }
 }

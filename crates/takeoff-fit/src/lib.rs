@@ -62,6 +62,6 @@ pub use experimental::Experimental;
 pub use fit::{fit, FitOptions, FitProgress};
 pub use ga::GaSettings;
 pub use measurement::Measurement;
-pub use problem::{Evaluation, FitProblem, Weights};
+pub use problem::{Evaluation, FitProblem, Weights, TOUCHDOWN_SHIFT};
 pub use result::{Correlation, CorrelatedPair, FitResult, FitSettingsRecord, ModelSummary, ParamResult, Parameters, StartReport};
 pub use table1::Table1;

@@ -10,7 +10,24 @@
 use crate::error::FitError;
 use crate::measurement::Measurement;
 use std::sync::atomic::{AtomicUsize, Ordering};
-use takeoff_model::{Model, ParamSpec, SimSettings, Vec2};
+use takeoff_model::{Model, ParamSpec, Scale, SimSettings, Vec2};
+
+/// The measurement's own parameter: how far the model's touch-down lies
+/// after the detected one. A threshold detects touch-down a fraction of a
+/// sample late, and on the passive peak's slope (about 1 N/µs) a shift of
+/// 0.1 ms is an error of 100 N, so the alignment is fitted with the rest.
+pub const TOUCHDOWN_SHIFT: ParamSpec = ParamSpec {
+    name: "touchdown_shift_s",
+    unit: "s",
+    description: "model touch-down time minus the detected touch-down time",
+    default: 0.0,
+    default_source: "the detected touch-down",
+    lower: -0.004,
+    upper: 0.004,
+    typical: (-0.0015, 0.0015),
+    scale: Scale::Linear,
+    neutral: Some(0.0),
+};
 
 /// Weights of the horizontal and vertical residuals.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -32,6 +49,8 @@ impl Weights {
 #[derive(Debug)]
 pub struct FitProblem {
     model: Model,
+    /// The model's parameter declarations followed by [`TOUCHDOWN_SHIFT`].
+    specs: Vec<ParamSpec>,
     base: Vec<f64>,
     free: Vec<usize>,
     lo: Vec<f64>,
@@ -66,9 +85,11 @@ impl Evaluation {
 }
 
 impl FitProblem {
-    /// Builds the problem: `base` holds every parameter (fixed values and
-    /// starting values of the free ones), `free` names the parameters to fit.
-    /// Samples from touch-down to the measured take-off plus `margin_s` are compared.
+    /// Builds the problem: `base` holds every model parameter (fixed values
+    /// and starting values of the free ones; the touch-down shift starts at
+    /// 0), `free` names the parameters to fit (model parameters or
+    /// `touchdown_shift_s`). Samples from touch-down to the measured take-off
+    /// plus `margin_s` are compared.
     pub fn new(
         model: Model,
         base: Vec<f64>,
@@ -83,9 +104,19 @@ impl FitProblem {
         if free.is_empty() {
             return Err(FitError::NothingFree);
         }
+        let mut specs = model.params().to_vec();
+        specs.push(TOUCHDOWN_SHIFT);
+        let mut base = base;
+        base.push(TOUCHDOWN_SHIFT.default);
         let mut idx = Vec::new();
         for name in free {
-            let i = model.index_of(name)?;
+            let i = match specs.iter().position(|s| s.name == *name) {
+                Some(i) => i,
+                None => {
+                    model.index_of(name)?;
+                    unreachable!("index_of errs for names the model lacks")
+                }
+            };
             if idx.contains(&i) {
                 return Err(FitError::DuplicateFree(name.to_string()));
             }
@@ -110,12 +141,12 @@ impl FitProblem {
         let mut settings = settings;
         settings.limits.max_duration = settings.limits.max_duration.min(window_end + 0.01);
         settings.limits.max_steps = settings.limits.max_steps.min(20_000);
-        let specs = model.params();
         let lo = idx.iter().map(|&i| specs[i].to_search(specs[i].lower)).collect();
         let hi = idx.iter().map(|&i| specs[i].to_search(specs[i].upper)).collect();
         Ok(FitProblem {
             bw: measurement.body_weight(),
             model,
+            specs,
             base,
             free: idx,
             lo,
@@ -136,7 +167,12 @@ impl FitProblem {
     pub fn model(&self) -> &Model {
         &self.model
     }
-    /// Every parameter value with the free ones at their starting values.
+    /// Every parameter declaration: the model's, then `touchdown_shift_s`.
+    pub fn specs(&self) -> &[ParamSpec] {
+        &self.specs
+    }
+    /// Every parameter value (model parameters, then the touch-down shift)
+    /// with the free ones at their starting values.
     pub fn base(&self) -> &[f64] {
         &self.base
     }
@@ -146,7 +182,7 @@ impl FitProblem {
     }
     /// Declarations of the free parameters.
     pub fn free_specs(&self) -> Vec<&ParamSpec> {
-        self.free.iter().map(|&i| &self.model.params()[i]).collect()
+        self.free.iter().map(|&i| &self.specs[i]).collect()
     }
     /// Number of free parameters.
     pub fn n_free(&self) -> usize {
@@ -206,6 +242,7 @@ impl FitProblem {
     pub fn with_data(&self, fx: Vec<f64>, fy: Vec<f64>) -> FitProblem {
         FitProblem {
             model: self.model.clone(),
+            specs: self.specs.clone(),
             base: self.base.clone(),
             free: self.free.clone(),
             lo: self.lo.clone(),
@@ -226,7 +263,7 @@ impl FitProblem {
     /// Genes of the typical range of free parameter `j` (where the global
     /// search starts), as (low, high) in [0, 1].
     pub fn typical_genes(&self, j: usize) -> (f64, f64) {
-        let spec = &self.model.params()[self.free[j]];
+        let spec = &self.specs[self.free[j]];
         let (lo, hi) = (self.lo[j], self.hi[j]);
         let g = |v: f64| ((spec.to_search(v) - lo) / (hi - lo)).clamp(0.0, 1.0);
         (g(spec.typical.0), g(spec.typical.1))
@@ -240,7 +277,7 @@ impl FitProblem {
     /// Full parameter vector from search coordinates of the free parameters.
     pub fn params_from_search(&self, s: &[f64]) -> Vec<f64> {
         let mut p = self.base.clone();
-        let specs = self.model.params();
+        let specs = &self.specs;
         for ((&i, &v), (&lo, &hi)) in self.free.iter().zip(s).zip(self.lo.iter().zip(&self.hi)) {
             let v = v.clamp(lo, hi);
             p[i] = specs[i].from_search(v).clamp(specs[i].lower, specs[i].upper);
@@ -250,8 +287,7 @@ impl FitProblem {
 
     /// Search coordinates of the free parameters of a full vector.
     pub fn search_from_params(&self, p: &[f64]) -> Vec<f64> {
-        let specs = self.model.params();
-        self.free.iter().map(|&i| specs[i].to_search(p[i])).collect()
+        self.free.iter().map(|&i| self.specs[i].to_search(p[i])).collect()
     }
 
     /// Search coordinates from genes u ∈ [0, 1].
@@ -270,8 +306,9 @@ impl FitProblem {
             .collect()
     }
 
-    /// Model GRF at the compared sample times for a full parameter vector,
-    /// and whether it took off. `None` when the parameters are invalid.
+    /// Model GRF at the compared sample times for a full parameter vector
+    /// (model parameters, then the touch-down shift), and whether the
+    /// simulation ran through the window. `None` when the parameters are invalid.
     pub fn model_forces(&self, p: &[f64]) -> Option<(Vec<Vec2>, bool, takeoff_model::Simulation)> {
         self.model_forces_with(p, &self.settings)
     }
@@ -283,9 +320,16 @@ impl FitProblem {
         p: &[f64],
         settings: &SimSettings,
     ) -> Option<(Vec<Vec2>, bool, takeoff_model::Simulation)> {
-        let sim = self.model.simulate(p, settings).ok()?;
+        let n_model = self.model.len();
+        let sim = self.model.simulate(&p[..n_model], settings).ok()?;
+        let shift = p.get(n_model).copied().unwrap_or(0.0);
         let mut f = vec![Vec2::ZERO; self.times.len()];
-        sim.sample_grf(&self.times, &mut f);
+        if shift == 0.0 {
+            sim.sample_grf(&self.times, &mut f);
+        } else {
+            let shifted: Vec<f64> = self.times.iter().map(|t| t - shift).collect();
+            sim.sample_grf(&shifted, &mut f);
+        }
         // A stance still going at the end of the compared window is a valid
         // prediction (a contact longer than measured), not a failure.
         let ok = match sim.outcome() {

@@ -228,8 +228,18 @@ pub struct FitResult {
 }
 
 impl FitResult {
-    /// The full parameter vector.
+    /// Every parameter value: the model's, then `touchdown_shift_s`.
     pub fn values(&self) -> Vec<f64> {
         self.parameters.values()
+    }
+
+    /// The model's parameter vector (without the touch-down shift).
+    pub fn model_values(&self) -> Vec<f64> {
+        self.parameters
+            .0
+            .iter()
+            .filter(|(n, _)| n != crate::problem::TOUCHDOWN_SHIFT.name)
+            .map(|(_, r)| r.value)
+            .collect()
     }
 }

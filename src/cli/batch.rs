@@ -1,0 +1,203 @@
+//! `takeoff batch`: fit every jump of a squad manifest in parallel.
+
+use super::fit::{fit_trial, result_json, status_of};
+use super::fit_args::FitArgs;
+use super::model_args::ModelArgs;
+use super::output::write_file;
+use super::{Context, Status};
+use anyhow::Context as _;
+use rayon::prelude::*;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use takeoff_fit::FitResult;
+
+pub const EXAMPLES: &str = "\
+Examples:
+  takeoff batch fixtures/squad/manifest.csv --model two-mass --out squad-fits/
+  takeoff batch manifest.csv --out fits/ --jobs 2 --seed 7
+  takeoff batch manifest.csv --out fits/ --resume      # finish an interrupted batch
+  takeoff table1 squad-fits/
+
+Writes DIR/<trial>.json per jump and DIR/summary.csv. A jump that fails is reported
+with its reason and the others go on. Exit status: 0 all fitted, 3 some fits did not
+converge, 1 some jumps failed, 2 bad input.";
+
+/// Options of `batch`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The squad manifest: trial, file, mass_kg, vx_m_s, vy_m_s, leg_length_m, angle_of_attack_deg.
+    pub manifest: PathBuf,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub fit: FitArgs,
+    /// Output folder.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Jumps fitted at the same time (default: one per core).
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// Keep the results already in DIR (from an interrupted run) and fit the rest.
+    #[arg(long)]
+    pub resume: bool,
+    /// Refit and replace results already in DIR.
+    #[arg(long, conflicts_with = "resume")]
+    pub force: bool,
+}
+
+/// How one jump ended.
+struct JumpOutcome {
+    trial: String,
+    status: &'static str,
+    message: String,
+    result: Option<FitResult>,
+}
+
+/// A result file that is complete and belongs to the same input.
+fn finished(path: &Path, checksum: &str) -> Option<FitResult> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let r: FitResult = serde_json::from_str(&text).ok()?;
+    (r.input_checksum == checksum).then_some(r)
+}
+
+pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
+    let manifest = takeoff_io::read_manifest(&a.manifest)?;
+    std::fs::create_dir_all(&a.out).with_context(|| format!("cannot create the folder {}", a.out.display()))?;
+    let result_path = |trial: &str| a.out.join(format!("{trial}.json"));
+    if !a.resume && !a.force {
+        let existing: Vec<String> = manifest
+            .rows
+            .iter()
+            .filter(|r| result_path(&r.trial).exists())
+            .map(|r| r.trial.clone())
+            .collect();
+        if !existing.is_empty() {
+            anyhow::bail!(
+                "{} already holds results for {} of the jumps ({}{}); use --resume to keep them and fit the rest, or --force to refit them all",
+                a.out.display(),
+                existing.len(),
+                existing.iter().take(3).cloned().collect::<Vec<_>>().join(", "),
+                if existing.len() > 3 { ", ..." } else { "" }
+            );
+        }
+    }
+    let jobs = a.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if jobs == 0 {
+        anyhow::bail!("--jobs 0: give at least 1");
+    }
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
+    let bar = ctx.progress(manifest.rows.len() as u64, "jumps");
+    let outcomes: Vec<JumpOutcome> = pool.install(|| {
+        manifest
+            .rows
+            .par_iter()
+            .map(|row| {
+                let out_path = result_path(&row.trial);
+                if a.resume {
+                    let checksum = std::fs::read(&row.file).map(|b| takeoff_io::sha256_hex(&b)).unwrap_or_default();
+                    if let Some(r) = finished(&out_path, &checksum) {
+                        bar.inc(1);
+                        return JumpOutcome {
+                            trial: row.trial.clone(),
+                            status: if r.converged { "fitted" } else { "not-converged" },
+                            message: "kept from an earlier run".into(),
+                            result: Some(r),
+                        };
+                    }
+                }
+                let outcome = match fit_trial(&row.file, &a.model, &a.fit, &row.overrides, &|_| {}) {
+                    Ok(f) => {
+                        let written = result_json(&f)
+                            .and_then(|j| Ok(serde_json::to_string_pretty(&j)?))
+                            .and_then(|s| write_file(&out_path, s.as_bytes(), true));
+                        match written {
+                            Ok(()) => JumpOutcome {
+                                trial: row.trial.clone(),
+                                status: match status_of(&f.result) {
+                                    Status::Ok => "fitted",
+                                    Status::NotConverged => "not-converged",
+                                    _ => "failed",
+                                },
+                                message: f.result.termination.clone(),
+                                result: Some(f.result),
+                            },
+                            Err(e) => JumpOutcome {
+                                trial: row.trial.clone(),
+                                status: "failed",
+                                message: format!("could not write {}: {e:#}", out_path.display()),
+                                result: None,
+                            },
+                        }
+                    }
+                    Err(e) => JumpOutcome {
+                        trial: row.trial.clone(),
+                        status: "failed",
+                        message: format!("{e:#}"),
+                        result: None,
+                    },
+                };
+                bar.inc(1);
+                if outcome.status == "failed" {
+                    bar.suspend(|| ctx.note(format!("{}: failed: {}", outcome.trial, outcome.message)));
+                }
+                outcome
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    write_file(&a.out.join("summary.csv"), summary_csv(&outcomes).as_bytes(), true)?;
+    let failed = outcomes.iter().filter(|o| o.status == "failed").count();
+    let unconverged = outcomes.iter().filter(|o| o.status == "not-converged").count();
+    let kept = outcomes.iter().filter(|o| o.message == "kept from an earlier run").count();
+    println!(
+        "{} jumps: {} fitted, {} not converged, {} failed{}; results in {}",
+        outcomes.len(),
+        outcomes.len() - failed - unconverged,
+        unconverged,
+        failed,
+        if kept > 0 { format!(" ({kept} kept from an earlier run)") } else { String::new() },
+        a.out.display()
+    );
+    Ok(if failed > 0 {
+        Status::Failed
+    } else if unconverged > 0 {
+        Status::NotConverged
+    } else {
+        Status::Ok
+    })
+}
+
+/// summary.csv: trial, status, each fitted parameter, rmse_N, message.
+fn summary_csv(outcomes: &[JumpOutcome]) -> String {
+    let mut names: Vec<String> = Vec::new();
+    for o in outcomes {
+        if let Some(r) = &o.result {
+            for n in &r.free {
+                if !names.contains(n) {
+                    names.push(n.clone());
+                }
+            }
+        }
+    }
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["trial".to_string(), "status".into()];
+    header.extend(names.iter().cloned());
+    header.extend(["rmse_N".to_string(), "rmse_bw".into(), "message".into()]);
+    let _ = w.write_record(&header);
+    for o in outcomes {
+        let mut row = vec![o.trial.clone(), o.status.to_string()];
+        for n in &names {
+            row.push(o.result.as_ref().and_then(|r| r.parameters.value(n)).map(|v| format!("{v}")).unwrap_or_default());
+        }
+        row.push(o.result.as_ref().map(|r| format!("{}", r.rmse_n)).unwrap_or_default());
+        row.push(o.result.as_ref().map(|r| format!("{}", r.rmse_bw)).unwrap_or_default());
+        row.push(o.message.clone());
+        let _ = w.write_record(&row);
+    }
+    let bytes = w.into_inner().unwrap_or_default();
+    let mut s = String::from_utf8(bytes).unwrap_or_default();
+    if !s.ends_with('\n') {
+        let _ = writeln!(s);
+    }
+    s
+}

@@ -1,0 +1,216 @@
+//! `takeoff fit`: fit a model to one trial's ground reaction forces.
+
+use super::fit_args::FitArgs;
+use super::model_args::{parse_sets, ModelArgs};
+use super::output::{fmt_sig, write_file};
+use super::trial_input::{self, Loaded};
+use super::{Context, Status};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use takeoff_fit::{fit, FitProblem, FitProgress, FitResult};
+use takeoff_model::SimSettings;
+
+pub const EXAMPLES: &str = "\
+Examples:
+  takeoff fit fixtures/squad/jump01.csv --model two-mass
+  takeoff fit jump07.csv --model spring-mass-lengthening --free k,eps --json
+  takeoff fit jump07.csv --effects leg-spring,leg-lengthening,cop-shift --seed 3 --out fit.json
+  takeoff fit run.csv --model two-mass --set mass_kg=69 --set angle_of_attack_deg=70 --free k,eps,mu,lambda,d,v2,v2_angle_deg,vy_m_s
+
+The touch-down state (mass_kg, vx_m_s, vy_m_s, leg_length_m, angle_of_attack_deg) comes
+from the trial's sidecar JSON and can be set or overridden with --set. Exit status: 0 fitted,
+3 fitted but not converged, 1 failed, 2 bad input.";
+
+/// Options of `fit`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The trial: a CSV (time_s, fx_N, fy_N) with its sidecar JSON, or a C3D file.
+    pub trial: PathBuf,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub fit: FitArgs,
+    /// Print the result as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the result JSON to this file.
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<PathBuf>,
+    /// Replace an existing output file.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// A fitted trial: the loaded trial, its problem and the result.
+pub struct Fitted {
+    /// The trial.
+    pub loaded: Loaded,
+    /// The problem.
+    pub problem: FitProblem,
+    /// The result.
+    pub result: FitResult,
+}
+
+/// Loads, sets up and fits one trial (shared by fit, batch, diagnose, ladder).
+pub fn fit_trial(
+    path: &Path,
+    model_args: &ModelArgs,
+    fit_args: &FitArgs,
+    extra_meta: &takeoff_io::TrialMeta,
+    progress: &(dyn Fn(FitProgress) + Sync),
+) -> anyhow::Result<Fitted> {
+    let sets = parse_sets(&model_args.set)?;
+    let mut overrides = trial_input::meta_overrides(&sets);
+    let mut m = extra_meta.clone();
+    m.merge(&overrides);
+    overrides = m;
+    let loaded = trial_input::load(path, &overrides, &fit_args.contact())?;
+    let r = model_args.resolve("two-mass", &loaded.touchdown)?;
+    let free = fit_args.free_names(&r.model);
+    let free_refs: Vec<&str> = free.iter().map(String::as_str).collect();
+    let problem = FitProblem::new(
+        r.model.clone(),
+        r.params.clone(),
+        &free_refs,
+        loaded.measurement.clone(),
+        fit_args.weights()?,
+        fit_args.margin,
+        SimSettings::DEFAULT,
+    )?;
+    let result = fit(&problem, &fit_args.options()?, progress);
+    Ok(Fitted { loaded, problem, result })
+}
+
+/// The result as JSON with the trial and its contact.
+pub fn result_json(f: &Fitted) -> anyhow::Result<serde_json::Value> {
+    let mut v = serde_json::to_value(&f.result)?;
+    let obj = v.as_object_mut().expect("result is an object");
+    obj.insert("trial".into(), f.loaded.trial.path.display().to_string().into());
+    let c = &f.loaded.contact;
+    obj.insert(
+        "contact".into(),
+        serde_json::json!({
+            "touchdown_s": c.touchdown_s,
+            "takeoff_s": c.takeoff_s,
+            "contact_time_s": c.contact_time_s(),
+            "threshold_on_N": c.threshold_on_n,
+            "threshold_off_N": c.threshold_off_n,
+            "baseline_N": c.baseline_n,
+            "noise_sd_N": c.noise_sd_n,
+        }),
+    );
+    Ok(v)
+}
+
+/// The exit status a fit result deserves.
+pub fn status_of(r: &FitResult) -> Status {
+    if !r.rmse_n.is_finite() {
+        Status::Failed
+    } else if r.converged {
+        Status::Ok
+    } else {
+        Status::NotConverged
+    }
+}
+
+pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
+    let bar = ctx.progress(a.fit.generations as u64 + 1, "GA");
+    let f = fit_trial(&a.trial, &a.model, &a.fit, &takeoff_io::TrialMeta::default(), &|p| match p {
+        FitProgress::Generation { index, best, .. } => {
+            bar.set_position(index as u64 + 1);
+            bar.set_message(format!("GA {best:.3}"));
+        }
+        FitProgress::Refinement { .. } => bar.set_message("refining"),
+        FitProgress::Bootstrap { .. } => bar.set_message("bootstrap"),
+    })?;
+    bar.finish_and_clear();
+    for w in &f.loaded.trial.warnings {
+        ctx.note(format!("warning: {w}"));
+    }
+    let json = result_json(&f)?;
+    if let Some(out) = &a.out {
+        write_file(out, serde_json::to_string_pretty(&json)?.as_bytes(), a.force)?;
+        ctx.note(format!("wrote {}", out.display()));
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&json)?);
+    } else {
+        print!("{}", describe(&f));
+    }
+    Ok(status_of(&f.result))
+}
+
+/// The fit for people.
+pub fn describe(f: &Fitted) -> String {
+    let r = &f.result;
+    let c = &f.loaded.contact;
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "fit of {} to {} (contact {:.3}-{:.3} s, {:.1} ms; threshold {:.0} N)",
+        r.model,
+        f.loaded.trial.path.display(),
+        c.touchdown_s,
+        c.takeoff_s,
+        c.contact_time_s() * 1e3,
+        c.threshold_on_n
+    );
+    let _ = writeln!(
+        o,
+        "  {}{}; {} simulations, {} failed; seed {}",
+        if r.converged { "" } else { "NOT CONVERGED: " },
+        r.termination,
+        r.n_evaluations,
+        r.n_failed_simulations,
+        r.seed
+    );
+    let _ = writeln!(
+        o,
+        "  RMSE {:.1} N ({:.3} BW): Fx {:.1} N, Fy {:.1} N; R² {:.4}; BIC {:.1}",
+        r.rmse_n, r.rmse_bw, r.rmse_fx_n, r.rmse_fy_n, r.r_squared, r.bic
+    );
+    let _ = writeln!(
+        o,
+        "  {:<20} {:>11} {:<14} {:>26} {:>26}",
+        "parameter", "value", "unit", "95% bootstrap", "95% Jacobian (white noise)"
+    );
+    let iv = |c: Option<[f64; 2]>| c.map(|c| format!("[{}, {}]", fmt_sig(c[0]), fmt_sig(c[1]))).unwrap_or_else(|| "-".into());
+    for (name, p) in &r.parameters.0 {
+        let tag = if p.free { "" } else { " (fixed)" };
+        let _ = writeln!(
+            o,
+            "  {:<20} {:>11} {:<14} {:>26} {:>26}{}",
+            name,
+            fmt_sig(p.value),
+            p.unit,
+            iv(p.ci95_bootstrap),
+            iv(p.ci95),
+            tag
+        );
+        if let Some(note) = &p.note {
+            let _ = writeln!(o, "      {note}");
+        }
+    }
+    if !r.correlation.flagged.is_empty() {
+        let pairs: Vec<String> =
+            r.correlation.flagged.iter().map(|p| format!("{}-{} ({:+.2})", p.a, p.b, p.rho)).collect();
+        let _ = writeln!(o, "  strongly correlated (|rho| > 0.9): {}", pairs.join(", "));
+    }
+    if let Some(e) = &r.experimental {
+        let _ = writeln!(
+            o,
+            "  from the forces alone (Table 1, experimental): k = {:.1} kN/m, eps = {:.2}e-3 m/deg, dr_max = {:.3} m",
+            e.k_n_per_m / 1e3,
+            e.eps_m_per_deg * 1e3,
+            e.dr_max_m
+        );
+    }
+    let _ = writeln!(
+        o,
+        "  model: contact {:.1} ms (measured {:.1} ms), x_jump {:.2} m",
+        r.model_summary.contact_time_s.unwrap_or(f64::NAN) * 1e3,
+        r.measured_contact_time_s * 1e3,
+        r.model_summary.x_jump_m.unwrap_or(f64::NAN)
+    );
+    o
+}

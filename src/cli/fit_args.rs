@@ -1,0 +1,89 @@
+//! Options shared by every command that fits: `fit`, `batch`, `diagnose`, `ladder`.
+
+use takeoff_fit::{FitOptions, Weights};
+use takeoff_io::ContactOptions;
+
+/// Fitting options.
+#[derive(Debug, Clone, clap::Args)]
+pub struct FitArgs {
+    /// Parameters to fit, comma-separated (default: every effect parameter and
+    /// touchdown_shift_s, the alignment of the model's touch-down with the
+    /// detected one; touch-down parameters stay fixed unless named here).
+    #[arg(long, value_name = "NAMES", value_delimiter = ',')]
+    pub free: Option<Vec<String>>,
+    /// Seed of the genetic algorithm and the bootstrap: the same seed gives the same result.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Block-bootstrap replicates for the parameter intervals (0 to skip).
+    #[arg(long, value_name = "N", default_value_t = 200)]
+    pub bootstrap: usize,
+    /// Weights of the Fx and Fy residuals, `FX,FY`.
+    #[arg(long, value_name = "FX,FY", default_value = "1,1")]
+    pub weights: String,
+    /// Compare the forces up to this long after the measured take-off (s).
+    #[arg(long, value_name = "SECONDS", default_value_t = 0.03)]
+    pub margin: f64,
+    /// GA population size.
+    #[arg(long, value_name = "N", default_value_t = takeoff_fit::GaSettings::DEFAULT.population)]
+    pub population: usize,
+    /// GA generations.
+    #[arg(long, value_name = "N", default_value_t = takeoff_fit::GaSettings::DEFAULT.generations)]
+    pub generations: usize,
+    /// Which contact to use when the recording holds several (1 = first).
+    #[arg(long, value_name = "N")]
+    pub contact: Option<usize>,
+    /// Record the wall time in the result (it then differs between reruns).
+    #[arg(long)]
+    pub timing: bool,
+}
+
+impl FitArgs {
+    /// The free parameter names for `model`.
+    pub fn free_names(&self, model: &takeoff_model::Model) -> Vec<String> {
+        match &self.free {
+            Some(list) => list.iter().map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect(),
+            None => model.params()[takeoff_model::TOUCHDOWN_LEN..]
+                .iter()
+                .map(|s| s.name.to_string())
+                .chain(std::iter::once(takeoff_fit::TOUCHDOWN_SHIFT.name.to_string()))
+                .collect(),
+        }
+    }
+
+    /// The residual weights.
+    pub fn weights(&self) -> anyhow::Result<Weights> {
+        let parts: Vec<&str> = self.weights.split(',').collect();
+        let bad = || anyhow::anyhow!("--weights {}: expected two non-negative numbers FX,FY, e.g. --weights 1,2", self.weights);
+        if parts.len() != 2 {
+            return Err(bad());
+        }
+        let fx: f64 = parts[0].trim().parse().map_err(|_| bad())?;
+        let fy: f64 = parts[1].trim().parse().map_err(|_| bad())?;
+        if !(fx >= 0.0 && fy >= 0.0 && fx + fy > 0.0) {
+            return Err(bad());
+        }
+        Ok(Weights { fx, fy })
+    }
+
+    /// The fit options.
+    pub fn options(&self) -> anyhow::Result<FitOptions> {
+        let mut o = FitOptions::new(self.seed);
+        o.bootstrap = self.bootstrap;
+        o.ga.population = self.population;
+        o.ga.generations = self.generations;
+        o.ga.validate().map_err(|e| anyhow::anyhow!("GA settings: {e}"))?;
+        o.record_timing = self.timing;
+        if !(self.margin >= 0.0 && self.margin <= 0.5) {
+            anyhow::bail!("--margin {} s: choose between 0 and 0.5 s", self.margin);
+        }
+        Ok(o)
+    }
+
+    /// Contact detection options.
+    pub fn contact(&self) -> ContactOptions {
+        ContactOptions {
+            which: self.contact,
+            ..ContactOptions::default()
+        }
+    }
+}

@@ -1,0 +1,116 @@
+//! Command-line interface: argument definitions and dispatch.
+
+mod batch;
+mod fit;
+mod fit_args;
+mod model_args;
+mod output;
+mod simulate;
+mod sweep;
+mod table1;
+mod trial_input;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Outcome of a command, mapped to the process exit code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// Done (exit 0).
+    Ok,
+    /// The work failed (exit 1).
+    Failed,
+    /// Bad input or usage (exit 2).
+    BadInput,
+    /// Fitted, but not converged (exit 3).
+    NotConverged,
+}
+
+impl From<Status> for ExitCode {
+    fn from(s: Status) -> ExitCode {
+        ExitCode::from(match s {
+            Status::Ok => 0,
+            Status::Failed => 1,
+            Status::BadInput => 2,
+            Status::NotConverged => 3,
+        })
+    }
+}
+
+/// Explain a long-jump take-off from its force-plate record: simulate the
+/// take-off models of Seyfarth et al. (1999), map them over angle of attack
+/// and stiffness, fit them to measured ground reaction forces, and find the
+/// physics a fit is missing.
+#[derive(Debug, Parser)]
+#[command(name = "takeoff", version, about, long_about = None, propagate_version = true)]
+pub struct Cli {
+    /// Print nothing but results and errors (no progress bars, no notes).
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Simulate one take-off from touch-down to take-off.
+    #[command(after_help = simulate::EXAMPLES)]
+    Simulate(simulate::Args),
+    /// Map jump distance, leg shortening and peak force over angle of attack × stiffness (Fig. 5).
+    #[command(after_help = sweep::EXAMPLES)]
+    Sweep(sweep::Args),
+    /// Fit a model to one trial's ground reaction forces (GA, then Levenberg-Marquardt).
+    #[command(after_help = fit::EXAMPLES)]
+    Fit(fit::Args),
+    /// Fit every jump of a squad manifest, in parallel, resumable.
+    #[command(after_help = batch::EXAMPLES)]
+    Batch(batch::Args),
+    /// Set a squad's fits beside the paper's Table 1.
+    #[command(after_help = table1::EXAMPLES)]
+    Table1(table1::Args),
+}
+
+/// Runs the parsed command.
+pub fn run(cli: Cli) -> anyhow::Result<Status> {
+    let ctx = Context { quiet: cli.quiet };
+    match cli.command {
+        Command::Simulate(a) => simulate::run(&ctx, a),
+        Command::Sweep(a) => sweep::run(&ctx, a),
+        Command::Fit(a) => fit::run(&ctx, a),
+        Command::Batch(a) => batch::run(&ctx, a),
+        Command::Table1(a) => table1::run(&ctx, a),
+    }
+}
+
+/// Settings every command shares.
+#[derive(Debug, Clone, Copy)]
+pub struct Context {
+    /// No progress bars or notes.
+    pub quiet: bool,
+}
+
+impl Context {
+    /// A progress bar on stderr, hidden when stderr is not a terminal or
+    /// `--quiet` was given.
+    pub fn progress(&self, len: u64, what: &str) -> indicatif::ProgressBar {
+        use std::io::IsTerminal;
+        if self.quiet || !std::io::stderr().is_terminal() {
+            return indicatif::ProgressBar::hidden();
+        }
+        let bar = indicatif::ProgressBar::new(len);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{msg:>12} [{bar:40}] {pos}/{len} ({eta} left)")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+                .progress_chars("=> "),
+        );
+        bar.set_message(what.to_string());
+        bar
+    }
+
+    /// A note on stderr (suppressed by `--quiet`).
+    pub fn note(&self, msg: impl std::fmt::Display) {
+        if !self.quiet {
+            eprintln!("{msg}");
+        }
+    }
+}

@@ -1,0 +1,142 @@
+//! The options that choose a model and set its parameters, shared by every
+//! command: `--model`, `--effects`, `--set NAME=VALUE`.
+
+use anyhow::{bail, Context as _};
+use takeoff_model::{Model, Registry, PRESETS};
+
+/// Model selection and parameter values.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ModelArgs {
+    /// A preset: spring-mass, spring-mass-lengthening or two-mass.
+    #[arg(long, value_name = "MODEL", conflicts_with = "effects")]
+    pub model: Option<String>,
+    /// A comma-separated list of effects instead of a preset, e.g.
+    /// `leg-spring,leg-lengthening,cop-shift`. Known: leg-spring,
+    /// leg-lengthening, swing-mass, cop-shift, leg-damping, stiffening-spring.
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    pub effects: Option<Vec<String>>,
+    /// Set a parameter, in the unit of its name or declaration (repeatable):
+    /// `--set k=15000 --set angle_of_attack_deg=62`.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+}
+
+/// A model with a full parameter vector and which values were defaulted.
+pub struct Resolved {
+    /// The model.
+    pub model: Model,
+    /// Parameter values in the model's order.
+    pub params: Vec<f64>,
+    /// Names of the parameters that took their declared default.
+    pub defaulted: Vec<&'static str>,
+}
+
+/// Parses `NAME=VALUE` pairs.
+pub fn parse_sets(sets: &[String]) -> anyhow::Result<Vec<(String, f64)>> {
+    sets.iter()
+        .map(|s| {
+            let (name, value) = s
+                .split_once('=')
+                .with_context(|| format!("--set {s}: expected NAME=VALUE, for example --set k=15000"))?;
+            let v: f64 = value.trim().parse().with_context(|| {
+                format!("--set {s}: `{value}` is not a number (use a dot for decimals: --set k=14600.5)")
+            })?;
+            if !v.is_finite() {
+                bail!("--set {s}: the value must be finite");
+            }
+            Ok((name.trim().to_string(), v))
+        })
+        .collect()
+}
+
+impl ModelArgs {
+    /// The model these options name (`default` when neither option is given).
+    pub fn model(&self, default: &str) -> anyhow::Result<Model> {
+        match (&self.model, &self.effects) {
+            (_, Some(list)) => Ok(Model::from_effect_names(list, &Registry::builtin())?),
+            (Some(name), None) => Ok(Model::preset(name)?),
+            (None, None) => Ok(Model::preset(default)?),
+        }
+    }
+
+    /// The model and its parameters: defaults, then `base` (e.g. a trial's
+    /// metadata), then `--set`. Checks bounds.
+    pub fn resolve(&self, default: &str, base: &[(String, f64)]) -> anyhow::Result<Resolved> {
+        let model = self.model(default)?;
+        let mut params = model.defaults();
+        let mut given = vec![false; params.len()];
+        let sets = parse_sets(&self.set)?;
+        for (name, value) in base.iter().chain(sets.iter()) {
+            let i = model.index_of(name).map_err(|e| {
+                anyhow::anyhow!("{e}{}", suggestion(name, &model))
+            })?;
+            params[i] = *value;
+            given[i] = true;
+        }
+        model.check(&params)?;
+        let defaulted = model
+            .params()
+            .iter()
+            .zip(&given)
+            .filter(|(_, g)| !**g)
+            .map(|(s, _)| s.name)
+            .collect();
+        Ok(Resolved { model, params, defaulted })
+    }
+}
+
+/// " (did you mean `x`?)" for the closest parameter name, if any is close.
+fn suggestion(name: &str, model: &Model) -> String {
+    let best = model
+        .params()
+        .iter()
+        .map(|s| (edit_distance(name, s.name), s.name))
+        .min();
+    match best {
+        Some((d, n)) if d <= 3 => format!(" (did you mean `{n}`?)"),
+        _ => String::new(),
+    }
+}
+
+/// Levenshtein distance, for "did you mean" hints.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.iter().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            cur[j + 1] = (prev[j] + usize::from(ca != cb)).min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+/// The preset names, for help texts.
+#[allow(dead_code)]
+pub fn preset_names() -> String {
+    PRESETS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sets_parse_and_bad_ones_say_how_to_fix_them() {
+        let ok = parse_sets(&["k=15000".into(), " eps = 0.003 ".into()]).unwrap();
+        assert_eq!(ok, vec![("k".to_string(), 15000.0), ("eps".to_string(), 0.003)]);
+        let e = parse_sets(&["k:15000".into()]).unwrap_err().to_string();
+        assert!(e.contains("NAME=VALUE"), "{e}");
+        let e = parse_sets(&["k=15,5".into()]).unwrap_err().to_string();
+        assert!(e.contains("dot"), "{e}");
+    }
+
+    #[test]
+    fn misspelt_parameters_get_a_suggestion() {
+        let m = Model::preset("two-mass").unwrap();
+        assert_eq!(suggestion("lamda", &m), " (did you mean `lambda`?)");
+        assert_eq!(suggestion("zzzzzzzzzz", &m), "");
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+    }
+}

@@ -1,0 +1,154 @@
+//! `takeoff simulate`: one take-off from touch-down to take-off.
+
+use super::model_args::ModelArgs;
+use super::output::{fmt_sig, params_json, params_text, write_file};
+use super::{Context, Status};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use takeoff_model::{SimSettings, Simulation, Summary};
+
+pub const EXAMPLES: &str = "\
+Examples:
+  takeoff simulate --model two-mass
+  takeoff simulate --model spring-mass --set k=20000 --set angle_of_attack_deg=60 --json
+  takeoff simulate --effects leg-spring,leg-lengthening,cop-shift --out stance.csv --dt 0.0005
+
+Unset parameters take the paper's mean values (m = 75 kg, r0 = 1.19 m, vx = 8.2 m/s,
+vy = 0, alpha0 = 65 deg, Table 1 model means, nu = 3, c = 0); the output lists them.";
+
+/// Options of `simulate`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    model: ModelArgs,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    json: bool,
+    /// Write the time series (CSV) to this file.
+    #[arg(long, value_name = "FILE.csv")]
+    out: Option<PathBuf>,
+    /// Sampling interval of the time series (s).
+    #[arg(long, value_name = "SECONDS", default_value_t = 0.001)]
+    dt: f64,
+    /// Replace an existing output file.
+    #[arg(long)]
+    force: bool,
+}
+
+pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
+    if !(a.dt > 0.0 && a.dt <= 0.1) {
+        anyhow::bail!("--dt {} s: choose a sampling interval between 0 and 0.1 s (default 0.001)", a.dt);
+    }
+    let r = a.model.resolve("two-mass", &[])?;
+    let sim = r.model.simulate(&r.params, &SimSettings::DEFAULT)?;
+    let summary = sim.summary();
+    if let Some(path) = &a.out {
+        write_file(path, time_series_csv(&sim, a.dt).as_bytes(), a.force)?;
+        ctx.note(format!("wrote the time series to {}", path.display()));
+    }
+    if a.json {
+        let mut v = serde_json::to_value(&summary)?;
+        let obj = v.as_object_mut().expect("summary is an object");
+        obj.insert("model".into(), r.model.name().into());
+        obj.insert("effects".into(), serde_json::to_value(r.model.effect_names())?);
+        obj.insert("parameters".into(), params_json(&r.model, &r.params, &r.defaulted));
+        obj.insert("defaulted".into(), serde_json::to_value(&r.defaulted)?);
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    } else {
+        print!("{}", describe(&r.model, &r.params, &r.defaulted, &summary));
+    }
+    Ok(if sim.took_off() { Status::Ok } else { Status::Failed })
+}
+
+/// The summary for people.
+fn describe(model: &takeoff_model::Model, params: &[f64], defaulted: &[&str], s: &Summary) -> String {
+    let mut o = String::new();
+    let m = params[takeoff_model::TOUCHDOWN_PARAMS.iter().position(|p| p.name == "mass_kg").unwrap_or(0)];
+    let r0 = params[3];
+    let bw = m * takeoff_model::GRAVITY;
+    let _ = writeln!(o, "{} ({}): {}", model.name(), model.effect_names().join(", "), s.outcome.describe());
+    if let (Some(tc), Some(v), Some(x)) = (s.contact_time_s, s.takeoff_velocity_m_s, s.x_jump_m) {
+        let _ = writeln!(o, "  contact time          {:.1} ms", tc * 1e3);
+        let _ = writeln!(o, "  jump distance x_JUMP  {x:.2} m");
+        let _ = writeln!(
+            o,
+            "  take-off velocity     {:.2} m/s forward, {:.2} m/s up ({:.1} deg)",
+            v[0],
+            v[1],
+            s.takeoff_angle_deg.unwrap_or(f64::NAN)
+        );
+    }
+    let _ = writeln!(
+        o,
+        "  max leg shortening    {:.3} m ({:.1}% of r0) at {:.1} ms",
+        s.dr_max_m,
+        100.0 * s.dr_max_m / r0,
+        s.dr_max_time_s * 1e3
+    );
+    let _ = writeln!(
+        o,
+        "  active peak F_MAX     {:.0} N ({:.2} BW) at {:.1} ms",
+        s.f_max_n,
+        s.f_max_n / bw,
+        s.f_max_time_s * 1e3
+    );
+    match (s.passive_peak_n, s.passive_peak_time_s, s.passive_impulse_share) {
+        (Some(f), Some(t), Some(share)) => {
+            let _ = writeln!(
+                o,
+                "  passive peak          {:.0} N ({:.2} BW) at {:.1} ms; {:.0}% of the vertical impulse",
+                f,
+                f / bw,
+                t * 1e3,
+                share * 100.0
+            );
+        }
+        _ => {
+            let _ = writeln!(o, "  passive peak          none");
+        }
+    }
+    let _ = writeln!(o, "  stiffness (Eq. 3)     {} kN/m", fmt_sig(s.stiffness_eq3_n_per_m / 1e3));
+    let _ = writeln!(o, "parameters:");
+    o += &params_text(model, params, defaulted);
+    o
+}
+
+/// The time series every `dt` from touch-down to take-off as CSV.
+fn time_series_csv(sim: &Simulation, dt: f64) -> String {
+    let rows = sim.time_series(dt);
+    let extra: Vec<&'static str> = rows.first().map(|r| r.outputs.iter().map(|o| o.0).collect()).unwrap_or_default();
+    let mut out = String::from(
+        "time_s,fx_N,fy_N,cg_x_m,cg_y_m,leg_length_m,rest_length_m,k_dyn_N_per_m,cg_vx_m_s,cg_vy_m_s,shortening_m,leg_angle_deg,leg_force_N,cop_x_m",
+    );
+    for e in &extra {
+        out.push(',');
+        out.push_str(e);
+    }
+    out.push('\n');
+    for r in rows {
+        let k = r.k_dyn_n_per_m.map(|k| format!("{k:.3}")).unwrap_or_default();
+        let _ = write!(
+            out,
+            "{:.6},{:.4},{:.4},{:.7},{:.7},{:.7},{:.7},{},{:.6},{:.6},{:.7},{:.5},{:.4},{:.7}",
+            r.time_s,
+            r.fx_n,
+            r.fy_n,
+            r.cg.pos.x,
+            r.cg.pos.y,
+            r.leg_length_m,
+            r.rest_length_m,
+            k,
+            r.cg.vel.x,
+            r.cg.vel.y,
+            r.shortening_m,
+            r.leg_angle_deg,
+            r.leg_force_n,
+            r.cop_x_m
+        );
+        for (_, v) in &r.outputs {
+            let _ = write!(out, ",{v:.7}");
+        }
+        out.push('\n');
+    }
+    out
+}
