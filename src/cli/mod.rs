@@ -1,6 +1,7 @@
 //! Command-line interface: argument definitions and dispatch.
 
 mod batch;
+mod demo;
 mod fit;
 mod fit_args;
 mod model_args;
@@ -51,8 +52,18 @@ pub struct Cli {
     command: Command,
 }
 
+/// Parses the fitting options alone, to get their defaults.
+#[derive(Debug, Parser)]
+pub struct DefaultFitArgs {
+    #[command(flatten)]
+    fit: fit_args::FitArgs,
+}
+
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// Run the main job on a shipped trial: fit the two-mass model and write the result.
+    #[command(after_help = demo::EXAMPLES)]
+    Demo(demo::Args),
     /// Simulate one take-off from touch-down to take-off.
     #[command(after_help = simulate::EXAMPLES)]
     Simulate(simulate::Args),
@@ -74,6 +85,7 @@ enum Command {
 pub fn run(cli: Cli) -> anyhow::Result<Status> {
     let ctx = Context { quiet: cli.quiet };
     match cli.command {
+        Command::Demo(a) => demo::run(&ctx, a),
         Command::Simulate(a) => simulate::run(&ctx, a),
         Command::Sweep(a) => sweep::run(&ctx, a),
         Command::Fit(a) => fit::run(&ctx, a),
