@@ -122,6 +122,45 @@ pub fn fit(problem: &FitProblem, opts: &FitOptions, progress: &(dyn Fn(FitProgre
         }
     }
     let (best, _) = best.expect("at least one start");
+    finish(problem, opts, best, reports, ga_out.generations, ga_out.history, progress, clock)
+}
+
+/// Refines from the full parameter vector `start` (model parameters, then the
+/// touch-down shift) by Levenberg–Marquardt alone, then reports as [`fit()`]
+/// does. Used to refit a model that gained an effect, from the old optimum.
+pub fn refine_from(
+    problem: &FitProblem,
+    start: &[f64],
+    opts: &FitOptions,
+    progress: &(dyn Fn(FitProgress) + Sync),
+) -> FitResult {
+    let clock = std::time::Instant::now();
+    let s0 = problem.search_from_params(start);
+    let start_cost = problem.evaluate_search(&s0).cost();
+    let out = lm::refine(problem, &s0, opts.lm_patience);
+    let reports = vec![StartReport {
+        start_cost,
+        cost: out.cost,
+        evaluations: out.evaluations,
+        termination: out.termination.clone(),
+        converged: out.converged,
+    }];
+    finish(problem, opts, out, reports, 0, Vec::new(), progress, clock)
+}
+
+/// Uncertainty and the result, from the best local refinement.
+#[allow(clippy::too_many_arguments)]
+fn finish(
+    problem: &FitProblem,
+    opts: &FitOptions,
+    best: lm::LmOutcome,
+    reports: Vec<StartReport>,
+    generations: usize,
+    history: Vec<f64>,
+    progress: &(dyn Fn(FitProgress) + Sync),
+    clock: std::time::Instant,
+) -> FitResult {
+    let n = problem.n_free();
     let s_best = best.search.clone();
     let p_best = problem.params_from_search(&s_best);
     let eval = problem.evaluate(&p_best);
@@ -301,8 +340,8 @@ pub fn fit(problem: &FitProblem, opts: &FitOptions, progress: &(dyn Fn(FitProgre
         termination: best.termination.clone(),
         n_evaluations: problem.evaluations(),
         n_failed_simulations: problem.failures(),
-        ga_generations: ga_out.generations,
-        ga_history: ga_out.history,
+        ga_generations: generations,
+        ga_history: history,
         starts: reports,
         settings: FitSettingsRecord {
             ga: opts.ga,

@@ -45,6 +45,7 @@
 //! assert!((k / 17_000.0 - 1.0).abs() < 0.01);
 //! ```
 
+pub mod diagnose;
 mod error;
 pub mod experimental;
 mod fit;
@@ -53,13 +54,15 @@ pub mod lm;
 mod measurement;
 mod problem;
 mod result;
+pub mod stats;
 pub mod synth;
 pub mod table1;
 pub mod uncertainty;
 
 pub use error::FitError;
 pub use experimental::Experimental;
-pub use fit::{fit, FitOptions, FitProgress};
+pub use diagnose::{diagnose, Diagnosis, DiagnoseOptions};
+pub use fit::{fit, refine_from, FitOptions, FitProgress};
 pub use ga::GaSettings;
 pub use measurement::Measurement;
 pub use problem::{Evaluation, FitProblem, Weights, TOUCHDOWN_SHIFT};

@@ -86,8 +86,8 @@ impl Evaluation {
 
 impl FitProblem {
     /// Builds the problem: `base` holds every model parameter (fixed values
-    /// and starting values of the free ones; the touch-down shift starts at
-    /// 0), `free` names the parameters to fit (model parameters or
+    /// and starting values of the free ones), optionally followed by the
+    /// touch-down shift (else it starts at 0), `free` names the parameters to fit (model parameters or
     /// `touchdown_shift_s`). Samples from touch-down to the measured take-off
     /// plus `margin_s` are compared.
     pub fn new(
@@ -100,14 +100,24 @@ impl FitProblem {
         settings: SimSettings,
     ) -> Result<FitProblem, FitError> {
         measurement.validate()?;
-        model.check(&base)?;
+        let n_model = model.len();
+        model.check(&base[..n_model.min(base.len())])?;
         if free.is_empty() {
             return Err(FitError::NothingFree);
         }
         let mut specs = model.params().to_vec();
         specs.push(TOUCHDOWN_SHIFT);
         let mut base = base;
-        base.push(TOUCHDOWN_SHIFT.default);
+        match base.len() - n_model {
+            0 => base.push(TOUCHDOWN_SHIFT.default),
+            1 if TOUCHDOWN_SHIFT.contains(base[n_model]) => {}
+            _ => {
+                return Err(FitError::Settings(format!(
+                    "the start holds {} values; the model has {n_model} parameters (plus an optional touch-down shift within ±4 ms)",
+                    base.len()
+                )))
+            }
+        }
         let mut idx = Vec::new();
         for name in free {
             let i = match specs.iter().position(|s| s.name == *name) {

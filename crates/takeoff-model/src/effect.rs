@@ -188,6 +188,13 @@ pub trait Effect: Send + Sync + fmt::Debug {
     /// One paragraph: the physics, the equation and its source.
     fn description(&self) -> &'static str;
 
+    /// The residual signature this effect explains when a fit lacks it, as a
+    /// clause a diagnosis can quote ("a decelerating distal mass produces such
+    /// a peak"). Empty when unknown.
+    fn signature(&self) -> &'static str {
+        ""
+    }
+
     /// The parameters, in the order in which [`Effect::forces`] receives them.
     fn params(&self) -> &[ParamSpec];
 

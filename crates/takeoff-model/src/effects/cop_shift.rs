@@ -64,6 +64,9 @@ impl Effect for CopShift {
          of the foot and rolls forward to it over cop_shift_time_s. Signature when missing: early GRF \
          steeper than the model's (Fig. 8B), braking force under-predicted."
     }
+    fn signature(&self) -> &'static str {
+        "a centre of pressure rolling from heel to ball steepens the early force and adds braking"
+    }
     fn params(&self) -> &[ParamSpec] {
         &PARAMS
     }

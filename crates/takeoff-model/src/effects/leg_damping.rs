@@ -45,6 +45,9 @@ impl Effect for LegDamping {
         "Viscous leg damping in parallel with the leg spring: F = b d(l - r)/dt along the leg. \
          Signature when missing: force too low while the leg compresses, too high while it extends."
     }
+    fn signature(&self) -> &'static str {
+        "a viscous leg adds force while it shortens and removes it while it lengthens"
+    }
     fn params(&self) -> &[ParamSpec] {
         &PARAMS
     }

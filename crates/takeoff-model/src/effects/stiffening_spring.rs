@@ -43,6 +43,9 @@ impl Effect for StiffeningSpring {
         "Stiffening leg spring: extra force k2 dr^2 along the leg while compressed (dr = l - r > 0). \
          Signature when missing: active peak higher and narrower than a linear spring's."
     }
+    fn signature(&self) -> &'static str {
+        "a leg that stiffens with compression makes the active peak higher and narrower"
+    }
     fn params(&self) -> &[ParamSpec] {
         &PARAMS
     }
