@@ -1,1 +1,82 @@
-//! placeholder
+//! Force-plate and file IO for takeoff: trial CSVs with JSON sidecars, squad manifests,
+//! C3D import, contact detection and outputs that are never lost.
+//!
+//! A long-jump take-off is analysed from its ground-reaction force: the horizontal force
+//! `fx` (positive in the running direction) and the vertical force `fy` (positive up) on
+//! the athlete, sampled uniformly. This crate reads such records into a [`Trial`] in SI
+//! units (N, s, kg, m) and finds the contact in them; it knows nothing of the model or the
+//! fit.
+//!
+//! * [`read_trial`]: a `.csv` trial ([`trial`] module) or one plate of a `.c3d` file
+//!   ([`c3d`] module), plus the sidecar `NAME.json` ([`TrialMeta`], [`meta`] module).
+//! * [`detect_contact`] / [`Trial::detect_contact`]: touch-down and take-off from the
+//!   vertical force with a noise-derived threshold and hysteresis ([`contact`] module).
+//! * [`read_manifest`]: a squad's jumps, one row each, overriding sidecar metadata.
+//! * [`validate_meta`]: plausibility of the metadata after all overrides are merged.
+//! * [`write_atomic`], [`sha256_hex`]: outputs written via a temporary file, fsync and
+//!   rename, refusing to replace a file unless asked.
+//!
+//! Every failure is an [`IoError`] whose message names the file, the line and the column
+//! where it applies, and ends with what to do. Nothing read from a file can make this crate
+//! panic.
+//!
+//! # Example
+//!
+//! ```
+//! use takeoff_io::{read_trial, validate_meta, write_atomic, ContactOptions, TrialMeta};
+//! # let dir = tempfile::tempdir().unwrap();
+//! # let path = dir.path().join("jump07.csv");
+//! // A 1 kHz record: 50 ms flight, a 150 ms contact, 50 ms flight.
+//! let mut csv = String::from("time_s,fx_N,fy_N\n");
+//! for i in 0..250 {
+//!     let t = i as f64 / 1000.0;
+//!     let s = if (0.05..=0.2).contains(&t) { (std::f64::consts::PI * (t - 0.05) / 0.15).sin() } else { 0.0 };
+//!     csv += &format!("{t},{},{}\n", -300.0 * s, 2500.0 * s);
+//! }
+//! write_atomic(&path, csv.as_bytes(), false).unwrap();
+//! write_atomic(&path.with_extension("json"), br#"{"mass_kg": 72.0, "leg_length_m": 1.02}"#, false).unwrap();
+//!
+//! let mut trial = read_trial(&path).unwrap();
+//! // The CLI's --set overrides the sidecar; then the merged values are checked.
+//! let mut overrides = TrialMeta::default();
+//! overrides.set("angle_of_attack_deg", "61").unwrap();
+//! trial.meta.merge(&overrides);
+//! validate_meta(&trial.meta, &trial.path).unwrap();
+//!
+//! let contact = trial.detect_contact(&ContactOptions::default()).unwrap();
+//! assert!((contact.contact_time_s() - 0.150).abs() < 0.001);
+//! ```
+//!
+//! # References
+//!
+//! * Seyfarth A, Friedrichs A, Wank V, Blickhan R (1999). Dynamics of the long jump.
+//!   J Biomech 32:1259–1267 (the model the project builds on).
+//! * The C3D file format user guide, c3d.org (header, parameters, FORCE_PLATFORM).
+
+// Errors carry the file, line, column, values and a fix sentence, which makes `IoError` larger
+// than clippy's 128-byte guideline. They are built once, on the cold path of a failed read,
+// so their size costs nothing that matters; boxing them would only obscure the API.
+#![allow(clippy::result_large_err)]
+
+pub mod atomic;
+pub mod c3d;
+pub mod contact;
+pub mod error;
+pub mod manifest;
+pub mod meta;
+pub mod suggest;
+pub mod trial;
+
+pub use atomic::{sha256_hex, write_atomic};
+pub use c3d::{parse_trial_c3d, read_trial_c3d, C3dOptions, TravelDirection};
+pub use contact::{detect_contact, Contact, ContactError, ContactOptions};
+pub use error::{IoError, Location};
+pub use manifest::{parse_manifest, read_manifest, Manifest, ManifestRow};
+pub use meta::{
+    parse_sidecar, read_sidecar, sidecar_bytes, sidecar_path, validate_meta, write_sidecar,
+    TrialMeta,
+};
+pub use trial::{
+    check_force_units, parse_trial_csv, read_trial, read_trial_csv, trial_csv_bytes,
+    write_trial_csv, Channel, Trial, TrialWarning,
+};

@@ -1,0 +1,151 @@
+//! Writes the licence-clean real-data fixtures in `fixtures/real/fukuchi2017/`.
+//!
+//! Source: Fukuchi RK, Fukuchi CA, Duarte M (2017), PeerJ 5:e3298, doi:10.7717/peerj.3298,
+//! CC BY 4.0, as copied to `shared/realdata/fukuchi2017-treadmill/` (see its SOURCE.md).
+//! For each chosen stance, the rows of the original `RBDS*forces.txt` from 9 samples
+//! (30 ms at 300 Hz) before the stance window of `*_stances_summary.csv` to 9 samples after
+//! it are written unchanged (real flight samples, no synthetic padding) as a takeoff trial
+//! CSV (`time_s = (frame − 1)/300`, `fx_N = Fx`, `fy_N = Fy`, `fz_N = Fz`), with a sidecar.
+//!
+//! Usage: `cargo run --release -p takeoff-io --example make_fukuchi_fixtures -- REALDATA_DIR OUT_DIR`
+//! (existing files are not replaced: delete OUT_DIR's trials first to regenerate).
+
+use std::path::{Path, PathBuf};
+
+use takeoff_io::{write_sidecar, write_trial_csv, Channel, Trial, TrialMeta};
+
+/// Flight samples kept before and after each stance window.
+const PAD: usize = 9;
+const RATE_HZ: f64 = 300.0;
+
+struct Subject {
+    file: &'static str,
+    summary: &'static str,
+    code: &'static str,
+    label: &'static str,
+    stances: &'static [usize],
+    mass_kg: f64,
+    height_m: f64,
+    speed_m_s: f64,
+    leg_length_m: f64,
+}
+
+const SUBJECTS: [Subject; 2] = [
+    Subject {
+        file: "RBDS008runT35forces.txt",
+        summary: "RBDS008_run3.5ms_rearfoot_stances_summary.csv",
+        code: "RBDS008",
+        label: "rearfoot",
+        stances: &[1, 3, 5],
+        mass_kg: 69.0,
+        height_m: 1.80,
+        speed_m_s: 3.5,
+        leg_length_m: 0.95,
+    },
+    Subject {
+        file: "RBDS002runT45forces.txt",
+        summary: "RBDS002_run4.5ms_forefoot_stances_summary.csv",
+        code: "RBDS002",
+        label: "forefoot",
+        stances: &[1, 2],
+        mass_kg: 80.0,
+        height_m: 1.83,
+        speed_m_s: 4.5,
+        leg_length_m: 0.97,
+    },
+];
+
+const CITATION: &str = "Fukuchi RK, Fukuchi CA, Duarte M (2017). A public dataset of running biomechanics and the effects of running speed on lower extremity kinematics and kinetics. PeerJ 5:e3298. doi:10.7717/peerj.3298. Data: doi:10.6084/m9.figshare.4543435. Licence: CC BY 4.0.";
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let [realdata, out] = args.as_slice() else {
+        return Err("usage: make_fukuchi_fixtures REALDATA_DIR OUT_DIR".into());
+    };
+    let dir = Path::new(realdata).join("fukuchi2017-treadmill");
+    let out = PathBuf::from(out);
+    std::fs::create_dir_all(&out)?;
+    for s in &SUBJECTS {
+        let rows = read_forces(&dir.join(s.file))?;
+        let windows = read_windows(&dir.join(s.summary))?;
+        for &k in s.stances {
+            let (t_start, t_end) = windows[k - 1];
+            // Frames are 1-based; time = (frame − 1)/300, so index = frame − 1.
+            let first = (t_start * RATE_HZ).round() as usize - PAD;
+            let last = (t_end * RATE_HZ).round() as usize + PAD;
+            let cut = &rows[first..=last];
+            let name = format!("{}_{}_stance{k:03}", s.code, s.label);
+            let trial = Trial {
+                path: out.join(format!("{name}.csv")),
+                time_s: (first..=last).map(|i| i as f64 / RATE_HZ).collect(),
+                fx_n: cut.iter().map(|r| r[0]).collect(),
+                fy_n: cut.iter().map(|r| r[1]).collect(),
+                extra: vec![Channel {
+                    name: "fz_N".to_string(),
+                    values: cut.iter().map(|r| r[2]).collect(),
+                }],
+                sample_rate_hz: RATE_HZ,
+                meta: TrialMeta::default(),
+                checksum: String::new(),
+                warnings: Vec::new(),
+            };
+            let meta = TrialMeta {
+                mass_kg: Some(s.mass_kg),
+                touchdown_velocity_m_s: Some([s.speed_m_s, -0.4]),
+                leg_length_m: Some(s.leg_length_m),
+                angle_of_attack_deg: Some(68.0),
+                athlete: Some(s.code.to_string()),
+                trial: Some(format!("{} treadmill run {} m/s, {} strike, stance {k}", s.code, s.speed_m_s, s.label)),
+                jump_distance_m: None,
+                source: Some(format!(
+                    "Treadmill running, not a long jump. Frames {}–{} of {} from the Fukuchi et al. (2017) dataset, \
+                     unchanged: the stance window of {} stance {k} ({t_start}–{t_end} s) with {PAD} flight samples before and after. \
+                     Measured: forces, mass ({} kg). Estimates, not measured: touchdown_velocity_m_s (the treadmill speed {} m/s as vx and \
+                     -0.4 m/s as vy; a treadmill speed is not a centre-of-gravity velocity), leg_length_m (0.53 × body height {} m), \
+                     angle_of_attack_deg (68°, typical of spring-mass running in the literature, 68–72°).",
+                    first + 1, last + 1, s.file, s.summary, s.mass_kg, s.speed_m_s, s.height_m
+                )),
+                citation: Some(CITATION.to_string()),
+            };
+            write_trial_csv(&trial.path, &trial)?;
+            write_sidecar(&trial.path.with_extension("json"), &meta)?;
+            println!("wrote {}", trial.path.display());
+        }
+    }
+    Ok(())
+}
+
+/// Fx, Fy, Fz of every row of an `RBDS*forces.txt` (tab-separated, one header line).
+fn read_forces(path: &Path) -> Result<Vec<[f64; 3]>, Box<dyn std::error::Error>> {
+    let text = std::fs::read_to_string(path)?;
+    let mut rows = Vec::new();
+    for line in text.lines().skip(1) {
+        let v: Vec<f64> = line
+            .split('\t')
+            .skip(1)
+            .take(3)
+            .map(str::parse)
+            .collect::<Result<_, _>>()?;
+        rows.push([v[0], v[1], v[2]]);
+    }
+    Ok(rows)
+}
+
+/// (t_start_s, t_end_s) of every stance in a summary CSV.
+fn read_windows(path: &Path) -> Result<Vec<(f64, f64)>, Box<dyn std::error::Error>> {
+    let mut reader = csv::Reader::from_path(path)?;
+    let headers = reader.headers()?.clone();
+    let col = |n: &str| {
+        headers
+            .iter()
+            .position(|h| h == n)
+            .ok_or(format!("no column {n}"))
+    };
+    let (a, b) = (col("t_start_s")?, col("t_end_s")?);
+    let mut out = Vec::new();
+    for r in reader.records() {
+        let r = r?;
+        out.push((r[a].parse()?, r[b].parse()?));
+    }
+    Ok(out)
+}

@@ -1,0 +1,604 @@
+//! C3D import: ground-reaction forces of one force plate as a [`Trial`].
+//!
+//! The file is parsed with c3dio 0.8, which returns the analog channels already scaled
+//! (`(value − ANALOG:OFFSET) · ANALOG:SCALE · ANALOG:GEN_SCALE`), and the plate parameters
+//! (`TYPE`, `CORNERS`, `ORIGIN`, `CHANNEL`). The header and parameters are first walked by
+//! a bounds-checked reader of this crate, which rejects damaged or truncated files, supplies
+//! what c3dio 0.8 loses (`CAL_MATRIX`, `POINT:UNITS` without markers) and works around its
+//! panics (see `raw`).
+//!
+//! From a plate's six channels to the model's axes:
+//!
+//! 1. Force F and moment M in plate axes: type 2 as recorded, type 4 as `CAL_MATRIX ·
+//!    channels`. Forces in N; moments in the channel's unit (`Nmm` → × 0.001, `Nm` → × 1;
+//!    other units, e.g. volts before a type-4 calibration, are taken as N·(POINT:UNITS)).
+//! 2. To the lab: `F_lab = s · R · F`, R from the plate's `CORNERS` (see `plate`), and
+//!    s = ±1 chosen so that the vertical impulse is positive: the force on the athlete,
+//!    whichever sign convention the software used for the force on the plate.
+//! 3. Lab vertical: the lab axis closest to the plate's z axis, positive up. Direction of
+//!    travel: [`C3dOptions::travel`] if given; else the direction in which the markers
+//!    move (median displacement over the trial, if above 0.5 m); else the horizontal lab
+//!    axis with the larger horizontal force, signed so that the first half of the contact
+//!    brakes (a negative impulse), as in running and jumping take-offs.
+//! 4. Model axes: `fx_N` = F·travel (x forward), `fy_N` = F·up, `fz_N` = F·(travel × up)
+//!    (mediolateral, + to the athlete's right); `cop_x_m` and `cop_z_m` the centre of
+//!    pressure along the same directions, in lab coordinates. Where the vertical force is
+//!    below 10 N the COP is undefined and the plate centre is written instead.
+//!
+//! The time base is `sample index / ANALOG:RATE`, 0 at the first stored sample. The body
+//! mass comes from `PROCESSING:BODYMASS` when present (noted in `meta.source`; a sidecar
+//! overrides it).
+
+mod plate;
+mod raw;
+#[cfg(test)]
+mod testfile;
+#[cfg(test)]
+mod tests_roundtrip;
+
+use std::path::Path;
+use std::str::FromStr;
+
+use c3dio::{C3d, ForcePlatformType};
+
+use crate::atomic::sha256_hex;
+use crate::error::IoError;
+use crate::meta::TrialMeta;
+use crate::trial::{attach_sidecar, check_with_mass, find_clipping, Channel, Trial, MIN_ROWS};
+use plate::{calibrate, cop_plate, cross, dot, plate_axes, surface_offset, to_lab, V3};
+use raw::Raw;
+
+/// A horizontal lab axis, the direction of travel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TravelDirection {
+    /// Along +X of the lab.
+    PlusX,
+    /// Along −X of the lab.
+    MinusX,
+    /// Along +Y of the lab.
+    PlusY,
+    /// Along −Y of the lab.
+    MinusY,
+    /// Along +Z of the lab (for a lab whose vertical is Y).
+    PlusZ,
+    /// Along −Z of the lab.
+    MinusZ,
+}
+
+impl TravelDirection {
+    fn vector(self) -> V3 {
+        match self {
+            TravelDirection::PlusX => [1.0, 0.0, 0.0],
+            TravelDirection::MinusX => [-1.0, 0.0, 0.0],
+            TravelDirection::PlusY => [0.0, 1.0, 0.0],
+            TravelDirection::MinusY => [0.0, -1.0, 0.0],
+            TravelDirection::PlusZ => [0.0, 0.0, 1.0],
+            TravelDirection::MinusZ => [0.0, 0.0, -1.0],
+        }
+    }
+
+    fn from_axis(axis: usize, positive: bool) -> Self {
+        match (axis, positive) {
+            (0, true) => TravelDirection::PlusX,
+            (0, false) => TravelDirection::MinusX,
+            (1, true) => TravelDirection::PlusY,
+            (1, false) => TravelDirection::MinusY,
+            (_, true) => TravelDirection::PlusZ,
+            (_, false) => TravelDirection::MinusZ,
+        }
+    }
+
+    fn axis(self) -> usize {
+        match self {
+            TravelDirection::PlusX | TravelDirection::MinusX => 0,
+            TravelDirection::PlusY | TravelDirection::MinusY => 1,
+            TravelDirection::PlusZ | TravelDirection::MinusZ => 2,
+        }
+    }
+}
+
+impl std::fmt::Display for TravelDirection {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let s = match self {
+            TravelDirection::PlusX => "+X",
+            TravelDirection::MinusX => "-X",
+            TravelDirection::PlusY => "+Y",
+            TravelDirection::MinusY => "-Y",
+            TravelDirection::PlusZ => "+Z",
+            TravelDirection::MinusZ => "-Z",
+        };
+        f.write_str(s)
+    }
+}
+
+impl FromStr for TravelDirection {
+    type Err = String;
+
+    /// Parses `+x`, `x`, `-y`, `+Y`, ...
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let t = s.trim().to_ascii_lowercase();
+        let (positive, axis) = match t.strip_prefix('-') {
+            Some(a) => (false, a),
+            None => (true, t.strip_prefix('+').unwrap_or(&t)),
+        };
+        let axis = match axis {
+            "x" => 0,
+            "y" => 1,
+            "z" => 2,
+            _ => {
+                return Err(format!(
+                    "{s:?} is not a lab direction; use +x, -x, +y, -y, +z or -z"
+                ))
+            }
+        };
+        Ok(TravelDirection::from_axis(axis, positive))
+    }
+}
+
+/// Options of the C3D import.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct C3dOptions {
+    /// The force plate to read, counted from 1 as in `FORCE_PLATFORM`. `None`: the plate
+    /// with the largest vertical impulse.
+    pub plate: Option<usize>,
+    /// The direction of travel in the lab. `None`: inferred (see the module docs).
+    pub travel: Option<TravelDirection>,
+}
+
+/// Vertical force below which the centre of pressure is undefined, N.
+const COP_MIN_FZ_N: f64 = 10.0;
+/// Smallest median marker displacement that tells the direction of travel, m.
+const MIN_MARKER_TRAVEL_M: f64 = 0.5;
+
+/// Reads one force plate of a C3D file as a trial, and the sidecar beside it if present
+/// (its values override the C3D's).
+pub fn read_trial_c3d(path: &Path, options: &C3dOptions) -> Result<Trial, IoError> {
+    let bytes = std::fs::read(path).map_err(|source| IoError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let mut trial = parse_trial_c3d(path, &bytes, options)?;
+    attach_sidecar(path, &mut trial.meta)?;
+    check_with_mass(&trial)?;
+    Ok(trial)
+}
+
+fn invalid(path: &Path, problem: impl Into<String>) -> IoError {
+    IoError::C3dInvalid {
+        path: path.to_path_buf(),
+        problem: problem.into(),
+        fix: "export the trial again from the motion-capture software".to_string(),
+    }
+}
+
+/// One plate's forces and COP in the lab, before choosing axes.
+struct PlateLab {
+    /// Ground-reaction force on the athlete, lab axes, N (sign not yet fixed).
+    force: Vec<V3>,
+    /// Centre of pressure, lab coordinates, m (None where undefined).
+    cop: Vec<Option<V3>>,
+    /// Plate centre, lab, m.
+    centre: V3,
+    /// Index of the vertical lab axis.
+    up: usize,
+}
+
+/// Parses C3D bytes (`path` for messages; no sidecar is read). See [`read_trial_c3d`].
+pub fn parse_trial_c3d(path: &Path, bytes: &[u8], options: &C3dOptions) -> Result<Trial, IoError> {
+    let raw = raw::parse(path, bytes)?;
+    let patched = raw::without_events(&raw, bytes);
+    // The raw reader rejects what is known to make c3dio 0.8 panic; this is the last line of
+    // defence against what is not known, so that a bad file is an error, never a crash.
+    let parsed = std::panic::catch_unwind(|| C3d::from_bytes(&patched));
+    let c3d = match parsed {
+        Ok(Ok(c3d)) => c3d,
+        Ok(Err(e)) => return Err(invalid(path, format!("c3dio: {e:?}"))),
+        Err(_) => return Err(invalid(path, "c3dio failed on this file")),
+    };
+    let count = c3d.forces.len();
+    if count == 0 {
+        return Err(IoError::C3dNoForcePlate {
+            path: path.to_path_buf(),
+        });
+    }
+    let rate = f64::from(c3d.analog.rate);
+    if !(rate > 0.0 && rate.is_finite()) {
+        return Err(invalid(path, format!("ANALOG:RATE is {rate}")));
+    }
+    let n = c3d.analog.rows();
+    if n < MIN_ROWS {
+        return Err(IoError::TooFewRows {
+            path: path.to_path_buf(),
+            rows: n,
+            min: MIN_ROWS,
+        });
+    }
+    let length_scale = length_scale(&raw);
+
+    let plate_type = |k: usize| match c3d.forces[k].plate_type {
+        ForcePlatformType::Type1 => 1u8,
+        ForcePlatformType::Type2 => 2,
+        ForcePlatformType::Type3 => 3,
+        ForcePlatformType::Type4 => 4,
+    };
+    let unsupported = |k: usize| IoError::C3dUnsupportedPlate {
+        path: path.to_path_buf(),
+        plate: k + 1,
+        plate_type: plate_type(k),
+        fix: if count > 1 {
+            format!("choose another plate (1 to {count}) or export forces and moments (TYPE 2)")
+        } else {
+            "export the plate as forces and moments (TYPE 2) from the acquisition software"
+                .to_string()
+        },
+    };
+    let supported = |k: usize| matches!(plate_type(k), 2 | 4);
+
+    // Choose the plate.
+    let mut plates: Vec<Option<PlateLab>> = Vec::with_capacity(count);
+    for k in 0..count {
+        plates.push(if supported(k) {
+            Some(plate_lab(path, &c3d, &raw, k, length_scale)?)
+        } else {
+            None
+        });
+    }
+    let dt = 1.0 / rate;
+    let impulse = |p: &PlateLab| p.force.iter().map(|f| f[p.up]).sum::<f64>() * dt;
+    let (k, how) = match options.plate {
+        Some(p) if p == 0 || p > count => {
+            return Err(IoError::C3dPlateOutOfRange {
+                path: path.to_path_buf(),
+                plate: p,
+                count,
+            })
+        }
+        Some(p) => {
+            if plates[p - 1].is_none() {
+                return Err(unsupported(p - 1));
+            }
+            (p - 1, "as requested")
+        }
+        None => {
+            let best = plates
+                .iter()
+                .enumerate()
+                .filter_map(|(k, p)| p.as_ref().map(|p| (k, impulse(p).abs())))
+                .max_by(|a, b| a.1.total_cmp(&b.1));
+            match best {
+                Some((k, _)) => (k, "the largest vertical impulse"),
+                None => return Err(unsupported(0)),
+            }
+        }
+    };
+    let Some(mut lab) = plates.swap_remove(k) else {
+        return Err(unsupported(k));
+    };
+    // Force on the athlete: the vertical impulse is positive.
+    let sign = if impulse(&lab) < 0.0 { -1.0 } else { 1.0 };
+    for f in &mut lab.force {
+        *f = [sign * f[0], sign * f[1], sign * f[2]];
+    }
+    let up_v = unit_axis(lab.up);
+
+    let (travel, travel_how) = match options.travel {
+        Some(t) if t.axis() == lab.up => {
+            return Err(invalid(
+                path,
+                format!("the direction of travel {t} is the lab's vertical axis"),
+            ))
+        }
+        Some(t) => (t, "as given"),
+        None => match travel_from_markers(&c3d, lab.up, length_scale) {
+            Some(t) => (t, "from the marker trajectories"),
+            None => (
+                travel_from_forces(&lab),
+                "from the braking force, no markers moved",
+            ),
+        },
+    };
+    let tv = travel.vector();
+    let right = cross(tv, up_v);
+
+    let mut fx = Vec::with_capacity(n);
+    let mut fy = Vec::with_capacity(n);
+    let mut fz = Vec::with_capacity(n);
+    let mut cx = Vec::with_capacity(n);
+    let mut cz = Vec::with_capacity(n);
+    for (i, f) in lab.force.iter().enumerate() {
+        if f.iter().any(|v| !v.is_finite()) {
+            return Err(invalid(
+                path,
+                format!("sample {} of plate {} is not a finite number", i + 1, k + 1),
+            ));
+        }
+        fx.push(dot(*f, tv));
+        fy.push(dot(*f, up_v));
+        fz.push(dot(*f, right));
+        let c = lab.cop[i]
+            .filter(|c| c.iter().all(|v| v.is_finite()))
+            .unwrap_or(lab.centre);
+        cx.push(dot(c, tv));
+        cz.push(dot(c, right));
+    }
+
+    let mut meta = TrialMeta::default();
+    let name = path
+        .file_name()
+        .map_or_else(String::new, |n| n.to_string_lossy().to_string());
+    let mut source = format!(
+        "C3D {name}: plate {} of {count} (TYPE {}, {how}); direction of travel {travel} {travel_how}",
+        k + 1,
+        plate_type(k)
+    );
+    if let Some(m) = raw
+        .get("PROCESSING", "BODYMASS")
+        .and_then(raw::Param::number)
+        .filter(|m| *m > 0.0 && m.is_finite())
+        // Stored as f32: keep the decimal the software wrote (55.14, not 55.13999938964844).
+        .and_then(|m| (m as f32).to_string().parse::<f64>().ok())
+    {
+        meta.mass_kg = Some(m);
+        source += &format!("; body mass {m} kg from the C3D parameter PROCESSING:BODYMASS");
+    }
+    meta.source = Some(source);
+
+    let mut trial = Trial {
+        path: path.to_path_buf(),
+        time_s: (0..n).map(|i| i as f64 / rate).collect(),
+        fx_n: fx,
+        fy_n: fy,
+        extra: vec![
+            Channel {
+                name: "fz_N".to_string(),
+                values: fz,
+            },
+            Channel {
+                name: "cop_x_m".to_string(),
+                values: cx,
+            },
+            Channel {
+                name: "cop_z_m".to_string(),
+                values: cz,
+            },
+        ],
+        sample_rate_hz: rate,
+        meta,
+        checksum: sha256_hex(bytes),
+        warnings: Vec::new(),
+    };
+    trial.warnings = find_clipping(&trial);
+    Ok(trial)
+}
+
+fn unit_axis(axis: usize) -> V3 {
+    let mut v = [0.0; 3];
+    v[axis] = 1.0;
+    v
+}
+
+/// Metres per unit of `POINT:UNITS` (mm if absent or unknown, the common default).
+fn length_scale(raw: &Raw) -> f64 {
+    match raw
+        .get("POINT", "UNITS")
+        .and_then(raw::Param::text)
+        .map(|u| u.to_ascii_lowercase())
+        .as_deref()
+    {
+        Some("m") => 1.0,
+        Some("cm") => 0.01,
+        _ => 0.001,
+    }
+}
+
+/// N·m per unit of a moment channel.
+fn moment_scale(unit: &str, length_scale: f64) -> f64 {
+    let u: String = unit
+        .chars()
+        .filter(|c| !matches!(c, ' ' | '.' | '*' | '·'))
+        .collect::<String>()
+        .to_ascii_lowercase();
+    match u.as_str() {
+        "nmm" => 0.001,
+        "nm" => 1.0,
+        "ncm" => 0.01,
+        _ => length_scale,
+    }
+}
+
+/// Forces and COP of plate `k` in the lab.
+fn plate_lab(
+    path: &Path,
+    c3d: &C3d,
+    raw: &Raw,
+    k: usize,
+    length_scale: f64,
+) -> Result<PlateLab, IoError> {
+    let fp = &c3d.forces[k];
+    let n = c3d.analog.rows();
+    let mut cols = [0usize; 6];
+    for (j, col) in cols.iter_mut().enumerate() {
+        let ch = usize::from(fp.channels[j]);
+        if ch == 0 || ch > c3d.analog.cols() {
+            return Err(invalid(
+                path,
+                format!(
+                    "FORCE_PLATFORM:CHANNEL of plate {} names analog channel {ch}, but the file has {}",
+                    k + 1,
+                    c3d.analog.cols()
+                ),
+            ));
+        }
+        *col = ch - 1;
+    }
+    let cal: Option<Vec<f64>> = if fp.plate_type == ForcePlatformType::Type4 {
+        let all = raw
+            .get("FORCE_PLATFORM", "CAL_MATRIX")
+            .and_then(raw::Param::numbers)
+            .unwrap_or_default();
+        match all.get(36 * k..36 * (k + 1)) {
+            Some(m) => Some(m.to_vec()),
+            None => {
+                return Err(invalid(
+                    path,
+                    format!(
+                        "plate {} is TYPE 4 but FORCE_PLATFORM:CAL_MATRIX has no matrix for it",
+                        k + 1
+                    ),
+                ))
+            }
+        }
+    } else {
+        None
+    };
+    let units = &c3d.analog.units;
+    let m_scale: Vec<f64> = (3..6)
+        .map(|j| moment_scale(units.get(cols[j]).map_or("", String::as_str), length_scale))
+        .collect();
+    let m_scale = if cal.is_some() {
+        vec![length_scale; 3]
+    } else {
+        m_scale
+    };
+
+    let corners: [V3; 4] = std::array::from_fn(|c| {
+        let v = fp.corners[c];
+        [
+            f64::from(v[0]) * length_scale,
+            f64::from(v[1]) * length_scale,
+            f64::from(v[2]) * length_scale,
+        ]
+    });
+    let axes = plate_axes(&corners).ok_or_else(|| {
+        invalid(
+            path,
+            format!(
+                "FORCE_PLATFORM:CORNERS of plate {} do not span a plane",
+                k + 1
+            ),
+        )
+    })?;
+    let centre: V3 = std::array::from_fn(|i| corners.iter().map(|c| c[i]).sum::<f64>() / 4.0);
+    let o = *fp.origin;
+    let offset = surface_offset([
+        f64::from(o[0]) * length_scale,
+        f64::from(o[1]) * length_scale,
+        f64::from(o[2]) * length_scale,
+    ]);
+    let up = (0..3)
+        .max_by(|&a, &b| axes[2][a].abs().total_cmp(&axes[2][b].abs()))
+        .unwrap_or(2);
+
+    let mut force = Vec::with_capacity(n);
+    let mut cop = Vec::with_capacity(n);
+    for i in 0..n {
+        let mut ch = [0.0; 6];
+        for (j, &c) in cols.iter().enumerate() {
+            ch[j] = c3d.analog.get(i, c).copied().unwrap_or(f64::NAN);
+        }
+        if let Some(cal) = &cal {
+            ch = calibrate(cal, ch);
+        }
+        let f = [ch[0], ch[1], ch[2]];
+        let m = [ch[3] * m_scale[0], ch[4] * m_scale[1], ch[5] * m_scale[2]];
+        force.push(to_lab(&axes, f));
+        cop.push(cop_plate(f, m, offset, COP_MIN_FZ_N).map(|c| {
+            let l = to_lab(&axes, c);
+            [l[0] + centre[0], l[1] + centre[1], l[2] + centre[2]]
+        }));
+    }
+    Ok(PlateLab {
+        force,
+        cop,
+        centre,
+        up,
+    })
+}
+
+/// The horizontal lab direction in which the markers move, if they move far enough.
+fn travel_from_markers(c3d: &C3d, up: usize, length_scale: f64) -> Option<TravelDirection> {
+    let points = &c3d.points;
+    let (frames, markers) = (points.rows(), points.cols());
+    let valid = |p: &c3dio::MarkerPoint| {
+        p.residual >= 0.0 && p.point.iter().all(|v| v.is_finite()) && p.point != [0.0, 0.0, 0.0]
+    };
+    let mut moves: [Vec<f64>; 3] = Default::default();
+    for j in 0..markers {
+        let first = (0..frames)
+            .filter_map(|i| points.get(i, j))
+            .find(|p| valid(p));
+        let last = (0..frames)
+            .rev()
+            .filter_map(|i| points.get(i, j))
+            .find(|p| valid(p));
+        if let (Some(a), Some(b)) = (first, last) {
+            for (axis, m) in moves.iter_mut().enumerate() {
+                m.push(f64::from(b.point[axis] - a.point[axis]) * length_scale);
+            }
+        }
+    }
+    if moves[0].is_empty() {
+        return None;
+    }
+    let med: Vec<f64> = moves
+        .iter_mut()
+        .map(|m| {
+            m.sort_by(f64::total_cmp);
+            m[m.len() / 2]
+        })
+        .collect();
+    let axis = (0..3)
+        .filter(|&a| a != up)
+        .max_by(|&a, &b| med[a].abs().total_cmp(&med[b].abs()))?;
+    (med[axis].abs() >= MIN_MARKER_TRAVEL_M)
+        .then(|| TravelDirection::from_axis(axis, med[axis] > 0.0))
+}
+
+/// The horizontal lab axis with the larger force during contact, signed so that the first
+/// half of the contact brakes.
+fn travel_from_forces(lab: &PlateLab) -> TravelDirection {
+    let peak = lab.force.iter().map(|f| f[lab.up]).fold(0.0, f64::max);
+    let contact: Vec<usize> = (0..lab.force.len())
+        .filter(|&i| lab.force[i][lab.up] > 0.2 * peak)
+        .collect();
+    let horizontal: Vec<usize> = (0..3).filter(|&a| a != lab.up).collect();
+    let power = |a: usize| {
+        contact
+            .iter()
+            .map(|&i| lab.force[i][a].powi(2))
+            .sum::<f64>()
+    };
+    let axis = if power(horizontal[0]) >= power(horizontal[1]) {
+        horizontal[0]
+    } else {
+        horizontal[1]
+    };
+    let first_half = &contact[..contact.len() / 2];
+    let braking: f64 = first_half.iter().map(|&i| lab.force[i][axis]).sum();
+    TravelDirection::from_axis(axis, braking <= 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn travel_direction_parses() {
+        assert_eq!("+y".parse::<TravelDirection>(), Ok(TravelDirection::PlusY));
+        assert_eq!("X".parse::<TravelDirection>(), Ok(TravelDirection::PlusX));
+        assert_eq!(
+            " -x ".parse::<TravelDirection>(),
+            Ok(TravelDirection::MinusX)
+        );
+        assert!("up".parse::<TravelDirection>().is_err());
+        assert_eq!(TravelDirection::MinusY.to_string(), "-Y");
+    }
+
+    #[test]
+    fn moment_units() {
+        assert_eq!(moment_scale("Nmm", 0.001), 0.001);
+        assert_eq!(moment_scale("N.mm", 1.0), 0.001);
+        assert_eq!(moment_scale("Nm", 0.001), 1.0);
+        assert_eq!(moment_scale("V", 0.001), 0.001);
+    }
+}

@@ -1,0 +1,153 @@
+//! Force-plate maths: plate axes from the corners, calibration, moments and centre of
+//! pressure.
+//!
+//! Conventions follow the C3D User Guide (c3d.org) and ezc3d's `ForcePlatforms.cpp`:
+//!
+//! * **Plate axes.** With the corners c1..c4 in lab coordinates (as stored, clockwise from
+//!   the plate's +x,+y quadrant), the plate's unit axes in the lab are
+//!   x̂ = (c1 − c2)/|c1 − c2|, ẑ = x̂ × (c1 − c4) normalised, ŷ = ẑ × x̂. The rotation
+//!   R = [x̂ ŷ ẑ] maps plate to lab: `v_lab = R · v_plate`.
+//! * **Calibration.** Type 2: the six channels are Fx, Fy, Fz, Mx, My, Mz in plate axes.
+//!   Type 4: the six channels are multiplied by the 6×6 `FORCE_PLATFORM:CAL_MATRIX`
+//!   (stored first index fastest, so element (row i, column j) is value `6·j + i`).
+//! * **Origin.** `FORCE_PLATFORM:ORIGIN` (a, b, c) locates the plate's working-surface
+//!   centre relative to the transducer origin, in plate axes. Files disagree on its sign;
+//!   as ezc3d does, it is negated when c > 0, so that the surface lies at c < 0 (plate z
+//!   points down into the plate).
+//! * **Centre of pressure.** A force F applied at the surface point P = (px, py, c) with a
+//!   free moment Tz about the vertical gives, at the origin, M = P × F + (0, 0, Tz). With
+//!   the moment moved to the surface centre, Ms = M + F × (a, b, c), the COP relative to the
+//!   surface centre is (px − a, py − b) = (−Ms_y / Fz, Ms_x / Fz), and in the lab
+//!   COP = R · (px − a, py − b, 0) + mean(c1..c4).
+
+/// A 3-vector.
+pub(crate) type V3 = [f64; 3];
+
+pub(crate) fn sub(a: V3, b: V3) -> V3 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+pub(crate) fn cross(a: V3, b: V3) -> V3 {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+pub(crate) fn dot(a: V3, b: V3) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn norm(a: V3) -> f64 {
+    dot(a, a).sqrt()
+}
+
+fn unit(a: V3) -> Option<V3> {
+    let n = norm(a);
+    (n > 0.0 && n.is_finite()).then(|| [a[0] / n, a[1] / n, a[2] / n])
+}
+
+/// Plate axes in the lab: columns x̂, ŷ, ẑ, stored as `axes[k]` = k-th axis. `None` if the
+/// corners do not span a plane.
+pub(crate) fn plate_axes(corners: &[V3; 4]) -> Option<[V3; 3]> {
+    let x = unit(sub(corners[0], corners[1]))?;
+    let y0 = sub(corners[0], corners[3]);
+    let z = unit(cross(x, y0))?;
+    let y = cross(z, x);
+    Some([x, y, z])
+}
+
+/// `R · v` for R given by its columns.
+pub(crate) fn to_lab(axes: &[V3; 3], v: V3) -> V3 {
+    let mut out = [0.0; 3];
+    for (k, axis) in axes.iter().enumerate() {
+        for i in 0..3 {
+            out[i] += axis[i] * v[k];
+        }
+    }
+    out
+}
+
+/// The surface-centre offset (a, b, c) with c ≤ 0 (see the module docs).
+pub(crate) fn surface_offset(origin: V3) -> V3 {
+    if origin[2] > 0.0 {
+        [-origin[0], -origin[1], -origin[2]]
+    } else {
+        origin
+    }
+}
+
+/// COP relative to the surface centre, in plate axes (z = 0), from force and moment at the
+/// transducer origin; `None` when |Fz| is too small for a defined COP.
+pub(crate) fn cop_plate(f: V3, m: V3, offset: V3, min_fz: f64) -> Option<V3> {
+    if f[2].abs() < min_fz {
+        return None;
+    }
+    let ms = {
+        let fx_o = cross(f, offset);
+        [m[0] + fx_o[0], m[1] + fx_o[1], m[2] + fx_o[2]]
+    };
+    Some([-ms[1] / f[2], ms[0] / f[2], 0.0])
+}
+
+/// `C · raw` for a 6×6 matrix stored first index fastest.
+pub(crate) fn calibrate(cal: &[f64], raw: [f64; 6]) -> [f64; 6] {
+    let mut out = [0.0; 6];
+    for (i, o) in out.iter_mut().enumerate() {
+        for (j, r) in raw.iter().enumerate() {
+            *o += cal[6 * j + i] * r;
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dorn_plate_corners_give_diag_minus1_1_minus1() {
+        // Plate 1 of JA1Gait35.c3d (corners in mm); SOURCE.md: GRF = diag(−1, +1, −1)·F.
+        let c = [
+            [0.0, -2707.0, 0.0],
+            [600.0, -2707.0, 0.0],
+            [600.0, -3607.0, 0.0],
+            [0.0, -3607.0, 0.0],
+        ];
+        let axes = plate_axes(&c).unwrap();
+        assert_eq!(axes, [[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]]);
+        assert_eq!(to_lab(&axes, [1.0, 2.0, 3.0]), [-1.0, 2.0, -3.0]);
+        assert!(plate_axes(&[[0.0; 3]; 4]).is_none());
+    }
+
+    #[test]
+    fn cop_of_a_force_at_a_known_point() {
+        // Surface 40 mm above the transducer (plate z down): offset (0.01, -0.02, -0.04).
+        let offset = surface_offset([-0.01, 0.02, 0.04]);
+        assert_eq!(offset, [0.01, -0.02, -0.04]);
+        // Force F at P = offset + (0.1, 0.2, 0) with free moment 3 N·m.
+        let p = [0.11, 0.18, -0.04];
+        let f = [30.0, -50.0, -800.0];
+        let pf = cross(p, f);
+        let m = [pf[0], pf[1], pf[2] + 3.0];
+        let cop = cop_plate(f, m, offset, 10.0).unwrap();
+        assert!(
+            (cop[0] - 0.1).abs() < 1e-12 && (cop[1] - 0.2).abs() < 1e-12,
+            "{cop:?}"
+        );
+        assert!(cop_plate([0.0, 0.0, 5.0], m, offset, 10.0).is_none());
+    }
+
+    #[test]
+    fn calibration_matrix_is_read_first_index_fastest() {
+        // C(row 0, col 1) = 2 is stored at 6·1 + 0 = 6.
+        let mut cal = vec![0.0; 36];
+        for i in 0..6 {
+            cal[7 * i] = 1.0;
+        }
+        cal[6] = 2.0;
+        let out = calibrate(&cal, [1.0, 10.0, 0.0, 0.0, 0.0, 0.0]);
+        assert_eq!(out, [21.0, 10.0, 0.0, 0.0, 0.0, 0.0]);
+    }
+}

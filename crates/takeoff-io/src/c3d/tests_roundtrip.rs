@@ -1,0 +1,412 @@
+//! C3D files written with c3dio, with known forces, read back.
+
+use std::path::{Path, PathBuf};
+
+use super::testfile::{contact, dorn_corners, write, write_with, PlateSpec};
+use super::*;
+use crate::error::IoError;
+use crate::trial::read_trial;
+
+const RATE: f64 = 1000.0;
+
+fn tmp(dir: &tempfile::TempDir, name: &str) -> PathBuf {
+    dir.path().join(name)
+}
+
+/// A Dorn-like plate (R = diag(−1, 1, −1), travel +Y) with a contact, and an idle one.
+fn two_plates(sign: f64, plate_type: u8) -> Vec<PlateSpec> {
+    let corners = dorn_corners(0.0);
+    let centre = [0.3, -3.157, 0.0];
+    let (grf, cop) = contact(
+        RATE,
+        0.05,
+        0.15,
+        0.05,
+        [0.0, 1.0, 0.0],
+        [centre[0] + 0.03, centre[1] - 0.1, 0.0],
+    );
+    let idle = PlateSpec {
+        plate_type,
+        corners: dorn_corners(902.0),
+        origin: [0.0, 0.0, 69.0],
+        grf_lab: vec![[0.0; 3]; grf.len()],
+        cop_lab: vec![[0.3, -2.255, 0.0]; grf.len()],
+        tz: 0.0,
+        sign,
+    };
+    let active = PlateSpec {
+        plate_type,
+        corners,
+        origin: [4.0, -6.0, 69.0],
+        grf_lab: grf,
+        cop_lab: cop,
+        tz: 1.5,
+        sign,
+    };
+    vec![idle, active]
+}
+
+/// Largest |difference| between the trial and the known lab forces and COP (travel +Y,
+/// up +Z, right +X).
+fn max_errors(trial: &Trial, plate: &PlateSpec) -> (f64, f64) {
+    let fz = trial.channel("fz_N").unwrap();
+    let cx = trial.channel("cop_x_m").unwrap();
+    let cz = trial.channel("cop_z_m").unwrap();
+    let mut force: f64 = 0.0;
+    let mut cop: f64 = 0.0;
+    for i in 0..trial.len() {
+        let g = plate.grf_lab[i];
+        force = force
+            .max((trial.fx_n[i] - g[1]).abs())
+            .max((trial.fy_n[i] - g[2]).abs())
+            .max((fz[i] - g[0]).abs());
+        if g[2] > COP_MIN_FZ_N * 2.0 {
+            let c = plate.cop_lab[i];
+            cop = cop.max((cx[i] - c[1]).abs()).max((cz[i] - c[0]).abs());
+        }
+    }
+    (force, cop)
+}
+
+#[test]
+fn type2_round_trip_to_1e_3_newton() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = tmp(&dir, "type2.c3d");
+    let plates = two_plates(1.0, 2);
+    write(&path, RATE, &plates, 1.0, Some(72.5));
+    let trial = read_trial_c3d(&path, &C3dOptions::default()).unwrap();
+    assert_eq!(trial.len(), plates[1].grf_lab.len());
+    assert_eq!(trial.sample_rate_hz, RATE);
+    assert_eq!(trial.time_s[1], 1.0 / RATE);
+    let (force, cop) = max_errors(&trial, &plates[1]);
+    assert!(force < 1e-3, "force error {force} N");
+    assert!(cop < 1e-4, "COP error {cop} m");
+    assert_eq!(trial.meta.mass_kg, Some(72.5));
+    let source = trial.meta.source.as_deref().unwrap();
+    assert!(
+        source.contains("plate 2 of 2 (TYPE 2, the largest vertical impulse)"),
+        "{source}"
+    );
+    assert!(
+        source.contains("direction of travel +Y from the braking force"),
+        "{source}"
+    );
+    assert!(source.contains("PROCESSING:BODYMASS"), "{source}");
+    // Where there is no force, the COP is the plate centre.
+    assert!((trial.channel("cop_x_m").unwrap()[0] - -3.157).abs() < 1e-6);
+    let c = trial
+        .detect_contact(&crate::ContactOptions::default())
+        .unwrap();
+    assert!((c.contact_time_s() - 0.15).abs() < 1e-3, "{c}");
+}
+
+#[test]
+fn type4_calibration_matrix_round_trip_to_1e_3_newton() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = tmp(&dir, "type4.c3d");
+    let plates = two_plates(1.0, 4);
+    write(&path, RATE, &plates, 1.0, None);
+    let trial = read_trial_c3d(
+        &path,
+        &C3dOptions {
+            plate: Some(2),
+            travel: None,
+        },
+    )
+    .unwrap();
+    let (force, cop) = max_errors(&trial, &plates[1]);
+    assert!(force < 1e-3, "force error {force} N");
+    assert!(cop < 1e-4, "COP error {cop} m");
+    assert!(trial
+        .meta
+        .source
+        .as_deref()
+        .unwrap()
+        .contains("TYPE 4, as requested"));
+    assert_eq!(trial.meta.mass_kg, None);
+}
+
+#[test]
+fn analog_scale_is_applied_exactly_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let plates = two_plates(1.0, 2);
+    // c3dio stores value / SCALE and reads (value − OFFSET)·SCALE·GEN_SCALE.
+    let path = tmp(&dir, "scaled.c3d");
+    write(&path, RATE, &plates, 0.25, None);
+    let trial = read_trial_c3d(&path, &C3dOptions::default()).unwrap();
+    assert!(max_errors(&trial, &plates[1]).0 < 1e-3);
+    // Doubling ANALOG:SCALE in the bytes doubles every force: the reader applies it once.
+    let bytes = std::fs::read(&path).unwrap();
+    let raw = raw::parse(&path, &bytes).unwrap();
+    let p = raw.get("ANALOG", "SCALE").unwrap();
+    let mut patched = bytes.clone();
+    let count = p.numbers().unwrap().len();
+    for k in 0..count {
+        let at = p.data_offset + 4 * k;
+        patched[at..at + 4].copy_from_slice(&0.5f32.to_le_bytes());
+    }
+    let doubled = parse_trial_c3d(&path, &patched, &C3dOptions::default()).unwrap();
+    for i in 0..trial.len() {
+        assert!((doubled.fy_n[i] - 2.0 * trial.fy_n[i]).abs() < 1e-6);
+    }
+}
+
+#[test]
+fn force_on_the_plate_convention_is_flipped() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = tmp(&dir, "flipped.c3d");
+    let plates = two_plates(-1.0, 2);
+    write(&path, RATE, &plates, 1.0, None);
+    let trial = read_trial_c3d(&path, &C3dOptions::default()).unwrap();
+    let (force, cop) = max_errors(&trial, &plates[1]);
+    assert!(force < 1e-3 && cop < 1e-4, "{force} {cop}");
+}
+
+#[test]
+fn travel_direction_option_and_inference() {
+    let dir = tempfile::tempdir().unwrap();
+    // Running towards −X on a plate rotated by 90°.
+    let corners = [
+        [0.0, 0.0, 0.0],
+        [0.0, 600.0, 0.0],
+        [900.0, 600.0, 0.0],
+        [900.0, 0.0, 0.0],
+    ];
+    let (grf, cop) = contact(RATE, 0.04, 0.12, 0.04, [-1.0, 0.0, 0.0], [0.5, 0.3, 0.0]);
+    let plate = PlateSpec {
+        plate_type: 2,
+        corners,
+        origin: [0.0, 0.0, -40.0],
+        grf_lab: grf,
+        cop_lab: cop,
+        tz: 0.0,
+        sign: 1.0,
+    };
+    let path = tmp(&dir, "minus_x.c3d");
+    write(&path, RATE, std::slice::from_ref(&plate), 1.0, None);
+    let inferred = read_trial_c3d(&path, &C3dOptions::default()).unwrap();
+    assert!(inferred
+        .meta
+        .source
+        .as_deref()
+        .unwrap()
+        .contains("direction of travel -X"));
+    let given = read_trial_c3d(
+        &path,
+        &C3dOptions {
+            plate: None,
+            travel: Some(TravelDirection::MinusX),
+        },
+    )
+    .unwrap();
+    assert_eq!(inferred.fx_n, given.fx_n);
+    let right = cross([-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]); // +Y
+    let fz = given.channel("fz_N").unwrap();
+    for (i, g) in plate.grf_lab.iter().enumerate() {
+        assert!((given.fx_n[i] - -g[0]).abs() < 1e-3);
+        assert!((given.fy_n[i] - g[2]).abs() < 1e-3);
+        assert!((fz[i] - (g[0] * right[0] + g[1] * right[1])).abs() < 1e-3);
+    }
+    // The opposite direction mirrors fx.
+    let back = read_trial_c3d(
+        &path,
+        &C3dOptions {
+            plate: None,
+            travel: Some(TravelDirection::PlusX),
+        },
+    )
+    .unwrap();
+    assert!(back.fx_n.iter().zip(&given.fx_n).all(|(a, b)| a == &-b));
+    let err = read_trial_c3d(
+        &path,
+        &C3dOptions {
+            plate: None,
+            travel: Some(TravelDirection::PlusZ),
+        },
+    )
+    .unwrap_err();
+    assert!(
+        err.to_string().contains("is the lab's vertical axis"),
+        "{err}"
+    );
+}
+
+#[test]
+fn sidecar_overrides_the_c3d_mass() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = tmp(&dir, "jump.c3d");
+    write(&path, RATE, &two_plates(1.0, 2), 1.0, Some(55.14));
+    assert_eq!(read_trial(&path).unwrap().meta.mass_kg, Some(55.14));
+    std::fs::write(path.with_extension("json"), r#"{"mass_kg": 69.3}"#).unwrap();
+    assert_eq!(read_trial(&path).unwrap().meta.mass_kg, Some(69.3));
+}
+
+#[test]
+fn plate_number_out_of_range_and_unsupported_type() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = tmp(&dir, "two.c3d");
+    write(&path, RATE, &two_plates(1.0, 2), 1.0, None);
+    let err = read_trial_c3d(
+        &path,
+        &C3dOptions {
+            plate: Some(3),
+            travel: None,
+        },
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            IoError::C3dPlateOutOfRange {
+                plate: 3,
+                count: 2,
+                ..
+            }
+        ),
+        "{err}"
+    );
+    assert!(
+        err.to_string().ends_with(
+            "plate 3 was requested but the file has 2 force plates; choose a plate from 1 to 2"
+        ),
+        "{err}"
+    );
+    let err = read_trial_c3d(
+        &path,
+        &C3dOptions {
+            plate: Some(0),
+            travel: None,
+        },
+    )
+    .unwrap_err();
+    assert!(matches!(err, IoError::C3dPlateOutOfRange { .. }), "{err}");
+
+    let mut plates = two_plates(1.0, 2);
+    plates[0].plate_type = 1;
+    let path = tmp(&dir, "type1.c3d");
+    write(&path, RATE, &plates, 1.0, None);
+    let err = read_trial_c3d(
+        &path,
+        &C3dOptions {
+            plate: Some(1),
+            travel: None,
+        },
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            IoError::C3dUnsupportedPlate {
+                plate: 1,
+                plate_type: 1,
+                ..
+            }
+        ),
+        "{err}"
+    );
+    // Without a choice, the supported plate is used.
+    read_trial_c3d(&path, &C3dOptions::default()).unwrap();
+}
+
+#[test]
+fn no_force_plate() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = tmp(&dir, "none.c3d");
+    write_with(&path, RATE, &two_plates(1.0, 2), 1.0, None, false);
+    let err = read_trial_c3d(&path, &C3dOptions::default()).unwrap_err();
+    assert!(matches!(err, IoError::C3dNoForcePlate { .. }), "{err}");
+    assert!(err.to_string().contains("describes no force plate"));
+}
+
+#[test]
+fn truncated_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = tmp(&dir, "full.c3d");
+    write(&path, RATE, &two_plates(1.0, 2), 1.0, None);
+    let bytes = std::fs::read(&path).unwrap();
+    for cut in [0, 100, 511, 700, 1100, bytes.len() - 1, bytes.len() - 2000] {
+        let err = parse_trial_c3d(Path::new("jump.c3d"), &bytes[..cut], &C3dOptions::default())
+            .unwrap_err();
+        assert!(
+            matches!(err, IoError::C3dTruncated { .. }),
+            "cut at {cut}: {err}"
+        );
+        assert!(
+            err.to_string()
+                .starts_with("jump.c3d: the C3D file is truncated:"),
+            "{err}"
+        );
+    }
+    let err = parse_trial_c3d(
+        Path::new("jump.c3d"),
+        &bytes[..bytes.len() - 1],
+        &C3dOptions::default(),
+    )
+    .unwrap_err();
+    assert!(
+        err.to_string().contains(&format!(
+            "needs {} bytes but the file has {}",
+            bytes.len(),
+            bytes.len() - 1
+        )),
+        "{err}"
+    );
+}
+
+#[test]
+fn header_announcing_huge_marker_data_is_rejected_before_allocating() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = tmp(&dir, "full.c3d");
+    write(&path, RATE, &two_plates(1.0, 2), 1.0, None);
+    let mut bytes = std::fs::read(&path).unwrap();
+    // 65535 markers × 65535 frames would be a grid of about 100 GB in c3dio.
+    bytes[2..4].copy_from_slice(&u16::MAX.to_le_bytes());
+    bytes[6..8].copy_from_slice(&1u16.to_le_bytes());
+    bytes[8..10].copy_from_slice(&u16::MAX.to_le_bytes());
+    let err = parse_trial_c3d(&path, &bytes, &C3dOptions::default()).unwrap_err();
+    assert!(matches!(err, IoError::C3dTruncated { .. }), "{err}");
+    assert!(
+        err.to_string()
+            .contains("the marker data the header announces (65535 frames of 65535 markers)"),
+        "{err}"
+    );
+}
+
+#[test]
+fn not_a_c3d_file() {
+    let err =
+        parse_trial_c3d(Path::new("x.c3d"), &[7u8; 2048], &C3dOptions::default()).unwrap_err();
+    assert!(matches!(err, IoError::C3dInvalid { .. }), "{err}");
+    assert!(err.to_string().contains("not a readable C3D file"));
+}
+
+#[test]
+fn damaged_files_never_panic_and_never_reach_c3dio_unchecked() {
+    // Deterministic mutations of a valid file: single bytes set to extreme values in the
+    // header and the parameter section, and truncations.
+    let dir = tempfile::tempdir().unwrap();
+    let path = tmp(&dir, "m.c3d");
+    write(&path, RATE, &two_plates(1.0, 2), 1.0, Some(70.0));
+    let bytes = std::fs::read(&path).unwrap();
+    let param_end = 512 * (usize::from(bytes[16]) - 1);
+    let mut fallback = 0;
+    for at in 0..param_end {
+        for value in [0u8, 1, 0x7f, 0x80, 0xff] {
+            let mut m = bytes.clone();
+            m[at] = value;
+            if let Err(IoError::C3dInvalid { problem, .. }) =
+                parse_trial_c3d(&path, &m, &C3dOptions::default())
+            {
+                if problem == "c3dio failed on this file" {
+                    fallback += 1;
+                }
+            }
+        }
+    }
+    // A mutation that gets past the checks and still makes c3dio panic is caught, but
+    // should be rare: each one is a missing check.
+    assert!(
+        fallback == 0,
+        "{fallback} mutations were caught only by catch_unwind"
+    );
+}

@@ -1,0 +1,691 @@
+//! Finding the ground contact (touch-down to take-off) in a vertical force record.
+//!
+//! # The threshold rule
+//!
+//! 1. **Baseline and noise.** A first guess takes the stretch of max(5 samples, 10 ms) with
+//!    the lowest median force: that is flight. Contacts found with that guess are cut out
+//!    (with a margin of max(3 samples, 10 ms) on each side) and the remaining flight samples
+//!    give the baseline `b` (their median) and the noise `sd`: the standard deviation of
+//!    the flight samples between their 5th and 95th percentiles, divided by 0.789 so that it
+//!    equals σ for Gaussian noise. Trimming keeps rare spikes (handled by step 3) from
+//!    raising the thresholds.
+//! 2. **Thresholds with hysteresis.** A contact starts when the force rises above
+//!    `on = b + max(floor, 5·sd)` and its limits are where the force crosses
+//!    `off = b + max(floor/2, 3·sd)`, searched outward from there; `on > off` always. The
+//!    floor (20 N by default) covers recordings without noise, such as files the acquisition
+//!    software already zero-thresholded (exactly 0 N in flight, sd = 0).
+//! 3. **Debouncing.** A single sample above the thresholds is a spike and is dropped. Then
+//!    contacts separated by less than `min_flight_s` (10 ms) are one contact (a single
+//!    dropped sample does not split a stance), and contacts shorter than `min_contact_s`
+//!    (30 ms) are noise and are ignored.
+//! 4. **Sub-sample times.** Touch-down and take-off are the times where the straight line
+//!    between the two samples around each limit crosses `off`.
+//!
+//! A contact that begins at the first sample or ends at the last is cut off by the
+//! recording and is not used; if it is the only one, that is an error.
+
+use std::fmt;
+
+/// Settings of [`detect_contact`]. `Default` gives the documented values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactOptions {
+    /// Which complete contact to use, counted from 1 in time order. `None`: the recording
+    /// must hold exactly one.
+    pub which: Option<usize>,
+    /// Shortest contact, s (default 0.030); shorter excursions are noise spikes.
+    pub min_contact_s: f64,
+    /// Shortest flight, s (default 0.010); shorter gaps inside a contact are dropouts.
+    pub min_flight_s: f64,
+    /// Least distance of the on-threshold above the baseline, N (default 20); the
+    /// off-threshold's least distance is half of it.
+    pub floor_n: f64,
+    /// On-threshold in noise standard deviations above the baseline (default 5).
+    pub on_noise_sds: f64,
+    /// Off-threshold in noise standard deviations above the baseline (default 3; must be
+    /// below `on_noise_sds`).
+    pub off_noise_sds: f64,
+}
+
+impl Default for ContactOptions {
+    fn default() -> Self {
+        ContactOptions {
+            which: None,
+            min_contact_s: 0.030,
+            min_flight_s: 0.010,
+            floor_n: 20.0,
+            on_noise_sds: 5.0,
+            off_noise_sds: 3.0,
+        }
+    }
+}
+
+/// A detected contact.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Contact {
+    /// Touch-down time, s, interpolated between samples.
+    pub touchdown_s: f64,
+    /// Take-off time, s, interpolated between samples.
+    pub takeoff_s: f64,
+    /// Index of the first sample in contact (above `threshold_off_n`).
+    pub i_touchdown: usize,
+    /// Index of the last sample in contact (above `threshold_off_n`).
+    pub i_takeoff: usize,
+    /// Threshold that starts a contact, N.
+    pub threshold_on_n: f64,
+    /// Threshold that bounds a contact, N.
+    pub threshold_off_n: f64,
+    /// Force during flight (median), N.
+    pub baseline_n: f64,
+    /// Standard deviation of the force during flight, N.
+    pub noise_sd_n: f64,
+}
+
+impl Contact {
+    /// Contact time, s.
+    pub fn contact_time_s(&self) -> f64 {
+        self.takeoff_s - self.touchdown_s
+    }
+}
+
+/// Why no contact could be chosen.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ContactError {
+    /// The arrays cannot be analysed.
+    #[error("cannot detect a contact: {problem}")]
+    InvalidInput {
+        /// What is wrong.
+        problem: String,
+    },
+    /// The options are inconsistent.
+    #[error("invalid contact options: {problem}")]
+    InvalidOptions {
+        /// What is wrong.
+        problem: String,
+    },
+    /// The force never stays above the threshold for a minimum contact time.
+    #[error("no contact found: the vertical force peaks at {peak_n:.1} N and never stays above the threshold {threshold_on_n:.1} N (baseline {baseline_n:.1} N, noise sd {noise_sd_n:.1} N) for {min_contact_ms:.0} ms; check that fy_N is the vertical force and that the file covers the contact")]
+    NoContact {
+        /// Largest vertical force, N.
+        peak_n: f64,
+        /// The on-threshold, N.
+        threshold_on_n: f64,
+        /// The baseline, N.
+        baseline_n: f64,
+        /// The noise, N.
+        noise_sd_n: f64,
+        /// Minimum contact time, ms.
+        min_contact_ms: f64,
+    },
+    /// There is more than one complete contact and none was chosen.
+    #[error("{} contacts found, at {}; cut the file to one contact or pass --contact N (1 to {})", contacts.len(), list(contacts), contacts.len())]
+    MultipleContacts {
+        /// (touch-down, take-off) of each, s.
+        contacts: Vec<(f64, f64)>,
+    },
+    /// The chosen contact does not exist.
+    #[error("contact {which} was asked for but {} found{}; pass --contact 1 to {}", plural(contacts.len()), if contacts.is_empty() { String::new() } else { format!(", at {}", list(contacts)) }, contacts.len().max(1))]
+    NoSuchContact {
+        /// The contact asked for (1-based).
+        which: usize,
+        /// The complete contacts found.
+        contacts: Vec<(f64, f64)>,
+    },
+    /// The only contact is cut off by the start or the end of the recording.
+    #[error("the contact is cut off by the {} of the recording (the force is above {threshold_off_n:.1} N at {time_s} s); record or export from before touch-down to after take-off", if *at_start { "start" } else { "end" })]
+    CutOff {
+        /// Whether the start (else the end) cuts it.
+        at_start: bool,
+        /// Time of the first or last sample, s.
+        time_s: f64,
+        /// The off-threshold, N.
+        threshold_off_n: f64,
+    },
+}
+
+fn plural(n: usize) -> String {
+    match n {
+        0 => "no complete contact was".to_string(),
+        1 => "only 1 contact was".to_string(),
+        n => format!("only {n} contacts were"),
+    }
+}
+
+fn list(contacts: &[(f64, f64)]) -> String {
+    let items: Vec<String> = contacts
+        .iter()
+        .map(|(a, b)| format!("{a:.3}–{b:.3} s"))
+        .collect();
+    match items.len() {
+        0 => String::new(),
+        1 => items[0].clone(),
+        n => format!("{} and {}", items[..n - 1].join(", "), items[n - 1]),
+    }
+}
+
+/// Finds the contact in a vertical ground-reaction force `fy` (N) sampled at `time` (s,
+/// increasing). See the [module docs](self) for the rule.
+///
+/// ```
+/// use takeoff_io::{detect_contact, ContactOptions};
+/// // 1 kHz: 50 ms flight, a 150 ms half-sine contact peaking at 2000 N, 50 ms flight.
+/// let time: Vec<f64> = (0..250).map(|i| i as f64 / 1000.0).collect();
+/// let fy: Vec<f64> = time
+///     .iter()
+///     .map(|&t| if (0.05..=0.2).contains(&t) { 2000.0 * (std::f64::consts::PI * (t - 0.05) / 0.15).sin() } else { 0.0 })
+///     .collect();
+/// let c = detect_contact(&time, &fy, &ContactOptions::default()).unwrap();
+/// assert!((c.contact_time_s() - 0.15).abs() < 0.001);
+/// ```
+pub fn detect_contact(
+    time: &[f64],
+    fy: &[f64],
+    options: &ContactOptions,
+) -> Result<Contact, ContactError> {
+    check_input(time, fy)?;
+    check_options(options)?;
+    let n = fy.len();
+    let dt = (time[n - 1] - time[0]) / (n - 1) as f64;
+
+    // Pass 1: the quietest, lowest stretch gives a first baseline and noise.
+    let w = ((0.010 / dt).round() as usize).clamp(5, n);
+    let (b1, sd1) = lowest_window(fy, w);
+    let (on1, off1) = thresholds(b1, sd1, options);
+    let first = contacts(time, fy, on1, off1, options);
+
+    // Pass 2: all flight samples, away from the contacts.
+    let margin = ((0.010 / dt).round() as usize).max(3);
+    let mut flight = Vec::with_capacity(n);
+    let mut next = 0;
+    for &(s, e) in &first {
+        let until = s.saturating_sub(margin);
+        if until > next {
+            flight.extend_from_slice(&fy[next..until]);
+        }
+        next = next.max((e + margin + 1).min(n));
+    }
+    if next < n {
+        flight.extend_from_slice(&fy[next..]);
+    }
+    let (baseline, sd) = if flight.len() >= 10 {
+        let mut sorted = flight.clone();
+        let b = median(&mut sorted);
+        (b, trimmed_sd(&mut sorted))
+    } else {
+        (b1, sd1)
+    };
+    let (on, off) = thresholds(baseline, sd, options);
+    let found = contacts(time, fy, on, off, options);
+
+    let complete: Vec<(usize, usize)> = found
+        .iter()
+        .copied()
+        .filter(|&(s, e)| s > 0 && e < n - 1)
+        .collect();
+    let times: Vec<(f64, f64)> = complete
+        .iter()
+        .map(|&(s, e)| {
+            (
+                crossing_up(time, fy, s, off),
+                crossing_down(time, fy, e, off),
+            )
+        })
+        .collect();
+    let chosen = match options.which {
+        Some(k) => match k.checked_sub(1).and_then(|i| complete.get(i)) {
+            Some(&c) => c,
+            None => {
+                return Err(ContactError::NoSuchContact {
+                    which: k,
+                    contacts: times,
+                })
+            }
+        },
+        None => match complete.len() {
+            1 => complete[0],
+            0 => {
+                if let Some(&(s, e)) = found.first() {
+                    let at_start = s == 0;
+                    return Err(ContactError::CutOff {
+                        at_start,
+                        time_s: if at_start { time[0] } else { time[e] },
+                        threshold_off_n: off,
+                    });
+                }
+                return Err(ContactError::NoContact {
+                    peak_n: fy.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+                    threshold_on_n: on,
+                    baseline_n: baseline,
+                    noise_sd_n: sd,
+                    min_contact_ms: options.min_contact_s * 1000.0,
+                });
+            }
+            _ => return Err(ContactError::MultipleContacts { contacts: times }),
+        },
+    };
+    let (s, e) = chosen;
+    Ok(Contact {
+        touchdown_s: crossing_up(time, fy, s, off),
+        takeoff_s: crossing_down(time, fy, e, off),
+        i_touchdown: s,
+        i_takeoff: e,
+        threshold_on_n: on,
+        threshold_off_n: off,
+        // + 0.0 turns a median of −0.0 samples into 0.0 for display.
+        baseline_n: baseline + 0.0,
+        noise_sd_n: sd,
+    })
+}
+
+fn check_input(time: &[f64], fy: &[f64]) -> Result<(), ContactError> {
+    let invalid = |problem: String| Err(ContactError::InvalidInput { problem });
+    if time.len() != fy.len() {
+        return invalid(format!("{} times but {} forces", time.len(), fy.len()));
+    }
+    if time.len() < 10 {
+        return invalid(format!("only {} samples (at least 10 needed)", time.len()));
+    }
+    if let Some(i) = time.iter().chain(fy).position(|v| !v.is_finite()) {
+        return invalid(format!("value {i} is not finite"));
+    }
+    if let Some(i) = time.windows(2).position(|w| w[1] <= w[0]) {
+        return invalid(format!("time does not increase after sample {i}"));
+    }
+    Ok(())
+}
+
+fn check_options(o: &ContactOptions) -> Result<(), ContactError> {
+    let invalid = |problem: &str| {
+        Err(ContactError::InvalidOptions {
+            problem: problem.to_string(),
+        })
+    };
+    if !(o.min_contact_s >= 0.0 && o.min_contact_s.is_finite()) {
+        return invalid("min_contact_s must be a finite number ≥ 0");
+    }
+    if !(o.min_flight_s >= 0.0 && o.min_flight_s.is_finite()) {
+        return invalid("min_flight_s must be a finite number ≥ 0");
+    }
+    if !(o.floor_n > 0.0 && o.floor_n.is_finite()) {
+        return invalid("floor_n must be a finite number > 0");
+    }
+    if !(o.off_noise_sds >= 0.0 && o.on_noise_sds > o.off_noise_sds && o.on_noise_sds.is_finite()) {
+        return invalid("need 0 ≤ off_noise_sds < on_noise_sds");
+    }
+    if o.which == Some(0) {
+        return invalid("contacts are counted from 1");
+    }
+    Ok(())
+}
+
+/// (on, off) thresholds, N.
+fn thresholds(baseline: f64, sd: f64, o: &ContactOptions) -> (f64, f64) {
+    (
+        baseline + o.floor_n.max(o.on_noise_sds * sd),
+        baseline + (o.floor_n / 2.0).max(o.off_noise_sds * sd),
+    )
+}
+
+/// Median and standard deviation of the window of `w` samples with the lowest median.
+fn lowest_window(fy: &[f64], w: usize) -> (f64, f64) {
+    let step = (w / 2).max(1);
+    let mut best: Option<(f64, usize)> = None;
+    let mut buf = Vec::with_capacity(w);
+    let mut start = 0;
+    loop {
+        let start_here = start.min(fy.len() - w);
+        buf.clear();
+        buf.extend_from_slice(&fy[start_here..start_here + w]);
+        let m = median(&mut buf);
+        if best.is_none_or(|(bm, _)| m < bm) {
+            best = Some((m, start_here));
+        }
+        if start_here + w >= fy.len() {
+            break;
+        }
+        start += step;
+    }
+    let (m, s) = best.unwrap_or((0.0, 0));
+    (m, std_dev(&fy[s..s + w]))
+}
+
+/// Median (sorts `v`); `v` is not empty.
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// Standard deviation of the sorted samples between the 5th and 95th percentiles, scaled
+/// to σ for Gaussian noise.
+fn trimmed_sd(sorted: &mut [f64]) -> f64 {
+    let n = sorted.len();
+    if n < 20 {
+        return std_dev(sorted);
+    }
+    let k = n / 20;
+    // Variance of a standard normal truncated to ±1.645 (its 5th/95th percentiles):
+    // 1 − 2·1.645·φ(1.645)/0.90 = 0.6230, so its sd is 0.7893.
+    std_dev(&sorted[k..n - k]) / 0.7893
+}
+
+fn std_dev(v: &[f64]) -> f64 {
+    if v.len() < 2 {
+        return 0.0;
+    }
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
+}
+
+/// Contacts as inclusive sample ranges (above `off`), after debouncing.
+fn contacts(
+    time: &[f64],
+    fy: &[f64],
+    on: f64,
+    off: f64,
+    o: &ContactOptions,
+) -> Vec<(usize, usize)> {
+    let n = fy.len();
+    let mut raw: Vec<(usize, usize)> = Vec::new();
+    let mut i = 0;
+    while i < n {
+        if fy[i] > on {
+            let mut s = i;
+            while s > 0 && fy[s - 1] > off {
+                s -= 1;
+            }
+            let mut e = i;
+            while e + 1 < n && fy[e + 1] > off {
+                e += 1;
+            }
+            raw.push((s, e));
+            i = e + 1;
+        } else {
+            i += 1;
+        }
+    }
+    // A single sample above the thresholds is a spike, not part of a contact; then merge
+    // across gaps shorter than a flight.
+    let mut merged: Vec<(usize, usize)> = Vec::with_capacity(raw.len());
+    for (s, e) in raw.into_iter().filter(|(s, e)| e > s) {
+        match merged.last_mut() {
+            Some(last) if time[s] - time[last.1] < o.min_flight_s => last.1 = e,
+            _ => merged.push((s, e)),
+        }
+    }
+    merged.retain(|&(s, e)| time[e] - time[s] >= o.min_contact_s);
+    merged
+}
+
+/// Time where the force rises through `level` between samples s−1 and s.
+fn crossing_up(time: &[f64], fy: &[f64], s: usize, level: f64) -> f64 {
+    if s == 0 {
+        return time[0];
+    }
+    let (f0, f1) = (fy[s - 1], fy[s]);
+    let frac = if f1 > f0 {
+        ((level - f0) / (f1 - f0)).clamp(0.0, 1.0)
+    } else {
+        1.0
+    };
+    time[s - 1] + frac * (time[s] - time[s - 1])
+}
+
+/// Time where the force falls through `level` between samples e and e+1.
+fn crossing_down(time: &[f64], fy: &[f64], e: usize, level: f64) -> f64 {
+    if e + 1 >= fy.len() {
+        return time[e];
+    }
+    let (f0, f1) = (fy[e], fy[e + 1]);
+    let frac = if f0 > f1 {
+        ((f0 - level) / (f0 - f1)).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    time[e] + frac * (time[e + 1] - time[e])
+}
+
+impl fmt::Display for Contact {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "contact {:.4}–{:.4} s ({:.1} ms), thresholds {:.1}/{:.1} N over a baseline of {:.1} N (noise sd {:.1} N)",
+            self.touchdown_s,
+            self.takeoff_s,
+            self.contact_time_s() * 1000.0,
+            self.threshold_on_n,
+            self.threshold_off_n,
+            self.baseline_n,
+            self.noise_sd_n
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    /// SplitMix64 (Steele, Lea & Flood 2014), a small seeded generator for test noise.
+    struct Rng(u64);
+    impl Rng {
+        fn next_u64(&mut self) -> u64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^ (z >> 31)
+        }
+        fn uniform(&mut self) -> f64 {
+            ((self.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        }
+        /// Standard normal by Box–Muller.
+        fn normal(&mut self) -> f64 {
+            (-2.0 * self.uniform().ln()).sqrt() * (2.0 * PI * self.uniform()).cos()
+        }
+    }
+
+    /// Half-sine contacts (touch-down, duration, peak) at `rate`, over `total` seconds.
+    fn signal(rate: f64, total: f64, contacts: &[(f64, f64, f64)]) -> (Vec<f64>, Vec<f64>) {
+        let n = (total * rate).round() as usize;
+        let time: Vec<f64> = (0..n).map(|i| i as f64 / rate).collect();
+        let fy = time
+            .iter()
+            .map(|&t| {
+                contacts
+                    .iter()
+                    .map(|&(td, tc, peak)| {
+                        if t >= td && t <= td + tc {
+                            peak * (PI * (t - td) / tc).sin()
+                        } else {
+                            0.0
+                        }
+                    })
+                    .sum()
+            })
+            .collect();
+        (time, fy)
+    }
+
+    fn add_noise(fy: &mut [f64], sd: f64, offset: f64, seed: u64) {
+        let mut rng = Rng(seed);
+        for f in fy {
+            *f += offset + sd * rng.normal();
+        }
+    }
+
+    /// Where a half sine (td, tc, peak) rises through / falls through `level` (analytic).
+    fn sine_crossings(td: f64, tc: f64, peak: f64, level: f64) -> (f64, f64) {
+        let tau = tc / PI * (level / peak).asin();
+        (td + tau, td + tc - tau)
+    }
+
+    #[test]
+    fn noise_free_contact_matches_the_analytic_crossing() {
+        let (td, tc, peak) = (0.1, 0.15, 2000.0);
+        let (time, fy) = signal(1000.0, 0.4, &[(td, tc, peak)]);
+        let c = detect_contact(&time, &fy, &ContactOptions::default()).unwrap();
+        assert_eq!(c.baseline_n, 0.0);
+        assert_eq!(c.noise_sd_n, 0.0);
+        assert_eq!((c.threshold_on_n, c.threshold_off_n), (20.0, 10.0));
+        let (a, b) = sine_crossings(td, tc, peak, 10.0);
+        // Linear interpolation of a sine near its zero: error ≪ 1 µs.
+        assert!((c.touchdown_s - a).abs() < 1e-6, "{} vs {a}", c.touchdown_s);
+        assert!((c.takeoff_s - b).abs() < 1e-6, "{} vs {b}", c.takeoff_s);
+        assert_eq!(c.i_touchdown, 101);
+        assert_eq!(c.i_takeoff, 249);
+    }
+
+    #[test]
+    fn noisy_contact_with_offset_baseline() {
+        let (td, tc, peak) = (0.2, 0.12, 2500.0);
+        for (seed, rate) in [(1u64, 300.0), (2, 1000.0), (3, 2000.0)] {
+            let (time, mut fy) = signal(rate, 0.5, &[(td, tc, peak)]);
+            add_noise(&mut fy, 5.0, 23.5, seed);
+            let c = detect_contact(&time, &fy, &ContactOptions::default()).unwrap();
+            assert!((c.baseline_n - 23.5).abs() < 1.5, "{c}");
+            assert!((c.noise_sd_n - 5.0).abs() < 1.0, "{c}");
+            assert!((c.threshold_on_n - (c.baseline_n + 5.0 * c.noise_sd_n)).abs() < 1e-9);
+            let (a, b) = sine_crossings(td, tc, peak, c.threshold_off_n - 23.5);
+            // Noise of 5 N on a slope of 2500π/0.12 N/s ≈ 65 N/ms moves a crossing by
+            // about 0.1 ms; allow 0.5 ms.
+            assert!((c.touchdown_s - a).abs() < 5e-4, "rate {rate}: {c} vs {a}");
+            assert!((c.takeoff_s - b).abs() < 5e-4, "rate {rate}: {c} vs {b}");
+        }
+    }
+
+    #[test]
+    fn zero_thresholded_recording_uses_the_floor() {
+        // As in the Dorn et al. (2012) C3D files: exactly 0 N outside contact, and a step
+        // to 165 N at touch-down.
+        let mut fy = vec![0.0; 400];
+        for (i, f) in fy.iter_mut().enumerate().take(300).skip(120) {
+            *f = 165.0 + 2000.0 * (PI * (i - 120) as f64 / 180.0).sin();
+        }
+        let time: Vec<f64> = (0..400).map(|i| i as f64 / 1500.0).collect();
+        let c = detect_contact(&time, &fy, &ContactOptions::default()).unwrap();
+        assert_eq!(c.noise_sd_n, 0.0);
+        assert_eq!(c.threshold_on_n, 20.0);
+        assert_eq!(c.i_touchdown, 120);
+        assert_eq!(c.i_takeoff, 299);
+        // The step is crossed at 10/165 of the interval before sample 120.
+        assert!((c.touchdown_s - (119.0 + 10.0 / 165.0) / 1500.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_dropped_sample_does_not_split_a_contact_and_spikes_are_ignored() {
+        let (time, mut fy) = signal(300.0, 0.6, &[(0.15, 0.25, 1800.0)]);
+        fy[60] = 0.0; // a dropout inside the stance
+        fy[10] = 300.0; // a one-sample spike in flight
+        fy[170] = 250.0;
+        let c = detect_contact(&time, &fy, &ContactOptions::default()).unwrap();
+        assert!((c.contact_time_s() - 0.25).abs() < 0.004, "{c}");
+    }
+
+    #[test]
+    fn two_contacts_need_a_choice() {
+        let (time, mut fy) = signal(1000.0, 1.4, &[(0.412, 0.133, 2000.0), (1.02, 0.13, 2100.0)]);
+        add_noise(&mut fy, 3.0, 0.0, 7);
+        let err = detect_contact(&time, &fy, &ContactOptions::default()).unwrap_err();
+        assert!(
+            matches!(err, ContactError::MultipleContacts { ref contacts } if contacts.len() == 2)
+        );
+        assert_eq!(
+            err.to_string(),
+            "2 contacts found, at 0.412–0.545 s and 1.020–1.150 s; cut the file to one contact or pass --contact N (1 to 2)"
+        );
+        let second = ContactOptions {
+            which: Some(2),
+            ..Default::default()
+        };
+        let c = detect_contact(&time, &fy, &second).unwrap();
+        assert!((c.touchdown_s - 1.02).abs() < 1e-3, "{c}");
+        let third = ContactOptions {
+            which: Some(3),
+            ..Default::default()
+        };
+        let err = detect_contact(&time, &fy, &third).unwrap_err();
+        assert!(err.to_string().starts_with("contact 3 was asked for but only 2 contacts were found, at 0.412–0.545 s and 1.020–1.150 s; pass --contact 1 to 2"), "{err}");
+    }
+
+    #[test]
+    fn contact_cut_by_the_recording() {
+        let (time, fy) = signal(1000.0, 0.3, &[(-0.05, 0.2, 2000.0)]);
+        let err = detect_contact(&time, &fy, &ContactOptions::default()).unwrap_err();
+        assert!(
+            matches!(err, ContactError::CutOff { at_start: true, .. }),
+            "{err}"
+        );
+        assert!(err
+            .to_string()
+            .starts_with("the contact is cut off by the start of the recording"));
+        let (time, fy) = signal(1000.0, 0.3, &[(0.2, 0.2, 2000.0)]);
+        let err = detect_contact(&time, &fy, &ContactOptions::default()).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                ContactError::CutOff {
+                    at_start: false,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        // A complete contact next to a cut one is used.
+        let (time, fy) = signal(1000.0, 0.6, &[(-0.05, 0.15, 2000.0), (0.3, 0.15, 2000.0)]);
+        let c = detect_contact(&time, &fy, &ContactOptions::default()).unwrap();
+        assert!((c.touchdown_s - 0.3).abs() < 1e-3);
+    }
+
+    #[test]
+    fn flight_only_has_no_contact() {
+        let (time, mut fy) = signal(1000.0, 0.5, &[]);
+        add_noise(&mut fy, 4.0, 0.0, 11);
+        let err = detect_contact(&time, &fy, &ContactOptions::default()).unwrap_err();
+        assert!(matches!(err, ContactError::NoContact { .. }), "{err}");
+        assert!(
+            err.to_string()
+                .starts_with("no contact found: the vertical force peaks at"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn invalid_input_and_options() {
+        let t: Vec<f64> = (0..20).map(|i| i as f64).collect();
+        assert!(matches!(
+            detect_contact(&t, &t[..19], &ContactOptions::default()),
+            Err(ContactError::InvalidInput { .. })
+        ));
+        assert!(matches!(
+            detect_contact(&t[..5], &t[..5], &ContactOptions::default()),
+            Err(ContactError::InvalidInput { .. })
+        ));
+        let mut f = t.clone();
+        f[3] = f64::NAN;
+        assert!(matches!(
+            detect_contact(&t, &f, &ContactOptions::default()),
+            Err(ContactError::InvalidInput { .. })
+        ));
+        let bad = ContactOptions {
+            on_noise_sds: 2.0,
+            ..Default::default()
+        };
+        assert!(matches!(
+            detect_contact(&t, &t, &bad),
+            Err(ContactError::InvalidOptions { .. })
+        ));
+        let bad = ContactOptions {
+            which: Some(0),
+            ..Default::default()
+        };
+        assert!(matches!(
+            detect_contact(&t, &t, &bad),
+            Err(ContactError::InvalidOptions { .. })
+        ));
+    }
+}
