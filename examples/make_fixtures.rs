@@ -132,5 +132,54 @@ fn main() {
     let mut t = format!("{}\n", names.join(","));
     let _ = writeln!(t, "{}", p.iter().map(|v| format!("{v}")).collect::<Vec<_>>().join(","));
     write_atomic(&trials.join("demo.truth.csv"), t.as_bytes(), true).expect("truth");
-    println!("wrote fixtures/squad (30 jumps) and fixtures/trials/demo.csv");
+    hidden();
+    println!("wrote fixtures/squad (30 jumps), fixtures/trials/demo.csv and fixtures/hidden/");
+}
+
+/// `fixtures/hidden/`: trials with one effect hidden at a realistic size,
+/// the model a user would start from, controls without a hidden effect, and
+/// the paper's ladder (two-mass data, to be fitted from spring-mass). White
+/// noise of 1% body weight, 1 kHz, 80 ms of flight either side.
+fn hidden() {
+    let dir = Path::new("fixtures/hidden");
+    std::fs::create_dir_all(dir).expect("folder");
+    let reg = takeoff_model::Registry::builtin();
+    let two = ["leg-spring", "leg-lengthening", "swing-mass"];
+    let with = |extra: &[&str]| -> Vec<String> { two.iter().chain(extra).map(|s| s.to_string()).collect() };
+    #[allow(clippy::type_complexity)]
+    let cases: Vec<(&str, Vec<String>, &str, Option<&str>, Vec<(&str, f64)>)> = vec![
+        ("cop-shift", with(&["cop-shift"]), "two-mass", Some("cop-shift"), vec![("cop_shift_m", 0.05), ("cop_shift_time_s", 0.06)]),
+        ("leg-damping", with(&["leg-damping"]), "two-mass", Some("leg-damping"), vec![("b", 150.0)]),
+        ("stiffening-spring", with(&["stiffening-spring"]), "two-mass", Some("stiffening-spring"), vec![("k2", 30_000.0)]),
+        ("leg-lengthening", vec!["leg-spring".into(), "leg-lengthening".into()], "spring-mass", Some("leg-lengthening"), vec![("eps", 3.0e-3)]),
+        ("swing-mass", with(&[]), "spring-mass-lengthening", Some("swing-mass"), vec![]),
+        ("control-two-mass", with(&[]), "two-mass", None, vec![("k", 15_500.0)]),
+        ("control-spring-mass", vec!["leg-spring".into()], "spring-mass", None, vec![("k", 17_000.0)]),
+        ("control-lengthening", vec!["leg-spring".into(), "leg-lengthening".into()], "spring-mass-lengthening", None, vec![("eps", 2.5e-3)]),
+        ("paper-ladder", with(&[]), "spring-mass", None, vec![("k", 15_000.0), ("mu", 0.26)]),
+    ];
+    for (i, (name, effects, start, hidden, sets)) in cases.into_iter().enumerate() {
+        let model = Model::from_effect_names(&effects, &reg).expect("model");
+        let mut p = model.defaults();
+        model.set(&mut p, "k", 16_000.0).expect("k");
+        for (n, v) in &sets {
+            model.set(&mut p, n, *v).expect("param");
+        }
+        let rec = Recording { rate_hz: 1000.0, before_s: 0.08, after_s: 0.08, noise_bw: 0.01, hum_bw: 0.0, seed: 500 + i as u64 };
+        let source = format!(
+            "synthetic: {} with 1% body-weight white noise; start from {start}; hidden effect: {}; see {name}.truth.json",
+            effects.join("+"),
+            hidden.unwrap_or("none")
+        );
+        write_trial(dir, name, &model, &p, &rec, meta_of(&model, &p, name, "hidden", &source));
+        let truth = serde_json::json!({
+            "start_model": start,
+            "hidden_effect": hidden,
+            "effects": effects,
+            "noise_bw": rec.noise_bw,
+            "parameters": model.params().iter().zip(&p).map(|(s, v)| (s.name.to_string(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>(),
+        });
+        let text = serde_json::to_string_pretty(&truth).expect("json") + "\n";
+        write_atomic(&dir.join(format!("{name}.truth.json")), text.as_bytes(), true).expect("truth");
+    }
 }

@@ -51,14 +51,13 @@ pub struct Fitted {
     pub result: FitResult,
 }
 
-/// Loads, sets up and fits one trial (shared by fit, batch, diagnose, ladder).
-pub fn fit_trial(
+/// Loads one trial and sets up its fitting problem.
+pub fn prepare(
     path: &Path,
     model_args: &ModelArgs,
     fit_args: &FitArgs,
     extra_meta: &takeoff_io::TrialMeta,
-    progress: &(dyn Fn(FitProgress) + Sync),
-) -> anyhow::Result<Fitted> {
+) -> anyhow::Result<(Loaded, FitProblem)> {
     let sets = parse_sets(&model_args.set)?;
     let mut overrides = trial_input::meta_overrides(&sets);
     let mut m = extra_meta.clone();
@@ -77,7 +76,20 @@ pub fn fit_trial(
         fit_args.margin,
         SimSettings::DEFAULT,
     )?;
-    let result = fit(&problem, &fit_args.options()?, progress);
+    Ok((loaded, problem))
+}
+
+/// Loads, sets up and fits one trial (shared by fit, batch, diagnose, ladder).
+pub fn fit_trial(
+    path: &Path,
+    model_args: &ModelArgs,
+    fit_args: &FitArgs,
+    extra_meta: &takeoff_io::TrialMeta,
+    progress: &(dyn Fn(FitProgress) + Sync),
+) -> anyhow::Result<Fitted> {
+    let options = fit_args.options()?;
+    let (loaded, problem) = prepare(path, model_args, fit_args, extra_meta)?;
+    let result = fit(&problem, &options, progress);
     Ok(Fitted { loaded, problem, result })
 }
 
@@ -145,9 +157,14 @@ pub fn describe(f: &Fitted) -> String {
     let r = &f.result;
     let c = &f.loaded.contact;
     let mut o = String::new();
+    let who = match (&f.loaded.meta.athlete, &f.loaded.meta.trial) {
+        (Some(a), Some(t)) => format!(" [{a}, {t}]"),
+        (Some(a), None) => format!(" [{a}]"),
+        _ => String::new(),
+    };
     let _ = writeln!(
         o,
-        "fit of {} to {} (contact {:.3}-{:.3} s, {:.1} ms; threshold {:.0} N)",
+        "fit of {} to {}{who} (contact {:.3}-{:.3} s, {:.1} ms; threshold {:.0} N)",
         r.model,
         f.loaded.trial.path.display(),
         c.touchdown_s,

@@ -2,8 +2,10 @@
 
 mod batch;
 mod demo;
+mod diagnose;
 mod fit;
 mod fit_args;
+mod ladder;
 mod model_args;
 mod output;
 mod simulate;
@@ -76,6 +78,12 @@ enum Command {
     /// Fit every jump of a squad manifest, in parallel, resumable.
     #[command(after_help = batch::EXAMPLES)]
     Batch(batch::Args),
+    /// Fit, show where the model fails, and rank the physical effects it is missing.
+    #[command(after_help = diagnose::EXAMPLES)]
+    Diagnose(diagnose::Args),
+    /// Add the missing effect, refit, diagnose again, until nothing significant is left.
+    #[command(after_help = ladder::EXAMPLES)]
+    Ladder(ladder::Args),
     /// Set a squad's fits beside the paper's Table 1.
     #[command(after_help = table1::EXAMPLES)]
     Table1(table1::Args),
@@ -91,6 +99,8 @@ pub fn run(cli: Cli) -> anyhow::Result<Status> {
         Command::Fit(a) => fit::run(&ctx, a),
         Command::Batch(a) => batch::run(&ctx, a),
         Command::Table1(a) => table1::run(&ctx, a),
+        Command::Diagnose(a) => diagnose::run(&ctx, a),
+        Command::Ladder(a) => ladder::run(&ctx, a),
     }
 }
 
@@ -116,6 +126,18 @@ impl Context {
                 .progress_chars("=> "),
         );
         bar.set_message(what.to_string());
+        bar
+    }
+
+    /// A spinner on stderr for work of unknown length (hidden like [`Context::progress`]).
+    pub fn spinner(&self, what: &str) -> indicatif::ProgressBar {
+        use std::io::IsTerminal;
+        if self.quiet || !std::io::stderr().is_terminal() {
+            return indicatif::ProgressBar::hidden();
+        }
+        let bar = indicatif::ProgressBar::new_spinner();
+        bar.set_message(what.to_string());
+        bar.enable_steady_tick(std::time::Duration::from_millis(120));
         bar
     }
 

@@ -6,9 +6,6 @@ use std::path::Path;
 use takeoff_fit::Measurement;
 use takeoff_io::{ContactOptions, Trial, TrialMeta};
 
-/// The touch-down parameters that come from a trial's metadata.
-pub const TOUCHDOWN_FROM_META: [&str; 5] = ["mass_kg", "vx_m_s", "vy_m_s", "leg_length_m", "angle_of_attack_deg"];
-
 /// A trial ready to fit.
 pub struct Loaded {
     /// The trial as read.

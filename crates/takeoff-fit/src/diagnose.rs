@@ -13,10 +13,14 @@
 //!    judged by ΔBIC, a nested F-test and whether the residual becomes white.
 //!
 //! A candidate is significant only when the refit lowers BIC by more than 10
-//! (very strong evidence, Kass & Raftery 1995), the F-test's p is below
-//! 0.001, and the RMSE falls by more than 3% of the noise floor: on data whose
-//! model is complete, chance improvements from q extra parameters are about q
-//! noise variances, far from all three.
+//! (very strong evidence, Kass & Raftery 1995) with the likelihood's
+//! variance set to the recording's noise floor, the nested F-test's p is
+//! below 0.001, and the RMSE falls by more than 3% of the noise floor. On
+//! data whose model is complete, chance improvements from q extra parameters
+//! are about q noise variances, far from all three. (The usual BIC, whose
+//! variance is estimated from the residual itself, is reported too; when
+//! another missing effect leaves a large structured residual it hides real
+//! improvements, so it is not the criterion.)
 
 use crate::fit::{refine_from, FitOptions, FitProgress};
 use crate::ga;
@@ -154,8 +158,12 @@ pub struct Candidate {
     /// RMSE change after the refit (N; negative is better), if refitted.
     #[serde(rename = "delta_rmse_N")]
     pub delta_rmse_n: Option<f64>,
-    /// BIC change after the refit (negative is better), if refitted.
+    /// BIC change after the refit (negative is better), if refitted; the
+    /// residual variance estimated from the fit.
     pub delta_bic: Option<f64>,
+    /// BIC change with the variance fixed at the noise floor:
+    /// (SSR₁ − SSR₀)/σ²_noise + q ln m. The significance criterion.
+    pub delta_bic_noise: Option<f64>,
     /// Nested F-test p-value, if refitted.
     pub f_test_p: Option<f64>,
     /// Whether the residual is white after the refit.
@@ -382,6 +390,7 @@ pub fn diagnose(
             screen_gain: 0.0,
             delta_rmse_n: None,
             delta_bic: None,
+            delta_bic_noise: None,
             f_test_p: None,
             residual_white_after: None,
             rmse_after_n: None,
@@ -533,21 +542,25 @@ pub fn diagnose(
         let cand = &mut cands[c];
         cand.delta_rmse_n = Some(r1.rmse_n - result.rmse_n);
         cand.delta_bic = Some(r1.bic - bic0);
+        // Residuals are in body weights × weights; the noise floor in newtons.
+        let noise_w = noise / problem.body_weight();
+        let dbn = (ssr1 - ssr0) / (noise_w * noise_w).max(1e-300) + q * (m as f64).ln();
+        cand.delta_bic_noise = Some(dbn);
         cand.f_test_p = Some(p);
         cand.residual_white_after = Some(w1.white);
         cand.rmse_after_n = Some(r1.rmse_n);
         cand.fitted = e_params.iter().map(|n| (n.to_string(), r1.parameters.value(n).unwrap_or(f64::NAN))).collect();
-        cand.significant = r1.bic - bic0 < opts.bic_threshold
+        cand.significant = dbn < opts.bic_threshold
             && p < opts.alpha
             && result.rmse_n - r1.rmse_n > opts.min_gain * noise;
         cand.refit = Some(Box::new(r1));
     }
     // Rank: significant refits by ΔBIC, then other refits by ΔBIC, then the rest by score.
     cands.sort_by(|a, b| {
-        let key = |c: &Candidate| (!c.significant, c.delta_bic.is_none());
+        let key = |c: &Candidate| (!c.significant, c.delta_bic_noise.is_none());
         key(a)
             .cmp(&key(b))
-            .then_with(|| match (a.delta_bic, b.delta_bic) {
+            .then_with(|| match (a.delta_bic_noise, b.delta_bic_noise) {
                 (Some(x), Some(y)) => x.partial_cmp(&y).unwrap_or(std::cmp::Ordering::Equal),
                 _ => b.screen_gain.partial_cmp(&a.screen_gain).unwrap_or(std::cmp::Ordering::Equal),
             })
@@ -558,12 +571,11 @@ pub fn diagnose(
     }
     let verdict = match cands.iter().find(|c| c.significant) {
         Some(c) => format!(
-            "{} is missing: adding it lowers the RMSE from {:.1} N to {:.1} N (noise floor {:.1} N) and BIC by {:.0}",
+            "{} is missing: adding it lowers the RMSE from {:.1} N to {:.1} N (noise floor {:.1} N)",
             c.effect,
             result.rmse_n,
             c.rmse_after_n.unwrap_or(f64::NAN),
-            noise,
-            -c.delta_bic.unwrap_or(0.0)
+            noise
         ),
         None if fits_to_noise => format!(
             "no effect is missing: the residual is white and its RMSE ({:.1} N) is within 15% of the noise floor ({:.1} N)",

@@ -76,7 +76,6 @@ pub enum FitProgress {
 /// Fits `problem`.
 pub fn fit(problem: &FitProblem, opts: &FitOptions, progress: &(dyn Fn(FitProgress) + Sync)) -> FitResult {
     let clock = std::time::Instant::now();
-    let n = problem.n_free();
     let start_genes = opts
         .start_in_population
         .then(|| problem.genes_from_search(&problem.search_from_params(problem.base())));

@@ -50,6 +50,7 @@ mod error;
 pub mod experimental;
 mod fit;
 pub mod ga;
+pub mod ladder;
 pub mod lm;
 mod measurement;
 mod problem;

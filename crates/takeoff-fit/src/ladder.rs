@@ -1,0 +1,153 @@
+//! Add the missing effect, refit, diagnose again: the path the paper walks
+//! (spring–mass → leg lengthening → swing mass), as a tool.
+//!
+//! [`ladder`] starts from any model and adds, rung by rung, the best
+//! significant candidate of the diagnosis until none is left;
+//! [`paper_ladder`] fits the paper's fixed sequence of presets.
+
+use crate::diagnose::{diagnose, DiagnoseOptions, Diagnosis, PhaseStats};
+use crate::error::FitError;
+use crate::fit::{fit, FitOptions, FitProgress};
+use crate::problem::FitProblem;
+use crate::result::FitResult;
+use serde::Serialize;
+use std::sync::Arc;
+use takeoff_model::{Effect, Model, Registry};
+
+/// One rung of a ladder.
+#[derive(Debug, Clone, Serialize)]
+pub struct Rung {
+    /// Model name.
+    pub model: String,
+    /// Its effects.
+    pub effects: Vec<String>,
+    /// Free parameters.
+    pub free: Vec<String>,
+    /// The effect added on this rung (none on the first).
+    pub added: Option<String>,
+    /// RMSE over both components (N).
+    #[serde(rename = "rmse_N")]
+    pub rmse_n: f64,
+    /// RMSE in body weights.
+    pub rmse_bw: f64,
+    /// RMSE of Fx (N).
+    #[serde(rename = "rmse_fx_N")]
+    pub rmse_fx_n: f64,
+    /// RMSE of Fy (N).
+    #[serde(rename = "rmse_fy_N")]
+    pub rmse_fy_n: f64,
+    /// BIC.
+    pub bic: f64,
+    /// Whether the residual is white.
+    pub residual_white: bool,
+    /// Noise floor (N).
+    #[serde(rename = "noise_floor_N")]
+    pub noise_floor_n: f64,
+    /// Residuals by phase.
+    pub phases: Vec<PhaseStats>,
+    /// Significant candidates of this rung's diagnosis, best first.
+    pub significant: Vec<String>,
+    /// The diagnosis's verdict.
+    pub verdict: String,
+    /// The fit (not serialised: see the per-rung result files).
+    #[serde(skip)]
+    pub fit: FitResult,
+    /// The diagnosis (not serialised here).
+    #[serde(skip)]
+    pub diagnosis: Diagnosis,
+}
+
+fn rung(fit: FitResult, d: Diagnosis, added: Option<String>) -> Rung {
+    Rung {
+        model: fit.model.clone(),
+        effects: fit.effects.clone(),
+        free: fit.free.clone(),
+        added,
+        rmse_n: fit.rmse_n,
+        rmse_bw: fit.rmse_bw,
+        rmse_fx_n: fit.rmse_fx_n,
+        rmse_fy_n: fit.rmse_fy_n,
+        bic: fit.bic,
+        residual_white: d.residual_white,
+        noise_floor_n: d.noise_floor_n,
+        phases: d.phases.clone(),
+        significant: d.candidates.iter().filter(|c| c.significant).map(|c| c.effect.clone()).collect(),
+        verdict: d.verdict.clone(),
+        fit,
+        diagnosis: d,
+    }
+}
+
+/// A problem like `like` for another model, start and free list.
+pub fn problem_like(like: &FitProblem, model: Model, start: Vec<f64>, free: &[&str]) -> Result<FitProblem, FitError> {
+    FitProblem::new(
+        model,
+        start,
+        free,
+        like.measurement().clone(),
+        like.weights(),
+        like.margin_s(),
+        *like.settings(),
+    )
+}
+
+/// From `problem`'s model, add the best significant effect of each
+/// diagnosis until none is left (or `max_added` were added). `candidates`
+/// are the effects it may add.
+pub fn ladder(
+    problem: &FitProblem,
+    candidates: &[Arc<dyn Effect>],
+    fit_opts: &FitOptions,
+    opts: &DiagnoseOptions,
+    max_added: usize,
+    progress: &(dyn Fn(FitProgress) + Sync),
+) -> Result<Vec<Rung>, FitError> {
+    let first = fit(problem, fit_opts, progress);
+    let mut d = diagnose(problem, &first, candidates, opts, progress);
+    let mut rungs = vec![rung(first, d.clone(), None)];
+    let mut model = problem.model().clone();
+    for _ in 0..max_added {
+        let Some(best) = d.candidates.iter().find(|c| c.significant).cloned() else { break };
+        let Some(refit) = best.refit.clone() else { break };
+        let effect = candidates.iter().find(|e| e.name() == best.effect).cloned();
+        let Some(effect) = effect else { break };
+        model = model.with_effect(effect)?;
+        let free: Vec<&str> = refit.free.iter().map(String::as_str).collect();
+        let p = problem_like(problem, model.clone(), refit.values(), &free)?;
+        d = diagnose(&p, &refit, candidates, opts, progress);
+        rungs.push(rung(*refit, d.clone(), Some(best.effect.clone())));
+    }
+    Ok(rungs)
+}
+
+/// The paper's ladder: spring-mass → spring-mass-lengthening → two-mass,
+/// each fitted from scratch with every effect parameter (and the touch-down
+/// shift) free, each diagnosed against the built-in effects it lacks.
+pub fn paper_ladder(
+    like: &FitProblem,
+    touchdown: &[f64],
+    fit_opts: &FitOptions,
+    opts: &DiagnoseOptions,
+    progress: &(dyn Fn(FitProgress) + Sync),
+) -> Result<Vec<Rung>, FitError> {
+    let registry = Registry::builtin();
+    let mut rungs: Vec<Rung> = Vec::new();
+    let mut previous: Option<Model> = None;
+    for name in ["spring-mass", "spring-mass-lengthening", "two-mass"] {
+        let model = Model::preset(name)?;
+        let mut start = model.defaults();
+        start[..touchdown.len()].copy_from_slice(touchdown);
+        let mut free: Vec<&str> = model.params()[takeoff_model::TOUCHDOWN_LEN..].iter().map(|s| s.name).collect();
+        free.push(crate::problem::TOUCHDOWN_SHIFT.name);
+        let p = problem_like(like, model.clone(), start, &free)?;
+        let r = fit(&p, fit_opts, progress);
+        let cands = crate::diagnose::candidates_for(&model, &registry);
+        let d = diagnose(&p, &r, &cands, opts, progress);
+        let added = previous
+            .as_ref()
+            .and_then(|prev| model.effect_names().into_iter().find(|e| !prev.has_effect(e)).map(String::from));
+        rungs.push(rung(r, d, added));
+        previous = Some(model);
+    }
+    Ok(rungs)
+}

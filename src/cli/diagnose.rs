@@ -1,0 +1,151 @@
+//! `takeoff diagnose`: fit, show where the model fails, rank the missing effects.
+
+use super::fit::{fit_trial, result_json, Fitted};
+use super::fit_args::FitArgs;
+use super::model_args::ModelArgs;
+use super::output::write_file;
+use super::{Context, Status};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use takeoff_fit::diagnose::{candidates_for, diagnose, DiagnoseOptions, Diagnosis};
+use takeoff_model::Registry;
+
+pub const EXAMPLES: &str = "\
+Examples:
+  takeoff diagnose fixtures/hidden/cop-shift.csv --model two-mass
+  takeoff diagnose jump07.csv --model spring-mass --json
+  takeoff diagnose jump07.csv --effects leg-spring,leg-lengthening --refit 5
+
+Fits the model, then reports the residual by phase (passive impact: the first 40 ms;
+active; the last 30 ms before take-off) and component, peak and impulse errors, the force
+direction error, whether the residual is noise or structure (against the noise floor of the
+recording itself), and every effect the model lacks, ranked: a candidate is significant
+when its refit lowers BIC by more than 10, passes a nested F-test at p < 0.001 and lowers
+the RMSE by more than 3% of the noise floor.";
+
+/// Options of `diagnose`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The trial (CSV with sidecar, or C3D).
+    pub trial: PathBuf,
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub fit: FitArgs,
+    /// How many of the best-screened candidates to refit.
+    #[arg(long, value_name = "N", default_value_t = 3)]
+    pub refit: usize,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the JSON (fit and diagnosis) to this file.
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<PathBuf>,
+    /// Replace an existing output file.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Diagnoses a fitted trial against every built-in effect it lacks.
+pub fn diagnose_fitted(f: &Fitted, fit: &FitArgs, refit: usize) -> anyhow::Result<Diagnosis> {
+    let mut opts = DiagnoseOptions::new(fit.seed);
+    opts.refit_top = refit;
+    opts.fit = fit.options()?;
+    opts.fit.bootstrap = 0;
+    let cands = candidates_for(f.problem.model(), &Registry::builtin());
+    Ok(diagnose(&f.problem, &f.result, &cands, &opts, &|_| {}))
+}
+
+/// JSON of a diagnosis with its fit.
+pub fn diagnosis_json(f: &Fitted, d: &Diagnosis) -> anyhow::Result<serde_json::Value> {
+    let mut v = serde_json::to_value(d)?;
+    v.as_object_mut()
+        .expect("object")
+        .insert("fit".into(), result_json(f)?);
+    Ok(v)
+}
+
+pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
+    let bar = ctx.progress(a.fit.generations as u64 + 1, "fit");
+    let f = fit_trial(&a.trial, &a.model, &a.fit, &takeoff_io::TrialMeta::default(), &|p| {
+        if let takeoff_fit::FitProgress::Generation { index, .. } = p {
+            bar.set_position(index as u64 + 1);
+        }
+    })?;
+    bar.set_message("diagnosis");
+    let d = diagnose_fitted(&f, &a.fit, a.refit)?;
+    bar.finish_and_clear();
+    let json = diagnosis_json(&f, &d)?;
+    if let Some(out) = &a.out {
+        write_file(out, serde_json::to_string_pretty(&json)?.as_bytes(), a.force)?;
+        ctx.note(format!("wrote {}", out.display()));
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&json)?);
+    } else {
+        print!("{}", describe(&f, &d));
+    }
+    Ok(super::fit::status_of(&f.result))
+}
+
+/// The diagnosis for people.
+pub fn describe(f: &Fitted, d: &Diagnosis) -> String {
+    let bw = f.problem.body_weight();
+    let mut o = String::new();
+    let _ = writeln!(o, "diagnosis of {} on {}", d.model, f.loaded.trial.path.display());
+    let _ = writeln!(
+        o,
+        "  RMSE {:.1} N ({:.3} BW); noise floor {:.1} N (from {}); residual {}",
+        d.rmse_n,
+        d.rmse_n / bw,
+        d.noise_floor_n,
+        d.noise_source,
+        if d.residual_white { "white (noise)" } else { "structured (not noise)" }
+    );
+    let _ = writeln!(o, "  where it fails (model - measured):");
+    let _ = writeln!(o, "    {:<8} {:<3} {:>12} {:>9} {:>9} {:>8} {:>12}", "phase", "", "time ms", "bias N", "RMS N", "share", "impulse Ns");
+    for p in &d.phases {
+        let _ = writeln!(
+            o,
+            "    {:<8} {:<3} {:>5.0}-{:<6.0} {:>9.1} {:>9.1} {:>7.0}% {:>12.2}{}",
+            p.phase,
+            p.component,
+            p.from_s.max(0.0) * 1e3,
+            p.to_s * 1e3,
+            p.bias_n,
+            p.rms_n,
+            100.0 * p.share,
+            p.impulse_error_ns,
+            p.direction_error_deg.map(|a| format!("   direction {a:+.1} deg")).unwrap_or_default()
+        );
+    }
+    let pk = &d.peaks;
+    if let Some(m) = pk.measured_passive {
+        let model = pk
+            .model_passive
+            .map(|p| format!("model {:.2} BW at {:.1} ms", p[0] / bw, p[1] * 1e3))
+            .unwrap_or_else(|| "model has none".into());
+        let _ = writeln!(o, "  passive peak: measured {:.2} BW at {:.1} ms, {model}", m[0] / bw, m[1] * 1e3);
+    }
+    let _ = writeln!(
+        o,
+        "  active peak: measured {:.2} BW at {:.1} ms, model {:.2} BW at {:.1} ms; contact time error {}",
+        pk.measured_active[0] / bw,
+        pk.measured_active[1] * 1e3,
+        pk.model_active[0] / bw,
+        pk.model_active[1] * 1e3,
+        pk.contact_time_error_s.map(|e| format!("{:+.1} ms", e * 1e3)).unwrap_or_else(|| "-".into())
+    );
+    let _ = writeln!(o, "  candidates (best first):");
+    for c in &d.candidates {
+        let _ = writeln!(
+            o,
+            "    {} {:<18} {}",
+            if c.significant { "*" } else { " " },
+            c.effect,
+            c.explanation
+        );
+    }
+    let _ = writeln!(o, "  verdict: {}", d.verdict);
+    o
+}

@@ -1,0 +1,124 @@
+//! `takeoff ladder`: add the missing effect, refit, diagnose again.
+
+use super::fit::prepare;
+use super::fit_args::FitArgs;
+use super::model_args::ModelArgs;
+use super::output::write_file;
+use super::{Context, Status};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+use takeoff_fit::diagnose::{candidates_for, DiagnoseOptions};
+use takeoff_fit::ladder::{ladder, paper_ladder, Rung};
+use takeoff_model::Registry;
+
+pub const EXAMPLES: &str = "\
+Examples:
+  takeoff ladder fixtures/hidden/paper-ladder.csv --from spring-mass
+  takeoff ladder fixtures/hidden/paper-ladder.csv --paper --json
+  takeoff ladder jump07.csv --from two-mass --out ladder.json
+
+From the starting model (default spring-mass), each rung adds the best significant
+candidate of the diagnosis and refits, until nothing significant is left. --paper fits
+the paper's fixed ladder instead: spring-mass -> spring-mass-lengthening -> two-mass.";
+
+/// Options of `ladder`.
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// The trial (CSV with sidecar, or C3D).
+    pub trial: PathBuf,
+    /// The model to start from (a preset).
+    #[arg(long, value_name = "MODEL", default_value = "spring-mass")]
+    pub from: String,
+    /// Fit the paper's fixed ladder instead.
+    #[arg(long)]
+    pub paper: bool,
+    /// Touch-down and fixed parameters (`--set NAME=VALUE`).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    #[command(flatten)]
+    pub fit: FitArgs,
+    /// Most effects to add.
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    pub max_added: usize,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the JSON to this file.
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<PathBuf>,
+    /// Replace an existing output file.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// Runs a ladder on a trial; returns the trial's fitted start and the rungs.
+pub fn run_ladder(a: &Args, ctx: &Context) -> anyhow::Result<Vec<Rung>> {
+    let model_args = ModelArgs {
+        model: Some(a.from.clone()),
+        effects: None,
+        set: a.set.clone(),
+    };
+    let (_, problem) = prepare(&a.trial, &model_args, &a.fit, &takeoff_io::TrialMeta::default())?;
+    let mut fo = a.fit.options()?;
+    fo.bootstrap = 0;
+    let mut opts = DiagnoseOptions::new(a.fit.seed);
+    opts.fit = fo.clone();
+    let bar = ctx.spinner("ladder");
+    let rungs = if a.paper {
+        let td = &problem.base()[..takeoff_model::TOUCHDOWN_LEN];
+        paper_ladder(&problem, td, &fo, &opts, &|_| bar.tick())?
+    } else {
+        let cands = candidates_for(problem.model(), &Registry::builtin());
+        ladder(&problem, &cands, &fo, &opts, a.max_added, &|_| bar.tick())?
+    };
+    bar.finish_and_clear();
+    Ok(rungs)
+}
+
+pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
+    let rungs = run_ladder(&a, ctx)?;
+    let json = serde_json::json!({
+        "trial": a.trial.display().to_string(),
+        "kind": if a.paper { "paper" } else { "automatic" },
+        "rungs": rungs,
+    });
+    if let Some(out) = &a.out {
+        write_file(out, serde_json::to_string_pretty(&json)?.as_bytes(), a.force)?;
+        ctx.note(format!("wrote {}", out.display()));
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&json)?);
+    } else {
+        print!("{}", describe(&rungs));
+    }
+    Ok(Status::Ok)
+}
+
+/// The ladder as a table with a step chart in text.
+pub fn describe(rungs: &[Rung]) -> String {
+    let mut o = String::new();
+    let worst = rungs.iter().map(|r| r.rmse_n).fold(0.0, f64::max).max(1e-9);
+    let _ = writeln!(o, "{:<4} {:<44} {:>9} {:>8} {:>10} {:>6}  error", "rung", "model (added)", "RMSE N", "RMSE BW", "BIC", "white");
+    for (i, r) in rungs.iter().enumerate() {
+        let label = match &r.added {
+            Some(e) => format!("+ {e}"),
+            None => r.model.clone(),
+        };
+        let bar = "#".repeat(((r.rmse_n / worst) * 30.0).round().max(1.0) as usize);
+        let _ = writeln!(
+            o,
+            "{:<4} {:<44} {:>9.1} {:>8.4} {:>10.1} {:>6}  {}",
+            i,
+            label,
+            r.rmse_n,
+            r.rmse_bw,
+            r.bic,
+            if r.residual_white { "yes" } else { "no" },
+            bar
+        );
+    }
+    if let Some(last) = rungs.last() {
+        let _ = writeln!(o, "final: {} ({}); noise floor {:.1} N", last.model, last.verdict, last.noise_floor_n);
+    }
+    o
+}
