@@ -29,6 +29,9 @@ pub struct FitArgs {
     /// GA generations.
     #[arg(long, value_name = "N", default_value_t = takeoff_fit::GaSettings::DEFAULT.generations)]
     pub generations: usize,
+    /// Levenberg–Marquardt evaluation budget per start, as a multiple of (free parameters + 1).
+    #[arg(long, value_name = "N", default_value_t = 30)]
+    pub patience: usize,
     /// Which contact to use when the recording holds several (1 = first).
     #[arg(long, value_name = "N")]
     pub contact: Option<usize>,
@@ -73,6 +76,10 @@ impl FitArgs {
         o.ga.generations = self.generations;
         o.ga.validate().map_err(|e| anyhow::anyhow!("GA settings: {e}"))?;
         o.record_timing = self.timing;
+        if self.patience == 0 {
+            anyhow::bail!("--patience 0: give at least 1");
+        }
+        o.lm_patience = self.patience;
         if !(self.margin >= 0.0 && self.margin <= 0.5) {
             anyhow::bail!("--margin {} s: choose between 0 and 0.5 s", self.margin);
         }
