@@ -315,8 +315,10 @@ fn peaks_of(t: &[f64], fy: &[f64], passive_s: f64) -> (Option<[f64; 2]>, [f64; 2
     let contact: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= 0.0).collect();
     let y: Vec<f64> = contact.iter().map(|&i| fy[i]).collect();
     let window = contact.iter().take_while(|&&i| t[i] <= 2.0 * passive_s).count();
-    let passive = takeoff_model::signal::passive_phase(&y[..window.min(y.len())]).map(|(p, _)| [y[p], t[contact[p]]]);
-    let after = passive.map_or(0.0, |p| p[1] + 0.005);
+    let phase = takeoff_model::signal::passive_phase(&y[..window.min(y.len())]);
+    let passive = phase.map(|(p, _)| [y[p], t[contact[p]]]);
+    // The active peak is searched after the trough that ends the passive phase.
+    let after = phase.map_or(0.0, |(_, trough)| t[contact[trough]]);
     let (mut best, mut bt) = (f64::NEG_INFINITY, 0.0);
     for &i in &contact {
         if t[i] > after && fy[i] > best {
@@ -694,7 +696,11 @@ fn finish_explanation(c: &Candidate, noise: f64) -> String {
         ),
         (false, Some(dr), Some(db)) => format!("not significant: RMSE {dr:+.1} N, BIC {db:+.0}"),
         _ if c.score.is_nan() => "not screened (no neutral value to test from)".to_string(),
-        _ => format!("not refitted (screen: removes {:.0} noise variances alone)", c.screen_gain),
+        _ if c.screen_gain > 0.5 => format!(
+            "not refitted (with only its own parameters fitted it removes {:.0} noise variances of squared error)",
+            c.screen_gain
+        ),
+        _ => "not refitted (with only its own parameters fitted it removes no squared error)".to_string(),
     };
     if c.explanation.is_empty() {
         head
