@@ -20,11 +20,13 @@
 //! - the ground reaction force on the jumper is what the leg transmits:
 //!   GRF = F_leg e_r + N e_t + Σ F_i = Σ m (a + g ŷ).
 
-use crate::effect::{Leg, Own, Pivot, Point, RestLength, Setup, Snapshot};
+use crate::effect::{Effect, Hooks, Leg, Own, Pivot, Point, RestLength, Setup, Snapshot};
 use crate::integrate::OdeSystem;
 use crate::model::{Model, MAX_BODIES};
 use crate::touchdown::{TouchDown, TOUCHDOWN_LEN};
-use crate::vec2::Vec2;
+use crate::vec2::{atan2, Vec2};
+use std::ops::Range;
+use std::sync::Arc;
 
 /// Standard gravity (m/s²), ISO 80000-3.
 pub const GRAVITY: f64 = 9.806_65;
@@ -46,24 +48,52 @@ pub struct Eval {
     pub pivot: Pivot,
 }
 
-/// One effect with the positions of its parameters, bodies and states.
+/// One effect, resolved for the hot path: its own parameters copied out of
+/// the parameter vector, and where its bodies and states sit, so that an
+/// evaluation of the equations of motion does no index arithmetic of its own.
 #[derive(Debug, Clone)]
 struct Slot {
-    effect: std::sync::Arc<dyn crate::Effect>,
-    params: std::ops::Range<usize>,
-    bodies: std::ops::Range<usize>,
-    states: std::ops::Range<usize>,
+    effect: Arc<dyn Effect>,
+    /// The effect's parameters (a copy of its range of the parameter vector).
+    params: Box<[f64]>,
+    /// Indices of the effect's point masses among the extra bodies.
+    bodies: Range<usize>,
+    /// Positions of the effect's internal states in the state vector.
+    states: Range<usize>,
+}
+
+impl Slot {
+    /// The effect's own bodies, states and masses.
+    #[inline(always)]
+    fn own<'a>(&self, y: &'a [f64], bodies: &'a [Point], masses: &'a [f64]) -> Own<'a> {
+        if self.bodies.is_empty() && self.states.is_empty() {
+            // Most effects own nothing: skip the slicing.
+            return Own {
+                bodies: &[],
+                state: &[],
+                masses: &[],
+            };
+        }
+        Own {
+            bodies: &bodies[self.bodies.clone()],
+            state: &y[self.states.clone()],
+            masses: &masses[self.bodies.clone()],
+        }
+    }
 }
 
 /// A model with its parameters fixed and its touch-down setup resolved.
 #[derive(Debug, Clone)]
 pub struct Dynamics {
     model: Model,
-    slots: Vec<Slot>,
-    pivot_slots: Vec<Slot>,
-    rest_slots: Vec<Slot>,
-    force_slots: Vec<Slot>,
-    state_slots: Vec<Slot>,
+    /// Every effect, in model order (energy and outputs).
+    slots: Box<[Slot]>,
+    /// The effects that implement each hook, in model order: the equations of
+    /// motion call only these.
+    pivot_slots: Box<[Slot]>,
+    rest_slots: Box<[Slot]>,
+    force_slots: Box<[Slot]>,
+    state_slots: Box<[Slot]>,
     params: Vec<f64>,
     setup: Setup,
     masses: [f64; MAX_BODIES],
@@ -158,29 +188,34 @@ impl Dynamics {
             .zip(model.body_ranges().iter().zip(model.state_ranges()))
             .map(|((e, pr), (br, sr))| Slot {
                 effect: e.clone(),
-                params: pr.clone(),
+                params: params[pr.clone()].into(),
                 bodies: br.clone(),
-                states: sr.clone(),
+                states: s0 + sr.start..s0 + sr.end,
             })
             .collect();
-        let pick = |f: fn(&crate::effect::Hooks) -> bool| -> Vec<Slot> {
+        let pick = |f: fn(&Hooks) -> bool| -> Box<[Slot]> {
             slots
                 .iter()
-                .filter(|s: &&Slot| f(&s.effect.hooks()))
+                .filter(|s| f(&s.effect.hooks()))
                 .cloned()
                 .collect()
         };
         let pivot_slots = pick(|h| h.pivot);
         let rest_slots = pick(|h| h.rest_length);
         let force_slots = pick(|h| h.forces);
-        let state_slots = pick(|h| h.states);
+        // An effect without states has nothing to integrate, whatever its hooks say.
+        let state_slots: Box<[Slot]> = pick(|h| h.states)
+            .into_vec()
+            .into_iter()
+            .filter(|s| !s.states.is_empty())
+            .collect();
         let mut inv_masses = [0.0; MAX_BODIES];
         for i in 0..nb {
             inv_masses[i] = 1.0 / masses[i];
         }
         let dynamics = Dynamics {
             model,
-            slots,
+            slots: slots.into(),
             pivot_slots,
             rest_slots,
             force_slots,
@@ -265,15 +300,13 @@ impl Dynamics {
             let p = self.extra_body(y, i);
             e += 0.5 * self.masses[i] * p.vel.dot(p.vel) + self.masses[i] * g * p.pos.y;
         }
-        self.with_snapshot(t, y, |snap, bodies| {
-            for slot in &self.slots {
-                let own = self.own(y, bodies, slot);
-                e += slot
-                    .effect
-                    .energy(&self.params[slot.params.clone()], snap, &own)
-                    .stored;
-            }
-        });
+        let mut bodies = [Point::default(); MAX_BODIES];
+        let snap = self.snapshot(t, y, &mut bodies);
+        let bodies = &bodies[..self.n_bodies];
+        for slot in self.slots.iter() {
+            let own = slot.own(y, bodies, &self.masses);
+            e += slot.effect.energy(&slot.params, &snap, &own).stored;
+        }
         e
     }
 
@@ -285,42 +318,31 @@ impl Dynamics {
     /// Every effect's reported outputs at a state.
     pub fn outputs(&self, t: f64, y: &[f64]) -> Vec<(&'static str, f64)> {
         let mut out = Vec::new();
-        self.with_snapshot(t, y, |snap, bodies| {
-            for slot in &self.slots {
-                let own = self.own(y, bodies, slot);
-                out.extend(
-                    slot.effect
-                        .outputs(&self.params[slot.params.clone()], snap, &own),
-                );
-            }
-        });
+        let mut bodies = [Point::default(); MAX_BODIES];
+        let snap = self.snapshot(t, y, &mut bodies);
+        let bodies = &bodies[..self.n_bodies];
+        for slot in self.slots.iter() {
+            let own = slot.own(y, bodies, &self.masses);
+            out.extend(slot.effect.outputs(&slot.params, &snap, &own));
+        }
         out
     }
 
-    #[inline]
-    fn own<'a>(&'a self, y: &'a [f64], bodies: &'a [Point], slot: &Slot) -> Own<'a> {
-        let s0 = 4 + 4 * self.n_bodies;
-        Own {
-            bodies: &bodies[slot.bodies.clone()],
-            state: &y[s0 + slot.states.start..s0 + slot.states.end],
-            masses: &self.masses[slot.bodies.clone()],
+    /// The pivot at time `t`: at rest at the origin unless an effect moves it.
+    #[inline(always)]
+    fn pivot(&self, t: f64) -> Pivot {
+        let mut pivot = Pivot::default();
+        for slot in self.pivot_slots.iter() {
+            slot.effect.pivot(&slot.params, t, &mut pivot);
         }
+        pivot
     }
 
-    /// Builds the snapshot (pivot, leg, rest length) of a state and hands it
-    /// to `f` with the extra bodies' points.
-    #[inline]
-    fn with_snapshot<R>(
-        &self,
-        t: f64,
-        y: &[f64],
-        f: impl FnOnce(&Snapshot<'_>, &[Point]) -> R,
-    ) -> R {
-        let mut pivot = Pivot::default();
-        for slot in &self.pivot_slots {
-            slot.effect
-                .pivot(&self.params[slot.params.clone()], t, &mut pivot);
-        }
+    /// The snapshot (pivot, leg, rest length) of a state; writes the extra
+    /// bodies' points into `bodies` (the caller's array, which saves a copy).
+    #[inline(always)]
+    fn snapshot(&self, t: f64, y: &[f64], bodies: &mut [Point; MAX_BODIES]) -> Snapshot<'_> {
+        let pivot = self.pivot(t);
         let body = point(y, 0);
         let rel = body.pos - pivot.pos;
         let vrel = body.vel - pivot.vel;
@@ -331,7 +353,11 @@ impl Dynamics {
         let leg = Leg {
             length: r,
             rate: vrel.dot(e_r),
-            angle: rel.y.atan2(-rel.x),
+            // α from the ground ahead of the foot (−x) to the leg. Only
+            // effects that read it need it (leg lengthening does), but any
+            // effect may, so it is always computed, with an atan2 that agrees
+            // with the library's to a few ulp at a third of the cost.
+            angle: atan2(rel.y, -rel.x),
             angle_rate: vrel.dot(e_t) * inv_r,
             e_r,
             e_t,
@@ -340,112 +366,100 @@ impl Dynamics {
             value: self.setup.leg0,
             rate: 0.0,
         };
-        for slot in &self.rest_slots {
-            slot.effect.rest_length(
-                &self.params[slot.params.clone()],
-                &leg,
-                &self.setup,
-                &mut rest,
-            );
+        for slot in self.rest_slots.iter() {
+            slot.effect
+                .rest_length(&slot.params, &leg, &self.setup, &mut rest);
         }
-        let mut bodies = [Point::default(); MAX_BODIES];
-        for (i, b) in bodies.iter_mut().enumerate().take(self.n_bodies) {
-            *b = point(y, 4 + 4 * i);
+        // (≤ MAX_BODIES by construction; saying so lets the compiler drop
+        // the bounds checks in these small loops.)
+        let nb = self.n_bodies.min(MAX_BODIES);
+        let yb = &y[4..4 + 4 * nb];
+        for (i, b) in bodies[..nb].iter_mut().enumerate() {
+            *b = point(yb, 4 * i);
         }
-        let snap = Snapshot {
+        // Built last, in the caller's place.
+        Snapshot {
             t,
             setup: &self.setup,
             pivot,
             body,
             leg,
             rest,
-        };
-        f(&snap, &bodies[..self.n_bodies])
+        }
     }
 
     /// Evaluates the equations of motion: writes dy/dt and returns the
     /// forces and geometry of the instant.
-    #[inline]
+    #[inline(always)]
     pub fn evaluate(&self, t: f64, y: &[f64], dy: &mut [f64]) -> Eval {
         let g = self.setup.gravity;
-        let nb = self.n_bodies;
-        self.with_snapshot(t, y, |snap, bodies| {
-            let mut leg_force = 0.0;
-            let mut forces = [Vec2::ZERO; MAX_BODIES];
-            for slot in &self.force_slots {
-                let own = self.own(y, bodies, slot);
-                slot.effect.forces(
-                    &self.params[slot.params.clone()],
-                    snap,
-                    &own,
-                    &mut leg_force,
-                    &mut forces[slot.bodies.clone()],
-                );
+        let nb = self.n_bodies.min(MAX_BODIES);
+        let mut bodies = [Point::default(); MAX_BODIES];
+        let snap = &self.snapshot(t, y, &mut bodies);
+        let bodies = &bodies[..nb];
+        let mut leg_force = 0.0;
+        let mut forces = [Vec2::ZERO; MAX_BODIES];
+        for slot in self.force_slots.iter() {
+            let own = slot.own(y, bodies, &self.masses);
+            slot.effect.forces(
+                &slot.params,
+                snap,
+                &own,
+                &mut leg_force,
+                &mut forces[slot.bodies.clone()],
+            );
+        }
+        // Moment balance of the massless leg about the pivot.
+        let c = snap.pivot.pos;
+        let mut moment = 0.0;
+        for i in 0..nb {
+            moment += (bodies[i].pos - c).cross(forces[i]);
+        }
+        let leg = &snap.leg;
+        // e_r × e_t = −1 in this frame (x forward, α measured from −x).
+        let normal = if nb > 0 { moment / leg.length } else { 0.0 };
+        let f1 = leg_force * leg.e_r + normal * leg.e_t;
+        let mut grf = f1;
+        let inv_m1 = self.inv_body_mass;
+        let d = &mut dy[..4 + 4 * nb];
+        d[0] = snap.body.vel.x;
+        d[1] = snap.body.vel.y;
+        d[2] = f1.x * inv_m1;
+        d[3] = f1.y * inv_m1 - g;
+        for i in 0..nb {
+            let (b, f, inv_m) = (&bodies[i], forces[i], self.inv_masses[i]);
+            grf += f;
+            let o = 4 + 4 * i;
+            d[o] = b.vel.x;
+            d[o + 1] = b.vel.y;
+            d[o + 2] = f.x * inv_m;
+            d[o + 3] = f.y * inv_m - g;
+        }
+        for slot in self.state_slots.iter() {
+            let own = slot.own(y, bodies, &self.masses);
+            let d = &mut dy[slot.states.clone()];
+            // What an effect leaves unwritten is zero.
+            d.fill(0.0);
+            slot.effect.state_derivatives(&slot.params, snap, &own, d);
+        }
+        if self.track_energy {
+            // Non-conservative power: each effect's, plus the work of the
+            // ground force at a moving point of application.
+            let mut power = grf.dot(snap.pivot.vel);
+            for slot in self.slots.iter() {
+                let own = slot.own(y, bodies, &self.masses);
+                power += slot.effect.energy(&slot.params, snap, &own).power;
             }
-            // Moment balance of the massless leg about the pivot.
-            let c = snap.pivot.pos;
-            let mut moment = 0.0;
-            for i in 0..nb {
-                moment += (bodies[i].pos - c).cross(forces[i]);
-            }
-            let leg = &snap.leg;
-            // e_r × e_t = −1 in this frame (x forward, α measured from −x).
-            let normal = if nb > 0 { moment / leg.length } else { 0.0 };
-            let f1 = leg_force * leg.e_r + normal * leg.e_t;
-            let mut grf = f1;
-            let inv_m1 = self.inv_body_mass;
-            dy[0] = snap.body.vel.x;
-            dy[1] = snap.body.vel.y;
-            dy[2] = f1.x * inv_m1;
-            dy[3] = f1.y * inv_m1 - g;
-            for i in 0..nb {
-                let o = 4 + 4 * i;
-                grf += forces[i];
-                dy[o] = bodies[i].vel.x;
-                dy[o + 1] = bodies[i].vel.y;
-                dy[o + 2] = forces[i].x * self.inv_masses[i];
-                dy[o + 3] = forces[i].y * self.inv_masses[i] - g;
-            }
-            if self.model.n_states() > 0 {
-                let s0 = 4 + 4 * nb;
-                for slot in &self.state_slots {
-                    let sr = slot.states.clone();
-                    if sr.is_empty() {
-                        continue;
-                    }
-                    let own = self.own(y, bodies, slot);
-                    let mut d = [0.0; crate::integrate::MAX_DIM];
-                    slot.effect.state_derivatives(
-                        &self.params[slot.params.clone()],
-                        snap,
-                        &own,
-                        &mut d[..sr.len()],
-                    );
-                    dy[s0 + sr.start..s0 + sr.end].copy_from_slice(&d[..sr.len()]);
-                }
-            }
-            if self.track_energy {
-                // Non-conservative power: each effect's, plus the work of the
-                // ground force at a moving point of application.
-                let mut power = grf.dot(snap.pivot.vel);
-                for slot in &self.slots {
-                    let own = self.own(y, bodies, slot);
-                    power += slot
-                        .effect
-                        .energy(&self.params[slot.params.clone()], snap, &own)
-                        .power;
-                }
-                dy[self.dim - 1] = power;
-            }
-            Eval {
-                grf,
-                leg_force,
-                normal_force: normal,
-                leg: snap.leg,
-                rest: snap.rest,
-                pivot: snap.pivot,
-            }
-        })
+            dy[self.dim - 1] = power;
+        }
+        Eval {
+            grf,
+            leg_force,
+            normal_force: normal,
+            leg: snap.leg,
+            rest: snap.rest,
+            pivot: snap.pivot,
+        }
     }
 
     /// Touch-down parameters of this dynamics.
@@ -454,11 +468,13 @@ impl Dynamics {
     }
 }
 
-#[inline]
+#[inline(always)]
 fn point(y: &[f64], o: usize) -> Point {
+    // One bounds check for the four components.
+    let [x, y, vx, vy] = *<&[f64; 4]>::try_from(&y[o..o + 4]).expect("four components");
     Point {
-        pos: Vec2::new(y[o], y[o + 1]),
-        vel: Vec2::new(y[o + 2], y[o + 3]),
+        pos: Vec2::new(x, y),
+        vel: Vec2::new(vx, vy),
     }
 }
 
@@ -475,11 +491,7 @@ impl OdeSystem for Dynamics {
         if b.pos.y <= 0.0 {
             return Some("the body mass reached the ground: the leg collapsed");
         }
-        let mut pivot = Pivot::default();
-        for slot in &self.pivot_slots {
-            slot.effect
-                .pivot(&self.params[slot.params.clone()], t, &mut pivot);
-        }
+        let pivot = self.pivot(t);
         if (b.pos - pivot.pos).norm() < 0.2 * self.setup.leg0 {
             return Some("the leg shortened to less than 20% of its length: it collapsed");
         }

@@ -48,11 +48,21 @@ pub enum Method {
 }
 
 impl Method {
-    /// Default for simulations and fits: GRF accurate to about 1e-7 relative
-    /// (measured in `docs/performance.md`).
+    /// Default for simulations, fits and sweeps: ground reaction forces
+    /// accurate to 1e-6 of their peak, which is all a fit or a sweep needs
+    /// (two-mass model: 3e-7 at the paper's means, at most 5e-7 over the
+    /// Fig. 5 grid of angle of attack × stiffness; the spring–mass models
+    /// below 5e-7 but for the stiffest, steepest corner of that grid,
+    /// 1.1e-6; measured in `docs/performance.md`).
+    ///
+    /// The tolerance is essentially absolute (0.3 µm, 0.3 µm/s per step):
+    /// positions are O(1 m) and velocities O(5–10 m/s), and a relative
+    /// tolerance would loosen the velocities, on which the swing mass's
+    /// damping and so the force depend most: it needs fewer evaluations
+    /// than a relative tolerance for the same worst-case error.
     pub const DEFAULT: Method = Method::DormandPrince {
         rtol: 1e-8,
-        atol: 1e-10,
+        atol: 3e-7,
     };
 
     /// Tight tolerances for reference solutions and invariant tests.
@@ -179,8 +189,13 @@ pub struct Solution {
     t0: Vec<f64>,
     /// Signed length of each step.
     h: Vec<f64>,
-    /// Five coefficient vectors per step, `5 * dim` numbers each.
-    coef: Vec<f64>,
+    /// Blocks of the state (see [`LANES`]): `dim` rounded up to whole blocks.
+    blocks: usize,
+    /// The dense-output coefficients, `blocks` entries per step: for each
+    /// block of the state, its part of the five coefficient vectors r1…r5
+    /// (see [`dense_eval`]). Interleaved by block so that a step's
+    /// coefficients are written in one piece and read with SIMD.
+    coef: Vec<[Block; 5]>,
     /// Initial time and state.
     t_start: f64,
     y_start: Vec<f64>,
@@ -297,21 +312,27 @@ impl Solution {
 
     /// Interpolated state at `t` using step `i`'s coefficients.
     pub fn state_in_step(&self, i: usize, t: f64, out: &mut [f64]) {
-        let n = self.dim;
+        let nb = self.blocks;
         let theta = (t - self.t0[i]) / self.h[i];
-        let c = &self.coef[i * 5 * n..(i + 1) * 5 * n];
-        dense_eval(c, n, theta, out);
+        dense_eval(
+            &self.coef[i * nb..(i + 1) * nb],
+            theta,
+            &mut out[..self.dim],
+        );
     }
 }
 
 /// Evaluates the continuous extension
 /// `y(θ) = r1 + θ (r2 + (1−θ)(r3 + θ (r4 + (1−θ) r5)))` (Hairer's form).
+/// `c` holds one step's coefficients by block; `out` is the state (its last
+/// block may be partial).
 #[inline]
-fn dense_eval(c: &[f64], n: usize, theta: f64, out: &mut [f64]) {
+fn dense_eval(c: &[[Block; 5]], theta: f64, out: &mut [f64]) {
     let th1 = 1.0 - theta;
-    for j in 0..n {
-        let (r1, r2, r3, r4, r5) = (c[j], c[n + j], c[2 * n + j], c[3 * n + j], c[4 * n + j]);
-        out[j] = r1 + theta * (r2 + th1 * (r3 + theta * (r4 + th1 * r5)));
+    for (o, [r1, r2, r3, r4, r5]) in out.chunks_mut(LANES).zip(c) {
+        for (l, o) in o.iter_mut().enumerate() {
+            *o = r1[l] + theta * (r2[l] + th1 * (r3[l] + theta * (r4[l] + th1 * r5[l])));
+        }
     }
 }
 
@@ -355,7 +376,127 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
-type Vector = [f64; MAX_DIM];
+/// The stage arithmetic works on blocks of this many components, the state
+/// padded with zeros to whole blocks (the system never sees or writes the
+/// padding, so it stays zero in every vector). Fixed-width blocks let the
+/// compiler keep the arithmetic in SIMD registers, without remainder loops or
+/// bounds checks. The two-mass model's 8 states are exactly two blocks.
+const LANES: usize = 4;
+/// Blocks in a vector of [`MAX_DIM`] components.
+const BLOCKS: usize = MAX_DIM / LANES;
+const _: () = assert!(MAX_DIM % LANES == 0);
+
+type Block = [f64; LANES];
+/// A state-sized vector as blocks; `as_flattened` gives the plain slice.
+type Vector = [Block; BLOCKS];
+const ZERO: Vector = [[0.0; LANES]; BLOCKS];
+
+/// `out = y + h Σ_s a_s k_s`, component by component, the stages summed left
+/// to right as the tableau's formulas are written.
+#[inline(always)]
+fn stage<const S: usize>(out: &mut [Block], y: &[Block], h: f64, a: [f64; S], k: [&[Block]; S]) {
+    let nb = out.len();
+    assert!(y.len() == nb && k.iter().all(|k| k.len() == nb));
+    for b in 0..nb {
+        let mut acc = [0.0; LANES];
+        for (l, acc) in acc.iter_mut().enumerate() {
+            *acc = a[0] * k[0][b][l];
+        }
+        for s in 1..S {
+            for (l, acc) in acc.iter_mut().enumerate() {
+                *acc += a[s] * k[s][b][l];
+            }
+        }
+        for (l, acc) in acc.iter().enumerate() {
+            out[b][l] = y[b][l] + h * acc;
+        }
+    }
+}
+
+/// Hairer's error norm of a Dormand–Prince step: the root mean square over
+/// the `n` components of the error estimate (5th minus embedded 4th order)
+/// scaled by `atol + rtol max(|y|, |y_new|)`. The padding contributes exactly
+/// zero (a zero error over `atol`).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn error_norm(
+    n: usize,
+    y: &[Block],
+    ynew: &[Block],
+    k: [&[Block]; 6],
+    h: f64,
+    rtol: f64,
+    atol: f64,
+) -> f64 {
+    let nb = y.len();
+    assert!(ynew.len() == nb && k.iter().all(|k| k.len() == nb));
+    let [k1, k3, k4, k5, k6, k7] = k;
+    let mut sum = [0.0; LANES];
+    for b in 0..nb {
+        for (l, acc) in sum.iter_mut().enumerate() {
+            let sk = atol + rtol * y[b][l].abs().max(ynew[b][l].abs());
+            let e = h
+                * (E1 * k1[b][l]
+                    + E3 * k3[b][l]
+                    + E4 * k4[b][l]
+                    + E5 * k5[b][l]
+                    + E6 * k6[b][l]
+                    + E7 * k7[b][l]);
+            *acc += (e / sk) * (e / sk);
+        }
+    }
+    (sum.iter().sum::<f64>() / n as f64).sqrt()
+}
+
+/// True when every component is finite: 0·x is ±0 for a finite x and NaN
+/// for an infinite or NaN one, so one branch-free sum tells.
+#[inline(always)]
+fn blocks_finite(v: &[Block]) -> bool {
+    let mut acc = [0.0; LANES];
+    for b in v {
+        for (a, x) in acc.iter_mut().zip(b) {
+            *a += 0.0 * x;
+        }
+    }
+    acc.iter().sum::<f64>() == 0.0
+}
+
+/// Appends one step's dense-output coefficients to `coef`, block by block:
+/// r1 = y, r2 = y_new − y, r3 = h k1 − r2, r4 = r2 − h k7 − r3 and `r5`
+/// (Hairer's form, see [`dense_eval`]).
+#[inline(always)]
+fn push_dense(
+    coef: &mut Vec<[Block; 5]>,
+    y: &[Block],
+    ynew: &[Block],
+    k1: &[Block],
+    k7: &[Block],
+    r5: &[Block],
+    h: f64,
+) {
+    let nb = y.len();
+    assert!(ynew.len() == nb && k1.len() == nb && k7.len() == nb && r5.len() == nb);
+    coef.extend((0..nb).map(|b| {
+        let mut r = [[0.0; LANES]; 5];
+        for l in 0..LANES {
+            let d = ynew[b][l] - y[b][l];
+            let bspl = h * k1[b][l] - d;
+            r[0][l] = y[b][l];
+            r[1][l] = d;
+            r[2][l] = bspl;
+            r[3][l] = d - h * k7[b][l] - bspl;
+            r[4][l] = r5[b][l];
+        }
+        r
+    }));
+}
+
+/// The PI step-size controller of Hairer's DOPRI5: β = 0.04, safety 0.9.
+const BETA: f64 = 0.04;
+/// The controller's exponent of the current error, 1/5 − 0.75 β.
+const EXPO: f64 = 0.2 - BETA * 0.75;
+/// ln 1e-4: the previous error enters the controller as at least 1e-4.
+const LN_ERR_FLOOR: f64 = -4.0 * std::f64::consts::LN_10;
 
 /// Integrates `sys` from `(t0, y0)` towards `t_end` (which may lie before
 /// `t0`: integration then runs backwards). Stops at the first event crossing
@@ -376,16 +517,21 @@ pub fn integrate<S: OdeSystem>(
     let n = sys.dim();
     assert!(n <= MAX_DIM, "state dimension {n} exceeds MAX_DIM");
     assert_eq!(y0.len(), n, "initial state has the wrong length");
+    // Blocks the state occupies (see LANES).
+    let nb = n.div_ceil(LANES);
     let dir = if t_end >= t0 { 1.0 } else { -1.0 };
     let t_final = {
         let span = (t_end - t0).abs().min(limits.max_duration);
         t0 + dir * span
     };
+    // A two-mass stance at the default tolerance takes about 60 steps.
+    const STEPS_GUESS: usize = 96;
     let mut sol = Solution {
         dim: n,
-        t0: Vec::with_capacity(64),
-        h: Vec::with_capacity(64),
-        coef: Vec::with_capacity(64 * 5 * n),
+        blocks: nb,
+        t0: Vec::with_capacity(STEPS_GUESS),
+        h: Vec::with_capacity(STEPS_GUESS),
+        coef: Vec::with_capacity(STEPS_GUESS * nb),
         t_start: t0,
         y_start: y0.to_vec(),
         t_end: t0,
@@ -395,40 +541,51 @@ pub fn integrate<S: OdeSystem>(
         rejected: 0,
     };
 
-    let mut y: Vector = [0.0; MAX_DIM];
-    y[..n].copy_from_slice(y0);
-    let mut k1: Vector = [0.0; MAX_DIM];
-    let mut g_prev = sys.eval(t0, &y[..n], &mut k1[..n]);
+    let mut y = ZERO;
+    y.as_flattened_mut()[..n].copy_from_slice(y0);
+    let mut k1 = ZERO;
+    let mut g_prev = sys.eval(t0, &y.as_flattened()[..n], &mut k1.as_flattened_mut()[..n]);
     sol.evaluations += 1;
-    if !all_finite(&k1[..n]) || !all_finite(&y[..n]) {
+    if !blocks_finite(&k1[..nb]) || !blocks_finite(&y[..nb]) {
         sol.stop = Stop::NonFinite { t: t0 };
         return sol;
     }
     let mut t = t0;
-    let mut k2: Vector = [0.0; MAX_DIM];
-    let mut k3: Vector = [0.0; MAX_DIM];
-    let mut k4: Vector = [0.0; MAX_DIM];
-    let mut k5: Vector = [0.0; MAX_DIM];
-    let mut k6: Vector = [0.0; MAX_DIM];
-    let mut k7: Vector = [0.0; MAX_DIM];
-    let mut ynew: Vector = [0.0; MAX_DIM];
-    let mut ytmp: Vector = [0.0; MAX_DIM];
-    let mut coef = [0.0; 5 * MAX_DIM];
+    let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) = (ZERO, ZERO, ZERO, ZERO, ZERO, ZERO);
+    let (mut ynew, mut ytmp, mut r5) = (ZERO, ZERO, ZERO);
 
     let (adaptive, rtol, atol, mut h, rk4) = match method {
         Method::DormandPrince { rtol, atol } => {
-            let h0 = initial_step(sys, t0, &y[..n], &k1[..n], dir, rtol, atol, limits);
+            let h0 = initial_step(
+                sys,
+                t0,
+                &y.as_flattened()[..n],
+                &k1.as_flattened()[..n],
+                dir,
+                rtol,
+                atol,
+                limits,
+            );
             sol.evaluations += 1;
             (true, rtol, atol, h0, false)
         }
         Method::FixedDormandPrince { dt } => (false, 0.0, 0.0, dir * dt, false),
         Method::Rk4 { dt } => (false, 0.0, 0.0, dir * dt, true),
     };
-    let mut err_old: f64 = 1e-4;
+    // ln of the previous step's error (the controller's memory).
+    let mut ln_err_old = LN_ERR_FLOOR;
     let mut last_rejected = false;
     // An event crossing counts only once the event function has been positive
     // (a leg starts relaxed: its force is exactly zero at touch-down).
     let mut armed = g_prev > 0.0;
+
+    // The system's view of a vector: its first n components.
+    fn sys_in(v: &Vector, n: usize) -> &[f64] {
+        &v.as_flattened()[..n]
+    }
+    fn sys_out(v: &mut Vector, n: usize) -> &mut [f64] {
+        &mut v.as_flattened_mut()[..n]
+    }
 
     loop {
         if sol.t0.len() >= limits.max_steps {
@@ -454,64 +611,72 @@ pub fn integrate<S: OdeSystem>(
 
         // One step from (t, y) with step hh; derivative at (t, y) is k1.
         let g_new;
+        // Where this step's dense-output coefficients go.
+        let base = sol.coef.len();
+        let yb = &y[..nb];
         if rk4 {
-            for j in 0..n {
-                ytmp[j] = y[j] + 0.5 * hh * k1[j];
-            }
-            sys.eval(t + 0.5 * hh, &ytmp[..n], &mut k2[..n]);
-            for j in 0..n {
-                ytmp[j] = y[j] + 0.5 * hh * k2[j];
-            }
-            sys.eval(t + 0.5 * hh, &ytmp[..n], &mut k3[..n]);
-            for j in 0..n {
-                ytmp[j] = y[j] + hh * k3[j];
-            }
-            sys.eval(t + hh, &ytmp[..n], &mut k4[..n]);
-            for j in 0..n {
-                ynew[j] = y[j] + hh / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]);
-            }
-            g_new = sys.eval(t + hh, &ynew[..n], &mut k7[..n]);
+            let half = 0.5 * hh;
+            stage(&mut ytmp[..nb], yb, half, [1.0], [&k1[..nb]]);
+            sys.eval(t + half, sys_in(&ytmp, n), sys_out(&mut k2, n));
+            stage(&mut ytmp[..nb], yb, half, [1.0], [&k2[..nb]]);
+            sys.eval(t + half, sys_in(&ytmp, n), sys_out(&mut k3, n));
+            stage(&mut ytmp[..nb], yb, hh, [1.0], [&k3[..nb]]);
+            sys.eval(t + hh, sys_in(&ytmp, n), sys_out(&mut k4, n));
+            stage(
+                &mut ynew[..nb],
+                yb,
+                hh / 6.0,
+                [1.0, 2.0, 2.0, 1.0],
+                [&k1[..nb], &k2[..nb], &k3[..nb], &k4[..nb]],
+            );
+            g_new = sys.eval(t + hh, sys_in(&ynew, n), sys_out(&mut k7, n));
             sol.evaluations += 4;
+            if !blocks_finite(&ynew[..nb]) || !blocks_finite(&k7[..nb]) {
+                sol.stop = Stop::NonFinite { t };
+                break;
+            }
             // Cubic Hermite continuous extension in the DOPRI5 form with r5 = 0.
-            for j in 0..n {
-                let d = ynew[j] - y[j];
-                let r3 = hh * k1[j] - d;
-                coef[j] = y[j];
-                coef[n + j] = d;
-                coef[2 * n + j] = r3;
-                coef[3 * n + j] = d - hh * k7[j] - r3;
-                coef[4 * n + j] = 0.0;
-            }
+            r5 = ZERO;
         } else {
-            for j in 0..n {
-                ytmp[j] = y[j] + hh * A21 * k1[j];
-            }
-            sys.eval(t + C2 * hh, &ytmp[..n], &mut k2[..n]);
-            for j in 0..n {
-                ytmp[j] = y[j] + hh * (A31 * k1[j] + A32 * k2[j]);
-            }
-            sys.eval(t + C3 * hh, &ytmp[..n], &mut k3[..n]);
-            for j in 0..n {
-                ytmp[j] = y[j] + hh * (A41 * k1[j] + A42 * k2[j] + A43 * k3[j]);
-            }
-            sys.eval(t + C4 * hh, &ytmp[..n], &mut k4[..n]);
-            for j in 0..n {
-                ytmp[j] = y[j] + hh * (A51 * k1[j] + A52 * k2[j] + A53 * k3[j] + A54 * k4[j]);
-            }
-            sys.eval(t + C5 * hh, &ytmp[..n], &mut k5[..n]);
-            for j in 0..n {
-                ytmp[j] = y[j]
-                    + hh * (A61 * k1[j] + A62 * k2[j] + A63 * k3[j] + A64 * k4[j] + A65 * k5[j]);
-            }
-            sys.eval(t + hh, &ytmp[..n], &mut k6[..n]);
-            for j in 0..n {
-                ynew[j] = y[j]
-                    + hh * (A71 * k1[j] + A73 * k3[j] + A74 * k4[j] + A75 * k5[j] + A76 * k6[j]);
-            }
-            g_new = sys.eval(t + hh, &ynew[..n], &mut k7[..n]);
+            stage(&mut ytmp[..nb], yb, hh, [A21], [&k1[..nb]]);
+            sys.eval(t + C2 * hh, sys_in(&ytmp, n), sys_out(&mut k2, n));
+            stage(&mut ytmp[..nb], yb, hh, [A31, A32], [&k1[..nb], &k2[..nb]]);
+            sys.eval(t + C3 * hh, sys_in(&ytmp, n), sys_out(&mut k3, n));
+            stage(
+                &mut ytmp[..nb],
+                yb,
+                hh,
+                [A41, A42, A43],
+                [&k1[..nb], &k2[..nb], &k3[..nb]],
+            );
+            sys.eval(t + C4 * hh, sys_in(&ytmp, n), sys_out(&mut k4, n));
+            stage(
+                &mut ytmp[..nb],
+                yb,
+                hh,
+                [A51, A52, A53, A54],
+                [&k1[..nb], &k2[..nb], &k3[..nb], &k4[..nb]],
+            );
+            sys.eval(t + C5 * hh, sys_in(&ytmp, n), sys_out(&mut k5, n));
+            stage(
+                &mut ytmp[..nb],
+                yb,
+                hh,
+                [A61, A62, A63, A64, A65],
+                [&k1[..nb], &k2[..nb], &k3[..nb], &k4[..nb], &k5[..nb]],
+            );
+            sys.eval(t + hh, sys_in(&ytmp, n), sys_out(&mut k6, n));
+            stage(
+                &mut ynew[..nb],
+                yb,
+                hh,
+                [A71, A73, A74, A75, A76],
+                [&k1[..nb], &k3[..nb], &k4[..nb], &k5[..nb], &k6[..nb]],
+            );
+            g_new = sys.eval(t + hh, sys_in(&ynew, n), sys_out(&mut k7, n));
             sol.evaluations += 6;
 
-            if !all_finite(&ynew[..n]) || !all_finite(&k7[..n]) {
+            if !blocks_finite(&ynew[..nb]) || !blocks_finite(&k7[..nb]) {
                 if adaptive && hh.abs() > limits.min_step {
                     // A blow-up inside the step: retry smaller before giving up.
                     h = hh * 0.25;
@@ -524,25 +689,30 @@ pub fn integrate<S: OdeSystem>(
             }
 
             if adaptive {
-                let mut sum = 0.0;
-                for j in 0..n {
-                    let sk = atol + rtol * y[j].abs().max(ynew[j].abs());
-                    let e = hh
-                        * (E1 * k1[j]
-                            + E3 * k3[j]
-                            + E4 * k4[j]
-                            + E5 * k5[j]
-                            + E6 * k6[j]
-                            + E7 * k7[j]);
-                    sum += (e / sk) * (e / sk);
-                }
-                let err = (sum / n as f64).sqrt();
-                // PI controller (Hairer's DOPRI5: beta = 0.04, safety 0.9).
-                const BETA: f64 = 0.04;
-                const EXPO: f64 = 0.2 - BETA * 0.75;
+                let err = error_norm(
+                    n,
+                    yb,
+                    &ynew[..nb],
+                    [
+                        &k1[..nb],
+                        &k3[..nb],
+                        &k4[..nb],
+                        &k5[..nb],
+                        &k6[..nb],
+                        &k7[..nb],
+                    ],
+                    hh,
+                    rtol,
+                    atol,
+                );
+                // The controller's powers err^EXPO and err_old^BETA are taken
+                // as exp/ln, with the previous step's logarithm kept: two
+                // `powf` per step cost more than the rest of its bookkeeping.
+                let ln_err = err.ln();
                 if err > 1.0 || !err.is_finite() {
                     let fac = if err.is_finite() {
-                        (0.9 / err.powf(EXPO)).clamp(0.2, 1.0)
+                        // 0.9 / err^EXPO
+                        (0.9 * (-EXPO * ln_err).exp()).clamp(0.2, 1.0)
                     } else {
                         0.1
                     };
@@ -555,53 +725,54 @@ pub fn integrate<S: OdeSystem>(
                     }
                     continue;
                 }
-                let fac11 = err.powf(EXPO);
-                let mut fac = fac11 / err_old.powf(BETA) / 0.9;
-                fac = fac.clamp(1.0 / 10.0, 1.0 / 0.2);
+                // err^EXPO / err_old^BETA / 0.9
+                let fac =
+                    ((EXPO * ln_err - BETA * ln_err_old).exp() / 0.9).clamp(1.0 / 10.0, 1.0 / 0.2);
                 let mut hnew = hh / fac;
                 if last_rejected && hnew.abs() > hh.abs() {
                     hnew = hh;
                 }
-                err_old = err.max(1e-4);
+                ln_err_old = ln_err.max(LN_ERR_FLOOR);
                 last_rejected = false;
                 h = hnew;
             }
-            for j in 0..n {
-                let d = ynew[j] - y[j];
-                let bspl = hh * k1[j] - d;
-                coef[j] = y[j];
-                coef[n + j] = d;
-                coef[2 * n + j] = bspl;
-                coef[3 * n + j] = d - hh * k7[j] - bspl;
-                coef[4 * n + j] = hh
-                    * (D1 * k1[j] + D3 * k3[j] + D4 * k4[j] + D5 * k5[j] + D6 * k6[j] + D7 * k7[j]);
-            }
+            // The 4th-order continuous extension's last vector (Hairer's CONTD5).
+            stage(
+                &mut r5[..nb],
+                &ZERO[..nb],
+                hh,
+                [D1, D3, D4, D5, D6, D7],
+                [
+                    &k1[..nb],
+                    &k3[..nb],
+                    &k4[..nb],
+                    &k5[..nb],
+                    &k6[..nb],
+                    &k7[..nb],
+                ],
+            );
         }
-        if rk4 && (!all_finite(&ynew[..n]) || !all_finite(&k7[..n])) {
-            sol.stop = Stop::NonFinite { t };
-            break;
-        }
+        push_dense(
+            &mut sol.coef,
+            &y[..nb],
+            &ynew[..nb],
+            &k1[..nb],
+            &k7[..nb],
+            &r5[..nb],
+            hh,
+        );
 
         // Accept the step.
         sol.t0.push(t);
         sol.h.push(hh);
-        sol.coef.extend_from_slice(&coef[..5 * n]);
 
         if armed && g_new <= 0.0 {
             // The event lies inside this step: find it on the interpolant.
-            let te = locate_event(
-                sys,
-                &coef[..5 * n],
-                n,
-                t,
-                hh,
-                g_prev,
-                g_new,
-                &mut sol.evaluations,
-            );
+            let coef = &sol.coef[base..base + nb];
+            let te = locate_event(sys, coef, n, t, hh, g_prev, g_new, &mut sol.evaluations);
             sol.t_end = te;
             let mut ye = [0.0; MAX_DIM];
-            dense_eval(&coef[..5 * n], n, (te - t) / hh, &mut ye[..n]);
+            dense_eval(coef, (te - t) / hh, &mut ye[..n]);
             sol.y_end = ye[..n].to_vec();
             sol.stop = Stop::Event { t: te };
             return sol;
@@ -611,20 +782,20 @@ pub fn integrate<S: OdeSystem>(
         } else if !armed && g_new < 0.0 {
             sol.stop = Stop::NegativeStart { t: t + hh };
             t += hh;
-            y[..n].copy_from_slice(&ynew[..n]);
+            y = ynew;
             break;
         }
         g_prev = g_new;
         t += hh;
-        y[..n].copy_from_slice(&ynew[..n]);
-        k1[..n].copy_from_slice(&k7[..n]);
-        if let Some(reason) = sys.check(t, &y[..n]) {
+        y[..nb].copy_from_slice(&ynew[..nb]);
+        k1[..nb].copy_from_slice(&k7[..nb]);
+        if let Some(reason) = sys.check(t, sys_in(&y, n)) {
             sol.stop = Stop::Terminal { t, reason };
             break;
         }
     }
     sol.t_end = t;
-    sol.y_end = y[..n].to_vec();
+    sol.y_end = y.as_flattened()[..n].to_vec();
     sol
 }
 
@@ -682,7 +853,7 @@ fn initial_step<S: OdeSystem>(
 #[allow(clippy::too_many_arguments)]
 fn locate_event<S: OdeSystem>(
     sys: &S,
-    coef: &[f64],
+    coef: &[[Block; 5]],
     n: usize,
     t: f64,
     h: f64,
@@ -710,7 +881,7 @@ fn locate_event<S: OdeSystem>(
         } else {
             0.5 * (a + b)
         };
-        dense_eval(coef, n, c, &mut y[..n]);
+        dense_eval(coef, c, &mut y[..n]);
         let gc = sys.eval(t + c * h, &y[..n], &mut dy[..n]);
         *evaluations += 1;
         if gc > 0.0 {
@@ -730,11 +901,6 @@ fn locate_event<S: OdeSystem>(
         }
     }
     t + b * h
-}
-
-#[inline]
-fn all_finite(v: &[f64]) -> bool {
-    v.iter().all(|x| x.is_finite())
 }
 
 #[cfg(test)]

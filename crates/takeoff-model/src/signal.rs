@@ -6,18 +6,31 @@
 /// the trough after it), or `None` when the force rises to its active peak
 /// without such a dip.
 pub fn passive_phase(fy: &[f64]) -> Option<(usize, usize)> {
+    passive_phase_with(fy.len(), |i| fy[i])
+}
+
+/// [`passive_phase`] of the `len` samples `fy(0)`, `fy(1)`, …, asking for
+/// each sample once and only as far as the decision needs (the model's
+/// summary computes its samples on demand: the two-mass force is decided
+/// within its first 20–30 ms of an 80 ms window).
+pub fn passive_phase_with(len: usize, fy: impl FnMut(usize) -> f64) -> Option<(usize, usize)> {
+    let mut s = OnDemand {
+        f: fy,
+        values: Vec::with_capacity(len),
+    };
     let mut peak = 0usize;
     let mut i = 1;
-    while i < fy.len() {
-        if fy[i] > fy[peak] {
+    while i < len {
+        let (fi, fp) = (s.get(i), s.get(peak));
+        if fi > fp {
             peak = i;
-        } else if fy[peak] > 0.0 && fy[i] < 0.98 * fy[peak] {
+        } else if fp > 0.0 && fi < 0.98 * fp {
             // A dip: walk to the trough.
             let mut trough = i;
-            while trough + 1 < fy.len() && fy[trough + 1] <= fy[trough] {
+            while trough + 1 < len && s.get(trough + 1) <= s.get(trough) {
                 trough += 1;
             }
-            if trough + 1 >= fy.len() {
+            if trough + 1 >= len {
                 // The force only fell until the end of the window: no second rise.
                 return None;
             }
@@ -26,6 +39,22 @@ pub fn passive_phase(fy: &[f64]) -> Option<(usize, usize)> {
         i += 1;
     }
     None
+}
+
+/// Samples computed in order on first use and kept.
+struct OnDemand<F> {
+    f: F,
+    values: Vec<f64>,
+}
+
+impl<F: FnMut(usize) -> f64> OnDemand<F> {
+    fn get(&mut self, i: usize) -> f64 {
+        while self.values.len() <= i {
+            let v = (self.f)(self.values.len());
+            self.values.push(v);
+        }
+        self.values[i]
+    }
 }
 
 /// Golden-section search for the maximum of a unimodal `f` on [a, b] to an
@@ -64,6 +93,96 @@ pub fn golden_max(f: impl Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> (f64, f64
     best
 }
 
+/// Brent's method for the maximum of a unimodal `f` on [a, b]: golden-section
+/// steps safeguarding parabolic interpolation (R. P. Brent, *Algorithms for
+/// Minimization without Derivatives*, 1973, ch. 5, procedure `localmin`),
+/// converging to about `tol` + 1.5e-8 |t| in the argument, typically in a
+/// third of [`golden_max`]'s evaluations. Returns (argmax, max); like
+/// [`golden_max`] it also compares the bracket ends.
+pub fn brent_max(f: impl Fn(f64) -> f64, a: f64, b: f64, tol: f64) -> (f64, f64) {
+    // (3 − √5)/2, the golden-section fraction.
+    const C: f64 = 0.381_966_011_250_105_1;
+    // √(machine ε): the relative resolution of a smooth extremum.
+    const EPS: f64 = 1.490_116_119_384_765_6e-8;
+    // Minimise −f.
+    let g = |t: f64| -f(t);
+    let (mut a, mut b) = (a.min(b), a.max(b));
+    let mut x = a + C * (b - a);
+    let (mut w, mut v) = (x, x);
+    let mut fx = g(x);
+    let (mut fw, mut fv) = (fx, fx);
+    let (mut d, mut e) = (0.0f64, 0.0f64);
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        let tol1 = EPS * x.abs() + tol / 3.0;
+        let tol2 = 2.0 * tol1;
+        if (x - m).abs() <= tol2 - 0.5 * (b - a) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol1 {
+            // Fit a parabola through x, w, v.
+            let r = (x - w) * (fx - fv);
+            let q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            let mut q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            } else {
+                q = -q;
+            }
+            // Accept the parabolic step if it falls inside the bracket and
+            // moves less than half the step before last.
+            if p.abs() < (0.5 * q * e).abs() && p > q * (a - x) && p < q * (b - x) {
+                e = d;
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = tol1.copysign(m - x);
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x < m { b - x } else { a - x };
+            d = C * e;
+        }
+        let u = if d.abs() >= tol1 {
+            x + d
+        } else {
+            x + tol1.copysign(d)
+        };
+        let fu = g(u);
+        if fu <= fx {
+            if u < x {
+                b = x;
+            } else {
+                a = x;
+            }
+            (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv, w, fw) = (w, fw, u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
+        }
+    }
+    let mut best = (x, -fx);
+    for t in [a, b] {
+        let val = f(t);
+        if val > best.1 {
+            best = (t, val);
+        }
+    }
+    best
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -85,5 +204,68 @@ mod tests {
         assert_eq!(passive_phase(&monotone), None);
         let falling_only = [0.0, 5.0, 10.0, 8.0, 7.0];
         assert_eq!(passive_phase(&falling_only), None);
+    }
+
+    #[test]
+    fn brent_agrees_with_golden_section_in_fewer_evaluations() {
+        // Source: analytic maxima; golden_max as the reference method.
+        use std::cell::Cell;
+        // (f, a, b, argmax)
+        type Case = (fn(f64) -> f64, f64, f64, f64);
+        let cases: [Case; 4] = [
+            // 3 − (t − 0.3)², max 3 at 0.3
+            (|t| 3.0 - (t - 0.3).powi(2), 0.0, 1.0, 0.3),
+            // t e^(−t), max 1/e at 1
+            (|t| t * (-t).exp(), 0.0, 4.0, 1.0),
+            // sin on [0, 3], max 1 at π/2
+            (f64::sin, 0.0, 3.0, std::f64::consts::FRAC_PI_2),
+            // monotone: the maximum is at the right end
+            (|t| t, 0.0, 1.0, 1.0),
+        ];
+        for (f, a, b, at) in cases {
+            let (n_brent, n_golden) = (Cell::new(0), Cell::new(0));
+            let (tb, vb) = brent_max(
+                |t| {
+                    n_brent.set(n_brent.get() + 1);
+                    f(t)
+                },
+                a,
+                b,
+                1e-10,
+            );
+            let (tg, vg) = golden_max(
+                |t| {
+                    n_golden.set(n_golden.get() + 1);
+                    f(t)
+                },
+                a,
+                b,
+                1e-10,
+            );
+            assert!((tb - at).abs() < 1e-6, "argmax {tb} vs {at}");
+            assert!(
+                (vb - vg).abs() <= 1e-14 * vg.abs().max(1.0),
+                "max {vb} vs {vg}"
+            );
+            assert!((tb - tg).abs() < 1e-6, "{tb} vs {tg}");
+            assert!(
+                n_brent.get() < n_golden.get(),
+                "{} vs {}",
+                n_brent.get(),
+                n_golden.get()
+            );
+        }
+    }
+
+    #[test]
+    fn passive_phase_on_demand_reads_only_what_it_needs() {
+        let impact = [0.0, 5.0, 10.0, 8.0, 7.0, 9.0, 20.0, 10.0, 30.0, 40.0];
+        let read = std::cell::Cell::new(0);
+        let got = passive_phase_with(impact.len(), |i| {
+            read.set(read.get().max(i + 1));
+            impact[i]
+        });
+        assert_eq!(got, Some((2, 4)));
+        assert_eq!(read.get(), 6, "samples read");
     }
 }

@@ -124,8 +124,9 @@ pub fn sweep(
             model.check(&p)?;
         }
     }
-    let cells: Vec<(Option<f64>, Option<f64>, Option<f64>, Option<f64>, String)> = (0..xs.len()
-        * ys.len())
+    // x_JUMP, Δr_MAX, F_MAX, contact time, outcome.
+    type Cell = (Option<f64>, Option<f64>, Option<f64>, Option<f64>, String);
+    let cells: Vec<Cell> = (0..xs.len() * ys.len())
         .into_par_iter()
         .map(|c| {
             let (i, j) = (c / ys.len(), c % ys.len());
@@ -134,12 +135,14 @@ pub fn sweep(
             p[iy] = ys[j];
             let out = match model.simulate(&p, settings) {
                 Ok(sim) if sim.took_off() => {
-                    let s = sim.summary();
+                    // The summary's numbers for the map, without the rest of
+                    // the summary (the impulses, the other maxima).
+                    let (x_jump, dr_max, f_max, contact) = sim.sweep_numbers();
                     (
-                        s.x_jump_m,
-                        Some(s.dr_max_m),
-                        Some(s.f_max_n),
-                        s.contact_time_s,
+                        x_jump,
+                        Some(dr_max),
+                        Some(f_max),
+                        contact,
                         "took-off".to_string(),
                     )
                 }

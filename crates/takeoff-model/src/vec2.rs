@@ -109,6 +109,93 @@ impl Neg for Vec2 {
     }
 }
 
+/// atan(k/32) for k = 0..=32, correctly rounded (computed with mpmath at 40
+/// digits; the unit test checks them against the platform's `atan`).
+const ATAN_K_32: [f64; 33] = [
+    0.0,
+    0.031239833430268277,
+    0.06241880999595735,
+    0.09347678115858947,
+    0.12435499454676144,
+    0.15499674192394097,
+    0.18534794999569476,
+    0.21535769969773805,
+    0.24497866312686414,
+    0.2741674511196588,
+    0.3028848683749714,
+    0.3310960767041321,
+    0.35877067027057225,
+    0.38588266939807375,
+    0.4124104415973873,
+    0.43833655985795783,
+    0.4636476090008061,
+    0.48833395105640554,
+    0.5123894603107377,
+    0.5358112379604637,
+    0.5585993153435624,
+    0.5807563535676704,
+    0.6022873461349642,
+    0.6231993299340659,
+    0.6435011087932844,
+    0.6632029927060933,
+    0.6823165548747481,
+    0.7008544078844502,
+    0.7188299996216245,
+    0.7362574289814281,
+    0.7531512809621944,
+    0.7695264804056583,
+    std::f64::consts::FRAC_PI_4,
+];
+
+/// `y.atan2(x)` to within a few units in the last place, at about a third of
+/// the cost of the C library's correctly rounded one (which was the single
+/// most expensive call in the equations of motion: the leg angle is needed at
+/// every evaluation).
+///
+/// Method: reduce to z = min(|x|, |y|) / max(|x|, |y|) in [0, 1]; with the
+/// nearest table point c = k/32, atan z = atan c + atan u with
+/// u = (z − c)/(1 + z c), |u| ≤ 1/64, and atan u from its Taylor series
+/// u − u³/3 + u⁵/5 − u⁷/7 + u⁹/9 (the next term is below 2⁻⁶⁰ |u|). The
+/// octant and quadrant are restored with π/2 − · and π − ·. Zeros, infinities
+/// and NaN go to the library so that every convention (signed zeros, ±π/4 at
+/// infinity) is the library's.
+#[inline]
+pub(crate) fn atan2(y: f64, x: f64) -> f64 {
+    let (ax, ay) = (x.abs(), y.abs());
+    // Both finite and non-zero: one product tells (0·p is NaN for an
+    // infinite or NaN p). It also sends the harmless extremes whose product
+    // overflows or underflows to the library.
+    let p = ax * ay;
+    if !(0.0 * p == 0.0 && p != 0.0) {
+        return y.atan2(x);
+    }
+    let swap = ay > ax;
+    let z = if swap { ax / ay } else { ay / ax };
+    // Nearest table point; z ≤ 1 so k ≤ 32. (z − c is exact by Sterbenz.)
+    // Through i32: the cheapest float-to-integer conversion.
+    let k = (z * 32.0 + 0.5) as i32 as usize;
+    let c = k as f64 * (1.0 / 32.0);
+    let u = (z - c) / (1.0 + z * c);
+    let s = u * u;
+    let tail = u * s * (-1.0 / 3.0 + s * (1.0 / 5.0 + s * (-1.0 / 7.0 + s * (1.0 / 9.0))));
+    let a = ATAN_K_32[k] + (u + tail);
+    let first = if swap {
+        std::f64::consts::FRAC_PI_2 - a
+    } else {
+        a
+    };
+    let upper = if x < 0.0 {
+        std::f64::consts::PI - first
+    } else {
+        first
+    };
+    if y < 0.0 {
+        -upper
+    } else {
+        upper
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -121,5 +208,76 @@ mod tests {
         assert_eq!(ey.cross(ex), -1.0);
         assert_eq!(ex.dot(ey), 0.0);
         assert_eq!((3.0 * ex + 4.0 * ey).norm(), 5.0);
+    }
+
+    /// Units in the last place between `a` and `b` (same sign assumed).
+    fn ulps(a: f64, b: f64) -> u64 {
+        (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs()
+    }
+
+    #[test]
+    fn atan_table_is_the_platform_atan() {
+        // Source: atan(k/32) from the C library; the table was computed with
+        // mpmath and rounded, so a correctly rounded atan agrees exactly.
+        for (k, &v) in ATAN_K_32.iter().enumerate() {
+            assert!(ulps(v, (k as f64 / 32.0).atan()) <= 1, "k = {k}");
+        }
+    }
+
+    #[test]
+    fn fast_atan2_agrees_with_the_library_to_a_few_ulps() {
+        // Source: the C library's atan2 (correctly rounded on glibc). Every
+        // quadrant, both octants, magnitudes over 40 decades, and the table
+        // points and midpoints between them (the worst case of the reduction).
+        let mut worst = 0u64;
+        let mut worst_abs: f64 = 0.0;
+        let mut check = |y: f64, x: f64| {
+            let (a, b) = (atan2(y, x), y.atan2(x));
+            worst = worst.max(ulps(a, b));
+            worst_abs = worst_abs.max((a - b).abs());
+        };
+        for i in 0..20_000 {
+            let theta = -std::f64::consts::PI + std::f64::consts::TAU * (i as f64 + 0.5) / 20_000.0;
+            for scale in [1e-20, 1e-3, 0.7, 1.0, 1.19, 1e3, 1e20] {
+                check(scale * theta.sin(), scale * theta.cos());
+            }
+        }
+        for k in 0..=64 {
+            let z = k as f64 / 64.0;
+            for (sy, sx) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+                check(sy * z, sx * 1.0);
+                check(sy * 1.0, sx * z);
+                check(sy * (z + 1e-9), sx * 1.0);
+            }
+        }
+        // Extreme ratios (the reduced argument underflows towards zero).
+        check(1e-300, 1.0);
+        check(1.0, 1e-300);
+        check(-1e-300, -1.0);
+        eprintln!("fast atan2 vs library: worst {worst} ulp, {worst_abs:e} rad");
+        assert!(worst <= 4, "worst {worst} ulp");
+        assert!(worst_abs < 1e-15, "worst {worst_abs:e} rad");
+    }
+
+    #[test]
+    fn fast_atan2_keeps_the_library_conventions_at_special_values() {
+        let inf = f64::INFINITY;
+        for (y, x) in [
+            (0.0, 1.0),
+            (-0.0, 1.0),
+            (0.0, -1.0),
+            (-0.0, -1.0),
+            (1.0, 0.0),
+            (-1.0, -0.0),
+            (0.0, 0.0),
+            (inf, inf),
+            (-inf, 2.0),
+            (3.0, -inf),
+            (inf, -inf),
+        ] {
+            assert_eq!(atan2(y, x).to_bits(), y.atan2(x).to_bits(), "({y}, {x})");
+        }
+        assert!(atan2(f64::NAN, 1.0).is_nan());
+        assert!(atan2(1.0, f64::NAN).is_nan());
     }
 }

@@ -22,6 +22,7 @@ const PARAMS: [ParamSpec; 1] = [ParamSpec {
     default_source: "Table 1 model mean (3.36e-3 m/deg)",
     lower: -5e-3,
     upper: 2e-2,
+    typical: (0.0, 8e-3),
     scale: Scale::Linear,
     neutral: Some(0.0),
 }];

@@ -26,6 +26,7 @@ const PARAMS: [ParamSpec; 1] = [ParamSpec {
     default_source: "Table 1 model mean (14.6 kN/m)",
     lower: 1_000.0,
     upper: 100_000.0,
+    typical: (6_000.0, 35_000.0),
     scale: Scale::Linear,
     neutral: None,
 }];

@@ -40,6 +40,7 @@ const PARAMS: [ParamSpec; 7] = [
         // spring–mass model with lengthening) can be approached.
         lower: 1e-9,
         upper: 1.0,
+        typical: (0.08, 0.5),
         scale: Scale::Linear,
         neutral: Some(0.0),
     },
@@ -51,6 +52,7 @@ const PARAMS: [ParamSpec; 7] = [
         default_source: "Table 1 model mean (0.252)",
         lower: 0.05,
         upper: 0.95,
+        typical: (0.1, 0.45),
         scale: Scale::Linear,
         neutral: None,
     },
@@ -62,6 +64,7 @@ const PARAMS: [ParamSpec; 7] = [
         default_source: "not in Table 1; 0 (purely viscous coupling)",
         lower: 0.0,
         upper: 2e8,
+        typical: (0.0, 5e7),
         scale: Scale::Linear,
         neutral: None,
     },
@@ -74,6 +77,7 @@ const PARAMS: [ParamSpec; 7] = [
         default_source: "Table 1 model mean (log10 d = 7.45)",
         lower: 1e5,
         upper: 1e10,
+        typical: (1e6, 1e9),
         scale: Scale::Log,
         neutral: None,
     },
@@ -85,6 +89,7 @@ const PARAMS: [ParamSpec; 7] = [
         default_source: "paper Sec. 3.3 (2.5-4.5); 3",
         lower: 1.0,
         upper: 6.0,
+        typical: (2.0, 5.0),
         scale: Scale::Linear,
         neutral: None,
     },
@@ -96,6 +101,7 @@ const PARAMS: [ParamSpec; 7] = [
         default_source: "Table 1 model mean (5.31 m/s)",
         lower: 0.0,
         upper: 15.0,
+        typical: (2.0, 9.0),
         scale: Scale::Linear,
         neutral: None,
     },
@@ -107,6 +113,7 @@ const PARAMS: [ParamSpec; 7] = [
         default_source: "Table 1 model mean (32.7 deg)",
         lower: -30.0,
         upper: 90.0,
+        typical: (0.0, 70.0),
         scale: Scale::Linear,
         neutral: None,
     },
@@ -129,13 +136,9 @@ fn abs_pow(x: f64, nu: f64) -> f64 {
 /// F = −(c sgn x + d ẋ) |x|^ν (N).
 #[inline]
 pub fn coupling_force(x: f64, xd: f64, c: f64, d: f64, nu: f64) -> f64 {
-    let sgn = if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        0.0
-    };
+    // sgn x (0 at x = 0); copysign instead of two comparisons keeps the hot
+    // path free of unpredictable branches.
+    let sgn = if x == 0.0 { 0.0 } else { 1f64.copysign(x) };
     -(c * sgn + d * xd) * abs_pow(x, nu)
 }
 
