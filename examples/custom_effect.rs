@@ -12,7 +12,8 @@
 
 use std::sync::Arc;
 use takeoff_model::{
-    Effect, EnergyTerms, Hooks, Model, Own, ParamSpec, Registry, Scale, Setup, SimSettings, Snapshot, Vec2,
+    Effect, EnergyTerms, Hooks, Model, Own, ParamSpec, Registry, Scale, Setup, SimSettings,
+    Snapshot, Vec2,
 };
 
 /// Activation-driven extra stiffness.
@@ -69,7 +70,14 @@ impl Effect for ActivatedStiffness {
     fn initial_states(&self, _p: &[f64], _setup: &Setup, out: &mut [f64]) {
         out[0] = 0.0; // relaxed at touch-down
     }
-    fn forces(&self, p: &[f64], snap: &Snapshot<'_>, own: &Own<'_>, leg_force: &mut f64, _b: &mut [Vec2]) {
+    fn forces(
+        &self,
+        p: &[f64],
+        snap: &Snapshot<'_>,
+        own: &Own<'_>,
+        leg_force: &mut f64,
+        _b: &mut [Vec2],
+    ) {
         *leg_force += p[0] * own.state[0] * snap.shortening();
     }
     fn state_derivatives(&self, p: &[f64], _snap: &Snapshot<'_>, own: &Own<'_>, d: &mut [f64]) {
@@ -92,7 +100,12 @@ fn main() {
     registry.register(Arc::new(ActivatedStiffness));
     let base = Model::preset("two-mass").expect("preset");
     let model = Model::from_effect_names(
-        &["leg-spring", "leg-lengthening", "swing-mass", "activated-stiffness"],
+        &[
+            "leg-spring",
+            "leg-lengthening",
+            "swing-mass",
+            "activated-stiffness",
+        ],
         &registry,
     )
     .expect("model");
@@ -120,6 +133,12 @@ fn main() {
     );
     let te = after.takeoff_time().expect("took off");
     let (de, w) = after.energy_balance(te).expect("energy tracked");
-    println!("energy balance at take-off: dE = {de:.6} J, work = {w:.6} J (difference {:.1e} J)", de - w);
-    assert!((de - w).abs() < 1e-6 * 3000.0, "the effect's energy bookkeeping is inconsistent");
+    println!(
+        "energy balance at take-off: dE = {de:.6} J, work = {w:.6} J (difference {:.1e} J)",
+        de - w
+    );
+    assert!(
+        (de - w).abs() < 1e-6 * 3000.0,
+        "the effect's energy bookkeeping is inconsistent"
+    );
 }

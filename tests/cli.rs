@@ -8,7 +8,13 @@ use common::*;
 #[test]
 fn simulate_prints_the_issue_fields_and_lists_the_defaults() {
     let dir = tempfile::tempdir().unwrap();
-    let v = run_json(dir.path(), &["simulate", "--model", "two-mass", "--set", "k=15000", "--json"], 0);
+    let v = run_json(
+        dir.path(),
+        &[
+            "simulate", "--model", "two-mass", "--set", "k=15000", "--json",
+        ],
+        0,
+    );
     // Source: the paper's ranges (see crates/takeoff-model/tests/paper.rs).
     let tc = v["contact_time_s"].as_f64().unwrap();
     assert!((0.10..0.16).contains(&tc), "{tc}");
@@ -19,24 +25,44 @@ fn simulate_prints_the_issue_fields_and_lists_the_defaults() {
     for key in ["dr_max_m", "f_max_N", "fy_max_N", "passive_impulse_share"] {
         assert!(v[key].as_f64().is_some(), "{key} missing: {v}");
     }
-    let defaulted: Vec<&str> = v["defaulted"].as_array().unwrap().iter().map(|s| s.as_str().unwrap()).collect();
+    let defaulted: Vec<&str> = v["defaulted"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s.as_str().unwrap())
+        .collect();
     assert!(defaulted.contains(&"mass_kg") && !defaulted.contains(&"k"));
 }
 
 #[test]
 fn simulate_writes_the_time_series() {
     let dir = tempfile::tempdir().unwrap();
-    let (c, _, err) = run(dir.path(), &["simulate", "--model", "spring-mass", "--out", "stance.csv", "--dt", "0.002"]);
+    let (c, _, err) = run(
+        dir.path(),
+        &[
+            "simulate",
+            "--model",
+            "spring-mass",
+            "--out",
+            "stance.csv",
+            "--dt",
+            "0.002",
+        ],
+    );
     assert_eq!(c, 0, "{err}");
     let text = std::fs::read_to_string(dir.path().join("stance.csv")).unwrap();
     let mut lines = text.lines();
     let header = lines.next().unwrap();
-    assert!(header.starts_with("time_s,fx_N,fy_N,cg_x_m,cg_y_m,leg_length_m,rest_length_m,k_dyn_N_per_m"));
+    assert!(header
+        .starts_with("time_s,fx_N,fy_N,cg_x_m,cg_y_m,leg_length_m,rest_length_m,k_dyn_N_per_m"));
     let rows: Vec<&str> = lines.collect();
     // Spring–mass at the paper's means: contact about 112 ms → 57 rows at 2 ms.
     assert!((50..65).contains(&rows.len()), "{} rows", rows.len());
     // Refuses to overwrite without --force.
-    let (c, _, err) = run(dir.path(), &["simulate", "--model", "spring-mass", "--out", "stance.csv"]);
+    let (c, _, err) = run(
+        dir.path(),
+        &["simulate", "--model", "spring-mass", "--out", "stance.csv"],
+    );
     assert_eq!(c, 2);
     assert!(err.contains("--force"), "{err}");
 }
@@ -46,11 +72,27 @@ fn sweep_writes_the_fig5_grids() {
     let dir = tempfile::tempdir().unwrap();
     let (c, out, err) = run(
         dir.path(),
-        &["sweep", "--model", "spring-mass", "--alpha", "50:70:5", "--stiffness", "10000:30000:3", "--out", "grid"],
+        &[
+            "sweep",
+            "--model",
+            "spring-mass",
+            "--alpha",
+            "50:70:5",
+            "--stiffness",
+            "10000:30000:3",
+            "--out",
+            "grid",
+        ],
     );
     assert_eq!(c, 0, "{err}");
     assert!(out.contains("optimum angle of attack"));
-    for f in ["sweep.csv", "x_jump_m.csv", "dr_max_m.csv", "f_max_N.csv", "grid.json"] {
+    for f in [
+        "sweep.csv",
+        "x_jump_m.csv",
+        "dr_max_m.csv",
+        "f_max_N.csv",
+        "grid.json",
+    ] {
         assert!(dir.path().join("grid").join(f).exists(), "{f}");
     }
     let long = std::fs::read_to_string(dir.path().join("grid/sweep.csv")).unwrap();
@@ -64,7 +106,19 @@ fn sweep_writes_the_fig5_grids() {
 fn fit_recovers_the_demo_trial() {
     let dir = tempfile::tempdir().unwrap();
     let demo = fixture("trials/demo.csv");
-    let v = run_json(dir.path(), &["fit", demo.to_str().unwrap(), "--model", "two-mass", "--json", "--bootstrap", "50"], 0);
+    let v = run_json(
+        dir.path(),
+        &[
+            "fit",
+            demo.to_str().unwrap(),
+            "--model",
+            "two-mass",
+            "--json",
+            "--bootstrap",
+            "50",
+        ],
+        0,
+    );
     let truth = truth_row(&fixture("trials/demo.truth.csv"), None);
     for (name, t) in &truth {
         if ["k", "eps", "mu", "lambda"].contains(&name.as_str()) {
@@ -113,7 +167,16 @@ fn batch_fits_writes_a_summary_and_resumes() {
         m += &format!("{j},{},,,,,\n", squad.join(format!("{j}.csv")).display());
     }
     std::fs::write(dir.path().join("manifest.csv"), m).unwrap();
-    let args = ["batch", "manifest.csv", "--model", "spring-mass-lengthening", "--out", "fits", "--bootstrap", "0"];
+    let args = [
+        "batch",
+        "manifest.csv",
+        "--model",
+        "spring-mass-lengthening",
+        "--out",
+        "fits",
+        "--bootstrap",
+        "0",
+    ];
     let (c, out, err) = run(dir.path(), &args);
     assert_eq!(c, 0, "{out}\n{err}");
     let summary = std::fs::read_to_string(dir.path().join("fits/summary.csv")).unwrap();
@@ -131,11 +194,22 @@ fn batch_fits_writes_a_summary_and_resumes() {
     let (c, out, _) = run(dir.path(), &resume);
     assert_eq!(c, 0);
     assert!(out.contains("3 kept from an earlier run"), "{out}");
-    assert_eq!(before, std::fs::read(dir.path().join("fits/jump02.json")).unwrap());
+    assert_eq!(
+        before,
+        std::fs::read(dir.path().join("fits/jump02.json")).unwrap()
+    );
     // table1 over the folder prints every row.
     let (c, out, _) = run(dir.path(), &["table1", "fits"]);
     assert_eq!(c, 0);
-    for row in ["Leg stiffness", "Leg lengthening constant", "Positional relation", "Mass relation", "log d", "Initial velocity of swing mass", "Initial direction of v2"] {
+    for row in [
+        "Leg stiffness",
+        "Leg lengthening constant",
+        "Positional relation",
+        "Mass relation",
+        "log d",
+        "Initial velocity of swing mass",
+        "Initial direction of v2",
+    ] {
         assert!(out.contains(row), "{row} missing:\n{out}");
     }
     let t = run_json(dir.path(), &["table1", "fits", "--json"], 0);
@@ -149,6 +223,9 @@ fn help_has_a_worked_example_for_every_command() {
     for cmd in ["simulate", "sweep", "fit", "batch", "table1"] {
         let (c, out, _) = run(dir.path(), &[cmd, "--help"]);
         assert_eq!(c, 0);
-        assert!(out.contains("Examples:") && out.contains(&format!("takeoff {cmd}")), "{cmd}: {out}");
+        assert!(
+            out.contains("Examples:") && out.contains(&format!("takeoff {cmd}")),
+            "{cmd}: {out}"
+        );
     }
 }

@@ -16,7 +16,19 @@ fn diagnose(name: &str) -> serde_json::Value {
     let start = t["start_model"].as_str().unwrap();
     let dir = tempfile::tempdir().unwrap();
     let csv = fixture(&format!("hidden/{name}.csv"));
-    run_json(dir.path(), &["diagnose", csv.to_str().unwrap(), "--model", start, "--json", "--bootstrap", "0"], 0)
+    run_json(
+        dir.path(),
+        &[
+            "diagnose",
+            csv.to_str().unwrap(),
+            "--model",
+            start,
+            "--json",
+            "--bootstrap",
+            "0",
+        ],
+        0,
+    )
 }
 
 fn check_hidden(name: &str) {
@@ -25,13 +37,28 @@ fn check_hidden(name: &str) {
     let d = diagnose(name);
     let c = d["candidates"].as_array().unwrap();
     // Ranked first, and significant.
-    assert_eq!(c[0]["effect"], hidden, "{name}: ranking {:?}", c.iter().map(|c| &c["effect"]).collect::<Vec<_>>());
-    assert!(c[0]["significant"].as_bool().unwrap(), "{name}: {}", c[0]["explanation"]);
+    assert_eq!(
+        c[0]["effect"],
+        hidden,
+        "{name}: ranking {:?}",
+        c.iter().map(|c| &c["effect"]).collect::<Vec<_>>()
+    );
+    assert!(
+        c[0]["significant"].as_bool().unwrap(),
+        "{name}: {}",
+        c[0]["explanation"]
+    );
     // After adding it: RMSE within 15% of the noise level, residual white.
     let noise = d["noise_floor_N"].as_f64().unwrap();
     let after = c[0]["rmse_after_N"].as_f64().unwrap();
-    assert!(after <= 1.15 * noise, "{name}: RMSE after {after} N, noise floor {noise} N");
-    assert!(c[0]["residual_white_after"].as_bool().unwrap(), "{name}: residual not white after adding {hidden}");
+    assert!(
+        after <= 1.15 * noise,
+        "{name}: RMSE after {after} N, noise floor {noise} N"
+    );
+    assert!(
+        c[0]["residual_white_after"].as_bool().unwrap(),
+        "{name}: residual not white after adding {hidden}"
+    );
     // Before: not white, well above the noise (the effect is really missing).
     assert!(!d["residual_white"].as_bool().unwrap());
     assert!(d["rmse_N"].as_f64().unwrap() > 2.0 * noise);
@@ -40,7 +67,11 @@ fn check_hidden(name: &str) {
     assert!(e.contains("BW") && e.contains("phase"), "{e}");
     // The noise floor estimate is close to the fixture's 1% body weight.
     let bw = 9.80665 * t["parameters"]["mass_kg"].as_f64().unwrap();
-    assert!((noise / (0.01 * bw) - 1.0).abs() < 0.1, "noise floor {noise} vs {}", 0.01 * bw);
+    assert!(
+        (noise / (0.01 * bw) - 1.0).abs() < 0.1,
+        "noise floor {noise} vs {}",
+        0.01 * bw
+    );
 }
 
 #[test]
@@ -70,17 +101,38 @@ fn hidden_swing_mass_is_found() {
 
 #[test]
 fn controls_report_no_significant_effect() {
-    for name in ["control-two-mass", "control-spring-mass", "control-lengthening"] {
+    for name in [
+        "control-two-mass",
+        "control-spring-mass",
+        "control-lengthening",
+    ] {
         let d = diagnose(name);
-        let sig: Vec<&serde_json::Value> =
-            d["candidates"].as_array().unwrap().iter().filter(|c| c["significant"].as_bool().unwrap()).collect();
-        assert!(sig.is_empty(), "{name}: invented {:?}", sig.iter().map(|c| &c["effect"]).collect::<Vec<_>>());
+        let sig: Vec<&serde_json::Value> = d["candidates"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|c| c["significant"].as_bool().unwrap())
+            .collect();
+        assert!(
+            sig.is_empty(),
+            "{name}: invented {:?}",
+            sig.iter().map(|c| &c["effect"]).collect::<Vec<_>>()
+        );
         assert!(d["residual_white"].as_bool().unwrap(), "{name}");
-        assert!(d["verdict"].as_str().unwrap().starts_with("no effect is missing"), "{name}: {}", d["verdict"]);
+        assert!(
+            d["verdict"]
+                .as_str()
+                .unwrap()
+                .starts_with("no effect is missing"),
+            "{name}: {}",
+            d["verdict"]
+        );
         // The JSON carries the phases with bias and RMS per component.
         let phases = d["phases"].as_array().unwrap();
         assert_eq!(phases.len(), 6);
-        assert!(phases.iter().all(|p| p["bias_N"].is_number() && p["rms_N"].is_number()));
+        assert!(phases
+            .iter()
+            .all(|p| p["bias_N"].is_number() && p["rms_N"].is_number()));
     }
 }
 
@@ -88,18 +140,37 @@ fn controls_report_no_significant_effect() {
 fn the_papers_ladder_lowers_the_error_at_each_rung() {
     let dir = tempfile::tempdir().unwrap();
     let csv = fixture("hidden/paper-ladder.csv");
-    let v = run_json(dir.path(), &["ladder", csv.to_str().unwrap(), "--paper", "--json"], 0);
+    let v = run_json(
+        dir.path(),
+        &["ladder", csv.to_str().unwrap(), "--paper", "--json"],
+        0,
+    );
     let rungs = v["rungs"].as_array().unwrap();
     let names: Vec<&str> = rungs.iter().map(|r| r["model"].as_str().unwrap()).collect();
-    assert_eq!(names, ["spring-mass", "spring-mass-lengthening", "two-mass"]);
+    assert_eq!(
+        names,
+        ["spring-mass", "spring-mass-lengthening", "two-mass"]
+    );
     for w in rungs.windows(2) {
-        assert!(w[1]["rmse_N"].as_f64().unwrap() < w[0]["rmse_N"].as_f64().unwrap(), "error did not fall: {w:?}");
+        assert!(
+            w[1]["rmse_N"].as_f64().unwrap() < w[0]["rmse_N"].as_f64().unwrap(),
+            "error did not fall: {w:?}"
+        );
     }
     // Each rung's diagnosis lists the effect the paper added next.
     let sig = |i: usize| -> Vec<String> {
-        rungs[i]["significant"].as_array().unwrap().iter().map(|s| s.as_str().unwrap().to_string()).collect()
+        rungs[i]["significant"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s.as_str().unwrap().to_string())
+            .collect()
     };
-    assert!(sig(0).contains(&"leg-lengthening".to_string()), "{:?}", sig(0));
+    assert!(
+        sig(0).contains(&"leg-lengthening".to_string()),
+        "{:?}",
+        sig(0)
+    );
     assert!(sig(1).contains(&"swing-mass".to_string()), "{:?}", sig(1));
     // The last rung fits to the noise.
     assert!(rungs[2]["residual_white"].as_bool().unwrap());
@@ -110,10 +181,25 @@ fn the_papers_ladder_lowers_the_error_at_each_rung() {
 fn the_automatic_ladder_ends_at_the_true_model() {
     let dir = tempfile::tempdir().unwrap();
     let csv = fixture("hidden/paper-ladder.csv");
-    let v = run_json(dir.path(), &["ladder", csv.to_str().unwrap(), "--from", "spring-mass", "--json"], 0);
+    let v = run_json(
+        dir.path(),
+        &[
+            "ladder",
+            csv.to_str().unwrap(),
+            "--from",
+            "spring-mass",
+            "--json",
+        ],
+        0,
+    );
     let rungs = v["rungs"].as_array().unwrap();
     let last = rungs.last().unwrap();
-    let mut effects: Vec<&str> = last["effects"].as_array().unwrap().iter().map(|e| e.as_str().unwrap()).collect();
+    let mut effects: Vec<&str> = last["effects"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e.as_str().unwrap())
+        .collect();
     effects.sort();
     assert_eq!(effects, ["leg-lengthening", "leg-spring", "swing-mass"]);
     assert!(last["residual_white"].as_bool().unwrap());

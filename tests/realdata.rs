@@ -14,15 +14,30 @@ fn the_ladder_on_a_real_heel_strike_adds_the_swing_mass_first() {
     let csv = fixture("real/fukuchi2017/RBDS008_rearfoot_stance001.csv");
     let v = run_json(
         dir.path(),
-        &["ladder", csv.to_str().unwrap(), "--from", "spring-mass", "--max-added", "1", "--json"],
+        &[
+            "ladder",
+            csv.to_str().unwrap(),
+            "--from",
+            "spring-mass",
+            "--max-added",
+            "1",
+            "--json",
+        ],
         0,
     );
     let rungs = v["rungs"].as_array().unwrap();
     assert_eq!(rungs.len(), 2, "{v}");
     assert_eq!(rungs[0]["model"], "spring-mass");
-    assert_eq!(rungs[0]["significant"][0], "swing-mass", "{}", rungs[0]["significant"]);
+    assert_eq!(
+        rungs[0]["significant"][0], "swing-mass",
+        "{}",
+        rungs[0]["significant"]
+    );
     assert_eq!(rungs[1]["added"], "swing-mass");
-    let (before, after) = (rungs[0]["rmse_N"].as_f64().unwrap(), rungs[1]["rmse_N"].as_f64().unwrap());
+    let (before, after) = (
+        rungs[0]["rmse_N"].as_f64().unwrap(),
+        rungs[1]["rmse_N"].as_f64().unwrap(),
+    );
     // Measured (docs/guide.md): 155 N → 94 N.
     assert!(after < 0.8 * before, "RMSE {before} N → {after} N");
 }

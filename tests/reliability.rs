@@ -10,7 +10,14 @@ use std::path::Path;
 
 /// Runs `fit` on a file and expects exit 2 with all `needles` in stderr.
 fn bad(dir: &Path, file: &Path, extra: &[&str], needles: &[&str]) {
-    let mut args = vec!["fit", file.to_str().unwrap(), "--model", "spring-mass", "--bootstrap", "0"];
+    let mut args = vec![
+        "fit",
+        file.to_str().unwrap(),
+        "--model",
+        "spring-mass",
+        "--bootstrap",
+        "0",
+    ];
     args.extend_from_slice(extra);
     let (c, out, err) = run(dir, &args);
     assert_eq!(c, 2, "{file:?}: exit {c}\nstdout {out}\nstderr {err}");
@@ -53,15 +60,60 @@ fn contact_csv(peak: f64, contacts: &[(f64, f64)], total: f64) -> String {
 fn reader_errors_reach_the_user_with_file_and_fix() {
     let dir = tempfile::tempdir().unwrap();
     let io = |n: &str| fixture(&format!("io/{n}"));
-    bad(dir.path(), &io("bad_empty.csv"), &[], &["bad_empty.csv", "empty"]);
-    bad(dir.path(), &io("bad_header_misnamed.csv"), &[], &["rename column"]);
-    bad(dir.path(), &io("bad_nan.csv"), &[], &["line", "not a finite number"]);
-    bad(dir.path(), &io("bad_decimal_comma.csv"), &[], &["decimal separator"]);
-    bad(dir.path(), &io("bad_time_duplicated.csv"), &[], &["duplicated"]);
-    bad(dir.path(), &io("bad_time_gap.csv"), &[], &["irregular sampling"]);
-    bad(dir.path(), &io("bad_kilonewtons.csv"), &[], &["kilonewtons"]);
-    bad(dir.path(), &io("bad_sidecar_key.csv"), &[], &["did you mean"]);
-    bad(dir.path(), &io("bad_sidecar_type.csv"), &[], &["bad_sidecar_type.json"]);
+    bad(
+        dir.path(),
+        &io("bad_empty.csv"),
+        &[],
+        &["bad_empty.csv", "empty"],
+    );
+    bad(
+        dir.path(),
+        &io("bad_header_misnamed.csv"),
+        &[],
+        &["rename column"],
+    );
+    bad(
+        dir.path(),
+        &io("bad_nan.csv"),
+        &[],
+        &["line", "not a finite number"],
+    );
+    bad(
+        dir.path(),
+        &io("bad_decimal_comma.csv"),
+        &[],
+        &["decimal separator"],
+    );
+    bad(
+        dir.path(),
+        &io("bad_time_duplicated.csv"),
+        &[],
+        &["duplicated"],
+    );
+    bad(
+        dir.path(),
+        &io("bad_time_gap.csv"),
+        &[],
+        &["irregular sampling"],
+    );
+    bad(
+        dir.path(),
+        &io("bad_kilonewtons.csv"),
+        &[],
+        &["kilonewtons"],
+    );
+    bad(
+        dir.path(),
+        &io("bad_sidecar_key.csv"),
+        &[],
+        &["did you mean"],
+    );
+    bad(
+        dir.path(),
+        &io("bad_sidecar_type.csv"),
+        &[],
+        &["bad_sidecar_type.json"],
+    );
     bad(dir.path(), &io("bad_too_short.csv"), &[], &["at least 10"]);
 }
 
@@ -71,23 +123,61 @@ fn metadata_problems_are_bad_input() {
     let csv = contact_csv(1800.0, &[(0.05, 0.17)], 0.25);
     // Missing sidecar: say which values are missing and how to give them.
     let p = trial(dir.path(), "nometa", &csv, None);
-    bad(dir.path(), &p, &[], &["nometa.csv", "touch-down state is incomplete", "--set mass_kg="]);
+    bad(
+        dir.path(),
+        &p,
+        &[],
+        &[
+            "nometa.csv",
+            "touch-down state is incomplete",
+            "--set mass_kg=",
+        ],
+    );
     // ... and --set fills it in.
     let (c, _, err) = run(
         dir.path(),
         &[
-            "fit", p.to_str().unwrap(), "--model", "spring-mass", "--bootstrap", "0", "--set", "mass_kg=75",
-            "--set", "vx_m_s=8.2", "--set", "vy_m_s=0", "--set", "leg_length_m=1.19", "--set", "angle_of_attack_deg=65",
+            "fit",
+            p.to_str().unwrap(),
+            "--model",
+            "spring-mass",
+            "--bootstrap",
+            "0",
+            "--set",
+            "mass_kg=75",
+            "--set",
+            "vx_m_s=8.2",
+            "--set",
+            "vy_m_s=0",
+            "--set",
+            "leg_length_m=1.19",
+            "--set",
+            "angle_of_attack_deg=65",
         ],
     );
     assert!(c == 0 || c == 3, "{err}");
     // Implausible values.
     for (meta, needle) in [
-        (r#"{"mass_kg": -3, "touchdown_velocity_m_s": [8.2, 0], "leg_length_m": 1.19, "angle_of_attack_deg": 65}"#, "mass"),
-        (r#"{"mass_kg": 75, "touchdown_velocity_m_s": [18, 0], "leg_length_m": 1.19, "angle_of_attack_deg": 65}"#, "15 m/s"),
-        (r#"{"mass_kg": 75, "touchdown_velocity_m_s": [8.2, 0], "leg_length_m": 2.4, "angle_of_attack_deg": 65}"#, "leg"),
-        (r#"{"mass_kg": 75, "touchdown_velocity_m_s": [8.2, 0], "leg_length_m": 1.19, "angle_of_attack_deg": 110}"#, "angle"),
-        (r#"{"mass_kg": "seventy", "touchdown_velocity_m_s": [8.2, 0], "leg_length_m": 1.19, "angle_of_attack_deg": 65}"#, "mass_kg"),
+        (
+            r#"{"mass_kg": -3, "touchdown_velocity_m_s": [8.2, 0], "leg_length_m": 1.19, "angle_of_attack_deg": 65}"#,
+            "mass",
+        ),
+        (
+            r#"{"mass_kg": 75, "touchdown_velocity_m_s": [18, 0], "leg_length_m": 1.19, "angle_of_attack_deg": 65}"#,
+            "15 m/s",
+        ),
+        (
+            r#"{"mass_kg": 75, "touchdown_velocity_m_s": [8.2, 0], "leg_length_m": 2.4, "angle_of_attack_deg": 65}"#,
+            "leg",
+        ),
+        (
+            r#"{"mass_kg": 75, "touchdown_velocity_m_s": [8.2, 0], "leg_length_m": 1.19, "angle_of_attack_deg": 110}"#,
+            "angle",
+        ),
+        (
+            r#"{"mass_kg": "seventy", "touchdown_velocity_m_s": [8.2, 0], "leg_length_m": 1.19, "angle_of_attack_deg": 65}"#,
+            "mass_kg",
+        ),
     ] {
         let p = trial(dir.path(), "meta", &csv, Some(meta));
         bad(dir.path(), &p, &[], &["meta", needle]);
@@ -99,12 +189,22 @@ fn contact_problems_are_bad_input() {
     let dir = tempfile::tempdir().unwrap();
     let flat = contact_csv(0.0, &[], 0.3);
     // A recording with no contact at all: the units check speaks first.
-    bad(dir.path(), &trial(dir.path(), "flat", &flat, Some(META)), &[], &["flat.csv", "holds a contact"]);
+    bad(
+        dir.path(),
+        &trial(dir.path(), "flat", &flat, Some(META)),
+        &[],
+        &["flat.csv", "holds a contact"],
+    );
     let two = contact_csv(1800.0, &[(0.05, 0.17), (0.3, 0.42)], 0.5);
     let p = trial(dir.path(), "two", &two, Some(META));
     bad(dir.path(), &p, &[], &["two.csv", "contact"]);
     let cut = contact_csv(1800.0, &[(0.05, 0.4)], 0.2);
-    bad(dir.path(), &trial(dir.path(), "cut", &cut, Some(META)), &[], &["cut.csv"]);
+    bad(
+        dir.path(),
+        &trial(dir.path(), "cut", &cut, Some(META)),
+        &[],
+        &["cut.csv"],
+    );
 }
 
 #[test]
@@ -117,7 +217,10 @@ fn a_manifest_naming_a_missing_file_is_bad_input() {
     .unwrap();
     let (c, _, err) = run(dir.path(), &["batch", "m.csv", "--out", "fits"]);
     assert_eq!(c, 2);
-    assert!(err.contains("m.csv") && err.contains("line 2") && err.contains("nowhere.csv"), "{err}");
+    assert!(
+        err.contains("m.csv") && err.contains("line 2") && err.contains("nowhere.csv"),
+        "{err}"
+    );
     // Nothing was written.
     assert!(!dir.path().join("fits/summary.csv").exists());
 }
@@ -134,7 +237,17 @@ fn a_truncated_c3d_file_is_bad_input() {
 fn the_same_seed_gives_byte_identical_json_at_one_and_two_threads() {
     let dir = tempfile::tempdir().unwrap();
     let demo = fixture("trials/demo.csv");
-    let args = ["fit", demo.to_str().unwrap(), "--model", "spring-mass-lengthening", "--json", "--bootstrap", "40", "--seed", "9"];
+    let args = [
+        "fit",
+        demo.to_str().unwrap(),
+        "--model",
+        "spring-mass-lengthening",
+        "--json",
+        "--bootstrap",
+        "40",
+        "--seed",
+        "9",
+    ];
     let once = |threads: &str| {
         let o = std::process::Command::new(env!("CARGO_BIN_EXE_takeoff"))
             .args(args)
@@ -162,7 +275,21 @@ fn a_fit_out_of_budget_exits_3_and_still_reports_its_best_point() {
     let demo = fixture("trials/demo.csv");
     let (c, out, err) = run(
         dir.path(),
-        &["fit", demo.to_str().unwrap(), "--model", "two-mass", "--json", "--bootstrap", "0", "--population", "4", "--generations", "1", "--patience", "1"],
+        &[
+            "fit",
+            demo.to_str().unwrap(),
+            "--model",
+            "two-mass",
+            "--json",
+            "--bootstrap",
+            "0",
+            "--population",
+            "4",
+            "--generations",
+            "1",
+            "--patience",
+            "1",
+        ],
     );
     assert_eq!(c, 3, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
@@ -177,10 +304,24 @@ fn an_interrupted_batch_keeps_finished_jumps_and_resumes() {
     let squad = fixture("squad");
     let mut m = String::from("trial,file,mass_kg,vx_m_s,vy_m_s,leg_length_m,angle_of_attack_deg\n");
     for j in 1..=8 {
-        m += &format!("jump{j:02},{},,,,,\n", squad.join(format!("jump{j:02}.csv")).display());
+        m += &format!(
+            "jump{j:02},{},,,,,\n",
+            squad.join(format!("jump{j:02}.csv")).display()
+        );
     }
     std::fs::write(dir.path().join("m.csv"), m).unwrap();
-    let args = ["batch", "m.csv", "--model", "two-mass", "--out", "fits", "--bootstrap", "0", "--jobs", "1"];
+    let args = [
+        "batch",
+        "m.csv",
+        "--model",
+        "two-mass",
+        "--out",
+        "fits",
+        "--bootstrap",
+        "0",
+        "--jobs",
+        "1",
+    ];
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_takeoff"))
         .args(args)
         .current_dir(dir.path())
@@ -190,7 +331,15 @@ fn an_interrupted_batch_keeps_finished_jumps_and_resumes() {
         .unwrap();
     // Kill it once two results exist.
     let fits = dir.path().join("fits");
-    let count = || std::fs::read_dir(&fits).map(|d| d.filter_map(|e| e.ok()).filter(|e| e.path().extension().is_some_and(|x| x == "json")).count()).unwrap_or(0);
+    let count = || {
+        std::fs::read_dir(&fits)
+            .map(|d| {
+                d.filter_map(|e| e.ok())
+                    .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
+                    .count()
+            })
+            .unwrap_or(0)
+    };
     let start = std::time::Instant::now();
     while count() < 2 && start.elapsed().as_secs() < 120 {
         std::thread::sleep(std::time::Duration::from_millis(20));
@@ -214,10 +363,17 @@ fn an_interrupted_batch_keeps_finished_jumps_and_resumes() {
     resume.push("--resume");
     let (c, out, err) = run(dir.path(), &resume);
     assert_eq!(c, 0, "{out}{err}");
-    assert!(out.contains(&format!("{done} kept from an earlier run")), "{out}");
+    assert!(
+        out.contains(&format!("{done} kept from an earlier run")),
+        "{out}"
+    );
     assert_eq!(count(), 8);
     for (p, text) in kept {
-        assert_eq!(std::fs::read_to_string(&p).unwrap(), text, "{p:?} was refitted");
+        assert_eq!(
+            std::fs::read_to_string(&p).unwrap(),
+            text,
+            "{p:?} was refitted"
+        );
     }
     let summary = std::fs::read_to_string(fits.join("summary.csv")).unwrap();
     assert_eq!(summary.lines().count(), 9);

@@ -9,7 +9,10 @@ use common::*;
 fn mean_sd(v: &[f64]) -> (f64, f64) {
     let n = v.len() as f64;
     let m = v.iter().sum::<f64>() / n;
-    (m, (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt())
+    (
+        m,
+        (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt(),
+    )
 }
 
 #[test]
@@ -18,7 +21,16 @@ fn batch_fit_of_the_squad_recovers_its_means_and_spreads() {
     let manifest = fixture("squad/manifest.csv");
     let (c, out, err) = run(
         dir.path(),
-        &["batch", manifest.to_str().unwrap(), "--model", "two-mass", "--out", "fits", "--bootstrap", "0"],
+        &[
+            "batch",
+            manifest.to_str().unwrap(),
+            "--model",
+            "two-mass",
+            "--out",
+            "fits",
+            "--bootstrap",
+            "0",
+        ],
     );
     assert_eq!(c, 0, "{out}\n{err}");
     let mut summary = csv::Reader::from_path(dir.path().join("fits/summary.csv")).unwrap();
@@ -40,10 +52,17 @@ fn batch_fit_of_the_squad_recovers_its_means_and_spreads() {
             .collect();
         let (mf, sf) = mean_sd(&fitted);
         let (mt, st) = mean_sd(&truth);
-        assert!((mf / mt - 1.0).abs() < 0.05, "{name}: mean {mf} vs true {mt}");
+        assert!(
+            (mf / mt - 1.0).abs() < 0.05,
+            "{name}: mean {mf} vs true {mt}"
+        );
         assert!((sf / st - 1.0).abs() < 0.25, "{name}: SD {sf} vs true {st}");
     }
     let (c, out, _) = run(dir.path(), &["table1", "fits"]);
     assert_eq!(c, 0);
-    assert_eq!(out.lines().filter(|l| l.contains(" ± ")).count(), 7, "{out}");
+    assert_eq!(
+        out.lines().filter(|l| l.contains(" ± ")).count(),
+        7,
+        "{out}"
+    );
 }

@@ -44,11 +44,17 @@ impl FitArgs {
     /// The free parameter names for `model`.
     pub fn free_names(&self, model: &takeoff_model::Model) -> Vec<String> {
         match &self.free {
-            Some(list) => list.iter().map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect(),
+            Some(list) => list
+                .iter()
+                .map(|s| s.trim().to_string())
+                .filter(|s| !s.is_empty())
+                .collect(),
             None => model.params()[takeoff_model::TOUCHDOWN_LEN..]
                 .iter()
                 .map(|s| s.name.to_string())
-                .chain(std::iter::once(takeoff_fit::TOUCHDOWN_SHIFT.name.to_string()))
+                .chain(std::iter::once(
+                    takeoff_fit::TOUCHDOWN_SHIFT.name.to_string(),
+                ))
                 .collect(),
         }
     }
@@ -56,7 +62,12 @@ impl FitArgs {
     /// The residual weights.
     pub fn weights(&self) -> anyhow::Result<Weights> {
         let parts: Vec<&str> = self.weights.split(',').collect();
-        let bad = || anyhow::anyhow!("--weights {}: expected two non-negative numbers FX,FY, e.g. --weights 1,2", self.weights);
+        let bad = || {
+            anyhow::anyhow!(
+                "--weights {}: expected two non-negative numbers FX,FY, e.g. --weights 1,2",
+                self.weights
+            )
+        };
         if parts.len() != 2 {
             return Err(bad());
         }
@@ -74,7 +85,8 @@ impl FitArgs {
         o.bootstrap = self.bootstrap;
         o.ga.population = self.population;
         o.ga.generations = self.generations;
-        o.ga.validate().map_err(|e| anyhow::anyhow!("GA settings: {e}"))?;
+        o.ga.validate()
+            .map_err(|e| anyhow::anyhow!("GA settings: {e}"))?;
         o.record_timing = self.timing;
         if self.patience == 0 {
             anyhow::bail!("--patience 0: give at least 1");

@@ -67,9 +67,9 @@ impl ModelArgs {
         let mut given = vec![false; params.len()];
         let sets = parse_sets(&self.set)?;
         for (name, value) in base.iter().chain(sets.iter()) {
-            let i = model.index_of(name).map_err(|e| {
-                anyhow::anyhow!("{e}{}", suggestion(name, &model))
-            })?;
+            let i = model
+                .index_of(name)
+                .map_err(|e| anyhow::anyhow!("{e}{}", suggestion(name, &model)))?;
             params[i] = *value;
             given[i] = true;
         }
@@ -81,7 +81,11 @@ impl ModelArgs {
             .filter(|(_, g)| !**g)
             .map(|(s, _)| s.name)
             .collect();
-        Ok(Resolved { model, params, defaulted })
+        Ok(Resolved {
+            model,
+            params,
+            defaulted,
+        })
     }
 }
 
@@ -105,7 +109,9 @@ fn edit_distance(a: &str, b: &str) -> usize {
     for (i, ca) in a.iter().enumerate() {
         let mut cur = vec![i + 1; b.len() + 1];
         for (j, cb) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + usize::from(ca != cb)).min(prev[j + 1] + 1).min(cur[j] + 1);
+            cur[j + 1] = (prev[j] + usize::from(ca != cb))
+                .min(prev[j + 1] + 1)
+                .min(cur[j] + 1);
         }
         prev = cur;
     }
@@ -115,7 +121,11 @@ fn edit_distance(a: &str, b: &str) -> usize {
 /// The preset names, for help texts.
 #[allow(dead_code)]
 pub fn preset_names() -> String {
-    PRESETS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ")
+    PRESETS
+        .iter()
+        .map(|(n, _)| *n)
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 #[cfg(test)]
@@ -125,7 +135,10 @@ mod tests {
     #[test]
     fn sets_parse_and_bad_ones_say_how_to_fix_them() {
         let ok = parse_sets(&["k=15000".into(), " eps = 0.003 ".into()]).unwrap();
-        assert_eq!(ok, vec![("k".to_string(), 15000.0), ("eps".to_string(), 0.003)]);
+        assert_eq!(
+            ok,
+            vec![("k".to_string(), 15000.0), ("eps".to_string(), 0.003)]
+        );
         let e = parse_sets(&["k:15000".into()]).unwrap_err().to_string();
         assert!(e.contains("NAME=VALUE"), "{e}");
         let e = parse_sets(&["k=15,5".into()]).unwrap_err().to_string();

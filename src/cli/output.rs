@@ -8,7 +8,8 @@ use takeoff_model::Model;
 /// then a rename), refusing to replace an existing file unless `force`.
 pub fn write_file(path: &Path, bytes: &[u8], force: bool) -> anyhow::Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create the folder {}", dir.display()))?;
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("cannot create the folder {}", dir.display()))?;
     }
     takeoff_io::write_atomic(path, bytes, force)?;
     Ok(())
@@ -53,7 +54,13 @@ pub fn params_text(model: &Model, params: &[f64], defaulted: &[&str]) -> String 
         } else {
             String::new()
         };
-        out += &format!("  {:<22} {:>12} {:<14}{}\n", s.name, fmt_sig(*v), s.unit, mark);
+        out += &format!(
+            "  {:<22} {:>12} {:<14}{}\n",
+            s.name,
+            fmt_sig(*v),
+            s.unit,
+            mark
+        );
     }
     out
 }

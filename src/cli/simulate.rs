@@ -37,7 +37,10 @@ pub struct Args {
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     if !(a.dt > 0.0 && a.dt <= 0.1) {
-        anyhow::bail!("--dt {} s: choose a sampling interval between 0 and 0.1 s (default 0.001)", a.dt);
+        anyhow::bail!(
+            "--dt {} s: choose a sampling interval between 0 and 0.1 s (default 0.001)",
+            a.dt
+        );
     }
     let r = a.model.resolve("two-mass", &[])?;
     let sim = r.model.simulate(&r.params, &SimSettings::DEFAULT)?;
@@ -50,23 +53,47 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         let mut v = serde_json::to_value(&summary)?;
         let obj = v.as_object_mut().expect("summary is an object");
         obj.insert("model".into(), r.model.name().into());
-        obj.insert("effects".into(), serde_json::to_value(r.model.effect_names())?);
-        obj.insert("parameters".into(), params_json(&r.model, &r.params, &r.defaulted));
+        obj.insert(
+            "effects".into(),
+            serde_json::to_value(r.model.effect_names())?,
+        );
+        obj.insert(
+            "parameters".into(),
+            params_json(&r.model, &r.params, &r.defaulted),
+        );
         obj.insert("defaulted".into(), serde_json::to_value(&r.defaulted)?);
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
         print!("{}", describe(&r.model, &r.params, &r.defaulted, &summary));
     }
-    Ok(if sim.took_off() { Status::Ok } else { Status::Failed })
+    Ok(if sim.took_off() {
+        Status::Ok
+    } else {
+        Status::Failed
+    })
 }
 
 /// The summary for people.
-fn describe(model: &takeoff_model::Model, params: &[f64], defaulted: &[&str], s: &Summary) -> String {
+fn describe(
+    model: &takeoff_model::Model,
+    params: &[f64],
+    defaulted: &[&str],
+    s: &Summary,
+) -> String {
     let mut o = String::new();
-    let m = params[takeoff_model::TOUCHDOWN_PARAMS.iter().position(|p| p.name == "mass_kg").unwrap_or(0)];
+    let m = params[takeoff_model::TOUCHDOWN_PARAMS
+        .iter()
+        .position(|p| p.name == "mass_kg")
+        .unwrap_or(0)];
     let r0 = params[3];
     let bw = m * takeoff_model::GRAVITY;
-    let _ = writeln!(o, "{} ({}): {}", model.name(), model.effect_names().join(", "), s.outcome.describe());
+    let _ = writeln!(
+        o,
+        "{} ({}): {}",
+        model.name(),
+        model.effect_names().join(", "),
+        s.outcome.describe()
+    );
     if let (Some(tc), Some(v), Some(x)) = (s.contact_time_s, s.takeoff_velocity_m_s, s.x_jump_m) {
         let _ = writeln!(o, "  contact time          {:.1} ms", tc * 1e3);
         let _ = writeln!(o, "  jump distance x_JUMP  {x:.2} m");
@@ -92,7 +119,11 @@ fn describe(model: &takeoff_model::Model, params: &[f64], defaulted: &[&str], s:
         s.f_max_n / bw,
         s.f_max_time_s * 1e3
     );
-    match (s.passive_peak_n, s.passive_peak_time_s, s.passive_impulse_share) {
+    match (
+        s.passive_peak_n,
+        s.passive_peak_time_s,
+        s.passive_impulse_share,
+    ) {
         (Some(f), Some(t), Some(share)) => {
             let _ = writeln!(
                 o,
@@ -107,7 +138,11 @@ fn describe(model: &takeoff_model::Model, params: &[f64], defaulted: &[&str], s:
             let _ = writeln!(o, "  passive peak          none");
         }
     }
-    let _ = writeln!(o, "  stiffness (Eq. 3)     {} kN/m", fmt_sig(s.stiffness_eq3_n_per_m / 1e3));
+    let _ = writeln!(
+        o,
+        "  stiffness (Eq. 3)     {} kN/m",
+        fmt_sig(s.stiffness_eq3_n_per_m / 1e3)
+    );
     let _ = writeln!(o, "parameters:");
     o += &params_text(model, params, defaulted);
     o
@@ -116,7 +151,10 @@ fn describe(model: &takeoff_model::Model, params: &[f64], defaulted: &[&str], s:
 /// The time series every `dt` from touch-down to take-off as CSV.
 fn time_series_csv(sim: &Simulation, dt: f64) -> String {
     let rows = sim.time_series(dt);
-    let extra: Vec<&'static str> = rows.first().map(|r| r.outputs.iter().map(|o| o.0).collect()).unwrap_or_default();
+    let extra: Vec<&'static str> = rows
+        .first()
+        .map(|r| r.outputs.iter().map(|o| o.0).collect())
+        .unwrap_or_default();
     let mut out = String::from(
         "time_s,fx_N,fy_N,cg_x_m,cg_y_m,leg_length_m,rest_length_m,k_dyn_N_per_m,cg_vx_m_s,cg_vy_m_s,shortening_m,leg_angle_deg,leg_force_N,cop_x_m",
     );
@@ -126,7 +164,10 @@ fn time_series_csv(sim: &Simulation, dt: f64) -> String {
     }
     out.push('\n');
     for r in rows {
-        let k = r.k_dyn_n_per_m.map(|k| format!("{k:.3}")).unwrap_or_default();
+        let k = r
+            .k_dyn_n_per_m
+            .map(|k| format!("{k:.3}"))
+            .unwrap_or_default();
         let _ = write!(
             out,
             "{:.6},{:.4},{:.4},{:.7},{:.7},{:.7},{:.7},{},{:.6},{:.6},{:.7},{:.5},{:.4},{:.7}",

@@ -32,7 +32,9 @@ pub struct Args {
 }
 
 /// Reads the fit results of a folder (files that are not fit results are skipped).
-pub fn read_results(dir: &std::path::Path) -> anyhow::Result<(Vec<(String, FitResult)>, Vec<String>)> {
+pub fn read_results(
+    dir: &std::path::Path,
+) -> anyhow::Result<(Vec<(String, FitResult)>, Vec<String>)> {
     let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
         .with_context(|| format!("cannot read the folder {}", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
@@ -42,9 +44,15 @@ pub fn read_results(dir: &std::path::Path) -> anyhow::Result<(Vec<(String, FitRe
     let mut fits = Vec::new();
     let mut skipped = Vec::new();
     for p in entries {
-        let text = std::fs::read_to_string(&p).with_context(|| format!("cannot read {}", p.display()))?;
+        let text =
+            std::fs::read_to_string(&p).with_context(|| format!("cannot read {}", p.display()))?;
         match serde_json::from_str::<FitResult>(&text) {
-            Ok(r) => fits.push((p.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default(), r)),
+            Ok(r) => fits.push((
+                p.file_stem()
+                    .map(|s| s.to_string_lossy().to_string())
+                    .unwrap_or_default(),
+                r,
+            )),
             Err(_) => skipped.push(p.display().to_string()),
         }
     }
@@ -57,7 +65,11 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         ctx.note(format!("skipped {s}: not a fit result"));
     }
     if fits.is_empty() {
-        anyhow::bail!("{} holds no fit results; run `takeoff batch MANIFEST --out {}` first", a.dir.display(), a.dir.display());
+        anyhow::bail!(
+            "{} holds no fit results; run `takeoff batch MANIFEST --out {}` first",
+            a.dir.display(),
+            a.dir.display()
+        );
     }
     let results: Vec<FitResult> = fits.into_iter().map(|(_, r)| r).collect();
     let table = takeoff_fit::table1::compare(&results);

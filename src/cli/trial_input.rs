@@ -43,7 +43,11 @@ pub fn meta_overrides(sets: &[(String, f64)]) -> TrialMeta {
 }
 
 /// Loads `path` with the metadata overrides and contact options.
-pub fn load(path: &Path, overrides: &TrialMeta, contact: &ContactOptions) -> anyhow::Result<Loaded> {
+pub fn load(
+    path: &Path,
+    overrides: &TrialMeta,
+    contact: &ContactOptions,
+) -> anyhow::Result<Loaded> {
     let trial = takeoff_io::read_trial(path)?;
     let mut meta = trial.meta.clone();
     // A half-given velocity override keeps the other component of the sidecar.
@@ -57,7 +61,11 @@ pub fn load(path: &Path, overrides: &TrialMeta, contact: &ContactOptions) -> any
     meta.merge(&o);
     let missing: Vec<&str> = [
         ("mass_kg", meta.mass_kg.is_none()),
-        ("touchdown_velocity_m_s", meta.touchdown_velocity_m_s.is_none_or(|v| v.iter().any(|x| x.is_nan()))),
+        (
+            "touchdown_velocity_m_s",
+            meta.touchdown_velocity_m_s
+                .is_none_or(|v| v.iter().any(|x| x.is_nan())),
+        ),
         ("leg_length_m", meta.leg_length_m.is_none()),
         ("angle_of_attack_deg", meta.angle_of_attack_deg.is_none()),
     ]
@@ -96,8 +104,14 @@ pub fn load(path: &Path, overrides: &TrialMeta, contact: &ContactOptions) -> any
         ("mass_kg".to_string(), meta.mass_kg.unwrap_or_default()),
         ("vx_m_s".to_string(), v[0]),
         ("vy_m_s".to_string(), v[1]),
-        ("leg_length_m".to_string(), meta.leg_length_m.unwrap_or_default()),
-        ("angle_of_attack_deg".to_string(), meta.angle_of_attack_deg.unwrap_or_default()),
+        (
+            "leg_length_m".to_string(),
+            meta.leg_length_m.unwrap_or_default(),
+        ),
+        (
+            "angle_of_attack_deg".to_string(),
+            meta.angle_of_attack_deg.unwrap_or_default(),
+        ),
     ];
     Ok(Loaded {
         trial,

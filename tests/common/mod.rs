@@ -37,19 +37,29 @@ pub fn run(dir: &Path, args: &[&str]) -> (i32, String, String) {
 /// Runs, expects exit code `code`, and parses stdout as JSON.
 pub fn run_json(dir: &Path, args: &[&str], code: i32) -> serde_json::Value {
     let (c, out, err) = run(dir, args);
-    assert_eq!(c, code, "takeoff {args:?} exited {c}\nstdout: {out}\nstderr: {err}");
+    assert_eq!(
+        c, code,
+        "takeoff {args:?} exited {c}\nstdout: {out}\nstderr: {err}"
+    );
     serde_json::from_str(&out).unwrap_or_else(|e| panic!("not JSON ({e}): {out}"))
 }
 
 /// Reads a parameter value out of a fit result.
 pub fn param(v: &serde_json::Value, name: &str) -> f64 {
-    v["parameters"][name]["value"].as_f64().unwrap_or_else(|| panic!("no parameter {name}"))
+    v["parameters"][name]["value"]
+        .as_f64()
+        .unwrap_or_else(|| panic!("no parameter {name}"))
 }
 
 /// The true parameters of a fixture (`*.truth.csv` or `truth.csv` row).
 pub fn truth_row(path: &Path, trial: Option<&str>) -> Vec<(String, f64)> {
     let mut r = csv::Reader::from_path(path).expect("truth file");
-    let headers: Vec<String> = r.headers().expect("header").iter().map(String::from).collect();
+    let headers: Vec<String> = r
+        .headers()
+        .expect("header")
+        .iter()
+        .map(String::from)
+        .collect();
     for rec in r.records() {
         let rec = rec.expect("row");
         let offset = usize::from(trial.is_some());

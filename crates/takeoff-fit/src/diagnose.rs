@@ -233,7 +233,11 @@ pub fn noise_floor(problem: &FitProblem) -> (f64, f64, String) {
     if idx.len() >= 20 {
         let fx: Vec<f64> = idx.iter().map(|&i| m.fx_n[i]).collect();
         let fy: Vec<f64> = idx.iter().map(|&i| m.fy_n[i]).collect();
-        (stats::sd(&fx), stats::sd(&fy), format!("{} flight samples", idx.len()))
+        (
+            stats::sd(&fx),
+            stats::sd(&fy),
+            format!("{} flight samples", idx.len()),
+        )
     } else {
         (
             stats::noise_from_second_differences(problem.fx()),
@@ -262,7 +266,11 @@ pub fn whiteness(rx: &[f64], ry: &[f64], alpha: f64) -> Whiteness {
 fn phase_bounds(tc: f64, passive: f64, late: f64, end: f64) -> [(&'static str, f64, f64); 3] {
     let p = passive.min(tc / 3.0);
     let l = (tc - late).max(p);
-    [("passive", f64::NEG_INFINITY, p), ("active", p, l), ("late", l, end + 1.0)]
+    [
+        ("passive", f64::NEG_INFINITY, p),
+        ("active", p, l),
+        ("late", l, end + 1.0),
+    ]
 }
 
 /// Residual statistics by phase.
@@ -270,7 +278,9 @@ fn phases(problem: &FitProblem, f: &[Vec2], opts: &DiagnoseOptions) -> Vec<Phase
     let t = problem.times();
     let (fx, fy) = (problem.fx(), problem.fy());
     let dt = problem.measurement().dt();
-    let total: f64 = (0..t.len()).map(|i| (f[i].x - fx[i]).powi(2) + (f[i].y - fy[i]).powi(2)).sum();
+    let total: f64 = (0..t.len())
+        .map(|i| (f[i].x - fx[i]).powi(2) + (f[i].y - fy[i]).powi(2))
+        .sum();
     let tc = problem.measurement().contact_time_s;
     let mut out = Vec::new();
     for (name, a, b) in phase_bounds(tc, opts.passive_s, opts.late_s, *t.last().unwrap_or(&0.0)) {
@@ -314,7 +324,10 @@ fn phases(problem: &FitProblem, f: &[Vec2], opts: &DiagnoseOptions) -> Vec<Phase
 fn peaks_of(t: &[f64], fy: &[f64], passive_s: f64) -> (Option<[f64; 2]>, [f64; 2]) {
     let contact: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= 0.0).collect();
     let y: Vec<f64> = contact.iter().map(|&i| fy[i]).collect();
-    let window = contact.iter().take_while(|&&i| t[i] <= 2.0 * passive_s).count();
+    let window = contact
+        .iter()
+        .take_while(|&&i| t[i] <= 2.0 * passive_s)
+        .count();
     let phase = takeoff_model::signal::passive_phase(&y[..window.min(y.len())]);
     let passive = phase.map(|(p, _)| [y[p], t[contact[p]]]);
     // The active peak is searched after the trough that ends the passive phase.
@@ -370,16 +383,22 @@ pub fn diagnose(
     let r0 = DVector::from_vec(eval.residuals.clone());
     let m = r0.len();
     let genes = problem.genes_from_search(&s_best);
-    let interior: Vec<usize> = (0..problem.n_free()).filter(|&j| genes[j] > 1e-4 && genes[j] < 1.0 - 1e-4).collect();
+    let interior: Vec<usize> = (0..problem.n_free())
+        .filter(|&j| genes[j] > 1e-4 && genes[j] < 1.0 - 1e-4)
+        .collect();
     let jac = uncertainty::jacobian(problem, &s_best, &interior);
     let sigma2 = r0.norm_squared() / (m - interior.len()).max(1) as f64;
     // Projector onto the complement of the fitted directions.
-    let pinv: Option<DMatrix<f64>> = (jac.ncols() > 0).then(|| jac.clone().pseudo_inverse(1e-12 * jac.norm()).ok()).flatten();
+    let pinv: Option<DMatrix<f64>> = (jac.ncols() > 0)
+        .then(|| jac.clone().pseudo_inverse(1e-12 * jac.norm()).ok())
+        .flatten();
     let model = problem.model();
     let mut cands: Vec<Candidate> = Vec::new();
     let mut extended: Vec<Option<(Model, Vec<f64>, usize)>> = Vec::new();
     for e in candidates.iter().filter(|e| !model.has_effect(e.name())) {
-        let Ok(me) = model.with_effect(e.clone()) else { continue };
+        let Ok(me) = model.with_effect(e.clone()) else {
+            continue;
+        };
         // Old optimum + the effect's defaults, then the shift.
         let mut base: Vec<f64> = params[..model.len()].to_vec();
         base.extend(e.params().iter().map(|s| s.default));
@@ -435,7 +454,11 @@ pub fn diagnose(
                 // nonlinear effect, and the other fitted parameters move with
                 // it in the refit, so a sensitivity of the "wrong" sign can
                 // still mean the effect is missing: the refit decides.
-                let score = if gg > 0.0 { gr * gr / (sigma2 * gg) } else { 0.0 };
+                let score = if gg > 0.0 {
+                    gr * gr / (sigma2 * gg)
+                } else {
+                    0.0
+                };
                 cand.score = score;
                 cand.score_p = stats::chi2_sf(score, 1.0);
                 cand.explanation = explain(problem, e.as_ref(), &gt, &rn, &phases, &peaks, opts);
@@ -474,7 +497,13 @@ pub fn diagnose(
                 ..opts.fit.ga
             };
             let start_genes = sub.genes_from_search(&sub.search_from_params(base));
-            let out = ga::run(&sub, &settings, opts.seed.wrapping_add(c as u64), Some(&start_genes), &|_, _| {});
+            let out = ga::run(
+                &sub,
+                &settings,
+                opts.seed.wrapping_add(c as u64),
+                Some(&start_genes),
+                &|_, _| {},
+            );
             let best = &out.population[0];
             let start = sub.params_from_search(&sub.search_from_genes(&best.genes));
             // The GA ranks with coarse tolerances: re-evaluate at the fit's.
@@ -490,15 +519,21 @@ pub fn diagnose(
     let mut order: Vec<usize> = (0..cands.len()).collect();
     order.sort_by(|&a, &b| {
         let (sa, sb) = (cands[a].screen_gain, cands[b].screen_gain);
-        sb.partial_cmp(&sa).unwrap_or(std::cmp::Ordering::Equal).then(a.cmp(&b))
+        sb.partial_cmp(&sa)
+            .unwrap_or(std::cmp::Ordering::Equal)
+            .then(a.cmp(&b))
     });
     let free: Vec<String> = result.free.clone();
     let bic0 = result.bic;
     let p0 = result.n_free as f64;
     for &c in order.iter().take(opts.refit_top) {
-        let Some((me, _, _)) = extended[c].take() else { continue };
-        let Some((start, _)) = starts[c].clone() else { continue };
-        if !(cands[c].screen_gain > 0.0) {
+        let Some((me, _, _)) = extended[c].take() else {
+            continue;
+        };
+        let Some((start, _)) = starts[c].clone() else {
+            continue;
+        };
+        if cands[c].screen_gain.is_nan() || cands[c].screen_gain <= 0.0 {
             continue;
         }
         let e_params: Vec<&str> = me.params()[model.len()..].iter().map(|s| s.name).collect();
@@ -526,7 +561,11 @@ pub fn diagnose(
             let local = refine_from(&full, &start, &fo, progress);
             if opts.global_refit {
                 let global = crate::fit::fit(&full, &fo, progress);
-                if global.bic < local.bic { global } else { local }
+                if global.bic < local.bic {
+                    global
+                } else {
+                    local
+                }
             } else {
                 local
             }
@@ -551,7 +590,10 @@ pub fn diagnose(
         cand.f_test_p = Some(p);
         cand.residual_white_after = Some(w1.white);
         cand.rmse_after_n = Some(r1.rmse_n);
-        cand.fitted = e_params.iter().map(|n| (n.to_string(), r1.parameters.value(n).unwrap_or(f64::NAN))).collect();
+        cand.fitted = e_params
+            .iter()
+            .map(|n| (n.to_string(), r1.parameters.value(n).unwrap_or(f64::NAN)))
+            .collect();
         cand.significant = dbn < opts.bic_threshold
             && p < opts.alpha
             && result.rmse_n - r1.rmse_n > opts.min_gain * noise;
@@ -564,7 +606,10 @@ pub fn diagnose(
             .cmp(&key(b))
             .then_with(|| match (a.delta_bic_noise, b.delta_bic_noise) {
                 (Some(x), Some(y)) => x.partial_cmp(&y).unwrap_or(std::cmp::Ordering::Equal),
-                _ => b.screen_gain.partial_cmp(&a.screen_gain).unwrap_or(std::cmp::Ordering::Equal),
+                _ => b
+                    .screen_gain
+                    .partial_cmp(&a.screen_gain)
+                    .unwrap_or(std::cmp::Ordering::Equal),
             })
             .then_with(|| a.effect.cmp(&b.effect))
     });
@@ -646,22 +691,27 @@ fn explain(
         }
     }
     let bw = problem.body_weight();
-    let stat = phases.iter().find(|p| p.phase == best.0 && p.component == best.1);
-    let peak = match (best.0, best.1, peaks.measured_passive, peaks.model_passive) {
-        ("passive", "fy", Some(m), Some(p)) => format!(
+    let stat = phases
+        .iter()
+        .find(|p| p.phase == best.0 && p.component == best.1);
+    let peak =
+        match (best.0, best.1, peaks.measured_passive, peaks.model_passive) {
+            ("passive", "fy", Some(m), Some(p)) => {
+                format!(
             "; the measured passive peak ({:.1} BW at {:.0} ms) is {} by {:.1} BW in the model",
             m[0] / bw,
             m[1] * 1e3,
             if p[0] < m[0] { "under-predicted" } else { "over-predicted" },
             (m[0] - p[0]).abs() / bw
-        ),
-        ("passive", "fy", Some(m), None) => format!(
-            "; the measured passive peak ({:.1} BW at {:.0} ms) is missing from the model",
-            m[0] / bw,
-            m[1] * 1e3
-        ),
-        _ => String::new(),
-    };
+        )
+            }
+            ("passive", "fy", Some(m), None) => format!(
+                "; the measured passive peak ({:.1} BW at {:.0} ms) is missing from the model",
+                m[0] / bw,
+                m[1] * 1e3
+            ),
+            _ => String::new(),
+        };
     let where_ = match stat {
         Some(p) => format!(
             "{} in the {} phase ({:.0}-{:.0} ms) holds {:.0}% of what it can explain: there the model is {} by {:.2} BW on average (RMS {:.2} BW)",
@@ -711,5 +761,10 @@ fn finish_explanation(c: &Candidate, noise: f64) -> String {
 
 /// Every registered effect that is not in `model`: the default candidates.
 pub fn candidates_for(model: &Model, registry: &Registry) -> Vec<Arc<dyn Effect>> {
-    registry.effects().iter().filter(|e| !model.has_effect(e.name())).cloned().collect()
+    registry
+        .effects()
+        .iter()
+        .filter(|e| !model.has_effect(e.name()))
+        .cloned()
+        .collect()
 }

@@ -20,7 +20,9 @@ pub enum FitError {
     #[error("parameter `{0}` is freed twice")]
     DuplicateFree(String),
     /// Too few samples for the number of free parameters.
-    #[error("{samples} force samples cannot determine {free} free parameters; free fewer parameters")]
+    #[error(
+        "{samples} force samples cannot determine {free} free parameters; free fewer parameters"
+    )]
     TooFewSamples {
         /// Residuals available.
         samples: usize,

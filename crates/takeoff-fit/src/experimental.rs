@@ -30,9 +30,23 @@ pub struct Experimental {
     pub passive_phase_impulse_share: Option<f64>,
 }
 
-/// Integrates the measured GRF over the contact (trapezoidal rule on the
-/// samples between touch-down and the detected take-off).
-pub fn derive(m: &Measurement, td: &TouchDown) -> Option<Experimental> {
+/// One sample of the c.g. path integrated from the measured GRF.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PathSample {
+    /// Time from touch-down (s).
+    pub time_s: f64,
+    /// c.g. position from the ball of the foot at touch-down [x, y] (m).
+    pub pos_m: [f64; 2],
+    /// c.g. velocity [vx, vy] (m/s).
+    pub vel_m_s: [f64; 2],
+    /// Magnitude of the measured GRF |F_G| (N).
+    pub force_n: f64,
+}
+
+/// The c.g. path over the contact from integrating the measured GRF twice
+/// from the touch-down state (the c.g. starts at r0 from the ball of the
+/// foot, at the angle of attack). `None` with fewer than 5 contact samples.
+pub fn cg_path(m: &Measurement, td: &TouchDown) -> Option<Vec<PathSample>> {
     let mass = td.mass_kg;
     let a0 = td.angle_of_attack_deg.to_radians();
     let (mut x, mut y) = (-td.leg_length_m * a0.cos(), td.leg_length_m * a0.sin());
@@ -43,8 +57,14 @@ pub fn derive(m: &Measurement, td: &TouchDown) -> Option<Experimental> {
     if idx.len() < 5 {
         return None;
     }
+    let sample = |i: usize, x: f64, y: f64, vx: f64, vy: f64| PathSample {
+        time_s: m.time_s[i],
+        pos_m: [x, y],
+        vel_m_s: [vx, vy],
+        force_n: (m.fx_n[i].powi(2) + m.fy_n[i].powi(2)).sqrt(),
+    };
     let mut path = Vec::with_capacity(idx.len());
-    path.push((m.time_s[idx[0]], x, y, (m.fx_n[idx[0]].powi(2) + m.fy_n[idx[0]].powi(2)).sqrt()));
+    path.push(sample(idx[0], x, y, vx, vy));
     for w in idx.windows(2) {
         let (i, j) = (w[0], w[1]);
         let dt = m.time_s[j] - m.time_s[i];
@@ -58,14 +78,34 @@ pub fn derive(m: &Measurement, td: &TouchDown) -> Option<Experimental> {
         y += dt * vy + dt * dt * (ay0 / 3.0 + ay1 / 6.0);
         vx = nvx;
         vy = nvy;
-        path.push((m.time_s[j], x, y, (m.fx_n[j].powi(2) + m.fy_n[j].powi(2)).sqrt()));
+        path.push(sample(j, x, y, vx, vy));
     }
+    Some(path)
+}
+
+/// Integrates the measured GRF over the contact (trapezoidal rule on the
+/// samples between touch-down and the detected take-off).
+pub fn derive(m: &Measurement, td: &TouchDown) -> Option<Experimental> {
+    let a0 = td.angle_of_attack_deg.to_radians();
+    let idx: Vec<usize> = (0..m.time_s.len())
+        .filter(|&i| m.time_s[i] >= -1e-12 && m.time_s[i] <= m.contact_time_s + 1e-12)
+        .collect();
+    let samples = cg_path(m, td)?;
+    let [vx, vy] = samples.last()?.vel_m_s;
+    let path: Vec<(f64, f64, f64, f64)> = samples
+        .iter()
+        .map(|s| (s.time_s, s.pos_m[0], s.pos_m[1], s.force_n))
+        .collect();
     let r0 = td.leg_length_m;
     let (_, xe, ye, _) = *path.last()?;
     let r_e = (xe * xe + ye * ye).sqrt();
     let alpha_e = ye.atan2(-xe);
     let dalpha_deg = (alpha_e - a0).to_degrees();
-    let eps = if dalpha_deg.abs() > 1e-6 { (r_e - r0) / dalpha_deg } else { 0.0 };
+    let eps = if dalpha_deg.abs() > 1e-6 {
+        (r_e - r0) / dalpha_deg
+    } else {
+        0.0
+    };
     let mut best = (0.0, 0.0);
     for &(_, x, y, f) in &path {
         let r = (x * x + y * y).sqrt();
@@ -83,7 +123,11 @@ pub fn derive(m: &Measurement, td: &TouchDown) -> Option<Experimental> {
         part / all
     });
     Some(Experimental {
-        k_n_per_m: if best.0 > 0.0 { best.1 / best.0 } else { f64::NAN },
+        k_n_per_m: if best.0 > 0.0 {
+            best.1 / best.0
+        } else {
+            f64::NAN
+        },
         eps_m_per_deg: eps,
         dr_max_m: best.0,
         takeoff_leg_length_m: r_e,

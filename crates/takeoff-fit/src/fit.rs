@@ -74,18 +74,28 @@ pub enum FitProgress {
 }
 
 /// Fits `problem`.
-pub fn fit(problem: &FitProblem, opts: &FitOptions, progress: &(dyn Fn(FitProgress) + Sync)) -> FitResult {
+pub fn fit(
+    problem: &FitProblem,
+    opts: &FitOptions,
+    progress: &(dyn Fn(FitProgress) + Sync),
+) -> FitResult {
     let clock = std::time::Instant::now();
     let start_genes = opts
         .start_in_population
         .then(|| problem.genes_from_search(&problem.search_from_params(problem.base())));
-    let ga_out = ga::run(problem, &opts.ga, opts.seed, start_genes.as_deref(), &|g, best| {
-        progress(FitProgress::Generation {
-            index: g,
-            of: opts.ga.generations,
-            best,
-        })
-    });
+    let ga_out = ga::run(
+        problem,
+        &opts.ga,
+        opts.seed,
+        start_genes.as_deref(),
+        &|g, best| {
+            progress(FitProgress::Generation {
+                index: g,
+                of: opts.ga.generations,
+                best,
+            })
+        },
+    );
 
     // Distinct starts: skip individuals within 1% of the range (in every gene) of one already chosen.
     let mut starts: Vec<&ga::Individual> = Vec::new();
@@ -93,9 +103,12 @@ pub fn fit(problem: &FitProblem, opts: &FitOptions, progress: &(dyn Fn(FitProgre
         if starts.len() >= opts.lm_starts.max(1) {
             break;
         }
-        let close = starts
-            .iter()
-            .any(|s| s.genes.iter().zip(&ind.genes).all(|(a, b)| (a - b).abs() < 0.01));
+        let close = starts.iter().any(|s| {
+            s.genes
+                .iter()
+                .zip(&ind.genes)
+                .all(|(a, b)| (a - b).abs() < 0.01)
+        });
         if !close {
             starts.push(ind);
         }
@@ -103,7 +116,11 @@ pub fn fit(problem: &FitProblem, opts: &FitOptions, progress: &(dyn Fn(FitProgre
     let mut reports = Vec::new();
     let mut best: Option<(lm::LmOutcome, f64)> = None;
     for (i, s) in starts.iter().enumerate() {
-        let out = lm::refine(problem, &problem.search_from_genes(&s.genes), opts.lm_patience);
+        let out = lm::refine(
+            problem,
+            &problem.search_from_genes(&s.genes),
+            opts.lm_patience,
+        );
         reports.push(StartReport {
             start_cost: s.cost,
             evaluations: out.evaluations,
@@ -121,7 +138,16 @@ pub fn fit(problem: &FitProblem, opts: &FitOptions, progress: &(dyn Fn(FitProgre
         }
     }
     let (best, _) = best.expect("at least one start");
-    finish(problem, opts, best, reports, ga_out.generations, ga_out.history, progress, clock)
+    finish(
+        problem,
+        opts,
+        best,
+        reports,
+        ga_out.generations,
+        ga_out.history,
+        progress,
+        clock,
+    )
 }
 
 /// Refines from the full parameter vector `start` (model parameters, then the
@@ -167,7 +193,9 @@ fn finish(
 
     // Which free parameters sit on a bound (no error bar there).
     let genes = problem.genes_from_search(&s_best);
-    let interior: Vec<usize> = (0..n).filter(|&j| genes[j] > 1e-4 && genes[j] < 1.0 - 1e-4).collect();
+    let interior: Vec<usize> = (0..n)
+        .filter(|&j| genes[j] > 1e-4 && genes[j] < 1.0 - 1e-4)
+        .collect();
     let jac = uncertainty::jacobian(problem, &s_best, &interior);
     let cov = uncertainty::covariance(&jac, ssr);
 
@@ -193,7 +221,11 @@ fn finish(
 
     let model = problem.model();
     let specs = problem.specs();
-    let free_names: Vec<String> = problem.free().iter().map(|&i| specs[i].name.to_string()).collect();
+    let free_names: Vec<String> = problem
+        .free()
+        .iter()
+        .map(|&i| specs[i].name.to_string())
+        .collect();
     let mut params = Vec::new();
     for (i, spec) in specs.iter().enumerate() {
         let free_j = problem.free().iter().position(|&f| f == i);
@@ -213,7 +245,10 @@ fn finish(
                     Some(c) => {
                         let se_s = c[(k, k)].sqrt();
                         let s = s_best[j];
-                        let (lo, hi) = (spec.from_search(s - 1.96 * se_s), spec.from_search(s + 1.96 * se_s));
+                        let (lo, hi) = (
+                            spec.from_search(s - 1.96 * se_s),
+                            spec.from_search(s + 1.96 * se_s),
+                        );
                         r.stderr = Some(match spec.scale {
                             takeoff_model::Scale::Linear => se_s,
                             takeoff_model::Scale::Log => p_best[i] * std::f64::consts::LN_10 * se_s,
@@ -230,7 +265,11 @@ fn finish(
             } else {
                 r.at_bound = true;
                 let which = if genes[j] <= 1e-4 { "lower" } else { "upper" };
-                let bound = if genes[j] <= 1e-4 { spec.lower } else { spec.upper };
+                let bound = if genes[j] <= 1e-4 {
+                    spec.lower
+                } else {
+                    spec.upper
+                };
                 r.note = Some(format!(
                     "at its {which} bound {bound} {}: no error bar (the optimum lies on the bound, where the curvature does not measure the uncertainty)",
                     spec.unit
@@ -263,7 +302,9 @@ fn finish(
                 }
             }
             Correlation {
-                matrix: (0..names.len()).map(|a| (0..names.len()).map(|b| rho[(a, b)]).collect()).collect(),
+                matrix: (0..names.len())
+                    .map(|a| (0..names.len()).map(|b| rho[(a, b)]).collect())
+                    .collect(),
                 names,
                 flagged,
             }

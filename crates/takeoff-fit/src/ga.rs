@@ -60,7 +60,10 @@ impl GaSettings {
     /// Checks the settings.
     pub fn validate(&self) -> Result<(), String> {
         if self.population < 4 {
-            return Err(format!("population {} is too small (at least 4)", self.population));
+            return Err(format!(
+                "population {} is too small (at least 4)",
+                self.population
+            ));
         }
         if self.elite >= self.population {
             return Err("the elite must be smaller than the population".into());

@@ -71,7 +71,12 @@ fn rung(fit: FitResult, d: Diagnosis, added: Option<String>) -> Rung {
         residual_white: d.residual_white,
         noise_floor_n: d.noise_floor_n,
         phases: d.phases.clone(),
-        significant: d.candidates.iter().filter(|c| c.significant).map(|c| c.effect.clone()).collect(),
+        significant: d
+            .candidates
+            .iter()
+            .filter(|c| c.significant)
+            .map(|c| c.effect.clone())
+            .collect(),
         verdict: d.verdict.clone(),
         fit,
         diagnosis: d,
@@ -79,7 +84,12 @@ fn rung(fit: FitResult, d: Diagnosis, added: Option<String>) -> Rung {
 }
 
 /// A problem like `like` for another model, start and free list.
-pub fn problem_like(like: &FitProblem, model: Model, start: Vec<f64>, free: &[&str]) -> Result<FitProblem, FitError> {
+pub fn problem_like(
+    like: &FitProblem,
+    model: Model,
+    start: Vec<f64>,
+    free: &[&str],
+) -> Result<FitProblem, FitError> {
     FitProblem::new(
         model,
         start,
@@ -107,8 +117,12 @@ pub fn ladder(
     let mut rungs = vec![rung(first, d.clone(), None)];
     let mut model = problem.model().clone();
     for _ in 0..max_added {
-        let Some(best) = d.candidates.iter().find(|c| c.significant).cloned() else { break };
-        let Some(refit) = best.refit.clone() else { break };
+        let Some(best) = d.candidates.iter().find(|c| c.significant).cloned() else {
+            break;
+        };
+        let Some(refit) = best.refit.clone() else {
+            break;
+        };
         let effect = candidates.iter().find(|e| e.name() == best.effect).cloned();
         let Some(effect) = effect else { break };
         model = model.with_effect(effect)?;
@@ -137,15 +151,22 @@ pub fn paper_ladder(
         let model = Model::preset(name)?;
         let mut start = model.defaults();
         start[..touchdown.len()].copy_from_slice(touchdown);
-        let mut free: Vec<&str> = model.params()[takeoff_model::TOUCHDOWN_LEN..].iter().map(|s| s.name).collect();
+        let mut free: Vec<&str> = model.params()[takeoff_model::TOUCHDOWN_LEN..]
+            .iter()
+            .map(|s| s.name)
+            .collect();
         free.push(crate::problem::TOUCHDOWN_SHIFT.name);
         let p = problem_like(like, model.clone(), start, &free)?;
         let r = fit(&p, fit_opts, progress);
         let cands = crate::diagnose::candidates_for(&model, &registry);
         let d = diagnose(&p, &r, &cands, opts, progress);
-        let added = previous
-            .as_ref()
-            .and_then(|prev| model.effect_names().into_iter().find(|e| !prev.has_effect(e)).map(String::from));
+        let added = previous.as_ref().and_then(|prev| {
+            model
+                .effect_names()
+                .into_iter()
+                .find(|e| !prev.has_effect(e))
+                .map(String::from)
+        });
         rungs.push(rung(r, d, added));
         previous = Some(model);
     }

@@ -60,12 +60,15 @@ pub mod synth;
 pub mod table1;
 pub mod uncertainty;
 
+pub use diagnose::{diagnose, DiagnoseOptions, Diagnosis};
 pub use error::FitError;
 pub use experimental::Experimental;
-pub use diagnose::{diagnose, Diagnosis, DiagnoseOptions};
 pub use fit::{fit, refine_from, FitOptions, FitProgress};
 pub use ga::GaSettings;
 pub use measurement::Measurement;
 pub use problem::{Evaluation, FitProblem, Weights, TOUCHDOWN_SHIFT};
-pub use result::{Correlation, CorrelatedPair, FitResult, FitSettingsRecord, ModelSummary, ParamResult, Parameters, StartReport};
+pub use result::{
+    CorrelatedPair, Correlation, FitResult, FitSettingsRecord, ModelSummary, ParamResult,
+    Parameters, StartReport,
+};
 pub use table1::Table1;

@@ -36,7 +36,9 @@ pub struct LmOutcome {
 }
 
 fn z_from_s(s: f64, lo: f64, hi: f64) -> f64 {
-    (2.0 * (s - lo) / (hi - lo) - 1.0).clamp(-1.0 + 1e-12, 1.0 - 1e-12).asin()
+    (2.0 * (s - lo) / (hi - lo) - 1.0)
+        .clamp(-1.0 + 1e-12, 1.0 - 1e-12)
+        .asin()
 }
 
 fn s_from_z(z: f64, lo: f64, hi: f64) -> f64 {
@@ -113,7 +115,11 @@ pub fn refine(problem: &FitProblem, start: &[f64], patience: usize) -> LmOutcome
         let left = budget.saturating_sub(used);
         let short = 5 * (active.len() + 1);
         let last_chance = left <= short;
-        let p = if last_chance { left.max(1) / (active.len() + 1) } else { 5 };
+        let p = if last_chance {
+            left.max(1) / (active.len() + 1)
+        } else {
+            5
+        };
         let out = pass(problem, s, active.clone(), p.max(1));
         used += out.evaluations;
         s = out.search.clone();
@@ -133,7 +139,11 @@ pub fn refine(problem: &FitProblem, start: &[f64], patience: usize) -> LmOutcome
         });
         let pinned_new = active.len() < before;
         if active.is_empty() || (out.converged && !pinned_new) || used >= budget || last_chance {
-            let cost = if pinned_new { problem.evaluate_search(&s).cost() } else { out.cost };
+            let cost = if pinned_new {
+                problem.evaluate_search(&s).cost()
+            } else {
+                out.cost
+            };
             return LmOutcome {
                 search: s,
                 cost,
@@ -173,7 +183,10 @@ fn pass(problem: &FitProblem, full: Vec<f64>, active: Vec<usize>, patience: usiz
     let (adapter, report) = solver.minimize(adapter);
     let evaluations = report.number_of_evaluations;
     let search = adapter.search(adapter.z.as_slice());
-    let cost = adapter.residuals.as_ref().map_or(f64::INFINITY, |r| r.norm_squared());
+    let cost = adapter
+        .residuals
+        .as_ref()
+        .map_or(f64::INFINITY, |r| r.norm_squared());
     let converged = report.termination.was_successful();
     let termination = describe(&report.termination);
     LmOutcome {
@@ -194,8 +207,12 @@ fn describe(t: &TerminationReason) -> String {
         },
         TerminationReason::Orthogonal => "converged (gradient vanished)".into(),
         TerminationReason::ResidualsZero => "converged (residuals zero)".into(),
-        TerminationReason::LostPatience => "stopped: evaluation limit reached before convergence".into(),
-        TerminationReason::NoImprovementPossible(w) => format!("stopped: no improvement possible ({w})"),
+        TerminationReason::LostPatience => {
+            "stopped: evaluation limit reached before convergence".into()
+        }
+        TerminationReason::NoImprovementPossible(w) => {
+            format!("stopped: no improvement possible ({w})")
+        }
         TerminationReason::Numerical(w) => format!("stopped: numerical problem ({w})"),
         TerminationReason::User(w) => format!("stopped: {w}"),
         other => format!("stopped: {other:?}"),

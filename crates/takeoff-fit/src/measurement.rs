@@ -26,23 +26,39 @@ impl Measurement {
     pub fn validate(&self) -> Result<(), FitError> {
         let n = self.time_s.len();
         if n < 10 {
-            return Err(FitError::Measurement(format!("only {n} samples; a contact needs at least 10")));
+            return Err(FitError::Measurement(format!(
+                "only {n} samples; a contact needs at least 10"
+            )));
         }
         if self.fx_n.len() != n || self.fy_n.len() != n {
-            return Err(FitError::Measurement("time, fx and fy have different lengths".into()));
+            return Err(FitError::Measurement(
+                "time, fx and fy have different lengths".into(),
+            ));
         }
         if !(self.mass_kg > 0.0 && self.mass_kg.is_finite()) {
-            return Err(FitError::Measurement(format!("body mass {} kg is not positive", self.mass_kg)));
+            return Err(FitError::Measurement(format!(
+                "body mass {} kg is not positive",
+                self.mass_kg
+            )));
         }
         if !(self.contact_time_s > 0.0 && self.contact_time_s.is_finite()) {
-            return Err(FitError::Measurement(format!("contact time {} s is not positive", self.contact_time_s)));
+            return Err(FitError::Measurement(format!(
+                "contact time {} s is not positive",
+                self.contact_time_s
+            )));
         }
         for w in self.time_s.windows(2) {
-            if !(w[1] > w[0]) {
+            if w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater) {
                 return Err(FitError::Measurement("sample times must increase".into()));
             }
         }
-        if self.fx_n.iter().chain(&self.fy_n).chain(&self.time_s).any(|v| !v.is_finite()) {
+        if self
+            .fx_n
+            .iter()
+            .chain(&self.fy_n)
+            .chain(&self.time_s)
+            .any(|v| !v.is_finite())
+        {
             return Err(FitError::Measurement("a sample is NaN or infinite".into()));
         }
         Ok(())
@@ -64,7 +80,11 @@ impl Measurement {
     pub fn window(&self, margin_s: f64) -> std::ops::Range<usize> {
         let end = self.contact_time_s + margin_s;
         let a = self.time_s.iter().position(|&t| t >= -1e-12).unwrap_or(0);
-        let b = self.time_s.iter().rposition(|&t| t <= end + 1e-12).map_or(a, |i| i + 1);
+        let b = self
+            .time_s
+            .iter()
+            .rposition(|&t| t <= end + 1e-12)
+            .map_or(a, |i| i + 1);
         a..b.max(a)
     }
 }

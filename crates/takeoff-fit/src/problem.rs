@@ -133,7 +133,9 @@ impl FitProblem {
             idx.push(i);
         }
         if !(weights.fx >= 0.0 && weights.fy >= 0.0 && weights.fx + weights.fy > 0.0) {
-            return Err(FitError::Settings("component weights must be non-negative and not both zero".into()));
+            return Err(FitError::Settings(
+                "component weights must be non-negative and not both zero".into(),
+            ));
         }
         let w = measurement.window(margin_s);
         let times = measurement.time_s[w.clone()].to_vec();
@@ -151,8 +153,14 @@ impl FitProblem {
         let mut settings = settings;
         settings.limits.max_duration = settings.limits.max_duration.min(window_end + 0.01);
         settings.limits.max_steps = settings.limits.max_steps.min(20_000);
-        let lo = idx.iter().map(|&i| specs[i].to_search(specs[i].lower)).collect();
-        let hi = idx.iter().map(|&i| specs[i].to_search(specs[i].upper)).collect();
+        let lo = idx
+            .iter()
+            .map(|&i| specs[i].to_search(specs[i].lower))
+            .collect();
+        let hi = idx
+            .iter()
+            .map(|&i| specs[i].to_search(specs[i].upper))
+            .collect();
         Ok(FitProblem {
             bw: measurement.body_weight(),
             model,
@@ -290,14 +298,19 @@ impl FitProblem {
         let specs = &self.specs;
         for ((&i, &v), (&lo, &hi)) in self.free.iter().zip(s).zip(self.lo.iter().zip(&self.hi)) {
             let v = v.clamp(lo, hi);
-            p[i] = specs[i].from_search(v).clamp(specs[i].lower, specs[i].upper);
+            p[i] = specs[i]
+                .from_search(v)
+                .clamp(specs[i].lower, specs[i].upper);
         }
         p
     }
 
     /// Search coordinates of the free parameters of a full vector.
     pub fn search_from_params(&self, p: &[f64]) -> Vec<f64> {
-        self.free.iter().map(|&i| self.specs[i].to_search(p[i])).collect()
+        self.free
+            .iter()
+            .map(|&i| self.specs[i].to_search(p[i]))
+            .collect()
     }
 
     /// Search coordinates from genes u ∈ [0, 1].
@@ -342,10 +355,10 @@ impl FitProblem {
         }
         // A stance still going at the end of the compared window is a valid
         // prediction (a contact longer than measured), not a failure.
-        let ok = match sim.outcome() {
-            takeoff_model::Outcome::TookOff { .. } | takeoff_model::Outcome::TimeLimit { .. } => true,
-            _ => false,
-        };
+        let ok = matches!(
+            sim.outcome(),
+            takeoff_model::Outcome::TookOff { .. } | takeoff_model::Outcome::TimeLimit { .. }
+        );
         Some((f, ok, sim))
     }
 
@@ -360,7 +373,10 @@ impl FitProblem {
     /// to `rtol` (GRF error about `rtol` relative: enough to rank candidates).
     pub fn coarse_settings(&self, rtol: f64) -> SimSettings {
         let mut s = self.settings;
-        s.method = takeoff_model::Method::DormandPrince { rtol, atol: rtol * 1e-2 };
+        s.method = takeoff_model::Method::DormandPrince {
+            rtol,
+            atol: rtol * 1e-2,
+        };
         s
     }
 
@@ -382,7 +398,10 @@ impl FitProblem {
                         *v = 1e3;
                     }
                 }
-                Evaluation { residuals: r, took_off }
+                Evaluation {
+                    residuals: r,
+                    took_off,
+                }
             }
             None => {
                 self.failures.fetch_add(1, Ordering::Relaxed);
@@ -391,7 +410,10 @@ impl FitProblem {
                     r[i] = -wx * self.fx[i];
                     r[n + i] = -wy * self.fy[i];
                 }
-                Evaluation { residuals: r, took_off: false }
+                Evaluation {
+                    residuals: r,
+                    took_off: false,
+                }
             }
         }
     }

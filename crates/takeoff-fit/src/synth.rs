@@ -63,7 +63,11 @@ pub fn normal(rng: &mut ChaCha8Rng) -> f64 {
 
 /// Simulates `model` at `params` and records it. Errors if the parameters
 /// are invalid; a stance that does not take off is recorded as far as it goes.
-pub fn record(model: &Model, params: &[f64], rec: &Recording) -> Result<SyntheticTrial, ModelError> {
+pub fn record(
+    model: &Model,
+    params: &[f64],
+    rec: &Recording,
+) -> Result<SyntheticTrial, ModelError> {
     let sim = model.simulate(params, &SimSettings::PRECISE)?;
     let tc = sim.end_time();
     let dt = 1.0 / rec.rate_hz;
@@ -76,7 +80,10 @@ pub fn record(model: &Model, params: &[f64], rec: &Recording) -> Result<Syntheti
     let rel: Vec<f64> = times.iter().map(|t| t - touchdown).collect();
     let mut f = vec![Vec2::ZERO; n];
     sim.sample_grf(&rel, &mut f);
-    let bw = params[takeoff_model::TOUCHDOWN_PARAMS.iter().position(|p| p.name == "mass_kg").unwrap_or(0)]
+    let bw = params[takeoff_model::TOUCHDOWN_PARAMS
+        .iter()
+        .position(|p| p.name == "mass_kg")
+        .unwrap_or(0)]
         * takeoff_model::GRAVITY;
     let phase: f64 = rng.random::<f64>() * std::f64::consts::TAU;
     let mut fx = Vec::with_capacity(n);

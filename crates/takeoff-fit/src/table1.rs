@@ -66,13 +66,69 @@ struct Def {
 
 /// Table 1 of the paper (30 trials; model and experimental means ± SD).
 const TABLE1: [Def; 7] = [
-    Def { symbol: "k", parameter: "Leg stiffness", unit: "kN/m", name: "k", to_row: |v| v / 1e3, model: (14.6, 3.72), experimental: Some((16.2, 3.80, None)) },
-    Def { symbol: "eps", parameter: "Leg lengthening constant", unit: "10^-3 m/deg", name: "eps", to_row: |v| v * 1e3, model: (3.36, 1.44), experimental: Some((3.07, 1.28, None)) },
-    Def { symbol: "lambda", parameter: "Positional relation", unit: "1", name: "lambda", to_row: |v| v, model: (0.252, 0.049), experimental: None },
-    Def { symbol: "mu", parameter: "Mass relation", unit: "1", name: "mu", to_row: |v| v, model: (0.269, 0.064), experimental: None },
-    Def { symbol: "log d", parameter: "Non-linear spring-damper constant", unit: "1", name: "d", to_row: |v| v.log10(), model: (7.45, 0.55), experimental: None },
-    Def { symbol: "v2", parameter: "Initial velocity of swing mass", unit: "m/s", name: "v2", to_row: |v| v, model: (5.31, 0.59), experimental: Some((3.96, 1.40, Some("foot"))) },
-    Def { symbol: "alpha_v2", parameter: "Initial direction of v2 (downwards)", unit: "deg", name: "v2_angle_deg", to_row: |v| v, model: (32.7, 4.4), experimental: Some((30.05, 11.45, Some("foot"))) },
+    Def {
+        symbol: "k",
+        parameter: "Leg stiffness",
+        unit: "kN/m",
+        name: "k",
+        to_row: |v| v / 1e3,
+        model: (14.6, 3.72),
+        experimental: Some((16.2, 3.80, None)),
+    },
+    Def {
+        symbol: "eps",
+        parameter: "Leg lengthening constant",
+        unit: "10^-3 m/deg",
+        name: "eps",
+        to_row: |v| v * 1e3,
+        model: (3.36, 1.44),
+        experimental: Some((3.07, 1.28, None)),
+    },
+    Def {
+        symbol: "lambda",
+        parameter: "Positional relation",
+        unit: "1",
+        name: "lambda",
+        to_row: |v| v,
+        model: (0.252, 0.049),
+        experimental: None,
+    },
+    Def {
+        symbol: "mu",
+        parameter: "Mass relation",
+        unit: "1",
+        name: "mu",
+        to_row: |v| v,
+        model: (0.269, 0.064),
+        experimental: None,
+    },
+    Def {
+        symbol: "log d",
+        parameter: "Non-linear spring-damper constant",
+        unit: "1",
+        name: "d",
+        to_row: |v| v.log10(),
+        model: (7.45, 0.55),
+        experimental: None,
+    },
+    Def {
+        symbol: "v2",
+        parameter: "Initial velocity of swing mass",
+        unit: "m/s",
+        name: "v2",
+        to_row: |v| v,
+        model: (5.31, 0.59),
+        experimental: Some((3.96, 1.40, Some("foot"))),
+    },
+    Def {
+        symbol: "alpha_v2",
+        parameter: "Initial direction of v2 (downwards)",
+        unit: "deg",
+        name: "v2_angle_deg",
+        to_row: |v| v,
+        model: (32.7, 4.4),
+        experimental: Some((30.05, 11.45, Some("foot"))),
+    },
 ];
 
 /// The comparison: Table 1 beside this squad.
@@ -89,7 +145,11 @@ pub fn compare(fits: &[FitResult]) -> Table1 {
     let rows = TABLE1
         .iter()
         .map(|d| {
-            let model_vals: Vec<f64> = fits.iter().filter_map(|f| f.parameters.value(d.name)).map(d.to_row).collect();
+            let model_vals: Vec<f64> = fits
+                .iter()
+                .filter_map(|f| f.parameters.value(d.name))
+                .map(d.to_row)
+                .collect();
             let exp_vals: Vec<f64> = fits
                 .iter()
                 .filter_map(|f| f.experimental.as_ref())
@@ -104,15 +164,26 @@ pub fn compare(fits: &[FitResult]) -> Table1 {
                 symbol: d.symbol.into(),
                 parameter: d.parameter.into(),
                 unit: d.unit.into(),
-                paper_model: MeanSd { mean: d.model.0, sd: d.model.1, n: 30 },
-                paper_experimental: d.experimental.map(|e| MeanSd { mean: e.0, sd: e.1, n: 30 }),
+                paper_model: MeanSd {
+                    mean: d.model.0,
+                    sd: d.model.1,
+                    n: 30,
+                },
+                paper_experimental: d.experimental.map(|e| MeanSd {
+                    mean: e.0,
+                    sd: e.1,
+                    n: 30,
+                }),
                 paper_experimental_note: d.experimental.and_then(|e| e.2.map(String::from)),
                 squad_model: MeanSd::of(&model_vals),
                 squad_experimental: MeanSd::of(&exp_vals),
             }
         })
         .collect();
-    Table1 { n_fits: fits.len(), rows }
+    Table1 {
+        n_fits: fits.len(),
+        rows,
+    }
 }
 
 impl Table1 {
@@ -124,7 +195,13 @@ impl Table1 {
         };
         let mut out = format!(
             "{:<10} {:<38} {:<13} {:>18} {:>18} {:>18} {:>18}\n",
-            "symbol", "parameter", "unit", "paper model", "paper experiment", "squad model", "squad experiment"
+            "symbol",
+            "parameter",
+            "unit",
+            "paper model",
+            "paper experiment",
+            "squad model",
+            "squad experiment"
         );
         for r in &self.rows {
             let pe = match (&r.paper_experimental, &r.paper_experimental_note) {

@@ -49,24 +49,28 @@ pub fn covariance(j: &DMatrix<f64>, ssr: f64) -> Option<DMatrix<f64>> {
     }
     let sigma2 = ssr / (m - p) as f64;
     let scale: Vec<f64> = (0..p).map(|c| j.column(c).norm()).collect();
-    if scale.iter().any(|s| !(*s > 0.0)) {
+    if scale.iter().any(|s| s.is_nan() || *s <= 0.0) {
         return None;
     }
     let jn = DMatrix::from_fn(m, p, |r, c| j[(r, c)] / scale[c]);
     let jtj = jn.transpose() * &jn;
     let svd = jtj.clone().svd(true, true);
     let smax = svd.singular_values.max();
-    if !(smax > 0.0) || svd.singular_values.min() < smax * 1e-12 {
+    if smax.is_nan() || smax <= 0.0 || svd.singular_values.min() < smax * 1e-12 {
         return None;
     }
     let inv = svd.pseudo_inverse(smax * 1e-14).ok()?;
-    Some(DMatrix::from_fn(p, p, |a, b| inv[(a, b)] * sigma2 / (scale[a] * scale[b])))
+    Some(DMatrix::from_fn(p, p, |a, b| {
+        inv[(a, b)] * sigma2 / (scale[a] * scale[b])
+    }))
 }
 
 /// Correlation matrix of a covariance matrix.
 pub fn correlation(cov: &DMatrix<f64>) -> DMatrix<f64> {
     let n = cov.nrows();
-    DMatrix::from_fn(n, n, |a, b| cov[(a, b)] / (cov[(a, a)] * cov[(b, b)]).sqrt())
+    DMatrix::from_fn(n, n, |a, b| {
+        cov[(a, b)] / (cov[(a, a)] * cov[(b, b)]).sqrt()
+    })
 }
 
 /// Moving-block bootstrap. Each replicate resamples the residuals in blocks
@@ -103,12 +107,18 @@ pub fn block_bootstrap(
     let w = problem.weights();
     // Fitted forces (N) = measured + residual in newtons.
     let to_n = |r: f64, wc: f64| r * bw / wc.max(1e-300);
-    let fit_x: Vec<f64> = (0..n).map(|i| problem.fx()[i] + to_n(residuals[i], w.fx)).collect();
-    let fit_y: Vec<f64> = (0..n).map(|i| problem.fy()[i] + to_n(residuals[n + i], w.fy)).collect();
+    let fit_x: Vec<f64> = (0..n)
+        .map(|i| problem.fx()[i] + to_n(residuals[i], w.fx))
+        .collect();
+    let fit_y: Vec<f64> = (0..n)
+        .map(|i| problem.fy()[i] + to_n(residuals[n + i], w.fy))
+        .collect();
     let out = (0..replicates)
         .into_par_iter()
         .map(|b| {
-            let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (0x9E37_79B9_7F4A_7C15u64.wrapping_mul(b as u64 + 1)));
+            let mut rng = ChaCha8Rng::seed_from_u64(
+                seed ^ (0x9E37_79B9_7F4A_7C15u64.wrapping_mul(b as u64 + 1)),
+            );
             // Resampled residuals e* (weighted units), Fx then Fy.
             let mut e = vec![0.0; m];
             let mut filled = 0;
@@ -178,7 +188,10 @@ mod tests {
         // var(a) = σ² (1/n + x̄²/Sxx) = 1 (0.2 + 4/10) = 0.6
         assert!((cov[(0, 0)] - 0.6).abs() < 1e-12);
         let rho = correlation(&cov);
-        assert!((rho[(0, 1)] + (0.2f64 / 0.6).sqrt() * 0.0 - cov[(0, 1)] / (0.6f64 * 0.1).sqrt()).abs() < 1e-12);
+        assert!(
+            (rho[(0, 1)] + (0.2f64 / 0.6).sqrt() * 0.0 - cov[(0, 1)] / (0.6f64 * 0.1).sqrt()).abs()
+                < 1e-12
+        );
         // Singular design: two identical columns.
         let bad = DMatrix::from_fn(5, 2, |_, _| 1.0);
         assert!(covariance(&bad, 1.0).is_none());

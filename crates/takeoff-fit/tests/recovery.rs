@@ -6,7 +6,17 @@ use takeoff_fit::synth::{record, Recording};
 use takeoff_fit::{fit, FitOptions, FitProblem, FitResult, Measurement, Weights};
 use takeoff_model::{Model, SimSettings};
 
-const ALL_NINE: [&str; 9] = ["k", "eps", "mu", "lambda", "c", "d", "nu", "v2", "v2_angle_deg"];
+const ALL_NINE: [&str; 9] = [
+    "k",
+    "eps",
+    "mu",
+    "lambda",
+    "c",
+    "d",
+    "nu",
+    "v2",
+    "v2_angle_deg",
+];
 
 fn measurement(model: &Model, truth: &[f64], seed: u64) -> Measurement {
     let trial = record(model, truth, &Recording::new(seed)).unwrap();
@@ -33,7 +43,16 @@ fn fit_all_nine(model: &Model, truth: &[f64], seed: u64) -> FitResult {
     // The fit starts from the model's defaults (the paper's means), not the truth.
     let mut base = model.defaults();
     base[..5].copy_from_slice(&truth[..5]); // touch-down state is measured
-    let problem = FitProblem::new(model.clone(), base, &ALL_NINE, meas, Weights::EQUAL, 0.03, SimSettings::DEFAULT).unwrap();
+    let problem = FitProblem::new(
+        model.clone(),
+        base,
+        &ALL_NINE,
+        meas,
+        Weights::EQUAL,
+        0.03,
+        SimSettings::DEFAULT,
+    )
+    .unwrap();
     fit(&problem, &FitOptions::new(seed), &|_| {})
 }
 
@@ -41,15 +60,29 @@ fn check_recovery(model: &Model, truth: &[f64], r: &FitResult) {
     // Source: recovery of known truth; noise 1% body weight.
     let noise = 0.01 * truth[0] * takeoff_model::GRAVITY;
     assert!(r.converged, "{}", r.termination);
-    assert!((r.rmse_n / noise - 1.0).abs() < 0.10, "rmse {} N vs noise {noise} N", r.rmse_n);
+    assert!(
+        (r.rmse_n / noise - 1.0).abs() < 0.10,
+        "rmse {} N vs noise {noise} N",
+        r.rmse_n
+    );
     for name in ["k", "eps", "mu", "lambda"] {
         let t = truth[model.index_of(name).unwrap()];
         let p = r.parameters.get(name).unwrap();
-        assert!((p.value / t - 1.0).abs() < 0.05, "{name}: {} vs truth {t}", p.value);
+        assert!(
+            (p.value / t - 1.0).abs() < 0.05,
+            "{name}: {} vs truth {t}",
+            p.value
+        );
         let ci = p.ci95_bootstrap.expect("bootstrap interval");
-        assert!(ci[0] <= t && t <= ci[1], "{name}: truth {t} outside bootstrap interval {ci:?}");
+        assert!(
+            ci[0] <= t && t <= ci[1],
+            "{name}: truth {t} outside bootstrap interval {ci:?}"
+        );
         let cj = p.ci95.expect("jacobian interval");
-        assert!(cj[0] <= t && t <= cj[1], "{name}: truth {t} outside jacobian interval {cj:?}");
+        assert!(
+            cj[0] <= t && t <= cj[1],
+            "{name}: truth {t} outside jacobian interval {cj:?}"
+        );
     }
 }
 
@@ -58,7 +91,15 @@ fn two_mass_parameters_are_recovered_from_noisy_forces() {
     let model = Model::preset("two-mass").unwrap();
     let t = truth(
         &model,
-        &[("k", 16_500.0), ("eps", 0.0029), ("mu", 0.24), ("lambda", 0.27), ("d", 10f64.powf(7.6)), ("v2", 5.0), ("v2_angle_deg", 35.0)],
+        &[
+            ("k", 16_500.0),
+            ("eps", 0.0029),
+            ("mu", 0.24),
+            ("lambda", 0.27),
+            ("d", 10f64.powf(7.6)),
+            ("v2", 5.0),
+            ("v2_angle_deg", 35.0),
+        ],
     );
     let r = fit_all_nine(&model, &t, 1);
     check_recovery(&model, &t, &r);
@@ -74,7 +115,16 @@ fn the_ga_finds_the_basin_from_far_away() {
     let model = Model::preset("two-mass").unwrap();
     let t = truth(
         &model,
-        &[("k", 24_000.0), ("eps", 0.0013), ("mu", 0.38), ("lambda", 0.34), ("d", 10f64.powf(7.1)), ("v2", 6.6), ("v2_angle_deg", 26.0), ("angle_of_attack_deg", 62.0)],
+        &[
+            ("k", 24_000.0),
+            ("eps", 0.0013),
+            ("mu", 0.38),
+            ("lambda", 0.34),
+            ("d", 10f64.powf(7.1)),
+            ("v2", 6.6),
+            ("v2_angle_deg", 26.0),
+            ("angle_of_attack_deg", 62.0),
+        ],
     );
     let r = fit_all_nine(&model, &t, 5);
     check_recovery(&model, &t, &r);
@@ -85,10 +135,22 @@ fn same_seed_same_result_at_one_and_two_threads() {
     let model = Model::preset("two-mass").unwrap();
     let t = truth(&model, &[("k", 15_500.0), ("mu", 0.3)]);
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| {
             let meas = measurement(&model, &t, 3);
-            let problem = FitProblem::new(model.clone(), model.defaults(), &["k", "eps", "mu", "lambda", "v2"], meas, Weights::EQUAL, 0.03, SimSettings::DEFAULT).unwrap();
+            let problem = FitProblem::new(
+                model.clone(),
+                model.defaults(),
+                &["k", "eps", "mu", "lambda", "v2"],
+                meas,
+                Weights::EQUAL,
+                0.03,
+                SimSettings::DEFAULT,
+            )
+            .unwrap();
             let mut o = FitOptions::new(42);
             o.bootstrap = 30;
             serde_json::to_string(&fit(&problem, &o, &|_| {})).unwrap()
@@ -103,7 +165,16 @@ fn a_fit_that_runs_out_of_budget_says_it_did_not_converge() {
     let model = Model::preset("two-mass").unwrap();
     let t = truth(&model, &[("k", 18_000.0)]);
     let meas = measurement(&model, &t, 2);
-    let problem = FitProblem::new(model.clone(), model.defaults(), &ALL_NINE, meas, Weights::EQUAL, 0.03, SimSettings::DEFAULT).unwrap();
+    let problem = FitProblem::new(
+        model.clone(),
+        model.defaults(),
+        &ALL_NINE,
+        meas,
+        Weights::EQUAL,
+        0.03,
+        SimSettings::DEFAULT,
+    )
+    .unwrap();
     let mut o = FitOptions::new(1);
     o.ga.generations = 1;
     o.ga.population = 8;
@@ -122,7 +193,16 @@ fn failed_simulations_are_counted_not_hidden() {
     let model = Model::preset("spring-mass").unwrap();
     let t = truth(&model, &[]);
     let meas = measurement(&model, &t, 4);
-    let problem = FitProblem::new(model.clone(), model.defaults(), &["k"], meas, Weights::EQUAL, 0.03, SimSettings::DEFAULT).unwrap();
+    let problem = FitProblem::new(
+        model.clone(),
+        model.defaults(),
+        &["k"],
+        meas,
+        Weights::EQUAL,
+        0.03,
+        SimSettings::DEFAULT,
+    )
+    .unwrap();
     // Landing vertically while moving up: the leg is never loaded.
     let mut p = model.defaults();
     model.set(&mut p, "angle_of_attack_deg", 90.0).unwrap();
@@ -142,12 +222,30 @@ fn spring_mass_stiffness_is_recovered_and_the_experimental_value_is_close() {
     let model = Model::preset("spring-mass-lengthening").unwrap();
     let t = truth(&model, &[("k", 18_000.0), ("eps", 0.002)]);
     let meas = measurement(&model, &t, 6);
-    let problem = FitProblem::new(model.clone(), model.defaults(), &["k", "eps"], meas, Weights::EQUAL, 0.03, SimSettings::DEFAULT).unwrap();
+    let problem = FitProblem::new(
+        model.clone(),
+        model.defaults(),
+        &["k", "eps"],
+        meas,
+        Weights::EQUAL,
+        0.03,
+        SimSettings::DEFAULT,
+    )
+    .unwrap();
     let r = fit(&problem, &FitOptions::new(6), &|_| {});
     let k = r.parameters.value("k").unwrap();
     assert!((k / 18_000.0 - 1.0).abs() < 0.005, "k {k}");
     let exp = r.experimental.as_ref().unwrap();
     let sim = model.simulate(&t, &SimSettings::PRECISE).unwrap().summary();
-    assert!((exp.k_n_per_m / sim.stiffness_eq3_n_per_m - 1.0).abs() < 0.03, "{} vs {}", exp.k_n_per_m, sim.stiffness_eq3_n_per_m);
-    assert!((exp.eps_m_per_deg / 0.002 - 1.0).abs() < 0.05, "eps {}", exp.eps_m_per_deg);
+    assert!(
+        (exp.k_n_per_m / sim.stiffness_eq3_n_per_m - 1.0).abs() < 0.03,
+        "{} vs {}",
+        exp.k_n_per_m,
+        sim.stiffness_eq3_n_per_m
+    );
+    assert!(
+        (exp.eps_m_per_deg / 0.002 - 1.0).abs() < 0.05,
+        "eps {}",
+        exp.eps_m_per_deg
+    );
 }

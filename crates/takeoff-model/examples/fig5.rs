@@ -21,11 +21,21 @@ fn main() -> std::io::Result<()> {
     let k = Axis::new("k", 5_000.0, 50_000.0, n);
     for (name, _) in PRESETS {
         let model = Model::preset(name).expect("preset");
-        let grid = sweep(&model, &model.defaults(), &alpha, &k, &SimSettings::DEFAULT, &|| {})
-            .expect("valid sweep");
+        let grid = sweep(
+            &model,
+            &model.defaults(),
+            &alpha,
+            &k,
+            &SimSettings::DEFAULT,
+            &|| {},
+        )
+        .expect("valid sweep");
         let path = out.join(format!("fig5_{name}.csv"));
         let mut f = std::io::BufWriter::new(std::fs::File::create(&path)?);
-        writeln!(f, "angle_of_attack_deg,k_N_per_m,x_jump_m,dr_max_m,f_max_N,contact_time_s")?;
+        writeln!(
+            f,
+            "angle_of_attack_deg,k_N_per_m,x_jump_m,dr_max_m,f_max_N,contact_time_s"
+        )?;
         let cell = |v: Option<f64>| v.map(|x| format!("{x:.6}")).unwrap_or_default();
         for i in 0..alpha.n {
             for j in 0..k.n {
@@ -43,9 +53,17 @@ fn main() -> std::io::Result<()> {
             }
         }
         println!("{name}: wrote {}", path.display());
-        for (j, best) in grid.best_along_x().iter().enumerate().step_by((n / 10).max(1)) {
+        for (j, best) in grid
+            .best_along_x()
+            .iter()
+            .enumerate()
+            .step_by((n / 10).max(1))
+        {
             if let Some((a, d)) = best {
-                println!("  k = {:5.1} kN/m: best alpha0 = {a:4.1} deg, x_jump = {d:.2} m", grid.y_values[j] / 1e3);
+                println!(
+                    "  k = {:5.1} kN/m: best alpha0 = {a:4.1} deg, x_jump = {d:.2} m",
+                    grid.y_values[j] / 1e3
+                );
             }
         }
     }

@@ -74,7 +74,7 @@ pub(crate) fn validate_specs(specs: &[ParamSpec]) -> Result<(), String> {
         if specs[..i].iter().any(|o| o.name == s.name) {
             return Err(format!("parameter name `{}` is declared twice", s.name));
         }
-        if !(s.lower < s.upper) {
+        if s.lower.partial_cmp(&s.upper) != Some(std::cmp::Ordering::Less) {
             return Err(format!(
                 "parameter `{}` has bounds [{}, {}]: the lower must be below the upper",
                 s.name, s.lower, s.upper

@@ -1,7 +1,9 @@
 //! Effects and presets by name.
 
 use crate::effect::Effect;
-use crate::effects::{CopShift, LegDamping, LegLengthening, LegSpring, StiffeningSpring, SwingMass};
+use crate::effects::{
+    CopShift, LegDamping, LegLengthening, LegSpring, StiffeningSpring, SwingMass,
+};
 use crate::error::ModelError;
 use std::sync::Arc;
 

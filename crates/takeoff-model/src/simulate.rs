@@ -114,8 +114,10 @@ pub struct Instant {
     /// Time since touch-down (s).
     pub time_s: f64,
     /// Horizontal ground reaction force on the jumper (N, − braking).
+    #[serde(rename = "fx_N")]
     pub fx_n: f64,
     /// Vertical ground reaction force (N).
+    #[serde(rename = "fy_N")]
     pub fy_n: f64,
     /// Whole-body c.g. position and velocity (m, m/s).
     pub cg: Point,
@@ -128,9 +130,11 @@ pub struct Instant {
     /// Leg angle α (deg).
     pub leg_angle_deg: f64,
     /// Force along the leg on the body mass (N).
+    #[serde(rename = "leg_force_N")]
     pub leg_force_n: f64,
     /// Dynamic leg stiffness k_dyn = |F_G| / Δr (paper Eq. 4), N/m; `None`
     /// where the leg is not compressed (Δr ≤ 0.1 mm).
+    #[serde(rename = "k_dyn_N_per_m")]
     pub k_dyn_n_per_m: Option<f64>,
     /// Centre of pressure (pivot) x position (m).
     pub cop_x_m: f64,
@@ -166,25 +170,38 @@ pub struct Summary {
     /// Time of Δr_MAX (s).
     pub dr_max_time_s: f64,
     /// Active peak of the resultant GRF |F_G|, after the passive phase (N).
+    #[serde(rename = "f_max_N")]
     pub f_max_n: f64,
     /// Time of the active peak (s).
     pub f_max_time_s: f64,
     /// Largest resultant GRF over the whole stance (N).
+    #[serde(rename = "peak_force_N")]
     pub peak_force_n: f64,
     /// Largest vertical GRF (N).
+    #[serde(rename = "fy_max_N")]
     pub fy_max_n: f64,
     /// Passive (impact) peak of Fy, if the force has one (N).
+    #[serde(rename = "passive_peak_N")]
     pub passive_peak_n: Option<f64>,
     /// Its time (s).
     pub passive_peak_time_s: Option<f64>,
     /// End of the passive phase: the trough of Fy after the passive peak (s).
     pub passive_end_time_s: Option<f64>,
-    /// Vertical impulse of the passive phase as a share of the stance's.
+    /// The passive impact's share of the stance's vertical impulse: the
+    /// impulse of the passive peak above the rising active force, taken as
+    /// the straight line from touch-down to the trough that ends the passive
+    /// phase, over the whole vertical impulse (the paper's "about 25% of the
+    /// total momentum", Sec. 1).
     pub passive_impulse_share: Option<f64>,
+    /// The whole vertical impulse from touch-down to that trough as a share
+    /// of the stance's (the passive *phase*, active force included).
+    pub passive_phase_impulse_share: Option<f64>,
     /// Impulse of the GRF over the stance [x, y] (N s), from the momentum
     /// change (∫F dt = m Δv_cg + m g t_c ŷ).
+    #[serde(rename = "impulse_N_s")]
     pub impulse_n_s: [f64; 2],
     /// Stiffness of paper Eq. 3: |F_G| at the instant of Δr_MAX divided by Δr_MAX (N/m).
+    #[serde(rename = "stiffness_eq3_N_per_m")]
     pub stiffness_eq3_n_per_m: f64,
     /// Accepted integration steps.
     pub steps: usize,
@@ -563,13 +580,17 @@ impl Simulation {
         };
         let (_, fy_max) = self.maximum(&scan, &scan.fy, 0.0, end, |e| e.grf.y);
         let impulse = self.momentum_impulse(end, cg);
-        let passive_share = passive.map(|(_, _, tt)| {
+        let phase_impulse = passive.map(|(_, _, tt)| {
             let mut y = [0.0; MAX_DIM];
             let n = self.solution.dim();
             self.solution.state_at(tt, &mut y[..n]);
             let cg_tt = self.dynamics.centre_of_gravity(&y[..n]);
-            self.momentum_impulse(tt, cg_tt).y / impulse.y
+            (tt, self.momentum_impulse(tt, cg_tt).y)
         });
+        let passive_phase_share = phase_impulse.map(|(_, j)| j / impulse.y);
+        // The peak above the straight line from (0, 0) to (t_trough, Fy(t_trough)).
+        let passive_share =
+            phase_impulse.map(|(tt, j)| (j - 0.5 * tt * self.eval_at(tt).0.grf.y) / impulse.y);
         let f_at_dr = self.eval_at(t_dr).0.grf.norm();
         let end_eval = self.eval_at(end).0;
         let speed = cg.vel.norm();
@@ -594,6 +615,7 @@ impl Simulation {
             passive_peak_time_s: passive.map(|p| p.0),
             passive_end_time_s: passive.map(|p| p.2),
             passive_impulse_share: passive_share,
+            passive_phase_impulse_share: passive_phase_share,
             impulse_n_s: [impulse.x, impulse.y],
             stiffness_eq3_n_per_m: if dr_max > 0.0 {
                 f_at_dr / dr_max
@@ -731,8 +753,12 @@ mod tests {
         assert!((j - q).norm() < 1e-6 * q.norm(), "{j:?} vs {q:?}");
         let (_, _, tt) = sim.passive_phase().unwrap();
         let share_q = sim.impulse(0.0, tt).y / q.y;
-        let share = s.passive_impulse_share.unwrap();
+        let share = s.passive_phase_impulse_share.unwrap();
         assert!((share - share_q).abs() < 1e-6, "{share} vs {share_q}");
+        // The peak above the active baseline is that share minus the triangle
+        // under the line from touch-down to the trough.
+        let tri = 0.5 * tt * sim.grf_at(tt).y / q.y;
+        assert!((s.passive_impulse_share.unwrap() - (share_q - tri)).abs() < 1e-6);
     }
 
     #[test]

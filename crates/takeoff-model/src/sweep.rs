@@ -62,6 +62,7 @@ pub struct SweepGrid {
     /// Maximum leg shortening Δr_MAX (m).
     pub dr_max_m: Vec<Option<f64>>,
     /// Active peak of the resultant GRF (N).
+    #[serde(rename = "f_max_N")]
     pub f_max_n: Vec<Option<f64>>,
     /// Contact time (s).
     pub contact_time_s: Vec<Option<f64>>,

@@ -64,9 +64,13 @@ fn energy_balance_closes_for_the_effects_beyond_the_paper() {
     for (extra, overrides) in [
         ("leg-damping", vec![("b", 300.0)]),
         ("stiffening-spring", vec![("k2", 8e4)]),
-        ("cop-shift", vec![("cop_shift_m", 0.06), ("cop_shift_time_s", 0.05)]),
+        (
+            "cop-shift",
+            vec![("cop_shift_m", 0.06), ("cop_shift_time_s", 0.05)],
+        ),
     ] {
-        let model = Model::from_effect_names(&["leg-spring", "leg-lengthening", extra], &registry).unwrap();
+        let model =
+            Model::from_effect_names(&["leg-spring", "leg-lengthening", extra], &registry).unwrap();
         let mut p = common::paper_params(&model);
         for (n, v) in &overrides {
             model.set(&mut p, n, *v).unwrap();
@@ -78,12 +82,18 @@ fn energy_balance_closes_for_the_effects_beyond_the_paper() {
         for i in 0..=40 {
             let t = te * i as f64 / 40.0;
             let (de, w) = sim.energy_balance(t).unwrap();
-            assert!((de - w).abs() / e0 < 1e-7, "{extra} t = {t}: ΔE {de} vs W {w}");
+            assert!(
+                (de - w).abs() / e0 < 1e-7,
+                "{extra} t = {t}: ΔE {de} vs W {w}"
+            );
         }
         // Newton holds with the moving pivot too.
         let j = sim.impulse(0.0, te) - Vec2::new(0.0, 75.0 * GRAVITY * te);
         let dv = sim.final_cg().vel - Vec2::new(8.2, 0.0);
-        assert!((j - 75.0 * dv).norm() / sim.impulse(0.0, te).norm() < 1e-9, "{extra}");
+        assert!(
+            (j - 75.0 * dv).norm() / sim.impulse(0.0, te).norm() < 1e-9,
+            "{extra}"
+        );
     }
 }
 
@@ -247,7 +257,7 @@ fn take_off_time_of_a_vertical_bounce_is_located_to_1e9_s() {
     // Source: analytic. Vertical landing (α0 = 90°, vx = 0, vy = v0 < 0) on a
     // linear spring: y = r0 − g/ω² (1 − cos ωt) + (v0/ω) sin ωt, so the leg is
     // relaxed again at t_E = (2/ω)(π − atan(|v0| ω / g)), ω² = k/m.
-    let (m, k, v0) = (75.0, 20_000.0, -1.5);
+    let (m, k, v0): (f64, f64, f64) = (75.0, 20_000.0, -1.5);
     let sim = simulate(
         "spring-mass",
         &[
@@ -258,7 +268,7 @@ fn take_off_time_of_a_vertical_bounce_is_located_to_1e9_s() {
         ],
         &SimSettings::PRECISE,
     );
-    let w = (k / m as f64).sqrt();
+    let w = (k / m).sqrt();
     let expected = 2.0 / w * (std::f64::consts::PI - (v0.abs() * w / GRAVITY).atan());
     let got = sim.takeoff_time().unwrap();
     assert!(

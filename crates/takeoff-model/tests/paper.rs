@@ -16,7 +16,9 @@ fn two_mass_take_off_is_plausible_against_the_paper() {
     let tc = s.contact_time_s.unwrap();
     assert!((0.10..=0.16).contains(&tc), "contact {tc} s");
     // A passive peak inside the first 40 ms (Sec. 3.5).
-    let tp = s.passive_peak_time_s.expect("two-mass force has a passive peak");
+    let tp = s
+        .passive_peak_time_s
+        .expect("two-mass force has a passive peak");
     assert!(tp < 0.040, "passive peak at {tp} s");
     // Passive impact ≈ 25% of the vertical momentum (Sec. 1, 4.1).
     let share = s.passive_impulse_share.unwrap();
@@ -63,16 +65,33 @@ fn findings_1_to_3_hold_for_all_three_models() {
         // increase of the stiffness does not lead to longer jumps": the softest
         // leg falls short, and from the first k that reaches 95% of the best
         // distance on, every stiffer leg stays within 5% of it.
-        assert!(best[0].1 < 0.95 * overall, "{preset}: soft leg {:?} vs {overall}", best[0]);
+        assert!(
+            best[0].1 < 0.95 * overall,
+            "{preset}: soft leg {:?} vs {overall}",
+            best[0]
+        );
         let j_min = best.iter().position(|b| b.1 >= 0.95 * overall).unwrap();
-        assert!(g.y_values[j_min] <= 20_000.0, "{preset}: minimum stiffness {}", g.y_values[j_min]);
+        assert!(
+            g.y_values[j_min] <= 20_000.0,
+            "{preset}: minimum stiffness {}",
+            g.y_values[j_min]
+        );
         for (j, b) in best.iter().enumerate().skip(j_min) {
-            assert!(b.1 >= 0.95 * overall, "{preset}: k = {} gives only {}", g.y_values[j], b.1);
+            assert!(
+                b.1 >= 0.95 * overall,
+                "{preset}: k = {} gives only {}",
+                g.y_values[j],
+                b.1
+            );
         }
         // (2) "For any given stiffness there is always an optimum angle of
         // attack": for most stiffnesses it lies inside the 40–85° window.
         let inside = best.iter().filter(|b| b.0 > 40.0 && b.0 < 85.0).count();
-        assert!(inside * 10 >= best.len() * 7, "{preset}: optimum inside for {inside}/{}", best.len());
+        assert!(
+            inside * 10 >= best.len() * 7,
+            "{preset}: optimum inside for {inside}/{}",
+            best.len()
+        );
         // (3) "The same distance can be achieved by different techniques":
         // two cells at least 5° and 15 kN/m apart jump within 1% of each other.
         let n_y = g.y.n;
@@ -82,7 +101,9 @@ fn findings_1_to_3_hold_for_all_three_models() {
                 if let (Some(d1), Some(d2)) = (d1, d2) {
                     let (a1, k1) = (g.x_values[c1 / n_y], g.y_values[c1 % n_y]);
                     let (a2, k2) = (g.x_values[c2 / n_y], g.y_values[c2 % n_y]);
-                    if (a1 - a2).abs() >= 5.0 && (k1 - k2).abs() >= 15_000.0 && *d1 > 0.9 * overall
+                    if (a1 - a2).abs() >= 5.0
+                        && (k1 - k2).abs() >= 15_000.0
+                        && *d1 > 0.9 * overall
                         && (d1 - d2).abs() < 0.01 * d1
                     {
                         found = Some(((a1, k1, *d1), (a2, k2, *d2)));
@@ -91,7 +112,10 @@ fn findings_1_to_3_hold_for_all_three_models() {
                 }
             }
         }
-        assert!(found.is_some(), "{preset}: no two techniques reach the same distance");
+        assert!(
+            found.is_some(),
+            "{preset}: no two techniques reach the same distance"
+        );
     }
 }
 
@@ -102,7 +126,11 @@ fn finding_4_larger_coupling_losses_do_not_shorten_the_jump() {
     // (log d = 7.45) to 10× and 100× dissipates more energy in the coupling
     // but costs less than 1% of the distance.
     let run = |log_d: f64| {
-        let sim = simulate("two-mass", &[("d", 10f64.powf(log_d))], &SimSettings::PRECISE);
+        let sim = simulate(
+            "two-mass",
+            &[("d", 10f64.powf(log_d))],
+            &SimSettings::PRECISE,
+        );
         let te = sim.takeoff_time().unwrap();
         let (_, work) = sim.energy_balance(te).unwrap();
         (sim.jump_distance().unwrap(), work)

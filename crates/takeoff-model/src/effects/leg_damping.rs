@@ -58,7 +58,14 @@ impl Effect for LegDamping {
         }
     }
     #[inline]
-    fn forces(&self, p: &[f64], snap: &Snapshot<'_>, _own: &Own<'_>, leg_force: &mut f64, _b: &mut [Vec2]) {
+    fn forces(
+        &self,
+        p: &[f64],
+        snap: &Snapshot<'_>,
+        _own: &Own<'_>,
+        leg_force: &mut f64,
+        _b: &mut [Vec2],
+    ) {
         *leg_force += p[0] * snap.shortening_rate();
     }
     fn energy(&self, p: &[f64], snap: &Snapshot<'_>, _own: &Own<'_>) -> EnergyTerms {

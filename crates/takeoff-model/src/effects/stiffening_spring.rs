@@ -56,7 +56,14 @@ impl Effect for StiffeningSpring {
         }
     }
     #[inline]
-    fn forces(&self, p: &[f64], snap: &Snapshot<'_>, _own: &Own<'_>, leg_force: &mut f64, _b: &mut [Vec2]) {
+    fn forces(
+        &self,
+        p: &[f64],
+        snap: &Snapshot<'_>,
+        _own: &Own<'_>,
+        leg_force: &mut f64,
+        _b: &mut [Vec2],
+    ) {
         let dr = snap.shortening();
         if dr > 0.0 {
             *leg_force += p[0] * dr * dr;
