@@ -1,0 +1,136 @@
+//! Benchmarks of identification: one two-mass trial with all nine effect
+//! parameters (and the touch-down alignment) free on one core, the shipped
+//! 30-jump squad on two cores, and a full diagnosis.
+//!
+//! Run: `cargo bench -p takeoff-fit [fit1|squad|diagnose]`. The trials are
+//! the shipped fixtures (read here with takeoff-io, a dev-dependency only).
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use takeoff_fit::diagnose::{candidates_for, diagnose, DiagnoseOptions};
+use takeoff_fit::{fit, FitOptions, FitProblem, Measurement, Weights};
+use takeoff_model::{Model, Registry, SimSettings};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// A fixture as a fitting problem with every effect parameter free.
+fn problem(path: &Path, preset: &str) -> FitProblem {
+    let trial = takeoff_io::read_trial(path).expect("fixture");
+    let c = trial.detect_contact(&Default::default()).expect("contact");
+    let m = &trial.meta;
+    let model = Model::preset(preset).expect("preset");
+    let mut base = model.defaults();
+    let v = m.touchdown_velocity_m_s.expect("velocity");
+    base[..5].copy_from_slice(&[
+        m.mass_kg.expect("mass"),
+        v[0],
+        v[1],
+        m.leg_length_m.expect("leg"),
+        m.angle_of_attack_deg.expect("angle"),
+    ]);
+    let meas = Measurement {
+        time_s: trial.time_s.iter().map(|t| t - c.touchdown_s).collect(),
+        fx_n: trial.fx_n.clone(),
+        fy_n: trial.fy_n.clone(),
+        contact_time_s: c.contact_time_s(),
+        mass_kg: m.mass_kg.expect("mass"),
+        checksum: trial.checksum.clone(),
+    };
+    let mut free: Vec<&str> = model.params()[5..].iter().map(|s| s.name).collect();
+    free.push("touchdown_shift_s");
+    FitProblem::new(
+        model,
+        base,
+        &free,
+        meas,
+        Weights::EQUAL,
+        0.03,
+        SimSettings::DEFAULT,
+    )
+    .expect("problem")
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn main() {
+    let which: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with('-'))
+        .collect();
+    let want = |s: &str| which.is_empty() || which.iter().any(|w| w == s);
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("pool");
+    let two = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .expect("pool");
+    if want("fit1") {
+        let p = root().join("fixtures/trials/demo.csv");
+        for (label, boot) in [
+            ("without bootstrap", 0usize),
+            ("with 200 bootstrap replicates", 200),
+        ] {
+            let mut times = Vec::new();
+            let mut evals = 0;
+            for _ in 0..3 {
+                let pr = problem(&p, "two-mass");
+                let mut o = FitOptions::new(1);
+                o.bootstrap = boot;
+                let t = Instant::now();
+                let r = one.install(|| fit(&pr, &o, &|_| {}));
+                times.push(t.elapsed().as_secs_f64());
+                evals = r.n_evaluations;
+            }
+            let min = times.iter().cloned().fold(f64::MAX, f64::min);
+            println!(
+                "fit1: two-mass, 10 free, 1 core, {label}: {:.3} s median of 3 (min {min:.3}), {evals} simulations",
+                median(times)
+            );
+        }
+    }
+    if want("squad") {
+        let dir = root().join("fixtures/squad");
+        let problems: Vec<FitProblem> = (1..=30)
+            .map(|j| problem(&dir.join(format!("jump{j:02}.csv")), "two-mass"))
+            .collect();
+        let mut o = FitOptions::new(1);
+        o.bootstrap = 0;
+        let t = Instant::now();
+        let results: Vec<_> = two.install(|| {
+            use rayon::prelude::*;
+            problems.par_iter().map(|p| fit(p, &o, &|_| {})).collect()
+        });
+        let evals: usize = results.iter().map(|r| r.n_evaluations).sum();
+        println!(
+            "squad: 30 two-mass jumps, 2 cores, no bootstrap: {:.2} s, {evals} simulations ({:.0} per jump)",
+            t.elapsed().as_secs_f64(),
+            evals as f64 / 30.0
+        );
+    }
+    if want("diagnose") {
+        for (name, preset) in [("cop-shift", "two-mass"), ("paper-ladder", "spring-mass")] {
+            let p = problem(&root().join(format!("fixtures/hidden/{name}.csv")), preset);
+            let mut o = FitOptions::new(1);
+            o.bootstrap = 0;
+            let t0 = Instant::now();
+            let r = two.install(|| fit(&p, &o, &|_| {}));
+            let t1 = t0.elapsed().as_secs_f64();
+            let cands = candidates_for(p.model(), &Registry::builtin());
+            let d = two.install(|| diagnose(&p, &r, &cands, &DiagnoseOptions::new(1), &|_| {}));
+            let t2 = t0.elapsed().as_secs_f64() - t1;
+            println!(
+                "diagnose: {name} from {preset}, 2 cores: fit {t1:.2} s + diagnosis (screen of {} candidates, refits of the top 3) {t2:.2} s = {:.2} s; verdict: {}",
+                d.candidates.len(),
+                t1 + t2,
+                d.verdict
+            );
+        }
+    }
+}
