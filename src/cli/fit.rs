@@ -15,6 +15,7 @@ Examples:
   takeoff fit fixtures/squad/jump01.csv --model two-mass
   takeoff fit jump07.csv --model spring-mass-lengthening --free k,eps --json
   takeoff fit jump07.csv --effects leg-spring,leg-lengthening,cop-shift --seed 3 --out fit.json
+  takeoff fit fixtures/trials/demo.csv --out fit.json --report fit-report/
   takeoff fit run.csv --model two-mass --set mass_kg=69 --set angle_of_attack_deg=70 --free k,eps,mu,lambda,d,v2,v2_angle_deg,vy_m_s
 
 The touch-down state (mass_kg, vx_m_s, vy_m_s, leg_length_m, angle_of_attack_deg) comes
@@ -39,6 +40,9 @@ pub struct Args {
     /// Replace an existing output file.
     #[arg(long)]
     pub force: bool,
+    /// Also write a report (SVG figures and index.html) into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub report: Option<PathBuf>,
 }
 
 /// A fitted trial: the loaded trial, its problem and the result.
@@ -63,7 +67,7 @@ pub fn prepare(
     let mut m = extra_meta.clone();
     m.merge(&overrides);
     overrides = m;
-    let loaded = trial_input::load(path, &overrides, &fit_args.contact())?;
+    let loaded = trial_input::load(path, &overrides, &fit_args.contact(), &fit_args.c3d()?)?;
     let r = model_args.resolve("two-mass", &loaded.touchdown)?;
     let free = fit_args.free_names(&r.model);
     let free_refs: Vec<&str> = free.iter().map(String::as_str).collect();
@@ -126,6 +130,9 @@ pub fn status_of(r: &FitResult) -> Status {
 }
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
+    if let Some(dir) = &a.report {
+        crate::report::check_target(dir, a.force)?;
+    }
     let bar = ctx.progress(a.fit.generations as u64 + 1, "GA");
     let f = fit_trial(&a.trial, &a.model, &a.fit, &takeoff_io::TrialMeta::default(), &|p| match p {
         FitProgress::Generation { index, best, .. } => {
@@ -143,6 +150,9 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     if let Some(out) = &a.out {
         write_file(out, serde_json::to_string_pretty(&json)?.as_bytes(), a.force)?;
         ctx.note(format!("wrote {}", out.display()));
+    }
+    if let Some(dir) = &a.report {
+        super::report::write_fit(ctx, dir, &f, None, a.force)?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&json)?);

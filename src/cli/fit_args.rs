@@ -32,6 +32,14 @@ pub struct FitArgs {
     /// Levenberg–Marquardt evaluation budget per start, as a multiple of (free parameters + 1).
     #[arg(long, value_name = "N", default_value_t = 30)]
     pub patience: usize,
+    /// For a C3D trial: the force plate to read, counted from 1 (default: the
+    /// plate with the largest vertical impulse, i.e. the take-off).
+    #[arg(long, value_name = "N")]
+    pub plate: Option<usize>,
+    /// For a C3D trial: the direction of travel as a lab axis, e.g. `+y` or
+    /// `-x` (default: inferred from the markers, else the plate's long axis).
+    #[arg(long, value_name = "AXIS")]
+    pub travel: Option<String>,
     /// Which contact to use when the recording holds several (1 = first).
     #[arg(long, value_name = "N")]
     pub contact: Option<usize>,
@@ -96,6 +104,18 @@ impl FitArgs {
             anyhow::bail!("--margin {} s: choose between 0 and 0.5 s", self.margin);
         }
         Ok(o)
+    }
+
+    /// C3D reading options.
+    pub fn c3d(&self) -> anyhow::Result<takeoff_io::C3dOptions> {
+        let travel = match &self.travel {
+            Some(t) => Some(
+                t.parse::<takeoff_io::TravelDirection>()
+                    .map_err(|e| anyhow::anyhow!("--travel {t}: {e}"))?,
+            ),
+            None => None,
+        };
+        Ok(takeoff_io::C3dOptions { plate: self.plate, travel })
     }
 
     /// Contact detection options.

@@ -42,13 +42,20 @@ pub fn meta_overrides(sets: &[(String, f64)]) -> TrialMeta {
     m
 }
 
-/// Loads `path` with the metadata overrides and contact options.
+/// Loads `path` (CSV with sidecar, or C3D read with `c3d`) with the
+/// metadata overrides and contact options.
 pub fn load(
     path: &Path,
     overrides: &TrialMeta,
     contact: &ContactOptions,
+    c3d: &takeoff_io::C3dOptions,
 ) -> anyhow::Result<Loaded> {
-    let trial = takeoff_io::read_trial(path)?;
+    let is_c3d = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
+    let trial = if is_c3d {
+        takeoff_io::read_trial_c3d(path, c3d)?
+    } else {
+        takeoff_io::read_trial(path)?
+    };
     let mut meta = trial.meta.clone();
     // A half-given velocity override keeps the other component of the sidecar.
     let mut o = overrides.clone();
