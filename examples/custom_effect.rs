@@ -8,9 +8,17 @@
 //! force, and its energy bookkeeping (checked below: the energy balance
 //! closes, so the physics is consistent). No file of the library is touched.
 //!
+//! Then the fitter and the diagnosis use it like a built-in: data are made
+//! with the effect hidden in them, the two-mass model is fitted and falls
+//! short, the diagnosis (offered the built-in effects and this one) ranks it
+//! first, and adding it brings the error down to the noise.
+//!
 //! Run: `cargo run --release --example custom_effect`
 
 use std::sync::Arc;
+use takeoff_fit::diagnose::{diagnose, DiagnoseOptions};
+use takeoff_fit::synth::{record, Recording};
+use takeoff_fit::{fit, FitOptions, FitProblem, Measurement, Weights};
 use takeoff_model::{
     Effect, EnergyTerms, Hooks, Model, Own, ParamSpec, Registry, Scale, Setup, SimSettings,
     Snapshot, Vec2,
@@ -140,5 +148,70 @@ fn main() {
     assert!(
         (de - w).abs() < 1e-6 * 3000.0,
         "the effect's energy bookkeeping is inconsistent"
+    );
+
+    // Data with the effect hidden in them: 1 kHz, 1% body-weight noise.
+    let rec = Recording {
+        before_s: 0.08,
+        after_s: 0.08,
+        ..Recording::new(3)
+    };
+    let trial = record(&model, &p1, &rec).expect("valid");
+    let meas = Measurement {
+        time_s: trial.time_s.iter().map(|t| t - trial.touchdown_s).collect(),
+        fx_n: trial.fx_n,
+        fy_n: trial.fy_n,
+        contact_time_s: trial.contact_time_s,
+        mass_kg: 75.0,
+        checksum: "custom-effect example".into(),
+    };
+    let mut free: Vec<&str> = base.params()[5..].iter().map(|s| s.name).collect();
+    free.push("touchdown_shift_s");
+    let problem = FitProblem::new(
+        base.clone(),
+        base.defaults(),
+        &free,
+        meas,
+        Weights::EQUAL,
+        0.03,
+        SimSettings::DEFAULT,
+    )
+    .expect("problem");
+    let mut opts = FitOptions::new(1);
+    opts.bootstrap = 0;
+    let r0 = fit(&problem, &opts, &|_| {});
+    // The candidates: every built-in effect the model lacks, and ours.
+    let candidates: Vec<_> = registry
+        .effects()
+        .iter()
+        .filter(|e| !base.has_effect(e.name()))
+        .cloned()
+        .collect();
+    let d = diagnose(
+        &problem,
+        &r0,
+        &candidates,
+        &DiagnoseOptions::new(1),
+        &|_| {},
+    );
+    println!(
+        "\nfit of two-mass to data made with activated-stiffness: RMSE {:.1} N (noise floor {:.1} N)",
+        r0.rmse_n, d.noise_floor_n
+    );
+    for c in &d.candidates {
+        let mark = if c.significant { "*" } else { " " };
+        println!("  {mark} {:<20} {}", c.effect, c.explanation);
+    }
+    println!("verdict: {}", d.verdict);
+    let best = &d.candidates[0];
+    assert_eq!(
+        best.effect, "activated-stiffness",
+        "the diagnosis should find the custom effect"
+    );
+    println!(
+        "error: {:.1} N with two-mass -> {:.1} N with + {}",
+        r0.rmse_n,
+        best.rmse_after_n.unwrap_or(f64::NAN),
+        best.effect
     );
 }

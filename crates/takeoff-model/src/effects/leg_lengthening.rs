@@ -38,6 +38,9 @@ impl Effect for LegLengthening {
         "Leg lengthening (paper Eq. 2): the relaxed leg length grows linearly with the leg angle, \
          l = l0 + eps (alpha - alpha0), eps in m/deg."
     }
+    fn signature(&self) -> &'static str {
+        "a leg that lengthens as it rotates keeps pushing later into the stance: a longer, higher active phase"
+    }
     fn params(&self) -> &[ParamSpec] {
         &PARAMS
     }

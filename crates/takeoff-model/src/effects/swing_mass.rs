@@ -169,6 +169,9 @@ impl Effect for SwingMass {
         "Distal swing mass (paper Eqs. 6-9): m2 = m mu/(1+mu) attached to the leg at lambda r1(t0), \
          coupled radially and tangentially by F = -(c sgn D + d dD/dt)|D|^nu; produces the passive peak."
     }
+    fn signature(&self) -> &'static str {
+        "a distal mass decelerated at touch-down produces such an impact peak"
+    }
     fn params(&self) -> &[ParamSpec] {
         &PARAMS
     }
