@@ -321,14 +321,26 @@ fn phases(problem: &FitProblem, f: &[Vec2], opts: &DiagnoseOptions) -> Vec<Phase
 }
 
 /// The passive and active peaks of a sampled Fy (times from touch-down).
-fn peaks_of(t: &[f64], fy: &[f64], passive_s: f64) -> (Option<[f64; 2]>, [f64; 2]) {
+/// `noise_sd` is the force noise (0 for the model), `dt` the sampling interval.
+fn peaks_of(
+    t: &[f64],
+    fy: &[f64],
+    passive_s: f64,
+    noise_sd: f64,
+    dt: f64,
+) -> (Option<[f64; 2]>, [f64; 2]) {
     let contact: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= 0.0).collect();
     let y: Vec<f64> = contact.iter().map(|&i| fy[i]).collect();
     let window = contact
         .iter()
         .take_while(|&&i| t[i] <= 2.0 * passive_s)
         .count();
-    let phase = takeoff_model::signal::passive_phase(&y[..window.min(y.len())]);
+    let head = &y[..window.min(y.len())];
+    let phase = if noise_sd > 0.0 {
+        stats::measured_passive_phase(head, dt, noise_sd)
+    } else {
+        takeoff_model::signal::passive_phase(head)
+    };
     let passive = phase.map(|(p, _)| [y[p], t[contact[p]]]);
     // The active peak is searched after the trough that ends the passive phase.
     let after = phase.map_or(0.0, |(_, trough)| t[contact[trough]]);
@@ -363,8 +375,9 @@ pub fn diagnose(
     let phases = phases(problem, &f, opts);
     let t = problem.times();
     let model_y: Vec<f64> = f.iter().map(|v| v.y).collect();
-    let (mp, ma) = peaks_of(t, fy, opts.passive_s);
-    let (pp, pa) = peaks_of(t, &model_y, opts.passive_s);
+    let dt = problem.measurement().dt();
+    let (mp, ma) = peaks_of(t, fy, opts.passive_s, sy, dt);
+    let (pp, pa) = peaks_of(t, &model_y, opts.passive_s, 0.0, dt);
     let peaks = PeakErrors {
         measured_passive: mp,
         model_passive: pp,

@@ -13,6 +13,7 @@ use takeoff_model::{TouchDown, GRAVITY};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Experimental {
     /// Leg stiffness of Eq. 3: |F_G| at maximum shortening / Δr_MAX (N/m).
+    #[serde(rename = "k_N_per_m")]
     pub k_n_per_m: f64,
     /// Leg lengthening constant (m/deg).
     pub eps_m_per_deg: f64,
@@ -83,6 +84,19 @@ pub fn cg_path(m: &Measurement, td: &TouchDown) -> Option<Vec<PathSample>> {
     Some(path)
 }
 
+/// Noise of the vertical force from the flight samples (or its second differences).
+fn noise_sd(m: &Measurement) -> f64 {
+    let flight: Vec<f64> = (0..m.time_s.len())
+        .filter(|&i| m.time_s[i] < -0.01 || m.time_s[i] > m.contact_time_s + 0.01)
+        .map(|i| m.fy_n[i])
+        .collect();
+    if flight.len() >= 20 {
+        crate::stats::sd(&flight)
+    } else {
+        crate::stats::noise_from_second_differences(&m.fy_n)
+    }
+}
+
 /// Integrates the measured GRF over the contact (trapezoidal rule on the
 /// samples between touch-down and the detected take-off).
 pub fn derive(m: &Measurement, td: &TouchDown) -> Option<Experimental> {
@@ -117,11 +131,12 @@ pub fn derive(m: &Measurement, td: &TouchDown) -> Option<Experimental> {
     }
     let t_flight = (vy + (vy * vy + 2.0 * GRAVITY * ye).max(0.0).sqrt()) / GRAVITY;
     let fy: Vec<f64> = idx.iter().map(|&i| m.fy_n[i]).collect();
-    let passive = takeoff_model::signal::passive_phase(&fy).map(|(_, trough)| {
-        let part: f64 = fy[..=trough].windows(2).map(|w| 0.5 * (w[0] + w[1])).sum();
-        let all: f64 = fy.windows(2).map(|w| 0.5 * (w[0] + w[1])).sum();
-        part / all
-    });
+    let passive =
+        crate::stats::measured_passive_phase(&fy, m.dt(), noise_sd(m)).map(|(_, trough)| {
+            let part: f64 = fy[..=trough].windows(2).map(|w| 0.5 * (w[0] + w[1])).sum();
+            let all: f64 = fy.windows(2).map(|w| 0.5 * (w[0] + w[1])).sum();
+            part / all
+        });
     Some(Experimental {
         k_n_per_m: if best.0 > 0.0 {
             best.1 / best.0

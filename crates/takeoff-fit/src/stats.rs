@@ -33,6 +33,39 @@ pub fn noise_from_second_differences(v: &[f64]) -> f64 {
     1.4826 * mad / 6f64.sqrt()
 }
 
+/// Centred moving average over `k` samples (odd; shorter at the ends).
+pub fn moving_average(v: &[f64], k: usize) -> Vec<f64> {
+    let h = k / 2;
+    (0..v.len())
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(h), (i + h + 1).min(v.len()));
+            v[a..b].iter().sum::<f64>() / (b - a) as f64
+        })
+        .collect()
+}
+
+/// The passive phase of a measured vertical force sampled every `dt` from
+/// touch-down: smoothed over about 3 ms (not at all below 500 Hz, where the
+/// impact is only a few samples wide), a peak of at least 20% of the largest
+/// force, and a dip deeper than twice the smoothed noise (`noise_sd` / √k,
+/// N) as well as 2% of the peak. Returns (peak index, trough index) into `fy`.
+pub fn measured_passive_phase(fy: &[f64], dt: f64, noise_sd: f64) -> Option<(usize, usize)> {
+    let k = ((0.003 / dt).round() as usize).max(1) | 1;
+    let smooth = moving_average(fy, k);
+    let peak = smooth.iter().cloned().fold(0.0, f64::max);
+    let dip = 2.0 * noise_sd / (k as f64).sqrt();
+    let (p, t) = takeoff_model::signal::passive_phase_thresholds(
+        smooth.len(),
+        |i| smooth[i],
+        0.2 * peak,
+        dip,
+    )?;
+    // Report the raw samples' maximum near the smoothed peak.
+    let (a, b) = (p.saturating_sub(k), (p + k + 1).min(fy.len()));
+    let raw = (a..b).max_by(|&x, &y| fy[x].total_cmp(&fy[y])).unwrap_or(p);
+    Some((raw, t))
+}
+
 /// Autocorrelation of `v` at lags 1..=`h` (biased estimator, mean removed).
 pub fn autocorrelation(v: &[f64], h: usize) -> Vec<f64> {
     let n = v.len();

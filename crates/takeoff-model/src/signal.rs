@@ -14,6 +14,19 @@ pub fn passive_phase(fy: &[f64]) -> Option<(usize, usize)> {
 /// summary computes its samples on demand: the two-mass force is decided
 /// within its first 20–30 ms of an 80 ms window).
 pub fn passive_phase_with(len: usize, fy: impl FnMut(usize) -> f64) -> Option<(usize, usize)> {
+    passive_phase_thresholds(len, fy, 0.0, 0.0)
+}
+
+/// [`passive_phase_with`] for measured forces: a maximum counts as the
+/// passive peak only if it reaches `min_peak` (N), and the dip after it must
+/// be deeper than `min_dip` (N) as well as 2% of the peak, so that noise on
+/// the first rise is not taken for an impact.
+pub fn passive_phase_thresholds(
+    len: usize,
+    fy: impl FnMut(usize) -> f64,
+    min_peak: f64,
+    min_dip: f64,
+) -> Option<(usize, usize)> {
     let mut s = OnDemand {
         f: fy,
         values: Vec::with_capacity(len),
@@ -24,7 +37,7 @@ pub fn passive_phase_with(len: usize, fy: impl FnMut(usize) -> f64) -> Option<(u
         let (fi, fp) = (s.get(i), s.get(peak));
         if fi > fp {
             peak = i;
-        } else if fp > 0.0 && fi < 0.98 * fp {
+        } else if fp > 0.0 && fp >= min_peak && fi < (0.98 * fp).min(fp - min_dip) {
             // A dip: walk to the trough.
             let mut trough = i;
             while trough + 1 < len && s.get(trough + 1) <= s.get(trough) {
