@@ -18,7 +18,7 @@
 use std::sync::Arc;
 use takeoff_fit::diagnose::{diagnose, DiagnoseOptions};
 use takeoff_fit::synth::{record, Recording};
-use takeoff_fit::{fit, FitOptions, FitProblem, Measurement, Weights};
+use takeoff_fit::{fit, FitOptions, FitProblem, Weights};
 use takeoff_model::{
     Effect, EnergyTerms, Hooks, Model, Own, ParamSpec, Registry, Scale, Setup, SimSettings,
     Snapshot, Vec2,
@@ -157,14 +157,7 @@ fn main() {
         ..Recording::new(3)
     };
     let trial = record(&model, &p1, &rec).expect("valid");
-    let meas = Measurement {
-        time_s: trial.time_s.iter().map(|t| t - trial.touchdown_s).collect(),
-        fx_n: trial.fx_n,
-        fy_n: trial.fy_n,
-        contact_time_s: trial.contact_time_s,
-        mass_kg: 75.0,
-        checksum: "custom-effect example".into(),
-    };
+    let meas = trial.measurement(75.0, "custom-effect example");
     let mut free: Vec<&str> = base.params()[5..].iter().map(|s| s.name).collect();
     free.push("touchdown_shift_s");
     let problem = FitProblem::new(

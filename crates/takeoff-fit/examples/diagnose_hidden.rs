@@ -7,7 +7,7 @@
 
 use takeoff_fit::diagnose::{candidates_for, diagnose, DiagnoseOptions};
 use takeoff_fit::synth::{record, Recording};
-use takeoff_fit::{fit, FitOptions, FitProblem, Measurement, Weights};
+use takeoff_fit::{fit, FitOptions, FitProblem, Weights};
 use takeoff_model::{Model, Registry, SimSettings};
 
 fn main() {
@@ -58,14 +58,7 @@ fn main() {
     rec.before_s = 0.08;
     rec.after_s = 0.08;
     let t = record(&truth_model, &p, &rec).unwrap();
-    let meas = Measurement {
-        time_s: t.time_s.iter().map(|x| x - t.touchdown_s).collect(),
-        fx_n: t.fx_n,
-        fy_n: t.fy_n,
-        contact_time_s: t.contact_time_s,
-        mass_kg: 75.0,
-        checksum: case.clone(),
-    };
+    let meas = t.measurement(75.0, case.as_str());
     let start_model = if std::env::var("FITTRUE").is_ok() {
         truth_model.clone()
     } else {

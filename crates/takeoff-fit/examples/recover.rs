@@ -4,7 +4,7 @@
 //! Run: `cargo run --release -p takeoff-fit --example recover [SEED]`
 
 use takeoff_fit::synth::{record, Recording};
-use takeoff_fit::{fit, FitOptions, FitProblem, Measurement, Weights};
+use takeoff_fit::{fit, FitOptions, FitProblem, Weights};
 use takeoff_model::{Model, SimSettings};
 
 fn main() {
@@ -42,14 +42,7 @@ fn main() {
         model.set(&mut truth, n, v).unwrap();
     }
     let trial = record(&model, &truth, &Recording::new(seed)).unwrap();
-    let meas = Measurement {
-        time_s: trial.time_s.iter().map(|t| t - trial.touchdown_s).collect(),
-        fx_n: trial.fx_n.clone(),
-        fy_n: trial.fy_n.clone(),
-        contact_time_s: trial.contact_time_s,
-        mass_kg: 75.0,
-        checksum: "synthetic".into(),
-    };
+    let meas = trial.measurement(75.0, "synthetic");
     let free: Vec<&str> = if std::env::var("NOC").is_ok() {
         vec!["k", "eps", "mu", "lambda", "d", "nu", "v2", "v2_angle_deg"]
     } else {

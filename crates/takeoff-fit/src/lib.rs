@@ -29,14 +29,7 @@
 //! let mut truth = model.defaults();
 //! model.set(&mut truth, "k", 17_000.0).unwrap();
 //! let trial = record(&model, &truth, &Recording::new(1)).unwrap();
-//! let meas = Measurement {
-//!     time_s: trial.time_s.iter().map(|t| t - trial.touchdown_s).collect(),
-//!     fx_n: trial.fx_n.clone(),
-//!     fy_n: trial.fy_n.clone(),
-//!     contact_time_s: trial.contact_time_s,
-//!     mass_kg: 75.0,
-//!     checksum: "example".into(),
-//! };
+//! let meas: Measurement = trial.measurement(75.0, "example");
 //! let problem = FitProblem::new(model.clone(), model.defaults(), &["k"], meas, Weights::EQUAL, 0.03, SimSettings::DEFAULT).unwrap();
 //! let mut opts = FitOptions::new(7);
 //! opts.bootstrap = 0;

@@ -54,6 +54,21 @@ pub struct SyntheticTrial {
     pub x_jump_m: Option<f64>,
 }
 
+impl SyntheticTrial {
+    /// The trial as a [`crate::Measurement`] on the touch-down time base
+    /// (the exact touch-down is known here, so no detection is needed).
+    pub fn measurement(&self, mass_kg: f64, checksum: impl Into<String>) -> crate::Measurement {
+        crate::Measurement {
+            time_s: self.time_s.iter().map(|t| t - self.touchdown_s).collect(),
+            fx_n: self.fx_n.clone(),
+            fy_n: self.fy_n.clone(),
+            contact_time_s: self.contact_time_s,
+            mass_kg,
+            checksum: checksum.into(),
+        }
+    }
+}
+
 /// One standard normal deviate (Box–Muller).
 pub fn normal(rng: &mut ChaCha8Rng) -> f64 {
     let u1: f64 = rng.random::<f64>().max(1e-300);

@@ -20,14 +20,7 @@ const ALL_NINE: [&str; 9] = [
 
 fn measurement(model: &Model, truth: &[f64], seed: u64) -> Measurement {
     let trial = record(model, truth, &Recording::new(seed)).unwrap();
-    Measurement {
-        time_s: trial.time_s.iter().map(|t| t - trial.touchdown_s).collect(),
-        fx_n: trial.fx_n,
-        fy_n: trial.fy_n,
-        contact_time_s: trial.contact_time_s,
-        mass_kg: truth[0],
-        checksum: format!("synthetic-{seed}"),
-    }
+    trial.measurement(truth[0], format!("synthetic-{seed}"))
 }
 
 fn truth(model: &Model, values: &[(&str, f64)]) -> Vec<f64> {
