@@ -9,7 +9,8 @@
 //! batches (the machine is shared, so the median, not the mean). For stable
 //! instruction counts run one section under callgrind instead:
 //! `valgrind --tool=callgrind target/release/deps/model-<hash> profile two-mass 200`
-//! simulates the preset 200 times with the default settings and exits.
+//! simulates the preset 200 times with the default settings and exits;
+//! `model-<hash> profile-sweep 10` runs a 10 × 10 two-mass sweep on one thread.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -324,6 +325,30 @@ fn profile(args: &[String]) {
     println!("{preset}: {count} simulations, {evals} evaluations");
 }
 
+/// `profile-sweep <n>`: an n × n two-mass sweep over the bench's axes, on one
+/// thread, default settings, for callgrind (per cell = (count for n − count
+/// for 0) / n²).
+fn profile_sweep(args: &[String]) {
+    let n: usize = args.first().and_then(|c| c.parse().ok()).unwrap_or(10);
+    let model = Model::preset("two-mass").unwrap();
+    let base = model.defaults();
+    let (x, y) = sweep_axes();
+    let (x, y) = (
+        Axis::new(&x.name, x.from, x.to, n),
+        Axis::new(&y.name, y.from, y.to, n),
+    );
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    if n > 0 {
+        let g =
+            pool.install(|| sweep(&model, &base, &x, &y, &SimSettings::DEFAULT, &|| {}).unwrap());
+        black_box(&g);
+    }
+    println!("sweep: {n} × {n} cells");
+}
+
 fn main() {
     let args: Vec<String> = std::env::args()
         .skip(1)
@@ -331,6 +356,10 @@ fn main() {
         .collect();
     if args.first().is_some_and(|a| a == "profile") {
         profile(&args[1..]);
+        return;
+    }
+    if args.first().is_some_and(|a| a == "profile-sweep") {
+        profile_sweep(&args[1..]);
         return;
     }
     let filter = args.first().cloned().unwrap_or_default();

@@ -28,6 +28,9 @@ use crate::vec2::{atan2, Vec2};
 use std::ops::Range;
 use std::sync::Arc;
 
+mod fused;
+use fused::Fused;
+
 /// Standard gravity (m/s²), ISO 80000-3.
 pub const GRAVITY: f64 = 9.806_65;
 
@@ -102,6 +105,9 @@ pub struct Dynamics {
     n_bodies: usize,
     track_energy: bool,
     dim: usize,
+    /// The fused evaluation, when every effect is a built-in and energy is
+    /// not tracked (chosen once, here; `None` takes the generic path).
+    fused: Option<Fused>,
 }
 
 impl Dynamics {
@@ -213,6 +219,7 @@ impl Dynamics {
         for i in 0..nb {
             inv_masses[i] = 1.0 / masses[i];
         }
+        let fused = Fused::new(&slots, &setup, &inv_masses[..nb], track_energy);
         let dynamics = Dynamics {
             model,
             slots: slots.into(),
@@ -228,8 +235,16 @@ impl Dynamics {
             n_bodies: nb,
             track_energy,
             dim,
+            fused,
         };
         (dynamics, y0)
+    }
+
+    /// True when the equations of motion take the fused path for models
+    /// built only from the built-in effects (for tests and benchmarks).
+    #[doc(hidden)]
+    pub fn uses_fused_path(&self) -> bool {
+        self.fused.is_some()
     }
 
     /// The model.
@@ -331,6 +346,9 @@ impl Dynamics {
     /// The pivot at time `t`: at rest at the origin unless an effect moves it.
     #[inline(always)]
     fn pivot(&self, t: f64) -> Pivot {
+        if let Some(f) = &self.fused {
+            return f.pivot(t);
+        }
         let mut pivot = Pivot::default();
         for slot in self.pivot_slots.iter() {
             slot.effect.pivot(&slot.params, t, &mut pivot);
@@ -392,6 +410,16 @@ impl Dynamics {
     /// forces and geometry of the instant.
     #[inline(always)]
     pub fn evaluate(&self, t: f64, y: &[f64], dy: &mut [f64]) -> Eval {
+        match &self.fused {
+            Some(f) if f.has_swing() => f.evaluate::<true, true>(t, y, dy),
+            Some(f) => f.evaluate::<true, false>(t, y, dy),
+            None => self.evaluate_generic(t, y, dy),
+        }
+    }
+
+    /// [`Dynamics::evaluate`] through the effects' hooks (any model).
+    #[inline(always)]
+    fn evaluate_generic(&self, t: f64, y: &[f64], dy: &mut [f64]) -> Eval {
         let g = self.setup.gravity;
         let nb = self.n_bodies.min(MAX_BODIES);
         let mut bodies = [Point::default(); MAX_BODIES];
@@ -484,7 +512,14 @@ impl OdeSystem for Dynamics {
     }
     #[inline]
     fn eval(&self, t: f64, y: &[f64], dy: &mut [f64]) -> f64 {
-        self.evaluate(t, y, dy).leg_force
+        // Only the derivative and the event function (the leg force) are
+        // needed here, which lets the fused path skip the leg angle when no
+        // effect reads it.
+        match &self.fused {
+            Some(f) if f.has_swing() => f.evaluate::<false, true>(t, y, dy).leg_force,
+            Some(f) => f.evaluate::<false, false>(t, y, dy).leg_force,
+            None => self.evaluate_generic(t, y, dy).leg_force,
+        }
     }
     fn check(&self, t: f64, y: &[f64]) -> Option<&'static str> {
         let b = point(y, 0);

@@ -176,6 +176,27 @@ impl Hooks {
     };
 }
 
+/// Which built-in effect an [`Effect`] is, so that the core can evaluate a
+/// model made only of built-ins with one fused, monomorphic function (see
+/// [`Effect::builtin_kind`]). Not part of the public API.
+#[doc(hidden)]
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BuiltinKind {
+    /// [`crate::LegSpring`].
+    LegSpring,
+    /// [`crate::LegLengthening`].
+    LegLengthening,
+    /// [`crate::SwingMass`].
+    SwingMass,
+    /// [`crate::CopShift`].
+    CopShift,
+    /// [`crate::LegDamping`].
+    LegDamping,
+    /// [`crate::StiffeningSpring`].
+    StiffeningSpring,
+}
+
 /// One physical ingredient of a take-off model.
 ///
 /// Implement it to add physics without touching the crate: declare the
@@ -274,5 +295,14 @@ pub trait Effect: Send + Sync + fmt::Debug {
     /// Names of the quantities [`Effect::outputs`] reports, in order.
     fn output_names(&self) -> &[&'static str] {
         &[]
+    }
+
+    /// Which built-in effect this is (`None`, the default, for every other
+    /// effect). Only the crate's own effects may return `Some`: the core then
+    /// evaluates their physics with its own fused code instead of the hooks.
+    /// Not part of the public API.
+    #[doc(hidden)]
+    fn builtin_kind(&self) -> Option<BuiltinKind> {
+        None
     }
 }

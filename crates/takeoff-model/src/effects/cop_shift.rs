@@ -18,7 +18,7 @@
 //! Energy: the ground does the work F_G · ẋ_C on the jumper at a moving
 //! point of application; the core accounts for it.
 
-use crate::effect::{Effect, Hooks, Pivot};
+use crate::effect::{BuiltinKind, Effect, Hooks, Pivot};
 use crate::param::{ParamSpec, Scale};
 use crate::vec2::Vec2;
 
@@ -55,6 +55,17 @@ const PARAMS: [ParamSpec; 2] = [
     },
 ];
 
+/// The pivot hook's arithmetic, shared with the fused evaluation of the
+/// built-in effects (`dynamics/fused.rs`) so that both agree bit for bit.
+#[inline(always)]
+pub(crate) fn shift_pivot(s: f64, tau: f64, t: f64, pivot: &mut Pivot) {
+    if t < tau {
+        let u = 1.0 - t / tau;
+        pivot.pos += Vec2::new(-s * u * u, 0.0);
+        pivot.vel += Vec2::new(2.0 * s * u / tau, 0.0);
+    }
+}
+
 impl Effect for CopShift {
     fn name(&self) -> &'static str {
         "cop-shift"
@@ -78,12 +89,10 @@ impl Effect for CopShift {
     }
     #[inline]
     fn pivot(&self, p: &[f64], t: f64, pivot: &mut Pivot) {
-        let (s, tau) = (p[0], p[1]);
-        if t < tau {
-            let u = 1.0 - t / tau;
-            pivot.pos += Vec2::new(-s * u * u, 0.0);
-            pivot.vel += Vec2::new(2.0 * s * u / tau, 0.0);
-        }
+        shift_pivot(p[0], p[1], t, pivot);
+    }
+    fn builtin_kind(&self) -> Option<BuiltinKind> {
+        Some(BuiltinKind::CopShift)
     }
 }
 

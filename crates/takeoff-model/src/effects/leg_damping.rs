@@ -14,7 +14,7 @@
 //! Energy: it stores none and feeds F_d · ṙ into the system (the work its
 //! force does on the body mass; negative overall).
 
-use crate::effect::{Effect, EnergyTerms, Hooks, Own, Snapshot};
+use crate::effect::{BuiltinKind, Effect, EnergyTerms, Hooks, Own, Snapshot};
 use crate::param::{ParamSpec, Scale};
 use crate::vec2::Vec2;
 
@@ -73,5 +73,8 @@ impl Effect for LegDamping {
             stored: 0.0,
             power: p[0] * snap.shortening_rate() * snap.leg.rate,
         }
+    }
+    fn builtin_kind(&self) -> Option<BuiltinKind> {
+        Some(BuiltinKind::LegDamping)
     }
 }

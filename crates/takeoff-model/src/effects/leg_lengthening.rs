@@ -6,7 +6,7 @@
 //! straightens the knee): it feeds the work ∫ k (ℓ − r) dℓ into the system,
 //! booked by the leg spring.
 
-use crate::effect::{Effect, Hooks, Leg, RestLength, Setup};
+use crate::effect::{BuiltinKind, Effect, Hooks, Leg, RestLength, Setup};
 use crate::param::{ParamSpec, Scale};
 
 /// Leg lengthening with constant `eps` (m/deg).
@@ -30,6 +30,20 @@ const PARAMS: [ParamSpec; 1] = [ParamSpec {
 /// Degrees per radian: ε is declared per degree, the leg angle is in radians.
 const DEG_PER_RAD: f64 = 180.0 / std::f64::consts::PI;
 
+/// ε in m/rad from the parameter in m/deg.
+#[inline(always)]
+pub(crate) fn eps_per_rad(eps_per_deg: f64) -> f64 {
+    eps_per_deg * DEG_PER_RAD
+}
+
+/// The rest-length hook's arithmetic (ε in m/rad), shared with the fused
+/// evaluation of the built-in effects so that both agree bit for bit.
+#[inline(always)]
+pub(crate) fn lengthen(eps: f64, leg: &Leg, angle0: f64, rest: &mut RestLength) {
+    rest.value += eps * (leg.angle - angle0);
+    rest.rate += eps * leg.angle_rate;
+}
+
 impl Effect for LegLengthening {
     fn name(&self) -> &'static str {
         "leg-lengthening"
@@ -52,8 +66,9 @@ impl Effect for LegLengthening {
     }
     #[inline]
     fn rest_length(&self, p: &[f64], leg: &Leg, setup: &Setup, rest: &mut RestLength) {
-        let eps = p[0] * DEG_PER_RAD; // m/rad
-        rest.value += eps * (leg.angle - setup.angle0);
-        rest.rate += eps * leg.angle_rate;
+        lengthen(eps_per_rad(p[0]), leg, setup.angle0, rest);
+    }
+    fn builtin_kind(&self) -> Option<BuiltinKind> {
+        Some(BuiltinKind::LegLengthening)
     }
 }

@@ -9,7 +9,7 @@
 //! the spring does the extra work ∫ F dℓ on the system: that is the
 //! non-conservative power F·dℓ/dt reported here.
 
-use crate::effect::{Effect, EnergyTerms, Hooks, Own, Snapshot};
+use crate::effect::{BuiltinKind, Effect, EnergyTerms, Hooks, Own, Snapshot};
 use crate::param::{ParamSpec, Scale};
 use crate::vec2::Vec2;
 
@@ -65,5 +65,8 @@ impl Effect for LegSpring {
             stored: 0.5 * p[0] * dr * dr,
             power: p[0] * dr * snap.rest.rate,
         }
+    }
+    fn builtin_kind(&self) -> Option<BuiltinKind> {
+        Some(BuiltinKind::LegSpring)
     }
 }

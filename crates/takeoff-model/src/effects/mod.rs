@@ -6,12 +6,12 @@
 //! missing: [`CopShift`] (the paper's own remaining difference, Sec. 3.5),
 //! [`LegDamping`] and [`StiffeningSpring`].
 
-mod cop_shift;
+pub(crate) mod cop_shift;
 mod leg_damping;
-mod leg_lengthening;
+pub(crate) mod leg_lengthening;
 mod leg_spring;
 mod stiffening_spring;
-mod swing_mass;
+pub(crate) mod swing_mass;
 
 pub use cop_shift::CopShift;
 pub use leg_damping::LegDamping;

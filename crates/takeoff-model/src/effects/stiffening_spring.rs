@@ -12,7 +12,7 @@
 //! Energy: stores k2 Δr³ / 3; a changing rest length makes it do the extra
 //! work k2 Δr² dℓ/dt, reported as non-conservative power.
 
-use crate::effect::{Effect, EnergyTerms, Hooks, Own, Snapshot};
+use crate::effect::{BuiltinKind, Effect, EnergyTerms, Hooks, Own, Snapshot};
 use crate::param::{ParamSpec, Scale};
 use crate::vec2::Vec2;
 
@@ -75,5 +75,8 @@ impl Effect for StiffeningSpring {
             stored: p[0] * dr * dr * dr / 3.0,
             power: p[0] * dr * dr * snap.rest.rate,
         }
+    }
+    fn builtin_kind(&self) -> Option<BuiltinKind> {
+        Some(BuiltinKind::StiffeningSpring)
     }
 }

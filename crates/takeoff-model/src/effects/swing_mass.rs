@@ -21,7 +21,7 @@
 //! Energy: the c-part is elastic, storing c |Δ|^(ν+1)/(ν+1) per direction; the
 //! d-part dissipates d Δ̇² |Δ|^ν per direction.
 
-use crate::effect::{BodySpec, Effect, EnergyTerms, Hooks, Own, Snapshot};
+use crate::effect::{BodySpec, BuiltinKind, Effect, EnergyTerms, Hooks, Leg, Own, Pivot, Snapshot};
 use crate::param::{ParamSpec, Scale};
 use crate::vec2::Vec2;
 
@@ -147,10 +147,14 @@ pub fn coupling_force(x: f64, xd: f64, c: f64, d: f64, nu: f64) -> f64 {
 #[inline]
 fn displacements(p: &[f64], snap: &Snapshot<'_>, m2: &crate::effect::Point) -> [f64; 4] {
     let lambda = p[1];
-    let leg = &snap.leg;
-    let a0 = lambda * snap.setup.leg0;
-    let attach = snap.pivot.pos + a0 * leg.e_r;
-    let attach_vel = snap.pivot.vel + (a0 * leg.angle_rate) * leg.e_t;
+    displacements_at(lambda * snap.setup.leg0, &snap.pivot, &snap.leg, m2)
+}
+
+/// [`displacements`] for the attachment distance `a0` = λ r1(t0) (m).
+#[inline(always)]
+fn displacements_at(a0: f64, pivot: &Pivot, leg: &Leg, m2: &crate::effect::Point) -> [f64; 4] {
+    let attach = pivot.pos + a0 * leg.e_r;
+    let attach_vel = pivot.vel + (a0 * leg.angle_rate) * leg.e_t;
     let rel = m2.pos - attach;
     let rel_vel = m2.vel - attach_vel;
     let dq = rel.dot(leg.e_r);
@@ -159,6 +163,25 @@ fn displacements(p: &[f64], snap: &Snapshot<'_>, m2: &crate::effect::Point) -> [
     let dq_dot = rel_vel.dot(leg.e_r) + leg.angle_rate * ds;
     let ds_dot = rel_vel.dot(leg.e_t) - leg.angle_rate * dq;
     [dq, ds, dq_dot, ds_dot]
+}
+
+/// The force the leg applies to m2 (N): the forces hook's arithmetic for the
+/// attachment distance `a0` = λ r1(t0), shared with the fused evaluation of
+/// the built-in effects so that both agree bit for bit.
+#[inline(always)]
+pub(crate) fn swing_force(
+    a0: f64,
+    c: f64,
+    d: f64,
+    nu: f64,
+    pivot: &Pivot,
+    leg: &Leg,
+    m2: &crate::effect::Point,
+) -> Vec2 {
+    let [dq, ds, dq_dot, ds_dot] = displacements_at(a0, pivot, leg, m2);
+    let fq = coupling_force(dq, dq_dot, c, d, nu);
+    let fs = coupling_force(ds, ds_dot, c, d, nu);
+    fq * leg.e_r + fs * leg.e_t
 }
 
 impl Effect for SwingMass {
@@ -208,10 +231,8 @@ impl Effect for SwingMass {
         body_forces: &mut [Vec2],
     ) {
         let (c, d, nu) = (p[2], p[3], p[4]);
-        let [dq, ds, dq_dot, ds_dot] = displacements(p, snap, &own.bodies[0]);
-        let fq = coupling_force(dq, dq_dot, c, d, nu);
-        let fs = coupling_force(ds, ds_dot, c, d, nu);
-        body_forces[0] = fq * snap.leg.e_r + fs * snap.leg.e_t;
+        let a0 = p[1] * snap.setup.leg0;
+        body_forces[0] = swing_force(a0, c, d, nu, &snap.pivot, &snap.leg, &own.bodies[0]);
     }
     fn energy(&self, p: &[f64], snap: &Snapshot<'_>, own: &Own<'_>) -> EnergyTerms {
         let (c, d, nu) = (p[2], p[3], p[4]);
@@ -222,6 +243,9 @@ impl Effect for SwingMass {
     }
     fn output_names(&self) -> &[&'static str] {
         &["swing_dq_m", "swing_ds_m"]
+    }
+    fn builtin_kind(&self) -> Option<BuiltinKind> {
+        Some(BuiltinKind::SwingMass)
     }
     fn outputs(&self, p: &[f64], snap: &Snapshot<'_>, own: &Own<'_>) -> Vec<(&'static str, f64)> {
         let [dq, ds, _, _] = displacements(p, snap, &own.bodies[0]);

@@ -1,0 +1,288 @@
+//! The fused evaluation of models built only from the built-in effects.
+//!
+//! The generic path (`Dynamics::evaluate` over the effects' hooks) pays for
+//! the effects being trait objects: a snapshot struct, an `Own` per call, a
+//! virtual call per hook, slot loops and bounds checks. When every effect of a
+//! model is a built-in of a known kind ([`crate::Effect::builtin_kind`]) and energy is
+//! not tracked, [`Fused`] holds their parameters in plain fields and
+//! [`Fused::evaluate`] does the same arithmetic in the same order, through the
+//! very functions the hooks call, so the two paths agree bit for bit (the
+//! tests in `tests/fused.rs` compare them over every preset and combination).
+
+use super::{point, Eval, Slot};
+use crate::effect::{BuiltinKind, Hooks, Leg, Pivot, RestLength, Setup};
+use crate::effects::cop_shift::shift_pivot;
+use crate::effects::leg_lengthening::{eps_per_rad, lengthen};
+use crate::effects::swing_mass::swing_force;
+use crate::vec2::{atan2, Vec2};
+
+/// The hooks of the built-ins that only apply forces.
+const FORCES: Hooks = Hooks {
+    forces: true,
+    ..Hooks::NONE
+};
+
+/// One contribution to the force along the leg, in model order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum LegTerm {
+    /// Nothing (padding).
+    None,
+    /// Linear spring k (ℓ − r).
+    Spring(f64),
+    /// Damper b d(ℓ − r)/dt.
+    Damping(f64),
+    /// Stiffening k2 (ℓ − r)² while compressed.
+    Stiffening(f64),
+}
+
+/// The swing mass's constants.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Swing {
+    /// Attachment distance λ r1(t0) (m).
+    a0: f64,
+    c: f64,
+    d: f64,
+    nu: f64,
+    /// 1 / m2 (1/kg).
+    inv_mass: f64,
+}
+
+/// A model of built-in effects, resolved into plain numbers.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Fused {
+    /// Centre-of-pressure shift (s, τ).
+    cop: Option<(f64, f64)>,
+    /// Leg lengthening ε (m/rad).
+    eps: Option<f64>,
+    /// The leg-force terms in model order (their sum's rounding depends on it).
+    terms: [LegTerm; 3],
+    /// The leg spring's k when it is the only leg-force term (the presets).
+    spring_only: Option<f64>,
+    swing: Option<Swing>,
+    leg0: f64,
+    angle0: f64,
+    gravity: f64,
+    inv_body_mass: f64,
+}
+
+impl Fused {
+    /// The fused form of `slots` (every effect, in model order), or `None`
+    /// when an effect is not a built-in (or does not look like one) or the
+    /// energy is tracked.
+    pub(super) fn new(
+        slots: &[Slot],
+        setup: &Setup,
+        inv_masses: &[f64],
+        track_energy: bool,
+    ) -> Option<Fused> {
+        if track_energy {
+            return None;
+        }
+        let mut fused = Fused {
+            cop: None,
+            eps: None,
+            terms: [LegTerm::None; 3],
+            spring_only: None,
+            swing: None,
+            leg0: setup.leg0,
+            angle0: setup.angle0,
+            gravity: setup.gravity,
+            inv_body_mass: 1.0 / setup.body_mass,
+        };
+        let mut n_terms = 0;
+        let mut seen = [false; 6];
+        for slot in slots {
+            let kind = slot.effect.builtin_kind()?;
+            if std::mem::replace(&mut seen[kind as usize], true) {
+                return None;
+            }
+            let e = &slot.effect;
+            let p = &slot.params;
+            // A guard against an effect that claims a kind it is not: the
+            // declarations must be the built-in's.
+            let (n_params, n_bodies, hooks) = match kind {
+                BuiltinKind::LegSpring
+                | BuiltinKind::LegDamping
+                | BuiltinKind::StiffeningSpring => (1, 0, FORCES),
+                BuiltinKind::LegLengthening => (
+                    1,
+                    0,
+                    Hooks {
+                        rest_length: true,
+                        ..Hooks::NONE
+                    },
+                ),
+                BuiltinKind::CopShift => (
+                    2,
+                    0,
+                    Hooks {
+                        pivot: true,
+                        ..Hooks::NONE
+                    },
+                ),
+                BuiltinKind::SwingMass => (7, 1, FORCES),
+            };
+            if p.len() != n_params
+                || e.bodies() != n_bodies
+                || slot.bodies.len() != n_bodies
+                || e.states() != 0
+                || e.hooks() != hooks
+            {
+                return None;
+            }
+            let term = match kind {
+                BuiltinKind::LegSpring => LegTerm::Spring(p[0]),
+                BuiltinKind::LegDamping => LegTerm::Damping(p[0]),
+                BuiltinKind::StiffeningSpring => LegTerm::Stiffening(p[0]),
+                BuiltinKind::LegLengthening => {
+                    fused.eps = Some(eps_per_rad(p[0]));
+                    LegTerm::None
+                }
+                BuiltinKind::CopShift => {
+                    fused.cop = Some((p[0], p[1]));
+                    LegTerm::None
+                }
+                BuiltinKind::SwingMass => {
+                    fused.swing = Some(Swing {
+                        a0: p[1] * setup.leg0,
+                        c: p[2],
+                        d: p[3],
+                        nu: p[4],
+                        inv_mass: inv_masses[slot.bodies.start],
+                    });
+                    LegTerm::None
+                }
+            };
+            if term != LegTerm::None {
+                fused.terms[n_terms] = term;
+                n_terms += 1;
+            }
+        }
+        if let [LegTerm::Spring(k), LegTerm::None, LegTerm::None] = fused.terms {
+            fused.spring_only = Some(k);
+        }
+        Some(fused)
+    }
+
+    /// The pivot at time `t`.
+    #[inline(always)]
+    pub(super) fn pivot(&self, t: f64) -> Pivot {
+        let mut pivot = Pivot::default();
+        if let Some((s, tau)) = self.cop {
+            shift_pivot(s, tau, t, &mut pivot);
+        }
+        pivot
+    }
+
+    /// True when the model has the swing mass (one extra body).
+    #[inline(always)]
+    pub(super) fn has_swing(&self) -> bool {
+        self.swing.is_some()
+    }
+
+    /// Adds the leg-force terms to `leg_force`, in model order, as the
+    /// effects' hooks add them.
+    #[inline(always)]
+    fn sum_terms(&self, rest: &RestLength, leg: &Leg, leg_force: &mut f64) {
+        for term in self.terms {
+            match term {
+                LegTerm::None => break,
+                LegTerm::Spring(k) => *leg_force += k * (rest.value - leg.length),
+                LegTerm::Damping(b) => *leg_force += b * (rest.rate - leg.rate),
+                LegTerm::Stiffening(k2) => {
+                    let dr = rest.value - leg.length;
+                    if dr > 0.0 {
+                        *leg_force += k2 * dr * dr;
+                    }
+                }
+            }
+        }
+    }
+
+    /// The equations of motion, as `Dynamics::evaluate` computes them. With
+    /// `FULL = false` only the derivative and the leg force are meaningful
+    /// (the leg angle is then computed only when leg lengthening reads it);
+    /// `SWING` must equal [`Fused::has_swing`].
+    #[inline(always)]
+    pub(super) fn evaluate<const FULL: bool, const SWING: bool>(
+        &self,
+        t: f64,
+        y: &[f64],
+        dy: &mut [f64],
+    ) -> Eval {
+        let g = self.gravity;
+        let pivot = self.pivot(t);
+        let body = point(y, 0);
+        let rel = body.pos - pivot.pos;
+        let vrel = body.vel - pivot.vel;
+        let r = rel.norm();
+        let inv_r = 1.0 / r;
+        let e_r = inv_r * rel;
+        let e_t = Vec2::new(e_r.y, -e_r.x);
+        let leg = Leg {
+            length: r,
+            rate: vrel.dot(e_r),
+            angle: if FULL || self.eps.is_some() {
+                atan2(rel.y, -rel.x)
+            } else {
+                0.0
+            },
+            angle_rate: vrel.dot(e_t) * inv_r,
+            e_r,
+            e_t,
+        };
+        let mut rest = RestLength {
+            value: self.leg0,
+            rate: 0.0,
+        };
+        if let Some(eps) = self.eps {
+            lengthen(eps, &leg, self.angle0, &mut rest);
+        }
+        let mut leg_force = 0.0;
+        if let Some(k) = self.spring_only {
+            leg_force += k * (rest.value - leg.length);
+        } else {
+            self.sum_terms(&rest, &leg, &mut leg_force);
+        }
+        let inv_m1 = self.inv_body_mass;
+        let (normal, grf) = if SWING {
+            let s = self.swing.as_ref().expect("SWING matches the model");
+            let m2 = point(y, 4);
+            let f2 = swing_force(s.a0, s.c, s.d, s.nu, &pivot, &leg, &m2);
+            // Moment balance of the massless leg about the pivot.
+            let mut moment = 0.0;
+            moment += (m2.pos - pivot.pos).cross(f2);
+            let normal = moment / leg.length;
+            let f1 = leg_force * e_r + normal * e_t;
+            let mut grf = f1;
+            grf += f2;
+            let d = <&mut [f64; 8]>::try_from(&mut dy[..8]).expect("two bodies");
+            d[0] = body.vel.x;
+            d[1] = body.vel.y;
+            d[2] = f1.x * inv_m1;
+            d[3] = f1.y * inv_m1 - g;
+            d[4] = m2.vel.x;
+            d[5] = m2.vel.y;
+            d[6] = f2.x * s.inv_mass;
+            d[7] = f2.y * s.inv_mass - g;
+            (normal, grf)
+        } else {
+            let normal = 0.0;
+            let f1 = leg_force * e_r + normal * e_t;
+            let d = <&mut [f64; 4]>::try_from(&mut dy[..4]).expect("one body");
+            d[0] = body.vel.x;
+            d[1] = body.vel.y;
+            d[2] = f1.x * inv_m1;
+            d[3] = f1.y * inv_m1 - g;
+            (normal, f1)
+        };
+        Eval {
+            grf,
+            leg_force,
+            normal_force: normal,
+            leg,
+            rest,
+            pivot,
+        }
+    }
+}

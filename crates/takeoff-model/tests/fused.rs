@@ -1,0 +1,359 @@
+//! The fused evaluation of built-in effects against the generic one.
+//!
+//! A model made only of built-in effects takes a fused, monomorphic path
+//! through the equations of motion (`dynamics/fused.rs`). These tests run
+//! every preset and every combination of built-in effects through both paths
+//! (the generic one is forced by wrapping each effect in [`Hidden`], which
+//! delegates everything but the built-in kind, just like a user's effect) and
+//! require states, GRFs, single evaluations and summaries to agree to 1e-12
+//! relative over the stance.
+
+use std::sync::Arc;
+use takeoff_model::integrate::OdeSystem;
+use takeoff_model::{
+    BodySpec, Effect, EnergyTerms, Hooks, Leg, Model, Own, ParamSpec, Pivot, Registry, RestLength,
+    Setup, SimSettings, Simulation, Snapshot, Vec2, PRESETS,
+};
+
+/// A built-in effect seen as a user's effect: every hook delegated, the
+/// built-in kind hidden (the trait's default, `None`).
+#[derive(Debug)]
+struct Hidden(Arc<dyn Effect>);
+
+impl Effect for Hidden {
+    fn name(&self) -> &'static str {
+        self.0.name()
+    }
+    fn description(&self) -> &'static str {
+        self.0.description()
+    }
+    fn signature(&self) -> &'static str {
+        self.0.signature()
+    }
+    fn params(&self) -> &[ParamSpec] {
+        self.0.params()
+    }
+    fn hooks(&self) -> Hooks {
+        self.0.hooks()
+    }
+    fn validate(&self, p: &[f64]) -> Result<(), String> {
+        self.0.validate(p)
+    }
+    fn bodies(&self) -> usize {
+        self.0.bodies()
+    }
+    fn body(&self, p: &[f64], index: usize) -> BodySpec {
+        self.0.body(p, index)
+    }
+    fn states(&self) -> usize {
+        self.0.states()
+    }
+    fn initial_states(&self, p: &[f64], setup: &Setup, out: &mut [f64]) {
+        self.0.initial_states(p, setup, out)
+    }
+    fn pivot(&self, p: &[f64], t: f64, pivot: &mut Pivot) {
+        self.0.pivot(p, t, pivot)
+    }
+    fn rest_length(&self, p: &[f64], leg: &Leg, setup: &Setup, rest: &mut RestLength) {
+        self.0.rest_length(p, leg, setup, rest)
+    }
+    fn forces(
+        &self,
+        p: &[f64],
+        snap: &Snapshot<'_>,
+        own: &Own<'_>,
+        leg_force: &mut f64,
+        body_forces: &mut [Vec2],
+    ) {
+        self.0.forces(p, snap, own, leg_force, body_forces)
+    }
+    fn state_derivatives(&self, p: &[f64], snap: &Snapshot<'_>, own: &Own<'_>, d: &mut [f64]) {
+        self.0.state_derivatives(p, snap, own, d)
+    }
+    fn energy(&self, p: &[f64], snap: &Snapshot<'_>, own: &Own<'_>) -> EnergyTerms {
+        self.0.energy(p, snap, own)
+    }
+    fn outputs(&self, p: &[f64], snap: &Snapshot<'_>, own: &Own<'_>) -> Vec<(&'static str, f64)> {
+        self.0.outputs(p, snap, own)
+    }
+    fn output_names(&self) -> &[&'static str] {
+        self.0.output_names()
+    }
+}
+
+const TOL: f64 = 1e-12;
+
+/// The same effects, once as built-ins and once hidden.
+fn both(names: &[&str]) -> (Model, Model) {
+    let reg = Registry::builtin();
+    let effects: Vec<Arc<dyn Effect>> = names.iter().map(|n| reg.get(n).unwrap()).collect();
+    let hidden: Vec<Arc<dyn Effect>> = effects
+        .iter()
+        .map(|e| Arc::new(Hidden(e.clone())) as Arc<dyn Effect>)
+        .collect();
+    let name = names.join("+");
+    (
+        Model::new(name.clone(), effects).unwrap(),
+        Model::new(name, hidden).unwrap(),
+    )
+}
+
+/// |a − b| ≤ TOL · max(|a|, |b|, floor).
+fn close(a: f64, b: f64, floor: f64) -> bool {
+    a == b || (a - b).abs() <= TOL * a.abs().max(b.abs()).max(floor)
+}
+
+fn assert_close(what: &str, a: f64, b: f64, floor: f64) {
+    assert!(
+        close(a, b, floor),
+        "{what}: fused {a:e} vs generic {b:e} (rel {:e})",
+        (a - b).abs() / a.abs().max(b.abs()).max(floor)
+    );
+}
+
+/// Every number in two JSON values, pairwise.
+fn assert_json_close(what: &str, a: &serde_json::Value, b: &serde_json::Value) {
+    use serde_json::Value;
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            assert_close(what, x.as_f64().unwrap(), y.as_f64().unwrap(), 1e-9)
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            assert_eq!(x.len(), y.len(), "{what}");
+            for (i, (u, v)) in x.iter().zip(y).enumerate() {
+                assert_json_close(&format!("{what}[{i}]"), u, v);
+            }
+        }
+        (Value::Object(x), Value::Object(y)) => {
+            assert_eq!(x.len(), y.len(), "{what}");
+            for (k, u) in x {
+                assert_json_close(&format!("{what}.{k}"), u, &y[k]);
+            }
+        }
+        _ => assert_eq!(a, b, "{what}"),
+    }
+}
+
+/// Simulates both models with `params` and compares everything over the stance.
+fn compare(fused: &Model, generic: &Model, params: &[f64], label: &str) {
+    let s = SimSettings::DEFAULT;
+    let a = fused.simulate(params, &s).unwrap();
+    let b = generic.simulate(params, &s).unwrap();
+    assert!(
+        a.dynamics().uses_fused_path(),
+        "{label}: fused path not taken"
+    );
+    assert!(
+        !b.dynamics().uses_fused_path(),
+        "{label}: generic path not forced"
+    );
+    compare_sims(&a, &b, label);
+}
+
+fn compare_sims(a: &Simulation, b: &Simulation, label: &str) {
+    assert_eq!(
+        std::mem::discriminant(a.outcome()),
+        std::mem::discriminant(b.outcome()),
+        "{label}: {:?} vs {:?}",
+        a.outcome(),
+        b.outcome()
+    );
+    assert_close(
+        &format!("{label}: end time"),
+        a.end_time(),
+        b.end_time(),
+        0.0,
+    );
+    assert_eq!(a.solution().steps(), b.solution().steps(), "{label}: steps");
+    assert_eq!(
+        a.solution().evaluations(),
+        b.solution().evaluations(),
+        "{label}: evaluations"
+    );
+    // States at 1 kHz and at every step end (m, m/s: floor 1).
+    let end = a.end_time().min(b.end_time());
+    let mut times: Vec<f64> = (0..=(end * 1e3) as usize)
+        .map(|i| i as f64 * 1e-3)
+        .collect();
+    times.extend(a.solution().step_times().map(|(_, t1)| t1.min(end)));
+    let peak = {
+        let mut g = vec![Vec2::ZERO; times.len()];
+        b.sample_grf(&times, &mut g);
+        g.iter().map(|f| f.norm()).fold(1.0, f64::max)
+    };
+    let (mut ga, mut gb) = (vec![Vec2::ZERO; times.len()], vec![Vec2::ZERO; times.len()]);
+    a.sample_grf(&times, &mut ga);
+    b.sample_grf(&times, &mut gb);
+    for (i, &t) in times.iter().enumerate() {
+        let (ya, yb) = (a.state_at(t), b.state_at(t));
+        assert_eq!(ya.len(), yb.len());
+        for (j, (u, v)) in ya.iter().zip(&yb).enumerate() {
+            assert_close(&format!("{label}: y[{j}] at t = {t}"), *u, *v, 1.0);
+        }
+        assert_close(&format!("{label}: Fx at t = {t}"), ga[i].x, gb[i].x, peak);
+        assert_close(&format!("{label}: Fy at t = {t}"), ga[i].y, gb[i].y, peak);
+        // One evaluation of each path at the same state: every reported
+        // quantity, and the integrator's entry point's derivative.
+        let (da, db) = (a.dynamics(), b.dynamics());
+        let mut dya = vec![0.0; ya.len()];
+        let mut dyb = vec![0.0; ya.len()];
+        let mut dyc = vec![0.0; ya.len()];
+        let ea = da.evaluate(t, &yb, &mut dya);
+        let eb = db.evaluate(t, &yb, &mut dyb);
+        let event = da.eval(t, &yb, &mut dyc);
+        let f = |x: f64, y: f64, what: &str, floor: f64| {
+            assert_close(&format!("{label}: {what} at t = {t}"), x, y, floor)
+        };
+        for (j, ((u, v), w)) in dya.iter().zip(&dyb).zip(&dyc).enumerate() {
+            f(*u, *v, &format!("dy[{j}]"), 1.0);
+            f(*w, *v, &format!("eval dy[{j}]"), 1.0);
+        }
+        f(event, eb.leg_force, "event", peak);
+        f(ea.grf.x, eb.grf.x, "grf.x", peak);
+        f(ea.grf.y, eb.grf.y, "grf.y", peak);
+        f(ea.leg_force, eb.leg_force, "leg force", peak);
+        f(ea.normal_force, eb.normal_force, "normal force", peak);
+        f(ea.leg.length, eb.leg.length, "leg length", 1.0);
+        f(ea.leg.rate, eb.leg.rate, "leg rate", 1.0);
+        f(ea.leg.angle, eb.leg.angle, "leg angle", 1.0);
+        f(ea.leg.angle_rate, eb.leg.angle_rate, "leg angle rate", 1.0);
+        f(ea.rest.value, eb.rest.value, "rest length", 1.0);
+        f(ea.rest.rate, eb.rest.rate, "rest rate", 1.0);
+        f(ea.pivot.pos.x, eb.pivot.pos.x, "pivot x", 1.0);
+        f(ea.pivot.vel.x, eb.pivot.vel.x, "pivot vx", 1.0);
+        f(ea.leg.e_r.x, eb.leg.e_r.x, "e_r.x", 1.0);
+        f(ea.leg.e_r.y, eb.leg.e_r.y, "e_r.y", 1.0);
+    }
+    let sa = serde_json::to_value(a.summary()).unwrap();
+    let sb = serde_json::to_value(b.summary()).unwrap();
+    assert_json_close(&format!("{label}: summary"), &sa, &sb);
+}
+
+fn paper_params(model: &Model) -> Vec<f64> {
+    let mut p = model.defaults();
+    model.set(&mut p, "k", 15_000.0).unwrap();
+    p
+}
+
+#[test]
+fn every_preset_agrees_with_the_generic_path() {
+    for (name, effects) in PRESETS {
+        let (fused, generic) = both(effects);
+        let p = paper_params(&fused);
+        compare(&fused, &generic, &p, name);
+        // The presets themselves (built by name) take the fused path.
+        let preset = Model::preset(name).unwrap();
+        let sim = preset.simulate(&p, &SimSettings::DEFAULT).unwrap();
+        assert!(sim.dynamics().uses_fused_path(), "{name}");
+    }
+}
+
+#[test]
+fn presets_agree_across_the_sweep_grid() {
+    for (name, effects) in PRESETS {
+        let (fused, generic) = both(effects);
+        for angle in [40.0, 55.0, 70.0, 85.0] {
+            for k in [5_000.0, 20_000.0, 50_000.0] {
+                let mut p = fused.defaults();
+                fused.set(&mut p, "k", k).unwrap();
+                fused.set(&mut p, "angle_of_attack_deg", angle).unwrap();
+                compare(&fused, &generic, &p, &format!("{name} {angle}° {k} N/m"));
+            }
+        }
+    }
+}
+
+#[test]
+fn every_combination_of_built_ins_agrees_with_the_generic_path() {
+    let optional = [
+        "leg-lengthening",
+        "swing-mass",
+        "cop-shift",
+        "leg-damping",
+        "stiffening-spring",
+    ];
+    for mask in 0..1u32 << optional.len() {
+        let mut names = vec!["leg-spring"];
+        names.extend(
+            optional
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| mask & (1 << i) != 0)
+                .map(|(_, n)| *n),
+        );
+        let (fused, generic) = both(&names);
+        let p = paper_params(&fused);
+        compare(&fused, &generic, &p, &names.join("+"));
+    }
+}
+
+#[test]
+fn effect_order_and_coupling_exponents_agree() {
+    // The leg-force terms are summed in model order; the coupling's |Δ|^ν has
+    // three code paths (ν = 3, other integers, real ν) and an elastic part.
+    let orders: [&[&str]; 4] = [
+        &[
+            "stiffening-spring",
+            "leg-damping",
+            "leg-spring",
+            "swing-mass",
+        ],
+        &[
+            "swing-mass",
+            "leg-damping",
+            "cop-shift",
+            "leg-spring",
+            "leg-lengthening",
+            "stiffening-spring",
+        ],
+        &["leg-damping", "stiffening-spring", "leg-spring"],
+        &[
+            "cop-shift",
+            "leg-lengthening",
+            "swing-mass",
+            "leg-spring",
+            "stiffening-spring",
+            "leg-damping",
+        ],
+    ];
+    for names in orders {
+        let (fused, generic) = both(names);
+        let p = paper_params(&fused);
+        compare(&fused, &generic, &p, &names.join("+"));
+    }
+    let (fused, generic) = both(&["leg-spring", "leg-lengthening", "swing-mass"]);
+    for (c, nu) in [(0.0, 4.0), (5e7, 3.4), (5e7, 3.0), (2e7, 2.0), (1e6, 5.5)] {
+        let mut p = paper_params(&fused);
+        fused.set(&mut p, "c", c).unwrap();
+        fused.set(&mut p, "nu", nu).unwrap();
+        compare(&fused, &generic, &p, &format!("two-mass c {c} nu {nu}"));
+    }
+}
+
+#[test]
+fn user_effects_and_energy_tracking_take_the_generic_path() {
+    // A model with any effect of unknown kind, or with the energy tracked
+    // (which needs every effect's power), is evaluated through the hooks.
+    let reg = Registry::builtin();
+    let mixed = Model::new(
+        "mixed",
+        vec![
+            reg.get("leg-spring").unwrap(),
+            Arc::new(Hidden(reg.get("leg-lengthening").unwrap())),
+        ],
+    )
+    .unwrap();
+    let p = paper_params(&mixed);
+    let sim = mixed.simulate(&p, &SimSettings::DEFAULT).unwrap();
+    assert!(!sim.dynamics().uses_fused_path());
+    let preset = Model::preset("two-mass").unwrap();
+    let p = paper_params(&preset);
+    let sim = preset.simulate(&p, &SimSettings::PRECISE).unwrap();
+    assert!(!sim.dynamics().uses_fused_path());
+    // And the mixed model is the all-built-in one to 1e-12.
+    let (fused, _) = both(&["leg-spring", "leg-lengthening"]);
+    let pf = paper_params(&fused);
+    let a = fused.simulate(&pf, &SimSettings::DEFAULT).unwrap();
+    let b = mixed.simulate(&pf, &SimSettings::DEFAULT).unwrap();
+    compare_sims(&a, &b, "leg-spring+hidden leg-lengthening");
+}
