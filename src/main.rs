@@ -9,6 +9,7 @@
 //! did not converge.
 
 mod cli;
+mod report;
 
 use clap::Parser;
 use std::process::ExitCode;

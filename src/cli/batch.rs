@@ -17,6 +17,7 @@ Examples:
   takeoff batch manifest.csv --out fits/ --jobs 2 --seed 7
   takeoff batch manifest.csv --out fits/ --resume      # finish an interrupted batch
   takeoff table1 squad-fits/
+  takeoff batch fixtures/squad/manifest.csv --out squad-fits/ --report squad-report/
 
 Writes DIR/<trial>.json per jump and DIR/summary.csv. A jump that fails is reported
 with its reason and the others go on. Exit status: 0 all fitted, 3 some fits did not
@@ -43,6 +44,10 @@ pub struct Args {
     /// Refit and replace results already in DIR.
     #[arg(long, conflicts_with = "resume")]
     pub force: bool,
+    /// Also write a report (Table 1 beside the squad, every jump's Fy) into
+    /// this folder; an earlier report there is replaced with --force or --resume.
+    #[arg(long, value_name = "DIR")]
+    pub report: Option<PathBuf>,
 }
 
 /// How one jump ended.
@@ -61,6 +66,9 @@ fn finished(path: &Path, checksum: &str) -> Option<FitResult> {
 }
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
+    if let Some(dir) = &a.report {
+        crate::report::check_target(dir, a.force || a.resume)?;
+    }
     let manifest = takeoff_io::read_manifest(&a.manifest)?;
     std::fs::create_dir_all(&a.out).with_context(|| format!("cannot create the folder {}", a.out.display()))?;
     let result_path = |trial: &str| a.out.join(format!("{trial}.json"));
@@ -158,6 +166,19 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         if kept > 0 { format!(" ({kept} kept from an earlier run)") } else { String::new() },
         a.out.display()
     );
+    if let Some(dir) = &a.report {
+        let mut input = crate::report::Input::default();
+        let squad = crate::report::load::squad_from_dir(&a.out, &mut input.notes)?;
+        input.title = format!(
+            "Squad {}: {} jumps",
+            a.manifest.display(),
+            squad.jumps.len()
+        );
+        input.source = format!("batch folder {}", a.out.display());
+        input.squad = Some(squad);
+        let index = super::report::write(ctx, &input, dir, a.force || a.resume)?;
+        ctx.note(format!("report written to {}", index.display()));
+    }
     Ok(if failed > 0 {
         Status::Failed
     } else if unconverged > 0 {

@@ -13,7 +13,10 @@ Examples:
   takeoff demo --out my-demo/
 
 Fits the two-mass model to fixtures/trials/demo.csv (a synthetic take-off near the
-paper's means, its truth in fixtures/trials/demo.truth.csv) and writes the result.";
+paper's means, its truth in fixtures/trials/demo.truth.csv), diagnoses the fit, walks the
+paper's ladder (spring-mass -> spring-mass-lengthening -> two-mass) on the same trial, and
+writes into the folder fit.json, diagnosis.json, ladder.json and a report: index.html with
+its SVG figures (open it in a browser; `takeoff report DIR` draws it again).";
 
 /// Options of `demo`.
 #[derive(Debug, clap::Args)]
@@ -63,5 +66,53 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     let out = a.out.join("fit.json");
     write_file(&out, serde_json::to_string_pretty(&result_json(&f)?)?.as_bytes(), true)?;
     println!("result written to {}", out.display());
+
+    // The diagnosis and the paper's ladder on the same trial, then the report.
+    ctx.note("diagnosing the fit ...");
+    let d = super::diagnose::diagnose_fitted(&f, &fit_args, 3)?;
+    let json = super::diagnose::diagnosis_json(&f, &d)?;
+    write_file(
+        &a.out.join("diagnosis.json"),
+        serde_json::to_string_pretty(&json)?.as_bytes(),
+        true,
+    )?;
+    println!("diagnosis: {}", d.verdict);
+    ctx.note("walking the paper's ladder ...");
+    let ladder_args = super::ladder::Args {
+        trial: trial.clone(),
+        from: "spring-mass".into(),
+        paper: true,
+        set: Vec::new(),
+        fit: fit_args.clone(),
+        max_added: 4,
+        json: false,
+        out: None,
+        force: true,
+        report: None,
+    };
+    let rungs = super::ladder::run_ladder(&ladder_args, ctx)?;
+    let json = serde_json::json!({
+        "trial": trial.display().to_string(),
+        "kind": "paper",
+        "rungs": rungs,
+    });
+    write_file(
+        &a.out.join("ladder.json"),
+        serde_json::to_string_pretty(&json)?.as_bytes(),
+        true,
+    )?;
+    print!("{}", super::ladder::describe(&rungs));
+    ctx.note("drawing the report ...");
+    let mut input = super::report::fit_input(&f, Some(&d));
+    input.title = format!("takeoff demo: the two-mass model on {}", trial.display());
+    let measured = input.fit.as_ref().map(|x| x.measured.clone());
+    input.ladder = Some(super::report::ladder_data(
+        &rungs, "paper", &trial, measured,
+    ));
+    let index = super::report::write(ctx, &input, &a.out, true)?;
+    println!(
+        "report written to {} (open it in a browser)",
+        index.display()
+    );
     Ok(super::fit::status_of(&f.result))
 }

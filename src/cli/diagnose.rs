@@ -15,6 +15,7 @@ Examples:
   takeoff diagnose fixtures/hidden/cop-shift.csv --model two-mass
   takeoff diagnose jump07.csv --model spring-mass --json
   takeoff diagnose jump07.csv --effects leg-spring,leg-lengthening --refit 5
+  takeoff diagnose fixtures/hidden/cop-shift.csv --out diagnosis.json --report diagnosis-report/
 
 Fits the model, then reports the residual by phase (passive impact: the first 40 ms;
 active; the last 30 ms before take-off) and component, peak and impulse errors, the force
@@ -44,6 +45,9 @@ pub struct Args {
     /// Replace an existing output file.
     #[arg(long)]
     pub force: bool,
+    /// Also write a report (SVG figures and index.html) into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub report: Option<PathBuf>,
 }
 
 /// Diagnoses a fitted trial against every built-in effect it lacks.
@@ -66,6 +70,9 @@ pub fn diagnosis_json(f: &Fitted, d: &Diagnosis) -> anyhow::Result<serde_json::V
 }
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
+    if let Some(dir) = &a.report {
+        crate::report::check_target(dir, a.force)?;
+    }
     let bar = ctx.progress(a.fit.generations as u64 + 1, "fit");
     let f = fit_trial(&a.trial, &a.model, &a.fit, &takeoff_io::TrialMeta::default(), &|p| {
         if let takeoff_fit::FitProgress::Generation { index, .. } = p {
@@ -79,6 +86,9 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     if let Some(out) = &a.out {
         write_file(out, serde_json::to_string_pretty(&json)?.as_bytes(), a.force)?;
         ctx.note(format!("wrote {}", out.display()));
+    }
+    if let Some(dir) = &a.report {
+        super::report::write_fit(ctx, dir, &f, Some(&d), a.force)?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&json)?);

@@ -16,6 +16,7 @@ Examples:
   takeoff ladder fixtures/hidden/paper-ladder.csv --from spring-mass
   takeoff ladder fixtures/hidden/paper-ladder.csv --paper --json
   takeoff ladder jump07.csv --from two-mass --out ladder.json
+  takeoff ladder fixtures/hidden/paper-ladder.csv --paper --out ladder.json --report ladder-report/
 
 From the starting model (default spring-mass), each rung adds the best significant
 candidate of the diagnosis and refits, until nothing significant is left. --paper fits
@@ -49,6 +50,9 @@ pub struct Args {
     /// Replace an existing output file.
     #[arg(long)]
     pub force: bool,
+    /// Also write a report (SVG figures and index.html) into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub report: Option<PathBuf>,
 }
 
 /// Runs a ladder on a trial; returns the trial's fitted start and the rungs.
@@ -76,6 +80,9 @@ pub fn run_ladder(a: &Args, ctx: &Context) -> anyhow::Result<Vec<Rung>> {
 }
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
+    if let Some(dir) = &a.report {
+        crate::report::check_target(dir, a.force)?;
+    }
     let rungs = run_ladder(&a, ctx)?;
     let json = serde_json::json!({
         "trial": a.trial.display().to_string(),
@@ -85,6 +92,11 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     if let Some(out) = &a.out {
         write_file(out, serde_json::to_string_pretty(&json)?.as_bytes(), a.force)?;
         ctx.note(format!("wrote {}", out.display()));
+    }
+    if let Some(dir) = &a.report {
+        let input = super::report::ladder_input(&a, &rungs)?;
+        let index = super::report::write(ctx, &input, dir, a.force)?;
+        ctx.note(format!("report written to {}", index.display()));
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&json)?);

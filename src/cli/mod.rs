@@ -8,6 +8,7 @@ mod fit_args;
 mod ladder;
 mod model_args;
 mod output;
+mod report;
 mod simulate;
 mod sweep;
 mod table1;
@@ -87,6 +88,9 @@ enum Command {
     /// Set a squad's fits beside the paper's Table 1.
     #[command(after_help = table1::EXAMPLES)]
     Table1(table1::Args),
+    /// Draw a result as SVG figures and a self-contained index.html.
+    #[command(after_help = report::EXAMPLES)]
+    Report(report::Args),
 }
 
 /// Runs the parsed command.
@@ -101,6 +105,7 @@ pub fn run(cli: Cli) -> anyhow::Result<Status> {
         Command::Table1(a) => table1::run(&ctx, a),
         Command::Diagnose(a) => diagnose::run(&ctx, a),
         Command::Ladder(a) => ladder::run(&ctx, a),
+        Command::Report(a) => report::run(&ctx, a),
     }
 }
 

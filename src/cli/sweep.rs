@@ -12,6 +12,7 @@ pub const EXAMPLES: &str = "\
 Examples:
   takeoff sweep --model two-mass --alpha 40:85:46 --stiffness 5000:50000:46 --out fig5/
   takeoff sweep --model spring-mass --alpha 50:80:31 --stiffness 10000:30000:21 --set vx_m_s=9.5 --out fast/ --json
+  takeoff sweep --model two-mass --out fig5/ --report fig5-report/
 
 Writes into the folder: sweep.csv (one row per cell), x_jump_m.csv, dr_max_m.csv and
 f_max_N.csv (matrices: one row per angle of attack, one column per stiffness), grid.json.
@@ -37,6 +38,9 @@ pub struct Args {
     /// Replace existing output files.
     #[arg(long)]
     force: bool,
+    /// Also write the maps as SVG figures with an index.html into this folder.
+    #[arg(long, value_name = "DIR")]
+    report: Option<PathBuf>,
 }
 
 /// Parses `FROM:TO:N`.
@@ -56,6 +60,9 @@ fn parse_axis(name: &str, flag: &str, s: &str) -> anyhow::Result<Axis> {
 }
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
+    if let Some(dir) = &a.report {
+        crate::report::check_target(dir, a.force)?;
+    }
     let r = a.model.resolve("two-mass", &[])?;
     let x = parse_axis("angle_of_attack_deg", "alpha", &a.alpha)?;
     let y = parse_axis("k", "stiffness", &a.stiffness)?;
@@ -70,6 +77,29 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         r.model.name(),
         a.out.display()
     ));
+    if let Some(dir) = &a.report {
+        let doc: crate::report::GridDoc = serde_json::from_value(serde_json::to_value(&grid)?)?;
+        let about = format!("every other parameter as given ({})", a.out.display());
+        let mut data = crate::report::SweepData::from_grid(doc, about);
+        let unit = |name: &str| {
+            r.model
+                .params()
+                .iter()
+                .find(|s| s.name == name)
+                .map(|s| s.unit.to_string())
+        };
+        if let (Some(ux), Some(uy)) = (unit(&x.name), unit(&y.name)) {
+            data.units = (ux, uy);
+        }
+        let input = crate::report::Input {
+            title: format!("Fig. 5 maps of {}", r.model.name()),
+            source: format!("sweep written to {}", a.out.display()),
+            sweep: Some(data),
+            ..Default::default()
+        };
+        let index = super::report::write(ctx, &input, dir, a.force)?;
+        ctx.note(format!("report written to {}", index.display()));
+    }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&grid)?);
     } else {
