@@ -70,7 +70,8 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         crate::report::check_target(dir, a.force || a.resume)?;
     }
     let manifest = takeoff_io::read_manifest(&a.manifest)?;
-    std::fs::create_dir_all(&a.out).with_context(|| format!("cannot create the folder {}", a.out.display()))?;
+    std::fs::create_dir_all(&a.out)
+        .with_context(|| format!("cannot create the folder {}", a.out.display()))?;
     let result_path = |trial: &str| a.out.join(format!("{trial}.json"));
     if !a.resume && !a.force {
         let existing: Vec<String> = manifest
@@ -89,7 +90,9 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
             );
         }
     }
-    let jobs = a.jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let jobs = a
+        .jobs
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     if jobs == 0 {
         anyhow::bail!("--jobs 0: give at least 1");
     }
@@ -102,18 +105,25 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
             .map(|row| {
                 let out_path = result_path(&row.trial);
                 if a.resume {
-                    let checksum = std::fs::read(&row.file).map(|b| takeoff_io::sha256_hex(&b)).unwrap_or_default();
+                    let checksum = std::fs::read(&row.file)
+                        .map(|b| takeoff_io::sha256_hex(&b))
+                        .unwrap_or_default();
                     if let Some(r) = finished(&out_path, &checksum) {
                         bar.inc(1);
                         return JumpOutcome {
                             trial: row.trial.clone(),
-                            status: if r.converged { "fitted" } else { "not-converged" },
+                            status: if r.converged {
+                                "fitted"
+                            } else {
+                                "not-converged"
+                            },
                             message: "kept from an earlier run".into(),
                             result: Some(r),
                         };
                     }
                 }
-                let outcome = match fit_trial(&row.file, &a.model, &a.fit, &row.overrides, &|_| {}) {
+                let outcome = match fit_trial(&row.file, &a.model, &a.fit, &row.overrides, &|_| {})
+                {
                     Ok(f) => {
                         let written = result_json(&f)
                             .and_then(|j| Ok(serde_json::to_string_pretty(&j)?))
@@ -146,24 +156,40 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                 };
                 bar.inc(1);
                 if outcome.status == "failed" {
-                    bar.suspend(|| ctx.note(format!("{}: failed: {}", outcome.trial, outcome.message)));
+                    bar.suspend(|| {
+                        ctx.note(format!("{}: failed: {}", outcome.trial, outcome.message))
+                    });
                 }
                 outcome
             })
             .collect()
     });
     bar.finish_and_clear();
-    write_file(&a.out.join("summary.csv"), summary_csv(&outcomes).as_bytes(), true)?;
+    write_file(
+        &a.out.join("summary.csv"),
+        summary_csv(&outcomes).as_bytes(),
+        true,
+    )?;
     let failed = outcomes.iter().filter(|o| o.status == "failed").count();
-    let unconverged = outcomes.iter().filter(|o| o.status == "not-converged").count();
-    let kept = outcomes.iter().filter(|o| o.message == "kept from an earlier run").count();
+    let unconverged = outcomes
+        .iter()
+        .filter(|o| o.status == "not-converged")
+        .count();
+    let kept = outcomes
+        .iter()
+        .filter(|o| o.message == "kept from an earlier run")
+        .count();
     println!(
         "{} jumps: {} fitted, {} not converged, {} failed{}; results in {}",
         outcomes.len(),
         outcomes.len() - failed - unconverged,
         unconverged,
         failed,
-        if kept > 0 { format!(" ({kept} kept from an earlier run)") } else { String::new() },
+        if kept > 0 {
+            format!(" ({kept} kept from an earlier run)")
+        } else {
+            String::new()
+        },
         a.out.display()
     );
     if let Some(dir) = &a.report {
@@ -208,10 +234,26 @@ fn summary_csv(outcomes: &[JumpOutcome]) -> String {
     for o in outcomes {
         let mut row = vec![o.trial.clone(), o.status.to_string()];
         for n in &names {
-            row.push(o.result.as_ref().and_then(|r| r.parameters.value(n)).map(|v| format!("{v}")).unwrap_or_default());
+            row.push(
+                o.result
+                    .as_ref()
+                    .and_then(|r| r.parameters.value(n))
+                    .map(|v| format!("{v}"))
+                    .unwrap_or_default(),
+            );
         }
-        row.push(o.result.as_ref().map(|r| format!("{}", r.rmse_n)).unwrap_or_default());
-        row.push(o.result.as_ref().map(|r| format!("{}", r.rmse_bw)).unwrap_or_default());
+        row.push(
+            o.result
+                .as_ref()
+                .map(|r| format!("{}", r.rmse_n))
+                .unwrap_or_default(),
+        );
+        row.push(
+            o.result
+                .as_ref()
+                .map(|r| format!("{}", r.rmse_bw))
+                .unwrap_or_default(),
+        );
         row.push(o.message.clone());
         let _ = w.write_record(&row);
     }

@@ -54,17 +54,30 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     };
     // The defaults of `takeoff fit`, as if typed on the command line.
     let fit_args = crate::cli::DefaultFitArgs::try_parse_from(["fit"])?.fit;
-    ctx.note(format!("fitting the two-mass model to {} ...", trial.display()));
+    ctx.note(format!(
+        "fitting the two-mass model to {} ...",
+        trial.display()
+    ));
     let bar = ctx.progress(fit_args.generations as u64 + 1, "GA");
-    let f = fit_trial(&trial, &model, &fit_args, &takeoff_io::TrialMeta::default(), &|p| {
-        if let takeoff_fit::FitProgress::Generation { index, .. } = p {
-            bar.set_position(index as u64 + 1);
-        }
-    })?;
+    let f = fit_trial(
+        &trial,
+        &model,
+        &fit_args,
+        &takeoff_io::TrialMeta::default(),
+        &|p| {
+            if let takeoff_fit::FitProgress::Generation { index, .. } = p {
+                bar.set_position(index as u64 + 1);
+            }
+        },
+    )?;
     bar.finish_and_clear();
     print!("{}", describe(&f));
     let out = a.out.join("fit.json");
-    write_file(&out, serde_json::to_string_pretty(&result_json(&f)?)?.as_bytes(), true)?;
+    write_file(
+        &out,
+        serde_json::to_string_pretty(&result_json(&f)?)?.as_bytes(),
+        true,
+    )?;
     println!("result written to {}", out.display());
 
     // The diagnosis and the paper's ladder on the same trial, then the report.

@@ -74,17 +74,27 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         crate::report::check_target(dir, a.force)?;
     }
     let bar = ctx.progress(a.fit.generations as u64 + 1, "fit");
-    let f = fit_trial(&a.trial, &a.model, &a.fit, &takeoff_io::TrialMeta::default(), &|p| {
-        if let takeoff_fit::FitProgress::Generation { index, .. } = p {
-            bar.set_position(index as u64 + 1);
-        }
-    })?;
+    let f = fit_trial(
+        &a.trial,
+        &a.model,
+        &a.fit,
+        &takeoff_io::TrialMeta::default(),
+        &|p| {
+            if let takeoff_fit::FitProgress::Generation { index, .. } = p {
+                bar.set_position(index as u64 + 1);
+            }
+        },
+    )?;
     bar.set_message("diagnosis");
     let d = diagnose_fitted(&f, &a.fit, a.refit)?;
     bar.finish_and_clear();
     let json = diagnosis_json(&f, &d)?;
     if let Some(out) = &a.out {
-        write_file(out, serde_json::to_string_pretty(&json)?.as_bytes(), a.force)?;
+        write_file(
+            out,
+            serde_json::to_string_pretty(&json)?.as_bytes(),
+            a.force,
+        )?;
         ctx.note(format!("wrote {}", out.display()));
     }
     if let Some(dir) = &a.report {
@@ -102,7 +112,12 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
 pub fn describe(f: &Fitted, d: &Diagnosis) -> String {
     let bw = f.problem.body_weight();
     let mut o = String::new();
-    let _ = writeln!(o, "diagnosis of {} on {}", d.model, f.loaded.trial.path.display());
+    let _ = writeln!(
+        o,
+        "diagnosis of {} on {}",
+        d.model,
+        f.loaded.trial.path.display()
+    );
     let _ = writeln!(
         o,
         "  RMSE {:.1} N ({:.3} BW); noise floor {:.1} N (from {}); residual {}",
@@ -110,10 +125,18 @@ pub fn describe(f: &Fitted, d: &Diagnosis) -> String {
         d.rmse_n / bw,
         d.noise_floor_n,
         d.noise_source,
-        if d.residual_white { "white (noise)" } else { "structured (not noise)" }
+        if d.residual_white {
+            "white (noise)"
+        } else {
+            "structured (not noise)"
+        }
     );
     let _ = writeln!(o, "  where it fails (model - measured):");
-    let _ = writeln!(o, "    {:<8} {:<3} {:>12} {:>9} {:>9} {:>8} {:>12}", "phase", "", "time ms", "bias N", "RMS N", "share", "impulse Ns");
+    let _ = writeln!(
+        o,
+        "    {:<8} {:<3} {:>12} {:>9} {:>9} {:>8} {:>12}",
+        "phase", "", "time ms", "bias N", "RMS N", "share", "impulse Ns"
+    );
     for p in &d.phases {
         let _ = writeln!(
             o,
@@ -126,7 +149,9 @@ pub fn describe(f: &Fitted, d: &Diagnosis) -> String {
             p.rms_n,
             100.0 * p.share,
             p.impulse_error_ns,
-            p.direction_error_deg.map(|a| format!("   direction {a:+.1} deg")).unwrap_or_default()
+            p.direction_error_deg
+                .map(|a| format!("   direction {a:+.1} deg"))
+                .unwrap_or_default()
         );
     }
     let pk = &d.peaks;
@@ -135,7 +160,12 @@ pub fn describe(f: &Fitted, d: &Diagnosis) -> String {
             .model_passive
             .map(|p| format!("model {:.2} BW at {:.1} ms", p[0] / bw, p[1] * 1e3))
             .unwrap_or_else(|| "model has none".into());
-        let _ = writeln!(o, "  passive peak: measured {:.2} BW at {:.1} ms, {model}", m[0] / bw, m[1] * 1e3);
+        let _ = writeln!(
+            o,
+            "  passive peak: measured {:.2} BW at {:.1} ms, {model}",
+            m[0] / bw,
+            m[1] * 1e3
+        );
     }
     let _ = writeln!(
         o,

@@ -94,14 +94,21 @@ pub fn fit_trial(
     let options = fit_args.options()?;
     let (loaded, problem) = prepare(path, model_args, fit_args, extra_meta)?;
     let result = fit(&problem, &options, progress);
-    Ok(Fitted { loaded, problem, result })
+    Ok(Fitted {
+        loaded,
+        problem,
+        result,
+    })
 }
 
 /// The result as JSON with the trial and its contact.
 pub fn result_json(f: &Fitted) -> anyhow::Result<serde_json::Value> {
     let mut v = serde_json::to_value(&f.result)?;
     let obj = v.as_object_mut().expect("result is an object");
-    obj.insert("trial".into(), f.loaded.trial.path.display().to_string().into());
+    obj.insert(
+        "trial".into(),
+        f.loaded.trial.path.display().to_string().into(),
+    );
     let c = &f.loaded.contact;
     obj.insert(
         "contact".into(),
@@ -134,21 +141,31 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         crate::report::check_target(dir, a.force)?;
     }
     let bar = ctx.progress(a.fit.generations as u64 + 1, "GA");
-    let f = fit_trial(&a.trial, &a.model, &a.fit, &takeoff_io::TrialMeta::default(), &|p| match p {
-        FitProgress::Generation { index, best, .. } => {
-            bar.set_position(index as u64 + 1);
-            bar.set_message(format!("GA {best:.3}"));
-        }
-        FitProgress::Refinement { .. } => bar.set_message("refining"),
-        FitProgress::Bootstrap { .. } => bar.set_message("bootstrap"),
-    })?;
+    let f = fit_trial(
+        &a.trial,
+        &a.model,
+        &a.fit,
+        &takeoff_io::TrialMeta::default(),
+        &|p| match p {
+            FitProgress::Generation { index, best, .. } => {
+                bar.set_position(index as u64 + 1);
+                bar.set_message(format!("GA {best:.3}"));
+            }
+            FitProgress::Refinement { .. } => bar.set_message("refining"),
+            FitProgress::Bootstrap { .. } => bar.set_message("bootstrap"),
+        },
+    )?;
     bar.finish_and_clear();
     for w in &f.loaded.trial.warnings {
         ctx.note(format!("warning: {w}"));
     }
     let json = result_json(&f)?;
     if let Some(out) = &a.out {
-        write_file(out, serde_json::to_string_pretty(&json)?.as_bytes(), a.force)?;
+        write_file(
+            out,
+            serde_json::to_string_pretty(&json)?.as_bytes(),
+            a.force,
+        )?;
         ctx.note(format!("wrote {}", out.display()));
     }
     if let Some(dir) = &a.report {
@@ -201,7 +218,10 @@ pub fn describe(f: &Fitted) -> String {
         "  {:<20} {:>11} {:<14} {:>26} {:>26}",
         "parameter", "value", "unit", "95% bootstrap", "95% Jacobian (white noise)"
     );
-    let iv = |c: Option<[f64; 2]>| c.map(|c| format!("[{}, {}]", fmt_sig(c[0]), fmt_sig(c[1]))).unwrap_or_else(|| "-".into());
+    let iv = |c: Option<[f64; 2]>| {
+        c.map(|c| format!("[{}, {}]", fmt_sig(c[0]), fmt_sig(c[1])))
+            .unwrap_or_else(|| "-".into())
+    };
     for (name, p) in &r.parameters.0 {
         let tag = if p.free { "" } else { " (fixed)" };
         let _ = writeln!(
@@ -219,9 +239,17 @@ pub fn describe(f: &Fitted) -> String {
         }
     }
     if !r.correlation.flagged.is_empty() {
-        let pairs: Vec<String> =
-            r.correlation.flagged.iter().map(|p| format!("{}-{} ({:+.2})", p.a, p.b, p.rho)).collect();
-        let _ = writeln!(o, "  strongly correlated (|rho| > 0.9): {}", pairs.join(", "));
+        let pairs: Vec<String> = r
+            .correlation
+            .flagged
+            .iter()
+            .map(|p| format!("{}-{} ({:+.2})", p.a, p.b, p.rho))
+            .collect();
+        let _ = writeln!(
+            o,
+            "  strongly correlated (|rho| > 0.9): {}",
+            pairs.join(", ")
+        );
     }
     if let Some(e) = &r.experimental {
         let _ = writeln!(

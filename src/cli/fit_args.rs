@@ -115,7 +115,10 @@ impl FitArgs {
             ),
             None => None,
         };
-        Ok(takeoff_io::C3dOptions { plate: self.plate, travel })
+        Ok(takeoff_io::C3dOptions {
+            plate: self.plate,
+            travel,
+        })
     }
 
     /// Contact detection options.

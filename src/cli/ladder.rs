@@ -62,7 +62,12 @@ pub fn run_ladder(a: &Args, ctx: &Context) -> anyhow::Result<Vec<Rung>> {
         effects: None,
         set: a.set.clone(),
     };
-    let (_, problem) = prepare(&a.trial, &model_args, &a.fit, &takeoff_io::TrialMeta::default())?;
+    let (_, problem) = prepare(
+        &a.trial,
+        &model_args,
+        &a.fit,
+        &takeoff_io::TrialMeta::default(),
+    )?;
     let mut fo = a.fit.options()?;
     fo.bootstrap = 0;
     let mut opts = DiagnoseOptions::new(a.fit.seed);
@@ -90,7 +95,11 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         "rungs": rungs,
     });
     if let Some(out) = &a.out {
-        write_file(out, serde_json::to_string_pretty(&json)?.as_bytes(), a.force)?;
+        write_file(
+            out,
+            serde_json::to_string_pretty(&json)?.as_bytes(),
+            a.force,
+        )?;
         ctx.note(format!("wrote {}", out.display()));
     }
     if let Some(dir) = &a.report {
@@ -110,7 +119,11 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
 pub fn describe(rungs: &[Rung]) -> String {
     let mut o = String::new();
     let worst = rungs.iter().map(|r| r.rmse_n).fold(0.0, f64::max).max(1e-9);
-    let _ = writeln!(o, "{:<4} {:<44} {:>9} {:>8} {:>10} {:>6}  error", "rung", "model (added)", "RMSE N", "RMSE BW", "BIC", "white");
+    let _ = writeln!(
+        o,
+        "{:<4} {:<44} {:>9} {:>8} {:>10} {:>6}  error",
+        "rung", "model (added)", "RMSE N", "RMSE BW", "BIC", "white"
+    );
     for (i, r) in rungs.iter().enumerate() {
         let label = match &r.added {
             Some(e) => format!("+ {e}"),
@@ -130,7 +143,11 @@ pub fn describe(rungs: &[Rung]) -> String {
         );
     }
     if let Some(last) = rungs.last() {
-        let _ = writeln!(o, "final: {} ({}); noise floor {:.1} N", last.model, last.verdict, last.noise_floor_n);
+        let _ = writeln!(
+            o,
+            "final: {} ({}); noise floor {:.1} N",
+            last.model, last.verdict, last.noise_floor_n
+        );
     }
     o
 }

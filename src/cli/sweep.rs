@@ -68,7 +68,9 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     let y = parse_axis("k", "stiffness", &a.stiffness)?;
     let cells = (x.n * y.n) as u64;
     let bar = ctx.progress(cells, "sweep");
-    let grid = sweep(&r.model, &r.params, &x, &y, &SimSettings::DEFAULT, &|| bar.inc(1))?;
+    let grid = sweep(&r.model, &r.params, &x, &y, &SimSettings::DEFAULT, &|| {
+        bar.inc(1)
+    })?;
     bar.finish_and_clear();
     write_grid(&a.out, &grid, a.force)?;
     ctx.note(format!(
@@ -103,7 +105,10 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     if a.json {
         println!("{}", serde_json::to_string_pretty(&grid)?);
     } else {
-        println!("optimum angle of attack per stiffness ({}):", r.model.name());
+        println!(
+            "optimum angle of attack per stiffness ({}):",
+            r.model.name()
+        );
         let step = (y.n / 10).max(1);
         for (j, best) in grid.best_along_x().iter().enumerate().step_by(step) {
             match best {
@@ -117,7 +122,9 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     }
     let failed = grid.outcome.iter().filter(|o| *o != "took-off").count();
     if failed > 0 {
-        ctx.note(format!("{failed} of {cells} cells did not take off (empty in the CSV files)"));
+        ctx.note(format!(
+            "{failed} of {cells} cells did not take off (empty in the CSV files)"
+        ));
     }
     Ok(Status::Ok)
 }
@@ -125,7 +132,9 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
 /// Writes the grid files into `dir`.
 fn write_grid(dir: &std::path::Path, g: &SweepGrid, force: bool) -> anyhow::Result<()> {
     let cell = |v: Option<f64>| v.map(|v| format!("{v:.6}")).unwrap_or_default();
-    let mut long = String::from("angle_of_attack_deg,k_N_per_m,x_jump_m,dr_max_m,f_max_N,contact_time_s,outcome\n");
+    let mut long = String::from(
+        "angle_of_attack_deg,k_N_per_m,x_jump_m,dr_max_m,f_max_N,contact_time_s,outcome\n",
+    );
     for i in 0..g.x.n {
         for j in 0..g.y.n {
             let c = i * g.y.n + j;
@@ -143,7 +152,11 @@ fn write_grid(dir: &std::path::Path, g: &SweepGrid, force: bool) -> anyhow::Resu
         }
     }
     write_file(&dir.join("sweep.csv"), long.as_bytes(), force)?;
-    for (name, field) in [("x_jump_m", &g.x_jump_m), ("dr_max_m", &g.dr_max_m), ("f_max_N", &g.f_max_n)] {
+    for (name, field) in [
+        ("x_jump_m", &g.x_jump_m),
+        ("dr_max_m", &g.dr_max_m),
+        ("f_max_N", &g.f_max_n),
+    ] {
         let mut m = String::from("angle_of_attack_deg\\k_N_per_m");
         for k in &g.y_values {
             let _ = write!(m, ",{k}");
@@ -158,7 +171,11 @@ fn write_grid(dir: &std::path::Path, g: &SweepGrid, force: bool) -> anyhow::Resu
         }
         write_file(&dir.join(format!("{name}.csv")), m.as_bytes(), force)?;
     }
-    write_file(&dir.join("grid.json"), serde_json::to_string_pretty(g)?.as_bytes(), force)?;
+    write_file(
+        &dir.join("grid.json"),
+        serde_json::to_string_pretty(g)?.as_bytes(),
+        force,
+    )?;
     Ok(())
 }
 
@@ -170,7 +187,10 @@ mod tests {
     fn axes_parse_and_bad_ones_explain_the_form() {
         let a = parse_axis("k", "stiffness", "5000:50000:10").unwrap();
         assert_eq!((a.from, a.to, a.n), (5000.0, 50000.0, 10));
-        assert!(parse_axis("k", "stiffness", "5000-50000").unwrap_err().to_string().contains("FROM:TO:N"));
+        assert!(parse_axis("k", "stiffness", "5000-50000")
+            .unwrap_err()
+            .to_string()
+            .contains("FROM:TO:N"));
         assert!(parse_axis("k", "stiffness", "1:2:0").is_err());
     }
 }

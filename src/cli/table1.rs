@@ -31,10 +31,12 @@ pub struct Args {
     pub force: bool,
 }
 
-/// Reads the fit results of a folder (files that are not fit results are skipped).
-pub fn read_results(
-    dir: &std::path::Path,
-) -> anyhow::Result<(Vec<(String, FitResult)>, Vec<String>)> {
+/// Fit results of a folder, each with its file stem.
+pub type NamedResults = Vec<(String, FitResult)>;
+
+/// Reads the fit results of a folder; also returns the files skipped
+/// because they are not fit results.
+pub fn read_results(dir: &std::path::Path) -> anyhow::Result<(NamedResults, Vec<String>)> {
     let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
         .with_context(|| format!("cannot read the folder {}", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))

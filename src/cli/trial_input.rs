@@ -50,7 +50,9 @@ pub fn load(
     contact: &ContactOptions,
     c3d: &takeoff_io::C3dOptions,
 ) -> anyhow::Result<Loaded> {
-    let is_c3d = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
+    let is_c3d = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
     let trial = if is_c3d {
         takeoff_io::read_trial_c3d(path, c3d)?
     } else {

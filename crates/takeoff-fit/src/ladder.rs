@@ -49,8 +49,7 @@ pub struct Rung {
     pub significant: Vec<String>,
     /// The diagnosis's verdict.
     pub verdict: String,
-    /// The fit (not serialised: see the per-rung result files).
-    #[serde(skip)]
+    /// The rung's fit (its parameters re-simulate the rung in a report).
     pub fit: FitResult,
     /// The diagnosis (not serialised here).
     #[serde(skip)]
