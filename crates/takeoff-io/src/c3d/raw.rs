@@ -302,7 +302,7 @@ pub(crate) fn parse(path: &Path, bytes: &[u8]) -> Result<Raw, IoError> {
         return Err(truncated(
             path,
             &format!("the data section ({frames} frames)"),
-            data_start + need,
+            data_start.saturating_add(need),
             bytes.len(),
         ));
     }
