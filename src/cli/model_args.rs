@@ -2,7 +2,7 @@
 //! command: `--model`, `--effects`, `--set NAME=VALUE`.
 
 use anyhow::{bail, Context as _};
-use takeoff_model::{Model, Registry, PRESETS};
+use takeoff_model::{Model, Registry};
 
 /// Model selection and parameter values.
 #[derive(Debug, Clone, clap::Args)]
@@ -116,16 +116,6 @@ fn edit_distance(a: &str, b: &str) -> usize {
         prev = cur;
     }
     prev[b.len()]
-}
-
-/// The preset names, for help texts.
-#[allow(dead_code)]
-pub fn preset_names() -> String {
-    PRESETS
-        .iter()
-        .map(|(n, _)| *n)
-        .collect::<Vec<_>>()
-        .join(", ")
 }
 
 #[cfg(test)]

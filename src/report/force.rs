@@ -88,24 +88,20 @@ pub fn grf(fit: &FitData) -> anyhow::Result<String> {
         let root = root.titled(&title, bold(TITLE))?;
         let (top, bottom) = root.split_vertically(460);
         let xf = |v: &f64| tick(*v);
-        let yf = |v: &f64| tick(*v);
         let mut c = ChartBuilder::on(&top)
             .margin(8)
             .margin_right(24)
             .x_label_area_size(48)
             .y_label_area_size(80)
             .build_cartesian_2d(xr.clone(), yr.clone())?;
-        c.configure_mesh()
-            .x_desc("time from touch-down (ms)")
-            .y_desc("Fx, Fy (N)")
-            .label_style(font(TICK))
-            .axis_desc_style(font(LABEL))
-            .x_label_formatter(&xf)
-            .y_label_formatter(&yf)
-            .x_labels(10)
-            .y_labels(8)
-            .light_line_style(WHITE.mix(0.0))
-            .draw()?;
+        axes(
+            &mut c,
+            "time from touch-down (ms)",
+            "Fx, Fy (N)",
+            10,
+            8,
+            WHITE.mix(0.0),
+        )?;
         for ((name, p0, p1), tint) in phase_bounds(m.contact_time_s).iter().zip(PHASE_TINTS) {
             if p1 <= p0 {
                 continue;
@@ -266,25 +262,20 @@ pub fn fx_fy(fit: &FitData) -> anyhow::Result<String> {
     let yr = (0.0f64.min(-0.02 * yhi))..(yhi * 1.06);
     svg(760, 660, |root| {
         let root = root.titled("GRF in the Fx–Fy plane (contact)", bold(TITLE))?;
-        let xf = |v: &f64| tick(*v);
-        let yf = |v: &f64| tick(*v);
         let mut c = ChartBuilder::on(&root)
             .margin(10)
             .margin_right(24)
             .x_label_area_size(50)
             .y_label_area_size(80)
             .build_cartesian_2d(xr.clone(), yr.clone())?;
-        c.configure_mesh()
-            .x_desc("Fx (N), + forward")
-            .y_desc("Fy (N)")
-            .label_style(font(TICK))
-            .axis_desc_style(font(LABEL))
-            .x_label_formatter(&xf)
-            .y_label_formatter(&yf)
-            .x_labels(6)
-            .y_labels(8)
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()?;
+        axes(
+            &mut c,
+            "Fx (N), + forward",
+            "Fy (N)",
+            6,
+            8,
+            RGBColor(235, 235, 235),
+        )?;
         c.draw_series(LineSeries::new(
             [(0.0, yr.start), (0.0, yr.end)],
             LIGHT.stroke_width(1),
@@ -356,25 +347,20 @@ pub fn force_length(fit: &FitData) -> anyhow::Result<String> {
     let yr = 0.0..(yhi.max(1.0) * 1.08);
     svg(760, 600, |root| {
         let root = root.titled("Force over leg length", bold(TITLE))?;
-        let xf = |v: &f64| tick(*v);
-        let yf = |v: &f64| tick(*v);
         let mut c = ChartBuilder::on(&root)
             .margin(10)
             .margin_right(24)
             .x_label_area_size(50)
             .y_label_area_size(80)
             .build_cartesian_2d(xr.clone(), yr.clone())?;
-        c.configure_mesh()
-            .x_desc("leg length r: ball of the foot to c.g. (m)")
-            .y_desc("|F| (N)")
-            .label_style(font(TICK))
-            .axis_desc_style(font(LABEL))
-            .x_label_formatter(&xf)
-            .y_label_formatter(&yf)
-            .x_labels(8)
-            .y_labels(8)
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()?;
+        axes(
+            &mut c,
+            "leg length r: ball of the foot to c.g. (m)",
+            "|F| (N)",
+            8,
+            8,
+            RGBColor(235, 235, 235),
+        )?;
         if !model_cg.is_empty() {
             c.draw_series(LineSeries::new(
                 model_cg.iter().copied(),
@@ -557,20 +543,15 @@ pub fn paths(fit: &FitData) -> anyhow::Result<String> {
         let y0 = ylo.min(0.0) - 0.02;
         let xr = (cx - 0.5 * wx)..(cx + 0.5 * wx);
         let yr = y0..(y0 + wy);
-        let xf = |v: &f64| tick(*v);
-        let yf = |v: &f64| tick(*v);
         let mut c = build(xr.clone(), yr.clone())?;
-        c.configure_mesh()
-            .x_desc("x from the ball of the foot (m), + forward")
-            .y_desc("y (m)")
-            .label_style(font(TICK))
-            .axis_desc_style(font(LABEL))
-            .x_label_formatter(&xf)
-            .y_label_formatter(&yf)
-            .x_labels(8)
-            .y_labels(8)
-            .light_line_style(RGBColor(238, 238, 238))
-            .draw()?;
+        axes(
+            &mut c,
+            "x from the ball of the foot (m), + forward",
+            "y (m)",
+            8,
+            8,
+            RGBColor(238, 238, 238),
+        )?;
         c.draw_series(LineSeries::new(
             [(xr.start, 0.0), (xr.end, 0.0)],
             MEASURED_2.stroke_width(2),

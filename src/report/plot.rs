@@ -56,6 +56,37 @@ pub fn bold(size: f64) -> TextStyle<'static> {
         .into()
 }
 
+/// The axes of a cartesian chart in the figures' common style: both
+/// descriptions (with units), `nx` × `ny` tick labels in [`tick`] format, and
+/// the light grid lines drawn in `light`.
+pub fn axes(
+    c: &mut ChartContext<
+        '_,
+        SVGBackend<'_>,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    x_desc: &str,
+    y_desc: &str,
+    nx: usize,
+    ny: usize,
+    light: impl Into<ShapeStyle>,
+) -> Drawn {
+    let xf = |v: &f64| tick(*v);
+    let yf = |v: &f64| tick(*v);
+    c.configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .label_style(font(TICK))
+        .axis_desc_style(font(LABEL))
+        .x_label_formatter(&xf)
+        .y_label_formatter(&yf)
+        .x_labels(nx)
+        .y_labels(ny)
+        .light_line_style(light)
+        .draw()?;
+    Ok(())
+}
+
 /// Renders a `width` × `height` SVG with `draw` on a white background.
 pub fn svg(
     width: u32,
