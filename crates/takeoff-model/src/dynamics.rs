@@ -21,10 +21,10 @@
 //!   GRF = F_leg e_r + N e_t + Σ F_i = Σ m (a + g ŷ).
 
 use crate::effect::{Effect, Hooks, Leg, Own, Pivot, Point, RestLength, Setup, Snapshot};
-use crate::integrate::OdeSystem;
+use crate::integrate::{integrate, integrate_blocks, Limits, Method, OdeSystem, Solution};
 use crate::model::{Model, MAX_BODIES};
 use crate::touchdown::{TouchDown, TOUCHDOWN_LEN};
-use crate::vec2::{atan2, Vec2};
+use crate::vec2::{leg_angle, Vec2};
 use std::ops::Range;
 use std::sync::Arc;
 
@@ -375,7 +375,7 @@ impl Dynamics {
             // effects that read it need it (leg lengthening does), but any
             // effect may, so it is always computed, with an atan2 that agrees
             // with the library's to a few ulp at a third of the cost.
-            angle: atan2(rel.y, -rel.x),
+            angle: leg_angle(rel),
             angle_rate: vrel.dot(e_t) * inv_r,
             e_r,
             e_t,
@@ -411,8 +411,8 @@ impl Dynamics {
     #[inline(always)]
     pub fn evaluate(&self, t: f64, y: &[f64], dy: &mut [f64]) -> Eval {
         match &self.fused {
-            Some(f) if f.has_swing() => f.evaluate::<true, true>(t, y, dy),
-            Some(f) => f.evaluate::<true, false>(t, y, dy),
+            Some(f) if f.has_swing() => f.evaluate::<true, true, false>(t, y, dy),
+            Some(f) => f.evaluate::<true, false, false>(t, y, dy),
             None => self.evaluate_generic(t, y, dy),
         }
     }
@@ -506,6 +506,65 @@ fn point(y: &[f64], o: usize) -> Point {
     }
 }
 
+impl Dynamics {
+    /// Integrates the stance from `y0` (see [`crate::integrate::integrate`]).
+    ///
+    /// A model of built-in effects is integrated through [`FusedSystem`], a
+    /// system type of its own: the stepper is then compiled with the fused
+    /// equations of motion inlined and its state size fixed, with no
+    /// per-evaluation dispatch (what the generic path goes through
+    /// [`Dynamics`]'s own `eval` for). Both give the same numbers.
+    pub fn integrate(&self, y0: &[f64], t_end: f64, method: Method, limits: &Limits) -> Solution {
+        let Some(f) = &self.fused else {
+            return integrate(self, 0.0, y0, t_end, method, limits);
+        };
+        macro_rules! run {
+            ($swing:literal, $plain:literal, $blocks:literal) => {
+                integrate_blocks::<_, $blocks>(
+                    &FusedSystem::<$swing, $plain> {
+                        dynamics: self,
+                        fused: f,
+                    },
+                    0.0,
+                    y0,
+                    t_end,
+                    method,
+                    limits,
+                )
+            };
+        }
+        match (f.has_swing(), f.is_plain()) {
+            (true, true) => run!(true, true, 2),
+            (true, false) => run!(true, false, 2),
+            (false, true) => run!(false, true, 1),
+            (false, false) => run!(false, false, 1),
+        }
+    }
+}
+
+/// The equations of motion of a fused model as an [`OdeSystem`]; `SWING`
+/// is whether it has the swing mass (8 states, else 4), `PLAIN` whether the
+/// pivot is fixed and the leg force the spring's alone.
+struct FusedSystem<'a, const SWING: bool, const PLAIN: bool> {
+    dynamics: &'a Dynamics,
+    fused: &'a Fused,
+}
+
+impl<const SWING: bool, const PLAIN: bool> OdeSystem for FusedSystem<'_, SWING, PLAIN> {
+    fn dim(&self) -> usize {
+        self.dynamics.dim
+    }
+    #[inline(always)]
+    fn eval(&self, t: f64, y: &[f64], dy: &mut [f64]) -> f64 {
+        self.fused
+            .evaluate::<false, SWING, PLAIN>(t, y, dy)
+            .leg_force
+    }
+    fn check(&self, t: f64, y: &[f64]) -> Option<&'static str> {
+        self.dynamics.check(t, y)
+    }
+}
+
 impl OdeSystem for Dynamics {
     fn dim(&self) -> usize {
         self.dim
@@ -516,8 +575,8 @@ impl OdeSystem for Dynamics {
         // needed here, which lets the fused path skip the leg angle when no
         // effect reads it.
         match &self.fused {
-            Some(f) if f.has_swing() => f.evaluate::<false, true>(t, y, dy).leg_force,
-            Some(f) => f.evaluate::<false, false>(t, y, dy).leg_force,
+            Some(f) if f.has_swing() => f.evaluate::<false, true, false>(t, y, dy).leg_force,
+            Some(f) => f.evaluate::<false, false, false>(t, y, dy).leg_force,
             None => self.evaluate_generic(t, y, dy).leg_force,
         }
     }

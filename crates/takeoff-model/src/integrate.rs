@@ -189,7 +189,8 @@ pub struct Solution {
     t0: Vec<f64>,
     /// Signed length of each step.
     h: Vec<f64>,
-    /// Blocks of the state (see [`LANES`]): `dim` rounded up to whole blocks.
+    /// Blocks per step (see [`LANES`]): `dim` rounded up to whole blocks, and
+    /// for more than four blocks up to [`BLOCKS`] (the stepper's sizes).
     blocks: usize,
     /// The dense-output coefficients, `blocks` entries per step: for each
     /// block of the state, its part of the five coefficient vectors r1…r5
@@ -387,17 +388,19 @@ const BLOCKS: usize = MAX_DIM / LANES;
 const _: () = assert!(MAX_DIM % LANES == 0);
 
 type Block = [f64; LANES];
-/// A state-sized vector as blocks; `as_flattened` gives the plain slice.
-type Vector = [Block; BLOCKS];
-const ZERO: Vector = [[0.0; LANES]; BLOCKS];
 
 /// `out = y + h Σ_s a_s k_s`, component by component, the stages summed left
-/// to right as the tableau's formulas are written.
+/// to right as the tableau's formulas are written. `NB` (the state's blocks)
+/// is a compile-time constant, so the loops unroll into straight SIMD code.
 #[inline(always)]
-fn stage<const S: usize>(out: &mut [Block], y: &[Block], h: f64, a: [f64; S], k: [&[Block]; S]) {
-    let nb = out.len();
-    assert!(y.len() == nb && k.iter().all(|k| k.len() == nb));
-    for b in 0..nb {
+fn stage<const S: usize, const NB: usize>(
+    out: &mut [Block; NB],
+    y: &[Block; NB],
+    h: f64,
+    a: [f64; S],
+    k: [&[Block; NB]; S],
+) {
+    for b in 0..NB {
         let mut acc = [0.0; LANES];
         for (l, acc) in acc.iter_mut().enumerate() {
             *acc = a[0] * k[0][b][l];
@@ -419,20 +422,18 @@ fn stage<const S: usize>(out: &mut [Block], y: &[Block], h: f64, a: [f64; S], k:
 /// zero (a zero error over `atol`).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn error_norm(
+fn error_norm<const NB: usize>(
     n: usize,
-    y: &[Block],
-    ynew: &[Block],
-    k: [&[Block]; 6],
+    y: &[Block; NB],
+    ynew: &[Block; NB],
+    k: [&[Block; NB]; 6],
     h: f64,
     rtol: f64,
     atol: f64,
 ) -> f64 {
-    let nb = y.len();
-    assert!(ynew.len() == nb && k.iter().all(|k| k.len() == nb));
     let [k1, k3, k4, k5, k6, k7] = k;
     let mut sum = [0.0; LANES];
-    for b in 0..nb {
+    for b in 0..NB {
         for (l, acc) in sum.iter_mut().enumerate() {
             let sk = atol + rtol * y[b][l].abs().max(ynew[b][l].abs());
             let e = h
@@ -451,7 +452,7 @@ fn error_norm(
 /// True when every component is finite: 0·x is ±0 for a finite x and NaN
 /// for an infinite or NaN one, so one branch-free sum tells.
 #[inline(always)]
-fn blocks_finite(v: &[Block]) -> bool {
+fn blocks_finite<const NB: usize>(v: &[Block; NB]) -> bool {
     let mut acc = [0.0; LANES];
     for b in v {
         for (a, x) in acc.iter_mut().zip(b) {
@@ -465,19 +466,17 @@ fn blocks_finite(v: &[Block]) -> bool {
 /// r1 = y, r2 = y_new − y, r3 = h k1 − r2, r4 = r2 − h k7 − r3 and `r5`
 /// (Hairer's form, see [`dense_eval`]).
 #[inline(always)]
-fn push_dense(
+fn push_dense<const NB: usize>(
     coef: &mut Vec<[Block; 5]>,
-    y: &[Block],
-    ynew: &[Block],
-    k1: &[Block],
-    k7: &[Block],
-    r5: &[Block],
+    y: &[Block; NB],
+    ynew: &[Block; NB],
+    k1: &[Block; NB],
+    k7: &[Block; NB],
+    r5: &[Block; NB],
     h: f64,
 ) {
-    let nb = y.len();
-    assert!(ynew.len() == nb && k1.len() == nb && k7.len() == nb && r5.len() == nb);
-    coef.extend((0..nb).map(|b| {
-        let mut r = [[0.0; LANES]; 5];
+    let mut step = [[[0.0; LANES]; 5]; NB];
+    for (b, r) in step.iter_mut().enumerate() {
         for l in 0..LANES {
             let d = ynew[b][l] - y[b][l];
             let bspl = h * k1[b][l] - d;
@@ -487,8 +486,8 @@ fn push_dense(
             r[3][l] = d - h * k7[b][l] - bspl;
             r[4][l] = r5[b][l];
         }
-        r
-    }));
+    }
+    coef.extend_from_slice(&step);
 }
 
 /// The PI step-size controller of Hairer's DOPRI5: β = 0.04, safety 0.9.
@@ -497,6 +496,50 @@ const BETA: f64 = 0.04;
 const EXPO: f64 = 0.2 - BETA * 0.75;
 /// ln 1e-4: the previous error enters the controller as at least 1e-4.
 const LN_ERR_FLOOR: f64 = -4.0 * std::f64::consts::LN_10;
+
+/// ln x for the step-size controller, to about 1e-9 absolute for x in
+/// [1e-300, 1e300] (x is clamped to that range: the controller's factor is
+/// clamped long before). Written out because the C library's `log` and
+/// `exp` were 5% of a two-mass take-off, and a step size needs no more than
+/// a few digits; being plain arithmetic it is as reproducible as the rest.
+///
+/// Method: x = 2^e m with m in [√½, √2), ln m = 2 atanh f with
+/// f = (m − 1)/(m + 1), |f| < 0.172, by its series to f⁹ (next term < 2e-9).
+#[inline(always)]
+fn ctrl_ln(x: f64) -> f64 {
+    let x = x.clamp(1e-300, 1e300);
+    let bits = x.to_bits();
+    let mut e = ((bits >> 52) & 0x7ff) as i64 - 1023;
+    let mut m = f64::from_bits((bits & ((1u64 << 52) - 1)) | (1023u64 << 52));
+    if m > std::f64::consts::SQRT_2 {
+        m *= 0.5;
+        e += 1;
+    }
+    let f = (m - 1.0) / (m + 1.0);
+    let f2 = f * f;
+    let ln_m = 2.0 * f * (1.0 + f2 * (1.0 / 3.0 + f2 * (1.0 / 5.0 + f2 * (1.0 / 7.0 + f2 / 9.0))));
+    e as f64 * std::f64::consts::LN_2 + ln_m
+}
+
+/// e^x for the step-size controller, to about 1e-9 relative for x in
+/// [−700, 700] (clamped to it; see [`ctrl_ln`]).
+///
+/// Method: x = n ln 2 + r with n the nearest integer, |r| ≤ ln2/2, e^r by its
+/// Taylor series to r⁸ (next term < 3e-10), 2^n from the exponent bits.
+#[inline(always)]
+fn ctrl_exp(x: f64) -> f64 {
+    let x = x.clamp(-700.0, 700.0);
+    let n = (x * std::f64::consts::LOG2_E).round();
+    let r = x - n * std::f64::consts::LN_2;
+    let p = 1.0
+        + r * (1.0
+            + r * (0.5
+                + r * (1.0 / 6.0
+                    + r * (1.0 / 24.0
+                        + r * (1.0 / 120.0
+                            + r * (1.0 / 720.0 + r * (1.0 / 5040.0 + r / 40320.0)))))));
+    p * f64::from_bits(((n as i64 + 1023) as u64) << 52)
+}
 
 /// Integrates `sys` from `(t0, y0)` towards `t_end` (which may lie before
 /// `t0`: integration then runs backwards). Stops at the first event crossing
@@ -517,8 +560,36 @@ pub fn integrate<S: OdeSystem>(
     let n = sys.dim();
     assert!(n <= MAX_DIM, "state dimension {n} exceeds MAX_DIM");
     assert_eq!(y0.len(), n, "initial state has the wrong length");
-    // Blocks the state occupies (see LANES).
-    let nb = n.div_ceil(LANES);
+    // The stepper is compiled for a fixed number of blocks, so that its
+    // vector arithmetic has no loop bounds to test (a third of its cost
+    // when the count was a run-time value). The presets need one block
+    // (spring–mass: 4 states) or two (two-mass: 8); a larger model runs in
+    // the next size up, its padding zero.
+    match n.div_ceil(LANES) {
+        0 | 1 => integrate_blocks::<S, 1>(sys, t0, y0, t_end, method, limits),
+        2 => integrate_blocks::<S, 2>(sys, t0, y0, t_end, method, limits),
+        3 => integrate_blocks::<S, 3>(sys, t0, y0, t_end, method, limits),
+        4 => integrate_blocks::<S, 4>(sys, t0, y0, t_end, method, limits),
+        _ => integrate_blocks::<S, BLOCKS>(sys, t0, y0, t_end, method, limits),
+    }
+}
+
+/// [`integrate`] with the state in `NB` blocks (`n ≤ NB · LANES`), for a
+/// caller that knows its size.
+///
+/// # Panics
+/// If `n > NB · LANES` or `y0.len() != n`.
+pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
+    sys: &S,
+    t0: f64,
+    y0: &[f64],
+    t_end: f64,
+    method: Method,
+    limits: &Limits,
+) -> Solution {
+    let n = sys.dim();
+    assert!(n <= NB * LANES, "state dimension {n} exceeds {NB} blocks");
+    assert_eq!(y0.len(), n, "initial state has the wrong length");
     let dir = if t_end >= t0 { 1.0 } else { -1.0 };
     let t_final = {
         let span = (t_end - t0).abs().min(limits.max_duration);
@@ -528,10 +599,10 @@ pub fn integrate<S: OdeSystem>(
     const STEPS_GUESS: usize = 96;
     let mut sol = Solution {
         dim: n,
-        blocks: nb,
+        blocks: NB,
         t0: Vec::with_capacity(STEPS_GUESS),
         h: Vec::with_capacity(STEPS_GUESS),
-        coef: Vec::with_capacity(STEPS_GUESS * nb),
+        coef: Vec::with_capacity(STEPS_GUESS * NB),
         t_start: t0,
         y_start: y0.to_vec(),
         t_end: t0,
@@ -541,18 +612,19 @@ pub fn integrate<S: OdeSystem>(
         rejected: 0,
     };
 
-    let mut y = ZERO;
+    let zero: [Block; NB] = [[0.0; LANES]; NB];
+    let mut y = zero;
     y.as_flattened_mut()[..n].copy_from_slice(y0);
-    let mut k1 = ZERO;
+    let mut k1 = zero;
     let mut g_prev = sys.eval(t0, &y.as_flattened()[..n], &mut k1.as_flattened_mut()[..n]);
     sol.evaluations += 1;
-    if !blocks_finite(&k1[..nb]) || !blocks_finite(&y[..nb]) {
+    if !blocks_finite(&k1) || !blocks_finite(&y) {
         sol.stop = Stop::NonFinite { t: t0 };
         return sol;
     }
     let mut t = t0;
-    let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) = (ZERO, ZERO, ZERO, ZERO, ZERO, ZERO);
-    let (mut ynew, mut ytmp, mut r5) = (ZERO, ZERO, ZERO);
+    let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) = (zero, zero, zero, zero, zero, zero);
+    let (mut ynew, mut ytmp, mut r5) = (zero, zero, zero);
 
     let (adaptive, rtol, atol, mut h, rk4) = match method {
         Method::DormandPrince { rtol, atol } => {
@@ -580,10 +652,12 @@ pub fn integrate<S: OdeSystem>(
     let mut armed = g_prev > 0.0;
 
     // The system's view of a vector: its first n components.
-    fn sys_in(v: &Vector, n: usize) -> &[f64] {
+    #[inline(always)]
+    fn sys_in<const NB: usize>(v: &[Block; NB], n: usize) -> &[f64] {
         &v.as_flattened()[..n]
     }
-    fn sys_out(v: &mut Vector, n: usize) -> &mut [f64] {
+    #[inline(always)]
+    fn sys_out<const NB: usize>(v: &mut [Block; NB], n: usize) -> &mut [f64] {
         &mut v.as_flattened_mut()[..n]
     }
 
@@ -613,70 +687,63 @@ pub fn integrate<S: OdeSystem>(
         let g_new;
         // Where this step's dense-output coefficients go.
         let base = sol.coef.len();
-        let yb = &y[..nb];
         if rk4 {
             let half = 0.5 * hh;
-            stage(&mut ytmp[..nb], yb, half, [1.0], [&k1[..nb]]);
+            stage(&mut ytmp, &y, half, [1.0], [&k1]);
             sys.eval(t + half, sys_in(&ytmp, n), sys_out(&mut k2, n));
-            stage(&mut ytmp[..nb], yb, half, [1.0], [&k2[..nb]]);
+            stage(&mut ytmp, &y, half, [1.0], [&k2]);
             sys.eval(t + half, sys_in(&ytmp, n), sys_out(&mut k3, n));
-            stage(&mut ytmp[..nb], yb, hh, [1.0], [&k3[..nb]]);
+            stage(&mut ytmp, &y, hh, [1.0], [&k3]);
             sys.eval(t + hh, sys_in(&ytmp, n), sys_out(&mut k4, n));
             stage(
-                &mut ynew[..nb],
-                yb,
+                &mut ynew,
+                &y,
                 hh / 6.0,
                 [1.0, 2.0, 2.0, 1.0],
-                [&k1[..nb], &k2[..nb], &k3[..nb], &k4[..nb]],
+                [&k1, &k2, &k3, &k4],
             );
             g_new = sys.eval(t + hh, sys_in(&ynew, n), sys_out(&mut k7, n));
             sol.evaluations += 4;
-            if !blocks_finite(&ynew[..nb]) || !blocks_finite(&k7[..nb]) {
+            if !blocks_finite(&ynew) || !blocks_finite(&k7) {
                 sol.stop = Stop::NonFinite { t };
                 break;
             }
             // Cubic Hermite continuous extension in the DOPRI5 form with r5 = 0.
-            r5 = ZERO;
+            r5 = zero;
         } else {
-            stage(&mut ytmp[..nb], yb, hh, [A21], [&k1[..nb]]);
+            stage(&mut ytmp, &y, hh, [A21], [&k1]);
             sys.eval(t + C2 * hh, sys_in(&ytmp, n), sys_out(&mut k2, n));
-            stage(&mut ytmp[..nb], yb, hh, [A31, A32], [&k1[..nb], &k2[..nb]]);
+            stage(&mut ytmp, &y, hh, [A31, A32], [&k1, &k2]);
             sys.eval(t + C3 * hh, sys_in(&ytmp, n), sys_out(&mut k3, n));
-            stage(
-                &mut ytmp[..nb],
-                yb,
-                hh,
-                [A41, A42, A43],
-                [&k1[..nb], &k2[..nb], &k3[..nb]],
-            );
+            stage(&mut ytmp, &y, hh, [A41, A42, A43], [&k1, &k2, &k3]);
             sys.eval(t + C4 * hh, sys_in(&ytmp, n), sys_out(&mut k4, n));
             stage(
-                &mut ytmp[..nb],
-                yb,
+                &mut ytmp,
+                &y,
                 hh,
                 [A51, A52, A53, A54],
-                [&k1[..nb], &k2[..nb], &k3[..nb], &k4[..nb]],
+                [&k1, &k2, &k3, &k4],
             );
             sys.eval(t + C5 * hh, sys_in(&ytmp, n), sys_out(&mut k5, n));
             stage(
-                &mut ytmp[..nb],
-                yb,
+                &mut ytmp,
+                &y,
                 hh,
                 [A61, A62, A63, A64, A65],
-                [&k1[..nb], &k2[..nb], &k3[..nb], &k4[..nb], &k5[..nb]],
+                [&k1, &k2, &k3, &k4, &k5],
             );
             sys.eval(t + hh, sys_in(&ytmp, n), sys_out(&mut k6, n));
             stage(
-                &mut ynew[..nb],
-                yb,
+                &mut ynew,
+                &y,
                 hh,
                 [A71, A73, A74, A75, A76],
-                [&k1[..nb], &k3[..nb], &k4[..nb], &k5[..nb], &k6[..nb]],
+                [&k1, &k3, &k4, &k5, &k6],
             );
             g_new = sys.eval(t + hh, sys_in(&ynew, n), sys_out(&mut k7, n));
             sol.evaluations += 6;
 
-            if !blocks_finite(&ynew[..nb]) || !blocks_finite(&k7[..nb]) {
+            if !blocks_finite(&ynew) || !blocks_finite(&k7) {
                 if adaptive && hh.abs() > limits.min_step {
                     // A blow-up inside the step: retry smaller before giving up.
                     h = hh * 0.25;
@@ -689,30 +756,15 @@ pub fn integrate<S: OdeSystem>(
             }
 
             if adaptive {
-                let err = error_norm(
-                    n,
-                    yb,
-                    &ynew[..nb],
-                    [
-                        &k1[..nb],
-                        &k3[..nb],
-                        &k4[..nb],
-                        &k5[..nb],
-                        &k6[..nb],
-                        &k7[..nb],
-                    ],
-                    hh,
-                    rtol,
-                    atol,
-                );
+                let err = error_norm(n, &y, &ynew, [&k1, &k3, &k4, &k5, &k6, &k7], hh, rtol, atol);
                 // The controller's powers err^EXPO and err_old^BETA are taken
                 // as exp/ln, with the previous step's logarithm kept: two
                 // `powf` per step cost more than the rest of its bookkeeping.
-                let ln_err = err.ln();
+                let ln_err = ctrl_ln(err);
                 if err > 1.0 || !err.is_finite() {
                     let fac = if err.is_finite() {
                         // 0.9 / err^EXPO
-                        (0.9 * (-EXPO * ln_err).exp()).clamp(0.2, 1.0)
+                        (0.9 * ctrl_exp(-EXPO * ln_err)).clamp(0.2, 1.0)
                     } else {
                         0.1
                     };
@@ -726,8 +778,8 @@ pub fn integrate<S: OdeSystem>(
                     continue;
                 }
                 // err^EXPO / err_old^BETA / 0.9
-                let fac =
-                    ((EXPO * ln_err - BETA * ln_err_old).exp() / 0.9).clamp(1.0 / 10.0, 1.0 / 0.2);
+                let fac = (ctrl_exp(EXPO * ln_err - BETA * ln_err_old) / 0.9)
+                    .clamp(1.0 / 10.0, 1.0 / 0.2);
                 let mut hnew = hh / fac;
                 if last_rejected && hnew.abs() > hh.abs() {
                     hnew = hh;
@@ -738,29 +790,14 @@ pub fn integrate<S: OdeSystem>(
             }
             // The 4th-order continuous extension's last vector (Hairer's CONTD5).
             stage(
-                &mut r5[..nb],
-                &ZERO[..nb],
+                &mut r5,
+                &zero,
                 hh,
                 [D1, D3, D4, D5, D6, D7],
-                [
-                    &k1[..nb],
-                    &k3[..nb],
-                    &k4[..nb],
-                    &k5[..nb],
-                    &k6[..nb],
-                    &k7[..nb],
-                ],
+                [&k1, &k3, &k4, &k5, &k6, &k7],
             );
         }
-        push_dense(
-            &mut sol.coef,
-            &y[..nb],
-            &ynew[..nb],
-            &k1[..nb],
-            &k7[..nb],
-            &r5[..nb],
-            hh,
-        );
+        push_dense(&mut sol.coef, &y, &ynew, &k1, &k7, &r5, hh);
 
         // Accept the step.
         sol.t0.push(t);
@@ -768,7 +805,7 @@ pub fn integrate<S: OdeSystem>(
 
         if armed && g_new <= 0.0 {
             // The event lies inside this step: find it on the interpolant.
-            let coef = &sol.coef[base..base + nb];
+            let coef = &sol.coef[base..base + NB];
             let te = locate_event(sys, coef, n, t, hh, g_prev, g_new, &mut sol.evaluations);
             sol.t_end = te;
             let mut ye = [0.0; MAX_DIM];
@@ -787,8 +824,8 @@ pub fn integrate<S: OdeSystem>(
         }
         g_prev = g_new;
         t += hh;
-        y[..nb].copy_from_slice(&ynew[..nb]);
-        k1[..nb].copy_from_slice(&k7[..nb]);
+        y = ynew;
+        k1 = k7;
         if let Some(reason) = sys.check(t, sys_in(&y, n)) {
             sol.stop = Stop::Terminal { t, reason };
             break;
@@ -906,6 +943,28 @@ fn locate_event<S: OdeSystem>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn controller_ln_and_exp_agree_with_the_library() {
+        // Source: the C library's log and exp. Errors, relative errors and
+        // the arguments the controller forms, over 600 decades.
+        let mut x = 1e-300;
+        while x < 1e300 {
+            for m in [1.0, 1.2345, std::f64::consts::SQRT_2, 1.5, 1.999] {
+                let v = x * m;
+                assert!((ctrl_ln(v) - v.ln()).abs() < 1e-9, "ln {v:e}");
+            }
+            x *= 7.3;
+        }
+        for i in -7000..=7000 {
+            let v = i as f64 * 0.1;
+            let rel = (ctrl_exp(v) - v.exp()).abs() / v.exp();
+            assert!(rel < 1e-9, "exp {v}: {rel:e}");
+        }
+        // Zero and the extremes are clamped, never NaN.
+        assert!(ctrl_ln(0.0).is_finite() && ctrl_ln(f64::MAX).is_finite());
+        assert!(ctrl_exp(-1e9) > 0.0 && ctrl_exp(1e9).is_finite());
+    }
 
     /// Harmonic oscillator y'' = -y with event y = 0 crossing downwards.
     struct Oscillator;

@@ -2,7 +2,7 @@
 
 use crate::dynamics::{Dynamics, Eval};
 use crate::effect::Point;
-use crate::integrate::{integrate, Limits, Method, Solution, Stop, MAX_DIM};
+use crate::integrate::{Limits, Method, Solution, Stop, MAX_DIM};
 use crate::model::Model;
 use crate::signal::{brent_max, passive_phase_with};
 use crate::vec2::Vec2;
@@ -220,9 +220,7 @@ pub struct Simulation {
 impl Simulation {
     pub(crate) fn run(model: Model, params: Vec<f64>, settings: &SimSettings) -> Simulation {
         let (dynamics, y0) = Dynamics::new(model, params, settings.track_energy);
-        let solution = integrate(
-            &dynamics,
-            0.0,
+        let solution = dynamics.integrate(
             &y0,
             settings.limits.max_duration,
             settings.method,

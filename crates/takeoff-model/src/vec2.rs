@@ -196,6 +196,35 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
     }
 }
 
+/// The leg angle of a leg from the pivot to `rel`: `rel.y.atan2(-rel.x)`,
+/// the angle at the foot between the ground ahead and the leg (see
+/// `docs/physics.md`), to within a few units in the last place.
+///
+/// It is needed at every evaluation of the equations of motion, so the case
+/// every stance lives in, a leg between 45° and 135° (c.g. above the foot,
+/// |x| < y), is taken without the general octant logic: there
+/// α = π/2 + atan(x/y) with |x/y| < 1, one division and the same table and
+/// series as [`atan2`]. Anything else (flatter legs, zeros, NaN) goes to
+/// [`atan2`].
+#[inline]
+pub(crate) fn leg_angle(rel: Vec2) -> f64 {
+    let (x, y) = (rel.x, rel.y);
+    // False for NaN too.
+    if !(x.abs() < y) {
+        return atan2(y, -x);
+    }
+    let z = x / y;
+    let a = z.abs();
+    // Nearest table point; a < 1 so k ≤ 32. (a − c is exact by Sterbenz.)
+    let k = (a * 32.0 + 0.5) as i32 as usize;
+    let c = k as f64 * (1.0 / 32.0);
+    let u = (a - c) / (1.0 + a * c);
+    let s = u * u;
+    let tail = u * s * (-1.0 / 3.0 + s * (1.0 / 5.0 + s * (-1.0 / 7.0 + s * (1.0 / 9.0))));
+    let atan_a = ATAN_K_32[k] + (u + tail);
+    std::f64::consts::FRAC_PI_2 + atan_a.copysign(z)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -279,5 +308,56 @@ mod tests {
         }
         assert!(atan2(f64::NAN, 1.0).is_nan());
         assert!(atan2(1.0, f64::NAN).is_nan());
+    }
+    #[test]
+    fn leg_angle_agrees_with_the_library_to_a_few_ulps() {
+        // Source: the C library's atan2 (correctly rounded on glibc), over
+        // every leg direction of the upper half-plane (the fast range 45–135°
+        // and the fallback outside it), several leg lengths, the table points
+        // and midpoints of the reduced argument.
+        let mut worst = 0u64;
+        let mut check = |x: f64, y: f64| {
+            let (a, b) = (leg_angle(Vec2::new(x, y)), y.atan2(-x));
+            assert!((a - b).abs() < 1e-15, "({x}, {y}): {a} vs {b}");
+            worst = worst.max(ulps(a, b));
+        };
+        for i in 0..40_000 {
+            let theta = std::f64::consts::PI * (i as f64 + 0.5) / 40_000.0;
+            for r in [1e-3, 0.9, 1.0, 1.19, 1.6, 1e3] {
+                check(-r * theta.cos(), r * theta.sin());
+            }
+        }
+        for k in 0..=64 {
+            let z = k as f64 / 64.0;
+            for sx in [1.0, -1.0] {
+                check(sx * z, 1.0);
+                check(sx * (z - 1e-9).max(0.0), 1.0);
+            }
+        }
+        eprintln!("leg_angle vs library: worst {worst} ulp");
+        assert!(worst <= 4, "worst {worst} ulp");
+    }
+
+    #[test]
+    fn leg_angle_falls_back_outside_the_fast_range() {
+        // Exactly the library's value where the general routine decides:
+        // 45° and 135° themselves, flat legs, below the ground, zero, NaN.
+        for (x, y) in [
+            (1.0, 1.0),
+            (-1.0, 1.0),
+            (-2.0, 0.5),
+            (0.3, -1.0),
+            (0.0, 0.0),
+        ] {
+            assert_eq!(
+                leg_angle(Vec2::new(x, y)).to_bits(),
+                atan2(y, -x).to_bits(),
+                "({x}, {y})"
+            );
+        }
+        assert!(leg_angle(Vec2::new(f64::NAN, 1.0)).is_nan());
+        assert!(leg_angle(Vec2::new(0.5, f64::NAN)).is_nan());
+        // A vertical leg is 90° exactly.
+        assert_eq!(leg_angle(Vec2::new(0.0, 1.19)), std::f64::consts::FRAC_PI_2);
     }
 }

@@ -14,7 +14,7 @@ use crate::effect::{BuiltinKind, Hooks, Leg, Pivot, RestLength, Setup};
 use crate::effects::cop_shift::shift_pivot;
 use crate::effects::leg_lengthening::{eps_per_rad, lengthen};
 use crate::effects::swing_mass::swing_force;
-use crate::vec2::{atan2, Vec2};
+use crate::vec2::{leg_angle, Vec2};
 
 /// The hooks of the built-ins that only apply forces.
 const FORCES: Hooks = Hooks {
@@ -180,6 +180,14 @@ impl Fused {
         self.swing.is_some()
     }
 
+    /// True when the pivot stays at the foot and the leg force is the
+    /// spring's alone (the three presets, and any leg lengthening or swing
+    /// mass added to the spring).
+    #[inline(always)]
+    pub(super) fn is_plain(&self) -> bool {
+        self.cop.is_none() && self.spring_only.is_some()
+    }
+
     /// Adds the leg-force terms to `leg_force`, in model order, as the
     /// effects' hooks add them.
     #[inline(always)]
@@ -202,16 +210,21 @@ impl Fused {
     /// The equations of motion, as `Dynamics::evaluate` computes them. With
     /// `FULL = false` only the derivative and the leg force are meaningful
     /// (the leg angle is then computed only when leg lengthening reads it);
-    /// `SWING` must equal [`Fused::has_swing`].
+    /// `SWING` must equal [`Fused::has_swing`]; `PLAIN = true` only when
+    /// [`Fused::is_plain`] (the pivot and the leg force then need no tests).
     #[inline(always)]
-    pub(super) fn evaluate<const FULL: bool, const SWING: bool>(
+    pub(super) fn evaluate<const FULL: bool, const SWING: bool, const PLAIN: bool>(
         &self,
         t: f64,
         y: &[f64],
         dy: &mut [f64],
     ) -> Eval {
         let g = self.gravity;
-        let pivot = self.pivot(t);
+        let pivot = if PLAIN {
+            Pivot::default()
+        } else {
+            self.pivot(t)
+        };
         let body = point(y, 0);
         let rel = body.pos - pivot.pos;
         let vrel = body.vel - pivot.vel;
@@ -223,7 +236,7 @@ impl Fused {
             length: r,
             rate: vrel.dot(e_r),
             angle: if FULL || self.eps.is_some() {
-                atan2(rel.y, -rel.x)
+                leg_angle(rel)
             } else {
                 0.0
             },
@@ -239,7 +252,10 @@ impl Fused {
             lengthen(eps, &leg, self.angle0, &mut rest);
         }
         let mut leg_force = 0.0;
-        if let Some(k) = self.spring_only {
+        if PLAIN {
+            let k = self.spring_only.unwrap_or(0.0);
+            leg_force += k * (rest.value - leg.length);
+        } else if let Some(k) = self.spring_only {
             leg_force += k * (rest.value - leg.length);
         } else {
             self.sum_terms(&rest, &leg, &mut leg_force);
