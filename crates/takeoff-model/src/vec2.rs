@@ -210,7 +210,8 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
 pub(crate) fn leg_angle(rel: Vec2) -> f64 {
     let (x, y) = (rel.x, rel.y);
     // False for NaN too.
-    if !(x.abs() < y) {
+    let in_range = x.abs() < y;
+    if !in_range {
         return atan2(y, -x);
     }
     let z = x / y;
