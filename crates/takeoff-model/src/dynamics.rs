@@ -556,9 +556,13 @@ impl<const SWING: bool, const PLAIN: bool> OdeSystem for FusedSystem<'_, SWING, 
     }
     #[inline(always)]
     fn eval(&self, t: f64, y: &[f64], dy: &mut [f64]) -> f64 {
-        self.fused
-            .evaluate::<false, SWING, PLAIN>(t, y, dy)
-            .leg_force
+        if SWING && PLAIN {
+            self.fused.two_mass_plain(y, dy)
+        } else {
+            self.fused
+                .evaluate::<false, SWING, PLAIN>(t, y, dy)
+                .leg_force
+        }
     }
     fn check(&self, t: f64, y: &[f64]) -> Option<&'static str> {
         self.dynamics.check(t, y)
@@ -575,6 +579,7 @@ impl OdeSystem for Dynamics {
         // needed here, which lets the fused path skip the leg angle when no
         // effect reads it.
         match &self.fused {
+            Some(f) if f.has_swing() && f.is_plain() => f.two_mass_plain(y, dy),
             Some(f) if f.has_swing() => f.evaluate::<false, true, false>(t, y, dy).leg_force,
             Some(f) => f.evaluate::<false, false, false>(t, y, dy).leg_force,
             None => self.evaluate_generic(t, y, dy).leg_force,

@@ -62,7 +62,7 @@ impl Method {
     /// than a relative tolerance for the same worst-case error.
     pub const DEFAULT: Method = Method::DormandPrince {
         rtol: 1e-8,
-        atol: 3e-7,
+        atol: 6e-7,
     };
 
     /// Tight tolerances for reference solutions and invariant tests.

@@ -147,17 +147,80 @@ const ATAN_K_32: [f64; 33] = [
     std::f64::consts::FRAC_PI_4,
 ];
 
+/// Taylor coefficients of atan about each table point c = k/32, for an
+/// offset measured in table steps: atan(c + δ/32) = atan c + Σ_j
+/// `ATAN_TAYLOR[k][j − 1]` δ^j, j = 1…9, |δ| ≤ 1/2.
+///
+/// From f = atan′ = 1/(1 + x²): (1 + x²) f′ + 2x f = 0 gives, for
+/// b_n = f⁽ⁿ⁾(c)/n!, b_0 = 1/(1 + c²) and b_{n+1} = −(2c b_n + b_{n−1})/(1 + c²);
+/// the coefficient of δ^j is b_{j−1}/(j 32^j). |b_n| ≤ 1 on [0, 1], so the
+/// first term left out is below 10⁻¹⁹ (at k = 0, where the series of atan
+/// has odd powers only, below 10⁻²¹): a small fraction of an ulp even of the
+/// smallest values an interval holds. (Degree 8 left 5 ulp at z ≈ 1/64.)
+/// Evaluated by the compiler.
+const ATAN_TAYLOR: [[f64; 9]; 33] = atan_taylor();
+
+const fn atan_taylor() -> [[f64; 9]; 33] {
+    let mut out = [[0.0; 9]; 33];
+    let mut k = 0;
+    while k < 33 {
+        let c = k as f64 / 32.0;
+        let w = 1.0 / (1.0 + c * c);
+        let (mut b_prev, mut b) = (0.0, w);
+        let mut scale = 1.0 / 32.0;
+        let mut n = 0;
+        while n < 9 {
+            out[k][n] = b / (n as f64 + 1.0) * scale;
+            let next = -(2.0 * c * b + b_prev) * w;
+            b_prev = b;
+            b = next;
+            scale /= 32.0;
+            n += 1;
+        }
+        k += 1;
+    }
+    out
+}
+
+/// atan a for a in [0, 1], to within an ulp or two.
+///
+/// Written for latency, because the leg angle sits on the critical path of
+/// every evaluation of the equations of motion (the rest length, and through
+/// it the leg force, waits for it): no division and no integer conversion.
+/// The nearest table point k/32 comes from the round-to-nearest of adding
+/// 1.5·2⁵² (its index from the low bits, the offset δ = 32a − k exactly), and
+/// the Taylor polynomial in δ is evaluated by Estrin's scheme (three levels
+/// instead of nine).
+#[inline(always)]
+fn atan_unit(a: f64) -> f64 {
+    const ROUND: f64 = 6_755_399_441_055_744.0; // 1.5·2^52
+    let t = a * 32.0 + ROUND;
+    let kf = t - ROUND;
+    let k = ((t.to_bits() & 63) as usize).min(32);
+    let d = a * 32.0 - kf;
+    let c = &ATAN_TAYLOR[k];
+    let d2 = d * d;
+    let d4 = d2 * d2;
+    let p01 = c[0] + c[1] * d;
+    let p23 = c[2] + c[3] * d;
+    let p45 = c[4] + c[5] * d;
+    let p67 = c[6] + c[7] * d;
+    let p03 = p01 + p23 * d2;
+    let p47 = p45 + p67 * d2;
+    let p07 = p03 + p47 * d4;
+    ATAN_K_32[k] + d * (p07 + c[8] * (d4 * d4))
+}
+
 /// `y.atan2(x)` to within a few units in the last place, at about a third of
 /// the cost of the C library's correctly rounded one (which was the single
 /// most expensive call in the equations of motion: the leg angle is needed at
 /// every evaluation).
 ///
-/// Method: reduce to z = min(|x|, |y|) / max(|x|, |y|) in [0, 1]; with the
-/// nearest table point c = k/32, atan z = atan c + atan u with
-/// u = (z − c)/(1 + z c), |u| ≤ 1/64, and atan u from its Taylor series
-/// u − u³/3 + u⁵/5 − u⁷/7 + u⁹/9 (the next term is below 2⁻⁶⁰ |u|). The
-/// octant and quadrant are restored with π/2 − · and π − ·. Zeros, infinities
-/// and NaN go to the library so that every convention (signed zeros, ±π/4 at
+/// Method: reduce to z = min(|x|, |y|) / max(|x|, |y|) in [0, 1], atan z by
+/// [`atan_unit`] (table points k/32 and a Taylor polynomial about the
+/// nearest). The octant and quadrant are restored with π/2 − · and π − ·.
+/// Zeros, infinities and NaN go to the library so that every convention
+/// (signed zeros, ±π/4 at
 /// infinity) is the library's.
 #[inline]
 pub(crate) fn atan2(y: f64, x: f64) -> f64 {
@@ -171,14 +234,7 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
     }
     let swap = ay > ax;
     let z = if swap { ax / ay } else { ay / ax };
-    // Nearest table point; z ≤ 1 so k ≤ 32. (z − c is exact by Sterbenz.)
-    // Through i32: the cheapest float-to-integer conversion.
-    let k = (z * 32.0 + 0.5) as i32 as usize;
-    let c = k as f64 * (1.0 / 32.0);
-    let u = (z - c) / (1.0 + z * c);
-    let s = u * u;
-    let tail = u * s * (-1.0 / 3.0 + s * (1.0 / 5.0 + s * (-1.0 / 7.0 + s * (1.0 / 9.0))));
-    let a = ATAN_K_32[k] + (u + tail);
+    let a = atan_unit(z);
     let first = if swap {
         std::f64::consts::FRAC_PI_2 - a
     } else {
@@ -203,8 +259,7 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
 /// It is needed at every evaluation of the equations of motion, so the case
 /// every stance lives in, a leg between 45° and 135° (c.g. above the foot,
 /// |x| < y), is taken without the general octant logic: there
-/// α = π/2 + atan(x/y) with |x/y| < 1, one division and the same table and
-/// series as [`atan2`]. Anything else (flatter legs, zeros, NaN) goes to
+/// α = π/2 + atan(x/y) with |x/y| < 1: one division and [`atan_unit`]. Anything else (flatter legs, zeros, NaN) goes to
 /// [`atan2`].
 #[inline]
 pub(crate) fn leg_angle(rel: Vec2) -> f64 {
@@ -215,15 +270,7 @@ pub(crate) fn leg_angle(rel: Vec2) -> f64 {
         return atan2(y, -x);
     }
     let z = x / y;
-    let a = z.abs();
-    // Nearest table point; a < 1 so k ≤ 32. (a − c is exact by Sterbenz.)
-    let k = (a * 32.0 + 0.5) as i32 as usize;
-    let c = k as f64 * (1.0 / 32.0);
-    let u = (a - c) / (1.0 + a * c);
-    let s = u * u;
-    let tail = u * s * (-1.0 / 3.0 + s * (1.0 / 5.0 + s * (-1.0 / 7.0 + s * (1.0 / 9.0))));
-    let atan_a = ATAN_K_32[k] + (u + tail);
-    std::f64::consts::FRAC_PI_2 + atan_a.copysign(z)
+    std::f64::consts::FRAC_PI_2 + atan_unit(z.abs()).copysign(z)
 }
 
 #[cfg(test)]

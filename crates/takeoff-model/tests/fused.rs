@@ -5,8 +5,11 @@
 //! every preset and every combination of built-in effects through both paths
 //! (the generic one is forced by wrapping each effect in [`Hidden`], which
 //! delegates everything but the built-in kind, just like a user's effect) and
-//! require states, GRFs, single evaluations and summaries to agree to 1e-12
-//! relative over the stance.
+//! require states, GRFs and single evaluations to agree to 1e-11 relative
+//! over the stance, the same steps, and the summaries to 1e-6 (see
+//! `SUMMARY_TOL`). The plain two-mass model's hot path is an algebraically
+//! reduced form of the same equations (`Fused::two_mass_plain`), so the two
+//! paths agree to rounding, not bit for bit.
 
 use std::sync::Arc;
 use takeoff_model::integrate::OdeSystem;
@@ -81,7 +84,11 @@ impl Effect for Hidden {
     }
 }
 
-const TOL: f64 = 1e-12;
+/// Relative tolerance of states, forces and single evaluations: rounding,
+/// amplified over a stance (most cases agree to 1e-14; a dry-friction
+/// coupling, whose force jumps where the displacement changes sign, to
+/// ~1e-12).
+const TOL: f64 = 1e-11;
 
 /// The same effects, once as built-ins and once hidden.
 fn both(names: &[&str]) -> (Model, Model) {
@@ -111,12 +118,38 @@ fn assert_close(what: &str, a: f64, b: f64, floor: f64) {
     );
 }
 
-/// Every number in two JSON values, pairwise.
+/// Tolerance of the summary: relative, and 1e-6 s for times.
+///
+/// The summary's passive phase is bounded by extrema (the passive peak and
+/// the trough after it) that a search locates on the GRF. Where a smooth
+/// curve peaks or dips is known only to about the square root of the
+/// precision of its values, because it is flat there: forces that differ in
+/// the 13th digit move those times by up to ~1e-8 s, and the impulse shares
+/// measured between them by ~1e-8 relative; with a dry-friction coupling
+/// (c > 0, a force that jumps where Δ changes sign) ~1e-7. States and forces
+/// are compared to 1e-11 (above); the summary to this.
+const SUMMARY_TOL: f64 = 1e-6;
+
+/// Every number in two JSON values, pairwise, to [`SUMMARY_TOL`].
 fn assert_json_close(what: &str, a: &serde_json::Value, b: &serde_json::Value) {
     use serde_json::Value;
     match (a, b) {
         (Value::Number(x), Value::Number(y)) => {
-            assert_close(what, x.as_f64().unwrap(), y.as_f64().unwrap(), 1e-9)
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            if what.ends_with(".evaluations") {
+                // Checked with the solutions' counts (the event location).
+                assert!((x - y).abs() <= 32.0, "{what}: fused {x} vs generic {y}");
+                return;
+            }
+            let scale = if what.ends_with("_s") {
+                1.0
+            } else {
+                x.abs().max(y.abs()).max(1e-9)
+            };
+            assert!(
+                (x - y).abs() <= SUMMARY_TOL * scale,
+                "{what}: fused {x:e} vs generic {y:e}"
+            );
         }
         (Value::Array(x), Value::Array(y)) => {
             assert_eq!(x.len(), y.len(), "{what}");
@@ -166,10 +199,15 @@ fn compare_sims(a: &Simulation, b: &Simulation, label: &str) {
     );
     assert_eq!(a.solution().steps(), b.solution().steps(), "{label}: steps");
     assert_eq!(
-        a.solution().evaluations(),
-        b.solution().evaluations(),
-        "{label}: evaluations"
+        a.solution().rejected_steps(),
+        b.solution().rejected_steps(),
+        "{label}: rejected steps"
     );
+    // The same steps; only the take-off's location on the last step's
+    // interpolant (regula falsi to 1e-14 s, up to 100 iterations) may take
+    // more or fewer evaluations when the two paths round differently.
+    let (ea, eb) = (a.solution().evaluations(), b.solution().evaluations());
+    assert!(ea.abs_diff(eb) <= 32, "{label}: evaluations {ea} vs {eb}");
     // States at 1 kHz and at every step end (m, m/s: floor 1).
     let end = a.end_time().min(b.end_time());
     let mut times: Vec<f64> = (0..=(end * 1e3) as usize)
@@ -350,7 +388,7 @@ fn user_effects_and_energy_tracking_take_the_generic_path() {
     let p = paper_params(&preset);
     let sim = preset.simulate(&p, &SimSettings::PRECISE).unwrap();
     assert!(!sim.dynamics().uses_fused_path());
-    // And the mixed model is the all-built-in one to 1e-12.
+    // And the mixed model is the all-built-in one to 1e-11.
     let (fused, _) = both(&["leg-spring", "leg-lengthening"]);
     let pf = paper_params(&fused);
     let a = fused.simulate(&pf, &SimSettings::DEFAULT).unwrap();

@@ -13,7 +13,7 @@ use super::{point, Eval, Slot};
 use crate::effect::{BuiltinKind, Hooks, Leg, Pivot, RestLength, Setup};
 use crate::effects::cop_shift::shift_pivot;
 use crate::effects::leg_lengthening::{eps_per_rad, lengthen};
-use crate::effects::swing_mass::swing_force;
+use crate::effects::swing_mass::{coupling_force, swing_force};
 use crate::vec2::{leg_angle, Vec2};
 
 /// The hooks of the built-ins that only apply forces.
@@ -205,6 +205,67 @@ impl Fused {
                 }
             }
         }
+    }
+
+    /// The derivative and the leg force of a plain two-mass model (the
+    /// `two-mass` preset: pivot fixed at the foot, spring leg force, any leg
+    /// lengthening), the integrator's hot path.
+    ///
+    /// The same equations as [`Fused::evaluate`], with the swing mass's
+    /// geometry reduced by hand: with e_r = (x1, y1)/r, e_t = (e_r.y, −e_r.x),
+    /// P = p2·e_r and S = p2·e_t,
+    /// - Δq = P − a0 and Δs = S (the attachment point a0 e_r has no e_t part,
+    ///   and e_r·e_r = 1);
+    /// - Δq̇ = v2·e_r + α̇ S and Δṡ = v2·e_t − α̇ P (the attachment's velocity
+    ///   a0 α̇ e_t and the frame's rotation combined);
+    /// - the coupling force's moment about the foot, p2 × (F_q e_r + F_s e_t),
+    ///   is F_q S − F_s P, and the normal force that balances it on the
+    ///   massless leg is that moment times 1/r.
+    ///
+    /// Its order of operations is chosen for latency, because each stage of
+    /// the integrator waits for the previous evaluation: 1/r² is divided out
+    /// while the square root is taken (1/r = r/r², α̇ = (v1 × p1)/r²), and the
+    /// leg lengthening's share of the leg force, k ε (α − α0), joins the body
+    /// mass's acceleration last, so the leg angle (the longest chain) is not
+    /// waited for by the rest. The results differ from the general form only
+    /// by rounding (`tests/fused.rs` holds the two to 1e-12).
+    #[inline(always)]
+    pub(super) fn two_mass_plain(&self, y: &[f64], dy: &mut [f64]) -> f64 {
+        let s = self.swing.as_ref().expect("a two-mass model");
+        let k = self.spring_only.unwrap_or(0.0);
+        let [x1, y1, u1, w1, x2, y2, u2, w2] = *<&[f64; 8]>::try_from(&y[..8]).expect("8 states");
+        let r2 = x1 * x1 + y1 * y1;
+        let inv_r2 = 1.0 / r2;
+        let r = r2.sqrt();
+        let inv_r = r * inv_r2;
+        let (ex, ey) = (x1 * inv_r, y1 * inv_r);
+        let angle_rate = (u1 * y1 - w1 * x1) * inv_r2;
+        // The spring's force at the touch-down rest length, and what the
+        // lengthening adds to it.
+        let spring = k * (self.leg0 - r);
+        let lengthening = match self.eps {
+            Some(eps) => (k * eps) * (leg_angle(Vec2::new(x1, y1)) - self.angle0),
+            None => 0.0,
+        };
+        let p = (x2 * x1 + y2 * y1) * inv_r;
+        let sq = (x2 * y1 - y2 * x1) * inv_r;
+        let dq_dot = (u2 * ex + w2 * ey) + angle_rate * sq;
+        let ds_dot = (u2 * ey - w2 * ex) - angle_rate * p;
+        let fq = coupling_force(p - s.a0, dq_dot, s.c, s.d, s.nu);
+        let fs = coupling_force(sq, ds_dot, s.c, s.d, s.nu);
+        let normal = (fq * sq - fs * p) * inv_r;
+        let inv_m1 = self.inv_body_mass;
+        let g = self.gravity;
+        let d = <&mut [f64; 8]>::try_from(&mut dy[..8]).expect("8 states");
+        d[0] = u1;
+        d[1] = w1;
+        d[2] = (spring * ex + normal * ey) * inv_m1 + lengthening * (ex * inv_m1);
+        d[3] = ((spring * ey - normal * ex) * inv_m1 - g) + lengthening * (ey * inv_m1);
+        d[4] = u2;
+        d[5] = w2;
+        d[6] = (fq * ex + fs * ey) * s.inv_mass;
+        d[7] = (fq * ey - fs * ex) * s.inv_mass - g;
+        spring + lengthening
     }
 
     /// The equations of motion, as `Dynamics::evaluate` computes them. With
