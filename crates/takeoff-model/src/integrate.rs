@@ -389,9 +389,14 @@ const _: () = assert!(MAX_DIM % LANES == 0);
 
 type Block = [f64; LANES];
 
-/// `out = y + h Σ_s a_s k_s`, component by component, the stages summed left
-/// to right as the tableau's formulas are written. `NB` (the state's blocks)
-/// is a compile-time constant, so the loops unroll into straight SIMD code.
+/// `out = y + h Σ_s a_s k_s`, component by component. `NB` (the state's
+/// blocks) is a compile-time constant, so the loops unroll into straight SIMD
+/// code.
+///
+/// The last stage vector is the one the evaluation just produced, and the
+/// next evaluation waits for this sum: so everything else is summed first,
+/// `(y + h Σ_{s<S} a_s k_s) + (h a_S) k_S`, and only one product and one
+/// addition stand between an evaluation and the next.
 #[inline(always)]
 fn stage<const S: usize, const NB: usize>(
     out: &mut [Block; NB],
@@ -400,26 +405,34 @@ fn stage<const S: usize, const NB: usize>(
     a: [f64; S],
     k: [&[Block; NB]; S],
 ) {
+    let last = h * a[S - 1];
     for b in 0..NB {
-        let mut acc = [0.0; LANES];
-        for (l, acc) in acc.iter_mut().enumerate() {
-            *acc = a[0] * k[0][b][l];
-        }
-        for s in 1..S {
+        let mut base = y[b];
+        if S > 1 {
+            let mut acc = [0.0; LANES];
             for (l, acc) in acc.iter_mut().enumerate() {
-                *acc += a[s] * k[s][b][l];
+                *acc = a[0] * k[0][b][l];
+            }
+            for s in 1..S - 1 {
+                for (l, acc) in acc.iter_mut().enumerate() {
+                    *acc += a[s] * k[s][b][l];
+                }
+            }
+            for (l, base) in base.iter_mut().enumerate() {
+                *base += h * acc[l];
             }
         }
-        for (l, acc) in acc.iter().enumerate() {
-            out[b][l] = y[b][l] + h * acc;
+        for (l, base) in base.iter().enumerate() {
+            out[b][l] = base + last * k[S - 1][b][l];
         }
     }
 }
 
-/// Hairer's error norm of a Dormand–Prince step: the root mean square over
-/// the `n` components of the error estimate (5th minus embedded 4th order)
-/// scaled by `atol + rtol max(|y|, |y_new|)`. The padding contributes exactly
-/// zero (a zero error over `atol`).
+/// The square of Hairer's error norm of a Dormand–Prince step: the mean
+/// square over the `n` components of the error estimate (5th minus embedded
+/// 4th order) scaled by `atol + rtol max(|y|, |y_new|)`. The padding
+/// contributes exactly zero (a zero error over `atol`). Squared, because the
+/// controller needs only its logarithm and its comparison with 1.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn error_norm<const NB: usize>(
@@ -446,7 +459,7 @@ fn error_norm<const NB: usize>(
             *acc += (e / sk) * (e / sk);
         }
     }
-    (sum.iter().sum::<f64>() / n as f64).sqrt()
+    sum.iter().sum::<f64>() / n as f64
 }
 
 /// True when every component is finite: 0·x is ±0 for a finite x and NaN
@@ -502,6 +515,8 @@ const LN_ERR_FLOOR: f64 = -4.0 * std::f64::consts::LN_10;
 /// clamped long before). Written out because the C library's `log` and
 /// `exp` were 5% of a two-mass take-off, and a step size needs no more than
 /// a few digits; being plain arithmetic it is as reproducible as the rest.
+/// The next step waits for the controller, so the series is evaluated by
+/// Estrin's scheme (short dependency chains), not Horner's.
 ///
 /// Method: x = 2^e m with m in [√½, √2), ln m = 2 atanh f with
 /// f = (m − 1)/(m + 1), |f| < 0.172, by its series to f⁹ (next term < 2e-9).
@@ -517,27 +532,33 @@ fn ctrl_ln(x: f64) -> f64 {
     }
     let f = (m - 1.0) / (m + 1.0);
     let f2 = f * f;
-    let ln_m = 2.0 * f * (1.0 + f2 * (1.0 / 3.0 + f2 * (1.0 / 5.0 + f2 * (1.0 / 7.0 + f2 / 9.0))));
-    e as f64 * std::f64::consts::LN_2 + ln_m
+    let f4 = f2 * f2;
+    // 1 + f²/3 + f⁴/5 + f⁶/7 + f⁸/9
+    let series =
+        (1.0 + f2 * (1.0 / 3.0)) + f4 * ((1.0 / 5.0 + f2 * (1.0 / 7.0)) + f4 * (1.0 / 9.0));
+    e as f64 * std::f64::consts::LN_2 + 2.0 * f * series
 }
 
-/// e^x for the step-size controller, to about 1e-9 relative for x in
+/// e^x for the step-size controller, to about 1e-8 relative for x in
 /// [−700, 700] (clamped to it; see [`ctrl_ln`]).
 ///
-/// Method: x = n ln 2 + r with n the nearest integer, |r| ≤ ln2/2, e^r by its
-/// Taylor series to r⁸ (next term < 3e-10), 2^n from the exponent bits.
+/// Method: x = n ln 2 + r with n the nearest integer (by adding and
+/// subtracting 1.5·2⁵², which rounds; `f64::round` is a library call on
+/// plain x86-64), |r| ≤ ln2/2, e^r by its Taylor series to r⁷ (next term
+/// < 2e-9) in Estrin's scheme, 2^n from the exponent bits.
 #[inline(always)]
 fn ctrl_exp(x: f64) -> f64 {
+    const ROUND: f64 = 6_755_399_441_055_744.0; // 1.5·2^52
     let x = x.clamp(-700.0, 700.0);
-    let n = (x * std::f64::consts::LOG2_E).round();
+    let n = (x * std::f64::consts::LOG2_E + ROUND) - ROUND;
     let r = x - n * std::f64::consts::LN_2;
-    let p = 1.0
-        + r * (1.0
-            + r * (0.5
-                + r * (1.0 / 6.0
-                    + r * (1.0 / 24.0
-                        + r * (1.0 / 120.0
-                            + r * (1.0 / 720.0 + r * (1.0 / 5040.0 + r / 40320.0)))))));
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let p01 = 1.0 + r;
+    let p23 = 0.5 + r * (1.0 / 6.0);
+    let p45 = 1.0 / 24.0 + r * (1.0 / 120.0);
+    let p67 = 1.0 / 720.0 + r * (1.0 / 5040.0);
+    let p = (p01 + r2 * p23) + r4 * (p45 + r2 * p67);
     p * f64::from_bits(((n as i64 + 1023) as u64) << 52)
 }
 
@@ -756,13 +777,14 @@ pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
             }
 
             if adaptive {
-                let err = error_norm(n, &y, &ynew, [&k1, &k3, &k4, &k5, &k6, &k7], hh, rtol, atol);
+                // err² and ln err = ln(err²)/2: the controller needs no root.
+                let err2 = error_norm(n, &y, &ynew, [&k1, &k3, &k4, &k5, &k6, &k7], hh, rtol, atol);
                 // The controller's powers err^EXPO and err_old^BETA are taken
                 // as exp/ln, with the previous step's logarithm kept: two
                 // `powf` per step cost more than the rest of its bookkeeping.
-                let ln_err = ctrl_ln(err);
-                if err > 1.0 || !err.is_finite() {
-                    let fac = if err.is_finite() {
+                let ln_err = 0.5 * ctrl_ln(err2);
+                if err2 > 1.0 || !err2.is_finite() {
+                    let fac = if err2.is_finite() {
                         // 0.9 / err^EXPO
                         (0.9 * ctrl_exp(-EXPO * ln_err)).clamp(0.2, 1.0)
                     } else {
@@ -777,10 +799,11 @@ pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
                     }
                     continue;
                 }
-                // err^EXPO / err_old^BETA / 0.9
-                let fac = (ctrl_exp(EXPO * ln_err - BETA * ln_err_old) / 0.9)
-                    .clamp(1.0 / 10.0, 1.0 / 0.2);
-                let mut hnew = hh / fac;
+                // h_new = h / fac with fac = err^EXPO / err_old^BETA / 0.9 in
+                // [1/10, 5], taken as one exponential of the negated
+                // logarithm (no division on the way to the next step).
+                let grow = (0.9 * ctrl_exp(BETA * ln_err_old - EXPO * ln_err)).clamp(0.2, 10.0);
+                let mut hnew = hh * grow;
                 if last_rejected && hnew.abs() > hh.abs() {
                     hnew = hh;
                 }
@@ -959,7 +982,7 @@ mod tests {
         for i in -7000..=7000 {
             let v = i as f64 * 0.1;
             let rel = (ctrl_exp(v) - v.exp()).abs() / v.exp();
-            assert!(rel < 1e-9, "exp {v}: {rel:e}");
+            assert!(rel < 1e-8, "exp {v}: {rel:e}");
         }
         // Zero and the extremes are clamped, never NaN.
         assert!(ctrl_ln(0.0).is_finite() && ctrl_ln(f64::MAX).is_finite());
