@@ -217,7 +217,16 @@ fn sweep_axes() -> (Axis, Axis) {
 /// The default settings' GRF accuracy over a coarse version of the sweep grid
 /// (every cell that takes off), so the claim does not rest on one point.
 fn bench_grid_accuracy() {
-    let s = SimSettings::DEFAULT;
+    let mut s = SimSettings::DEFAULT;
+    // `grid-accuracy RTOL ATOL` measures another tolerance (how the default
+    // was chosen).
+    let args: Vec<f64> = std::env::args()
+        .skip(2)
+        .filter_map(|a| a.parse().ok())
+        .collect();
+    if let [rtol, atol] = args[..] {
+        s.method = Method::DormandPrince { rtol, atol };
+    }
     println!(
         "## grid-accuracy: GRF error of {} over a 12 × 12 grid (angle 40–85°, k 5–50 kN/m)",
         describe(&s.method)

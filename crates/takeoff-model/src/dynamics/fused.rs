@@ -251,8 +251,20 @@ impl Fused {
         let sq = (x2 * y1 - y2 * x1) * inv_r;
         let dq_dot = (u2 * ex + w2 * ey) + angle_rate * sq;
         let ds_dot = (u2 * ey - w2 * ex) - angle_rate * p;
-        let fq = coupling_force(p - s.a0, dq_dot, s.c, s.d, s.nu);
-        let fs = coupling_force(sq, ds_dot, s.c, s.d, s.nu);
+        let dq = p - s.a0;
+        let (fq, fs) = if s.c == 0.0 && s.nu == 3.0 {
+            // The presets' coupling (Table 1 gives no c; ν = 3): purely
+            // viscous, −d ẋ |x|³, without the sign function.
+            (
+                -(s.d * dq_dot) * (dq * dq * dq.abs()),
+                -(s.d * ds_dot) * (sq * sq * sq.abs()),
+            )
+        } else {
+            (
+                coupling_force(dq, dq_dot, s.c, s.d, s.nu),
+                coupling_force(sq, ds_dot, s.c, s.d, s.nu),
+            )
+        };
         let normal = (fq * sq - fs * p) * inv_r;
         let inv_m1 = self.inv_body_mass;
         let g = self.gravity;
