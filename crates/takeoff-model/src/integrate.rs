@@ -50,19 +50,20 @@ pub enum Method {
 impl Method {
     /// Default for simulations, fits and sweeps: ground reaction forces
     /// accurate to 1e-6 of their peak, which is all a fit or a sweep needs
-    /// (two-mass model: 3e-7 at the paper's means, at most 5e-7 over the
+    /// (two-mass model: 4e-7 at the paper's means, at most 7e-7 over the
     /// Fig. 5 grid of angle of attack × stiffness; the spring–mass models
-    /// below 5e-7 but for the stiffest, steepest corner of that grid,
-    /// 1.1e-6; measured in `docs/performance.md`).
+    /// below 6e-7 but for the stiffest, steepest corner of that grid,
+    /// 1.2e-6, a 29 ms bounce taken in four steps; measured in
+    /// `docs/performance.md`).
     ///
-    /// The tolerance is essentially absolute (0.3 µm, 0.3 µm/s per step):
+    /// The tolerance is essentially absolute (0.4 µm, 0.4 µm/s per step):
     /// positions are O(1 m) and velocities O(5–10 m/s), and a relative
     /// tolerance would loosen the velocities, on which the swing mass's
     /// damping and so the force depend most: it needs fewer evaluations
     /// than a relative tolerance for the same worst-case error.
     pub const DEFAULT: Method = Method::DormandPrince {
         rtol: 1e-8,
-        atol: 6e-7,
+        atol: 4e-7,
     };
 
     /// Tight tolerances for reference solutions and invariant tests.
