@@ -6,8 +6,12 @@
 //! model is a built-in of a known kind ([`crate::Effect::builtin_kind`]) and energy is
 //! not tracked, [`Fused`] holds their parameters in plain fields and
 //! [`Fused::evaluate`] does the same arithmetic in the same order, through the
-//! very functions the hooks call, so the two paths agree bit for bit (the
-//! tests in `tests/fused.rs` compare them over every preset and combination).
+//! very functions the hooks call, so the two agree bit for bit. The
+//! integrator's hot path for the two-mass preset's shape,
+//! [`Fused::two_mass_plain`], is the same equations reduced by hand and
+//! ordered for latency; it agrees with the others to rounding (the tests in
+//! `tests/fused.rs` compare the paths over every preset and combination, to
+//! 1e-11).
 
 use super::{point, Eval, Slot};
 use crate::effect::{BuiltinKind, Hooks, Leg, Pivot, RestLength, Setup};
