@@ -107,6 +107,14 @@ pub trait OdeSystem {
     fn check(&self, _t: f64, _y: &[f64]) -> Option<&'static str> {
         None
     }
+    /// The event function alone at `(t, y)`, for locating the event on a
+    /// step's interpolant. The default evaluates the whole system; a system
+    /// that can compute it for less should, returning exactly what
+    /// [`OdeSystem::eval`] returns.
+    fn event(&self, t: f64, y: &[f64]) -> f64 {
+        let mut dy = [0.0; MAX_DIM];
+        self.eval(t, y, &mut dy[..y.len()])
+    }
 }
 
 /// Limits that keep any input from hanging the integrator.
@@ -909,8 +917,11 @@ fn initial_step<S: OdeSystem>(
         .max(limits.min_step * 10.0)
 }
 
-/// Finds the event time inside a step by the Illinois variant of regula falsi
-/// on the interpolated event function, to 1e-14 relative in time.
+/// Finds the event time inside a step by the Anderson–Björck variant of
+/// regula falsi on the interpolated event function, to 1e-14 relative in
+/// time. (Illinois, which halves the stale end's value, took about 13
+/// evaluations of the event per take-off; Anderson–Björck scales it by
+/// 1 − g_new/g_old and keeps the bracket.)
 #[allow(clippy::too_many_arguments)]
 fn locate_event<S: OdeSystem>(
     sys: &S,
@@ -923,7 +934,6 @@ fn locate_event<S: OdeSystem>(
     evaluations: &mut usize,
 ) -> f64 {
     let mut y = [0.0; MAX_DIM];
-    let mut dy = [0.0; MAX_DIM];
     let (mut a, mut b) = (0.0f64, 1.0f64);
     let (mut ga, mut gb) = (g0, g1);
     if gb == 0.0 {
@@ -931,7 +941,18 @@ fn locate_event<S: OdeSystem>(
         // below, but the end is a valid answer.
         gb = -f64::MIN_POSITIVE;
     }
+    // Which end the previous iterate replaced (−1: a, +1: b).
     let mut side = 0i8;
+    // The stale end's value is scaled by 1 − g_c/g_replaced when the same end
+    // is replaced twice running (by 1/2 when that factor is not positive).
+    let scale = |g_new: f64, g_old: f64| {
+        let m = 1.0 - g_new / g_old;
+        if m > 0.0 {
+            m
+        } else {
+            0.5
+        }
+    };
     for _ in 0..100 {
         if (b - a) * h.abs() < 1e-14 * (1.0 + t.abs()) {
             break;
@@ -943,21 +964,22 @@ fn locate_event<S: OdeSystem>(
             0.5 * (a + b)
         };
         dense_eval(coef, c, &mut y[..n]);
-        let gc = sys.eval(t + c * h, &y[..n], &mut dy[..n]);
+        let gc = sys.event(t + c * h, &y[..n]);
         *evaluations += 1;
         if gc > 0.0 {
+            if side == -1 {
+                gb *= scale(gc, ga);
+            }
             a = c;
             ga = gc;
-            if side == -1 {
-                gb *= 0.5;
-            }
             side = -1;
         } else {
-            b = c;
-            gb = if gc == 0.0 { -f64::MIN_POSITIVE } else { gc };
+            let gc = if gc == 0.0 { -f64::MIN_POSITIVE } else { gc };
             if side == 1 {
-                ga *= 0.5;
+                ga *= scale(gc, gb);
             }
+            b = c;
+            gb = gc;
             side = 1;
         }
     }
