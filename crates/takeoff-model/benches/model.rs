@@ -3,7 +3,8 @@
 //!
 //! Run: `cargo bench -p takeoff-model` (everything), or with a filter:
 //! `cargo bench -p takeoff-model -- sim` runs only the sections whose name
-//! contains `sim` (`sim`, `summary`, `accuracy`, `grid-accuracy`, `sweep`).
+//! contains `sim` (`sim`, `eval`, `summary`, `accuracy`, `grid-accuracy`,
+//! `sweep`).
 //!
 //! Timing is plain `std::time`: a warm-up, then the median over repeated
 //! batches (the machine is shared, so the median, not the mean). For stable
@@ -14,7 +15,8 @@
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
-use takeoff_model::{sweep, Axis, Method, Model, SimSettings, Simulation, Vec2, PRESETS};
+use takeoff_model::integrate::OdeSystem;
+use takeoff_model::{sweep, Axis, Method, Model, Registry, SimSettings, Simulation, Vec2, PRESETS};
 
 /// The paper's means with k = 15 kN/m (as in the tests).
 fn paper_params(model: &Model) -> Vec<f64> {
@@ -135,6 +137,59 @@ fn bench_sim() {
             sim.solution().steps(),
             sim.solution().evaluations(),
             grf_error(&sim, &reference)
+        );
+    }
+    println!();
+}
+
+/// Latency of one evaluation of the equations of motion when each state is
+/// computed from the previous derivative, as the integrator's stages are:
+/// ns per evaluation (median and min of 9 batches of 200 000), for each
+/// preset and for the two-mass model without leg lengthening (the leg angle's
+/// share). An evaluation's latency, not its instruction count, sets the
+/// stepper's pace.
+fn bench_eval() {
+    println!("## eval: dependent-chain latency of one evaluation at t = 50 ms");
+    println!("| model | ns / evaluation, median (min) |");
+    println!("|---|---:|");
+    let reg = Registry::builtin();
+    let mut models: Vec<Model> = PRESETS
+        .iter()
+        .map(|(n, _)| Model::preset(n).unwrap())
+        .collect();
+    models.push(
+        Model::new(
+            "two-mass without leg-lengthening",
+            vec![
+                reg.get("leg-spring").unwrap(),
+                reg.get("swing-mass").unwrap(),
+            ],
+        )
+        .unwrap(),
+    );
+    for model in &models {
+        let p = paper_params(model);
+        let sim = model.simulate(&p, &SimSettings::DEFAULT).unwrap();
+        let dynamics = sim.dynamics();
+        let y0 = sim.state_at(0.05);
+        let n = y0.len();
+        let mut y = y0.clone();
+        let mut dy = vec![0.0; n];
+        let t = time_per_call(
+            || {
+                dynamics.eval(0.05, black_box(&y), &mut dy);
+                for j in 0..n {
+                    y[j] = y0[j] + 1e-12 * dy[j];
+                }
+            },
+            Duration::from_millis(30),
+            9,
+        );
+        println!(
+            "| {} | {:.1} (min {:.1}) |",
+            model.name(),
+            t.median.as_secs_f64() * 1e9,
+            t.min.as_secs_f64() * 1e9
         );
     }
     println!();
@@ -372,8 +427,9 @@ fn main() {
         return;
     }
     let filter = args.first().cloned().unwrap_or_default();
-    let sections: [(&str, fn()); 5] = [
+    let sections: [(&str, fn()); 6] = [
         ("sim", bench_sim),
+        ("eval", bench_eval),
         ("summary", bench_summary),
         ("accuracy", bench_accuracy),
         ("grid-accuracy", bench_grid_accuracy),

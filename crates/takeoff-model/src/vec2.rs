@@ -182,33 +182,35 @@ const fn atan_taylor() -> [[f64; 9]; 33] {
     out
 }
 
-/// atan a for a in [0, 1], to within an ulp or two.
+/// atan a for a in [0, 1], to within an ulp or two: [`atan_scaled`] of 32a.
+#[inline(always)]
+fn atan_unit(a: f64) -> f64 {
+    atan_scaled(a * 32.0)
+}
+
+/// atan(s/32) for s in [0, 32], to within an ulp or two.
 ///
 /// Written for latency, because the leg angle sits on the critical path of
 /// every evaluation of the equations of motion (the rest length, and through
 /// it the leg force, waits for it): no division and no integer conversion.
-/// The nearest table point k/32 comes from the round-to-nearest of adding
-/// 1.5·2⁵² (its index from the low bits, the offset δ = 32a − k exactly), and
-/// the Taylor polynomial in δ is evaluated by Estrin's scheme (three levels
-/// instead of nine).
+/// The nearest table point k comes from the round-to-nearest of adding
+/// 1.5·2⁵² (its index from the low bits, the offset δ = s − k exactly), and
+/// the polynomial atan(k/32) + Σ c_j δ^j (degree 9) is evaluated by Estrin's
+/// scheme with the table value as its constant term: four levels of one
+/// product and one sum instead of ten.
 #[inline(always)]
-fn atan_unit(a: f64) -> f64 {
+fn atan_scaled(s: f64) -> f64 {
     const ROUND: f64 = 6_755_399_441_055_744.0; // 1.5·2^52
-    let t = a * 32.0 + ROUND;
+    let t = s + ROUND;
     let kf = t - ROUND;
     let k = ((t.to_bits() & 63) as usize).min(32);
-    let d = a * 32.0 - kf;
+    let d = s - kf;
     let c = &ATAN_TAYLOR[k];
     let d2 = d * d;
     let d4 = d2 * d2;
-    let p01 = c[0] + c[1] * d;
-    let p23 = c[2] + c[3] * d;
-    let p45 = c[4] + c[5] * d;
-    let p67 = c[6] + c[7] * d;
-    let p03 = p01 + p23 * d2;
-    let p47 = p45 + p67 * d2;
-    let p07 = p03 + p47 * d4;
-    ATAN_K_32[k] + d * (p07 + c[8] * (d4 * d4))
+    let q0 = (ATAN_K_32[k] + c[0] * d) + d2 * (c[1] + c[2] * d);
+    let q1 = (c[3] + c[4] * d) + d2 * (c[5] + c[6] * d);
+    (q0 + d4 * q1) + (d4 * d4) * (c[7] + c[8] * d)
 }
 
 /// `y.atan2(x)` to within a few units in the last place, at about a third of
@@ -259,7 +261,8 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
 /// It is needed at every evaluation of the equations of motion, so the case
 /// every stance lives in, a leg between 45° and 135° (c.g. above the foot,
 /// |x| < y), is taken without the general octant logic: there
-/// α = π/2 + atan(x/y) with |x/y| < 1: one division and [`atan_unit`]. Anything else (flatter legs, zeros, NaN) goes to
+/// α = π/2 + atan(x/y) with |x/y| < 1: one division and [`atan_scaled`].
+/// Anything else (flatter legs, zeros, NaN) goes to
 /// [`atan2`].
 #[inline]
 pub(crate) fn leg_angle(rel: Vec2) -> f64 {
@@ -269,8 +272,29 @@ pub(crate) fn leg_angle(rel: Vec2) -> f64 {
     if !in_range {
         return atan2(y, -x);
     }
-    let z = x / y;
-    std::f64::consts::FRAC_PI_2 + atan_unit(z.abs()).copysign(z)
+    std::f64::consts::FRAC_PI_2 + leg_angle_fast(x, y)
+}
+
+/// α − π/2, the leg's angle from the vertical (see [`leg_angle`]), for a
+/// caller that adds the π/2 into a constant of its own: the same value as
+/// `leg_angle(rel) − π/2` to rounding (exactly its second term in the fast
+/// range).
+#[inline]
+pub(crate) fn leg_angle_from_vertical(rel: Vec2) -> f64 {
+    let (x, y) = (rel.x, rel.y);
+    let in_range = x.abs() < y;
+    if !in_range {
+        return atan2(y, -x) - std::f64::consts::FRAC_PI_2;
+    }
+    leg_angle_fast(x, y)
+}
+
+/// atan(x/y) for |x| < y: the 32 of the table's step is multiplied in before
+/// the division (exactly: a power of two), off the critical path.
+#[inline(always)]
+fn leg_angle_fast(x: f64, y: f64) -> f64 {
+    let z32 = (32.0 * x) / y;
+    atan_scaled(z32.abs()).copysign(z32)
 }
 
 #[cfg(test)]
@@ -384,6 +408,21 @@ mod tests {
         }
         eprintln!("leg_angle vs library: worst {worst} ulp");
         assert!(worst <= 4, "worst {worst} ulp");
+    }
+
+    #[test]
+    fn angle_from_the_vertical_is_the_leg_angle_less_a_right_angle() {
+        // Source: the definition, inside the fast range (45–135°) and in the
+        // fallback outside it.
+        for i in 0..2_000 {
+            let theta = std::f64::consts::PI * (i as f64 + 0.5) / 2_000.0;
+            let rel = Vec2::new(-1.19 * theta.cos(), 1.19 * theta.sin());
+            let (a, b) = (
+                leg_angle_from_vertical(rel),
+                leg_angle(rel) - std::f64::consts::FRAC_PI_2,
+            );
+            assert!((a - b).abs() <= 4e-16, "θ = {theta}: {a} vs {b}");
+        }
     }
 
     #[test]

@@ -18,7 +18,7 @@ use crate::effect::{BuiltinKind, Hooks, Leg, Pivot, RestLength, Setup};
 use crate::effects::cop_shift::shift_pivot;
 use crate::effects::leg_lengthening::{eps_per_rad, lengthen};
 use crate::effects::swing_mass::{coupling_force, swing_force};
-use crate::vec2::{leg_angle, Vec2};
+use crate::vec2::{leg_angle, leg_angle_from_vertical, Vec2};
 
 /// The hooks of the built-ins that only apply forces.
 const FORCES: Hooks = Hooks {
@@ -227,12 +227,21 @@ impl Fused {
     ///   massless leg is that moment times 1/r.
     ///
     /// Its order of operations is chosen for latency, because each stage of
-    /// the integrator waits for the previous evaluation: 1/r² is divided out
-    /// while the square root is taken (1/r = r/r², α̇ = (v1 × p1)/r²), and the
-    /// leg lengthening's share of the leg force, k ε (α − α0), joins the body
-    /// mass's acceleration last, so the leg angle (the longest chain) is not
-    /// waited for by the rest. The results differ from the general form only
-    /// by rounding (`tests/fused.rs` holds the two to 1e-12).
+    /// the integrator waits for the previous evaluation
+    /// (`cargo bench -p takeoff-model -- eval` measures it):
+    /// - 1/r² is divided out while the square root is taken (1/r = r/r²,
+    ///   α̇ = (v1 × p1)/r²), and the swing mass's projections are formed from
+    ///   the unnormalised products, scaled by 1/r once;
+    /// - the body mass's acceleration is assembled with the factors that do
+    ///   not wait for anything (e_r/m1, e_t/(r m1)) multiplied out first, so
+    ///   the coupling's moment and the leg angle each join it through one
+    ///   product and one sum;
+    /// - the leg lengthening's share of the leg force, k ε (α − α0), is split
+    ///   into k ε (π/2 − α0), a constant, and k ε times the leg's angle from
+    ///   the vertical, the longest chain, which joins last.
+    ///
+    /// The results differ from the general form only by rounding
+    /// (`tests/fused.rs` holds the two to 1e-11).
     #[inline(always)]
     pub(super) fn two_mass_plain(&self, y: &[f64], dy: &mut [f64]) -> f64 {
         let s = self.swing.as_ref().expect("a two-mass model");
@@ -244,17 +253,12 @@ impl Fused {
         let inv_r = r * inv_r2;
         let (ex, ey) = (x1 * inv_r, y1 * inv_r);
         let angle_rate = (u1 * y1 - w1 * x1) * inv_r2;
-        // The spring's force at the touch-down rest length, and what the
-        // lengthening adds to it.
-        let spring = k * (self.leg0 - r);
-        let lengthening = match self.eps {
-            Some(eps) => (k * eps) * (leg_angle(Vec2::new(x1, y1)) - self.angle0),
-            None => 0.0,
-        };
-        let p = (x2 * x1 + y2 * y1) * inv_r;
-        let sq = (x2 * y1 - y2 * x1) * inv_r;
-        let dq_dot = (u2 * ex + w2 * ey) + angle_rate * sq;
-        let ds_dot = (u2 * ey - w2 * ex) - angle_rate * p;
+        // P = p2·e_r, S = p2·e_t and the rates, from the raw products.
+        let (p_raw, s_raw) = (x2 * x1 + y2 * y1, x2 * y1 - y2 * x1);
+        let p = p_raw * inv_r;
+        let sq = s_raw * inv_r;
+        let dq_dot = ((u2 * x1 + w2 * y1) + angle_rate * s_raw) * inv_r;
+        let ds_dot = ((u2 * y1 - w2 * x1) - angle_rate * p_raw) * inv_r;
         let dq = p - s.a0;
         let (fq, fs) = if s.c == 0.0 && s.nu == 3.0 {
             // The presets' coupling (Table 1 gives no c; ν = 3): purely
@@ -269,19 +273,34 @@ impl Fused {
                 coupling_force(sq, ds_dot, s.c, s.d, s.nu),
             )
         };
-        let normal = (fq * sq - fs * p) * inv_r;
+        // The leg force: the spring at the touch-down rest length, plus the
+        // lengthening k ε (α − α0) = k ε (π/2 − α0) + k ε (α − π/2).
+        let mut leg_const = k * (self.leg0 - r);
+        let mut lengthening = 0.0;
+        let mut k_eps = 0.0;
+        if let Some(eps) = self.eps {
+            k_eps = k * eps;
+            leg_const += k_eps * (std::f64::consts::FRAC_PI_2 - self.angle0);
+            lengthening = leg_angle_from_vertical(Vec2::new(x1, y1));
+        }
+        // The moment of the coupling force about the foot, F_q S − F_s P; the
+        // normal force that balances it is moment/r along e_t.
+        let moment = fq * sq - fs * p;
         let inv_m1 = self.inv_body_mass;
+        let (cx, cy) = (ex * inv_m1, ey * inv_m1);
+        let (nx, ny) = (cy * inv_r, -(cx * inv_r));
+        let (lx, ly) = (k_eps * cx, k_eps * cy);
         let g = self.gravity;
         let d = <&mut [f64; 8]>::try_from(&mut dy[..8]).expect("8 states");
         d[0] = u1;
         d[1] = w1;
-        d[2] = (spring * ex + normal * ey) * inv_m1 + lengthening * (ex * inv_m1);
-        d[3] = ((spring * ey - normal * ex) * inv_m1 - g) + lengthening * (ey * inv_m1);
+        d[2] = (leg_const * cx + moment * nx) + lengthening * lx;
+        d[3] = ((leg_const * cy - g) + moment * ny) + lengthening * ly;
         d[4] = u2;
         d[5] = w2;
         d[6] = (fq * ex + fs * ey) * s.inv_mass;
         d[7] = (fq * ey - fs * ex) * s.inv_mass - g;
-        spring + lengthening
+        leg_const + k_eps * lengthening
     }
 
     /// The equations of motion, as `Dynamics::evaluate` computes them. With
