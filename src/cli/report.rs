@@ -33,7 +33,7 @@ same report after their work.";
 pub struct Args {
     /// A result: fit, diagnosis or ladder JSON, or a batch, sweep or demo folder.
     pub result: PathBuf,
-    /// Report folder (default: <result stem>-report beside the result).
+    /// Report folder (default: `<result stem>-report` beside the result).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// The trial file, when the one the result names has moved.

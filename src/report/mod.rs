@@ -4,7 +4,7 @@
 //! [`Input`] (a fit with its measurement and the re-simulated model, a
 //! diagnosis, a ladder, a squad, a sweep; [`load`] reads them from result
 //! files), [`render`] draws every figure and the page in memory, and
-//! [`write`] puts the files into the folder atomically, the page last, only
+//! [`write()`] puts the files into the folder atomically, the page last, only
 //! once everything has rendered: a report folder is never half-written.
 //!
 //! The figures reproduce the paper's Fig. 8 (GRF over time with its residual,

@@ -509,11 +509,11 @@ fn point(y: &[f64], o: usize) -> Point {
 impl Dynamics {
     /// Integrates the stance from `y0` (see [`crate::integrate::integrate`]).
     ///
-    /// A model of built-in effects is integrated through [`FusedSystem`], a
+    /// A model of built-in effects is integrated through `FusedSystem`, a
     /// system type of its own: the stepper is then compiled with the fused
     /// equations of motion inlined and its state size fixed, with no
     /// per-evaluation dispatch (what the generic path goes through
-    /// [`Dynamics`]'s own `eval` for). Both give the same numbers.
+    /// [`Dynamics`]'s own `eval` for). Both give the same numbers, to rounding.
     pub fn integrate(&self, y0: &[f64], t_end: f64, method: Method, limits: &Limits) -> Solution {
         let Some(f) = &self.fused else {
             return integrate(self, 0.0, y0, t_end, method, limits);

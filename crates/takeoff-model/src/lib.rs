@@ -22,7 +22,7 @@
 //! [`Outcome`]) and returns a [`Simulation`] with dense output: ground
 //! reaction forces at any instant, the c.g. path, leg length and shortening,
 //! and the paper's summary numbers (contact time, x_JUMP, Δr_MAX, F_MAX, the
-//! passive share of the vertical impulse). [`sweep`] maps them over two
+//! passive share of the vertical impulse). [`sweep()`] maps them over two
 //! parameters in parallel (the paper's Fig. 5).
 //!
 //! The equations are derived in `docs/physics.md` (Newton in absolute
