@@ -107,14 +107,6 @@ pub trait OdeSystem {
     fn check(&self, _t: f64, _y: &[f64]) -> Option<&'static str> {
         None
     }
-    /// The event function alone at `(t, y)`, for locating the event on a
-    /// step's interpolant. The default evaluates the whole system; a system
-    /// that can compute it for less should, returning exactly what
-    /// [`OdeSystem::eval`] returns.
-    fn event(&self, t: f64, y: &[f64]) -> f64 {
-        let mut dy = [0.0; MAX_DIM];
-        self.eval(t, y, &mut dy[..y.len()])
-    }
 }
 
 /// Limits that keep any input from hanging the integrator.
@@ -934,6 +926,7 @@ fn locate_event<S: OdeSystem>(
     evaluations: &mut usize,
 ) -> f64 {
     let mut y = [0.0; MAX_DIM];
+    let mut dy = [0.0; MAX_DIM];
     let (mut a, mut b) = (0.0f64, 1.0f64);
     let (mut ga, mut gb) = (g0, g1);
     if gb == 0.0 {
@@ -964,7 +957,7 @@ fn locate_event<S: OdeSystem>(
             0.5 * (a + b)
         };
         dense_eval(coef, c, &mut y[..n]);
-        let gc = sys.event(t + c * h, &y[..n]);
+        let gc = sys.eval(t + c * h, &y[..n], &mut dy[..n]);
         *evaluations += 1;
         if gc > 0.0 {
             if side == -1 {
