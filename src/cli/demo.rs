@@ -98,10 +98,10 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         set: Vec::new(),
         fit: fit_args.clone(),
         max_added: 4,
-        json: false,
-        out: None,
-        force: true,
-        report: None,
+        output: super::output::ResultOutput {
+            force: true,
+            ..Default::default()
+        },
     };
     let rungs = super::ladder::run_ladder(&ladder_args, ctx)?;
     let json = serde_json::json!({

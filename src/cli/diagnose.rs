@@ -3,7 +3,7 @@
 use super::fit::{fit_trial, result_json, Fitted};
 use super::fit_args::FitArgs;
 use super::model_args::ModelArgs;
-use super::output::write_file;
+use super::output::ResultOutput;
 use super::{Context, Status};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -36,18 +36,8 @@ pub struct Args {
     /// How many of the best-screened candidates to refit.
     #[arg(long, value_name = "N", default_value_t = 3)]
     pub refit: usize,
-    /// Print JSON.
-    #[arg(long)]
-    pub json: bool,
-    /// Write the JSON (fit and diagnosis) to this file.
-    #[arg(long, value_name = "FILE.json")]
-    pub out: Option<PathBuf>,
-    /// Replace an existing output file.
-    #[arg(long)]
-    pub force: bool,
-    /// Also write a report (SVG figures and index.html) into this folder.
-    #[arg(long, value_name = "DIR")]
-    pub report: Option<PathBuf>,
+    #[command(flatten)]
+    pub output: ResultOutput,
 }
 
 /// Diagnoses a fitted trial against every built-in effect it lacks.
@@ -70,9 +60,7 @@ pub fn diagnosis_json(f: &Fitted, d: &Diagnosis) -> anyhow::Result<serde_json::V
 }
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
-    if let Some(dir) = &a.report {
-        crate::report::check_target(dir, a.force)?;
-    }
+    a.output.check_report_target()?;
     let bar = ctx.progress(a.fit.generations as u64 + 1, "fit");
     let f = fit_trial(
         &a.trial,
@@ -89,22 +77,11 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     let d = diagnose_fitted(&f, &a.fit, a.refit)?;
     bar.finish_and_clear();
     let json = diagnosis_json(&f, &d)?;
-    if let Some(out) = &a.out {
-        write_file(
-            out,
-            serde_json::to_string_pretty(&json)?.as_bytes(),
-            a.force,
-        )?;
-        ctx.note(format!("wrote {}", out.display()));
+    a.output.write_json(ctx, &json)?;
+    if let Some(dir) = &a.output.report {
+        super::report::write_fit(ctx, dir, &f, Some(&d), a.output.force)?;
     }
-    if let Some(dir) = &a.report {
-        super::report::write_fit(ctx, dir, &f, Some(&d), a.force)?;
-    }
-    if a.json {
-        println!("{}", serde_json::to_string_pretty(&json)?);
-    } else {
-        print!("{}", describe(&f, &d));
-    }
+    a.output.print(&json, || describe(&f, &d))?;
     Ok(super::fit::status_of(&f.result))
 }
 

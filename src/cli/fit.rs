@@ -2,7 +2,7 @@
 
 use super::fit_args::FitArgs;
 use super::model_args::{parse_sets, ModelArgs};
-use super::output::{fmt_sig, write_file};
+use super::output::{fmt_sig, ResultOutput};
 use super::trial_input::{self, Loaded};
 use super::{Context, Status};
 use std::fmt::Write as _;
@@ -31,18 +31,8 @@ pub struct Args {
     pub model: ModelArgs,
     #[command(flatten)]
     pub fit: FitArgs,
-    /// Print the result as JSON.
-    #[arg(long)]
-    pub json: bool,
-    /// Write the result JSON to this file.
-    #[arg(long, value_name = "FILE.json")]
-    pub out: Option<PathBuf>,
-    /// Replace an existing output file.
-    #[arg(long)]
-    pub force: bool,
-    /// Also write a report (SVG figures and index.html) into this folder.
-    #[arg(long, value_name = "DIR")]
-    pub report: Option<PathBuf>,
+    #[command(flatten)]
+    pub output: ResultOutput,
 }
 
 /// A fitted trial: the loaded trial, its problem and the result.
@@ -137,9 +127,7 @@ pub fn status_of(r: &FitResult) -> Status {
 }
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
-    if let Some(dir) = &a.report {
-        crate::report::check_target(dir, a.force)?;
-    }
+    a.output.check_report_target()?;
     let bar = ctx.progress(a.fit.generations as u64 + 1, "GA");
     let f = fit_trial(
         &a.trial,
@@ -160,22 +148,11 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         ctx.note(format!("warning: {w}"));
     }
     let json = result_json(&f)?;
-    if let Some(out) = &a.out {
-        write_file(
-            out,
-            serde_json::to_string_pretty(&json)?.as_bytes(),
-            a.force,
-        )?;
-        ctx.note(format!("wrote {}", out.display()));
+    a.output.write_json(ctx, &json)?;
+    if let Some(dir) = &a.output.report {
+        super::report::write_fit(ctx, dir, &f, None, a.output.force)?;
     }
-    if let Some(dir) = &a.report {
-        super::report::write_fit(ctx, dir, &f, None, a.force)?;
-    }
-    if a.json {
-        println!("{}", serde_json::to_string_pretty(&json)?);
-    } else {
-        print!("{}", describe(&f));
-    }
+    a.output.print(&json, || describe(&f))?;
     Ok(status_of(&f.result))
 }
 

@@ -3,7 +3,7 @@
 use super::fit::prepare;
 use super::fit_args::FitArgs;
 use super::model_args::ModelArgs;
-use super::output::write_file;
+use super::output::ResultOutput;
 use super::{Context, Status};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -41,18 +41,8 @@ pub struct Args {
     /// Most effects to add.
     #[arg(long, value_name = "N", default_value_t = 4)]
     pub max_added: usize,
-    /// Print JSON.
-    #[arg(long)]
-    pub json: bool,
-    /// Write the JSON to this file.
-    #[arg(long, value_name = "FILE.json")]
-    pub out: Option<PathBuf>,
-    /// Replace an existing output file.
-    #[arg(long)]
-    pub force: bool,
-    /// Also write a report (SVG figures and index.html) into this folder.
-    #[arg(long, value_name = "DIR")]
-    pub report: Option<PathBuf>,
+    #[command(flatten)]
+    pub output: ResultOutput,
 }
 
 /// Runs a ladder on a trial; returns the trial's fitted start and the rungs.
@@ -85,33 +75,20 @@ pub fn run_ladder(a: &Args, ctx: &Context) -> anyhow::Result<Vec<Rung>> {
 }
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
-    if let Some(dir) = &a.report {
-        crate::report::check_target(dir, a.force)?;
-    }
+    a.output.check_report_target()?;
     let rungs = run_ladder(&a, ctx)?;
     let json = serde_json::json!({
         "trial": a.trial.display().to_string(),
         "kind": if a.paper { "paper" } else { "automatic" },
         "rungs": rungs,
     });
-    if let Some(out) = &a.out {
-        write_file(
-            out,
-            serde_json::to_string_pretty(&json)?.as_bytes(),
-            a.force,
-        )?;
-        ctx.note(format!("wrote {}", out.display()));
-    }
-    if let Some(dir) = &a.report {
+    a.output.write_json(ctx, &json)?;
+    if let Some(dir) = &a.output.report {
         let input = super::report::ladder_input(&a, &rungs)?;
-        let index = super::report::write(ctx, &input, dir, a.force)?;
+        let index = super::report::write(ctx, &input, dir, a.output.force)?;
         ctx.note(format!("report written to {}", index.display()));
     }
-    if a.json {
-        println!("{}", serde_json::to_string_pretty(&json)?);
-    } else {
-        print!("{}", describe(&rungs));
-    }
+    a.output.print(&json, || describe(&rungs))?;
     Ok(Status::Ok)
 }
 

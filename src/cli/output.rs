@@ -1,8 +1,65 @@
 //! Writing results: atomic files, parameter tables, JSON.
 
+use super::Context;
 use anyhow::Context as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use takeoff_model::Model;
+
+/// Where a command that produces one result JSON (`fit`, `diagnose`,
+/// `ladder`) puts it: the same four options, with the same meaning, on each.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct ResultOutput {
+    /// Print the result as JSON (instead of the text for people).
+    #[arg(long)]
+    pub json: bool,
+    /// Write the result JSON to this file.
+    #[arg(long, value_name = "FILE.json")]
+    pub out: Option<PathBuf>,
+    /// Replace an existing output file.
+    #[arg(long)]
+    pub force: bool,
+    /// Also write a report (SVG figures and index.html) into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub report: Option<PathBuf>,
+}
+
+impl ResultOutput {
+    /// Refuses, before any work, a report folder that would be overwritten
+    /// without `--force`.
+    pub fn check_report_target(&self) -> anyhow::Result<()> {
+        match &self.report {
+            Some(dir) => crate::report::check_target(dir, self.force),
+            None => Ok(()),
+        }
+    }
+
+    /// Writes `json` to `--out` (atomically), if given.
+    pub fn write_json(&self, ctx: &Context, json: &serde_json::Value) -> anyhow::Result<()> {
+        if let Some(out) = &self.out {
+            write_file(
+                out,
+                serde_json::to_string_pretty(json)?.as_bytes(),
+                self.force,
+            )?;
+            ctx.note(format!("wrote {}", out.display()));
+        }
+        Ok(())
+    }
+
+    /// Prints `json` with `--json`, else the text for people.
+    pub fn print(
+        &self,
+        json: &serde_json::Value,
+        text: impl FnOnce() -> String,
+    ) -> anyhow::Result<()> {
+        if self.json {
+            println!("{}", serde_json::to_string_pretty(json)?);
+        } else {
+            print!("{}", text());
+        }
+        Ok(())
+    }
+}
 
 /// Writes `bytes` to `path` atomically (a temporary file in the same folder,
 /// then a rename), refusing to replace an existing file unless `force`.
