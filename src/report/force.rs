@@ -125,31 +125,35 @@ pub fn grf(fit: &FitData) -> anyhow::Result<String> {
         // The model beneath, wide; the measurement on top, thin, so both
         // stay visible where they agree.
         if let Some(model) = &model {
-            c.draw_series(LineSeries::new(
+            labelled_line(
+                &mut c,
                 model.iter().map(|p| (p.0, p.2)),
-                MODEL.stroke_width(4),
-            ))?
-            .label("Fy model")
-            .legend(legend_line(MODEL, 4));
-            c.draw_series(LineSeries::new(
+                MODEL,
+                4,
+                "Fy model",
+            )?;
+            labelled_line(
+                &mut c,
                 model.iter().map(|p| (p.0, p.1)),
-                MODEL_2.stroke_width(4),
-            ))?
-            .label("Fx model")
-            .legend(legend_line(MODEL_2, 4));
+                MODEL_2,
+                4,
+                "Fx model",
+            )?;
         }
-        c.draw_series(LineSeries::new(
+        labelled_line(
+            &mut c,
             meas.iter().map(|p| (p.0, p.2)),
-            MEASURED.stroke_width(1),
-        ))?
-        .label("Fy measured")
-        .legend(legend_line(MEASURED, 1));
-        c.draw_series(LineSeries::new(
+            MEASURED,
+            1,
+            "Fy measured",
+        )?;
+        labelled_line(
+            &mut c,
             meas.iter().map(|p| (p.0, p.1)),
-            MEASURED_2.stroke_width(1),
-        ))?
-        .label("Fx measured")
-        .legend(legend_line(MEASURED_2, 1));
+            MEASURED_2,
+            1,
+            "Fx measured",
+        )?;
         c.configure_series_labels()
             .position(SeriesLabelPosition::UpperRight)
             .margin(12)
@@ -281,12 +285,7 @@ pub fn fx_fy(fit: &FitData) -> anyhow::Result<String> {
             LIGHT.stroke_width(1),
         ))?;
         if let Some(model) = &model {
-            c.draw_series(LineSeries::new(
-                model.iter().copied(),
-                MODEL.stroke_width(4),
-            ))?
-            .label("model")
-            .legend(legend_line(MODEL, 4));
+            labelled_line(&mut c, model.iter().copied(), MODEL, 4, "model")?;
             c.draw_series(
                 model_dots
                     .iter()
@@ -295,12 +294,7 @@ pub fn fx_fy(fit: &FitData) -> anyhow::Result<String> {
             .label("model every 10 ms from touch-down")
             .legend(legend_dot(MODEL, 5));
         }
-        c.draw_series(LineSeries::new(
-            meas.iter().copied(),
-            MEASURED.stroke_width(1),
-        ))?
-        .label("measured")
-        .legend(legend_line(MEASURED, 1));
+        labelled_line(&mut c, meas.iter().copied(), MEASURED, 1, "measured")?;
         c.draw_series(
             meas_dots
                 .iter()
@@ -362,20 +356,16 @@ pub fn force_length(fit: &FitData) -> anyhow::Result<String> {
             RGBColor(235, 235, 235),
         )?;
         if !model_cg.is_empty() {
-            c.draw_series(LineSeries::new(
-                model_cg.iter().copied(),
-                MODEL.stroke_width(4),
-            ))?
-            .label("model")
-            .legend(legend_line(MODEL, 4));
+            labelled_line(&mut c, model_cg.iter().copied(), MODEL, 4, "model")?;
         }
         if !meas.is_empty() {
-            c.draw_series(LineSeries::new(
+            labelled_line(
+                &mut c,
                 meas.iter().copied(),
-                MEASURED.stroke_width(1),
-            ))?
-            .label("measured (c.g. from the integrated GRF)")
-            .legend(legend_line(MEASURED, 1));
+                MEASURED,
+                1,
+                "measured (c.g. from the integrated GRF)",
+            )?;
         }
         // Where the loop starts and ends.
         let ends = if model_cg.is_empty() {
@@ -568,17 +558,22 @@ pub fn paths(fit: &FitData) -> anyhow::Result<String> {
             for l in &mp.links {
                 c.draw_series(LineSeries::new(l.iter().copied(), LIGHT.stroke_width(1)))?;
             }
-            c.draw_series(LineSeries::new(
+            labelled_line(
+                &mut c,
                 mp.body.iter().copied(),
-                MODEL_3.stroke_width(3),
-            ))?
-            .label("model body mass")
-            .legend(legend_line(MODEL_3, 3));
+                MODEL_3,
+                3,
+                "model body mass",
+            )?;
             for (k, (name, path)) in mp.extra.iter().enumerate() {
                 let col = BODY_COLOURS[k % BODY_COLOURS.len()];
-                c.draw_series(LineSeries::new(path.iter().copied(), col.stroke_width(3)))?
-                    .label(format!("model {name}"))
-                    .legend(legend_line(col, 3));
+                labelled_line(
+                    &mut c,
+                    path.iter().copied(),
+                    col,
+                    3,
+                    format!("model {name}"),
+                )?;
             }
             c.draw_series(LineSeries::new(
                 mp.cg.iter().copied(),

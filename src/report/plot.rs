@@ -233,6 +233,25 @@ pub fn legend_line(color: RGBColor, width: u32) -> impl Fn((i32, i32)) -> PathEl
     move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(width))
 }
 
+/// A line through `points` in `color`, `width` px wide, with its legend
+/// entry `label` (the same line, 20 px long).
+pub fn labelled_line(
+    c: &mut ChartContext<
+        '_,
+        SVGBackend<'_>,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    points: impl IntoIterator<Item = (f64, f64)>,
+    color: RGBColor,
+    width: u32,
+    label: impl Into<String>,
+) -> Drawn {
+    c.draw_series(LineSeries::new(points, color.stroke_width(width)))?
+        .label(label)
+        .legend(legend_line(color, width));
+    Ok(())
+}
+
 /// A legend entry: a dashed line (three dashes over 20 px) in a colour of
 /// a given width. (A macro: the composed element's type depends on the backend.)
 macro_rules! legend_dashed {
