@@ -1,7 +1,17 @@
 //! Recovers known parameters from a synthetic two-mass trial with 1% body
 //! weight noise and prints truth, estimate, intervals and timing.
 //!
-//! Run: `cargo run --release -p takeoff-fit --example recover [SEED]`
+//! Run: `cargo run --release -p takeoff-fit --example recover [SEED [RTOL [BOOTSTRAP]]]`
+//!
+//! - SEED (default 1): the noise and the fit's seed;
+//! - RTOL: simulate with Dormand–Prince at this rtol and atol = rtol/100
+//!   instead of the default settings (`SimSettings::DEFAULT`);
+//! - BOOTSTRAP (default 40): bootstrap replicates.
+//!
+//! Environment: `FAR=1` puts the truth far from the typical ranges (k 24
+//! kN/m, μ 0.38, …; the GA has to find the basin), `NOC=1` holds c fixed at
+//! 0, and `POP`, `GEN`, `STARTS` set the GA's population, generations and the
+//! number of refinement starts.
 
 use takeoff_fit::synth::{record, Recording};
 use takeoff_fit::{fit, FitOptions, FitProblem, Weights};
@@ -58,20 +68,20 @@ fn main() {
             "v2_angle_deg",
         ]
     };
-    let rtol: f64 = std::env::args()
-        .nth(2)
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1e-8);
+    let rtol: Option<f64> = std::env::args().nth(2).and_then(|s| s.parse().ok());
     let boot: usize = std::env::args()
         .nth(3)
         .and_then(|s| s.parse().ok())
         .unwrap_or(40);
-    let settings = SimSettings {
-        method: takeoff_model::Method::DormandPrince {
-            rtol,
-            atol: rtol * 1e-2,
+    let settings = match rtol {
+        Some(rtol) => SimSettings {
+            method: takeoff_model::Method::DormandPrince {
+                rtol,
+                atol: rtol * 1e-2,
+            },
+            ..SimSettings::DEFAULT
         },
-        ..SimSettings::DEFAULT
+        None => SimSettings::DEFAULT,
     };
     let mut base = model.defaults();
     base[..5].copy_from_slice(&truth[..5]);
