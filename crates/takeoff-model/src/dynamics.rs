@@ -417,6 +417,20 @@ impl Dynamics {
         }
     }
 
+    /// The ground reaction force on the jumper at state `y` (N), and the
+    /// derivative into `dy`: [`Dynamics::evaluate`]'s `grf` by the cheapest
+    /// path (for the presets' two-mass shape, the integrator's kernel, equal
+    /// to rounding), for sampling the GRF at many instants.
+    #[inline]
+    pub(crate) fn grf(&self, t: f64, y: &[f64], dy: &mut [f64]) -> Vec2 {
+        match &self.fused {
+            Some(f) if f.has_swing() && f.is_plain() => f.two_mass_plain_grf(y, dy),
+            Some(f) if f.has_swing() => f.evaluate::<false, true, false>(t, y, dy).grf,
+            Some(f) => f.evaluate::<false, false, false>(t, y, dy).grf,
+            None => self.evaluate_generic(t, y, dy).grf,
+        }
+    }
+
     /// [`Dynamics::evaluate`] through the effects' hooks (any model).
     #[inline(always)]
     fn evaluate_generic(&self, t: f64, y: &[f64], dy: &mut [f64]) -> Eval {

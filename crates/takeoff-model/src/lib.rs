@@ -60,6 +60,7 @@ pub mod dynamics;
 pub mod effect;
 pub mod effects;
 mod error;
+mod fastpow;
 pub mod integrate;
 mod model;
 pub mod param;

@@ -341,7 +341,7 @@ impl Simulation {
                 step += 1;
             }
             self.solution.state_in_step(step, t, &mut y[..n]);
-            *o = self.dynamics.evaluate(t, &y[..n], &mut dy[..n]).grf;
+            *o = self.dynamics.grf(t, &y[..n], &mut dy[..n]);
         }
     }
 

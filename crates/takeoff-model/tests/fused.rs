@@ -230,6 +230,21 @@ fn compare_sims(a: &Simulation, b: &Simulation, label: &str) {
         }
         assert_close(&format!("{label}: Fx at t = {t}"), ga[i].x, gb[i].x, peak);
         assert_close(&format!("{label}: Fy at t = {t}"), ga[i].y, gb[i].y, peak);
+        // Sampling (the integrator's kernel where it applies) against one
+        // full evaluation at the same instant.
+        let g = a.grf_at(t);
+        assert_close(
+            &format!("{label}: sampled Fx at t = {t}"),
+            ga[i].x,
+            g.x,
+            peak,
+        );
+        assert_close(
+            &format!("{label}: sampled Fy at t = {t}"),
+            ga[i].y,
+            g.y,
+            peak,
+        );
         // One evaluation of each path at the same state: every reported
         // quantity, and the integrator's entry point's derivative.
         let (da, db) = (a.dynamics(), b.dynamics());

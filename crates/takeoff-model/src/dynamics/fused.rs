@@ -17,7 +17,7 @@ use super::{point, Eval, Slot};
 use crate::effect::{BuiltinKind, Hooks, Leg, Pivot, RestLength, Setup};
 use crate::effects::cop_shift::shift_pivot;
 use crate::effects::leg_lengthening::{eps_per_rad, lengthen};
-use crate::effects::swing_mass::{coupling_force, swing_force};
+use crate::effects::swing_mass::{coupling_forces, swing_force};
 use crate::vec2::{leg_angle, leg_angle_from_vertical, Vec2};
 
 /// The hooks of the built-ins that only apply forces.
@@ -49,6 +49,8 @@ pub(super) struct Swing {
     nu: f64,
     /// 1 / m2 (1/kg).
     inv_mass: f64,
+    /// m2 (kg).
+    mass: f64,
 }
 
 /// A model of built-in effects, resolved into plain numbers.
@@ -67,6 +69,7 @@ pub(super) struct Fused {
     angle0: f64,
     gravity: f64,
     inv_body_mass: f64,
+    body_mass: f64,
 }
 
 impl Fused {
@@ -92,6 +95,7 @@ impl Fused {
             angle0: setup.angle0,
             gravity: setup.gravity,
             inv_body_mass: 1.0 / setup.body_mass,
+            body_mass: setup.body_mass,
         };
         let mut n_terms = 0;
         let mut seen = [false; 6];
@@ -153,6 +157,7 @@ impl Fused {
                         d: p[3],
                         nu: p[4],
                         inv_mass: inv_masses[slot.bodies.start],
+                        mass: 1.0 / inv_masses[slot.bodies.start],
                     });
                     LegTerm::None
                 }
@@ -268,10 +273,7 @@ impl Fused {
                 -(s.d * ds_dot) * (sq * sq * sq.abs()),
             )
         } else {
-            (
-                coupling_force(dq, dq_dot, s.c, s.d, s.nu),
-                coupling_force(sq, ds_dot, s.c, s.d, s.nu),
-            )
+            coupling_forces(dq, sq, dq_dot, ds_dot, s.c, s.d, s.nu)
         };
         // The leg force: the spring at the touch-down rest length, plus the
         // lengthening k ε (α − α0) = k ε (π/2 − α0) + k ε (α − π/2).
@@ -301,6 +303,18 @@ impl Fused {
         d[6] = (fq * ex + fs * ey) * s.inv_mass;
         d[7] = (fq * ey - fs * ex) * s.inv_mass - g;
         leg_const + k_eps * lengthening
+    }
+
+    /// The ground reaction force at state `y` by [`Fused::two_mass_plain`]:
+    /// Σ mᵢ (aᵢ + g ŷ) from its accelerations, for [`Fused::is_plain`]
+    /// two-mass models. The same force as `evaluate`'s (the leg's and the
+    /// coupling's forces summed) to rounding; `dy` receives the derivative.
+    #[inline]
+    pub(super) fn two_mass_plain_grf(&self, y: &[f64], dy: &mut [f64]) -> Vec2 {
+        let m2 = self.swing.as_ref().expect("a two-mass model").mass;
+        self.two_mass_plain(y, dy);
+        let (m1, g) = (self.body_mass, self.gravity);
+        Vec2::new(m1 * dy[2] + m2 * dy[6], m1 * (dy[3] + g) + m2 * (dy[7] + g))
     }
 
     /// The equations of motion, as `Dynamics::evaluate` computes them. With

@@ -119,16 +119,38 @@ const PARAMS: [ParamSpec; 7] = [
     },
 ];
 
-/// |x|^ν, with a fast path for integer exponents (the default ν = 3).
+/// |x|^ν, with a fast path for integer exponents (the default ν = 3) and
+/// [`crate::fastpow`] (to ~2e-14 relative) for the rest.
 #[inline]
 fn abs_pow(x: f64, nu: f64) -> f64 {
-    let a = x.abs();
+    abs_pow2([x, 0.0], nu)[0]
+}
+
+/// [|x0|^ν, |x1|^ν], the pair the coupling needs (one per direction), in
+/// one pass of [`crate::fastpow::pow2`].
+#[inline(always)]
+fn abs_pow2(x: [f64; 2], nu: f64) -> [f64; 2] {
+    let a = [x[0].abs(), x[1].abs()];
+    // An integer ν by a truncating conversion (one instruction; `fract`
+    // is a library call on plain x86-64).
+    let n = nu as i32;
     if nu == 3.0 {
-        a * a * a
-    } else if nu.fract() == 0.0 && nu.abs() < 32.0 {
-        a.powi(nu as i32)
+        [a[0] * a[0] * a[0], a[1] * a[1] * a[1]]
+    } else if n as f64 == nu && n.abs() < 32 {
+        [a[0].powi(n), a[1].powi(n)]
     } else {
-        a.powf(nu)
+        crate::fastpow::pow2(a, nu)
+    }
+}
+
+/// sgn x (0 at x = 0); copysign instead of two comparisons keeps the hot
+/// path free of unpredictable branches.
+#[inline(always)]
+fn sgn(x: f64) -> f64 {
+    if x == 0.0 {
+        0.0
+    } else {
+        1f64.copysign(x)
     }
 }
 
@@ -136,10 +158,27 @@ fn abs_pow(x: f64, nu: f64) -> f64 {
 /// F = −(c sgn x + d ẋ) |x|^ν (N).
 #[inline]
 pub fn coupling_force(x: f64, xd: f64, c: f64, d: f64, nu: f64) -> f64 {
-    // sgn x (0 at x = 0); copysign instead of two comparisons keeps the hot
-    // path free of unpredictable branches.
-    let sgn = if x == 0.0 { 0.0 } else { 1f64.copysign(x) };
-    -(c * sgn + d * xd) * abs_pow(x, nu)
+    -(c * sgn(x) + d * xd) * abs_pow(x, nu)
+}
+
+/// The coupling forces in both directions, (F_q, F_s) for displacements
+/// `dq`, `ds` and rates `dq_dot`, `ds_dot`: the same values as two calls of
+/// [`coupling_force`], with the two powers taken together.
+#[inline(always)]
+pub(crate) fn coupling_forces(
+    dq: f64,
+    ds: f64,
+    dq_dot: f64,
+    ds_dot: f64,
+    c: f64,
+    d: f64,
+    nu: f64,
+) -> (f64, f64) {
+    let [pq, ps] = abs_pow2([dq, ds], nu);
+    (
+        -(c * sgn(dq) + d * dq_dot) * pq,
+        -(c * sgn(ds) + d * ds_dot) * ps,
+    )
 }
 
 /// Displacements of m2 from its attachment point in the leg frame, and their
@@ -179,8 +218,7 @@ pub(crate) fn swing_force(
     m2: &crate::effect::Point,
 ) -> Vec2 {
     let [dq, ds, dq_dot, ds_dot] = displacements_at(a0, pivot, leg, m2);
-    let fq = coupling_force(dq, dq_dot, c, d, nu);
-    let fs = coupling_force(ds, ds_dot, c, d, nu);
+    let (fq, fs) = coupling_forces(dq, ds, dq_dot, ds_dot, c, d, nu);
     fq * leg.e_r + fs * leg.e_t
 }
 
@@ -237,8 +275,10 @@ impl Effect for SwingMass {
     fn energy(&self, p: &[f64], snap: &Snapshot<'_>, own: &Own<'_>) -> EnergyTerms {
         let (c, d, nu) = (p[2], p[3], p[4]);
         let [dq, ds, dq_dot, ds_dot] = displacements(p, snap, &own.bodies[0]);
-        let stored = c * (abs_pow(dq, nu + 1.0) + abs_pow(ds, nu + 1.0)) / (nu + 1.0);
-        let power = -d * (dq_dot * dq_dot * abs_pow(dq, nu) + ds_dot * ds_dot * abs_pow(ds, nu));
+        let [sq, ss] = abs_pow2([dq, ds], nu + 1.0);
+        let stored = c * (sq + ss) / (nu + 1.0);
+        let [pq, ps] = abs_pow2([dq, ds], nu);
+        let power = -d * (dq_dot * dq_dot * pq + ds_dot * ds_dot * ps);
         EnergyTerms { stored, power }
     }
     fn output_names(&self) -> &[&'static str] {
@@ -274,6 +314,7 @@ mod tests {
             assert!((abs_pow(x, 3.0) - x.abs().powf(3.0)).abs() < 1e-15);
             assert!((abs_pow(x, 4.0) - x.abs().powf(4.0)).abs() < 1e-14);
             assert!((abs_pow(x, 2.5) - x.abs().powf(2.5)).abs() < 1e-15);
+            assert!((abs_pow(x, 3.37) / x.abs().powf(3.37) - 1.0).abs() < 1e-14);
         }
     }
 }
