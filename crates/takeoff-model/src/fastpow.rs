@@ -56,7 +56,7 @@ pub(crate) fn pow2(a: [f64; 2], nu: f64) -> [f64; 2] {
     let l = ln2_normal(a);
     let y = [nu * l[0], nu * l[1]];
     if !(y[0].abs() < 700.0 && y[1].abs() < 700.0) {
-        return [a[0].powf(nu), a[1].powf(nu)];
+        return [pow_slow(a[0], nu), pow_slow(a[1], nu)];
     }
     exp2_in_range(y)
 }
@@ -180,6 +180,7 @@ mod tests {
                 (0.0, 0.013),
                 (0.05, 0.0),
                 (1e-310, 0.02),
+                (1e-150, 0.3),
             ] {
                 let [pa, pb] = pow2([a, b], nu);
                 assert_eq!(pa.to_bits(), pow(a, nu).to_bits(), "{a}^{nu}");
