@@ -13,7 +13,8 @@ It prints
   3. which state components set the step (their share of the error norm),
   4. evaluations against the GRF error for the state in Cartesian coordinates
      (as takeoff integrates it) and for the swing mass in the rotating leg
-     frame, with our DP5 controller and with SciPy's RK45 and DOP853.
+     frame, with our DP5 controller and with SciPy's RK45 and DOP853,
+  5. the same for SciPy's implicit (Radau, BDF) and multistep (LSODA) methods.
 
 Needs numpy and scipy (`pip install numpy scipy`). Takes about a minute.
 The results are discussed in docs/performance.md, "Third round".
@@ -214,6 +215,17 @@ def main():
                 err = np.max(np.hypot(*(g - gref).T)) / peak
                 print(f"   {name:14} {method:6} atol {atol:.0e}: {len(s.t) - 1:3} steps, {s.nfev:3} evaluations, "
                       f"GRF error {err:.1e}")
+
+    print("\n5. implicit and multistep methods (SciPy), Cartesian: steps are accuracy-bound too")
+    for method in ["Radau", "BDF", "LSODA"]:
+        for atol in [1e-7, 1e-6, 1e-5]:
+            s = solve_ivp(lambda t, yy: f_cart(t, yy)[0], (0, toff), y0, method=method, rtol=1e-8, atol=atol,
+                          dense_output=True)
+            g = np.array([grf_cart(s.sol(t)) for t in ts])
+            err = np.max(np.hypot(*(g - gref).T)) / peak
+            passive = int(np.sum(s.t[:-1] < 0.04))
+            print(f"   {method:6} atol {atol:.0e}: {len(s.t) - 1:3} steps ({passive} before 40 ms), "
+                  f"{s.nfev:4} evaluations (+{s.njev} Jacobians, {s.nlu} LU), GRF error {err:.1e}")
 
 
 if __name__ == "__main__":
