@@ -3,13 +3,17 @@
 //! Written by hand because the coupling force |Δ|^ν is evaluated twice per
 //! right-hand side, and glibc's `pow` (correctly rounded in nearly all
 //! cases, with its special-case handling and a call through the PLT) was
-//! about a quarter of a fit's instructions. No crate offers a faster `pow`
-//! with a stated accuracy for plain x86-64 (SSE2, no FMA); `libm` is a port
-//! of the same algorithm. The coupling needs nowhere near correct rounding:
-//! the integrator's tolerance is 1e-8, and a relative error of 1e-14 in the
-//! force is invisible in every output. What it does need is determinism
-//! (the same bits on every run and thread), which plain IEEE arithmetic
-//! gives.
+//! about a quarter of a fit's instructions. The crates with an accurate f64
+//! `pow` (`libm`, `pxfm`, the CORE-MATH ports) are scalar and cost about what
+//! glibc's does; the ones that vectorise transcendentals target f32, AVX2
+//! and FMA, or nightly Rust. What pays here is taking the coupling's two
+//! powers, which share ν, in one pass on a pair of SSE2 lanes (a scalar
+//! version of the algorithm below was *more* instructions than glibc's), and
+//! that needs the algorithm written out lane by lane. The coupling does not
+//! need correct rounding: the integrator's tolerance is 1e-8, and a relative
+//! error of 1e-14 in the force is invisible in every output. What it does
+//! need is determinism (the same bits on every run and thread), which plain
+//! IEEE arithmetic gives.
 //!
 //! Method: a^ν = e^{ν ln a}.
 //! - ln a: a = 2^e m with m in [√½, √2); ln m = 2 atanh f with
