@@ -136,7 +136,7 @@ fn abs_pow2(x: [f64; 2], nu: f64) -> [f64; 2] {
     let n = nu as i32;
     if nu == 3.0 {
         [a[0] * a[0] * a[0], a[1] * a[1] * a[1]]
-    } else if n as f64 == nu && n.abs() < 32 {
+    } else if n as f64 == nu && n.unsigned_abs() < 32 {
         [a[0].powi(n), a[1].powi(n)]
     } else {
         crate::fastpow::pow2(a, nu)
