@@ -219,7 +219,7 @@ impl Dynamics {
         for i in 0..nb {
             inv_masses[i] = 1.0 / masses[i];
         }
-        let fused = Fused::new(&slots, &setup, &inv_masses[..nb], track_energy);
+        let fused = Fused::new(&slots, &setup, &masses[..nb], track_energy);
         let dynamics = Dynamics {
             model,
             slots: slots.into(),

@@ -38,13 +38,6 @@ const LN2_HI: f64 = f64::from_bits(0x3FE6_2E42_FEE0_0000);
 /// ln 2 − LN2_HI: 1.90821492927058770002e-10.
 const LN2_LO: f64 = f64::from_bits(0x3DEA_39EF_3579_3C76);
 
-/// a^ν for a ≥ 0 (and `f64::powf`'s answer for anything else).
-#[inline]
-#[cfg_attr(not(test), allow(dead_code))]
-pub(crate) fn pow(a: f64, nu: f64) -> f64 {
-    pow2([a, 0.5], nu)[0]
-}
-
 /// [a0^ν, a1^ν]: two powers with one exponent, computed lane by lane in the
 /// same instructions (the coupling needs both displacements' powers; SSE2
 /// holds two doubles, so the pair costs about what one would). Every step is
@@ -57,12 +50,12 @@ pub(crate) fn pow2(a: [f64; 2], nu: f64) -> [f64; 2] {
     if !(ok(a[0]) && ok(a[1])) {
         return [pow_slow(a[0], nu), pow_slow(a[1], nu)];
     }
-    let l = ln2_normal(a);
+    let l = ln_pair(a);
     let y = [nu * l[0], nu * l[1]];
     if !(y[0].abs() < 700.0 && y[1].abs() < 700.0) {
         return [pow_slow(a[0], nu), pow_slow(a[1], nu)];
     }
-    exp2_in_range(y)
+    exp_pair(y)
 }
 
 /// One power outside the fast path's range (or inside it, for a lane whose
@@ -70,9 +63,9 @@ pub(crate) fn pow2(a: [f64; 2], nu: f64) -> [f64; 2] {
 #[cold]
 fn pow_slow(a: f64, nu: f64) -> f64 {
     if (f64::MIN_POSITIVE..=1e150).contains(&a) {
-        let y = nu * ln2_normal([a, 1.0])[0];
+        let y = nu * ln_pair([a, 1.0])[0];
         if y.abs() < 700.0 {
-            return exp2_in_range([y, 0.0])[0];
+            return exp_pair([y, 0.0])[0];
         }
     }
     a.powf(nu)
@@ -80,7 +73,7 @@ fn pow_slow(a: f64, nu: f64) -> f64 {
 
 /// ln a for positive normal doubles, to about 1 ulp.
 #[inline(always)]
-fn ln2_normal(a: [f64; 2]) -> [f64; 2] {
+fn ln_pair(a: [f64; 2]) -> [f64; 2] {
     const TWO52: f64 = 4_503_599_627_370_496.0;
     let mut out = [0.0; 2];
     for i in 0..2 {
@@ -111,7 +104,7 @@ fn ln2_normal(a: [f64; 2]) -> [f64; 2] {
 
 /// e^y for |y| < 700, to about 1 ulp.
 #[inline(always)]
-fn exp2_in_range(y: [f64; 2]) -> [f64; 2] {
+fn exp_pair(y: [f64; 2]) -> [f64; 2] {
     const ROUND: f64 = 6_755_399_441_055_744.0; // 1.5·2^52
     let mut out = [0.0; 2];
     for i in 0..2 {
@@ -141,6 +134,12 @@ fn exp2_in_range(y: [f64; 2]) -> [f64; 2] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// One power through the pair (the partner lane, 0.5, stays on the fast
+    /// path and cannot affect it).
+    fn pow(a: f64, nu: f64) -> f64 {
+        pow2([a, 0.5], nu)[0]
+    }
 
     /// Relative error against `f64::powf` (glibc's, correctly rounded in
     /// nearly all cases) over a log-spaced grid of a and a grid of ν.

@@ -79,7 +79,7 @@ impl Fused {
     pub(super) fn new(
         slots: &[Slot],
         setup: &Setup,
-        inv_masses: &[f64],
+        masses: &[f64],
         track_energy: bool,
     ) -> Option<Fused> {
         if track_energy {
@@ -156,8 +156,8 @@ impl Fused {
                         c: p[2],
                         d: p[3],
                         nu: p[4],
-                        inv_mass: inv_masses[slot.bodies.start],
-                        mass: 1.0 / inv_masses[slot.bodies.start],
+                        inv_mass: 1.0 / masses[slot.bodies.start],
+                        mass: masses[slot.bodies.start],
                     });
                     LegTerm::None
                 }

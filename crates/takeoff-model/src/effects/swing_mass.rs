@@ -123,7 +123,8 @@ const PARAMS: [ParamSpec; 7] = [
 /// [`crate::fastpow`] (to ~2e-14 relative) for the rest.
 #[inline]
 fn abs_pow(x: f64, nu: f64) -> f64 {
-    abs_pow2([x, 0.0], nu)[0]
+    // The partner lane (1) stays on the fast path; its value never reaches x's.
+    abs_pow2([x, 1.0], nu)[0]
 }
 
 /// [|x0|^ν, |x1|^ν], the pair the coupling needs (one per direction), in
