@@ -16,7 +16,7 @@ It prints
      frame, with our DP5 controller and with SciPy's RK45 and DOP853,
   5. the same for SciPy's implicit (Radau, BDF) and multistep (LSODA) methods.
 
-Needs numpy and scipy (`pip install numpy scipy`). Takes about a minute.
+Needs numpy and scipy (`pip install numpy scipy`). Takes a few seconds.
 The results are discussed in docs/performance.md, "Third round".
 """
 
