@@ -7,6 +7,7 @@
 #   scripts/capture-outputs.sh OUT [BINARY]
 #
 # BINARY defaults to target/release/takeoff. Runs from the repository root.
+# The output folder's path is written as OUT in everything captured.
 set -euo pipefail
 out=${1:?usage: scripts/capture-outputs.sh OUT [BINARY]}
 bin=$(realpath "${2:-target/release/takeoff}")
@@ -35,4 +36,7 @@ run report-diagnosis report "$out/diagnosis.json" --out "$out/report-diagnosis" 
 run report-ladder report "$out/ladder.json" --out "$out/report-ladder" --force
 run report-batch report "$out/batch" --out "$out/report-batch" --force
 run demo demo --out "$out/demo"
+# The output folder's own path appears in messages and reports; name it OUT
+# so that captures into two folders compare equal.
+grep -rlF "$out" "$out" | while read -r f; do sed -i "s#$out#OUT#g" "$f"; done
 echo "captured into $out"
