@@ -3,11 +3,12 @@
 use super::fit_args::FitArgs;
 use super::model_args::{parse_sets, ModelArgs};
 use super::output::{fmt_sig, ResultOutput};
-use super::trial_input::{self, Loaded};
+use super::trial_input;
 use super::{Context, Status};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use takeoff_fit::{fit, FitProblem, FitProgress, FitResult};
+use takeoff_io::LoadedTrial;
 use takeoff_model::SimSettings;
 
 pub const EXAMPLES: &str = "\
@@ -38,7 +39,7 @@ pub struct Args {
 /// A fitted trial: the loaded trial, its problem and the result.
 pub struct Fitted {
     /// The trial.
-    pub loaded: Loaded,
+    pub loaded: LoadedTrial,
     /// The problem.
     pub problem: FitProblem,
     /// The result.
@@ -51,21 +52,21 @@ pub fn prepare(
     model_args: &ModelArgs,
     fit_args: &FitArgs,
     extra_meta: &takeoff_io::TrialMeta,
-) -> anyhow::Result<(Loaded, FitProblem)> {
+) -> anyhow::Result<(LoadedTrial, FitProblem)> {
     let sets = parse_sets(&model_args.set)?;
-    let mut overrides = trial_input::meta_overrides(&sets);
-    let mut m = extra_meta.clone();
-    m.merge(&overrides);
-    overrides = m;
-    let loaded = trial_input::load(path, &overrides, &fit_args.contact(), &fit_args.c3d()?)?;
-    let r = model_args.resolve("two-mass", &loaded.touchdown)?;
+    let options = trial_input::read_options(fit_args, &sets, extra_meta)?;
+    let loaded = takeoff_io::read_trial(path, &options)?;
+    let r = model_args.resolve(
+        "two-mass",
+        &trial_input::touchdown_params(&loaded.touchdown),
+    )?;
     let free = fit_args.free_names(&r.model);
     let free_refs: Vec<&str> = free.iter().map(String::as_str).collect();
     let problem = FitProblem::new(
         r.model.clone(),
         r.params.clone(),
         &free_refs,
-        loaded.measurement.clone(),
+        trial_input::measurement(&loaded),
         fit_args.weights()?,
         fit_args.margin,
         SimSettings::DEFAULT,

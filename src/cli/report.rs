@@ -75,7 +75,7 @@ pub fn fit_data(f: &Fitted) -> FitData {
     let values = r.model_values();
     let td = TouchDown::from_slice(&values);
     let measured = Measured::new(
-        &f.loaded.measurement,
+        f.problem.measurement(),
         &td,
         Some(f.loaded.contact.noise_sd_n),
         f.problem.margin_s(),
@@ -163,7 +163,7 @@ pub fn ladder_input(a: &super::ladder::Args, rungs: &[Rung]) -> anyhow::Result<I
     let measured = rungs.first().map(|r| {
         let td = TouchDown::from_slice(&r.fit.model_values());
         Measured::new(
-            &loaded.measurement,
+            problem.measurement(),
             &td,
             Some(loaded.contact.noise_sd_n),
             problem.margin_s(),

@@ -1,132 +1,120 @@
-//! Reading a trial for fitting: the file (CSV with sidecar, or C3D), its
-//! metadata merged with `--set`, validated, and its contact detected.
+//! The binary's side of reading a trial: the command-line options become the
+//! io crate's [`ReadOptions`] (which [`takeoff_io::read_trial`] reads with),
+//! and a [`LoadedTrial`] becomes the fit crate's [`Measurement`], in one place
+//! ([`measurement`]).
 
-use anyhow::Context as _;
-use std::path::Path;
+use super::fit_args::FitArgs;
 use takeoff_fit::Measurement;
-use takeoff_io::{ContactOptions, Trial, TrialMeta};
+use takeoff_io::{LoadedTrial, MetaOverrides, ReadOptions, TouchdownState, TrialMeta};
 
-/// A trial ready to fit.
-pub struct Loaded {
-    /// The trial as read.
-    pub trial: Trial,
-    /// Its metadata after overrides.
-    pub meta: TrialMeta,
-    /// The detected contact.
-    pub contact: takeoff_io::Contact,
-    /// The measurement on the touch-down time base.
-    pub measurement: Measurement,
-    /// Touch-down parameters from the metadata, as (name, value) pairs.
-    pub touchdown: Vec<(String, f64)>,
-}
-
-/// Splits `--set` pairs into touch-down metadata and model parameters.
-/// Touch-down values given with `--set` override the sidecar.
-pub fn meta_overrides(sets: &[(String, f64)]) -> TrialMeta {
-    let mut m = TrialMeta::default();
-    let mut v: [Option<f64>; 2] = [None, None];
+/// The metadata overrides of a run: `base` (a manifest row's values, or
+/// nothing) with the touch-down values among the `--set` pairs over it. The
+/// other pairs are model parameters and are left to the model.
+pub fn meta_overrides(sets: &[(String, f64)], base: &TrialMeta) -> MetaOverrides {
+    let mut o = MetaOverrides {
+        meta: base.clone(),
+        ..MetaOverrides::default()
+    };
     for (name, value) in sets {
         match name.as_str() {
-            "mass_kg" => m.mass_kg = Some(*value),
-            "leg_length_m" => m.leg_length_m = Some(*value),
-            "angle_of_attack_deg" => m.angle_of_attack_deg = Some(*value),
-            "vx_m_s" => v[0] = Some(*value),
-            "vy_m_s" => v[1] = Some(*value),
+            "mass_kg" => o.meta.mass_kg = Some(*value),
+            "leg_length_m" => o.meta.leg_length_m = Some(*value),
+            "angle_of_attack_deg" => o.meta.angle_of_attack_deg = Some(*value),
+            "vx_m_s" => o.vx_m_s = Some(*value),
+            "vy_m_s" => o.vy_m_s = Some(*value),
             _ => {}
         }
     }
-    m.touchdown_velocity_m_s = match v {
-        [None, None] => None,
-        _ => Some([v[0].unwrap_or(f64::NAN), v[1].unwrap_or(f64::NAN)]),
-    };
-    m
+    o
 }
 
-/// Loads `path` (CSV with sidecar, or C3D read with `c3d`) with the
-/// metadata overrides and contact options.
-pub fn load(
-    path: &Path,
-    overrides: &TrialMeta,
-    contact: &ContactOptions,
-    c3d: &takeoff_io::C3dOptions,
-) -> anyhow::Result<Loaded> {
-    let is_c3d = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
-    let trial = if is_c3d {
-        takeoff_io::read_trial_c3d(path, c3d)?
-    } else {
-        takeoff_io::read_trial(path)?
-    };
-    let mut meta = trial.meta.clone();
-    // A half-given velocity override keeps the other component of the sidecar.
-    let mut o = overrides.clone();
-    if let (Some(ov), Some(sv)) = (o.touchdown_velocity_m_s, meta.touchdown_velocity_m_s) {
-        o.touchdown_velocity_m_s = Some([
-            if ov[0].is_nan() { sv[0] } else { ov[0] },
-            if ov[1].is_nan() { sv[1] } else { ov[1] },
-        ]);
-    }
-    meta.merge(&o);
-    let missing: Vec<&str> = [
-        ("mass_kg", meta.mass_kg.is_none()),
-        (
-            "touchdown_velocity_m_s",
-            meta.touchdown_velocity_m_s
-                .is_none_or(|v| v.iter().any(|x| x.is_nan())),
-        ),
-        ("leg_length_m", meta.leg_length_m.is_none()),
-        ("angle_of_attack_deg", meta.angle_of_attack_deg.is_none()),
-    ]
-    .iter()
-    .filter(|(_, m)| *m)
-    .map(|(n, _)| *n)
-    .collect();
-    if !missing.is_empty() {
-        anyhow::bail!(
-            "{}: the touch-down state is incomplete: {} missing. Put it in the sidecar {} or pass --set mass_kg=… --set vx_m_s=… --set vy_m_s=… --set leg_length_m=… --set angle_of_attack_deg=…",
-            path.display(),
-            missing.join(", "),
-            takeoff_io::sidecar_path(path).display()
-        );
-    }
-    takeoff_io::validate_meta(&meta, path)?;
-    if meta.mass_kg.is_some() && trial.meta.mass_kg != meta.mass_kg {
-        // The units check in read_trial ran with the sidecar's mass; run it
-        // again with the mass that will be used.
-        let mut t = trial.clone();
-        t.meta = meta.clone();
-        takeoff_io::check_force_units(&t)?;
-    }
-    let contact = trial.detect_contact(contact)?;
-    let td = contact.touchdown_s;
-    let v = meta.touchdown_velocity_m_s.context("velocity")?;
-    let measurement = Measurement {
-        time_s: trial.time_s.iter().map(|t| t - td).collect(),
-        fx_n: trial.fx_n.clone(),
-        fy_n: trial.fy_n.clone(),
-        contact_time_s: contact.contact_time_s(),
-        mass_kg: meta.mass_kg.context("mass")?,
-        checksum: trial.checksum.clone(),
-    };
-    let touchdown = vec![
-        ("mass_kg".to_string(), meta.mass_kg.unwrap_or_default()),
-        ("vx_m_s".to_string(), v[0]),
-        ("vy_m_s".to_string(), v[1]),
-        (
-            "leg_length_m".to_string(),
-            meta.leg_length_m.unwrap_or_default(),
-        ),
-        (
-            "angle_of_attack_deg".to_string(),
-            meta.angle_of_attack_deg.unwrap_or_default(),
-        ),
-    ];
-    Ok(Loaded {
-        trial,
-        meta,
-        contact,
-        measurement,
-        touchdown,
+/// How to read a trial: `--plate` and `--travel` for a C3D file, `--contact`,
+/// and the overrides ([`meta_overrides`]).
+pub fn read_options(
+    fit_args: &FitArgs,
+    sets: &[(String, f64)],
+    base: &TrialMeta,
+) -> anyhow::Result<ReadOptions> {
+    Ok(ReadOptions {
+        c3d: fit_args.c3d()?,
+        contact: fit_args.contact(),
+        overrides: meta_overrides(sets, base),
     })
+}
+
+/// The measurement to fit: the trial's forces on the time base of its
+/// detected touch-down, with the contact time, the body mass and the file's
+/// checksum. The one place a trial becomes the fit crate's input.
+pub fn measurement(loaded: &LoadedTrial) -> Measurement {
+    let td = loaded.contact.touchdown_s;
+    Measurement {
+        time_s: loaded.trial.time_s.iter().map(|t| t - td).collect(),
+        fx_n: loaded.trial.fx_n.clone(),
+        fy_n: loaded.trial.fy_n.clone(),
+        contact_time_s: loaded.contact.contact_time_s(),
+        mass_kg: loaded.touchdown.mass_kg,
+        checksum: loaded.trial.checksum.clone(),
+    }
+}
+
+/// The touch-down state as the model's parameters, (name, value) pairs; the
+/// names are also the `--set` keys of [`meta_overrides`].
+pub fn touchdown_params(td: &TouchdownState) -> Vec<(String, f64)> {
+    [
+        ("mass_kg", td.mass_kg),
+        ("vx_m_s", td.velocity_m_s[0]),
+        ("vy_m_s", td.velocity_m_s[1]),
+        ("leg_length_m", td.leg_length_m),
+        ("angle_of_attack_deg", td.angle_of_attack_deg),
+    ]
+    .into_iter()
+    .map(|(name, value)| (name.to_string(), value))
+    .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sets(pairs: &[(&str, f64)]) -> Vec<(String, f64)> {
+        pairs.iter().map(|(n, v)| (n.to_string(), *v)).collect()
+    }
+
+    #[test]
+    fn set_gives_touchdown_overrides_over_the_manifest_row() {
+        let row = TrialMeta {
+            mass_kg: Some(70.0),
+            touchdown_velocity_m_s: Some([9.0, -0.3]),
+            athlete: Some("A".into()),
+            ..TrialMeta::default()
+        };
+        let o = meta_overrides(
+            &sets(&[("mass_kg", 72.5), ("vy_m_s", 0.1), ("k", 15000.0)]),
+            &row,
+        );
+        assert_eq!(o.meta.mass_kg, Some(72.5));
+        assert_eq!(o.meta.athlete.as_deref(), Some("A"));
+        assert_eq!((o.vx_m_s, o.vy_m_s), (None, Some(0.1)));
+        // The component given alone keeps the row's other component.
+        let merged = o.apply(&TrialMeta::default());
+        assert_eq!(merged.touchdown_velocity_m_s, Some([9.0, 0.1]));
+    }
+
+    #[test]
+    fn touchdown_params_are_in_the_model_order() {
+        let td = TouchdownState {
+            mass_kg: 72.5,
+            velocity_m_s: [9.6, -0.3],
+            leg_length_m: 1.02,
+            angle_of_attack_deg: 61.0,
+        };
+        let names: Vec<String> = touchdown_params(&td).into_iter().map(|p| p.0).collect();
+        let model = takeoff_model::Model::preset("two-mass").unwrap();
+        let expected: Vec<&str> = model.params()[..takeoff_model::TOUCHDOWN_LEN]
+            .iter()
+            .map(|s| s.name)
+            .collect();
+        assert_eq!(names, expected);
+        assert_eq!(touchdown_params(&td)[2].1, -0.3);
+    }
 }

@@ -116,7 +116,7 @@ fn measured_for(
     contact: Option<&Value>,
     notes: &mut Vec<String>,
 ) -> anyhow::Result<Measured> {
-    let t = takeoff_io::read_trial(trial)?;
+    let t = takeoff_io::read_trial_file(trial, &takeoff_io::C3dOptions::default())?;
     if !result.input_checksum.is_empty() && t.checksum != result.input_checksum {
         notes.push(format!(
             "{} has changed since it was fitted (its checksum differs from the result's): the measured curves may not be the ones the fit saw",

@@ -17,9 +17,8 @@ fn root() -> PathBuf {
 
 /// A fixture as a fitting problem with every effect parameter free.
 fn problem(path: &Path, preset: &str) -> FitProblem {
-    let trial = takeoff_io::read_trial(path).expect("fixture");
-    let c = trial.detect_contact(&Default::default()).expect("contact");
-    let m = &trial.meta;
+    let loaded = takeoff_io::read_trial(path, &Default::default()).expect("fixture");
+    let (trial, c, m) = (&loaded.trial, &loaded.contact, &loaded.meta);
     let model = Model::preset(preset).expect("preset");
     let mut base = model.defaults();
     let v = m.touchdown_velocity_m_s.expect("velocity");

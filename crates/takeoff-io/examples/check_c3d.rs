@@ -13,7 +13,7 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use takeoff_io::{read_trial_c3d, C3dOptions};
+use takeoff_io::{read_trial_file, C3dOptions};
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -36,7 +36,7 @@ fn main() -> ExitCode {
             travel: None,
         };
         let started = std::time::Instant::now();
-        let trial = match read_trial_c3d(c3d, &options) {
+        let trial = match read_trial_file(c3d, &options) {
             Ok(t) => t,
             Err(e) => {
                 eprintln!("error: {e}");

@@ -13,7 +13,7 @@ use crate::error::IoError;
 /// The bytes go to a temporary file in the same folder, which is flushed to disk (`fsync`)
 /// and then renamed over `path`, so a reader sees either the old file or the complete new
 /// one, never a partial file, even if the process dies midway. Without `overwrite`, an
-/// existing `path` is left untouched and the error says to use `--force`.
+/// existing `path` is left untouched and the error ([`IoError::AlreadyExists`]) says so.
 ///
 /// The existence check and the rename are two steps: two processes racing for the same new
 /// name can both succeed, the later one winning. Outputs of one `takeoff` run are distinct.
@@ -23,7 +23,8 @@ use crate::error::IoError;
 /// let path = dir.path().join("result.json");
 /// takeoff_io::write_atomic(&path, b"{}", false).unwrap();
 /// let again = takeoff_io::write_atomic(&path, b"{\"new\": 1}", false).unwrap_err();
-/// assert!(again.to_string().contains("use --force"));
+/// assert!(matches!(again, takeoff_io::IoError::AlreadyExists { .. }));
+/// assert!(again.to_string().contains("already exists and was left untouched"));
 /// takeoff_io::write_atomic(&path, b"{\"new\": 1}", true).unwrap();
 /// assert_eq!(std::fs::read(&path).unwrap(), b"{\"new\": 1}");
 /// ```
@@ -107,7 +108,7 @@ mod tests {
         write_atomic(&path, b"first", false).unwrap();
         let err = write_atomic(&path, b"second", false).unwrap_err();
         assert!(matches!(err, IoError::AlreadyExists { .. }));
-        assert!(err.to_string().ends_with("already exists and was left untouched; use --force to replace it, or choose another output name"));
+        assert!(err.to_string().ends_with("already exists and was left untouched; ask to overwrite it, or choose another output name"));
         assert_eq!(fs::read(&path).unwrap(), b"first");
         write_atomic(&path, b"second", true).unwrap();
         assert_eq!(fs::read(&path).unwrap(), b"second");

@@ -26,8 +26,12 @@
 
 use std::fmt;
 
-/// Settings of [`detect_contact`]. `Default` gives the documented values.
-#[derive(Debug, Clone, PartialEq)]
+use serde::{Deserialize, Serialize};
+
+/// Settings of [`detect_contact`]. `Default` gives the documented values (also for the
+/// fields a JSON object leaves out).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct ContactOptions {
     /// Which complete contact to use, counted from 1 in time order. `None`: the recording
     /// must hold exactly one.
@@ -118,13 +122,13 @@ pub enum ContactError {
         min_contact_ms: f64,
     },
     /// There is more than one complete contact and none was chosen.
-    #[error("{} contacts found, at {}; cut the file to one contact or pass --contact N (1 to {})", contacts.len(), list(contacts), contacts.len())]
+    #[error("{} contacts found, at {}; cut the file to one contact or choose one by its number (1 to {})", contacts.len(), list(contacts), contacts.len())]
     MultipleContacts {
         /// (touch-down, take-off) of each, s.
         contacts: Vec<(f64, f64)>,
     },
     /// The chosen contact does not exist.
-    #[error("contact {which} was asked for but {} found{}; pass --contact 1 to {}", plural(contacts.len()), if contacts.is_empty() { String::new() } else { format!(", at {}", list(contacts)) }, contacts.len().max(1))]
+    #[error("contact {which} was asked for but {} found{}; {}", plural(contacts.len()), if contacts.is_empty() { String::new() } else { format!(", at {}", list(contacts)) }, choose(contacts.len()))]
     NoSuchContact {
         /// The contact asked for (1-based).
         which: usize,
@@ -148,6 +152,15 @@ fn plural(n: usize) -> String {
         0 => "no complete contact was".to_string(),
         1 => "only 1 contact was".to_string(),
         n => format!("only {n} contacts were"),
+    }
+}
+
+/// What to do when the contact asked for does not exist.
+fn choose(n: usize) -> String {
+    match n {
+        0 => "check that the recording holds a complete contact".to_string(),
+        1 => "choose contact 1".to_string(),
+        n => format!("choose a contact from 1 to {n}"),
     }
 }
 
@@ -596,7 +609,7 @@ mod tests {
         );
         assert_eq!(
             err.to_string(),
-            "2 contacts found, at 0.412–0.545 s and 1.020–1.150 s; cut the file to one contact or pass --contact N (1 to 2)"
+            "2 contacts found, at 0.412–0.545 s and 1.020–1.150 s; cut the file to one contact or choose one by its number (1 to 2)"
         );
         let second = ContactOptions {
             which: Some(2),
@@ -609,7 +622,10 @@ mod tests {
             ..Default::default()
         };
         let err = detect_contact(&time, &fy, &third).unwrap_err();
-        assert!(err.to_string().starts_with("contact 3 was asked for but only 2 contacts were found, at 0.412–0.545 s and 1.020–1.150 s; pass --contact 1 to 2"), "{err}");
+        assert_eq!(
+            err.to_string(),
+            "contact 3 was asked for but only 2 contacts were found, at 0.412–0.545 s and 1.020–1.150 s; choose a contact from 1 to 2"
+        );
     }
 
     #[test]

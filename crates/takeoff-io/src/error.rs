@@ -96,7 +96,7 @@ pub enum IoError {
     },
 
     /// An output file exists and the caller did not allow replacing it.
-    #[error("{} already exists and was left untouched; use --force to replace it, or choose another output name", path.display())]
+    #[error("{} already exists and was left untouched; ask to overwrite it, or choose another output name", path.display())]
     AlreadyExists {
         /// The existing file.
         path: PathBuf,
@@ -310,8 +310,8 @@ pub enum IoError {
         fix: String,
     },
 
-    /// A `key=value` override (the CLI's `--set`) is malformed.
-    #[error("--set {key}={value}: {problem}; {fix}")]
+    /// A metadata value given as text, `key=value` ([`crate::TrialMeta::set`]), is malformed.
+    #[error("{key}={value}: {problem}; {fix}")]
     InvalidSetting {
         /// The key.
         key: String,
@@ -321,6 +321,19 @@ pub enum IoError {
         problem: String,
         /// What to do.
         fix: String,
+    },
+
+    /// After all overrides, the touch-down state (body mass, velocity, leg length, angle of
+    /// attack) is not complete, so no model can start from it.
+    #[error("{}: the touch-down state is incomplete: {} missing; put the values in the sidecar {} or give them with the trial", path.display(), missing.join(", "), sidecar.display())]
+    IncompleteTouchdown {
+        /// The trial file.
+        path: PathBuf,
+        /// The metadata keys without a value (`mass_kg`, `touchdown_velocity_m_s`,
+        /// `leg_length_m`, `angle_of_attack_deg`).
+        missing: Vec<String>,
+        /// The sidecar the values can be written to.
+        sidecar: PathBuf,
     },
 
     /// Contact detection failed.
@@ -439,6 +452,7 @@ impl IoError {
             | SidecarUnknownKey { path, .. }
             | SidecarType { path, .. }
             | Implausible { path, .. }
+            | IncompleteTouchdown { path, .. }
             | Contact { path, .. }
             | C3dTruncated { path, .. }
             | C3dInvalid { path, .. }

@@ -7,8 +7,12 @@
 //! units (N, s, kg, m) and finds the contact in them; it knows nothing of the model or the
 //! fit.
 //!
-//! * [`read_trial`]: a `.csv` trial ([`trial`] module) or one plate of a `.c3d` file
-//!   ([`c3d`] module), plus the sidecar `NAME.json` ([`TrialMeta`], [`meta`] module).
+//! * [`read_trial`]: the one path from a file to a trial ready to fit ([`LoadedTrial`]): a
+//!   `.csv` trial ([`trial_csv`] module) or one plate of a `.c3d` file ([`c3d`] module), its
+//!   sidecar `NAME.json` ([`TrialMeta`], [`meta`] module), the overrides of a manifest row or
+//!   of values given with the trial, the completeness and plausibility of the touch-down
+//!   state, and the contact; all chosen by [`ReadOptions`] ([`read`] module).
+//! * [`read_trial_file`]: the file and its sidecar alone, as a [`Trial`] ([`trial`] module).
 //! * [`detect_contact`] / [`Trial::detect_contact`]: touch-down and take-off from the
 //!   vertical force with a noise-derived threshold and hysteresis ([`contact`] module).
 //! * [`read_manifest`]: a squad's jumps, one row each, overriding sidecar metadata.
@@ -17,13 +21,14 @@
 //!   rename, refusing to replace a file unless asked.
 //!
 //! Every failure is an [`IoError`] whose message names the file, the line and the column
-//! where it applies, and ends with what to do. Nothing read from a file can make this crate
-//! panic.
+//! where it applies, and ends with what to do, in the words of the data (a program built on
+//! this crate adds how to do it with its own options). Nothing read from a file can make
+//! this crate panic.
 //!
 //! # Example
 //!
 //! ```
-//! use takeoff_io::{read_trial, validate_meta, write_atomic, ContactOptions, TrialMeta};
+//! use takeoff_io::{read_trial, write_atomic, ReadOptions};
 //! # let dir = tempfile::tempdir().unwrap();
 //! # let path = dir.path().join("jump07.csv");
 //! // A 1 kHz record: 50 ms flight, a 150 ms contact, 50 ms flight.
@@ -34,17 +39,18 @@
 //!     csv += &format!("{t},{},{}\n", -300.0 * s, 2500.0 * s);
 //! }
 //! write_atomic(&path, csv.as_bytes(), false).unwrap();
-//! write_atomic(&path.with_extension("json"), br#"{"mass_kg": 72.0, "leg_length_m": 1.02}"#, false).unwrap();
+//! write_atomic(
+//!     &path.with_extension("json"),
+//!     br#"{"mass_kg": 72.0, "touchdown_velocity_m_s": [9.6, -0.3], "leg_length_m": 1.02}"#,
+//!     false,
+//! ).unwrap();
 //!
-//! let mut trial = read_trial(&path).unwrap();
-//! // The CLI's --set overrides the sidecar; then the merged values are checked.
-//! let mut overrides = TrialMeta::default();
-//! overrides.set("angle_of_attack_deg", "61").unwrap();
-//! trial.meta.merge(&overrides);
-//! validate_meta(&trial.meta, &trial.path).unwrap();
-//!
-//! let contact = trial.detect_contact(&ContactOptions::default()).unwrap();
-//! assert!((contact.contact_time_s() - 0.150).abs() < 0.001);
+//! // A value given with the trial completes the sidecar's; then everything is checked.
+//! let mut options = ReadOptions::default();
+//! options.overrides.meta.set("angle_of_attack_deg", "61").unwrap();
+//! let trial = read_trial(&path, &options).unwrap();
+//! assert_eq!(trial.touchdown.mass_kg, 72.0);
+//! assert!((trial.contact.contact_time_s() - 0.150).abs() < 0.001);
 //! ```
 //!
 //! # References
@@ -60,15 +66,19 @@
 
 pub mod atomic;
 pub mod c3d;
+pub mod checks;
 pub mod contact;
 pub mod error;
 pub mod manifest;
 pub mod meta;
+pub mod read;
 pub mod suggest;
 pub mod trial;
+pub mod trial_csv;
 
 pub use atomic::{sha256_hex, write_atomic};
-pub use c3d::{parse_trial_c3d, read_trial_c3d, C3dOptions, TravelDirection};
+pub use c3d::{parse_trial_c3d, C3dOptions, TravelDirection};
+pub use checks::{check_force_units, find_clipping};
 pub use contact::{detect_contact, Contact, ContactError, ContactOptions};
 pub use error::{IoError, Location};
 pub use manifest::{parse_manifest, read_manifest, Manifest, ManifestRow};
@@ -76,7 +86,8 @@ pub use meta::{
     parse_sidecar, read_sidecar, sidecar_bytes, sidecar_path, validate_meta, write_sidecar,
     TrialMeta,
 };
-pub use trial::{
-    check_force_units, parse_trial_csv, read_trial, read_trial_csv, trial_csv_bytes,
-    write_trial_csv, Channel, Trial, TrialWarning,
+pub use read::{
+    read_trial, read_trial_file, LoadedTrial, MetaOverrides, ReadOptions, TouchdownState,
 };
+pub use trial::{Channel, Trial, TrialWarning};
+pub use trial_csv::{parse_trial_csv, trial_csv_bytes, write_trial_csv};

@@ -17,8 +17,8 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{IoError, Location};
 use crate::meta::{number_fix, TrialMeta};
+use crate::read::{read_trial, LoadedTrial, ReadOptions};
 use crate::suggest::closest;
-use crate::trial::{read_trial, Trial};
 
 /// Columns a manifest must have.
 pub const MANIFEST_REQUIRED: [&str; 2] = ["trial", "file"];
@@ -49,11 +49,18 @@ pub struct ManifestRow {
 }
 
 impl ManifestRow {
-    /// Reads the row's trial (with its sidecar) and applies the row's metadata over it.
-    pub fn read(&self) -> Result<Trial, IoError> {
-        let mut trial = read_trial(&self.file)?;
-        trial.meta.merge(&self.overrides);
-        Ok(trial)
+    /// The options to read this row's trial with: `base`'s, with the row's metadata over
+    /// the sidecar's and under `base`'s own overrides (values given for the run win).
+    pub fn read_options(&self, base: &ReadOptions) -> ReadOptions {
+        let mut options = base.clone();
+        options.overrides.meta = self.overrides.merged(&base.overrides.meta);
+        options
+    }
+
+    /// Reads the row's trial ([`read_trial`]) with the row's metadata over its sidecar's
+    /// ([`ManifestRow::read_options`]).
+    pub fn read(&self, base: &ReadOptions) -> Result<LoadedTrial, IoError> {
+        read_trial(&self.file, &self.read_options(base))
     }
 }
 

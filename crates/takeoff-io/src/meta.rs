@@ -627,7 +627,7 @@ mod tests {
         let err = m.set("mass_kg", "72,5").unwrap_err();
         assert_eq!(
             err.to_string(),
-            "--set mass_kg=72,5: \"72,5\" is not a finite number; use a dot as the decimal separator"
+            "mass_kg=72,5: \"72,5\" is not a finite number; use a dot as the decimal separator"
         );
         assert!(m.set("mass_kg", "NaN").is_err());
         assert!(m.set("touchdown_velocity_m_s", "9.6").is_err());

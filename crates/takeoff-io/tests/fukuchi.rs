@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use takeoff_io::{read_trial, validate_meta, ContactOptions};
+use takeoff_io::{read_trial, validate_meta, ReadOptions};
 
 fn fixture(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -24,7 +24,8 @@ const STANCES: [(&str, f64); 5] = [
 #[test]
 fn fixtures_read_with_their_sidecars() {
     for (name, _) in STANCES {
-        let trial = read_trial(&fixture(name)).unwrap();
+        let loaded = read_trial(&fixture(name), &ReadOptions::default()).unwrap();
+        let trial = &loaded.trial;
         assert!((trial.sample_rate_hz - 300.0).abs() < 1e-9, "{name}");
         assert_eq!(trial.extra.len(), 1);
         assert_eq!(trial.extra[0].name, "fz_N");
@@ -50,8 +51,8 @@ fn fixtures_read_with_their_sidecars() {
 #[test]
 fn contact_time_within_5_ms_of_the_dataset_summary() {
     for (name, contact_ms) in STANCES {
-        let trial = read_trial(&fixture(name)).unwrap();
-        let c = trial.detect_contact(&ContactOptions::default()).unwrap();
+        let loaded = read_trial(&fixture(name), &ReadOptions::default()).unwrap();
+        let (trial, c) = (&loaded.trial, &loaded.contact);
         let got = c.contact_time_s() * 1000.0;
         println!("{name}: {c}; summary {contact_ms} ms");
         assert!(

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use takeoff_io::{read_manifest, read_trial, validate_meta, ContactOptions, IoError};
+use takeoff_io::{read_manifest, read_trial, validate_meta, IoError, ReadOptions};
 
 fn fixture(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -19,21 +19,22 @@ fn message(err: &IoError) -> String {
 
 #[test]
 fn good_trial_and_manifest_read() {
-    let trial = read_trial(&fixture("takeoff_synthetic.csv")).unwrap();
+    let loaded = read_trial(&fixture("takeoff_synthetic.csv"), &ReadOptions::default()).unwrap();
+    let trial = &loaded.trial;
     assert_eq!(trial.len(), 560);
     assert!((trial.sample_rate_hz - 2000.0).abs() < 1e-6);
     validate_meta(&trial.meta, &trial.path).unwrap();
-    let c = trial.detect_contact(&ContactOptions::default()).unwrap();
+    let c = &loaded.contact;
     // Synthetic truth: touch-down at 0.050 s, take-off at 0.230 s (180 ms).
     assert!((c.touchdown_s - 0.050).abs() < 5e-4, "{c}");
     assert!((c.takeoff_s - 0.230).abs() < 5e-4, "{c}");
     let manifest = read_manifest(&fixture("manifest.csv")).unwrap();
     assert_eq!(manifest.rows.len(), 2);
-    let second = manifest.rows[1].read().unwrap();
+    let second = manifest.rows[1].read(&ReadOptions::default()).unwrap();
     assert_eq!(second.meta.mass_kg, Some(75.5));
     assert_eq!(second.meta.leg_length_m, Some(1.04));
     assert_eq!(second.meta.trial.as_deref(), Some("synthetic-2"));
-    let first = manifest.rows[0].read().unwrap();
+    let first = manifest.rows[0].read(&ReadOptions::default()).unwrap();
     assert_eq!(
         first.meta.mass_kg,
         Some(72.0),
@@ -59,7 +60,7 @@ fn bad_inputs_give_the_documented_messages() {
     ];
     let mut failures = Vec::new();
     for (file, expected) in cases {
-        let err = read_trial(&fixture(file)).unwrap_err();
+        let err = read_trial(&fixture(file), &ReadOptions::default()).unwrap_err();
         let got = message(&err);
         if got != expected {
             failures.push(format!("{file}:\n  got      {got}\n  expected {expected}"));

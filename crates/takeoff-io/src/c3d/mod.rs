@@ -40,28 +40,37 @@ use std::path::Path;
 use std::str::FromStr;
 
 use c3dio::{C3d, ForcePlatformType};
+use serde::{Deserialize, Serialize};
 
 use crate::atomic::sha256_hex;
+use crate::checks::find_clipping;
 use crate::error::IoError;
 use crate::meta::TrialMeta;
-use crate::trial::{attach_sidecar, check_with_mass, find_clipping, Channel, Trial, MIN_ROWS};
+use crate::trial::{Channel, Trial, MIN_ROWS};
 use plate::{calibrate, cop_plate, cross, dot, plate_axes, surface_offset, to_lab, V3};
 use raw::Raw;
 
-/// A horizontal lab axis, the direction of travel.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// A horizontal lab axis, the direction of travel. Written `+X`, `-Y`, ... (as displayed)
+/// in JSON.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum TravelDirection {
     /// Along +X of the lab.
+    #[serde(rename = "+X")]
     PlusX,
     /// Along −X of the lab.
+    #[serde(rename = "-X")]
     MinusX,
     /// Along +Y of the lab.
+    #[serde(rename = "+Y")]
     PlusY,
     /// Along −Y of the lab.
+    #[serde(rename = "-Y")]
     MinusY,
     /// Along +Z of the lab (for a lab whose vertical is Y).
+    #[serde(rename = "+Z")]
     PlusZ,
     /// Along −Z of the lab.
+    #[serde(rename = "-Z")]
     MinusZ,
 }
 
@@ -136,7 +145,8 @@ impl FromStr for TravelDirection {
 }
 
 /// Options of the C3D import.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct C3dOptions {
     /// The force plate to read, counted from 1 as in `FORCE_PLATFORM`. `None`: the plate
     /// with the largest vertical impulse.
@@ -149,19 +159,6 @@ pub struct C3dOptions {
 const COP_MIN_FZ_N: f64 = 10.0;
 /// Smallest median marker displacement that tells the direction of travel, m.
 const MIN_MARKER_TRAVEL_M: f64 = 0.5;
-
-/// Reads one force plate of a C3D file as a trial, and the sidecar beside it if present
-/// (its values override the C3D's).
-pub fn read_trial_c3d(path: &Path, options: &C3dOptions) -> Result<Trial, IoError> {
-    let bytes = std::fs::read(path).map_err(|source| IoError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let mut trial = parse_trial_c3d(path, &bytes, options)?;
-    attach_sidecar(path, &mut trial.meta)?;
-    check_with_mass(&trial)?;
-    Ok(trial)
-}
 
 fn invalid(path: &Path, problem: impl Into<String>) -> IoError {
     IoError::C3dInvalid {
@@ -183,7 +180,8 @@ struct PlateLab {
     up: usize,
 }
 
-/// Parses C3D bytes (`path` for messages; no sidecar is read). See [`read_trial_c3d`].
+/// Parses C3D bytes (`path` for messages; no sidecar is read): one force plate's forces and
+/// centre of pressure in the model's axes, as the [module docs](self) describe.
 pub fn parse_trial_c3d(path: &Path, bytes: &[u8], options: &C3dOptions) -> Result<Trial, IoError> {
     let raw = raw::parse(path, bytes)?;
     let patched = raw::without_events(&raw, bytes);

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use super::testfile::{contact, dorn_corners, write, write_with, PlateSpec};
 use super::*;
 use crate::error::IoError;
-use crate::trial::read_trial;
+use crate::read::read_trial_file;
 
 const RATE: f64 = 1000.0;
 
@@ -74,7 +74,7 @@ fn type2_round_trip_to_1e_3_newton() {
     let path = tmp(&dir, "type2.c3d");
     let plates = two_plates(1.0, 2);
     write(&path, RATE, &plates, 1.0, Some(72.5));
-    let trial = read_trial_c3d(&path, &C3dOptions::default()).unwrap();
+    let trial = read_trial_file(&path, &C3dOptions::default()).unwrap();
     assert_eq!(trial.len(), plates[1].grf_lab.len());
     assert_eq!(trial.sample_rate_hz, RATE);
     assert_eq!(trial.time_s[1], 1.0 / RATE);
@@ -106,7 +106,7 @@ fn type4_calibration_matrix_round_trip_to_1e_3_newton() {
     let path = tmp(&dir, "type4.c3d");
     let plates = two_plates(1.0, 4);
     write(&path, RATE, &plates, 1.0, None);
-    let trial = read_trial_c3d(
+    let trial = read_trial_file(
         &path,
         &C3dOptions {
             plate: Some(2),
@@ -133,7 +133,7 @@ fn analog_scale_is_applied_exactly_once() {
     // c3dio stores value / SCALE and reads (value − OFFSET)·SCALE·GEN_SCALE.
     let path = tmp(&dir, "scaled.c3d");
     write(&path, RATE, &plates, 0.25, None);
-    let trial = read_trial_c3d(&path, &C3dOptions::default()).unwrap();
+    let trial = read_trial_file(&path, &C3dOptions::default()).unwrap();
     assert!(max_errors(&trial, &plates[1]).0 < 1e-3);
     // Doubling ANALOG:SCALE in the bytes doubles every force: the reader applies it once.
     let bytes = std::fs::read(&path).unwrap();
@@ -157,7 +157,7 @@ fn force_on_the_plate_convention_is_flipped() {
     let path = tmp(&dir, "flipped.c3d");
     let plates = two_plates(-1.0, 2);
     write(&path, RATE, &plates, 1.0, None);
-    let trial = read_trial_c3d(&path, &C3dOptions::default()).unwrap();
+    let trial = read_trial_file(&path, &C3dOptions::default()).unwrap();
     let (force, cop) = max_errors(&trial, &plates[1]);
     assert!(force < 1e-3 && cop < 1e-4, "{force} {cop}");
 }
@@ -184,14 +184,14 @@ fn travel_direction_option_and_inference() {
     };
     let path = tmp(&dir, "minus_x.c3d");
     write(&path, RATE, std::slice::from_ref(&plate), 1.0, None);
-    let inferred = read_trial_c3d(&path, &C3dOptions::default()).unwrap();
+    let inferred = read_trial_file(&path, &C3dOptions::default()).unwrap();
     assert!(inferred
         .meta
         .source
         .as_deref()
         .unwrap()
         .contains("direction of travel -X"));
-    let given = read_trial_c3d(
+    let given = read_trial_file(
         &path,
         &C3dOptions {
             plate: None,
@@ -208,7 +208,7 @@ fn travel_direction_option_and_inference() {
         assert!((fz[i] - (g[0] * right[0] + g[1] * right[1])).abs() < 1e-3);
     }
     // The opposite direction mirrors fx.
-    let back = read_trial_c3d(
+    let back = read_trial_file(
         &path,
         &C3dOptions {
             plate: None,
@@ -217,7 +217,7 @@ fn travel_direction_option_and_inference() {
     )
     .unwrap();
     assert!(back.fx_n.iter().zip(&given.fx_n).all(|(a, b)| a == &-b));
-    let err = read_trial_c3d(
+    let err = read_trial_file(
         &path,
         &C3dOptions {
             plate: None,
@@ -236,9 +236,21 @@ fn sidecar_overrides_the_c3d_mass() {
     let dir = tempfile::tempdir().unwrap();
     let path = tmp(&dir, "jump.c3d");
     write(&path, RATE, &two_plates(1.0, 2), 1.0, Some(55.14));
-    assert_eq!(read_trial(&path).unwrap().meta.mass_kg, Some(55.14));
+    assert_eq!(
+        read_trial_file(&path, &C3dOptions::default())
+            .unwrap()
+            .meta
+            .mass_kg,
+        Some(55.14)
+    );
     std::fs::write(path.with_extension("json"), r#"{"mass_kg": 69.3}"#).unwrap();
-    assert_eq!(read_trial(&path).unwrap().meta.mass_kg, Some(69.3));
+    assert_eq!(
+        read_trial_file(&path, &C3dOptions::default())
+            .unwrap()
+            .meta
+            .mass_kg,
+        Some(69.3)
+    );
 }
 
 #[test]
@@ -246,7 +258,7 @@ fn plate_number_out_of_range_and_unsupported_type() {
     let dir = tempfile::tempdir().unwrap();
     let path = tmp(&dir, "two.c3d");
     write(&path, RATE, &two_plates(1.0, 2), 1.0, None);
-    let err = read_trial_c3d(
+    let err = read_trial_file(
         &path,
         &C3dOptions {
             plate: Some(3),
@@ -271,7 +283,7 @@ fn plate_number_out_of_range_and_unsupported_type() {
         ),
         "{err}"
     );
-    let err = read_trial_c3d(
+    let err = read_trial_file(
         &path,
         &C3dOptions {
             plate: Some(0),
@@ -285,7 +297,7 @@ fn plate_number_out_of_range_and_unsupported_type() {
     plates[0].plate_type = 1;
     let path = tmp(&dir, "type1.c3d");
     write(&path, RATE, &plates, 1.0, None);
-    let err = read_trial_c3d(
+    let err = read_trial_file(
         &path,
         &C3dOptions {
             plate: Some(1),
@@ -305,7 +317,7 @@ fn plate_number_out_of_range_and_unsupported_type() {
         "{err}"
     );
     // Without a choice, the supported plate is used.
-    read_trial_c3d(&path, &C3dOptions::default()).unwrap();
+    read_trial_file(&path, &C3dOptions::default()).unwrap();
 }
 
 #[test]
@@ -313,7 +325,7 @@ fn no_force_plate() {
     let dir = tempfile::tempdir().unwrap();
     let path = tmp(&dir, "none.c3d");
     write_with(&path, RATE, &two_plates(1.0, 2), 1.0, None, false);
-    let err = read_trial_c3d(&path, &C3dOptions::default()).unwrap_err();
+    let err = read_trial_file(&path, &C3dOptions::default()).unwrap_err();
     assert!(matches!(err, IoError::C3dNoForcePlate { .. }), "{err}");
     assert!(err.to_string().contains("describes no force plate"));
 }

@@ -1,0 +1,213 @@
+//! Checks of a trial's values that do not stop at the file format: clipped (saturated)
+//! forces, which are warnings ([`find_clipping`]), and forces that are not in newtons,
+//! which are errors once the body mass is known ([`check_force_units`]).
+
+use crate::error::IoError;
+use crate::meta::limits;
+use crate::trial::{Trial, TrialWarning, FX_COLUMN, FY_COLUMN, G};
+
+/// Samples in a row at the extreme value that count as clipping.
+pub const CLIP_RUN: usize = 3;
+/// Extremes smaller than this (N) are never called clipped (flat zeros outside contact).
+pub const CLIP_MIN_N: f64 = 50.0;
+
+/// Runs of at least [`CLIP_RUN`] identical samples at a channel's maximum (for `fx_N` and
+/// `fy_N`) or minimum (for `fx_N`), with |value| ≥ [`CLIP_MIN_N`].
+pub fn find_clipping(trial: &Trial) -> Vec<TrialWarning> {
+    let mut out = Vec::new();
+    let mut scan = |name: &str, values: &[f64], high: bool| {
+        let extreme = if high {
+            values.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        } else {
+            values.iter().copied().fold(f64::INFINITY, f64::min)
+        };
+        if !extreme.is_finite() || extreme.abs() < CLIP_MIN_N {
+            return;
+        }
+        let mut i = 0;
+        while i < values.len() {
+            if values[i] == extreme {
+                let start = i;
+                while i < values.len() && values[i] == extreme {
+                    i += 1;
+                }
+                if i - start >= CLIP_RUN {
+                    out.push(TrialWarning::Clipped {
+                        column: name.to_string(),
+                        value_n: extreme,
+                        start_s: trial.time_s[start],
+                        samples: i - start,
+                    });
+                    return;
+                }
+            } else {
+                i += 1;
+            }
+        }
+    };
+    scan(FY_COLUMN, &trial.fy_n, true);
+    scan(FX_COLUMN, &trial.fx_n, true);
+    scan(FX_COLUMN, &trial.fx_n, false);
+    out
+}
+
+/// Below this many body weights, a peak vertical force is not a contact in newtons.
+pub const MIN_PEAK_BW: f64 = 0.2;
+/// Peak vertical forces of a real contact lie within this range of body weights.
+const PLAUSIBLE_PEAK_BW: (f64, f64) = (0.5, 15.0);
+
+/// Checks, using `trial.meta.mass_kg`, that the vertical force is in newtons.
+///
+/// A take-off's vertical force peaks at several body weights (m·g). If the peak of `fy_N`
+/// is below [`MIN_PEAK_BW`] body weights, the values are not newtons; if they would be
+/// plausible (0.5–15 BW) as kilonewtons or as body weights, the error says so and how to
+/// convert. Does nothing without a mass.
+pub fn check_force_units(trial: &Trial) -> Result<(), IoError> {
+    match trial.meta.mass_kg {
+        Some(mass) => check_force_units_with_mass(trial, mass),
+        None => Ok(()),
+    }
+}
+
+/// [`check_force_units`] with a body mass other than the trial's own (one given with the
+/// trial). Does nothing for a mass that is not positive.
+pub(crate) fn check_force_units_with_mass(trial: &Trial, mass: f64) -> Result<(), IoError> {
+    if mass.is_nan() || mass <= 0.0 {
+        return Ok(());
+    }
+    let weight = mass * G;
+    let peak = trial.fy_n.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if !peak.is_finite() || peak >= MIN_PEAK_BW * weight {
+        return Ok(());
+    }
+    let plausible = |newtons: f64| {
+        let bw = newtons / weight;
+        bw >= PLAUSIBLE_PEAK_BW.0 && bw <= PLAUSIBLE_PEAK_BW.1
+    };
+    let as_kn = plausible(peak * 1000.0);
+    let as_bw = plausible(peak * weight);
+    let kn = format!(
+        "kilonewtons (× 1000 gives a peak of {:.0} N = {:.1} body weights)",
+        peak * 1000.0,
+        peak * 1000.0 / weight
+    );
+    let bw = format!(
+        "body weights (× m·g = {weight:.1} N gives a peak of {:.0} N)",
+        peak * weight
+    );
+    let fix = match (as_kn, as_bw) {
+        (true, true) => {
+            format!("they look like {kn} or {bw}; convert the force columns to newtons")
+        }
+        (true, false) => format!("they look like {kn}; convert the force columns to newtons"),
+        (false, true) => format!("they look like {bw}; convert the force columns to newtons"),
+        (false, false) => {
+            "check that the file holds a contact and that the forces are in newtons".to_string()
+        }
+    };
+    Err(IoError::ForceUnits {
+        path: trial.path.clone(),
+        column: FY_COLUMN.to_string(),
+        peak,
+        peak_bw: peak / weight,
+        mass_kg: mass,
+        fix,
+    })
+}
+
+/// Runs the checks that need the body mass, if it is known and plausible.
+pub(crate) fn check_with_mass(trial: &Trial) -> Result<(), IoError> {
+    match trial.meta.mass_kg {
+        Some(m) if (limits::MASS_KG.0..=limits::MASS_KG.1).contains(&m) => check_force_units(trial),
+        _ => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::trial_csv::parse_trial_csv;
+    use std::path::Path;
+
+    fn parse(text: &str) -> Result<Trial, IoError> {
+        parse_trial_csv(Path::new("jump07.csv"), text.as_bytes())
+    }
+
+    /// 12 rows at 1000 Hz, fy on a 700 N plateau (as `trial_csv`'s tests make them).
+    fn csv(header: &str, rows: usize) -> String {
+        let mut s = format!("{header}\n");
+        for i in 0..rows {
+            s += &format!("{},{},{}\n", i as f64 / 1000.0, 701 + i % 7, 702 + i % 7);
+        }
+        s
+    }
+
+    #[test]
+    fn force_in_kilonewtons_or_body_weights_is_detected() {
+        let mut t = parse(&csv("time_s,fx_N,fy_N", 12)).unwrap();
+        t.meta.mass_kg = Some(70.0);
+        check_force_units(&t).unwrap();
+        // 2.4 kN peak: plausible as kN (3.5 BW) and as BW.
+        t.fy_n = vec![2.4; 12];
+        let err = check_force_units(&t).unwrap_err();
+        let msg = err.to_string();
+        assert!(
+            msg.starts_with(
+                "jump07.csv, column fy_N: the peak is 2.4, only 0.0035 body weights for 70 kg"
+            ),
+            "{msg}"
+        );
+        assert!(
+            msg.contains(
+                "kilonewtons (× 1000 gives a peak of 2400 N = 3.5 body weights) or body weights"
+            ),
+            "{msg}"
+        );
+        // 12 as kN would be 17 BW: only body weights fit.
+        t.fy_n = vec![12.0; 12];
+        let msg = check_force_units(&t).unwrap_err().to_string();
+        assert!(
+            msg.contains("they look like body weights (× m·g = 686.5 N gives a peak of 8238 N)"),
+            "{msg}"
+        );
+        // 0.9 as BW is 0.9 BW, as kN 1.3 BW: both.
+        t.fy_n = vec![0.0004; 12];
+        let msg = check_force_units(&t).unwrap_err().to_string();
+        assert!(msg.contains("check that the file holds a contact"), "{msg}");
+        t.meta.mass_kg = None;
+        check_force_units(&t).unwrap();
+    }
+
+    #[test]
+    fn clipped_peak_is_a_warning() {
+        let mut text = String::from("time_s,fx_N,fy_N\n");
+        let fy = [
+            0.0, 100.0, 900.0, 2000.0, 2000.0, 2000.0, 2000.0, 900.0, 100.0, 0.0, 0.0, 0.0,
+        ];
+        for (i, f) in fy.iter().enumerate() {
+            text += &format!("{},{},{}\n", i as f64 * 0.001, 0.0, f);
+        }
+        let t = parse(&text).unwrap();
+        assert_eq!(t.warnings.len(), 1);
+        assert_eq!(
+            t.warnings[0],
+            TrialWarning::Clipped {
+                column: "fy_N".into(),
+                value_n: 2000.0,
+                start_s: 0.003,
+                samples: 4
+            }
+        );
+        assert!(t.warnings[0]
+            .to_string()
+            .contains("the force plate probably saturated"));
+        // Two equal samples at the peak are normal.
+        let t = parse(&text.replacen("0.005,0,2000", "0.005,0,1999", 1).replacen(
+            "0.006,0,2000",
+            "0.006,0,1998",
+            1,
+        ))
+        .unwrap();
+        assert!(t.warnings.is_empty(), "{:?}", t.warnings);
+    }
+}

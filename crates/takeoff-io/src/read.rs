@@ -1,0 +1,578 @@
+//! The one path from a trial file to a trial ready to fit: [`read_trial`].
+//!
+//! 1. **The file**, by its extension (the only place it is looked at, any case): a `.csv`
+//!    trial ([`crate::trial_csv`]) or one force plate of a `.c3d` file ([`crate::c3d`], the
+//!    plate and the direction of travel from [`ReadOptions::c3d`]); then the sidecar
+//!    `NAME.json` beside it, whose values override what a C3D file says. If the body mass
+//!    is known by then and plausible, the force units are checked. This step alone is
+//!    [`read_trial_file`].
+//! 2. **The overrides** ([`ReadOptions::overrides`]: a squad manifest's row, values given
+//!    with the trial) replace the sidecar's values key by key; a velocity component given
+//!    alone keeps the other component ([`MetaOverrides::apply`]).
+//! 3. **The touch-down state** must be complete (body mass, velocity, leg length, angle of
+//!    attack: [`TouchdownState`]) and every value plausible ([`validate_meta`]).
+//! 4. If the overrides changed the mass, the force units are checked again with the mass
+//!    that will be used.
+//! 5. **The contact** is detected with [`ReadOptions::contact`].
+//!
+//! The result, [`LoadedTrial`], keeps the options it was read with: read again with them,
+//! the same file gives the same [`LoadedTrial`]. [`ReadOptions`] is serialisable so that a
+//! result document can record them.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::c3d::{parse_trial_c3d, C3dOptions};
+use crate::checks::{check_force_units_with_mass, check_with_mass};
+use crate::contact::{Contact, ContactOptions};
+use crate::error::IoError;
+use crate::meta::{read_sidecar, sidecar_path, validate_meta, TrialMeta};
+use crate::trial::Trial;
+use crate::trial_csv::parse_trial_csv;
+
+/// How to read a trial: everything [`read_trial`] needs besides the file.
+///
+/// `Default` reads the file as it is: the C3D plate and direction of travel inferred, the
+/// only contact in the recording with the documented detection settings, no overrides.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ReadOptions {
+    /// For a C3D file: the force plate and the direction of travel (ignored for a CSV).
+    pub c3d: C3dOptions,
+    /// Contact detection, including which contact to use when there are several.
+    pub contact: ContactOptions,
+    /// Metadata that replace the sidecar's.
+    pub overrides: MetaOverrides,
+}
+
+/// Metadata that replace a trial's sidecar values ([`MetaOverrides::apply`]).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct MetaOverrides {
+    /// Values that replace the sidecar's, key by key (a squad manifest's row, or values
+    /// given with the trial); absent keys keep the sidecar's.
+    pub meta: TrialMeta,
+    /// The horizontal touch-down velocity vx alone, m/s: replaces the first component of
+    /// the velocity and keeps the second. Applied after `meta`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vx_m_s: Option<f64>,
+    /// The vertical touch-down velocity vy alone, m/s (+ up): replaces the second
+    /// component and keeps the first. Applied after `meta`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vy_m_s: Option<f64>,
+}
+
+impl MetaOverrides {
+    /// `base` (a trial's sidecar metadata) with these overrides applied: first `meta` key by
+    /// key ([`TrialMeta::merge`]), then a velocity component given alone, which keeps the
+    /// other component. A component given alone when no velocity is known leaves the
+    /// velocity unknown, unless both are given.
+    ///
+    /// ```
+    /// use takeoff_io::{MetaOverrides, TrialMeta};
+    /// let sidecar = TrialMeta { mass_kg: Some(72.0), touchdown_velocity_m_s: Some([9.6, -0.3]), ..Default::default() };
+    /// let o = MetaOverrides { vy_m_s: Some(0.1), ..Default::default() };
+    /// let merged = o.apply(&sidecar);
+    /// assert_eq!(merged.touchdown_velocity_m_s, Some([9.6, 0.1]));
+    /// assert_eq!(merged.mass_kg, Some(72.0));
+    /// ```
+    pub fn apply(&self, base: &TrialMeta) -> TrialMeta {
+        let mut meta = base.merged(&self.meta);
+        meta.touchdown_velocity_m_s = match (meta.touchdown_velocity_m_s, self.vx_m_s, self.vy_m_s)
+        {
+            (_, Some(vx), Some(vy)) => Some([vx, vy]),
+            (Some([_, vy]), Some(vx), None) => Some([vx, vy]),
+            (Some([vx, _]), None, Some(vy)) => Some([vx, vy]),
+            (v, _, _) => v,
+        };
+        meta
+    }
+}
+
+/// The state of the athlete at touch-down, complete: what the model starts from.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TouchdownState {
+    /// Body mass m, kg.
+    pub mass_kg: f64,
+    /// Velocity of the centre of gravity `[vx, vy]`, m/s (x forward, y up).
+    pub velocity_m_s: [f64; 2],
+    /// Leg length r0, m.
+    pub leg_length_m: f64,
+    /// Angle of attack α0, degrees from the horizontal.
+    pub angle_of_attack_deg: f64,
+}
+
+impl TouchdownState {
+    /// The touch-down state in `meta`, or the metadata keys that are missing (in the order
+    /// mass, velocity, leg length, angle of attack).
+    pub fn from_meta(meta: &TrialMeta) -> Result<TouchdownState, Vec<&'static str>> {
+        match (
+            meta.mass_kg,
+            meta.touchdown_velocity_m_s,
+            meta.leg_length_m,
+            meta.angle_of_attack_deg,
+        ) {
+            (Some(mass_kg), Some(velocity_m_s), Some(leg_length_m), Some(angle_of_attack_deg)) => {
+                Ok(TouchdownState {
+                    mass_kg,
+                    velocity_m_s,
+                    leg_length_m,
+                    angle_of_attack_deg,
+                })
+            }
+            (m, v, r, a) => Err([
+                ("mass_kg", m.is_none()),
+                ("touchdown_velocity_m_s", v.is_none()),
+                ("leg_length_m", r.is_none()),
+                ("angle_of_attack_deg", a.is_none()),
+            ]
+            .into_iter()
+            .filter(|(_, missing)| *missing)
+            .map(|(key, _)| key)
+            .collect()),
+        }
+    }
+}
+
+/// A trial ready to fit: read, its metadata merged and validated, its contact found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadedTrial {
+    /// The trial as read: the file's samples, and its sidecar's (and C3D's) metadata.
+    pub trial: Trial,
+    /// The metadata after the overrides, validated.
+    pub meta: TrialMeta,
+    /// The contact detected with `options.contact`.
+    pub contact: Contact,
+    /// The touch-down state from `meta`.
+    pub touchdown: TouchdownState,
+    /// The options it was read with.
+    pub options: ReadOptions,
+}
+
+impl LoadedTrial {
+    /// Steps 2 to 5 of [`read_trial`] on a trial already read (by [`read_trial_file`], or
+    /// made in memory).
+    pub fn from_trial(trial: Trial, options: &ReadOptions) -> Result<LoadedTrial, IoError> {
+        let meta = options.overrides.apply(&trial.meta);
+        let touchdown =
+            TouchdownState::from_meta(&meta).map_err(|missing| IoError::IncompleteTouchdown {
+                path: trial.path.clone(),
+                missing: missing.into_iter().map(str::to_string).collect(),
+                sidecar: sidecar_path(&trial.path),
+            })?;
+        validate_meta(&meta, &trial.path)?;
+        if trial.meta.mass_kg != Some(touchdown.mass_kg) {
+            // The units check while reading ran with the sidecar's mass, if any; run it
+            // again with the mass that will be used.
+            check_force_units_with_mass(&trial, touchdown.mass_kg)?;
+        }
+        let contact = trial.detect_contact(&options.contact)?;
+        Ok(LoadedTrial {
+            trial,
+            meta,
+            contact,
+            touchdown,
+            options: options.clone(),
+        })
+    }
+
+    /// The trial file.
+    pub fn path(&self) -> &Path {
+        &self.trial.path
+    }
+}
+
+/// Reads a trial ready to fit: the file, its sidecar, the overrides, the checks and the
+/// contact (the steps in the [module docs](self)).
+///
+/// Errors: anything wrong with the file or its sidecar ([`read_trial_file`]); an
+/// incomplete touch-down state ([`IoError::IncompleteTouchdown`], with the missing keys);
+/// an implausible value ([`IoError::Implausible`]); forces not in newtons for the final
+/// mass; no usable contact ([`IoError::Contact`]).
+///
+/// ```
+/// use takeoff_io::{read_trial, write_atomic, ReadOptions};
+/// # let dir = tempfile::tempdir().unwrap();
+/// # let path = dir.path().join("jump07.csv");
+/// // A 1 kHz record: 50 ms flight, a 150 ms contact, 50 ms flight.
+/// let mut csv = String::from("time_s,fx_N,fy_N\n");
+/// for i in 0..250 {
+///     let t = i as f64 / 1000.0;
+///     let s = if (0.05..=0.2).contains(&t) { (std::f64::consts::PI * (t - 0.05) / 0.15).sin() } else { 0.0 };
+///     csv += &format!("{t},{},{}\n", -300.0 * s, 2500.0 * s);
+/// }
+/// write_atomic(&path, csv.as_bytes(), false).unwrap();
+/// write_atomic(
+///     &path.with_extension("json"),
+///     br#"{"mass_kg": 72.0, "leg_length_m": 1.02, "touchdown_velocity_m_s": [9.6, -0.3]}"#,
+///     false,
+/// ).unwrap();
+///
+/// // The angle of attack is not in the sidecar: without it the state is incomplete.
+/// let err = read_trial(&path, &ReadOptions::default()).unwrap_err();
+/// assert!(err.to_string().contains("angle_of_attack_deg missing"));
+///
+/// let mut options = ReadOptions::default();
+/// options.overrides.meta.set("angle_of_attack_deg", "61").unwrap();
+/// let trial = read_trial(&path, &options).unwrap();
+/// assert_eq!(trial.touchdown.angle_of_attack_deg, 61.0);
+/// assert!((trial.contact.contact_time_s() - 0.150).abs() < 0.001);
+/// ```
+pub fn read_trial(path: &Path, options: &ReadOptions) -> Result<LoadedTrial, IoError> {
+    LoadedTrial::from_trial(read_trial_file(path, &options.c3d)?, options)
+}
+
+/// The formats a trial file can have.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Format {
+    Csv,
+    C3d,
+}
+
+impl Format {
+    /// The format of `path`, by its extension (any case).
+    fn of(path: &Path) -> Result<Format, IoError> {
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase())
+            .unwrap_or_default();
+        match ext.as_str() {
+            "csv" => Ok(Format::Csv),
+            "c3d" => Ok(Format::C3d),
+            _ => Err(IoError::UnsupportedExtension {
+                path: path.to_path_buf(),
+                extension: ext,
+            }),
+        }
+    }
+}
+
+/// Reads a trial file alone (step 1 of [`read_trial`]): the samples, by the extension
+/// (`.csv` or `.c3d`, any case; for a C3D file the plate and direction `c3d` gives), and the
+/// sidecar `NAME.json` if there is one, whose values override what a C3D file says. When
+/// the body mass is then known and plausible, the force units are checked
+/// ([`crate::check_force_units`]). No overrides, no validation, no contact: use it where only
+/// the recorded data are needed.
+///
+/// ```
+/// # let dir = tempfile::tempdir().unwrap();
+/// # let path = dir.path().join("jump07.csv");
+/// let mut csv = String::from("time_s,fx_N,fy_N\n");
+/// for i in 0..20 {
+///     csv += &format!("{},{},{}\n", i as f64 / 1000.0, -10.0, 700.0);
+/// }
+/// std::fs::write(&path, csv).unwrap();
+/// std::fs::write(path.with_extension("json"), r#"{"mass_kg": 71.5}"#).unwrap();
+/// let trial = takeoff_io::read_trial_file(&path, &Default::default()).unwrap();
+/// assert_eq!(trial.len(), 20);
+/// assert!((trial.sample_rate_hz - 1000.0).abs() < 1e-9);
+/// assert_eq!(trial.meta.mass_kg, Some(71.5));
+/// ```
+pub fn read_trial_file(path: &Path, c3d: &C3dOptions) -> Result<Trial, IoError> {
+    let format = Format::of(path)?;
+    let bytes = std::fs::read(path).map_err(|source| IoError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let mut trial = match format {
+        Format::Csv => parse_trial_csv(path, &bytes)?,
+        Format::C3d => parse_trial_c3d(path, &bytes, c3d)?,
+    };
+    attach_sidecar(path, &mut trial.meta)?;
+    check_with_mass(&trial)?;
+    Ok(trial)
+}
+
+/// Reads the sidecar beside `path` if it exists and merges it over `meta`.
+fn attach_sidecar(path: &Path, meta: &mut TrialMeta) -> Result<(), IoError> {
+    let side: PathBuf = sidecar_path(path);
+    if side.is_file() {
+        meta.merge(&read_sidecar(&side)?);
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::ContactError;
+
+    const FULL: &str = r#"{"mass_kg": 75, "touchdown_velocity_m_s": [8.2, -0.1], "leg_length_m": 1.19, "angle_of_attack_deg": 65}"#;
+
+    /// A 1 kHz record with half-sine contacts of `peak` N over (start, end) s.
+    fn contacts_csv(peak: f64, contacts: &[(f64, f64)], total_s: f64) -> String {
+        let mut s = String::from("time_s,fx_N,fy_N\n");
+        for i in 0..(total_s * 1000.0) as usize {
+            let t = i as f64 / 1000.0;
+            let f = contacts
+                .iter()
+                .find(|(a, b)| t > *a && t < *b)
+                .map_or(0.0, |(a, b)| {
+                    peak * (std::f64::consts::PI * (t - a) / (b - a)).sin()
+                });
+            s += &format!("{t},{},{f}\n", -0.1 * f);
+        }
+        s
+    }
+
+    /// Writes `name.csv` (and its sidecar) into `dir`.
+    fn write(dir: &Path, name: &str, csv: &str, sidecar: Option<&str>) -> PathBuf {
+        let path = dir.join(format!("{name}.csv"));
+        std::fs::write(&path, csv).unwrap();
+        if let Some(s) = sidecar {
+            std::fs::write(dir.join(format!("{name}.json")), s).unwrap();
+        }
+        path
+    }
+
+    #[test]
+    fn unsupported_extension() {
+        let err = read_trial_file(Path::new("jump07.xlsx"), &C3dOptions::default()).unwrap_err();
+        assert!(matches!(err, IoError::UnsupportedExtension { .. }));
+        assert!(err.to_string().contains("give a .csv trial"));
+        let err = read_trial(Path::new("jump07.xlsx"), &ReadOptions::default()).unwrap_err();
+        assert!(matches!(err, IoError::UnsupportedExtension { .. }));
+    }
+
+    #[test]
+    fn missing_file_is_a_read_error() {
+        let err =
+            read_trial(Path::new("/no/such/jump07.csv"), &ReadOptions::default()).unwrap_err();
+        assert!(matches!(err, IoError::Read { .. }));
+        assert!(
+            err.to_string()
+                .starts_with("cannot read /no/such/jump07.csv:"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn sidecar_is_read_and_units_checked() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("j.csv");
+        let mut text = String::from("time_s,fx_N,fy_N\n");
+        for i in 0..20 {
+            text += &format!(
+                "{},0,{}\n",
+                i as f64 / 1000.0,
+                if (5..15).contains(&i) { 2.1 } else { 0.0 }
+            );
+        }
+        std::fs::write(&path, &text).unwrap();
+        let read = |p: &Path| read_trial_file(p, &C3dOptions::default());
+        // Without a sidecar there is no mass, so no unit check.
+        read(&path).unwrap();
+        std::fs::write(dir.path().join("j.json"), r#"{"mass_kg": 70}"#).unwrap();
+        let err = read(&path).unwrap_err();
+        assert!(matches!(err, IoError::ForceUnits { .. }), "{err}");
+        std::fs::write(dir.path().join("j.json"), r#"{"mass": 70}"#).unwrap();
+        let err = read(&path).unwrap_err();
+        assert!(matches!(err, IoError::SidecarUnknownKey { .. }), "{err}");
+        assert!(err.to_string().contains("j.json"), "{err}");
+    }
+
+    #[test]
+    fn a_complete_trial_is_read_with_its_contact_and_options() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = write(
+            dir.path(),
+            "one",
+            &contacts_csv(1800.0, &[(0.05, 0.17)], 0.25),
+            Some(FULL),
+        );
+        let loaded = read_trial(&path, &ReadOptions::default()).unwrap();
+        assert_eq!(
+            loaded.touchdown,
+            TouchdownState {
+                mass_kg: 75.0,
+                velocity_m_s: [8.2, -0.1],
+                leg_length_m: 1.19,
+                angle_of_attack_deg: 65.0
+            }
+        );
+        // Without noise the limits are at the off-threshold, half the 20 N floor: the
+        // half-sine crosses 10 N at 0.05 + 0.12·asin(10/1800)/π = 0.0502 s and symmetrically
+        // before its end, so the contact lasts 0.1196 s.
+        assert!(
+            (loaded.contact.touchdown_s - 0.0502).abs() < 1e-4,
+            "{}",
+            loaded.contact
+        );
+        assert!((loaded.contact.contact_time_s() - 0.1196).abs() < 2e-4);
+        assert_eq!(loaded.options, ReadOptions::default());
+        assert_eq!(loaded.path(), path.as_path());
+        assert_eq!(loaded.meta, loaded.trial.meta);
+        // Read again with the options it records: the same trial.
+        assert_eq!(read_trial(&path, &loaded.options).unwrap(), loaded);
+    }
+
+    #[test]
+    fn overrides_replace_the_sidecar_and_a_velocity_component_keeps_the_other() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = write(
+            dir.path(),
+            "one",
+            &contacts_csv(1800.0, &[(0.05, 0.17)], 0.25),
+            Some(FULL),
+        );
+        let mut options = ReadOptions::default();
+        options.overrides.meta.mass_kg = Some(80.0);
+        options.overrides.vx_m_s = Some(9.0);
+        let loaded = read_trial(&path, &options).unwrap();
+        assert_eq!(loaded.touchdown.mass_kg, 80.0);
+        assert_eq!(loaded.touchdown.velocity_m_s, [9.0, -0.1]);
+        assert_eq!(loaded.trial.meta.mass_kg, Some(75.0), "the trial as read");
+        // Whole-key overrides apply first, then the component.
+        let o = MetaOverrides {
+            meta: TrialMeta {
+                touchdown_velocity_m_s: Some([7.0, 0.5]),
+                ..Default::default()
+            },
+            vx_m_s: None,
+            vy_m_s: Some(-0.2),
+        };
+        assert_eq!(
+            o.apply(&TrialMeta::default()).touchdown_velocity_m_s,
+            Some([7.0, -0.2])
+        );
+        // One component with no velocity known leaves it unknown; both make one.
+        let half = MetaOverrides {
+            vx_m_s: Some(9.0),
+            ..Default::default()
+        };
+        assert_eq!(
+            half.apply(&TrialMeta::default()).touchdown_velocity_m_s,
+            None
+        );
+        let both = MetaOverrides {
+            vx_m_s: Some(9.0),
+            vy_m_s: Some(-0.4),
+            ..Default::default()
+        };
+        assert_eq!(
+            both.apply(&TrialMeta::default()).touchdown_velocity_m_s,
+            Some([9.0, -0.4])
+        );
+    }
+
+    #[test]
+    fn an_incomplete_touchdown_state_names_what_is_missing() {
+        let dir = tempfile::tempdir().unwrap();
+        let csv = contacts_csv(1800.0, &[(0.05, 0.17)], 0.25);
+        let path = write(dir.path(), "nometa", &csv, None);
+        let err = read_trial(&path, &ReadOptions::default()).unwrap_err();
+        assert!(
+            matches!(err, IoError::IncompleteTouchdown { ref missing, .. } if missing.len() == 4),
+            "{err}"
+        );
+        let side = dir.path().join("nometa.json");
+        assert_eq!(
+            err.to_string(),
+            format!(
+                "{}: the touch-down state is incomplete: mass_kg, touchdown_velocity_m_s, leg_length_m, angle_of_attack_deg missing; put the values in the sidecar {} or give them with the trial",
+                path.display(),
+                side.display()
+            )
+        );
+        // A velocity component alone does not complete the velocity.
+        let mut options = ReadOptions::default();
+        options.overrides.meta.mass_kg = Some(75.0);
+        options.overrides.meta.leg_length_m = Some(1.19);
+        options.overrides.meta.angle_of_attack_deg = Some(65.0);
+        options.overrides.vx_m_s = Some(8.2);
+        let err = read_trial(&path, &options).unwrap_err();
+        assert!(
+            matches!(err, IoError::IncompleteTouchdown { ref missing, .. } if missing == &["touchdown_velocity_m_s"]),
+            "{err}"
+        );
+        options.overrides.vy_m_s = Some(0.0);
+        read_trial(&path, &options).unwrap();
+    }
+
+    #[test]
+    fn overrides_are_validated_and_the_units_checked_with_the_final_mass() {
+        let dir = tempfile::tempdir().unwrap();
+        // A 1.8 kN contact, read as newtons.
+        let path = write(
+            dir.path(),
+            "one",
+            &contacts_csv(1800.0, &[(0.05, 0.17)], 0.25),
+            Some(FULL),
+        );
+        let mut options = ReadOptions::default();
+        options.overrides.meta.angle_of_attack_deg = Some(110.0);
+        let err = read_trial(&path, &options).unwrap_err();
+        assert!(
+            matches!(err, IoError::Implausible { ref key, .. } if key == "angle_of_attack_deg"),
+            "{err}"
+        );
+        // Peak 1.8: newtons for no plausible mass. The sidecar has no mass, so reading the
+        // file passes; the mass given with the trial makes the check fail.
+        let path = write(
+            dir.path(),
+            "kn",
+            &contacts_csv(1.8, &[(0.05, 0.17)], 0.25),
+            Some(
+                r#"{"touchdown_velocity_m_s": [8.2, -0.1], "leg_length_m": 1.19, "angle_of_attack_deg": 65}"#,
+            ),
+        );
+        read_trial_file(&path, &C3dOptions::default()).unwrap();
+        let mut options = ReadOptions::default();
+        options.overrides.meta.mass_kg = Some(75.0);
+        let err = read_trial(&path, &options).unwrap_err();
+        assert!(
+            matches!(err, IoError::ForceUnits { mass_kg, .. } if mass_kg == 75.0),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn the_contact_is_chosen_by_the_options() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = write(
+            dir.path(),
+            "two",
+            &contacts_csv(1800.0, &[(0.05, 0.17), (0.3, 0.42)], 0.5),
+            Some(FULL),
+        );
+        let err = read_trial(&path, &ReadOptions::default()).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                IoError::Contact {
+                    source: ContactError::MultipleContacts { ref contacts },
+                    ..
+                } if contacts.len() == 2
+            ),
+            "{err}"
+        );
+        let mut options = ReadOptions::default();
+        options.contact.which = Some(2);
+        let loaded = read_trial(&path, &options).unwrap();
+        // The second half-sine crosses 10 N at 0.3 + 0.12·asin(10/1800)/π = 0.3002 s.
+        assert!(
+            (loaded.contact.touchdown_s - 0.3002).abs() < 1e-4,
+            "{}",
+            loaded.contact
+        );
+        assert_eq!(loaded.options.contact.which, Some(2));
+    }
+
+    #[test]
+    fn options_round_trip_through_json() {
+        let mut options = ReadOptions::default();
+        options.c3d.plate = Some(2);
+        options.c3d.travel = Some(crate::TravelDirection::MinusY);
+        options.contact.which = Some(3);
+        options.overrides.meta.mass_kg = Some(72.5);
+        options.overrides.vy_m_s = Some(-0.25);
+        let json = serde_json::to_string(&options).unwrap();
+        assert!(json.contains(r#""travel":"-Y""#), "{json}");
+        let back: ReadOptions = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, options);
+        // Every field has a default: an empty object is the default options.
+        let empty: ReadOptions = serde_json::from_str("{}").unwrap();
+        assert_eq!(empty, ReadOptions::default());
+    }
+}

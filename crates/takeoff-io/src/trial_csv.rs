@@ -1,0 +1,606 @@
+//! The trial CSV format: reading ([`parse_trial_csv`]) and writing ([`trial_csv_bytes`]).
+//!
+//! A trial CSV has a header line and one row per sample:
+//!
+//! ```text
+//! time_s,fx_N,fy_N,fz_N
+//! 0.0000,0.31,-2.10,0.05
+//! 0.0005,0.12,1.72,-0.20
+//! ...
+//! ```
+//!
+//! `time_s` (s), `fx_N` (N, horizontal, positive in the running direction) and `fy_N` (N,
+//! vertical, positive up) are required, in any order; every other column is kept as a named
+//! extra [`Channel`]. Sampling must be uniform, at any rate. Rows may include flight before
+//! touch-down and after take-off.
+
+use std::path::Path;
+
+use crate::atomic::{sha256_hex, write_atomic};
+use crate::checks::find_clipping;
+use crate::error::{IoError, Location};
+use crate::meta::{number_fix, TrialMeta};
+use crate::suggest::closest;
+use crate::trial::{Channel, Trial, MIN_ROWS, REQUIRED_COLUMNS, TIME_COLUMN};
+
+/// Largest relative deviation of one sampling interval from the file's mean interval.
+///
+/// 25 % tolerates times printed with few decimals (1500 Hz written to 4 decimals deviates by
+/// up to 15 %) and still catches a dropped sample (100 %).
+pub const SAMPLING_TOLERANCE: f64 = 0.25;
+
+/// Parses trial CSV bytes (`path` is used in messages and stored in the trial; no sidecar
+/// is read).
+///
+/// Errors, each naming the file and, where it applies, the line and the column: an empty
+/// file; a header separated by `;` or tabs; a missing or misnamed required column (with the
+/// closest name found, e.g. `Fy` → `fy_N`) or one in kN or body weights (`fy_kN`); a
+/// repeated column; a row with the wrong number of cells; a cell that is not a number
+/// (e.g. a decimal comma), NaN or infinite; time that does not increase or is not uniformly
+/// sampled (the expected and found interval); fewer than [`MIN_ROWS`] rows.
+///
+/// Clipped (saturated) forces are reported as [`TrialWarning::Clipped`], not as errors.
+pub fn parse_trial_csv(path: &Path, bytes: &[u8]) -> Result<Trial, IoError> {
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    if bytes.iter().all(|b| b.is_ascii_whitespace()) {
+        return Err(IoError::Empty {
+            path: path.to_path_buf(),
+            fix: "export the trial again: a header line time_s,fx_N,fy_N and one row per sample"
+                .to_string(),
+        });
+    }
+    // Cells are trimmed by `parse_cell`, which is much faster than the csv crate's
+    // per-record trimming.
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(true)
+        .trim(csv::Trim::Headers)
+        .from_reader(bytes);
+    let header: Vec<String> = reader
+        .byte_headers()
+        .map_err(|e| csv_error(path, &e))?
+        .iter()
+        .map(|h| String::from_utf8_lossy(h).trim().to_string())
+        .collect();
+    let columns = resolve_columns(path, &header)?;
+
+    let n_cols = header.len();
+    let mut values: Vec<Vec<f64>> =
+        vec![Vec::with_capacity(bytes.len() / (8 * n_cols) + 1); n_cols];
+    let mut lines: Vec<u64> = Vec::with_capacity(bytes.len() / (8 * n_cols) + 1);
+    let mut record = csv::ByteRecord::new();
+    loop {
+        match reader.read_byte_record(&mut record) {
+            Ok(true) => {}
+            Ok(false) => break,
+            Err(e) => return Err(csv_error(path, &e)),
+        }
+        let line = record.position().map(|p| p.line()).unwrap_or(0);
+        if record.len() == 1 && record.get(0).is_some_and(|c| c.trim_ascii().is_empty()) {
+            // A line holding only spaces.
+            continue;
+        }
+        if record.len() != n_cols {
+            let fix = if record.len() > n_cols {
+                "if the numbers use a decimal comma (12,5), use a dot; otherwise remove the extra cells"
+            } else {
+                "fill in the missing cells or remove the row"
+            };
+            return Err(IoError::RaggedRow {
+                at: Location::line(path, line),
+                expected: n_cols,
+                found: record.len(),
+                fix: fix.to_string(),
+            });
+        }
+        for (c, cell) in record.iter().enumerate() {
+            let v = parse_cell(cell).ok_or_else(|| {
+                let text = String::from_utf8_lossy(cell.trim_ascii()).to_string();
+                IoError::NotANumber {
+                    at: Location::cell(path, line, &header[c]),
+                    fix: number_fix(&text).to_string(),
+                    value: text,
+                }
+            })?;
+            if !v.is_finite() {
+                return Err(IoError::NotFinite {
+                    at: Location::cell(path, line, &header[c]),
+                    value: String::from_utf8_lossy(cell.trim_ascii()).to_string(),
+                });
+            }
+            values[c].push(v);
+        }
+        lines.push(line);
+    }
+    let rows = lines.len();
+    if rows < MIN_ROWS {
+        return Err(IoError::TooFewRows {
+            path: path.to_path_buf(),
+            rows,
+            min: MIN_ROWS,
+        });
+    }
+    let time = std::mem::take(&mut values[columns.time]);
+    let sample_rate_hz = check_time(path, &time, &lines)?;
+    let fx = std::mem::take(&mut values[columns.fx]);
+    let fy = std::mem::take(&mut values[columns.fy]);
+    let extra = header
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| ![columns.time, columns.fx, columns.fy].contains(i))
+        .map(|(i, name)| Channel {
+            name: name.clone(),
+            values: std::mem::take(&mut values[i]),
+        })
+        .collect();
+    let mut trial = Trial {
+        path: path.to_path_buf(),
+        time_s: time,
+        fx_n: fx,
+        fy_n: fy,
+        extra,
+        sample_rate_hz,
+        meta: TrialMeta::default(),
+        checksum: sha256_hex(bytes),
+        warnings: Vec::new(),
+    };
+    trial.warnings = find_clipping(&trial);
+    Ok(trial)
+}
+
+/// Parses one cell (surrounding spaces allowed) as f64 without allocating.
+fn parse_cell(cell: &[u8]) -> Option<f64> {
+    std::str::from_utf8(cell.trim_ascii())
+        .ok()?
+        .parse::<f64>()
+        .ok()
+}
+
+fn csv_error(path: &Path, e: &csv::Error) -> IoError {
+    let line = e.position().map(|p| p.line());
+    let message = match e.kind() {
+        csv::ErrorKind::Utf8 { err, .. } => format!("a cell is not valid UTF-8 text ({err})"),
+        csv::ErrorKind::Io(err) => err.to_string(),
+        _ => e.to_string(),
+    };
+    IoError::Csv {
+        at: Location {
+            path: path.to_path_buf(),
+            line,
+            column: None,
+        },
+        message,
+    }
+}
+
+/// Indices of the required columns in the header.
+struct Columns {
+    time: usize,
+    fx: usize,
+    fy: usize,
+}
+
+fn resolve_columns(path: &Path, header: &[String]) -> Result<Columns, IoError> {
+    if header.len() == 1 {
+        for (sep, name) in [(';', ";"), ('\t', "a tab")] {
+            if header[0].contains(sep) {
+                return Err(IoError::Separator {
+                    path: path.to_path_buf(),
+                    separator: name.to_string(),
+                });
+            }
+        }
+    }
+    for (i, h) in header.iter().enumerate() {
+        if header[..i].contains(h) {
+            return Err(IoError::DuplicateColumn {
+                path: path.to_path_buf(),
+                column: h.clone(),
+            });
+        }
+    }
+    let find = |name: &str| header.iter().position(|h| h == name);
+    let mut idx = [0usize; 3];
+    for (k, required) in REQUIRED_COLUMNS.iter().enumerate() {
+        match find(required) {
+            Some(i) => idx[k] = i,
+            None => {
+                return Err(IoError::MissingColumn {
+                    path: path.to_path_buf(),
+                    column: required.to_string(),
+                    found: header.to_vec(),
+                    fix: missing_column_fix(required, header),
+                })
+            }
+        }
+    }
+    Ok(Columns {
+        time: idx[0],
+        fx: idx[1],
+        fy: idx[2],
+    })
+}
+
+/// The fix sentence for a required column that is not in the header.
+fn missing_column_fix(required: &str, header: &[String]) -> String {
+    // A force column in other units: fy_kN, fy_BW.
+    if let Some(axis) = required.strip_suffix("_N") {
+        for h in header {
+            let lower = h.to_ascii_lowercase();
+            if let Some(unit) = lower.strip_prefix(&format!("{axis}_")) {
+                let conversion = match unit {
+                    "kn" => Some("multiply by 1000"),
+                    "bw" => Some("multiply by the body weight m·g (mass in kg × 9.81)"),
+                    _ => None,
+                };
+                if let Some(conversion) = conversion {
+                    return format!(
+                        "column {h} is not in newtons: {conversion} and name the column {required}"
+                    );
+                }
+            }
+        }
+    }
+    // Only header names that are not already a required column are candidates.
+    let candidates = header
+        .iter()
+        .filter(|h| !REQUIRED_COLUMNS.contains(&h.as_str()))
+        .map(String::as_str);
+    let best = candidates
+        .filter(|h| closest(h, [required]).is_some())
+        .min_by_key(|h| crate::suggest::name_distance(h, required));
+    match best {
+        Some(h) => format!("rename column {h:?} to {required}"),
+        None => format!(
+            "add a column {required} (the header must name {})",
+            REQUIRED_COLUMNS.join(", ")
+        ),
+    }
+}
+
+/// Checks that time increases uniformly; returns the sampling rate in Hz.
+fn check_time(path: &Path, time: &[f64], lines: &[u64]) -> Result<f64, IoError> {
+    let at = |i: usize| Location::cell(path, lines[i], TIME_COLUMN);
+    for i in 1..time.len() {
+        if time[i] <= time[i - 1] {
+            let duplicated = time[i] == time[i - 1];
+            return Err(IoError::TimeNotIncreasing {
+                at: at(i),
+                previous_s: time[i - 1],
+                value_s: time[i],
+                what: if duplicated {
+                    "duplicated"
+                } else {
+                    "goes backwards"
+                }
+                .to_string(),
+                fix: if duplicated {
+                    "remove the repeated row, or write times with more decimals".to_string()
+                } else {
+                    "sort the rows by time or cut the file into separate trials".to_string()
+                },
+            });
+        }
+    }
+    let n = time.len();
+    let mean = (time[n - 1] - time[0]) / (n - 1) as f64;
+    for i in 1..n {
+        let dt = time[i] - time[i - 1];
+        if (dt - mean).abs() > SAMPLING_TOLERANCE * mean {
+            return Err(IoError::IrregularSampling {
+                at: at(i),
+                expected_s: mean,
+                found_s: dt,
+                rate_hz: 1.0 / mean,
+            });
+        }
+    }
+    Ok(1.0 / mean)
+}
+
+/// The CSV text of a trial: header `time_s,fx_N,fy_N,<extras>`, numbers written with the
+/// shortest representation that reads back to the same f64 (an exact round trip).
+pub fn trial_csv_bytes(trial: &Trial) -> Vec<u8> {
+    use std::fmt::Write;
+    let mut out = String::with_capacity(trial.len() * 16 * (3 + trial.extra.len()));
+    out.push_str("time_s,fx_N,fy_N");
+    for c in &trial.extra {
+        out.push(',');
+        if c.name.contains([',', '"', '\n', '\r']) {
+            out.push('"');
+            out.push_str(&c.name.replace('"', "\"\""));
+            out.push('"');
+        } else {
+            out.push_str(&c.name);
+        }
+    }
+    out.push('\n');
+    for i in 0..trial.len() {
+        let _ = write!(
+            out,
+            "{},{},{}",
+            trial.time_s[i], trial.fx_n[i], trial.fy_n[i]
+        );
+        for c in &trial.extra {
+            let _ = write!(out, ",{}", c.values.get(i).copied().unwrap_or(0.0));
+        }
+        out.push('\n');
+    }
+    out.into_bytes()
+}
+
+/// Writes a trial CSV atomically ([`write_atomic`]); refuses to replace an existing file.
+/// The sidecar is not written (use [`crate::write_sidecar`]).
+pub fn write_trial_csv(path: &Path, trial: &Trial) -> Result<(), IoError> {
+    write_atomic(path, &trial_csv_bytes(trial), false)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn p() -> &'static Path {
+        Path::new("jump07.csv")
+    }
+
+    /// A valid CSV: 1000 Hz, `rows` rows, a 700 N plateau.
+    fn csv(header: &str, rows: usize) -> String {
+        let mut s = format!("{header}\n");
+        let names: Vec<&str> = header.split(',').collect();
+        for i in 0..rows {
+            let mut cells = Vec::new();
+            for (k, name) in names.iter().enumerate() {
+                if *name == "time_s" || k == 0 && !names.contains(&"time_s") {
+                    cells.push(format!("{}", i as f64 / 1000.0));
+                } else {
+                    cells.push(format!("{}", 700.0 + k as f64 + (i % 7) as f64));
+                }
+            }
+            s += &cells.join(",");
+            s.push('\n');
+        }
+        s
+    }
+
+    fn parse(text: &str) -> Result<Trial, IoError> {
+        parse_trial_csv(p(), text.as_bytes())
+    }
+
+    #[test]
+    fn reads_required_and_extra_columns_in_any_order() {
+        let t = parse(&csv("fy_N,time_s,cop_x_m,fx_N", 12)).unwrap();
+        assert_eq!(t.len(), 12);
+        assert_eq!(t.extra.len(), 1);
+        assert_eq!(t.extra[0].name, "cop_x_m");
+        assert_eq!(t.fy_n[0], 700.0);
+        assert_eq!(t.fx_n[0], 703.0);
+        assert!((t.sample_rate_hz - 1000.0).abs() < 1e-6);
+        assert_eq!(t.checksum.len(), 64);
+        assert_eq!(t.channel("cop_x_m").unwrap().len(), 12);
+    }
+
+    #[test]
+    fn empty_file() {
+        for text in ["", "  \n\n"] {
+            let err = parse(text).unwrap_err();
+            assert!(matches!(err, IoError::Empty { .. }), "{err}");
+            assert!(err
+                .to_string()
+                .starts_with("jump07.csv is empty; export the trial again"));
+        }
+    }
+
+    #[test]
+    fn missing_columns_suggest_the_closest_name() {
+        let err = parse(&csv("time_s,fx_N,Fy", 12)).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "jump07.csv: required column fy_N is missing (the header has time_s, fx_N, Fy); rename column \"Fy\" to fy_N"
+        );
+        let err = parse(&csv("time,fx_N,fy_N", 12)).unwrap_err();
+        assert!(
+            err.to_string()
+                .ends_with("rename column \"time\" to time_s"),
+            "{err}"
+        );
+        let err = parse(&csv("time_s,Fx,Fy,Fz", 12)).unwrap_err();
+        assert!(
+            err.to_string().ends_with("rename column \"Fx\" to fx_N"),
+            "{err}"
+        );
+        let err = parse(&csv("time_s,fx_N,vertical", 12)).unwrap_err();
+        assert!(
+            err.to_string()
+                .ends_with("add a column fy_N (the header must name time_s, fx_N, fy_N)"),
+            "{err}"
+        );
+        let err = parse(&csv("time_s,fx_N,fy_kN", 12)).unwrap_err();
+        assert!(
+            err.to_string().ends_with(
+                "column fy_kN is not in newtons: multiply by 1000 and name the column fy_N"
+            ),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn duplicate_column() {
+        let err = parse(&csv("time_s,fx_N,fy_N,fx_N", 12)).unwrap_err();
+        assert!(matches!(err, IoError::DuplicateColumn { .. }), "{err}");
+    }
+
+    #[test]
+    fn semicolon_separated_file() {
+        let err = parse("time_s;fx_N;fy_N\n0;1,5;700\n").unwrap_err();
+        assert!(matches!(err, IoError::Separator { .. }), "{err}");
+        assert!(err.to_string().contains("separated by \";\""), "{err}");
+    }
+
+    #[test]
+    fn non_numeric_cell_names_file_line_and_column() {
+        // Line 214 is the row at 0.212 s (the header is line 1).
+        let text: String = csv("time_s,fx_N,fy_N", 300)
+            .lines()
+            .map(|l| {
+                if l.starts_with("0.212,") {
+                    "0.212,-3.0,\"12,5\"\n".to_string()
+                } else {
+                    format!("{l}\n")
+                }
+            })
+            .collect();
+        let err = parse(&text).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "jump07.csv line 214, column fy_N: \"12,5\" is not a number; use a dot as the decimal separator"
+        );
+        assert_eq!(err.line(), Some(214));
+        let err = parse(&csv("time_s,fx_N,fy_N", 12).replacen("701", "701 N", 1)).unwrap_err();
+        assert!(
+            err.to_string()
+                .ends_with("write a plain number without units or other text, for example 812.5"),
+            "{err}"
+        );
+        let err = parse(&csv("time_s,fx_N,fy_N", 12).replacen(",701", ",", 1)).unwrap_err();
+        assert!(
+            err.to_string()
+                .contains("\"\" is not a number; fill in the value"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn unquoted_decimal_commas_make_ragged_rows() {
+        let err = parse("time_s,fx_N,fy_N\n0,1,5,700,2\n").unwrap_err();
+        assert!(matches!(err, IoError::RaggedRow { .. }));
+        assert!(err.to_string().starts_with("jump07.csv line 2: the row has 5 cells but the header has 3; if the numbers use a decimal comma"), "{err}");
+    }
+
+    #[test]
+    fn nan_and_infinity_are_rejected() {
+        for bad in ["NaN", "inf", "-infinity"] {
+            let text = csv("time_s,fx_N,fy_N", 12).replacen(",701", &format!(",{bad}"), 1);
+            let err = parse(&text).unwrap_err();
+            assert!(matches!(err, IoError::NotFinite { .. }), "{err}");
+            assert!(
+                err.to_string()
+                    .starts_with("jump07.csv line 2, column fx_N:"),
+                "{err}"
+            );
+        }
+    }
+
+    #[test]
+    fn time_must_increase_uniformly() {
+        let base = csv("time_s,fx_N,fy_N", 20);
+        let dup = base.replacen("0.005,", "0.004,", 1);
+        let err = parse(&dup).unwrap_err();
+        assert!(
+            err.to_string().starts_with(
+                "jump07.csv line 7, column time_s: time goes from 0.004 s to 0.004 s (duplicated)"
+            ),
+            "{err}"
+        );
+        let back = base.replacen("0.005,", "0.001,", 1);
+        let err = parse(&back).unwrap_err();
+        assert!(
+            err.to_string().contains("(goes backwards); sort the rows"),
+            "{err}"
+        );
+        // A dropped sample: remove the row at 0.010 s.
+        let dropped: String = base
+            .lines()
+            .filter(|l| !l.starts_with("0.01,"))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        let err = parse(&dropped).unwrap_err();
+        assert!(matches!(err, IoError::IrregularSampling { .. }), "{err}");
+        assert!(err.to_string().starts_with("jump07.csv line 12, column time_s: irregular sampling: the interval before this line is 0.002000 s but the file's mean interval is 0.001056 s"), "{err}");
+    }
+
+    #[test]
+    fn too_few_rows() {
+        let err = parse(&csv("time_s,fx_N,fy_N", 9)).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                IoError::TooFewRows {
+                    rows: 9,
+                    min: 10,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        let err = parse("time_s,fx_N,fy_N\n").unwrap_err();
+        assert!(matches!(err, IoError::TooFewRows { rows: 0, .. }), "{err}");
+    }
+
+    #[test]
+    fn round_trip_is_exact() {
+        let mut t = parse(&csv("time_s,fx_N,fy_N,fz_N", 15)).unwrap();
+        t.fx_n[3] = 0.1 + 0.2;
+        t.fy_n[4] = -1e-300;
+        t.extra[0].values[2] = 123456.789e10;
+        let bytes = trial_csv_bytes(&t);
+        let back = parse_trial_csv(p(), &bytes).unwrap();
+        assert_eq!(back.time_s, t.time_s);
+        assert_eq!(back.fx_n, t.fx_n);
+        assert_eq!(back.fy_n, t.fy_n);
+        assert_eq!(back.extra, t.extra);
+    }
+
+    #[test]
+    fn odd_channel_names_round_trip() {
+        let mut t = parse(&csv("time_s,fx_N,fy_N,x", 12)).unwrap();
+        t.extra[0].name = "cop \"x\", m".to_string();
+        let back = parse_trial_csv(p(), &trial_csv_bytes(&t)).unwrap();
+        assert_eq!(back.extra, t.extra);
+    }
+
+    #[test]
+    fn a_2khz_10_s_recording_reads_completely() {
+        // 20 001 rows of time and four forces, as a 2 kHz, 10 s recording.
+        // (Its speed is measured in docs/performance.md, not asserted here.)
+        let mut text = String::from("time_s,fx_N,fy_N,fz_N,cop_x_m\n");
+        for i in 0..20_001 {
+            let t = i as f64 / 2000.0;
+            text += &format!(
+                "{t},{:.3},{:.3},{:.3},{:.5}\n",
+                -123.456 + t,
+                1834.5 - t,
+                12.25,
+                0.1 + t / 100.0
+            );
+        }
+        let trial = parse(&text).unwrap();
+        assert_eq!(trial.len(), 20_001);
+        assert!((trial.sample_rate_hz - 2000.0).abs() < 1e-6);
+        assert_eq!(trial.channel("cop_x_m").unwrap().len(), 20_001);
+    }
+
+    #[test]
+    fn bom_and_crlf_and_spaces_are_accepted() {
+        let text = "\u{feff}time_s , fx_N,fy_N\r\n".to_string()
+            + &(0..12)
+                .map(|i| format!("{} , 1 ,2\r\n", i as f64 * 0.5))
+                .collect::<String>();
+        let t = parse(&text).unwrap();
+        assert_eq!(t.len(), 12);
+        assert!((t.sample_rate_hz - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn write_refuses_to_overwrite() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.csv");
+        let t = parse(&csv("time_s,fx_N,fy_N", 12)).unwrap();
+        write_trial_csv(&path, &t).unwrap();
+        assert!(matches!(
+            write_trial_csv(&path, &t),
+            Err(IoError::AlreadyExists { .. })
+        ));
+        let back = crate::read::read_trial_file(&path, &Default::default()).unwrap();
+        assert_eq!(back.fy_n, t.fy_n);
+    }
+}
