@@ -23,6 +23,9 @@ fn main() -> ExitCode {
             for cause in err.chain().skip(1) {
                 eprintln!("  because: {cause}");
             }
+            if let Some(hint) = cli::hint(&err) {
+                eprintln!("  hint: {hint}");
+            }
             cli::Status::BadInput.into()
         }
     }

@@ -197,7 +197,23 @@ fn contact_problems_are_bad_input() {
     );
     let two = contact_csv(1800.0, &[(0.05, 0.17), (0.3, 0.42)], 0.5);
     let p = trial(dir.path(), "two", &two, Some(META));
-    bad(dir.path(), &p, &[], &["two.csv", "contact"]);
+    bad(
+        dir.path(),
+        &p,
+        &[],
+        &[
+            "two.csv",
+            "contact",
+            "hint: pass --contact N to choose one (1 to 2)",
+        ],
+    );
+    // The contact asked for does not exist: the range to choose from.
+    bad(
+        dir.path(),
+        &p,
+        &["--contact", "3"],
+        &["contact 3 was asked for", "hint: pass --contact 1 to 2"],
+    );
     let cut = contact_csv(1800.0, &[(0.05, 0.4)], 0.2);
     bad(
         dir.path(),

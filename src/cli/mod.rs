@@ -5,6 +5,7 @@ mod demo;
 mod diagnose;
 mod fit;
 mod fit_args;
+mod hint;
 mod ladder;
 mod model_args;
 mod output;
@@ -107,6 +108,12 @@ pub fn run(cli: Cli) -> anyhow::Result<Status> {
         Command::Ladder(a) => ladder::run(&ctx, a),
         Command::Report(a) => report::run(&ctx, a),
     }
+}
+
+/// The command-line option that does what `err` asks for, if one does: the
+/// libraries' errors speak of the data, this names the flag.
+pub fn hint(err: &anyhow::Error) -> Option<String> {
+    hint::for_error(err)
 }
 
 /// Settings every command shares.

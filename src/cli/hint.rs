@@ -1,0 +1,121 @@
+//! What the command line adds to a library error: the option that does what
+//! the message asks for. The io crate says what is wrong and what to do in the
+//! words of the data ("choose one by its number"); only the binary knows that
+//! `--contact N` is how.
+
+use takeoff_io::{ContactError, IoError};
+
+/// The option that answers the first error in `err`'s chain it applies to.
+pub fn for_error(err: &anyhow::Error) -> Option<String> {
+    err.chain().find_map(|e| {
+        if let Some(io) = e.downcast_ref::<IoError>() {
+            for_io(io)
+        } else {
+            e.downcast_ref::<ContactError>().and_then(for_contact)
+        }
+    })
+}
+
+fn for_io(err: &IoError) -> Option<String> {
+    match err {
+        IoError::AlreadyExists { .. } => Some("use --force to replace it".to_string()),
+        IoError::IncompleteTouchdown { missing, .. } => {
+            let sets: Vec<&str> = missing
+                .iter()
+                .map(|key| match key.as_str() {
+                    "touchdown_velocity_m_s" => "--set vx_m_s=… --set vy_m_s=…",
+                    "mass_kg" => "--set mass_kg=…",
+                    "leg_length_m" => "--set leg_length_m=…",
+                    "angle_of_attack_deg" => "--set angle_of_attack_deg=…",
+                    _ => "",
+                })
+                .filter(|s| !s.is_empty())
+                .collect();
+            (!sets.is_empty()).then(|| format!("pass {}", sets.join(" ")))
+        }
+        IoError::Contact { source, .. } => for_contact(source),
+        IoError::C3dPlateOutOfRange { count, .. } => {
+            Some(format!("choose the plate with --plate N (1 to {count})"))
+        }
+        IoError::C3dUnsupportedPlate { .. } => {
+            Some("choose another plate with --plate N".to_string())
+        }
+        _ => None,
+    }
+}
+
+fn for_contact(err: &ContactError) -> Option<String> {
+    match err {
+        ContactError::MultipleContacts { contacts } => Some(format!(
+            "pass --contact N to choose one (1 to {})",
+            contacts.len()
+        )),
+        ContactError::NoSuchContact { contacts, .. } => match contacts.len() {
+            0 => None,
+            1 => Some("pass --contact 1".to_string()),
+            n => Some(format!("pass --contact 1 to {n}")),
+        },
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::PathBuf;
+
+    fn contact(source: ContactError) -> anyhow::Error {
+        IoError::Contact {
+            path: PathBuf::from("two.csv"),
+            source,
+        }
+        .into()
+    }
+
+    #[test]
+    fn contact_choices_name_the_option() {
+        let two = vec![(0.05, 0.17), (0.3, 0.42)];
+        let err = contact(ContactError::MultipleContacts {
+            contacts: two.clone(),
+        });
+        assert_eq!(
+            for_error(&err).as_deref(),
+            Some("pass --contact N to choose one (1 to 2)")
+        );
+        let err = contact(ContactError::NoSuchContact {
+            which: 3,
+            contacts: two,
+        });
+        assert_eq!(for_error(&err).as_deref(), Some("pass --contact 1 to 2"));
+        let err = contact(ContactError::NoSuchContact {
+            which: 2,
+            contacts: Vec::new(),
+        });
+        assert_eq!(for_error(&err), None, "no contact to choose");
+    }
+
+    #[test]
+    fn an_incomplete_state_names_the_missing_values_and_force_replaces() {
+        let err: anyhow::Error = IoError::IncompleteTouchdown {
+            path: PathBuf::from("nometa.csv"),
+            missing: vec!["mass_kg".into(), "touchdown_velocity_m_s".into()],
+            sidecar: PathBuf::from("nometa.json"),
+        }
+        .into();
+        assert_eq!(
+            for_error(&err).as_deref(),
+            Some("pass --set mass_kg=… --set vx_m_s=… --set vy_m_s=…")
+        );
+        // Found under a context, too.
+        let err: anyhow::Error = anyhow::Error::from(IoError::AlreadyExists {
+            path: PathBuf::from("fit.json"),
+        })
+        .context("writing the result");
+        assert_eq!(
+            for_error(&err).as_deref(),
+            Some("use --force to replace it")
+        );
+        let err = anyhow::anyhow!("--weights 1: expected two numbers");
+        assert_eq!(for_error(&err), None);
+    }
+}
