@@ -39,7 +39,7 @@ pub const SAMPLING_TOLERANCE: f64 = 0.25;
 /// (e.g. a decimal comma), NaN or infinite; time that does not increase or is not uniformly
 /// sampled (the expected and found interval); fewer than [`MIN_ROWS`] rows.
 ///
-/// Clipped (saturated) forces are reported as [`TrialWarning::Clipped`], not as errors.
+/// Clipped (saturated) forces are reported as [`crate::TrialWarning::Clipped`], not as errors.
 pub fn parse_trial_csv(path: &Path, bytes: &[u8]) -> Result<Trial, IoError> {
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {

@@ -182,68 +182,179 @@ struct PlateLab {
 
 /// Parses C3D bytes (`path` for messages; no sidecar is read): one force plate's forces and
 /// centre of pressure in the model's axes, as the [module docs](self) describe.
+///
+/// The steps: open the file (`open`: the raw checks, then c3dio), check its layout
+/// (`Layout::of`), choose the plate (`choose_plate`) and the sign of its force
+/// (`ChosenPlate::face_the_athlete`), the direction of travel (`choose_travel`), project on
+/// the model's axes (`ModelAxes::project`) and note what the file says (`c3d_meta`).
 pub fn parse_trial_c3d(path: &Path, bytes: &[u8], options: &C3dOptions) -> Result<Trial, IoError> {
+    let (raw, c3d) = open(path, bytes)?;
+    let layout = Layout::of(path, &c3d)?;
+    let length_scale = length_scale(&raw);
+    let mut plate = choose_plate(path, &c3d, &raw, &layout, options.plate, length_scale)?;
+    plate.face_the_athlete(layout.rate_hz);
+    let (travel, travel_how) = choose_travel(path, &c3d, &plate.lab, options.travel, length_scale)?;
+    let axes = ModelAxes::project(path, &plate, travel)?;
+    let meta = c3d_meta(path, &raw, &layout, &plate, travel, travel_how);
+    let mut trial = Trial {
+        path: path.to_path_buf(),
+        time_s: (0..layout.rows)
+            .map(|i| i as f64 / layout.rate_hz)
+            .collect(),
+        fx_n: axes.fx,
+        fy_n: axes.fy,
+        extra: vec![
+            Channel {
+                name: "fz_N".to_string(),
+                values: axes.fz,
+            },
+            Channel {
+                name: "cop_x_m".to_string(),
+                values: axes.cop_x,
+            },
+            Channel {
+                name: "cop_z_m".to_string(),
+                values: axes.cop_z,
+            },
+        ],
+        sample_rate_hz: layout.rate_hz,
+        meta,
+        checksum: sha256_hex(bytes),
+        warnings: Vec::new(),
+    };
+    trial.warnings = find_clipping(&trial);
+    Ok(trial)
+}
+
+/// Step 1: the file checked by this crate's raw reader, then parsed by c3dio.
+fn open(path: &Path, bytes: &[u8]) -> Result<(Raw, C3d), IoError> {
     let raw = raw::parse(path, bytes)?;
     let patched = raw::without_events(&raw, bytes);
     // The raw reader rejects what is known to make c3dio 0.8 panic; this is the last line of
     // defence against what is not known, so that a bad file is an error, never a crash.
     let parsed = std::panic::catch_unwind(|| C3d::from_bytes(&patched));
-    let c3d = match parsed {
-        Ok(Ok(c3d)) => c3d,
-        Ok(Err(e)) => return Err(invalid(path, format!("c3dio: {e:?}"))),
-        Err(_) => return Err(invalid(path, "c3dio failed on this file")),
-    };
-    let count = c3d.forces.len();
-    if count == 0 {
-        return Err(IoError::C3dNoForcePlate {
-            path: path.to_path_buf(),
-        });
+    match parsed {
+        Ok(Ok(c3d)) => Ok((raw, c3d)),
+        Ok(Err(e)) => Err(invalid(path, format!("c3dio: {e:?}"))),
+        Err(_) => Err(invalid(path, "c3dio failed on this file")),
     }
-    let rate = f64::from(c3d.analog.rate);
-    if !(rate > 0.0 && rate.is_finite()) {
-        return Err(invalid(path, format!("ANALOG:RATE is {rate}")));
-    }
-    let n = c3d.analog.rows();
-    if n < MIN_ROWS {
-        return Err(IoError::TooFewRows {
-            path: path.to_path_buf(),
-            rows: n,
-            min: MIN_ROWS,
-        });
-    }
-    let length_scale = length_scale(&raw);
+}
 
-    let plate_type = |k: usize| match c3d.forces[k].plate_type {
-        ForcePlatformType::Type1 => 1u8,
+/// What the analog data hold: plates, rate and samples.
+struct Layout {
+    /// Force plates described.
+    plates: usize,
+    /// ANALOG:RATE, Hz.
+    rate_hz: f64,
+    /// Analog samples.
+    rows: usize,
+}
+
+impl Layout {
+    /// Step 2: at least one plate, a usable rate, enough samples.
+    fn of(path: &Path, c3d: &C3d) -> Result<Layout, IoError> {
+        let plates = c3d.forces.len();
+        if plates == 0 {
+            return Err(IoError::C3dNoForcePlate {
+                path: path.to_path_buf(),
+            });
+        }
+        let rate_hz = f64::from(c3d.analog.rate);
+        if !(rate_hz > 0.0 && rate_hz.is_finite()) {
+            return Err(invalid(path, format!("ANALOG:RATE is {rate_hz}")));
+        }
+        let rows = c3d.analog.rows();
+        if rows < MIN_ROWS {
+            return Err(IoError::TooFewRows {
+                path: path.to_path_buf(),
+                rows,
+                min: MIN_ROWS,
+            });
+        }
+        Ok(Layout {
+            plates,
+            rate_hz,
+            rows,
+        })
+    }
+}
+
+/// The C3D type number of plate `k`.
+fn plate_type(c3d: &C3d, k: usize) -> u8 {
+    match c3d.forces[k].plate_type {
+        ForcePlatformType::Type1 => 1,
         ForcePlatformType::Type2 => 2,
         ForcePlatformType::Type3 => 3,
         ForcePlatformType::Type4 => 4,
-    };
-    let unsupported = |k: usize| IoError::C3dUnsupportedPlate {
+    }
+}
+
+/// The error for plate `k`, whose type this crate does not read.
+fn unsupported(path: &Path, c3d: &C3d, k: usize) -> IoError {
+    let count = c3d.forces.len();
+    IoError::C3dUnsupportedPlate {
         path: path.to_path_buf(),
         plate: k + 1,
-        plate_type: plate_type(k),
+        plate_type: plate_type(c3d, k),
         fix: if count > 1 {
             format!("choose another plate (1 to {count}) or export forces and moments (TYPE 2)")
         } else {
             "export the plate as forces and moments (TYPE 2) from the acquisition software"
                 .to_string()
         },
-    };
-    let supported = |k: usize| matches!(plate_type(k), 2 | 4);
+    }
+}
 
-    // Choose the plate.
+/// The plate chosen, in the lab.
+struct ChosenPlate {
+    /// Its index, from 0.
+    k: usize,
+    /// Its C3D type.
+    plate_type: u8,
+    /// Why it was chosen, for `meta.source`.
+    how: &'static str,
+    /// Its forces and COP.
+    lab: PlateLab,
+}
+
+impl ChosenPlate {
+    /// Step 4: the sign that makes the vertical impulse positive, i.e. the force on the
+    /// athlete, whichever convention the software used.
+    fn face_the_athlete(&mut self, rate_hz: f64) {
+        if vertical_impulse(&self.lab, rate_hz) < 0.0 {
+            for f in &mut self.lab.force {
+                *f = [-f[0], -f[1], -f[2]];
+            }
+        }
+    }
+}
+
+/// ∫ F_up dt of a plate, N·s.
+fn vertical_impulse(lab: &PlateLab, rate_hz: f64) -> f64 {
+    let dt = 1.0 / rate_hz;
+    lab.force.iter().map(|f| f[lab.up]).sum::<f64>() * dt
+}
+
+/// Step 3: every supported plate in the lab (so that a damaged plate is an error whichever
+/// is asked for), then the one asked for, else the one with the largest vertical impulse.
+fn choose_plate(
+    path: &Path,
+    c3d: &C3d,
+    raw: &Raw,
+    layout: &Layout,
+    asked: Option<usize>,
+    length_scale: f64,
+) -> Result<ChosenPlate, IoError> {
+    let count = layout.plates;
     let mut plates: Vec<Option<PlateLab>> = Vec::with_capacity(count);
     for k in 0..count {
-        plates.push(if supported(k) {
-            Some(plate_lab(path, &c3d, &raw, k, length_scale)?)
+        plates.push(if matches!(plate_type(c3d, k), 2 | 4) {
+            Some(plate_lab(path, c3d, raw, k, length_scale)?)
         } else {
             None
         });
     }
-    let dt = 1.0 / rate;
-    let impulse = |p: &PlateLab| p.force.iter().map(|f| f[p.up]).sum::<f64>() * dt;
-    let (k, how) = match options.plate {
+    let (k, how) = match asked {
         Some(p) if p == 0 || p > count => {
             return Err(IoError::C3dPlateOutOfRange {
                 path: path.to_path_buf(),
@@ -253,7 +364,7 @@ pub fn parse_trial_c3d(path: &Path, bytes: &[u8], options: &C3dOptions) -> Resul
         }
         Some(p) => {
             if plates[p - 1].is_none() {
-                return Err(unsupported(p - 1));
+                return Err(unsupported(path, c3d, p - 1));
             }
             (p - 1, "as requested")
         }
@@ -261,73 +372,131 @@ pub fn parse_trial_c3d(path: &Path, bytes: &[u8], options: &C3dOptions) -> Resul
             let best = plates
                 .iter()
                 .enumerate()
-                .filter_map(|(k, p)| p.as_ref().map(|p| (k, impulse(p).abs())))
+                .filter_map(|(k, p)| {
+                    p.as_ref()
+                        .map(|p| (k, vertical_impulse(p, layout.rate_hz).abs()))
+                })
                 .max_by(|a, b| a.1.total_cmp(&b.1));
             match best {
                 Some((k, _)) => (k, "the largest vertical impulse"),
-                None => return Err(unsupported(0)),
+                None => return Err(unsupported(path, c3d, 0)),
             }
         }
     };
-    let Some(mut lab) = plates.swap_remove(k) else {
-        return Err(unsupported(k));
+    let Some(lab) = plates.swap_remove(k) else {
+        return Err(unsupported(path, c3d, k));
     };
-    // Force on the athlete: the vertical impulse is positive.
-    let sign = if impulse(&lab) < 0.0 { -1.0 } else { 1.0 };
-    for f in &mut lab.force {
-        *f = [sign * f[0], sign * f[1], sign * f[2]];
-    }
-    let up_v = unit_axis(lab.up);
+    Ok(ChosenPlate {
+        k,
+        plate_type: plate_type(c3d, k),
+        how,
+        lab,
+    })
+}
 
-    let (travel, travel_how) = match options.travel {
-        Some(t) if t.axis() == lab.up => {
-            return Err(invalid(
-                path,
-                format!("the direction of travel {t} is the lab's vertical axis"),
-            ))
-        }
-        Some(t) => (t, "as given"),
-        None => match travel_from_markers(&c3d, lab.up, length_scale) {
+/// Step 5: the direction of travel as given, else from the markers, else from the braking
+/// force; with how it was found, for `meta.source`.
+fn choose_travel(
+    path: &Path,
+    c3d: &C3d,
+    lab: &PlateLab,
+    given: Option<TravelDirection>,
+    length_scale: f64,
+) -> Result<(TravelDirection, &'static str), IoError> {
+    match given {
+        Some(t) if t.axis() == lab.up => Err(invalid(
+            path,
+            format!("the direction of travel {t} is the lab's vertical axis"),
+        )),
+        Some(t) => Ok((t, "as given")),
+        None => Ok(match travel_from_markers(c3d, lab.up, length_scale) {
             Some(t) => (t, "from the marker trajectories"),
             None => (
-                travel_from_forces(&lab),
+                travel_from_forces(lab),
                 "from the braking force, no markers moved",
             ),
-        },
-    };
-    let tv = travel.vector();
-    let right = cross(tv, up_v);
-
-    let mut fx = Vec::with_capacity(n);
-    let mut fy = Vec::with_capacity(n);
-    let mut fz = Vec::with_capacity(n);
-    let mut cx = Vec::with_capacity(n);
-    let mut cz = Vec::with_capacity(n);
-    for (i, f) in lab.force.iter().enumerate() {
-        if f.iter().any(|v| !v.is_finite()) {
-            return Err(invalid(
-                path,
-                format!("sample {} of plate {} is not a finite number", i + 1, k + 1),
-            ));
-        }
-        fx.push(dot(*f, tv));
-        fy.push(dot(*f, up_v));
-        fz.push(dot(*f, right));
-        let c = lab.cop[i]
-            .filter(|c| c.iter().all(|v| v.is_finite()))
-            .unwrap_or(lab.centre);
-        cx.push(dot(c, tv));
-        cz.push(dot(c, right));
+        }),
     }
+}
 
+/// The chosen plate's force and COP in the model's axes.
+struct ModelAxes {
+    /// Along the direction of travel, N.
+    fx: Vec<f64>,
+    /// Up, N.
+    fy: Vec<f64>,
+    /// To the athlete's right (travel × up), N.
+    fz: Vec<f64>,
+    /// COP along the direction of travel, lab coordinates, m.
+    cop_x: Vec<f64>,
+    /// COP to the athlete's right, lab coordinates, m.
+    cop_z: Vec<f64>,
+}
+
+impl ModelAxes {
+    /// Step 6: the lab force and COP projected on travel, up and right; the plate centre
+    /// where the COP is undefined. A sample that is not finite is an error.
+    fn project(
+        path: &Path,
+        plate: &ChosenPlate,
+        travel: TravelDirection,
+    ) -> Result<ModelAxes, IoError> {
+        let lab = &plate.lab;
+        let n = lab.force.len();
+        let tv = travel.vector();
+        let up = unit_axis(lab.up);
+        let right = cross(tv, up);
+        let mut axes = ModelAxes {
+            fx: Vec::with_capacity(n),
+            fy: Vec::with_capacity(n),
+            fz: Vec::with_capacity(n),
+            cop_x: Vec::with_capacity(n),
+            cop_z: Vec::with_capacity(n),
+        };
+        for (i, f) in lab.force.iter().enumerate() {
+            if f.iter().any(|v| !v.is_finite()) {
+                return Err(invalid(
+                    path,
+                    format!(
+                        "sample {} of plate {} is not a finite number",
+                        i + 1,
+                        plate.k + 1
+                    ),
+                ));
+            }
+            axes.fx.push(dot(*f, tv));
+            axes.fy.push(dot(*f, up));
+            axes.fz.push(dot(*f, right));
+            let c = lab.cop[i]
+                .filter(|c| c.iter().all(|v| v.is_finite()))
+                .unwrap_or(lab.centre);
+            axes.cop_x.push(dot(c, tv));
+            axes.cop_z.push(dot(c, right));
+        }
+        Ok(axes)
+    }
+}
+
+/// Step 7: what the C3D says besides the forces: where they came from (`meta.source`) and
+/// the body mass from `PROCESSING:BODYMASS`, if present.
+fn c3d_meta(
+    path: &Path,
+    raw: &Raw,
+    layout: &Layout,
+    plate: &ChosenPlate,
+    travel: TravelDirection,
+    travel_how: &str,
+) -> TrialMeta {
     let mut meta = TrialMeta::default();
     let name = path
         .file_name()
         .map_or_else(String::new, |n| n.to_string_lossy().to_string());
     let mut source = format!(
-        "C3D {name}: plate {} of {count} (TYPE {}, {how}); direction of travel {travel} {travel_how}",
-        k + 1,
-        plate_type(k)
+        "C3D {name}: plate {} of {} (TYPE {}, {}); direction of travel {travel} {travel_how}",
+        plate.k + 1,
+        layout.plates,
+        plate.plate_type,
+        plate.how
     );
     if let Some(m) = raw
         .get("PROCESSING", "BODYMASS")
@@ -340,33 +509,7 @@ pub fn parse_trial_c3d(path: &Path, bytes: &[u8], options: &C3dOptions) -> Resul
         source += &format!("; body mass {m} kg from the C3D parameter PROCESSING:BODYMASS");
     }
     meta.source = Some(source);
-
-    let mut trial = Trial {
-        path: path.to_path_buf(),
-        time_s: (0..n).map(|i| i as f64 / rate).collect(),
-        fx_n: fx,
-        fy_n: fy,
-        extra: vec![
-            Channel {
-                name: "fz_N".to_string(),
-                values: fz,
-            },
-            Channel {
-                name: "cop_x_m".to_string(),
-                values: cx,
-            },
-            Channel {
-                name: "cop_z_m".to_string(),
-                values: cz,
-            },
-        ],
-        sample_rate_hz: rate,
-        meta,
-        checksum: sha256_hex(bytes),
-        warnings: Vec::new(),
-    };
-    trial.warnings = find_clipping(&trial);
-    Ok(trial)
+    meta
 }
 
 fn unit_axis(axis: usize) -> V3 {
