@@ -296,6 +296,31 @@ mod tests {
     }
 
     #[test]
+    fn a_row_overrides_the_sidecar_and_the_run_overrides_the_row() {
+        let m = parse(&format!("{HEADER}a1,a/j1.csv,61.5,9.1,-0.35,,\n")).unwrap();
+        let mut base = ReadOptions::default();
+        base.contact.which = Some(2);
+        base.overrides.meta.mass_kg = Some(63.0);
+        base.overrides.vy_m_s = Some(-0.2);
+        let o = m.rows[0].read_options(&base);
+        assert_eq!(o.contact.which, Some(2));
+        assert_eq!(o.overrides.meta.mass_kg, Some(63.0), "the run's value wins");
+        assert_eq!(o.overrides.meta.trial.as_deref(), Some("a1"));
+        let sidecar = TrialMeta {
+            leg_length_m: Some(1.0),
+            touchdown_velocity_m_s: Some([8.0, -0.5]),
+            ..TrialMeta::default()
+        };
+        let merged = o.overrides.apply(&sidecar);
+        assert_eq!(
+            merged.leg_length_m,
+            Some(1.0),
+            "an empty cell keeps the sidecar's"
+        );
+        assert_eq!(merged.touchdown_velocity_m_s, Some([9.1, -0.2]));
+    }
+
+    #[test]
     fn missing_and_unknown_columns() {
         let err = parse("trial,path,mass_kg\na,b,70\n").unwrap_err();
         assert!(
