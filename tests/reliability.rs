@@ -242,6 +242,31 @@ fn a_manifest_naming_a_missing_file_is_bad_input() {
 }
 
 #[test]
+fn a_failed_jump_of_a_batch_says_which_flag_would_help() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = contact_csv(1800.0, &[(0.05, 0.17)], 0.25);
+    trial(dir.path(), "nometa", &csv, None);
+    std::fs::write(
+        dir.path().join("m.csv"),
+        "trial,file,mass_kg,vx_m_s,vy_m_s,leg_length_m,angle_of_attack_deg\njump01,nometa.csv,75,,,1.19,65\n",
+    )
+    .unwrap();
+    let (c, _, err) = run(
+        dir.path(),
+        &["batch", "m.csv", "--out", "fits", "--bootstrap", "0"],
+    );
+    assert_eq!(c, 1, "{err}");
+    let summary = std::fs::read_to_string(dir.path().join("fits/summary.csv")).unwrap();
+    for text in [&err, &summary] {
+        assert!(
+            text.contains("touchdown_velocity_m_s missing")
+                && text.contains("pass --set vx_m_s=… --set vy_m_s=…"),
+            "{text}"
+        );
+    }
+}
+
+#[test]
 fn a_truncated_c3d_file_is_bad_input() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("broken.c3d");

@@ -150,7 +150,11 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                     Err(e) => JumpOutcome {
                         trial: row.trial.clone(),
                         status: "failed",
-                        message: format!("{e:#}"),
+                        // The flag that answers the error, as the final message would give it.
+                        message: match super::hint(&e) {
+                            Some(hint) => format!("{e:#}; {hint}"),
+                            None => format!("{e:#}"),
+                        },
                         result: None,
                     },
                 };
