@@ -56,9 +56,10 @@ pub fn prepare(
     let sets = parse_sets(&model_args.set)?;
     let options = trial_input::read_options(fit_args, &sets, extra_meta)?;
     let loaded = takeoff_io::read_trial(path, &options)?;
-    let r = model_args.resolve(
+    let r = model_args.resolve_with(
         "two-mass",
         &trial_input::touchdown_params(&loaded.touchdown),
+        &sets,
     )?;
     let free = fit_args.free_names(&r.model);
     let free_refs: Vec<&str> = free.iter().map(String::as_str).collect();

@@ -62,10 +62,20 @@ impl ModelArgs {
     /// The model and its parameters: defaults, then `base` (e.g. a trial's
     /// metadata), then `--set`. Checks bounds.
     pub fn resolve(&self, default: &str, base: &[(String, f64)]) -> anyhow::Result<Resolved> {
+        self.resolve_with(default, base, &parse_sets(&self.set)?)
+    }
+
+    /// [`ModelArgs::resolve`] with `--set` already parsed ([`parse_sets`]),
+    /// for a command that also read the touch-down values from it.
+    pub fn resolve_with(
+        &self,
+        default: &str,
+        base: &[(String, f64)],
+        sets: &[(String, f64)],
+    ) -> anyhow::Result<Resolved> {
         let model = self.model(default)?;
         let mut params = model.defaults();
         let mut given = vec![false; params.len()];
-        let sets = parse_sets(&self.set)?;
         for (name, value) in base.iter().chain(sets.iter()) {
             let i = model
                 .index_of(name)
