@@ -17,8 +17,8 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{IoError, Location};
 use crate::meta::{number_fix, TrialMeta};
+use crate::read::{read_trial, LoadedTrial, ReadOptions};
 use crate::suggest::closest;
-use crate::trial::{read_trial, Trial};
 
 /// Columns a manifest must have.
 pub const MANIFEST_REQUIRED: [&str; 2] = ["trial", "file"];
@@ -49,11 +49,18 @@ pub struct ManifestRow {
 }
 
 impl ManifestRow {
-    /// Reads the row's trial (with its sidecar) and applies the row's metadata over it.
-    pub fn read(&self) -> Result<Trial, IoError> {
-        let mut trial = read_trial(&self.file)?;
-        trial.meta.merge(&self.overrides);
-        Ok(trial)
+    /// The options to read this row's trial with: `base`'s, with the row's metadata over
+    /// the sidecar's and under `base`'s own overrides (values given for the run win).
+    pub fn read_options(&self, base: &ReadOptions) -> ReadOptions {
+        let mut options = base.clone();
+        options.overrides.meta = self.overrides.merged(&base.overrides.meta);
+        options
+    }
+
+    /// Reads the row's trial ([`read_trial`]) with the row's metadata over its sidecar's
+    /// ([`ManifestRow::read_options`]).
+    pub fn read(&self, base: &ReadOptions) -> Result<LoadedTrial, IoError> {
+        read_trial(&self.file, &self.read_options(base))
     }
 }
 
@@ -286,6 +293,31 @@ mod tests {
         // Only trial and file are required.
         let m = parse("file,trial\nj.csv,x\n").unwrap();
         assert_eq!(m.rows[0].trial, "x");
+    }
+
+    #[test]
+    fn a_row_overrides_the_sidecar_and_the_run_overrides_the_row() {
+        let m = parse(&format!("{HEADER}a1,a/j1.csv,61.5,9.1,-0.35,,\n")).unwrap();
+        let mut base = ReadOptions::default();
+        base.contact.which = Some(2);
+        base.overrides.meta.mass_kg = Some(63.0);
+        base.overrides.vy_m_s = Some(-0.2);
+        let o = m.rows[0].read_options(&base);
+        assert_eq!(o.contact.which, Some(2));
+        assert_eq!(o.overrides.meta.mass_kg, Some(63.0), "the run's value wins");
+        assert_eq!(o.overrides.meta.trial.as_deref(), Some("a1"));
+        let sidecar = TrialMeta {
+            leg_length_m: Some(1.0),
+            touchdown_velocity_m_s: Some([8.0, -0.5]),
+            ..TrialMeta::default()
+        };
+        let merged = o.overrides.apply(&sidecar);
+        assert_eq!(
+            merged.leg_length_m,
+            Some(1.0),
+            "an empty cell keeps the sidecar's"
+        );
+        assert_eq!(merged.touchdown_velocity_m_s, Some([9.1, -0.2]));
     }
 
     #[test]
