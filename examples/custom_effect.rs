@@ -18,7 +18,7 @@
 use std::sync::Arc;
 use takeoff_fit::diagnose::{diagnose, DiagnoseOptions};
 use takeoff_fit::synth::{record, Recording};
-use takeoff_fit::{fit, FitOptions, FitProblem, Weights};
+use takeoff_fit::{fit, FitOptions, FitProblem, ProblemSettings};
 use takeoff_model::{
     Effect, EnergyTerms, Hooks, Model, Own, ParamSpec, Registry, Scale, Setup, SimSettings,
     Snapshot, Vec2,
@@ -165,9 +165,7 @@ fn main() {
         base.defaults(),
         &free,
         meas,
-        Weights::EQUAL,
-        0.03,
-        SimSettings::DEFAULT,
+        ProblemSettings::DEFAULT,
     )
     .expect("problem");
     let mut opts = FitOptions::new(1);

@@ -7,7 +7,7 @@ use super::trial_input::{self, Loaded};
 use super::{Context, Status};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use takeoff_fit::{fit, FitProblem, FitProgress, FitResult};
+use takeoff_fit::{fit, FitProblem, FitProgress, FitResult, ProblemSettings};
 use takeoff_model::SimSettings;
 
 pub const EXAMPLES: &str = "\
@@ -66,9 +66,11 @@ pub fn prepare(
         r.params.clone(),
         &free_refs,
         loaded.measurement.clone(),
-        fit_args.weights()?,
-        fit_args.margin,
-        SimSettings::DEFAULT,
+        ProblemSettings {
+            weights: fit_args.weights()?,
+            margin_s: fit_args.margin,
+            simulation: SimSettings::DEFAULT,
+        },
     )?;
     Ok((loaded, problem))
 }

@@ -8,8 +8,8 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use takeoff_fit::diagnose::{candidates_for, diagnose, DiagnoseOptions};
-use takeoff_fit::{fit, FitOptions, FitProblem, Measurement, Weights};
-use takeoff_model::{Model, Registry, SimSettings};
+use takeoff_fit::{fit, FitOptions, FitProblem, Measurement, ProblemSettings};
+use takeoff_model::{Model, Registry};
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -40,16 +40,7 @@ fn problem(path: &Path, preset: &str) -> FitProblem {
     };
     let mut free: Vec<&str> = model.params()[5..].iter().map(|s| s.name).collect();
     free.push("touchdown_shift_s");
-    FitProblem::new(
-        model,
-        base,
-        &free,
-        meas,
-        Weights::EQUAL,
-        0.03,
-        SimSettings::DEFAULT,
-    )
-    .expect("problem")
+    FitProblem::new(model, base, &free, meas, ProblemSettings::DEFAULT).expect("problem")
 }
 
 fn median(mut v: Vec<f64>) -> f64 {

@@ -7,8 +7,8 @@
 
 use takeoff_fit::diagnose::{candidates_for, diagnose, DiagnoseOptions};
 use takeoff_fit::synth::{record, Recording};
-use takeoff_fit::{fit, FitOptions, FitProblem, Weights};
-use takeoff_model::{Model, Registry, SimSettings};
+use takeoff_fit::{fit, FitOptions, FitProblem, ProblemSettings};
+use takeoff_model::{Model, Registry};
 
 fn main() {
     let case = std::env::args()
@@ -71,9 +71,7 @@ fn main() {
         start_model.defaults(),
         &free,
         meas,
-        Weights::EQUAL,
-        0.03,
-        SimSettings::DEFAULT,
+        ProblemSettings::DEFAULT,
     )
     .unwrap();
     let mut o = FitOptions::new(seed);

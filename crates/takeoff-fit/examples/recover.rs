@@ -14,7 +14,7 @@
 //! number of refinement starts.
 
 use takeoff_fit::synth::{record, Recording};
-use takeoff_fit::{fit, FitOptions, FitProblem, Weights};
+use takeoff_fit::{fit, FitOptions, FitProblem, ProblemSettings};
 use takeoff_model::{Model, SimSettings};
 
 fn main() {
@@ -90,9 +90,7 @@ fn main() {
         base,
         &free,
         meas,
-        Weights::EQUAL,
-        0.03,
-        settings,
+        ProblemSettings::DEFAULT.with_simulation(settings),
     )
     .unwrap();
     let mut opts = FitOptions::new(seed);

@@ -444,15 +444,7 @@ pub fn diagnose(
             let mut pp = base.clone();
             pp[ik] = probe;
             base[ik] = probe;
-            let pe = FitProblem::new(
-                me.clone(),
-                pn.clone(),
-                &[spec.name],
-                problem.measurement().clone(),
-                problem.weights(),
-                problem.margin_s(),
-                *problem.settings(),
-            );
+            let pe = problem.with_model(me.clone(), pn.clone(), &[spec.name]);
             if let Ok(pe) = pe {
                 let rn = DVector::from_vec(pe.evaluate(&pn).residuals);
                 let rp = DVector::from_vec(pe.evaluate(&pp).residuals);
@@ -493,16 +485,9 @@ pub fn diagnose(
         .map(|(c, ext)| {
             let (me, base, _) = ext.as_ref()?;
             let e_params: Vec<&str> = me.params()[model.len()..].iter().map(|s| s.name).collect();
-            let sub = FitProblem::new(
-                me.clone(),
-                base.clone(),
-                &e_params,
-                problem.measurement().clone(),
-                problem.weights(),
-                problem.margin_s(),
-                *problem.settings(),
-            )
-            .ok()?;
+            let sub = problem
+                .with_model(me.clone(), base.clone(), &e_params)
+                .ok()?;
             let settings = ga::GaSettings {
                 population: 24,
                 generations: 12,
@@ -552,15 +537,7 @@ pub fn diagnose(
         let e_params: Vec<&str> = me.params()[model.len()..].iter().map(|s| s.name).collect();
         let mut all_free: Vec<&str> = free.iter().map(String::as_str).collect();
         all_free.extend(e_params.iter().copied());
-        let Ok(full) = FitProblem::new(
-            me.clone(),
-            start.clone(),
-            &all_free,
-            problem.measurement().clone(),
-            problem.weights(),
-            problem.margin_s(),
-            *problem.settings(),
-        ) else {
+        let Ok(full) = problem.with_model(me.clone(), start.clone(), &all_free) else {
             continue;
         };
         // Then the whole model twice: Levenberg–Marquardt from that point, and

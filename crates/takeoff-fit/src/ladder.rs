@@ -82,24 +82,6 @@ fn rung(fit: FitResult, d: Diagnosis, added: Option<String>) -> Rung {
     }
 }
 
-/// A problem like `like` for another model, start and free list.
-pub fn problem_like(
-    like: &FitProblem,
-    model: Model,
-    start: Vec<f64>,
-    free: &[&str],
-) -> Result<FitProblem, FitError> {
-    FitProblem::new(
-        model,
-        start,
-        free,
-        like.measurement().clone(),
-        like.weights(),
-        like.margin_s(),
-        *like.settings(),
-    )
-}
-
 /// From `problem`'s model, add the best significant effect of each
 /// diagnosis until none is left (or `max_added` were added). `candidates`
 /// are the effects it may add.
@@ -126,7 +108,7 @@ pub fn ladder(
         let Some(effect) = effect else { break };
         model = model.with_effect(effect)?;
         let free: Vec<&str> = refit.free.iter().map(String::as_str).collect();
-        let p = problem_like(problem, model.clone(), refit.values(), &free)?;
+        let p = problem.with_model(model.clone(), refit.values(), &free)?;
         d = diagnose(&p, &refit, candidates, opts, progress);
         rungs.push(rung(*refit, d.clone(), Some(best.effect.clone())));
     }
@@ -155,7 +137,7 @@ pub fn paper_ladder(
             .map(|s| s.name)
             .collect();
         free.push(crate::problem::TOUCHDOWN_SHIFT.name);
-        let p = problem_like(like, model.clone(), start, &free)?;
+        let p = like.with_model(model.clone(), start, &free)?;
         let r = fit(&p, fit_opts, progress);
         let cands = crate::diagnose::candidates_for(&model, &registry);
         let d = diagnose(&p, &r, &cands, opts, progress);

@@ -21,16 +21,16 @@
 //! draws happen in order on one thread, only pure evaluations run in parallel.
 //!
 //! ```
-//! use takeoff_fit::{fit, FitOptions, FitProblem, Measurement, Weights};
+//! use takeoff_fit::{fit, FitOptions, FitProblem, Measurement, ProblemSettings};
 //! use takeoff_fit::synth::{record, Recording};
-//! use takeoff_model::{Model, SimSettings};
+//! use takeoff_model::Model;
 //!
 //! let model = Model::preset("spring-mass").unwrap();
 //! let mut truth = model.defaults();
 //! model.set(&mut truth, "k", 17_000.0).unwrap();
 //! let trial = record(&model, &truth, &Recording::new(1)).unwrap();
 //! let meas: Measurement = trial.measurement(75.0, "example");
-//! let problem = FitProblem::new(model.clone(), model.defaults(), &["k"], meas, Weights::EQUAL, 0.03, SimSettings::DEFAULT).unwrap();
+//! let problem = FitProblem::new(model.clone(), model.defaults(), &["k"], meas, ProblemSettings::DEFAULT).unwrap();
 //! let mut opts = FitOptions::new(7);
 //! opts.bootstrap = 0;
 //! let result = fit(&problem, &opts, &|_| {});
@@ -59,7 +59,7 @@ pub use experimental::Experimental;
 pub use fit::{fit, refine_from, FitOptions, FitProgress};
 pub use ga::GaSettings;
 pub use measurement::Measurement;
-pub use problem::{Evaluation, FitProblem, Weights, TOUCHDOWN_SHIFT};
+pub use problem::{Evaluation, FitProblem, ProblemSettings, Weights, TOUCHDOWN_SHIFT};
 pub use result::{
     CorrelatedPair, Correlation, FitResult, FitSettingsRecord, ModelSummary, ParamResult,
     Parameters, StartReport,

@@ -43,6 +43,47 @@ impl Weights {
     pub const EQUAL: Weights = Weights { fx: 1.0, fy: 1.0 };
 }
 
+/// How a model is compared with a measurement: the residual weights, how
+/// long after the measured take-off the forces are still compared, and the
+/// integrator. Every problem built from another ([`FitProblem::with_model`])
+/// keeps these.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProblemSettings {
+    /// Weights of the Fx and Fy residuals.
+    pub weights: Weights,
+    /// Samples after the measured take-off that are compared too (s), so
+    /// that a model whose stance lasts too long is penalised.
+    pub margin_s: f64,
+    /// Integrator settings of the refinement (the global search relaxes
+    /// their tolerances, [`FitProblem::coarse_settings`]).
+    pub simulation: SimSettings,
+}
+
+impl ProblemSettings {
+    /// Equal weights, a margin of 30 ms (about ten samples at 333 Hz, the
+    /// command line's default), [`SimSettings::DEFAULT`].
+    pub const DEFAULT: ProblemSettings = ProblemSettings {
+        weights: Weights::EQUAL,
+        margin_s: 0.03,
+        simulation: SimSettings::DEFAULT,
+    };
+
+    /// These settings with other residual weights.
+    pub fn with_weights(self, weights: Weights) -> ProblemSettings {
+        ProblemSettings { weights, ..self }
+    }
+
+    /// These settings with another margin after take-off (s).
+    pub fn with_margin_s(self, margin_s: f64) -> ProblemSettings {
+        ProblemSettings { margin_s, ..self }
+    }
+
+    /// These settings with other integrator settings.
+    pub fn with_simulation(self, simulation: SimSettings) -> ProblemSettings {
+        ProblemSettings { simulation, ..self }
+    }
+}
+
 /// A fitting problem. Evaluations are `&self` and thread-safe, so a
 /// population can be evaluated in parallel; the count of evaluations and of
 /// failed simulations is kept in atomics.
@@ -59,6 +100,9 @@ pub struct FitProblem {
     fx: Vec<f64>,
     fy: Vec<f64>,
     bw: f64,
+    /// The settings as given (`settings` below is their simulation limited
+    /// to the compared window).
+    given: ProblemSettings,
     weights: Weights,
     settings: SimSettings,
     margin_s: f64,
@@ -89,16 +133,20 @@ impl FitProblem {
     /// and starting values of the free ones), optionally followed by the
     /// touch-down shift (else it starts at 0), `free` names the parameters to fit (model parameters or
     /// `touchdown_shift_s`). Samples from touch-down to the measured take-off
-    /// plus `margin_s` are compared.
+    /// plus `settings.margin_s` are compared.
     pub fn new(
         model: Model,
         base: Vec<f64>,
         free: &[&str],
         measurement: Measurement,
-        weights: Weights,
-        margin_s: f64,
-        settings: SimSettings,
+        settings: ProblemSettings,
     ) -> Result<FitProblem, FitError> {
+        let given = settings;
+        let ProblemSettings {
+            weights,
+            margin_s,
+            simulation: settings,
+        } = settings;
         measurement.validate()?;
         let n_model = model.len();
         model.check(&base[..n_model.min(base.len())])?;
@@ -163,6 +211,7 @@ impl FitProblem {
             .collect();
         Ok(FitProblem {
             bw: measurement.body_weight(),
+            given,
             model,
             specs,
             base,
@@ -179,6 +228,18 @@ impl FitProblem {
             evaluations: AtomicUsize::new(0),
             failures: AtomicUsize::new(0),
         })
+    }
+
+    /// The same measurement and settings with another model, start and free
+    /// list (arguments as in [`FitProblem::new`]): the problem of a model that
+    /// gained an effect, or of an effect's own parameters alone.
+    pub fn with_model(
+        &self,
+        model: Model,
+        base: Vec<f64>,
+        free: &[&str],
+    ) -> Result<FitProblem, FitError> {
+        FitProblem::new(model, base, free, self.measurement.clone(), self.given)
     }
 
     /// The model.
@@ -238,7 +299,11 @@ impl FitProblem {
     pub fn margin_s(&self) -> f64 {
         self.margin_s
     }
-    /// The simulation settings.
+    /// The settings the problem was built with.
+    pub fn problem_settings(&self) -> ProblemSettings {
+        self.given
+    }
+    /// The simulation settings, limited to the compared window.
     pub fn settings(&self) -> &SimSettings {
         &self.settings
     }
@@ -269,6 +334,7 @@ impl FitProblem {
             fx,
             fy,
             bw: self.bw,
+            given: self.given,
             weights: self.weights,
             settings: self.settings,
             margin_s: self.margin_s,

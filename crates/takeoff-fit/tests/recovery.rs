@@ -3,7 +3,7 @@
 //! the reporting of failures.
 
 use takeoff_fit::synth::{record, Recording};
-use takeoff_fit::{fit, FitOptions, FitProblem, FitResult, Measurement, Weights};
+use takeoff_fit::{fit, FitOptions, FitProblem, FitResult, Measurement, ProblemSettings};
 use takeoff_model::{Model, SimSettings};
 
 const ALL_NINE: [&str; 9] = [
@@ -41,9 +41,7 @@ fn fit_all_nine(model: &Model, truth: &[f64], seed: u64) -> FitResult {
         base,
         &ALL_NINE,
         meas,
-        Weights::EQUAL,
-        0.03,
-        SimSettings::DEFAULT,
+        ProblemSettings::DEFAULT,
     )
     .unwrap();
     fit(&problem, &FitOptions::new(seed), &|_| {})
@@ -139,9 +137,7 @@ fn same_seed_same_result_at_one_and_two_threads() {
                 model.defaults(),
                 &["k", "eps", "mu", "lambda", "v2"],
                 meas,
-                Weights::EQUAL,
-                0.03,
-                SimSettings::DEFAULT,
+                ProblemSettings::DEFAULT,
             )
             .unwrap();
             let mut o = FitOptions::new(42);
@@ -163,9 +159,7 @@ fn a_fit_that_runs_out_of_budget_says_it_did_not_converge() {
         model.defaults(),
         &ALL_NINE,
         meas,
-        Weights::EQUAL,
-        0.03,
-        SimSettings::DEFAULT,
+        ProblemSettings::DEFAULT,
     )
     .unwrap();
     let mut o = FitOptions::new(1);
@@ -191,9 +185,7 @@ fn failed_simulations_are_counted_not_hidden() {
         model.defaults(),
         &["k"],
         meas,
-        Weights::EQUAL,
-        0.03,
-        SimSettings::DEFAULT,
+        ProblemSettings::DEFAULT,
     )
     .unwrap();
     // Landing vertically while moving up: the leg is never loaded.
@@ -220,9 +212,7 @@ fn spring_mass_stiffness_is_recovered_and_the_experimental_value_is_close() {
         model.defaults(),
         &["k", "eps"],
         meas,
-        Weights::EQUAL,
-        0.03,
-        SimSettings::DEFAULT,
+        ProblemSettings::DEFAULT,
     )
     .unwrap();
     let r = fit(&problem, &FitOptions::new(6), &|_| {});
