@@ -170,7 +170,8 @@ fn main() {
     .expect("problem");
     let mut opts = FitOptions::new(1);
     opts.bootstrap = 0;
-    let r0 = fit(&problem, &opts, &|_| {});
+    let fitted = fit(&problem, &opts, &|_| {});
+    let r0 = &fitted.result;
     // The candidates: every built-in effect the model lacks, and ours.
     let candidates: Vec<_> = registry
         .effects()
@@ -180,7 +181,8 @@ fn main() {
         .collect();
     let d = diagnose(
         &problem,
-        &r0,
+        r0,
+        &fitted.artefacts,
         &candidates,
         &DiagnoseOptions::new(1),
         &|_| {},

@@ -47,7 +47,14 @@ pub fn diagnose_fitted(f: &Fitted, fit: &FitArgs, refit: usize) -> anyhow::Resul
     opts.fit = fit.options()?;
     opts.fit.bootstrap = 0;
     let cands = candidates_for(f.problem.model(), &Registry::builtin());
-    Ok(diagnose(&f.problem, &f.result, &cands, &opts, &|_| {}))
+    Ok(diagnose(
+        &f.problem,
+        &f.result,
+        &f.artefacts,
+        &cands,
+        &opts,
+        &|_| {},
+    ))
 }
 
 /// JSON of a diagnosis with its fit.

@@ -7,7 +7,9 @@ use super::trial_input::{self, Loaded};
 use super::{Context, Status};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use takeoff_fit::{fit, FitProblem, FitProgress, FitResult, ProblemSettings};
+use takeoff_fit::{
+    fit, FitArtefacts, FitOutcome, FitProblem, FitProgress, FitResult, ProblemSettings,
+};
 use takeoff_model::SimSettings;
 
 pub const EXAMPLES: &str = "\
@@ -43,6 +45,8 @@ pub struct Fitted {
     pub problem: FitProblem,
     /// The result.
     pub result: FitResult,
+    /// What the fit computed at its optimum (for the diagnosis).
+    pub artefacts: FitArtefacts,
 }
 
 /// Loads one trial and sets up its fitting problem.
@@ -85,11 +89,12 @@ pub fn fit_trial(
 ) -> anyhow::Result<Fitted> {
     let options = fit_args.options()?;
     let (loaded, problem) = prepare(path, model_args, fit_args, extra_meta)?;
-    let result = fit(&problem, &options, progress);
+    let FitOutcome { result, artefacts } = fit(&problem, &options, progress);
     Ok(Fitted {
         loaded,
         problem,
         result,
+        artefacts,
     })
 }
 

@@ -77,7 +77,7 @@ fn main() {
                 let t = Instant::now();
                 let r = one.install(|| fit(&pr, &o, &|_| {}));
                 times.push(t.elapsed().as_secs_f64());
-                evals = r.n_evaluations;
+                evals = r.result.n_evaluations;
             }
             let min = times.iter().cloned().fold(f64::MAX, f64::min);
             println!(
@@ -98,7 +98,7 @@ fn main() {
             use rayon::prelude::*;
             problems.par_iter().map(|p| fit(p, &o, &|_| {})).collect()
         });
-        let evals: usize = results.iter().map(|r| r.n_evaluations).sum();
+        let evals: usize = results.iter().map(|r| r.result.n_evaluations).sum();
         println!(
             "squad: 30 two-mass jumps, 2 cores, no bootstrap: {:.2} s, {evals} simulations ({:.0} per jump)",
             t.elapsed().as_secs_f64(),
@@ -114,7 +114,16 @@ fn main() {
             let r = two.install(|| fit(&p, &o, &|_| {}));
             let t1 = t0.elapsed().as_secs_f64();
             let cands = candidates_for(p.model(), &Registry::builtin());
-            let d = two.install(|| diagnose(&p, &r, &cands, &DiagnoseOptions::new(1), &|_| {}));
+            let d = two.install(|| {
+                diagnose(
+                    &p,
+                    &r.result,
+                    &r.artefacts,
+                    &cands,
+                    &DiagnoseOptions::new(1),
+                    &|_| {},
+                )
+            });
             let t2 = t0.elapsed().as_secs_f64() - t1;
             println!(
                 "diagnose: {name} from {preset}, 2 cores: fit {t1:.2} s + diagnosis (screen of {} candidates, refits of the top 3) {t2:.2} s = {:.2} s; verdict: {}",

@@ -81,7 +81,8 @@ fn main() {
     let t1 = t0.elapsed();
     let d = diagnose(
         &problem,
-        &r,
+        &r.result,
+        &r.artefacts,
         &candidates_for(&start_model, &reg),
         &DiagnoseOptions::new(seed),
         &|_| {},

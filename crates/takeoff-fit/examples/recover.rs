@@ -107,7 +107,7 @@ fn main() {
         opts.lm_starts = v.parse().unwrap();
     }
     let t0 = std::time::Instant::now();
-    let r = fit(&problem, &opts, &|_| {});
+    let r = fit(&problem, &opts, &|_| {}).result;
     println!(
         "wall {:.2} s, evaluations {}, failed {}, converged {} ({})",
         t0.elapsed().as_secs_f64(),

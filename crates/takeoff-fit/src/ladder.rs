@@ -7,7 +7,7 @@
 
 use crate::diagnose::{diagnose, DiagnoseOptions, Diagnosis, PhaseStats};
 use crate::error::FitError;
-use crate::fit::{fit, FitOptions, FitProgress};
+use crate::fit::{fit, FitArtefacts, FitOptions, FitOutcome, FitProgress};
 use crate::problem::FitProblem;
 use crate::result::FitResult;
 use serde::Serialize;
@@ -54,9 +54,16 @@ pub struct Rung {
     /// The diagnosis (not serialised here).
     #[serde(skip)]
     pub diagnosis: Diagnosis,
+    /// The artefacts of the rung's fit (not serialised).
+    #[serde(skip)]
+    pub artefacts: FitArtefacts,
 }
 
-fn rung(fit: FitResult, d: Diagnosis, added: Option<String>) -> Rung {
+fn rung(outcome: FitOutcome, d: Diagnosis, added: Option<String>) -> Rung {
+    let FitOutcome {
+        result: fit,
+        artefacts,
+    } = outcome;
     Rung {
         model: fit.model.clone(),
         effects: fit.effects.clone(),
@@ -79,6 +86,7 @@ fn rung(fit: FitResult, d: Diagnosis, added: Option<String>) -> Rung {
         verdict: d.verdict.clone(),
         fit,
         diagnosis: d,
+        artefacts,
     }
 }
 
@@ -94,7 +102,14 @@ pub fn ladder(
     progress: &(dyn Fn(FitProgress) + Sync),
 ) -> Result<Vec<Rung>, FitError> {
     let first = fit(problem, fit_opts, progress);
-    let mut d = diagnose(problem, &first, candidates, opts, progress);
+    let mut d = diagnose(
+        problem,
+        &first.result,
+        &first.artefacts,
+        candidates,
+        opts,
+        progress,
+    );
     let mut rungs = vec![rung(first, d.clone(), None)];
     let mut model = problem.model().clone();
     for _ in 0..max_added {
@@ -107,9 +122,19 @@ pub fn ladder(
         let effect = candidates.iter().find(|e| e.name() == best.effect).cloned();
         let Some(effect) = effect else { break };
         model = model.with_effect(effect)?;
-        let free: Vec<&str> = refit.free.iter().map(String::as_str).collect();
-        let p = problem.with_model(model.clone(), refit.values(), &free)?;
-        d = diagnose(&p, &refit, candidates, opts, progress);
+        // The refit's problem again (the same measurement, model and free
+        // list as the refit's), and the refit's artefacts: nothing is
+        // simulated again before the new rung's screen.
+        let free: Vec<&str> = refit.result.free.iter().map(String::as_str).collect();
+        let p = problem.with_model(model.clone(), refit.result.values(), &free)?;
+        d = diagnose(
+            &p,
+            &refit.result,
+            &refit.artefacts,
+            candidates,
+            opts,
+            progress,
+        );
         rungs.push(rung(*refit, d.clone(), Some(best.effect.clone())));
     }
     Ok(rungs)
@@ -140,7 +165,7 @@ pub fn paper_ladder(
         let p = like.with_model(model.clone(), start, &free)?;
         let r = fit(&p, fit_opts, progress);
         let cands = crate::diagnose::candidates_for(&model, &registry);
-        let d = diagnose(&p, &r, &cands, opts, progress);
+        let d = diagnose(&p, &r.result, &r.artefacts, &cands, opts, progress);
         let added = previous.as_ref().and_then(|prev| {
             model
                 .effect_names()

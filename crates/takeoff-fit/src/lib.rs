@@ -33,7 +33,7 @@
 //! let problem = FitProblem::new(model.clone(), model.defaults(), &["k"], meas, ProblemSettings::DEFAULT).unwrap();
 //! let mut opts = FitOptions::new(7);
 //! opts.bootstrap = 0;
-//! let result = fit(&problem, &opts, &|_| {});
+//! let result = fit(&problem, &opts, &|_| {}).result;
 //! let k = result.parameters.value("k").unwrap();
 //! assert!((k / 17_000.0 - 1.0).abs() < 0.01);
 //! ```
@@ -56,7 +56,7 @@ pub mod uncertainty;
 pub use diagnose::{diagnose, DiagnoseOptions, Diagnosis};
 pub use error::FitError;
 pub use experimental::Experimental;
-pub use fit::{fit, refine_from, FitOptions, FitProgress};
+pub use fit::{fit, refine_from, FitArtefacts, FitOptions, FitOutcome, FitProgress};
 pub use ga::GaSettings;
 pub use measurement::Measurement;
 pub use problem::{Evaluation, FitProblem, ProblemSettings, Weights, TOUCHDOWN_SHIFT};

@@ -448,11 +448,22 @@ impl FitProblem {
 
     /// As [`FitProblem::evaluate`] with other integrator settings.
     pub fn evaluate_with(&self, p: &[f64], settings: &SimSettings) -> Evaluation {
+        self.evaluate_simulated(p, settings).0
+    }
+
+    /// As [`FitProblem::evaluate`], also returning what the one simulation
+    /// gave: the model GRF at the compared samples and the simulation itself
+    /// (`None` when the parameters are invalid). Counted as one evaluation.
+    pub(crate) fn evaluate_simulated(
+        &self,
+        p: &[f64],
+        settings: &SimSettings,
+    ) -> (Evaluation, Option<(Vec<Vec2>, takeoff_model::Simulation)>) {
         self.evaluations.fetch_add(1, Ordering::Relaxed);
         let n = self.times.len();
         let mut r = vec![0.0; 2 * n];
         match self.model_forces_with(p, settings) {
-            Some((f, took_off, _)) => {
+            Some((f, took_off, sim)) => {
                 let (wx, wy) = (self.weights.fx / self.bw, self.weights.fy / self.bw);
                 for i in 0..n {
                     r[i] = wx * (f[i].x - self.fx[i]);
@@ -464,10 +475,11 @@ impl FitProblem {
                         *v = 1e3;
                     }
                 }
-                Evaluation {
+                let eval = Evaluation {
                     residuals: r,
                     took_off,
-                }
+                };
+                (eval, Some((f, sim)))
             }
             None => {
                 self.failures.fetch_add(1, Ordering::Relaxed);
@@ -476,10 +488,11 @@ impl FitProblem {
                     r[i] = -wx * self.fx[i];
                     r[n + i] = -wy * self.fy[i];
                 }
-                Evaluation {
+                let eval = Evaluation {
                     residuals: r,
                     took_off: false,
-                }
+                };
+                (eval, None)
             }
         }
     }

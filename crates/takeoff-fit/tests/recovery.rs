@@ -44,7 +44,7 @@ fn fit_all_nine(model: &Model, truth: &[f64], seed: u64) -> FitResult {
         ProblemSettings::DEFAULT,
     )
     .unwrap();
-    fit(&problem, &FitOptions::new(seed), &|_| {})
+    fit(&problem, &FitOptions::new(seed), &|_| {}).result
 }
 
 fn check_recovery(model: &Model, truth: &[f64], r: &FitResult) {
@@ -142,7 +142,7 @@ fn same_seed_same_result_at_one_and_two_threads() {
             .unwrap();
             let mut o = FitOptions::new(42);
             o.bootstrap = 30;
-            serde_json::to_string(&fit(&problem, &o, &|_| {})).unwrap()
+            serde_json::to_string(&fit(&problem, &o, &|_| {}).result).unwrap()
         })
     };
     let (a, b) = (run(1), run(2));
@@ -168,7 +168,7 @@ fn a_fit_that_runs_out_of_budget_says_it_did_not_converge() {
     o.lm_starts = 1;
     o.lm_patience = 1;
     o.bootstrap = 0;
-    let r = fit(&problem, &o, &|_| {});
+    let r = fit(&problem, &o, &|_| {}).result;
     assert!(!r.converged);
     assert!(r.termination.contains("limit"), "{}", r.termination);
     // The best point found is still reported, with its error.
@@ -215,7 +215,7 @@ fn spring_mass_stiffness_is_recovered_and_the_experimental_value_is_close() {
         ProblemSettings::DEFAULT,
     )
     .unwrap();
-    let r = fit(&problem, &FitOptions::new(6), &|_| {});
+    let r = fit(&problem, &FitOptions::new(6), &|_| {}).result;
     let k = r.parameters.value("k").unwrap();
     assert!((k / 18_000.0 - 1.0).abs() < 0.005, "k {k}");
     let exp = r.experimental.as_ref().unwrap();

@@ -1,0 +1,145 @@
+//! Why a candidate ranks where it does, and the diagnosis's verdict, in words.
+
+use super::phases::{phase_bounds, PeakErrors, PhaseStats};
+use super::{Candidate, DiagnoseOptions};
+use crate::problem::FitProblem;
+use nalgebra::DVector;
+use takeoff_model::Effect;
+
+/// Where a candidate's sensitivity meets the residual, in words.
+pub(super) fn explain(
+    problem: &FitProblem,
+    effect: &dyn Effect,
+    g: &DVector<f64>,
+    r: &DVector<f64>,
+    phases: &[PhaseStats],
+    peaks: &PeakErrors,
+    opts: &DiagnoseOptions,
+) -> String {
+    let n = problem.n_samples();
+    let t = problem.times();
+    let tc = problem.measurement().contact_time_s;
+    let bounds = phase_bounds(tc, opts.passive_s, opts.late_s, *t.last().unwrap_or(&0.0));
+    // With the best step δ = −gᵀr/gᵀg along the effect's sensitivity, each
+    // phase × component loses −2δ Σ g r − δ² Σ g² of squared error: its share
+    // of the total loss (gᵀr)²/gᵀg says where the effect helps.
+    let gg = g.norm_squared().max(1e-300);
+    let delta = -g.dot(r) / gg;
+    let total = (g.dot(r) * g.dot(r) / gg).max(1e-300);
+    let mut gains = Vec::new();
+    for (name, a, b) in bounds {
+        for (comp, off) in [("fx", 0usize), ("fy", n)] {
+            let (mut gr, mut g2) = (0.0, 0.0);
+            for i in (0..n).filter(|&i| t[i] >= a && t[i] < b) {
+                gr += g[off + i] * r[off + i];
+                g2 += g[off + i] * g[off + i];
+            }
+            gains.push((name, comp, (-2.0 * delta * gr - delta * delta * g2) / total));
+        }
+    }
+    // Shares of the phases where the effect helps (some phases may lose).
+    let positive: f64 = gains.iter().map(|g| g.2.max(0.0)).sum::<f64>().max(1e-300);
+    let mut best = ("", "", 0.0);
+    for (name, comp, gain) in gains {
+        if gain / positive > best.2 {
+            best = (name, comp, gain / positive);
+        }
+    }
+    let bw = problem.body_weight();
+    let stat = phases
+        .iter()
+        .find(|p| p.phase == best.0 && p.component == best.1);
+    let peak =
+        match (best.0, best.1, peaks.measured_passive, peaks.model_passive) {
+            ("passive", "fy", Some(m), Some(p)) => {
+                format!(
+            "; the measured passive peak ({:.1} BW at {:.0} ms) is {} by {:.1} BW in the model",
+            m[0] / bw,
+            m[1] * 1e3,
+            if p[0] < m[0] { "under-predicted" } else { "over-predicted" },
+            (m[0] - p[0]).abs() / bw
+        )
+            }
+            ("passive", "fy", Some(m), None) => format!(
+                "; the measured passive peak ({:.1} BW at {:.0} ms) is missing from the model",
+                m[0] / bw,
+                m[1] * 1e3
+            ),
+            _ => String::new(),
+        };
+    let where_ = match stat {
+        Some(p) => format!(
+            "{} in the {} phase ({:.0}-{:.0} ms) holds {:.0}% of what it can explain: there the model is {} by {:.2} BW on average (RMS {:.2} BW)",
+            if p.component == "fx" { "Fx" } else { "Fy" },
+            p.phase,
+            p.from_s.max(0.0) * 1e3,
+            p.to_s * 1e3,
+            100.0 * best.2,
+            if p.bias_n < 0.0 { "too low" } else { "too high" },
+            p.bias_n.abs() / bw,
+            p.rms_n / bw
+        ) + &peak,
+        None => "its sensitivity does not meet the residual".to_string(),
+    };
+    let sig = effect.signature();
+    if sig.is_empty() {
+        where_
+    } else {
+        format!("{where_}; {sig}")
+    }
+}
+
+/// Prefixes the verdict of the refit to the explanation.
+pub(super) fn finish_explanation(c: &Candidate, noise: f64) -> String {
+    let head = match (c.significant, c.delta_rmse_n, c.delta_bic) {
+        (true, Some(dr), Some(db)) => format!(
+            "significant: RMSE {:+.1} N (to {:.1} N, noise floor {:.1} N), BIC {:+.0}",
+            dr,
+            c.rmse_after_n.unwrap_or(f64::NAN),
+            noise,
+            db
+        ),
+        (false, Some(dr), Some(db)) => format!("not significant: RMSE {dr:+.1} N, BIC {db:+.0}"),
+        _ if c.score.is_nan() => "not screened (no neutral value to test from)".to_string(),
+        _ if c.screen_gain > 0.5 => format!(
+            "not refitted (with only its own parameters fitted it removes {:.0} noise variances of squared error)",
+            c.screen_gain
+        ),
+        _ => "not refitted (with only its own parameters fitted it removes no squared error)".to_string(),
+    };
+    if c.explanation.is_empty() {
+        head
+    } else {
+        format!("{head}. {}", c.explanation)
+    }
+}
+
+/// One sentence: the significant candidate that is missing, or that none is
+/// (the model fits to the noise, or the misfit is not one of the library's effects).
+pub(super) fn verdict(
+    candidates: &[Candidate],
+    rmse_n: f64,
+    noise: f64,
+    fits_to_noise: bool,
+    white: bool,
+) -> String {
+    match candidates.iter().find(|c| c.significant) {
+        Some(c) => format!(
+            "{} is missing: adding it lowers the RMSE from {:.1} N to {:.1} N (noise floor {:.1} N)",
+            c.effect,
+            rmse_n,
+            c.rmse_after_n.unwrap_or(f64::NAN),
+            noise
+        ),
+        None if fits_to_noise => format!(
+            "no effect is missing: the residual is white and its RMSE ({:.1} N) is within 15% of the noise floor ({:.1} N)",
+            rmse_n, noise
+        ),
+        None => format!(
+            "no candidate effect explains what is left (RMSE {:.1} N, noise floor {:.1} N{}): the remaining misfit is not one of the library's effects",
+            rmse_n,
+            noise,
+            if white { "" } else { ", residual not white" }
+        ),
+    }
+}

@@ -1,0 +1,249 @@
+//! Where a fit fails, and which physical effect is missing.
+//!
+//! 1. **Where it fails**: residuals by phase (passive impact, active phase,
+//!    the last 30 ms) and component; peak, timing and impulse errors; the
+//!    force-direction error in the Fx–Fy plane (paper Fig. 8B); and whether
+//!    the residual is noise or structure, against a noise floor estimated
+//!    from the recording itself (flight samples, else high-frequency content).
+//! 2. **Which effect is missing**: every candidate effect not in the model is
+//!    screened by a score (Lagrange-multiplier) statistic — the residual
+//!    projected on the effect's sensitivity, orthogonally to what the fitted
+//!    parameters can already do. The best few are refitted (a small GA over
+//!    the new effect's parameters, then Levenberg–Marquardt over all), and
+//!    judged by ΔBIC, a nested F-test and whether the residual becomes white.
+//!
+//! A candidate is significant only when the refit lowers BIC by more than 10
+//! (very strong evidence, Kass & Raftery 1995) with the likelihood's
+//! variance set to the recording's noise floor, the nested F-test's p is
+//! below 0.001, and the RMSE falls by more than 3% of the noise floor. On
+//! data whose model is complete, chance improvements from q extra parameters
+//! are about q noise variances, far from all three. (The usual BIC, whose
+//! variance is estimated from the residual itself, is reported too; when
+//! another missing effect leaves a large structured residual it hides real
+//! improvements, so it is not the criterion.)
+
+//!
+//! One file per step: `phases` (where it fails, the noise floor and the
+//! whiteness), `screen` (score and nonlinear screen), `refit` (refits,
+//! judgement and ranking), `explanation` (the words). The diagnosis starts
+//! from the fit's [`FitArtefacts`]: the optimum is not simulated again nor
+//! its Jacobian rebuilt, and each refit's own artefacts judge the refit.
+
+mod explanation;
+mod phases;
+mod refit;
+mod screen;
+
+pub use phases::{noise_floor, whiteness, PeakErrors, PhaseStats, Whiteness};
+
+use crate::fit::{FitArtefacts, FitOptions, FitOutcome, FitProgress};
+use crate::problem::FitProblem;
+use crate::result::FitResult;
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+use takeoff_model::{Effect, Model, Registry};
+
+/// Settings of a diagnosis.
+#[derive(Debug, Clone)]
+pub struct DiagnoseOptions {
+    /// Seed of the refits' searches.
+    pub seed: u64,
+    /// How many of the best-screened candidates are refitted.
+    pub refit_top: usize,
+    /// Length of the passive (impact) phase from touch-down (s).
+    pub passive_s: f64,
+    /// Length of the late phase before take-off (s).
+    pub late_s: f64,
+    /// ΔBIC a refit must beat to be significant (negative).
+    pub bic_threshold: f64,
+    /// Largest F-test p-value of a significant candidate.
+    pub alpha: f64,
+    /// Smallest RMSE reduction of a significant candidate, as a share of the noise floor.
+    pub min_gain: f64,
+    /// Significance level of the whiteness test (Ljung–Box, 10 lags).
+    pub white_alpha: f64,
+    /// Fit options of the refits (the bootstrap is skipped).
+    pub fit: FitOptions,
+    /// Also refit each candidate by a full GA (seeded with the local refit's
+    /// start) and keep the better of the two.
+    pub global_refit: bool,
+}
+
+impl DiagnoseOptions {
+    /// Defaults for `seed`: refit the best 3, phases of 40 and 30 ms.
+    pub fn new(seed: u64) -> DiagnoseOptions {
+        let mut fit = FitOptions::new(seed);
+        fit.bootstrap = 0;
+        DiagnoseOptions {
+            seed,
+            refit_top: 3,
+            passive_s: 0.040,
+            late_s: 0.030,
+            bic_threshold: -10.0,
+            alpha: 1e-3,
+            min_gain: 0.03,
+            white_alpha: 0.01,
+            fit,
+            global_refit: true,
+        }
+    }
+}
+
+/// One candidate effect.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Candidate {
+    /// Effect name.
+    pub effect: String,
+    /// Score (Lagrange-multiplier) statistic of the screen, χ²(1) under "not missing".
+    pub score: f64,
+    /// Its p-value.
+    pub score_p: f64,
+    /// Squared error the effect removes with only its own parameters fitted
+    /// (the others held), in noise variances: the nonlinear screen that
+    /// chooses the refits.
+    pub screen_gain: f64,
+    /// RMSE change after the refit (N; negative is better), if refitted.
+    #[serde(rename = "delta_rmse_N")]
+    pub delta_rmse_n: Option<f64>,
+    /// BIC change after the refit (negative is better), if refitted; the
+    /// residual variance estimated from the fit.
+    pub delta_bic: Option<f64>,
+    /// BIC change with the variance fixed at the noise floor:
+    /// (SSR₁ − SSR₀)/σ²_noise + q ln m. The significance criterion.
+    pub delta_bic_noise: Option<f64>,
+    /// Nested F-test p-value, if refitted.
+    pub f_test_p: Option<f64>,
+    /// Whether the residual is white after the refit.
+    pub residual_white_after: Option<bool>,
+    /// RMSE after the refit (N).
+    #[serde(rename = "rmse_after_N")]
+    pub rmse_after_n: Option<f64>,
+    /// The refitted values of the effect's own parameters.
+    pub fitted: Vec<(String, f64)>,
+    /// Significant by all criteria.
+    pub significant: bool,
+    /// Why it ranks where it does, in words.
+    pub explanation: String,
+    /// The refit with its artefacts (not serialised).
+    #[serde(skip)]
+    pub refit: Option<Box<FitOutcome>>,
+}
+
+impl Candidate {
+    /// Effect `effect` before any screen: not scored, no refit.
+    fn unscreened(effect: &str) -> Candidate {
+        Candidate {
+            effect: effect.to_string(),
+            score: f64::NAN,
+            score_p: 1.0,
+            screen_gain: 0.0,
+            delta_rmse_n: None,
+            delta_bic: None,
+            delta_bic_noise: None,
+            f_test_p: None,
+            residual_white_after: None,
+            rmse_after_n: None,
+            fitted: Vec::new(),
+            significant: false,
+            explanation: String::new(),
+            refit: None,
+        }
+    }
+}
+
+/// A diagnosis.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Diagnosis {
+    /// Model name.
+    pub model: String,
+    /// Its effects.
+    pub effects: Vec<String>,
+    /// RMSE of the fit (N, both components).
+    #[serde(rename = "rmse_N")]
+    pub rmse_n: f64,
+    /// Noise floor of the recording (N, both components).
+    #[serde(rename = "noise_floor_N")]
+    pub noise_floor_n: f64,
+    /// How the noise floor was estimated.
+    pub noise_source: String,
+    /// The residual passes the whiteness test.
+    pub residual_white: bool,
+    /// The whiteness test.
+    pub whiteness: Whiteness,
+    /// "The model fits to the noise": white residual with RMSE within 15% of the floor.
+    pub fits_to_noise: bool,
+    /// Residuals by phase and component.
+    pub phases: Vec<PhaseStats>,
+    /// Peak errors.
+    pub peaks: PeakErrors,
+    /// Candidates, best first.
+    pub candidates: Vec<Candidate>,
+    /// One sentence: what the diagnosis concludes.
+    pub verdict: String,
+}
+
+/// Diagnoses the fit `result` of `problem`, whose optimum's artefacts are
+/// `artefacts` ([`crate::fit()`] returns both): where it fails and which of
+/// `candidates` (effects not yet in the model) is missing.
+///
+/// # Panics
+/// When `artefacts` do not have the shape of `problem` (they come from the
+/// fit of another problem).
+pub fn diagnose(
+    problem: &FitProblem,
+    result: &FitResult,
+    artefacts: &FitArtefacts,
+    candidates: &[Arc<dyn Effect>],
+    opts: &DiagnoseOptions,
+    progress: &(dyn Fn(FitProgress) + Sync),
+) -> Diagnosis {
+    artefacts.assert_fits(problem);
+    let misfit = phases::Misfit::of(problem, result, artefacts, opts);
+    let baseline = screen::Baseline::of(artefacts);
+    let mut screened = screen::screen(problem, artefacts, candidates, &misfit, &baseline, opts);
+    refit::refit_best(
+        problem,
+        result,
+        &mut screened,
+        &baseline,
+        misfit.noise,
+        opts,
+        progress,
+    );
+    let mut cands: Vec<Candidate> = screened.into_iter().map(|s| s.candidate).collect();
+    refit::rank(&mut cands);
+    for c in cands.iter_mut() {
+        c.explanation = explanation::finish_explanation(c, misfit.noise);
+    }
+    let verdict = explanation::verdict(
+        &cands,
+        result.rmse_n,
+        misfit.noise,
+        misfit.fits_to_noise,
+        misfit.white.white,
+    );
+    Diagnosis {
+        model: result.model.clone(),
+        effects: result.effects.clone(),
+        rmse_n: result.rmse_n,
+        noise_floor_n: misfit.noise,
+        noise_source: misfit.noise_source,
+        residual_white: misfit.white.white,
+        whiteness: misfit.white,
+        fits_to_noise: misfit.fits_to_noise,
+        phases: misfit.phases,
+        peaks: misfit.peaks,
+        candidates: cands,
+        verdict,
+    }
+}
+
+/// Every registered effect that is not in `model`: the default candidates.
+pub fn candidates_for(model: &Model, registry: &Registry) -> Vec<Arc<dyn Effect>> {
+    registry
+        .effects()
+        .iter()
+        .filter(|e| !model.has_effect(e.name()))
+        .cloned()
+        .collect()
+}

@@ -1,0 +1,206 @@
+//! Which effects might be missing, before any refit: for every candidate, a
+//! score (Lagrange-multiplier) statistic — the residual projected on the
+//! effect's sensitivity, orthogonally to what the fitted parameters can
+//! already do — and a nonlinear screen, a small GA over the effect's own
+//! parameters with the fitted ones held, whose gain ranks the refits.
+
+use super::explanation::explain;
+use super::phases::Misfit;
+use super::{Candidate, DiagnoseOptions};
+use crate::fit::FitArtefacts;
+use crate::ga;
+use crate::problem::FitProblem;
+use crate::stats;
+use nalgebra::{DMatrix, DVector};
+use std::sync::Arc;
+use takeoff_model::{Effect, Model};
+
+/// The fit's residual and the directions its parameters can move it in.
+pub(super) struct Baseline<'a> {
+    /// Residuals at the optimum (weighted body weights).
+    pub r0: DVector<f64>,
+    /// Residual variance, SSR/(m − interior parameters).
+    pub sigma2: f64,
+    /// Jacobian of the interior parameters.
+    jac: &'a DMatrix<f64>,
+    /// Its pseudo-inverse, for the projector onto the complement of the
+    /// fitted directions (`None` without interior parameters).
+    pinv: Option<DMatrix<f64>>,
+}
+
+impl<'a> Baseline<'a> {
+    pub(super) fn of(artefacts: &'a FitArtefacts) -> Baseline<'a> {
+        let r0 = DVector::from_vec(artefacts.residuals().to_vec());
+        let m = r0.len();
+        let jac = artefacts.jacobian();
+        let sigma2 = r0.norm_squared() / (m - artefacts.interior().len()).max(1) as f64;
+        let pinv: Option<DMatrix<f64>> = (jac.ncols() > 0)
+            .then(|| jac.clone().pseudo_inverse(1e-12 * jac.norm()).ok())
+            .flatten();
+        Baseline {
+            r0,
+            sigma2,
+            jac,
+            pinv,
+        }
+    }
+
+    /// Number of residuals.
+    pub(super) fn m(&self) -> usize {
+        self.r0.len()
+    }
+}
+
+/// A screened candidate.
+pub(super) struct Screened {
+    /// Its row of the diagnosis (score, screen gain, explanation so far).
+    pub candidate: Candidate,
+    /// The fitted model with the effect added (taken by the refit).
+    pub model: Option<Model>,
+    /// The nonlinear screen's optimum (every parameter of the extended
+    /// model) and its cost, the refit's start; `None` if it could not run.
+    pub start: Option<(Vec<f64>, f64)>,
+}
+
+/// Screens every candidate not yet in the model, in the order given.
+pub(super) fn screen(
+    problem: &FitProblem,
+    artefacts: &FitArtefacts,
+    candidates: &[Arc<dyn Effect>],
+    misfit: &Misfit,
+    baseline: &Baseline,
+    opts: &DiagnoseOptions,
+) -> Vec<Screened> {
+    let params = artefacts.params();
+    let model = problem.model();
+    let mut out = Vec::new();
+    for e in candidates.iter().filter(|e| !model.has_effect(e.name())) {
+        let Ok(me) = model.with_effect(e.clone()) else {
+            continue;
+        };
+        // Old optimum + the effect's defaults, then the shift.
+        let mut base: Vec<f64> = params[..model.len()].to_vec();
+        base.extend(e.params().iter().map(|s| s.default));
+        base.push(params[model.len()]);
+        let mut cand = Candidate::unscreened(e.name());
+        score(
+            problem, e, &me, &mut base, misfit, baseline, opts, &mut cand,
+        );
+        out.push((cand, me, base));
+    }
+    // The nonlinear screen: each effect's own parameters fitted alone.
+    // The score linearises effects that are strongly nonlinear (a swing
+    // mass's peak moves with its parameters), so the ranking for the refits
+    // comes from a small GA over each candidate's own parameters with the
+    // fitted ones held: the squared error it removes, in noise variances.
+    let ssr0 = baseline.r0.norm_squared();
+    out.into_iter()
+        .enumerate()
+        .map(|(c, (mut candidate, me, base))| {
+            let start = own_parameters(problem, &me, &base, opts.seed.wrapping_add(c as u64), opts);
+            candidate.screen_gain = start
+                .as_ref()
+                .map_or(0.0, |(_, ssr)| (ssr0 - ssr) / baseline.sigma2);
+            Screened {
+                candidate,
+                model: Some(me),
+                start,
+            }
+        })
+        .collect()
+}
+
+/// The score statistic of effect `e` (extended model `me`) from its neutral
+/// value, written into `cand` with the explanation; `base` gets the probe
+/// value of the effect's switch parameter. Effects without a neutral value
+/// are not scored.
+#[allow(clippy::too_many_arguments)]
+fn score(
+    problem: &FitProblem,
+    e: &Arc<dyn Effect>,
+    me: &Model,
+    base: &mut [f64],
+    misfit: &Misfit,
+    baseline: &Baseline,
+    opts: &DiagnoseOptions,
+    cand: &mut Candidate,
+) {
+    let model = problem.model();
+    let Some(k) = e.params().iter().position(|s| s.neutral.is_some()) else {
+        return;
+    };
+    let spec = &e.params()[k];
+    let neutral = spec.neutral.unwrap_or(spec.default);
+    let span = spec.typical.1 - spec.typical.0;
+    let probe = (neutral + 0.1 * span).clamp(spec.lower, spec.upper);
+    let ik = model.len() + k;
+    let mut pn = base.to_vec();
+    pn[ik] = neutral.clamp(spec.lower, spec.upper);
+    let mut pp = base.to_vec();
+    pp[ik] = probe;
+    base[ik] = probe;
+    let Ok(pe) = problem.with_model(me.clone(), pn.clone(), &[spec.name]) else {
+        return;
+    };
+    let rn = DVector::from_vec(pe.evaluate(&pn).residuals);
+    let rp = DVector::from_vec(pe.evaluate(&pp).residuals);
+    let g = (rp - &rn) / (probe - neutral);
+    let gt = match &baseline.pinv {
+        Some(pi) => &g - baseline.jac * (pi * &g),
+        None => g.clone(),
+    };
+    let gg = gt.norm_squared();
+    let gr = gt.dot(&rn);
+    // Two-sided: the secant is a linearisation of an often
+    // nonlinear effect, and the other fitted parameters move with
+    // it in the refit, so a sensitivity of the "wrong" sign can
+    // still mean the effect is missing: the refit decides.
+    let score = if gg > 0.0 {
+        gr * gr / (baseline.sigma2 * gg)
+    } else {
+        0.0
+    };
+    cand.score = score;
+    cand.score_p = stats::chi2_sf(score, 1.0);
+    cand.explanation = explain(
+        problem,
+        e.as_ref(),
+        &gt,
+        &rn,
+        &misfit.phases,
+        &misfit.peaks,
+        opts,
+    );
+}
+
+/// A small GA over the effect's own parameters of `me`, from `base` with
+/// every other parameter held: the best point (all parameters) and its cost
+/// at the fit's tolerances.
+fn own_parameters(
+    problem: &FitProblem,
+    me: &Model,
+    base: &[f64],
+    seed: u64,
+    opts: &DiagnoseOptions,
+) -> Option<(Vec<f64>, f64)> {
+    let e_params: Vec<&str> = me.params()[problem.model().len()..]
+        .iter()
+        .map(|s| s.name)
+        .collect();
+    let sub = problem
+        .with_model(me.clone(), base.to_vec(), &e_params)
+        .ok()?;
+    let settings = ga::GaSettings {
+        population: 24,
+        generations: 12,
+        stall_generations: 6,
+        ..opts.fit.ga
+    };
+    let start_genes = sub.genes_from_search(&sub.search_from_params(base));
+    let out = ga::run(&sub, &settings, seed, Some(&start_genes), &|_, _| {});
+    let best = &out.population[0];
+    let start = sub.params_from_search(&sub.search_from_genes(&best.genes));
+    // The GA ranks with coarse tolerances: re-evaluate at the fit's.
+    let ssr = sub.evaluate(&start).cost();
+    Some((start, ssr))
+}

@@ -1,0 +1,123 @@
+//! What a fit computed at its optimum besides the serialisable result: the
+//! residuals, the model's forces and simulation, which free parameters lie
+//! inside their bounds, and the Jacobian there. The diagnosis and the ladder
+//! start from these instead of simulating the optimum again.
+
+use crate::problem::FitProblem;
+use crate::result::FitResult;
+use crate::uncertainty;
+use nalgebra::DMatrix;
+use takeoff_model::{Simulation, Vec2};
+
+/// A fit's result together with its artefacts.
+#[derive(Debug, Clone)]
+pub struct FitOutcome {
+    /// The serialisable result.
+    pub result: FitResult,
+    /// What was computed at the optimum.
+    pub artefacts: FitArtefacts,
+}
+
+/// What a fit computed at its optimum (see the module docs). Built only by
+/// the fit, so the pieces belong together: the residuals, forces and
+/// simulation come from one simulation of [`FitArtefacts::params`], and the
+/// Jacobian's columns are the [`FitArtefacts::interior`] parameters.
+#[derive(Debug, Clone)]
+pub struct FitArtefacts {
+    params: Vec<f64>,
+    search: Vec<f64>,
+    residuals: Vec<f64>,
+    cost: f64,
+    forces: Vec<Vec2>,
+    simulation: Option<Simulation>,
+    interior: Vec<usize>,
+    jacobian: DMatrix<f64>,
+}
+
+/// A free parameter whose gene (position in its search range, 0 to 1) lies
+/// within this of 0 or 1 sits on its bound: no error bar, no Jacobian column.
+pub(crate) const ON_BOUND: f64 = 1e-4;
+
+impl FitArtefacts {
+    /// Simulates `problem` once at search coordinates `search` (counted as
+    /// one evaluation) and builds the Jacobian of the interior parameters
+    /// (two evaluations per column).
+    pub(crate) fn at(problem: &FitProblem, search: &[f64]) -> FitArtefacts {
+        let params = problem.params_from_search(search);
+        let (eval, run) = problem.evaluate_simulated(&params, problem.settings());
+        let cost = eval.cost();
+        let (forces, simulation) = match run {
+            Some((f, sim)) => (f, Some(sim)),
+            None => (vec![Vec2::ZERO; problem.n_samples()], None),
+        };
+        let genes = problem.genes_from_search(search);
+        let interior: Vec<usize> = (0..problem.n_free())
+            .filter(|&j| genes[j] > ON_BOUND && genes[j] < 1.0 - ON_BOUND)
+            .collect();
+        let jacobian = uncertainty::jacobian(problem, search, &interior);
+        FitArtefacts {
+            params,
+            search: search.to_vec(),
+            residuals: eval.residuals,
+            cost,
+            forces,
+            simulation,
+            interior,
+            jacobian,
+        }
+    }
+
+    /// Every parameter value at the optimum: the model's, then the
+    /// touch-down shift (the values of [`FitResult::values`]).
+    pub fn params(&self) -> &[f64] {
+        &self.params
+    }
+    /// Search coordinates of the free parameters at the optimum.
+    pub fn search(&self) -> &[f64] {
+        &self.search
+    }
+    /// Residuals there, (model − measured) / body weight × weight: the Fx
+    /// samples, then the Fy samples.
+    pub fn residuals(&self) -> &[f64] {
+        &self.residuals
+    }
+    /// Sum of squared residuals.
+    pub fn cost(&self) -> f64 {
+        self.cost
+    }
+    /// Model GRF at the compared samples (N); zero when the simulation failed.
+    pub fn forces(&self) -> &[Vec2] {
+        &self.forces
+    }
+    /// The simulation at the optimum; `None` when the model rejected the parameters.
+    pub fn simulation(&self) -> Option<&Simulation> {
+        self.simulation.as_ref()
+    }
+    /// Indices (into the free list) of the free parameters inside their
+    /// bounds: the Jacobian's columns.
+    pub fn interior(&self) -> &[usize] {
+        &self.interior
+    }
+    /// Central-difference Jacobian of the residuals with respect to the
+    /// search coordinates of the interior parameters.
+    pub fn jacobian(&self) -> &DMatrix<f64> {
+        &self.jacobian
+    }
+
+    /// Checks that these artefacts have the shape of `problem`'s.
+    ///
+    /// # Panics
+    /// When they come from a problem with other samples or free parameters
+    /// (a programming error: artefacts belong to the fit that made them).
+    pub(crate) fn assert_fits(&self, problem: &FitProblem) {
+        assert_eq!(
+            (self.residuals.len(), self.search.len(), self.params.len()),
+            (
+                problem.n_residuals(),
+                problem.n_free(),
+                problem.specs().len()
+            ),
+            "fit artefacts of another problem"
+        );
+    }
+}

@@ -1,0 +1,302 @@
+//! From the best refinement to the result, in named steps: the optimum's
+//! artefacts, the uncertainty (Jacobian covariance and block bootstrap), each
+//! parameter's interval or why it has none (its bounds), the correlations,
+//! the goodness of fit with the information criteria, and the summary of the
+//! fitted model's take-off.
+
+use super::{FitArtefacts, FitOptions, FitOutcome, FitProgress, Search};
+use crate::experimental;
+use crate::problem::FitProblem;
+use crate::result::*;
+use crate::uncertainty;
+use nalgebra::DMatrix;
+use takeoff_model::{ParamSpec, Scale, Simulation, TouchDown, TOUCHDOWN_LEN};
+
+/// The result of the search `search` on `problem`.
+pub(super) fn finish(
+    problem: &FitProblem,
+    opts: &FitOptions,
+    search: Search,
+    progress: &(dyn Fn(FitProgress) + Sync),
+    clock: std::time::Instant,
+) -> FitOutcome {
+    let art = FitArtefacts::at(problem, &search.best.search);
+    let cov = uncertainty::covariance(art.jacobian(), art.cost());
+    let boot = bootstrap(problem, opts, &art, progress);
+    let free_names: Vec<String> = problem
+        .free_specs()
+        .iter()
+        .map(|s| s.name.to_string())
+        .collect();
+    let parameters = parameter_results(problem, &art, cov.as_ref(), &boot);
+    let correlation = correlation(&free_names, art.interior(), cov.as_ref());
+    let g = Goodness::of(problem, &art);
+    let model = problem.model();
+    let p_best = art.params();
+    let result = FitResult {
+        tool: "takeoff".into(),
+        tool_version: env!("CARGO_PKG_VERSION").into(),
+        model: model.name().to_string(),
+        effects: model.effect_names().iter().map(|s| s.to_string()).collect(),
+        seed: opts.seed,
+        input_checksum: problem.measurement().checksum.clone(),
+        parameters,
+        free: free_names,
+        correlation,
+        uncertainty_shown_first: if opts.bootstrap > 0 {
+            "bootstrap: force-plate residuals are correlated in time, so the Jacobian interval (which assumes white residuals) is too narrow".into()
+        } else {
+            "jacobian: no bootstrap was run".into()
+        },
+        rmse_n: g.rmse,
+        rmse_bw: g.rmse / g.bw,
+        rmse_fx_n: g.rmse_fx,
+        rmse_fy_n: g.rmse_fy,
+        rmse_fx_bw: g.rmse_fx / g.bw,
+        rmse_fy_bw: g.rmse_fy / g.bw,
+        r_squared: g.r_squared,
+        aic: g.aic,
+        bic: g.bic,
+        n_samples: problem.n_samples(),
+        n_free: problem.n_free(),
+        converged: search.best.converged,
+        termination: search.best.termination.clone(),
+        n_evaluations: problem.evaluations(),
+        n_failed_simulations: problem.failures(),
+        ga_generations: search.generations,
+        ga_history: search.history,
+        starts: search.starts,
+        settings: FitSettingsRecord {
+            ga: opts.ga,
+            lm_starts: opts.lm_starts,
+            bootstrap_replicates: opts.bootstrap,
+            bootstrap_block_s: opts.bootstrap_block_s,
+            weights: problem.weights(),
+            margin_s: problem.margin_s(),
+            simulation: *problem.settings(),
+        },
+        measured_contact_time_s: problem.measurement().contact_time_s,
+        model_summary: model_summary(art.simulation()),
+        experimental: experimental_values(problem, p_best),
+        wall_time_s: opts.record_timing.then(|| clock.elapsed().as_secs_f64()),
+    };
+    FitOutcome {
+        result,
+        artefacts: art,
+    }
+}
+
+/// The bootstrap's replicates (search coordinates of every free parameter),
+/// empty when none were asked for or JᵀJ is singular.
+fn bootstrap(
+    problem: &FitProblem,
+    opts: &FitOptions,
+    art: &FitArtefacts,
+    progress: &(dyn Fn(FitProgress) + Sync),
+) -> Vec<Vec<f64>> {
+    if opts.bootstrap == 0 {
+        return Vec::new();
+    }
+    let block = ((opts.bootstrap_block_s / problem.measurement().dt()).round() as usize).max(1);
+    uncertainty::block_bootstrap(
+        problem,
+        art.search(),
+        art.residuals(),
+        art.jacobian(),
+        art.interior(),
+        opts.bootstrap,
+        block,
+        2,
+        opts.seed.wrapping_add(0xB007),
+        &|| progress(FitProgress::Bootstrap { of: opts.bootstrap }),
+    )
+    .unwrap_or_default()
+}
+
+/// Every parameter's value and, for the free ones, its intervals or the
+/// reason it has none (on a bound, or not identifiable).
+fn parameter_results(
+    problem: &FitProblem,
+    art: &FitArtefacts,
+    cov: Option<&DMatrix<f64>>,
+    boot: &[Vec<f64>],
+) -> Parameters {
+    let (p_best, s_best) = (art.params(), art.search());
+    let genes = problem.genes_from_search(s_best);
+    let mut params = Vec::new();
+    for (i, spec) in problem.specs().iter().enumerate() {
+        let free_j = problem.free().iter().position(|&f| f == i);
+        let mut r = ParamResult {
+            value: p_best[i],
+            unit: spec.unit.to_string(),
+            free: free_j.is_some(),
+            stderr: None,
+            ci95: None,
+            ci95_bootstrap: None,
+            at_bound: false,
+            note: None,
+        };
+        if let Some(j) = free_j {
+            match art.interior().iter().position(|&c| c == j) {
+                Some(k) => match cov {
+                    Some(c) => {
+                        let se_s = c[(k, k)].sqrt();
+                        let (stderr, ci95) = jacobian_interval(spec, s_best[j], p_best[i], se_s);
+                        r.stderr = Some(stderr);
+                        r.ci95 = Some(ci95);
+                    }
+                    None => {
+                        r.note = Some(
+                            "not identifiable: the data do not determine it independently of the other free parameters"
+                                .into(),
+                        );
+                    }
+                },
+                None => {
+                    r.at_bound = true;
+                    r.note = Some(bound_note(spec, genes[j]));
+                }
+            }
+            if !boot.is_empty() && !r.at_bound {
+                let mut v: Vec<f64> = boot.iter().map(|b| b[j]).collect();
+                let lo = uncertainty::quantile(&mut v, 0.025);
+                let hi = uncertainty::quantile(&mut v, 0.975);
+                r.ci95_bootstrap = Some([spec.from_search(lo), spec.from_search(hi)]);
+            }
+        }
+        params.push((spec.name.to_string(), r));
+    }
+    Parameters(params)
+}
+
+/// The standard error in the declared unit and the 95% interval (±1.96
+/// standard errors on the search scale) of a parameter at search coordinate
+/// `s` (value `value`) whose search coordinate has standard error `se_s`.
+fn jacobian_interval(spec: &ParamSpec, s: f64, value: f64, se_s: f64) -> (f64, [f64; 2]) {
+    let (lo, hi) = (
+        spec.from_search(s - 1.96 * se_s),
+        spec.from_search(s + 1.96 * se_s),
+    );
+    let stderr = match spec.scale {
+        Scale::Linear => se_s,
+        Scale::Log => value * std::f64::consts::LN_10 * se_s,
+    };
+    (stderr, [lo, hi])
+}
+
+/// Why a parameter on its bound (gene `gene`) has no error bar.
+fn bound_note(spec: &ParamSpec, gene: f64) -> String {
+    let lower = gene <= super::artefacts::ON_BOUND;
+    let which = if lower { "lower" } else { "upper" };
+    let bound = if lower { spec.lower } else { spec.upper };
+    format!(
+        "at its {which} bound {bound} {}: no error bar (the optimum lies on the bound, where the curvature does not measure the uncertainty)",
+        spec.unit
+    )
+}
+
+/// Correlations of the interior free parameters, with the pairs beyond |ρ| > 0.9.
+fn correlation(
+    free_names: &[String],
+    interior: &[usize],
+    cov: Option<&DMatrix<f64>>,
+) -> Correlation {
+    let Some(c) = cov else {
+        return Correlation::default();
+    };
+    let rho = uncertainty::correlation(c);
+    let names: Vec<String> = interior.iter().map(|&j| free_names[j].clone()).collect();
+    let mut flagged = Vec::new();
+    for a in 0..names.len() {
+        for b in a + 1..names.len() {
+            if rho[(a, b)].abs() > 0.9 {
+                flagged.push(CorrelatedPair {
+                    a: names[a].clone(),
+                    b: names[b].clone(),
+                    rho: rho[(a, b)],
+                });
+            }
+        }
+    }
+    Correlation {
+        matrix: (0..names.len())
+            .map(|a| (0..names.len()).map(|b| rho[(a, b)]).collect())
+            .collect(),
+        names,
+        flagged,
+    }
+}
+
+/// Errors in newtons, the coefficient of determination and the information
+/// criteria of a fit.
+struct Goodness {
+    /// Body weight (N).
+    bw: f64,
+    /// RMSE over both components, of Fx, of Fy (N).
+    rmse: f64,
+    rmse_fx: f64,
+    rmse_fy: f64,
+    /// R² over both components.
+    r_squared: f64,
+    /// AIC and BIC of the Gaussian likelihood of the weighted residuals:
+    /// m ln(SSR/m) + 2k, and + k ln m.
+    aic: f64,
+    bic: f64,
+}
+
+impl Goodness {
+    fn of(problem: &FitProblem, art: &FitArtefacts) -> Goodness {
+        let residuals = art.residuals();
+        let ns = problem.n_samples();
+        let bw = problem.body_weight();
+        let w = problem.weights();
+        let (mut sx, mut sy) = (0.0, 0.0);
+        for i in 0..ns {
+            let ex = residuals[i] * bw / w.fx.max(1e-300);
+            let ey = residuals[ns + i] * bw / w.fy.max(1e-300);
+            sx += ex * ex;
+            sy += ey * ey;
+        }
+        let all: Vec<f64> = problem.fx().iter().chain(problem.fy()).copied().collect();
+        let mean = all.iter().sum::<f64>() / all.len() as f64;
+        let sst: f64 = all.iter().map(|v| (v - mean).powi(2)).sum();
+        let m = problem.n_residuals() as f64;
+        let k = problem.n_free() as f64;
+        let ll = m * (art.cost() / m).max(1e-300).ln();
+        Goodness {
+            bw,
+            rmse: ((sx + sy) / (2 * ns) as f64).sqrt(),
+            rmse_fx: (sx / ns as f64).sqrt(),
+            rmse_fy: (sy / ns as f64).sqrt(),
+            r_squared: 1.0 - (sx + sy) / sst,
+            aic: ll + 2.0 * k,
+            bic: ll + k * m.ln(),
+        }
+    }
+}
+
+/// The summary numbers of the fitted model's take-off (NaN and `None` when
+/// the model rejected the parameters).
+fn model_summary(sim: Option<&Simulation>) -> ModelSummary {
+    let summary = sim.map(|s| s.summary());
+    ModelSummary {
+        took_off: summary.as_ref().is_some_and(|s| s.took_off),
+        contact_time_s: summary.as_ref().and_then(|s| s.contact_time_s),
+        x_jump_m: summary.as_ref().and_then(|s| s.x_jump_m),
+        takeoff_velocity_m_s: summary.as_ref().and_then(|s| s.takeoff_velocity_m_s),
+        dr_max_m: summary.as_ref().map_or(f64::NAN, |s| s.dr_max_m),
+        f_max_n: summary.as_ref().map_or(f64::NAN, |s| s.f_max_n),
+        passive_peak_n: summary.as_ref().and_then(|s| s.passive_peak_n),
+    }
+}
+
+/// Table 1's experimental values on the fitted touch-down time base.
+fn experimental_values(problem: &FitProblem, p_best: &[f64]) -> Option<experimental::Experimental> {
+    let td = TouchDown::from_slice(&p_best[..TOUCHDOWN_LEN]);
+    let shift = p_best[problem.model().len()];
+    let mut aligned = problem.measurement().clone();
+    for t in aligned.time_s.iter_mut() {
+        *t -= shift;
+    }
+    experimental::derive(&aligned, &td)
+}
