@@ -136,7 +136,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                                     Status::NotConverged => "not-converged",
                                     _ => "failed",
                                 },
-                                message: f.result.termination.clone(),
+                                message: f.result.termination.to_string(),
                                 result: Some(f.result),
                             },
                             Err(e) => JumpOutcome {

@@ -8,7 +8,7 @@ use super::{Context, Status};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use takeoff_fit::{
-    fit, FitArtefacts, FitOutcome, FitProblem, FitProgress, FitResult, ProblemSettings,
+    fit, FitArtefacts, FitError, FitOutcome, FitProblem, FitProgress, FitResult, ProblemSettings,
 };
 use takeoff_model::SimSettings;
 
@@ -75,8 +75,19 @@ pub fn prepare(
             margin_s: fit_args.margin,
             simulation: SimSettings::DEFAULT,
         },
-    )?;
+    )
+    .map_err(with_flag_hint)?;
     Ok((loaded, problem))
+}
+
+/// The fit crate's error, with the flag that fixes it where there is one.
+fn with_flag_hint(e: FitError) -> anyhow::Error {
+    match e {
+        FitError::NothingFree => {
+            anyhow::anyhow!("{e}: name at least one with --free (for example --free k,eps)")
+        }
+        e => e.into(),
+    }
 }
 
 /// Loads, sets up and fits one trial (shared by fit, batch, diagnose, ladder).

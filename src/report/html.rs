@@ -188,9 +188,9 @@ pub fn fit(f: &FitData) -> String {
     let m = &f.measured;
     let mut o = String::new();
     let status = if r.converged {
-        esc(&r.termination)
+        esc(&r.termination.to_string())
     } else {
-        format!("<b>not converged</b> ({})", esc(&r.termination))
+        format!("<b>not converged</b> ({})", esc(&r.termination.to_string()))
     };
     o.push_str(&key_values(&[
         ("trial", format!("<code>{}</code>", esc(&f.trial))),

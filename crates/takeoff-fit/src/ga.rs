@@ -10,6 +10,7 @@
 //! with elitism, on genes u ∈ [0, 1] that map linearly onto each parameter's
 //! search range.
 
+use crate::error::GaSettingsError;
 use crate::problem::FitProblem;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -58,21 +59,25 @@ impl GaSettings {
     };
 
     /// Checks the settings.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), GaSettingsError> {
         if self.population < 4 {
-            return Err(format!(
-                "population {} is too small (at least 4)",
-                self.population
-            ));
+            return Err(GaSettingsError::PopulationTooSmall {
+                population: self.population,
+            });
         }
         if self.elite >= self.population {
-            return Err("the elite must be smaller than the population".into());
+            return Err(GaSettingsError::EliteTooLarge {
+                elite: self.elite,
+                population: self.population,
+            });
         }
         if self.tournament == 0 {
-            return Err("tournament size must be at least 1".into());
+            return Err(GaSettingsError::NoTournament);
         }
         if !(0.0..=1.0).contains(&self.crossover_probability) {
-            return Err("crossover probability must lie in [0, 1]".into());
+            return Err(GaSettingsError::CrossoverProbability {
+                probability: self.crossover_probability,
+            });
         }
         Ok(())
     }

@@ -51,10 +51,11 @@ mod result;
 pub mod stats;
 pub mod synth;
 pub mod table1;
+mod termination;
 pub mod uncertainty;
 
 pub use diagnose::{diagnose, DiagnoseOptions, Diagnosis};
-pub use error::FitError;
+pub use error::{FitError, GaSettingsError, MeasurementError};
 pub use experimental::Experimental;
 pub use fit::{fit, refine_from, FitArtefacts, FitOptions, FitOutcome, FitProgress};
 pub use ga::GaSettings;
@@ -65,3 +66,4 @@ pub use result::{
     Parameters, StartReport,
 };
 pub use table1::Table1;
+pub use termination::{Converged, Termination};

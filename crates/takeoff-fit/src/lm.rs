@@ -11,7 +11,8 @@
 //! range) are then held on it and a second pass refines the others.
 
 use crate::problem::FitProblem;
-use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
+use crate::termination::Termination;
+use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{storage::Owned, DMatrix, DVector, Dyn};
 use rayon::prelude::*;
 
@@ -27,8 +28,8 @@ pub struct LmOutcome {
     pub search: Vec<f64>,
     /// Sum of squared residuals there.
     pub cost: f64,
-    /// Why it stopped, in words.
-    pub termination: String,
+    /// Why it stopped.
+    pub termination: Termination,
     /// True when the solver reports convergence (ftol/xtol/gtol).
     pub converged: bool,
     /// Residual evaluations the solver made (Jacobians not counted).
@@ -188,34 +189,13 @@ fn pass(problem: &FitProblem, full: Vec<f64>, active: Vec<usize>, patience: usiz
         .as_ref()
         .map_or(f64::INFINITY, |r| r.norm_squared());
     let converged = report.termination.was_successful();
-    let termination = describe(&report.termination);
+    let termination = Termination::from_solver(&report.termination);
     LmOutcome {
         search,
         cost,
         termination,
         converged,
         evaluations,
-    }
-}
-
-fn describe(t: &TerminationReason) -> String {
-    match t {
-        TerminationReason::Converged { ftol, xtol } => match (ftol, xtol) {
-            (true, true) => "converged (cost and parameters stopped changing)".into(),
-            (true, false) => "converged (cost stopped changing)".into(),
-            _ => "converged (parameters stopped changing)".into(),
-        },
-        TerminationReason::Orthogonal => "converged (gradient vanished)".into(),
-        TerminationReason::ResidualsZero => "converged (residuals zero)".into(),
-        TerminationReason::LostPatience => {
-            "stopped: evaluation limit reached before convergence".into()
-        }
-        TerminationReason::NoImprovementPossible(w) => {
-            format!("stopped: no improvement possible ({w})")
-        }
-        TerminationReason::Numerical(w) => format!("stopped: numerical problem ({w})"),
-        TerminationReason::User(w) => format!("stopped: {w}"),
-        other => format!("stopped: {other:?}"),
     }
 }
 

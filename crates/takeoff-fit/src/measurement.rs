@@ -1,6 +1,6 @@
 //! The measured ground reaction forces a fit compares the model with.
 
-use crate::error::FitError;
+use crate::error::MeasurementError;
 use serde::{Deserialize, Serialize};
 
 /// Measured GRF of one contact, in the model's axes and SI units, on a time
@@ -23,33 +23,31 @@ pub struct Measurement {
 
 impl Measurement {
     /// Checks lengths, finiteness, ordering and the contact time.
-    pub fn validate(&self) -> Result<(), FitError> {
+    pub fn validate(&self) -> Result<(), MeasurementError> {
         let n = self.time_s.len();
         if n < 10 {
-            return Err(FitError::Measurement(format!(
-                "only {n} samples; a contact needs at least 10"
-            )));
+            return Err(MeasurementError::TooFewSamples { samples: n });
         }
         if self.fx_n.len() != n || self.fy_n.len() != n {
-            return Err(FitError::Measurement(
-                "time, fx and fy have different lengths".into(),
-            ));
+            return Err(MeasurementError::LengthMismatch {
+                time: n,
+                fx: self.fx_n.len(),
+                fy: self.fy_n.len(),
+            });
         }
         if !(self.mass_kg > 0.0 && self.mass_kg.is_finite()) {
-            return Err(FitError::Measurement(format!(
-                "body mass {} kg is not positive",
-                self.mass_kg
-            )));
+            return Err(MeasurementError::Mass {
+                mass_kg: self.mass_kg,
+            });
         }
         if !(self.contact_time_s > 0.0 && self.contact_time_s.is_finite()) {
-            return Err(FitError::Measurement(format!(
-                "contact time {} s is not positive",
-                self.contact_time_s
-            )));
+            return Err(MeasurementError::ContactTime {
+                contact_time_s: self.contact_time_s,
+            });
         }
-        for w in self.time_s.windows(2) {
+        for (i, w) in self.time_s.windows(2).enumerate() {
             if w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater) {
-                return Err(FitError::Measurement("sample times must increase".into()));
+                return Err(MeasurementError::TimesNotIncreasing { index: i + 1 });
             }
         }
         if self
@@ -59,7 +57,7 @@ impl Measurement {
             .chain(&self.time_s)
             .any(|v| !v.is_finite())
         {
-            return Err(FitError::Measurement("a sample is NaN or infinite".into()));
+            return Err(MeasurementError::NotFinite);
         }
         Ok(())
     }

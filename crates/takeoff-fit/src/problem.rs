@@ -156,14 +156,14 @@ impl FitProblem {
         let mut specs = model.params().to_vec();
         specs.push(TOUCHDOWN_SHIFT);
         let mut base = base;
-        match base.len() - n_model {
-            0 => base.push(TOUCHDOWN_SHIFT.default),
-            1 if TOUCHDOWN_SHIFT.contains(base[n_model]) => {}
+        match base.len().checked_sub(n_model) {
+            Some(0) => base.push(TOUCHDOWN_SHIFT.default),
+            Some(1) if TOUCHDOWN_SHIFT.contains(base[n_model]) => {}
             _ => {
-                return Err(FitError::Settings(format!(
-                    "the start holds {} values; the model has {n_model} parameters (plus an optional touch-down shift within ±4 ms)",
-                    base.len()
-                )))
+                return Err(FitError::StartLength {
+                    given: base.len(),
+                    parameters: n_model,
+                })
             }
         }
         let mut idx = Vec::new();
@@ -180,10 +180,18 @@ impl FitProblem {
             }
             idx.push(i);
         }
-        if !(weights.fx >= 0.0 && weights.fy >= 0.0 && weights.fx + weights.fy > 0.0) {
-            return Err(FitError::Settings(
-                "component weights must be non-negative and not both zero".into(),
-            ));
+        if !(weights.fx >= 0.0
+            && weights.fy >= 0.0
+            && weights.fx + weights.fy > 0.0
+            && (weights.fx + weights.fy).is_finite())
+        {
+            return Err(FitError::Weights {
+                fx: weights.fx,
+                fy: weights.fy,
+            });
+        }
+        if !(margin_s >= 0.0 && margin_s.is_finite()) {
+            return Err(FitError::Margin { margin_s });
         }
         let w = measurement.window(margin_s);
         let times = measurement.time_s[w.clone()].to_vec();

@@ -1,6 +1,7 @@
 //! The result of a fit, serialisable (schema in docs/formats.md).
 
 use crate::experimental::Experimental;
+use crate::termination::Termination;
 use serde::{Deserialize, Serialize};
 
 /// One parameter of a fitted model.
@@ -110,7 +111,7 @@ pub struct StartReport {
     /// Residual evaluations of this refinement.
     pub evaluations: usize,
     /// Why it stopped.
-    pub termination: String,
+    pub termination: Termination,
     /// Converged?
     pub converged: bool,
 }
@@ -206,7 +207,7 @@ pub struct FitResult {
     /// True when the best local refinement converged.
     pub converged: bool,
     /// Why the best refinement stopped.
-    pub termination: String,
+    pub termination: Termination,
     /// Simulations run.
     pub n_evaluations: usize,
     /// Simulations that did not take off or diverged.

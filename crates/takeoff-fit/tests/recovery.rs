@@ -3,7 +3,9 @@
 //! the reporting of failures.
 
 use takeoff_fit::synth::{record, Recording};
-use takeoff_fit::{fit, FitOptions, FitProblem, FitResult, Measurement, ProblemSettings};
+use takeoff_fit::{
+    fit, FitOptions, FitProblem, FitResult, Measurement, ProblemSettings, Termination,
+};
 use takeoff_model::{Model, SimSettings};
 
 const ALL_NINE: [&str; 9] = [
@@ -170,7 +172,12 @@ fn a_fit_that_runs_out_of_budget_says_it_did_not_converge() {
     o.bootstrap = 0;
     let r = fit(&problem, &o, &|_| {}).result;
     assert!(!r.converged);
-    assert!(r.termination.contains("limit"), "{}", r.termination);
+    assert_eq!(
+        r.termination,
+        Termination::EvaluationLimit,
+        "{}",
+        r.termination
+    );
     // The best point found is still reported, with its error.
     assert!(r.rmse_n.is_finite() && r.parameters.value("k").is_some());
 }
