@@ -150,6 +150,21 @@ fn fit_of_a_missing_file_is_a_bad_input() {
 }
 
 #[test]
+fn a_fit_with_nothing_free_names_the_flag_to_use() {
+    // The fit crate says what is wrong; the binary adds the flag (issue 11).
+    let dir = tempfile::tempdir().unwrap();
+    let trial = fixture("trials/demo.csv");
+    let (c, _, err) = run(dir.path(), &["fit", trial.to_str().unwrap(), "--free", ""]);
+    assert_eq!(c, 2);
+    assert!(
+        err.contains(
+            "error: no parameter is free: name at least one with --free (for example --free k,eps)"
+        ),
+        "{err}"
+    );
+}
+
+#[test]
 fn unknown_parameters_suggest_the_closest_name() {
     let dir = tempfile::tempdir().unwrap();
     let (c, _, err) = run(dir.path(), &["simulate", "--set", "lamda=0.3"]);

@@ -10,9 +10,13 @@
 //!   knows nothing of files).
 //! * [`FitProblem`]: a model, which parameters are free, the residuals in
 //!   body weights (Fx and Fy, weighted), bounds from the effects' declarations.
-//! * [`fit()`]: seeded GA ([`ga`]) → Levenberg–Marquardt from the best few
-//!   ([`lm`]) → uncertainty ([`uncertainty`]: Jacobian covariance and a
-//!   moving-block bootstrap) → [`FitResult`].
+//! * [`fit()`]: seeded GA ([`GaSettings`]) → Levenberg–Marquardt from the
+//!   best few (a bound transform and an active set) → uncertainty (Jacobian
+//!   covariance and a moving-block bootstrap) → [`FitOutcome`]: the
+//!   serialisable [`FitResult`] and the optimum's [`FitArtefacts`]
+//!   (residuals, simulation, Jacobian), from which [`diagnose()`] and the
+//!   [`ladder`] go on without simulating the optimum again.
+//! * [`diagnose()`]: where the fit fails and which effect is missing.
 //! * [`experimental`]: Table 1's experimental values from the forces alone.
 //! * [`table1`]: the paper's Table 1 beside a squad.
 //! * [`synth`]: synthetic trials of known truth.
@@ -42,17 +46,17 @@ pub mod diagnose;
 mod error;
 pub mod experimental;
 mod fit;
-pub mod ga;
+mod ga;
 pub mod ladder;
-pub mod lm;
+mod lm;
 mod measurement;
 mod problem;
 mod result;
-pub mod stats;
+mod stats;
 pub mod synth;
 pub mod table1;
 mod termination;
-pub mod uncertainty;
+mod uncertainty;
 
 pub use diagnose::{diagnose, DiagnoseOptions, Diagnosis};
 pub use error::{FitError, GaSettingsError, MeasurementError};
