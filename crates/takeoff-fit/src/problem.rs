@@ -510,3 +510,60 @@ impl FitProblem {
         self.evaluate(&self.params_from_search(s))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::synth::{record, Recording};
+
+    #[test]
+    fn a_problem_of_another_model_keeps_the_measurement_and_settings() {
+        let model = Model::preset("spring-mass").unwrap();
+        let truth = model.defaults();
+        let trial = record(&model, &truth, &Recording::new(2)).unwrap();
+        let settings = ProblemSettings::DEFAULT
+            .with_weights(Weights { fx: 2.0, fy: 0.5 })
+            .with_margin_s(0.01);
+        let p = FitProblem::new(
+            model.clone(),
+            truth.clone(),
+            &["k"],
+            trial.measurement(truth[0], "with-model"),
+            settings,
+        )
+        .unwrap();
+        let bigger = Model::preset("spring-mass-lengthening").unwrap();
+        let q = p
+            .with_model(bigger.clone(), bigger.defaults(), &["k", "eps"])
+            .unwrap();
+        assert_eq!(q.weights(), Weights { fx: 2.0, fy: 0.5 });
+        assert_eq!(q.margin_s(), 0.01);
+        assert_eq!(q.problem_settings(), settings);
+        assert_eq!(q.settings(), p.settings());
+        assert_eq!(q.times(), p.times());
+        assert_eq!(q.measurement(), p.measurement());
+        assert_eq!(q.model().name(), bigger.name());
+        assert_eq!(q.n_free(), 2);
+        // The same model and start give the same residuals, bit for bit.
+        let same = p.with_model(model, truth.clone(), &["k"]).unwrap();
+        assert_eq!(
+            same.evaluate(&p.base().to_vec()).residuals,
+            p.evaluate(p.base()).residuals
+        );
+        // Its errors are the constructor's.
+        let mut long = bigger.defaults();
+        long.extend([0.0, 0.0]);
+        assert_eq!(
+            p.with_model(bigger.clone(), long, &["k"]).unwrap_err(),
+            FitError::StartLength {
+                given: bigger.len() + 2,
+                parameters: bigger.len()
+            }
+        );
+        assert_eq!(
+            p.with_model(bigger.clone(), bigger.defaults(), &[])
+                .unwrap_err(),
+            FitError::NothingFree
+        );
+    }
+}

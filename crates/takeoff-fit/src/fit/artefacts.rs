@@ -121,3 +121,104 @@ impl FitArtefacts {
         );
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::diagnose::{candidates_for, diagnose, DiagnoseOptions};
+    use crate::synth::{record, Recording};
+    use crate::{fit, FitOptions, ProblemSettings};
+    use takeoff_model::{Model, Registry};
+
+    /// A spring–mass trial of known truth (k = 17 kN/m, no leg
+    /// lengthening, 1% BW noise) fitted for k, the leg lengthening ε and the
+    /// touch-down shift, by a small GA.
+    fn fitted() -> (FitProblem, FitOutcome) {
+        let model = Model::preset("spring-mass-lengthening").unwrap();
+        let mut truth = model.defaults();
+        model.set(&mut truth, "k", 17_000.0).unwrap();
+        model.set(&mut truth, "eps", 0.0).unwrap();
+        let trial = record(&model, &truth, &Recording::new(3)).unwrap();
+        let free = ["k", "eps", "touchdown_shift_s"];
+        let problem = FitProblem::new(
+            model.clone(),
+            model.defaults(),
+            &free,
+            trial.measurement(truth[0], "artefacts"),
+            ProblemSettings::DEFAULT,
+        )
+        .unwrap();
+        let mut opts = FitOptions::new(5);
+        opts.ga.population = 16;
+        opts.ga.generations = 6;
+        opts.bootstrap = 0;
+        let out = fit(&problem, &opts, &|_| {});
+        (problem, out)
+    }
+
+    #[test]
+    fn the_artefacts_are_what_the_optimum_gives() {
+        // Source: the optimum simulated again, independently of the cache.
+        let (problem, out) = fitted();
+        let (r, a) = (&out.result, &out.artefacts);
+        let values = r.values();
+        assert_eq!(a.params(), &values[..]);
+        let eval = problem.evaluate(&values);
+        assert_eq!(a.residuals(), &eval.residuals[..]);
+        assert_eq!(a.cost(), eval.cost());
+        let (forces, _, sim) = problem.model_forces(&values).unwrap();
+        assert_eq!(a.forces(), &forces[..]);
+        assert_eq!(
+            a.simulation().unwrap().summary().contact_time_s,
+            sim.summary().contact_time_s
+        );
+        assert_eq!(r.model_summary.contact_time_s, sim.summary().contact_time_s);
+        // The Jacobian's columns are the free parameters the result gives
+        // an interval (not on a bound).
+        let inside: Vec<usize> = (r.free.iter().enumerate())
+            .filter(|(_, n)| !r.parameters.get(n).unwrap().at_bound)
+            .map(|(j, _)| j)
+            .collect();
+        assert_eq!(a.interior(), &inside[..]);
+        assert!(!inside.is_empty());
+        let jac = uncertainty::jacobian(&problem, a.search(), a.interior());
+        assert_eq!(a.jacobian(), &jac);
+        assert_eq!(a.jacobian().shape(), (problem.n_residuals(), inside.len()));
+        // The result's RMSE is the artefacts' residual in newtons.
+        let rmse = (a.cost() / problem.n_residuals() as f64).sqrt() * problem.body_weight();
+        assert!(
+            (r.rmse_n / rmse - 1.0).abs() < 1e-12,
+            "{} vs {rmse}",
+            r.rmse_n
+        );
+    }
+
+    #[test]
+    fn the_diagnosis_does_not_simulate_the_fitted_problem_again() {
+        // Before the artefacts, the diagnosis evaluated the optimum again
+        // (1) and rebuilt its Jacobian (2 per interior parameter) on the
+        // fitted problem; now it runs only the candidates' own problems.
+        let (problem, out) = fitted();
+        let before = problem.evaluations();
+        let mut opts = DiagnoseOptions::new(5);
+        opts.refit_top = 1;
+        opts.global_refit = false;
+        opts.fit.ga.population = 16;
+        opts.fit.ga.generations = 4;
+        let cands = candidates_for(problem.model(), &Registry::builtin());
+        let d = diagnose(
+            &problem,
+            &out.result,
+            &out.artefacts,
+            &cands,
+            &opts,
+            &|_| {},
+        );
+        assert_eq!(problem.evaluations(), before);
+        assert_eq!(d.candidates.len(), cands.len());
+        // The refitted candidate keeps its own artefacts, of its own model.
+        let refit = d.candidates.iter().find_map(|c| c.refit.as_ref()).unwrap();
+        assert_eq!(refit.artefacts.params(), &refit.result.values()[..]);
+        assert!(refit.artefacts.params().len() > problem.specs().len());
+    }
+}
