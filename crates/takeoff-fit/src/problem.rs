@@ -547,7 +547,7 @@ mod tests {
         // The same model and start give the same residuals, bit for bit.
         let same = p.with_model(model, truth.clone(), &["k"]).unwrap();
         assert_eq!(
-            same.evaluate(&p.base().to_vec()).residuals,
+            same.evaluate(same.base()).residuals,
             p.evaluate(p.base()).residuals
         );
         // Its errors are the constructor's.
