@@ -319,7 +319,9 @@ impl FitProblem {
     pub fn measurement(&self) -> &Measurement {
         &self.measurement
     }
-    /// Simulations run so far.
+    /// Evaluations (one simulation each) run so far through
+    /// [`FitProblem::evaluate`] and its variants; [`FitProblem::model_forces`]
+    /// is not counted.
     pub fn evaluations(&self) -> usize {
         self.evaluations.load(Ordering::Relaxed)
     }

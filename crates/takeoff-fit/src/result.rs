@@ -208,7 +208,12 @@ pub struct FitResult {
     pub converged: bool,
     /// Why the best refinement stopped.
     pub termination: Termination,
-    /// Simulations run.
+    /// Simulations of the problem run until the result was made: the GA,
+    /// every refinement with its finite-difference Jacobians, the optimum
+    /// (once: its residuals, forces and summary come from one simulation) and
+    /// the Jacobian there. Not counted: the bootstrap's replicates (two
+    /// simulations each, on copies of the problem). A problem fitted twice
+    /// (a diagnosis's local and global refit of one candidate) counts both fits.
     pub n_evaluations: usize,
     /// Simulations that did not take off or diverged.
     pub n_failed_simulations: usize,
