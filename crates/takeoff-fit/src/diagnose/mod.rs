@@ -21,7 +21,6 @@
 //! variance is estimated from the residual itself, is reported too; when
 //! another missing effect leaves a large structured residual it hides real
 //! improvements, so it is not the criterion.)
-
 //!
 //! One file per step: `phases` (where it fails, the noise floor and the
 //! whiteness), `screen` (score and nonlinear screen), `refit` (refits,
