@@ -18,7 +18,7 @@
 use std::sync::Arc;
 use takeoff_fit::diagnose::{diagnose, DiagnoseOptions};
 use takeoff_fit::synth::{record, Recording};
-use takeoff_fit::{fit, FitOptions, FitProblem, Weights};
+use takeoff_fit::{fit, FitOptions, FitProblem, ProblemSettings};
 use takeoff_model::{
     Effect, EnergyTerms, Hooks, Model, Own, ParamSpec, Registry, Scale, Setup, SimSettings,
     Snapshot, Vec2,
@@ -165,14 +165,13 @@ fn main() {
         base.defaults(),
         &free,
         meas,
-        Weights::EQUAL,
-        0.03,
-        SimSettings::DEFAULT,
+        ProblemSettings::DEFAULT,
     )
     .expect("problem");
     let mut opts = FitOptions::new(1);
     opts.bootstrap = 0;
-    let r0 = fit(&problem, &opts, &|_| {});
+    let fitted = fit(&problem, &opts, &|_| {});
+    let r0 = &fitted.result;
     // The candidates: every built-in effect the model lacks, and ours.
     let candidates: Vec<_> = registry
         .effects()
@@ -182,7 +181,8 @@ fn main() {
         .collect();
     let d = diagnose(
         &problem,
-        &r0,
+        r0,
+        &fitted.artefacts,
         &candidates,
         &DiagnoseOptions::new(1),
         &|_| {},

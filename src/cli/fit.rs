@@ -7,7 +7,9 @@ use super::trial_input;
 use super::{Context, Status};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use takeoff_fit::{fit, FitProblem, FitProgress, FitResult};
+use takeoff_fit::{
+    fit, FitArtefacts, FitError, FitOutcome, FitProblem, FitProgress, FitResult, ProblemSettings,
+};
 use takeoff_io::LoadedTrial;
 use takeoff_model::SimSettings;
 
@@ -44,6 +46,8 @@ pub struct Fitted {
     pub problem: FitProblem,
     /// The result.
     pub result: FitResult,
+    /// What the fit computed at its optimum (for the diagnosis).
+    pub artefacts: FitArtefacts,
 }
 
 /// Loads one trial and sets up its fitting problem.
@@ -68,11 +72,24 @@ pub fn prepare(
         r.params.clone(),
         &free_refs,
         trial_input::measurement(&loaded),
-        fit_args.weights()?,
-        fit_args.margin,
-        SimSettings::DEFAULT,
-    )?;
+        ProblemSettings {
+            weights: fit_args.weights()?,
+            margin_s: fit_args.margin,
+            simulation: SimSettings::DEFAULT,
+        },
+    )
+    .map_err(with_flag_hint)?;
     Ok((loaded, problem))
+}
+
+/// The fit crate's error, with the flag that fixes it where there is one.
+fn with_flag_hint(e: FitError) -> anyhow::Error {
+    match e {
+        FitError::NothingFree => {
+            anyhow::anyhow!("{e}: name at least one with --free (for example --free k,eps)")
+        }
+        e => e.into(),
+    }
 }
 
 /// Loads, sets up and fits one trial (shared by fit, batch, diagnose, ladder).
@@ -85,11 +102,12 @@ pub fn fit_trial(
 ) -> anyhow::Result<Fitted> {
     let options = fit_args.options()?;
     let (loaded, problem) = prepare(path, model_args, fit_args, extra_meta)?;
-    let result = fit(&problem, &options, progress);
+    let FitOutcome { result, artefacts } = fit(&problem, &options, progress);
     Ok(Fitted {
         loaded,
         problem,
         result,
+        artefacts,
     })
 }
 

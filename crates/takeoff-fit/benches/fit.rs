@@ -8,8 +8,8 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use takeoff_fit::diagnose::{candidates_for, diagnose, DiagnoseOptions};
-use takeoff_fit::{fit, FitOptions, FitProblem, Measurement, Weights};
-use takeoff_model::{Model, Registry, SimSettings};
+use takeoff_fit::{fit, FitOptions, FitProblem, Measurement, ProblemSettings};
+use takeoff_model::{Model, Registry};
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -39,16 +39,7 @@ fn problem(path: &Path, preset: &str) -> FitProblem {
     };
     let mut free: Vec<&str> = model.params()[5..].iter().map(|s| s.name).collect();
     free.push("touchdown_shift_s");
-    FitProblem::new(
-        model,
-        base,
-        &free,
-        meas,
-        Weights::EQUAL,
-        0.03,
-        SimSettings::DEFAULT,
-    )
-    .expect("problem")
+    FitProblem::new(model, base, &free, meas, ProblemSettings::DEFAULT).expect("problem")
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -85,7 +76,7 @@ fn main() {
                 let t = Instant::now();
                 let r = one.install(|| fit(&pr, &o, &|_| {}));
                 times.push(t.elapsed().as_secs_f64());
-                evals = r.n_evaluations;
+                evals = r.result.n_evaluations;
             }
             let min = times.iter().cloned().fold(f64::MAX, f64::min);
             println!(
@@ -106,7 +97,7 @@ fn main() {
             use rayon::prelude::*;
             problems.par_iter().map(|p| fit(p, &o, &|_| {})).collect()
         });
-        let evals: usize = results.iter().map(|r| r.n_evaluations).sum();
+        let evals: usize = results.iter().map(|r| r.result.n_evaluations).sum();
         println!(
             "squad: 30 two-mass jumps, 2 cores, no bootstrap: {:.2} s, {evals} simulations ({:.0} per jump)",
             t.elapsed().as_secs_f64(),
@@ -122,7 +113,16 @@ fn main() {
             let r = two.install(|| fit(&p, &o, &|_| {}));
             let t1 = t0.elapsed().as_secs_f64();
             let cands = candidates_for(p.model(), &Registry::builtin());
-            let d = two.install(|| diagnose(&p, &r, &cands, &DiagnoseOptions::new(1), &|_| {}));
+            let d = two.install(|| {
+                diagnose(
+                    &p,
+                    &r.result,
+                    &r.artefacts,
+                    &cands,
+                    &DiagnoseOptions::new(1),
+                    &|_| {},
+                )
+            });
             let t2 = t0.elapsed().as_secs_f64() - t1;
             println!(
                 "diagnose: {name} from {preset}, 2 cores: fit {t1:.2} s + diagnosis (screen of {} candidates, refits of the top 3) {t2:.2} s = {:.2} s; verdict: {}",

@@ -10,9 +10,13 @@
 //!   knows nothing of files).
 //! * [`FitProblem`]: a model, which parameters are free, the residuals in
 //!   body weights (Fx and Fy, weighted), bounds from the effects' declarations.
-//! * [`fit()`]: seeded GA ([`ga`]) → Levenberg–Marquardt from the best few
-//!   ([`lm`]) → uncertainty ([`uncertainty`]: Jacobian covariance and a
-//!   moving-block bootstrap) → [`FitResult`].
+//! * [`fit()`]: seeded GA ([`GaSettings`]) → Levenberg–Marquardt from the
+//!   best few (a bound transform and an active set) → uncertainty (Jacobian
+//!   covariance and a moving-block bootstrap) → [`FitOutcome`]: the
+//!   serialisable [`FitResult`] and the optimum's [`FitArtefacts`]
+//!   (residuals, simulation, Jacobian), from which [`diagnose()`] and the
+//!   [`ladder`] go on without simulating the optimum again.
+//! * [`diagnose()`]: where the fit fails and which effect is missing.
 //! * [`experimental`]: Table 1's experimental values from the forces alone.
 //! * [`table1`]: the paper's Table 1 beside a squad.
 //! * [`synth`]: synthetic trials of known truth.
@@ -21,19 +25,19 @@
 //! draws happen in order on one thread, only pure evaluations run in parallel.
 //!
 //! ```
-//! use takeoff_fit::{fit, FitOptions, FitProblem, Measurement, Weights};
+//! use takeoff_fit::{fit, FitOptions, FitProblem, Measurement, ProblemSettings};
 //! use takeoff_fit::synth::{record, Recording};
-//! use takeoff_model::{Model, SimSettings};
+//! use takeoff_model::Model;
 //!
 //! let model = Model::preset("spring-mass").unwrap();
 //! let mut truth = model.defaults();
 //! model.set(&mut truth, "k", 17_000.0).unwrap();
 //! let trial = record(&model, &truth, &Recording::new(1)).unwrap();
 //! let meas: Measurement = trial.measurement(75.0, "example");
-//! let problem = FitProblem::new(model.clone(), model.defaults(), &["k"], meas, Weights::EQUAL, 0.03, SimSettings::DEFAULT).unwrap();
+//! let problem = FitProblem::new(model.clone(), model.defaults(), &["k"], meas, ProblemSettings::DEFAULT).unwrap();
 //! let mut opts = FitOptions::new(7);
 //! opts.bootstrap = 0;
-//! let result = fit(&problem, &opts, &|_| {});
+//! let result = fit(&problem, &opts, &|_| {}).result;
 //! let k = result.parameters.value("k").unwrap();
 //! assert!((k / 17_000.0 - 1.0).abs() < 0.01);
 //! ```
@@ -42,26 +46,28 @@ pub mod diagnose;
 mod error;
 pub mod experimental;
 mod fit;
-pub mod ga;
+mod ga;
 pub mod ladder;
-pub mod lm;
+mod lm;
 mod measurement;
 mod problem;
 mod result;
-pub mod stats;
+mod stats;
 pub mod synth;
 pub mod table1;
-pub mod uncertainty;
+mod termination;
+mod uncertainty;
 
 pub use diagnose::{diagnose, DiagnoseOptions, Diagnosis};
-pub use error::FitError;
+pub use error::{FitError, GaSettingsError, MeasurementError};
 pub use experimental::Experimental;
-pub use fit::{fit, refine_from, FitOptions, FitProgress};
+pub use fit::{fit, refine_from, FitArtefacts, FitOptions, FitOutcome, FitProgress};
 pub use ga::GaSettings;
 pub use measurement::Measurement;
-pub use problem::{Evaluation, FitProblem, Weights, TOUCHDOWN_SHIFT};
+pub use problem::{Evaluation, FitProblem, ProblemSettings, Weights, TOUCHDOWN_SHIFT};
 pub use result::{
     CorrelatedPair, Correlation, FitResult, FitSettingsRecord, ModelSummary, ParamResult,
     Parameters, StartReport,
 };
 pub use table1::Table1;
+pub use termination::{Converged, Termination};

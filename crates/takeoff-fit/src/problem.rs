@@ -43,6 +43,47 @@ impl Weights {
     pub const EQUAL: Weights = Weights { fx: 1.0, fy: 1.0 };
 }
 
+/// How a model is compared with a measurement: the residual weights, how
+/// long after the measured take-off the forces are still compared, and the
+/// integrator. Every problem built from another ([`FitProblem::with_model`])
+/// keeps these.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProblemSettings {
+    /// Weights of the Fx and Fy residuals.
+    pub weights: Weights,
+    /// Samples after the measured take-off that are compared too (s), so
+    /// that a model whose stance lasts too long is penalised.
+    pub margin_s: f64,
+    /// Integrator settings of the refinement (the global search relaxes
+    /// their tolerances, [`FitProblem::coarse_settings`]).
+    pub simulation: SimSettings,
+}
+
+impl ProblemSettings {
+    /// Equal weights, a margin of 30 ms (about ten samples at 333 Hz, the
+    /// command line's default), [`SimSettings::DEFAULT`].
+    pub const DEFAULT: ProblemSettings = ProblemSettings {
+        weights: Weights::EQUAL,
+        margin_s: 0.03,
+        simulation: SimSettings::DEFAULT,
+    };
+
+    /// These settings with other residual weights.
+    pub fn with_weights(self, weights: Weights) -> ProblemSettings {
+        ProblemSettings { weights, ..self }
+    }
+
+    /// These settings with another margin after take-off (s).
+    pub fn with_margin_s(self, margin_s: f64) -> ProblemSettings {
+        ProblemSettings { margin_s, ..self }
+    }
+
+    /// These settings with other integrator settings.
+    pub fn with_simulation(self, simulation: SimSettings) -> ProblemSettings {
+        ProblemSettings { simulation, ..self }
+    }
+}
+
 /// A fitting problem. Evaluations are `&self` and thread-safe, so a
 /// population can be evaluated in parallel; the count of evaluations and of
 /// failed simulations is kept in atomics.
@@ -59,6 +100,9 @@ pub struct FitProblem {
     fx: Vec<f64>,
     fy: Vec<f64>,
     bw: f64,
+    /// The settings as given (`settings` below is their simulation limited
+    /// to the compared window).
+    given: ProblemSettings,
     weights: Weights,
     settings: SimSettings,
     margin_s: f64,
@@ -89,16 +133,20 @@ impl FitProblem {
     /// and starting values of the free ones), optionally followed by the
     /// touch-down shift (else it starts at 0), `free` names the parameters to fit (model parameters or
     /// `touchdown_shift_s`). Samples from touch-down to the measured take-off
-    /// plus `margin_s` are compared.
+    /// plus `settings.margin_s` are compared.
     pub fn new(
         model: Model,
         base: Vec<f64>,
         free: &[&str],
         measurement: Measurement,
-        weights: Weights,
-        margin_s: f64,
-        settings: SimSettings,
+        settings: ProblemSettings,
     ) -> Result<FitProblem, FitError> {
+        let given = settings;
+        let ProblemSettings {
+            weights,
+            margin_s,
+            simulation: settings,
+        } = settings;
         measurement.validate()?;
         let n_model = model.len();
         model.check(&base[..n_model.min(base.len())])?;
@@ -108,14 +156,14 @@ impl FitProblem {
         let mut specs = model.params().to_vec();
         specs.push(TOUCHDOWN_SHIFT);
         let mut base = base;
-        match base.len() - n_model {
-            0 => base.push(TOUCHDOWN_SHIFT.default),
-            1 if TOUCHDOWN_SHIFT.contains(base[n_model]) => {}
+        match base.len().checked_sub(n_model) {
+            Some(0) => base.push(TOUCHDOWN_SHIFT.default),
+            Some(1) if TOUCHDOWN_SHIFT.contains(base[n_model]) => {}
             _ => {
-                return Err(FitError::Settings(format!(
-                    "the start holds {} values; the model has {n_model} parameters (plus an optional touch-down shift within ±4 ms)",
-                    base.len()
-                )))
+                return Err(FitError::StartLength {
+                    given: base.len(),
+                    parameters: n_model,
+                })
             }
         }
         let mut idx = Vec::new();
@@ -132,10 +180,18 @@ impl FitProblem {
             }
             idx.push(i);
         }
-        if !(weights.fx >= 0.0 && weights.fy >= 0.0 && weights.fx + weights.fy > 0.0) {
-            return Err(FitError::Settings(
-                "component weights must be non-negative and not both zero".into(),
-            ));
+        if !(weights.fx >= 0.0
+            && weights.fy >= 0.0
+            && weights.fx + weights.fy > 0.0
+            && (weights.fx + weights.fy).is_finite())
+        {
+            return Err(FitError::Weights {
+                fx: weights.fx,
+                fy: weights.fy,
+            });
+        }
+        if !(margin_s >= 0.0 && margin_s.is_finite()) {
+            return Err(FitError::Margin { margin_s });
         }
         let w = measurement.window(margin_s);
         let times = measurement.time_s[w.clone()].to_vec();
@@ -163,6 +219,7 @@ impl FitProblem {
             .collect();
         Ok(FitProblem {
             bw: measurement.body_weight(),
+            given,
             model,
             specs,
             base,
@@ -179,6 +236,18 @@ impl FitProblem {
             evaluations: AtomicUsize::new(0),
             failures: AtomicUsize::new(0),
         })
+    }
+
+    /// The same measurement and settings with another model, start and free
+    /// list (arguments as in [`FitProblem::new`]): the problem of a model that
+    /// gained an effect, or of an effect's own parameters alone.
+    pub fn with_model(
+        &self,
+        model: Model,
+        base: Vec<f64>,
+        free: &[&str],
+    ) -> Result<FitProblem, FitError> {
+        FitProblem::new(model, base, free, self.measurement.clone(), self.given)
     }
 
     /// The model.
@@ -238,7 +307,11 @@ impl FitProblem {
     pub fn margin_s(&self) -> f64 {
         self.margin_s
     }
-    /// The simulation settings.
+    /// The settings the problem was built with.
+    pub fn problem_settings(&self) -> ProblemSettings {
+        self.given
+    }
+    /// The simulation settings, limited to the compared window.
     pub fn settings(&self) -> &SimSettings {
         &self.settings
     }
@@ -246,7 +319,9 @@ impl FitProblem {
     pub fn measurement(&self) -> &Measurement {
         &self.measurement
     }
-    /// Simulations run so far.
+    /// Evaluations (one simulation each) run so far through
+    /// [`FitProblem::evaluate`] and its variants; [`FitProblem::model_forces`]
+    /// is not counted.
     pub fn evaluations(&self) -> usize {
         self.evaluations.load(Ordering::Relaxed)
     }
@@ -269,6 +344,7 @@ impl FitProblem {
             fx,
             fy,
             bw: self.bw,
+            given: self.given,
             weights: self.weights,
             settings: self.settings,
             margin_s: self.margin_s,
@@ -382,11 +458,22 @@ impl FitProblem {
 
     /// As [`FitProblem::evaluate`] with other integrator settings.
     pub fn evaluate_with(&self, p: &[f64], settings: &SimSettings) -> Evaluation {
+        self.evaluate_simulated(p, settings).0
+    }
+
+    /// As [`FitProblem::evaluate`], also returning what the one simulation
+    /// gave: the model GRF at the compared samples and the simulation itself
+    /// (`None` when the parameters are invalid). Counted as one evaluation.
+    pub(crate) fn evaluate_simulated(
+        &self,
+        p: &[f64],
+        settings: &SimSettings,
+    ) -> (Evaluation, Option<(Vec<Vec2>, takeoff_model::Simulation)>) {
         self.evaluations.fetch_add(1, Ordering::Relaxed);
         let n = self.times.len();
         let mut r = vec![0.0; 2 * n];
         match self.model_forces_with(p, settings) {
-            Some((f, took_off, _)) => {
+            Some((f, took_off, sim)) => {
                 let (wx, wy) = (self.weights.fx / self.bw, self.weights.fy / self.bw);
                 for i in 0..n {
                     r[i] = wx * (f[i].x - self.fx[i]);
@@ -398,10 +485,11 @@ impl FitProblem {
                         *v = 1e3;
                     }
                 }
-                Evaluation {
+                let eval = Evaluation {
                     residuals: r,
                     took_off,
-                }
+                };
+                (eval, Some((f, sim)))
             }
             None => {
                 self.failures.fetch_add(1, Ordering::Relaxed);
@@ -410,10 +498,11 @@ impl FitProblem {
                     r[i] = -wx * self.fx[i];
                     r[n + i] = -wy * self.fy[i];
                 }
-                Evaluation {
+                let eval = Evaluation {
                     residuals: r,
                     took_off: false,
-                }
+                };
+                (eval, None)
             }
         }
     }
@@ -421,5 +510,62 @@ impl FitProblem {
     /// Evaluates at search coordinates of the free parameters.
     pub fn evaluate_search(&self, s: &[f64]) -> Evaluation {
         self.evaluate(&self.params_from_search(s))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::synth::{record, Recording};
+
+    #[test]
+    fn a_problem_of_another_model_keeps_the_measurement_and_settings() {
+        let model = Model::preset("spring-mass").unwrap();
+        let truth = model.defaults();
+        let trial = record(&model, &truth, &Recording::new(2)).unwrap();
+        let settings = ProblemSettings::DEFAULT
+            .with_weights(Weights { fx: 2.0, fy: 0.5 })
+            .with_margin_s(0.01);
+        let p = FitProblem::new(
+            model.clone(),
+            truth.clone(),
+            &["k"],
+            trial.measurement(truth[0], "with-model"),
+            settings,
+        )
+        .unwrap();
+        let bigger = Model::preset("spring-mass-lengthening").unwrap();
+        let q = p
+            .with_model(bigger.clone(), bigger.defaults(), &["k", "eps"])
+            .unwrap();
+        assert_eq!(q.weights(), Weights { fx: 2.0, fy: 0.5 });
+        assert_eq!(q.margin_s(), 0.01);
+        assert_eq!(q.problem_settings(), settings);
+        assert_eq!(q.settings(), p.settings());
+        assert_eq!(q.times(), p.times());
+        assert_eq!(q.measurement(), p.measurement());
+        assert_eq!(q.model().name(), bigger.name());
+        assert_eq!(q.n_free(), 2);
+        // The same model and start give the same residuals, bit for bit.
+        let same = p.with_model(model, truth.clone(), &["k"]).unwrap();
+        assert_eq!(
+            same.evaluate(same.base()).residuals,
+            p.evaluate(p.base()).residuals
+        );
+        // Its errors are the constructor's.
+        let mut long = bigger.defaults();
+        long.extend([0.0, 0.0]);
+        assert_eq!(
+            p.with_model(bigger.clone(), long, &["k"]).unwrap_err(),
+            FitError::StartLength {
+                given: bigger.len() + 2,
+                parameters: bigger.len()
+            }
+        );
+        assert_eq!(
+            p.with_model(bigger.clone(), bigger.defaults(), &[])
+                .unwrap_err(),
+            FitError::NothingFree
+        );
     }
 }

@@ -1,6 +1,7 @@
 //! The result of a fit, serialisable (schema in docs/formats.md).
 
 use crate::experimental::Experimental;
+use crate::termination::Termination;
 use serde::{Deserialize, Serialize};
 
 /// One parameter of a fitted model.
@@ -110,7 +111,7 @@ pub struct StartReport {
     /// Residual evaluations of this refinement.
     pub evaluations: usize,
     /// Why it stopped.
-    pub termination: String,
+    pub termination: Termination,
     /// Converged?
     pub converged: bool,
 }
@@ -206,8 +207,13 @@ pub struct FitResult {
     /// True when the best local refinement converged.
     pub converged: bool,
     /// Why the best refinement stopped.
-    pub termination: String,
-    /// Simulations run.
+    pub termination: Termination,
+    /// Simulations of the problem run until the result was made: the GA,
+    /// every refinement with its finite-difference Jacobians, the optimum
+    /// (once: its residuals, forces and summary come from one simulation) and
+    /// the Jacobian there. Not counted: the bootstrap's replicates (two
+    /// simulations each, on copies of the problem). A problem fitted twice
+    /// (a diagnosis's local and global refit of one candidate) counts both fits.
     pub n_evaluations: usize,
     /// Simulations that did not take off or diverged.
     pub n_failed_simulations: usize,

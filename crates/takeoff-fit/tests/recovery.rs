@@ -3,7 +3,9 @@
 //! the reporting of failures.
 
 use takeoff_fit::synth::{record, Recording};
-use takeoff_fit::{fit, FitOptions, FitProblem, FitResult, Measurement, Weights};
+use takeoff_fit::{
+    fit, FitOptions, FitProblem, FitResult, Measurement, ProblemSettings, Termination,
+};
 use takeoff_model::{Model, SimSettings};
 
 const ALL_NINE: [&str; 9] = [
@@ -41,12 +43,10 @@ fn fit_all_nine(model: &Model, truth: &[f64], seed: u64) -> FitResult {
         base,
         &ALL_NINE,
         meas,
-        Weights::EQUAL,
-        0.03,
-        SimSettings::DEFAULT,
+        ProblemSettings::DEFAULT,
     )
     .unwrap();
-    fit(&problem, &FitOptions::new(seed), &|_| {})
+    fit(&problem, &FitOptions::new(seed), &|_| {}).result
 }
 
 fn check_recovery(model: &Model, truth: &[f64], r: &FitResult) {
@@ -139,14 +139,12 @@ fn same_seed_same_result_at_one_and_two_threads() {
                 model.defaults(),
                 &["k", "eps", "mu", "lambda", "v2"],
                 meas,
-                Weights::EQUAL,
-                0.03,
-                SimSettings::DEFAULT,
+                ProblemSettings::DEFAULT,
             )
             .unwrap();
             let mut o = FitOptions::new(42);
             o.bootstrap = 30;
-            serde_json::to_string(&fit(&problem, &o, &|_| {})).unwrap()
+            serde_json::to_string(&fit(&problem, &o, &|_| {}).result).unwrap()
         })
     };
     let (a, b) = (run(1), run(2));
@@ -163,9 +161,7 @@ fn a_fit_that_runs_out_of_budget_says_it_did_not_converge() {
         model.defaults(),
         &ALL_NINE,
         meas,
-        Weights::EQUAL,
-        0.03,
-        SimSettings::DEFAULT,
+        ProblemSettings::DEFAULT,
     )
     .unwrap();
     let mut o = FitOptions::new(1);
@@ -174,9 +170,14 @@ fn a_fit_that_runs_out_of_budget_says_it_did_not_converge() {
     o.lm_starts = 1;
     o.lm_patience = 1;
     o.bootstrap = 0;
-    let r = fit(&problem, &o, &|_| {});
+    let r = fit(&problem, &o, &|_| {}).result;
     assert!(!r.converged);
-    assert!(r.termination.contains("limit"), "{}", r.termination);
+    assert_eq!(
+        r.termination,
+        Termination::EvaluationLimit,
+        "{}",
+        r.termination
+    );
     // The best point found is still reported, with its error.
     assert!(r.rmse_n.is_finite() && r.parameters.value("k").is_some());
 }
@@ -191,9 +192,7 @@ fn failed_simulations_are_counted_not_hidden() {
         model.defaults(),
         &["k"],
         meas,
-        Weights::EQUAL,
-        0.03,
-        SimSettings::DEFAULT,
+        ProblemSettings::DEFAULT,
     )
     .unwrap();
     // Landing vertically while moving up: the leg is never loaded.
@@ -220,12 +219,10 @@ fn spring_mass_stiffness_is_recovered_and_the_experimental_value_is_close() {
         model.defaults(),
         &["k", "eps"],
         meas,
-        Weights::EQUAL,
-        0.03,
-        SimSettings::DEFAULT,
+        ProblemSettings::DEFAULT,
     )
     .unwrap();
-    let r = fit(&problem, &FitOptions::new(6), &|_| {});
+    let r = fit(&problem, &FitOptions::new(6), &|_| {}).result;
     let k = r.parameters.value("k").unwrap();
     assert!((k / 18_000.0 - 1.0).abs() < 0.005, "k {k}");
     let exp = r.experimental.as_ref().unwrap();
