@@ -9,7 +9,6 @@
 //! did not converge.
 
 mod cli;
-mod report;
 
 use clap::Parser;
 use std::process::ExitCode;

@@ -67,7 +67,7 @@ fn finished(path: &Path, checksum: &str) -> Option<FitResult> {
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     if let Some(dir) = &a.report {
-        crate::report::check_target(dir, a.force || a.resume)?;
+        super::report::check_target(dir, a.force || a.resume)?;
     }
     let manifest = takeoff_io::read_manifest(&a.manifest)?;
     std::fs::create_dir_all(&a.out)
@@ -193,8 +193,8 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         a.out.display()
     );
     if let Some(dir) = &a.report {
-        let mut input = crate::report::Input::default();
-        let squad = crate::report::load::squad_from_dir(&a.out, &mut input.notes)?;
+        let mut input = takeoff_report::Input::default();
+        let squad = super::report_load::squad_from_dir(&a.out, &mut input.notes)?;
         input.title = format!(
             "Squad {}: {} jumps",
             a.manifest.display(),

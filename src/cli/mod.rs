@@ -9,6 +9,7 @@ mod ladder;
 mod model_args;
 mod output;
 mod report;
+mod report_load;
 mod simulate;
 mod sweep;
 mod table1;

@@ -28,7 +28,7 @@ impl ResultOutput {
     /// without `--force`.
     pub fn check_report_target(&self) -> anyhow::Result<()> {
         match &self.report {
-            Some(dir) => crate::report::check_target(dir, self.force),
+            Some(dir) => super::report::check_target(dir, self.force),
             None => Ok(()),
         }
     }

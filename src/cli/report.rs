@@ -2,13 +2,15 @@
 //! folder; and the `--report DIR` of the other commands.
 
 use super::fit::Fitted;
+use super::report_load;
 use super::{Context, Status};
-use crate::report::{self, FitData, Input, LadderData, Measured, ModelRun, RungData};
+use anyhow::Context as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use takeoff_fit::diagnose::Diagnosis;
 use takeoff_fit::ladder::Rung;
 use takeoff_model::TouchDown;
+use takeoff_report::{self as report, FitData, Input, LadderData, Measured, ModelRun, RungData};
 
 pub const EXAMPLES: &str = "\
 Examples:
@@ -48,10 +50,10 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     let out = a
         .out
         .clone()
-        .unwrap_or_else(|| report::load::default_out(&a.result));
-    report::check_target(&out, a.force)?;
+        .unwrap_or_else(|| report_load::default_out(&a.result));
+    check_target(&out, a.force)?;
     let start = Instant::now();
-    let input = report::load::load(&a.result, a.trial.as_deref())?;
+    let input = report_load::load(&a.result, a.trial.as_deref())?;
     let index = write(ctx, &input, &out, a.force)?;
     ctx.note(format!(
         "report written in {:.1} s",
@@ -66,7 +68,8 @@ pub fn write(ctx: &Context, input: &Input, dir: &Path, force: bool) -> anyhow::R
     for n in &input.notes {
         ctx.note(format!("note: {n}"));
     }
-    report::build(input, dir, force)
+    let rendered = report::render(input)?;
+    write_rendered(dir, &rendered, force)
 }
 
 /// The measurement and fit of a fitted trial, for a report.
@@ -205,4 +208,44 @@ pub fn write_fit(
     let index = write(ctx, &fit_input(f, diagnosis), dir, force)?;
     ctx.note(format!("report written to {}", index.display()));
     Ok(())
+}
+
+/// Refuses early (before the work) to replace a report without `force`.
+pub fn check_target(dir: &Path, force: bool) -> anyhow::Result<()> {
+    let index = dir.join("index.html");
+    if !force && index.exists() {
+        anyhow::bail!(
+            "{} already holds a report ({}); use --force to replace it",
+            dir.display(),
+            index.display()
+        );
+    }
+    Ok(())
+}
+
+/// Writes the rendered files into `dir`, each atomically, `index.html` last;
+/// nothing is written when any file exists and `force` is not given.
+/// Returns the path of `index.html`.
+pub fn write_rendered(dir: &Path, r: &report::Rendered, force: bool) -> anyhow::Result<PathBuf> {
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create the folder {}", dir.display()))?;
+    if !force {
+        let existing: Vec<&str> = r
+            .files
+            .iter()
+            .filter(|(n, _)| dir.join(n).exists())
+            .map(|(n, _)| n.as_str())
+            .collect();
+        if !existing.is_empty() {
+            anyhow::bail!(
+                "{} already holds report files ({}); use --force to replace them",
+                dir.display(),
+                existing.join(", ")
+            );
+        }
+    }
+    for (name, bytes) in &r.files {
+        takeoff_io::write_atomic(&dir.join(name), bytes, true)?;
+    }
+    Ok(dir.join("index.html"))
 }

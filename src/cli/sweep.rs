@@ -61,7 +61,7 @@ fn parse_axis(name: &str, flag: &str, s: &str) -> anyhow::Result<Axis> {
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     if let Some(dir) = &a.report {
-        crate::report::check_target(dir, a.force)?;
+        super::report::check_target(dir, a.force)?;
     }
     let r = a.model.resolve("two-mass", &[])?;
     let x = parse_axis("angle_of_attack_deg", "alpha", &a.alpha)?;
@@ -80,9 +80,9 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         a.out.display()
     ));
     if let Some(dir) = &a.report {
-        let doc: crate::report::GridDoc = serde_json::from_value(serde_json::to_value(&grid)?)?;
+        let doc: takeoff_report::GridDoc = serde_json::from_value(serde_json::to_value(&grid)?)?;
         let about = format!("every other parameter as given ({})", a.out.display());
-        let mut data = crate::report::SweepData::from_grid(doc, about);
+        let mut data = takeoff_report::SweepData::from_grid(doc, about);
         let unit = |name: &str| {
             r.model
                 .params()
@@ -93,7 +93,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         if let (Some(ux), Some(uy)) = (unit(&x.name), unit(&y.name)) {
             data.units = (ux, uy);
         }
-        let input = crate::report::Input {
+        let input = takeoff_report::Input {
             title: format!("Fig. 5 maps of {}", r.model.name()),
             source: format!("sweep written to {}", a.out.display()),
             sweep: Some(data),

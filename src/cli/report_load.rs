@@ -6,13 +6,13 @@
 //! the folder's files. Measured forces are read again from the trial file the
 //! result names, and the model is simulated again from the recorded parameters.
 
-use super::data::*;
 use anyhow::Context as _;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use takeoff_fit::diagnose::Diagnosis;
 use takeoff_fit::{FitResult, Measurement};
 use takeoff_model::TouchDown;
+use takeoff_report::*;
 
 /// What a path holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,11 +1,15 @@
+//! # takeoff-report
+//!
 //! Reports: SVG figures and one self-contained `index.html` per folder.
 //!
-//! A report is built in three steps: the numbers are gathered into an
+//! A report is built in two steps: the numbers are gathered into an
 //! [`Input`] (a fit with its measurement and the re-simulated model, a
-//! diagnosis, a ladder, a squad, a sweep; [`load`] reads them from result
-//! files), [`render`] draws every figure and the page in memory, and
-//! [`write()`] puts the files into the folder atomically, the page last, only
-//! once everything has rendered: a report folder is never half-written.
+//! diagnosis, a ladder, a squad, a sweep), and [`render`] draws every figure
+//! and the page in memory ([`Rendered`], `index.html` last). This crate reads
+//! and writes no files and parses no arguments: the `takeoff` binary reads
+//! the result documents and the trials, and writes the rendered files into
+//! the folder atomically, the page last, only once everything has rendered,
+//! so that a report folder is never half-written.
 //!
 //! The figures reproduce the paper's Fig. 8 (GRF over time with its residual,
 //! the Fx–Fy plane, the mass paths, force over leg length) and Fig. 5 (the
@@ -19,16 +23,16 @@ mod diagnosis;
 mod force;
 mod html;
 mod ladder;
-pub mod load;
 mod maps;
 mod plot;
 mod squad;
 
-pub use data::{FitData, GridDoc, Input, LadderData, Measured, ModelRun, RungData, SweepData};
+pub use data::{
+    model_by_name, AxisDoc, FitData, GridDoc, Input, JumpData, LadderData, Measured, ModelRun,
+    RungData, RungDoc, SquadData, SweepData,
+};
 
-use anyhow::Context as _;
 use html::{Figure, Section};
-use std::path::{Path, PathBuf};
 use takeoff_model::{sweep, Axis, SimSettings};
 
 /// The rendered files of a report, `index.html` last.
@@ -249,50 +253,4 @@ pub fn render(input: &Input) -> anyhow::Result<Rendered> {
         html::page(&input.title, &input.source, &notes, &sections).into_bytes(),
     ));
     Ok(Rendered { files })
-}
-
-/// Refuses early (before the work) to replace a report without `force`.
-pub fn check_target(dir: &Path, force: bool) -> anyhow::Result<()> {
-    let index = dir.join("index.html");
-    if !force && index.exists() {
-        anyhow::bail!(
-            "{} already holds a report ({}); use --force to replace it",
-            dir.display(),
-            index.display()
-        );
-    }
-    Ok(())
-}
-
-/// Writes the rendered files into `dir`, each atomically, `index.html` last;
-/// nothing is written when any file exists and `force` is not given.
-/// Returns the path of `index.html`.
-pub fn write(dir: &Path, r: &Rendered, force: bool) -> anyhow::Result<PathBuf> {
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("cannot create the folder {}", dir.display()))?;
-    if !force {
-        let existing: Vec<&str> = r
-            .files
-            .iter()
-            .filter(|(n, _)| dir.join(n).exists())
-            .map(|(n, _)| n.as_str())
-            .collect();
-        if !existing.is_empty() {
-            anyhow::bail!(
-                "{} already holds report files ({}); use --force to replace them",
-                dir.display(),
-                existing.join(", ")
-            );
-        }
-    }
-    for (name, bytes) in &r.files {
-        takeoff_io::write_atomic(&dir.join(name), bytes, true)?;
-    }
-    Ok(dir.join("index.html"))
-}
-
-/// Renders and writes in one go; returns the path of `index.html`.
-pub fn build(input: &Input, dir: &Path, force: bool) -> anyhow::Result<PathBuf> {
-    let r = render(input)?;
-    write(dir, &r, force)
 }
