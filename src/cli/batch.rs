@@ -1,7 +1,7 @@
 //! `takeoff batch`: fit every jump of a squad manifest in parallel.
 
-use super::fit::{fit_trial, result_json, status_of};
 use super::fit_args::FitArgs;
+use super::fitted::{fit_document, fit_trial, status_of};
 use super::model_args::ModelArgs;
 use super::output::write_file;
 use super::{Context, Status};
@@ -10,6 +10,7 @@ use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use takeoff_fit::FitResult;
+use takeoff_report::document::{BatchDocument, BatchJump, Document};
 
 pub const EXAMPLES: &str = "\
 Examples:
@@ -19,7 +20,7 @@ Examples:
   takeoff table1 squad-fits/
   takeoff batch fixtures/squad/manifest.csv --out squad-fits/ --report squad-report/
 
-Writes DIR/<trial>.json per jump and DIR/summary.csv. A jump that fails is reported
+Writes DIR/<trial>.json per jump, DIR/summary.csv and DIR/summary.json. A jump that fails is reported
 with its reason and the others go on. Exit status: 0 all fitted, 3 some fits did not
 converge, 1 some jumps failed, 2 bad input.";
 
@@ -58,11 +59,13 @@ struct JumpOutcome {
     result: Option<FitResult>,
 }
 
-/// A result file that is complete and belongs to the same input.
+/// A fit document that is complete and belongs to the same input.
 fn finished(path: &Path, checksum: &str) -> Option<FitResult> {
     let text = std::fs::read_to_string(path).ok()?;
-    let r: FitResult = serde_json::from_str(&text).ok()?;
-    (r.input_checksum == checksum).then_some(r)
+    match Document::from_json(&text).ok()? {
+        Document::Fit(doc) => (doc.result.input_checksum == checksum).then_some(doc.result),
+        _ => None,
+    }
 }
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
@@ -125,8 +128,8 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                 let outcome = match fit_trial(&row.file, &a.model, &a.fit, &row.overrides, &|_| {})
                 {
                     Ok(f) => {
-                        let written = result_json(&f)
-                            .and_then(|j| Ok(serde_json::to_string_pretty(&j)?))
+                        let written = serde_json::to_string_pretty(&fit_document(&f))
+                            .map_err(anyhow::Error::from)
                             .and_then(|s| write_file(&out_path, s.as_bytes(), true));
                         match written {
                             Ok(()) => JumpOutcome {
@@ -168,6 +171,12 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     write_file(
         &a.out.join("summary.csv"),
         summary_csv(&outcomes).as_bytes(),
+        true,
+    )?;
+    let summary = summary_document(&a.manifest, &outcomes);
+    write_file(
+        &a.out.join("summary.json"),
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
         true,
     )?;
     let failed = outcomes.iter().filter(|o| o.status == "failed").count();
@@ -212,6 +221,20 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     } else {
         Status::Ok
     })
+}
+
+/// summary.json: every jump, its status and its fit document.
+fn summary_document(manifest: &Path, outcomes: &[JumpOutcome]) -> BatchDocument {
+    let jumps = outcomes
+        .iter()
+        .map(|o| BatchJump {
+            trial: o.trial.clone(),
+            status: o.status.to_string(),
+            message: o.message.clone(),
+            result: o.result.as_ref().map(|_| format!("{}.json", o.trial)),
+        })
+        .collect();
+    BatchDocument::new(manifest.display().to_string(), jumps)
 }
 
 /// summary.csv: trial, status, each fitted parameter, rmse_N, message.

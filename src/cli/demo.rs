@@ -1,11 +1,16 @@
 //! `takeoff demo`: the main job on a shipped trial, no arguments needed.
 
-use super::fit::{describe, fit_trial, result_json};
+use super::fit::describe;
+use super::fitted::{
+    diagnosis_document, fit_document, fit_input, ladder_document, read_input, status_of,
+};
 use super::model_args::ModelArgs;
 use super::output::write_file;
 use super::{Context, Status};
 use clap::Parser as _;
 use std::path::PathBuf;
+use takeoff_report::document::Sequence;
+use takeoff_report::LadderData;
 
 pub const EXAMPLES: &str = "\
 Examples:
@@ -58,74 +63,45 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         "fitting the two-mass model to {} ...",
         trial.display()
     ));
+    // The trial is read once; the fit, the diagnosis and the ladder share it.
+    let input = read_input(&trial, &[], &fit_args, &takeoff_io::TrialMeta::default())?;
     let bar = ctx.progress(fit_args.generations as u64 + 1, "GA");
-    let f = fit_trial(
-        &trial,
-        &model,
-        &fit_args,
-        &takeoff_io::TrialMeta::default(),
-        &|p| {
-            if let takeoff_fit::FitProgress::Generation { index, .. } = p {
-                bar.set_position(index as u64 + 1);
-            }
-        },
-    )?;
+    let f = fit_input(input, &model, &fit_args, &|p| {
+        if let takeoff_fit::FitProgress::Generation { index, .. } = p {
+            bar.set_position(index as u64 + 1);
+        }
+    })?;
     bar.finish_and_clear();
     print!("{}", describe(&f));
     let out = a.out.join("fit.json");
-    write_file(
-        &out,
-        serde_json::to_string_pretty(&result_json(&f)?)?.as_bytes(),
-        true,
-    )?;
+    write_file(&out, &pretty(&fit_document(&f))?, true)?;
     println!("result written to {}", out.display());
 
     // The diagnosis and the paper's ladder on the same trial, then the report.
     ctx.note("diagnosing the fit ...");
     let d = super::diagnose::diagnose_fitted(&f, &fit_args, 3)?;
-    let json = super::diagnose::diagnosis_json(&f, &d)?;
-    write_file(
-        &a.out.join("diagnosis.json"),
-        serde_json::to_string_pretty(&json)?.as_bytes(),
-        true,
-    )?;
+    let diagnosis = diagnosis_document(&f, &d);
+    write_file(&a.out.join("diagnosis.json"), &pretty(&diagnosis)?, true)?;
     println!("diagnosis: {}", d.verdict);
     ctx.note("walking the paper's ladder ...");
-    let ladder_args = super::ladder::Args {
-        trial: trial.clone(),
-        from: "spring-mass".into(),
-        paper: true,
-        set: Vec::new(),
-        fit: fit_args.clone(),
-        max_added: 4,
-        output: super::output::ResultOutput {
-            force: true,
-            ..Default::default()
-        },
-    };
-    let rungs = super::ladder::run_ladder(&ladder_args, ctx)?;
-    let json = serde_json::json!({
-        "trial": trial.display().to_string(),
-        "kind": "paper",
-        "rungs": rungs,
-    });
-    write_file(
-        &a.out.join("ladder.json"),
-        serde_json::to_string_pretty(&json)?.as_bytes(),
-        true,
-    )?;
-    print!("{}", super::ladder::describe(&rungs));
+    let rungs = super::ladder::run_ladder(ctx, &f.trial, "spring-mass", true, &fit_args, 4)?;
+    let ladder = ladder_document(&f.trial, Sequence::Paper, rungs);
+    write_file(&a.out.join("ladder.json"), &pretty(&ladder)?, true)?;
+    print!("{}", super::ladder::describe(&ladder.rungs));
     ctx.note("drawing the report ...");
-    let mut input = super::report::fit_input(&f, Some(&d));
+    let mut input = super::report::diagnosis_input(&f, &diagnosis);
     input.title = format!("takeoff demo: the two-mass model on {}", trial.display());
     let measured = input.fit.as_ref().map(|x| x.measured.clone());
-    input.ladder = Some(super::report::ladder_data(
-        &rungs, "paper", &trial, measured,
-    ));
+    input.ladder = Some(LadderData::new(&ladder, measured));
     let index = super::report::write(ctx, &input, &a.out, true)?;
     println!(
         "report written to {} (open it in a browser)",
         index.display()
     );
-    Ok(super::fit::status_of(&f.result))
+    Ok(status_of(&f.result))
+}
+
+/// A document as the files hold it.
+fn pretty(doc: &impl serde::Serialize) -> anyhow::Result<Vec<u8>> {
+    Ok(serde_json::to_string_pretty(doc)?.into_bytes())
 }

@@ -1,7 +1,7 @@
 //! `takeoff diagnose`: fit, show where the model fails, rank the missing effects.
 
-use super::fit::{fit_trial, result_json, Fitted};
 use super::fit_args::FitArgs;
+use super::fitted::{diagnosis_document, fit_trial, status_of, Fitted};
 use super::model_args::ModelArgs;
 use super::output::ResultOutput;
 use super::{Context, Status};
@@ -50,15 +50,6 @@ pub fn diagnose_fitted(f: &Fitted, fit: &FitArgs, refit: usize) -> anyhow::Resul
     Ok(diagnose(&f.problem, &f.result, &cands, &opts, &|_| {}))
 }
 
-/// JSON of a diagnosis with its fit.
-pub fn diagnosis_json(f: &Fitted, d: &Diagnosis) -> anyhow::Result<serde_json::Value> {
-    let mut v = serde_json::to_value(d)?;
-    v.as_object_mut()
-        .expect("object")
-        .insert("fit".into(), result_json(f)?);
-    Ok(v)
-}
-
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     a.output.check_report_target()?;
     let bar = ctx.progress(a.fit.generations as u64 + 1, "fit");
@@ -76,13 +67,14 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     bar.set_message("diagnosis");
     let d = diagnose_fitted(&f, &a.fit, a.refit)?;
     bar.finish_and_clear();
-    let json = diagnosis_json(&f, &d)?;
-    a.output.write_json(ctx, &json)?;
+    let doc = diagnosis_document(&f, &d);
+    a.output.write_json(ctx, &doc)?;
     if let Some(dir) = &a.output.report {
-        super::report::write_fit(ctx, dir, &f, Some(&d), a.output.force)?;
+        let input = super::report::diagnosis_input(&f, &doc);
+        super::report::write_noted(ctx, &input, dir, a.output.force)?;
     }
-    a.output.print(&json, || describe(&f, &d))?;
-    Ok(super::fit::status_of(&f.result))
+    a.output.print(&doc, || describe(&f, &d))?;
+    Ok(status_of(&f.result))
 }
 
 /// The diagnosis for people.
@@ -93,7 +85,7 @@ pub fn describe(f: &Fitted, d: &Diagnosis) -> String {
         o,
         "diagnosis of {} on {}",
         d.model,
-        f.loaded.trial.path.display()
+        f.loaded().trial.path.display()
     );
     let _ = writeln!(
         o,

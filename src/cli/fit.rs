@@ -1,14 +1,13 @@
 //! `takeoff fit`: fit a model to one trial's ground reaction forces.
 
 use super::fit_args::FitArgs;
-use super::model_args::{parse_sets, ModelArgs};
+use super::fitted::{fit_document, fit_trial, status_of, Fitted};
+use super::model_args::ModelArgs;
 use super::output::{fmt_sig, ResultOutput};
-use super::trial_input::{self, Loaded};
 use super::{Context, Status};
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
-use takeoff_fit::{fit, FitProblem, FitProgress, FitResult};
-use takeoff_model::SimSettings;
+use std::path::PathBuf;
+use takeoff_fit::FitProgress;
 
 pub const EXAMPLES: &str = "\
 Examples:
@@ -35,97 +34,6 @@ pub struct Args {
     pub output: ResultOutput,
 }
 
-/// A fitted trial: the loaded trial, its problem and the result.
-pub struct Fitted {
-    /// The trial.
-    pub loaded: Loaded,
-    /// The problem.
-    pub problem: FitProblem,
-    /// The result.
-    pub result: FitResult,
-}
-
-/// Loads one trial and sets up its fitting problem.
-pub fn prepare(
-    path: &Path,
-    model_args: &ModelArgs,
-    fit_args: &FitArgs,
-    extra_meta: &takeoff_io::TrialMeta,
-) -> anyhow::Result<(Loaded, FitProblem)> {
-    let sets = parse_sets(&model_args.set)?;
-    let mut overrides = trial_input::meta_overrides(&sets);
-    let mut m = extra_meta.clone();
-    m.merge(&overrides);
-    overrides = m;
-    let loaded = trial_input::load(path, &overrides, &fit_args.contact(), &fit_args.c3d()?)?;
-    let r = model_args.resolve("two-mass", &loaded.touchdown)?;
-    let free = fit_args.free_names(&r.model);
-    let free_refs: Vec<&str> = free.iter().map(String::as_str).collect();
-    let problem = FitProblem::new(
-        r.model.clone(),
-        r.params.clone(),
-        &free_refs,
-        loaded.measurement.clone(),
-        fit_args.weights()?,
-        fit_args.margin,
-        SimSettings::DEFAULT,
-    )?;
-    Ok((loaded, problem))
-}
-
-/// Loads, sets up and fits one trial (shared by fit, batch, diagnose, ladder).
-pub fn fit_trial(
-    path: &Path,
-    model_args: &ModelArgs,
-    fit_args: &FitArgs,
-    extra_meta: &takeoff_io::TrialMeta,
-    progress: &(dyn Fn(FitProgress) + Sync),
-) -> anyhow::Result<Fitted> {
-    let options = fit_args.options()?;
-    let (loaded, problem) = prepare(path, model_args, fit_args, extra_meta)?;
-    let result = fit(&problem, &options, progress);
-    Ok(Fitted {
-        loaded,
-        problem,
-        result,
-    })
-}
-
-/// The result as JSON with the trial and its contact.
-pub fn result_json(f: &Fitted) -> anyhow::Result<serde_json::Value> {
-    let mut v = serde_json::to_value(&f.result)?;
-    let obj = v.as_object_mut().expect("result is an object");
-    obj.insert(
-        "trial".into(),
-        f.loaded.trial.path.display().to_string().into(),
-    );
-    let c = &f.loaded.contact;
-    obj.insert(
-        "contact".into(),
-        serde_json::json!({
-            "touchdown_s": c.touchdown_s,
-            "takeoff_s": c.takeoff_s,
-            "contact_time_s": c.contact_time_s(),
-            "threshold_on_N": c.threshold_on_n,
-            "threshold_off_N": c.threshold_off_n,
-            "baseline_N": c.baseline_n,
-            "noise_sd_N": c.noise_sd_n,
-        }),
-    );
-    Ok(v)
-}
-
-/// The exit status a fit result deserves.
-pub fn status_of(r: &FitResult) -> Status {
-    if !r.rmse_n.is_finite() {
-        Status::Failed
-    } else if r.converged {
-        Status::Ok
-    } else {
-        Status::NotConverged
-    }
-}
-
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     a.output.check_report_target()?;
     let bar = ctx.progress(a.fit.generations as u64 + 1, "GA");
@@ -144,24 +52,25 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         },
     )?;
     bar.finish_and_clear();
-    for w in &f.loaded.trial.warnings {
+    for w in &f.loaded().trial.warnings {
         ctx.note(format!("warning: {w}"));
     }
-    let json = result_json(&f)?;
-    a.output.write_json(ctx, &json)?;
+    let doc = fit_document(&f);
+    a.output.write_json(ctx, &doc)?;
     if let Some(dir) = &a.output.report {
-        super::report::write_fit(ctx, dir, &f, None, a.output.force)?;
+        let input = super::report::fit_input(&f, &doc);
+        super::report::write_noted(ctx, &input, dir, a.output.force)?;
     }
-    a.output.print(&json, || describe(&f))?;
+    a.output.print(&doc, || describe(&f))?;
     Ok(status_of(&f.result))
 }
 
 /// The fit for people.
 pub fn describe(f: &Fitted) -> String {
     let r = &f.result;
-    let c = &f.loaded.contact;
+    let c = &f.loaded().contact;
     let mut o = String::new();
-    let who = match (&f.loaded.meta.athlete, &f.loaded.meta.trial) {
+    let who = match (&f.loaded().meta.athlete, &f.loaded().meta.trial) {
         (Some(a), Some(t)) => format!(" [{a}, {t}]"),
         (Some(a), None) => format!(" [{a}]"),
         _ => String::new(),
@@ -170,7 +79,7 @@ pub fn describe(f: &Fitted) -> String {
         o,
         "fit of {} to {}{who} (contact {:.3}-{:.3} s, {:.1} ms; threshold {:.0} N)",
         r.model,
-        f.loaded.trial.path.display(),
+        f.loaded().trial.path.display(),
         c.touchdown_s,
         c.takeoff_s,
         c.contact_time_s() * 1e3,

@@ -1,7 +1,6 @@
 //! Options shared by every command that fits: `fit`, `batch`, `diagnose`, `ladder`.
 
 use takeoff_fit::{FitOptions, Weights};
-use takeoff_io::ContactOptions;
 
 /// Fitting options.
 #[derive(Debug, Clone, clap::Args)]
@@ -104,28 +103,5 @@ impl FitArgs {
             anyhow::bail!("--margin {} s: choose between 0 and 0.5 s", self.margin);
         }
         Ok(o)
-    }
-
-    /// C3D reading options.
-    pub fn c3d(&self) -> anyhow::Result<takeoff_io::C3dOptions> {
-        let travel = match &self.travel {
-            Some(t) => Some(
-                t.parse::<takeoff_io::TravelDirection>()
-                    .map_err(|e| anyhow::anyhow!("--travel {t}: {e}"))?,
-            ),
-            None => None,
-        };
-        Ok(takeoff_io::C3dOptions {
-            plate: self.plate,
-            travel,
-        })
-    }
-
-    /// Contact detection options.
-    pub fn contact(&self) -> ContactOptions {
-        ContactOptions {
-            which: self.contact,
-            ..ContactOptions::default()
-        }
     }
 }

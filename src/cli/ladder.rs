@@ -1,7 +1,7 @@
 //! `takeoff ladder`: add the missing effect, refit, diagnose again.
 
-use super::fit::prepare;
 use super::fit_args::FitArgs;
+use super::fitted::{ladder_document, problem_for, read_input, TrialInput};
 use super::model_args::ModelArgs;
 use super::output::ResultOutput;
 use super::{Context, Status};
@@ -10,6 +10,7 @@ use std::path::PathBuf;
 use takeoff_fit::diagnose::{candidates_for, DiagnoseOptions};
 use takeoff_fit::ladder::{ladder, paper_ladder, Rung};
 use takeoff_model::Registry;
+use takeoff_report::document::Sequence;
 
 pub const EXAMPLES: &str = "\
 Examples:
@@ -45,50 +46,58 @@ pub struct Args {
     pub output: ResultOutput,
 }
 
-/// Runs a ladder on a trial; returns the trial's fitted start and the rungs.
-pub fn run_ladder(a: &Args, ctx: &Context) -> anyhow::Result<Vec<Rung>> {
+/// Walks a ladder from the preset `from` on a trial read once (the paper's
+/// fixed ladder when `paper`); returns the rungs.
+pub fn run_ladder(
+    ctx: &Context,
+    trial: &TrialInput,
+    from: &str,
+    paper: bool,
+    fit: &FitArgs,
+    max_added: usize,
+) -> anyhow::Result<Vec<Rung>> {
     let model_args = ModelArgs {
-        model: Some(a.from.clone()),
+        model: Some(from.to_string()),
         effects: None,
-        set: a.set.clone(),
+        set: Vec::new(),
     };
-    let (_, problem) = prepare(
-        &a.trial,
-        &model_args,
-        &a.fit,
-        &takeoff_io::TrialMeta::default(),
-    )?;
-    let mut fo = a.fit.options()?;
+    let problem = problem_for(trial, &model_args, from, fit)?;
+    let mut fo = fit.options()?;
     fo.bootstrap = 0;
-    let mut opts = DiagnoseOptions::new(a.fit.seed);
+    let mut opts = DiagnoseOptions::new(fit.seed);
     opts.fit = fo.clone();
     let bar = ctx.spinner("ladder");
-    let rungs = if a.paper {
+    let rungs = if paper {
         let td = &problem.base()[..takeoff_model::TOUCHDOWN_LEN];
         paper_ladder(&problem, td, &fo, &opts, &|_| bar.tick())?
     } else {
         let cands = candidates_for(problem.model(), &Registry::builtin());
-        ladder(&problem, &cands, &fo, &opts, a.max_added, &|_| bar.tick())?
+        ladder(&problem, &cands, &fo, &opts, max_added, &|_| bar.tick())?
     };
     bar.finish_and_clear();
     Ok(rungs)
 }
 
+/// The ladder `--paper` chooses.
+pub fn sequence(paper: bool) -> Sequence {
+    if paper {
+        Sequence::Paper
+    } else {
+        Sequence::Automatic
+    }
+}
+
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     a.output.check_report_target()?;
-    let rungs = run_ladder(&a, ctx)?;
-    let json = serde_json::json!({
-        "trial": a.trial.display().to_string(),
-        "kind": if a.paper { "paper" } else { "automatic" },
-        "rungs": rungs,
-    });
-    a.output.write_json(ctx, &json)?;
+    let trial = read_input(&a.trial, &a.set, &a.fit, &takeoff_io::TrialMeta::default())?;
+    let rungs = run_ladder(ctx, &trial, &a.from, a.paper, &a.fit, a.max_added)?;
+    let doc = ladder_document(&trial, sequence(a.paper), rungs);
+    a.output.write_json(ctx, &doc)?;
     if let Some(dir) = &a.output.report {
-        let input = super::report::ladder_input(&a, &rungs)?;
-        let index = super::report::write(ctx, &input, dir, a.output.force)?;
-        ctx.note(format!("report written to {}", index.display()));
+        let input = super::report::ladder_input(&trial, &doc);
+        super::report::write_noted(ctx, &input, dir, a.output.force)?;
     }
-    a.output.print(&json, || describe(&rungs))?;
+    a.output.print(&doc, || describe(&doc.rungs))?;
     Ok(Status::Ok)
 }
 

@@ -5,6 +5,7 @@ mod demo;
 mod diagnose;
 mod fit;
 mod fit_args;
+mod fitted;
 mod ladder;
 mod model_args;
 mod output;

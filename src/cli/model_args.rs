@@ -62,10 +62,20 @@ impl ModelArgs {
     /// The model and its parameters: defaults, then `base` (e.g. a trial's
     /// metadata), then `--set`. Checks bounds.
     pub fn resolve(&self, default: &str, base: &[(String, f64)]) -> anyhow::Result<Resolved> {
+        self.resolve_parsed(default, base, &parse_sets(&self.set)?)
+    }
+
+    /// [`ModelArgs::resolve`] with the `--set` values already parsed (by
+    /// the trial reader, which takes the touch-down values from them).
+    pub fn resolve_parsed(
+        &self,
+        default: &str,
+        base: &[(String, f64)],
+        sets: &[(String, f64)],
+    ) -> anyhow::Result<Resolved> {
         let model = self.model(default)?;
         let mut params = model.defaults();
         let mut given = vec![false; params.len()];
-        let sets = parse_sets(&self.set)?;
         for (name, value) in base.iter().chain(sets.iter()) {
             let i = model
                 .index_of(name)

@@ -33,8 +33,8 @@ impl ResultOutput {
         }
     }
 
-    /// Writes `json` to `--out` (atomically), if given.
-    pub fn write_json(&self, ctx: &Context, json: &serde_json::Value) -> anyhow::Result<()> {
+    /// Writes the document `json` to `--out` (atomically), if given.
+    pub fn write_json(&self, ctx: &Context, json: &impl serde::Serialize) -> anyhow::Result<()> {
         if let Some(out) = &self.out {
             write_file(
                 out,
@@ -49,7 +49,7 @@ impl ResultOutput {
     /// Prints `json` with `--json`, else the text for people.
     pub fn print(
         &self,
-        json: &serde_json::Value,
+        json: &impl serde::Serialize,
         text: impl FnOnce() -> String,
     ) -> anyhow::Result<()> {
         if self.json {

@@ -1,16 +1,14 @@
 //! `takeoff report`: SVG figures and an `index.html` for a result file or
 //! folder; and the `--report DIR` of the other commands.
 
-use super::fit::Fitted;
+use super::fitted::{Fitted, TrialInput};
 use super::report_load;
 use super::{Context, Status};
 use anyhow::Context as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-use takeoff_fit::diagnose::Diagnosis;
-use takeoff_fit::ladder::Rung;
-use takeoff_model::TouchDown;
-use takeoff_report::{self as report, FitData, Input, LadderData, Measured, ModelRun, RungData};
+use takeoff_report::document::{DiagnosisDocument, FitDocument, LadderDocument};
+use takeoff_report::{self as report, Input};
 
 pub const EXAMPLES: &str = "\
 Examples:
@@ -25,8 +23,9 @@ Writes SVG figures and an index.html that opens from disk in any browser (no ser
 network): the GRF over time with its residual, the Fx-Fy plane, the mass paths and force
 over leg length (the paper's Fig. 8), the Fig. 5 maps around the fitted angle of attack and
 stiffness, the diagnosis, the ladder, the squad beside Table 1. The kind of input is told
-from the JSON's keys or the folder's files; the measured forces are read again from the
-trial the result names and the model is simulated again from its parameters. Default
+by the document's `kind` (a folder by its summary.json, grid.json or fit.json); the measured
+forces are read again from the trial the result names, with the options and at the contact
+the result records, and the model is simulated again from its parameters. Default
 folder: <result>-report/ beside the result. Commands that take --report DIR write the
 same report after their work.";
 
@@ -72,142 +71,33 @@ pub fn write(ctx: &Context, input: &Input, dir: &Path, force: bool) -> anyhow::R
     write_rendered(dir, &rendered, force)
 }
 
-/// The measurement and fit of a fitted trial, for a report.
-pub fn fit_data(f: &Fitted) -> FitData {
-    let r = &f.result;
-    let values = r.model_values();
-    let td = TouchDown::from_slice(&values);
-    let measured = Measured::new(
-        &f.loaded.measurement,
-        &td,
-        Some(f.loaded.contact.noise_sd_n),
-        f.problem.margin_s(),
-    );
-    FitData::new(
-        r.clone(),
-        f.loaded.trial.path.display().to_string(),
-        measured,
-        Some(f.problem.model().clone()),
-    )
-}
-
-/// The report of a fit (with its diagnosis, if any).
-pub fn fit_input(f: &Fitted, diagnosis: Option<&Diagnosis>) -> Input {
-    let fit = fit_data(f);
-    let title = match diagnosis {
-        Some(d) => format!("Diagnosis of {} on {}", d.model, trial_name(f)),
-        None => format!("Fit of {} to {}", f.result.model, trial_name(f)),
-    };
-    let mut input = Input {
-        title,
-        source: format!("trial {}", f.loaded.trial.path.display()),
-        fit: Some(fit),
-        diagnosis: diagnosis.cloned(),
-        ..Input::default()
-    };
-    input.add_maps_around_fit();
-    input
-}
-
-fn trial_name(f: &Fitted) -> String {
-    f.loaded
-        .trial
-        .path
-        .file_stem()
-        .map(|s| s.to_string_lossy().to_string())
-        .unwrap_or_default()
-}
-
-/// A ladder's rungs with their models simulated again, for a report.
-pub fn ladder_data(
-    rungs: &[Rung],
-    kind: &str,
-    trial: &Path,
-    measured: Option<Measured>,
-) -> LadderData {
-    LadderData {
-        kind: kind.to_string(),
-        trial: trial.display().to_string(),
-        rungs: rungs
-            .iter()
-            .map(|r| RungData {
-                model: r.model.clone(),
-                added: r.added.clone(),
-                rmse_n: r.rmse_n,
-                rmse_bw: r.rmse_bw,
-                rmse_fx_n: r.rmse_fx_n,
-                rmse_fy_n: r.rmse_fy_n,
-                bic: r.bic,
-                residual_white: r.residual_white,
-                noise_floor_n: r.noise_floor_n,
-                significant: r.significant.clone(),
-                verdict: r.verdict.clone(),
-                run: ModelRun::from_result(&r.fit, None).ok(),
-            })
-            .collect(),
-        measured,
-    }
-}
-
-/// The report of a ladder run by `takeoff ladder`: the rungs with their
-/// panels, and the final rung's fit with its figures.
-pub fn ladder_input(a: &super::ladder::Args, rungs: &[Rung]) -> anyhow::Result<Input> {
-    let model_args = super::model_args::ModelArgs {
-        model: Some(a.from.clone()),
-        effects: None,
-        set: a.set.clone(),
-    };
-    let (loaded, problem) = super::fit::prepare(
-        &a.trial,
-        &model_args,
-        &a.fit,
-        &takeoff_io::TrialMeta::default(),
-    )?;
-    let measured = rungs.first().map(|r| {
-        let td = TouchDown::from_slice(&r.fit.model_values());
-        Measured::new(
-            &loaded.measurement,
-            &td,
-            Some(loaded.contact.noise_sd_n),
-            problem.margin_s(),
-        )
-    });
-    let kind = if a.paper { "paper" } else { "automatic" };
-    let mut input = Input {
-        title: format!(
-            "Model ladder on {}",
-            a.trial
-                .file_stem()
-                .map(|s| s.to_string_lossy().to_string())
-                .unwrap_or_default()
-        ),
-        source: format!("trial {}", loaded.trial.path.display()),
-        ladder: Some(ladder_data(rungs, kind, &a.trial, measured.clone())),
-        ..Input::default()
-    };
-    if let (Some(last), Some(m)) = (rungs.last(), measured) {
-        input.fit = Some(FitData::new(
-            last.fit.clone(),
-            loaded.trial.path.display().to_string(),
-            m,
-            None,
-        ));
-        input.add_maps_around_fit();
-    }
-    Ok(input)
-}
-
-/// Writes the report of a fit (and its diagnosis) into `dir`.
-pub fn write_fit(
-    ctx: &Context,
-    dir: &Path,
-    f: &Fitted,
-    diagnosis: Option<&Diagnosis>,
-    force: bool,
-) -> anyhow::Result<()> {
-    let index = write(ctx, &fit_input(f, diagnosis), dir, force)?;
+/// Renders and writes `input` into `dir` and says where.
+pub fn write_noted(ctx: &Context, input: &Input, dir: &Path, force: bool) -> anyhow::Result<()> {
+    let index = write(ctx, input, dir, force)?;
     ctx.note(format!("report written to {}", index.display()));
     Ok(())
+}
+
+fn source_of(trial: &TrialInput) -> String {
+    format!("trial {}", trial.loaded.trial.path.display())
+}
+
+/// The report of a fit just made, from its document and the trial still
+/// in memory (the fitted model as it was built, so a user effect draws too).
+pub fn fit_input(f: &Fitted, doc: &FitDocument) -> Input {
+    let model = Some(f.problem.model().clone());
+    Input::of_fit(doc, &f.loaded().measurement, model, source_of(&f.trial))
+}
+
+/// The report of a diagnosis just made.
+pub fn diagnosis_input(f: &Fitted, doc: &DiagnosisDocument) -> Input {
+    let model = Some(f.problem.model().clone());
+    Input::of_diagnosis(doc, &f.loaded().measurement, model, source_of(&f.trial))
+}
+
+/// The report of a ladder just walked on `trial`.
+pub fn ladder_input(trial: &TrialInput, doc: &LadderDocument) -> Input {
+    Input::of_ladder(doc, Some(&trial.loaded.measurement), source_of(trial))
 }
 
 /// Refuses early (before the work) to replace a report without `force`.

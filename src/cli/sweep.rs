@@ -6,7 +6,8 @@ use super::{Context, Status};
 use anyhow::Context as _;
 use std::fmt::Write as _;
 use std::path::PathBuf;
-use takeoff_model::{sweep, Axis, SimSettings, SweepGrid};
+use takeoff_model::{sweep, Axis, SimSettings};
+use takeoff_report::document::SweepDocument;
 
 pub const EXAMPLES: &str = "\
 Examples:
@@ -72,7 +73,9 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         bar.inc(1)
     })?;
     bar.finish_and_clear();
-    write_grid(&a.out, &grid, a.force)?;
+    let doc = SweepDocument::new(grid);
+    let grid = &doc.grid;
+    write_grid(&a.out, &doc, a.force)?;
     ctx.note(format!(
         "{} cells of {} written to {} (sweep.csv, x_jump_m.csv, dr_max_m.csv, f_max_N.csv, grid.json)",
         cells,
@@ -80,9 +83,9 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         a.out.display()
     ));
     if let Some(dir) = &a.report {
-        let doc: takeoff_report::GridDoc = serde_json::from_value(serde_json::to_value(&grid)?)?;
         let about = format!("every other parameter as given ({})", a.out.display());
-        let mut data = takeoff_report::SweepData::from_grid(doc, about);
+        let source = format!("sweep written to {}", a.out.display());
+        let mut input = takeoff_report::Input::of_sweep(&doc, about, source);
         let unit = |name: &str| {
             r.model
                 .params()
@@ -90,20 +93,17 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                 .find(|s| s.name == name)
                 .map(|s| s.unit.to_string())
         };
-        if let (Some(ux), Some(uy)) = (unit(&x.name), unit(&y.name)) {
+        if let (Some(ux), Some(uy), Some(data)) =
+            (unit(&x.name), unit(&y.name), input.sweep.as_mut())
+        {
             data.units = (ux, uy);
         }
-        let input = takeoff_report::Input {
-            title: format!("Fig. 5 maps of {}", r.model.name()),
-            source: format!("sweep written to {}", a.out.display()),
-            sweep: Some(data),
-            ..Default::default()
-        };
+        input.title = format!("Fig. 5 maps of {}", r.model.name());
         let index = super::report::write(ctx, &input, dir, a.force)?;
         ctx.note(format!("report written to {}", index.display()));
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&grid)?);
+        println!("{}", serde_json::to_string_pretty(&doc)?);
     } else {
         println!(
             "optimum angle of attack per stiffness ({}):",
@@ -130,7 +130,8 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
 }
 
 /// Writes the grid files into `dir`.
-fn write_grid(dir: &std::path::Path, g: &SweepGrid, force: bool) -> anyhow::Result<()> {
+fn write_grid(dir: &std::path::Path, doc: &SweepDocument, force: bool) -> anyhow::Result<()> {
+    let g = &doc.grid;
     let cell = |v: Option<f64>| v.map(|v| format!("{v:.6}")).unwrap_or_default();
     let mut long = String::from(
         "angle_of_attack_deg,k_N_per_m,x_jump_m,dr_max_m,f_max_N,contact_time_s,outcome\n",
@@ -173,7 +174,7 @@ fn write_grid(dir: &std::path::Path, g: &SweepGrid, force: bool) -> anyhow::Resu
     }
     write_file(
         &dir.join("grid.json"),
-        serde_json::to_string_pretty(g)?.as_bytes(),
+        serde_json::to_string_pretty(doc)?.as_bytes(),
         force,
     )?;
     Ok(())

@@ -5,6 +5,7 @@ use super::{Context, Status};
 use anyhow::Context as _;
 use std::path::PathBuf;
 use takeoff_fit::FitResult;
+use takeoff_report::document::Document;
 
 pub const EXAMPLES: &str = "\
 Examples:
@@ -48,13 +49,16 @@ pub fn read_results(dir: &std::path::Path) -> anyhow::Result<(NamedResults, Vec<
     for p in entries {
         let text =
             std::fs::read_to_string(&p).with_context(|| format!("cannot read {}", p.display()))?;
-        match serde_json::from_str::<FitResult>(&text) {
-            Ok(r) => fits.push((
+        match Document::from_json(&text) {
+            Ok(Document::Fit(doc)) => fits.push((
                 p.file_stem()
                     .map(|s| s.to_string_lossy().to_string())
                     .unwrap_or_default(),
-                r,
+                doc.result,
             )),
+            // A batch folder's summary.json is a document, not a fit.
+            Ok(Document::Batch(_)) => {}
+            Ok(_) => skipped.push(p.display().to_string()),
             Err(_) => skipped.push(p.display().to_string()),
         }
     }

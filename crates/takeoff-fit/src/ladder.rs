@@ -10,12 +10,12 @@ use crate::error::FitError;
 use crate::fit::{fit, FitOptions, FitProgress};
 use crate::problem::FitProblem;
 use crate::result::FitResult;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 use takeoff_model::{Effect, Model, Registry};
 
 /// One rung of a ladder.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Rung {
     /// Model name.
     pub model: String,
@@ -51,9 +51,6 @@ pub struct Rung {
     pub verdict: String,
     /// The rung's fit (its parameters re-simulate the rung in a report).
     pub fit: FitResult,
-    /// The diagnosis (not serialised here).
-    #[serde(skip)]
-    pub diagnosis: Diagnosis,
 }
 
 fn rung(fit: FitResult, d: Diagnosis, added: Option<String>) -> Rung {
@@ -78,7 +75,6 @@ fn rung(fit: FitResult, d: Diagnosis, added: Option<String>) -> Rung {
             .collect(),
         verdict: d.verdict.clone(),
         fit,
-        diagnosis: d,
     }
 }
 

@@ -6,11 +6,11 @@ use crate::error::ModelError;
 use crate::model::Model;
 use crate::simulate::SimSettings;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One axis of a grid: `n` values of parameter `name` from `from` to `to`
 /// inclusive, in the parameter's declared unit.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Axis {
     /// Parameter name (e.g. `angle_of_attack_deg`, `k`).
     pub name: String,
@@ -45,7 +45,7 @@ impl Axis {
 
 /// The result of a sweep. Arrays are row-major: index `i * y.n + j` holds
 /// x value `i`, y value `j`. Cells where the jumper did not take off hold `None`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SweepGrid {
     /// Model name.
     pub model: String,

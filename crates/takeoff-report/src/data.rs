@@ -1,12 +1,13 @@
 //! What a report shows, in memory: a fit with its measurement and the
 //! re-simulated model, a diagnosis, a ladder, a squad, a sweep grid.
 
-use serde::Deserialize;
+use crate::document::{DiagnosisDocument, FitDocument, LadderDocument, Sequence, SweepDocument};
 use takeoff_fit::diagnose::Diagnosis;
 use takeoff_fit::experimental::{cg_path, PathSample};
+use takeoff_fit::ladder::Rung;
 use takeoff_fit::{FitResult, Measurement, Table1, TOUCHDOWN_SHIFT};
 use takeoff_model::{
-    Model, ParamSpec, Registry, SimSettings, Simulation, TouchDown, Vec2, PRESETS,
+    Model, ParamSpec, Registry, SimSettings, Simulation, SweepGrid, TouchDown, Vec2, PRESETS,
 };
 
 /// The measured forces of one trial on the touch-down time base.
@@ -143,106 +144,45 @@ impl FitData {
     }
 }
 
-/// One rung of a ladder.
-#[derive(Debug, Clone)]
-pub struct RungData {
-    /// Model name.
-    pub model: String,
-    /// The effect this rung added.
-    pub added: Option<String>,
-    /// RMSE (N).
-    pub rmse_n: f64,
-    /// RMSE (body weights).
-    pub rmse_bw: f64,
-    /// RMSE of Fx (N).
-    pub rmse_fx_n: f64,
-    /// RMSE of Fy (N).
-    pub rmse_fy_n: f64,
-    /// BIC.
-    pub bic: f64,
-    /// Residual white?
-    pub residual_white: bool,
-    /// Noise floor (N).
-    pub noise_floor_n: f64,
-    /// Significant candidates of this rung's diagnosis.
-    pub significant: Vec<String>,
-    /// The diagnosis's verdict.
-    pub verdict: String,
-    /// The rung's model simulated again, when its parameters are known.
-    pub run: Option<ModelRun>,
-}
-
-impl RungData {
-    /// The rung's short label ("spring-mass", "+ leg-lengthening").
-    pub fn label(&self) -> String {
-        match &self.added {
-            Some(a) => format!("+ {a}"),
-            None => self.model.clone(),
-        }
+/// A rung's short label ("spring-mass", "+ leg-lengthening").
+pub fn rung_label(r: &Rung) -> String {
+    match &r.added {
+        Some(a) => format!("+ {a}"),
+        None => r.model.clone(),
     }
 }
 
-/// A ladder as written by `takeoff ladder --out` (the rungs' own fits are
-/// not in that file; a rung that carries a `fit` object gets its panel).
-#[derive(Debug, Clone, Deserialize)]
-pub struct RungDoc {
-    model: String,
-    #[serde(default)]
-    added: Option<String>,
-    #[serde(rename = "rmse_N")]
-    rmse_n: f64,
-    rmse_bw: f64,
-    #[serde(rename = "rmse_fx_N")]
-    rmse_fx_n: f64,
-    #[serde(rename = "rmse_fy_N")]
-    rmse_fy_n: f64,
-    bic: f64,
-    residual_white: bool,
-    #[serde(rename = "noise_floor_N")]
-    noise_floor_n: f64,
-    #[serde(default)]
-    significant: Vec<String>,
-    #[serde(default)]
-    verdict: String,
-    #[serde(default)]
-    fit: Option<FitResult>,
-}
-
-impl RungDoc {
-    /// The rung, with its model re-simulated when the file holds its fit.
-    pub fn into_rung(self) -> RungData {
-        let run = self
-            .fit
-            .as_ref()
-            .and_then(|f| ModelRun::from_result(f, None).ok());
-        RungData {
-            model: self.model,
-            added: self.added,
-            rmse_n: self.rmse_n,
-            rmse_bw: self.rmse_bw,
-            rmse_fx_n: self.rmse_fx_n,
-            rmse_fy_n: self.rmse_fy_n,
-            bic: self.bic,
-            residual_white: self.residual_white,
-            noise_floor_n: self.noise_floor_n,
-            significant: self.significant,
-            verdict: self.verdict,
-            run,
-        }
-    }
-}
-
-/// A ladder of models.
+/// A ladder of models with each rung's model simulated again.
 #[derive(Debug, Clone)]
 pub struct LadderData {
-    /// `paper` or `automatic`.
-    pub kind: String,
+    /// Which ladder.
+    pub sequence: Sequence,
     /// The trial.
     pub trial: String,
     /// The rungs.
-    pub rungs: Vec<RungData>,
+    pub rungs: Vec<Rung>,
+    /// Each rung's model simulated again from its fit, when that succeeds.
+    pub runs: Vec<Option<ModelRun>>,
     /// The measurement, for the per-rung panels.
     pub measured: Option<Measured>,
+}
+
+impl LadderData {
+    /// The ladder of a document, its rungs simulated again; `measured`
+    /// places the per-rung panels.
+    pub fn new(doc: &LadderDocument, measured: Option<Measured>) -> LadderData {
+        LadderData {
+            sequence: doc.sequence,
+            trial: doc.trial.clone(),
+            rungs: doc.rungs.clone(),
+            runs: doc
+                .rungs
+                .iter()
+                .map(|r| ModelRun::from_result(&r.fit, None).ok())
+                .collect(),
+            measured,
+        }
+    }
 }
 
 /// One jump of a squad.
@@ -271,61 +211,28 @@ pub struct SquadData {
     pub table: Table1,
 }
 
-/// An axis of a sweep grid as written in `grid.json`.
-#[derive(Debug, Clone, Deserialize)]
-pub struct AxisDoc {
-    /// Parameter name.
-    pub name: String,
-    /// Number of values.
-    pub n: usize,
+/// Checks that a grid's arrays match its axes.
+pub fn validate_grid(g: &SweepGrid) -> anyhow::Result<()> {
+    let n = g.x_values.len() * g.y_values.len();
+    if g.x_values.len() != g.x.n || g.y_values.len() != g.y.n {
+        anyhow::bail!("the grid's axis values do not match its axes");
+    }
+    for (name, f) in [
+        ("x_jump_m", &g.x_jump_m),
+        ("dr_max_m", &g.dr_max_m),
+        ("f_max_n", &g.f_max_n),
+    ] {
+        if f.len() != n {
+            anyhow::bail!("the grid's {name} holds {} cells, its axes {n}", f.len());
+        }
+    }
+    Ok(())
 }
 
-/// A sweep grid as written in `grid.json` (see `takeoff_model::SweepGrid`).
-#[derive(Debug, Clone, Deserialize)]
-pub struct GridDoc {
-    /// Model name.
-    pub model: String,
-    /// First axis (rows).
-    pub x: AxisDoc,
-    /// Second axis (columns).
-    pub y: AxisDoc,
-    /// First axis values.
-    pub x_values: Vec<f64>,
-    /// Second axis values.
-    pub y_values: Vec<f64>,
-    /// x_JUMP (m), row-major.
-    pub x_jump_m: Vec<Option<f64>>,
-    /// Δr_MAX (m).
-    pub dr_max_m: Vec<Option<f64>>,
-    /// F_MAX (N).
-    #[serde(rename = "f_max_N", alias = "f_max_n")]
-    pub f_max_n: Vec<Option<f64>>,
-}
-
-impl GridDoc {
-    /// Checks that the arrays match the axes.
-    pub fn validate(&self) -> anyhow::Result<()> {
-        let n = self.x_values.len() * self.y_values.len();
-        if self.x_values.len() != self.x.n || self.y_values.len() != self.y.n {
-            anyhow::bail!("the grid's axis values do not match its axes");
-        }
-        for (name, f) in [
-            ("x_jump_m", &self.x_jump_m),
-            ("dr_max_m", &self.dr_max_m),
-            ("f_max_n", &self.f_max_n),
-        ] {
-            if f.len() != n {
-                anyhow::bail!("the grid's {name} holds {} cells, its axes {n}", f.len());
-            }
-        }
-        Ok(())
-    }
-
-    /// The declaration of an axis's parameter, looked up in the grid's model.
-    pub fn spec(&self, name: &str) -> Option<ParamSpec> {
-        let model = model_by_name(&self.model)?;
-        model.params().iter().find(|s| s.name == name).cloned()
-    }
+/// The declaration of an axis's parameter, looked up in the grid's model.
+fn grid_spec(g: &SweepGrid, name: &str) -> Option<ParamSpec> {
+    let model = model_by_name(&g.model)?;
+    model.params().iter().find(|s| s.name == name).cloned()
 }
 
 /// A model from a name as models are named: a preset, effect names joined by
@@ -348,7 +255,7 @@ pub fn model_by_name(name: &str) -> Option<Model> {
 #[derive(Debug, Clone)]
 pub struct SweepData {
     /// The grid.
-    pub grid: GridDoc,
+    pub grid: SweepGrid,
     /// The fitted (x, y) values (in the axes' units), if any.
     pub marker: Option<(f64, f64)>,
     /// What the grid was computed around, in words.
@@ -359,9 +266,9 @@ pub struct SweepData {
 
 impl SweepData {
     /// A sweep grid read from a file: the axes' units from the grid's model.
-    pub fn from_grid(grid: GridDoc, about: String) -> SweepData {
+    pub fn from_grid(grid: SweepGrid, about: String) -> SweepData {
         let unit = |name: &str| {
-            grid.spec(name)
+            grid_spec(&grid, name)
                 .map(|s| s.unit.to_string())
                 .unwrap_or_default()
         };
@@ -394,4 +301,96 @@ pub struct Input {
     pub sweep: Option<SweepData>,
     /// Remarks for the reader (a changed trial file, a missing panel).
     pub notes: Vec<String>,
+}
+
+/// The file stem of a path as recorded ("demo" for "fixtures/trials/demo.csv").
+pub fn stem(path: &str) -> String {
+    std::path::Path::new(path)
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_else(|| "result".into())
+}
+
+impl Measured {
+    /// The measured forces of a fit document's trial (`m`, on the time base
+    /// of the document's touch-down), placed with the fit's touch-down state.
+    pub fn of_fit(result: &FitResult, m: &Measurement, noise_sd_n: f64) -> Measured {
+        let td = TouchDown::from_slice(&result.model_values());
+        Measured::new(m, &td, Some(noise_sd_n), result.settings.margin_s)
+    }
+}
+
+impl Input {
+    /// The report of a fit document: its figures and the Fig. 5 maps around
+    /// it. `m` is the document's trial read again (or still in memory);
+    /// `model` the fitted model when known (a user effect), else it is
+    /// rebuilt from the document's effect names.
+    pub fn of_fit(
+        doc: &FitDocument,
+        m: &Measurement,
+        model: Option<Model>,
+        source: String,
+    ) -> Input {
+        let measured = Measured::of_fit(&doc.result, m, doc.contact.noise_sd_n);
+        let fit = FitData::new(doc.result.clone(), doc.trial.clone(), measured, model);
+        let mut input = Input {
+            title: format!("Fit of {} to {}", doc.result.model, stem(&doc.trial)),
+            source,
+            fit: Some(fit),
+            ..Input::default()
+        };
+        input.add_maps_around_fit();
+        input
+    }
+
+    /// The report of a diagnosis document: its fit's figures, the maps and
+    /// the diagnosis.
+    pub fn of_diagnosis(
+        doc: &DiagnosisDocument,
+        m: &Measurement,
+        model: Option<Model>,
+        source: String,
+    ) -> Input {
+        let mut input = Input::of_fit(&doc.fit, m, model, source);
+        input.title = format!(
+            "Diagnosis of {} on {}",
+            doc.diagnosis.model,
+            stem(&doc.fit.trial)
+        );
+        input.diagnosis = Some(doc.diagnosis.clone());
+        input
+    }
+
+    /// The report of a ladder document: the rungs with their panels, and
+    /// the final rung's fit with its figures and maps. `m` is the
+    /// document's trial; without it the ladder is drawn without panels or fit.
+    pub fn of_ladder(doc: &LadderDocument, m: Option<&Measurement>, source: String) -> Input {
+        let measured = m.and_then(|m| {
+            doc.rungs
+                .first()
+                .map(|r| Measured::of_fit(&r.fit, m, doc.contact.noise_sd_n))
+        });
+        let mut input = Input {
+            title: format!("Model ladder on {}", stem(&doc.trial)),
+            source,
+            ladder: Some(LadderData::new(doc, measured.clone())),
+            ..Input::default()
+        };
+        if let (Some(last), Some(m)) = (doc.rungs.last(), measured) {
+            input.fit = Some(FitData::new(last.fit.clone(), doc.trial.clone(), m, None));
+            input.add_maps_around_fit();
+        }
+        input
+    }
+
+    /// The report of a sweep document.
+    pub fn of_sweep(doc: &SweepDocument, about: String, source: String) -> Input {
+        let data = SweepData::from_grid(doc.grid.clone(), about);
+        Input {
+            title: format!("Fig. 5 maps of {}", data.grid.model),
+            source,
+            sweep: Some(data),
+            ..Input::default()
+        }
+    }
 }

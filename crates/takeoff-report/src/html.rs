@@ -3,6 +3,7 @@
 
 use super::data::{FitData, LadderData, SquadData};
 use super::plot::num;
+use crate::document::Sequence;
 use std::fmt::Write as _;
 use takeoff_fit::diagnose::Diagnosis;
 use takeoff_fit::table1::{MeanSd, Table1};
@@ -505,13 +506,13 @@ pub fn ladder(l: &LadderData) -> String {
     let _ = writeln!(
         o,
         "<p>{} on <code>{}</code>: each rung {}.</p>",
-        if l.kind == "paper" {
+        if l.sequence == Sequence::Paper {
             "The paper's ladder"
         } else {
             "An automatic ladder"
         },
         esc(&l.trial),
-        if l.kind == "paper" {
+        if l.sequence == Sequence::Paper {
             "is one of the paper's models fitted from scratch (spring-mass → with leg lengthening → two-mass)"
         } else {
             "adds the best significant candidate of the previous rung's diagnosis and refits"

@@ -1,7 +1,7 @@
 //! The ladder figure: error per rung as a step chart against the noise
 //! floor, and one panel per rung with that rung's model Fy over the measurement.
 
-use super::data::LadderData;
+use super::data::{rung_label, LadderData};
 use super::force::{fy_pair, fy_panel};
 use super::plot::*;
 use plotters::prelude::*;
@@ -13,7 +13,7 @@ const COLUMNS: usize = 3;
 /// The ladder figure.
 pub fn ladder(l: &LadderData) -> anyhow::Result<String> {
     let n = l.rungs.len();
-    let labels: Vec<String> = l.rungs.iter().map(|r| r.label()).collect();
+    let labels: Vec<String> = l.rungs.iter().map(rung_label).collect();
     let floor = l
         .rungs
         .iter()
@@ -35,7 +35,7 @@ pub fn ladder(l: &LadderData) -> anyhow::Result<String> {
     };
     let bottom_ = 10f64.powf((lo * 0.6).log10().floor());
     let top = hi * 2.5;
-    let with_panels = l.measured.is_some() && l.rungs.iter().any(|r| r.run.is_some());
+    let with_panels = l.measured.is_some() && l.runs.iter().any(Option::is_some);
     let rows = if with_panels { n.div_ceil(COLUMNS) } else { 0 };
     let (width, chart_h, panel_h) = (1000u32, 400u32, 270u32);
     let height = 44
@@ -127,7 +127,7 @@ pub fn ladder(l: &LadderData) -> anyhow::Result<String> {
         let Some(m) = l.measured.as_ref().filter(|_| with_panels) else {
             return Ok(());
         };
-        let pairs: Vec<_> = l.rungs.iter().map(|r| fy_pair(m, r.run.as_ref())).collect();
+        let pairs: Vec<_> = l.runs.iter().map(|run| fy_pair(m, run.as_ref())).collect();
         let xr = extent(
             pairs
                 .iter()
@@ -143,7 +143,7 @@ pub fn ladder(l: &LadderData) -> anyhow::Result<String> {
         legend_strip(&strip, "each rung's model Fy")?;
         let panels = grid.split_evenly((rows, COLUMNS));
         for (k, ((r, (meas, model)), area)) in l.rungs.iter().zip(&pairs).zip(&panels).enumerate() {
-            let title = format!("{k}: {}: RMSE {:.1} N", r.label(), r.rmse_n);
+            let title = format!("{k}: {}: RMSE {:.1} N", rung_label(r), r.rmse_n);
             fy_panel(
                 area,
                 &title,

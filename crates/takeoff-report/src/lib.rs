@@ -27,9 +27,11 @@ mod maps;
 mod plot;
 mod squad;
 
+pub mod document;
+
 pub use data::{
-    model_by_name, AxisDoc, FitData, GridDoc, Input, JumpData, LadderData, Measured, ModelRun,
-    RungData, RungDoc, SquadData, SweepData,
+    model_by_name, rung_label, validate_grid, FitData, Input, JumpData, LadderData, Measured,
+    ModelRun, SquadData, SweepData,
 };
 
 use html::{Figure, Section};
@@ -70,7 +72,7 @@ pub fn sweep_around(fit: &FitData) -> anyhow::Result<SweepData> {
         &SimSettings::DEFAULT,
         &|| {},
     )?;
-    let mut grid = serde_json::from_value::<GridDoc>(serde_json::to_value(&grid)?)?;
+    let mut grid = grid;
     grid.model = fit.result.model.clone();
     let unit = |i: usize| run.model.params()[i].unit.to_string();
     Ok(SweepData {
@@ -164,7 +166,7 @@ pub fn render(input: &Input) -> anyhow::Result<Rendered> {
         });
     }
     if let Some(l) = &input.ladder {
-        let panels = l.measured.is_some() && l.rungs.iter().any(|r| r.run.is_some());
+        let panels = l.measured.is_some() && l.runs.iter().any(Option::is_some);
         if !panels {
             notes.push("the ladder file holds no fitted parameters per rung, so the per-rung panels are left out; run `takeoff ladder … --report DIR` to get them".into());
         }
@@ -211,7 +213,7 @@ pub fn render(input: &Input) -> anyhow::Result<Rendered> {
         });
     }
     if let Some(s) = &input.sweep {
-        s.grid.validate()?;
+        validate_grid(&s.grid)?;
         let figures = maps::QUANTITIES
             .iter()
             .map(|q| {

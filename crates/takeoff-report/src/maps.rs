@@ -3,10 +3,10 @@
 //! angle of attack per stiffness, and the athlete's fitted point.
 
 use super::contour::{contour, levels, Field};
-use super::data::GridDoc;
 use super::plot::*;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use takeoff_model::SweepGrid;
 
 /// One of the mapped quantities.
 #[derive(Debug, Clone, Copy)]
@@ -40,7 +40,7 @@ pub const QUANTITIES: [Quantity; 3] = [
 
 impl Quantity {
     /// The grid's values of this quantity.
-    pub fn values<'a>(&self, g: &'a GridDoc) -> &'a [Option<f64>] {
+    pub fn values<'a>(&self, g: &'a SweepGrid) -> &'a [Option<f64>] {
         match self.key {
             "x_jump" => &g.x_jump_m,
             "dr_max" => &g.dr_max_m,
@@ -99,7 +99,7 @@ fn cell_edges(v: &[f64]) -> Vec<f64> {
 /// grid's units; `optimum` draws the best first-axis value per second-axis value.
 /// The axes' units come from the parameters' declarations `units` (x, y).
 pub fn map(
-    g: &GridDoc,
+    g: &SweepGrid,
     q: Quantity,
     marker: Option<(f64, f64)>,
     optimum: bool,

@@ -1,0 +1,420 @@
+//! The result documents: one type per result file, written by the commands
+//! and read back by `takeoff report` through the same type.
+//!
+//! | file | type | `kind` | written by |
+//! |---|---|---|---|
+//! | a fit result | [`FitDocument`] | `fit` | `takeoff fit --out`, `batch` (one per jump), `demo` |
+//! | a diagnosis | [`DiagnosisDocument`] | `diagnosis` | `takeoff diagnose --out`, `demo` |
+//! | a ladder | [`LadderDocument`] | `ladder` | `takeoff ladder --out`, `demo` |
+//! | `summary.json` of a batch folder | [`BatchDocument`] | `batch` | `takeoff batch` |
+//! | `grid.json` of a sweep folder | [`SweepDocument`] | `sweep` | `takeoff sweep` |
+//!
+//! Every document starts with `kind` and `schema_version`; [`Document::from_json`]
+//! dispatches on `kind` and refuses a schema newer than [`SCHEMA_VERSION`].
+//! A document carries everything needed to redraw it: the trial's path (and
+//! its checksum, the fit's `input_checksum`), the options the trial was read
+//! with (`read_options`), the contact that was found (`contact`) and the
+//! model (`model` and its `effects`, rebuilt with the built-in registry).
+//! The field names and their meaning are listed in `docs/formats.md`; a test
+//! holds that list to these types.
+//!
+//! `read_options` is kept as JSON this crate does not interpret: the options
+//! belong to the trial reader (`takeoff-io`), which this crate does not depend
+//! on, so the binary writes them and gives them back to the reader.
+
+use serde::de::Error as _;
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use takeoff_fit::diagnose::Diagnosis;
+use takeoff_fit::ladder::Rung;
+use takeoff_fit::FitResult;
+use takeoff_model::SweepGrid;
+
+/// The schema version this build writes and the newest it reads.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// A marker type for one document kind: serialised as its name, and
+/// deserialised only from its name, so that a document read as the wrong
+/// type fails with a message instead of being misread.
+macro_rules! kind_marker {
+    ($(#[$doc:meta])* $name:ident = $text:literal) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+        pub struct $name;
+
+        impl $name {
+            /// The `kind` as written.
+            pub const NAME: &'static str = $text;
+        }
+
+        impl Serialize for $name {
+            fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                s.serialize_str($text)
+            }
+        }
+
+        impl<'de> Deserialize<'de> for $name {
+            fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                let kind = String::deserialize(d)?;
+                if kind == $text {
+                    Ok($name)
+                } else {
+                    Err(D::Error::custom(format!(
+                        "the document's kind is `{kind}`, expected `{}`",
+                        $text
+                    )))
+                }
+            }
+        }
+    };
+}
+
+kind_marker!(
+    /// `"kind": "fit"`.
+    FitKind = "fit"
+);
+kind_marker!(
+    /// `"kind": "diagnosis"`.
+    DiagnosisKind = "diagnosis"
+);
+kind_marker!(
+    /// `"kind": "ladder"`.
+    LadderKind = "ladder"
+);
+kind_marker!(
+    /// `"kind": "batch"`.
+    BatchKind = "batch"
+);
+kind_marker!(
+    /// `"kind": "sweep"`.
+    SweepKind = "sweep"
+);
+
+/// The contact found in the trial, on the recording's own time base.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ContactRecord {
+    /// Touch-down (s, recording time): the fit's time zero.
+    pub touchdown_s: f64,
+    /// Take-off (s, recording time).
+    pub takeoff_s: f64,
+    /// Contact time (s).
+    pub contact_time_s: f64,
+    /// Force that starts the contact (N).
+    #[serde(rename = "threshold_on_N")]
+    pub threshold_on_n: f64,
+    /// Force that ends the contact (N).
+    #[serde(rename = "threshold_off_N")]
+    pub threshold_off_n: f64,
+    /// Baseline of the unloaded plate (N).
+    #[serde(rename = "baseline_N")]
+    pub baseline_n: f64,
+    /// Standard deviation of the force in flight (N).
+    #[serde(rename = "noise_sd_N")]
+    pub noise_sd_n: f64,
+}
+
+/// A fit result (`takeoff fit --out`): the fit crate's [`FitResult`] with
+/// the trial it was fitted to.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FitDocument {
+    /// Always `fit`.
+    pub kind: FitKind,
+    /// [`SCHEMA_VERSION`] when written.
+    pub schema_version: u32,
+    /// The result, its fields at the top level of the document.
+    #[serde(flatten)]
+    pub result: FitResult,
+    /// The trial file as given on the command line.
+    pub trial: String,
+    /// The options the trial was read with (opaque here; see the module docs).
+    pub read_options: serde_json::Value,
+    /// The contact that was fitted.
+    pub contact: ContactRecord,
+}
+
+impl FitDocument {
+    /// A fit document of the current schema.
+    pub fn new(
+        result: FitResult,
+        trial: String,
+        read_options: serde_json::Value,
+        contact: ContactRecord,
+    ) -> FitDocument {
+        FitDocument {
+            kind: FitKind,
+            schema_version: SCHEMA_VERSION,
+            result,
+            trial,
+            read_options,
+            contact,
+        }
+    }
+}
+
+/// A diagnosis (`takeoff diagnose --out`): the fit crate's [`Diagnosis`]
+/// with the fit it diagnosed.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct DiagnosisDocument {
+    /// Always `diagnosis`.
+    pub kind: DiagnosisKind,
+    /// [`SCHEMA_VERSION`] when written.
+    pub schema_version: u32,
+    /// The diagnosis, its fields at the top level of the document.
+    #[serde(flatten)]
+    pub diagnosis: Diagnosis,
+    /// The fit that was diagnosed.
+    pub fit: FitDocument,
+}
+
+impl DiagnosisDocument {
+    /// A diagnosis document of the current schema.
+    pub fn new(diagnosis: Diagnosis, fit: FitDocument) -> DiagnosisDocument {
+        DiagnosisDocument {
+            kind: DiagnosisKind,
+            schema_version: SCHEMA_VERSION,
+            diagnosis,
+            fit,
+        }
+    }
+}
+
+/// Which ladder was walked.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Sequence {
+    /// The paper's fixed sequence (`--paper`).
+    Paper,
+    /// The best significant candidate added rung by rung.
+    Automatic,
+}
+
+impl Sequence {
+    /// As written.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Sequence::Paper => "paper",
+            Sequence::Automatic => "automatic",
+        }
+    }
+}
+
+/// A ladder (`takeoff ladder --out`): every rung with its fit.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct LadderDocument {
+    /// Always `ladder`.
+    pub kind: LadderKind,
+    /// [`SCHEMA_VERSION`] when written.
+    pub schema_version: u32,
+    /// The trial file as given on the command line.
+    pub trial: String,
+    /// Which ladder.
+    pub sequence: Sequence,
+    /// The options the trial was read with (opaque here; see the module docs).
+    pub read_options: serde_json::Value,
+    /// The contact every rung was fitted to.
+    pub contact: ContactRecord,
+    /// The rungs, first to last.
+    pub rungs: Vec<Rung>,
+}
+
+impl LadderDocument {
+    /// A ladder document of the current schema.
+    pub fn new(
+        trial: String,
+        sequence: Sequence,
+        read_options: serde_json::Value,
+        contact: ContactRecord,
+        rungs: Vec<Rung>,
+    ) -> LadderDocument {
+        LadderDocument {
+            kind: LadderKind,
+            schema_version: SCHEMA_VERSION,
+            trial,
+            sequence,
+            read_options,
+            contact,
+            rungs,
+        }
+    }
+}
+
+/// One jump of a batch.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BatchJump {
+    /// The trial's name in the manifest.
+    pub trial: String,
+    /// `fitted`, `not-converged` or `failed`.
+    pub status: String,
+    /// Why it ended as it did.
+    pub message: String,
+    /// Its fit document, relative to the batch folder (none when it failed).
+    pub result: Option<String>,
+}
+
+/// `summary.json` of a batch folder: every jump of the manifest, in its order.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BatchDocument {
+    /// Always `batch`.
+    pub kind: BatchKind,
+    /// [`SCHEMA_VERSION`] when written.
+    pub schema_version: u32,
+    /// The manifest as given on the command line.
+    pub manifest: String,
+    /// The jumps.
+    pub jumps: Vec<BatchJump>,
+}
+
+impl BatchDocument {
+    /// A batch document of the current schema.
+    pub fn new(manifest: String, jumps: Vec<BatchJump>) -> BatchDocument {
+        BatchDocument {
+            kind: BatchKind,
+            schema_version: SCHEMA_VERSION,
+            manifest,
+            jumps,
+        }
+    }
+}
+
+/// `grid.json` of a sweep folder: the model crate's [`SweepGrid`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepDocument {
+    /// Always `sweep`.
+    pub kind: SweepKind,
+    /// [`SCHEMA_VERSION`] when written.
+    pub schema_version: u32,
+    /// The grid, its fields at the top level of the document.
+    #[serde(flatten)]
+    pub grid: SweepGrid,
+}
+
+impl SweepDocument {
+    /// A sweep document of the current schema.
+    pub fn new(grid: SweepGrid) -> SweepDocument {
+        SweepDocument {
+            kind: SweepKind,
+            schema_version: SCHEMA_VERSION,
+            grid,
+        }
+    }
+}
+
+/// Any result document, told by its `kind`.
+#[derive(Debug, Clone)]
+pub enum Document {
+    /// A fit.
+    Fit(Box<FitDocument>),
+    /// A diagnosis.
+    Diagnosis(Box<DiagnosisDocument>),
+    /// A ladder.
+    Ladder(Box<LadderDocument>),
+    /// A batch summary.
+    Batch(BatchDocument),
+    /// A sweep grid.
+    Sweep(Box<SweepDocument>),
+}
+
+/// The kinds, as written.
+pub const KINDS: [&str; 5] = [
+    FitKind::NAME,
+    DiagnosisKind::NAME,
+    LadderKind::NAME,
+    BatchKind::NAME,
+    SweepKind::NAME,
+];
+
+impl Document {
+    /// Reads a document from its JSON text, choosing the type by `kind`.
+    pub fn from_json(text: &str) -> anyhow::Result<Document> {
+        let v: serde_json::Value = serde_json::from_str(text)?;
+        let kind = match v.get("kind") {
+            Some(serde_json::Value::String(k)) => k.clone(),
+            _ => anyhow::bail!(
+                "it is not a takeoff result document: it has no `kind` (one of {}); a result written before documents had a kind must be written again by the command",
+                KINDS.join(", ")
+            ),
+        };
+        let version = v
+            .get("schema_version")
+            .and_then(serde_json::Value::as_u64)
+            .ok_or_else(|| anyhow::anyhow!("the {kind} document has no schema_version"))?;
+        if version > u64::from(SCHEMA_VERSION) {
+            anyhow::bail!(
+                "the {kind} document has schema version {version}; this takeoff reads up to {SCHEMA_VERSION}: update takeoff"
+            );
+        }
+        let context = |e: serde_json::Error| anyhow::anyhow!("not a complete {kind} document: {e}");
+        Ok(match kind.as_str() {
+            FitKind::NAME => Document::Fit(Box::new(serde_json::from_value(v).map_err(context)?)),
+            DiagnosisKind::NAME => {
+                Document::Diagnosis(Box::new(serde_json::from_value(v).map_err(context)?))
+            }
+            LadderKind::NAME => {
+                Document::Ladder(Box::new(serde_json::from_value(v).map_err(context)?))
+            }
+            BatchKind::NAME => Document::Batch(serde_json::from_value(v).map_err(context)?),
+            SweepKind::NAME => {
+                Document::Sweep(Box::new(serde_json::from_value(v).map_err(context)?))
+            }
+            other => anyhow::bail!(
+                "`{other}` is not a kind of takeoff result (one of {})",
+                KINDS.join(", ")
+            ),
+        })
+    }
+
+    /// The document's kind, as written.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Document::Fit(_) => FitKind::NAME,
+            Document::Diagnosis(_) => DiagnosisKind::NAME,
+            Document::Ladder(_) => LadderKind::NAME,
+            Document::Batch(_) => BatchKind::NAME,
+            Document::Sweep(_) => SweepKind::NAME,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_kind_reads_only_its_own_name() {
+        assert_eq!(serde_json::to_string(&FitKind).unwrap(), "\"fit\"");
+        assert!(serde_json::from_str::<FitKind>("\"fit\"").is_ok());
+        let e = serde_json::from_str::<FitKind>("\"ladder\"").unwrap_err();
+        assert!(e.to_string().contains("expected `fit`"), "{e}");
+    }
+
+    #[test]
+    fn documents_without_a_kind_or_too_new_are_refused() {
+        let e = Document::from_json(r#"{"rungs": []}"#).unwrap_err();
+        assert!(e.to_string().contains("no `kind`"), "{e}");
+        let e = Document::from_json(r#"{"kind": "fit", "schema_version": 99}"#).unwrap_err();
+        assert!(e.to_string().contains("schema version 99"), "{e}");
+        let e = Document::from_json(r#"{"kind": "plot", "schema_version": 1}"#).unwrap_err();
+        assert!(e.to_string().contains("not a kind"), "{e}");
+    }
+
+    #[test]
+    fn a_batch_summary_round_trips() {
+        let doc = BatchDocument::new(
+            "m.csv".into(),
+            vec![BatchJump {
+                trial: "jump01".into(),
+                status: "fitted".into(),
+                message: "converged".into(),
+                result: Some("jump01.json".into()),
+            }],
+        );
+        let text = serde_json::to_string(&doc).unwrap();
+        assert!(
+            text.starts_with(r#"{"kind":"batch","schema_version":1,"#),
+            "{text}"
+        );
+        match Document::from_json(&text).unwrap() {
+            Document::Batch(b) => assert_eq!(b, doc),
+            other => panic!("read as {}", other.kind()),
+        }
+    }
+}

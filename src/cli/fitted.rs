@@ -1,0 +1,312 @@
+//! A trial read once and fitted: what `fit`, `batch`, `diagnose`, `ladder`
+//! and `demo` share, and the result documents they write from it.
+//!
+//! Each command reads its trial once ([`read_input`]) and sets up every
+//! problem it fits from that one reading ([`problem_for`]); `--set` is
+//! parsed once, there. [`reads_on_this_thread`] counts the readings, so a
+//! test can hold a command to one.
+
+use super::fit_args::FitArgs;
+use super::model_args::{parse_sets, ModelArgs};
+use super::trial_input::{self, Loaded};
+use super::Status;
+use serde::{Deserialize, Serialize};
+use std::cell::Cell;
+use std::path::{Path, PathBuf};
+use takeoff_fit::diagnose::Diagnosis;
+use takeoff_fit::ladder::Rung;
+use takeoff_fit::{fit, FitProblem, FitProgress, FitResult};
+use takeoff_model::SimSettings;
+use takeoff_report::document::{
+    ContactRecord, DiagnosisDocument, FitDocument, LadderDocument, Sequence,
+};
+
+thread_local! {
+    /// Trials read by [`read_input`] on this thread.
+    static READS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// How many trials [`read_input`] has read on this thread (the commands read
+/// on the thread that runs them; `batch` reads one per jump on its pool).
+#[cfg(test)]
+pub fn reads_on_this_thread() -> usize {
+    READS.with(Cell::get)
+}
+
+/// The options a trial is read with, as recorded in the result documents
+/// (`read_options`) so that `takeoff report` reads the same forces again:
+/// which contact (`--contact`), and for a C3D file the plate (`--plate`)
+/// and the direction of travel (`--travel`). The other contact-detection
+/// settings are not options of the command line; they take their defaults.
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct ReadOptions {
+    /// `--contact N`: the N-th complete contact, counted from 1.
+    pub contact: Option<usize>,
+    /// `--plate N`: the C3D force plate, counted from 1.
+    pub plate: Option<usize>,
+    /// `--travel DIR`: the C3D direction of travel, as given.
+    pub travel: Option<String>,
+}
+
+impl ReadOptions {
+    /// The options given on the command line.
+    pub fn of(fit_args: &FitArgs) -> ReadOptions {
+        ReadOptions {
+            contact: fit_args.contact,
+            plate: fit_args.plate,
+            travel: fit_args.travel.clone(),
+        }
+    }
+
+    /// As recorded in a document.
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::to_value(self).expect("plain fields serialise")
+    }
+
+    /// From a document's `read_options`.
+    pub fn from_json(v: &serde_json::Value) -> anyhow::Result<ReadOptions> {
+        serde_json::from_value(v.clone())
+            .map_err(|e| anyhow::anyhow!("the result's read_options cannot be read: {e}"))
+    }
+
+    /// The contact-detection options.
+    pub fn contact_options(&self) -> takeoff_io::ContactOptions {
+        takeoff_io::ContactOptions {
+            which: self.contact,
+            ..takeoff_io::ContactOptions::default()
+        }
+    }
+
+    /// The C3D options.
+    pub fn c3d_options(&self) -> anyhow::Result<takeoff_io::C3dOptions> {
+        let travel = match &self.travel {
+            Some(t) => Some(
+                t.parse::<takeoff_io::TravelDirection>()
+                    .map_err(|e| anyhow::anyhow!("--travel {t}: {e}"))?,
+            ),
+            None => None,
+        };
+        Ok(takeoff_io::C3dOptions {
+            plate: self.plate,
+            travel,
+        })
+    }
+}
+
+/// A trial read once, with what it was read with.
+pub struct TrialInput {
+    /// The trial file as given.
+    pub path: PathBuf,
+    /// The trial, its contact and its measurement.
+    pub loaded: Loaded,
+    /// The options it was read with.
+    pub read_options: ReadOptions,
+    /// The `--set` values, parsed once.
+    pub sets: Vec<(String, f64)>,
+}
+
+/// Reads `path` once: the file, its metadata merged with `extra_meta` (a
+/// manifest's row) and the touch-down values of `--set`, its contact.
+pub fn read_input(
+    path: &Path,
+    set: &[String],
+    fit_args: &FitArgs,
+    extra_meta: &takeoff_io::TrialMeta,
+) -> anyhow::Result<TrialInput> {
+    let sets = parse_sets(set)?;
+    let mut overrides = extra_meta.clone();
+    overrides.merge(&trial_input::meta_overrides(&sets));
+    let read_options = ReadOptions::of(fit_args);
+    READS.with(|r| r.set(r.get() + 1));
+    let loaded = trial_input::load(
+        path,
+        &overrides,
+        &read_options.contact_options(),
+        &read_options.c3d_options()?,
+    )?;
+    Ok(TrialInput {
+        path: path.to_path_buf(),
+        loaded,
+        read_options,
+        sets,
+    })
+}
+
+/// The fitting problem of `model_args`'s model (`default` when it names
+/// none) on a trial read by [`read_input`], with the trial's `--set` values.
+pub fn problem_for(
+    trial: &TrialInput,
+    model_args: &ModelArgs,
+    default: &str,
+    fit_args: &FitArgs,
+) -> anyhow::Result<FitProblem> {
+    let r = model_args.resolve_parsed(default, &trial.loaded.touchdown, &trial.sets)?;
+    let free = fit_args.free_names(&r.model);
+    let free_refs: Vec<&str> = free.iter().map(String::as_str).collect();
+    Ok(FitProblem::new(
+        r.model,
+        r.params,
+        &free_refs,
+        trial.loaded.measurement.clone(),
+        fit_args.weights()?,
+        fit_args.margin,
+        SimSettings::DEFAULT,
+    )?)
+}
+
+/// A fitted trial: the trial as read, its problem and the result.
+pub struct Fitted {
+    /// The trial.
+    pub trial: TrialInput,
+    /// The problem.
+    pub problem: FitProblem,
+    /// The result.
+    pub result: FitResult,
+}
+
+impl Fitted {
+    /// The trial as loaded.
+    pub fn loaded(&self) -> &Loaded {
+        &self.trial.loaded
+    }
+}
+
+/// Fits `model_args`'s model (default two-mass) to a trial read once.
+pub fn fit_input(
+    trial: TrialInput,
+    model_args: &ModelArgs,
+    fit_args: &FitArgs,
+    progress: &(dyn Fn(FitProgress) + Sync),
+) -> anyhow::Result<Fitted> {
+    let options = fit_args.options()?;
+    let problem = problem_for(&trial, model_args, "two-mass", fit_args)?;
+    let result = fit(&problem, &options, progress);
+    Ok(Fitted {
+        trial,
+        problem,
+        result,
+    })
+}
+
+/// Reads, sets up and fits one trial (fit, batch, diagnose).
+pub fn fit_trial(
+    path: &Path,
+    model_args: &ModelArgs,
+    fit_args: &FitArgs,
+    extra_meta: &takeoff_io::TrialMeta,
+    progress: &(dyn Fn(FitProgress) + Sync),
+) -> anyhow::Result<Fitted> {
+    let trial = read_input(path, &model_args.set, fit_args, extra_meta)?;
+    fit_input(trial, model_args, fit_args, progress)
+}
+
+/// The exit status a fit result deserves.
+pub fn status_of(r: &FitResult) -> Status {
+    if !r.rmse_n.is_finite() {
+        Status::Failed
+    } else if r.converged {
+        Status::Ok
+    } else {
+        Status::NotConverged
+    }
+}
+
+/// The contact of a trial as a document records it.
+pub fn contact_record(c: &takeoff_io::Contact) -> ContactRecord {
+    ContactRecord {
+        touchdown_s: c.touchdown_s,
+        takeoff_s: c.takeoff_s,
+        contact_time_s: c.contact_time_s(),
+        threshold_on_n: c.threshold_on_n,
+        threshold_off_n: c.threshold_off_n,
+        baseline_n: c.baseline_n,
+        noise_sd_n: c.noise_sd_n,
+    }
+}
+
+/// The fit document of a fitted trial.
+pub fn fit_document(f: &Fitted) -> FitDocument {
+    FitDocument::new(
+        f.result.clone(),
+        f.loaded().trial.path.display().to_string(),
+        f.trial.read_options.to_json(),
+        contact_record(&f.loaded().contact),
+    )
+}
+
+/// The diagnosis document of a fitted trial.
+pub fn diagnosis_document(f: &Fitted, d: &Diagnosis) -> DiagnosisDocument {
+    DiagnosisDocument::new(d.clone(), fit_document(f))
+}
+
+/// The ladder document of rungs fitted to a trial.
+pub fn ladder_document(trial: &TrialInput, sequence: Sequence, rungs: Vec<Rung>) -> LadderDocument {
+    LadderDocument::new(
+        trial.path.display().to_string(),
+        sequence,
+        trial.read_options.to_json(),
+        contact_record(&trial.loaded.contact),
+        rungs,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cli::{run, Cli};
+    use clap::Parser as _;
+
+    /// Runs `takeoff -q ARGS…` in this thread; returns the trials it read.
+    fn reads_of(args: &[&str]) -> usize {
+        let before = reads_on_this_thread();
+        let cli = Cli::try_parse_from(["takeoff", "-q"].iter().chain(args)).unwrap();
+        let status = run(cli).unwrap();
+        assert_eq!(status, Status::Ok, "{args:?}");
+        reads_on_this_thread() - before
+    }
+
+    fn fixture(name: &str) -> String {
+        format!("{}/fixtures/{name}", env!("CARGO_MANIFEST_DIR"))
+    }
+
+    // Before issue 11 the demo read its trial three times (fit, ladder,
+    // report) and `ladder --report` twice (ladder, report).
+    #[test]
+    fn the_demo_reads_its_trial_once() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("demo");
+        assert_eq!(reads_of(&["demo", "--out", out.to_str().unwrap()]), 1);
+    }
+
+    #[test]
+    fn ladder_with_a_report_reads_its_trial_once() {
+        let dir = tempfile::tempdir().unwrap();
+        let report = dir.path().join("R");
+        let trial = fixture("hidden/paper-ladder.csv");
+        let args = [
+            "ladder",
+            &trial,
+            "--paper",
+            "--report",
+            report.to_str().unwrap(),
+        ];
+        assert_eq!(reads_of(&args), 1);
+        assert!(report.join("grf.svg").is_file());
+    }
+
+    #[test]
+    fn diagnose_with_a_report_reads_its_trial_once() {
+        let dir = tempfile::tempdir().unwrap();
+        let report = dir.path().join("R");
+        let trial = fixture("hidden/leg-damping.csv");
+        let args = [
+            "diagnose",
+            &trial,
+            "--model",
+            "spring-mass",
+            "--report",
+            report.to_str().unwrap(),
+        ];
+        assert_eq!(reads_of(&args), 1);
+    }
+}
