@@ -1,7 +1,7 @@
 //! `takeoff batch`: fit every jump of a squad manifest in parallel.
 
 use super::fit_args::FitArgs;
-use super::fitted::{fit_document, fit_trial, status_of};
+use super::fitted::{fit_document, fit_trial, status_of, Fitted};
 use super::model_args::ModelArgs;
 use super::output::write_file;
 use super::{Context, Status};
@@ -11,6 +11,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use takeoff_fit::FitResult;
 use takeoff_report::document::{BatchDocument, BatchJump, Document};
+use takeoff_report::{FitData, JumpData, Measured, SquadData};
 
 pub const EXAMPLES: &str = "\
 Examples:
@@ -57,6 +58,9 @@ struct JumpOutcome {
     status: &'static str,
     message: String,
     result: Option<FitResult>,
+    /// The fit with its measurement still in memory, for `--report` (a
+    /// jump kept from an earlier run has none: its trial was not read).
+    drawn: Option<FitData>,
 }
 
 /// A fit document that is complete and belongs to the same input.
@@ -122,6 +126,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                             },
                             message: "kept from an earlier run".into(),
                             result: Some(r),
+                            drawn: None,
                         };
                     }
                 }
@@ -140,6 +145,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                                     _ => "failed",
                                 },
                                 message: f.result.termination.clone(),
+                                drawn: a.report.as_ref().map(|_| drawn(&f)),
                                 result: Some(f.result),
                             },
                             Err(e) => JumpOutcome {
@@ -147,6 +153,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                                 status: "failed",
                                 message: format!("could not write {}: {e:#}", out_path.display()),
                                 result: None,
+                                drawn: None,
                             },
                         }
                     }
@@ -155,6 +162,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                         status: "failed",
                         message: format!("{e:#}"),
                         result: None,
+                        drawn: None,
                     },
                 };
                 bar.inc(1);
@@ -203,7 +211,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     );
     if let Some(dir) = &a.report {
         let mut input = takeoff_report::Input::default();
-        let squad = super::report_load::squad_from_dir(&a.out, &mut input.notes)?;
+        let squad = squad_of(&a.out, outcomes, &mut input.notes)?;
         input.title = format!(
             "Squad {}: {} jumps",
             a.manifest.display(),
@@ -221,6 +229,52 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     } else {
         Status::Ok
     })
+}
+
+/// A jump's fit for the report, from the trial as it was read for the fit.
+fn drawn(f: &Fitted) -> FitData {
+    let noise = f.loaded().contact.noise_sd_n;
+    let measured = Measured::of_fit(&f.result, &f.loaded().measurement, noise);
+    let trial = f.loaded().trial.path.display().to_string();
+    FitData::new(
+        f.result.clone(),
+        trial,
+        measured,
+        Some(f.problem.model().clone()),
+    )
+}
+
+/// The squad of a batch for its report: the jumps fitted now as they are in
+/// memory, the jumps kept from an earlier run read from their documents.
+fn squad_of(
+    dir: &Path,
+    outcomes: Vec<JumpOutcome>,
+    notes: &mut Vec<String>,
+) -> anyhow::Result<SquadData> {
+    let mut jumps = Vec::new();
+    for o in outcomes {
+        let mut j = JumpData {
+            name: o.trial,
+            status: o.status.to_string(),
+            message: o.message,
+            fit: o.drawn,
+            result: None,
+        };
+        if j.fit.is_none() {
+            if let Some(r) = o.result {
+                let path = dir.join(format!("{}.json", j.name));
+                match super::report_load::jump_fit_of(&path, notes) {
+                    Ok(f) => j.fit = Some(f),
+                    Err(e) => {
+                        notes.push(format!("{}: drawn without its measurement: {e:#}", j.name));
+                        j.result = Some(r);
+                    }
+                }
+            }
+        }
+        jumps.push(j);
+    }
+    super::report_load::squad_of(dir, jumps)
 }
 
 /// summary.json: every jump, its status and its fit document.

@@ -198,6 +198,15 @@ pub fn squad_from_dir(dir: &Path, notes: &mut Vec<String>) -> anyhow::Result<Squ
     squad_of(dir, jumps)
 }
 
+/// A jump's fit read from its document at `path`, with its measurement read again.
+pub fn jump_fit_of(path: &Path, notes: &mut Vec<String>) -> anyhow::Result<FitData> {
+    let doc = read_as(path, "fit", |d| match d {
+        Document::Fit(f) => Some(*f),
+        _ => None,
+    })?;
+    jump_fit(&doc, path, notes)
+}
+
 /// A jump's fit with its measurement read again.
 fn jump_fit(doc: &FitDocument, path: &Path, notes: &mut Vec<String>) -> anyhow::Result<FitData> {
     let (m, tp) = fit_measurement(doc, path, None, notes)?;
