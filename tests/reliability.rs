@@ -329,13 +329,15 @@ fn an_interrupted_batch_keeps_finished_jumps_and_resumes() {
         .stderr(std::process::Stdio::null())
         .spawn()
         .unwrap();
-    // Kill it once two results exist.
+    // Kill it once two results exist (the jumps' fit documents; the batch's
+    // summary.json is written last).
     let fits = dir.path().join("fits");
     let count = || {
         std::fs::read_dir(&fits)
             .map(|d| {
                 d.filter_map(|e| e.ok())
                     .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
+                    .filter(|e| e.file_name() != "summary.json")
                     .count()
             })
             .unwrap_or(0)
@@ -377,4 +379,8 @@ fn an_interrupted_batch_keeps_finished_jumps_and_resumes() {
     }
     let summary = std::fs::read_to_string(fits.join("summary.csv")).unwrap();
     assert_eq!(summary.lines().count(), 9);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(fits.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["kind"], "batch");
+    assert_eq!(summary["jumps"].as_array().unwrap().len(), 8);
 }

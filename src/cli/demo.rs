@@ -79,8 +79,9 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
 
     // The diagnosis and the paper's ladder on the same trial, then the report.
     ctx.note("diagnosing the fit ...");
-    let d = super::diagnose::diagnose_fitted(&f, &fit_args, 3)?;
-    let diagnosis = diagnosis_document(&f, &d);
+    let opts = super::diagnose::diagnose_options(&fit_args, 3)?;
+    let d = super::diagnose::diagnose_fitted(&f, &opts);
+    let diagnosis = diagnosis_document(&f, &d, &opts);
     write_file(&a.out.join("diagnosis.json"), &pretty(&diagnosis)?, true)?;
     println!("diagnosis: {}", d.verdict);
     ctx.note("walking the paper's ladder ...");

@@ -40,14 +40,19 @@ pub struct Args {
     pub output: ResultOutput,
 }
 
-/// Diagnoses a fitted trial against every built-in effect it lacks.
-pub fn diagnose_fitted(f: &Fitted, fit: &FitArgs, refit: usize) -> anyhow::Result<Diagnosis> {
+/// The options of a diagnosis that refits the best `refit` candidates.
+pub fn diagnose_options(fit: &FitArgs, refit: usize) -> anyhow::Result<DiagnoseOptions> {
     let mut opts = DiagnoseOptions::new(fit.seed);
     opts.refit_top = refit;
     opts.fit = fit.options()?;
     opts.fit.bootstrap = 0;
+    Ok(opts)
+}
+
+/// Diagnoses a fitted trial against every built-in effect it lacks.
+pub fn diagnose_fitted(f: &Fitted, opts: &DiagnoseOptions) -> Diagnosis {
     let cands = candidates_for(f.problem.model(), &Registry::builtin());
-    Ok(diagnose(&f.problem, &f.result, &cands, &opts, &|_| {}))
+    diagnose(&f.problem, &f.result, &cands, opts, &|_| {})
 }
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
@@ -65,9 +70,10 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         },
     )?;
     bar.set_message("diagnosis");
-    let d = diagnose_fitted(&f, &a.fit, a.refit)?;
+    let opts = diagnose_options(&a.fit, a.refit)?;
+    let d = diagnose_fitted(&f, &opts);
     bar.finish_and_clear();
-    let doc = diagnosis_document(&f, &d);
+    let doc = diagnosis_document(&f, &d, &opts);
     a.output.write_json(ctx, &doc)?;
     if let Some(dir) = &a.output.report {
         let input = super::report::diagnosis_input(&f, &doc);

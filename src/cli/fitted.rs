@@ -13,12 +13,12 @@ use super::Status;
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
 use std::path::{Path, PathBuf};
-use takeoff_fit::diagnose::Diagnosis;
+use takeoff_fit::diagnose::{DiagnoseOptions, Diagnosis};
 use takeoff_fit::ladder::Rung;
 use takeoff_fit::{fit, FitProblem, FitProgress, FitResult};
 use takeoff_model::SimSettings;
 use takeoff_report::document::{
-    ContactRecord, DiagnosisDocument, FitDocument, LadderDocument, Sequence,
+    ContactRecord, DiagnosisDocument, FitDocument, LadderDocument, PhaseRule, Sequence,
 };
 
 thread_local! {
@@ -234,9 +234,9 @@ pub fn fit_document(f: &Fitted) -> FitDocument {
     )
 }
 
-/// The diagnosis document of a fitted trial.
-pub fn diagnosis_document(f: &Fitted, d: &Diagnosis) -> DiagnosisDocument {
-    DiagnosisDocument::new(d.clone(), fit_document(f))
+/// The diagnosis document of a fitted trial, diagnosed with `opts`.
+pub fn diagnosis_document(f: &Fitted, d: &Diagnosis, opts: &DiagnoseOptions) -> DiagnosisDocument {
+    DiagnosisDocument::new(d.clone(), PhaseRule::of(opts), fit_document(f))
 }
 
 /// The ladder document of rungs fitted to a trial.

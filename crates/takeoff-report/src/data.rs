@@ -1,7 +1,9 @@
 //! What a report shows, in memory: a fit with its measurement and the
 //! re-simulated model, a diagnosis, a ladder, a squad, a sweep grid.
 
-use crate::document::{DiagnosisDocument, FitDocument, LadderDocument, Sequence, SweepDocument};
+use crate::document::{
+    DiagnosisDocument, FitDocument, LadderDocument, PhaseRule, Sequence, SweepDocument,
+};
 use takeoff_fit::diagnose::Diagnosis;
 use takeoff_fit::experimental::{cg_path, PathSample};
 use takeoff_fit::ladder::Rung;
@@ -299,6 +301,8 @@ pub struct Input {
     pub squad: Option<SquadData>,
     /// A sweep.
     pub sweep: Option<SweepData>,
+    /// How the phases are bounded: the diagnosis's when there is one.
+    pub phase_rule: PhaseRule,
     /// Remarks for the reader (a changed trial file, a missing panel).
     pub notes: Vec<String>,
 }
@@ -358,6 +362,7 @@ impl Input {
             stem(&doc.fit.trial)
         );
         input.diagnosis = Some(doc.diagnosis.clone());
+        input.phase_rule = doc.phase_rule;
         input
     }
 

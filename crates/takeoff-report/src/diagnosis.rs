@@ -3,12 +3,13 @@
 //! refit would leave.
 
 use super::plot::*;
+use crate::document::PhaseRule;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use takeoff_fit::diagnose::Diagnosis;
 
 /// The diagnosis figure.
-pub fn diagnosis(d: &Diagnosis) -> anyhow::Result<String> {
+pub fn diagnosis(d: &Diagnosis, phase_rule: &PhaseRule) -> anyhow::Result<String> {
     let mut phases: Vec<String> = Vec::new();
     for p in &d.phases {
         if !phases.contains(&p.phase) {
@@ -43,13 +44,7 @@ pub fn diagnosis(d: &Diagnosis) -> anyhow::Result<String> {
         let xr = -0.5..(n as f64 - 0.5);
         let yr = 0.0..(hi.max(1.0) * 1.5);
         let yf = |v: &f64| tick(*v);
-        let label = |p: &str| {
-            if p == "late" {
-                "last 30 ms".to_string()
-            } else {
-                p.to_string()
-            }
-        };
+        let label = |p: &str| phase_rule.label(p);
         let xf = |v: &f64| {
             let i = v.round();
             if (v - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < phases.len() {
@@ -58,12 +53,14 @@ pub fn diagnosis(d: &Diagnosis) -> anyhow::Result<String> {
                 String::new()
             }
         };
-        let mut c = ChartBuilder::on(&left)
-            .caption("residual by phase", font(LABEL))
-            .margin(10)
-            .x_label_area_size(44)
-            .y_label_area_size(76)
-            .build_cartesian_2d(xr.clone(), yr.clone())?;
+        let caption = Some(("residual by phase", font(LABEL)));
+        let mut c = chart(
+            &left,
+            Frame::new(10, 10, 44, 76),
+            caption,
+            xr.clone(),
+            yr.clone(),
+        )?;
         c.configure_mesh()
             .x_desc("phase of the contact")
             .y_desc("RMS of model − measured (N)")
@@ -125,13 +122,14 @@ pub fn diagnosis(d: &Diagnosis) -> anyhow::Result<String> {
                 String::new()
             }
         };
-        let mut c = ChartBuilder::on(&right)
-            .caption("RMSE after adding each candidate", font(LABEL))
-            .margin(10)
-            .margin_right(24)
-            .x_label_area_size(44)
-            .y_label_area_size(140)
-            .build_cartesian_2d(xr.clone(), yr.clone())?;
+        let caption = Some(("RMSE after adding each candidate", font(LABEL)));
+        let mut c = chart(
+            &right,
+            Frame::new(10, 24, 44, 140),
+            caption,
+            xr.clone(),
+            yr.clone(),
+        )?;
         c.configure_mesh()
             .x_desc("RMSE after the refit (N)")
             .label_style(font(TICK))

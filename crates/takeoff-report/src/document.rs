@@ -24,7 +24,7 @@
 
 use serde::de::Error as _;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
-use takeoff_fit::diagnose::Diagnosis;
+use takeoff_fit::diagnose::{DiagnoseOptions, Diagnosis};
 use takeoff_fit::ladder::Rung;
 use takeoff_fit::FitResult;
 use takeoff_model::SweepGrid;
@@ -150,8 +150,58 @@ impl FitDocument {
     }
 }
 
+/// How a diagnosis splits the contact into phases: the passive (impact)
+/// phase from touch-down, at most a third of the contact; the late phase
+/// before take-off; the active phase between them.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PhaseRule {
+    /// Length of the passive phase (s).
+    pub passive_s: f64,
+    /// Length of the late phase (s).
+    pub late_s: f64,
+}
+
+impl PhaseRule {
+    /// The phases a diagnosis with `opts` uses.
+    pub fn of(opts: &DiagnoseOptions) -> PhaseRule {
+        PhaseRule {
+            passive_s: opts.passive_s,
+            late_s: opts.late_s,
+        }
+    }
+
+    /// The phases (name, from, to in s from touch-down) of a contact of
+    /// `contact_time_s`, as the diagnosis bounds them.
+    pub fn bounds(&self, contact_time_s: f64) -> [(&'static str, f64, f64); 3] {
+        let p = self.passive_s.min(contact_time_s / 3.0);
+        let l = (contact_time_s - self.late_s).max(p);
+        [
+            ("passive", 0.0, p),
+            ("active", p, l),
+            ("late", l, contact_time_s),
+        ]
+    }
+
+    /// A phase's name for people: the late phase says how long it is.
+    pub fn label(&self, phase: &str) -> String {
+        if phase == "late" {
+            format!("last {:.0} ms", self.late_s * 1e3)
+        } else {
+            phase.to_string()
+        }
+    }
+}
+
+impl Default for PhaseRule {
+    /// The phases of a diagnosis with its default options
+    /// ([`DiagnoseOptions::new`]: 40 and 30 ms), for a fit drawn without one.
+    fn default() -> PhaseRule {
+        PhaseRule::of(&DiagnoseOptions::new(0))
+    }
+}
+
 /// A diagnosis (`takeoff diagnose --out`): the fit crate's [`Diagnosis`]
-/// with the fit it diagnosed.
+/// with the phases it used and the fit it diagnosed.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct DiagnosisDocument {
     /// Always `diagnosis`.
@@ -161,17 +211,20 @@ pub struct DiagnosisDocument {
     /// The diagnosis, its fields at the top level of the document.
     #[serde(flatten)]
     pub diagnosis: Diagnosis,
+    /// How it split the contact into phases.
+    pub phase_rule: PhaseRule,
     /// The fit that was diagnosed.
     pub fit: FitDocument,
 }
 
 impl DiagnosisDocument {
     /// A diagnosis document of the current schema.
-    pub fn new(diagnosis: Diagnosis, fit: FitDocument) -> DiagnosisDocument {
+    pub fn new(diagnosis: Diagnosis, phase_rule: PhaseRule, fit: FitDocument) -> DiagnosisDocument {
         DiagnosisDocument {
             kind: DiagnosisKind,
             schema_version: SCHEMA_VERSION,
             diagnosis,
+            phase_rule,
             fit,
         }
     }
@@ -394,6 +447,29 @@ mod tests {
         assert!(e.to_string().contains("schema version 99"), "{e}");
         let e = Document::from_json(r#"{"kind": "plot", "schema_version": 1}"#).unwrap_err();
         assert!(e.to_string().contains("not a kind"), "{e}");
+    }
+
+    #[test]
+    fn the_phases_are_bounded_as_the_diagnosis_bounds_them() {
+        // DiagnoseOptions::new: a passive phase of 40 ms (at most a third of
+        // the contact) and a late phase of 30 ms.
+        let rule = PhaseRule::default();
+        assert_eq!(
+            rule.bounds(0.120),
+            [
+                ("passive", 0.0, 0.040),
+                ("active", 0.040, 0.120 - 0.030),
+                ("late", 0.120 - 0.030, 0.120)
+            ]
+        );
+        assert_eq!(rule.bounds(0.090)[0].2, 0.030);
+        assert_eq!(rule.label("late"), "last 30 ms");
+        let short = PhaseRule {
+            passive_s: 0.025,
+            late_s: 0.020,
+        };
+        assert_eq!(short.bounds(0.120)[1], ("active", 0.025, 0.100));
+        assert_eq!(short.label("late"), "last 20 ms");
     }
 
     #[test]

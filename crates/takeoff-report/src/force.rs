@@ -4,6 +4,7 @@
 
 use super::data::{FitData, Measured, ModelRun};
 use super::plot::*;
+use crate::document::PhaseRule;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -14,18 +15,8 @@ const PHASE_TINTS: [RGBColor; 3] = [
     RGBColor(217, 240, 211),
 ];
 
-/// Phase boundaries as the diagnosis uses them (s from touch-down): the
-/// passive phase is the first 40 ms (at most a third of the contact), the
-/// late phase the last 30 ms.
-pub fn phase_bounds(contact_time_s: f64) -> [(&'static str, f64, f64); 3] {
-    let p = 0.040_f64.min(contact_time_s / 3.0);
-    let l = (contact_time_s - 0.030).max(p);
-    [
-        ("passive", 0.0, p),
-        ("active", p, l),
-        ("last 30 ms", l, contact_time_s),
-    ]
-}
+/// The frame of the GRF figure's two charts.
+const GRF_FRAME: Frame = Frame::new(8, 24, 48, 80);
 
 /// Model GRF sampled every `dt` over [a, b] on the measured time base (ms, N).
 fn model_series(run: &ModelRun, a: f64, b: f64, dt: f64) -> Vec<(f64, f64, f64)> {
@@ -52,9 +43,9 @@ fn window(m: &Measured) -> (f64, f64) {
     )
 }
 
-/// Fig. 8A: measured and model Fx, Fy over time with the phases shaded, and
-/// the residual (model − measured) beneath.
-pub fn grf(fit: &FitData) -> anyhow::Result<String> {
+/// Fig. 8A: measured and model Fx, Fy over time with the phases shaded (as
+/// `phases` bounds them), and the residual (model − measured) beneath.
+pub fn grf(fit: &FitData, phases: &PhaseRule) -> anyhow::Result<String> {
     let m = &fit.measured;
     let (a, b) = window(m);
     let idx: Vec<usize> = (0..m.time_s.len())
@@ -88,12 +79,7 @@ pub fn grf(fit: &FitData) -> anyhow::Result<String> {
         let root = root.titled(&title, bold(TITLE))?;
         let (top, bottom) = root.split_vertically(460);
         let xf = |v: &f64| tick(*v);
-        let mut c = ChartBuilder::on(&top)
-            .margin(8)
-            .margin_right(24)
-            .x_label_area_size(48)
-            .y_label_area_size(80)
-            .build_cartesian_2d(xr.clone(), yr.clone())?;
+        let mut c = chart(&top, GRF_FRAME, None, xr.clone(), yr.clone())?;
         axes(
             &mut c,
             "time from touch-down (ms)",
@@ -102,7 +88,7 @@ pub fn grf(fit: &FitData) -> anyhow::Result<String> {
             8,
             WHITE.mix(0.0),
         )?;
-        for ((name, p0, p1), tint) in phase_bounds(m.contact_time_s).iter().zip(PHASE_TINTS) {
+        for ((name, p0, p1), tint) in phases.bounds(m.contact_time_s).iter().zip(PHASE_TINTS) {
             if p1 <= p0 {
                 continue;
             }
@@ -111,7 +97,7 @@ pub fn grf(fit: &FitData) -> anyhow::Result<String> {
                 tint.mix(0.55).filled(),
             )))?;
             c.draw_series(std::iter::once(Text::new(
-                name.to_string(),
+                phases.label(name),
                 (0.5 * (p0 + p1) * 1e3, yr.end - 0.02 * (yr.end - yr.start)),
                 font(TICK)
                     .color(&MEASURED_2)
@@ -168,16 +154,14 @@ pub fn grf(fit: &FitData) -> anyhow::Result<String> {
         let r = rlo.abs().max(rhi.abs()).max(2.0 * noise).max(1.0) * 1.1;
         let rr = -r..r;
         let rf = |v: &f64| tick(*v);
-        let mut c = ChartBuilder::on(&bottom)
-            .caption(
-                "residual: Fy blue, Fx orange; grey band ± noise SD of the recording",
-                font(TICK),
-            )
-            .margin(8)
-            .margin_right(24)
-            .x_label_area_size(48)
-            .y_label_area_size(80)
-            .build_cartesian_2d(xr.clone(), rr.clone())?;
+        let caption = "residual: Fy blue, Fx orange; grey band ± noise SD of the recording";
+        let mut c = chart(
+            &bottom,
+            GRF_FRAME,
+            Some((caption, font(TICK))),
+            xr.clone(),
+            rr.clone(),
+        )?;
         c.configure_mesh()
             .x_desc("time from touch-down (ms)")
             .y_desc("model − measured (N)")
@@ -266,12 +250,7 @@ pub fn fx_fy(fit: &FitData) -> anyhow::Result<String> {
     let yr = (0.0f64.min(-0.02 * yhi))..(yhi * 1.06);
     svg(760, 660, |root| {
         let root = root.titled("GRF in the Fx–Fy plane (contact)", bold(TITLE))?;
-        let mut c = ChartBuilder::on(&root)
-            .margin(10)
-            .margin_right(24)
-            .x_label_area_size(50)
-            .y_label_area_size(80)
-            .build_cartesian_2d(xr.clone(), yr.clone())?;
+        let mut c = chart(&root, Frame::FIGURE, None, xr.clone(), yr.clone())?;
         axes(
             &mut c,
             "Fx (N), + forward",
@@ -341,12 +320,7 @@ pub fn force_length(fit: &FitData) -> anyhow::Result<String> {
     let yr = 0.0..(yhi.max(1.0) * 1.08);
     svg(760, 600, |root| {
         let root = root.titled("Force over leg length", bold(TITLE))?;
-        let mut c = ChartBuilder::on(&root)
-            .margin(10)
-            .margin_right(24)
-            .x_label_area_size(50)
-            .y_label_area_size(80)
-            .build_cartesian_2d(xr.clone(), yr.clone())?;
+        let mut c = chart(&root, Frame::FIGURE, None, xr.clone(), yr.clone())?;
         axes(
             &mut c,
             "leg length r: ball of the foot to c.g. (m)",
@@ -406,6 +380,41 @@ const BODY_COLOURS: [RGBColor; 3] = [MODEL_2, RGBColor(102, 166, 30), RGBColor(2
 /// Fig. 8C: the paths of the body mass, the extra point masses and the c.g.
 /// in the model, and the measured c.g., to scale.
 pub fn paths(fit: &FitData) -> anyhow::Result<String> {
+    let p = paths_figure(fit);
+    svg(820, 700, |root| draw_paths(root, &p))
+}
+
+/// The model's paths over the stance (m, from the ball of the foot).
+struct ModelPaths {
+    /// The c.g.
+    cg: Vec<(f64, f64)>,
+    /// The body mass.
+    body: Vec<(f64, f64)>,
+    /// Each extra point mass, with its name.
+    extra: Vec<(String, Vec<(f64, f64)>)>,
+    /// The leg at touch-down and at take-off.
+    legs: Vec<[(f64, f64); 2]>,
+    /// The line through the masses every 20 ms.
+    links: Vec<Vec<(f64, f64)>>,
+}
+
+/// What Fig. 8C draws, computed: the measured c.g. path with its marks every
+/// 5 ms, the model's paths, and the extent of everything (m).
+struct PathsFigure {
+    /// The measured c.g. path.
+    measured: Curve,
+    /// Its marks every 5 ms.
+    meas_marks: Curve,
+    /// The model's paths, when it could be simulated.
+    model: Option<ModelPaths>,
+    /// Extent of x.
+    x: (f64, f64),
+    /// Extent of y.
+    y: (f64, f64),
+}
+
+/// Computes Fig. 8C.
+fn paths_figure(fit: &FitData) -> PathsFigure {
     let m = &fit.measured;
     let measured: Vec<(f64, f64)> = m.cg_path.iter().map(|s| (s.pos_m[0], s.pos_m[1])).collect();
     let meas_marks: Vec<(f64, f64)> = m
@@ -421,76 +430,7 @@ pub fn paths(fit: &FitData) -> anyhow::Result<String> {
         })
         .flatten()
         .collect();
-    struct ModelPaths {
-        cg: Vec<(f64, f64)>,
-        body: Vec<(f64, f64)>,
-        extra: Vec<(String, Vec<(f64, f64)>)>,
-        legs: Vec<[(f64, f64); 2]>,
-        links: Vec<Vec<(f64, f64)>>,
-    }
-    let model = fit.run.as_ref().ok().map(|r| {
-        let dyn_ = r.sim.dynamics();
-        let nb = dyn_.n_bodies();
-        let mut names = Vec::new();
-        for e in r.model.effects() {
-            for _ in 0..e.bodies() {
-                names.push(format!("{} point mass", e.name()));
-            }
-        }
-        let end = r.sim.end_time();
-        let n = (end / 0.0005).ceil().max(1.0) as usize;
-        let mut mp = ModelPaths {
-            cg: Vec::new(),
-            body: Vec::new(),
-            extra: (0..nb)
-                .map(|i| {
-                    (
-                        names
-                            .get(i)
-                            .cloned()
-                            .unwrap_or_else(|| format!("point mass {}", i + 1)),
-                        Vec::new(),
-                    )
-                })
-                .collect(),
-            legs: Vec::new(),
-            links: Vec::new(),
-        };
-        for i in 0..=n {
-            let t = end * i as f64 / n as f64;
-            let y = r.sim.state_at(t);
-            let b = dyn_.body(&y).pos;
-            let cg = dyn_.centre_of_gravity(&y).pos;
-            mp.cg.push((cg.x, cg.y));
-            mp.body.push((b.x, b.y));
-            for (k, e) in mp.extra.iter_mut().enumerate() {
-                let p = dyn_.extra_body(&y, k).pos;
-                e.1.push((p.x, p.y));
-            }
-        }
-        // The leg at touch-down and take-off; the line through the masses every 20 ms.
-        for t in [0.0, end] {
-            let s = r.sim.instant(t);
-            let y = r.sim.state_at(t);
-            let b = dyn_.body(&y).pos;
-            mp.legs.push([(s.cop_x_m, 0.0), (b.x, b.y)]);
-        }
-        let mut t = 0.0;
-        while nb > 0 && t <= end + 1e-9 {
-            let y = r.sim.state_at(t);
-            let mut line = vec![{
-                let b = dyn_.body(&y).pos;
-                (b.x, b.y)
-            }];
-            for k in 0..nb {
-                let p = dyn_.extra_body(&y, k).pos;
-                line.push((p.x, p.y));
-            }
-            mp.links.push(line);
-            t += 0.020;
-        }
-        mp
-    });
+    let model = fit.run.as_ref().ok().map(model_paths);
     let mut xs: Vec<f64> = measured.iter().map(|p| p.0).collect();
     let mut ys: Vec<f64> = measured.iter().map(|p| p.1).collect();
     if let Some(mp) = &model {
@@ -509,113 +449,183 @@ pub fn paths(fit: &FitData) -> anyhow::Result<String> {
     ys.push(0.0);
     let (xlo, xhi) = extent(xs);
     let (ylo, yhi) = extent(ys);
-    let (width, height) = (820u32, 700u32);
-    svg(width, height, |root| {
-        let root = root.titled(
-            "Paths of the masses in the model and of the measured c.g. (to scale)",
-            bold(TITLE),
-        )?;
-        // Equal scales on both axes: find the plotting area, then widen the
-        // shorter range to fill it.
-        let build = |xr: std::ops::Range<f64>, yr: std::ops::Range<f64>| {
-            ChartBuilder::on(&root)
-                .margin(10)
-                .margin_right(24)
-                .x_label_area_size(50)
-                .y_label_area_size(70)
-                .build_cartesian_2d(xr, yr)
-        };
-        let (pw, ph) = build(0.0..1.0, 0.0..1.0)?.plotting_area().dim_in_pixel();
-        let (sx, sy) = ((xhi - xlo) * 1.1, (yhi - ylo.min(0.0)) * 1.1 + 0.02);
-        let scale = (pw as f64 / sx).min(ph as f64 / sy);
-        let (wx, wy) = (pw as f64 / scale, ph as f64 / scale);
-        let cx = 0.5 * (xlo + xhi);
-        let y0 = ylo.min(0.0) - 0.02;
-        let xr = (cx - 0.5 * wx)..(cx + 0.5 * wx);
-        let yr = y0..(y0 + wy);
-        let mut c = build(xr.clone(), yr.clone())?;
-        axes(
+    PathsFigure {
+        measured,
+        meas_marks,
+        model,
+        x: (xlo, xhi),
+        y: (ylo, yhi),
+    }
+}
+
+/// The model's paths, sampled every 0.5 ms over the stance.
+fn model_paths(r: &ModelRun) -> ModelPaths {
+    let dyn_ = r.sim.dynamics();
+    let nb = dyn_.n_bodies();
+    let mut names = Vec::new();
+    for e in r.model.effects() {
+        for _ in 0..e.bodies() {
+            names.push(format!("{} point mass", e.name()));
+        }
+    }
+    let end = r.sim.end_time();
+    let n = (end / 0.0005).ceil().max(1.0) as usize;
+    let mut mp = ModelPaths {
+        cg: Vec::new(),
+        body: Vec::new(),
+        extra: (0..nb)
+            .map(|i| {
+                (
+                    names
+                        .get(i)
+                        .cloned()
+                        .unwrap_or_else(|| format!("point mass {}", i + 1)),
+                    Vec::new(),
+                )
+            })
+            .collect(),
+        legs: Vec::new(),
+        links: Vec::new(),
+    };
+    for i in 0..=n {
+        let t = end * i as f64 / n as f64;
+        let y = r.sim.state_at(t);
+        let b = dyn_.body(&y).pos;
+        let cg = dyn_.centre_of_gravity(&y).pos;
+        mp.cg.push((cg.x, cg.y));
+        mp.body.push((b.x, b.y));
+        for (k, e) in mp.extra.iter_mut().enumerate() {
+            let p = dyn_.extra_body(&y, k).pos;
+            e.1.push((p.x, p.y));
+        }
+    }
+    // The leg at touch-down and take-off; the line through the masses every 20 ms.
+    for t in [0.0, end] {
+        let s = r.sim.instant(t);
+        let y = r.sim.state_at(t);
+        let b = dyn_.body(&y).pos;
+        mp.legs.push([(s.cop_x_m, 0.0), (b.x, b.y)]);
+    }
+    let mut t = 0.0;
+    while nb > 0 && t <= end + 1e-9 {
+        let y = r.sim.state_at(t);
+        let mut line = vec![{
+            let b = dyn_.body(&y).pos;
+            (b.x, b.y)
+        }];
+        for k in 0..nb {
+            let p = dyn_.extra_body(&y, k).pos;
+            line.push((p.x, p.y));
+        }
+        mp.links.push(line);
+        t += 0.020;
+    }
+    mp
+}
+
+/// Draws Fig. 8C.
+fn draw_paths(root: &Area<'_>, p: &PathsFigure) -> Drawn {
+    let ((xlo, xhi), (ylo, yhi)) = (p.x, p.y);
+    let (measured, meas_marks, model) = (&p.measured, &p.meas_marks, &p.model);
+    let root = root.titled(
+        "Paths of the masses in the model and of the measured c.g. (to scale)",
+        bold(TITLE),
+    )?;
+    // Equal scales on both axes: find the plotting area, then widen the
+    // shorter range to fill it.
+    let build = |xr: std::ops::Range<f64>, yr: std::ops::Range<f64>| {
+        chart(&root, Frame::new(10, 24, 50, 70), None, xr, yr)
+    };
+    let (pw, ph) = build(0.0..1.0, 0.0..1.0)?.plotting_area().dim_in_pixel();
+    let (sx, sy) = ((xhi - xlo) * 1.1, (yhi - ylo.min(0.0)) * 1.1 + 0.02);
+    let scale = (pw as f64 / sx).min(ph as f64 / sy);
+    let (wx, wy) = (pw as f64 / scale, ph as f64 / scale);
+    let cx = 0.5 * (xlo + xhi);
+    let y0 = ylo.min(0.0) - 0.02;
+    let xr = (cx - 0.5 * wx)..(cx + 0.5 * wx);
+    let yr = y0..(y0 + wy);
+    let mut c = build(xr.clone(), yr.clone())?;
+    axes(
+        &mut c,
+        "x from the ball of the foot (m), + forward",
+        "y (m)",
+        8,
+        8,
+        RGBColor(238, 238, 238),
+    )?;
+    c.draw_series(LineSeries::new(
+        [(xr.start, 0.0), (xr.end, 0.0)],
+        MEASURED_2.stroke_width(2),
+    ))?;
+    c.draw_series(std::iter::once(TriangleMarker::new(
+        (0.0, 0.0),
+        7,
+        MEASURED.filled(),
+    )))?;
+    if let Some(mp) = &model {
+        for leg in &mp.legs {
+            c.draw_series(LineSeries::new(leg.iter().copied(), LIGHT.stroke_width(3)))?;
+        }
+        for l in &mp.links {
+            c.draw_series(LineSeries::new(l.iter().copied(), LIGHT.stroke_width(1)))?;
+        }
+        labelled_line(
             &mut c,
-            "x from the ball of the foot (m), + forward",
-            "y (m)",
-            8,
-            8,
-            RGBColor(238, 238, 238),
+            mp.body.iter().copied(),
+            MODEL_3,
+            3,
+            "model body mass",
         )?;
-        c.draw_series(LineSeries::new(
-            [(xr.start, 0.0), (xr.end, 0.0)],
-            MEASURED_2.stroke_width(2),
-        ))?;
-        c.draw_series(std::iter::once(TriangleMarker::new(
-            (0.0, 0.0),
-            7,
-            MEASURED.filled(),
-        )))?;
-        if let Some(mp) = &model {
-            for leg in &mp.legs {
-                c.draw_series(LineSeries::new(leg.iter().copied(), LIGHT.stroke_width(3)))?;
-            }
-            for l in &mp.links {
-                c.draw_series(LineSeries::new(l.iter().copied(), LIGHT.stroke_width(1)))?;
-            }
+        for (k, (name, path)) in mp.extra.iter().enumerate() {
+            let col = BODY_COLOURS[k % BODY_COLOURS.len()];
             labelled_line(
                 &mut c,
-                mp.body.iter().copied(),
-                MODEL_3,
+                path.iter().copied(),
+                col,
                 3,
-                "model body mass",
-            )?;
-            for (k, (name, path)) in mp.extra.iter().enumerate() {
-                let col = BODY_COLOURS[k % BODY_COLOURS.len()];
-                labelled_line(
-                    &mut c,
-                    path.iter().copied(),
-                    col,
-                    3,
-                    format!("model {name}"),
-                )?;
-            }
-            c.draw_series(LineSeries::new(
-                mp.cg.iter().copied(),
-                MODEL.stroke_width(2),
-            ))?
-            .label("model c.g. (circles every 5 ms)")
-            .legend(legend_dot(MODEL, 4));
-            c.draw_series(
-                mp.cg
-                    .iter()
-                    .step_by(10)
-                    .map(|p| Circle::new(*p, 4, MODEL.stroke_width(1))),
+                format!("model {name}"),
             )?;
         }
-        if !measured.is_empty() {
-            c.draw_series(
-                meas_marks
-                    .iter()
-                    .map(|p| Cross::new(*p, 4, MEASURED.stroke_width(1))),
-            )?
-            .label("measured c.g. (crosses every 5 ms)")
-            .legend(|(x, y)| Cross::new((x + 10, y), 4, MEASURED.stroke_width(1)));
-        }
-        c.draw_series(std::iter::once(
-            EmptyElement::at((0.0, 0.0))
-                + Text::new(
-                    "ball of the foot",
-                    (12, -4),
-                    font(TICK)
-                        .color(&MEASURED_2)
-                        .pos(Pos::new(HPos::Left, VPos::Bottom)),
-                ),
-        ))?;
-        c.configure_series_labels()
-            .position(SeriesLabelPosition::LowerLeft)
-            .margin(12)
-            .label_font(font(TICK))
-            .background_style(WHITE.mix(0.9))
-            .border_style(LIGHT)
-            .draw()?;
-        Ok(())
-    })
+        c.draw_series(LineSeries::new(
+            mp.cg.iter().copied(),
+            MODEL.stroke_width(2),
+        ))?
+        .label("model c.g. (circles every 5 ms)")
+        .legend(legend_dot(MODEL, 4));
+        c.draw_series(
+            mp.cg
+                .iter()
+                .step_by(10)
+                .map(|p| Circle::new(*p, 4, MODEL.stroke_width(1))),
+        )?;
+    }
+    if !measured.is_empty() {
+        c.draw_series(
+            meas_marks
+                .iter()
+                .map(|p| Cross::new(*p, 4, MEASURED.stroke_width(1))),
+        )?
+        .label("measured c.g. (crosses every 5 ms)")
+        .legend(|(x, y)| Cross::new((x + 10, y), 4, MEASURED.stroke_width(1)));
+    }
+    c.draw_series(std::iter::once(
+        EmptyElement::at((0.0, 0.0))
+            + Text::new(
+                "ball of the foot",
+                (12, -4),
+                font(TICK)
+                    .color(&MEASURED_2)
+                    .pos(Pos::new(HPos::Left, VPos::Bottom)),
+            ),
+    ))?;
+    c.configure_series_labels()
+        .position(SeriesLabelPosition::LowerLeft)
+        .margin(12)
+        .label_font(font(TICK))
+        .background_style(WHITE.mix(0.9))
+        .border_style(LIGHT)
+        .draw()?;
+    Ok(())
 }
 
 /// Measured Fy with the model's Fy, for a small panel (ms, N): the measured
@@ -648,13 +658,14 @@ pub fn fy_panel(
 ) -> Drawn {
     let xf = |v: &f64| tick(*v);
     let yf = |v: &f64| tick(*v);
-    let mut c = ChartBuilder::on(area)
-        .caption(title, font(SMALL + 1.0))
-        .margin(6)
-        .margin_right(14)
-        .x_label_area_size(40)
-        .y_label_area_size(62)
-        .build_cartesian_2d(xr.clone(), yr.clone())?;
+    let frame = Frame::new(6, 14, 40, 62);
+    let mut c = chart(
+        area,
+        frame,
+        Some((title, font(SMALL + 1.0))),
+        xr.clone(),
+        yr.clone(),
+    )?;
     c.configure_mesh()
         .x_desc("time (ms)")
         .y_desc("Fy (N)")

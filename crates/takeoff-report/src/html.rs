@@ -3,7 +3,7 @@
 
 use super::data::{FitData, LadderData, SquadData};
 use super::plot::num;
-use crate::document::Sequence;
+use crate::document::{PhaseRule, Sequence};
 use std::fmt::Write as _;
 use takeoff_fit::diagnose::Diagnosis;
 use takeoff_fit::table1::{MeanSd, Table1};
@@ -357,7 +357,7 @@ pub fn fit(f: &FitData) -> String {
 }
 
 /// The diagnosis's numbers: residual by phase, peaks, candidates, verdict.
-pub fn diagnosis(d: &Diagnosis) -> String {
+pub fn diagnosis(d: &Diagnosis, phase_rule: &PhaseRule) -> String {
     let mut o = String::new();
     let _ = writeln!(o, "<p class=\"verdict\">{}</p>", esc(&d.verdict));
     o.push_str(&key_values(&[
@@ -393,11 +393,7 @@ pub fn diagnosis(d: &Diagnosis) -> String {
         .iter()
         .map(|p| {
             vec![
-                esc(if p.phase == "late" {
-                    "last 30 ms"
-                } else {
-                    &p.phase
-                }),
+                esc(&phase_rule.label(&p.phase)),
                 esc(if p.component == "fx" { "Fx" } else { "Fy" }),
                 format!("num:{:.0}–{:.0}", p.from_s.max(0.0) * 1e3, p.to_s * 1e3),
                 format!("num:{}", signed(p.bias_n, 1)),

@@ -110,14 +110,14 @@ pub fn render(input: &Input) -> anyhow::Result<Rendered> {
         if let Err(e) = &f.run {
             notes.push(format!("the fitted model could not be simulated again, so only the measurement is drawn: {e}"));
         }
-        let grf = force::grf(f)?;
+        let grf = force::grf(f, &input.phase_rule)?;
         let figures = vec![
             Figure {
                 file: "grf.svg".into(),
                 title: "ground reaction force over time, measured and model".into(),
                 caption: format!(
-                    "Ground reaction force over time from the detected touch-down: measured Fy (black) and Fx (grey), the fitted {} model in colour (Fy blue, Fx orange). Shaded: the passive phase (first 40 ms), the active phase and the last 30 ms before take-off. Beneath: the residual model − measured at the compared samples, with ± the noise SD of the recording in grey. RMSE {:.1} N (Fx {:.1} N, Fy {:.1} N). After the paper's Fig. 8A.",
-                    r.model, r.rmse_n, r.rmse_fx_n, r.rmse_fy_n
+                    "Ground reaction force over time from the detected touch-down: measured Fy (black) and Fx (grey), the fitted {} model in colour (Fy blue, Fx orange). Shaded: the passive phase (first {:.0} ms), the active phase and the last {:.0} ms before take-off. Beneath: the residual model − measured at the compared samples, with ± the noise SD of the recording in grey. RMSE {:.1} N (Fx {:.1} N, Fy {:.1} N). After the paper's Fig. 8A.",
+                    r.model, input.phase_rule.passive_s * 1e3, input.phase_rule.late_s * 1e3, r.rmse_n, r.rmse_fx_n, r.rmse_fy_n
                 ),
                 svg: grf,
             },
@@ -152,7 +152,7 @@ pub fn render(input: &Input) -> anyhow::Result<Rendered> {
         sections.push(Section {
             id: "diagnosis".into(),
             heading: "Diagnosis: where the model fails and what it lacks".into(),
-            html: html::diagnosis(d),
+            html: html::diagnosis(d, &input.phase_rule),
             figures: vec![Figure {
                 file: "diagnosis.svg".into(),
                 title: "residual by phase and the candidates' refits".into(),
@@ -160,7 +160,7 @@ pub fn render(input: &Input) -> anyhow::Result<Rendered> {
                     "Left: RMS of the residual (model − measured) by phase and component against the noise floor of the recording ({:.1} N). Right: the RMSE each refitted candidate effect would leave (blue: significant), against the RMSE now (orange) and the noise floor (dashed).",
                     d.noise_floor_n
                 ),
-                svg: diagnosis::diagnosis(d)?,
+                svg: diagnosis::diagnosis(d, &input.phase_rule)?,
             }],
             after: String::new(),
         });
@@ -230,9 +230,9 @@ pub fn render(input: &Input) -> anyhow::Result<Rendered> {
                         s.grid.y.n,
                         s.about,
                         if q.values(&s.grid).iter().any(Option::is_none) { "; grey cells did not take off" } else { "" },
-                        if q.key == "x_jump" { " Dashed red: the first-axis value of the longest jump at each value of the second." } else { "" }
+                        if q.optimum { " Dashed red: the first-axis value of the longest jump at each value of the second." } else { "" }
                     ),
-                    svg: maps::map(&s.grid, *q, s.marker, q.key == "x_jump", (&s.units.0, &s.units.1))?,
+                    svg: maps::map(&s.grid, *q, s.marker, (&s.units.0, &s.units.1))?,
                 })
             })
             .collect::<anyhow::Result<Vec<_>>>()?;

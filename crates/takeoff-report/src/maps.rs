@@ -17,6 +17,9 @@ pub struct Quantity {
     pub title: &'static str,
     /// Label of the colour bar, with unit.
     pub label: &'static str,
+    /// Whether its map shows the best first-axis value at each value of the
+    /// second (the longest jump per stiffness: only for x_JUMP).
+    pub optimum: bool,
 }
 
 /// The three maps of Fig. 5.
@@ -25,16 +28,19 @@ pub const QUANTITIES: [Quantity; 3] = [
         key: "x_jump",
         title: "Jump distance x_JUMP",
         label: "x_JUMP (m)",
+        optimum: true,
     },
     Quantity {
         key: "dr_max",
         title: "Maximum leg shortening Δr_MAX",
         label: "Δr_MAX (m)",
+        optimum: false,
     },
     Quantity {
         key: "f_max",
         title: "Maximum active force F_MAX",
         label: "F_MAX (N)",
+        optimum: false,
     },
 ];
 
@@ -96,15 +102,78 @@ fn cell_edges(v: &[f64]) -> Vec<f64> {
 }
 
 /// A map of `q` over the grid. `marker` is the athlete's (x, y) in the
-/// grid's units; `optimum` draws the best first-axis value per second-axis value.
-/// The axes' units come from the parameters' declarations `units` (x, y).
+/// grid's units. The axes' units come from the parameters' declarations
+/// `units` (x, y).
 pub fn map(
     g: &SweepGrid,
     q: Quantity,
     marker: Option<(f64, f64)>,
-    optimum: bool,
     units: (&str, &str),
 ) -> anyhow::Result<String> {
+    let f = map_figure(g, q, marker, units);
+    svg(900, 700, |root| {
+        let root = root.titled(&f.title, bold(TITLE))?;
+        let (main, bar) = root.split_horizontally(770);
+        draw_map(&main, &f)?;
+        draw_colour_bar(&bar, &f)
+    })
+}
+
+/// What one map draws, computed: the cells in display units, the colour
+/// scale, the contour lines, the optimum and the marker.
+struct MapFigure<'a> {
+    /// Title.
+    title: String,
+    /// Label of the colour bar.
+    label: &'static str,
+    /// Axis descriptions.
+    xlabel: String,
+    /// Axis descriptions.
+    ylabel: String,
+    /// The quantity's values, row-major.
+    values: &'a [Option<f64>],
+    /// Grid values in display units.
+    xs: Vec<f64>,
+    /// Grid values in display units.
+    ys: Vec<f64>,
+    /// Cell edges.
+    xe: Vec<f64>,
+    /// Cell edges.
+    ye: Vec<f64>,
+    /// Axis ranges.
+    xr: std::ops::Range<f64>,
+    /// Axis ranges.
+    yr: std::ops::Range<f64>,
+    /// The colour scale.
+    vmin: f64,
+    /// The colour scale.
+    vmax: f64,
+    /// Contour levels.
+    lv: Vec<f64>,
+    /// Each level's polylines.
+    lines: Vec<(f64, Vec<Curve>)>,
+    /// The best first-axis value per second-axis value (when the quantity asks for it).
+    best: Vec<(f64, f64)>,
+    /// Cells without a value.
+    none_count: usize,
+    /// The athlete's point in display units.
+    marker: Option<(f64, f64)>,
+}
+
+impl MapFigure<'_> {
+    /// A value on the colour scale, 0 to 1.
+    fn norm(&self, v: f64) -> f64 {
+        (v - self.vmin) / (self.vmax - self.vmin)
+    }
+}
+
+/// Computes one map.
+fn map_figure<'a>(
+    g: &'a SweepGrid,
+    q: Quantity,
+    marker: Option<(f64, f64)>,
+    units: (&str, &str),
+) -> MapFigure<'a> {
     let values = q.values(g);
     let (fx, _) = display_unit(units.0);
     let (fy, _) = display_unit(units.1);
@@ -123,7 +192,6 @@ pub fn map(
         // Nothing took off: an empty (grey) map on a nominal colour scale.
         (false, _) => (0.0, 1.0),
     };
-    let norm = |v: f64| (v - vmin) / (vmax - vmin);
     let field = Field {
         xs: &xs,
         ys: &ys,
@@ -135,7 +203,7 @@ pub fn map(
         Vec::new()
     };
     let lines: Vec<(f64, Vec<Curve>)> = lv.iter().map(|&l| (l, contour(&field, l))).collect();
-    let best: Vec<(f64, f64)> = if optimum {
+    let best: Vec<(f64, f64)> = if q.optimum {
         (0..ys.len())
             .filter_map(|j| {
                 (0..xs.len())
@@ -150,146 +218,174 @@ pub fn map(
     } else {
         Vec::new()
     };
-    let none_count = values.iter().filter(|v| v.is_none()).count();
-    let title = format!("{} ({})", q.title, g.model);
-    svg(900, 700, |root| {
-        let root = root.titled(&title, bold(TITLE))?;
-        let (main, bar) = root.split_horizontally(770);
-        let xf = |v: &f64| tick(*v);
-        let yf = |v: &f64| tick(*v);
-        let mut c = ChartBuilder::on(&main)
-            .margin(10)
-            .margin_right(16)
-            .x_label_area_size(52)
-            .y_label_area_size(78)
-            .build_cartesian_2d(xr.clone(), yr.clone())?;
-        c.configure_mesh()
-            .x_desc(xlabel.as_str())
-            .y_desc(ylabel.as_str())
-            .label_style(font(TICK))
-            .axis_desc_style(font(LABEL))
-            .x_label_formatter(&xf)
-            .y_label_formatter(&yf)
-            .x_labels(9)
-            .y_labels(9)
-            .disable_mesh()
-            .draw()?;
-        c.draw_series((0..xs.len()).flat_map(|i| {
-            let (xe, ye, ys) = (&xe, &ye, &ys);
-            (0..ys.len()).map(move |j| {
-                let colour = match values[i * ys.len() + j] {
-                    Some(v) => viridis(norm(v)),
-                    None => NO_VALUE,
-                };
-                Rectangle::new([(xe[i], ye[j]), (xe[i + 1], ye[j + 1])], colour.filled())
-            })
-        }))?;
-        for (_, polylines) in &lines {
-            for p in polylines {
-                c.draw_series(LineSeries::new(
-                    p.iter().copied(),
-                    WHITE.mix(0.8).stroke_width(3),
-                ))?;
-                c.draw_series(LineSeries::new(p.iter().copied(), MEASURED.stroke_width(1)))?;
-            }
-        }
-        // A label in the middle of every line long enough to carry one
-        // (the longest of each level always gets one).
-        let min_len = (xs.len().max(ys.len()) / 4).max(3);
-        for (level, polylines) in &lines {
-            let longest = polylines.iter().map(Vec::len).max().unwrap_or(0);
-            for p in polylines
-                .iter()
-                .filter(|p| p.len() >= min_len.min(longest).max(3))
-            {
-                let at = p[p.len() / 2];
-                let text = tick(*level);
-                let w = (text.chars().count() as f64 * 7.5 + 6.0) as i32;
-                c.draw_series(std::iter::once(
-                    EmptyElement::at(at)
-                        + Rectangle::new([(-w / 2, -9), (w / 2, 9)], WHITE.mix(0.85).filled())
-                        + Text::new(
-                            text,
-                            (0, 0),
-                            font(TICK).pos(Pos::new(HPos::Center, VPos::Center)),
-                        ),
-                ))?;
-            }
-        }
-        if best.len() > 1 {
-            c.draw_series(DashedLineSeries::new(
-                best.iter().copied(),
-                10,
-                6,
-                HIGHLIGHT.stroke_width(2),
-            ))?
-            .label("longest jump per stiffness")
-            .legend(legend_dashed!(HIGHLIGHT, 2));
-        }
-        if none_count > 0 {
-            c.draw_series(std::iter::once(Rectangle::new(
-                [(xr.start, yr.start), (xr.start, yr.start)],
-                NO_VALUE.filled(),
-            )))?
-            .label("no take-off")
-            .legend(|(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], NO_VALUE.filled()));
-        }
-        if let Some((mx, my)) = marker {
-            let p = (mx * fx, my * fy);
-            c.draw_series(std::iter::once(
-                EmptyElement::at(p)
-                    + Circle::new((0, 0), 9, WHITE.stroke_width(5))
-                    + Circle::new((0, 0), 9, HIGHLIGHT.stroke_width(3))
-                    + Circle::new((0, 0), 2, HIGHLIGHT.filled()),
-            ))?
-            .label("this fit")
-            .legend(|(x, y)| Circle::new((x + 10, y), 6, HIGHLIGHT.stroke_width(3)));
-        }
-        if best.len() > 1 || none_count > 0 || marker.is_some() {
-            c.configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .margin(10)
-                .label_font(font(TICK))
-                .background_style(WHITE.mix(0.9))
-                .border_style(LIGHT)
-                .draw()?;
-        }
+    MapFigure {
+        title: format!("{} ({})", q.title, g.model),
+        label: q.label,
+        xlabel,
+        ylabel,
+        values,
+        none_count: values.iter().filter(|v| v.is_none()).count(),
+        marker: marker.map(|(mx, my)| (mx * fx, my * fy)),
+        xs,
+        ys,
+        xe,
+        ye,
+        xr,
+        yr,
+        vmin,
+        vmax,
+        lv,
+        lines,
+        best,
+    }
+}
 
-        // The colour bar.
-        let br = vmin..vmax;
-        let bf = |v: &f64| tick(*v);
-        let mut b = ChartBuilder::on(&bar)
-            .margin_top(10)
-            .margin_bottom(62)
-            .margin_right(4)
-            .y_label_area_size(0)
-            .right_y_label_area_size(72)
-            .build_cartesian_2d(0.0..1.0, br.clone())?;
-        b.configure_mesh()
-            .disable_mesh()
-            .disable_x_axis()
-            .y_desc(q.label)
-            .label_style(font(TICK))
-            .axis_desc_style(font(LABEL))
-            .y_label_formatter(&bf)
-            .y_labels(8)
-            .draw()?;
-        let n = 120;
-        b.draw_series((0..n).map(|k| {
-            let (a, z) = (
-                vmin + (vmax - vmin) * k as f64 / n as f64,
-                vmin + (vmax - vmin) * (k + 1) as f64 / n as f64,
-            );
-            Rectangle::new([(0.0, a), (1.0, z)], viridis(norm(0.5 * (a + z))).filled())
-        }))?;
-        for l in &lv {
-            b.draw_series(LineSeries::new(
-                [(0.0, *l), (1.0, *l)],
-                MEASURED.stroke_width(1),
+/// Draws the map: cells, contour lines with labels, optimum, marker, legend.
+fn draw_map(main: &Area<'_>, f: &MapFigure<'_>) -> Drawn {
+    let (xs, ys, xe, ye, xr, yr) = (&f.xs, &f.ys, &f.xe, &f.ye, &f.xr, &f.yr);
+    let (values, lines, best, none_count, marker) =
+        (f.values, &f.lines, &f.best, f.none_count, f.marker);
+    let xf = |v: &f64| tick(*v);
+    let yf = |v: &f64| tick(*v);
+    let mut c = chart(
+        main,
+        Frame::new(10, 16, 52, 78),
+        None,
+        xr.clone(),
+        yr.clone(),
+    )?;
+    c.configure_mesh()
+        .x_desc(f.xlabel.as_str())
+        .y_desc(f.ylabel.as_str())
+        .label_style(font(TICK))
+        .axis_desc_style(font(LABEL))
+        .x_label_formatter(&xf)
+        .y_label_formatter(&yf)
+        .x_labels(9)
+        .y_labels(9)
+        .disable_mesh()
+        .draw()?;
+    c.draw_series((0..xs.len()).flat_map(|i| {
+        let (xe, ye, ys) = (&xe, &ye, &ys);
+        (0..ys.len()).map(move |j| {
+            let colour = match values[i * ys.len() + j] {
+                Some(v) => viridis(f.norm(v)),
+                None => NO_VALUE,
+            };
+            Rectangle::new([(xe[i], ye[j]), (xe[i + 1], ye[j + 1])], colour.filled())
+        })
+    }))?;
+    for (_, polylines) in lines {
+        for p in polylines {
+            c.draw_series(LineSeries::new(
+                p.iter().copied(),
+                WHITE.mix(0.8).stroke_width(3),
+            ))?;
+            c.draw_series(LineSeries::new(p.iter().copied(), MEASURED.stroke_width(1)))?;
+        }
+    }
+    // A label in the middle of every line long enough to carry one
+    // (the longest of each level always gets one).
+    let min_len = (xs.len().max(ys.len()) / 4).max(3);
+    for (level, polylines) in lines {
+        let longest = polylines.iter().map(Vec::len).max().unwrap_or(0);
+        for p in polylines
+            .iter()
+            .filter(|p| p.len() >= min_len.min(longest).max(3))
+        {
+            let at = p[p.len() / 2];
+            let text = tick(*level);
+            let w = (text.chars().count() as f64 * 7.5 + 6.0) as i32;
+            c.draw_series(std::iter::once(
+                EmptyElement::at(at)
+                    + Rectangle::new([(-w / 2, -9), (w / 2, 9)], WHITE.mix(0.85).filled())
+                    + Text::new(
+                        text,
+                        (0, 0),
+                        font(TICK).pos(Pos::new(HPos::Center, VPos::Center)),
+                    ),
             ))?;
         }
-        Ok(())
-    })
+    }
+    if best.len() > 1 {
+        c.draw_series(DashedLineSeries::new(
+            best.iter().copied(),
+            10,
+            6,
+            HIGHLIGHT.stroke_width(2),
+        ))?
+        .label("longest jump per stiffness")
+        .legend(legend_dashed!(HIGHLIGHT, 2));
+    }
+    if none_count > 0 {
+        c.draw_series(std::iter::once(Rectangle::new(
+            [(xr.start, yr.start), (xr.start, yr.start)],
+            NO_VALUE.filled(),
+        )))?
+        .label("no take-off")
+        .legend(|(x, y)| Rectangle::new([(x, y - 6), (x + 20, y + 6)], NO_VALUE.filled()));
+    }
+    if let Some(p) = marker {
+        c.draw_series(std::iter::once(
+            EmptyElement::at(p)
+                + Circle::new((0, 0), 9, WHITE.stroke_width(5))
+                + Circle::new((0, 0), 9, HIGHLIGHT.stroke_width(3))
+                + Circle::new((0, 0), 2, HIGHLIGHT.filled()),
+        ))?
+        .label("this fit")
+        .legend(|(x, y)| Circle::new((x + 10, y), 6, HIGHLIGHT.stroke_width(3)));
+    }
+    if best.len() > 1 || none_count > 0 || marker.is_some() {
+        c.configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .margin(10)
+            .label_font(font(TICK))
+            .background_style(WHITE.mix(0.9))
+            .border_style(LIGHT)
+            .draw()?;
+    }
+    Ok(())
+}
+
+/// Draws the colour bar beside the map, with the contour levels.
+fn draw_colour_bar(bar: &Area<'_>, f: &MapFigure<'_>) -> Drawn {
+    let (vmin, vmax, lv) = (f.vmin, f.vmax, &f.lv);
+    let br = vmin..vmax;
+    let bf = |v: &f64| tick(*v);
+    let mut b = ChartBuilder::on(bar)
+        .margin_top(10)
+        .margin_bottom(62)
+        .margin_right(4)
+        .y_label_area_size(0)
+        .right_y_label_area_size(72)
+        .build_cartesian_2d(0.0..1.0, br.clone())?;
+    b.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_desc(f.label)
+        .label_style(font(TICK))
+        .axis_desc_style(font(LABEL))
+        .y_label_formatter(&bf)
+        .y_labels(8)
+        .draw()?;
+    let n = 120;
+    b.draw_series((0..n).map(|k| {
+        let (a, z) = (
+            vmin + (vmax - vmin) * k as f64 / n as f64,
+            vmin + (vmax - vmin) * (k + 1) as f64 / n as f64,
+        );
+        Rectangle::new(
+            [(0.0, a), (1.0, z)],
+            viridis(f.norm(0.5 * (a + z))).filled(),
+        )
+    }))?;
+    for l in lv {
+        b.draw_series(LineSeries::new(
+            [(0.0, *l), (1.0, *l)],
+            MEASURED.stroke_width(1),
+        ))?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]

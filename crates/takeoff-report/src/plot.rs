@@ -56,15 +56,67 @@ pub fn bold(size: f64) -> TextStyle<'static> {
         .into()
 }
 
+/// Where a chart sits in its area (px): the outer margin (`margin_right`
+/// on the right) and the room for the tick labels beneath and to the left.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Frame {
+    /// Margin on the top, left and bottom.
+    pub margin: u32,
+    /// Margin on the right.
+    pub margin_right: u32,
+    /// Height of the x tick-label area.
+    pub x_labels: u32,
+    /// Width of the y tick-label area.
+    pub y_labels: u32,
+}
+
+impl Frame {
+    /// The frame of a full-size figure's chart.
+    pub const FIGURE: Frame = Frame::new(10, 24, 50, 80);
+
+    /// A frame.
+    pub const fn new(margin: u32, margin_right: u32, x_labels: u32, y_labels: u32) -> Frame {
+        Frame {
+            margin,
+            margin_right,
+            x_labels,
+            y_labels,
+        }
+    }
+}
+
+/// A cartesian chart over two `f64` ranges.
+pub type Chart<'a, 'b> = ChartContext<
+    'a,
+    SVGBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// The one set-up of the figures' cartesian charts: `frame` on `area`,
+/// titled `caption` (with its style) when given, over `x` × `y`.
+pub fn chart<'a, 'b>(
+    area: &'a Area<'b>,
+    frame: Frame,
+    caption: Option<(&str, TextStyle<'_>)>,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+) -> Result<Chart<'a, 'b>, DrawingAreaErrorKind<std::io::Error>> {
+    let mut b = ChartBuilder::on(area);
+    if let Some((text, style)) = caption {
+        b.caption(text, style);
+    }
+    b.margin(frame.margin)
+        .margin_right(frame.margin_right)
+        .x_label_area_size(frame.x_labels)
+        .y_label_area_size(frame.y_labels)
+        .build_cartesian_2d(x, y)
+}
+
 /// The axes of a cartesian chart in the figures' common style: both
 /// descriptions (with units), `nx` × `ny` tick labels in [`tick`] format, and
 /// the light grid lines drawn in `light`.
 pub fn axes(
-    c: &mut ChartContext<
-        '_,
-        SVGBackend<'_>,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
+    c: &mut Chart<'_, '_>,
     x_desc: &str,
     y_desc: &str,
     nx: usize,

@@ -86,16 +86,15 @@ pub fn table1(t: &Table1) -> anyhow::Result<String> {
             } else {
                 row.unit.clone()
             };
-            let mut c = ChartBuilder::on(area)
-                .caption(
-                    format!("{} — {} ({unit})", row.symbol, row.parameter),
-                    font(LABEL),
-                )
-                .margin(4)
-                .margin_right(30)
-                .x_label_area_size(28)
-                .y_label_area_size(230)
-                .build_cartesian_2d(xr.clone(), yr.clone())?;
+            let caption = format!("{} — {} ({unit})", row.symbol, row.parameter);
+            let frame = Frame::new(4, 30, 28, 230);
+            let mut c = chart(
+                area,
+                frame,
+                Some((&caption, font(LABEL))),
+                xr.clone(),
+                yr.clone(),
+            )?;
             c.configure_mesh()
                 .label_style(font(TICK))
                 .x_label_formatter(&xf)

@@ -1,0 +1,130 @@
+//! The demo's documents (fit.json, diagnosis.json, ladder.json) against the
+//! golden copies in `tests/golden/demo/`, written by `takeoff demo` on the
+//! shipped demo trial when the documents got their types (issue 11), from
+//! the same results as before apart from the fields added then (`kind`,
+//! `schema_version`, `read_options`, the ladder's `contact`; the ladder's
+//! `kind` renamed `sequence`).
+//!
+//! Keys (and their order) and strings must match exactly. Numbers must match
+//! to 1e-9 relative: the run is deterministic and gives the same bits on
+//! one machine, but another CPU or C library may round the last bits of a
+//! `ln` or `exp` differently; 1e-9 absorbs that while a change of any
+//! printed digit of any result still fails. To update the copies on purpose:
+//! `takeoff demo --out tests/golden/demo` from the repository root, then
+//! delete the report files written beside them.
+
+mod common;
+
+use common::*;
+use serde_json::Value;
+use std::path::Path;
+
+/// Relative tolerance of a number (see the module docs).
+const REL_TOL: f64 = 1e-9;
+
+/// Compares `got` with `want`; `path` names the place for the message.
+fn compare(path: &str, got: &Value, want: &Value, diffs: &mut Vec<String>) {
+    match (got, want) {
+        (Value::Object(g), Value::Object(w)) => {
+            let gk: Vec<&String> = g.keys().collect();
+            let wk: Vec<&String> = w.keys().collect();
+            if gk != wk {
+                diffs.push(format!("{path}: keys {gk:?}, golden {wk:?}"));
+                return;
+            }
+            for (k, gv) in g {
+                compare(&format!("{path}.{k}"), gv, &w[k], diffs);
+            }
+        }
+        (Value::Array(g), Value::Array(w)) => {
+            if g.len() != w.len() {
+                diffs.push(format!("{path}: {} items, golden {}", g.len(), w.len()));
+                return;
+            }
+            for (i, (gv, wv)) in g.iter().zip(w).enumerate() {
+                compare(&format!("{path}[{i}]"), gv, wv, diffs);
+            }
+        }
+        (Value::Number(g), Value::Number(w)) => {
+            let (g, w) = (g.as_f64().unwrap(), w.as_f64().unwrap());
+            if (g - w).abs() > REL_TOL * g.abs().max(w.abs()) {
+                diffs.push(format!("{path}: {g:e}, golden {w:e}"));
+            }
+        }
+        (g, w) => {
+            if g != w {
+                diffs.push(format!("{path}: {g}, golden {w}"));
+            }
+        }
+    }
+}
+
+fn read(path: &Path) -> Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+#[test]
+fn the_demo_documents_match_their_golden_copies() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("demo");
+    // From the repository root, so that the trial is recorded as
+    // fixtures/trials/demo.csv, as in the golden copies.
+    let (c, stdout, err) = run(&root(), &["-q", "demo", "--out", out.to_str().unwrap()]);
+    assert_eq!(c, 0, "{stdout}\n{err}");
+    let mut diffs = Vec::new();
+    for name in ["fit.json", "diagnosis.json", "ladder.json"] {
+        let got = read(&out.join(name));
+        let want = read(&root().join("tests/golden/demo").join(name));
+        compare(name, &got, &want, &mut diffs);
+    }
+    assert!(
+        diffs.is_empty(),
+        "{} differences from tests/golden/demo:\n{}",
+        diffs.len(),
+        diffs
+            .iter()
+            .take(40)
+            .cloned()
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
+}
+
+#[test]
+fn the_comparison_sees_a_change_in_a_late_digit_a_key_and_a_string() {
+    let want = serde_json::json!({"a": 1.0, "b": "x", "c": [1, 2]});
+    let mut diffs = Vec::new();
+    compare(
+        "d",
+        &serde_json::json!({"a": 1.0 + 1e-12, "b": "x", "c": [1, 2]}),
+        &want,
+        &mut diffs,
+    );
+    assert!(diffs.is_empty(), "{diffs:?}");
+    compare(
+        "d",
+        &serde_json::json!({"a": 1.0 + 1e-8, "b": "x", "c": [1, 2]}),
+        &want,
+        &mut diffs,
+    );
+    compare(
+        "d",
+        &serde_json::json!({"b": "x", "a": 1.0, "c": [1, 2]}),
+        &want,
+        &mut diffs,
+    );
+    compare(
+        "d",
+        &serde_json::json!({"a": 1.0, "b": "y", "c": [1, 2]}),
+        &want,
+        &mut diffs,
+    );
+    compare(
+        "d",
+        &serde_json::json!({"a": 1.0, "b": "x", "c": [1]}),
+        &want,
+        &mut diffs,
+    );
+    assert_eq!(diffs.len(), 4, "{diffs:?}");
+}
