@@ -15,7 +15,7 @@ Examples:
   takeoff fit fixtures/trials/demo.csv --out fit.json && takeoff report fit.json
   takeoff report diagnosis.json --out diagnosis-report/ --force
   takeoff report ladder.json
-  takeoff report squad-fits/           # a batch folder (summary.csv and one JSON per jump)
+  takeoff report squad-fits/           # a batch folder (summary.json and one fit document per jump)
   takeoff report fig5/                 # a sweep folder (grid.json)
   takeoff report fit.json --trial elsewhere/jump07.csv
 
