@@ -300,3 +300,71 @@ fn demo_writes_a_report_with_the_diagnosis_and_the_ladder() {
         &["grf.svg", "diagnosis.svg", "ladder.svg", "index.html"],
     );
 }
+
+/// Every SVG of folder `a` is in `b` with the same bytes, and `b` has no other.
+fn same_figures(a: &Path, b: &Path) {
+    let svgs = |d: &Path| {
+        let mut v: Vec<String> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+            .filter(|n| n.ends_with(".svg"))
+            .collect();
+        v.sort();
+        v
+    };
+    let names = svgs(a);
+    assert!(!names.is_empty(), "no figures in {}", a.display());
+    assert_eq!(names, svgs(b), "{} and {}", a.display(), b.display());
+    for n in &names {
+        assert!(
+            std::fs::read(a.join(n)).unwrap() == std::fs::read(b.join(n)).unwrap(),
+            "{n} differs between {} and {}",
+            a.display(),
+            b.display()
+        );
+    }
+}
+
+// The acceptance of issue 11: `takeoff report` of each document redraws the
+// figures of the command that wrote it, from the document alone (the trial
+// read again with the recorded options, at the recorded contact).
+#[test]
+fn the_report_of_each_document_redraws_the_figures_of_its_command() {
+    let dir = tempfile::tempdir().unwrap();
+    let demo = fixture("trials/demo.csv");
+    let damping = fixture("hidden/leg-damping.csv");
+    let runs: [(&str, Vec<&str>); 3] = [
+        (
+            "fit",
+            vec![
+                "fit",
+                demo.to_str().unwrap(),
+                "--bootstrap",
+                "0",
+                "--contact",
+                "1",
+            ],
+        ),
+        (
+            "diagnosis",
+            vec![
+                "diagnose",
+                damping.to_str().unwrap(),
+                "--model",
+                "spring-mass",
+            ],
+        ),
+        ("ladder", vec!["ladder", demo.to_str().unwrap(), "--paper"]),
+    ];
+    for (name, args) in runs {
+        let doc = format!("{name}.json");
+        let mut args = args.clone();
+        args.extend(["--out", &doc, "--report", name]);
+        let (c, out, err) = run(dir.path(), &args);
+        assert_eq!(c, 0, "{args:?}\n{out}\n{err}");
+        let again = format!("{name}-again");
+        let (c, out, err) = run(dir.path(), &["report", &doc, "--out", &again]);
+        assert_eq!(c, 0, "{out}\n{err}");
+        same_figures(&dir.path().join(name), &dir.path().join(&again));
+    }
+}

@@ -97,18 +97,28 @@ fn measurement_of(
             trial.display()
         ));
     }
+    let m = Measurement {
+        time_s: t.time_s.iter().map(|s| s - contact.touchdown_s).collect(),
+        fx_n: t.fx_n.clone(),
+        fy_n: t.fy_n.clone(),
+        contact_time_s: result.measured_contact_time_s,
+        mass_kg: f64::NAN,
+        checksum: t.checksum.clone(),
+    };
+    for_result(result, m)
+}
+
+/// A measurement `m` with the contact time and body mass of `result`.
+fn for_result(result: &FitResult, m: Measurement) -> anyhow::Result<Measurement> {
     let values = result.model_values();
     if values.len() < takeoff_model::TOUCHDOWN_LEN {
         anyhow::bail!("the result holds no touch-down state");
     }
     let td = TouchDown::from_slice(&values);
     Ok(Measurement {
-        time_s: t.time_s.iter().map(|s| s - contact.touchdown_s).collect(),
-        fx_n: t.fx_n.clone(),
-        fy_n: t.fy_n.clone(),
         contact_time_s: result.measured_contact_time_s,
         mass_kg: td.mass_kg,
-        checksum: t.checksum.clone(),
+        ..m
     })
 }
 
@@ -125,20 +135,21 @@ fn fit_measurement(
     Ok((m, tp))
 }
 
-/// The report of a fit document; the trial shown is the file read.
+/// The report of a fit document, and the measurement read for it; the
+/// trial shown is the file read.
 fn fit_report(
     doc: &FitDocument,
     path: &Path,
     trial: Option<&Path>,
     source: String,
     notes: &mut Vec<String>,
-) -> anyhow::Result<Input> {
+) -> anyhow::Result<(Input, Measurement)> {
     let (m, tp) = fit_measurement(doc, path, trial, notes)?;
     let mut input = Input::of_fit(doc, &m, None, source);
     if let Some(f) = &mut input.fit {
         f.trial = tp.display().to_string();
     }
-    Ok(input)
+    Ok((input, m))
 }
 
 /// The measurement of a ladder document, for its panels and final fit
@@ -256,7 +267,7 @@ pub fn load(path: &Path, trial: Option<&Path>) -> anyhow::Result<Input> {
         match read_document(path)? {
             Document::Fit(doc) => {
                 let source = format!("a fit result {}", path.display());
-                fit_report(&doc, path, trial, source, &mut notes)?
+                fit_report(&doc, path, trial, source, &mut notes)?.0
             }
             Document::Diagnosis(doc) => {
                 let source = format!("a diagnosis {}", path.display());
@@ -312,13 +323,14 @@ fn load_dir(path: &Path, trial: Option<&Path>, notes: &mut Vec<String>) -> anyho
             Document::Fit(f) => Some(*f),
             _ => None,
         })?;
-        let mut input = fit_report(
+        let input = fit_report(
             &fit,
             &fp,
             trial,
             format!("a demo folder {}", path.display()),
             notes,
         )?;
+        let (mut input, fit_m) = input;
         let dp = path.join("diagnosis.json");
         if dp.is_file() {
             let d = read_as(&dp, "diagnosis", |d| match d {
@@ -333,7 +345,15 @@ fn load_dir(path: &Path, trial: Option<&Path>, notes: &mut Vec<String>) -> anyho
                 Document::Ladder(l) => Some(*l),
                 _ => None,
             })?;
-            let m = ladder_measurement(&l, &lp, trial, notes);
+            // The demo's ladder was fitted to the same reading of the same
+            // trial as its fit: that trial is read once.
+            let same = l.trial == fit.trial
+                && l.read_options == fit.read_options
+                && l.contact == fit.contact;
+            let m = match l.rungs.first() {
+                Some(r) if same => for_result(&r.fit, fit_m).ok(),
+                _ => ladder_measurement(&l, &lp, trial, notes),
+            };
             let measured = m.as_ref().and_then(|m| {
                 l.rungs
                     .first()
