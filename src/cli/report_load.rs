@@ -283,10 +283,10 @@ pub fn load(path: &Path, trial: Option<&Path>) -> anyhow::Result<Input> {
                 let m = ladder_measurement(&doc, path, trial, &mut notes);
                 Input::of_ladder(&doc, m.as_ref(), source)
             }
-            Document::Batch(_) | Document::Sweep(_) => anyhow::bail!(
+            doc @ (Document::Batch(_) | Document::Sweep(_)) => anyhow::bail!(
                 "{} is a {} document: give its folder to `takeoff report`",
                 path.display(),
-                read_document(path)?.kind()
+                doc.kind()
             ),
         }
     };

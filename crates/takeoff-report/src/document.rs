@@ -468,7 +468,7 @@ mod tests {
             passive_s: 0.025,
             late_s: 0.020,
         };
-        assert_eq!(short.bounds(0.120)[1], ("active", 0.025, 0.100));
+        assert_eq!(short.bounds(0.120)[1], ("active", 0.025, 0.120 - 0.020));
         assert_eq!(short.label("late"), "last 20 ms");
     }
 
