@@ -283,11 +283,16 @@ pub fn load(path: &Path, trial: Option<&Path>) -> anyhow::Result<Input> {
                 let m = ladder_measurement(&doc, path, trial, &mut notes);
                 Input::of_ladder(&doc, m.as_ref(), source)
             }
-            doc @ (Document::Batch(_) | Document::Sweep(_)) => anyhow::bail!(
-                "{} is a {} document: give its folder to `takeoff report`",
-                path.display(),
-                doc.kind()
-            ),
+            Document::Sweep(doc) => {
+                takeoff_report::validate_grid(&doc.grid)
+                    .with_context(|| path.display().to_string())?;
+                let about = format!("from {}", path.display());
+                Input::of_sweep(&doc, about, format!("a sweep grid {}", path.display()))
+            }
+            // A batch summary names its jumps' documents beside it.
+            Document::Batch(_) => {
+                load_dir(path.parent().unwrap_or(Path::new(".")), trial, &mut notes)?
+            }
         }
     };
     input.notes.extend(notes);

@@ -382,7 +382,7 @@ impl Document {
         let kind = match v.get("kind") {
             Some(serde_json::Value::String(k)) => k.clone(),
             _ => anyhow::bail!(
-                "it is not a takeoff result document: it has no `kind` (one of {}); a result written before documents had a kind must be written again by the command",
+                "it has no `kind` (one of {}): a result written before takeoff's results had a kind must be written again by the command that made it",
                 KINDS.join(", ")
             ),
         };
