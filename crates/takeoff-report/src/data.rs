@@ -4,6 +4,7 @@
 use crate::document::{
     DiagnosisDocument, FitDocument, LadderDocument, PhaseRule, Sequence, SweepDocument,
 };
+use crate::error::ReportError;
 use takeoff_fit::diagnose::Diagnosis;
 use takeoff_fit::experimental::{cg_path, PathSample};
 use takeoff_fit::ladder::Rung;
@@ -75,27 +76,32 @@ impl ModelRun {
     /// Re-simulates a fit result. `model` is the fitted model when known (a
     /// user effect); else it is rebuilt from the result's effect names with
     /// the built-in registry.
-    pub fn from_result(r: &FitResult, model: Option<Model>) -> anyhow::Result<ModelRun> {
+    pub fn from_result(r: &FitResult, model: Option<Model>) -> Result<ModelRun, ReportError> {
         let model = match model {
             Some(m) => m,
             None => Model::from_effect_names(&r.effects, &Registry::builtin()).map_err(|e| {
-                anyhow::anyhow!("cannot rebuild the model {} from its effects: {e}", r.model)
+                ReportError::Rebuild {
+                    model: r.model.clone(),
+                    source: e,
+                }
             })?,
         };
         let params = r.model_values();
         if params.len() != model.len() {
-            anyhow::bail!(
-                "the result holds {} model parameters, the model {} has {}",
-                params.len(),
-                r.model,
-                model.len()
-            );
+            return Err(ReportError::ParameterCount {
+                held: params.len(),
+                model: r.model.clone(),
+                wanted: model.len(),
+            });
         }
         let shift_s = r.parameters.value(TOUCHDOWN_SHIFT.name).unwrap_or(0.0);
         let sim = model
             .simulate(&params, &r.settings.simulation)
             .or_else(|_| model.simulate(&params, &SimSettings::DEFAULT))
-            .map_err(|e| anyhow::anyhow!("cannot simulate the fitted {}: {e}", r.model))?;
+            .map_err(|e| ReportError::Simulate {
+                model: r.model.clone(),
+                source: e,
+            })?;
         Ok(ModelRun {
             model,
             params,
@@ -214,10 +220,10 @@ pub struct SquadData {
 }
 
 /// Checks that a grid's arrays match its axes.
-pub fn validate_grid(g: &SweepGrid) -> anyhow::Result<()> {
+pub fn validate_grid(g: &SweepGrid) -> Result<(), ReportError> {
     let n = g.x_values.len() * g.y_values.len();
     if g.x_values.len() != g.x.n || g.y_values.len() != g.y.n {
-        anyhow::bail!("the grid's axis values do not match its axes");
+        return Err(ReportError::GridAxes);
     }
     for (name, f) in [
         ("x_jump_m", &g.x_jump_m),
@@ -225,7 +231,11 @@ pub fn validate_grid(g: &SweepGrid) -> anyhow::Result<()> {
         ("f_max_n", &g.f_max_n),
     ] {
         if f.len() != n {
-            anyhow::bail!("the grid's {name} holds {} cells, its axes {n}", f.len());
+            return Err(ReportError::GridCells {
+                field: name,
+                cells: f.len(),
+                expected: n,
+            });
         }
     }
     Ok(())

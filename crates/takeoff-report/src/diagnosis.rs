@@ -4,12 +4,13 @@
 
 use super::plot::*;
 use crate::document::PhaseRule;
+use crate::error::ReportError;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use takeoff_fit::diagnose::Diagnosis;
 
 /// The diagnosis figure.
-pub fn diagnosis(d: &Diagnosis, phase_rule: &PhaseRule) -> anyhow::Result<String> {
+pub fn diagnosis(d: &Diagnosis, phase_rule: &PhaseRule) -> Result<String, ReportError> {
     let mut phases: Vec<String> = Vec::new();
     for p in &d.phases {
         if !phases.contains(&p.phase) {

@@ -22,6 +22,7 @@
 //! belong to the trial reader (`takeoff-io`), which this crate does not depend
 //! on, so the binary writes them and gives them back to the reader.
 
+use crate::error::ReportError;
 use serde::de::Error as _;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use takeoff_fit::diagnose::{DiagnoseOptions, Diagnosis};
@@ -377,41 +378,38 @@ pub const KINDS: [&str; 5] = [
 
 impl Document {
     /// Reads a document from its JSON text, choosing the type by `kind`.
-    pub fn from_json(text: &str) -> anyhow::Result<Document> {
-        let v: serde_json::Value = serde_json::from_str(text)?;
+    pub fn from_json(text: &str) -> Result<Document, ReportError> {
+        let v: serde_json::Value = serde_json::from_str(text).map_err(ReportError::NotJson)?;
         let kind = match v.get("kind") {
             Some(serde_json::Value::String(k)) => k.clone(),
-            _ => anyhow::bail!(
-                "it has no `kind` (one of {}): a result written before takeoff's results had a kind must be written again by the command that made it",
-                KINDS.join(", ")
-            ),
+            _ => return Err(ReportError::NoKind),
         };
         let version = v
             .get("schema_version")
             .and_then(serde_json::Value::as_u64)
-            .ok_or_else(|| anyhow::anyhow!("the {kind} document has no schema_version"))?;
+            .ok_or_else(|| ReportError::NoSchemaVersion { kind: kind.clone() })?;
         if version > u64::from(SCHEMA_VERSION) {
-            anyhow::bail!(
-                "the {kind} document has schema version {version}; this takeoff reads up to {SCHEMA_VERSION}: update takeoff"
-            );
+            return Err(ReportError::TooNew { kind, version });
         }
-        let context = |e: serde_json::Error| anyhow::anyhow!("not a complete {kind} document: {e}");
+        let incomplete = |source| ReportError::Incomplete {
+            kind: kind.clone(),
+            source,
+        };
         Ok(match kind.as_str() {
-            FitKind::NAME => Document::Fit(Box::new(serde_json::from_value(v).map_err(context)?)),
+            FitKind::NAME => {
+                Document::Fit(Box::new(serde_json::from_value(v).map_err(incomplete)?))
+            }
             DiagnosisKind::NAME => {
-                Document::Diagnosis(Box::new(serde_json::from_value(v).map_err(context)?))
+                Document::Diagnosis(Box::new(serde_json::from_value(v).map_err(incomplete)?))
             }
             LadderKind::NAME => {
-                Document::Ladder(Box::new(serde_json::from_value(v).map_err(context)?))
+                Document::Ladder(Box::new(serde_json::from_value(v).map_err(incomplete)?))
             }
-            BatchKind::NAME => Document::Batch(serde_json::from_value(v).map_err(context)?),
+            BatchKind::NAME => Document::Batch(serde_json::from_value(v).map_err(incomplete)?),
             SweepKind::NAME => {
-                Document::Sweep(Box::new(serde_json::from_value(v).map_err(context)?))
+                Document::Sweep(Box::new(serde_json::from_value(v).map_err(incomplete)?))
             }
-            other => anyhow::bail!(
-                "`{other}` is not a kind of takeoff result (one of {})",
-                KINDS.join(", ")
-            ),
+            _ => return Err(ReportError::UnknownKind { kind }),
         })
     }
 

@@ -5,6 +5,7 @@
 use super::data::{FitData, Measured, ModelRun};
 use super::plot::*;
 use crate::document::PhaseRule;
+use crate::error::ReportError;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -45,7 +46,7 @@ fn window(m: &Measured) -> (f64, f64) {
 
 /// Fig. 8A: measured and model Fx, Fy over time with the phases shaded (as
 /// `phases` bounds them), and the residual (model − measured) beneath.
-pub fn grf(fit: &FitData, phases: &PhaseRule) -> anyhow::Result<String> {
+pub fn grf(fit: &FitData, phases: &PhaseRule) -> Result<String, ReportError> {
     let m = &fit.measured;
     let (a, b) = window(m);
     let idx: Vec<usize> = (0..m.time_s.len())
@@ -207,7 +208,7 @@ pub fn grf(fit: &FitData, phases: &PhaseRule) -> anyhow::Result<String> {
 }
 
 /// Fig. 8B: the GRF in the Fx–Fy plane over the contact, with a dot every 10 ms.
-pub fn fx_fy(fit: &FitData) -> anyhow::Result<String> {
+pub fn fx_fy(fit: &FitData) -> Result<String, ReportError> {
     let m = &fit.measured;
     let tc = m.contact_time_s;
     let meas: Vec<(f64, f64)> = (0..m.time_s.len())
@@ -297,7 +298,7 @@ pub fn fx_fy(fit: &FitData) -> anyhow::Result<String> {
 /// Fig. 8D: |F| over the distance from the ball of the foot to the c.g.,
 /// measured (c.g. from the integrated GRF) and model; the model's leg spring
 /// (pivot to body mass) dashed.
-pub fn force_length(fit: &FitData) -> anyhow::Result<String> {
+pub fn force_length(fit: &FitData) -> Result<String, ReportError> {
     let m = &fit.measured;
     let meas: Vec<(f64, f64)> = m
         .cg_path
@@ -379,7 +380,7 @@ const BODY_COLOURS: [RGBColor; 3] = [MODEL_2, RGBColor(102, 166, 30), RGBColor(2
 
 /// Fig. 8C: the paths of the body mass, the extra point masses and the c.g.
 /// in the model, and the measured c.g., to scale.
-pub fn paths(fit: &FitData) -> anyhow::Result<String> {
+pub fn paths(fit: &FitData) -> Result<String, ReportError> {
     let p = paths_figure(fit);
     svg(820, 700, |root| draw_paths(root, &p))
 }

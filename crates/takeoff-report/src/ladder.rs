@@ -4,6 +4,7 @@
 use super::data::{rung_label, LadderData};
 use super::force::{fy_pair, fy_panel};
 use super::plot::*;
+use crate::error::ReportError;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -11,7 +12,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 const COLUMNS: usize = 3;
 
 /// The ladder figure.
-pub fn ladder(l: &LadderData) -> anyhow::Result<String> {
+pub fn ladder(l: &LadderData) -> Result<String, ReportError> {
     let n = l.rungs.len();
     let labels: Vec<String> = l.rungs.iter().map(rung_label).collect();
     let floor = l

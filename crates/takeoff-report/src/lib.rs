@@ -28,6 +28,9 @@ mod plot;
 mod squad;
 
 pub mod document;
+mod error;
+
+pub use error::ReportError;
 
 pub use data::{
     model_by_name, rung_label, validate_grid, FitData, Input, JumpData, LadderData, Measured,
@@ -46,8 +49,11 @@ pub struct Rendered {
 
 /// The Fig. 5 grid around a fit: angle of attack 40–85° and stiffness
 /// 5–50 kN/m (the paper's ranges), 31 × 31, widened to hold the fitted point.
-pub fn sweep_around(fit: &FitData) -> anyhow::Result<SweepData> {
-    let run = fit.run.as_ref().map_err(|e| anyhow::anyhow!("{e}"))?;
+pub fn sweep_around(fit: &FitData) -> Result<SweepData, ReportError> {
+    let run = fit
+        .run
+        .as_ref()
+        .map_err(|e| ReportError::NotSimulated(e.clone()))?;
     let (xa, ya) = ("angle_of_attack_deg", "k");
     let ix = run.model.index_of(xa)?;
     let iy = run.model.index_of(ya)?;
@@ -102,7 +108,7 @@ impl Input {
 }
 
 /// Draws every figure and the page.
-pub fn render(input: &Input) -> anyhow::Result<Rendered> {
+pub fn render(input: &Input) -> Result<Rendered, ReportError> {
     let mut sections = Vec::new();
     let mut notes = input.notes.clone();
     if let Some(f) = &input.fit {
@@ -235,7 +241,7 @@ pub fn render(input: &Input) -> anyhow::Result<Rendered> {
                     svg: maps::map(&s.grid, *q, s.marker, (&s.units.0, &s.units.1))?,
                 })
             })
-            .collect::<anyhow::Result<Vec<_>>>()?;
+            .collect::<Result<Vec<_>, ReportError>>()?;
         sections.push(Section {
             id: "maps".into(),
             heading: "Fig. 5 maps: angle of attack × leg stiffness".into(),

@@ -4,6 +4,7 @@
 
 use super::contour::{contour, levels, Field};
 use super::plot::*;
+use crate::error::ReportError;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use takeoff_model::SweepGrid;
@@ -109,7 +110,7 @@ pub fn map(
     q: Quantity,
     marker: Option<(f64, f64)>,
     units: (&str, &str),
-) -> anyhow::Result<String> {
+) -> Result<String, ReportError> {
     let f = map_figure(g, q, marker, units);
     svg(900, 700, |root| {
         let root = root.titled(&f.title, bold(TITLE))?;

@@ -7,6 +7,7 @@
 //! the text in its own sans-serif. plotters writes `font-size` as the style's
 //! size / 1.24, so the sizes below are chosen for at least 11 px on the page.
 
+use crate::error::ReportError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -144,15 +145,15 @@ pub fn svg(
     width: u32,
     height: u32,
     draw: impl FnOnce(&Area<'_>) -> Drawn,
-) -> anyhow::Result<String> {
+) -> Result<String, ReportError> {
     let mut out = String::new();
     {
         let root = SVGBackend::with_string(&mut out, (width, height)).into_drawing_area();
         root.fill(&WHITE)
-            .map_err(|e| anyhow::anyhow!("drawing: {e}"))?;
-        draw(&root).map_err(|e| anyhow::anyhow!("drawing: {e}"))?;
+            .map_err(|e| ReportError::Draw(e.to_string()))?;
+        draw(&root).map_err(|e| ReportError::Draw(e.to_string()))?;
         root.present()
-            .map_err(|e| anyhow::anyhow!("drawing: {e}"))?;
+            .map_err(|e| ReportError::Draw(e.to_string()))?;
     }
     Ok(out)
 }

@@ -5,13 +5,14 @@ use super::data::SquadData;
 use super::force::{fy_pair, fy_panel};
 use super::ladder::legend_strip;
 use super::plot::*;
+use crate::error::ReportError;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use takeoff_fit::table1::{MeanSd, Table1};
 
 /// Table 1 as a forest plot: per row, the paper's model (and experimental)
 /// mean ± SD in black and grey, the squad's in colour.
-pub fn table1(t: &Table1) -> anyhow::Result<String> {
+pub fn table1(t: &Table1) -> Result<String, ReportError> {
     let rows: Vec<_> = t.rows.iter().collect();
     let panel_h = 150u32;
     let height = 44 + 34 + panel_h * rows.len() as u32;
@@ -135,7 +136,7 @@ fn sig3(v: f64) -> String {
 const COLUMNS: usize = 5;
 
 /// One panel per jump: measured and model Fy on common axes.
-pub fn jumps(s: &SquadData) -> anyhow::Result<String> {
+pub fn jumps(s: &SquadData) -> Result<String, ReportError> {
     let pairs: Vec<(String, Curve, Curve)> = s
         .jumps
         .iter()
