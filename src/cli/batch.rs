@@ -1,7 +1,7 @@
 //! `takeoff batch`: fit every jump of a squad manifest in parallel.
 
-use super::fit::{fit_trial, result_json, status_of};
 use super::fit_args::FitArgs;
+use super::fitted::{fit_document, fit_trial, status_of, Fitted};
 use super::model_args::ModelArgs;
 use super::output::write_file;
 use super::{Context, Status};
@@ -10,6 +10,8 @@ use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use takeoff_fit::FitResult;
+use takeoff_report::document::{BatchDocument, BatchJump, Document};
+use takeoff_report::{FitData, JumpData, Measured, SquadData};
 
 pub const EXAMPLES: &str = "\
 Examples:
@@ -19,7 +21,7 @@ Examples:
   takeoff table1 squad-fits/
   takeoff batch fixtures/squad/manifest.csv --out squad-fits/ --report squad-report/
 
-Writes DIR/<trial>.json per jump and DIR/summary.csv. A jump that fails is reported
+Writes DIR/<trial>.json per jump, DIR/summary.csv and DIR/summary.json. A jump that fails is reported
 with its reason and the others go on. Exit status: 0 all fitted, 3 some fits did not
 converge, 1 some jumps failed, 2 bad input.";
 
@@ -56,18 +58,23 @@ struct JumpOutcome {
     status: &'static str,
     message: String,
     result: Option<FitResult>,
+    /// The fit with its measurement still in memory, for `--report` (a
+    /// jump kept from an earlier run has none: its trial was not read).
+    drawn: Option<FitData>,
 }
 
-/// A result file that is complete and belongs to the same input.
+/// A fit document that is complete and belongs to the same input.
 fn finished(path: &Path, checksum: &str) -> Option<FitResult> {
     let text = std::fs::read_to_string(path).ok()?;
-    let r: FitResult = serde_json::from_str(&text).ok()?;
-    (r.input_checksum == checksum).then_some(r)
+    match Document::from_json(&text).ok()? {
+        Document::Fit(doc) => (doc.result.input_checksum == checksum).then_some(doc.result),
+        _ => None,
+    }
 }
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     if let Some(dir) = &a.report {
-        crate::report::check_target(dir, a.force || a.resume)?;
+        super::report::check_target(dir, a.force || a.resume)?;
     }
     let manifest = takeoff_io::read_manifest(&a.manifest)?;
     std::fs::create_dir_all(&a.out)
@@ -119,14 +126,15 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                             },
                             message: "kept from an earlier run".into(),
                             result: Some(r),
+                            drawn: None,
                         };
                     }
                 }
                 let outcome = match fit_trial(&row.file, &a.model, &a.fit, &row.overrides, &|_| {})
                 {
                     Ok(f) => {
-                        let written = result_json(&f)
-                            .and_then(|j| Ok(serde_json::to_string_pretty(&j)?))
+                        let written = serde_json::to_string_pretty(&fit_document(&f))
+                            .map_err(anyhow::Error::from)
                             .and_then(|s| write_file(&out_path, s.as_bytes(), true));
                         match written {
                             Ok(()) => JumpOutcome {
@@ -137,6 +145,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                                     _ => "failed",
                                 },
                                 message: f.result.termination.to_string(),
+                                drawn: a.report.as_ref().map(|_| drawn(&f)),
                                 result: Some(f.result),
                             },
                             Err(e) => JumpOutcome {
@@ -144,6 +153,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                                 status: "failed",
                                 message: format!("could not write {}: {e:#}", out_path.display()),
                                 result: None,
+                                drawn: None,
                             },
                         }
                     }
@@ -156,6 +166,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                             None => format!("{e:#}"),
                         },
                         result: None,
+                        drawn: None,
                     },
                 };
                 bar.inc(1);
@@ -172,6 +183,12 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     write_file(
         &a.out.join("summary.csv"),
         summary_csv(&outcomes).as_bytes(),
+        true,
+    )?;
+    let summary = summary_document(&a.manifest, &outcomes);
+    write_file(
+        &a.out.join("summary.json"),
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
         true,
     )?;
     let failed = outcomes.iter().filter(|o| o.status == "failed").count();
@@ -197,8 +214,8 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         a.out.display()
     );
     if let Some(dir) = &a.report {
-        let mut input = crate::report::Input::default();
-        let squad = crate::report::load::squad_from_dir(&a.out, &mut input.notes)?;
+        let mut input = takeoff_report::Input::default();
+        let squad = squad_of(&a.out, outcomes, &mut input.notes)?;
         input.title = format!(
             "Squad {}: {} jumps",
             a.manifest.display(),
@@ -216,6 +233,66 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     } else {
         Status::Ok
     })
+}
+
+/// A jump's fit for the report, from the trial as it was read for the fit.
+fn drawn(f: &Fitted) -> FitData {
+    let noise = f.loaded().contact.noise_sd_n;
+    let measured = Measured::of_fit(&f.result, &f.trial.measurement, noise);
+    let trial = f.loaded().trial.path.display().to_string();
+    FitData::new(
+        f.result.clone(),
+        trial,
+        measured,
+        Some(f.problem.model().clone()),
+    )
+}
+
+/// The squad of a batch for its report: the jumps fitted now as they are in
+/// memory, the jumps kept from an earlier run read from their documents.
+fn squad_of(
+    dir: &Path,
+    outcomes: Vec<JumpOutcome>,
+    notes: &mut Vec<String>,
+) -> anyhow::Result<SquadData> {
+    let mut jumps = Vec::new();
+    for o in outcomes {
+        let mut j = JumpData {
+            name: o.trial,
+            status: o.status.to_string(),
+            message: o.message,
+            fit: o.drawn,
+            result: None,
+        };
+        if j.fit.is_none() {
+            if let Some(r) = o.result {
+                let path = dir.join(format!("{}.json", j.name));
+                match super::report_load::jump_fit_of(&path, notes) {
+                    Ok(f) => j.fit = Some(f),
+                    Err(e) => {
+                        notes.push(format!("{}: drawn without its measurement: {e:#}", j.name));
+                        j.result = Some(r);
+                    }
+                }
+            }
+        }
+        jumps.push(j);
+    }
+    super::report_load::squad_of(dir, jumps)
+}
+
+/// summary.json: every jump, its status and its fit document.
+fn summary_document(manifest: &Path, outcomes: &[JumpOutcome]) -> BatchDocument {
+    let jumps = outcomes
+        .iter()
+        .map(|o| BatchJump {
+            trial: o.trial.clone(),
+            status: o.status.to_string(),
+            message: o.message.clone(),
+            result: o.result.as_ref().map(|_| format!("{}.json", o.trial)),
+        })
+        .collect();
+    BatchDocument::new(manifest.display().to_string(), jumps)
 }
 
 /// summary.csv: trial, status, each fitted parameter, rmse_N, message.

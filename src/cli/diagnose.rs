@@ -1,7 +1,7 @@
 //! `takeoff diagnose`: fit, show where the model fails, rank the missing effects.
 
-use super::fit::{fit_trial, result_json, Fitted};
 use super::fit_args::FitArgs;
+use super::fitted::{diagnosis_document, fit_trial, status_of, Fitted};
 use super::model_args::ModelArgs;
 use super::output::ResultOutput;
 use super::{Context, Status};
@@ -40,30 +40,19 @@ pub struct Args {
     pub output: ResultOutput,
 }
 
-/// Diagnoses a fitted trial against every built-in effect it lacks.
-pub fn diagnose_fitted(f: &Fitted, fit: &FitArgs, refit: usize) -> anyhow::Result<Diagnosis> {
+/// The options of a diagnosis that refits the best `refit` candidates.
+pub fn diagnose_options(fit: &FitArgs, refit: usize) -> anyhow::Result<DiagnoseOptions> {
     let mut opts = DiagnoseOptions::new(fit.seed);
     opts.refit_top = refit;
     opts.fit = fit.options()?;
     opts.fit.bootstrap = 0;
-    let cands = candidates_for(f.problem.model(), &Registry::builtin());
-    Ok(diagnose(
-        &f.problem,
-        &f.result,
-        &f.artefacts,
-        &cands,
-        &opts,
-        &|_| {},
-    ))
+    Ok(opts)
 }
 
-/// JSON of a diagnosis with its fit.
-pub fn diagnosis_json(f: &Fitted, d: &Diagnosis) -> anyhow::Result<serde_json::Value> {
-    let mut v = serde_json::to_value(d)?;
-    v.as_object_mut()
-        .expect("object")
-        .insert("fit".into(), result_json(f)?);
-    Ok(v)
+/// Diagnoses a fitted trial against every built-in effect it lacks.
+pub fn diagnose_fitted(f: &Fitted, opts: &DiagnoseOptions) -> Diagnosis {
+    let cands = candidates_for(f.problem.model(), &Registry::builtin());
+    diagnose(&f.problem, &f.result, &f.artefacts, &cands, opts, &|_| {})
 }
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
@@ -81,15 +70,17 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         },
     )?;
     bar.set_message("diagnosis");
-    let d = diagnose_fitted(&f, &a.fit, a.refit)?;
+    let opts = diagnose_options(&a.fit, a.refit)?;
+    let d = diagnose_fitted(&f, &opts);
     bar.finish_and_clear();
-    let json = diagnosis_json(&f, &d)?;
-    a.output.write_json(ctx, &json)?;
+    let doc = diagnosis_document(&f, &d, &opts);
+    a.output.write_json(ctx, &doc)?;
     if let Some(dir) = &a.output.report {
-        super::report::write_fit(ctx, dir, &f, Some(&d), a.output.force)?;
+        let input = super::report::diagnosis_input(&f, &doc);
+        super::report::write_noted(ctx, &input, dir, a.output.force)?;
     }
-    a.output.print(&json, || describe(&f, &d))?;
-    Ok(super::fit::status_of(&f.result))
+    a.output.print(&doc, || describe(&f, &d))?;
+    Ok(status_of(&f.result))
 }
 
 /// The diagnosis for people.
@@ -100,7 +91,7 @@ pub fn describe(f: &Fitted, d: &Diagnosis) -> String {
         o,
         "diagnosis of {} on {}",
         d.model,
-        f.loaded.trial.path.display()
+        f.loaded().trial.path.display()
     );
     let _ = writeln!(
         o,

@@ -62,12 +62,12 @@ impl ModelArgs {
     /// The model and its parameters: defaults, then `base` (e.g. a trial's
     /// metadata), then `--set`. Checks bounds.
     pub fn resolve(&self, default: &str, base: &[(String, f64)]) -> anyhow::Result<Resolved> {
-        self.resolve_with(default, base, &parse_sets(&self.set)?)
+        self.resolve_parsed(default, base, &parse_sets(&self.set)?)
     }
 
-    /// [`ModelArgs::resolve`] with `--set` already parsed ([`parse_sets`]),
-    /// for a command that also read the touch-down values from it.
-    pub fn resolve_with(
+    /// [`ModelArgs::resolve`] with the `--set` values already parsed (by
+    /// the trial reader, which takes the touch-down values from them).
+    pub fn resolve_parsed(
         &self,
         default: &str,
         base: &[(String, f64)],

@@ -46,9 +46,14 @@ pub fn read_options(
 /// detected touch-down, with the contact time, the body mass and the file's
 /// checksum. The one place a trial becomes the fit crate's input.
 pub fn measurement(loaded: &LoadedTrial) -> Measurement {
-    let td = loaded.contact.touchdown_s;
+    measurement_at(loaded, loaded.contact.touchdown_s)
+}
+
+/// [`measurement`] on the time base of a touch-down at `touchdown_s` on the
+/// file's clock: a report places the forces where the fit it draws saw them.
+pub fn measurement_at(loaded: &LoadedTrial, touchdown_s: f64) -> Measurement {
     Measurement {
-        time_s: loaded.trial.time_s.iter().map(|t| t - td).collect(),
+        time_s: loaded.trial.time_s.iter().map(|t| t - touchdown_s).collect(),
         fx_n: loaded.trial.fx_n.clone(),
         fy_n: loaded.trial.fy_n.clone(),
         contact_time_s: loaded.contact.contact_time_s(),

@@ -7,15 +7,15 @@
 
 use crate::diagnose::{diagnose, DiagnoseOptions, Diagnosis, PhaseStats};
 use crate::error::FitError;
-use crate::fit::{fit, FitArtefacts, FitOptions, FitOutcome, FitProgress};
+use crate::fit::{fit, FitOptions, FitOutcome, FitProgress};
 use crate::problem::FitProblem;
 use crate::result::FitResult;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 use takeoff_model::{Effect, Model, Registry};
 
 /// One rung of a ladder.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Rung {
     /// Model name.
     pub model: String,
@@ -51,19 +51,11 @@ pub struct Rung {
     pub verdict: String,
     /// The rung's fit (its parameters re-simulate the rung in a report).
     pub fit: FitResult,
-    /// The diagnosis (not serialised here).
-    #[serde(skip)]
-    pub diagnosis: Diagnosis,
-    /// The artefacts of the rung's fit (not serialised).
-    #[serde(skip)]
-    pub artefacts: FitArtefacts,
 }
 
 fn rung(outcome: FitOutcome, d: Diagnosis, added: Option<String>) -> Rung {
-    let FitOutcome {
-        result: fit,
-        artefacts,
-    } = outcome;
+    // The artefacts served the rung's diagnosis; a rung keeps what is written.
+    let FitOutcome { result: fit, .. } = outcome;
     Rung {
         model: fit.model.clone(),
         effects: fit.effects.clone(),
@@ -85,8 +77,6 @@ fn rung(outcome: FitOutcome, d: Diagnosis, added: Option<String>) -> Rung {
             .collect(),
         verdict: d.verdict.clone(),
         fit,
-        diagnosis: d,
-        artefacts,
     }
 }
 

@@ -3,6 +3,7 @@
 
 use super::data::{FitData, LadderData, SquadData};
 use super::plot::num;
+use crate::document::{PhaseRule, Sequence};
 use std::fmt::Write as _;
 use takeoff_fit::diagnose::Diagnosis;
 use takeoff_fit::table1::{MeanSd, Table1};
@@ -356,7 +357,7 @@ pub fn fit(f: &FitData) -> String {
 }
 
 /// The diagnosis's numbers: residual by phase, peaks, candidates, verdict.
-pub fn diagnosis(d: &Diagnosis) -> String {
+pub fn diagnosis(d: &Diagnosis, phase_rule: &PhaseRule) -> String {
     let mut o = String::new();
     let _ = writeln!(o, "<p class=\"verdict\">{}</p>", esc(&d.verdict));
     o.push_str(&key_values(&[
@@ -392,11 +393,7 @@ pub fn diagnosis(d: &Diagnosis) -> String {
         .iter()
         .map(|p| {
             vec![
-                esc(if p.phase == "late" {
-                    "last 30 ms"
-                } else {
-                    &p.phase
-                }),
+                esc(&phase_rule.label(&p.phase)),
                 esc(if p.component == "fx" { "Fx" } else { "Fy" }),
                 format!("num:{:.0}–{:.0}", p.from_s.max(0.0) * 1e3, p.to_s * 1e3),
                 format!("num:{}", signed(p.bias_n, 1)),
@@ -505,13 +502,13 @@ pub fn ladder(l: &LadderData) -> String {
     let _ = writeln!(
         o,
         "<p>{} on <code>{}</code>: each rung {}.</p>",
-        if l.kind == "paper" {
+        if l.sequence == Sequence::Paper {
             "The paper's ladder"
         } else {
             "An automatic ladder"
         },
         esc(&l.trial),
-        if l.kind == "paper" {
+        if l.sequence == Sequence::Paper {
             "is one of the paper's models fitted from scratch (spring-mass → with leg lengthening → two-mass)"
         } else {
             "adds the best significant candidate of the previous rung's diagnosis and refits"

@@ -5,13 +5,14 @@ use super::data::SquadData;
 use super::force::{fy_pair, fy_panel};
 use super::ladder::legend_strip;
 use super::plot::*;
+use crate::error::ReportError;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use takeoff_fit::table1::{MeanSd, Table1};
 
 /// Table 1 as a forest plot: per row, the paper's model (and experimental)
 /// mean ± SD in black and grey, the squad's in colour.
-pub fn table1(t: &Table1) -> anyhow::Result<String> {
+pub fn table1(t: &Table1) -> Result<String, ReportError> {
     let rows: Vec<_> = t.rows.iter().collect();
     let panel_h = 150u32;
     let height = 44 + 34 + panel_h * rows.len() as u32;
@@ -86,16 +87,15 @@ pub fn table1(t: &Table1) -> anyhow::Result<String> {
             } else {
                 row.unit.clone()
             };
-            let mut c = ChartBuilder::on(area)
-                .caption(
-                    format!("{} — {} ({unit})", row.symbol, row.parameter),
-                    font(LABEL),
-                )
-                .margin(4)
-                .margin_right(30)
-                .x_label_area_size(28)
-                .y_label_area_size(230)
-                .build_cartesian_2d(xr.clone(), yr.clone())?;
+            let caption = format!("{} — {} ({unit})", row.symbol, row.parameter);
+            let frame = Frame::new(4, 30, 28, 230);
+            let mut c = chart(
+                area,
+                frame,
+                Some((&caption, font(LABEL))),
+                xr.clone(),
+                yr.clone(),
+            )?;
             c.configure_mesh()
                 .label_style(font(TICK))
                 .x_label_formatter(&xf)
@@ -136,7 +136,7 @@ fn sig3(v: f64) -> String {
 const COLUMNS: usize = 5;
 
 /// One panel per jump: measured and model Fy on common axes.
-pub fn jumps(s: &SquadData) -> anyhow::Result<String> {
+pub fn jumps(s: &SquadData) -> Result<String, ReportError> {
     let pairs: Vec<(String, Curve, Curve)> = s
         .jumps
         .iter()

@@ -1,11 +1,15 @@
+//! # takeoff-report
+//!
 //! Reports: SVG figures and one self-contained `index.html` per folder.
 //!
-//! A report is built in three steps: the numbers are gathered into an
+//! A report is built in two steps: the numbers are gathered into an
 //! [`Input`] (a fit with its measurement and the re-simulated model, a
-//! diagnosis, a ladder, a squad, a sweep; [`load`] reads them from result
-//! files), [`render`] draws every figure and the page in memory, and
-//! [`write()`] puts the files into the folder atomically, the page last, only
-//! once everything has rendered: a report folder is never half-written.
+//! diagnosis, a ladder, a squad, a sweep), and [`render`] draws every figure
+//! and the page in memory ([`Rendered`], `index.html` last). This crate reads
+//! and writes no files and parses no arguments: the `takeoff` binary reads
+//! the result documents and the trials, and writes the rendered files into
+//! the folder atomically, the page last, only once everything has rendered,
+//! so that a report folder is never half-written.
 //!
 //! The figures reproduce the paper's Fig. 8 (GRF over time with its residual,
 //! the Fx–Fy plane, the mass paths, force over leg length) and Fig. 5 (the
@@ -19,16 +23,21 @@ mod diagnosis;
 mod force;
 mod html;
 mod ladder;
-pub mod load;
 mod maps;
 mod plot;
 mod squad;
 
-pub use data::{FitData, GridDoc, Input, LadderData, Measured, ModelRun, RungData, SweepData};
+pub mod document;
+mod error;
 
-use anyhow::Context as _;
+pub use error::ReportError;
+
+pub use data::{
+    model_by_name, rung_label, validate_grid, FitData, Input, JumpData, LadderData, Measured,
+    ModelRun, SquadData, SweepData,
+};
+
 use html::{Figure, Section};
-use std::path::{Path, PathBuf};
 use takeoff_model::{sweep, Axis, SimSettings};
 
 /// The rendered files of a report, `index.html` last.
@@ -40,8 +49,11 @@ pub struct Rendered {
 
 /// The Fig. 5 grid around a fit: angle of attack 40–85° and stiffness
 /// 5–50 kN/m (the paper's ranges), 31 × 31, widened to hold the fitted point.
-pub fn sweep_around(fit: &FitData) -> anyhow::Result<SweepData> {
-    let run = fit.run.as_ref().map_err(|e| anyhow::anyhow!("{e}"))?;
+pub fn sweep_around(fit: &FitData) -> Result<SweepData, ReportError> {
+    let run = fit
+        .run
+        .as_ref()
+        .map_err(|e| ReportError::NotSimulated(e.clone()))?;
     let (xa, ya) = ("angle_of_attack_deg", "k");
     let ix = run.model.index_of(xa)?;
     let iy = run.model.index_of(ya)?;
@@ -66,7 +78,7 @@ pub fn sweep_around(fit: &FitData) -> anyhow::Result<SweepData> {
         &SimSettings::DEFAULT,
         &|| {},
     )?;
-    let mut grid = serde_json::from_value::<GridDoc>(serde_json::to_value(&grid)?)?;
+    let mut grid = grid;
     grid.model = fit.result.model.clone();
     let unit = |i: usize| run.model.params()[i].unit.to_string();
     Ok(SweepData {
@@ -96,7 +108,7 @@ impl Input {
 }
 
 /// Draws every figure and the page.
-pub fn render(input: &Input) -> anyhow::Result<Rendered> {
+pub fn render(input: &Input) -> Result<Rendered, ReportError> {
     let mut sections = Vec::new();
     let mut notes = input.notes.clone();
     if let Some(f) = &input.fit {
@@ -104,14 +116,14 @@ pub fn render(input: &Input) -> anyhow::Result<Rendered> {
         if let Err(e) = &f.run {
             notes.push(format!("the fitted model could not be simulated again, so only the measurement is drawn: {e}"));
         }
-        let grf = force::grf(f)?;
+        let grf = force::grf(f, &input.phase_rule)?;
         let figures = vec![
             Figure {
                 file: "grf.svg".into(),
                 title: "ground reaction force over time, measured and model".into(),
                 caption: format!(
-                    "Ground reaction force over time from the detected touch-down: measured Fy (black) and Fx (grey), the fitted {} model in colour (Fy blue, Fx orange). Shaded: the passive phase (first 40 ms), the active phase and the last 30 ms before take-off. Beneath: the residual model − measured at the compared samples, with ± the noise SD of the recording in grey. RMSE {:.1} N (Fx {:.1} N, Fy {:.1} N). After the paper's Fig. 8A.",
-                    r.model, r.rmse_n, r.rmse_fx_n, r.rmse_fy_n
+                    "Ground reaction force over time from the detected touch-down: measured Fy (black) and Fx (grey), the fitted {} model in colour (Fy blue, Fx orange). Shaded: the passive phase (first {:.0} ms), the active phase and the last {:.0} ms before take-off. Beneath: the residual model − measured at the compared samples, with ± the noise SD of the recording in grey. RMSE {:.1} N (Fx {:.1} N, Fy {:.1} N). After the paper's Fig. 8A.",
+                    r.model, input.phase_rule.passive_s * 1e3, input.phase_rule.late_s * 1e3, r.rmse_n, r.rmse_fx_n, r.rmse_fy_n
                 ),
                 svg: grf,
             },
@@ -146,7 +158,7 @@ pub fn render(input: &Input) -> anyhow::Result<Rendered> {
         sections.push(Section {
             id: "diagnosis".into(),
             heading: "Diagnosis: where the model fails and what it lacks".into(),
-            html: html::diagnosis(d),
+            html: html::diagnosis(d, &input.phase_rule),
             figures: vec![Figure {
                 file: "diagnosis.svg".into(),
                 title: "residual by phase and the candidates' refits".into(),
@@ -154,13 +166,13 @@ pub fn render(input: &Input) -> anyhow::Result<Rendered> {
                     "Left: RMS of the residual (model − measured) by phase and component against the noise floor of the recording ({:.1} N). Right: the RMSE each refitted candidate effect would leave (blue: significant), against the RMSE now (orange) and the noise floor (dashed).",
                     d.noise_floor_n
                 ),
-                svg: diagnosis::diagnosis(d)?,
+                svg: diagnosis::diagnosis(d, &input.phase_rule)?,
             }],
             after: String::new(),
         });
     }
     if let Some(l) = &input.ladder {
-        let panels = l.measured.is_some() && l.rungs.iter().any(|r| r.run.is_some());
+        let panels = l.measured.is_some() && l.runs.iter().any(Option::is_some);
         if !panels {
             notes.push("the ladder file holds no fitted parameters per rung, so the per-rung panels are left out; run `takeoff ladder … --report DIR` to get them".into());
         }
@@ -207,7 +219,7 @@ pub fn render(input: &Input) -> anyhow::Result<Rendered> {
         });
     }
     if let Some(s) = &input.sweep {
-        s.grid.validate()?;
+        validate_grid(&s.grid)?;
         let figures = maps::QUANTITIES
             .iter()
             .map(|q| {
@@ -224,12 +236,12 @@ pub fn render(input: &Input) -> anyhow::Result<Rendered> {
                         s.grid.y.n,
                         s.about,
                         if q.values(&s.grid).iter().any(Option::is_none) { "; grey cells did not take off" } else { "" },
-                        if q.key == "x_jump" { " Dashed red: the first-axis value of the longest jump at each value of the second." } else { "" }
+                        if q.optimum { " Dashed red: the first-axis value of the longest jump at each value of the second." } else { "" }
                     ),
-                    svg: maps::map(&s.grid, *q, s.marker, q.key == "x_jump", (&s.units.0, &s.units.1))?,
+                    svg: maps::map(&s.grid, *q, s.marker, (&s.units.0, &s.units.1))?,
                 })
             })
-            .collect::<anyhow::Result<Vec<_>>>()?;
+            .collect::<Result<Vec<_>, ReportError>>()?;
         sections.push(Section {
             id: "maps".into(),
             heading: "Fig. 5 maps: angle of attack × leg stiffness".into(),
@@ -249,50 +261,4 @@ pub fn render(input: &Input) -> anyhow::Result<Rendered> {
         html::page(&input.title, &input.source, &notes, &sections).into_bytes(),
     ));
     Ok(Rendered { files })
-}
-
-/// Refuses early (before the work) to replace a report without `force`.
-pub fn check_target(dir: &Path, force: bool) -> anyhow::Result<()> {
-    let index = dir.join("index.html");
-    if !force && index.exists() {
-        anyhow::bail!(
-            "{} already holds a report ({}); use --force to replace it",
-            dir.display(),
-            index.display()
-        );
-    }
-    Ok(())
-}
-
-/// Writes the rendered files into `dir`, each atomically, `index.html` last;
-/// nothing is written when any file exists and `force` is not given.
-/// Returns the path of `index.html`.
-pub fn write(dir: &Path, r: &Rendered, force: bool) -> anyhow::Result<PathBuf> {
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("cannot create the folder {}", dir.display()))?;
-    if !force {
-        let existing: Vec<&str> = r
-            .files
-            .iter()
-            .filter(|(n, _)| dir.join(n).exists())
-            .map(|(n, _)| n.as_str())
-            .collect();
-        if !existing.is_empty() {
-            anyhow::bail!(
-                "{} already holds report files ({}); use --force to replace them",
-                dir.display(),
-                existing.join(", ")
-            );
-        }
-    }
-    for (name, bytes) in &r.files {
-        takeoff_io::write_atomic(&dir.join(name), bytes, true)?;
-    }
-    Ok(dir.join("index.html"))
-}
-
-/// Renders and writes in one go; returns the path of `index.html`.
-pub fn build(input: &Input, dir: &Path, force: bool) -> anyhow::Result<PathBuf> {
-    let r = render(input)?;
-    write(dir, &r, force)
 }
