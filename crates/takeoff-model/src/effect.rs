@@ -176,25 +176,22 @@ impl Hooks {
     };
 }
 
-/// Which built-in effect an [`Effect`] is, so that the core can evaluate a
-/// model made only of built-ins with one fused, monomorphic function (see
-/// [`Effect::builtin_kind`]). Not part of the public API.
+/// A built-in effect with its parameters decoded, as the equations of
+/// motion of a model made only of built-ins use it (see [`Effect::builtin`]).
+/// Each effect decodes its own parameters; the core never reads a built-in's
+/// parameter vector by index. Not part of the public API.
 #[doc(hidden)]
 #[non_exhaustive]
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum BuiltinKind {
-    /// [`crate::LegSpring`].
-    LegSpring,
-    /// [`crate::LegLengthening`].
-    LegLengthening,
-    /// [`crate::SwingMass`].
-    SwingMass,
-    /// [`crate::CopShift`].
-    CopShift,
-    /// [`crate::LegDamping`].
-    LegDamping,
-    /// [`crate::StiffeningSpring`].
-    StiffeningSpring,
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Builtin {
+    /// A force along the leg on the body mass.
+    LegForce(crate::effects::LegForce),
+    /// The leg lengthening's ε (m/rad).
+    Lengthening(f64),
+    /// The centre of pressure's shift.
+    CopShift(crate::effects::cop_shift::Shift),
+    /// The swing mass's coupling.
+    SwingMass(crate::effects::swing_mass::Coupling),
 }
 
 /// One physical ingredient of a take-off model.
@@ -297,12 +294,12 @@ pub trait Effect: Send + Sync + fmt::Debug {
         &[]
     }
 
-    /// Which built-in effect this is (`None`, the default, for every other
-    /// effect). Only the crate's own effects may return `Some`: the core then
-    /// evaluates their physics with its own fused code instead of the hooks.
+    /// This effect as a built-in, its parameters `p` decoded for the setup
+    /// (`None`, the default, for every other effect). Only the crate's own effects may return `Some`: the core then
+    /// evaluates their physics with its compiled kernel instead of the hooks.
     /// Not part of the public API.
     #[doc(hidden)]
-    fn builtin_kind(&self) -> Option<BuiltinKind> {
+    fn builtin(&self, _p: &[f64], _setup: &Setup) -> Option<Builtin> {
         None
     }
 }

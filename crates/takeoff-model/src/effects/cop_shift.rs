@@ -18,7 +18,7 @@
 //! Energy: the ground does the work F_G · ẋ_C on the jumper at a moving
 //! point of application; the core accounts for it.
 
-use crate::effect::{BuiltinKind, Effect, Hooks, Pivot};
+use crate::effect::{Builtin, Effect, Hooks, Pivot, Setup};
 use crate::param::{ParamSpec, Scale};
 use crate::vec2::Vec2;
 
@@ -66,6 +66,25 @@ pub(crate) fn shift_pivot(s: f64, tau: f64, t: f64, pivot: &mut Pivot) {
     }
 }
 
+/// The shift's parameters as the built-ins' kernel holds them
+/// ([`crate::effect::Builtin::CopShift`]).
+#[doc(hidden)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shift {
+    /// Distance behind the ball of the foot at touch-down (m).
+    s: f64,
+    /// Time over which the centre of pressure rolls forward (s).
+    tau: f64,
+}
+
+impl Shift {
+    /// Moves `pivot` as the `pivot` hook does at time `t` (s).
+    #[inline(always)]
+    pub(crate) fn apply(&self, t: f64, pivot: &mut Pivot) {
+        shift_pivot(self.s, self.tau, t, pivot);
+    }
+}
+
 impl Effect for CopShift {
     fn name(&self) -> &'static str {
         "cop-shift"
@@ -91,8 +110,8 @@ impl Effect for CopShift {
     fn pivot(&self, p: &[f64], t: f64, pivot: &mut Pivot) {
         shift_pivot(p[0], p[1], t, pivot);
     }
-    fn builtin_kind(&self) -> Option<BuiltinKind> {
-        Some(BuiltinKind::CopShift)
+    fn builtin(&self, p: &[f64], _setup: &Setup) -> Option<Builtin> {
+        Some(Builtin::CopShift(Shift { s: p[0], tau: p[1] }))
     }
 }
 

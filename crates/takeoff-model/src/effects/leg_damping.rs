@@ -14,7 +14,8 @@
 //! Energy: it stores none and feeds F_d · ṙ into the system (the work its
 //! force does on the body mass; negative overall).
 
-use crate::effect::{BuiltinKind, Effect, EnergyTerms, Hooks, Own, Snapshot};
+use crate::effect::{Builtin, Effect, EnergyTerms, Hooks, Own, Setup, Snapshot};
+use crate::effects::LegForce;
 use crate::param::{ParamSpec, Scale};
 use crate::vec2::Vec2;
 
@@ -36,6 +37,14 @@ const PARAMS: [ParamSpec; 1] = [ParamSpec {
     scale: Scale::Linear,
     neutral: Some(0.0),
 }];
+
+/// Adds the damper's force b d(ℓ − r)/dt for the shortening rate `dr_dt`
+/// (m/s) to `leg_force` (N): the `forces` hook's arithmetic, shared with the
+/// built-ins' kernel.
+#[inline(always)]
+pub(crate) fn add_force(b: f64, dr_dt: f64, leg_force: &mut f64) {
+    *leg_force += b * dr_dt;
+}
 
 impl Effect for LegDamping {
     fn name(&self) -> &'static str {
@@ -66,7 +75,7 @@ impl Effect for LegDamping {
         leg_force: &mut f64,
         _b: &mut [Vec2],
     ) {
-        *leg_force += p[0] * snap.shortening_rate();
+        add_force(p[0], snap.shortening_rate(), leg_force);
     }
     fn energy(&self, p: &[f64], snap: &Snapshot<'_>, _own: &Own<'_>) -> EnergyTerms {
         EnergyTerms {
@@ -74,7 +83,7 @@ impl Effect for LegDamping {
             power: p[0] * snap.shortening_rate() * snap.leg.rate,
         }
     }
-    fn builtin_kind(&self) -> Option<BuiltinKind> {
-        Some(BuiltinKind::LegDamping)
+    fn builtin(&self, p: &[f64], _setup: &Setup) -> Option<Builtin> {
+        Some(Builtin::LegForce(LegForce::Damping(p[0])))
     }
 }

@@ -6,7 +6,7 @@
 //! straightens the knee): it feeds the work ∫ k (ℓ − r) dℓ into the system,
 //! booked by the leg spring.
 
-use crate::effect::{BuiltinKind, Effect, Hooks, Leg, RestLength, Setup};
+use crate::effect::{Builtin, Effect, Hooks, Leg, RestLength, Setup};
 use crate::param::{ParamSpec, Scale};
 
 /// Leg lengthening with constant `eps` (m/deg).
@@ -68,7 +68,7 @@ impl Effect for LegLengthening {
     fn rest_length(&self, p: &[f64], leg: &Leg, setup: &Setup, rest: &mut RestLength) {
         lengthen(eps_per_rad(p[0]), leg, setup.angle0, rest);
     }
-    fn builtin_kind(&self) -> Option<BuiltinKind> {
-        Some(BuiltinKind::LegLengthening)
+    fn builtin(&self, p: &[f64], _setup: &Setup) -> Option<Builtin> {
+        Some(Builtin::Lengthening(eps_per_rad(p[0])))
     }
 }

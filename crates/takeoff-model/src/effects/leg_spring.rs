@@ -9,7 +9,8 @@
 //! the spring does the extra work ∫ F dℓ on the system: that is the
 //! non-conservative power F·dℓ/dt reported here.
 
-use crate::effect::{BuiltinKind, Effect, EnergyTerms, Hooks, Own, Snapshot};
+use crate::effect::{Builtin, Effect, EnergyTerms, Hooks, Own, Setup, Snapshot};
+use crate::effects::LegForce;
 use crate::param::{ParamSpec, Scale};
 use crate::vec2::Vec2;
 
@@ -30,6 +31,14 @@ const PARAMS: [ParamSpec; 1] = [ParamSpec {
     scale: Scale::Linear,
     neutral: None,
 }];
+
+/// Adds the spring's force k (ℓ − r) for the shortening `dr` = ℓ − r (m) to
+/// `leg_force` (N): the `forces` hook's arithmetic, shared with the built-ins'
+/// kernel.
+#[inline(always)]
+pub(crate) fn add_force(k: f64, dr: f64, leg_force: &mut f64) {
+    *leg_force += k * dr;
+}
 
 impl Effect for LegSpring {
     fn name(&self) -> &'static str {
@@ -57,7 +66,7 @@ impl Effect for LegSpring {
         leg_force: &mut f64,
         _body_forces: &mut [Vec2],
     ) {
-        *leg_force += p[0] * snap.shortening();
+        add_force(p[0], snap.shortening(), leg_force);
     }
     fn energy(&self, p: &[f64], snap: &Snapshot<'_>, _own: &Own<'_>) -> EnergyTerms {
         let dr = snap.shortening();
@@ -66,7 +75,7 @@ impl Effect for LegSpring {
             power: p[0] * dr * snap.rest.rate,
         }
     }
-    fn builtin_kind(&self) -> Option<BuiltinKind> {
-        Some(BuiltinKind::LegSpring)
+    fn builtin(&self, p: &[f64], _setup: &Setup) -> Option<Builtin> {
+        Some(Builtin::LegForce(LegForce::Spring(p[0])))
     }
 }

@@ -12,7 +12,8 @@
 //! Energy: stores k2 Δr³ / 3; a changing rest length makes it do the extra
 //! work k2 Δr² dℓ/dt, reported as non-conservative power.
 
-use crate::effect::{BuiltinKind, Effect, EnergyTerms, Hooks, Own, Snapshot};
+use crate::effect::{Builtin, Effect, EnergyTerms, Hooks, Own, Setup, Snapshot};
+use crate::effects::LegForce;
 use crate::param::{ParamSpec, Scale};
 use crate::vec2::Vec2;
 
@@ -34,6 +35,17 @@ const PARAMS: [ParamSpec; 1] = [ParamSpec {
     scale: Scale::Linear,
     neutral: Some(0.0),
 }];
+
+/// Adds the stiffening force k2 (ℓ − r)² for the shortening `dr` = ℓ − r (m)
+/// to `leg_force` (N) while the leg is compressed (nothing is added
+/// otherwise): the `forces` hook's arithmetic, shared with the built-ins'
+/// kernel.
+#[inline(always)]
+pub(crate) fn add_force(k2: f64, dr: f64, leg_force: &mut f64) {
+    if dr > 0.0 {
+        *leg_force += k2 * dr * dr;
+    }
+}
 
 impl Effect for StiffeningSpring {
     fn name(&self) -> &'static str {
@@ -64,10 +76,7 @@ impl Effect for StiffeningSpring {
         leg_force: &mut f64,
         _b: &mut [Vec2],
     ) {
-        let dr = snap.shortening();
-        if dr > 0.0 {
-            *leg_force += p[0] * dr * dr;
-        }
+        add_force(p[0], snap.shortening(), leg_force);
     }
     fn energy(&self, p: &[f64], snap: &Snapshot<'_>, _own: &Own<'_>) -> EnergyTerms {
         let dr = snap.shortening().max(0.0);
@@ -76,7 +85,7 @@ impl Effect for StiffeningSpring {
             power: p[0] * dr * dr * snap.rest.rate,
         }
     }
-    fn builtin_kind(&self) -> Option<BuiltinKind> {
-        Some(BuiltinKind::StiffeningSpring)
+    fn builtin(&self, p: &[f64], _setup: &Setup) -> Option<Builtin> {
+        Some(Builtin::LegForce(LegForce::Stiffening(p[0])))
     }
 }

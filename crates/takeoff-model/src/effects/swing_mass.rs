@@ -21,7 +21,9 @@
 //! Energy: the c-part is elastic, storing c |Δ|^(ν+1)/(ν+1) per direction; the
 //! d-part dissipates d Δ̇² |Δ|^ν per direction.
 
-use crate::effect::{BodySpec, BuiltinKind, Effect, EnergyTerms, Hooks, Leg, Own, Pivot, Snapshot};
+use crate::effect::{
+    BodySpec, Builtin, Effect, EnergyTerms, Hooks, Leg, Own, Pivot, Point, Setup, Snapshot,
+};
 use crate::param::{ParamSpec, Scale};
 use crate::vec2::Vec2;
 
@@ -185,14 +187,14 @@ pub(crate) fn coupling_forces(
 /// Displacements of m2 from its attachment point in the leg frame, and their
 /// rates measured in the rotating frame: (Δq, Δs, Δq̇, Δṡ).
 #[inline]
-fn displacements(p: &[f64], snap: &Snapshot<'_>, m2: &crate::effect::Point) -> [f64; 4] {
+fn displacements(p: &[f64], snap: &Snapshot<'_>, m2: &Point) -> [f64; 4] {
     let lambda = p[1];
     displacements_at(lambda * snap.setup.leg0, &snap.pivot, &snap.leg, m2)
 }
 
 /// [`displacements`] for the attachment distance `a0` = λ r1(t0) (m).
 #[inline(always)]
-fn displacements_at(a0: f64, pivot: &Pivot, leg: &Leg, m2: &crate::effect::Point) -> [f64; 4] {
+fn displacements_at(a0: f64, pivot: &Pivot, leg: &Leg, m2: &Point) -> [f64; 4] {
     let attach = pivot.pos + a0 * leg.e_r;
     let attach_vel = pivot.vel + (a0 * leg.angle_rate) * leg.e_t;
     let rel = m2.pos - attach;
@@ -216,11 +218,36 @@ pub(crate) fn swing_force(
     nu: f64,
     pivot: &Pivot,
     leg: &Leg,
-    m2: &crate::effect::Point,
+    m2: &Point,
 ) -> Vec2 {
     let [dq, ds, dq_dot, ds_dot] = displacements_at(a0, pivot, leg, m2);
     let (fq, fs) = coupling_forces(dq, ds, dq_dot, ds_dot, c, d, nu);
     fq * leg.e_r + fs * leg.e_t
+}
+
+/// The swing mass's coupling as the built-ins' kernel holds it
+/// ([`crate::effect::Builtin::SwingMass`]): the parameters the forces need,
+/// decoded here, next to their layout.
+#[doc(hidden)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coupling {
+    /// Attachment distance λ r1(t0) (m).
+    a0: f64,
+    /// Elastic constant c (N/m^ν).
+    c: f64,
+    /// Viscous constant d (N s/m^(ν+1)).
+    d: f64,
+    /// Exponent ν.
+    nu: f64,
+}
+
+impl Coupling {
+    /// The force the leg applies to m2 at `m2` (N), as the `forces` hook
+    /// computes it.
+    #[inline(always)]
+    pub(crate) fn force(&self, pivot: &Pivot, leg: &Leg, m2: &Point) -> Vec2 {
+        swing_force(self.a0, self.c, self.d, self.nu, pivot, leg, m2)
+    }
 }
 
 impl Effect for SwingMass {
@@ -285,8 +312,13 @@ impl Effect for SwingMass {
     fn output_names(&self) -> &[&'static str] {
         &["swing_dq_m", "swing_ds_m"]
     }
-    fn builtin_kind(&self) -> Option<BuiltinKind> {
-        Some(BuiltinKind::SwingMass)
+    fn builtin(&self, p: &[f64], setup: &Setup) -> Option<Builtin> {
+        Some(Builtin::SwingMass(Coupling {
+            a0: p[1] * setup.leg0,
+            c: p[2],
+            d: p[3],
+            nu: p[4],
+        }))
     }
     fn outputs(&self, p: &[f64], snap: &Snapshot<'_>, own: &Own<'_>) -> Vec<(&'static str, f64)> {
         let [dq, ds, _, _] = displacements(p, snap, &own.bodies[0]);
