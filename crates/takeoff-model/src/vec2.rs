@@ -264,7 +264,7 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
 /// α = π/2 + atan(x/y) with |x/y| < 1: one division and [`atan_scaled`].
 /// Anything else (flatter legs, zeros, NaN) goes to
 /// [`atan2`].
-#[inline]
+#[inline(always)]
 pub(crate) fn leg_angle(rel: Vec2) -> f64 {
     let (x, y) = (rel.x, rel.y);
     // False for NaN too.

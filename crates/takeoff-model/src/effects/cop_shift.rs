@@ -58,7 +58,7 @@ const PARAMS: [ParamSpec; 2] = [
 /// The pivot hook's arithmetic, shared with the fused evaluation of the
 /// built-in effects (`dynamics/fused.rs`) so that both agree bit for bit.
 #[inline(always)]
-pub(crate) fn shift_pivot(s: f64, tau: f64, t: f64, pivot: &mut Pivot) {
+fn shift_pivot(s: f64, tau: f64, t: f64, pivot: &mut Pivot) {
     if t < tau {
         let u = 1.0 - t / tau;
         pivot.pos += Vec2::new(-s * u * u, 0.0);

@@ -157,18 +157,30 @@ fn sgn(x: f64) -> f64 {
     }
 }
 
+/// c sgn x + d ẋ, the coupling's factor of |x|^ν: without the sign function
+/// when c = 0 (the presets' purely viscous coupling; Table 1 gives no c),
+/// the same value but for the sign of a zero.
+#[inline(always)]
+fn rate_factor(x: f64, xd: f64, c: f64, d: f64) -> f64 {
+    if c == 0.0 {
+        d * xd
+    } else {
+        c * sgn(x) + d * xd
+    }
+}
+
 /// The coupling force of paper Eq. 6 for displacement `x` (m) and rate `xd` (m/s):
 /// F = −(c sgn x + d ẋ) |x|^ν (N).
 #[inline]
 pub fn coupling_force(x: f64, xd: f64, c: f64, d: f64, nu: f64) -> f64 {
-    -(c * sgn(x) + d * xd) * abs_pow(x, nu)
+    -rate_factor(x, xd, c, d) * abs_pow(x, nu)
 }
 
 /// The coupling forces in both directions, (F_q, F_s) for displacements
 /// `dq`, `ds` and rates `dq_dot`, `ds_dot`: the same values as two calls of
 /// [`coupling_force`], with the two powers taken together.
 #[inline(always)]
-pub(crate) fn coupling_forces(
+fn coupling_forces(
     dq: f64,
     ds: f64,
     dq_dot: f64,
@@ -179,8 +191,8 @@ pub(crate) fn coupling_forces(
 ) -> (f64, f64) {
     let [pq, ps] = abs_pow2([dq, ds], nu);
     (
-        -(c * sgn(dq) + d * dq_dot) * pq,
-        -(c * sgn(ds) + d * ds_dot) * ps,
+        -rate_factor(dq, dq_dot, c, d) * pq,
+        -rate_factor(ds, ds_dot, c, d) * ps,
     )
 }
 
@@ -193,33 +205,28 @@ fn displacements(p: &[f64], snap: &Snapshot<'_>, m2: &Point) -> [f64; 4] {
 }
 
 /// [`displacements`] for the attachment distance `a0` = λ r1(t0) (m).
+///
+/// With P = (p2 − C)·e_r and S = (p2 − C)·e_t, m2's coordinates in the leg
+/// frame about the pivot C: Δq = P − a0 and Δs = S (the attachment point
+/// a0 e_r has no e_t part); with de_r/dt = α̇ e_t and de_t/dt = −α̇ e_r,
+/// Δq̇ = (v2 − v_C)·e_r + α̇ S and Δṡ = (v2 − v_C)·e_t − α̇ P (the
+/// attachment's own velocity a0 α̇ e_t cancels against the frame's rotation).
 #[inline(always)]
 fn displacements_at(a0: f64, pivot: &Pivot, leg: &Leg, m2: &Point) -> [f64; 4] {
-    let attach = pivot.pos + a0 * leg.e_r;
-    let attach_vel = pivot.vel + (a0 * leg.angle_rate) * leg.e_t;
-    let rel = m2.pos - attach;
-    let rel_vel = m2.vel - attach_vel;
-    let dq = rel.dot(leg.e_r);
-    let ds = rel.dot(leg.e_t);
-    // d/dt (rel · e_r) with de_r/dt = α̇ e_t and de_t/dt = −α̇ e_r.
-    let dq_dot = rel_vel.dot(leg.e_r) + leg.angle_rate * ds;
-    let ds_dot = rel_vel.dot(leg.e_t) - leg.angle_rate * dq;
-    [dq, ds, dq_dot, ds_dot]
+    let rel = m2.pos - pivot.pos;
+    let rel_vel = m2.vel - pivot.vel;
+    let p = rel.dot(leg.e_r);
+    let s = rel.dot(leg.e_t);
+    let dq_dot = rel_vel.dot(leg.e_r) + leg.angle_rate * s;
+    let ds_dot = rel_vel.dot(leg.e_t) - leg.angle_rate * p;
+    [p - a0, s, dq_dot, ds_dot]
 }
 
 /// The force the leg applies to m2 (N): the forces hook's arithmetic for the
-/// attachment distance `a0` = λ r1(t0), shared with the fused evaluation of
-/// the built-in effects so that both agree bit for bit.
+/// attachment distance `a0` = λ r1(t0), shared with the built-ins' kernel
+/// ([`Coupling::force`]) so that both agree bit for bit.
 #[inline(always)]
-pub(crate) fn swing_force(
-    a0: f64,
-    c: f64,
-    d: f64,
-    nu: f64,
-    pivot: &Pivot,
-    leg: &Leg,
-    m2: &Point,
-) -> Vec2 {
+fn swing_force(a0: f64, c: f64, d: f64, nu: f64, pivot: &Pivot, leg: &Leg, m2: &Point) -> Vec2 {
     let [dq, ds, dq_dot, ds_dot] = displacements_at(a0, pivot, leg, m2);
     let (fq, fs) = coupling_forces(dq, ds, dq_dot, ds_dot, c, d, nu);
     fq * leg.e_r + fs * leg.e_t
