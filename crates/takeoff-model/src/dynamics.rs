@@ -23,6 +23,7 @@
 use crate::effect::{Pivot, Point, Setup};
 use crate::integrate::{integrate, integrate_blocks, Limits, Method, OdeSystem, Solution};
 use crate::model::{Model, MAX_BODIES};
+use crate::outcome::Collapse;
 use crate::touchdown::{TouchDown, TOUCHDOWN_LEN};
 use crate::vec2::Vec2;
 
@@ -392,19 +393,19 @@ impl<T: Terms> OdeSystem for System<'_, T> {
     fn eval(&self, t: f64, y: &[f64], dy: &mut [f64]) -> f64 {
         equations::<_, false>(self.core, self.terms, t, y, dy).leg_force
     }
-    fn check(&self, t: f64, y: &[f64]) -> Option<&'static str> {
+    fn check(&self, t: f64, y: &[f64]) -> Option<Collapse> {
         collapse(&self.core.setup, self.terms.pivot(t), y)
     }
 }
 
 /// Whether the leg collapsed at state `y` with the pivot `pivot`.
-fn collapse(setup: &Setup, pivot: Pivot, y: &[f64]) -> Option<&'static str> {
+fn collapse(setup: &Setup, pivot: Pivot, y: &[f64]) -> Option<Collapse> {
     let b = point(y, 0);
     if b.pos.y <= 0.0 {
-        return Some("the body mass reached the ground: the leg collapsed");
+        return Some(Collapse::BodyOnGround);
     }
     if (b.pos - pivot.pos).norm() < 0.2 * setup.leg0 {
-        return Some("the leg shortened to less than 20% of its length: it collapsed");
+        return Some(Collapse::LegShortened);
     }
     None
 }
@@ -423,7 +424,7 @@ impl OdeSystem for Dynamics {
         )
         .leg_force)
     }
-    fn check(&self, t: f64, y: &[f64]) -> Option<&'static str> {
+    fn check(&self, t: f64, y: &[f64]) -> Option<Collapse> {
         collapse(&self.core.setup, self.pivot(t), y)
     }
 }

@@ -40,10 +40,10 @@ pub enum ModelError {
     /// An effect's parameter declarations are inconsistent.
     #[error("effect `{effect}` declares its parameters wrongly: {reason}")]
     BadDeclaration {
-        /// The effect.
+        /// The effect (`model` when the whole model is at fault).
         effect: String,
         /// What is wrong.
-        reason: String,
+        reason: DeclarationError,
     },
     /// The model has more state variables than the integrator supports.
     #[error("the model needs {needed} state variables; at most {max} are supported")]
@@ -91,10 +91,103 @@ pub enum ModelError {
     InvalidCombination {
         /// The effect that rejected them.
         effect: String,
-        /// Why.
+        /// Why, in the effect's own sentence ([`crate::Effect::validate`]).
         reason: String,
     },
     /// Invalid numerical settings.
     #[error("invalid simulation settings: {0}")]
-    Settings(String),
+    Settings(SettingsError),
+}
+
+/// What is wrong with an effect's declarations (its [`crate::ParamSpec`]s,
+/// or the model's point masses).
+#[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum DeclarationError {
+    /// Two parameters of one effect share a name.
+    #[error("parameter name `{name}` is declared twice")]
+    NameTwice {
+        /// The name.
+        name: &'static str,
+    },
+    /// The lower bound is not below the upper.
+    #[error("parameter `{name}` has bounds [{lower}, {upper}]: the lower must be below the upper")]
+    BoundsUnordered {
+        /// The parameter.
+        name: &'static str,
+        /// Lower bound.
+        lower: f64,
+        /// Upper bound.
+        upper: f64,
+    },
+    /// The default lies outside the bounds.
+    #[error("parameter `{name}` default {default} lies outside [{lower}, {upper}]")]
+    DefaultOutside {
+        /// The parameter.
+        name: &'static str,
+        /// Its default.
+        default: f64,
+        /// Lower bound.
+        lower: f64,
+        /// Upper bound.
+        upper: f64,
+    },
+    /// The typical range is unordered or leaves the bounds.
+    #[error(
+        "parameter `{name}` typical range [{from}, {to}] must be ordered and lie inside [{lower}, {upper}]"
+    )]
+    TypicalOutside {
+        /// The parameter.
+        name: &'static str,
+        /// Start of the typical range.
+        from: f64,
+        /// End of the typical range.
+        to: f64,
+        /// Lower bound.
+        lower: f64,
+        /// Upper bound.
+        upper: f64,
+    },
+    /// A log-scale parameter's lower bound is not positive.
+    #[error("parameter `{name}` is on log scale but its lower bound {lower} is not positive")]
+    LogScaleNotPositive {
+        /// The parameter.
+        name: &'static str,
+        /// Lower bound.
+        lower: f64,
+    },
+    /// The effects add more point masses than the model supports.
+    #[error("{count} extra point masses; at most {max} are supported")]
+    TooManyBodies {
+        /// Point masses declared.
+        count: usize,
+        /// Supported.
+        max: usize,
+    },
+}
+
+/// What is wrong with numerical settings.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum SettingsError {
+    /// The adaptive method's tolerances are out of range.
+    #[error("tolerances must satisfy 0 < rtol < 1 and atol > 0 (got rtol {rtol}, atol {atol})")]
+    Tolerances {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance.
+        atol: f64,
+    },
+    /// A fixed step is not a positive, finite time.
+    #[error("the fixed step must be positive (got {dt} s)")]
+    FixedStep {
+        /// The step (s).
+        dt: f64,
+    },
+    /// A sweep axis has no values.
+    #[error("axis `{axis}` needs at least one value")]
+    EmptyAxis {
+        /// The axis's parameter.
+        axis: String,
+    },
 }

@@ -17,6 +17,8 @@
 //! - the classical fourth-order Runge–Kutta method at a fixed step, the method
 //!   the paper used (Sec. 2.3), with cubic Hermite dense output.
 
+use crate::error::SettingsError;
+use crate::outcome::Collapse;
 use serde::{Deserialize, Serialize};
 
 /// Largest state dimension the integrator supports. A model with more state
@@ -73,18 +75,16 @@ impl Method {
     };
 
     /// Checks that the settings make sense.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), SettingsError> {
         match *self {
             Method::DormandPrince { rtol, atol } => {
                 if !(rtol > 0.0 && rtol < 1.0 && atol > 0.0 && atol.is_finite()) {
-                    return Err(format!(
-                        "tolerances must satisfy 0 < rtol < 1 and atol > 0 (got rtol {rtol}, atol {atol})"
-                    ));
+                    return Err(SettingsError::Tolerances { rtol, atol });
                 }
             }
             Method::FixedDormandPrince { dt } | Method::Rk4 { dt } => {
                 if !(dt > 0.0 && dt.is_finite()) {
-                    return Err(format!("the fixed step must be positive (got {dt} s)"));
+                    return Err(SettingsError::FixedStep { dt });
                 }
             }
         }
@@ -102,9 +102,9 @@ pub trait OdeSystem {
     fn dim(&self) -> usize;
     /// Evaluates the derivative and returns the event function.
     fn eval(&self, t: f64, y: &[f64], dy: &mut [f64]) -> f64;
-    /// A terminal condition checked after every accepted step (for example,
-    /// the leg collapsing). Returning `Some(reason)` ends the integration.
-    fn check(&self, _t: f64, _y: &[f64]) -> Option<&'static str> {
+    /// A terminal condition checked after every accepted step (the leg
+    /// collapsing). Returning `Some(reason)` ends the integration.
+    fn check(&self, _t: f64, _y: &[f64]) -> Option<Collapse> {
         None
     }
 }
@@ -146,7 +146,7 @@ pub enum Stop {
         /// Time of the step at which it fired (s).
         t: f64,
         /// Reason given by the system.
-        reason: &'static str,
+        reason: Collapse,
     },
     /// The duration limit was reached.
     TimeLimit {

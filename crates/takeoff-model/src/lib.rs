@@ -63,6 +63,7 @@ mod error;
 mod fastpow;
 pub mod integrate;
 mod model;
+mod outcome;
 pub mod param;
 mod registry;
 pub mod signal;
@@ -76,12 +77,13 @@ pub use effect::{
     BodySpec, Effect, EnergyTerms, Hooks, Leg, Own, Pivot, Point, RestLength, Setup, Snapshot,
 };
 pub use effects::{CopShift, LegDamping, LegLengthening, LegSpring, StiffeningSpring, SwingMass};
-pub use error::ModelError;
+pub use error::{DeclarationError, ModelError, SettingsError};
 pub use integrate::{Limits, Method};
 pub use model::{Model, MAX_BODIES};
+pub use outcome::{Collapse, Divergence, Outcome};
 pub use param::{ParamSpec, Scale};
 pub use registry::{preset_effects, Registry, PRESETS};
-pub use simulate::{Instant, Outcome, SimSettings, Simulation, Summary};
+pub use simulate::{Instant, SimSettings, Simulation, Summary};
 pub use sweep::{sweep, Axis, SweepGrid};
 pub use touchdown::{TouchDown, TOUCHDOWN_LEN, TOUCHDOWN_PARAMS};
 pub use vec2::Vec2;

@@ -1,7 +1,7 @@
 //! [`Model`]: a list of effects with its parameter layout.
 
 use crate::effect::Effect;
-use crate::error::ModelError;
+use crate::error::{DeclarationError, ModelError};
 use crate::integrate::MAX_DIM;
 use crate::param::{validate_specs, ParamSpec};
 use crate::registry::{preset_effects, Registry};
@@ -86,7 +86,10 @@ impl Model {
         if nb > MAX_BODIES {
             return Err(ModelError::BadDeclaration {
                 effect: "model".into(),
-                reason: format!("{nb} extra point masses; at most {MAX_BODIES} are supported"),
+                reason: DeclarationError::TooManyBodies {
+                    count: nb,
+                    max: MAX_BODIES,
+                },
             });
         }
         // Body mass and extra bodies (4 each), effect states, one energy quadrature.

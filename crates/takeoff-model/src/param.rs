@@ -4,6 +4,7 @@
 //! The fitter, the reports and the command line never name a parameter in
 //! code; they read these declarations.
 
+use crate::error::DeclarationError;
 use serde::{Deserialize, Serialize};
 
 /// How a fitter should move through a parameter's range.
@@ -69,34 +70,34 @@ impl ParamSpec {
 
 /// Checks a list of parameter declarations for internal consistency: unique
 /// names, ordered bounds, defaults inside bounds, positive bounds on log scale.
-pub(crate) fn validate_specs(specs: &[ParamSpec]) -> Result<(), String> {
+pub(crate) fn validate_specs(specs: &[ParamSpec]) -> Result<(), DeclarationError> {
     for (i, s) in specs.iter().enumerate() {
+        let (name, lower, upper) = (s.name, s.lower, s.upper);
         if specs[..i].iter().any(|o| o.name == s.name) {
-            return Err(format!("parameter name `{}` is declared twice", s.name));
+            return Err(DeclarationError::NameTwice { name });
         }
         if s.lower.partial_cmp(&s.upper) != Some(std::cmp::Ordering::Less) {
-            return Err(format!(
-                "parameter `{}` has bounds [{}, {}]: the lower must be below the upper",
-                s.name, s.lower, s.upper
-            ));
+            return Err(DeclarationError::BoundsUnordered { name, lower, upper });
         }
         if !s.contains(s.default) {
-            return Err(format!(
-                "parameter `{}` default {} lies outside [{}, {}]",
-                s.name, s.default, s.lower, s.upper
-            ));
+            return Err(DeclarationError::DefaultOutside {
+                name,
+                default: s.default,
+                lower,
+                upper,
+            });
         }
         if !(s.typical.0 >= s.lower && s.typical.1 <= s.upper && s.typical.0 < s.typical.1) {
-            return Err(format!(
-                "parameter `{}` typical range [{}, {}] must be ordered and lie inside [{}, {}]",
-                s.name, s.typical.0, s.typical.1, s.lower, s.upper
-            ));
+            return Err(DeclarationError::TypicalOutside {
+                name,
+                from: s.typical.0,
+                to: s.typical.1,
+                lower,
+                upper,
+            });
         }
         if s.scale == Scale::Log && s.lower <= 0.0 {
-            return Err(format!(
-                "parameter `{}` is on log scale but its lower bound {} is not positive",
-                s.name, s.lower
-            ));
+            return Err(DeclarationError::LogScaleNotPositive { name, lower });
         }
     }
     Ok(())
@@ -140,5 +141,19 @@ mod tests {
         assert!(validate_specs(&[spec("a", Scale::Linear, 1.0, 0.0, 0.5)]).is_err());
         assert!(validate_specs(&[spec("a", Scale::Linear, 0.0, 1.0, 2.0)]).is_err());
         assert!(validate_specs(&[spec("a", Scale::Log, 0.0, 1.0, 0.5)]).is_err());
+        // Each failure is named, and says so in the words it always used.
+        assert_eq!(
+            validate_specs(&[spec("a", Scale::Log, 0.0, 1.0, 0.5)]),
+            Err(DeclarationError::LogScaleNotPositive {
+                name: "a",
+                lower: 0.0
+            })
+        );
+        assert_eq!(
+            validate_specs(&[spec("a", Scale::Linear, 1.0, 0.0, 0.5)])
+                .unwrap_err()
+                .to_string(),
+            "parameter `a` has bounds [1, 0]: the lower must be below the upper"
+        );
     }
 }

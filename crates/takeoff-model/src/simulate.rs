@@ -4,6 +4,7 @@ use crate::dynamics::{Dynamics, Eval};
 use crate::effect::Point;
 use crate::integrate::{Limits, Method, Solution, Stop, MAX_DIM};
 use crate::model::Model;
+use crate::outcome::{Divergence, Outcome};
 use crate::signal::{brent_max, passive_phase_with};
 use crate::vec2::Vec2;
 use serde::{Deserialize, Serialize};
@@ -33,79 +34,6 @@ impl SimSettings {
         limits: Limits::DEFAULT,
         track_energy: true,
     };
-}
-
-/// How a simulated stance ended. Only `TookOff` gives a jump.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case")]
-pub enum Outcome {
-    /// The leg force returned to zero while the leg extended.
-    TookOff {
-        /// Take-off time after touch-down (s).
-        time_s: f64,
-    },
-    /// The leg collapsed or the body reached the ground.
-    Collapsed {
-        /// When (s).
-        time_s: f64,
-        /// What happened.
-        reason: String,
-    },
-    /// The leg force never became positive: the body left the foot at once.
-    NeverLoaded {
-        /// When it was detected (s).
-        time_s: f64,
-    },
-    /// The stance lasted longer than the limit.
-    TimeLimit {
-        /// Time reached (s).
-        time_s: f64,
-    },
-    /// The integrator needed more steps than allowed.
-    StepLimit {
-        /// Time reached (s).
-        time_s: f64,
-    },
-    /// The solution diverged (non-finite values or a vanishing step).
-    Diverged {
-        /// Time of the last good state (s).
-        time_s: f64,
-        /// What happened.
-        reason: String,
-    },
-}
-
-impl Outcome {
-    /// True for `TookOff`.
-    pub fn took_off(&self) -> bool {
-        matches!(self, Outcome::TookOff { .. })
-    }
-    /// The time at which the stance ended, whatever the reason (s).
-    pub fn time_s(&self) -> f64 {
-        match *self {
-            Outcome::TookOff { time_s }
-            | Outcome::Collapsed { time_s, .. }
-            | Outcome::NeverLoaded { time_s }
-            | Outcome::TimeLimit { time_s }
-            | Outcome::StepLimit { time_s }
-            | Outcome::Diverged { time_s, .. } => time_s,
-        }
-    }
-    /// A short sentence for reports.
-    pub fn describe(&self) -> String {
-        match self {
-            Outcome::TookOff { time_s } => format!("took off after {:.1} ms", time_s * 1e3),
-            Outcome::Collapsed { time_s, reason } => format!("{reason} at {:.1} ms", time_s * 1e3),
-            Outcome::NeverLoaded { .. } => {
-                "the leg was never loaded: the body moved away from the foot at touch-down".into()
-            }
-            Outcome::TimeLimit { time_s } => format!("no take-off within {time_s:.2} s"),
-            Outcome::StepLimit { time_s } => {
-                format!("step limit reached at {:.1} ms", time_s * 1e3)
-            }
-            Outcome::Diverged { time_s, reason } => format!("{reason} at {:.1} ms", time_s * 1e3),
-        }
-    }
 }
 
 /// Everything about one instant of the stance.
@@ -229,19 +157,16 @@ impl Simulation {
         let outcome = match solution.stop() {
             Stop::Event { t } => Outcome::TookOff { time_s: t },
             Stop::NegativeStart { t } => Outcome::NeverLoaded { time_s: t },
-            Stop::Terminal { t, reason } => Outcome::Collapsed {
-                time_s: t,
-                reason: reason.to_string(),
-            },
+            Stop::Terminal { t, reason } => Outcome::Collapsed { time_s: t, reason },
             Stop::TimeLimit { t } | Stop::Reached { t } => Outcome::TimeLimit { time_s: t },
             Stop::StepLimit { t } => Outcome::StepLimit { time_s: t },
             Stop::StepTooSmall { t } => Outcome::Diverged {
                 time_s: t,
-                reason: "the step size fell below its minimum (stiff or singular dynamics)".into(),
+                reason: Divergence::StepTooSmall,
             },
             Stop::NonFinite { t } => Outcome::Diverged {
                 time_s: t,
-                reason: "the state became NaN or infinite".into(),
+                reason: Divergence::NonFinite,
             },
         };
         Simulation {

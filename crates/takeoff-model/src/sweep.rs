@@ -2,7 +2,7 @@
 //! shortening and maximum active force over angle of attack × stiffness (or
 //! any two parameters), evaluated in parallel.
 
-use crate::error::ModelError;
+use crate::error::{ModelError, SettingsError};
 use crate::model::Model;
 use crate::simulate::SimSettings;
 use rayon::prelude::*;
@@ -107,10 +107,9 @@ pub fn sweep(
     let iy = model.index_of(&y.name)?;
     for a in [x, y] {
         if a.n == 0 {
-            return Err(ModelError::Settings(format!(
-                "axis `{}` needs at least one value",
-                a.name
-            )));
+            return Err(ModelError::Settings(SettingsError::EmptyAxis {
+                axis: a.name.clone(),
+            }));
         }
     }
     model.check(base)?;

@@ -1,0 +1,204 @@
+//! How a simulated stance ended: the [`Outcome`], and why a stance that
+//! did not take off stopped ([`Collapse`], [`Divergence`]).
+//!
+//! The reasons are enums; their text (`Display`) is also their serialised
+//! form, so that result files read the same sentence they always did.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// How a simulated stance ended. Only `TookOff` gives a jump.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Outcome {
+    /// The leg force returned to zero while the leg extended.
+    TookOff {
+        /// Take-off time after touch-down (s).
+        time_s: f64,
+    },
+    /// The leg collapsed or the body reached the ground.
+    Collapsed {
+        /// When (s).
+        time_s: f64,
+        /// What happened.
+        reason: Collapse,
+    },
+    /// The leg force never became positive: the body left the foot at once.
+    NeverLoaded {
+        /// When it was detected (s).
+        time_s: f64,
+    },
+    /// The stance lasted longer than the limit.
+    TimeLimit {
+        /// Time reached (s).
+        time_s: f64,
+    },
+    /// The integrator needed more steps than allowed.
+    StepLimit {
+        /// Time reached (s).
+        time_s: f64,
+    },
+    /// The solution diverged (non-finite values or a vanishing step).
+    Diverged {
+        /// Time of the last good state (s).
+        time_s: f64,
+        /// What happened.
+        reason: Divergence,
+    },
+}
+
+impl Outcome {
+    /// True for `TookOff`.
+    pub fn took_off(&self) -> bool {
+        matches!(self, Outcome::TookOff { .. })
+    }
+    /// The time at which the stance ended, whatever the reason (s).
+    pub fn time_s(&self) -> f64 {
+        match *self {
+            Outcome::TookOff { time_s }
+            | Outcome::Collapsed { time_s, .. }
+            | Outcome::NeverLoaded { time_s }
+            | Outcome::TimeLimit { time_s }
+            | Outcome::StepLimit { time_s }
+            | Outcome::Diverged { time_s, .. } => time_s,
+        }
+    }
+    /// A short sentence for reports.
+    pub fn describe(&self) -> String {
+        match self {
+            Outcome::TookOff { time_s } => format!("took off after {:.1} ms", time_s * 1e3),
+            Outcome::Collapsed { time_s, reason } => format!("{reason} at {:.1} ms", time_s * 1e3),
+            Outcome::NeverLoaded { .. } => {
+                "the leg was never loaded: the body moved away from the foot at touch-down".into()
+            }
+            Outcome::TimeLimit { time_s } => format!("no take-off within {time_s:.2} s"),
+            Outcome::StepLimit { time_s } => {
+                format!("step limit reached at {:.1} ms", time_s * 1e3)
+            }
+            Outcome::Diverged { time_s, reason } => format!("{reason} at {:.1} ms", time_s * 1e3),
+        }
+    }
+}
+
+/// Why the leg collapsed: the terminal conditions the equations of motion
+/// check after every accepted step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(into = "String", try_from = "String")]
+#[non_exhaustive]
+pub enum Collapse {
+    /// The body mass reached the ground (y ≤ 0).
+    BodyOnGround,
+    /// The leg became shorter than a fifth of its touch-down length.
+    LegShortened,
+}
+
+/// Why the solution diverged.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(into = "String", try_from = "String")]
+#[non_exhaustive]
+pub enum Divergence {
+    /// The adaptive step fell below its minimum.
+    StepTooSmall,
+    /// A state or derivative became NaN or infinite.
+    NonFinite,
+}
+
+impl Collapse {
+    /// Every reason, for parsing.
+    const ALL: [Collapse; 2] = [Collapse::BodyOnGround, Collapse::LegShortened];
+
+    /// The sentence that says what happened.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Collapse::BodyOnGround => "the body mass reached the ground: the leg collapsed",
+            Collapse::LegShortened => {
+                "the leg shortened to less than 20% of its length: it collapsed"
+            }
+        }
+    }
+}
+
+impl Divergence {
+    /// Every reason, for parsing.
+    const ALL: [Divergence; 2] = [Divergence::StepTooSmall, Divergence::NonFinite];
+
+    /// The sentence that says what happened.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Divergence::StepTooSmall => {
+                "the step size fell below its minimum (stiff or singular dynamics)"
+            }
+            Divergence::NonFinite => "the state became NaN or infinite",
+        }
+    }
+}
+
+macro_rules! text_form {
+    ($t:ty) => {
+        impl fmt::Display for $t {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str(self.as_str())
+            }
+        }
+        impl From<$t> for String {
+            fn from(r: $t) -> String {
+                r.as_str().to_string()
+            }
+        }
+        impl TryFrom<String> for $t {
+            type Error = String;
+            fn try_from(s: String) -> Result<$t, String> {
+                <$t>::ALL
+                    .into_iter()
+                    .find(|r| r.as_str() == s)
+                    .ok_or_else(|| format!("unknown reason `{s}`"))
+            }
+        }
+    };
+}
+text_form!(Collapse);
+text_form!(Divergence);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reasons_serialise_as_their_sentence_and_read_back() {
+        // Source: the sentences result files held when the reasons were
+        // strings (before issue 11); they must not change.
+        let o = Outcome::Collapsed {
+            time_s: 0.1,
+            reason: Collapse::BodyOnGround,
+        };
+        let json = serde_json::to_string(&o).unwrap();
+        assert_eq!(
+            json,
+            r#"{"kind":"collapsed","time_s":0.1,"reason":"the body mass reached the ground: the leg collapsed"}"#
+        );
+        assert_eq!(serde_json::from_str::<Outcome>(&json).unwrap(), o);
+        for r in Divergence::ALL {
+            let o = Outcome::Diverged {
+                time_s: 0.0,
+                reason: r,
+            };
+            let back: Outcome = serde_json::from_str(&serde_json::to_string(&o).unwrap()).unwrap();
+            assert_eq!(back, o);
+        }
+        assert_eq!(
+            Collapse::LegShortened.to_string(),
+            "the leg shortened to less than 20% of its length: it collapsed"
+        );
+        assert!(serde_json::from_str::<Collapse>("\"no such reason\"").is_err());
+    }
+
+    #[test]
+    fn outcomes_describe_themselves_as_before() {
+        // Source: `Outcome::describe`'s sentences before issue 11.
+        let o = Outcome::Diverged {
+            time_s: 0.0123,
+            reason: Divergence::NonFinite,
+        };
+        assert_eq!(o.describe(), "the state became NaN or infinite at 12.3 ms");
+    }
+}
