@@ -18,6 +18,7 @@
 //! in the units the effect declared in its [`ParamSpec`]s (for example m/deg),
 //! and the effect converts them.
 
+use crate::decoded::Builtin;
 use crate::param::ParamSpec;
 use crate::vec2::Vec2;
 use std::fmt;
@@ -174,24 +175,6 @@ impl Hooks {
         forces: false,
         states: false,
     };
-}
-
-/// A built-in effect with its parameters decoded, as the equations of
-/// motion of a model made only of built-ins use it (see [`Effect::builtin`]).
-/// Each effect decodes its own parameters; the core never reads a built-in's
-/// parameter vector by index. Not part of the public API.
-#[doc(hidden)]
-#[non_exhaustive]
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Builtin {
-    /// A force along the leg on the body mass.
-    LegForce(crate::effects::LegForce),
-    /// The leg lengthening's ε (m/rad).
-    Lengthening(f64),
-    /// The centre of pressure's shift.
-    CopShift(crate::effects::cop_shift::Shift),
-    /// The swing mass's coupling.
-    SwingMass(crate::effects::swing_mass::Coupling),
 }
 
 /// One physical ingredient of a take-off model.

@@ -56,6 +56,7 @@
 //! and build a model with [`Model::new`] or register the effect in a
 //! [`Registry`]. See `examples/custom_effect.rs`.
 
+mod decoded;
 pub mod dynamics;
 pub mod effect;
 pub mod effects;

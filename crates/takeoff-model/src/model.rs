@@ -5,7 +5,6 @@ use crate::error::{DeclarationError, ModelError};
 use crate::integrate::MAX_DIM;
 use crate::param::{validate_specs, ParamSpec};
 use crate::registry::{preset_effects, Registry};
-use crate::simulate::{SimSettings, Simulation};
 use crate::touchdown::{TOUCHDOWN_LEN, TOUCHDOWN_PARAMS};
 use std::fmt;
 use std::ops::Range;
@@ -256,20 +255,6 @@ impl Model {
                 })?;
         }
         Ok(())
-    }
-
-    /// Simulates one take-off with parameters `params` (in the order of
-    /// [`Model::params`]). Parameter errors are `Err`; everything that can
-    /// happen during the stance (take-off, collapse, divergence) is an
-    /// [`crate::Outcome`] inside the `Ok`.
-    pub fn simulate(
-        &self,
-        params: &[f64],
-        settings: &SimSettings,
-    ) -> Result<Simulation, ModelError> {
-        self.check(params)?;
-        settings.method.validate().map_err(ModelError::Settings)?;
-        Ok(Simulation::run(self.clone(), params.to_vec(), settings))
     }
 
     pub(crate) fn param_ranges(&self) -> &[Range<usize>] {

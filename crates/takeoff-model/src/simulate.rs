@@ -2,6 +2,7 @@
 
 use crate::dynamics::{Dynamics, Eval};
 use crate::effect::Point;
+use crate::error::ModelError;
 use crate::integrate::{Limits, Method, Solution, Stop, MAX_DIM};
 use crate::model::Model;
 use crate::outcome::{Divergence, Outcome};
@@ -34,6 +35,22 @@ impl SimSettings {
         limits: Limits::DEFAULT,
         track_energy: true,
     };
+}
+
+impl Model {
+    /// Simulates one take-off with parameters `params` (in the order of
+    /// [`Model::params`]). Parameter errors are `Err`; everything that can
+    /// happen during the stance (take-off, collapse, divergence) is an
+    /// [`crate::Outcome`] inside the `Ok`.
+    pub fn simulate(
+        &self,
+        params: &[f64],
+        settings: &SimSettings,
+    ) -> Result<Simulation, ModelError> {
+        self.check(params)?;
+        settings.method.validate().map_err(ModelError::Settings)?;
+        Ok(Simulation::run(self.clone(), params.to_vec(), settings))
+    }
 }
 
 /// Everything about one instant of the stance.

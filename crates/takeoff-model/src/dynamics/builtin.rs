@@ -12,11 +12,9 @@
 
 use super::body::Terms;
 use super::hooks::Slot;
-use crate::effect::{Builtin, Leg, Pivot, Point, RestLength, Setup, Snapshot};
-use crate::effects::cop_shift::Shift;
+use crate::decoded::{Builtin, Coupling, LegForce, Shift};
+use crate::effect::{Leg, Pivot, Point, RestLength, Setup, Snapshot};
 use crate::effects::leg_lengthening::lengthen;
-use crate::effects::swing_mass::Coupling;
-use crate::effects::LegForce;
 use crate::vec2::Vec2;
 
 /// Most leg-force terms a model of built-ins can have (one of each kind).

@@ -18,7 +18,8 @@
 //! Energy: the ground does the work F_G · ẋ_C on the jumper at a moving
 //! point of application; the core accounts for it.
 
-use crate::effect::{Builtin, Effect, Hooks, Pivot, Setup};
+use crate::decoded::{Builtin, Shift};
+use crate::effect::{Effect, Hooks, Pivot, Setup};
 use crate::param::{ParamSpec, Scale};
 use crate::vec2::Vec2;
 
@@ -64,17 +65,6 @@ fn shift_pivot(s: f64, tau: f64, t: f64, pivot: &mut Pivot) {
         pivot.pos += Vec2::new(-s * u * u, 0.0);
         pivot.vel += Vec2::new(2.0 * s * u / tau, 0.0);
     }
-}
-
-/// The shift's parameters as the built-ins' kernel holds them
-/// ([`crate::effect::Builtin::CopShift`]).
-#[doc(hidden)]
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Shift {
-    /// Distance behind the ball of the foot at touch-down (m).
-    s: f64,
-    /// Time over which the centre of pressure rolls forward (s).
-    tau: f64,
 }
 
 impl Shift {

@@ -14,8 +14,8 @@
 //! Energy: it stores none and feeds F_d · ṙ into the system (the work its
 //! force does on the body mass; negative overall).
 
-use crate::effect::{Builtin, Effect, EnergyTerms, Hooks, Own, Setup, Snapshot};
-use crate::effects::LegForce;
+use crate::decoded::{Builtin, LegForce};
+use crate::effect::{Effect, EnergyTerms, Hooks, Own, Setup, Snapshot};
 use crate::param::{ParamSpec, Scale};
 use crate::vec2::Vec2;
 

@@ -6,7 +6,8 @@
 //! straightens the knee): it feeds the work ∫ k (ℓ − r) dℓ into the system,
 //! booked by the leg spring.
 
-use crate::effect::{Builtin, Effect, Hooks, Leg, RestLength, Setup};
+use crate::decoded::Builtin;
+use crate::effect::{Effect, Hooks, Leg, RestLength, Setup};
 use crate::param::{ParamSpec, Scale};
 
 /// Leg lengthening with constant `eps` (m/deg).

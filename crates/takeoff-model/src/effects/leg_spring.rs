@@ -9,8 +9,8 @@
 //! the spring does the extra work ∫ F dℓ on the system: that is the
 //! non-conservative power F·dℓ/dt reported here.
 
-use crate::effect::{Builtin, Effect, EnergyTerms, Hooks, Own, Setup, Snapshot};
-use crate::effects::LegForce;
+use crate::decoded::{Builtin, LegForce};
+use crate::effect::{Effect, EnergyTerms, Hooks, Own, Setup, Snapshot};
 use crate::param::{ParamSpec, Scale};
 use crate::vec2::Vec2;
 

@@ -13,6 +13,7 @@ mod leg_spring;
 mod stiffening_spring;
 pub(crate) mod swing_mass;
 
+use crate::decoded::LegForce;
 use crate::effect::{Leg, RestLength};
 
 pub use cop_shift::CopShift;
@@ -21,21 +22,6 @@ pub use leg_lengthening::LegLengthening;
 pub use leg_spring::LegSpring;
 pub use stiffening_spring::StiffeningSpring;
 pub use swing_mass::{coupling_force, SwingMass};
-
-/// A built-in force along the leg with its constant, as
-/// [`crate::effect::Builtin::LegForce`] carries it. Its arithmetic is the
-/// effect's own (the functions its `forces` hook calls), so that a model of
-/// built-ins and the same model through the hooks agree bit for bit.
-#[doc(hidden)]
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum LegForce {
-    /// [`LegSpring`]: k (ℓ − r), k in N/m.
-    Spring(f64),
-    /// [`LegDamping`]: b d(ℓ − r)/dt, b in N s/m.
-    Damping(f64),
-    /// [`StiffeningSpring`]: k2 (ℓ − r)² while compressed, k2 in N/m².
-    Stiffening(f64),
-}
 
 impl LegForce {
     /// Adds this force to `leg_force` (N) for the relaxed length `rest` and

@@ -12,8 +12,8 @@
 //! Energy: stores k2 Δr³ / 3; a changing rest length makes it do the extra
 //! work k2 Δr² dℓ/dt, reported as non-conservative power.
 
-use crate::effect::{Builtin, Effect, EnergyTerms, Hooks, Own, Setup, Snapshot};
-use crate::effects::LegForce;
+use crate::decoded::{Builtin, LegForce};
+use crate::effect::{Effect, EnergyTerms, Hooks, Own, Setup, Snapshot};
 use crate::param::{ParamSpec, Scale};
 use crate::vec2::Vec2;
 

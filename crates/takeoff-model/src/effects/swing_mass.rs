@@ -21,8 +21,9 @@
 //! Energy: the c-part is elastic, storing c |Δ|^(ν+1)/(ν+1) per direction; the
 //! d-part dissipates d Δ̇² |Δ|^ν per direction.
 
+use crate::decoded::{Builtin, Coupling};
 use crate::effect::{
-    BodySpec, Builtin, Effect, EnergyTerms, Hooks, Leg, Own, Pivot, Point, Setup, Snapshot,
+    BodySpec, Effect, EnergyTerms, Hooks, Leg, Own, Pivot, Point, Setup, Snapshot,
 };
 use crate::param::{ParamSpec, Scale};
 use crate::vec2::Vec2;
@@ -230,22 +231,6 @@ fn swing_force(a0: f64, c: f64, d: f64, nu: f64, pivot: &Pivot, leg: &Leg, m2: &
     let [dq, ds, dq_dot, ds_dot] = displacements_at(a0, pivot, leg, m2);
     let (fq, fs) = coupling_forces(dq, ds, dq_dot, ds_dot, c, d, nu);
     fq * leg.e_r + fs * leg.e_t
-}
-
-/// The swing mass's coupling as the built-ins' kernel holds it
-/// ([`crate::effect::Builtin::SwingMass`]): the parameters the forces need,
-/// decoded here, next to their layout.
-#[doc(hidden)]
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Coupling {
-    /// Attachment distance λ r1(t0) (m).
-    a0: f64,
-    /// Elastic constant c (N/m^ν).
-    c: f64,
-    /// Viscous constant d (N s/m^(ν+1)).
-    d: f64,
-    /// Exponent ν.
-    nu: f64,
 }
 
 impl Coupling {
