@@ -18,6 +18,7 @@
 //!   the paper used (Sec. 2.3), with cubic Hermite dense output.
 
 use crate::error::SettingsError;
+use crate::fastmath::{exp_coarse, ln_coarse};
 use crate::outcome::Collapse;
 use serde::{Deserialize, Serialize};
 
@@ -511,58 +512,6 @@ const EXPO: f64 = 0.2 - BETA * 0.75;
 /// ln 1e-4: the previous error enters the controller as at least 1e-4.
 const LN_ERR_FLOOR: f64 = -4.0 * std::f64::consts::LN_10;
 
-/// ln x for the step-size controller, to about 1e-9 absolute for x in
-/// [1e-300, 1e300] (x is clamped to that range: the controller's factor is
-/// clamped long before). Written out because the C library's `log` and
-/// `exp` were 5% of a two-mass take-off, and a step size needs no more than
-/// a few digits; being plain arithmetic it is as reproducible as the rest.
-/// The next step waits for the controller, so the series is evaluated by
-/// Estrin's scheme (short dependency chains), not Horner's.
-///
-/// Method: x = 2^e m with m in [√½, √2), ln m = 2 atanh f with
-/// f = (m − 1)/(m + 1), |f| < 0.172, by its series to f⁹ (next term < 2e-9).
-#[inline(always)]
-fn ctrl_ln(x: f64) -> f64 {
-    let x = x.clamp(1e-300, 1e300);
-    let bits = x.to_bits();
-    let mut e = ((bits >> 52) & 0x7ff) as i64 - 1023;
-    let mut m = f64::from_bits((bits & ((1u64 << 52) - 1)) | (1023u64 << 52));
-    if m > std::f64::consts::SQRT_2 {
-        m *= 0.5;
-        e += 1;
-    }
-    let f = (m - 1.0) / (m + 1.0);
-    let f2 = f * f;
-    let f4 = f2 * f2;
-    // 1 + f²/3 + f⁴/5 + f⁶/7 + f⁸/9
-    let series =
-        (1.0 + f2 * (1.0 / 3.0)) + f4 * ((1.0 / 5.0 + f2 * (1.0 / 7.0)) + f4 * (1.0 / 9.0));
-    e as f64 * std::f64::consts::LN_2 + 2.0 * f * series
-}
-
-/// e^x for the step-size controller, to about 1e-8 relative for x in
-/// [−700, 700] (clamped to it; see [`ctrl_ln`]).
-///
-/// Method: x = n ln 2 + r with n the nearest integer (by adding and
-/// subtracting 1.5·2⁵², which rounds; `f64::round` is a library call on
-/// plain x86-64), |r| ≤ ln2/2, e^r by its Taylor series to r⁷ (next term
-/// < 2e-9) in Estrin's scheme, 2^n from the exponent bits.
-#[inline(always)]
-fn ctrl_exp(x: f64) -> f64 {
-    const ROUND: f64 = 6_755_399_441_055_744.0; // 1.5·2^52
-    let x = x.clamp(-700.0, 700.0);
-    let n = (x * std::f64::consts::LOG2_E + ROUND) - ROUND;
-    let r = x - n * std::f64::consts::LN_2;
-    let r2 = r * r;
-    let r4 = r2 * r2;
-    let p01 = 1.0 + r;
-    let p23 = 0.5 + r * (1.0 / 6.0);
-    let p45 = 1.0 / 24.0 + r * (1.0 / 120.0);
-    let p67 = 1.0 / 720.0 + r * (1.0 / 5040.0);
-    let p = (p01 + r2 * p23) + r4 * (p45 + r2 * p67);
-    p * f64::from_bits(((n as i64 + 1023) as u64) << 52)
-}
-
 /// Integrates `sys` from `(t0, y0)` towards `t_end` (which may lie before
 /// `t0`: integration then runs backwards). Stops at the first event crossing
 /// (positive to non-positive) after the start, located on the interpolant to
@@ -783,11 +732,11 @@ pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
                 // The controller's powers err^EXPO and err_old^BETA are taken
                 // as exp/ln, with the previous step's logarithm kept: two
                 // `powf` per step cost more than the rest of its bookkeeping.
-                let ln_err = 0.5 * ctrl_ln(err2);
+                let ln_err = 0.5 * ln_coarse(err2);
                 if err2 > 1.0 || !err2.is_finite() {
                     let fac = if err2.is_finite() {
                         // 0.9 / err^EXPO
-                        (0.9 * ctrl_exp(-EXPO * ln_err)).clamp(0.2, 1.0)
+                        (0.9 * exp_coarse(-EXPO * ln_err)).clamp(0.2, 1.0)
                     } else {
                         0.1
                     };
@@ -803,7 +752,7 @@ pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
                 // h_new = h / fac with fac = err^EXPO / err_old^BETA / 0.9 in
                 // [1/10, 5], taken as one exponential of the negated
                 // logarithm (no division on the way to the next step).
-                let grow = (0.9 * ctrl_exp(BETA * ln_err_old - EXPO * ln_err)).clamp(0.2, 10.0);
+                let grow = (0.9 * exp_coarse(BETA * ln_err_old - EXPO * ln_err)).clamp(0.2, 10.0);
                 let mut hnew = hh * grow;
                 if last_rejected && hnew.abs() > hh.abs() {
                     hnew = hh;
@@ -982,28 +931,6 @@ fn locate_event<S: OdeSystem>(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn controller_ln_and_exp_agree_with_the_library() {
-        // Source: the C library's log and exp. Errors, relative errors and
-        // the arguments the controller forms, over 600 decades.
-        let mut x = 1e-300;
-        while x < 1e300 {
-            for m in [1.0, 1.2345, std::f64::consts::SQRT_2, 1.5, 1.999] {
-                let v = x * m;
-                assert!((ctrl_ln(v) - v.ln()).abs() < 1e-9, "ln {v:e}");
-            }
-            x *= 7.3;
-        }
-        for i in -7000..=7000 {
-            let v = i as f64 * 0.1;
-            let rel = (ctrl_exp(v) - v.exp()).abs() / v.exp();
-            assert!(rel < 1e-8, "exp {v}: {rel:e}");
-        }
-        // Zero and the extremes are clamped, never NaN.
-        assert!(ctrl_ln(0.0).is_finite() && ctrl_ln(f64::MAX).is_finite());
-        assert!(ctrl_exp(-1e9) > 0.0 && ctrl_exp(1e9).is_finite());
-    }
 
     /// Harmonic oscillator y'' = -y with event y = 0 crossing downwards.
     struct Oscillator;

@@ -61,7 +61,7 @@ pub mod dynamics;
 pub mod effect;
 pub mod effects;
 mod error;
-mod fastpow;
+mod fastmath;
 pub mod integrate;
 mod model;
 mod outcome;

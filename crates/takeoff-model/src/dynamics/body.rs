@@ -14,8 +14,9 @@
 //! (`tests/fused.rs`).
 
 use crate::effect::{Leg, Pivot, Point, RestLength, Setup, Snapshot};
+use crate::fastmath::leg_angle;
 use crate::model::MAX_BODIES;
-use crate::vec2::{leg_angle, Vec2};
+use crate::vec2::Vec2;
 
 /// What one evaluation of the equations of motion yields besides the derivative.
 #[derive(Debug, Clone, Copy)]

@@ -123,7 +123,7 @@ const PARAMS: [ParamSpec; 7] = [
 ];
 
 /// |x|^ν, with a fast path for integer exponents (the default ν = 3) and
-/// [`crate::fastpow`] (to ~2e-14 relative) for the rest.
+/// [`crate::fastmath`] (to ~2e-14 relative) for the rest.
 #[inline]
 fn abs_pow(x: f64, nu: f64) -> f64 {
     // The partner lane (1) stays on the fast path; its value never reaches x's.
@@ -131,7 +131,7 @@ fn abs_pow(x: f64, nu: f64) -> f64 {
 }
 
 /// [|x0|^ν, |x1|^ν], the pair the coupling needs (one per direction), in
-/// one pass of [`crate::fastpow::pow2`].
+/// one pass of [`crate::fastmath::pow2`].
 #[inline(always)]
 fn abs_pow2(x: [f64; 2], nu: f64) -> [f64; 2] {
     let a = [x[0].abs(), x[1].abs()];
@@ -143,7 +143,7 @@ fn abs_pow2(x: [f64; 2], nu: f64) -> [f64; 2] {
     } else if n as f64 == nu && n.unsigned_abs() < 32 {
         [a[0].powi(n), a[1].powi(n)]
     } else {
-        crate::fastpow::pow2(a, nu)
+        crate::fastmath::pow2(a, nu)
     }
 }
 

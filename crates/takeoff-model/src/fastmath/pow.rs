@@ -1,4 +1,5 @@
-//! a^ν for the swing mass's coupling with a fitted, non-integer ν.
+//! a^ν, two at a time, for the swing mass's coupling with a fitted,
+//! non-integer ν.
 //!
 //! Written by hand because the coupling force |Δ|^ν is evaluated twice per
 //! right-hand side, and glibc's `pow` (correctly rounded in nearly all
