@@ -214,6 +214,26 @@ pub struct Solution {
 }
 
 impl Solution {
+    /// An empty solution at (t0, y0) with `blocks` blocks per step.
+    fn starting(dim: usize, blocks: usize, t0: f64, y0: &[f64]) -> Solution {
+        // A two-mass stance at the default tolerance takes about 60 steps.
+        const STEPS_GUESS: usize = 96;
+        Solution {
+            dim,
+            blocks,
+            t0: Vec::with_capacity(STEPS_GUESS),
+            h: Vec::with_capacity(STEPS_GUESS),
+            coef: Vec::with_capacity(STEPS_GUESS * blocks),
+            t_start: t0,
+            y_start: y0.to_vec(),
+            t_end: t0,
+            y_end: y0.to_vec(),
+            stop: Stop::Reached { t: t0 },
+            evaluations: 0,
+            rejected: 0,
+        }
+    }
+
     /// State dimension.
     pub fn dim(&self) -> usize {
         self.dim
@@ -545,8 +565,223 @@ pub fn integrate<S: OdeSystem>(
     }
 }
 
+/// The vectors of one step: the stage derivatives k1…k7 (k1 at the step's
+/// start, k7 at its end, which is the next step's k1), the stage state, the
+/// step's end state and the dense output's last vector.
+struct Work<const NB: usize> {
+    k1: [Block; NB],
+    k2: [Block; NB],
+    k3: [Block; NB],
+    k4: [Block; NB],
+    k5: [Block; NB],
+    k6: [Block; NB],
+    k7: [Block; NB],
+    ytmp: [Block; NB],
+    ynew: [Block; NB],
+    r5: [Block; NB],
+}
+
+/// The system's view of a vector: its first n components.
+#[inline(always)]
+fn sys_in<const NB: usize>(v: &[Block; NB], n: usize) -> &[f64] {
+    &v.as_flattened()[..n]
+}
+
+/// The system's view of a vector to write: its first n components.
+#[inline(always)]
+fn sys_out<const NB: usize>(v: &mut [Block; NB], n: usize) -> &mut [f64] {
+    &mut v.as_flattened_mut()[..n]
+}
+
+/// One classical Runge–Kutta step of `hh` from (t, y), the derivative at
+/// (t, y) in `w.k1`: the end state into `w.ynew`, its derivative into
+/// `w.k7`, `w.r5` zero (the cubic Hermite continuous extension in the
+/// DOPRI5 form); returns the event function at the end. Four evaluations.
+#[inline(always)]
+fn rk4_step<S: OdeSystem, const NB: usize>(
+    sys: &S,
+    n: usize,
+    t: f64,
+    hh: f64,
+    y: &[Block; NB],
+    w: &mut Work<NB>,
+) -> f64 {
+    let half = 0.5 * hh;
+    stage(&mut w.ytmp, y, half, [1.0], [&w.k1]);
+    sys.eval(t + half, sys_in(&w.ytmp, n), sys_out(&mut w.k2, n));
+    stage(&mut w.ytmp, y, half, [1.0], [&w.k2]);
+    sys.eval(t + half, sys_in(&w.ytmp, n), sys_out(&mut w.k3, n));
+    stage(&mut w.ytmp, y, hh, [1.0], [&w.k3]);
+    sys.eval(t + hh, sys_in(&w.ytmp, n), sys_out(&mut w.k4, n));
+    stage(
+        &mut w.ynew,
+        y,
+        hh / 6.0,
+        [1.0, 2.0, 2.0, 1.0],
+        [&w.k1, &w.k2, &w.k3, &w.k4],
+    );
+    let g = sys.eval(t + hh, sys_in(&w.ynew, n), sys_out(&mut w.k7, n));
+    w.r5 = [[0.0; LANES]; NB];
+    g
+}
+
+/// One Dormand–Prince 5(4) step of `hh` from (t, y), the derivative at
+/// (t, y) in `w.k1`: the stages into `w.k2`…`w.k7`, the 5th-order end state
+/// into `w.ynew`; returns the event function at the end. Six evaluations
+/// (the first same as last: k7 is the next step's k1).
+#[inline(always)]
+fn dp5_step<S: OdeSystem, const NB: usize>(
+    sys: &S,
+    n: usize,
+    t: f64,
+    hh: f64,
+    y: &[Block; NB],
+    w: &mut Work<NB>,
+) -> f64 {
+    stage(&mut w.ytmp, y, hh, [A21], [&w.k1]);
+    sys.eval(t + C2 * hh, sys_in(&w.ytmp, n), sys_out(&mut w.k2, n));
+    stage(&mut w.ytmp, y, hh, [A31, A32], [&w.k1, &w.k2]);
+    sys.eval(t + C3 * hh, sys_in(&w.ytmp, n), sys_out(&mut w.k3, n));
+    stage(&mut w.ytmp, y, hh, [A41, A42, A43], [&w.k1, &w.k2, &w.k3]);
+    sys.eval(t + C4 * hh, sys_in(&w.ytmp, n), sys_out(&mut w.k4, n));
+    stage(
+        &mut w.ytmp,
+        y,
+        hh,
+        [A51, A52, A53, A54],
+        [&w.k1, &w.k2, &w.k3, &w.k4],
+    );
+    sys.eval(t + C5 * hh, sys_in(&w.ytmp, n), sys_out(&mut w.k5, n));
+    stage(
+        &mut w.ytmp,
+        y,
+        hh,
+        [A61, A62, A63, A64, A65],
+        [&w.k1, &w.k2, &w.k3, &w.k4, &w.k5],
+    );
+    sys.eval(t + hh, sys_in(&w.ytmp, n), sys_out(&mut w.k6, n));
+    stage(
+        &mut w.ynew,
+        y,
+        hh,
+        [A71, A73, A74, A75, A76],
+        [&w.k1, &w.k3, &w.k4, &w.k5, &w.k6],
+    );
+    sys.eval(t + hh, sys_in(&w.ynew, n), sys_out(&mut w.k7, n))
+}
+
+/// The 4th-order continuous extension's last vector of an accepted
+/// Dormand–Prince step into `w.r5` (Hairer's CONTD5).
+#[inline(always)]
+fn dp5_dense<const NB: usize>(hh: f64, w: &mut Work<NB>) {
+    let zero = [[0.0; LANES]; NB];
+    stage(
+        &mut w.r5,
+        &zero,
+        hh,
+        [D1, D3, D4, D5, D6, D7],
+        [&w.k1, &w.k3, &w.k4, &w.k5, &w.k6, &w.k7],
+    );
+}
+
+/// The PI step-size controller of the adaptive method, with its memory.
+struct Controller {
+    rtol: f64,
+    atol: f64,
+    min_step: f64,
+    /// ln of the previous accepted step's error.
+    ln_err_old: f64,
+    /// Whether the last attempt was rejected (the next step may then not grow).
+    last_rejected: bool,
+}
+
+/// What the controller makes of a step attempt.
+enum Verdict {
+    /// Accept the step; the next one takes this size.
+    Accept(f64),
+    /// Reject it and retry with this size.
+    Retry(f64),
+    /// Reject it: the step would fall below its minimum.
+    TooSmall,
+}
+
+impl Controller {
+    fn new(rtol: f64, atol: f64, min_step: f64) -> Controller {
+        Controller {
+            rtol,
+            atol,
+            min_step,
+            ln_err_old: LN_ERR_FLOOR,
+            last_rejected: false,
+        }
+    }
+
+    /// A step of `hh` that blew up (non-finite values inside it): retry a
+    /// quarter as long while it is above the minimum step.
+    #[inline(always)]
+    fn blown_up(&mut self, hh: f64) -> Option<f64> {
+        if hh.abs() > self.min_step {
+            self.last_rejected = true;
+            return Some(hh * 0.25);
+        }
+        None
+    }
+
+    /// Judges the Dormand–Prince step of `hh` from `y` in `w`.
+    #[inline(always)]
+    fn judge<const NB: usize>(
+        &mut self,
+        n: usize,
+        hh: f64,
+        y: &[Block; NB],
+        w: &Work<NB>,
+    ) -> Verdict {
+        // err² and ln err = ln(err²)/2: the controller needs no root.
+        let err2 = error_norm(
+            n,
+            y,
+            &w.ynew,
+            [&w.k1, &w.k3, &w.k4, &w.k5, &w.k6, &w.k7],
+            hh,
+            self.rtol,
+            self.atol,
+        );
+        // The controller's powers err^EXPO and err_old^BETA are taken as
+        // exp/ln, with the previous step's logarithm kept: two `powf` per
+        // step cost more than the rest of its bookkeeping.
+        let ln_err = 0.5 * ln_coarse(err2);
+        if err2 > 1.0 || !err2.is_finite() {
+            let fac = if err2.is_finite() {
+                // 0.9 / err^EXPO
+                (0.9 * exp_coarse(-EXPO * ln_err)).clamp(0.2, 1.0)
+            } else {
+                0.1
+            };
+            let h = hh * fac;
+            self.last_rejected = true;
+            if h.abs() < self.min_step {
+                return Verdict::TooSmall;
+            }
+            return Verdict::Retry(h);
+        }
+        // h_new = h / fac with fac = err^EXPO / err_old^BETA / 0.9 in
+        // [1/10, 5], taken as one exponential of the negated logarithm (no
+        // division on the way to the next step).
+        let grow = (0.9 * exp_coarse(BETA * self.ln_err_old - EXPO * ln_err)).clamp(0.2, 10.0);
+        let mut hnew = hh * grow;
+        if self.last_rejected && hnew.abs() > hh.abs() {
+            hnew = hh;
+        }
+        self.ln_err_old = ln_err.max(LN_ERR_FLOOR);
+        self.last_rejected = false;
+        Verdict::Accept(hnew)
+    }
+}
+
 /// [`integrate`] with the state in `NB` blocks (`n ≤ NB · LANES`), for a
-/// caller that knows its size.
+/// caller that knows its size: the loop over steps, which sizes each step,
+/// takes it ([`rk4_step`], [`dp5_step`]), lets the [`Controller`] judge it,
+/// stores its dense output and watches the event and the system's check.
 ///
 /// # Panics
 /// If `n > NB · LANES` or `y0.len() != n`.
@@ -566,71 +801,56 @@ pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
         let span = (t_end - t0).abs().min(limits.max_duration);
         t0 + dir * span
     };
-    // A two-mass stance at the default tolerance takes about 60 steps.
-    const STEPS_GUESS: usize = 96;
-    let mut sol = Solution {
-        dim: n,
-        blocks: NB,
-        t0: Vec::with_capacity(STEPS_GUESS),
-        h: Vec::with_capacity(STEPS_GUESS),
-        coef: Vec::with_capacity(STEPS_GUESS * NB),
-        t_start: t0,
-        y_start: y0.to_vec(),
-        t_end: t0,
-        y_end: y0.to_vec(),
-        stop: Stop::Reached { t: t0 },
-        evaluations: 0,
-        rejected: 0,
-    };
+    let mut sol = Solution::starting(n, NB, t0, y0);
 
     let zero: [Block; NB] = [[0.0; LANES]; NB];
     let mut y = zero;
     y.as_flattened_mut()[..n].copy_from_slice(y0);
-    let mut k1 = zero;
-    let mut g_prev = sys.eval(t0, &y.as_flattened()[..n], &mut k1.as_flattened_mut()[..n]);
+    let mut w = Work {
+        k1: zero,
+        k2: zero,
+        k3: zero,
+        k4: zero,
+        k5: zero,
+        k6: zero,
+        k7: zero,
+        ytmp: zero,
+        ynew: zero,
+        r5: zero,
+    };
+    let mut g_prev = sys.eval(t0, sys_in(&y, n), sys_out(&mut w.k1, n));
     sol.evaluations += 1;
-    if !blocks_finite(&k1) || !blocks_finite(&y) {
+    if !blocks_finite(&w.k1) || !blocks_finite(&y) {
         sol.stop = Stop::NonFinite { t: t0 };
         return sol;
     }
     let mut t = t0;
-    let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) = (zero, zero, zero, zero, zero, zero);
-    let (mut ynew, mut ytmp, mut r5) = (zero, zero, zero);
 
-    let (adaptive, rtol, atol, mut h, rk4) = match method {
+    let (mut control, mut h, rk4) = match method {
         Method::DormandPrince { rtol, atol } => {
             let h0 = initial_step(
                 sys,
                 t0,
-                &y.as_flattened()[..n],
-                &k1.as_flattened()[..n],
+                sys_in(&y, n),
+                sys_in(&w.k1, n),
                 dir,
                 rtol,
                 atol,
                 limits,
             );
             sol.evaluations += 1;
-            (true, rtol, atol, h0, false)
+            (
+                Some(Controller::new(rtol, atol, limits.min_step)),
+                h0,
+                false,
+            )
         }
-        Method::FixedDormandPrince { dt } => (false, 0.0, 0.0, dir * dt, false),
-        Method::Rk4 { dt } => (false, 0.0, 0.0, dir * dt, true),
+        Method::FixedDormandPrince { dt } => (None, dir * dt, false),
+        Method::Rk4 { dt } => (None, dir * dt, true),
     };
-    // ln of the previous step's error (the controller's memory).
-    let mut ln_err_old = LN_ERR_FLOOR;
-    let mut last_rejected = false;
     // An event crossing counts only once the event function has been positive
     // (a leg starts relaxed: its force is exactly zero at touch-down).
     let mut armed = g_prev > 0.0;
-
-    // The system's view of a vector: its first n components.
-    #[inline(always)]
-    fn sys_in<const NB: usize>(v: &[Block; NB], n: usize) -> &[f64] {
-        &v.as_flattened()[..n]
-    }
-    #[inline(always)]
-    fn sys_out<const NB: usize>(v: &mut [Block; NB], n: usize) -> &mut [f64] {
-        &mut v.as_flattened_mut()[..n]
-    }
 
     loop {
         if sol.t0.len() >= limits.max_steps {
@@ -646,133 +866,58 @@ pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
             };
             break;
         }
+        // The step: what the controller asks for, up to the end and the
+        // largest step.
         let mut hh = h;
         if (hh * dir) > remaining * dir {
             hh = remaining;
         }
-        if adaptive && hh.abs() > limits.max_step {
+        if control.is_some() && hh.abs() > limits.max_step {
             hh = dir * limits.max_step;
         }
 
-        // One step from (t, y) with step hh; derivative at (t, y) is k1.
         let g_new;
-        // Where this step's dense-output coefficients go.
-        let base = sol.coef.len();
         if rk4 {
-            let half = 0.5 * hh;
-            stage(&mut ytmp, &y, half, [1.0], [&k1]);
-            sys.eval(t + half, sys_in(&ytmp, n), sys_out(&mut k2, n));
-            stage(&mut ytmp, &y, half, [1.0], [&k2]);
-            sys.eval(t + half, sys_in(&ytmp, n), sys_out(&mut k3, n));
-            stage(&mut ytmp, &y, hh, [1.0], [&k3]);
-            sys.eval(t + hh, sys_in(&ytmp, n), sys_out(&mut k4, n));
-            stage(
-                &mut ynew,
-                &y,
-                hh / 6.0,
-                [1.0, 2.0, 2.0, 1.0],
-                [&k1, &k2, &k3, &k4],
-            );
-            g_new = sys.eval(t + hh, sys_in(&ynew, n), sys_out(&mut k7, n));
+            g_new = rk4_step(sys, n, t, hh, &y, &mut w);
             sol.evaluations += 4;
-            if !blocks_finite(&ynew) || !blocks_finite(&k7) {
+            if !blocks_finite(&w.ynew) || !blocks_finite(&w.k7) {
                 sol.stop = Stop::NonFinite { t };
                 break;
             }
-            // Cubic Hermite continuous extension in the DOPRI5 form with r5 = 0.
-            r5 = zero;
         } else {
-            stage(&mut ytmp, &y, hh, [A21], [&k1]);
-            sys.eval(t + C2 * hh, sys_in(&ytmp, n), sys_out(&mut k2, n));
-            stage(&mut ytmp, &y, hh, [A31, A32], [&k1, &k2]);
-            sys.eval(t + C3 * hh, sys_in(&ytmp, n), sys_out(&mut k3, n));
-            stage(&mut ytmp, &y, hh, [A41, A42, A43], [&k1, &k2, &k3]);
-            sys.eval(t + C4 * hh, sys_in(&ytmp, n), sys_out(&mut k4, n));
-            stage(
-                &mut ytmp,
-                &y,
-                hh,
-                [A51, A52, A53, A54],
-                [&k1, &k2, &k3, &k4],
-            );
-            sys.eval(t + C5 * hh, sys_in(&ytmp, n), sys_out(&mut k5, n));
-            stage(
-                &mut ytmp,
-                &y,
-                hh,
-                [A61, A62, A63, A64, A65],
-                [&k1, &k2, &k3, &k4, &k5],
-            );
-            sys.eval(t + hh, sys_in(&ytmp, n), sys_out(&mut k6, n));
-            stage(
-                &mut ynew,
-                &y,
-                hh,
-                [A71, A73, A74, A75, A76],
-                [&k1, &k3, &k4, &k5, &k6],
-            );
-            g_new = sys.eval(t + hh, sys_in(&ynew, n), sys_out(&mut k7, n));
+            g_new = dp5_step(sys, n, t, hh, &y, &mut w);
             sol.evaluations += 6;
-
-            if !blocks_finite(&ynew) || !blocks_finite(&k7) {
-                if adaptive && hh.abs() > limits.min_step {
-                    // A blow-up inside the step: retry smaller before giving up.
-                    h = hh * 0.25;
+            if !blocks_finite(&w.ynew) || !blocks_finite(&w.k7) {
+                // A blow-up inside the step: retry smaller before giving up.
+                if let Some(retry) = control.as_mut().and_then(|c| c.blown_up(hh)) {
+                    h = retry;
                     sol.rejected += 1;
-                    last_rejected = true;
                     continue;
                 }
                 sol.stop = Stop::NonFinite { t };
                 break;
             }
-
-            if adaptive {
-                // err² and ln err = ln(err²)/2: the controller needs no root.
-                let err2 = error_norm(n, &y, &ynew, [&k1, &k3, &k4, &k5, &k6, &k7], hh, rtol, atol);
-                // The controller's powers err^EXPO and err_old^BETA are taken
-                // as exp/ln, with the previous step's logarithm kept: two
-                // `powf` per step cost more than the rest of its bookkeeping.
-                let ln_err = 0.5 * ln_coarse(err2);
-                if err2 > 1.0 || !err2.is_finite() {
-                    let fac = if err2.is_finite() {
-                        // 0.9 / err^EXPO
-                        (0.9 * exp_coarse(-EXPO * ln_err)).clamp(0.2, 1.0)
-                    } else {
-                        0.1
-                    };
-                    h = hh * fac;
-                    sol.rejected += 1;
-                    last_rejected = true;
-                    if h.abs() < limits.min_step {
+            if let Some(c) = control.as_mut() {
+                match c.judge(n, hh, &y, &w) {
+                    Verdict::Accept(next) => h = next,
+                    Verdict::Retry(retry) => {
+                        h = retry;
+                        sol.rejected += 1;
+                        continue;
+                    }
+                    Verdict::TooSmall => {
+                        sol.rejected += 1;
                         sol.stop = Stop::StepTooSmall { t };
                         break;
                     }
-                    continue;
                 }
-                // h_new = h / fac with fac = err^EXPO / err_old^BETA / 0.9 in
-                // [1/10, 5], taken as one exponential of the negated
-                // logarithm (no division on the way to the next step).
-                let grow = (0.9 * exp_coarse(BETA * ln_err_old - EXPO * ln_err)).clamp(0.2, 10.0);
-                let mut hnew = hh * grow;
-                if last_rejected && hnew.abs() > hh.abs() {
-                    hnew = hh;
-                }
-                ln_err_old = ln_err.max(LN_ERR_FLOOR);
-                last_rejected = false;
-                h = hnew;
             }
-            // The 4th-order continuous extension's last vector (Hairer's CONTD5).
-            stage(
-                &mut r5,
-                &zero,
-                hh,
-                [D1, D3, D4, D5, D6, D7],
-                [&k1, &k3, &k4, &k5, &k6, &k7],
-            );
+            dp5_dense(hh, &mut w);
         }
-        push_dense(&mut sol.coef, &y, &ynew, &k1, &k7, &r5, hh);
 
         // Accept the step.
+        let base = sol.coef.len();
+        push_dense(&mut sol.coef, &y, &w.ynew, &w.k1, &w.k7, &w.r5, hh);
         sol.t0.push(t);
         sol.h.push(hh);
 
@@ -792,13 +937,13 @@ pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
         } else if !armed && g_new < 0.0 {
             sol.stop = Stop::NegativeStart { t: t + hh };
             t += hh;
-            y = ynew;
+            y = w.ynew;
             break;
         }
         g_prev = g_new;
         t += hh;
-        y = ynew;
-        k1 = k7;
+        y = w.ynew;
+        w.k1 = w.k7;
         if let Some(reason) = sys.check(t, sys_in(&y, n)) {
             sol.stop = Stop::Terminal { t, reason };
             break;
