@@ -1060,8 +1060,15 @@ fn locate_event<S: OdeSystem>(
             a = c;
             ga = gc;
             side = -1;
+        } else if gc == 0.0 {
+            // Exactly on the event: the crossing is here (the event function
+            // is positive at a and, being smooth, cannot cross before c by
+            // more than its rounding). Searching on would only bisect
+            // towards c, since the secant through a zero end stands still:
+            // about twenty evaluations that leave the answer where it is.
+            b = c;
+            break;
         } else {
-            let gc = if gc == 0.0 { -f64::MIN_POSITIVE } else { gc };
             if side == 1 {
                 ga *= scale(gc, gb);
             }
