@@ -1156,4 +1156,51 @@ mod tests {
         assert!((back.y_end()[0] - 0.3).abs() < 1e-11);
         assert!((back.y_end()[1] - 1.0).abs() < 1e-11);
     }
+
+    #[test]
+    fn an_event_function_that_reaches_exactly_zero_ends_the_search_there() {
+        // y = sin t with the event y quantised to steps of 2⁻¹⁰ (as a leg
+        // force rounded to a multiple of k·ulp(ℓ)): it is exactly zero for
+        // |sin t| < 2⁻¹¹, around t = π. Source: analytic, the crossing lies
+        // in [π − 2⁻¹¹, π + 2⁻¹¹] (asin of the quantum, to first order).
+        struct Quantised;
+        impl OdeSystem for Quantised {
+            fn dim(&self) -> usize {
+                2
+            }
+            fn eval(&self, _t: f64, y: &[f64], dy: &mut [f64]) -> f64 {
+                dy[0] = y[1];
+                dy[1] = -y[0];
+                (y[0] * 1024.0).round() / 1024.0
+            }
+        }
+        let lim = Limits {
+            max_duration: 10.0,
+            ..Limits::DEFAULT
+        };
+        let method = Method::DormandPrince {
+            rtol: 1e-8,
+            atol: 1e-10,
+        };
+        let exact = integrate(&Oscillator, 0.0, &[0.0, 1.0], 10.0, method, &lim);
+        let sol = integrate(&Quantised, 0.0, &[0.0, 1.0], 10.0, method, &lim);
+        let Stop::Event { t } = sol.stop() else {
+            panic!("no event: {:?}", sol.stop());
+        };
+        assert!(
+            (t - std::f64::consts::PI).abs() <= 1.0 / 2048.0 + 1e-9,
+            "t = {t}"
+        );
+        // The same steps as the unquantised event; the search ends at the
+        // first exact zero instead of bisecting towards it (which took 20 or
+        // more evaluations beyond the regula falsi's few).
+        assert_eq!(sol.steps(), exact.steps());
+        let extra = sol.evaluations() as i64 - exact.evaluations() as i64;
+        assert!(
+            extra <= 4,
+            "{} vs {} evaluations",
+            sol.evaluations(),
+            exact.evaluations()
+        );
+    }
 }
