@@ -1,15 +1,17 @@
-//! The fused evaluation of built-in effects against the generic one.
+//! The built-ins' kernel of the equations of motion against the hooks'.
 //!
-//! A model made only of built-in effects takes a fused, monomorphic path
-//! through the equations of motion (`dynamics/fused.rs`). These tests run
-//! every preset and every combination of built-in effects through both paths
-//! (the generic one is forced by wrapping each effect in [`Hidden`], which
-//! delegates everything but the built-in kind, just like a user's effect) and
-//! require states, GRFs and single evaluations to agree to 1e-11 relative
-//! over the stance, the same steps, and the summaries to 1e-6 (see
-//! `SUMMARY_TOL`). The plain two-mass model's hot path is an algebraically
-//! reduced form of the same equations (`Fused::two_mass_plain`), so the two
-//! paths agree to rounding, not bit for bit.
+//! A model made only of built-in effects is evaluated through their decoded
+//! terms (`dynamics/builtin.rs`), any other through the effects' hooks
+//! (`dynamics/hooks.rs`); both are the one body of `dynamics/body.rs`,
+//! compiled twice. These tests run every preset and every combination of
+//! built-in effects through both kernels (the hooks are forced by wrapping
+//! each effect in [`Hidden`], which delegates everything but the decoding,
+//! just like a user's effect) and require states, GRFs and single
+//! evaluations to agree to 1e-11 relative over the stance, the same steps,
+//! and the summaries to 1e-6 (see `SUMMARY_TOL`). Since the kernels run the
+//! same arithmetic in the same order, they in fact agree bit for bit
+//! (`the_kernels_agree_bit_for_bit`); the tolerances are what any future
+//! reordering of the built-ins' arithmetic would be held to.
 
 use std::sync::Arc;
 use takeoff_model::integrate::OdeSystem;
@@ -19,7 +21,7 @@ use takeoff_model::{
 };
 
 /// A built-in effect seen as a user's effect: every hook delegated, the
-/// built-in kind hidden (the trait's default, `None`).
+/// decoding hidden (the trait's default, `None`).
 #[derive(Debug)]
 struct Hidden(Arc<dyn Effect>);
 
@@ -409,4 +411,52 @@ fn user_effects_and_energy_tracking_take_the_generic_path() {
     let a = fused.simulate(&pf, &SimSettings::DEFAULT).unwrap();
     let b = mixed.simulate(&pf, &SimSettings::DEFAULT).unwrap();
     compare_sims(&a, &b, "leg-spring+hidden leg-lengthening");
+}
+
+#[test]
+fn the_kernels_agree_bit_for_bit() {
+    // The built-ins' kernel and the hooks' run the same arithmetic in the
+    // same order: the same steps, states and forces to the last bit, for
+    // every preset and every combination of built-ins.
+    let optional = [
+        "leg-lengthening",
+        "swing-mass",
+        "cop-shift",
+        "leg-damping",
+        "stiffening-spring",
+    ];
+    for mask in 0..1u32 << optional.len() {
+        let mut names = vec!["leg-spring"];
+        names.extend(
+            optional
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| mask & (1 << i) != 0)
+                .map(|(_, n)| *n),
+        );
+        let (fused, generic) = both(&names);
+        let p = paper_params(&fused);
+        let s = SimSettings::DEFAULT;
+        let (a, b) = (
+            fused.simulate(&p, &s).unwrap(),
+            generic.simulate(&p, &s).unwrap(),
+        );
+        let label = names.join("+");
+        assert!(a.dynamics().uses_fused_path() && !b.dynamics().uses_fused_path());
+        assert_eq!(
+            a.solution().evaluations(),
+            b.solution().evaluations(),
+            "{label}"
+        );
+        assert_eq!(a.end_time().to_bits(), b.end_time().to_bits(), "{label}");
+        let times: Vec<f64> = a.solution().step_times().map(|(_, t1)| t1).collect();
+        let (mut ga, mut gb) = (vec![Vec2::ZERO; times.len()], vec![Vec2::ZERO; times.len()]);
+        a.sample_grf(&times, &mut ga);
+        b.sample_grf(&times, &mut gb);
+        for (i, &t) in times.iter().enumerate() {
+            let bits = |v: Vec<f64>| v.into_iter().map(f64::to_bits).collect::<Vec<_>>();
+            assert_eq!(bits(a.state_at(t)), bits(b.state_at(t)), "{label}: t = {t}");
+            assert_eq!(ga[i], gb[i], "{label}: GRF at t = {t}");
+        }
+    }
 }
