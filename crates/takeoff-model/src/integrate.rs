@@ -826,7 +826,7 @@ pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
     }
     let mut t = t0;
 
-    let (mut control, mut h, rk4) = match method {
+    let (adaptive, rtol, atol, mut h, rk4) = match method {
         Method::DormandPrince { rtol, atol } => {
             let h0 = initial_step(
                 sys,
@@ -839,15 +839,13 @@ pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
                 limits,
             );
             sol.evaluations += 1;
-            (
-                Some(Controller::new(rtol, atol, limits.min_step)),
-                h0,
-                false,
-            )
+            (true, rtol, atol, h0, false)
         }
-        Method::FixedDormandPrince { dt } => (None, dir * dt, false),
-        Method::Rk4 { dt } => (None, dir * dt, true),
+        Method::FixedDormandPrince { dt } => (false, 0.0, 0.0, dir * dt, false),
+        Method::Rk4 { dt } => (false, 0.0, 0.0, dir * dt, true),
     };
+    // (Consulted only when `adaptive`.)
+    let mut control = Controller::new(rtol, atol, limits.min_step);
     // An event crossing counts only once the event function has been positive
     // (a leg starts relaxed: its force is exactly zero at touch-down).
     let mut armed = g_prev > 0.0;
@@ -872,7 +870,7 @@ pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
         if (hh * dir) > remaining * dir {
             hh = remaining;
         }
-        if control.is_some() && hh.abs() > limits.max_step {
+        if adaptive && hh.abs() > limits.max_step {
             hh = dir * limits.max_step;
         }
 
@@ -889,7 +887,7 @@ pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
             sol.evaluations += 6;
             if !blocks_finite(&w.ynew) || !blocks_finite(&w.k7) {
                 // A blow-up inside the step: retry smaller before giving up.
-                if let Some(retry) = control.as_mut().and_then(|c| c.blown_up(hh)) {
+                if let Some(retry) = adaptive.then(|| control.blown_up(hh)).flatten() {
                     h = retry;
                     sol.rejected += 1;
                     continue;
@@ -897,8 +895,8 @@ pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
                 sol.stop = Stop::NonFinite { t };
                 break;
             }
-            if let Some(c) = control.as_mut() {
-                match c.judge(n, hh, &y, &w) {
+            if adaptive {
+                match control.judge(n, hh, &y, &w) {
                     Verdict::Accept(next) => h = next,
                     Verdict::Retry(retry) => {
                         h = retry;
