@@ -63,6 +63,18 @@ impl Outcome {
             | Outcome::Diverged { time_s, .. } => time_s,
         }
     }
+    /// The outcome's name, as its serialised form tags it (`took-off`,
+    /// `collapsed`, …).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Outcome::TookOff { .. } => "took-off",
+            Outcome::Collapsed { .. } => "collapsed",
+            Outcome::NeverLoaded { .. } => "never-loaded",
+            Outcome::TimeLimit { .. } => "time-limit",
+            Outcome::StepLimit { .. } => "step-limit",
+            Outcome::Diverged { .. } => "diverged",
+        }
+    }
     /// A short sentence for reports.
     pub fn describe(&self) -> String {
         match self {
@@ -190,6 +202,30 @@ mod tests {
             "the leg shortened to less than 20% of its length: it collapsed"
         );
         assert!(serde_json::from_str::<Collapse>("\"no such reason\"").is_err());
+    }
+
+    #[test]
+    fn the_kind_is_the_serialised_tag() {
+        // Source: serde's own tag for each variant (the sweep grid and the
+        // result files name outcomes by it).
+        let all = [
+            Outcome::TookOff { time_s: 0.1 },
+            Outcome::Collapsed {
+                time_s: 0.1,
+                reason: Collapse::LegShortened,
+            },
+            Outcome::NeverLoaded { time_s: 0.0 },
+            Outcome::TimeLimit { time_s: 1.0 },
+            Outcome::StepLimit { time_s: 0.2 },
+            Outcome::Diverged {
+                time_s: 0.0,
+                reason: Divergence::StepTooSmall,
+            },
+        ];
+        for o in all {
+            let v = serde_json::to_value(&o).unwrap();
+            assert_eq!(v["kind"], o.kind(), "{o:?}");
+        }
     }
 
     #[test]

@@ -146,13 +146,7 @@ pub fn sweep(
                         "took-off".to_string(),
                     )
                 }
-                Ok(sim) => {
-                    let kind = serde_json::to_value(sim.outcome())
-                        .ok()
-                        .and_then(|v| v.get("kind").and_then(|k| k.as_str().map(String::from)))
-                        .unwrap_or_else(|| "failed".into());
-                    (None, None, None, None, kind)
-                }
+                Ok(sim) => (None, None, None, None, sim.outcome().kind().to_string()),
                 Err(e) => (None, None, None, None, format!("error: {e}")),
             };
             progress();
