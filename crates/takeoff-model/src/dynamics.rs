@@ -354,8 +354,8 @@ impl Dynamics {
     pub fn integrate(&self, y0: &[f64], t_end: f64, method: Method, limits: &Limits) -> Solution {
         with_terms!(self, |terms| {
             let sys = System {
-                core: &self.core,
-                terms,
+                core: self.core.clone(),
+                terms: terms.stepper(),
             };
             run(&sys, y0, t_end, method, limits)
         })
@@ -365,7 +365,7 @@ impl Dynamics {
 /// Integrates `sys` in the state size its terms fix, or in the one its
 /// dimension needs.
 fn run<T: Terms>(
-    sys: &System<'_, T>,
+    sys: &System<T>,
     y0: &[f64],
     t_end: f64,
     method: Method,
@@ -380,18 +380,22 @@ fn run<T: Terms>(
 
 /// The equations of motion of one kernel as an [`OdeSystem`]: the stepper
 /// is compiled with the evaluation inlined, with no per-evaluation dispatch.
-struct System<'a, T: Terms> {
-    core: &'a Core,
-    terms: &'a T,
+/// It holds its constants by value (a copy per simulation), so that the
+/// stepper reads them through its one reference to the system: through a
+/// second reference, the compiler reloaded and retested them at every
+/// evaluation (4% of a spring–mass take-off's instructions).
+struct System<T: Terms> {
+    core: Core,
+    terms: T,
 }
 
-impl<T: Terms> OdeSystem for System<'_, T> {
+impl<T: Terms> OdeSystem for System<T> {
     fn dim(&self) -> usize {
         self.core.dim
     }
     #[inline(always)]
     fn eval(&self, t: f64, y: &[f64], dy: &mut [f64]) -> f64 {
-        equations::<_, false>(self.core, self.terms, t, y, dy).leg_force
+        equations::<_, false>(&self.core, &self.terms, t, y, dy).leg_force
     }
     fn check(&self, t: f64, y: &[f64]) -> Option<Collapse> {
         collapse(&self.core.setup, self.terms.pivot(t), y)

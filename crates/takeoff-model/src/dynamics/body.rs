@@ -56,6 +56,15 @@ pub(super) trait Terms {
     /// Blocks of four states the integrator needs when the kernel's state
     /// size is fixed (`0`: decided at run time from the dimension).
     const BLOCKS: usize;
+    /// What the integrator's system holds of these terms: a copy where they
+    /// are plain numbers (so that the stepper, which reads them through one
+    /// reference, may keep them in registers across evaluations), else a
+    /// reference.
+    type Stepper<'a>: Terms
+    where
+        Self: 'a;
+    /// See [`Terms::Stepper`].
+    fn stepper(&self) -> Self::Stepper<'_>;
     /// Number of extra point masses.
     fn n_bodies(&self) -> usize;
     /// True when a term reads the leg angle (otherwise it is computed only
@@ -95,6 +104,67 @@ pub(super) trait Terms {
         masses: &[f64],
         grf: Vec2,
     ) -> Option<f64>;
+}
+
+impl<T: Terms> Terms for &T {
+    const BLOCKS: usize = T::BLOCKS;
+    type Stepper<'a>
+        = Self
+    where
+        Self: 'a;
+    fn stepper(&self) -> Self {
+        self
+    }
+    #[inline(always)]
+    fn n_bodies(&self) -> usize {
+        (**self).n_bodies()
+    }
+    #[inline(always)]
+    fn reads_angle(&self) -> bool {
+        (**self).reads_angle()
+    }
+    #[inline(always)]
+    fn pivot(&self, t: f64) -> Pivot {
+        (**self).pivot(t)
+    }
+    #[inline(always)]
+    fn rest_length(&self, leg: &Leg, setup: &Setup, rest: &mut RestLength) {
+        (**self).rest_length(leg, setup, rest)
+    }
+    #[inline(always)]
+    fn forces(
+        &self,
+        snap: &Snapshot<'_>,
+        y: &[f64],
+        bodies: &[Point],
+        masses: &[f64],
+        leg_force: &mut f64,
+        forces: &mut [Vec2],
+    ) {
+        (**self).forces(snap, y, bodies, masses, leg_force, forces)
+    }
+    #[inline(always)]
+    fn state_derivatives(
+        &self,
+        snap: &Snapshot<'_>,
+        y: &[f64],
+        bodies: &[Point],
+        masses: &[f64],
+        dy: &mut [f64],
+    ) {
+        (**self).state_derivatives(snap, y, bodies, masses, dy)
+    }
+    #[inline(always)]
+    fn power(
+        &self,
+        snap: &Snapshot<'_>,
+        y: &[f64],
+        bodies: &[Point],
+        masses: &[f64],
+        grf: Vec2,
+    ) -> Option<f64> {
+        (**self).power(snap, y, bodies, masses, grf)
+    }
 }
 
 /// The snapshot (pivot, leg, rest length) of state `y` at `t`; writes the

@@ -110,6 +110,11 @@ pub(super) struct Shaped<const SWING: bool, const PLAIN: bool>(pub(super) Builti
 
 impl<const SWING: bool, const PLAIN: bool> Terms for Shaped<SWING, PLAIN> {
     const BLOCKS: usize = if SWING { 2 } else { 1 };
+    type Stepper<'a> = Self;
+
+    fn stepper(&self) -> Self {
+        *self
+    }
 
     #[inline(always)]
     fn n_bodies(&self) -> usize {

@@ -90,6 +90,11 @@ impl Hooked {
 
 impl Terms for Hooked {
     const BLOCKS: usize = 0;
+    type Stepper<'a> = &'a Hooked;
+
+    fn stepper(&self) -> &Hooked {
+        self
+    }
 
     #[inline(always)]
     fn n_bodies(&self) -> usize {
