@@ -19,6 +19,11 @@
 //! - m1 a1 = F_leg e_r + N e_t − m1 g ŷ;
 //! - the ground reaction force on the jumper is what the leg transmits:
 //!   GRF = F_leg e_r + N e_t + Σ F_i = Σ m (a + g ŷ).
+//!
+//! These are written once, in `dynamics/body.rs`, generic over the model's
+//! terms: the effects' hooks (`dynamics/hooks.rs`, any model) or the
+//! built-ins' decoded parameters (`dynamics/builtin.rs`). [`Dynamics::new`]
+//! chooses the kernel once; `with_terms!` is the one place it is matched.
 
 use crate::effect::{Pivot, Point, Setup};
 use crate::integrate::{integrate, integrate_blocks, Limits, Method, OdeSystem, Solution};
@@ -207,8 +212,9 @@ impl Dynamics {
         (dynamics, y0)
     }
 
-    /// True when the equations of motion take the fused path for models
-    /// built only from the built-in effects (for tests and benchmarks).
+    /// True when the equations of motion take the built-ins' kernel (a model
+    /// built only from the built-in effects, energy not tracked), false for
+    /// the hooks' (for tests and benchmarks; the name is the one they know).
     #[doc(hidden)]
     pub fn uses_fused_path(&self) -> bool {
         !matches!(self.kernel, Kernel::Hooks)
@@ -346,11 +352,11 @@ impl Dynamics {
 impl Dynamics {
     /// Integrates the stance from `y0` (see [`crate::integrate::integrate`]).
     ///
-    /// A model of built-in effects is integrated through `FusedSystem`, a
-    /// system type of its own: the stepper is then compiled with the fused
-    /// equations of motion inlined and its state size fixed, with no
-    /// per-evaluation dispatch (what the generic path goes through
-    /// [`Dynamics`]'s own `eval` for). Both give the same numbers, to rounding.
+    /// Each kernel is integrated through a system type of its own
+    /// (`System`): the stepper is compiled with that kernel's equations of
+    /// motion inlined (and, for the built-ins, its state size fixed), with no
+    /// per-evaluation dispatch. [`Dynamics`]'s own [`OdeSystem`] impl gives
+    /// the same numbers through the one dispatch per evaluation.
     pub fn integrate(&self, y0: &[f64], t_end: f64, method: Method, limits: &Limits) -> Solution {
         with_terms!(self, |terms| {
             let sys = System {

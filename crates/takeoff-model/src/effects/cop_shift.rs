@@ -56,8 +56,8 @@ const PARAMS: [ParamSpec; 2] = [
     },
 ];
 
-/// The pivot hook's arithmetic, shared with the fused evaluation of the
-/// built-in effects (`dynamics/fused.rs`) so that both agree bit for bit.
+/// The pivot hook's arithmetic, shared with the built-ins' kernel
+/// (`dynamics/builtin.rs`) so that both agree bit for bit.
 #[inline(always)]
 fn shift_pivot(s: f64, tau: f64, t: f64, pivot: &mut Pivot) {
     if t < tau {

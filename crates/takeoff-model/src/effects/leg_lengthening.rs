@@ -37,8 +37,8 @@ pub(crate) fn eps_per_rad(eps_per_deg: f64) -> f64 {
     eps_per_deg * DEG_PER_RAD
 }
 
-/// The rest-length hook's arithmetic (ε in m/rad), shared with the fused
-/// evaluation of the built-in effects so that both agree bit for bit.
+/// The rest-length hook's arithmetic (ε in m/rad), shared with the
+/// built-ins' kernel (`dynamics/builtin.rs`) so that both agree bit for bit.
 #[inline(always)]
 pub(crate) fn lengthen(eps: f64, leg: &Leg, angle0: f64, rest: &mut RestLength) {
     rest.value += eps * (leg.angle - angle0);
