@@ -18,6 +18,7 @@
 //! in the units the effect declared in its [`ParamSpec`]s (for example m/deg),
 //! and the effect converts them.
 
+use crate::decoded::Builtin;
 use crate::param::ParamSpec;
 use crate::vec2::Vec2;
 use std::fmt;
@@ -176,27 +177,6 @@ impl Hooks {
     };
 }
 
-/// Which built-in effect an [`Effect`] is, so that the core can evaluate a
-/// model made only of built-ins with one fused, monomorphic function (see
-/// [`Effect::builtin_kind`]). Not part of the public API.
-#[doc(hidden)]
-#[non_exhaustive]
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum BuiltinKind {
-    /// [`crate::LegSpring`].
-    LegSpring,
-    /// [`crate::LegLengthening`].
-    LegLengthening,
-    /// [`crate::SwingMass`].
-    SwingMass,
-    /// [`crate::CopShift`].
-    CopShift,
-    /// [`crate::LegDamping`].
-    LegDamping,
-    /// [`crate::StiffeningSpring`].
-    StiffeningSpring,
-}
-
 /// One physical ingredient of a take-off model.
 ///
 /// Implement it to add physics without touching the crate: declare the
@@ -297,12 +277,12 @@ pub trait Effect: Send + Sync + fmt::Debug {
         &[]
     }
 
-    /// Which built-in effect this is (`None`, the default, for every other
-    /// effect). Only the crate's own effects may return `Some`: the core then
-    /// evaluates their physics with its own fused code instead of the hooks.
+    /// This effect as a built-in, its parameters `p` decoded for the setup
+    /// (`None`, the default, for every other effect). Only the crate's own effects may return `Some`: the core then
+    /// evaluates their physics with its compiled kernel instead of the hooks.
     /// Not part of the public API.
     #[doc(hidden)]
-    fn builtin_kind(&self) -> Option<BuiltinKind> {
+    fn builtin(&self, _p: &[f64], _setup: &Setup) -> Option<Builtin> {
         None
     }
 }

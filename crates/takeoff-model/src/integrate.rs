@@ -17,6 +17,9 @@
 //! - the classical fourth-order Runge–Kutta method at a fixed step, the method
 //!   the paper used (Sec. 2.3), with cubic Hermite dense output.
 
+use crate::error::SettingsError;
+use crate::fastmath::{exp_coarse, ln_coarse};
+use crate::outcome::Collapse;
 use serde::{Deserialize, Serialize};
 
 /// Largest state dimension the integrator supports. A model with more state
@@ -73,18 +76,16 @@ impl Method {
     };
 
     /// Checks that the settings make sense.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), SettingsError> {
         match *self {
             Method::DormandPrince { rtol, atol } => {
                 if !(rtol > 0.0 && rtol < 1.0 && atol > 0.0 && atol.is_finite()) {
-                    return Err(format!(
-                        "tolerances must satisfy 0 < rtol < 1 and atol > 0 (got rtol {rtol}, atol {atol})"
-                    ));
+                    return Err(SettingsError::Tolerances { rtol, atol });
                 }
             }
             Method::FixedDormandPrince { dt } | Method::Rk4 { dt } => {
                 if !(dt > 0.0 && dt.is_finite()) {
-                    return Err(format!("the fixed step must be positive (got {dt} s)"));
+                    return Err(SettingsError::FixedStep { dt });
                 }
             }
         }
@@ -102,9 +103,9 @@ pub trait OdeSystem {
     fn dim(&self) -> usize;
     /// Evaluates the derivative and returns the event function.
     fn eval(&self, t: f64, y: &[f64], dy: &mut [f64]) -> f64;
-    /// A terminal condition checked after every accepted step (for example,
-    /// the leg collapsing). Returning `Some(reason)` ends the integration.
-    fn check(&self, _t: f64, _y: &[f64]) -> Option<&'static str> {
+    /// A terminal condition checked after every accepted step (the leg
+    /// collapsing). Returning `Some(reason)` ends the integration.
+    fn check(&self, _t: f64, _y: &[f64]) -> Option<Collapse> {
         None
     }
 }
@@ -146,7 +147,7 @@ pub enum Stop {
         /// Time of the step at which it fired (s).
         t: f64,
         /// Reason given by the system.
-        reason: &'static str,
+        reason: Collapse,
     },
     /// The duration limit was reached.
     TimeLimit {
@@ -213,6 +214,26 @@ pub struct Solution {
 }
 
 impl Solution {
+    /// An empty solution at (t0, y0) with `blocks` blocks per step.
+    fn starting(dim: usize, blocks: usize, t0: f64, y0: &[f64]) -> Solution {
+        // A two-mass stance at the default tolerance takes about 60 steps.
+        const STEPS_GUESS: usize = 96;
+        Solution {
+            dim,
+            blocks,
+            t0: Vec::with_capacity(STEPS_GUESS),
+            h: Vec::with_capacity(STEPS_GUESS),
+            coef: Vec::with_capacity(STEPS_GUESS * blocks),
+            t_start: t0,
+            y_start: y0.to_vec(),
+            t_end: t0,
+            y_end: y0.to_vec(),
+            stop: Stop::Reached { t: t0 },
+            evaluations: 0,
+            rejected: 0,
+        }
+    }
+
     /// State dimension.
     pub fn dim(&self) -> usize {
         self.dim
@@ -511,58 +532,6 @@ const EXPO: f64 = 0.2 - BETA * 0.75;
 /// ln 1e-4: the previous error enters the controller as at least 1e-4.
 const LN_ERR_FLOOR: f64 = -4.0 * std::f64::consts::LN_10;
 
-/// ln x for the step-size controller, to about 1e-9 absolute for x in
-/// [1e-300, 1e300] (x is clamped to that range: the controller's factor is
-/// clamped long before). Written out because the C library's `log` and
-/// `exp` were 5% of a two-mass take-off, and a step size needs no more than
-/// a few digits; being plain arithmetic it is as reproducible as the rest.
-/// The next step waits for the controller, so the series is evaluated by
-/// Estrin's scheme (short dependency chains), not Horner's.
-///
-/// Method: x = 2^e m with m in [√½, √2), ln m = 2 atanh f with
-/// f = (m − 1)/(m + 1), |f| < 0.172, by its series to f⁹ (next term < 2e-9).
-#[inline(always)]
-fn ctrl_ln(x: f64) -> f64 {
-    let x = x.clamp(1e-300, 1e300);
-    let bits = x.to_bits();
-    let mut e = ((bits >> 52) & 0x7ff) as i64 - 1023;
-    let mut m = f64::from_bits((bits & ((1u64 << 52) - 1)) | (1023u64 << 52));
-    if m > std::f64::consts::SQRT_2 {
-        m *= 0.5;
-        e += 1;
-    }
-    let f = (m - 1.0) / (m + 1.0);
-    let f2 = f * f;
-    let f4 = f2 * f2;
-    // 1 + f²/3 + f⁴/5 + f⁶/7 + f⁸/9
-    let series =
-        (1.0 + f2 * (1.0 / 3.0)) + f4 * ((1.0 / 5.0 + f2 * (1.0 / 7.0)) + f4 * (1.0 / 9.0));
-    e as f64 * std::f64::consts::LN_2 + 2.0 * f * series
-}
-
-/// e^x for the step-size controller, to about 1e-8 relative for x in
-/// [−700, 700] (clamped to it; see [`ctrl_ln`]).
-///
-/// Method: x = n ln 2 + r with n the nearest integer (by adding and
-/// subtracting 1.5·2⁵², which rounds; `f64::round` is a library call on
-/// plain x86-64), |r| ≤ ln2/2, e^r by its Taylor series to r⁷ (next term
-/// < 2e-9) in Estrin's scheme, 2^n from the exponent bits.
-#[inline(always)]
-fn ctrl_exp(x: f64) -> f64 {
-    const ROUND: f64 = 6_755_399_441_055_744.0; // 1.5·2^52
-    let x = x.clamp(-700.0, 700.0);
-    let n = (x * std::f64::consts::LOG2_E + ROUND) - ROUND;
-    let r = x - n * std::f64::consts::LN_2;
-    let r2 = r * r;
-    let r4 = r2 * r2;
-    let p01 = 1.0 + r;
-    let p23 = 0.5 + r * (1.0 / 6.0);
-    let p45 = 1.0 / 24.0 + r * (1.0 / 120.0);
-    let p67 = 1.0 / 720.0 + r * (1.0 / 5040.0);
-    let p = (p01 + r2 * p23) + r4 * (p45 + r2 * p67);
-    p * f64::from_bits(((n as i64 + 1023) as u64) << 52)
-}
-
 /// Integrates `sys` from `(t0, y0)` towards `t_end` (which may lie before
 /// `t0`: integration then runs backwards). Stops at the first event crossing
 /// (positive to non-positive) after the start, located on the interpolant to
@@ -596,8 +565,223 @@ pub fn integrate<S: OdeSystem>(
     }
 }
 
+/// The vectors of one step: the stage derivatives k1…k7 (k1 at the step's
+/// start, k7 at its end, which is the next step's k1), the stage state, the
+/// step's end state and the dense output's last vector.
+struct Work<const NB: usize> {
+    k1: [Block; NB],
+    k2: [Block; NB],
+    k3: [Block; NB],
+    k4: [Block; NB],
+    k5: [Block; NB],
+    k6: [Block; NB],
+    k7: [Block; NB],
+    ytmp: [Block; NB],
+    ynew: [Block; NB],
+    r5: [Block; NB],
+}
+
+/// The system's view of a vector: its first n components.
+#[inline(always)]
+fn sys_in<const NB: usize>(v: &[Block; NB], n: usize) -> &[f64] {
+    &v.as_flattened()[..n]
+}
+
+/// The system's view of a vector to write: its first n components.
+#[inline(always)]
+fn sys_out<const NB: usize>(v: &mut [Block; NB], n: usize) -> &mut [f64] {
+    &mut v.as_flattened_mut()[..n]
+}
+
+/// One classical Runge–Kutta step of `hh` from (t, y), the derivative at
+/// (t, y) in `w.k1`: the end state into `w.ynew`, its derivative into
+/// `w.k7`, `w.r5` zero (the cubic Hermite continuous extension in the
+/// DOPRI5 form); returns the event function at the end. Four evaluations.
+#[inline(always)]
+fn rk4_step<S: OdeSystem, const NB: usize>(
+    sys: &S,
+    n: usize,
+    t: f64,
+    hh: f64,
+    y: &[Block; NB],
+    w: &mut Work<NB>,
+) -> f64 {
+    let half = 0.5 * hh;
+    stage(&mut w.ytmp, y, half, [1.0], [&w.k1]);
+    sys.eval(t + half, sys_in(&w.ytmp, n), sys_out(&mut w.k2, n));
+    stage(&mut w.ytmp, y, half, [1.0], [&w.k2]);
+    sys.eval(t + half, sys_in(&w.ytmp, n), sys_out(&mut w.k3, n));
+    stage(&mut w.ytmp, y, hh, [1.0], [&w.k3]);
+    sys.eval(t + hh, sys_in(&w.ytmp, n), sys_out(&mut w.k4, n));
+    stage(
+        &mut w.ynew,
+        y,
+        hh / 6.0,
+        [1.0, 2.0, 2.0, 1.0],
+        [&w.k1, &w.k2, &w.k3, &w.k4],
+    );
+    let g = sys.eval(t + hh, sys_in(&w.ynew, n), sys_out(&mut w.k7, n));
+    w.r5 = [[0.0; LANES]; NB];
+    g
+}
+
+/// One Dormand–Prince 5(4) step of `hh` from (t, y), the derivative at
+/// (t, y) in `w.k1`: the stages into `w.k2`…`w.k7`, the 5th-order end state
+/// into `w.ynew`; returns the event function at the end. Six evaluations
+/// (the first same as last: k7 is the next step's k1).
+#[inline(always)]
+fn dp5_step<S: OdeSystem, const NB: usize>(
+    sys: &S,
+    n: usize,
+    t: f64,
+    hh: f64,
+    y: &[Block; NB],
+    w: &mut Work<NB>,
+) -> f64 {
+    stage(&mut w.ytmp, y, hh, [A21], [&w.k1]);
+    sys.eval(t + C2 * hh, sys_in(&w.ytmp, n), sys_out(&mut w.k2, n));
+    stage(&mut w.ytmp, y, hh, [A31, A32], [&w.k1, &w.k2]);
+    sys.eval(t + C3 * hh, sys_in(&w.ytmp, n), sys_out(&mut w.k3, n));
+    stage(&mut w.ytmp, y, hh, [A41, A42, A43], [&w.k1, &w.k2, &w.k3]);
+    sys.eval(t + C4 * hh, sys_in(&w.ytmp, n), sys_out(&mut w.k4, n));
+    stage(
+        &mut w.ytmp,
+        y,
+        hh,
+        [A51, A52, A53, A54],
+        [&w.k1, &w.k2, &w.k3, &w.k4],
+    );
+    sys.eval(t + C5 * hh, sys_in(&w.ytmp, n), sys_out(&mut w.k5, n));
+    stage(
+        &mut w.ytmp,
+        y,
+        hh,
+        [A61, A62, A63, A64, A65],
+        [&w.k1, &w.k2, &w.k3, &w.k4, &w.k5],
+    );
+    sys.eval(t + hh, sys_in(&w.ytmp, n), sys_out(&mut w.k6, n));
+    stage(
+        &mut w.ynew,
+        y,
+        hh,
+        [A71, A73, A74, A75, A76],
+        [&w.k1, &w.k3, &w.k4, &w.k5, &w.k6],
+    );
+    sys.eval(t + hh, sys_in(&w.ynew, n), sys_out(&mut w.k7, n))
+}
+
+/// The 4th-order continuous extension's last vector of an accepted
+/// Dormand–Prince step into `w.r5` (Hairer's CONTD5).
+#[inline(always)]
+fn dp5_dense<const NB: usize>(hh: f64, w: &mut Work<NB>) {
+    let zero = [[0.0; LANES]; NB];
+    stage(
+        &mut w.r5,
+        &zero,
+        hh,
+        [D1, D3, D4, D5, D6, D7],
+        [&w.k1, &w.k3, &w.k4, &w.k5, &w.k6, &w.k7],
+    );
+}
+
+/// The PI step-size controller of the adaptive method, with its memory.
+struct Controller {
+    rtol: f64,
+    atol: f64,
+    min_step: f64,
+    /// ln of the previous accepted step's error.
+    ln_err_old: f64,
+    /// Whether the last attempt was rejected (the next step may then not grow).
+    last_rejected: bool,
+}
+
+/// What the controller makes of a step attempt.
+enum Verdict {
+    /// Accept the step; the next one takes this size.
+    Accept(f64),
+    /// Reject it and retry with this size.
+    Retry(f64),
+    /// Reject it: the step would fall below its minimum.
+    TooSmall,
+}
+
+impl Controller {
+    fn new(rtol: f64, atol: f64, min_step: f64) -> Controller {
+        Controller {
+            rtol,
+            atol,
+            min_step,
+            ln_err_old: LN_ERR_FLOOR,
+            last_rejected: false,
+        }
+    }
+
+    /// A step of `hh` that blew up (non-finite values inside it): retry a
+    /// quarter as long while it is above the minimum step.
+    #[inline(always)]
+    fn blown_up(&mut self, hh: f64) -> Option<f64> {
+        if hh.abs() > self.min_step {
+            self.last_rejected = true;
+            return Some(hh * 0.25);
+        }
+        None
+    }
+
+    /// Judges the Dormand–Prince step of `hh` from `y` in `w`.
+    #[inline(always)]
+    fn judge<const NB: usize>(
+        &mut self,
+        n: usize,
+        hh: f64,
+        y: &[Block; NB],
+        w: &Work<NB>,
+    ) -> Verdict {
+        // err² and ln err = ln(err²)/2: the controller needs no root.
+        let err2 = error_norm(
+            n,
+            y,
+            &w.ynew,
+            [&w.k1, &w.k3, &w.k4, &w.k5, &w.k6, &w.k7],
+            hh,
+            self.rtol,
+            self.atol,
+        );
+        // The controller's powers err^EXPO and err_old^BETA are taken as
+        // exp/ln, with the previous step's logarithm kept: two `powf` per
+        // step cost more than the rest of its bookkeeping.
+        let ln_err = 0.5 * ln_coarse(err2);
+        if err2 > 1.0 || !err2.is_finite() {
+            let fac = if err2.is_finite() {
+                // 0.9 / err^EXPO
+                (0.9 * exp_coarse(-EXPO * ln_err)).clamp(0.2, 1.0)
+            } else {
+                0.1
+            };
+            let h = hh * fac;
+            self.last_rejected = true;
+            if h.abs() < self.min_step {
+                return Verdict::TooSmall;
+            }
+            return Verdict::Retry(h);
+        }
+        // h_new = h / fac with fac = err^EXPO / err_old^BETA / 0.9 in
+        // [1/10, 5], taken as one exponential of the negated logarithm (no
+        // division on the way to the next step).
+        let grow = (0.9 * exp_coarse(BETA * self.ln_err_old - EXPO * ln_err)).clamp(0.2, 10.0);
+        let mut hnew = hh * grow;
+        if self.last_rejected && hnew.abs() > hh.abs() {
+            hnew = hh;
+        }
+        self.ln_err_old = ln_err.max(LN_ERR_FLOOR);
+        self.last_rejected = false;
+        Verdict::Accept(hnew)
+    }
+}
+
 /// [`integrate`] with the state in `NB` blocks (`n ≤ NB · LANES`), for a
-/// caller that knows its size.
+/// caller that knows its size: the loop over steps, which sizes each step,
+/// takes it ([`rk4_step`], [`dp5_step`]), lets the [`Controller`] judge it,
+/// stores its dense output and watches the event and the system's check.
 ///
 /// # Panics
 /// If `n > NB · LANES` or `y0.len() != n`.
@@ -617,44 +801,38 @@ pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
         let span = (t_end - t0).abs().min(limits.max_duration);
         t0 + dir * span
     };
-    // A two-mass stance at the default tolerance takes about 60 steps.
-    const STEPS_GUESS: usize = 96;
-    let mut sol = Solution {
-        dim: n,
-        blocks: NB,
-        t0: Vec::with_capacity(STEPS_GUESS),
-        h: Vec::with_capacity(STEPS_GUESS),
-        coef: Vec::with_capacity(STEPS_GUESS * NB),
-        t_start: t0,
-        y_start: y0.to_vec(),
-        t_end: t0,
-        y_end: y0.to_vec(),
-        stop: Stop::Reached { t: t0 },
-        evaluations: 0,
-        rejected: 0,
-    };
+    let mut sol = Solution::starting(n, NB, t0, y0);
 
     let zero: [Block; NB] = [[0.0; LANES]; NB];
     let mut y = zero;
     y.as_flattened_mut()[..n].copy_from_slice(y0);
-    let mut k1 = zero;
-    let mut g_prev = sys.eval(t0, &y.as_flattened()[..n], &mut k1.as_flattened_mut()[..n]);
+    let mut w = Work {
+        k1: zero,
+        k2: zero,
+        k3: zero,
+        k4: zero,
+        k5: zero,
+        k6: zero,
+        k7: zero,
+        ytmp: zero,
+        ynew: zero,
+        r5: zero,
+    };
+    let mut g_prev = sys.eval(t0, sys_in(&y, n), sys_out(&mut w.k1, n));
     sol.evaluations += 1;
-    if !blocks_finite(&k1) || !blocks_finite(&y) {
+    if !blocks_finite(&w.k1) || !blocks_finite(&y) {
         sol.stop = Stop::NonFinite { t: t0 };
         return sol;
     }
     let mut t = t0;
-    let (mut k2, mut k3, mut k4, mut k5, mut k6, mut k7) = (zero, zero, zero, zero, zero, zero);
-    let (mut ynew, mut ytmp, mut r5) = (zero, zero, zero);
 
     let (adaptive, rtol, atol, mut h, rk4) = match method {
         Method::DormandPrince { rtol, atol } => {
             let h0 = initial_step(
                 sys,
                 t0,
-                &y.as_flattened()[..n],
-                &k1.as_flattened()[..n],
+                sys_in(&y, n),
+                sys_in(&w.k1, n),
                 dir,
                 rtol,
                 atol,
@@ -666,22 +844,11 @@ pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
         Method::FixedDormandPrince { dt } => (false, 0.0, 0.0, dir * dt, false),
         Method::Rk4 { dt } => (false, 0.0, 0.0, dir * dt, true),
     };
-    // ln of the previous step's error (the controller's memory).
-    let mut ln_err_old = LN_ERR_FLOOR;
-    let mut last_rejected = false;
+    // (Consulted only when `adaptive`.)
+    let mut control = Controller::new(rtol, atol, limits.min_step);
     // An event crossing counts only once the event function has been positive
     // (a leg starts relaxed: its force is exactly zero at touch-down).
     let mut armed = g_prev > 0.0;
-
-    // The system's view of a vector: its first n components.
-    #[inline(always)]
-    fn sys_in<const NB: usize>(v: &[Block; NB], n: usize) -> &[f64] {
-        &v.as_flattened()[..n]
-    }
-    #[inline(always)]
-    fn sys_out<const NB: usize>(v: &mut [Block; NB], n: usize) -> &mut [f64] {
-        &mut v.as_flattened_mut()[..n]
-    }
 
     loop {
         if sol.t0.len() >= limits.max_steps {
@@ -697,6 +864,8 @@ pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
             };
             break;
         }
+        // The step: what the controller asks for, up to the end and the
+        // largest step.
         let mut hh = h;
         if (hh * dir) > remaining * dir {
             hh = remaining;
@@ -705,125 +874,48 @@ pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
             hh = dir * limits.max_step;
         }
 
-        // One step from (t, y) with step hh; derivative at (t, y) is k1.
         let g_new;
-        // Where this step's dense-output coefficients go.
-        let base = sol.coef.len();
         if rk4 {
-            let half = 0.5 * hh;
-            stage(&mut ytmp, &y, half, [1.0], [&k1]);
-            sys.eval(t + half, sys_in(&ytmp, n), sys_out(&mut k2, n));
-            stage(&mut ytmp, &y, half, [1.0], [&k2]);
-            sys.eval(t + half, sys_in(&ytmp, n), sys_out(&mut k3, n));
-            stage(&mut ytmp, &y, hh, [1.0], [&k3]);
-            sys.eval(t + hh, sys_in(&ytmp, n), sys_out(&mut k4, n));
-            stage(
-                &mut ynew,
-                &y,
-                hh / 6.0,
-                [1.0, 2.0, 2.0, 1.0],
-                [&k1, &k2, &k3, &k4],
-            );
-            g_new = sys.eval(t + hh, sys_in(&ynew, n), sys_out(&mut k7, n));
+            g_new = rk4_step(sys, n, t, hh, &y, &mut w);
             sol.evaluations += 4;
-            if !blocks_finite(&ynew) || !blocks_finite(&k7) {
+            if !blocks_finite(&w.ynew) || !blocks_finite(&w.k7) {
                 sol.stop = Stop::NonFinite { t };
                 break;
             }
-            // Cubic Hermite continuous extension in the DOPRI5 form with r5 = 0.
-            r5 = zero;
         } else {
-            stage(&mut ytmp, &y, hh, [A21], [&k1]);
-            sys.eval(t + C2 * hh, sys_in(&ytmp, n), sys_out(&mut k2, n));
-            stage(&mut ytmp, &y, hh, [A31, A32], [&k1, &k2]);
-            sys.eval(t + C3 * hh, sys_in(&ytmp, n), sys_out(&mut k3, n));
-            stage(&mut ytmp, &y, hh, [A41, A42, A43], [&k1, &k2, &k3]);
-            sys.eval(t + C4 * hh, sys_in(&ytmp, n), sys_out(&mut k4, n));
-            stage(
-                &mut ytmp,
-                &y,
-                hh,
-                [A51, A52, A53, A54],
-                [&k1, &k2, &k3, &k4],
-            );
-            sys.eval(t + C5 * hh, sys_in(&ytmp, n), sys_out(&mut k5, n));
-            stage(
-                &mut ytmp,
-                &y,
-                hh,
-                [A61, A62, A63, A64, A65],
-                [&k1, &k2, &k3, &k4, &k5],
-            );
-            sys.eval(t + hh, sys_in(&ytmp, n), sys_out(&mut k6, n));
-            stage(
-                &mut ynew,
-                &y,
-                hh,
-                [A71, A73, A74, A75, A76],
-                [&k1, &k3, &k4, &k5, &k6],
-            );
-            g_new = sys.eval(t + hh, sys_in(&ynew, n), sys_out(&mut k7, n));
+            g_new = dp5_step(sys, n, t, hh, &y, &mut w);
             sol.evaluations += 6;
-
-            if !blocks_finite(&ynew) || !blocks_finite(&k7) {
-                if adaptive && hh.abs() > limits.min_step {
-                    // A blow-up inside the step: retry smaller before giving up.
-                    h = hh * 0.25;
+            if !blocks_finite(&w.ynew) || !blocks_finite(&w.k7) {
+                // A blow-up inside the step: retry smaller before giving up.
+                if let Some(retry) = adaptive.then(|| control.blown_up(hh)).flatten() {
+                    h = retry;
                     sol.rejected += 1;
-                    last_rejected = true;
                     continue;
                 }
                 sol.stop = Stop::NonFinite { t };
                 break;
             }
-
             if adaptive {
-                // err² and ln err = ln(err²)/2: the controller needs no root.
-                let err2 = error_norm(n, &y, &ynew, [&k1, &k3, &k4, &k5, &k6, &k7], hh, rtol, atol);
-                // The controller's powers err^EXPO and err_old^BETA are taken
-                // as exp/ln, with the previous step's logarithm kept: two
-                // `powf` per step cost more than the rest of its bookkeeping.
-                let ln_err = 0.5 * ctrl_ln(err2);
-                if err2 > 1.0 || !err2.is_finite() {
-                    let fac = if err2.is_finite() {
-                        // 0.9 / err^EXPO
-                        (0.9 * ctrl_exp(-EXPO * ln_err)).clamp(0.2, 1.0)
-                    } else {
-                        0.1
-                    };
-                    h = hh * fac;
-                    sol.rejected += 1;
-                    last_rejected = true;
-                    if h.abs() < limits.min_step {
+                match control.judge(n, hh, &y, &w) {
+                    Verdict::Accept(next) => h = next,
+                    Verdict::Retry(retry) => {
+                        h = retry;
+                        sol.rejected += 1;
+                        continue;
+                    }
+                    Verdict::TooSmall => {
+                        sol.rejected += 1;
                         sol.stop = Stop::StepTooSmall { t };
                         break;
                     }
-                    continue;
                 }
-                // h_new = h / fac with fac = err^EXPO / err_old^BETA / 0.9 in
-                // [1/10, 5], taken as one exponential of the negated
-                // logarithm (no division on the way to the next step).
-                let grow = (0.9 * ctrl_exp(BETA * ln_err_old - EXPO * ln_err)).clamp(0.2, 10.0);
-                let mut hnew = hh * grow;
-                if last_rejected && hnew.abs() > hh.abs() {
-                    hnew = hh;
-                }
-                ln_err_old = ln_err.max(LN_ERR_FLOOR);
-                last_rejected = false;
-                h = hnew;
             }
-            // The 4th-order continuous extension's last vector (Hairer's CONTD5).
-            stage(
-                &mut r5,
-                &zero,
-                hh,
-                [D1, D3, D4, D5, D6, D7],
-                [&k1, &k3, &k4, &k5, &k6, &k7],
-            );
+            dp5_dense(hh, &mut w);
         }
-        push_dense(&mut sol.coef, &y, &ynew, &k1, &k7, &r5, hh);
 
         // Accept the step.
+        let base = sol.coef.len();
+        push_dense(&mut sol.coef, &y, &w.ynew, &w.k1, &w.k7, &w.r5, hh);
         sol.t0.push(t);
         sol.h.push(hh);
 
@@ -843,13 +935,13 @@ pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
         } else if !armed && g_new < 0.0 {
             sol.stop = Stop::NegativeStart { t: t + hh };
             t += hh;
-            y = ynew;
+            y = w.ynew;
             break;
         }
         g_prev = g_new;
         t += hh;
-        y = ynew;
-        k1 = k7;
+        y = w.ynew;
+        w.k1 = w.k7;
         if let Some(reason) = sys.check(t, sys_in(&y, n)) {
             sol.stop = Stop::Terminal { t, reason };
             break;
@@ -966,8 +1058,15 @@ fn locate_event<S: OdeSystem>(
             a = c;
             ga = gc;
             side = -1;
+        } else if gc == 0.0 {
+            // Exactly on the event: the crossing is here (the event function
+            // is positive at a and, being smooth, cannot cross before c by
+            // more than its rounding). Searching on would only bisect
+            // towards c, since the secant through a zero end stands still:
+            // about twenty evaluations that leave the answer where it is.
+            b = c;
+            break;
         } else {
-            let gc = if gc == 0.0 { -f64::MIN_POSITIVE } else { gc };
             if side == 1 {
                 ga *= scale(gc, gb);
             }
@@ -982,28 +1081,6 @@ fn locate_event<S: OdeSystem>(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn controller_ln_and_exp_agree_with_the_library() {
-        // Source: the C library's log and exp. Errors, relative errors and
-        // the arguments the controller forms, over 600 decades.
-        let mut x = 1e-300;
-        while x < 1e300 {
-            for m in [1.0, 1.2345, std::f64::consts::SQRT_2, 1.5, 1.999] {
-                let v = x * m;
-                assert!((ctrl_ln(v) - v.ln()).abs() < 1e-9, "ln {v:e}");
-            }
-            x *= 7.3;
-        }
-        for i in -7000..=7000 {
-            let v = i as f64 * 0.1;
-            let rel = (ctrl_exp(v) - v.exp()).abs() / v.exp();
-            assert!(rel < 1e-8, "exp {v}: {rel:e}");
-        }
-        // Zero and the extremes are clamped, never NaN.
-        assert!(ctrl_ln(0.0).is_finite() && ctrl_ln(f64::MAX).is_finite());
-        assert!(ctrl_exp(-1e9) > 0.0 && ctrl_exp(1e9).is_finite());
-    }
 
     /// Harmonic oscillator y'' = -y with event y = 0 crossing downwards.
     struct Oscillator;
@@ -1076,5 +1153,52 @@ mod tests {
         assert!((back.t_end()).abs() < 1e-15);
         assert!((back.y_end()[0] - 0.3).abs() < 1e-11);
         assert!((back.y_end()[1] - 1.0).abs() < 1e-11);
+    }
+
+    #[test]
+    fn an_event_function_that_reaches_exactly_zero_ends_the_search_there() {
+        // y = sin t with the event y quantised to steps of 2⁻¹⁰ (as a leg
+        // force rounded to a multiple of k·ulp(ℓ)): it is exactly zero for
+        // |sin t| < 2⁻¹¹, around t = π. Source: analytic, the crossing lies
+        // in [π − 2⁻¹¹, π + 2⁻¹¹] (asin of the quantum, to first order).
+        struct Quantised;
+        impl OdeSystem for Quantised {
+            fn dim(&self) -> usize {
+                2
+            }
+            fn eval(&self, _t: f64, y: &[f64], dy: &mut [f64]) -> f64 {
+                dy[0] = y[1];
+                dy[1] = -y[0];
+                (y[0] * 1024.0).round() / 1024.0
+            }
+        }
+        let lim = Limits {
+            max_duration: 10.0,
+            ..Limits::DEFAULT
+        };
+        let method = Method::DormandPrince {
+            rtol: 1e-8,
+            atol: 1e-10,
+        };
+        let exact = integrate(&Oscillator, 0.0, &[0.0, 1.0], 10.0, method, &lim);
+        let sol = integrate(&Quantised, 0.0, &[0.0, 1.0], 10.0, method, &lim);
+        let Stop::Event { t } = sol.stop() else {
+            panic!("no event: {:?}", sol.stop());
+        };
+        assert!(
+            (t - std::f64::consts::PI).abs() <= 1.0 / 2048.0 + 1e-9,
+            "t = {t}"
+        );
+        // The same steps as the unquantised event; the search ends at the
+        // first exact zero instead of bisecting towards it (which took 20 or
+        // more evaluations beyond the regula falsi's few).
+        assert_eq!(sol.steps(), exact.steps());
+        let extra = sol.evaluations() as i64 - exact.evaluations() as i64;
+        assert!(
+            extra <= 4,
+            "{} vs {} evaluations",
+            sol.evaluations(),
+            exact.evaluations()
+        );
     }
 }

@@ -56,17 +56,20 @@
 //! and build a model with [`Model::new`] or register the effect in a
 //! [`Registry`]. See `examples/custom_effect.rs`.
 
+mod decoded;
 pub mod dynamics;
 pub mod effect;
 pub mod effects;
 mod error;
-mod fastpow;
+mod fastmath;
 pub mod integrate;
 mod model;
+mod outcome;
 pub mod param;
 mod registry;
 pub mod signal;
 mod simulate;
+mod summary;
 pub mod sweep;
 mod touchdown;
 mod vec2;
@@ -76,12 +79,14 @@ pub use effect::{
     BodySpec, Effect, EnergyTerms, Hooks, Leg, Own, Pivot, Point, RestLength, Setup, Snapshot,
 };
 pub use effects::{CopShift, LegDamping, LegLengthening, LegSpring, StiffeningSpring, SwingMass};
-pub use error::ModelError;
+pub use error::{DeclarationError, ModelError, SettingsError};
 pub use integrate::{Limits, Method};
 pub use model::{Model, MAX_BODIES};
+pub use outcome::{Collapse, Divergence, Outcome};
 pub use param::{ParamSpec, Scale};
 pub use registry::{preset_effects, Registry, PRESETS};
-pub use simulate::{Instant, Outcome, SimSettings, Simulation, Summary};
+pub use simulate::{Instant, SimSettings, Simulation};
+pub use summary::Summary;
 pub use sweep::{sweep, Axis, SweepGrid};
 pub use touchdown::{TouchDown, TOUCHDOWN_LEN, TOUCHDOWN_PARAMS};
 pub use vec2::Vec2;

@@ -1,11 +1,10 @@
 //! [`Model`]: a list of effects with its parameter layout.
 
 use crate::effect::Effect;
-use crate::error::ModelError;
+use crate::error::{DeclarationError, ModelError};
 use crate::integrate::MAX_DIM;
 use crate::param::{validate_specs, ParamSpec};
 use crate::registry::{preset_effects, Registry};
-use crate::simulate::{SimSettings, Simulation};
 use crate::touchdown::{TOUCHDOWN_LEN, TOUCHDOWN_PARAMS};
 use std::fmt;
 use std::ops::Range;
@@ -86,7 +85,10 @@ impl Model {
         if nb > MAX_BODIES {
             return Err(ModelError::BadDeclaration {
                 effect: "model".into(),
-                reason: format!("{nb} extra point masses; at most {MAX_BODIES} are supported"),
+                reason: DeclarationError::TooManyBodies {
+                    count: nb,
+                    max: MAX_BODIES,
+                },
             });
         }
         // Body mass and extra bodies (4 each), effect states, one energy quadrature.
@@ -253,20 +255,6 @@ impl Model {
                 })?;
         }
         Ok(())
-    }
-
-    /// Simulates one take-off with parameters `params` (in the order of
-    /// [`Model::params`]). Parameter errors are `Err`; everything that can
-    /// happen during the stance (take-off, collapse, divergence) is an
-    /// [`crate::Outcome`] inside the `Ok`.
-    pub fn simulate(
-        &self,
-        params: &[f64],
-        settings: &SimSettings,
-    ) -> Result<Simulation, ModelError> {
-        self.check(params)?;
-        settings.method.validate().map_err(ModelError::Settings)?;
-        Ok(Simulation::run(self.clone(), params.to_vec(), settings))
     }
 
     pub(crate) fn param_ranges(&self) -> &[Range<usize>] {

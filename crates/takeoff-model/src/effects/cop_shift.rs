@@ -18,7 +18,8 @@
 //! Energy: the ground does the work F_G · ẋ_C on the jumper at a moving
 //! point of application; the core accounts for it.
 
-use crate::effect::{BuiltinKind, Effect, Hooks, Pivot};
+use crate::decoded::{Builtin, Shift};
+use crate::effect::{Effect, Hooks, Pivot, Setup};
 use crate::param::{ParamSpec, Scale};
 use crate::vec2::Vec2;
 
@@ -55,14 +56,22 @@ const PARAMS: [ParamSpec; 2] = [
     },
 ];
 
-/// The pivot hook's arithmetic, shared with the fused evaluation of the
-/// built-in effects (`dynamics/fused.rs`) so that both agree bit for bit.
+/// The pivot hook's arithmetic, shared with the built-ins' kernel
+/// (`dynamics/builtin.rs`) so that both agree bit for bit.
 #[inline(always)]
-pub(crate) fn shift_pivot(s: f64, tau: f64, t: f64, pivot: &mut Pivot) {
+fn shift_pivot(s: f64, tau: f64, t: f64, pivot: &mut Pivot) {
     if t < tau {
         let u = 1.0 - t / tau;
         pivot.pos += Vec2::new(-s * u * u, 0.0);
         pivot.vel += Vec2::new(2.0 * s * u / tau, 0.0);
+    }
+}
+
+impl Shift {
+    /// Moves `pivot` as the `pivot` hook does at time `t` (s).
+    #[inline(always)]
+    pub(crate) fn apply(&self, t: f64, pivot: &mut Pivot) {
+        shift_pivot(self.s, self.tau, t, pivot);
     }
 }
 
@@ -91,8 +100,8 @@ impl Effect for CopShift {
     fn pivot(&self, p: &[f64], t: f64, pivot: &mut Pivot) {
         shift_pivot(p[0], p[1], t, pivot);
     }
-    fn builtin_kind(&self) -> Option<BuiltinKind> {
-        Some(BuiltinKind::CopShift)
+    fn builtin(&self, p: &[f64], _setup: &Setup) -> Option<Builtin> {
+        Some(Builtin::CopShift(Shift { s: p[0], tau: p[1] }))
     }
 }
 

@@ -6,7 +6,8 @@
 //! straightens the knee): it feeds the work ∫ k (ℓ − r) dℓ into the system,
 //! booked by the leg spring.
 
-use crate::effect::{BuiltinKind, Effect, Hooks, Leg, RestLength, Setup};
+use crate::decoded::Builtin;
+use crate::effect::{Effect, Hooks, Leg, RestLength, Setup};
 use crate::param::{ParamSpec, Scale};
 
 /// Leg lengthening with constant `eps` (m/deg).
@@ -36,8 +37,8 @@ pub(crate) fn eps_per_rad(eps_per_deg: f64) -> f64 {
     eps_per_deg * DEG_PER_RAD
 }
 
-/// The rest-length hook's arithmetic (ε in m/rad), shared with the fused
-/// evaluation of the built-in effects so that both agree bit for bit.
+/// The rest-length hook's arithmetic (ε in m/rad), shared with the
+/// built-ins' kernel (`dynamics/builtin.rs`) so that both agree bit for bit.
 #[inline(always)]
 pub(crate) fn lengthen(eps: f64, leg: &Leg, angle0: f64, rest: &mut RestLength) {
     rest.value += eps * (leg.angle - angle0);
@@ -68,7 +69,7 @@ impl Effect for LegLengthening {
     fn rest_length(&self, p: &[f64], leg: &Leg, setup: &Setup, rest: &mut RestLength) {
         lengthen(eps_per_rad(p[0]), leg, setup.angle0, rest);
     }
-    fn builtin_kind(&self) -> Option<BuiltinKind> {
-        Some(BuiltinKind::LegLengthening)
+    fn builtin(&self, p: &[f64], _setup: &Setup) -> Option<Builtin> {
+        Some(Builtin::Lengthening(eps_per_rad(p[0])))
     }
 }

@@ -13,9 +13,27 @@ mod leg_spring;
 mod stiffening_spring;
 pub(crate) mod swing_mass;
 
+use crate::decoded::LegForce;
+use crate::effect::{Leg, RestLength};
+
 pub use cop_shift::CopShift;
 pub use leg_damping::LegDamping;
 pub use leg_lengthening::LegLengthening;
 pub use leg_spring::LegSpring;
 pub use stiffening_spring::StiffeningSpring;
 pub use swing_mass::{coupling_force, SwingMass};
+
+impl LegForce {
+    /// Adds this force to `leg_force` (N) for the relaxed length `rest` and
+    /// the leg `leg`.
+    #[inline(always)]
+    pub(crate) fn add(self, rest: &RestLength, leg: &Leg, leg_force: &mut f64) {
+        match self {
+            LegForce::Spring(k) => leg_spring::add_force(k, rest.value - leg.length, leg_force),
+            LegForce::Damping(b) => leg_damping::add_force(b, rest.rate - leg.rate, leg_force),
+            LegForce::Stiffening(k2) => {
+                stiffening_spring::add_force(k2, rest.value - leg.length, leg_force)
+            }
+        }
+    }
+}

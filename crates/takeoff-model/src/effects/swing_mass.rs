@@ -21,7 +21,10 @@
 //! Energy: the c-part is elastic, storing c |Δ|^(ν+1)/(ν+1) per direction; the
 //! d-part dissipates d Δ̇² |Δ|^ν per direction.
 
-use crate::effect::{BodySpec, BuiltinKind, Effect, EnergyTerms, Hooks, Leg, Own, Pivot, Snapshot};
+use crate::decoded::{Builtin, Coupling};
+use crate::effect::{
+    BodySpec, Effect, EnergyTerms, Hooks, Leg, Own, Pivot, Point, Setup, Snapshot,
+};
 use crate::param::{ParamSpec, Scale};
 use crate::vec2::Vec2;
 
@@ -120,7 +123,7 @@ const PARAMS: [ParamSpec; 7] = [
 ];
 
 /// |x|^ν, with a fast path for integer exponents (the default ν = 3) and
-/// [`crate::fastpow`] (to ~2e-14 relative) for the rest.
+/// [`crate::fastmath`] (to ~2e-14 relative) for the rest.
 #[inline]
 fn abs_pow(x: f64, nu: f64) -> f64 {
     // The partner lane (1) stays on the fast path; its value never reaches x's.
@@ -128,7 +131,7 @@ fn abs_pow(x: f64, nu: f64) -> f64 {
 }
 
 /// [|x0|^ν, |x1|^ν], the pair the coupling needs (one per direction), in
-/// one pass of [`crate::fastpow::pow2`].
+/// one pass of [`crate::fastmath::pow2`].
 #[inline(always)]
 fn abs_pow2(x: [f64; 2], nu: f64) -> [f64; 2] {
     let a = [x[0].abs(), x[1].abs()];
@@ -140,7 +143,7 @@ fn abs_pow2(x: [f64; 2], nu: f64) -> [f64; 2] {
     } else if n as f64 == nu && n.unsigned_abs() < 32 {
         [a[0].powi(n), a[1].powi(n)]
     } else {
-        crate::fastpow::pow2(a, nu)
+        crate::fastmath::pow2(a, nu)
     }
 }
 
@@ -155,18 +158,30 @@ fn sgn(x: f64) -> f64 {
     }
 }
 
+/// c sgn x + d ẋ, the coupling's factor of |x|^ν: without the sign function
+/// when c = 0 (the presets' purely viscous coupling; Table 1 gives no c),
+/// the same value but for the sign of a zero.
+#[inline(always)]
+fn rate_factor(x: f64, xd: f64, c: f64, d: f64) -> f64 {
+    if c == 0.0 {
+        d * xd
+    } else {
+        c * sgn(x) + d * xd
+    }
+}
+
 /// The coupling force of paper Eq. 6 for displacement `x` (m) and rate `xd` (m/s):
 /// F = −(c sgn x + d ẋ) |x|^ν (N).
 #[inline]
 pub fn coupling_force(x: f64, xd: f64, c: f64, d: f64, nu: f64) -> f64 {
-    -(c * sgn(x) + d * xd) * abs_pow(x, nu)
+    -rate_factor(x, xd, c, d) * abs_pow(x, nu)
 }
 
 /// The coupling forces in both directions, (F_q, F_s) for displacements
 /// `dq`, `ds` and rates `dq_dot`, `ds_dot`: the same values as two calls of
 /// [`coupling_force`], with the two powers taken together.
 #[inline(always)]
-pub(crate) fn coupling_forces(
+fn coupling_forces(
     dq: f64,
     ds: f64,
     dq_dot: f64,
@@ -177,50 +192,54 @@ pub(crate) fn coupling_forces(
 ) -> (f64, f64) {
     let [pq, ps] = abs_pow2([dq, ds], nu);
     (
-        -(c * sgn(dq) + d * dq_dot) * pq,
-        -(c * sgn(ds) + d * ds_dot) * ps,
+        -rate_factor(dq, dq_dot, c, d) * pq,
+        -rate_factor(ds, ds_dot, c, d) * ps,
     )
 }
 
 /// Displacements of m2 from its attachment point in the leg frame, and their
 /// rates measured in the rotating frame: (Δq, Δs, Δq̇, Δṡ).
 #[inline]
-fn displacements(p: &[f64], snap: &Snapshot<'_>, m2: &crate::effect::Point) -> [f64; 4] {
+fn displacements(p: &[f64], snap: &Snapshot<'_>, m2: &Point) -> [f64; 4] {
     let lambda = p[1];
     displacements_at(lambda * snap.setup.leg0, &snap.pivot, &snap.leg, m2)
 }
 
 /// [`displacements`] for the attachment distance `a0` = λ r1(t0) (m).
+///
+/// With P = (p2 − C)·e_r and S = (p2 − C)·e_t, m2's coordinates in the leg
+/// frame about the pivot C: Δq = P − a0 and Δs = S (the attachment point
+/// a0 e_r has no e_t part); with de_r/dt = α̇ e_t and de_t/dt = −α̇ e_r,
+/// Δq̇ = (v2 − v_C)·e_r + α̇ S and Δṡ = (v2 − v_C)·e_t − α̇ P (the
+/// attachment's own velocity a0 α̇ e_t cancels against the frame's rotation).
 #[inline(always)]
-fn displacements_at(a0: f64, pivot: &Pivot, leg: &Leg, m2: &crate::effect::Point) -> [f64; 4] {
-    let attach = pivot.pos + a0 * leg.e_r;
-    let attach_vel = pivot.vel + (a0 * leg.angle_rate) * leg.e_t;
-    let rel = m2.pos - attach;
-    let rel_vel = m2.vel - attach_vel;
-    let dq = rel.dot(leg.e_r);
-    let ds = rel.dot(leg.e_t);
-    // d/dt (rel · e_r) with de_r/dt = α̇ e_t and de_t/dt = −α̇ e_r.
-    let dq_dot = rel_vel.dot(leg.e_r) + leg.angle_rate * ds;
-    let ds_dot = rel_vel.dot(leg.e_t) - leg.angle_rate * dq;
-    [dq, ds, dq_dot, ds_dot]
+fn displacements_at(a0: f64, pivot: &Pivot, leg: &Leg, m2: &Point) -> [f64; 4] {
+    let rel = m2.pos - pivot.pos;
+    let rel_vel = m2.vel - pivot.vel;
+    let p = rel.dot(leg.e_r);
+    let s = rel.dot(leg.e_t);
+    let dq_dot = rel_vel.dot(leg.e_r) + leg.angle_rate * s;
+    let ds_dot = rel_vel.dot(leg.e_t) - leg.angle_rate * p;
+    [p - a0, s, dq_dot, ds_dot]
 }
 
 /// The force the leg applies to m2 (N): the forces hook's arithmetic for the
-/// attachment distance `a0` = λ r1(t0), shared with the fused evaluation of
-/// the built-in effects so that both agree bit for bit.
+/// attachment distance `a0` = λ r1(t0), shared with the built-ins' kernel
+/// ([`Coupling::force`]) so that both agree bit for bit.
 #[inline(always)]
-pub(crate) fn swing_force(
-    a0: f64,
-    c: f64,
-    d: f64,
-    nu: f64,
-    pivot: &Pivot,
-    leg: &Leg,
-    m2: &crate::effect::Point,
-) -> Vec2 {
+fn swing_force(a0: f64, c: f64, d: f64, nu: f64, pivot: &Pivot, leg: &Leg, m2: &Point) -> Vec2 {
     let [dq, ds, dq_dot, ds_dot] = displacements_at(a0, pivot, leg, m2);
     let (fq, fs) = coupling_forces(dq, ds, dq_dot, ds_dot, c, d, nu);
     fq * leg.e_r + fs * leg.e_t
+}
+
+impl Coupling {
+    /// The force the leg applies to m2 at `m2` (N), as the `forces` hook
+    /// computes it.
+    #[inline(always)]
+    pub(crate) fn force(&self, pivot: &Pivot, leg: &Leg, m2: &Point) -> Vec2 {
+        swing_force(self.a0, self.c, self.d, self.nu, pivot, leg, m2)
+    }
 }
 
 impl Effect for SwingMass {
@@ -285,8 +304,13 @@ impl Effect for SwingMass {
     fn output_names(&self) -> &[&'static str] {
         &["swing_dq_m", "swing_ds_m"]
     }
-    fn builtin_kind(&self) -> Option<BuiltinKind> {
-        Some(BuiltinKind::SwingMass)
+    fn builtin(&self, p: &[f64], setup: &Setup) -> Option<Builtin> {
+        Some(Builtin::SwingMass(Coupling {
+            a0: p[1] * setup.leg0,
+            c: p[2],
+            d: p[3],
+            nu: p[4],
+        }))
     }
     fn outputs(&self, p: &[f64], snap: &Snapshot<'_>, own: &Own<'_>) -> Vec<(&'static str, f64)> {
         let [dq, ds, _, _] = displacements(p, snap, &own.bodies[0]);
