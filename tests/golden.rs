@@ -1,9 +1,11 @@
 //! The demo's documents (fit.json, diagnosis.json, ladder.json) against the
 //! golden copies in `tests/golden/demo/`, written by `takeoff demo` on the
-//! shipped demo trial when the documents got their types (issue 11), from
-//! the same results as before apart from the fields added then (`kind`,
-//! `schema_version`, `read_options`, the ladder's `contact`; the ladder's
-//! `kind` renamed `sequence`).
+//! shipped demo trial when the documents got their types (issue 11). They
+//! hold the results of the commit before it apart from the fields added then
+//! (`kind`, `schema_version`, `read_options`, the ladder's `contact`; the
+//! ladder's `kind` renamed `sequence`) and the rounding of the equations of
+//! motion written once (issue 11's item 5: at most 1.5e-8 relative in any
+//! number of these documents).
 //!
 //! Keys (and their order) and strings must match exactly. Numbers must match
 //! to 1e-9 relative: the run is deterministic and gives the same bits on
