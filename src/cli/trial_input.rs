@@ -53,7 +53,12 @@ pub fn measurement(loaded: &LoadedTrial) -> Measurement {
 /// file's clock: a report places the forces where the fit it draws saw them.
 pub fn measurement_at(loaded: &LoadedTrial, touchdown_s: f64) -> Measurement {
     Measurement {
-        time_s: loaded.trial.time_s.iter().map(|t| t - touchdown_s).collect(),
+        time_s: loaded
+            .trial
+            .time_s
+            .iter()
+            .map(|t| t - touchdown_s)
+            .collect(),
         fx_n: loaded.trial.fx_n.clone(),
         fy_n: loaded.trial.fy_n.clone(),
         contact_time_s: loaded.contact.contact_time_s(),

@@ -382,14 +382,18 @@ impl Document {
         let v: serde_json::Value = serde_json::from_str(text).map_err(ReportError::NotJson)?;
         let kind = match v.get("kind") {
             Some(serde_json::Value::String(k)) => k.clone(),
-            _ => return Err(ReportError::NoKind),
+            _ => return Err(ReportError::NoKind { kinds: &KINDS }),
         };
         let version = v
             .get("schema_version")
             .and_then(serde_json::Value::as_u64)
             .ok_or_else(|| ReportError::NoSchemaVersion { kind: kind.clone() })?;
         if version > u64::from(SCHEMA_VERSION) {
-            return Err(ReportError::TooNew { kind, version });
+            return Err(ReportError::TooNew {
+                kind,
+                version,
+                supported: SCHEMA_VERSION,
+            });
         }
         let incomplete = |source| ReportError::Incomplete {
             kind: kind.clone(),
@@ -409,7 +413,12 @@ impl Document {
             SweepKind::NAME => {
                 Document::Sweep(Box::new(serde_json::from_value(v).map_err(incomplete)?))
             }
-            _ => return Err(ReportError::UnknownKind { kind }),
+            _ => {
+                return Err(ReportError::UnknownKind {
+                    kind,
+                    kinds: &KINDS,
+                })
+            }
         })
     }
 

@@ -1,6 +1,5 @@
 //! What can go wrong reading a document or drawing a report.
 
-use crate::document::{KINDS, SCHEMA_VERSION};
 use takeoff_model::ModelError;
 
 /// An error of this crate.
@@ -11,8 +10,11 @@ pub enum ReportError {
     #[error("{0}")]
     NotJson(#[source] serde_json::Error),
     /// A JSON object without a `kind`.
-    #[error("it has no `kind` (one of {}): a result written before takeoff's results had a kind must be written again by the command that made it", KINDS.join(", "))]
-    NoKind,
+    #[error("it has no `kind` (one of {}): a result written before takeoff's results had a kind must be written again by the command that made it", kinds.join(", "))]
+    NoKind {
+        /// The kinds of document there are.
+        kinds: &'static [&'static str],
+    },
     /// A document without a `schema_version`.
     #[error("the {kind} document has no schema_version")]
     NoSchemaVersion {
@@ -20,18 +22,22 @@ pub enum ReportError {
         kind: String,
     },
     /// A document newer than this build reads.
-    #[error("the {kind} document has schema version {version}; this takeoff reads up to {SCHEMA_VERSION}: update takeoff")]
+    #[error("the {kind} document has schema version {version}; this takeoff reads up to {supported}: update takeoff")]
     TooNew {
         /// Its kind.
         kind: String,
         /// Its schema version.
         version: u64,
+        /// The newest schema version this build reads.
+        supported: u32,
     },
     /// A `kind` that names no document.
-    #[error("`{kind}` is not a kind of takeoff result (one of {})", KINDS.join(", "))]
+    #[error("`{kind}` is not a kind of takeoff result (one of {})", kinds.join(", "))]
     UnknownKind {
         /// The kind found.
         kind: String,
+        /// The kinds of document there are.
+        kinds: &'static [&'static str],
     },
     /// A document that lacks a field or holds a wrong one.
     #[error("not a complete {kind} document: {source}")]
