@@ -367,4 +367,50 @@ fn the_report_of_each_document_redraws_the_figures_of_its_command() {
         assert_eq!(c, 0, "{out}\n{err}");
         same_figures(&dir.path().join(name), &dir.path().join(&again));
     }
+    // The two folder documents: a sweep's grid.json and a batch's
+    // summary.json (with the jumps' fit documents beside it).
+    let (c, out, err) = run(
+        dir.path(),
+        &[
+            "sweep",
+            "--model",
+            "spring-mass",
+            "--alpha",
+            "55:75:5",
+            "--stiffness",
+            "10000:30000:5",
+            "--out",
+            "grid",
+            "--report",
+            "sweep",
+        ],
+    );
+    assert_eq!(c, 0, "{out}\n{err}");
+    let mut manifest = String::from("trial,file\n");
+    for j in ["jump01", "jump02"] {
+        manifest += &format!("{j},{}\n", fixture(&format!("squad/{j}.csv")).display());
+    }
+    std::fs::write(dir.path().join("manifest.csv"), manifest).unwrap();
+    let (c, out, err) = run(
+        dir.path(),
+        &[
+            "batch",
+            "manifest.csv",
+            "--model",
+            "spring-mass",
+            "--bootstrap",
+            "0",
+            "--out",
+            "fits",
+            "--report",
+            "batch",
+        ],
+    );
+    assert_eq!(c, 0, "{out}\n{err}");
+    for (name, doc) in [("sweep", "grid/grid.json"), ("batch", "fits/summary.json")] {
+        let again = format!("{name}-again");
+        let (c, out, err) = run(dir.path(), &["report", doc, "--out", &again]);
+        assert_eq!(c, 0, "{doc}: {out}\n{err}");
+        same_figures(&dir.path().join(name), &dir.path().join(&again));
+    }
 }
