@@ -45,7 +45,7 @@ pub struct GaSettings {
 impl GaSettings {
     /// Defaults that find the basin of the two-mass model's nine parameters
     /// from far starts (measured: population 48 × 40 generations found it for
-    /// 2 of 3 far truths, 100 × 80 for 3 of 3; docs/performance.md).
+    /// 2 of 3 far truths, 100 × 80 for 3 of 3; docs/performance-history.md).
     pub const DEFAULT: GaSettings = GaSettings {
         population: 100,
         generations: 80,

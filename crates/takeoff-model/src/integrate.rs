@@ -57,7 +57,7 @@ impl Method {
     /// Fig. 5 grid of angle of attack × stiffness; the spring–mass models
     /// below 6e-7 but for the stiffest, steepest corner of that grid,
     /// 1.2e-6, a 29 ms bounce taken in four steps; measured in
-    /// `docs/performance.md`).
+    /// `docs/performance-history.md`).
     ///
     /// The tolerance is essentially absolute (0.4 µm, 0.4 µm/s per step):
     /// positions are O(1 m) and velocities O(5–10 m/s), and a relative
