@@ -425,3 +425,78 @@ fn an_interrupted_batch_keeps_finished_jumps_and_resumes() {
     assert_eq!(summary["kind"], "batch");
     assert_eq!(summary["jumps"].as_array().unwrap().len(), 8);
 }
+
+/// The demo trial with one force column negated, beside a copy of its sidecar.
+fn demo_negated(dir: &Path, column: &str) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(fixture("trials/demo.csv")).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    let col = header.split(',').position(|c| c == column).unwrap();
+    let mut out = format!("{header}\n");
+    for line in lines {
+        let mut cells: Vec<String> = line.split(',').map(str::to_string).collect();
+        let v: f64 = cells[col].parse().unwrap();
+        cells[col] = format!("{}", -v);
+        out += &cells.join(",");
+        out.push('\n');
+    }
+    let sidecar = std::fs::read_to_string(fixture("trials/demo.json")).unwrap();
+    trial(dir, &format!("negated_{column}"), &out, Some(&sidecar))
+}
+
+// Issue 12's sign checks: a vertical force on the plate is named as such (not as
+// kilonewtons) and refused with the fix; a horizontal axis against the direction of
+// travel is a warning with the fix, and the fit goes on.
+#[test]
+fn force_signs_are_checked_with_the_fix() {
+    let dir = tempfile::tempdir().unwrap();
+    let fy = demo_negated(dir.path(), "fy_N");
+    bad(
+        dir.path(),
+        &fy,
+        &[],
+        &[
+            "negated_fy_N.csv, column fy_N",
+            "so it is the force on the plate, not on the athlete",
+            "multiply fy_N by -1",
+        ],
+    );
+    let (_, _, err) = run(
+        dir.path(),
+        &["fit", fy.to_str().unwrap(), "--model", "spring-mass"],
+    );
+    assert!(!err.contains("kilonewtons"), "{err}");
+
+    let fx = demo_negated(dir.path(), "fx_N");
+    let (c, _, err) = run(
+        dir.path(),
+        &[
+            "fit",
+            fx.to_str().unwrap(),
+            "--model",
+            "spring-mass",
+            "--bootstrap",
+            "0",
+        ],
+    );
+    assert_eq!(c, 0, "{err}");
+    assert!(
+        err.contains("warning: fx_N pushes forward in the first half of the contact")
+            && err.contains("negate fx_N"),
+        "{err}"
+    );
+    // The shipped trial itself brakes first: no such warning.
+    let (c, _, err) = run(
+        dir.path(),
+        &[
+            "fit",
+            fixture("trials/demo.csv").to_str().unwrap(),
+            "--model",
+            "spring-mass",
+            "--bootstrap",
+            "0",
+        ],
+    );
+    assert_eq!(c, 0, "{err}");
+    assert!(!err.contains("pushes forward"), "{err}");
+}

@@ -65,6 +65,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     ));
     // The trial is read once; the fit, the diagnosis and the ladder share it.
     let input = read_input(&trial, &[], &fit_args, &takeoff_io::TrialMeta::default())?;
+    input.note_warnings(ctx);
     let bar = ctx.progress(fit_args.generations as u64 + 1, "GA");
     let f = fit_input(input, &model, &fit_args, &|p| {
         if let takeoff_fit::FitProgress::Generation { index, .. } = p {

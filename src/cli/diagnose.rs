@@ -69,6 +69,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
             }
         },
     )?;
+    bar.suspend(|| f.trial.note_warnings(ctx));
     bar.set_message("diagnosis");
     let opts = diagnose_options(&a.fit, a.refit)?;
     let d = diagnose_fitted(&f, &opts);

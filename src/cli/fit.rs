@@ -52,9 +52,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         },
     )?;
     bar.finish_and_clear();
-    for w in &f.loaded().trial.warnings {
-        ctx.note(format!("warning: {w}"));
-    }
+    f.trial.note_warnings(ctx);
     let doc = fit_document(&f);
     a.output.write_json(ctx, &doc)?;
     if let Some(dir) = &a.output.report {

@@ -50,6 +50,13 @@ pub struct TrialInput {
 }
 
 impl TrialInput {
+    /// Prints the trial's warnings (clipping, a reversed horizontal axis) as notes.
+    pub fn note_warnings(&self, ctx: &super::Context) {
+        for w in &self.loaded.trial.warnings {
+            ctx.note(format!("warning: {w}"));
+        }
+    }
+
     /// The options the trial was read with, as a document records them
     /// (`read_options`), so that `takeoff report` reads the same forces again.
     pub fn read_options_json(&self) -> serde_json::Value {

@@ -90,6 +90,7 @@ pub fn sequence(paper: bool) -> Sequence {
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     a.output.check_report_target()?;
     let trial = read_input(&a.trial, &a.set, &a.fit, &takeoff_io::TrialMeta::default())?;
+    trial.note_warnings(ctx);
     let rungs = run_ladder(ctx, &trial, &a.from, a.paper, &a.fit, a.max_added)?;
     let doc = ladder_document(&trial, sequence(a.paper), rungs);
     a.output.write_json(ctx, &doc)?;

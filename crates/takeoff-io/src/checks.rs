@@ -80,6 +80,19 @@ pub(crate) fn check_force_units_with_mass(trial: &Trial, mass: f64) -> Result<()
     if !peak.is_finite() || peak >= MIN_PEAK_BW * weight {
         return Ok(());
     }
+    // A contact carried downwards is the force on the plate (the sign convention of
+    // most plate software) rather than too small a unit: say that, not "kilonewtons".
+    let low = trial.fy_n.iter().copied().fold(f64::INFINITY, f64::min);
+    if -low >= MIN_PEAK_BW * weight {
+        return Err(IoError::ForceSign {
+            path: trial.path.clone(),
+            column: FY_COLUMN.to_string(),
+            extreme_n: low,
+            extreme_bw: -low / weight,
+            peak_n: peak,
+            mass_kg: mass,
+        });
+    }
     let plausible = |newtons: f64| {
         let bw = newtons / weight;
         bw >= PLAUSIBLE_PEAK_BW.0 && bw <= PLAUSIBLE_PEAK_BW.1
@@ -112,6 +125,38 @@ pub(crate) fn check_force_units_with_mass(trial: &Trial, mass: f64) -> Result<()
         peak_bw: peak / weight,
         mass_kg: mass,
         fix,
+    })
+}
+
+/// The share of a body weight the mean horizontal force of the contact's first half
+/// must exceed, forwards, before [`check_braking`] calls the axis reversed: above the
+/// noise of a quiet plate (about 1% BW) and far below the braking of a real take-off
+/// (tens of percent of BW in the paper's Fig. 8A).
+pub const REVERSED_FX_MIN_BW: f64 = 0.05;
+
+/// Checks that the horizontal force brakes first. On the athlete, x forward, a
+/// take-off's (and a running stance's) horizontal force is braking (negative) early in
+/// the contact; it may turn to propulsion late. A record whose first half of the
+/// contact pushes forward on average, by more than [`REVERSED_FX_MIN_BW`] body weights
+/// and more than the second half does, has its x axis against the direction of travel:
+/// the warning says so and how to fix it. `first..=last` are the contact's samples.
+pub fn check_braking(
+    trial: &Trial,
+    first: usize,
+    last: usize,
+    mass_kg: f64,
+) -> Option<TrialWarning> {
+    if last <= first + 3 || last >= trial.fx_n.len() || mass_kg.is_nan() || mass_kg <= 0.0 {
+        return None;
+    }
+    let mid = first + (last + 1 - first) / 2;
+    let mean = |a: usize, b: usize| trial.fx_n[a..b].iter().sum::<f64>() / (b - a) as f64;
+    let early = mean(first, mid);
+    let late = mean(mid, last + 1);
+    let weight = mass_kg * G;
+    (early > REVERSED_FX_MIN_BW * weight && early > late).then(|| TrialWarning::ReversedFx {
+        early_mean_n: early,
+        late_mean_n: late,
     })
 }
 
@@ -209,5 +254,74 @@ mod tests {
         ))
         .unwrap();
         assert!(t.warnings.is_empty(), "{:?}", t.warnings);
+    }
+
+    /// A 1 kHz stance of 200 samples: fy a half sine of 2000 N, fx `early` N over the
+    /// first half and `late` N over the second, 20 quiet samples either side.
+    fn stance(early: f64, late: f64, fy_sign: f64) -> Trial {
+        let mut s = String::from("time_s,fx_N,fy_N\n");
+        for i in 0..240 {
+            let k = i as f64 - 20.0;
+            let (fx, fy) = if (0.0..200.0).contains(&k) {
+                let fy = 2000.0 * (std::f64::consts::PI * (k + 0.5) / 200.0).sin();
+                (if k < 100.0 { early } else { late }, fy)
+            } else {
+                (0.0, 0.0)
+            };
+            s += &format!("{},{fx},{}\n", i as f64 / 1000.0, fy_sign * fy);
+        }
+        parse(&s).unwrap()
+    }
+
+    #[test]
+    fn a_negative_vertical_force_is_called_force_on_the_plate() {
+        let t = stance(-300.0, 100.0, -1.0);
+        let err = check_force_units_with_mass(&t, 70.0).unwrap_err();
+        // The sign, not the unit: −2000 N is 2.91 BW for 70 kg (2000 / (70 × 9.80665)).
+        assert!(matches!(err, IoError::ForceSign { .. }), "{err}");
+        let text = err.to_string();
+        assert!(
+            text.contains("-2000 N (2.91 body weights for 70 kg) downwards"),
+            "{text}"
+        );
+        assert!(text.contains("multiply fy_N by -1"), "{text}");
+        assert!(!text.contains("kilonewtons"), "{text}");
+        // The same forces upwards pass.
+        assert!(check_force_units_with_mass(&stance(-300.0, 100.0, 1.0), 70.0).is_ok());
+    }
+
+    #[test]
+    fn a_horizontal_force_that_does_not_brake_first_is_a_warning() {
+        // 5% of 70 kg's weight is 34.3 N: the rule's threshold.
+        let w = 0.05 * 70.0 * G;
+        let contact = (20, 219);
+        let warn = |early: f64, late: f64| {
+            check_braking(&stance(early, late, 1.0), contact.0, contact.1, 70.0)
+        };
+        // Braking first, as a take-off: nothing.
+        assert_eq!(warn(-300.0, 100.0), None);
+        // Reversed: forward first, braking late.
+        assert_eq!(
+            warn(300.0, -100.0),
+            Some(TrialWarning::ReversedFx {
+                early_mean_n: 300.0,
+                late_mean_n: -100.0
+            })
+        );
+        // Each criterion at its threshold: forward by less than 5% BW is noise ...
+        assert_eq!(warn(0.99 * w, -100.0), None);
+        assert!(warn(1.01 * w, -100.0).is_some());
+        // ... and a first half that pushes less than the second is not reversed.
+        assert_eq!(warn(100.0, 150.0), None);
+        assert!(warn(150.0, 100.0).is_some());
+        // Without a mass, or with too short a contact, no verdict.
+        assert_eq!(
+            check_braking(&stance(300.0, -100.0, 1.0), 20, 219, f64::NAN),
+            None
+        );
+        assert_eq!(
+            check_braking(&stance(300.0, -100.0, 1.0), 20, 22, 70.0),
+            None
+        );
     }
 }

@@ -260,6 +260,24 @@ pub enum IoError {
         fix: String,
     },
 
+    /// The vertical force is negative where a contact should be: the force on the plate,
+    /// not on the athlete.
+    #[error("{}, column {column}: the vertical force reaches {extreme_n:.0} N ({extreme_bw:.2} body weights for {mass_kg} kg) downwards and at most {peak_n:.0} N upwards, so it is the force on the plate, not on the athlete; negate the column (multiply {column} by -1)", path.display())]
+    ForceSign {
+        /// The file.
+        path: PathBuf,
+        /// The column checked (`fy_N`).
+        column: String,
+        /// Its most negative value, N.
+        extreme_n: f64,
+        /// That value's magnitude in body weights (m g).
+        extreme_bw: f64,
+        /// Its largest value, N.
+        peak_n: f64,
+        /// The body mass used.
+        mass_kg: f64,
+    },
+
     /// The JSON sidecar is not valid JSON.
     #[error("{at}: the sidecar is not valid JSON ({message}); fix the syntax, e.g. quote the keys and separate entries with commas")]
     SidecarSyntax {
@@ -449,6 +467,7 @@ impl IoError {
             | UnknownColumn { path, .. }
             | TooFewRows { path, .. }
             | ForceUnits { path, .. }
+            | ForceSign { path, .. }
             | SidecarUnknownKey { path, .. }
             | SidecarType { path, .. }
             | Implausible { path, .. }

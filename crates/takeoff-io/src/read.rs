@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::c3d::{parse_trial_c3d, C3dOptions};
-use crate::checks::{check_force_units_with_mass, check_with_mass};
+use crate::checks::{check_braking, check_force_units_with_mass, check_with_mass};
 use crate::contact::{Contact, ContactOptions};
 use crate::error::IoError;
 use crate::meta::{read_sidecar, sidecar_path, validate_meta, TrialMeta};
@@ -153,7 +153,7 @@ pub struct LoadedTrial {
 impl LoadedTrial {
     /// Steps 2 to 5 of [`read_trial`] on a trial already read (by [`read_trial_file`], or
     /// made in memory).
-    pub fn from_trial(trial: Trial, options: &ReadOptions) -> Result<LoadedTrial, IoError> {
+    pub fn from_trial(mut trial: Trial, options: &ReadOptions) -> Result<LoadedTrial, IoError> {
         let meta = options.overrides.apply(&trial.meta);
         let touchdown =
             TouchdownState::from_meta(&meta).map_err(|missing| IoError::IncompleteTouchdown {
@@ -168,6 +168,12 @@ impl LoadedTrial {
             check_force_units_with_mass(&trial, touchdown.mass_kg)?;
         }
         let contact = trial.detect_contact(&options.contact)?;
+        trial.warnings.extend(check_braking(
+            &trial,
+            contact.i_touchdown,
+            contact.i_takeoff,
+            touchdown.mass_kg,
+        ));
         Ok(LoadedTrial {
             trial,
             meta,

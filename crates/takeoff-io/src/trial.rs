@@ -51,6 +51,14 @@ pub enum TrialWarning {
         /// Samples in the run.
         samples: usize,
     },
+    /// The horizontal force pushes forward in the first half of the contact, where a
+    /// take-off brakes: the x axis points against the direction of travel.
+    ReversedFx {
+        /// Mean `fx_N` over the first half of the contact, N.
+        early_mean_n: f64,
+        /// Mean `fx_N` over the second half, N.
+        late_mean_n: f64,
+    },
 }
 
 impl std::fmt::Display for TrialWarning {
@@ -66,6 +74,16 @@ impl std::fmt::Display for TrialWarning {
                 "column {column} stays at its extreme {value_n} N for {samples} samples from {start_s} s: \
                  the force plate probably saturated, so the peak force is underestimated; \
                  record again with a larger amplifier range"
+            ),
+            TrialWarning::ReversedFx {
+                early_mean_n,
+                late_mean_n,
+            } => write!(
+                f,
+                "fx_N pushes forward in the first half of the contact (mean {early_mean_n:+.0} N) \
+                 and less so in the second (mean {late_mean_n:+.0} N), but a take-off brakes first: \
+                 the horizontal axis probably points against the direction of travel; \
+                 negate fx_N (for a C3D file, give the direction of travel)"
             ),
         }
     }
