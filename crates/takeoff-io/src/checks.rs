@@ -154,7 +154,7 @@ pub fn check_braking(
     let early = mean(first, mid);
     let late = mean(mid, last + 1);
     let weight = mass_kg * G;
-    (early > REVERSED_FX_MIN_BW * weight && early > late).then(|| TrialWarning::ReversedFx {
+    (early > REVERSED_FX_MIN_BW * weight && early > late).then_some(TrialWarning::ReversedFx {
         early_mean_n: early,
         late_mean_n: late,
     })
