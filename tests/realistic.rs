@@ -1,0 +1,260 @@
+//! Synthetic take-offs recorded like real force plates
+//! (`fixtures/realistic/`, made by `examples/make_realistic.rs`): coloured
+//! noise, hum and drift at measured magnitudes, zero-thresholded plates,
+//! 300 and 1500 Hz, wrong sidecars, stance-only records. Each fixture's
+//! `NAME.truth.json` holds the truth and the verdict a correct tool should
+//! reach (`expected`, issue 12). These tests hold what the tool does today
+//! and must keep doing: every file reads as written, the contact is found
+//! where the truth puts it, and the measured passive peak is where the
+//! model's is. The expected verdicts are data for issue 12, not tests here.
+
+mod common;
+
+use common::*;
+use serde_json::Value;
+use std::path::PathBuf;
+
+/// Every fixture's name, from its truth file.
+fn names() -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(fixture("realistic"))
+        .unwrap()
+        .filter_map(|e| {
+            let name = e.unwrap().file_name().into_string().unwrap();
+            name.strip_suffix(".truth.json").map(String::from)
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+fn truth(name: &str) -> Value {
+    let text = std::fs::read_to_string(fixture(&format!("realistic/{name}.truth.json"))).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+fn csv(name: &str) -> PathBuf {
+    fixture(&format!("realistic/{name}.csv"))
+}
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+#[test]
+fn every_case_of_issue_12_has_a_fixture() {
+    // Issue 12, item 5, and the fixtures' brief: controls with coloured
+    // noise for two truths, two hidden effects, zero-thresholded plates,
+    // 300 and 1500 Hz, two wrong sidecars, stance-only records.
+    let n = names();
+    for want in [
+        "control-lengthening",
+        "control-two-mass",
+        "cop-shift",
+        "leg-damping",
+        "zero-threshold",
+        "zero-threshold-quiet",
+        "rate-300hz",
+        "rate-1500hz",
+        "sidecar-angle-plus6",
+        "sidecar-vy-plus0.3",
+        "stance-only-no-flight-before",
+        "stance-only-no-flight-after",
+        "stance-cut-start",
+    ] {
+        assert!(n.iter().any(|x| x == want), "no fixture {want} in {n:?}");
+    }
+    for name in &n {
+        let t = truth(name);
+        for key in [
+            "significant",
+            "first_candidate",
+            "touchdown_state_flagged",
+            "passive_peak",
+        ] {
+            assert!(t["expected"].get(key).is_some(), "{name}: expected.{key}");
+        }
+        // Coloured noise everywhere: lag-1 0.2 at 1 kHz, the same
+        // correlation time at other rates.
+        let rate = f(&t["recording"]["rate_hz"]);
+        let lag1 = f(&t["recording"]["ar1_noise"]["fy"]["lag1"]);
+        assert!((lag1 - 0.2f64.powf(1000.0 / rate)).abs() < 1e-12, "{name}");
+    }
+}
+
+#[test]
+fn every_fixture_reads_as_its_truth_says() {
+    for name in names() {
+        let t = truth(&name);
+        let trial = takeoff_io::read_trial_file(&csv(&name), &Default::default())
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        let file = &t["file"];
+        assert_eq!(
+            trial.len() as u64,
+            file["n_samples"].as_u64().unwrap(),
+            "{name}"
+        );
+        // The sampling rate as recorded (300, 1000 or 1500 Hz), from the
+        // time column rounded to 1 µs.
+        let rate = f(&t["recording"]["rate_hz"]);
+        assert!(
+            (trial.sample_rate_hz / rate - 1.0).abs() < 1e-3,
+            "{name}: {} Hz read, {rate} Hz recorded",
+            trial.sample_rate_hz
+        );
+        // Exact zeros: as many as the truth counts, in fy and fx together,
+        // and only on a zero-thresholded plate.
+        let zeros = trial.fy_n.iter().filter(|v| **v == 0.0).count() as u64;
+        assert_eq!(zeros, file["exact_zeros_fy"].as_u64().unwrap(), "{name}");
+        let thresholded = f(&t["recording"]["zero_below_N"]) > 0.0;
+        assert_eq!(zeros > 0, thresholded, "{name}: {zeros} exact zeros");
+        for (x, y) in trial.fx_n.iter().zip(&trial.fy_n) {
+            if *y == 0.0 {
+                assert_eq!(*x, 0.0, "{name}: fx not zeroed with fy");
+            }
+        }
+        if name == "zero-threshold-quiet" {
+            // Every flight sample is zero, as on the Dorn and UWA plates.
+            let flight = file["flight_samples_before"].as_u64().unwrap()
+                + file["flight_samples_after"].as_u64().unwrap();
+            assert_eq!(zeros, flight);
+        }
+        // The sidecar says what the truth says it says (wrong on purpose
+        // in the sidecar-* fixtures).
+        let side = &t["sidecar"];
+        assert_eq!(
+            trial.meta.angle_of_attack_deg,
+            side["angle_of_attack_deg"].as_f64()
+        );
+        assert_eq!(
+            trial.meta.touchdown_velocity_m_s.map(|v| v[1]),
+            side["vy_m_s"].as_f64()
+        );
+        let err = &side["error"];
+        assert!(
+            (f(&side["angle_of_attack_deg"])
+                - f(&side["true_angle_of_attack_deg"])
+                - f(&err["angle_of_attack_deg"]))
+            .abs()
+                < 1e-9
+        );
+        assert!((f(&side["vy_m_s"]) - f(&side["true_vy_m_s"]) - f(&err["vy_m_s"])).abs() < 1e-9);
+    }
+}
+
+/// `takeoff fit` with a cheap model: (exit code, result, stderr).
+fn cheap_fit(name: &str) -> (i32, Option<Value>, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = csv(name);
+    let (code, out, err) = run(
+        dir.path(),
+        &[
+            "fit",
+            path.to_str().unwrap(),
+            "--model",
+            "spring-mass",
+            "--json",
+            "--bootstrap",
+            "0",
+            "--population",
+            "20",
+            "--generations",
+            "5",
+        ],
+    );
+    (code, serde_json::from_str(&out).ok(), err)
+}
+
+#[test]
+fn the_contact_is_found_where_the_truth_puts_it() {
+    for name in names() {
+        let t = truth(&name);
+        let dt = 1.0 / f(&t["recording"]["rate_hz"]);
+        let (td, to) = (
+            f(&t["contact"]["touchdown_s"]),
+            f(&t["contact"]["takeoff_s"]),
+        );
+        let (code, v, err) = cheap_fit(&name);
+        let stance_only =
+            t["file"]["flight_samples_before"] == 0 || t["file"]["flight_samples_after"] == 0;
+        if !stance_only {
+            assert_eq!(code, 0, "{name}: {err}");
+            let c = &v.unwrap()["contact"];
+            // Within one sample of the true touch-down and take-off, under
+            // coloured noise, drift, zeros and every rate.
+            assert!(
+                (f(&c["touchdown_s"]) - td).abs() <= dt,
+                "{name}: touch-down at {} s, truly {td} s",
+                c["touchdown_s"]
+            );
+            assert!(
+                (f(&c["takeoff_s"]) - to).abs() <= dt,
+                "{name}: take-off at {} s, truly {to} s",
+                c["takeoff_s"]
+            );
+            continue;
+        }
+        // A record without flight on one side: the contact is never cut
+        // silently. Refused with the reason, or accepted with the contact
+        // where it truly is, or accepted with a warning.
+        match code {
+            2 => assert!(err.contains("cut off"), "{name}: {err}"),
+            0 => {
+                let c = &v.unwrap()["contact"];
+                let found = (f(&c["touchdown_s"]) - td).abs() <= dt
+                    && (f(&c["takeoff_s"]) - to).abs() <= dt;
+                assert!(
+                    found || err.contains("warning"),
+                    "{name}: contact {c} accepted without a word; truly {td}..{to} s"
+                );
+            }
+            _ => panic!("{name}: exit {code}: {err}"),
+        }
+        if t["expected"]["contact_cut"] == true {
+            // Three samples of the contact are missing from the file: it
+            // cannot be found where it truly starts.
+            assert!(td < -2.0 * dt, "{name}: touch-down {td} s");
+        }
+    }
+}
+
+#[test]
+fn the_measured_passive_peak_is_where_the_model_has_it() {
+    // The diagnosis reads the measured passive peak from the record; on
+    // these fixtures the noise (≤ 11 N) is small beside the peak (5.7–7.3
+    // kN), so it must land within 1 ms and 1% of the noise-free model's
+    // (the truth's `passive_peak`), and not exist where the truth has none.
+    for name in names() {
+        let t = truth(&name);
+        if t["file"]["flight_samples_before"] == 0 || t["file"]["flight_samples_after"] == 0 {
+            continue;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let path = csv(&name);
+        let d = run_json(
+            dir.path(),
+            &[
+                "diagnose",
+                path.to_str().unwrap(),
+                "--model",
+                t["start_model"].as_str().unwrap(),
+                "--json",
+                "--bootstrap",
+                "0",
+            ],
+            0,
+        );
+        let measured = &d["peaks"]["measured_passive"];
+        match t["passive_peak"].as_object() {
+            None => assert!(measured.is_null(), "{name}: passive peak {measured}"),
+            Some(p) => {
+                let (force, time) = (f(&measured[0]), f(&measured[1]));
+                let (tf, tt) = (f(&p["force_N"]), f(&p["time_after_touchdown_s"]));
+                assert!(
+                    (force / tf - 1.0).abs() < 0.01,
+                    "{name}: {force} N vs {tf} N"
+                );
+                assert!((time - tt).abs() <= 1e-3, "{name}: {time} s vs {tt} s");
+            }
+        }
+    }
+}
