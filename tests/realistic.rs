@@ -194,18 +194,21 @@ fn the_contact_is_found_where_the_truth_puts_it() {
             continue;
         }
         // A record without flight on one side: the contact is never cut
-        // silently. Refused with the reason, or accepted with the contact
-        // where it truly is, or accepted with a warning.
+        // silently. Refused with the reason, or accepted with the warning
+        // that names the side and the consequence (`checks::check_flight`).
         match code {
             2 => assert!(err.contains("cut off"), "{name}: {err}"),
             0 => {
-                let c = &v.unwrap()["contact"];
-                let found = (f(&c["touchdown_s"]) - td).abs() <= dt
-                    && (f(&c["takeoff_s"]) - to).abs() <= dt;
+                let side = if t["file"]["flight_samples_before"] == 0 {
+                    "of flight before the contact"
+                } else {
+                    "of flight after the contact"
+                };
                 assert!(
-                    found || err.contains("warning"),
-                    "{name}: contact {c} accepted without a word; truly {td}..{to} s"
+                    err.contains("warning: only") && err.contains(side),
+                    "{name}: accepted without the short-flight warning: {err}"
                 );
+                assert!(err.contains("may be short"), "{name}: {err}");
             }
             _ => panic!("{name}: exit {code}: {err}"),
         }

@@ -2,9 +2,10 @@
 //! forces, which are warnings ([`find_clipping`]), and forces that are not in newtons,
 //! which are errors once the body mass is known ([`check_force_units`]).
 
+use crate::contact::Contact;
 use crate::error::IoError;
 use crate::meta::limits;
-use crate::trial::{Trial, TrialWarning, FX_COLUMN, FY_COLUMN, G};
+use crate::trial::{FlightSide, Trial, TrialWarning, FX_COLUMN, FY_COLUMN, G};
 
 /// Samples in a row at the extreme value that count as clipping.
 pub const CLIP_RUN: usize = 3;
@@ -158,6 +159,42 @@ pub fn check_braking(
         early_mean_n: early,
         late_mean_n: late,
     })
+}
+
+/// Flight shorter than this on either side of the contact is a warning
+/// ([`check_flight`]): two of the contact detector's 10 ms baseline windows, the least
+/// that shows the unloaded plate next to the contact.
+pub const MIN_FLIGHT_S: f64 = 0.020;
+
+/// Warns when the recording holds less than [`MIN_FLIGHT_S`] of flight before or
+/// after `contact`: there the contact may have begun before the recording started (or
+/// ended after it stopped), and the baseline and noise come from the other side only.
+pub fn check_flight(trial: &Trial, contact: &Contact) -> Vec<TrialWarning> {
+    let (Some(&first), Some(&last)) = (trial.time_s.first(), trial.time_s.last()) else {
+        return Vec::new();
+    };
+    let sides = [
+        (
+            FlightSide::Before,
+            contact.touchdown_s - first,
+            contact.i_touchdown,
+        ),
+        (
+            FlightSide::After,
+            last - contact.takeoff_s,
+            trial.time_s.len().saturating_sub(contact.i_takeoff + 1),
+        ),
+    ];
+    sides
+        .into_iter()
+        .filter(|(_, flight_s, _)| *flight_s < MIN_FLIGHT_S)
+        .map(|(side, flight_s, samples)| TrialWarning::ShortFlight {
+            side,
+            flight_s: flight_s.max(0.0),
+            samples,
+            contact_time_s: contact.contact_time_s(),
+        })
+        .collect()
 }
 
 /// Runs the checks that need the body mass, if it is known and plausible.
@@ -322,6 +359,61 @@ mod tests {
         assert_eq!(
             check_braking(&stance(300.0, -100.0, 1.0), 20, 22, 70.0),
             None
+        );
+    }
+
+    #[test]
+    fn short_flight_on_either_side_is_a_warning_with_its_consequence() {
+        // The 1 kHz stance above: samples 20..=219 loaded, 20 samples of flight either side.
+        let t = stance(-300.0, 100.0, 1.0);
+        let contact =
+            |i_touchdown: usize, touchdown_s: f64, i_takeoff: usize, takeoff_s: f64| Contact {
+                touchdown_s,
+                takeoff_s,
+                i_touchdown,
+                i_takeoff,
+                threshold_on_n: 50.0,
+                threshold_off_n: 30.0,
+                baseline_n: 0.0,
+                noise_sd_n: 1.0,
+            };
+        // 20.5 ms before (first sample at 0 s), 20.5 ms after (last at 0.239 s): no warning.
+        assert!(check_flight(&t, &contact(20, 0.0205, 219, 0.2185)).is_empty());
+        // 19.5 ms before: a warning for that side alone, with the numbers.
+        let w = check_flight(&t, &contact(20, 0.0195, 219, 0.2185));
+        assert_eq!(w.len(), 1);
+        let TrialWarning::ShortFlight {
+            side,
+            flight_s,
+            samples,
+            contact_time_s,
+        } = &w[0]
+        else {
+            panic!("{w:?}")
+        };
+        assert_eq!((*side, *samples), (FlightSide::Before, 20));
+        assert!((flight_s - 0.0195).abs() < 1e-12 && (contact_time_s - 0.199).abs() < 1e-12);
+        let text = w[0].to_string();
+        assert!(
+            text.starts_with("only 19.5 ms (20 samples) of flight before the contact"),
+            "{text}"
+        );
+        assert!(
+            text.contains("the contact time of 199.0 ms may be short"),
+            "{text}"
+        );
+        // 0.5 ms after: the take-off side.
+        let w = check_flight(&t, &contact(20, 0.0205, 238, 0.2385));
+        assert!(
+            matches!(
+                w[..],
+                [TrialWarning::ShortFlight {
+                    side: FlightSide::After,
+                    samples: 1,
+                    ..
+                }]
+            ),
+            "{w:?}"
         );
     }
 }

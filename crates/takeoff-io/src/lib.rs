@@ -78,7 +78,7 @@ pub mod trial_csv;
 
 pub use atomic::{sha256_hex, write_atomic};
 pub use c3d::{parse_trial_c3d, C3dOptions, TravelDirection};
-pub use checks::{check_braking, check_force_units, find_clipping};
+pub use checks::{check_braking, check_flight, check_force_units, find_clipping};
 pub use contact::{detect_contact, Contact, ContactError, ContactOptions};
 pub use error::{IoError, Location};
 pub use manifest::{parse_manifest, read_manifest, Manifest, ManifestRow};
@@ -89,5 +89,5 @@ pub use meta::{
 pub use read::{
     read_trial, read_trial_file, LoadedTrial, MetaOverrides, ReadOptions, TouchdownState,
 };
-pub use trial::{Channel, Trial, TrialWarning};
+pub use trial::{Channel, FlightSide, Trial, TrialWarning};
 pub use trial_csv::{parse_trial_csv, trial_csv_bytes, write_trial_csv};

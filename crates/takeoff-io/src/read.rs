@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::c3d::{parse_trial_c3d, C3dOptions};
-use crate::checks::{check_braking, check_force_units_with_mass, check_with_mass};
+use crate::checks::{check_braking, check_flight, check_force_units_with_mass, check_with_mass};
 use crate::contact::{Contact, ContactOptions};
 use crate::error::IoError;
 use crate::meta::{read_sidecar, sidecar_path, validate_meta, TrialMeta};
@@ -168,6 +168,7 @@ impl LoadedTrial {
             check_force_units_with_mass(&trial, touchdown.mass_kg)?;
         }
         let contact = trial.detect_contact(&options.contact)?;
+        trial.warnings.extend(check_flight(&trial, &contact));
         trial.warnings.extend(check_braking(
             &trial,
             contact.i_touchdown,

@@ -51,6 +51,17 @@ pub enum TrialWarning {
         /// Samples in the run.
         samples: usize,
     },
+    /// Less flight than [`crate::checks::MIN_FLIGHT_S`] on one side of the contact.
+    ShortFlight {
+        /// Which side.
+        side: FlightSide,
+        /// The flight recorded on that side, s.
+        flight_s: f64,
+        /// Its samples.
+        samples: usize,
+        /// The contact time found, s.
+        contact_time_s: f64,
+    },
     /// The horizontal force pushes forward in the first half of the contact, where a
     /// take-off brakes: the x axis points against the direction of travel.
     ReversedFx {
@@ -59,6 +70,15 @@ pub enum TrialWarning {
         /// Mean `fx_N` over the second half, N.
         late_mean_n: f64,
     },
+}
+
+/// A side of the contact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FlightSide {
+    /// Before the touch-down.
+    Before,
+    /// After the take-off.
+    After,
 }
 
 impl std::fmt::Display for TrialWarning {
@@ -75,6 +95,28 @@ impl std::fmt::Display for TrialWarning {
                  the force plate probably saturated, so the peak force is underestimated; \
                  record again with a larger amplifier range"
             ),
+            TrialWarning::ShortFlight {
+                side,
+                flight_s,
+                samples,
+                contact_time_s,
+            } => {
+                let (side, event, edge) = match side {
+                    FlightSide::Before => ("before", "touch-down", "started"),
+                    FlightSide::After => ("after", "take-off", "stopped"),
+                };
+                write!(
+                    f,
+                    "only {:.1} ms ({samples} samples) of flight {side} the contact: the {event} \
+                     may lie beyond the record (the plate may have been loaded when the recording \
+                     {edge}), so the contact time of {:.1} ms may be short, and the baseline and \
+                     the noise come from the other flight only; record at least {:.0} ms of flight \
+                     on both sides",
+                    flight_s * 1e3,
+                    contact_time_s * 1e3,
+                    crate::checks::MIN_FLIGHT_S * 1e3
+                )
+            }
             TrialWarning::ReversedFx {
                 early_mean_n,
                 late_mean_n,
