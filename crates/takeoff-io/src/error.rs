@@ -103,7 +103,7 @@ pub enum IoError {
     },
 
     /// The file extension is not one this crate reads.
-    #[error("{}: files ending in {extension:?} are not trial files; give a .csv trial (with a .json sidecar) or a .c3d file", path.display())]
+    #[error("{}: files ending in {extension:?} are not trial files; give a .csv trial (or .tsv, .txt; with a .json sidecar), an OpenSim .mot or .sto file, or a .c3d file", path.display())]
     UnsupportedExtension {
         /// The file.
         path: PathBuf,
@@ -449,6 +449,18 @@ pub enum IoError {
         /// What to do.
         fix: String,
     },
+
+    /// The way a text or OpenSim file is to be read (the column mapping, the sampling rate,
+    /// the plate) does not fit the file.
+    #[error("{}: {problem}; {fix}", path.display())]
+    TextLayout {
+        /// The file.
+        path: PathBuf,
+        /// What does not fit, with the header line where it applies.
+        problem: String,
+        /// What to do.
+        fix: String,
+    },
 }
 
 impl IoError {
@@ -462,6 +474,7 @@ impl IoError {
             | UnsupportedExtension { path, .. }
             | Empty { path, .. }
             | Separator { path, .. }
+            | TextLayout { path, .. }
             | MissingColumn { path, .. }
             | DuplicateColumn { path, .. }
             | UnknownColumn { path, .. }

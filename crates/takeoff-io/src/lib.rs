@@ -12,6 +12,9 @@
 //!   sidecar `NAME.json` ([`TrialMeta`], [`meta`] module), the overrides of a manifest row or
 //!   of values given with the trial, the completeness and plausibility of the touch-down
 //!   state, and the contact; all chosen by [`ReadOptions`] ([`read`] module).
+//! * Other layouts: tab- or semicolon-separated text with a decimal comma and the lab's
+//!   own column names ([`text`], [`columns`]: [`TextOptions`], [`ColumnMap`]), OpenSim
+//!   `.mot`/`.sto` files ([`mot`]).
 //! * [`read_trial_file`]: the file and its sidecar alone, as a [`Trial`] ([`trial`] module).
 //! * [`detect_contact`] / [`Trial::detect_contact`]: touch-down and take-off from the
 //!   vertical force with a noise-derived threshold and hysteresis ([`contact`] module).
@@ -67,18 +70,22 @@
 pub mod atomic;
 pub mod c3d;
 pub mod checks;
+pub mod columns;
 pub mod contact;
 pub mod error;
 pub mod manifest;
 pub mod meta;
+pub mod mot;
 pub mod read;
 pub mod suggest;
+pub mod text;
 pub mod trial;
 pub mod trial_csv;
 
 pub use atomic::{sha256_hex, write_atomic};
 pub use c3d::{parse_trial_c3d, C3dOptions, TravelDirection};
 pub use checks::{check_braking, check_flight, check_force_units, find_clipping};
+pub use columns::{ColumnMap, ColumnMapError, ForceColumn, TimeColumn, TimeUnit};
 pub use contact::{detect_contact, Contact, ContactError, ContactOptions};
 pub use error::{IoError, Location};
 pub use manifest::{parse_manifest, read_manifest, Manifest, ManifestRow};
@@ -86,8 +93,11 @@ pub use meta::{
     parse_sidecar, read_sidecar, sidecar_bytes, sidecar_path, validate_meta, write_sidecar,
     TrialMeta,
 };
+pub use mot::parse_trial_mot;
 pub use read::{
-    read_trial, read_trial_file, LoadedTrial, MetaOverrides, ReadOptions, TouchdownState,
+    read_trial, read_trial_file, read_trial_file_as, LoadedTrial, MetaOverrides, ReadOptions,
+    TouchdownState,
 };
+pub use text::{parse_trial_text, Delimiter, TextOptions};
 pub use trial::{Channel, FlightSide, Trial, TrialWarning};
 pub use trial_csv::{parse_trial_csv, trial_csv_bytes, write_trial_csv};

@@ -1,7 +1,9 @@
 //! The one path from a trial file to a trial ready to fit: [`read_trial`].
 //!
-//! 1. **The file**, by its extension (the only place it is looked at, any case): a `.csv`
-//!    trial ([`crate::trial_csv`]) or one force plate of a `.c3d` file ([`crate::c3d`], the
+//! 1. **The file**, by its extension (the only place it is looked at, any case): a `.csv`,
+//!    `.tsv` or `.txt` table ([`crate::text`]: the separator, the columns and the rate from
+//!    [`ReadOptions::text`]), an OpenSim `.mot`/`.sto` file ([`crate::mot`], the plate from
+//!    [`ReadOptions::c3d`]) or one force plate of a `.c3d` file ([`crate::c3d`], the
 //!    plate and the direction of travel from [`ReadOptions::c3d`]); then the sidecar
 //!    `NAME.json` beside it, whose values override what a C3D file says. If the body mass
 //!    is known by then and plausible, the force units are checked. This step alone is
@@ -28,8 +30,9 @@ use crate::checks::{check_braking, check_flight, check_force_units_with_mass, ch
 use crate::contact::{Contact, ContactOptions};
 use crate::error::IoError;
 use crate::meta::{read_sidecar, sidecar_path, validate_meta, TrialMeta};
+use crate::mot::parse_trial_mot;
+use crate::text::{parse_trial_text, TextOptions};
 use crate::trial::Trial;
-use crate::trial_csv::parse_trial_csv;
 
 /// How to read a trial: everything [`read_trial`] needs besides the file.
 ///
@@ -38,8 +41,13 @@ use crate::trial_csv::parse_trial_csv;
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct ReadOptions {
-    /// For a C3D file: the force plate and the direction of travel (ignored for a CSV).
+    /// For a C3D file: the force plate and the direction of travel (ignored for a CSV);
+    /// for an OpenSim file, the plate.
     pub c3d: C3dOptions,
+    /// For a text or OpenSim file: the separator, the column mapping, the sampling rate
+    /// (left out of the JSON when they are the defaults).
+    #[serde(skip_serializing_if = "TextOptions::is_default")]
+    pub text: TextOptions,
     /// Contact detection, including which contact to use when there are several.
     pub contact: ContactOptions,
     /// Metadata that replace the sidecar's.
@@ -227,13 +235,17 @@ impl LoadedTrial {
 /// assert!((trial.contact.contact_time_s() - 0.150).abs() < 0.001);
 /// ```
 pub fn read_trial(path: &Path, options: &ReadOptions) -> Result<LoadedTrial, IoError> {
-    LoadedTrial::from_trial(read_trial_file(path, &options.c3d)?, options)
+    LoadedTrial::from_trial(
+        read_trial_file_as(path, &options.c3d, &options.text)?,
+        options,
+    )
 }
 
 /// The formats a trial file can have.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Format {
-    Csv,
+    Text,
+    Mot,
     C3d,
 }
 
@@ -245,7 +257,8 @@ impl Format {
             .map(|e| e.to_string_lossy().to_ascii_lowercase())
             .unwrap_or_default();
         match ext.as_str() {
-            "csv" => Ok(Format::Csv),
+            "csv" | "tsv" | "txt" => Ok(Format::Text),
+            "mot" | "sto" => Ok(Format::Mot),
             "c3d" => Ok(Format::C3d),
             _ => Err(IoError::UnsupportedExtension {
                 path: path.to_path_buf(),
@@ -277,13 +290,24 @@ impl Format {
 /// assert_eq!(trial.meta.mass_kg, Some(71.5));
 /// ```
 pub fn read_trial_file(path: &Path, c3d: &C3dOptions) -> Result<Trial, IoError> {
+    read_trial_file_as(path, c3d, &TextOptions::default())
+}
+
+/// [`read_trial_file`] with the options of a text or OpenSim file: the separator, the
+/// column mapping and the sampling rate ([`TextOptions`]).
+pub fn read_trial_file_as(
+    path: &Path,
+    c3d: &C3dOptions,
+    text: &TextOptions,
+) -> Result<Trial, IoError> {
     let format = Format::of(path)?;
     let bytes = std::fs::read(path).map_err(|source| IoError::Read {
         path: path.to_path_buf(),
         source,
     })?;
     let mut trial = match format {
-        Format::Csv => parse_trial_csv(path, &bytes)?,
+        Format::Text => parse_trial_text(path, &bytes, text)?,
+        Format::Mot => parse_trial_mot(path, &bytes, c3d.plate, text)?,
         Format::C3d => parse_trial_c3d(path, &bytes, c3d)?,
     };
     attach_sidecar(path, &mut trial.meta)?;

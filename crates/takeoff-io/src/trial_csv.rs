@@ -18,10 +18,11 @@ use std::path::Path;
 
 use crate::atomic::{sha256_hex, write_atomic};
 use crate::checks::find_clipping;
+use crate::columns::TimeUnit;
 use crate::error::{IoError, Location};
 use crate::meta::{number_fix, TrialMeta};
 use crate::suggest::closest;
-use crate::trial::{Channel, Trial, MIN_ROWS, REQUIRED_COLUMNS, TIME_COLUMN};
+use crate::trial::{Channel, Trial, MIN_ROWS, REQUIRED_COLUMNS};
 
 /// Largest relative deviation of one sampling interval from the file's mean interval.
 ///
@@ -40,9 +41,92 @@ pub const SAMPLING_TOLERANCE: f64 = 0.25;
 /// sampled (the expected and found interval); fewer than [`MIN_ROWS`] rows.
 ///
 /// Clipped (saturated) forces are reported as [`crate::TrialWarning::Clipped`], not as errors.
+///
+/// This is the strict comma-separated reader; [`crate::parse_trial_text`] also reads tab-
+/// and semicolon-separated text, decimal commas and other column names.
 pub fn parse_trial_csv(path: &Path, bytes: &[u8]) -> Result<Trial, IoError> {
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
-    if bytes.iter().all(|b| b.is_ascii_whitespace()) {
+    parse_table(path, bytes, bytes, Dialect::CSV, |header| {
+        resolve_columns(path, header).map(Resolved::takeoff)
+    })
+    .map(|(trial, _)| trial)
+}
+
+/// How the cells of a table are written.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Dialect {
+    /// The byte between cells.
+    pub delimiter: u8,
+    /// Whether a number may be written with a decimal comma (`12,5`): only where the comma
+    /// does not separate cells.
+    pub decimal_comma: bool,
+    /// The line of the file the table's header is on (1 for a plain CSV).
+    pub header_line: u64,
+}
+
+impl Dialect {
+    /// The takeoff trial CSV: commas, decimal dots, the header on line 1.
+    pub const CSV: Dialect = Dialect {
+        delimiter: b',',
+        decimal_comma: false,
+        header_line: 1,
+    };
+}
+
+/// The columns a table's header resolves to.
+pub(crate) struct Resolved {
+    /// The time column and its unit; `None`: sample i is at i / `rate_hz`.
+    pub time: Option<(usize, TimeUnit)>,
+    /// The sampling rate given with the file (for frames or no time column).
+    pub rate_hz: Option<f64>,
+    /// The candidate force plates (one for a plain table), each (label, fx, fy) with the
+    /// column index and the factor to newtons.
+    pub plates: Vec<PlateColumns>,
+    /// The plate asked for (index into `plates`); `None`: the only one, or the one with
+    /// the largest vertical impulse.
+    pub asked: Option<usize>,
+}
+
+/// The force columns of one plate.
+pub(crate) struct PlateColumns {
+    /// How the plate is named in messages (`R_`, `1_`, or empty for a plain table).
+    pub label: String,
+    /// The fore-aft column and its factor to newtons.
+    pub fx: (usize, f64),
+    /// The vertical column and its factor to newtons.
+    pub fy: (usize, f64),
+}
+
+impl Resolved {
+    /// The takeoff columns `time_s`, `fx_N`, `fy_N`, read as they are.
+    pub(crate) fn takeoff(c: Columns) -> Resolved {
+        Resolved {
+            time: Some((c.time, TimeUnit::Seconds)),
+            rate_hz: None,
+            plates: vec![PlateColumns {
+                label: String::new(),
+                fx: (c.fx, 1.0),
+                fy: (c.fy, 1.0),
+            }],
+            asked: None,
+        }
+    }
+}
+
+/// Why the plate read was read: as asked, the only one, or the largest vertical impulse.
+pub(crate) type PlateChoice = (usize, &'static str);
+
+/// Reads a table of numbers (`table`: from its header line on) into a trial; `whole` is the
+/// file as read, for the checksum. `resolve` finds the columns in the header (trimmed,
+/// without a trailing empty name).
+pub(crate) fn parse_table(
+    path: &Path,
+    whole: &[u8],
+    table: &[u8],
+    dialect: Dialect,
+    resolve: impl FnOnce(&[String]) -> Result<Resolved, IoError>,
+) -> Result<(Trial, PlateChoice), IoError> {
+    if table.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(IoError::Empty {
             path: path.to_path_buf(),
             fix: "export the trial again: a header line time_s,fx_N,fy_N and one row per sample"
@@ -54,47 +138,65 @@ pub fn parse_trial_csv(path: &Path, bytes: &[u8]) -> Result<Trial, IoError> {
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
         .flexible(true)
+        .delimiter(dialect.delimiter)
         .trim(csv::Trim::Headers)
-        .from_reader(bytes);
-    let header: Vec<String> = reader
+        .from_reader(table);
+    let offset = dialect.header_line - 1;
+    let mut header: Vec<String> = reader
         .byte_headers()
-        .map_err(|e| csv_error(path, &e))?
+        .map_err(|e| csv_error(path, &e, offset))?
         .iter()
         .map(|h| String::from_utf8_lossy(h).trim().to_string())
         .collect();
-    let columns = resolve_columns(path, &header)?;
+    // A trailing delimiter (`a;b;c;`, as some exports write every line) is no column.
+    let trailing = header.len() > 1 && header.last().is_some_and(String::is_empty);
+    if trailing {
+        header.pop();
+    }
+    let resolved = resolve(&header)?;
 
     let n_cols = header.len();
     let mut values: Vec<Vec<f64>> =
-        vec![Vec::with_capacity(bytes.len() / (8 * n_cols) + 1); n_cols];
-    let mut lines: Vec<u64> = Vec::with_capacity(bytes.len() / (8 * n_cols) + 1);
+        vec![Vec::with_capacity(table.len() / (8 * n_cols) + 1); n_cols];
+    let mut lines: Vec<u64> = Vec::with_capacity(table.len() / (8 * n_cols) + 1);
     let mut record = csv::ByteRecord::new();
     loop {
         match reader.read_byte_record(&mut record) {
             Ok(true) => {}
             Ok(false) => break,
-            Err(e) => return Err(csv_error(path, &e)),
+            Err(e) => return Err(csv_error(path, &e, offset)),
         }
-        let line = record.position().map(|p| p.line()).unwrap_or(0);
+        let line = record.position().map(|p| p.line()).unwrap_or(0) + offset;
         if record.len() == 1 && record.get(0).is_some_and(|c| c.trim_ascii().is_empty()) {
             // A line holding only spaces.
             continue;
         }
-        if record.len() != n_cols {
-            let fix = if record.len() > n_cols {
+        let cells = if record.len() == n_cols + 1
+            && record
+                .get(n_cols)
+                .is_some_and(|c| c.trim_ascii().is_empty())
+        {
+            n_cols
+        } else {
+            record.len()
+        };
+        if cells != n_cols {
+            let fix = if cells > n_cols && dialect.delimiter == b',' {
                 "if the numbers use a decimal comma (12,5), use a dot; otherwise remove the extra cells"
+            } else if cells > n_cols {
+                "remove the extra cells, or name their columns in the header"
             } else {
                 "fill in the missing cells or remove the row"
             };
             return Err(IoError::RaggedRow {
                 at: Location::line(path, line),
                 expected: n_cols,
-                found: record.len(),
+                found: cells,
                 fix: fix.to_string(),
             });
         }
-        for (c, cell) in record.iter().enumerate() {
-            let v = parse_cell(cell).ok_or_else(|| {
+        for (c, cell) in record.iter().take(n_cols).enumerate() {
+            let v = parse_cell(cell, dialect.decimal_comma).ok_or_else(|| {
                 let text = String::from_utf8_lossy(cell.trim_ascii()).to_string();
                 IoError::NotANumber {
                     at: Location::cell(path, line, &header[c]),
@@ -120,14 +222,56 @@ pub fn parse_trial_csv(path: &Path, bytes: &[u8]) -> Result<Trial, IoError> {
             min: MIN_ROWS,
         });
     }
-    let time = std::mem::take(&mut values[columns.time]);
-    let sample_rate_hz = check_time(path, &time, &lines)?;
-    let fx = std::mem::take(&mut values[columns.fx]);
-    let fy = std::mem::take(&mut values[columns.fy]);
+    let (time, sample_rate_hz, time_index) = match resolved.time {
+        Some((i, unit)) => {
+            let name = header[i].clone();
+            let raw = std::mem::take(&mut values[i]);
+            let (time, rate) = match (unit, resolved.rate_hz) {
+                (TimeUnit::Frame, Some(rate)) => {
+                    (raw.iter().map(|f| (f - 1.0) / rate).collect(), Some(rate))
+                }
+                (TimeUnit::Milliseconds, _) => (raw.iter().map(|t| t / 1000.0).collect(), None),
+                _ => (raw, None),
+            };
+            let found = check_time(path, &time, &lines, &name)?;
+            (time, rate.unwrap_or(found), Some(i))
+        }
+        None => {
+            let rate = resolved.rate_hz.unwrap_or(1.0);
+            ((0..rows).map(|k| k as f64 / rate).collect(), rate, None)
+        }
+    };
+    let (chosen, how) = match resolved.asked {
+        Some(k) => (k, "as requested"),
+        None if resolved.plates.len() == 1 => (0, "the only one"),
+        None => {
+            // The take-off plate carries the largest vertical impulse (as in the C3D reader).
+            let impulse =
+                |p: &PlateColumns| values[p.fy.0].iter().sum::<f64>().abs() * p.fy.1.abs();
+            let best = resolved
+                .plates
+                .iter()
+                .enumerate()
+                .max_by(|a, b| impulse(a.1).total_cmp(&impulse(b.1)))
+                .map_or(0, |(k, _)| k);
+            (best, "the largest vertical impulse")
+        }
+    };
+    let plate = &resolved.plates[chosen];
+    let scaled = |v: Vec<f64>, s: f64| -> Vec<f64> {
+        if s == 1.0 {
+            v
+        } else {
+            v.into_iter().map(|x| x * s).collect()
+        }
+    };
+    let (ix, iy) = (plate.fx.0, plate.fy.0);
+    let fx = scaled(std::mem::take(&mut values[ix]), plate.fx.1);
+    let fy = scaled(std::mem::take(&mut values[iy]), plate.fy.1);
     let extra = header
         .iter()
         .enumerate()
-        .filter(|(i, _)| ![columns.time, columns.fx, columns.fy].contains(i))
+        .filter(|(i, _)| Some(*i) != time_index && *i != ix && *i != iy)
         .map(|(i, name)| Channel {
             name: name.clone(),
             values: std::mem::take(&mut values[i]),
@@ -141,23 +285,32 @@ pub fn parse_trial_csv(path: &Path, bytes: &[u8]) -> Result<Trial, IoError> {
         extra,
         sample_rate_hz,
         meta: TrialMeta::default(),
-        checksum: sha256_hex(bytes),
+        checksum: sha256_hex(whole),
         warnings: Vec::new(),
     };
     trial.warnings = find_clipping(&trial);
-    Ok(trial)
+    Ok((trial, (chosen, how)))
 }
 
-/// Parses one cell (surrounding spaces allowed) as f64 without allocating.
-fn parse_cell(cell: &[u8]) -> Option<f64> {
-    std::str::from_utf8(cell.trim_ascii())
-        .ok()?
-        .parse::<f64>()
-        .ok()
+/// Parses one cell (surrounding spaces allowed) as f64 without allocating; with
+/// `decimal_comma`, a cell that is not a number with a dot is read again with its one comma
+/// as the decimal point (`-12,5`; not `1,000,5`).
+fn parse_cell(cell: &[u8], decimal_comma: bool) -> Option<f64> {
+    let text = std::str::from_utf8(cell.trim_ascii()).ok()?;
+    match text.parse::<f64>() {
+        Ok(v) => Some(v),
+        Err(_) if decimal_comma && text.bytes().filter(|b| *b == b',').count() == 1 => {
+            if text.contains('.') {
+                return None;
+            }
+            text.replacen(',', ".", 1).parse::<f64>().ok()
+        }
+        Err(_) => None,
+    }
 }
 
-fn csv_error(path: &Path, e: &csv::Error) -> IoError {
-    let line = e.position().map(|p| p.line());
+fn csv_error(path: &Path, e: &csv::Error, offset: u64) -> IoError {
+    let line = e.position().map(|p| p.line() + offset);
     let message = match e.kind() {
         csv::ErrorKind::Utf8 { err, .. } => format!("a cell is not valid UTF-8 text ({err})"),
         csv::ErrorKind::Io(err) => err.to_string(),
@@ -174,13 +327,13 @@ fn csv_error(path: &Path, e: &csv::Error) -> IoError {
 }
 
 /// Indices of the required columns in the header.
-struct Columns {
+pub(crate) struct Columns {
     time: usize,
     fx: usize,
     fy: usize,
 }
 
-fn resolve_columns(path: &Path, header: &[String]) -> Result<Columns, IoError> {
+pub(crate) fn resolve_columns(path: &Path, header: &[String]) -> Result<Columns, IoError> {
     if header.len() == 1 {
         for (sep, name) in [(';', ";"), ('\t', "a tab")] {
             if header[0].contains(sep) {
@@ -258,9 +411,10 @@ fn missing_column_fix(required: &str, header: &[String]) -> String {
     }
 }
 
-/// Checks that time increases uniformly; returns the sampling rate in Hz.
-fn check_time(path: &Path, time: &[f64], lines: &[u64]) -> Result<f64, IoError> {
-    let at = |i: usize| Location::cell(path, lines[i], TIME_COLUMN);
+/// Checks that time (in the column `column`, converted to s) increases uniformly; returns
+/// the sampling rate in Hz.
+fn check_time(path: &Path, time: &[f64], lines: &[u64], column: &str) -> Result<f64, IoError> {
+    let at = |i: usize| Location::cell(path, lines[i], column);
     for i in 1..time.len() {
         if time[i] <= time[i - 1] {
             let duplicated = time[i] == time[i - 1];

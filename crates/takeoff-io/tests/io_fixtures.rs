@@ -3,7 +3,10 @@
 
 use std::path::PathBuf;
 
-use takeoff_io::{read_manifest, read_trial, validate_meta, IoError, ReadOptions};
+use takeoff_io::{
+    read_manifest, read_trial, read_trial_file, read_trial_file_as, validate_meta, C3dOptions,
+    Delimiter, IoError, ReadOptions, TextOptions,
+};
 
 fn fixture(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -47,7 +50,6 @@ fn bad_inputs_give_the_documented_messages() {
     let cases = [
         ("bad_empty.csv", "bad_empty.csv is empty; export the trial again: a header line time_s,fx_N,fy_N and one row per sample"),
         ("bad_header_misnamed.csv", "bad_header_misnamed.csv: required column time_s is missing (the header has time, fx_N, Fy, fz_N); rename column \"time\" to time_s"),
-        ("bad_semicolons.csv", "bad_semicolons.csv: the header is separated by \";\", not by commas; save the file as comma-separated values (and with a dot as the decimal separator)"),
         ("bad_decimal_comma.csv", "bad_decimal_comma.csv line 214, column fy_N: \"2486,31\" is not a number; use a dot as the decimal separator"),
         ("bad_nan.csv", "bad_nan.csv line 101, column fx_N: \"NaN\" is not a finite number; fill the gap (for example by interpolating) or cut the file before it"),
         ("bad_time_duplicated.csv", "bad_time_duplicated.csv line 52, column time_s: time goes from 0.0245 s to 0.0245 s (duplicated); remove the repeated row, or write times with more decimals"),
@@ -75,4 +77,31 @@ fn bad_inputs_give_the_documented_messages() {
         ));
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// `bad_semicolons.csv` is `takeoff_synthetic.csv` with every comma replaced by a semicolon:
+/// read with the separator detected, it gives the same samples; with the comma chosen, the
+/// message that docs/reliability.md shows.
+#[test]
+fn a_semicolon_separated_csv_reads_like_the_comma_one_unless_commas_are_chosen() {
+    let comma = read_trial_file(&fixture("takeoff_synthetic.csv"), &C3dOptions::default()).unwrap();
+    let semi = read_trial_file(&fixture("bad_semicolons.csv"), &C3dOptions::default()).unwrap();
+    assert_eq!(semi.time_s, comma.time_s);
+    assert_eq!(semi.fx_n, comma.fx_n);
+    assert_eq!(semi.fy_n, comma.fy_n);
+    assert_eq!(semi.extra, comma.extra);
+    let chosen = TextOptions {
+        delimiter: Some(Delimiter::Comma),
+        ..Default::default()
+    };
+    let err = read_trial_file_as(
+        &fixture("bad_semicolons.csv"),
+        &C3dOptions::default(),
+        &chosen,
+    )
+    .unwrap_err();
+    assert_eq!(
+        message(&err),
+        "bad_semicolons.csv: the header is separated by \";\", not by commas; save the file as comma-separated values (and with a dot as the decimal separator)"
+    );
 }
