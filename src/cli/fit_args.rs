@@ -32,14 +32,28 @@ pub struct FitArgs {
     /// Levenberg–Marquardt evaluation budget per start, as a multiple of (free parameters + 1).
     #[arg(long, value_name = "N", default_value_t = 30)]
     pub patience: usize,
-    /// For a C3D trial: the force plate to read, counted from 1 (default: the
-    /// plate with the largest vertical impulse, i.e. the take-off).
+    /// For a C3D or OpenSim trial: the force plate to read, counted from 1 (default:
+    /// the plate with the largest vertical impulse, i.e. the take-off).
     #[arg(long, value_name = "N")]
     pub plate: Option<usize>,
     /// For a C3D trial: the direction of travel as a lab axis, e.g. `+y` or
     /// `-x` (default: inferred from the markers, else the plate's long axis).
     #[arg(long, value_name = "AXIS")]
     pub travel: Option<String>,
+    /// For a text or OpenSim file: which columns hold the time and the forces,
+    /// `time=NAME[:s|ms|frame],fx=[-]NAME[*FACTOR][:N|kN|daN|lbf],fy=…`, names
+    /// in any case, e.g. `time=Time:frame,fx=Fx,fy=Fy` (fx fore-aft, + forward;
+    /// fy vertical, + up; `-` flips a sign; see docs/formats.md).
+    #[arg(long, value_name = "MAPPING")]
+    pub columns: Option<String>,
+    /// The sampling rate in Hz, for `--columns` with time in frames
+    /// (`time=NAME:frame`) or without a time column.
+    #[arg(long, value_name = "HZ")]
+    pub rate: Option<f64>,
+    /// For a text file: the separator, `comma`, `tab` or `semicolon` (default:
+    /// detected from the header line).
+    #[arg(long, value_name = "SEP")]
+    pub delimiter: Option<String>,
     /// Which contact to use when the recording holds several (1 = first).
     #[arg(long, value_name = "N")]
     pub contact: Option<usize>,
@@ -118,6 +132,29 @@ impl FitArgs {
         Ok(takeoff_io::C3dOptions {
             plate: self.plate,
             travel,
+        })
+    }
+
+    /// Text and OpenSim reading options: `--columns`, `--rate`, `--delimiter`.
+    pub fn text(&self) -> anyhow::Result<takeoff_io::TextOptions> {
+        let columns = match &self.columns {
+            Some(c) => Some(
+                c.parse::<takeoff_io::ColumnMap>()
+                    .map_err(|e| anyhow::anyhow!("--columns {c}: {e}"))?,
+            ),
+            None => None,
+        };
+        let delimiter = match &self.delimiter {
+            Some(d) => Some(
+                d.parse::<takeoff_io::Delimiter>()
+                    .map_err(|e| anyhow::anyhow!("--delimiter {e}"))?,
+            ),
+            None => None,
+        };
+        Ok(takeoff_io::TextOptions {
+            delimiter,
+            columns,
+            rate_hz: self.rate,
         })
     }
 

@@ -3,7 +3,7 @@
 //! words of the data ("choose one by its number"); only the binary knows that
 //! `--contact N` is how.
 
-use takeoff_io::{ContactError, IoError};
+use takeoff_io::{ContactError, IoError, LayoutRemedy};
 
 /// The option that answers the first error in `err`'s chain it applies to.
 pub fn for_error(err: &anyhow::Error) -> Option<String> {
@@ -40,6 +40,27 @@ fn for_io(err: &IoError) -> Option<String> {
         IoError::C3dUnsupportedPlate { .. } => {
             Some("choose another plate with --plate N".to_string())
         }
+        IoError::TextLayout { remedy, .. } => Some(match remedy {
+            LayoutRemedy::Rate => "pass --rate HZ".to_string(),
+            LayoutRemedy::DropRate => {
+                "drop --rate, or write time=NAME:frame in --columns".to_string()
+            }
+            LayoutRemedy::Columns => {
+                "pass --columns time=NAME,fx=NAME,fy=NAME (docs/formats.md)".to_string()
+            }
+            LayoutRemedy::Plate(n) => format!("choose the plate with --plate N (1 to {n})"),
+        }),
+        IoError::MissingColumn { path, found, .. } => {
+            let text = path.extension().is_some_and(|e| {
+                ["txt", "tsv", "csv"].contains(&e.to_string_lossy().to_ascii_lowercase().as_str())
+            });
+            text.then(|| {
+                format!(
+                    "or read the lab's names as they are: --columns time=NAME,fx=NAME,fy=NAME with names among {} (fx fore-aft, fy vertical; docs/formats.md)",
+                    found.join(", ")
+                )
+            })
+        }
         _ => None,
     }
 }
@@ -70,6 +91,42 @@ mod tests {
             source,
         }
         .into()
+    }
+
+    #[test]
+    fn layout_errors_name_the_reading_option() {
+        let err = |remedy| -> anyhow::Error {
+            IoError::TextLayout {
+                path: PathBuf::from("RBDS008runT35forces.txt"),
+                problem: "p".into(),
+                fix: "f".into(),
+                remedy,
+            }
+            .into()
+        };
+        assert_eq!(
+            for_error(&err(LayoutRemedy::Rate)).as_deref(),
+            Some("pass --rate HZ")
+        );
+        assert_eq!(
+            for_error(&err(LayoutRemedy::Plate(2))).as_deref(),
+            Some("choose the plate with --plate N (1 to 2)")
+        );
+        assert_eq!(
+            for_error(&err(LayoutRemedy::Columns)).as_deref(),
+            Some("pass --columns time=NAME,fx=NAME,fy=NAME (docs/formats.md)")
+        );
+        let missing: anyhow::Error = IoError::MissingColumn {
+            path: PathBuf::from("RBDS008runT35forces.txt"),
+            column: "time_s".into(),
+            found: vec!["Time".into(), "Fx".into(), "Fy".into()],
+            fix: "rename column \"Time\" to time_s".into(),
+        }
+        .into();
+        assert_eq!(
+            for_error(&missing).as_deref(),
+            Some("or read the lab's names as they are: --columns time=NAME,fx=NAME,fy=NAME with names among Time, Fx, Fy (fx fore-aft, fy vertical; docs/formats.md)")
+        );
     }
 
     #[test]

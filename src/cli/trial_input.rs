@@ -37,6 +37,7 @@ pub fn read_options(
 ) -> anyhow::Result<ReadOptions> {
     Ok(ReadOptions {
         c3d: fit_args.c3d()?,
+        text: fit_args.text()?,
         contact: fit_args.contact(),
         overrides: meta_overrides(sets, base),
     })

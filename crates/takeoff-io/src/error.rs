@@ -460,7 +460,22 @@ pub enum IoError {
         problem: String,
         /// What to do.
         fix: String,
+        /// Which reading option the fix is about (for a program to name its own option).
+        remedy: LayoutRemedy,
     },
+}
+
+/// Which reading option fixes an [`IoError::TextLayout`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LayoutRemedy {
+    /// The sampling rate ([`crate::TextOptions::rate_hz`]) is missing or wrong.
+    Rate,
+    /// The rate is given where the file's times give it: drop it.
+    DropRate,
+    /// The column mapping ([`crate::TextOptions::columns`]) is missing or wrong.
+    Columns,
+    /// The plate asked for is not in the file, which has this many.
+    Plate(usize),
 }
 
 impl IoError {

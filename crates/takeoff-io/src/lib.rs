@@ -87,7 +87,7 @@ pub use c3d::{parse_trial_c3d, C3dOptions, TravelDirection};
 pub use checks::{check_braking, check_flight, check_force_units, find_clipping};
 pub use columns::{ColumnMap, ColumnMapError, ForceColumn, TimeColumn, TimeUnit};
 pub use contact::{detect_contact, Contact, ContactError, ContactOptions};
-pub use error::{IoError, Location};
+pub use error::{IoError, LayoutRemedy, Location};
 pub use manifest::{parse_manifest, read_manifest, Manifest, ManifestRow};
 pub use meta::{
     parse_sidecar, read_sidecar, sidecar_bytes, sidecar_path, validate_meta, write_sidecar,

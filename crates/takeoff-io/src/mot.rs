@@ -31,7 +31,7 @@
 use std::path::Path;
 
 use crate::columns::TimeUnit;
-use crate::error::IoError;
+use crate::error::{IoError, LayoutRemedy};
 use crate::meta::TrialMeta;
 use crate::text::{dialect, find_column, first_line, resolve_mapped, skip_lines, TextOptions};
 use crate::trial::Trial;
@@ -74,6 +74,7 @@ pub fn parse_trial_mot(
             path: path.to_path_buf(),
             problem: "no line \"endheader\": this is not an OpenSim .mot/.sto file".to_string(),
             fix: "export the forces from OpenSim again, or save them as a .csv/.tsv/.txt table with a column mapping".to_string(),
+            remedy: LayoutRemedy::Columns,
         })? as u64;
     let after = skip_lines(bytes, end + 1);
     let (k, header) = first_line(after);
@@ -123,10 +124,11 @@ fn resolve_plates(
     asked: Option<usize>,
     header_line: u64,
 ) -> Result<Resolved, IoError> {
-    let layout = |problem: String, fix: &str| IoError::TextLayout {
+    let layout = |problem: String, fix: &str, remedy| IoError::TextLayout {
         path: path.to_path_buf(),
         problem,
         fix: fix.to_string(),
+        remedy,
     };
     let Some(time) = find_column(header, "time") else {
         return Err(layout(
@@ -135,6 +137,7 @@ fn resolve_plates(
                 header.join(", ")
             ),
             "name the columns with a mapping, e.g. time=NAME,fx=NAME,fy=NAME",
+            LayoutRemedy::Columns,
         ));
     };
     let mut plates = Vec::new();
@@ -159,6 +162,7 @@ fn resolve_plates(
                 header.join(", ")
             ),
             "name the columns with a mapping, e.g. time=time,fx=NAME,fy=NAME",
+            LayoutRemedy::Columns,
         ));
     }
     let names: Vec<String> = plates
@@ -187,6 +191,7 @@ fn resolve_plates(
                         names.join(", ")
                     ),
                     "choose a plate from 1 to the number of plates, in the order of the columns",
+                    LayoutRemedy::Plate(plates.len()),
                 )),
             }
         }

@@ -18,7 +18,7 @@ use std::str::FromStr;
 use serde::{Deserialize, Serialize};
 
 use crate::columns::{ColumnMap, TimeUnit};
-use crate::error::IoError;
+use crate::error::{IoError, LayoutRemedy};
 use crate::suggest::closest;
 use crate::trial::Trial;
 use crate::trial_csv::{parse_table, resolve_columns, Dialect, PlateColumns, Resolved};
@@ -124,16 +124,18 @@ impl TextOptions {
 
     /// Checks that the rate and the mapping fit each other (before the file is read).
     pub(crate) fn check(&self, path: &Path) -> Result<(), IoError> {
-        let err = |problem: String, fix: &str| IoError::TextLayout {
+        let err = |problem: String, fix: &str, remedy| IoError::TextLayout {
             path: path.to_path_buf(),
             problem,
             fix: fix.to_string(),
+            remedy,
         };
         if let Some(rate) = self.rate_hz {
             if !(rate.is_finite() && rate > 0.0) {
                 return Err(err(
                     format!("a sampling rate of {rate} Hz"),
                     "give the rate in Hz as a positive number, e.g. 1000",
+                    LayoutRemedy::Rate,
                 ));
             }
         }
@@ -142,14 +144,17 @@ impl TextOptions {
             (None, Some(rate)) => Err(err(
                 format!("a sampling rate ({rate} Hz) is given but no column mapping"),
                 "the rate is for a time column in frames (time=NAME:frame) or for a file without time (map fx and fy only); give the mapping too, or drop the rate",
+                LayoutRemedy::Columns,
             )),
             (Some(Some(t)), None) if t.unit == TimeUnit::Frame => Err(err(
                 format!("time={}:frame counts frames, but no sampling rate is given", t.name),
                 "give the rate in Hz (frame n is at (n − 1) / rate)",
+                LayoutRemedy::Rate,
             )),
             (Some(None), None) => Err(err(
                 "the column mapping has no time column and no sampling rate is given".to_string(),
                 "name the time column (time=NAME, in s; :ms or :frame for others) or give the rate in Hz",
+                LayoutRemedy::Rate,
             )),
             (Some(Some(t)), Some(rate)) if t.unit != TimeUnit::Frame => Err(err(
                 format!(
@@ -158,6 +163,7 @@ impl TextOptions {
                     if t.unit == TimeUnit::Milliseconds { "ms" } else { "s" }
                 ),
                 "drop the rate, or write time=NAME:frame if the column counts frames",
+                LayoutRemedy::DropRate,
             )),
             _ => Ok(()),
         }
@@ -277,6 +283,7 @@ pub(crate) fn mapped_missing(
             header.join(", ")
         ),
         fix,
+        remedy: LayoutRemedy::Columns,
     }
 }
 
@@ -313,6 +320,7 @@ pub(crate) fn resolve_mapped(
                         header[ia.unwrap_or(0)]
                     ),
                     fix: "map each of time, fx and fy to a column of its own".to_string(),
+                    remedy: LayoutRemedy::Columns,
                 });
             }
         }
