@@ -6,6 +6,10 @@
 //! (30 ms at 300 Hz) before the stance window of `*_stances_summary.csv` to 9 samples after
 //! it are written unchanged (real flight samples, no synthetic padding) as a takeoff trial
 //! CSV (`time_s = (frame − 1)/300`, `fx_N = Fx`, `fy_N = Fy`, `fz_N = Fz`), with a sidecar.
+//! Also the first [`EXCERPT_FRAMES`] frames of `RBDS008runT35forces.txt` as they are (the
+//! header line and the rows byte for byte: tab-separated, frame numbers for time), as
+//! `RBDS008runT35forces_excerpt.txt` with a sidecar, for reading the raw layout with
+//! `--columns time=Time:frame,fx=Fx,fy=Fy --rate 300`.
 //!
 //! Usage: `cargo run --release -p takeoff-io --example make_fukuchi_fixtures -- REALDATA_DIR OUT_DIR`
 //! (existing files are not replaced: delete OUT_DIR's trials first to regenerate).
@@ -17,6 +21,9 @@ use takeoff_io::{write_sidecar, write_trial_csv, Channel, Trial, TrialMeta};
 /// Flight samples kept before and after each stance window.
 const PAD: usize = 9;
 const RATE_HZ: f64 = 300.0;
+/// Frames of the raw excerpt: 3.03 s, the first 8 stances of RBDS008 (the 8th ends at
+/// frame 892, so 18 flight samples follow it).
+const EXCERPT_FRAMES: usize = 910;
 
 struct Subject {
     file: &'static str,
@@ -36,7 +43,7 @@ const SUBJECTS: [Subject; 2] = [
         summary: "RBDS008_run3.5ms_rearfoot_stances_summary.csv",
         code: "RBDS008",
         label: "rearfoot",
-        stances: &[1, 3, 5],
+        stances: &[1, 3, 5, 19, 39, 59, 79],
         mass_kg: 69.0,
         height_m: 1.80,
         speed_m_s: 3.5,
@@ -47,7 +54,7 @@ const SUBJECTS: [Subject; 2] = [
         summary: "RBDS002_run4.5ms_forefoot_stances_summary.csv",
         code: "RBDS002",
         label: "forefoot",
-        stances: &[1, 2],
+        stances: &[1, 2, 19, 39, 59, 79],
         mass_kg: 80.0,
         height_m: 1.83,
         speed_m_s: 4.5,
@@ -65,6 +72,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir = Path::new(realdata).join("fukuchi2017-treadmill");
     let out = PathBuf::from(out);
     std::fs::create_dir_all(&out)?;
+    write_excerpt(&dir, &out)?;
     for s in &SUBJECTS {
         let rows = read_forces(&dir.join(s.file))?;
         let windows = read_windows(&dir.join(s.summary))?;
@@ -112,6 +120,48 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             println!("wrote {}", trial.path.display());
         }
     }
+    Ok(())
+}
+
+/// The header and the first [`EXCERPT_FRAMES`] rows of RBDS008's raw file, unchanged, with a
+/// sidecar of the same values as the stance fixtures'.
+fn write_excerpt(dir: &Path, out: &Path) -> Result<(), Box<dyn std::error::Error>> {
+    let s = &SUBJECTS[0];
+    let bytes = std::fs::read(dir.join(s.file))?;
+    let mut end = 0;
+    for _ in 0..=EXCERPT_FRAMES {
+        end += bytes[end..]
+            .iter()
+            .position(|b| *b == b'\n')
+            .ok_or("the raw file is shorter than the excerpt")?
+            + 1;
+    }
+    let path = out.join("RBDS008runT35forces_excerpt.txt");
+    takeoff_io::write_atomic(&path, &bytes[..end], false)?;
+    let meta = TrialMeta {
+        mass_kg: Some(s.mass_kg),
+        touchdown_velocity_m_s: Some([s.speed_m_s, -0.4]),
+        leg_length_m: Some(s.leg_length_m),
+        angle_of_attack_deg: Some(68.0),
+        athlete: Some(s.code.to_string()),
+        trial: Some(format!(
+            "{} treadmill run {} m/s, {} strike, raw file, first {EXCERPT_FRAMES} frames",
+            s.code, s.speed_m_s, s.label
+        )),
+        jump_distance_m: None,
+        source: Some(format!(
+            "Treadmill running, not a long jump. Frames 1–{EXCERPT_FRAMES} of {} from the Fukuchi et al. (2017) dataset, \
+             the header and rows unchanged (tab-separated; Time is the frame number at 300 Hz, forces in N, COP in mm, \
+             free moment in N·mm): 8 stances, read with --columns time=Time:frame,fx=Fx,fy=Fy --rate 300 and --contact N. \
+             Measured: forces, mass ({} kg). Estimates, not measured: touchdown_velocity_m_s (the treadmill speed {} m/s as vx and \
+             -0.4 m/s as vy; a treadmill speed is not a centre-of-gravity velocity), leg_length_m (0.53 × body height {} m), \
+             angle_of_attack_deg (68°, typical of spring-mass running in the literature, 68–72°).",
+            s.file, s.mass_kg, s.speed_m_s, s.height_m
+        )),
+        citation: Some(CITATION.to_string()),
+    };
+    write_sidecar(&path.with_extension("json"), &meta)?;
+    println!("wrote {}", path.display());
     Ok(())
 }
 
