@@ -4,8 +4,8 @@ use std::path::Path;
 
 use proptest::prelude::*;
 use takeoff_io::{
-    parse_manifest, parse_sidecar, parse_trial_c3d, parse_trial_csv, trial_csv_bytes, C3dOptions,
-    Channel, Trial, TrialMeta,
+    parse_manifest, parse_sidecar, parse_trial_c3d, parse_trial_csv, parse_trial_mot,
+    parse_trial_text, trial_csv_bytes, C3dOptions, Channel, TextOptions, Trial, TrialMeta,
 };
 
 fn p() -> &'static Path {
@@ -63,6 +63,25 @@ proptest! {
                                    value in prop::sample::select(vec!["1", "\"a\"", "[1, 2]", "[1]", "null", "{}", "1e999", "true", "[\"a\", 1]"])) {
         let _ = parse_sidecar(Path::new("s.json"), &bytes);
         let _ = parse_sidecar(Path::new("s.json"), format!("{{\"{key}\": {value}}}").as_bytes());
+    }
+
+    #[test]
+    fn text_and_opensim_readers_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..2000),
+                                            text in csvish(),
+                                            columns in prop::sample::select(vec![None, Some("time=time,fx=Fx,fy=Fy"), Some("time=time_s:frame,fx=-fx_N:kN,fy=fy_N*2"), Some("fx=fx_N,fy=Fy"), Some("time=time:ms,fx=fy_N,fy=fy_N")]),
+                                            rate in prop::sample::select(vec![None, Some(300.0), Some(0.0)]),
+                                            plate in prop::sample::select(vec![None, Some(0), Some(1), Some(2)])) {
+        let options = TextOptions {
+            columns: columns.map(|c| c.parse().unwrap()),
+            rate_hz: rate,
+            ..TextOptions::default()
+        };
+        let _ = parse_trial_text(p(), &bytes, &options);
+        let _ = parse_trial_text(p(), text.as_bytes(), &options);
+        let _ = parse_trial_mot(Path::new("x.mot"), &bytes, plate, &options);
+        let mot = format!("x\nendheader\n{}", text.replace("fx_N", "1_ground_force_vx").replace("fy_N", "1_ground_force_vy").replace("Fy", "2_ground_force_vy").replace("time_s", "time"));
+        let _ = parse_trial_mot(Path::new("x.mot"), mot.as_bytes(), plate, &options);
+        let _ = parse_trial_mot(Path::new("x.mot"), mot.as_bytes(), plate, &TextOptions::default());
     }
 
     #[test]
