@@ -33,7 +33,9 @@ use std::path::Path;
 use crate::columns::TimeUnit;
 use crate::error::{IoError, LayoutRemedy};
 use crate::meta::TrialMeta;
-use crate::text::{dialect, find_column, first_line, resolve_mapped, skip_lines, TextOptions};
+use crate::text::{
+    check_mapped_time, dialect, find_column, first_line, resolve_mapped, skip_lines, TextOptions,
+};
 use crate::trial::Trial;
 use crate::trial_csv::{parse_table, PlateColumns, Resolved};
 
@@ -114,6 +116,7 @@ pub fn parse_trial_mot(
         }),
         ..TrialMeta::default()
     };
+    check_mapped_time(path, &trial, options)?;
     Ok(trial)
 }
 

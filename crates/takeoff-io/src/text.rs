@@ -240,7 +240,78 @@ pub fn parse_trial_text(
         None => resolve_columns(path, h).map(Resolved::takeoff),
         Some(map) => resolve_mapped(path, h, map, options.rate_hz, header_line),
     })?;
+    check_mapped_time(path, &trial, options)?;
     Ok(trial)
+}
+
+/// The slowest sampling a force plate is believed to have: a mapped time column whose
+/// rate comes out below it is taken for frame numbers read as seconds.
+const MIN_PLAUSIBLE_RATE_HZ: f64 = 20.0;
+
+/// With a mapping, the time column must be what the mapping says: frame numbers are whole
+/// numbers, and times in s or ms give a force plate's rate (not 1 Hz, as frame numbers read
+/// as seconds would).
+pub(crate) fn check_mapped_time(
+    path: &Path,
+    trial: &Trial,
+    options: &TextOptions,
+) -> Result<(), IoError> {
+    let Some(time) = options.columns.as_ref().and_then(|c| c.time.as_ref()) else {
+        return Ok(());
+    };
+    let err = |problem: String, fix: String| IoError::TextLayout {
+        path: path.to_path_buf(),
+        problem,
+        fix,
+        remedy: LayoutRemedy::Columns,
+    };
+    match (time.unit, options.rate_hz) {
+        (TimeUnit::Frame, Some(rate)) => {
+            if let Some(t) = trial.time_s.iter().find(|t| {
+                let frame = *t * rate + 1.0;
+                (frame - frame.round()).abs() > 1e-6
+            }) {
+                return Err(err(
+                    format!(
+                        "time={}:frame, but the column holds {} (not a frame number)",
+                        time.name,
+                        ((t * rate + 1.0) * 1e6).round() / 1e6
+                    ),
+                    format!(
+                        "if it is in seconds, write time={} and drop the rate",
+                        time.name
+                    ),
+                ));
+            }
+        }
+        (TimeUnit::Seconds | TimeUnit::Milliseconds, _)
+            if trial.sample_rate_hz < MIN_PLAUSIBLE_RATE_HZ =>
+        {
+            let unit = if time.unit == TimeUnit::Seconds {
+                "s"
+            } else {
+                "ms"
+            };
+            return Err(err(
+                format!(
+                    "the times in {} step by {} {unit} ({:.3} Hz), too slow for a force plate",
+                    time.name,
+                    if time.unit == TimeUnit::Seconds {
+                        1.0 / trial.sample_rate_hz
+                    } else {
+                        1000.0 / trial.sample_rate_hz
+                    },
+                    trial.sample_rate_hz
+                ),
+                format!(
+                    "if they are frame numbers, write time={}:frame and give the rate",
+                    time.name
+                ),
+            ));
+        }
+        _ => {}
+    }
+    Ok(())
 }
 
 /// `bytes` after its first `n` lines.
@@ -506,6 +577,28 @@ mod tests {
         for (options, expected) in cases {
             assert_eq!(read(&text, &options).unwrap_err().to_string(), expected);
         }
+    }
+
+    #[test]
+    fn a_time_column_that_is_not_what_the_mapping_says() {
+        let frames: String = std::iter::once("Time\tFx\tFy\n".to_string())
+            .chain((1..=15).map(|i| format!("{i}\t1\t{}\n", 10 * i)))
+            .collect();
+        let err = read(&frames, &mapped("time=Time,fx=Fx,fy=Fy", None)).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "lab.txt: the times in Time step by 1 s (1.000 Hz), too slow for a force plate; if they are frame numbers, write time=Time:frame and give the rate"
+        );
+        let seconds = table(&["Time", "Fx", "Fy"], "\t", '.', "\n");
+        let err = read(
+            &seconds,
+            &mapped("time=Time:frame,fx=Fx,fy=Fy", Some(1000.0)),
+        )
+        .unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "lab.txt: time=Time:frame, but the column holds 0.001 (not a frame number); if it is in seconds, write time=Time and drop the rate"
+        );
     }
 
     #[test]
