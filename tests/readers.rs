@@ -290,3 +290,22 @@ fn the_raw_fukuchi_layout_needs_the_mapping_and_says_how() {
         "{c}"
     );
 }
+
+/// The shipped copies (`fixtures/formats/`, made by `make_fukuchi_fixtures`) read as the CSV.
+#[test]
+fn the_shipped_layouts_read_as_the_csv() {
+    let (_, reference) = reference();
+    for (file, columns) in [
+        ("RBDS008_stance001_tabs.tsv", None),
+        ("RBDS008_stance001_excel.csv", Some("time=Zeit,fx=Fx,fy=Fy")),
+        ("RBDS008_stance001_opensim.mot", None),
+    ] {
+        let mut options = ReadOptions::default();
+        options.text.columns = columns.map(|c| c.parse().unwrap());
+        let loaded = read_trial(&fixture(&format!("formats/{file}")), &options).unwrap();
+        assert_eq!(loaded.trial.time_s, reference.time_s, "{file}");
+        assert_eq!(loaded.trial.fx_n, reference.fx_n, "{file}");
+        assert_eq!(loaded.trial.fy_n, reference.fy_n, "{file}");
+        assert_eq!(loaded.meta.mass_kg, Some(69.0), "{file}");
+    }
+}

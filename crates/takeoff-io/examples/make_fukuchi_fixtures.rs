@@ -11,7 +11,13 @@
 //! `RBDS008runT35forces_excerpt.txt` with a sidecar, for reading the raw layout with
 //! `--columns time=Time:frame,fx=Fx,fy=Fy --rate 300`.
 //!
-//! Usage: `cargo run --release -p takeoff-io --example make_fukuchi_fixtures -- REALDATA_DIR OUT_DIR`
+//! With a third argument FORMATS_DIR, stance 1 of RBDS008 is also written as other labs write
+//! it (the same numbers, for the readers' examples in docs/formats.md): tab-separated with the
+//! takeoff names (`.tsv`), a European spreadsheet export (`_excel.csv`: byte-order mark,
+//! semicolons, decimal commas, CRLF, a trailing separator, the names `Zeit;Fx;Fy;Fz`), and an
+//! OpenSim `.mot` (the stance on plate `L_`, zeros on `R_`), each with the stance's sidecar.
+//!
+//! Usage: `cargo run --release -p takeoff-io --example make_fukuchi_fixtures -- REALDATA_DIR OUT_DIR [FORMATS_DIR]`
 //! (existing files are not replaced: delete OUT_DIR's trials first to regenerate).
 
 use std::path::{Path, PathBuf};
@@ -66,8 +72,10 @@ const CITATION: &str = "Fukuchi RK, Fukuchi CA, Duarte M (2017). A public datase
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let [realdata, out] = args.as_slice() else {
-        return Err("usage: make_fukuchi_fixtures REALDATA_DIR OUT_DIR".into());
+    let (realdata, out, formats) = match args.as_slice() {
+        [r, o] => (r, o, None),
+        [r, o, f] => (r, o, Some(PathBuf::from(f))),
+        _ => return Err("usage: make_fukuchi_fixtures REALDATA_DIR OUT_DIR [FORMATS_DIR]".into()),
     };
     let dir = Path::new(realdata).join("fukuchi2017-treadmill");
     let out = PathBuf::from(out);
@@ -118,7 +126,56 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             write_trial_csv(&trial.path, &trial)?;
             write_sidecar(&trial.path.with_extension("json"), &meta)?;
             println!("wrote {}", trial.path.display());
+            if let (Some(dir), "RBDS008", 1) = (&formats, s.code, k) {
+                write_formats(dir, &trial, &meta)?;
+            }
         }
+    }
+    Ok(())
+}
+
+/// `trial` as a `.tsv`, a semicolon/decimal-comma `_excel.csv` and an OpenSim `.mot`, each
+/// with `meta` as its sidecar.
+fn write_formats(
+    dir: &Path,
+    trial: &Trial,
+    meta: &TrialMeta,
+) -> Result<(), Box<dyn std::error::Error>> {
+    std::fs::create_dir_all(dir)?;
+    let fz = &trial.extra[0].values;
+    let n = trial.len();
+    let comma = |v: f64| format!("{v}").replace('.', ",");
+    let mut tsv = String::from("time_s\tfx_N\tfy_N\tfz_N\n");
+    let mut excel = String::from("\u{feff}\"Zeit\";\"Fx\";\"Fy\";\"Fz\";\r\n");
+    let mut mot = format!(
+        "RBDS008_stance001_opensim.mot\nversion=1\nnRows={n}\nnColumns=7\ninDegrees=no\nendheader\n\
+         time\tR_ground_force_vx\tR_ground_force_vy\tR_ground_force_vz\tL_ground_force_vx\tL_ground_force_vy\tL_ground_force_vz\n"
+    );
+    for i in 0..n {
+        let (t, fx, fy) = (trial.time_s[i], trial.fx_n[i], trial.fy_n[i]);
+        tsv += &format!("{t}\t{fx}\t{fy}\t{}\n", fz[i]);
+        excel += &format!(
+            "{};{};{};{};\r\n",
+            comma(t),
+            comma(fx),
+            comma(fy),
+            comma(fz[i])
+        );
+        mot += &format!("{t}\t0\t0\t0\t{fx}\t{fy}\t{}\n", fz[i]);
+    }
+    for (name, text) in [
+        ("RBDS008_stance001_tabs.tsv", tsv),
+        ("RBDS008_stance001_excel.csv", excel),
+        ("RBDS008_stance001_opensim.mot", mot),
+    ] {
+        let path = dir.join(name);
+        takeoff_io::write_atomic(&path, text.as_bytes(), false)?;
+        let mut meta = meta.clone();
+        meta.source = meta.source.map(|s| {
+            format!("{s} Rewritten by make_fukuchi_fixtures in another layout ({name}), the numbers unchanged.")
+        });
+        write_sidecar(&path.with_extension("json"), &meta)?;
+        println!("wrote {}", path.display());
     }
     Ok(())
 }
