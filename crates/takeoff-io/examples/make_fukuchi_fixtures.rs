@@ -151,17 +151,11 @@ fn write_formats(
         "RBDS008_stance001_opensim.mot\nversion=1\nnRows={n}\nnColumns=7\ninDegrees=no\nendheader\n\
          time\tR_ground_force_vx\tR_ground_force_vy\tR_ground_force_vz\tL_ground_force_vx\tL_ground_force_vy\tL_ground_force_vz\n"
     );
-    for i in 0..n {
+    for (i, &z) in fz.iter().enumerate().take(n) {
         let (t, fx, fy) = (trial.time_s[i], trial.fx_n[i], trial.fy_n[i]);
-        tsv += &format!("{t}\t{fx}\t{fy}\t{}\n", fz[i]);
-        excel += &format!(
-            "{};{};{};{};\r\n",
-            comma(t),
-            comma(fx),
-            comma(fy),
-            comma(fz[i])
-        );
-        mot += &format!("{t}\t0\t0\t0\t{fx}\t{fy}\t{}\n", fz[i]);
+        tsv += &format!("{t}\t{fx}\t{fy}\t{z}\n");
+        excel += &format!("{};{};{};{};\r\n", comma(t), comma(fx), comma(fy), comma(z));
+        mot += &format!("{t}\t0\t0\t0\t{fx}\t{fy}\t{z}\n");
     }
     for (name, text) in [
         ("RBDS008_stance001_tabs.tsv", tsv),
