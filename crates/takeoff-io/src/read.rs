@@ -367,6 +367,31 @@ mod tests {
     }
 
     #[test]
+    fn text_and_opensim_files_are_read_by_their_extension() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut tabs = String::from("time_s\tfx_N\tfy_N\n");
+        let mut mot = String::from("grf\nendheader\ntime\tground_force_vx\tground_force_vy\n");
+        for i in 0..20 {
+            let row = format!("{}\t-10,5\t700\n", i as f64 / 1000.0);
+            tabs += &row;
+            mot += &row;
+        }
+        for (name, text) in [
+            ("a.tsv", &tabs),
+            ("b.TXT", &tabs),
+            ("c.Csv", &tabs),
+            ("d.mot", &mot),
+            ("e.STO", &mot),
+        ] {
+            let path = dir.path().join(name);
+            std::fs::write(&path, text).unwrap();
+            let trial = read_trial_file(&path, &C3dOptions::default()).unwrap();
+            assert_eq!(trial.fx_n[3], -10.5, "{name}");
+            assert!((trial.sample_rate_hz - 1000.0).abs() < 1e-6, "{name}");
+        }
+    }
+
+    #[test]
     fn missing_file_is_a_read_error() {
         let err =
             read_trial(Path::new("/no/such/jump07.csv"), &ReadOptions::default()).unwrap_err();
