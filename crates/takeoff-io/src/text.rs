@@ -44,32 +44,35 @@ impl Delimiter {
         }
     }
 
-    /// The separator of a header line: the one of tab, `;` and `,` that occurs most often
-    /// outside quotes (ties in that order); a comma if none does.
+    /// The separator of a header line: a tab if there is one outside quotes, else `;` if
+    /// there is one, else a comma. (Presence, not counts: units written in header names,
+    /// `Fx, N;Fy, N` or `Fx, N<TAB>Fy, N`, must not outvote the separator.)
     ///
     /// ```
     /// use takeoff_io::Delimiter;
     /// assert_eq!(Delimiter::detect("Time\tFx\tFy"), Delimiter::Tab);
-    /// assert_eq!(Delimiter::detect("\"Fx, N\";\"Fy, N\";t"), Delimiter::Semicolon);
+    /// assert_eq!(Delimiter::detect("Time, s\tFx, N\tFy, N"), Delimiter::Tab);
+    /// assert_eq!(Delimiter::detect("Fx, N;Fy, N;t"), Delimiter::Semicolon);
+    /// assert_eq!(Delimiter::detect("\"a;b\",fx_N,fy_N"), Delimiter::Comma);
     /// assert_eq!(Delimiter::detect("time_s,fx_N,fy_N"), Delimiter::Comma);
     /// ```
     pub fn detect(header_line: &str) -> Delimiter {
-        let mut counts = [0usize; 3];
+        let (mut tab, mut semicolon) = (false, false);
         let mut quoted = false;
         for c in header_line.chars() {
             match c {
                 '"' => quoted = !quoted,
-                '\t' if !quoted => counts[0] += 1,
-                ';' if !quoted => counts[1] += 1,
-                ',' if !quoted => counts[2] += 1,
+                '\t' if !quoted => tab = true,
+                ';' if !quoted => semicolon = true,
                 _ => {}
             }
         }
-        let best = (0..3).max_by_key(|&k| (counts[k], 3 - k)).unwrap_or(2);
-        match (counts[best], best) {
-            (0, _) | (_, 2) => Delimiter::Comma,
-            (_, 0) => Delimiter::Tab,
-            _ => Delimiter::Semicolon,
+        if tab {
+            Delimiter::Tab
+        } else if semicolon {
+            Delimiter::Semicolon
+        } else {
+            Delimiter::Comma
         }
     }
 }
