@@ -43,6 +43,11 @@ pub struct FitArgs {
     /// Which contact to use when the recording holds several (1 = first).
     #[arg(long, value_name = "N")]
     pub contact: Option<usize>,
+    /// The unloaded plate's force in N, for a plate zeroed before the trial
+    /// (`--baseline 0`): not estimated from the flight, and a contact cut off
+    /// by the start or end of the record is used, with a warning.
+    #[arg(long, value_name = "NEWTONS", allow_negative_numbers = true)]
+    pub baseline: Option<f64>,
     /// Record the wall time in the result (it then differs between reruns).
     #[arg(long)]
     pub timing: bool,
@@ -122,10 +127,16 @@ impl FitArgs {
     }
 
     /// Contact detection options.
-    pub fn contact(&self) -> ContactOptions {
-        ContactOptions {
-            which: self.contact,
-            ..ContactOptions::default()
+    pub fn contact(&self) -> anyhow::Result<ContactOptions> {
+        if let Some(b) = self.baseline.filter(|b| !b.is_finite()) {
+            anyhow::bail!(
+                "--baseline {b}: give the unloaded plate's force in N, e.g. --baseline 0"
+            );
         }
+        Ok(ContactOptions {
+            which: self.contact,
+            baseline_n: self.baseline,
+            ..ContactOptions::default()
+        })
     }
 }

@@ -50,10 +50,14 @@ pub struct TrialInput {
 }
 
 impl TrialInput {
-    /// Prints the trial's warnings (clipping, a reversed horizontal axis) as notes.
+    /// Prints the trial's warnings (clipping, a reversed horizontal axis) as
+    /// notes, and what the recording shows of its plate (zero-thresholding).
     pub fn note_warnings(&self, ctx: &super::Context) {
         for w in &self.loaded.trial.warnings {
             ctx.note(format!("warning: {w}"));
+        }
+        if let Some(z) = &self.loaded.zero_threshold {
+            ctx.note(trial_input::zero_threshold_note(z));
         }
     }
 

@@ -1,7 +1,7 @@
 //! What the command line adds to a library error: the option that does what
 //! the message asks for. The io crate says what is wrong and what to do in the
 //! words of the data ("choose one by its number"); only the binary knows that
-//! `--contact N` is how.
+//! `--contact N` is how (and `--baseline 0` for a contact cut by the record).
 
 use takeoff_io::{ContactError, IoError};
 
@@ -50,6 +50,10 @@ fn for_contact(err: &ContactError) -> Option<String> {
             "pass --contact N to choose one (1 to {})",
             contacts.len()
         )),
+        ContactError::CutOff { .. } => Some(
+            "for a plate zeroed unloaded before the trial, pass --baseline 0 to use the contact as recorded"
+                .to_string(),
+        ),
         ContactError::NoSuchContact { contacts, .. } => match contacts.len() {
             0 => None,
             1 => Some("pass --contact 1".to_string()),

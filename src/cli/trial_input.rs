@@ -5,7 +5,9 @@
 
 use super::fit_args::FitArgs;
 use takeoff_fit::Measurement;
-use takeoff_io::{LoadedTrial, MetaOverrides, ReadOptions, TouchdownState, TrialMeta};
+use takeoff_io::{
+    LoadedTrial, MetaOverrides, ReadOptions, TouchdownState, TrialMeta, ZeroThreshold,
+};
 
 /// The metadata overrides of a run: `base` (a manifest row's values, or
 /// nothing) with the touch-down values among the `--set` pairs over it. The
@@ -28,8 +30,8 @@ pub fn meta_overrides(sets: &[(String, f64)], base: &TrialMeta) -> MetaOverrides
     o
 }
 
-/// How to read a trial: `--plate` and `--travel` for a C3D file, `--contact`,
-/// and the overrides ([`meta_overrides`]).
+/// How to read a trial: `--plate` and `--travel` for a C3D file, `--contact`
+/// and `--baseline`, and the overrides ([`meta_overrides`]).
 pub fn read_options(
     fit_args: &FitArgs,
     sets: &[(String, f64)],
@@ -37,14 +39,16 @@ pub fn read_options(
 ) -> anyhow::Result<ReadOptions> {
     Ok(ReadOptions {
         c3d: fit_args.c3d()?,
-        contact: fit_args.contact(),
+        contact: fit_args.contact()?,
         overrides: meta_overrides(sets, base),
     })
 }
 
 /// The measurement to fit: the trial's forces on the time base of its
 /// detected touch-down, with the contact time, the body mass and the file's
-/// checksum. The one place a trial becomes the fit crate's input.
+/// checksum. The one place a trial becomes the fit crate's input. Only the
+/// contact's neighbourhood ([`LoadedTrial::window`]) is kept: in a record of
+/// several stances the others are not the fit's flight.
 pub fn measurement(loaded: &LoadedTrial) -> Measurement {
     measurement_at(loaded, loaded.contact.touchdown_s)
 }
@@ -52,18 +56,33 @@ pub fn measurement(loaded: &LoadedTrial) -> Measurement {
 /// [`measurement`] on the time base of a touch-down at `touchdown_s` on the
 /// file's clock: a report places the forces where the fit it draws saw them.
 pub fn measurement_at(loaded: &LoadedTrial, touchdown_s: f64) -> Measurement {
+    let w = loaded.window.clone();
     Measurement {
-        time_s: loaded
-            .trial
-            .time_s
+        time_s: loaded.trial.time_s[w.clone()]
             .iter()
             .map(|t| t - touchdown_s)
             .collect(),
-        fx_n: loaded.trial.fx_n.clone(),
-        fy_n: loaded.trial.fy_n.clone(),
+        fx_n: loaded.trial.fx_n[w.clone()].to_vec(),
+        fy_n: loaded.trial.fy_n[w].to_vec(),
         contact_time_s: loaded.contact.contact_time_s(),
         mass_kg: loaded.touchdown.mass_kg,
         checksum: loaded.trial.checksum.clone(),
+    }
+}
+
+/// What a command says of a zero-thresholded plate.
+pub fn zero_threshold_note(z: &ZeroThreshold) -> String {
+    match z.threshold_n {
+        Some(t) => format!(
+            "zero-thresholded plate (exact zeros below {t:.1} N in {:.0}% of the {} flight samples)",
+            z.zero_share * 100.0,
+            z.flight_samples
+        ),
+        None => format!(
+            "zero-thresholded plate ({:.0}% of the {} flight samples exactly 0: the threshold cannot be measured in flight)",
+            z.zero_share * 100.0,
+            z.flight_samples
+        ),
     }
 }
 

@@ -168,7 +168,9 @@ pub const MIN_FLIGHT_S: f64 = 0.020;
 
 /// Warns when the recording holds less than [`MIN_FLIGHT_S`] of flight before or
 /// after `contact`: there the contact may have begun before the recording started (or
-/// ended after it stopped), and the baseline and noise come from the other side only.
+/// ended after it stopped), and the baseline and noise come from the other side only. A
+/// contact that touches the record's first or last sample (used only with a given
+/// baseline) gets the stronger warning [`TrialWarning::ContactAtEdge`] on that side.
 pub fn check_flight(trial: &Trial, contact: &Contact) -> Vec<TrialWarning> {
     let (Some(&first), Some(&last)) = (trial.time_s.first(), trial.time_s.last()) else {
         return Vec::new();
@@ -178,23 +180,109 @@ pub fn check_flight(trial: &Trial, contact: &Contact) -> Vec<TrialWarning> {
             FlightSide::Before,
             contact.touchdown_s - first,
             contact.i_touchdown,
+            contact.cut_at_start,
+            first,
         ),
         (
             FlightSide::After,
             last - contact.takeoff_s,
             trial.time_s.len().saturating_sub(contact.i_takeoff + 1),
+            contact.cut_at_end,
+            last,
         ),
     ];
     sides
         .into_iter()
-        .filter(|(_, flight_s, _)| *flight_s < MIN_FLIGHT_S)
-        .map(|(side, flight_s, samples)| TrialWarning::ShortFlight {
-            side,
-            flight_s: flight_s.max(0.0),
-            samples,
-            contact_time_s: contact.contact_time_s(),
+        .filter(|(_, flight_s, _, cut, _)| *cut || *flight_s < MIN_FLIGHT_S)
+        .map(|(side, flight_s, samples, cut, edge_s)| {
+            if cut {
+                TrialWarning::ContactAtEdge {
+                    side,
+                    edge_s,
+                    contact_time_s: contact.contact_time_s(),
+                }
+            } else {
+                TrialWarning::ShortFlight {
+                    side,
+                    flight_s: flight_s.max(0.0),
+                    samples,
+                    contact_time_s: contact.contact_time_s(),
+                }
+            }
         })
         .collect()
+}
+
+/// Least duration of a standing stretch for [`check_c3d_mass`], s.
+pub const STANDING_MIN_S: f64 = 0.3;
+/// Largest standard deviation of a standing stretch, as a share of its mean force.
+pub const STANDING_MAX_CV: f64 = 0.03;
+/// Least mean force of a standing stretch, as a share of the stored body weight.
+pub const STANDING_MIN_BW: f64 = 0.5;
+/// Largest disagreement of the stored mass and the plate's weighing before
+/// [`check_c3d_mass`] warns, as a share of the stored mass.
+pub const C3D_MASS_TOLERANCE: f64 = 0.05;
+
+/// Holds a C3D file's stored body mass `stored_kg` to the weight the plate measured, where
+/// the record has a standing part: a stretch of at least [`STANDING_MIN_S`] where `fy`
+/// (N, sampled at `time`) is steady (SD below [`STANDING_MAX_CV`] of its mean) and above
+/// [`STANDING_MIN_BW`] of the stored body weight. The steadiest such window of
+/// [`STANDING_MIN_S`] and the windows that qualify next to it make the standing stretch;
+/// its mean force / g is the plate's weighing. A disagreement larger than
+/// [`C3D_MASS_TOLERANCE`] is a [`TrialWarning::C3dMass`]; no standing part, no verdict.
+pub fn check_c3d_mass(time: &[f64], fy: &[f64], stored_kg: f64) -> Option<TrialWarning> {
+    let n = fy.len();
+    if n < 2 || time.len() != n || !(stored_kg > 0.0 && stored_kg.is_finite()) {
+        return None;
+    }
+    let dt = (time[n - 1] - time[0]) / (n - 1) as f64;
+    if dt.is_nan() || dt <= 0.0 {
+        return None;
+    }
+    let w = (STANDING_MIN_S / dt).ceil() as usize + 1;
+    if w > n {
+        return None;
+    }
+    // Prefix sums of f and f² give each window's mean and SD in O(1).
+    let mut s1 = vec![0.0; n + 1];
+    let mut s2 = vec![0.0; n + 1];
+    for i in 0..n {
+        s1[i + 1] = s1[i] + fy[i];
+        s2[i + 1] = s2[i] + fy[i] * fy[i];
+    }
+    let stats = |a: usize, b: usize| {
+        let k = (b - a) as f64;
+        let mean = (s1[b] - s1[a]) / k;
+        let var = ((s2[b] - s2[a]) - k * mean * mean) / (k - 1.0);
+        (mean, var.max(0.0).sqrt())
+    };
+    let weight = stored_kg * G;
+    let qualifies = |a: usize| {
+        let (mean, sd) = stats(a, a + w);
+        mean > STANDING_MIN_BW * weight && sd < STANDING_MAX_CV * mean
+    };
+    let cv = |a: usize| {
+        let (mean, sd) = stats(a, a + w);
+        sd / mean
+    };
+    let best = (0..=n - w)
+        .filter(|&a| qualifies(a))
+        .min_by(|&a, &b| cv(a).total_cmp(&cv(b)))?;
+    let (mut lo, mut hi) = (best, best);
+    while lo > 0 && qualifies(lo - 1) {
+        lo -= 1;
+    }
+    while hi + w < n && qualifies(hi + 1) {
+        hi += 1;
+    }
+    let (mean, _) = stats(lo, hi + w);
+    let plate_kg = mean / G;
+    ((plate_kg / stored_kg - 1.0).abs() > C3D_MASS_TOLERANCE).then_some(TrialWarning::C3dMass {
+        stored_kg,
+        plate_kg,
+        start_s: time[lo],
+        duration_s: time[hi + w - 1] - time[lo],
+    })
 }
 
 /// Runs the checks that need the body mass, if it is known and plausible.
@@ -375,7 +463,14 @@ mod tests {
                 threshold_on_n: 50.0,
                 threshold_off_n: 30.0,
                 baseline_n: 0.0,
+                baseline_drift_n: 0.0,
                 noise_sd_n: 1.0,
+                noise_source: crate::contact::NoiseSource::Flight,
+                zero_threshold: None,
+                cut_at_start: false,
+                cut_at_end: false,
+                window: 0..240,
+                contacts_in_record: 1,
             };
         // 20.5 ms before (first sample at 0 s), 20.5 ms after (last at 0.239 s): no warning.
         assert!(check_flight(&t, &contact(20, 0.0205, 219, 0.2185)).is_empty());

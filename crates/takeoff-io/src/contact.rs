@@ -4,27 +4,62 @@
 //!
 //! 1. **Baseline and noise.** A first guess takes the stretch of max(5 samples, 10 ms) with
 //!    the lowest median force: that is flight. Contacts found with that guess are cut out
-//!    (with a margin of max(3 samples, 10 ms) on each side) and the remaining flight samples
-//!    give the baseline `b` (their median) and the noise `sd`: the standard deviation of
-//!    the flight samples between their 5th and 95th percentiles, divided by 0.789 so that it
-//!    equals σ for Gaussian noise. Trimming keeps rare spikes (handled by step 3) from
-//!    raising the thresholds.
+//!    (with a margin of max(3 samples, 10 ms) on each side); what remains is flight.
+//!    * The **baseline follows drift**: each flight stretch of at least 5 samples gives its
+//!      median, placed at the stretch's middle, and the baseline is the straight line
+//!      between neighbouring stretches (constant before the first and after the last). A
+//!      plate whose zero drifts (0.3% BW/s is typical) thus keeps its thresholds at the
+//!      same height above the unloaded plate all through a long recording.
+//!    * The **noise** `sd` is the standard deviation of the flight samples about the
+//!      baseline between their 5th and 95th percentiles, divided by 0.789 so that it equals
+//!      σ for Gaussian noise ([`NoiseSource::Flight`]). Trimming keeps rare spikes (handled
+//!      by step 3) from raising the thresholds.
+//!    * A **zero-thresholded** recording (the acquisition software writes exact zeros
+//!      wherever |Fy| is below a threshold: at least 3 and 10% of the flight samples are
+//!      exactly 0, [`ZeroThreshold`]) has the baseline 0, and its noise is that of a normal
+//!      distribution censored at the threshold `T` (the smallest non-zero |Fy| in flight):
+//!      a share `p` of zeros gives `σ = T / z`, `z` the `(1 + p)/2` quantile of the standard
+//!      normal ([`NoiseSource::Censored`]). When every flight sample is zero, or all but
+//!      one or two (spikes; as on the Dorn and UWA plates, and in noise-free synthetic
+//!      records), neither the threshold nor
+//!      the noise can be measured: the noise is unknown ([`NoiseSource::Unknown`], reported
+//!      as 0). On a zero-thresholded plate the thresholds (step 2) use the spread of the
+//!      flight samples as recorded, zeros included (what a contact must rise above), not
+//!      the censored estimate of the sensor's noise, which the zeros hide.
+//!    * With a **known baseline** ([`ContactOptions::baseline_n`], e.g. 0 N for a plate
+//!      zeroed before the trial) the baseline is not estimated; the noise is the flight
+//!      samples' if there are at least 10, else unknown ([`NoiseSource::Unknown`], 0).
 //! 2. **Thresholds with hysteresis.** A contact starts when the force rises above
 //!    `on = b + max(floor, 5·sd)` and its limits are where the force crosses
 //!    `off = b + max(floor/2, 3·sd)`, searched outward from there; `on > off` always. The
-//!    floor (20 N by default) covers recordings without noise, such as files the acquisition
-//!    software already zero-thresholded (exactly 0 N in flight, sd = 0).
+//!    floor (20 N by default) covers recordings without noise.
 //! 3. **Debouncing.** A single sample above the thresholds is a spike and is dropped. Then
 //!    contacts separated by less than `min_flight_s` (10 ms) are one contact (a single
 //!    dropped sample does not split a stance), and contacts shorter than `min_contact_s`
 //!    (30 ms) are noise and are ignored.
-//! 4. **Sub-sample times.** Touch-down and take-off are the times where the straight line
+//! 4. **A contact carries a load.** When the body weight is known
+//!    ([`detect_contact_with_weight`]; [`crate::read_trial`] knows it), a stretch whose
+//!    force never rises more than `min_peak_bw` body weights (0.2 by default) above the
+//!    baseline is not a contact (drift, coloured noise, a foot brushing the plate): it is
+//!    dropped and never counts among the contacts, for [`ContactError::MultipleContacts`]
+//!    or for the number `which` chooses.
+//! 5. **Sub-sample times.** Touch-down and take-off are the times where the straight line
 //!    between the two samples around each limit crosses `off`.
 //!
 //! A contact that begins at the first sample or ends at the last is cut off by the
-//! recording and is not used; if it is the only one, that is an error.
+//! recording and is not used; if it is the only one, that is an error
+//! ([`ContactError::CutOff`]), unless the baseline is given: then it is used, and
+//! [`Contact::cut_at_start`] / [`Contact::cut_at_end`] say that the touch-down or take-off
+//! is at or beyond the record's edge, so that the contact may be longer than the record
+//! shows.
+//!
+//! The chosen contact's **neighbourhood** ([`Contact::window`]) runs from the previous
+//! contact's take-off to the next contact's touch-down, each less the 10 ms margin (or from
+//! the start, to the end, of the record): the samples that belong to this stance and its
+//! flight, without the other stances of a multi-contact recording.
 
 use std::fmt;
+use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
@@ -48,6 +83,22 @@ pub struct ContactOptions {
     /// Off-threshold in noise standard deviations above the baseline (default 3; must be
     /// below `on_noise_sds`).
     pub off_noise_sds: f64,
+    /// Least peak of a contact above the baseline, in body weights (default 0.2), when the
+    /// body weight is known: lower stretches are not contacts.
+    #[serde(skip_serializing_if = "is_default_min_peak")]
+    pub min_peak_bw: f64,
+    /// The unloaded plate's force, N, when it is known (0 for a plate zeroed before the
+    /// trial): the baseline is then not estimated from the flight, and a contact cut off
+    /// by the start or end of the record is used (see the [module docs](self)).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub baseline_n: Option<f64>,
+}
+
+/// The default of [`ContactOptions::min_peak_bw`].
+pub const MIN_PEAK_BW: f64 = 0.2;
+
+fn is_default_min_peak(v: &f64) -> bool {
+    *v == MIN_PEAK_BW
 }
 
 impl Default for ContactOptions {
@@ -59,9 +110,52 @@ impl Default for ContactOptions {
             floor_n: 20.0,
             on_noise_sds: 5.0,
             off_noise_sds: 3.0,
+            min_peak_bw: MIN_PEAK_BW,
+            baseline_n: None,
         }
     }
 }
+
+/// How [`Contact::noise_sd_n`] was obtained (rule 1 of the [module docs](self)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum NoiseSource {
+    /// The trimmed standard deviation of the flight samples about the baseline.
+    Flight,
+    /// A normal distribution censored at the zero threshold, from the share of zeros.
+    Censored,
+    /// Unknown (reported as 0): every flight sample is zero, or there are too few flight
+    /// samples beside a given baseline.
+    Unknown,
+}
+
+impl NoiseSource {
+    /// The name used in documents and messages (`flight`, `censored`, `unknown`).
+    pub fn name(self) -> &'static str {
+        match self {
+            NoiseSource::Flight => "flight",
+            NoiseSource::Censored => "censored",
+            NoiseSource::Unknown => "unknown",
+        }
+    }
+}
+
+/// A zero-thresholded recording: the acquisition software wrote exact zeros wherever
+/// |Fy| was below a threshold (rule 1 of the [module docs](self)).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ZeroThreshold {
+    /// The threshold, N: the smallest non-zero |Fy| among the flight samples; `None` when
+    /// fewer than 3 flight samples are non-zero (then it cannot be measured: one or two
+    /// are spikes).
+    pub threshold_n: Option<f64>,
+    /// Share of the flight samples that are exact zeros (0–1).
+    pub zero_share: f64,
+    /// The flight samples counted.
+    pub flight_samples: usize,
+}
+
+/// Least share of exact zeros among the flight samples for a zero-thresholded recording.
+pub const ZERO_SHARE_MIN: f64 = 0.10;
 
 /// A detected contact.
 #[derive(Debug, Clone, PartialEq)]
@@ -74,14 +168,32 @@ pub struct Contact {
     pub i_touchdown: usize,
     /// Index of the last sample in contact (above `threshold_off_n`).
     pub i_takeoff: usize,
-    /// Threshold that starts a contact, N.
+    /// Threshold that starts a contact, N (at the touch-down, where the baseline drifts).
     pub threshold_on_n: f64,
-    /// Threshold that bounds a contact, N.
+    /// Threshold that bounds a contact, N (at the touch-down).
     pub threshold_off_n: f64,
-    /// Force during flight (median), N.
+    /// Force of the unloaded plate at the touch-down, N.
     pub baseline_n: f64,
-    /// Standard deviation of the force during flight, N.
+    /// How far the baseline moves over the record (largest less smallest), N.
+    pub baseline_drift_n: f64,
+    /// Standard deviation of the force during flight, N (see `noise_source`).
     pub noise_sd_n: f64,
+    /// How `noise_sd_n` was obtained.
+    pub noise_source: NoiseSource,
+    /// The zero threshold, if the recording is zero-thresholded.
+    pub zero_threshold: Option<ZeroThreshold>,
+    /// The contact begins at the first sample: the touch-down is at or before it (only with
+    /// a given baseline).
+    pub cut_at_start: bool,
+    /// The contact ends at the last sample: the take-off is at or after it (only with a
+    /// given baseline).
+    pub cut_at_end: bool,
+    /// The samples of this contact's neighbourhood: from the previous contact's take-off to
+    /// the next one's touch-down, less the margins (the whole record when it holds one
+    /// contact).
+    pub window: Range<usize>,
+    /// Contacts found in the whole record (complete or cut), this one included.
+    pub contacts_in_record: usize,
 }
 
 impl Contact {
@@ -108,10 +220,12 @@ pub enum ContactError {
         problem: String,
     },
     /// The force never stays above the threshold for a minimum contact time.
-    #[error("no contact found: the vertical force peaks at {peak_n:.1} N and never stays above the threshold {threshold_on_n:.1} N (baseline {baseline_n:.1} N, noise sd {noise_sd_n:.1} N) for {min_contact_ms:.0} ms; check that fy_N is the vertical force and that the file covers the contact")]
+    #[error("no contact found: the vertical force peaks at {peak_n:.1} N and never stays above the threshold {threshold_on_n:.1} N (baseline {baseline_n:.1} N, noise sd {noise_sd_n:.1} N) for {min_contact_ms:.0} ms{}; check that fy_N is the vertical force and that the file covers the contact", negative_hint(*lowest_n, *peak_n, *baseline_n, *threshold_on_n))]
     NoContact {
         /// Largest vertical force, N.
         peak_n: f64,
+        /// Smallest vertical force, N.
+        lowest_n: f64,
         /// The on-threshold, N.
         threshold_on_n: f64,
         /// The baseline, N.
@@ -136,7 +250,7 @@ pub enum ContactError {
         contacts: Vec<(f64, f64)>,
     },
     /// The only contact is cut off by the start or the end of the recording.
-    #[error("the contact is cut off by the {} of the recording (the force is above {threshold_off_n:.1} N at {time_s} s); record or export from before touch-down to after take-off", if *at_start { "start" } else { "end" })]
+    #[error("the contact is cut off by the {} of the recording (the force is above {threshold_off_n:.1} N at {time_s} s); record or export from before touch-down to after take-off, or, if the plate was zeroed unloaded before the trial, give its baseline (0 N) so that the contact is used as recorded", if *at_start { "start" } else { "end" })]
     CutOff {
         /// Whether the start (else the end) cuts it.
         at_start: bool,
@@ -145,6 +259,15 @@ pub enum ContactError {
         /// The off-threshold, N.
         threshold_off_n: f64,
     },
+}
+
+/// The NoContact message's clause for a force that is mostly negative (force on the plate).
+fn negative_hint(lowest: f64, peak: f64, baseline: f64, on: f64) -> String {
+    if baseline - lowest > on - baseline && -lowest > peak {
+        format!(" but falls to {lowest:.1} N: a contact carried downwards is the force on the plate, not on the athlete; negate fy_N (multiply it by -1)")
+    } else {
+        String::new()
+    }
 }
 
 fn plural(n: usize) -> String {
@@ -177,7 +300,7 @@ fn list(contacts: &[(f64, f64)]) -> String {
 }
 
 /// Finds the contact in a vertical ground-reaction force `fy` (N) sampled at `time` (s,
-/// increasing). See the [module docs](self) for the rule.
+/// increasing), without knowing the body weight. See the [module docs](self) for the rule.
 ///
 /// ```
 /// use takeoff_io::{detect_contact, ContactOptions};
@@ -195,55 +318,80 @@ pub fn detect_contact(
     fy: &[f64],
     options: &ContactOptions,
 ) -> Result<Contact, ContactError> {
+    detect_contact_with_weight(time, fy, options, None)
+}
+
+/// [`detect_contact`] knowing the body weight `body_weight_n` (N): stretches that never
+/// carry [`ContactOptions::min_peak_bw`] body weights are not contacts (rule 4). `None`, or
+/// a weight that is not a positive number, applies no such rule.
+pub fn detect_contact_with_weight(
+    time: &[f64],
+    fy: &[f64],
+    options: &ContactOptions,
+    body_weight_n: Option<f64>,
+) -> Result<Contact, ContactError> {
     check_input(time, fy)?;
     check_options(options)?;
     let n = fy.len();
     let dt = (time[n - 1] - time[0]) / (n - 1) as f64;
+    let min_peak = body_weight_n
+        .filter(|w| w.is_finite() && *w > 0.0)
+        .map(|w| options.min_peak_bw * w);
 
     // Pass 1: the quietest, lowest stretch gives a first baseline and noise.
     let w = ((0.010 / dt).round() as usize).clamp(5, n);
     let (b1, sd1) = lowest_window(fy, w);
-    let (on1, off1) = thresholds(b1, sd1, options);
-    let first = contacts(time, fy, on1, off1, options);
+    let b1 = options.baseline_n.unwrap_or(b1);
+    let (on1, off1) = thresholds(sd1, options);
+    let first = contacts(time, fy, &vec![b1; n], on1, off1, options, min_peak);
 
     // Pass 2: all flight samples, away from the contacts.
     let margin = ((0.010 / dt).round() as usize).max(3);
-    let mut flight = Vec::with_capacity(n);
-    let mut next = 0;
-    for &(s, e) in &first {
-        let until = s.saturating_sub(margin);
-        if until > next {
-            flight.extend_from_slice(&fy[next..until]);
-        }
-        next = next.max((e + margin + 1).min(n));
-    }
-    if next < n {
-        flight.extend_from_slice(&fy[next..]);
-    }
-    let (baseline, sd) = if flight.len() >= 10 {
-        let mut sorted = flight.clone();
-        let b = median(&mut sorted);
-        (b, trimmed_sd(&mut sorted))
-    } else {
-        (b1, sd1)
+    let stretches = flight_stretches(n, &first, margin);
+    let flight_idx: Vec<usize> = stretches.iter().flat_map(|r| r.clone()).collect();
+    let zero = zero_threshold(fy, &flight_idx);
+    let enough = flight_idx.len() >= 10;
+    let baseline: Vec<f64> = match (options.baseline_n, zero) {
+        (Some(b), _) => vec![b; n],
+        (None, Some(_)) => vec![0.0; n],
+        (None, None) if enough => drifting_baseline(time, fy, &stretches),
+        (None, None) => vec![b1; n],
     };
-    let (on, off) = thresholds(baseline, sd, options);
-    let found = contacts(time, fy, on, off, options);
+    // The spread of the recorded flight samples about the baseline: what a contact must
+    // rise above. Without zero-thresholding it is the sensor's noise too.
+    let spread = if enough {
+        let mut dev: Vec<f64> = flight_idx.iter().map(|&i| fy[i] - baseline[i]).collect();
+        dev.sort_by(f64::total_cmp);
+        trimmed_sd(&mut dev)
+    } else if options.baseline_n.is_some() {
+        0.0
+    } else {
+        sd1
+    };
+    let (sd, noise_source) = match zero {
+        Some(z) => censored_sd(&z),
+        None if !enough && options.baseline_n.is_some() => (0.0, NoiseSource::Unknown),
+        None => (spread, NoiseSource::Flight),
+    };
+    let (on, off) = thresholds(spread, options);
+    let found = contacts(time, fy, &baseline, on, off, options, min_peak);
 
-    let complete: Vec<(usize, usize)> = found
+    let mut complete: Vec<(usize, usize)> = found
         .iter()
         .copied()
         .filter(|&(s, e)| s > 0 && e < n - 1)
         .collect();
-    let times: Vec<(f64, f64)> = complete
-        .iter()
-        .map(|&(s, e)| {
-            (
-                crossing_up(time, fy, s, off),
-                crossing_down(time, fy, e, off),
-            )
-        })
-        .collect();
+    if complete.is_empty() && options.baseline_n.is_some() {
+        // The baseline is known: a contact cut by the record's edge is used as recorded.
+        complete = found.clone();
+    }
+    let cross = |(s, e): (usize, usize)| {
+        (
+            crossing_up(time, fy, &baseline, s, off),
+            crossing_down(time, fy, &baseline, e, off),
+        )
+    };
+    let times: Vec<(f64, f64)> = complete.iter().map(|&c| cross(c)).collect();
     let chosen = match options.which {
         Some(k) => match k.checked_sub(1).and_then(|i| complete.get(i)) {
             Some(&c) => c,
@@ -259,16 +407,19 @@ pub fn detect_contact(
             0 => {
                 if let Some(&(s, e)) = found.first() {
                     let at_start = s == 0;
+                    let i = if at_start { 0 } else { e };
                     return Err(ContactError::CutOff {
                         at_start,
-                        time_s: if at_start { time[0] } else { time[e] },
-                        threshold_off_n: off,
+                        time_s: time[i],
+                        threshold_off_n: baseline[i] + off,
                     });
                 }
+                let i_peak = (0..n).max_by(|&a, &b| fy[a].total_cmp(&fy[b])).unwrap_or(0);
                 return Err(ContactError::NoContact {
-                    peak_n: fy.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-                    threshold_on_n: on,
-                    baseline_n: baseline,
+                    peak_n: fy[i_peak],
+                    lowest_n: fy.iter().copied().fold(f64::INFINITY, f64::min),
+                    threshold_on_n: baseline[i_peak] + on,
+                    baseline_n: baseline[i_peak] + 0.0,
                     noise_sd_n: sd,
                     min_contact_ms: options.min_contact_s * 1000.0,
                 });
@@ -277,17 +428,129 @@ pub fn detect_contact(
         },
     };
     let (s, e) = chosen;
+    let (touchdown_s, takeoff_s) = cross(chosen);
+    let before = found.iter().filter(|c| c.1 < s).map(|c| c.1).max();
+    let after = found.iter().filter(|c| c.0 > e).map(|c| c.0).min();
+    let window = before.map_or(0, |p| (p + 1 + margin).min(s))
+        ..after.map_or(n, |q| q.saturating_sub(margin).max(e + 1));
+    let (lo, hi) = baseline
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
     Ok(Contact {
-        touchdown_s: crossing_up(time, fy, s, off),
-        takeoff_s: crossing_down(time, fy, e, off),
+        touchdown_s,
+        takeoff_s,
         i_touchdown: s,
         i_takeoff: e,
-        threshold_on_n: on,
-        threshold_off_n: off,
+        threshold_on_n: baseline[s] + on,
+        threshold_off_n: baseline[s] + off,
         // + 0.0 turns a median of −0.0 samples into 0.0 for display.
-        baseline_n: baseline + 0.0,
+        baseline_n: baseline[s] + 0.0,
+        baseline_drift_n: hi - lo,
         noise_sd_n: sd,
+        noise_source,
+        zero_threshold: zero,
+        cut_at_start: s == 0,
+        cut_at_end: e == n - 1,
+        window,
+        contacts_in_record: found.len(),
     })
+}
+
+/// The flight samples: every sample at least `margin` samples from a contact, as runs.
+fn flight_stretches(n: usize, contacts: &[(usize, usize)], margin: usize) -> Vec<Range<usize>> {
+    let mut out = Vec::new();
+    let mut next = 0;
+    for &(s, e) in contacts {
+        let until = s.saturating_sub(margin);
+        if until > next {
+            out.push(next..until);
+        }
+        next = next.max((e + margin + 1).min(n));
+    }
+    if next < n {
+        out.push(next..n);
+    }
+    out
+}
+
+/// The zero threshold among the flight samples `idx` of `fy`, if at least 3 of them and
+/// [`ZERO_SHARE_MIN`] of them are exact zeros.
+fn zero_threshold(fy: &[f64], idx: &[usize]) -> Option<ZeroThreshold> {
+    let zeros = idx.iter().filter(|&&i| fy[i] == 0.0).count();
+    if zeros < 3 || (zeros as f64) < ZERO_SHARE_MIN * idx.len() as f64 {
+        return None;
+    }
+    let nonzero: Vec<f64> = idx
+        .iter()
+        .map(|&i| fy[i].abs())
+        .filter(|v| *v > 0.0)
+        .collect();
+    // One or two non-zero samples are spikes, not the noise above a threshold.
+    let threshold_n = if nonzero.len() >= 3 {
+        nonzero.into_iter().min_by(f64::total_cmp)
+    } else {
+        None
+    };
+    Some(ZeroThreshold {
+        threshold_n,
+        zero_share: zeros as f64 / idx.len() as f64,
+        flight_samples: idx.len(),
+    })
+}
+
+/// The noise SD of a normal distribution censored at the zero threshold (rule 1), or
+/// unknown when every flight sample is zero.
+fn censored_sd(z: &ZeroThreshold) -> (f64, NoiseSource) {
+    match z.threshold_n {
+        Some(t) => (
+            t / normal_quantile(0.5 * (1.0 + z.zero_share)),
+            NoiseSource::Censored,
+        ),
+        None => (0.0, NoiseSource::Unknown),
+    }
+}
+
+/// The standard normal quantile Φ⁻¹(p) for 0.5 < p < 1, by Abramowitz & Stegun 26.2.23
+/// (absolute error below 4.5e-4).
+fn normal_quantile(p: f64) -> f64 {
+    let t = (-2.0 * (1.0 - p).ln()).sqrt();
+    t - (2.515517 + 0.802853 * t + 0.010328 * t * t)
+        / (1.0 + 1.432788 * t + 0.189269 * t * t + 0.001308 * t * t * t)
+}
+
+/// A baseline that follows drift: the median of each flight stretch of at least 5 samples
+/// at the stretch's middle time, straight lines between them, constant beyond.
+fn drifting_baseline(time: &[f64], fy: &[f64], stretches: &[Range<usize>]) -> Vec<f64> {
+    let mut anchors: Vec<(f64, f64)> = stretches
+        .iter()
+        .filter(|r| r.len() >= 5)
+        .map(|r| {
+            let mut v = fy[r.clone()].to_vec();
+            (0.5 * (time[r.start] + time[r.end - 1]), median(&mut v))
+        })
+        .collect();
+    if anchors.is_empty() {
+        let mut v: Vec<f64> = stretches
+            .iter()
+            .flat_map(|r| fy[r.clone()].to_vec())
+            .collect();
+        anchors.push((time[0], median(&mut v)));
+    }
+    let mut k = 0;
+    time.iter()
+        .map(|&t| {
+            while k + 1 < anchors.len() && anchors[k + 1].0 <= t {
+                k += 1;
+            }
+            let (t0, b0) = anchors[k];
+            match anchors.get(k + 1) {
+                Some(&(t1, b1)) if t > t0 => b0 + (b1 - b0) * (t - t0) / (t1 - t0),
+                _ => b0,
+            }
+        })
+        .collect()
 }
 
 fn check_input(time: &[f64], fy: &[f64]) -> Result<(), ContactError> {
@@ -328,14 +591,20 @@ fn check_options(o: &ContactOptions) -> Result<(), ContactError> {
     if o.which == Some(0) {
         return invalid("contacts are counted from 1");
     }
+    if !(o.min_peak_bw >= 0.0 && o.min_peak_bw.is_finite()) {
+        return invalid("min_peak_bw must be a finite number ≥ 0");
+    }
+    if o.baseline_n.is_some_and(|b| !b.is_finite()) {
+        return invalid("baseline_n must be a finite number");
+    }
     Ok(())
 }
 
-/// (on, off) thresholds, N.
-fn thresholds(baseline: f64, sd: f64, o: &ContactOptions) -> (f64, f64) {
+/// (on, off) thresholds above the baseline, N.
+fn thresholds(sd: f64, o: &ContactOptions) -> (f64, f64) {
     (
-        baseline + o.floor_n.max(o.on_noise_sds * sd),
-        baseline + (o.floor_n / 2.0).max(o.off_noise_sds * sd),
+        o.floor_n.max(o.on_noise_sds * sd),
+        (o.floor_n / 2.0).max(o.off_noise_sds * sd),
     )
 }
 
@@ -394,25 +663,29 @@ fn std_dev(v: &[f64]) -> f64 {
     (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
 }
 
-/// Contacts as inclusive sample ranges (above `off`), after debouncing.
+/// Contacts as inclusive sample ranges (above `off` over `baseline`), after debouncing,
+/// without those whose peak stays below `min_peak` N above the baseline.
 fn contacts(
     time: &[f64],
     fy: &[f64],
+    baseline: &[f64],
     on: f64,
     off: f64,
     o: &ContactOptions,
+    min_peak: Option<f64>,
 ) -> Vec<(usize, usize)> {
     let n = fy.len();
+    let y = |i: usize| fy[i] - baseline[i];
     let mut raw: Vec<(usize, usize)> = Vec::new();
     let mut i = 0;
     while i < n {
-        if fy[i] > on {
+        if y(i) > on {
             let mut s = i;
-            while s > 0 && fy[s - 1] > off {
+            while s > 0 && y(s - 1) > off {
                 s -= 1;
             }
             let mut e = i;
-            while e + 1 < n && fy[e + 1] > off {
+            while e + 1 < n && y(e + 1) > off {
                 e += 1;
             }
             raw.push((s, e));
@@ -431,15 +704,18 @@ fn contacts(
         }
     }
     merged.retain(|&(s, e)| time[e] - time[s] >= o.min_contact_s);
+    if let Some(least) = min_peak {
+        merged.retain(|&(s, e)| (s..=e).any(|i| y(i) >= least));
+    }
     merged
 }
 
-/// Time where the force rises through `level` between samples s−1 and s.
-fn crossing_up(time: &[f64], fy: &[f64], s: usize, level: f64) -> f64 {
+/// Time where the force rises through `level` above the baseline between samples s−1 and s.
+fn crossing_up(time: &[f64], fy: &[f64], baseline: &[f64], s: usize, level: f64) -> f64 {
     if s == 0 {
         return time[0];
     }
-    let (f0, f1) = (fy[s - 1], fy[s]);
+    let (f0, f1) = (fy[s - 1] - baseline[s - 1], fy[s] - baseline[s]);
     let frac = if f1 > f0 {
         ((level - f0) / (f1 - f0)).clamp(0.0, 1.0)
     } else {
@@ -448,12 +724,12 @@ fn crossing_up(time: &[f64], fy: &[f64], s: usize, level: f64) -> f64 {
     time[s - 1] + frac * (time[s] - time[s - 1])
 }
 
-/// Time where the force falls through `level` between samples e and e+1.
-fn crossing_down(time: &[f64], fy: &[f64], e: usize, level: f64) -> f64 {
+/// Time where the force falls through `level` above the baseline between samples e and e+1.
+fn crossing_down(time: &[f64], fy: &[f64], baseline: &[f64], e: usize, level: f64) -> f64 {
     if e + 1 >= fy.len() {
         return time[e];
     }
-    let (f0, f1) = (fy[e], fy[e + 1]);
+    let (f0, f1) = (fy[e] - baseline[e], fy[e + 1] - baseline[e + 1]);
     let frac = if f0 > f1 {
         ((f0 - level) / (f0 - f1)).clamp(0.0, 1.0)
     } else {

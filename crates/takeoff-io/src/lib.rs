@@ -78,8 +78,11 @@ pub mod trial_csv;
 
 pub use atomic::{sha256_hex, write_atomic};
 pub use c3d::{parse_trial_c3d, C3dOptions, TravelDirection};
-pub use checks::{check_braking, check_flight, check_force_units, find_clipping};
-pub use contact::{detect_contact, Contact, ContactError, ContactOptions};
+pub use checks::{check_braking, check_c3d_mass, check_flight, check_force_units, find_clipping};
+pub use contact::{
+    detect_contact, detect_contact_with_weight, Contact, ContactError, ContactOptions, NoiseSource,
+    ZeroThreshold,
+};
 pub use error::{IoError, Location};
 pub use manifest::{parse_manifest, read_manifest, Manifest, ManifestRow};
 pub use meta::{

@@ -13,7 +13,17 @@
 //!    attack: [`TouchdownState`]) and every value plausible ([`validate_meta`]).
 //! 4. If the overrides changed the mass, the force units are checked again with the mass
 //!    that will be used.
-//! 5. **The contact** is detected with [`ReadOptions::contact`].
+//! 5. **The contact** is detected with [`ReadOptions::contact`] and the body weight of the
+//!    final mass (a stretch below [`ContactOptions::min_peak_bw`] body weights is not a
+//!    contact). Then the checks that need it: short flight or a contact at the record's
+//!    edge ([`check_flight`]), a horizontal axis that does not brake first
+//!    ([`check_braking`]), and, for a C3D file whose stored mass is used, the body weight
+//!    the plate measured while the athlete stood on it ([`check_c3d_mass`]).
+//!
+//! What the recording shows of its plate is kept beside the contact: a zero-thresholded
+//! plate ([`LoadedTrial::zero_threshold`]) and the samples of the chosen contact's
+//! neighbourhood ([`LoadedTrial::window`]: without the other stances of a multi-contact
+//! record, the part to fit).
 //!
 //! The result, [`LoadedTrial`], keeps the options it was read with: read again with them,
 //! the same file gives the same [`LoadedTrial`]. [`ReadOptions`] is serialisable so that a
@@ -24,11 +34,13 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::c3d::{parse_trial_c3d, C3dOptions};
-use crate::checks::{check_braking, check_flight, check_force_units_with_mass, check_with_mass};
-use crate::contact::{Contact, ContactOptions};
+use crate::checks::{
+    check_braking, check_c3d_mass, check_flight, check_force_units_with_mass, check_with_mass,
+};
+use crate::contact::{detect_contact_with_weight, Contact, ContactOptions, ZeroThreshold};
 use crate::error::IoError;
 use crate::meta::{read_sidecar, sidecar_path, validate_meta, TrialMeta};
-use crate::trial::Trial;
+use crate::trial::{Trial, TrialWarning};
 use crate::trial_csv::parse_trial_csv;
 
 /// How to read a trial: everything [`read_trial`] needs besides the file.
@@ -148,6 +160,14 @@ pub struct LoadedTrial {
     pub touchdown: TouchdownState,
     /// The options it was read with.
     pub options: ReadOptions,
+    /// A zero-thresholded plate (exact zeros in the flight wherever |Fy| is below the
+    /// threshold), as the contact detection found it; `None` for a plate with continuous
+    /// noise in flight.
+    pub zero_threshold: Option<ZeroThreshold>,
+    /// The samples of the contact's neighbourhood ([`Contact::window`]): from the previous
+    /// contact's take-off to the next one's touch-down, less 10 ms margins; the whole
+    /// record when it holds one contact. The part of the record to fit.
+    pub window: std::ops::Range<usize>,
 }
 
 impl LoadedTrial {
@@ -167,7 +187,13 @@ impl LoadedTrial {
             // again with the mass that will be used.
             check_force_units_with_mass(&trial, touchdown.mass_kg)?;
         }
-        let contact = trial.detect_contact(&options.contact)?;
+        let weight = touchdown.mass_kg * crate::trial::G;
+        let contact =
+            detect_contact_with_weight(&trial.time_s, &trial.fy_n, &options.contact, Some(weight))
+                .map_err(|source| IoError::Contact {
+                    path: trial.path.clone(),
+                    source,
+                })?;
         trial.warnings.extend(check_flight(&trial, &contact));
         trial.warnings.extend(check_braking(
             &trial,
@@ -175,7 +201,15 @@ impl LoadedTrial {
             contact.i_takeoff,
             touchdown.mass_kg,
         ));
+        if meta.mass_kg != trial.meta.mass_kg {
+            // The C3D's stored mass is not used: its check (read_trial_file) is moot.
+            trial
+                .warnings
+                .retain(|w| !matches!(w, TrialWarning::C3dMass { .. }));
+        }
         Ok(LoadedTrial {
+            zero_threshold: contact.zero_threshold,
+            window: contact.window.clone(),
             trial,
             meta,
             contact,
@@ -286,8 +320,15 @@ pub fn read_trial_file(path: &Path, c3d: &C3dOptions) -> Result<Trial, IoError> 
         Format::Csv => parse_trial_csv(path, &bytes)?,
         Format::C3d => parse_trial_c3d(path, &bytes, c3d)?,
     };
+    let stored_mass = trial.meta.mass_kg.filter(|_| format == Format::C3d);
     attach_sidecar(path, &mut trial.meta)?;
     check_with_mass(&trial)?;
+    if let Some(m) = stored_mass.filter(|m| trial.meta.mass_kg == Some(*m)) {
+        // The C3D's mass is used (no sidecar replaced it): hold it to the plate's weighing.
+        trial
+            .warnings
+            .extend(check_c3d_mass(&trial.time_s, &trial.fy_n, m));
+    }
     Ok(trial)
 }
 

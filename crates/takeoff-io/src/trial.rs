@@ -62,6 +62,28 @@ pub enum TrialWarning {
         /// The contact time found, s.
         contact_time_s: f64,
     },
+    /// The contact touches the first or last sample of the record (accepted only with a
+    /// given baseline): the touch-down or take-off is at or beyond the record's edge.
+    ContactAtEdge {
+        /// Which edge: `Before` the start, `After` the end.
+        side: FlightSide,
+        /// Time of that edge's sample, s.
+        edge_s: f64,
+        /// The contact time the record shows, s.
+        contact_time_s: f64,
+    },
+    /// A C3D file's stored body mass disagrees with the weight the plate measured while
+    /// the athlete stood on it ([`crate::checks::check_c3d_mass`]).
+    C3dMass {
+        /// The C3D's mass, kg (the one used).
+        stored_kg: f64,
+        /// The plate's weighing, kg (mean vertical force / g).
+        plate_kg: f64,
+        /// Start of the standing stretch, s.
+        start_s: f64,
+        /// Its duration, s.
+        duration_s: f64,
+    },
     /// The horizontal force pushes forward in the first half of the contact, where a
     /// take-off brakes: the x axis points against the direction of travel.
     ReversedFx {
@@ -117,6 +139,41 @@ impl std::fmt::Display for TrialWarning {
                     crate::checks::MIN_FLIGHT_S * 1e3
                 )
             }
+            TrialWarning::ContactAtEdge {
+                side,
+                edge_s,
+                contact_time_s,
+            } => {
+                let (event, edge, word) = match side {
+                    FlightSide::Before => ("touch-down", "start", "before"),
+                    FlightSide::After => ("take-off", "end", "after"),
+                };
+                write!(
+                    f,
+
+                    "the contact is cut off by the {edge} of the record (loaded at {edge_s} s, \
+                     used with the given baseline): the {event} is at or {word} the record's \
+                     {edge}, so the contact may be longer than the {:.1} ms the record shows, \
+                     and the fit sees only the recorded part; record from before touch-down \
+                     to after take-off for the whole contact",
+                    contact_time_s * 1e3
+                )
+            }
+            TrialWarning::C3dMass {
+                stored_kg,
+                plate_kg,
+                start_s,
+                duration_s,
+            } => write!(
+                f,
+
+                "the C3D file stores a body mass of {stored_kg} kg, but the plate weighed \
+                 {plate_kg:.1} kg while the athlete stood on it ({duration_s:.2} s from \
+                 {start_s:.2} s; {:+.0}%): {stored_kg} kg, the C3D's, is used; if the athlete \
+                 weighs {plate_kg:.1} kg, give mass_kg in the sidecar or with the trial \
+                 (--set mass_kg={plate_kg:.1})",
+                (plate_kg / stored_kg - 1.0) * 100.0
+            ),
             TrialWarning::ReversedFx {
                 early_mean_n,
                 late_mean_n,
