@@ -36,7 +36,7 @@
 //! 3. **Debouncing.** A single sample above the thresholds is a spike and is dropped. Then
 //!    contacts separated by less than `min_flight_s` (10 ms) are one contact (a single
 //!    dropped sample does not split a stance), and contacts shorter than `min_contact_s`
-//!    (30 ms) are noise and are ignored.
+//!    (30 ms) are noise and are ignored, unless the record's edge cuts them.
 //! 4. **A contact carries a load.** When the body weight is known
 //!    ([`detect_contact_with_weight`]; [`crate::read_trial`] knows it), a stretch whose
 //!    force never rises more than `min_peak_bw` body weights (0.2 by default) above the
@@ -703,7 +703,9 @@ fn contacts(
             _ => merged.push((s, e)),
         }
     }
-    merged.retain(|&(s, e)| time[e] - time[s] >= o.min_contact_s);
+    // A contact cut by the record's edge may be short only because it is cut: it stays,
+    // so that it bounds its neighbour's window.
+    merged.retain(|&(s, e)| s == 0 || e == n - 1 || time[e] - time[s] >= o.min_contact_s);
     if let Some(least) = min_peak {
         merged.retain(|&(s, e)| (s..=e).any(|i| y(i) >= least));
     }
