@@ -3,10 +3,18 @@
 //! # The threshold rule
 //!
 //! 1. **Baseline and noise.** A first guess takes the stretch of max(5 samples, 10 ms) with
-//!    the lowest median force: that is flight. Contacts found with that guess are cut out
-//!    (with a margin of max(3 samples, 10 ms) on each side); what remains is flight.
-//!    * The **baseline follows drift**: each flight stretch of at least 5 samples gives its
-//!      median, placed at the stretch's middle, and the baseline is the straight line
+//!    the lowest median force: that is flight (in a record of at least 1 s, the lowest such
+//!    stretch of each 0.5 s block, joined by straight lines, so that the guess follows
+//!    drift; a block whose lowest stretch is more than `min_peak_bw` body weights, or 10
+//!    floors, above the record's lowest has no flight and is skipped). Contacts found with
+//!    that guess are cut out
+//!    (with a margin of max(3 samples, 10 ms) on each side); what remains is flight. The
+//!    baseline and noise below come from it, and the contacts they find replace the first
+//!    guess's, until they no longer change (at most 4 times): excursions of coloured noise
+//!    that the first guess, from 10 ms of correlated noise, took for contacts return to
+//!    the flight.
+//!    * The **baseline follows drift**: each flight stretch of at least 5 samples (cut
+//!      into pieces of about 0.5 s when it is longer) gives its median, placed at its middle, and the baseline is the straight line
 //!      between neighbouring stretches (constant before the first and after the last). A
 //!      plate whose zero drifts (0.3% BW/s is typical) thus keeps its thresholds at the
 //!      same height above the unloaded plate all through a long recording.
@@ -220,12 +228,10 @@ pub enum ContactError {
         problem: String,
     },
     /// The force never stays above the threshold for a minimum contact time.
-    #[error("no contact found: the vertical force peaks at {peak_n:.1} N and never stays above the threshold {threshold_on_n:.1} N (baseline {baseline_n:.1} N, noise sd {noise_sd_n:.1} N) for {min_contact_ms:.0} ms{}; check that fy_N is the vertical force and that the file covers the contact", negative_hint(*lowest_n, *peak_n, *baseline_n, *threshold_on_n))]
+    #[error("no contact found: the vertical force peaks at {peak_n:.1} N and never stays above the threshold {threshold_on_n:.1} N (baseline {baseline_n:.1} N, noise sd {noise_sd_n:.1} N) for {min_contact_ms:.0} ms; check that fy_N is the vertical force and that the file covers the contact")]
     NoContact {
         /// Largest vertical force, N.
         peak_n: f64,
-        /// Smallest vertical force, N.
-        lowest_n: f64,
         /// The on-threshold, N.
         threshold_on_n: f64,
         /// The baseline, N.
@@ -234,6 +240,14 @@ pub enum ContactError {
         noise_sd_n: f64,
         /// Minimum contact time, ms.
         min_contact_ms: f64,
+    },
+    /// The force is carried downwards: the record is the force on the plate.
+    #[error("the vertical force falls to {lowest_n:.1} N and rises to at most {peak_n:.1} N: a contact carried downwards is the force on the plate, not on the athlete; negate fy_N (multiply it by -1)")]
+    Downwards {
+        /// Smallest vertical force, N.
+        lowest_n: f64,
+        /// Largest vertical force, N.
+        peak_n: f64,
     },
     /// There is more than one complete contact and none was chosen.
     #[error("{} contacts found, at {}; cut the file to one contact or choose one by its number (1 to {})", contacts.len(), list(contacts), contacts.len())]
@@ -259,15 +273,6 @@ pub enum ContactError {
         /// The off-threshold, N.
         threshold_off_n: f64,
     },
-}
-
-/// The NoContact message's clause for a force that is mostly negative (force on the plate).
-fn negative_hint(lowest: f64, peak: f64, baseline: f64, on: f64) -> String {
-    if baseline - lowest > on - baseline && -lowest > peak {
-        format!(" but falls to {lowest:.1} N: a contact carried downwards is the force on the plate, not on the athlete; negate fy_N (multiply it by -1)")
-    } else {
-        String::new()
-    }
 }
 
 fn plural(n: usize) -> String {
@@ -338,35 +343,64 @@ pub fn detect_contact_with_weight(
         .filter(|w| w.is_finite() && *w > 0.0)
         .map(|w| options.min_peak_bw * w);
 
+    // A record carried downwards (the force on the plate) has no contact upwards: say so.
+    let mut sorted = fy.to_vec();
+    let med = median(&mut sorted);
+    let (lowest, peak) = (sorted[0], sorted[n - 1]);
+    let load = min_peak.unwrap_or(10.0 * options.floor_n);
+    if med - lowest >= load && peak - med < (med - lowest) / 5.0 {
+        return Err(ContactError::Downwards {
+            lowest_n: lowest,
+            peak_n: peak,
+        });
+    }
+
     // Pass 1: the quietest, lowest stretch gives a first baseline and noise.
     let w = ((0.010 / dt).round() as usize).clamp(5, n);
     let (b1, sd1) = lowest_window(fy, w);
     let b1 = options.baseline_n.unwrap_or(b1);
-    let (on1, off1) = thresholds(sd1, options);
-    let first = contacts(time, fy, &vec![b1; n], on1, off1, options, min_peak);
-
-    // Pass 2: all flight samples, away from the contacts.
-    let margin = ((0.010 / dt).round() as usize).max(3);
-    let stretches = flight_stretches(n, &first, margin);
-    let flight_idx: Vec<usize> = stretches.iter().flat_map(|r| r.clone()).collect();
-    let zero = zero_threshold(fy, &flight_idx);
-    let enough = flight_idx.len() >= 10;
-    let baseline: Vec<f64> = match (options.baseline_n, zero) {
-        (Some(b), _) => vec![b; n],
-        (None, Some(_)) => vec![0.0; n],
-        (None, None) if enough => drifting_baseline(time, fy, &stretches),
-        (None, None) => vec![b1; n],
+    let base1 = match options.baseline_n {
+        Some(b) => vec![b; n],
+        None => block_baseline(time, fy, w, b1, min_peak.unwrap_or(10.0 * options.floor_n)),
     };
-    // The spread of the recorded flight samples about the baseline: what a contact must
-    // rise above. Without zero-thresholding it is the sensor's noise too.
-    let spread = if enough {
-        let mut dev: Vec<f64> = flight_idx.iter().map(|&i| fy[i] - baseline[i]).collect();
-        dev.sort_by(f64::total_cmp);
-        trimmed_sd(&mut dev)
-    } else if options.baseline_n.is_some() {
-        0.0
-    } else {
-        sd1
+    let (on1, off1) = thresholds(sd1, options);
+    let first = contacts(time, fy, &base1, on1, off1, options, min_peak);
+
+    // Pass 2: all flight samples, away from the contacts; repeated with the contacts the
+    // new thresholds find until they no longer change (at most MAX_PASSES times), so that
+    // excursions of coloured noise the first guess called contacts return to the flight.
+    let margin = ((0.010 / dt).round() as usize).max(3);
+    let mut previous = first;
+    let mut pass = 0;
+    let (baseline, spread, zero, enough, found) = loop {
+        pass += 1;
+        let stretches = flight_stretches(n, &previous, margin);
+        let flight_idx: Vec<usize> = stretches.iter().flat_map(|r| r.clone()).collect();
+        let zero = zero_threshold(fy, &flight_idx);
+        let enough = flight_idx.len() >= 10;
+        let baseline: Vec<f64> = match (options.baseline_n, zero) {
+            (Some(b), _) => vec![b; n],
+            (None, Some(_)) => vec![0.0; n],
+            (None, None) if enough => drifting_baseline(time, fy, &stretches),
+            (None, None) => base1.clone(),
+        };
+        // The spread of the recorded flight samples about the baseline: what a contact
+        // must rise above. Without zero-thresholding it is the sensor's noise too.
+        let spread = if enough {
+            let mut dev: Vec<f64> = flight_idx.iter().map(|&i| fy[i] - baseline[i]).collect();
+            dev.sort_by(f64::total_cmp);
+            trimmed_sd(&mut dev)
+        } else if options.baseline_n.is_some() {
+            0.0
+        } else {
+            sd1
+        };
+        let (on, off) = thresholds(spread, options);
+        let found = contacts(time, fy, &baseline, on, off, options, min_peak);
+        if found == previous || pass == MAX_PASSES {
+            break (baseline, spread, zero, enough, found);
+        }
+        previous = found;
     };
     let (sd, noise_source) = match zero {
         Some(z) => censored_sd(&z),
@@ -374,7 +408,6 @@ pub fn detect_contact_with_weight(
         None => (spread, NoiseSource::Flight),
     };
     let (on, off) = thresholds(spread, options);
-    let found = contacts(time, fy, &baseline, on, off, options, min_peak);
 
     let mut complete: Vec<(usize, usize)> = found
         .iter()
@@ -417,7 +450,6 @@ pub fn detect_contact_with_weight(
                 let i_peak = (0..n).max_by(|&a, &b| fy[a].total_cmp(&fy[b])).unwrap_or(0);
                 return Err(ContactError::NoContact {
                     peak_n: fy[i_peak],
-                    lowest_n: fy.iter().copied().fold(f64::INFINITY, f64::min),
                     threshold_on_n: baseline[i_peak] + on,
                     baseline_n: baseline[i_peak] + 0.0,
                     noise_sd_n: sd,
@@ -520,23 +552,46 @@ fn normal_quantile(p: f64) -> f64 {
         / (1.0 + 1.432788 * t + 0.189269 * t * t + 0.001308 * t * t * t)
 }
 
-/// A baseline that follows drift: the median of each flight stretch of at least 5 samples
-/// at the stretch's middle time, straight lines between them, constant beyond.
-fn drifting_baseline(time: &[f64], fy: &[f64], stretches: &[Range<usize>]) -> Vec<f64> {
-    let mut anchors: Vec<(f64, f64)> = stretches
-        .iter()
-        .filter(|r| r.len() >= 5)
-        .map(|r| {
-            let mut v = fy[r.clone()].to_vec();
-            (0.5 * (time[r.start] + time[r.end - 1]), median(&mut v))
-        })
+/// Most refinements of the flight, baseline and thresholds (rule 1).
+const MAX_PASSES: usize = 4;
+
+/// Length of the blocks of the first guess of a drifting baseline, s.
+const BLOCK_S: f64 = 0.5;
+
+/// The first guess of the baseline: in each block of [`BLOCK_S`] (the whole record when it
+/// is shorter than two blocks), the lowest median of a window of `w` samples, at the
+/// block's middle, straight lines between blocks. A block whose lowest window lies more
+/// than `cap` N above the record's lowest `lowest` holds no flight (a long stance, standing)
+/// and is skipped.
+fn block_baseline(time: &[f64], fy: &[f64], w: usize, lowest: f64, cap: f64) -> Vec<f64> {
+    let n = fy.len();
+    let dt = (time[n - 1] - time[0]) / (n - 1) as f64;
+    let block = ((BLOCK_S / dt).round() as usize).max(w);
+    if n < 2 * block {
+        return vec![lowest; n];
+    }
+    let stretches: Vec<Range<usize>> = (0..n)
+        .step_by(block)
+        .map(|a| a..(a + block).min(n))
+        .filter(|r| r.len() >= w)
         .collect();
+    let anchors: Vec<(f64, f64)> = stretches
+        .iter()
+        .map(|r| {
+            (
+                0.5 * (time[r.start] + time[r.end - 1]),
+                lowest_window(&fy[r.clone()], w).0,
+            )
+        })
+        .filter(|&(_, b)| b - lowest <= cap)
+        .collect();
+    interpolate(time, &anchors, lowest)
+}
+
+/// Straight lines between `anchors` (time, value), constant beyond; `fallback` without any.
+fn interpolate(time: &[f64], anchors: &[(f64, f64)], fallback: f64) -> Vec<f64> {
     if anchors.is_empty() {
-        let mut v: Vec<f64> = stretches
-            .iter()
-            .flat_map(|r| fy[r.clone()].to_vec())
-            .collect();
-        anchors.push((time[0], median(&mut v)));
+        return vec![fallback; time.len()];
     }
     let mut k = 0;
     time.iter()
@@ -551,6 +606,35 @@ fn drifting_baseline(time: &[f64], fy: &[f64], stretches: &[Range<usize>]) -> Ve
             }
         })
         .collect()
+}
+
+/// A baseline that follows drift: the median of each flight stretch of at least 5 samples
+/// at the stretch's middle time, straight lines between them, constant beyond.
+fn drifting_baseline(time: &[f64], fy: &[f64], stretches: &[Range<usize>]) -> Vec<f64> {
+    let dt = (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64;
+    let piece = ((BLOCK_S / dt).round() as usize).max(5);
+    let mut anchors: Vec<(f64, f64)> = stretches
+        .iter()
+        .flat_map(|r| {
+            // A long stretch is cut into pieces of about BLOCK_S, each its own anchor.
+            let parts = r.len().div_ceil(piece).max(1);
+            let len = r.len().div_ceil(parts);
+            (0..parts).map(move |p| r.start + p * len..(r.start + (p + 1) * len).min(r.end))
+        })
+        .filter(|r| r.len() >= 5)
+        .map(|r| {
+            let mut v = fy[r.clone()].to_vec();
+            (0.5 * (time[r.start] + time[r.end - 1]), median(&mut v))
+        })
+        .collect();
+    if anchors.is_empty() {
+        let mut v: Vec<f64> = stretches
+            .iter()
+            .flat_map(|r| fy[r.clone()].to_vec())
+            .collect();
+        anchors.push((time[0], median(&mut v)));
+    }
+    interpolate(time, &anchors, 0.0)
 }
 
 fn check_input(time: &[f64], fy: &[f64]) -> Result<(), ContactError> {
@@ -860,6 +944,10 @@ mod tests {
         let time: Vec<f64> = (0..400).map(|i| i as f64 / 1500.0).collect();
         let c = detect_contact(&time, &fy, &ContactOptions::default()).unwrap();
         assert_eq!(c.noise_sd_n, 0.0);
+        // Every flight sample is zero: the threshold and the noise cannot be measured.
+        assert_eq!(c.noise_source, NoiseSource::Unknown);
+        let z = c.zero_threshold.unwrap();
+        assert_eq!((z.threshold_n, z.zero_share), (None, 1.0));
         assert_eq!(c.threshold_on_n, 20.0);
         assert_eq!(c.i_touchdown, 120);
         assert_eq!(c.i_takeoff, 299);
@@ -981,5 +1069,243 @@ mod tests {
             detect_contact(&t, &t, &bad),
             Err(ContactError::InvalidOptions { .. })
         ));
+    }
+
+    /// AR(1) noise of standard deviation `sd` and lag-1 autocorrelation `phi`, seeded.
+    fn ar1(n: usize, sd: f64, phi: f64, seed: u64) -> Vec<f64> {
+        let mut rng = Rng(seed);
+        let innovation = sd * (1.0 - phi * phi).sqrt();
+        let mut x = sd * rng.normal();
+        (0..n)
+            .map(|_| {
+                let v = x;
+                x = phi * x + innovation * rng.normal();
+                v
+            })
+            .collect()
+    }
+
+    /// 75 kg: the body weight of the realistic fixtures, N.
+    const BW: f64 = 75.0 * 9.80665;
+
+    #[test]
+    fn the_baseline_follows_drift_under_coloured_noise() {
+        // 1 kHz, 3 s; a contact near the end, so a constant baseline (the median of the
+        // flight, at about 1.3 s) would sit 2% BW/s × 1.3 s = 19 N below the plate there.
+        // AR(1) noise of 1.5% BW (11.0 N) with lag-1 0.9, ten times the fixtures'
+        // correlation time.
+        let (td, tc, peak) = (2.6, 0.15, 2000.0);
+        for (seed, drift_bw_s) in [(21u64, 0.003), (22, 0.02), (23, -0.02)] {
+            let (time, mut fy) = signal(1000.0, 3.0, &[(td, tc, peak)]);
+            let noise = ar1(fy.len(), 0.015 * BW, 0.9, seed);
+            for (i, f) in fy.iter_mut().enumerate() {
+                *f += 5.0 + drift_bw_s * BW * time[i] + noise[i];
+            }
+            let c = detect_contact(&time, &fy, &ContactOptions::default())
+                .unwrap_or_else(|e| panic!("{drift_bw_s}: {e}"));
+            let truth = 5.0 + drift_bw_s * BW * td;
+            // The flight stretch before the contact is 2.6 s long: its median sits at its
+            // middle (1.3 s); the straight line to the 0.24 s after it passes within a few
+            // newtons of the plate at 2.6 s. The drift over the record is
+            // |drift| × BW × 3 s less the margins.
+            assert!(
+                (c.baseline_n - truth).abs() < 4.0,
+                "{drift_bw_s}: {c} vs {truth}"
+            );
+            let drift = drift_bw_s.abs() * BW * 3.0;
+            // The anchors are medians of 0.5 s of noise with lag-1 0.9 (about 26
+            // independent samples each: ±2.7 N), so their range exceeds the drift by up to
+            // twice that: allow 8 N.
+            assert!(
+                (c.baseline_drift_n - drift).abs() < 0.15 * drift + 8.0,
+                "{drift_bw_s}: drift {} vs {drift}",
+                c.baseline_drift_n
+            );
+            // The noise about the moving baseline: 11.0 N within 15%, not inflated by the
+            // drift (a constant baseline would add 44/√12 = 13 N in quadrature at 2% BW/s).
+            assert!(
+                (c.noise_sd_n / (0.015 * BW) - 1.0).abs() < 0.15,
+                "{drift_bw_s}: {c}"
+            );
+            assert_eq!(c.noise_source, NoiseSource::Flight);
+            assert!(c.zero_threshold.is_none());
+            // The crossings where the half sine crosses the off-threshold above the plate.
+            let (a, b) = sine_crossings(td, tc, peak, c.threshold_off_n - c.baseline_n);
+            assert!((c.touchdown_s - a).abs() < 1e-3, "{drift_bw_s}: {c} vs {a}");
+            assert!((c.takeoff_s - b).abs() < 1e-3, "{drift_bw_s}: {c} vs {b}");
+        }
+    }
+
+    #[test]
+    fn a_stretch_below_a_fifth_of_body_weight_is_not_a_contact() {
+        // A real stance and, 0.5 s before it, an 80 ms bump of 0.15 BW (110 N: a foot
+        // brushing the plate, or a slow excursion of the drift): above the thresholds, so
+        // without the body weight it is a second contact.
+        let (time, mut fy) = signal(
+            1000.0,
+            1.2,
+            &[(0.15, 0.08, 0.15 * BW), (0.65, 0.15, 2000.0)],
+        );
+        let noise = ar1(fy.len(), 0.015 * BW, 0.2, 31);
+        for (f, n) in fy.iter_mut().zip(&noise) {
+            *f += n;
+        }
+        let o = ContactOptions::default();
+        let err = detect_contact(&time, &fy, &o).unwrap_err();
+        assert!(
+            matches!(err, ContactError::MultipleContacts { ref contacts } if contacts.len() == 2),
+            "{err}"
+        );
+        // With the body weight, the bump is dropped: one contact, which is contact 1.
+        let c = detect_contact_with_weight(&time, &fy, &o, Some(BW)).unwrap();
+        assert!((c.touchdown_s - 0.65).abs() < 2e-3, "{c}");
+        assert_eq!(c.contacts_in_record, 1);
+        let first = ContactOptions {
+            which: Some(1),
+            ..Default::default()
+        };
+        let c1 = detect_contact_with_weight(&time, &fy, &first, Some(BW)).unwrap();
+        assert_eq!(c1, c);
+        // At the rule's edge: a bump of 0.21 BW is a contact.
+        let (time, fy) = signal(
+            1000.0,
+            1.2,
+            &[(0.15, 0.08, 0.21 * BW), (0.65, 0.15, 2000.0)],
+        );
+        assert!(matches!(
+            detect_contact_with_weight(&time, &fy, &o, Some(BW)),
+            Err(ContactError::MultipleContacts { .. })
+        ));
+        // An unusable weight applies no rule.
+        assert!(detect_contact_with_weight(&time, &fy, &o, Some(f64::NAN)).is_err());
+    }
+
+    #[test]
+    fn a_zero_thresholded_plate_gets_the_noise_of_a_censored_normal() {
+        // White noise of 10 N zeroed below 15 N, as the Fukuchi files are: the share of
+        // zeros is 2Φ(1.5) − 1 = 0.866, and σ = 15 / Φ⁻¹((1 + 0.866)/2) = 10 N.
+        let (td, tc, peak) = (0.4, 0.2, 1800.0);
+        let (time, mut fy) = signal(1000.0, 1.0, &[(td, tc, peak)]);
+        add_noise(&mut fy, 10.0, 0.0, 41);
+        for f in &mut fy {
+            if f.abs() < 15.0 {
+                *f = -0.0;
+            }
+        }
+        let c = detect_contact(&time, &fy, &ContactOptions::default()).unwrap();
+        let z = c.zero_threshold.expect("zero-thresholded");
+        let t = z.threshold_n.unwrap();
+        assert!((15.0..15.5).contains(&t), "threshold {t}");
+        // About 780 flight samples: the share within 3 binomial SDs (0.012 each).
+        assert!((z.zero_share - 0.866).abs() < 0.04, "{z:?}");
+        assert_eq!(c.noise_source, NoiseSource::Censored);
+        assert!((c.noise_sd_n / 10.0 - 1.0).abs() < 0.12, "{c}");
+        assert_eq!(c.baseline_n, 0.0);
+        // The quantile itself: Φ⁻¹(0.975) = 1.95996 (A&S 26.2.23 within 4.5e-4).
+        assert!((normal_quantile(0.975) - 1.959964).abs() < 4.5e-4);
+        assert!((normal_quantile(0.933) - 1.4985).abs() < 1e-3);
+    }
+
+    #[test]
+    fn a_given_baseline_uses_a_contact_cut_by_the_record() {
+        // The record starts 10 ms after touch-down and the plate reads 0 N unloaded.
+        let (time, fy) = signal(1000.0, 0.3, &[(-0.01, 0.15, 2000.0)]);
+        let err = detect_contact(&time, &fy, &ContactOptions::default()).unwrap_err();
+        assert!(
+            matches!(err, ContactError::CutOff { at_start: true, .. }),
+            "{err}"
+        );
+        assert!(err.to_string().contains("give its baseline (0 N)"), "{err}");
+        let zeroed = ContactOptions {
+            baseline_n: Some(0.0),
+            ..Default::default()
+        };
+        let c = detect_contact(&time, &fy, &zeroed).unwrap();
+        assert!(c.cut_at_start && !c.cut_at_end, "{c}");
+        assert_eq!((c.i_touchdown, c.touchdown_s), (0, 0.0));
+        // The take-off where the half sine falls through 10 N: 0.14 − 0.15·asin(10/2000)/π.
+        let (_, b) = sine_crossings(-0.01, 0.15, 2000.0, 10.0);
+        assert!((c.takeoff_s - b).abs() < 1e-6, "{c} vs {b}");
+        assert_eq!(c.baseline_n, 0.0);
+        // Cut at the end, and a baseline other than 0.
+        let (time, mut fy) = signal(1000.0, 0.3, &[(0.2, 0.15, 2000.0)]);
+        for f in &mut fy {
+            *f += 40.0;
+        }
+        let c = detect_contact(
+            &time,
+            &fy,
+            &ContactOptions {
+                baseline_n: Some(40.0),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert!(c.cut_at_end && !c.cut_at_start, "{c}");
+        assert_eq!(c.takeoff_s, time[time.len() - 1]);
+        assert_eq!((c.baseline_n, c.threshold_off_n), (40.0, 50.0));
+        // A complete contact beside a cut one is still the one used.
+        let (time, fy) = signal(1000.0, 0.6, &[(-0.05, 0.15, 2000.0), (0.3, 0.15, 2000.0)]);
+        let c = detect_contact(&time, &fy, &zeroed).unwrap();
+        assert!(!c.cut_at_start && (c.touchdown_s - 0.3).abs() < 1e-3, "{c}");
+    }
+
+    #[test]
+    fn the_window_is_the_neighbourhood_of_the_chosen_contact() {
+        // Three stances at 300 Hz (margin 3 samples); the second is chosen.
+        let contacts = [
+            (0.1, 0.25, 1800.0),
+            (0.6, 0.25, 1800.0),
+            (1.1, 0.25, 1800.0),
+        ];
+        let (time, mut fy) = signal(300.0, 1.5, &contacts);
+        add_noise(&mut fy, 3.0, 0.0, 51);
+        let all = |which| {
+            detect_contact(
+                &time,
+                &fy,
+                &ContactOptions {
+                    which: Some(which),
+                    ..Default::default()
+                },
+            )
+            .unwrap()
+        };
+        let (c1, c2, c3) = (all(1), all(2), all(3));
+        assert_eq!(c2.window, c1.i_takeoff + 4..c3.i_touchdown - 3);
+        assert_eq!(c1.window, 0..c2.i_touchdown - 3);
+        assert_eq!(c3.window, c2.i_takeoff + 4..time.len());
+        assert_eq!(c2.contacts_in_record, 3);
+        // One contact: the whole record.
+        let (time, fy) = signal(300.0, 0.5, &[(0.1, 0.25, 1800.0)]);
+        let c = detect_contact(&time, &fy, &ContactOptions::default()).unwrap();
+        assert_eq!(c.window, 0..time.len());
+    }
+
+    #[test]
+    fn a_negative_force_without_a_contact_is_named_the_force_on_the_plate() {
+        let (time, fy) = signal(1000.0, 0.4, &[(0.1, 0.15, -2000.0)]);
+        let err = detect_contact(&time, &fy, &ContactOptions::default()).unwrap_err();
+        let text = err.to_string();
+        assert!(
+            matches!(err, ContactError::Downwards { lowest_n, .. } if lowest_n == -2000.0),
+            "{text}"
+        );
+        assert!(text.contains("falls to -2000.0 N"), "{text}");
+        assert!(text.contains("negate fy_N (multiply it by -1)"), "{text}");
+        assert!(!text.contains("newtons"), "{text}");
+        // With the body weight the rule's least fall is 0.2 BW: a -100 N contact of a 75 kg
+        // athlete (0.14 BW) is not called downwards.
+        let (time, fy) = signal(1000.0, 0.4, &[(0.1, 0.15, -100.0)]);
+        let o = ContactOptions::default();
+        let err = detect_contact_with_weight(&time, &fy, &o, Some(BW)).unwrap_err();
+        assert!(!matches!(err, ContactError::Downwards { .. }), "{err}");
+        // Noise alone: no such clause.
+        let (time, mut fy) = signal(1000.0, 0.4, &[]);
+        add_noise(&mut fy, 4.0, 0.0, 61);
+        let text = detect_contact(&time, &fy, &ContactOptions::default())
+            .unwrap_err()
+            .to_string();
+        assert!(!text.contains("falls to"), "{text}");
     }
 }
