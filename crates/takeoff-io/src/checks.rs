@@ -98,6 +98,22 @@ pub(crate) fn check_force_units_with_mass(trial: &Trial, mass: f64) -> Result<()
         let bw = newtons / weight;
         bw >= PLAUSIBLE_PEAK_BW.0 && bw <= PLAUSIBLE_PEAK_BW.1
     };
+    if -low > peak && plausible(-low * 1000.0) {
+        // Downwards and in kilonewtons: both, with the one factor that fixes both.
+        return Err(IoError::ForceUnits {
+            path: trial.path.clone(),
+            column: FY_COLUMN.to_string(),
+            peak,
+            peak_bw: peak / weight,
+            mass_kg: mass,
+            fix: format!(
+                "the values reach {low} downwards: they look like the force on the plate in \
+                 kilonewtons; multiply {FY_COLUMN} by -1000 (a peak of {:.0} N = {:.1} body weights)",
+                -low * 1000.0,
+                -low * 1000.0 / weight
+            ),
+        });
+    }
     let as_kn = plausible(peak * 1000.0);
     let as_bw = plausible(peak * weight);
     let kn = format!(
@@ -509,6 +525,87 @@ mod tests {
                 }]
             ),
             "{w:?}"
+        );
+    }
+
+    /// 1 kHz: `stand_s` of standing at `stand_n` N (± 5 N of a 37 Hz sway), 0.2 s of
+    /// flight, a 0.25 s half-sine stance of 2000 N, 0.2 s of flight.
+    fn standing_then_stance(stand_s: f64, stand_n: f64) -> (Vec<f64>, Vec<f64>) {
+        let n = ((stand_s + 0.65) * 1000.0).round() as usize;
+        let time: Vec<f64> = (0..n).map(|i| i as f64 / 1000.0).collect();
+        let fy = time
+            .iter()
+            .map(|&t| {
+                if t < stand_s {
+                    stand_n + 5.0 * (2.0 * std::f64::consts::PI * 37.0 * t).sin()
+                } else if (stand_s + 0.2..stand_s + 0.45).contains(&t) {
+                    2000.0 * (std::f64::consts::PI * (t - stand_s - 0.2) / 0.25).sin()
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        (time, fy)
+    }
+
+    #[test]
+    fn a_c3d_mass_that_disagrees_with_the_standing_weight_is_a_warning() {
+        // The issue's case: 55.14 kg stored for a 69.3 kg athlete (679.6 N standing).
+        let (time, fy) = standing_then_stance(0.8, 69.3 * G);
+        let w = check_c3d_mass(&time, &fy, 55.14).expect("a warning");
+        let TrialWarning::C3dMass {
+            stored_kg,
+            plate_kg,
+            start_s,
+            duration_s,
+        } = w
+        else {
+            panic!("{w:?}")
+        };
+        assert_eq!(stored_kg, 55.14);
+        // The mean of whole sway periods is the standing force; the stretch is the whole
+        // standing part (0.8 s), give or take the window's last sample.
+        assert!((plate_kg - 69.3).abs() < 0.05, "{plate_kg}");
+        assert_eq!(start_s, 0.0);
+        assert!((duration_s - 0.8).abs() < 0.003, "{duration_s}");
+        let text = w.to_string();
+        assert!(text.contains("stores a body mass of 55.14 kg"), "{text}");
+        assert!(text.contains("plate weighed 69.3 kg"), "{text}");
+        assert!(text.contains("55.14 kg, the C3D's, is used"), "{text}");
+        assert!(text.contains("--set mass_kg=69.3"), "{text}");
+        // The 5% tolerance (of the stored mass), either side of it, above and below.
+        assert!(check_c3d_mass(&time, &fy, 69.3 / 1.049).is_none());
+        assert!(check_c3d_mass(&time, &fy, 69.3 / 1.051).is_some());
+        assert!(check_c3d_mass(&time, &fy, 69.3 / 0.951).is_none());
+        assert!(check_c3d_mass(&time, &fy, 69.3 / 0.949).is_some());
+        // Standing too short (0.25 s < 0.3 s), or too light (below half the stored body
+        // weight: a foot resting on the plate): no standing part, no verdict.
+        let (time, fy) = standing_then_stance(0.25, 69.3 * G);
+        assert!(check_c3d_mass(&time, &fy, 55.14).is_none());
+        let (time, fy) = standing_then_stance(0.8, 0.45 * 55.14 * G);
+        assert!(check_c3d_mass(&time, &fy, 55.14).is_none());
+        // Not steady: a sway of 5% of the mean (SD 3.5% > 3%).
+        let (time, mut fy) = standing_then_stance(0.8, 69.3 * G);
+        for (f, t) in fy.iter_mut().zip(&time).take(800) {
+            *f += (0.05 * 69.3 * G - 5.0) * (2.0 * std::f64::consts::PI * 37.0 * t).sin();
+        }
+        assert!(check_c3d_mass(&time, &fy, 55.14).is_none());
+        // A take-off record without standing: nothing.
+        let t = stance(-300.0, 100.0, 1.0);
+        assert!(check_c3d_mass(&t.time_s, &t.fy_n, 55.14).is_none());
+    }
+
+    #[test]
+    fn a_negative_force_in_kilonewtons_is_called_both() {
+        // -2.4 kN on the plate, written in kN: the sign and the unit.
+        let t = stance(-0.3, 0.1, -0.0012);
+        let err = check_force_units_with_mass(&t, 70.0).unwrap_err();
+        let text = err.to_string();
+        assert!(matches!(err, IoError::ForceUnits { .. }), "{text}");
+        assert!(text.contains("downwards"), "{text}");
+        assert!(
+            text.contains("multiply fy_N by -1000 (a peak of 2400 N = 3.5 body weights)"),
+            "{text}"
         );
     }
 }

@@ -50,7 +50,7 @@
 //!    force never rises more than `min_peak_bw` body weights (0.2 by default) above the
 //!    baseline is not a contact (drift, coloured noise, a foot brushing the plate): it is
 //!    dropped and never counts among the contacts, for [`ContactError::MultipleContacts`]
-//!    or for the number `which` chooses.
+//!    or for the number `which` chooses; nor is it flight for the baseline and the noise.
 //! 5. **Sub-sample times.** Touch-down and take-off are the times where the straight line
 //!    between the two samples around each limit crosses `off`.
 //!
@@ -374,7 +374,7 @@ pub fn detect_contact_with_weight(
     let mut pass = 0;
     let (baseline, spread, zero, enough, found) = loop {
         pass += 1;
-        let stretches = flight_stretches(n, &previous, margin);
+        let stretches = flight_stretches(n, &previous.all, margin);
         let flight_idx: Vec<usize> = stretches.iter().flat_map(|r| r.clone()).collect();
         let zero = zero_threshold(fy, &flight_idx);
         let enough = flight_idx.len() >= 10;
@@ -398,7 +398,7 @@ pub fn detect_contact_with_weight(
         let (on, off) = thresholds(spread, options);
         let found = contacts(time, fy, &baseline, on, off, options, min_peak);
         if found == previous || pass == MAX_PASSES {
-            break (baseline, spread, zero, enough, found);
+            break (baseline, spread, zero, enough, found.loaded);
         }
         previous = found;
     };
@@ -757,7 +757,7 @@ fn contacts(
     off: f64,
     o: &ContactOptions,
     min_peak: Option<f64>,
-) -> Vec<(usize, usize)> {
+) -> Candidates {
     let n = fy.len();
     let y = |i: usize| fy[i] - baseline[i];
     let mut raw: Vec<(usize, usize)> = Vec::new();
@@ -790,10 +790,26 @@ fn contacts(
     // A contact cut by the record's edge may be short only because it is cut: it stays,
     // so that it bounds its neighbour's window.
     merged.retain(|&(s, e)| s == 0 || e == n - 1 || time[e] - time[s] >= o.min_contact_s);
-    if let Some(least) = min_peak {
-        merged.retain(|&(s, e)| (s..=e).any(|i| y(i) >= least));
+    let loaded = match min_peak {
+        Some(least) => merged
+            .iter()
+            .copied()
+            .filter(|&(s, e)| (s..=e).any(|i| y(i) >= least))
+            .collect(),
+        None => merged.clone(),
+    };
+    Candidates {
+        all: merged,
+        loaded,
     }
-    merged
+}
+
+/// What [`contacts`] finds: every stretch above the thresholds, and those that carry the
+/// least load (the contacts). The others are neither contact nor flight.
+#[derive(Debug, Clone, PartialEq)]
+struct Candidates {
+    all: Vec<(usize, usize)>,
+    loaded: Vec<(usize, usize)>,
 }
 
 /// Time where the force rises through `level` above the baseline between samples s−1 and s.

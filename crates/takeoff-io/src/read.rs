@@ -623,4 +623,92 @@ mod tests {
         let empty: ReadOptions = serde_json::from_str("{}").unwrap();
         assert_eq!(empty, ReadOptions::default());
     }
+
+    #[test]
+    fn the_body_weight_drops_a_stretch_that_carries_no_load() {
+        // A 1 kHz record: a 60 ms bump of 100 N (0.14 BW for 75 kg) and a 1.8 kN stance.
+        let dir = tempfile::tempdir().unwrap();
+        let mut csv = contacts_csv(1800.0, &[(0.3, 0.42)], 0.55);
+        let bumped: Vec<String> = csv
+            .lines()
+            .enumerate()
+            .map(|(i, line)| {
+                let t = (i as f64 - 1.0) / 1000.0;
+                if (0.05..0.11).contains(&t) {
+                    let f = 100.0 * (std::f64::consts::PI * (t - 0.05) / 0.06).sin();
+                    format!("{t},0,{f}")
+                } else {
+                    line.to_string()
+                }
+            })
+            .collect();
+        csv = bumped.join("\n") + "\n";
+        let path = write(dir.path(), "bump", &csv, Some(FULL));
+        let loaded = read_trial(&path, &ReadOptions::default()).unwrap();
+        assert!(
+            (loaded.contact.touchdown_s - 0.3002).abs() < 1e-4,
+            "{}",
+            loaded.contact
+        );
+        assert_eq!(loaded.contact.contacts_in_record, 1);
+        // Detected without the weight (the io crate's bare function), it is a contact.
+        let err = loaded
+            .trial
+            .detect_contact(&ContactOptions::default())
+            .unwrap_err();
+        assert!(
+            matches!(
+                err,
+                IoError::Contact {
+                    source: ContactError::MultipleContacts { .. },
+                    ..
+                }
+            ),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn the_window_leaves_out_the_other_stances_and_zeros_are_recognised() {
+        let dir = tempfile::tempdir().unwrap();
+        // Three stances, each 120 ms; flights of exact zeros (noise-free).
+        let path = write(
+            dir.path(),
+            "three",
+            &contacts_csv(1800.0, &[(0.05, 0.17), (0.3, 0.42), (0.55, 0.67)], 0.75),
+            Some(FULL),
+        );
+        let mut options = ReadOptions::default();
+        options.contact.which = Some(2);
+        let loaded = read_trial(&path, &options).unwrap();
+        let (first, third) = {
+            options.contact.which = Some(1);
+            let a = read_trial(&path, &options).unwrap().contact;
+            options.contact.which = Some(3);
+            (a, read_trial(&path, &options).unwrap().contact)
+        };
+        // From 10 ms (10 samples) after the first stance to 10 ms before the third.
+        assert_eq!(loaded.window, first.i_takeoff + 11..third.i_touchdown - 10);
+        assert_eq!(loaded.window, loaded.contact.window);
+        // Every flight sample is an exact zero: a zero-thresholded record whose threshold
+        // cannot be measured.
+        let z = loaded.zero_threshold.unwrap();
+        assert_eq!((z.zero_share, z.threshold_n), (1.0, None));
+    }
+
+    #[test]
+    fn a_given_baseline_is_recorded_in_the_options() {
+        let mut options = ReadOptions::default();
+        options.contact.baseline_n = Some(0.0);
+        let json = serde_json::to_string(&options).unwrap();
+        assert!(json.contains(r#""baseline_n":0.0"#), "{json}");
+        // The default rule of 0.2 BW is not written (documents from before it read the same).
+        assert!(!json.contains("min_peak_bw"), "{json}");
+        let back: ReadOptions = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, options);
+        options.contact.min_peak_bw = 0.3;
+        let json = serde_json::to_string(&options).unwrap();
+        assert!(json.contains(r#""min_peak_bw":0.3"#), "{json}");
+        assert_eq!(serde_json::from_str::<ReadOptions>(&json).unwrap(), options);
+    }
 }

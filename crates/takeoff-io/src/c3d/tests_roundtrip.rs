@@ -422,3 +422,61 @@ fn damaged_files_never_panic_and_never_reach_c3dio_unchecked() {
         "{fallback} mutations were caught only by catch_unwind"
     );
 }
+
+#[test]
+fn a_stored_mass_is_held_to_the_weight_the_plate_measured_standing() {
+    // The issue's file: 55.14 kg stored for a 69.3 kg athlete. Here the athlete stands on
+    // the plate for 0.4 s (679.6 N), steps off, and runs across it.
+    let dir = tempfile::tempdir().unwrap();
+    let path = tmp(&dir, "standing.c3d");
+    let (mut grf, cop) = contact(RATE, 0.5, 0.15, 0.05, [0.0, 1.0, 0.0], [0.33, -3.257, 0.0]);
+    for g in grf.iter_mut().take(400) {
+        *g = [0.0, 0.0, 69.3 * crate::trial::G];
+    }
+    let plate = PlateSpec {
+        plate_type: 2,
+        corners: dorn_corners(0.0),
+        origin: [4.0, -6.0, 69.0],
+        grf_lab: grf,
+        cop_lab: cop,
+        tz: 0.0,
+        sign: 1.0,
+    };
+    write(&path, RATE, &[plate], 1.0, Some(55.14));
+    let trial = read_trial_file(&path, &C3dOptions::default()).unwrap();
+    let [crate::TrialWarning::C3dMass {
+        stored_kg,
+        plate_kg,
+        start_s,
+        duration_s,
+    }] = trial.warnings[..]
+    else {
+        panic!("{:?}", trial.warnings)
+    };
+    assert_eq!(stored_kg, 55.14);
+    // Stored as f32 in the file's analog channels: 1e-3 N.
+    assert!((plate_kg - 69.3).abs() < 1e-3, "{plate_kg}");
+    assert_eq!(start_s, 0.0);
+    assert!((duration_s - 0.399).abs() < 1e-9, "{duration_s}");
+    // A mass given with the trial replaces the C3D's: the check is moot.
+    let mut options = crate::ReadOptions::default();
+    for (k, v) in [
+        ("mass_kg", "69.3"),
+        ("leg_length_m", "1.0"),
+        ("angle_of_attack_deg", "62"),
+    ] {
+        options.overrides.meta.set(k, v).unwrap();
+    }
+    options.overrides.vx_m_s = Some(8.0);
+    options.overrides.vy_m_s = Some(-0.3);
+    let loaded = crate::read_trial(&path, &options).unwrap();
+    assert!(
+        loaded.trial.warnings.is_empty(),
+        "{:?}",
+        loaded.trial.warnings
+    );
+    // So does a sidecar's.
+    std::fs::write(path.with_extension("json"), r#"{"mass_kg": 69.3}"#).unwrap();
+    let trial = read_trial_file(&path, &C3dOptions::default()).unwrap();
+    assert!(trial.warnings.is_empty(), "{:?}", trial.warnings);
+}
