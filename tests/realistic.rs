@@ -143,24 +143,28 @@ fn every_fixture_reads_as_its_truth_says() {
 
 /// `takeoff fit` with a cheap model: (exit code, result, stderr).
 fn cheap_fit(name: &str) -> (i32, Option<Value>, String) {
+    cheap_fit_with(name, &[])
+}
+
+/// [`cheap_fit`] with more arguments.
+fn cheap_fit_with(name: &str, extra: &[&str]) -> (i32, Option<Value>, String) {
     let dir = tempfile::tempdir().unwrap();
     let path = csv(name);
-    let (code, out, err) = run(
-        dir.path(),
-        &[
-            "fit",
-            path.to_str().unwrap(),
-            "--model",
-            "spring-mass",
-            "--json",
-            "--bootstrap",
-            "0",
-            "--population",
-            "20",
-            "--generations",
-            "5",
-        ],
-    );
+    let mut args = vec![
+        "fit",
+        path.to_str().unwrap(),
+        "--model",
+        "spring-mass",
+        "--json",
+        "--bootstrap",
+        "0",
+        "--population",
+        "20",
+        "--generations",
+        "5",
+    ];
+    args.extend_from_slice(extra);
+    let (code, out, err) = run(dir.path(), &args);
     (code, serde_json::from_str(&out).ok(), err)
 }
 
@@ -259,5 +263,138 @@ fn the_measured_passive_peak_is_where_the_model_has_it() {
                 assert!((time - tt).abs() <= 1e-3, "{name}: {time} s vs {tt} s");
             }
         }
+    }
+}
+
+#[test]
+fn stance_only_records_are_warned_with_the_consequence_or_refused_with_the_fix() {
+    // The truth's `expected.no_flight_warned` and `contact_cut` on the three stance-only
+    // fixtures: refused without flight on one side with the fix `--baseline 0`; with it
+    // (the synthetic plate reads 0 N unloaded) the contact is used and the warning says
+    // that it may be longer than the record shows; never silently cut.
+    for name in [
+        "stance-cut-start",
+        "stance-only-no-flight-after",
+        "stance-only-no-flight-before",
+    ] {
+        let t = truth(name);
+        assert_eq!(t["expected"]["no_flight_warned"], true, "{name}");
+        let dt = 1.0 / f(&t["recording"]["rate_hz"]);
+        let cut_by_start = t["recording"]["start_in_contact"]
+            .as_u64()
+            .is_some_and(|k| k > 0);
+        let cut_by_end = !t["recording"]["end_in_contact"].is_null();
+        let (code, _, err) = cheap_fit(name);
+        if cut_by_start || cut_by_end {
+            assert_eq!(code, 2, "{name}: {err}");
+            assert!(err.contains("cut off by the"), "{name}: {err}");
+            assert!(err.contains("pass --baseline 0"), "{name}: {err}");
+        }
+        let (code, v, err) = cheap_fit_with(name, &["--baseline", "0"]);
+        assert_eq!(code, 0, "{name}: {err}");
+        let v = v.unwrap();
+        assert_eq!(v["read_options"]["contact"]["baseline_n"], 0.0, "{name}");
+        let c = &v["contact"];
+        let tc = f(&c["contact_time_s"]);
+        let true_tc = f(&t["contact"]["contact_time_s"]);
+        if cut_by_start || cut_by_end {
+            let edge = if cut_by_start { "start" } else { "end" };
+            assert!(
+                err.contains(&format!(
+                    "warning: the contact is cut off by the {edge} of the record"
+                )),
+                "{name}: {err}"
+            );
+            assert!(err.contains("may be longer than the"), "{name}: {err}");
+            // The record shows less than the truth: 3.3 ms are missing before the first
+            // sample of stance-cut-start, the take-off side of the other.
+            assert!(tc < true_tc, "{name}: {tc} s vs {true_tc} s");
+            if cut_by_start {
+                assert_eq!(f(&c["touchdown_s"]), 0.0, "{name}");
+                assert!(t["expected"]["contact_cut"] == true);
+                // Within a sample of the truth's take-off.
+                assert!((f(&c["takeoff_s"]) - f(&t["contact"]["takeoff_s"])).abs() <= dt);
+            }
+        } else {
+            // The first sample is 0.14 ms after touch-down, below the threshold: the
+            // short-flight warning, and the contact within a sample of the truth.
+            assert!(
+                err.contains("of flight before the contact"),
+                "{name}: {err}"
+            );
+            assert!(err.contains("may be short"), "{name}: {err}");
+            assert!((tc - true_tc).abs() <= dt, "{name}: {tc} s vs {true_tc} s");
+        }
+    }
+}
+
+#[test]
+fn zero_thresholded_plates_are_recognised_and_their_noise_is_not_zero() {
+    // zero-threshold: zeros below 15 N, 138 of 161 flight samples; the plate's noise is
+    // AR(1) of 1.5% BW = 11.0 N (with 0.2% BW of hum). The contact's noise is the
+    // censored normal's: within 25% of it (a share from ~150 samples).
+    let (code, v, err) = cheap_fit("zero-threshold");
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("zero-thresholded plate (exact zeros below 15."),
+        "{err}"
+    );
+    let sd = f(&v.unwrap()["contact"]["noise_sd_N"]);
+    let truth_sd = 0.015 * f(&truth("zero-threshold")["body_weight_N"]);
+    assert!((sd / truth_sd - 1.0).abs() < 0.25, "{sd} N vs {truth_sd} N");
+    // zero-threshold-quiet: every flight sample is zero; said, not measured.
+    let (code, _, err) = cheap_fit("zero-threshold-quiet");
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("the threshold cannot be measured"), "{err}");
+    // A plate with continuous noise says nothing of the kind.
+    let (_, _, err) = cheap_fit("control-two-mass");
+    assert!(!err.contains("zero-thresholded"), "{err}");
+}
+
+#[test]
+fn with_contact_n_only_that_stance_is_the_fits_flight() {
+    // Two seconds of the raw Fukuchi RBDS008 file (fixtures/real/fukuchi2017): five
+    // stances and the start of a sixth cut by the record's end. Before the neighbourhood
+    // window, every other stance was "flight": noise floor 470–474 N (issue 12: 475.6 N
+    // on the whole file). Each stance's own flights give 6–8 N (the censored-normal noise
+    // of these plates is about 10 N: README of fixtures/realistic).
+    let dir = tempfile::tempdir().unwrap();
+    let path = fixture("real/fukuchi2017/RBDS008_rearfoot_multi.csv");
+    let p = path.to_str().unwrap();
+    let (code, _, err) = run(dir.path(), &["fit", p, "--bootstrap", "0"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("5 contacts found"), "{err}");
+    assert!(
+        err.contains("pass --contact N to choose one (1 to 5)"),
+        "{err}"
+    );
+    // The dataset's stance windows (RBDS008_run3.5ms_rearfoot_stances_summary.csv).
+    for (k, t_start) in [(1, 0.11333), (3, 0.85667), (5, 1.6)] {
+        let k_text = k.to_string();
+        // Exit 3 (a fit not converged) still writes the diagnosis.
+        let (code, out, err) = run(
+            dir.path(),
+            &[
+                "diagnose",
+                p,
+                "--contact",
+                &k_text,
+                "--bootstrap",
+                "0",
+                "--json",
+            ],
+        );
+        assert!(code == 0 || code == 3, "contact {k}: exit {code}: {err}");
+        let d: Value = serde_json::from_str(&out).unwrap();
+        let floor = f(&d["noise_floor_N"]);
+        assert!(
+            floor > 0.0 && floor < 20.0,
+            "contact {k}: noise floor {floor} N"
+        );
+        let td = f(&d["fit"]["contact"]["touchdown_s"]);
+        assert!(
+            (td - t_start).abs() < 2.0 / 300.0,
+            "contact {k}: touch-down {td} s"
+        );
     }
 }
