@@ -10,14 +10,17 @@
 //!    that guess are cut out
 //!    (with a margin of max(3 samples, 10 ms) on each side); what remains is flight. The
 //!    baseline and noise below come from it, and the contacts they find replace the first
-//!    guess's, until they no longer change (at most 4 times): excursions of coloured noise
-//!    that the first guess, from 10 ms of correlated noise, took for contacts return to
-//!    the flight.
+//!    guess's, as long as their number changes (at most 4 times): excursions of coloured
+//!    noise that the first guess, from 10 ms of correlated noise, took for contacts return
+//!    to the flight.
 //!    * The **baseline follows drift**: each flight stretch of at least 5 samples (cut
-//!      into pieces of about 0.5 s when it is longer) gives its median, placed at its middle, and the baseline is the straight line
-//!      between neighbouring stretches (constant before the first and after the last). A
-//!      plate whose zero drifts (0.3% BW/s is typical) thus keeps its thresholds at the
-//!      same height above the unloaded plate all through a long recording.
+//!      into pieces of about 0.5 s when it is longer) gives its median, placed at its
+//!      middle, and the baseline is the straight line between neighbouring pieces
+//!      (constant before the first and after the last), where drift can be told from
+//!      noise: some piece's median lies more than 4 standard errors (1.2533·sd/√n) from
+//!      the median of all flight samples. Else the baseline is that median. A plate whose
+//!      zero drifts (0.3% BW/s is typical) thus keeps its thresholds at the same height
+//!      above the unloaded plate all through a long recording.
 //!    * The **noise** `sd` is the standard deviation of the flight samples about the
 //!      baseline between their 5th and 95th percentiles, divided by 0.789 so that it equals
 //!      σ for Gaussian noise ([`NoiseSource::Flight`]). Trimming keeps rare spikes (handled
@@ -386,8 +389,14 @@ pub fn detect_contact_with_weight(
         };
         // The spread of the recorded flight samples about the baseline: what a contact
         // must rise above. Without zero-thresholding it is the sensor's noise too.
+        let constant = baseline.iter().all(|b| *b == baseline[0]);
         let spread = if enough {
-            let mut dev: Vec<f64> = flight_idx.iter().map(|&i| fy[i] - baseline[i]).collect();
+            // About a constant baseline the samples themselves (the same SD, without the
+            // rounding of a subtraction).
+            let mut dev: Vec<f64> = flight_idx
+                .iter()
+                .map(|&i| if constant { fy[i] } else { fy[i] - baseline[i] })
+                .collect();
             dev.sort_by(f64::total_cmp);
             trimmed_sd(&mut dev)
         } else if options.baseline_n.is_some() {
@@ -397,7 +406,9 @@ pub fn detect_contact_with_weight(
         };
         let (on, off) = thresholds(spread, options);
         let found = contacts(time, fy, &baseline, on, off, options, min_peak);
-        if found == previous || pass == MAX_PASSES {
+        // Refined again only while stretches come or go (excursions of coloured noise that
+        // the guess took for contacts); moved limits alone do not call for another pass.
+        if found.all.len() == previous.all.len() || pass == MAX_PASSES {
             break (baseline, spread, zero, enough, found.loaded);
         }
         previous = found;
@@ -613,6 +624,7 @@ fn interpolate(time: &[f64], anchors: &[(f64, f64)], fallback: f64) -> Vec<f64> 
 fn drifting_baseline(time: &[f64], fy: &[f64], stretches: &[Range<usize>]) -> Vec<f64> {
     let dt = (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64;
     let piece = ((BLOCK_S / dt).round() as usize).max(5);
+    let mut counts: Vec<usize> = Vec::new();
     let mut anchors: Vec<(f64, f64)> = stretches
         .iter()
         .flat_map(|r| {
@@ -624,18 +636,31 @@ fn drifting_baseline(time: &[f64], fy: &[f64], stretches: &[Range<usize>]) -> Ve
         .filter(|r| r.len() >= 5)
         .map(|r| {
             let mut v = fy[r.clone()].to_vec();
+            counts.push(r.len());
             (0.5 * (time[r.start] + time[r.end - 1]), median(&mut v))
         })
         .collect();
-    if anchors.is_empty() {
-        let mut v: Vec<f64> = stretches
-            .iter()
-            .flat_map(|r| fy[r.clone()].to_vec())
-            .collect();
-        anchors.push((time[0], median(&mut v)));
+    let mut all: Vec<f64> = stretches
+        .iter()
+        .flat_map(|r| fy[r.clone()].to_vec())
+        .collect();
+    let pooled = median(&mut all);
+    let sd = trimmed_sd(&mut all);
+    // Drift is followed only where it can be told from noise: some anchor lies more than
+    // DRIFT_SES standard errors of a median (1.2533·sd/√n) from the pooled median.
+    let drifts = anchors
+        .iter()
+        .zip(&counts)
+        .any(|(&(_, b), &k)| (b - pooled).abs() > DRIFT_SES * 1.2533 * sd / (k as f64).sqrt());
+    if anchors.is_empty() || !drifts {
+        anchors = vec![(time[0], pooled)];
     }
-    interpolate(time, &anchors, 0.0)
+    interpolate(time, &anchors, pooled)
 }
+
+/// Standard errors by which a flight stretch's median must differ from the pooled one
+/// before the baseline follows drift.
+const DRIFT_SES: f64 = 4.0;
 
 fn check_input(time: &[f64], fy: &[f64]) -> Result<(), ContactError> {
     let invalid = |problem: String| Err(ContactError::InvalidInput { problem });
