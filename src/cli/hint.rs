@@ -99,6 +99,19 @@ mod tests {
     }
 
     #[test]
+    fn a_contact_cut_by_the_record_names_the_baseline_flag() {
+        let err = contact(ContactError::CutOff {
+            at_start: true,
+            time_s: 0.0,
+            threshold_off_n: 27.2,
+        });
+        assert_eq!(
+            for_error(&err).as_deref(),
+            Some("for a plate zeroed unloaded before the trial, pass --baseline 0 to use the contact as recorded")
+        );
+    }
+
+    #[test]
     fn an_incomplete_state_names_the_missing_values_and_force_replaces() {
         let err: anyhow::Error = IoError::IncompleteTouchdown {
             path: PathBuf::from("nometa.csv"),
