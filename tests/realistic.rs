@@ -398,3 +398,47 @@ fn with_contact_n_only_that_stance_is_the_fits_flight() {
         );
     }
 }
+
+#[test]
+fn the_report_reads_the_same_neighbourhood_and_baseline_again() {
+    // `takeoff report` reads the trial again with the options the result records
+    // (`read_options`): `--contact 3` gives the same crop of the multi-stance record, and
+    // `--baseline 0` the same cut contact, so the figures are drawn again byte for byte.
+    let dir = tempfile::tempdir().unwrap();
+    let multi = fixture("real/fukuchi2017/RBDS008_rearfoot_multi.csv");
+    let cut = csv("stance-cut-start");
+    for (name, trial, extra) in [
+        ("multi", &multi, ["--contact", "3"]),
+        ("cut", &cut, ["--baseline", "0"]),
+    ] {
+        let out = format!("{name}.json");
+        let first = format!("{name}-R1");
+        let mut args = vec![
+            "fit",
+            trial.to_str().unwrap(),
+            "--model",
+            "spring-mass",
+            "--bootstrap",
+            "0",
+            "--population",
+            "20",
+            "--generations",
+            "5",
+            "--out",
+            &out,
+            "--report",
+            &first,
+        ];
+        args.extend_from_slice(&extra);
+        let (code, _, err) = run(dir.path(), &args);
+        assert!(code == 0 || code == 3, "{name}: exit {code}: {err}");
+        let second = format!("{name}-R2");
+        let (code, _, err) = run(dir.path(), &["report", &out, "--out", &second]);
+        assert_eq!(code, 0, "{name}: {err}");
+        for svg in ["grf.svg", "fx_fy.svg"] {
+            let a = std::fs::read(dir.path().join(&first).join(svg)).unwrap();
+            let b = std::fs::read(dir.path().join(&second).join(svg)).unwrap();
+            assert!(a == b, "{name}: {svg} differs when drawn again");
+        }
+    }
+}
