@@ -98,6 +98,22 @@ pub(crate) fn check_force_units_with_mass(trial: &Trial, mass: f64) -> Result<()
         let bw = newtons / weight;
         bw >= PLAUSIBLE_PEAK_BW.0 && bw <= PLAUSIBLE_PEAK_BW.1
     };
+    if -low > peak && plausible(-low * 1000.0) {
+        // Downwards and in kilonewtons: both, with the one factor that fixes both.
+        return Err(IoError::ForceUnits {
+            path: trial.path.clone(),
+            column: FY_COLUMN.to_string(),
+            peak,
+            peak_bw: peak / weight,
+            mass_kg: mass,
+            fix: format!(
+                "the values reach {low} downwards: they look like the force on the plate in \
+                 kilonewtons; multiply {FY_COLUMN} by -1000 (a peak of {:.0} N = {:.1} body weights)",
+                -low * 1000.0,
+                -low * 1000.0 / weight
+            ),
+        });
+    }
     let as_kn = plausible(peak * 1000.0);
     let as_bw = plausible(peak * weight);
     let kn = format!(
@@ -168,7 +184,9 @@ pub const MIN_FLIGHT_S: f64 = 0.020;
 
 /// Warns when the recording holds less than [`MIN_FLIGHT_S`] of flight before or
 /// after `contact`: there the contact may have begun before the recording started (or
-/// ended after it stopped), and the baseline and noise come from the other side only.
+/// ended after it stopped), and the baseline and noise come from the other side only. A
+/// contact that touches the record's first or last sample (used only with a given
+/// baseline) gets the stronger warning [`TrialWarning::ContactAtEdge`] on that side.
 pub fn check_flight(trial: &Trial, contact: &Contact) -> Vec<TrialWarning> {
     let (Some(&first), Some(&last)) = (trial.time_s.first(), trial.time_s.last()) else {
         return Vec::new();
@@ -178,23 +196,109 @@ pub fn check_flight(trial: &Trial, contact: &Contact) -> Vec<TrialWarning> {
             FlightSide::Before,
             contact.touchdown_s - first,
             contact.i_touchdown,
+            contact.cut_at_start,
+            first,
         ),
         (
             FlightSide::After,
             last - contact.takeoff_s,
             trial.time_s.len().saturating_sub(contact.i_takeoff + 1),
+            contact.cut_at_end,
+            last,
         ),
     ];
     sides
         .into_iter()
-        .filter(|(_, flight_s, _)| *flight_s < MIN_FLIGHT_S)
-        .map(|(side, flight_s, samples)| TrialWarning::ShortFlight {
-            side,
-            flight_s: flight_s.max(0.0),
-            samples,
-            contact_time_s: contact.contact_time_s(),
+        .filter(|(_, flight_s, _, cut, _)| *cut || *flight_s < MIN_FLIGHT_S)
+        .map(|(side, flight_s, samples, cut, edge_s)| {
+            if cut {
+                TrialWarning::ContactAtEdge {
+                    side,
+                    edge_s,
+                    contact_time_s: contact.contact_time_s(),
+                }
+            } else {
+                TrialWarning::ShortFlight {
+                    side,
+                    flight_s: flight_s.max(0.0),
+                    samples,
+                    contact_time_s: contact.contact_time_s(),
+                }
+            }
         })
         .collect()
+}
+
+/// Least duration of a standing stretch for [`check_c3d_mass`], s.
+pub const STANDING_MIN_S: f64 = 0.3;
+/// Largest standard deviation of a standing stretch, as a share of its mean force.
+pub const STANDING_MAX_CV: f64 = 0.03;
+/// Least mean force of a standing stretch, as a share of the stored body weight.
+pub const STANDING_MIN_BW: f64 = 0.5;
+/// Largest disagreement of the stored mass and the plate's weighing before
+/// [`check_c3d_mass`] warns, as a share of the stored mass.
+pub const C3D_MASS_TOLERANCE: f64 = 0.05;
+
+/// Holds a C3D file's stored body mass `stored_kg` to the weight the plate measured, where
+/// the record has a standing part: a stretch of at least [`STANDING_MIN_S`] where `fy`
+/// (N, sampled at `time`) is steady (SD below [`STANDING_MAX_CV`] of its mean) and above
+/// [`STANDING_MIN_BW`] of the stored body weight. The steadiest such window of
+/// [`STANDING_MIN_S`] and the windows that qualify next to it make the standing stretch;
+/// its mean force / g is the plate's weighing. A disagreement larger than
+/// [`C3D_MASS_TOLERANCE`] is a [`TrialWarning::C3dMass`]; no standing part, no verdict.
+pub fn check_c3d_mass(time: &[f64], fy: &[f64], stored_kg: f64) -> Option<TrialWarning> {
+    let n = fy.len();
+    if n < 2 || time.len() != n || !(stored_kg > 0.0 && stored_kg.is_finite()) {
+        return None;
+    }
+    let dt = (time[n - 1] - time[0]) / (n - 1) as f64;
+    if dt.is_nan() || dt <= 0.0 {
+        return None;
+    }
+    let w = (STANDING_MIN_S / dt).ceil() as usize + 1;
+    if w > n {
+        return None;
+    }
+    // Prefix sums of f and f² give each window's mean and SD in O(1).
+    let mut s1 = vec![0.0; n + 1];
+    let mut s2 = vec![0.0; n + 1];
+    for i in 0..n {
+        s1[i + 1] = s1[i] + fy[i];
+        s2[i + 1] = s2[i] + fy[i] * fy[i];
+    }
+    let stats = |a: usize, b: usize| {
+        let k = (b - a) as f64;
+        let mean = (s1[b] - s1[a]) / k;
+        let var = ((s2[b] - s2[a]) - k * mean * mean) / (k - 1.0);
+        (mean, var.max(0.0).sqrt())
+    };
+    let weight = stored_kg * G;
+    let qualifies = |a: usize| {
+        let (mean, sd) = stats(a, a + w);
+        mean > STANDING_MIN_BW * weight && sd < STANDING_MAX_CV * mean
+    };
+    let cv = |a: usize| {
+        let (mean, sd) = stats(a, a + w);
+        sd / mean
+    };
+    let best = (0..=n - w)
+        .filter(|&a| qualifies(a))
+        .min_by(|&a, &b| cv(a).total_cmp(&cv(b)))?;
+    let (mut lo, mut hi) = (best, best);
+    while lo > 0 && qualifies(lo - 1) {
+        lo -= 1;
+    }
+    while hi + w < n && qualifies(hi + 1) {
+        hi += 1;
+    }
+    let (mean, _) = stats(lo, hi + w);
+    let plate_kg = mean / G;
+    ((plate_kg / stored_kg - 1.0).abs() > C3D_MASS_TOLERANCE).then_some(TrialWarning::C3dMass {
+        stored_kg,
+        plate_kg,
+        start_s: time[lo],
+        duration_s: time[hi + w - 1] - time[lo],
+    })
 }
 
 /// Runs the checks that need the body mass, if it is known and plausible.
@@ -375,7 +479,14 @@ mod tests {
                 threshold_on_n: 50.0,
                 threshold_off_n: 30.0,
                 baseline_n: 0.0,
+                baseline_drift_n: 0.0,
                 noise_sd_n: 1.0,
+                noise_source: crate::contact::NoiseSource::Flight,
+                zero_threshold: None,
+                cut_at_start: false,
+                cut_at_end: false,
+                window: 0..240,
+                contacts_in_record: 1,
             };
         // 20.5 ms before (first sample at 0 s), 20.5 ms after (last at 0.239 s): no warning.
         assert!(check_flight(&t, &contact(20, 0.0205, 219, 0.2185)).is_empty());
@@ -414,6 +525,87 @@ mod tests {
                 }]
             ),
             "{w:?}"
+        );
+    }
+
+    /// 1 kHz: `stand_s` of standing at `stand_n` N (± 5 N of a 37 Hz sway), 0.2 s of
+    /// flight, a 0.25 s half-sine stance of 2000 N, 0.2 s of flight.
+    fn standing_then_stance(stand_s: f64, stand_n: f64) -> (Vec<f64>, Vec<f64>) {
+        let n = ((stand_s + 0.65) * 1000.0).round() as usize;
+        let time: Vec<f64> = (0..n).map(|i| i as f64 / 1000.0).collect();
+        let fy = time
+            .iter()
+            .map(|&t| {
+                if t < stand_s {
+                    stand_n + 5.0 * (2.0 * std::f64::consts::PI * 37.0 * t).sin()
+                } else if (stand_s + 0.2..stand_s + 0.45).contains(&t) {
+                    2000.0 * (std::f64::consts::PI * (t - stand_s - 0.2) / 0.25).sin()
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        (time, fy)
+    }
+
+    #[test]
+    fn a_c3d_mass_that_disagrees_with_the_standing_weight_is_a_warning() {
+        // The issue's case: 55.14 kg stored for a 69.3 kg athlete (679.6 N standing).
+        let (time, fy) = standing_then_stance(0.8, 69.3 * G);
+        let w = check_c3d_mass(&time, &fy, 55.14).expect("a warning");
+        let TrialWarning::C3dMass {
+            stored_kg,
+            plate_kg,
+            start_s,
+            duration_s,
+        } = w
+        else {
+            panic!("{w:?}")
+        };
+        assert_eq!(stored_kg, 55.14);
+        // The mean of whole sway periods is the standing force; the stretch is the whole
+        // standing part (0.8 s), give or take the window's last sample.
+        assert!((plate_kg - 69.3).abs() < 0.05, "{plate_kg}");
+        assert_eq!(start_s, 0.0);
+        assert!((duration_s - 0.8).abs() < 0.003, "{duration_s}");
+        let text = w.to_string();
+        assert!(text.contains("stores a body mass of 55.14 kg"), "{text}");
+        assert!(text.contains("plate weighed 69.3 kg"), "{text}");
+        assert!(text.contains("55.14 kg, the C3D's, is used"), "{text}");
+        assert!(text.contains("--set mass_kg=69.3"), "{text}");
+        // The 5% tolerance (of the stored mass), either side of it, above and below.
+        assert!(check_c3d_mass(&time, &fy, 69.3 / 1.049).is_none());
+        assert!(check_c3d_mass(&time, &fy, 69.3 / 1.051).is_some());
+        assert!(check_c3d_mass(&time, &fy, 69.3 / 0.951).is_none());
+        assert!(check_c3d_mass(&time, &fy, 69.3 / 0.949).is_some());
+        // Standing too short (0.25 s < 0.3 s), or too light (below half the stored body
+        // weight: a foot resting on the plate): no standing part, no verdict.
+        let (time, fy) = standing_then_stance(0.25, 69.3 * G);
+        assert!(check_c3d_mass(&time, &fy, 55.14).is_none());
+        let (time, fy) = standing_then_stance(0.8, 0.45 * 55.14 * G);
+        assert!(check_c3d_mass(&time, &fy, 55.14).is_none());
+        // Not steady: a sway of 5% of the mean (SD 3.5% > 3%).
+        let (time, mut fy) = standing_then_stance(0.8, 69.3 * G);
+        for (f, t) in fy.iter_mut().zip(&time).take(800) {
+            *f += (0.05 * 69.3 * G - 5.0) * (2.0 * std::f64::consts::PI * 37.0 * t).sin();
+        }
+        assert!(check_c3d_mass(&time, &fy, 55.14).is_none());
+        // A take-off record without standing: nothing.
+        let t = stance(-300.0, 100.0, 1.0);
+        assert!(check_c3d_mass(&t.time_s, &t.fy_n, 55.14).is_none());
+    }
+
+    #[test]
+    fn a_negative_force_in_kilonewtons_is_called_both() {
+        // -2.4 kN on the plate, written in kN: the sign and the unit.
+        let t = stance(-0.3, 0.1, -0.0012);
+        let err = check_force_units_with_mass(&t, 70.0).unwrap_err();
+        let text = err.to_string();
+        assert!(matches!(err, IoError::ForceUnits { .. }), "{text}");
+        assert!(text.contains("downwards"), "{text}");
+        assert!(
+            text.contains("multiply fy_N by -1000 (a peak of 2400 N = 3.5 body weights)"),
+            "{text}"
         );
     }
 }

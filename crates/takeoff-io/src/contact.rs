@@ -3,28 +3,74 @@
 //! # The threshold rule
 //!
 //! 1. **Baseline and noise.** A first guess takes the stretch of max(5 samples, 10 ms) with
-//!    the lowest median force: that is flight. Contacts found with that guess are cut out
-//!    (with a margin of max(3 samples, 10 ms) on each side) and the remaining flight samples
-//!    give the baseline `b` (their median) and the noise `sd`: the standard deviation of
-//!    the flight samples between their 5th and 95th percentiles, divided by 0.789 so that it
-//!    equals σ for Gaussian noise. Trimming keeps rare spikes (handled by step 3) from
-//!    raising the thresholds.
+//!    the lowest median force: that is flight (in a record of at least 1 s, the lowest such
+//!    stretch of each 0.5 s block, joined by straight lines, so that the guess follows
+//!    drift; a block whose lowest stretch is more than `min_peak_bw` body weights, or 10
+//!    floors, above the record's lowest has no flight and is skipped). Contacts found with
+//!    that guess are cut out
+//!    (with a margin of max(3 samples, 10 ms) on each side); what remains is flight. The
+//!    baseline and noise below come from it, and the contacts they find replace the first
+//!    guess's, as long as their number changes (at most 4 times): excursions of coloured
+//!    noise that the first guess, from 10 ms of correlated noise, took for contacts return
+//!    to the flight.
+//!    * The **baseline follows drift**: each flight stretch of at least 5 samples (cut
+//!      into pieces of about 0.5 s when it is longer) gives its median, placed at its
+//!      middle, and the baseline is the straight line between neighbouring pieces
+//!      (constant before the first and after the last), where drift can be told from
+//!      noise: some piece's median lies more than 4 standard errors (1.2533·sd/√n) from
+//!      the median of all flight samples. Else the baseline is that median. A plate whose
+//!      zero drifts (0.3% BW/s is typical) thus keeps its thresholds at the same height
+//!      above the unloaded plate all through a long recording.
+//!    * The **noise** `sd` is the standard deviation of the flight samples about the
+//!      baseline between their 5th and 95th percentiles, divided by 0.789 so that it equals
+//!      σ for Gaussian noise ([`NoiseSource::Flight`]). Trimming keeps rare spikes (handled
+//!      by step 3) from raising the thresholds.
+//!    * A **zero-thresholded** recording (the acquisition software writes exact zeros
+//!      wherever |Fy| is below a threshold: at least 3 and 10% of the flight samples are
+//!      exactly 0, [`ZeroThreshold`]) has the baseline 0, and its noise is that of a normal
+//!      distribution censored at the threshold `T` (the smallest non-zero |Fy| in flight):
+//!      a share `p` of zeros gives `σ = T / z`, `z` the `(1 + p)/2` quantile of the standard
+//!      normal ([`NoiseSource::Censored`]). When every flight sample is zero, or all but
+//!      one or two (spikes; as on the Dorn and UWA plates, and in noise-free synthetic
+//!      records), neither the threshold nor
+//!      the noise can be measured: the noise is unknown ([`NoiseSource::Unknown`], reported
+//!      as 0). On a zero-thresholded plate the thresholds (step 2) use the spread of the
+//!      flight samples as recorded, zeros included (what a contact must rise above), not
+//!      the censored estimate of the sensor's noise, which the zeros hide.
+//!    * With a **known baseline** ([`ContactOptions::baseline_n`], e.g. 0 N for a plate
+//!      zeroed before the trial) the baseline is not estimated; the noise is the flight
+//!      samples' if there are at least 10, else unknown ([`NoiseSource::Unknown`], 0).
 //! 2. **Thresholds with hysteresis.** A contact starts when the force rises above
 //!    `on = b + max(floor, 5·sd)` and its limits are where the force crosses
 //!    `off = b + max(floor/2, 3·sd)`, searched outward from there; `on > off` always. The
-//!    floor (20 N by default) covers recordings without noise, such as files the acquisition
-//!    software already zero-thresholded (exactly 0 N in flight, sd = 0).
+//!    floor (20 N by default) covers recordings without noise.
 //! 3. **Debouncing.** A single sample above the thresholds is a spike and is dropped. Then
 //!    contacts separated by less than `min_flight_s` (10 ms) are one contact (a single
 //!    dropped sample does not split a stance), and contacts shorter than `min_contact_s`
-//!    (30 ms) are noise and are ignored.
-//! 4. **Sub-sample times.** Touch-down and take-off are the times where the straight line
+//!    (30 ms) are noise and are ignored, unless the record's edge cuts them.
+//! 4. **A contact carries a load.** When the body weight is known
+//!    ([`detect_contact_with_weight`]; [`crate::read_trial`] knows it), a stretch whose
+//!    force never rises more than `min_peak_bw` body weights (0.2 by default) above the
+//!    baseline is not a contact (drift, coloured noise, a foot brushing the plate): it is
+//!    dropped and never counts among the contacts, for [`ContactError::MultipleContacts`]
+//!    or for the number `which` chooses; nor is it flight for the baseline and the noise.
+//! 5. **Sub-sample times.** Touch-down and take-off are the times where the straight line
 //!    between the two samples around each limit crosses `off`.
 //!
 //! A contact that begins at the first sample or ends at the last is cut off by the
-//! recording and is not used; if it is the only one, that is an error.
+//! recording and is not used; if it is the only one, that is an error
+//! ([`ContactError::CutOff`]), unless the baseline is given: then it is used, and
+//! [`Contact::cut_at_start`] / [`Contact::cut_at_end`] say that the touch-down or take-off
+//! is at or beyond the record's edge, so that the contact may be longer than the record
+//! shows.
+//!
+//! The chosen contact's **neighbourhood** ([`Contact::window`]) runs from the previous
+//! contact's take-off to the next contact's touch-down, each less the 10 ms margin (or from
+//! the start, to the end, of the record): the samples that belong to this stance and its
+//! flight, without the other stances of a multi-contact recording.
 
 use std::fmt;
+use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
@@ -48,6 +94,22 @@ pub struct ContactOptions {
     /// Off-threshold in noise standard deviations above the baseline (default 3; must be
     /// below `on_noise_sds`).
     pub off_noise_sds: f64,
+    /// Least peak of a contact above the baseline, in body weights (default 0.2), when the
+    /// body weight is known: lower stretches are not contacts.
+    #[serde(skip_serializing_if = "is_default_min_peak")]
+    pub min_peak_bw: f64,
+    /// The unloaded plate's force, N, when it is known (0 for a plate zeroed before the
+    /// trial): the baseline is then not estimated from the flight, and a contact cut off
+    /// by the start or end of the record is used (see the [module docs](self)).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub baseline_n: Option<f64>,
+}
+
+/// The default of [`ContactOptions::min_peak_bw`].
+pub const MIN_PEAK_BW: f64 = 0.2;
+
+fn is_default_min_peak(v: &f64) -> bool {
+    *v == MIN_PEAK_BW
 }
 
 impl Default for ContactOptions {
@@ -59,9 +121,52 @@ impl Default for ContactOptions {
             floor_n: 20.0,
             on_noise_sds: 5.0,
             off_noise_sds: 3.0,
+            min_peak_bw: MIN_PEAK_BW,
+            baseline_n: None,
         }
     }
 }
+
+/// How [`Contact::noise_sd_n`] was obtained (rule 1 of the [module docs](self)).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum NoiseSource {
+    /// The trimmed standard deviation of the flight samples about the baseline.
+    Flight,
+    /// A normal distribution censored at the zero threshold, from the share of zeros.
+    Censored,
+    /// Unknown (reported as 0): every flight sample is zero, or there are too few flight
+    /// samples beside a given baseline.
+    Unknown,
+}
+
+impl NoiseSource {
+    /// The name used in documents and messages (`flight`, `censored`, `unknown`).
+    pub fn name(self) -> &'static str {
+        match self {
+            NoiseSource::Flight => "flight",
+            NoiseSource::Censored => "censored",
+            NoiseSource::Unknown => "unknown",
+        }
+    }
+}
+
+/// A zero-thresholded recording: the acquisition software wrote exact zeros wherever
+/// |Fy| was below a threshold (rule 1 of the [module docs](self)).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ZeroThreshold {
+    /// The threshold, N: the smallest non-zero |Fy| among the flight samples; `None` when
+    /// fewer than 3 flight samples are non-zero (then it cannot be measured: one or two
+    /// are spikes).
+    pub threshold_n: Option<f64>,
+    /// Share of the flight samples that are exact zeros (0–1).
+    pub zero_share: f64,
+    /// The flight samples counted.
+    pub flight_samples: usize,
+}
+
+/// Least share of exact zeros among the flight samples for a zero-thresholded recording.
+pub const ZERO_SHARE_MIN: f64 = 0.10;
 
 /// A detected contact.
 #[derive(Debug, Clone, PartialEq)]
@@ -74,14 +179,32 @@ pub struct Contact {
     pub i_touchdown: usize,
     /// Index of the last sample in contact (above `threshold_off_n`).
     pub i_takeoff: usize,
-    /// Threshold that starts a contact, N.
+    /// Threshold that starts a contact, N (at the touch-down, where the baseline drifts).
     pub threshold_on_n: f64,
-    /// Threshold that bounds a contact, N.
+    /// Threshold that bounds a contact, N (at the touch-down).
     pub threshold_off_n: f64,
-    /// Force during flight (median), N.
+    /// Force of the unloaded plate at the touch-down, N.
     pub baseline_n: f64,
-    /// Standard deviation of the force during flight, N.
+    /// How far the baseline moves over the record (largest less smallest), N.
+    pub baseline_drift_n: f64,
+    /// Standard deviation of the force during flight, N (see `noise_source`).
     pub noise_sd_n: f64,
+    /// How `noise_sd_n` was obtained.
+    pub noise_source: NoiseSource,
+    /// The zero threshold, if the recording is zero-thresholded.
+    pub zero_threshold: Option<ZeroThreshold>,
+    /// The contact begins at the first sample: the touch-down is at or before it (only with
+    /// a given baseline).
+    pub cut_at_start: bool,
+    /// The contact ends at the last sample: the take-off is at or after it (only with a
+    /// given baseline).
+    pub cut_at_end: bool,
+    /// The samples of this contact's neighbourhood: from the previous contact's take-off to
+    /// the next one's touch-down, less the margins (the whole record when it holds one
+    /// contact).
+    pub window: Range<usize>,
+    /// Contacts found in the whole record (complete or cut), this one included.
+    pub contacts_in_record: usize,
 }
 
 impl Contact {
@@ -121,6 +244,14 @@ pub enum ContactError {
         /// Minimum contact time, ms.
         min_contact_ms: f64,
     },
+    /// The force is carried downwards: the record is the force on the plate.
+    #[error("the vertical force falls to {lowest_n:.1} N and rises to at most {peak_n:.1} N: a contact carried downwards is the force on the plate, not on the athlete; negate fy_N (multiply it by -1)")]
+    Downwards {
+        /// Smallest vertical force, N.
+        lowest_n: f64,
+        /// Largest vertical force, N.
+        peak_n: f64,
+    },
     /// There is more than one complete contact and none was chosen.
     #[error("{} contacts found, at {}; cut the file to one contact or choose one by its number (1 to {})", contacts.len(), list(contacts), contacts.len())]
     MultipleContacts {
@@ -136,7 +267,7 @@ pub enum ContactError {
         contacts: Vec<(f64, f64)>,
     },
     /// The only contact is cut off by the start or the end of the recording.
-    #[error("the contact is cut off by the {} of the recording (the force is above {threshold_off_n:.1} N at {time_s} s); record or export from before touch-down to after take-off", if *at_start { "start" } else { "end" })]
+    #[error("the contact is cut off by the {} of the recording (the force is above {threshold_off_n:.1} N at {time_s} s); record or export from before touch-down to after take-off, or, if the plate was zeroed unloaded before the trial, give its baseline (0 N) so that the contact is used as recorded", if *at_start { "start" } else { "end" })]
     CutOff {
         /// Whether the start (else the end) cuts it.
         at_start: bool,
@@ -177,7 +308,7 @@ fn list(contacts: &[(f64, f64)]) -> String {
 }
 
 /// Finds the contact in a vertical ground-reaction force `fy` (N) sampled at `time` (s,
-/// increasing). See the [module docs](self) for the rule.
+/// increasing), without knowing the body weight. See the [module docs](self) for the rule.
 ///
 /// ```
 /// use takeoff_io::{detect_contact, ContactOptions};
@@ -195,55 +326,116 @@ pub fn detect_contact(
     fy: &[f64],
     options: &ContactOptions,
 ) -> Result<Contact, ContactError> {
+    detect_contact_with_weight(time, fy, options, None)
+}
+
+/// [`detect_contact`] knowing the body weight `body_weight_n` (N): stretches that never
+/// carry [`ContactOptions::min_peak_bw`] body weights are not contacts (rule 4). `None`, or
+/// a weight that is not a positive number, applies no such rule.
+pub fn detect_contact_with_weight(
+    time: &[f64],
+    fy: &[f64],
+    options: &ContactOptions,
+    body_weight_n: Option<f64>,
+) -> Result<Contact, ContactError> {
     check_input(time, fy)?;
     check_options(options)?;
     let n = fy.len();
     let dt = (time[n - 1] - time[0]) / (n - 1) as f64;
+    let min_peak = body_weight_n
+        .filter(|w| w.is_finite() && *w > 0.0)
+        .map(|w| options.min_peak_bw * w);
+
+    // A record carried downwards (the force on the plate) has no contact upwards: say so.
+    let mut sorted = fy.to_vec();
+    let med = median(&mut sorted);
+    let (lowest, peak) = (sorted[0], sorted[n - 1]);
+    let load = min_peak.unwrap_or(10.0 * options.floor_n);
+    if med - lowest >= load && peak - med < (med - lowest) / 5.0 {
+        return Err(ContactError::Downwards {
+            lowest_n: lowest,
+            peak_n: peak,
+        });
+    }
 
     // Pass 1: the quietest, lowest stretch gives a first baseline and noise.
     let w = ((0.010 / dt).round() as usize).clamp(5, n);
     let (b1, sd1) = lowest_window(fy, w);
-    let (on1, off1) = thresholds(b1, sd1, options);
-    let first = contacts(time, fy, on1, off1, options);
-
-    // Pass 2: all flight samples, away from the contacts.
-    let margin = ((0.010 / dt).round() as usize).max(3);
-    let mut flight = Vec::with_capacity(n);
-    let mut next = 0;
-    for &(s, e) in &first {
-        let until = s.saturating_sub(margin);
-        if until > next {
-            flight.extend_from_slice(&fy[next..until]);
-        }
-        next = next.max((e + margin + 1).min(n));
-    }
-    if next < n {
-        flight.extend_from_slice(&fy[next..]);
-    }
-    let (baseline, sd) = if flight.len() >= 10 {
-        let mut sorted = flight.clone();
-        let b = median(&mut sorted);
-        (b, trimmed_sd(&mut sorted))
-    } else {
-        (b1, sd1)
+    let b1 = options.baseline_n.unwrap_or(b1);
+    let base1 = match options.baseline_n {
+        Some(b) => vec![b; n],
+        None => block_baseline(time, fy, w, b1, min_peak.unwrap_or(10.0 * options.floor_n)),
     };
-    let (on, off) = thresholds(baseline, sd, options);
-    let found = contacts(time, fy, on, off, options);
+    let (on1, off1) = thresholds(sd1, options);
+    let first = contacts(time, fy, &base1, on1, off1, options, min_peak);
 
-    let complete: Vec<(usize, usize)> = found
+    // Pass 2: all flight samples, away from the contacts; repeated with the contacts the
+    // new thresholds find until they no longer change (at most MAX_PASSES times), so that
+    // excursions of coloured noise the first guess called contacts return to the flight.
+    let margin = ((0.010 / dt).round() as usize).max(3);
+    let mut previous = first;
+    let mut pass = 0;
+    let (baseline, spread, zero, enough, found) = loop {
+        pass += 1;
+        let stretches = flight_stretches(n, &previous.all, margin);
+        let flight_idx: Vec<usize> = stretches.iter().flat_map(|r| r.clone()).collect();
+        let zero = zero_threshold(fy, &flight_idx);
+        let enough = flight_idx.len() >= 10;
+        let baseline: Vec<f64> = match (options.baseline_n, zero) {
+            (Some(b), _) => vec![b; n],
+            (None, Some(_)) => vec![0.0; n],
+            (None, None) if enough => drifting_baseline(time, fy, &stretches),
+            (None, None) => base1.clone(),
+        };
+        // The spread of the recorded flight samples about the baseline: what a contact
+        // must rise above. Without zero-thresholding it is the sensor's noise too.
+        let constant = baseline.iter().all(|b| *b == baseline[0]);
+        let spread = if enough {
+            // About a constant baseline the samples themselves (the same SD, without the
+            // rounding of a subtraction).
+            let mut dev: Vec<f64> = flight_idx
+                .iter()
+                .map(|&i| if constant { fy[i] } else { fy[i] - baseline[i] })
+                .collect();
+            dev.sort_by(f64::total_cmp);
+            trimmed_sd(&mut dev)
+        } else if options.baseline_n.is_some() {
+            0.0
+        } else {
+            sd1
+        };
+        let (on, off) = thresholds(spread, options);
+        let found = contacts(time, fy, &baseline, on, off, options, min_peak);
+        // Refined again only while stretches come or go (excursions of coloured noise that
+        // the guess took for contacts); moved limits alone do not call for another pass.
+        if found.all.len() == previous.all.len() || pass == MAX_PASSES {
+            break (baseline, spread, zero, enough, found.loaded);
+        }
+        previous = found;
+    };
+    let (sd, noise_source) = match zero {
+        Some(z) => censored_sd(&z),
+        None if !enough && options.baseline_n.is_some() => (0.0, NoiseSource::Unknown),
+        None => (spread, NoiseSource::Flight),
+    };
+    let (on, off) = thresholds(spread, options);
+
+    let mut complete: Vec<(usize, usize)> = found
         .iter()
         .copied()
         .filter(|&(s, e)| s > 0 && e < n - 1)
         .collect();
-    let times: Vec<(f64, f64)> = complete
-        .iter()
-        .map(|&(s, e)| {
-            (
-                crossing_up(time, fy, s, off),
-                crossing_down(time, fy, e, off),
-            )
-        })
-        .collect();
+    if complete.is_empty() && options.baseline_n.is_some() {
+        // The baseline is known: a contact cut by the record's edge is used as recorded.
+        complete = found.clone();
+    }
+    let cross = |(s, e): (usize, usize)| {
+        (
+            crossing_up(time, fy, &baseline, s, off),
+            crossing_down(time, fy, &baseline, e, off),
+        )
+    };
+    let times: Vec<(f64, f64)> = complete.iter().map(|&c| cross(c)).collect();
     let chosen = match options.which {
         Some(k) => match k.checked_sub(1).and_then(|i| complete.get(i)) {
             Some(&c) => c,
@@ -259,16 +451,18 @@ pub fn detect_contact(
             0 => {
                 if let Some(&(s, e)) = found.first() {
                     let at_start = s == 0;
+                    let i = if at_start { 0 } else { e };
                     return Err(ContactError::CutOff {
                         at_start,
-                        time_s: if at_start { time[0] } else { time[e] },
-                        threshold_off_n: off,
+                        time_s: time[i],
+                        threshold_off_n: baseline[i] + off,
                     });
                 }
+                let i_peak = (0..n).max_by(|&a, &b| fy[a].total_cmp(&fy[b])).unwrap_or(0);
                 return Err(ContactError::NoContact {
-                    peak_n: fy.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-                    threshold_on_n: on,
-                    baseline_n: baseline,
+                    peak_n: fy[i_peak],
+                    threshold_on_n: baseline[i_peak] + on,
+                    baseline_n: baseline[i_peak] + 0.0,
                     noise_sd_n: sd,
                     min_contact_ms: options.min_contact_s * 1000.0,
                 });
@@ -277,18 +471,196 @@ pub fn detect_contact(
         },
     };
     let (s, e) = chosen;
+    let (touchdown_s, takeoff_s) = cross(chosen);
+    let before = found.iter().filter(|c| c.1 < s).map(|c| c.1).max();
+    let after = found.iter().filter(|c| c.0 > e).map(|c| c.0).min();
+    let window = before.map_or(0, |p| (p + 1 + margin).min(s))
+        ..after.map_or(n, |q| q.saturating_sub(margin).max(e + 1));
+    let (lo, hi) = baseline
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
     Ok(Contact {
-        touchdown_s: crossing_up(time, fy, s, off),
-        takeoff_s: crossing_down(time, fy, e, off),
+        touchdown_s,
+        takeoff_s,
         i_touchdown: s,
         i_takeoff: e,
-        threshold_on_n: on,
-        threshold_off_n: off,
+        threshold_on_n: baseline[s] + on,
+        threshold_off_n: baseline[s] + off,
         // + 0.0 turns a median of −0.0 samples into 0.0 for display.
-        baseline_n: baseline + 0.0,
+        baseline_n: baseline[s] + 0.0,
+        baseline_drift_n: hi - lo,
         noise_sd_n: sd,
+        noise_source,
+        zero_threshold: zero,
+        cut_at_start: s == 0,
+        cut_at_end: e == n - 1,
+        window,
+        contacts_in_record: found.len(),
     })
 }
+
+/// The flight samples: every sample at least `margin` samples from a contact, as runs.
+fn flight_stretches(n: usize, contacts: &[(usize, usize)], margin: usize) -> Vec<Range<usize>> {
+    let mut out = Vec::new();
+    let mut next = 0;
+    for &(s, e) in contacts {
+        let until = s.saturating_sub(margin);
+        if until > next {
+            out.push(next..until);
+        }
+        next = next.max((e + margin + 1).min(n));
+    }
+    if next < n {
+        out.push(next..n);
+    }
+    out
+}
+
+/// The zero threshold among the flight samples `idx` of `fy`, if at least 3 of them and
+/// [`ZERO_SHARE_MIN`] of them are exact zeros.
+fn zero_threshold(fy: &[f64], idx: &[usize]) -> Option<ZeroThreshold> {
+    let zeros = idx.iter().filter(|&&i| fy[i] == 0.0).count();
+    if zeros < 3 || (zeros as f64) < ZERO_SHARE_MIN * idx.len() as f64 {
+        return None;
+    }
+    let nonzero: Vec<f64> = idx
+        .iter()
+        .map(|&i| fy[i].abs())
+        .filter(|v| *v > 0.0)
+        .collect();
+    // One or two non-zero samples are spikes, not the noise above a threshold.
+    let threshold_n = if nonzero.len() >= 3 {
+        nonzero.into_iter().min_by(f64::total_cmp)
+    } else {
+        None
+    };
+    Some(ZeroThreshold {
+        threshold_n,
+        zero_share: zeros as f64 / idx.len() as f64,
+        flight_samples: idx.len(),
+    })
+}
+
+/// The noise SD of a normal distribution censored at the zero threshold (rule 1), or
+/// unknown when every flight sample is zero.
+fn censored_sd(z: &ZeroThreshold) -> (f64, NoiseSource) {
+    match z.threshold_n {
+        Some(t) => (
+            t / normal_quantile(0.5 * (1.0 + z.zero_share)),
+            NoiseSource::Censored,
+        ),
+        None => (0.0, NoiseSource::Unknown),
+    }
+}
+
+/// The standard normal quantile Φ⁻¹(p) for 0.5 < p < 1, by Abramowitz & Stegun 26.2.23
+/// (absolute error below 4.5e-4).
+fn normal_quantile(p: f64) -> f64 {
+    let t = (-2.0 * (1.0 - p).ln()).sqrt();
+    t - (2.515517 + 0.802853 * t + 0.010328 * t * t)
+        / (1.0 + 1.432788 * t + 0.189269 * t * t + 0.001308 * t * t * t)
+}
+
+/// Most refinements of the flight, baseline and thresholds (rule 1).
+const MAX_PASSES: usize = 4;
+
+/// Length of the blocks of the first guess of a drifting baseline, s.
+const BLOCK_S: f64 = 0.5;
+
+/// The first guess of the baseline: in each block of [`BLOCK_S`] (the whole record when it
+/// is shorter than two blocks), the lowest median of a window of `w` samples, at the
+/// block's middle, straight lines between blocks. A block whose lowest window lies more
+/// than `cap` N above the record's lowest `lowest` holds no flight (a long stance, standing)
+/// and is skipped.
+fn block_baseline(time: &[f64], fy: &[f64], w: usize, lowest: f64, cap: f64) -> Vec<f64> {
+    let n = fy.len();
+    let dt = (time[n - 1] - time[0]) / (n - 1) as f64;
+    let block = ((BLOCK_S / dt).round() as usize).max(w);
+    if n < 2 * block {
+        return vec![lowest; n];
+    }
+    let stretches: Vec<Range<usize>> = (0..n)
+        .step_by(block)
+        .map(|a| a..(a + block).min(n))
+        .filter(|r| r.len() >= w)
+        .collect();
+    let anchors: Vec<(f64, f64)> = stretches
+        .iter()
+        .map(|r| {
+            (
+                0.5 * (time[r.start] + time[r.end - 1]),
+                lowest_window(&fy[r.clone()], w).0,
+            )
+        })
+        .filter(|&(_, b)| b - lowest <= cap)
+        .collect();
+    interpolate(time, &anchors, lowest)
+}
+
+/// Straight lines between `anchors` (time, value), constant beyond; `fallback` without any.
+fn interpolate(time: &[f64], anchors: &[(f64, f64)], fallback: f64) -> Vec<f64> {
+    if anchors.is_empty() {
+        return vec![fallback; time.len()];
+    }
+    let mut k = 0;
+    time.iter()
+        .map(|&t| {
+            while k + 1 < anchors.len() && anchors[k + 1].0 <= t {
+                k += 1;
+            }
+            let (t0, b0) = anchors[k];
+            match anchors.get(k + 1) {
+                Some(&(t1, b1)) if t > t0 => b0 + (b1 - b0) * (t - t0) / (t1 - t0),
+                _ => b0,
+            }
+        })
+        .collect()
+}
+
+/// A baseline that follows drift: the median of each flight stretch of at least 5 samples
+/// at the stretch's middle time, straight lines between them, constant beyond.
+fn drifting_baseline(time: &[f64], fy: &[f64], stretches: &[Range<usize>]) -> Vec<f64> {
+    let dt = (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64;
+    let piece = ((BLOCK_S / dt).round() as usize).max(5);
+    let mut counts: Vec<usize> = Vec::new();
+    let mut anchors: Vec<(f64, f64)> = stretches
+        .iter()
+        .flat_map(|r| {
+            // A long stretch is cut into pieces of about BLOCK_S, each its own anchor.
+            let parts = r.len().div_ceil(piece).max(1);
+            let len = r.len().div_ceil(parts);
+            (0..parts).map(move |p| r.start + p * len..(r.start + (p + 1) * len).min(r.end))
+        })
+        .filter(|r| r.len() >= 5)
+        .map(|r| {
+            let mut v = fy[r.clone()].to_vec();
+            counts.push(r.len());
+            (0.5 * (time[r.start] + time[r.end - 1]), median(&mut v))
+        })
+        .collect();
+    let mut all: Vec<f64> = stretches
+        .iter()
+        .flat_map(|r| fy[r.clone()].to_vec())
+        .collect();
+    let pooled = median(&mut all);
+    let sd = trimmed_sd(&mut all);
+    // Drift is followed only where it can be told from noise: some anchor lies more than
+    // DRIFT_SES standard errors of a median (1.2533·sd/√n) from the pooled median.
+    let drifts = anchors
+        .iter()
+        .zip(&counts)
+        .any(|(&(_, b), &k)| (b - pooled).abs() > DRIFT_SES * 1.2533 * sd / (k as f64).sqrt());
+    if anchors.is_empty() || !drifts {
+        anchors = vec![(time[0], pooled)];
+    }
+    interpolate(time, &anchors, pooled)
+}
+
+/// Standard errors by which a flight stretch's median must differ from the pooled one
+/// before the baseline follows drift.
+const DRIFT_SES: f64 = 4.0;
 
 fn check_input(time: &[f64], fy: &[f64]) -> Result<(), ContactError> {
     let invalid = |problem: String| Err(ContactError::InvalidInput { problem });
@@ -328,14 +700,20 @@ fn check_options(o: &ContactOptions) -> Result<(), ContactError> {
     if o.which == Some(0) {
         return invalid("contacts are counted from 1");
     }
+    if !(o.min_peak_bw >= 0.0 && o.min_peak_bw.is_finite()) {
+        return invalid("min_peak_bw must be a finite number ≥ 0");
+    }
+    if o.baseline_n.is_some_and(|b| !b.is_finite()) {
+        return invalid("baseline_n must be a finite number");
+    }
     Ok(())
 }
 
-/// (on, off) thresholds, N.
-fn thresholds(baseline: f64, sd: f64, o: &ContactOptions) -> (f64, f64) {
+/// (on, off) thresholds above the baseline, N.
+fn thresholds(sd: f64, o: &ContactOptions) -> (f64, f64) {
     (
-        baseline + o.floor_n.max(o.on_noise_sds * sd),
-        baseline + (o.floor_n / 2.0).max(o.off_noise_sds * sd),
+        o.floor_n.max(o.on_noise_sds * sd),
+        (o.floor_n / 2.0).max(o.off_noise_sds * sd),
     )
 }
 
@@ -394,25 +772,29 @@ fn std_dev(v: &[f64]) -> f64 {
     (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
 }
 
-/// Contacts as inclusive sample ranges (above `off`), after debouncing.
+/// Contacts as inclusive sample ranges (above `off` over `baseline`), after debouncing,
+/// without those whose peak stays below `min_peak` N above the baseline.
 fn contacts(
     time: &[f64],
     fy: &[f64],
+    baseline: &[f64],
     on: f64,
     off: f64,
     o: &ContactOptions,
-) -> Vec<(usize, usize)> {
+    min_peak: Option<f64>,
+) -> Candidates {
     let n = fy.len();
+    let y = |i: usize| fy[i] - baseline[i];
     let mut raw: Vec<(usize, usize)> = Vec::new();
     let mut i = 0;
     while i < n {
-        if fy[i] > on {
+        if y(i) > on {
             let mut s = i;
-            while s > 0 && fy[s - 1] > off {
+            while s > 0 && y(s - 1) > off {
                 s -= 1;
             }
             let mut e = i;
-            while e + 1 < n && fy[e + 1] > off {
+            while e + 1 < n && y(e + 1) > off {
                 e += 1;
             }
             raw.push((s, e));
@@ -430,16 +812,37 @@ fn contacts(
             _ => merged.push((s, e)),
         }
     }
-    merged.retain(|&(s, e)| time[e] - time[s] >= o.min_contact_s);
-    merged
+    // A contact cut by the record's edge may be short only because it is cut: it stays,
+    // so that it bounds its neighbour's window.
+    merged.retain(|&(s, e)| s == 0 || e == n - 1 || time[e] - time[s] >= o.min_contact_s);
+    let loaded = match min_peak {
+        Some(least) => merged
+            .iter()
+            .copied()
+            .filter(|&(s, e)| (s..=e).any(|i| y(i) >= least))
+            .collect(),
+        None => merged.clone(),
+    };
+    Candidates {
+        all: merged,
+        loaded,
+    }
 }
 
-/// Time where the force rises through `level` between samples s−1 and s.
-fn crossing_up(time: &[f64], fy: &[f64], s: usize, level: f64) -> f64 {
+/// What [`contacts`] finds: every stretch above the thresholds, and those that carry the
+/// least load (the contacts). The others are neither contact nor flight.
+#[derive(Debug, Clone, PartialEq)]
+struct Candidates {
+    all: Vec<(usize, usize)>,
+    loaded: Vec<(usize, usize)>,
+}
+
+/// Time where the force rises through `level` above the baseline between samples s−1 and s.
+fn crossing_up(time: &[f64], fy: &[f64], baseline: &[f64], s: usize, level: f64) -> f64 {
     if s == 0 {
         return time[0];
     }
-    let (f0, f1) = (fy[s - 1], fy[s]);
+    let (f0, f1) = (fy[s - 1] - baseline[s - 1], fy[s] - baseline[s]);
     let frac = if f1 > f0 {
         ((level - f0) / (f1 - f0)).clamp(0.0, 1.0)
     } else {
@@ -448,12 +851,12 @@ fn crossing_up(time: &[f64], fy: &[f64], s: usize, level: f64) -> f64 {
     time[s - 1] + frac * (time[s] - time[s - 1])
 }
 
-/// Time where the force falls through `level` between samples e and e+1.
-fn crossing_down(time: &[f64], fy: &[f64], e: usize, level: f64) -> f64 {
+/// Time where the force falls through `level` above the baseline between samples e and e+1.
+fn crossing_down(time: &[f64], fy: &[f64], baseline: &[f64], e: usize, level: f64) -> f64 {
     if e + 1 >= fy.len() {
         return time[e];
     }
-    let (f0, f1) = (fy[e], fy[e + 1]);
+    let (f0, f1) = (fy[e] - baseline[e], fy[e + 1] - baseline[e + 1]);
     let frac = if f0 > f1 {
         ((f0 - level) / (f0 - f1)).clamp(0.0, 1.0)
     } else {
@@ -582,6 +985,10 @@ mod tests {
         let time: Vec<f64> = (0..400).map(|i| i as f64 / 1500.0).collect();
         let c = detect_contact(&time, &fy, &ContactOptions::default()).unwrap();
         assert_eq!(c.noise_sd_n, 0.0);
+        // Every flight sample is zero: the threshold and the noise cannot be measured.
+        assert_eq!(c.noise_source, NoiseSource::Unknown);
+        let z = c.zero_threshold.unwrap();
+        assert_eq!((z.threshold_n, z.zero_share), (None, 1.0));
         assert_eq!(c.threshold_on_n, 20.0);
         assert_eq!(c.i_touchdown, 120);
         assert_eq!(c.i_takeoff, 299);
@@ -703,5 +1110,243 @@ mod tests {
             detect_contact(&t, &t, &bad),
             Err(ContactError::InvalidOptions { .. })
         ));
+    }
+
+    /// AR(1) noise of standard deviation `sd` and lag-1 autocorrelation `phi`, seeded.
+    fn ar1(n: usize, sd: f64, phi: f64, seed: u64) -> Vec<f64> {
+        let mut rng = Rng(seed);
+        let innovation = sd * (1.0 - phi * phi).sqrt();
+        let mut x = sd * rng.normal();
+        (0..n)
+            .map(|_| {
+                let v = x;
+                x = phi * x + innovation * rng.normal();
+                v
+            })
+            .collect()
+    }
+
+    /// 75 kg: the body weight of the realistic fixtures, N.
+    const BW: f64 = 75.0 * 9.80665;
+
+    #[test]
+    fn the_baseline_follows_drift_under_coloured_noise() {
+        // 1 kHz, 3 s; a contact near the end, so a constant baseline (the median of the
+        // flight, at about 1.3 s) would sit 2% BW/s × 1.3 s = 19 N below the plate there.
+        // AR(1) noise of 1.5% BW (11.0 N) with lag-1 0.9, ten times the fixtures'
+        // correlation time.
+        let (td, tc, peak) = (2.6, 0.15, 2000.0);
+        for (seed, drift_bw_s) in [(21u64, 0.003), (22, 0.02), (23, -0.02)] {
+            let (time, mut fy) = signal(1000.0, 3.0, &[(td, tc, peak)]);
+            let noise = ar1(fy.len(), 0.015 * BW, 0.9, seed);
+            for (i, f) in fy.iter_mut().enumerate() {
+                *f += 5.0 + drift_bw_s * BW * time[i] + noise[i];
+            }
+            let c = detect_contact(&time, &fy, &ContactOptions::default())
+                .unwrap_or_else(|e| panic!("{drift_bw_s}: {e}"));
+            let truth = 5.0 + drift_bw_s * BW * td;
+            // The flight stretch before the contact is 2.6 s long: its median sits at its
+            // middle (1.3 s); the straight line to the 0.24 s after it passes within a few
+            // newtons of the plate at 2.6 s. The drift over the record is
+            // |drift| × BW × 3 s less the margins.
+            assert!(
+                (c.baseline_n - truth).abs() < 4.0,
+                "{drift_bw_s}: {c} vs {truth}"
+            );
+            let drift = drift_bw_s.abs() * BW * 3.0;
+            // The anchors are medians of 0.5 s of noise with lag-1 0.9 (about 26
+            // independent samples each: ±2.7 N), so their range exceeds the drift by up to
+            // twice that: allow 8 N.
+            assert!(
+                (c.baseline_drift_n - drift).abs() < 0.15 * drift + 8.0,
+                "{drift_bw_s}: drift {} vs {drift}",
+                c.baseline_drift_n
+            );
+            // The noise about the moving baseline: 11.0 N within 15%, not inflated by the
+            // drift (a constant baseline would add 44/√12 = 13 N in quadrature at 2% BW/s).
+            assert!(
+                (c.noise_sd_n / (0.015 * BW) - 1.0).abs() < 0.15,
+                "{drift_bw_s}: {c}"
+            );
+            assert_eq!(c.noise_source, NoiseSource::Flight);
+            assert!(c.zero_threshold.is_none());
+            // The crossings where the half sine crosses the off-threshold above the plate.
+            let (a, b) = sine_crossings(td, tc, peak, c.threshold_off_n - c.baseline_n);
+            assert!((c.touchdown_s - a).abs() < 1e-3, "{drift_bw_s}: {c} vs {a}");
+            assert!((c.takeoff_s - b).abs() < 1e-3, "{drift_bw_s}: {c} vs {b}");
+        }
+    }
+
+    #[test]
+    fn a_stretch_below_a_fifth_of_body_weight_is_not_a_contact() {
+        // A real stance and, 0.5 s before it, an 80 ms bump of 0.15 BW (110 N: a foot
+        // brushing the plate, or a slow excursion of the drift): above the thresholds, so
+        // without the body weight it is a second contact.
+        let (time, mut fy) = signal(
+            1000.0,
+            1.2,
+            &[(0.15, 0.08, 0.15 * BW), (0.65, 0.15, 2000.0)],
+        );
+        let noise = ar1(fy.len(), 0.015 * BW, 0.2, 31);
+        for (f, n) in fy.iter_mut().zip(&noise) {
+            *f += n;
+        }
+        let o = ContactOptions::default();
+        let err = detect_contact(&time, &fy, &o).unwrap_err();
+        assert!(
+            matches!(err, ContactError::MultipleContacts { ref contacts } if contacts.len() == 2),
+            "{err}"
+        );
+        // With the body weight, the bump is dropped: one contact, which is contact 1.
+        let c = detect_contact_with_weight(&time, &fy, &o, Some(BW)).unwrap();
+        assert!((c.touchdown_s - 0.65).abs() < 2e-3, "{c}");
+        assert_eq!(c.contacts_in_record, 1);
+        let first = ContactOptions {
+            which: Some(1),
+            ..Default::default()
+        };
+        let c1 = detect_contact_with_weight(&time, &fy, &first, Some(BW)).unwrap();
+        assert_eq!(c1, c);
+        // At the rule's edge: a bump of 0.21 BW is a contact.
+        let (time, fy) = signal(
+            1000.0,
+            1.2,
+            &[(0.15, 0.08, 0.21 * BW), (0.65, 0.15, 2000.0)],
+        );
+        assert!(matches!(
+            detect_contact_with_weight(&time, &fy, &o, Some(BW)),
+            Err(ContactError::MultipleContacts { .. })
+        ));
+        // An unusable weight applies no rule.
+        assert!(detect_contact_with_weight(&time, &fy, &o, Some(f64::NAN)).is_err());
+    }
+
+    #[test]
+    fn a_zero_thresholded_plate_gets_the_noise_of_a_censored_normal() {
+        // White noise of 10 N zeroed below 15 N, as the Fukuchi files are: the share of
+        // zeros is 2Φ(1.5) − 1 = 0.866, and σ = 15 / Φ⁻¹((1 + 0.866)/2) = 10 N.
+        let (td, tc, peak) = (0.4, 0.2, 1800.0);
+        let (time, mut fy) = signal(1000.0, 1.0, &[(td, tc, peak)]);
+        add_noise(&mut fy, 10.0, 0.0, 41);
+        for f in &mut fy {
+            if f.abs() < 15.0 {
+                *f = -0.0;
+            }
+        }
+        let c = detect_contact(&time, &fy, &ContactOptions::default()).unwrap();
+        let z = c.zero_threshold.expect("zero-thresholded");
+        let t = z.threshold_n.unwrap();
+        assert!((15.0..15.5).contains(&t), "threshold {t}");
+        // About 780 flight samples: the share within 3 binomial SDs (0.012 each).
+        assert!((z.zero_share - 0.866).abs() < 0.04, "{z:?}");
+        assert_eq!(c.noise_source, NoiseSource::Censored);
+        assert!((c.noise_sd_n / 10.0 - 1.0).abs() < 0.12, "{c}");
+        assert_eq!(c.baseline_n, 0.0);
+        // The quantile itself: Φ⁻¹(0.975) = 1.95996 (A&S 26.2.23 within 4.5e-4).
+        assert!((normal_quantile(0.975) - 1.959964).abs() < 4.5e-4);
+        assert!((normal_quantile(0.933) - 1.4985).abs() < 1e-3);
+    }
+
+    #[test]
+    fn a_given_baseline_uses_a_contact_cut_by_the_record() {
+        // The record starts 10 ms after touch-down and the plate reads 0 N unloaded.
+        let (time, fy) = signal(1000.0, 0.3, &[(-0.01, 0.15, 2000.0)]);
+        let err = detect_contact(&time, &fy, &ContactOptions::default()).unwrap_err();
+        assert!(
+            matches!(err, ContactError::CutOff { at_start: true, .. }),
+            "{err}"
+        );
+        assert!(err.to_string().contains("give its baseline (0 N)"), "{err}");
+        let zeroed = ContactOptions {
+            baseline_n: Some(0.0),
+            ..Default::default()
+        };
+        let c = detect_contact(&time, &fy, &zeroed).unwrap();
+        assert!(c.cut_at_start && !c.cut_at_end, "{c}");
+        assert_eq!((c.i_touchdown, c.touchdown_s), (0, 0.0));
+        // The take-off where the half sine falls through 10 N: 0.14 − 0.15·asin(10/2000)/π.
+        let (_, b) = sine_crossings(-0.01, 0.15, 2000.0, 10.0);
+        assert!((c.takeoff_s - b).abs() < 1e-6, "{c} vs {b}");
+        assert_eq!(c.baseline_n, 0.0);
+        // Cut at the end, and a baseline other than 0.
+        let (time, mut fy) = signal(1000.0, 0.3, &[(0.2, 0.15, 2000.0)]);
+        for f in &mut fy {
+            *f += 40.0;
+        }
+        let c = detect_contact(
+            &time,
+            &fy,
+            &ContactOptions {
+                baseline_n: Some(40.0),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert!(c.cut_at_end && !c.cut_at_start, "{c}");
+        assert_eq!(c.takeoff_s, time[time.len() - 1]);
+        assert_eq!((c.baseline_n, c.threshold_off_n), (40.0, 50.0));
+        // A complete contact beside a cut one is still the one used.
+        let (time, fy) = signal(1000.0, 0.6, &[(-0.05, 0.15, 2000.0), (0.3, 0.15, 2000.0)]);
+        let c = detect_contact(&time, &fy, &zeroed).unwrap();
+        assert!(!c.cut_at_start && (c.touchdown_s - 0.3).abs() < 1e-3, "{c}");
+    }
+
+    #[test]
+    fn the_window_is_the_neighbourhood_of_the_chosen_contact() {
+        // Three stances at 300 Hz (margin 3 samples); the second is chosen.
+        let contacts = [
+            (0.1, 0.25, 1800.0),
+            (0.6, 0.25, 1800.0),
+            (1.1, 0.25, 1800.0),
+        ];
+        let (time, mut fy) = signal(300.0, 1.5, &contacts);
+        add_noise(&mut fy, 3.0, 0.0, 51);
+        let all = |which| {
+            detect_contact(
+                &time,
+                &fy,
+                &ContactOptions {
+                    which: Some(which),
+                    ..Default::default()
+                },
+            )
+            .unwrap()
+        };
+        let (c1, c2, c3) = (all(1), all(2), all(3));
+        assert_eq!(c2.window, c1.i_takeoff + 4..c3.i_touchdown - 3);
+        assert_eq!(c1.window, 0..c2.i_touchdown - 3);
+        assert_eq!(c3.window, c2.i_takeoff + 4..time.len());
+        assert_eq!(c2.contacts_in_record, 3);
+        // One contact: the whole record.
+        let (time, fy) = signal(300.0, 0.5, &[(0.1, 0.25, 1800.0)]);
+        let c = detect_contact(&time, &fy, &ContactOptions::default()).unwrap();
+        assert_eq!(c.window, 0..time.len());
+    }
+
+    #[test]
+    fn a_negative_force_without_a_contact_is_named_the_force_on_the_plate() {
+        let (time, fy) = signal(1000.0, 0.4, &[(0.1, 0.15, -2000.0)]);
+        let err = detect_contact(&time, &fy, &ContactOptions::default()).unwrap_err();
+        let text = err.to_string();
+        assert!(
+            matches!(err, ContactError::Downwards { lowest_n, .. } if lowest_n == -2000.0),
+            "{text}"
+        );
+        assert!(text.contains("falls to -2000.0 N"), "{text}");
+        assert!(text.contains("negate fy_N (multiply it by -1)"), "{text}");
+        assert!(!text.contains("newtons"), "{text}");
+        // With the body weight the rule's least fall is 0.2 BW: a -100 N contact of a 75 kg
+        // athlete (0.14 BW) is not called downwards.
+        let (time, fy) = signal(1000.0, 0.4, &[(0.1, 0.15, -100.0)]);
+        let o = ContactOptions::default();
+        let err = detect_contact_with_weight(&time, &fy, &o, Some(BW)).unwrap_err();
+        assert!(!matches!(err, ContactError::Downwards { .. }), "{err}");
+        // Noise alone: no such clause.
+        let (time, mut fy) = signal(1000.0, 0.4, &[]);
+        add_noise(&mut fy, 4.0, 0.0, 61);
+        let text = detect_contact(&time, &fy, &ContactOptions::default())
+            .unwrap_err()
+            .to_string();
+        assert!(!text.contains("falls to"), "{text}");
     }
 }

@@ -15,7 +15,17 @@
 //!    attack: [`TouchdownState`]) and every value plausible ([`validate_meta`]).
 //! 4. If the overrides changed the mass, the force units are checked again with the mass
 //!    that will be used.
-//! 5. **The contact** is detected with [`ReadOptions::contact`].
+//! 5. **The contact** is detected with [`ReadOptions::contact`] and the body weight of the
+//!    final mass (a stretch below [`ContactOptions::min_peak_bw`] body weights is not a
+//!    contact). Then the checks that need it: short flight or a contact at the record's
+//!    edge ([`check_flight`]), a horizontal axis that does not brake first
+//!    ([`check_braking`]), and, for a C3D file whose stored mass is used, the body weight
+//!    the plate measured while the athlete stood on it ([`check_c3d_mass`]).
+//!
+//! What the recording shows of its plate is kept beside the contact: a zero-thresholded
+//! plate ([`LoadedTrial::zero_threshold`]) and the samples of the chosen contact's
+//! neighbourhood ([`LoadedTrial::window`]: without the other stances of a multi-contact
+//! record, the part to fit).
 //!
 //! The result, [`LoadedTrial`], keeps the options it was read with: read again with them,
 //! the same file gives the same [`LoadedTrial`]. [`ReadOptions`] is serialisable so that a
@@ -26,13 +36,15 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::c3d::{parse_trial_c3d, C3dOptions};
-use crate::checks::{check_braking, check_flight, check_force_units_with_mass, check_with_mass};
-use crate::contact::{Contact, ContactOptions};
+use crate::checks::{
+    check_braking, check_c3d_mass, check_flight, check_force_units_with_mass, check_with_mass,
+};
+use crate::contact::{detect_contact_with_weight, Contact, ContactOptions, ZeroThreshold};
 use crate::error::IoError;
 use crate::meta::{read_sidecar, sidecar_path, validate_meta, TrialMeta};
 use crate::mot::parse_trial_mot;
 use crate::text::{parse_trial_text, TextOptions};
-use crate::trial::Trial;
+use crate::trial::{Trial, TrialWarning};
 
 /// How to read a trial: everything [`read_trial`] needs besides the file.
 ///
@@ -156,6 +168,14 @@ pub struct LoadedTrial {
     pub touchdown: TouchdownState,
     /// The options it was read with.
     pub options: ReadOptions,
+    /// A zero-thresholded plate (exact zeros in the flight wherever |Fy| is below the
+    /// threshold), as the contact detection found it; `None` for a plate with continuous
+    /// noise in flight.
+    pub zero_threshold: Option<ZeroThreshold>,
+    /// The samples of the contact's neighbourhood ([`Contact::window`]): from the previous
+    /// contact's take-off to the next one's touch-down, less 10 ms margins; the whole
+    /// record when it holds one contact. The part of the record to fit.
+    pub window: std::ops::Range<usize>,
 }
 
 impl LoadedTrial {
@@ -175,7 +195,13 @@ impl LoadedTrial {
             // again with the mass that will be used.
             check_force_units_with_mass(&trial, touchdown.mass_kg)?;
         }
-        let contact = trial.detect_contact(&options.contact)?;
+        let weight = touchdown.mass_kg * crate::trial::G;
+        let contact =
+            detect_contact_with_weight(&trial.time_s, &trial.fy_n, &options.contact, Some(weight))
+                .map_err(|source| IoError::Contact {
+                    path: trial.path.clone(),
+                    source,
+                })?;
         trial.warnings.extend(check_flight(&trial, &contact));
         trial.warnings.extend(check_braking(
             &trial,
@@ -183,7 +209,15 @@ impl LoadedTrial {
             contact.i_takeoff,
             touchdown.mass_kg,
         ));
+        if meta.mass_kg != trial.meta.mass_kg {
+            // The C3D's stored mass is not used: its check (read_trial_file) is moot.
+            trial
+                .warnings
+                .retain(|w| !matches!(w, TrialWarning::C3dMass { .. }));
+        }
         Ok(LoadedTrial {
+            zero_threshold: contact.zero_threshold,
+            window: contact.window.clone(),
             trial,
             meta,
             contact,
@@ -310,8 +344,15 @@ pub fn read_trial_file_as(
         Format::Mot => parse_trial_mot(path, &bytes, c3d.plate, text)?,
         Format::C3d => parse_trial_c3d(path, &bytes, c3d)?,
     };
+    let stored_mass = trial.meta.mass_kg.filter(|_| format == Format::C3d);
     attach_sidecar(path, &mut trial.meta)?;
     check_with_mass(&trial)?;
+    if let Some(m) = stored_mass.filter(|m| trial.meta.mass_kg == Some(*m)) {
+        // The C3D's mass is used (no sidecar replaced it): hold it to the plate's weighing.
+        trial
+            .warnings
+            .extend(check_c3d_mass(&trial.time_s, &trial.fy_n, m));
+    }
     Ok(trial)
 }
 
@@ -630,5 +671,93 @@ mod tests {
         // Every field has a default: an empty object is the default options.
         let empty: ReadOptions = serde_json::from_str("{}").unwrap();
         assert_eq!(empty, ReadOptions::default());
+    }
+
+    #[test]
+    fn the_body_weight_drops_a_stretch_that_carries_no_load() {
+        // A 1 kHz record: a 60 ms bump of 100 N (0.14 BW for 75 kg) and a 1.8 kN stance.
+        let dir = tempfile::tempdir().unwrap();
+        let mut csv = contacts_csv(1800.0, &[(0.3, 0.42)], 0.55);
+        let bumped: Vec<String> = csv
+            .lines()
+            .enumerate()
+            .map(|(i, line)| {
+                let t = (i as f64 - 1.0) / 1000.0;
+                if (0.05..0.11).contains(&t) {
+                    let f = 100.0 * (std::f64::consts::PI * (t - 0.05) / 0.06).sin();
+                    format!("{t},0,{f}")
+                } else {
+                    line.to_string()
+                }
+            })
+            .collect();
+        csv = bumped.join("\n") + "\n";
+        let path = write(dir.path(), "bump", &csv, Some(FULL));
+        let loaded = read_trial(&path, &ReadOptions::default()).unwrap();
+        assert!(
+            (loaded.contact.touchdown_s - 0.3002).abs() < 1e-4,
+            "{}",
+            loaded.contact
+        );
+        assert_eq!(loaded.contact.contacts_in_record, 1);
+        // Detected without the weight (the io crate's bare function), it is a contact.
+        let err = loaded
+            .trial
+            .detect_contact(&ContactOptions::default())
+            .unwrap_err();
+        assert!(
+            matches!(
+                err,
+                IoError::Contact {
+                    source: ContactError::MultipleContacts { .. },
+                    ..
+                }
+            ),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn the_window_leaves_out_the_other_stances_and_zeros_are_recognised() {
+        let dir = tempfile::tempdir().unwrap();
+        // Three stances, each 120 ms; flights of exact zeros (noise-free).
+        let path = write(
+            dir.path(),
+            "three",
+            &contacts_csv(1800.0, &[(0.05, 0.17), (0.3, 0.42), (0.55, 0.67)], 0.75),
+            Some(FULL),
+        );
+        let mut options = ReadOptions::default();
+        options.contact.which = Some(2);
+        let loaded = read_trial(&path, &options).unwrap();
+        let (first, third) = {
+            options.contact.which = Some(1);
+            let a = read_trial(&path, &options).unwrap().contact;
+            options.contact.which = Some(3);
+            (a, read_trial(&path, &options).unwrap().contact)
+        };
+        // From 10 ms (10 samples) after the first stance to 10 ms before the third.
+        assert_eq!(loaded.window, first.i_takeoff + 11..third.i_touchdown - 10);
+        assert_eq!(loaded.window, loaded.contact.window);
+        // Every flight sample is an exact zero: a zero-thresholded record whose threshold
+        // cannot be measured.
+        let z = loaded.zero_threshold.unwrap();
+        assert_eq!((z.zero_share, z.threshold_n), (1.0, None));
+    }
+
+    #[test]
+    fn a_given_baseline_is_recorded_in_the_options() {
+        let mut options = ReadOptions::default();
+        options.contact.baseline_n = Some(0.0);
+        let json = serde_json::to_string(&options).unwrap();
+        assert!(json.contains(r#""baseline_n":0.0"#), "{json}");
+        // The default rule of 0.2 BW is not written (documents from before it read the same).
+        assert!(!json.contains("min_peak_bw"), "{json}");
+        let back: ReadOptions = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, options);
+        options.contact.min_peak_bw = 0.3;
+        let json = serde_json::to_string(&options).unwrap();
+        assert!(json.contains(r#""min_peak_bw":0.3"#), "{json}");
+        assert_eq!(serde_json::from_str::<ReadOptions>(&json).unwrap(), options);
     }
 }
