@@ -33,6 +33,99 @@ pub fn noise_from_second_differences(v: &[f64]) -> f64 {
     1.4826 * mad / 6f64.sqrt()
 }
 
+/// Robust standard deviation: the median absolute deviation from the
+/// median × 1.4826 (the normal distribution's factor), which a few outliers
+/// (a spike, an impact's corner) do not move.
+pub fn robust_sd(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    let med = median(v);
+    let a: Vec<f64> = v.iter().map(|x| (x - med).abs()).collect();
+    1.4826 * median(&a)
+}
+
+/// Median (the mean of the middle two of an even count).
+pub fn median(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    let mut a = v.to_vec();
+    a.sort_by(f64::total_cmp);
+    let n = a.len();
+    if n % 2 == 1 {
+        a[n / 2]
+    } else {
+        0.5 * (a[n / 2 - 1] + a[n / 2])
+    }
+}
+
+/// `v` (sampled at times `t`) less its least-squares straight line: a
+/// plate's drift removed before its noise is measured.
+pub fn detrended(t: &[f64], v: &[f64]) -> Vec<f64> {
+    let (mt, mv) = (mean(t), mean(v));
+    let stt: f64 = t.iter().map(|x| (x - mt).powi(2)).sum();
+    let stv: f64 = t.iter().zip(v).map(|(x, y)| (x - mt) * (y - mv)).sum();
+    let b = if stt > 0.0 { stv / stt } else { 0.0 };
+    t.iter().zip(v).map(|(x, y)| y - mv - b * (x - mt)).collect()
+}
+
+/// The standard normal quantile z with P(Z ≤ z) = `p`, by bisection on
+/// [`normal_sf`] (to 1e-10; `p` in (0, 1)).
+pub fn normal_quantile(p: f64) -> f64 {
+    let (mut lo, mut hi) = (-10.0, 10.0);
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if 1.0 - normal_sf(mid) < p {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The SD of zero-mean normal noise of which a share `zero_share` of the
+/// samples fell inside ±`threshold` (a plate that writes exact zeros below
+/// `threshold`): σ = threshold / z, z the (1 + share)/2 quantile
+/// (a censored-normal estimate; the non-zero samples alone are the tails,
+/// whose SD is not the noise).
+pub fn censored_normal_sd(zero_share: f64, threshold: f64) -> Option<f64> {
+    (zero_share > 0.0 && zero_share < 1.0 && threshold > 0.0)
+        .then(|| threshold / normal_quantile((1.0 + zero_share) / 2.0))
+}
+
+/// Noise SD from second differences of a residual `v` (measured − a smooth
+/// fitted model, so the signal's curvature is not in it) with a robust
+/// scale, corrected for AR(1) colour of lag-1 `rho`: the second difference
+/// of AR(1) noise of SD σ has SD σ √(6 − 8ρ + 2ρ²) (√6 when white).
+pub fn noise_from_residual_second_differences(v: &[f64], rho: f64) -> f64 {
+    if v.len() < 5 {
+        return f64::NAN;
+    }
+    let d2: Vec<f64> = v.windows(3).map(|w| w[0] - 2.0 * w[1] + w[2]).collect();
+    robust_sd(&d2) / (6.0 - 8.0 * rho + 2.0 * rho * rho).sqrt()
+}
+
+/// The smallest step between distinct values of `v` (a plate's or a file's
+/// resolution), if there are two distinct values.
+pub fn resolution(v: &[f64]) -> Option<f64> {
+    let mut a = v.to_vec();
+    a.sort_by(f64::total_cmp);
+    a.windows(2)
+        .map(|w| w[1] - w[0])
+        .filter(|d| *d > 1e-12)
+        .min_by(f64::total_cmp)
+}
+
+/// Effective sample size of `n` samples of a series with lag-1
+/// autocorrelation `rho` (AR(1)): n (1 − ρ)/(1 + ρ), ρ clamped to [0, 0.999]
+/// (a negative ρ is not taken as extra information), at least 1.
+pub fn effective_samples(n: usize, rho: f64) -> f64 {
+    let r = if rho.is_finite() { rho.clamp(0.0, 0.999) } else { 0.0 };
+    (n as f64 * (1.0 - r) / (1.0 + r)).max(1.0)
+}
+
 /// Centred moving average over `k` samples (odd; shorter at the ends).
 pub fn moving_average(v: &[f64], k: usize) -> Vec<f64> {
     let h = k / 2;
@@ -64,6 +157,80 @@ pub fn measured_passive_phase(fy: &[f64], dt: f64, noise_sd: f64) -> Option<(usi
     let (a, b) = (p.saturating_sub(k), (p + k + 1).min(fy.len()));
     let raw = (a..b).max_by(|&x, &y| fy[x].total_cmp(&fy[y])).unwrap_or(p);
     Some((raw, t))
+}
+
+/// Smallest passive (impact) peak of a measured vertical force, in body
+/// weights: below it an early maximum is the first rise's wiggle, not an
+/// impact (the Fukuchi et al. 2017 heel strikes peak at 1.3–2.0 BW; a
+/// zero-thresholded plate's first samples wiggle at a few newtons).
+pub const PASSIVE_PEAK_MIN_BW: f64 = 1.0;
+
+/// Smallest dip after a measured passive peak, in body weights, whatever
+/// the noise: 3% BW (20 N for a 69 kg runner; the shallowest heel-strike
+/// dips of Fukuchi et al. 2017 are 0.05–0.06 BW).
+pub const PASSIVE_DIP_MIN_BW: f64 = 0.03;
+
+/// Smallest dip after a measured passive peak, in (smoothed) noise SDs.
+pub const PASSIVE_DIP_NOISE_SDS: f64 = 2.0;
+
+/// The passive (impact) peak of a measured vertical force `fy` sampled every
+/// `dt` from touch-down, with noise SD `noise_sd` (N) and body weight `bw`
+/// (N), searched among the first `search` samples. Smoothed over about 3 ms
+/// above 500 Hz (not below, where an impact is only a few samples wide), it
+/// is the first local maximum of at least [`PASSIVE_PEAK_MIN_BW`] whose
+/// dip — the fall to a trough before the force exceeds the peak again,
+/// measured against the lower of the peak and the highest force after the
+/// trough (the second rise, to the active peak) — is at least
+/// [`PASSIVE_DIP_MIN_BW`] and [`PASSIVE_DIP_NOISE_SDS`] smoothed noise SDs
+/// (`noise_sd`/√k). Works without
+/// noise (`noise_sd` 0: the body-weight rules alone). Returns (index of the
+/// raw peak, index of the trough) into `fy`.
+pub fn measured_passive_peak(
+    fy: &[f64],
+    dt: f64,
+    noise_sd: f64,
+    bw: f64,
+    search: usize,
+) -> Option<(usize, usize)> {
+    let k = if dt < 1.0 / 500.0 {
+        ((0.003 / dt).round() as usize).max(1) | 1
+    } else {
+        1
+    };
+    let s = moving_average(fy, k);
+    let noise = if noise_sd.is_finite() { noise_sd.max(0.0) } else { 0.0 };
+    let min_dip = (PASSIVE_DIP_MIN_BW * bw).max(PASSIVE_DIP_NOISE_SDS * noise / (k as f64).sqrt());
+    let n = s.len();
+    // The highest force still to come after each sample: a dip counts only
+    // up to the rise that follows it (the active peak may be lower than an
+    // impact, as in a long-jump take-off).
+    let mut later = vec![f64::NEG_INFINITY; n + 1];
+    for j in (0..n).rev() {
+        later[j] = later[j + 1].max(s[j]);
+    }
+    for p in 1..search.min(n.saturating_sub(1)) {
+        if !(s[p] >= s[p - 1] && s[p] > s[p + 1] && s[p] >= PASSIVE_PEAK_MIN_BW * bw) {
+            continue;
+        }
+        // The deepest dip before the force exceeds the peak again, measured
+        // against the lower of the peak and the highest force after the dip.
+        let (mut trough, mut depth) = (p, f64::NEG_INFINITY);
+        let mut j = p + 1;
+        while j < n && s[j] <= s[p] {
+            let d = s[p].min(later[j + 1]) - s[j];
+            if d > depth {
+                (trough, depth) = (j, d);
+            }
+            j += 1;
+        }
+        if depth < min_dip {
+            continue;
+        }
+        let (a, b) = (p.saturating_sub(k), (p + k + 1).min(fy.len()));
+        let raw = (a..b).max_by(|&x, &y| fy[x].total_cmp(&fy[y])).unwrap_or(p);
+        return Some((raw, trough));
+    }
+    None
 }
 
 /// Autocorrelation of `v` at lags 1..=`h` (biased estimator, mean removed).

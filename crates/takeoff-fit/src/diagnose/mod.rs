@@ -33,7 +33,7 @@ mod phases;
 mod refit;
 mod screen;
 
-pub use phases::{noise_floor, whiteness, PeakErrors, PhaseStats, Whiteness};
+pub use phases::{noise_floor, whiteness, NoiseFloor, PeakErrors, PhaseStats, Whiteness};
 
 use crate::fit::{FitArtefacts, FitOptions, FitOutcome, FitProgress};
 use crate::problem::FitProblem;

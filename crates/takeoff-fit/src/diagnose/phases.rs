@@ -74,30 +74,263 @@ pub struct Whiteness {
     pub white: bool,
 }
 
-/// The noise floor of a measurement: the SD of the flight samples (more than
-/// 10 ms from the contact) when there are at least 20, else from the
-/// second differences of the contact samples. Returns (σ_x, σ_y, source).
-pub fn noise_floor(problem: &FitProblem) -> (f64, f64, String) {
+/// The noise floor of a recording: one figure per component and how it
+/// was obtained (see [`noise_floor`] and docs/diagnosis.md).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NoiseFloor {
+    /// Fx noise SD (N).
+    pub sx: f64,
+    /// Fy noise SD (N).
+    pub sy: f64,
+    /// How they were obtained, in words.
+    pub source: String,
+}
+
+impl NoiseFloor {
+    /// Both components pooled: √((σx² + σy²)/2) (N).
+    pub fn pooled(&self) -> f64 {
+        ((self.sx * self.sx + self.sy * self.sy) / 2.0).sqrt()
+    }
+}
+
+/// Share of exact zeros in the flight's Fy above which a plate is taken as
+/// zero-thresholded (noise writes an exact 0.0 almost never).
+const ZERO_SHARE: f64 = 0.2;
+
+/// Fewest flight samples (unthresholded, or non-zero on a thresholded plate)
+/// for a flight estimate.
+const MIN_FLIGHT: usize = 8;
+
+/// Flight and in-contact estimates are combined only when they agree within
+/// this factor; otherwise the in-contact one is kept (the flight holds
+/// something else: another stance, a drift the line does not remove).
+const AGREE_FACTOR: f64 = 2.0;
+
+/// The precision of a robust SD of second differences against the SD of
+/// as many independent samples: the MAD's efficiency (0.37) times about 1/2
+/// for the overlap of neighbouring second differences. The weight of the
+/// in-contact estimate is this × its sample count.
+const CONTACT_WEIGHT: f64 = 0.2;
+
+/// Weight of a censored-normal flight estimate per flight sample (the share
+/// of zeros carries less information than the samples themselves).
+const CENSORED_WEIGHT: f64 = 0.3;
+
+/// Lag-1 autocorrelation of a force plate's noise at 1 kHz, assumed when
+/// the flight cannot measure it (zero-thresholded or short): measured
+/// 0.11–0.23 on an unloaded plate and in flight (fixtures/realistic/README.md,
+/// the Geiger drop jump); at another rate ρ^(1000 Hz / rate), one
+/// correlation time of 0.62 ms.
+const ASSUMED_LAG1_1KHZ: f64 = 0.2;
+
+/// How far from the contact flight samples count (s): only the contact's
+/// neighbourhood, not other stances of a long record.
+const FLIGHT_REACH_S: f64 = 0.3;
+
+/// One component's flight estimate.
+struct FlightEstimate {
+    sd: f64,
+    weight: f64,
+    lag1: Option<f64>,
+    words: String,
+}
+
+/// The flight estimate of one component: `v` at times `t` on both sides of
+/// the contact (`before` marks the side), or the censored-normal estimate
+/// when the plate is zero-thresholded below `threshold`.
+fn flight_estimate(
+    t: &[f64],
+    v: &[f64],
+    before: &[bool],
+    thresholded: Option<(f64, f64)>,
+) -> Option<FlightEstimate> {
+    if let Some((share, threshold)) = thresholded {
+        let nonzero = v.iter().filter(|x| **x != 0.0).count();
+        if nonzero < MIN_FLIGHT {
+            return None;
+        }
+        let sd = stats::censored_normal_sd(share, threshold)?;
+        return Some(FlightEstimate {
+            sd,
+            weight: CENSORED_WEIGHT * v.len() as f64,
+            lag1: None,
+            words: format!(
+                "censored-normal flight estimate ({:.0}% of {} flight samples are zeros below {:.1} N)",
+                100.0 * share,
+                v.len(),
+                threshold
+            ),
+        });
+    }
+    if v.len() < MIN_FLIGHT {
+        return None;
+    }
+    // Each side detrended on its own (a drifting baseline), then one robust SD.
+    let mut resid = Vec::with_capacity(v.len());
+    let mut lag1 = Vec::new();
+    for side in [true, false] {
+        let idx: Vec<usize> = (0..v.len()).filter(|&i| before[i] == side).collect();
+        if idx.len() < 3 {
+            resid.extend(idx.iter().map(|&i| v[i] - stats::mean(v)));
+            continue;
+        }
+        let ts: Vec<f64> = idx.iter().map(|&i| t[i]).collect();
+        let vs: Vec<f64> = idx.iter().map(|&i| v[i]).collect();
+        let d = stats::detrended(&ts, &vs);
+        if d.len() >= 15 {
+            lag1.push((stats::autocorrelation(&d, 1)[0], d.len()));
+        }
+        resid.extend(d);
+    }
+    let n_lag: usize = lag1.iter().map(|l| l.1).sum();
+    Some(FlightEstimate {
+        // The plain SD: flight noise has no impact corners to be robust
+        // against, and the SD is twice as precise as the MAD.
+        sd: stats::sd(&resid),
+        weight: resid.len() as f64,
+        // The colour is measured where there are enough samples for it
+        // (the SE of a lag-1 autocorrelation is about 1/√n).
+        lag1: (n_lag >= 30)
+            .then(|| lag1.iter().map(|(r, n)| r * *n as f64).sum::<f64>() / n_lag as f64),
+        words: format!("flight, {} samples, detrended", resid.len()),
+    })
+}
+
+/// The noise floor of one component from its flight estimate (if any) and
+/// the in-contact residual `r` (measured − model in the contact).
+fn component_floor(
+    flight: Option<FlightEstimate>,
+    r: &[f64],
+    measured: &[f64],
+    why_no_flight: &str,
+    dt: f64,
+) -> (f64, String) {
+    let (rho, colour) = match flight.as_ref().and_then(|f| f.lag1) {
+        Some(r) => {
+            let r = r.clamp(0.0, 0.9);
+            (r, format!(", corrected for lag-1 {r:.2} measured in flight"))
+        }
+        None => {
+            let r = ASSUMED_LAG1_1KHZ.powf(dt / 0.001);
+            (r, format!(", corrected for an assumed plate lag-1 of {r:.2}"))
+        }
+    };
+    let c = stats::noise_from_residual_second_differences(r, rho);
+    let contact_words = format!(
+        "in-contact residual second differences, {} samples{colour}",
+        r.len()
+    );
+    let (sd, words) = match (flight, c.is_finite() && c > 0.0) {
+        (Some(f), true) => {
+            let ratio = f.sd / c;
+            if (1.0 / AGREE_FACTOR..=AGREE_FACTOR).contains(&ratio) {
+                let wc = CONTACT_WEIGHT * r.len() as f64;
+                let ln = (f.weight * f.sd.ln() + wc * c.ln()) / (f.weight + wc);
+                (
+                    ln.exp(),
+                    format!(
+                        "{} ({:.1} N) and {contact_words} ({c:.1} N), weighted {:.0}:{:.0}",
+                        f.words, f.sd, f.weight, wc
+                    ),
+                )
+            } else {
+                (
+                    c,
+                    format!(
+                        "{contact_words} ({} gives {:.1} N, more than {AGREE_FACTOR}x away: not used)",
+                        f.words, f.sd
+                    ),
+                )
+            }
+        }
+        (Some(f), false) => (f.sd, f.words),
+        (None, true) => (c, format!("{contact_words} ({why_no_flight})")),
+        (None, false) => (f64::NAN, format!("no estimate ({why_no_flight})")),
+    };
+    // The resolution of the values is a lower bound: quantisation noise of
+    // a step q has SD q/√12.
+    let q = stats::resolution(measured).map_or(0.0, |q| q / 12f64.sqrt());
+    if !(sd >= q) || !(sd > 0.0) {
+        let q = if q > 0.0 { q } else { f64::MIN_POSITIVE };
+        return (q, format!("the resolution of the values ({words})"));
+    }
+    (sd, words)
+}
+
+/// The noise floor of a measurement, per component, from the flight samples
+/// near the contact and from the high-frequency content of the in-contact
+/// residual `rx`, `ry` (model − measured at the compared samples):
+///
+/// * flight (more than 10 ms and less than 300 ms from the contact): each
+///   side detrended, a robust SD; on a zero-thresholded plate (at least 20%
+///   of the flight's Fy exact zeros) the censored-normal estimate of Fy from
+///   the share of zeros and the smallest non-zero value, and none for Fx
+///   (whose zeros follow Fy's);
+/// * in contact: the robust SD of the residual's second differences, which
+///   the signal's curvature does not enter, corrected for the AR(1) colour
+///   measured in the flight (when it has at least 30 samples; else a
+///   plate's typical colour, `ASSUMED_LAG1_1KHZ`);
+/// * the two are combined with weights by their precision (in logarithms)
+///   when they agree within a factor 2, else the in-contact one is taken;
+///   the values' resolution / √12 is the lower bound.
+///
+/// The figure moves smoothly with the number of flight samples (no switch
+/// at a count), and is above 0 whenever there are contact samples.
+pub fn noise_floor(problem: &FitProblem, rx: &[f64], ry: &[f64]) -> NoiseFloor {
     let m = problem.measurement();
     let tc = m.contact_time_s;
     let idx: Vec<usize> = (0..m.time_s.len())
-        .filter(|&i| m.time_s[i] < -0.01 || m.time_s[i] > tc + 0.01)
+        .filter(|&i| {
+            let t = m.time_s[i];
+            (t < -0.01 && t > -0.01 - FLIGHT_REACH_S) || (t > tc + 0.01 && t < tc + 0.01 + FLIGHT_REACH_S)
+        })
         .collect();
-    if idx.len() >= 20 {
-        let fx: Vec<f64> = idx.iter().map(|&i| m.fx_n[i]).collect();
-        let fy: Vec<f64> = idx.iter().map(|&i| m.fy_n[i]).collect();
-        (
-            stats::sd(&fx),
-            stats::sd(&fy),
-            format!("{} flight samples", idx.len()),
-        )
+    let ft: Vec<f64> = idx.iter().map(|&i| m.time_s[i]).collect();
+    let fx: Vec<f64> = idx.iter().map(|&i| m.fx_n[i]).collect();
+    let fy: Vec<f64> = idx.iter().map(|&i| m.fy_n[i]).collect();
+    let before: Vec<bool> = ft.iter().map(|t| *t < 0.0).collect();
+    let zeros = fy.iter().filter(|v| **v == 0.0).count();
+    let share = zeros as f64 / fy.len().max(1) as f64;
+    let threshold = fy
+        .iter()
+        .filter(|v| **v != 0.0)
+        .map(|v| v.abs())
+        .min_by(f64::total_cmp);
+    let thresholded = !fy.is_empty() && share >= ZERO_SHARE;
+    let (flight_y, flight_x, why) = if thresholded {
+        let why = match threshold {
+            Some(th) => format!(
+                "the flight is zero-thresholded below {th:.1} N: {zeros} of {} samples are exact zeros",
+                fy.len()
+            ),
+            None => format!("the flight is zero-thresholded: all {} samples are exact zeros", fy.len()),
+        };
+        let fy_est = threshold.and_then(|th| flight_estimate(&ft, &fy, &before, Some((share, th))));
+        (fy_est, None, why)
     } else {
+        let why = format!("{} flight samples", fy.len());
         (
-            stats::noise_from_second_differences(problem.fx()),
-            stats::noise_from_second_differences(problem.fy()),
-            "second differences of the contact samples".into(),
+            flight_estimate(&ft, &fy, &before, None),
+            flight_estimate(&ft, &fx, &before, None),
+            why,
         )
-    }
+    };
+    // In-contact residuals, measured − model (the sign does not matter).
+    let t = problem.times();
+    let inside: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= 0.0 && t[i] <= tc).collect();
+    let cx: Vec<f64> = inside.iter().map(|&i| rx[i]).collect();
+    let cy: Vec<f64> = inside.iter().map(|&i| ry[i]).collect();
+    let mx: Vec<f64> = inside.iter().map(|&i| problem.fx()[i]).collect();
+    let my: Vec<f64> = inside.iter().map(|&i| problem.fy()[i]).collect();
+    let dt = m.dt();
+    let (sy, wy) = component_floor(flight_y, &cy, &my, &why, dt);
+    let (sx, wx) = component_floor(flight_x, &cx, &mx, &why, dt);
+    let source = if wx == wy {
+        wy
+    } else {
+        format!("Fy: {wy}; Fx: {wx}")
+    };
+    NoiseFloor { sx, sy, source }
 }
 
 /// Whiteness of residual vectors (N).
@@ -178,26 +411,34 @@ fn phases(problem: &FitProblem, f: &[Vec2], opts: &DiagnoseOptions) -> Vec<Phase
     out
 }
 
-/// The passive and active peaks of a sampled Fy (times from touch-down).
-/// `noise_sd` is the force noise (0 for the model), `dt` the sampling interval.
+/// The passive and active peaks of a sampled Fy (times from touch-down) in
+/// a contact of `tc` seconds. `measured` is `Some((noise SD, body weight))`
+/// for a measured force (the detector of [`stats::measured_passive_peak`],
+/// searched in the first 40% of the contact, with or without noise) and
+/// `None` for the model's noise-free force (the first maximum followed by a
+/// dip of 2%, [`takeoff_model::signal::passive_phase`]).
 fn peaks_of(
     t: &[f64],
     fy: &[f64],
     passive_s: f64,
-    noise_sd: f64,
+    tc: f64,
+    measured: Option<(f64, f64)>,
     dt: f64,
 ) -> (Option<[f64; 2]>, [f64; 2]) {
     let contact: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= 0.0).collect();
     let y: Vec<f64> = contact.iter().map(|&i| fy[i]).collect();
-    let window = contact
-        .iter()
-        .take_while(|&&i| t[i] <= 2.0 * passive_s)
-        .count();
-    let head = &y[..window.min(y.len())];
-    let phase = if noise_sd > 0.0 {
-        stats::measured_passive_phase(head, dt, noise_sd)
-    } else {
-        takeoff_model::signal::passive_phase(head)
+    let phase = match measured {
+        Some((noise_sd, bw)) => {
+            let search = contact.iter().take_while(|&&i| t[i] <= 0.4 * tc).count();
+            stats::measured_passive_peak(&y, dt, noise_sd, bw, search)
+        }
+        None => {
+            let window = contact
+                .iter()
+                .take_while(|&&i| t[i] <= 2.0 * passive_s)
+                .count();
+            takeoff_model::signal::passive_phase(&y[..window.min(y.len())])
+        }
     };
     let passive = phase.map(|(p, _)| [y[p], t[contact[p]]]);
     // The active peak is searched after the trough that ends the passive phase.
@@ -210,6 +451,17 @@ fn peaks_of(
         }
     }
     (passive, [best, bt])
+}
+
+/// The passive and active peaks of a model's noise-free Fy.
+pub(super) fn model_peaks(
+    t: &[f64],
+    fy: &[f64],
+    passive_s: f64,
+    tc: f64,
+    dt: f64,
+) -> (Option<[f64; 2]>, [f64; 2]) {
+    peaks_of(t, fy, passive_s, tc, None, dt)
 }
 
 /// Where a fit fails, from its artefacts (no simulation).
@@ -241,15 +493,18 @@ impl Misfit {
         let (fx, fy) = (problem.fx(), problem.fy());
         let rx: Vec<f64> = (0..n).map(|i| f[i].x - fx[i]).collect();
         let ry: Vec<f64> = (0..n).map(|i| f[i].y - fy[i]).collect();
-        let (sx, sy, noise_source) = noise_floor(problem);
-        let noise = ((sx * sx + sy * sy) / 2.0).sqrt();
+        let floor = noise_floor(problem, &rx, &ry);
+        let (sy, noise) = (floor.sy, floor.pooled());
+        let noise_source = floor.source;
         let white = whiteness(&rx, &ry, opts.white_alpha);
         let phases = phases(problem, f, opts);
         let t = problem.times();
         let model_y: Vec<f64> = f.iter().map(|v| v.y).collect();
         let dt = problem.measurement().dt();
-        let (mp, ma) = peaks_of(t, fy, opts.passive_s, sy, dt);
-        let (pp, pa) = peaks_of(t, &model_y, opts.passive_s, 0.0, dt);
+        let tc = problem.measurement().contact_time_s;
+        let bw = problem.body_weight();
+        let (mp, ma) = peaks_of(t, fy, opts.passive_s, tc, Some((sy, bw)), dt);
+        let (pp, pa) = model_peaks(t, &model_y, opts.passive_s, tc, dt);
         let peaks = PeakErrors {
             measured_passive: mp,
             model_passive: pp,
