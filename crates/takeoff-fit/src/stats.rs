@@ -67,7 +67,10 @@ pub fn detrended(t: &[f64], v: &[f64]) -> Vec<f64> {
     let stt: f64 = t.iter().map(|x| (x - mt).powi(2)).sum();
     let stv: f64 = t.iter().zip(v).map(|(x, y)| (x - mt) * (y - mv)).sum();
     let b = if stt > 0.0 { stv / stt } else { 0.0 };
-    t.iter().zip(v).map(|(x, y)| y - mv - b * (x - mt)).collect()
+    t.iter()
+        .zip(v)
+        .map(|(x, y)| y - mv - b * (x - mt))
+        .collect()
 }
 
 /// The standard normal quantile z with P(Z ≤ z) = `p`, by bisection on
@@ -122,7 +125,11 @@ pub fn resolution(v: &[f64]) -> Option<f64> {
 /// autocorrelation `rho` (AR(1)): n (1 − ρ)/(1 + ρ), ρ clamped to [0, 0.999]
 /// (a negative ρ is not taken as extra information), at least 1.
 pub fn effective_samples(n: usize, rho: f64) -> f64 {
-    let r = if rho.is_finite() { rho.clamp(0.0, 0.999) } else { 0.0 };
+    let r = if rho.is_finite() {
+        rho.clamp(0.0, 0.999)
+    } else {
+        0.0
+    };
     (n as f64 * (1.0 - r) / (1.0 + r)).max(1.0)
 }
 
@@ -198,7 +205,11 @@ pub fn measured_passive_peak(
         1
     };
     let s = moving_average(fy, k);
-    let noise = if noise_sd.is_finite() { noise_sd.max(0.0) } else { 0.0 };
+    let noise = if noise_sd.is_finite() {
+        noise_sd.max(0.0)
+    } else {
+        0.0
+    };
     let min_dip = (PASSIVE_DIP_MIN_BW * bw).max(PASSIVE_DIP_NOISE_SDS * noise / (k as f64).sqrt());
     let n = s.len();
     // The highest force still to come after each sample: a dip counts only

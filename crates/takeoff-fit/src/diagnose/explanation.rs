@@ -91,15 +91,25 @@ pub(super) fn explain(
 
 /// Prefixes the verdict of the refit to the explanation.
 pub(super) fn finish_explanation(c: &Candidate, noise: f64) -> String {
+    let n_eff = c.effective_samples.unwrap_or(f64::NAN);
     let head = match (c.significant, c.delta_rmse_n, c.delta_bic) {
         (true, Some(dr), Some(db)) => format!(
-            "significant: RMSE {:+.1} N (to {:.1} N, noise floor {:.1} N), BIC {:+.0}",
+            "significant: RMSE {:+.1} N (to {:.1} N, noise floor {:.1} N), ΔBIC {:+.1} ({:.0} effective samples); {}",
             dr,
             c.rmse_after_n.unwrap_or(f64::NAN),
             noise,
-            db
+            db,
+            n_eff,
+            c.judgement
         ),
-        (false, Some(dr), Some(db)) => format!("not significant: RMSE {dr:+.1} N, BIC {db:+.0}"),
+        (false, Some(dr), Some(db)) => format!(
+            "not significant: RMSE {:+.1} N (to {:.1} N), ΔBIC {:+.1} ({:.0} effective samples); {}",
+            dr,
+            c.rmse_after_n.unwrap_or(f64::NAN),
+            db,
+            n_eff,
+            c.judgement
+        ),
         _ if c.score.is_nan() => "not screened (no neutral value to test from)".to_string(),
         _ if c.screen_gain > 0.5 => format!(
             "not refitted (with only its own parameters fitted it removes {:.0} noise variances of squared error)",

@@ -32,6 +32,7 @@ mod explanation;
 mod phases;
 mod refit;
 mod screen;
+mod signature;
 
 pub use phases::{noise_floor, whiteness, NoiseFloor, PeakErrors, PhaseStats, Whiteness};
 
@@ -57,8 +58,12 @@ pub struct DiagnoseOptions {
     pub bic_threshold: f64,
     /// Largest F-test p-value of a significant candidate.
     pub alpha: f64,
-    /// Smallest RMSE reduction of a significant candidate, as a share of the noise floor.
+    /// Smallest RMSE reduction of a significant candidate that brings the
+    /// RMSE within 15% of the noise floor, as a share of the floor.
     pub min_gain: f64,
+    /// Smallest RMSE reduction of any other significant candidate, as a
+    /// share of the RMSE before it.
+    pub min_gain_share: f64,
     /// Significance level of the whiteness test (Ljung–Box, 10 lags).
     pub white_alpha: f64,
     /// Fit options of the refits (the bootstrap is skipped).
@@ -81,6 +86,7 @@ impl DiagnoseOptions {
             bic_threshold: -10.0,
             alpha: 1e-3,
             min_gain: 0.03,
+            min_gain_share: 0.05,
             white_alpha: 0.01,
             fit,
             global_refit: true,
@@ -104,13 +110,27 @@ pub struct Candidate {
     /// RMSE change after the refit (N; negative is better), if refitted.
     #[serde(rename = "delta_rmse_N")]
     pub delta_rmse_n: Option<f64>,
-    /// BIC change after the refit (negative is better), if refitted; the
-    /// residual variance estimated from the fit.
+    /// BIC change after the refit (negative is better), if refitted, the
+    /// significance criterion: the residual variance estimated from the fit
+    /// and the sample count the residual's autocorrelation leaves,
+    /// n_eff ln(SSR₁/SSR₀) + q ln n_eff (`effective_samples`).
     pub delta_bic: Option<f64>,
-    /// BIC change with the variance fixed at the noise floor:
-    /// (SSR₁ − SSR₀)/σ²_noise + q ln m. The significance criterion.
+    /// BIC change with the variance fixed at the noise floor and every
+    /// sample counted: (SSR₁ − SSR₀)/σ²_noise + q ln m. Shown for
+    /// comparison; not the criterion (structured residuals make it large).
     pub delta_bic_noise: Option<f64>,
-    /// Nested F-test p-value, if refitted.
+    /// Effective sample size of the refit's residual, Σ n(1 − ρ)/(1 + ρ)
+    /// over Fx and Fy (ρ its lag-1 autocorrelation), if refitted.
+    pub effective_samples: Option<f64>,
+    /// Smallest RMSE reduction that counts (N), if refitted: 5% of the RMSE,
+    /// or 3% of the noise floor when the refit reaches within 15% of it.
+    #[serde(rename = "min_gain_N")]
+    pub min_gain_n: Option<f64>,
+    /// Whether every added parameter is identified and interior (not on a
+    /// bound, a finite interval narrower than half its bounds), if refitted.
+    pub identified: Option<bool>,
+    /// Nested F-test p-value counting every sample, if refitted (shown; not
+    /// the criterion).
     pub f_test_p: Option<f64>,
     /// Whether the residual is white after the refit.
     pub residual_white_after: Option<bool>,
@@ -121,6 +141,11 @@ pub struct Candidate {
     pub fitted: Vec<(String, f64)>,
     /// Significant by all criteria.
     pub significant: bool,
+    /// Whether the effect's physical signature is in the record (see docs/diagnosis.md).
+    pub signature_present: bool,
+    /// What the refit shows: where its gain lies, the signature, and what
+    /// the rule found wanting (empty if not refitted).
+    pub judgement: String,
     /// Why it ranks where it does, in words.
     pub explanation: String,
     /// The refit with its artefacts (not serialised).
@@ -139,11 +164,16 @@ impl Candidate {
             delta_rmse_n: None,
             delta_bic: None,
             delta_bic_noise: None,
+            effective_samples: None,
+            min_gain_n: None,
+            identified: None,
             f_test_p: None,
             residual_white_after: None,
             rmse_after_n: None,
             fitted: Vec::new(),
             significant: false,
+            signature_present: false,
+            judgement: String::new(),
             explanation: String::new(),
             refit: None,
         }
@@ -198,7 +228,7 @@ pub fn diagnose(
 ) -> Diagnosis {
     artefacts.assert_fits(problem);
     let misfit = phases::Misfit::of(problem, result, artefacts, opts);
-    let baseline = screen::Baseline::of(artefacts);
+    let baseline = screen::Baseline::of(problem, artefacts, &misfit, opts);
     let mut screened = screen::screen(problem, artefacts, candidates, &misfit, &baseline, opts);
     refit::refit_best(
         problem,

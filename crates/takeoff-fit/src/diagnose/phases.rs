@@ -208,11 +208,17 @@ fn component_floor(
     let (rho, colour) = match flight.as_ref().and_then(|f| f.lag1) {
         Some(r) => {
             let r = r.clamp(0.0, 0.9);
-            (r, format!(", corrected for lag-1 {r:.2} measured in flight"))
+            (
+                r,
+                format!(", corrected for lag-1 {r:.2} measured in flight"),
+            )
         }
         None => {
             let r = ASSUMED_LAG1_1KHZ.powf(dt / 0.001);
-            (r, format!(", corrected for an assumed plate lag-1 of {r:.2}"))
+            (
+                r,
+                format!(", corrected for an assumed plate lag-1 of {r:.2}"),
+            )
         }
     };
     let c = stats::noise_from_residual_second_differences(r, rho);
@@ -282,7 +288,8 @@ pub fn noise_floor(problem: &FitProblem, rx: &[f64], ry: &[f64]) -> NoiseFloor {
     let idx: Vec<usize> = (0..m.time_s.len())
         .filter(|&i| {
             let t = m.time_s[i];
-            (t < -0.01 && t > -0.01 - FLIGHT_REACH_S) || (t > tc + 0.01 && t < tc + 0.01 + FLIGHT_REACH_S)
+            (t < -0.01 && t > -0.01 - FLIGHT_REACH_S)
+                || (t > tc + 0.01 && t < tc + 0.01 + FLIGHT_REACH_S)
         })
         .collect();
     let ft: Vec<f64> = idx.iter().map(|&i| m.time_s[i]).collect();
@@ -317,7 +324,9 @@ pub fn noise_floor(problem: &FitProblem, rx: &[f64], ry: &[f64]) -> NoiseFloor {
     };
     // In-contact residuals, measured − model (the sign does not matter).
     let t = problem.times();
-    let inside: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= 0.0 && t[i] <= tc).collect();
+    let inside: Vec<usize> = (0..t.len())
+        .filter(|&i| t[i] >= 0.0 && t[i] <= tc)
+        .collect();
     let cx: Vec<f64> = inside.iter().map(|&i| rx[i]).collect();
     let cy: Vec<f64> = inside.iter().map(|&i| ry[i]).collect();
     let mx: Vec<f64> = inside.iter().map(|&i| problem.fx()[i]).collect();

@@ -1,8 +1,11 @@
 //! The best screened candidates refitted with the whole model, judged by
-//! ΔBIC at the noise floor, a nested F-test and the RMSE gain, then ranked.
+//! ΔBIC at the residual's effective sample size, a practical gain, the
+//! identification of the added parameters and the effect's signature, then
+//! ranked.
 
 use super::phases::whiteness;
 use super::screen::{Baseline, Screened};
+use super::signature;
 use super::{Candidate, DiagnoseOptions};
 use crate::fit::{fit, refine_from, FitOutcome, FitProgress};
 use crate::problem::FitProblem;
@@ -38,7 +41,14 @@ pub(super) fn refit_best(
         let Some((start, _)) = s.start.clone() else {
             continue;
         };
-        if s.candidate.screen_gain.is_nan() || s.candidate.screen_gain <= 0.0 {
+        // A structured residual gets its refits even when the screen (the
+        // effect's own parameters alone, the others held) removes nothing:
+        // the fitted parameters may have absorbed the missing effect (a
+        // hidden leg damping pushes the two-mass fit's c to its bound), and
+        // only the refit of all can take it back.
+        if s.candidate.screen_gain.is_nan()
+            || (s.candidate.screen_gain <= 0.0 && !baseline.structured)
+        {
             continue;
         }
         let e_params: Vec<&str> = me.params()[problem.model().len()..]
@@ -91,10 +101,20 @@ fn refit(
     }
 }
 
-/// Writes the refit `r1` of `full` (whose effect's own parameters are
-/// `e_params`) into `cand`, judged against the fit `result`.
+/// Writes the refit `r1` of `full` (which added the free parameters
+/// `e_params`: an effect's own, or touch-down parameters freed) into
+/// `cand`, judged against the fit `result` (docs/diagnosis.md):
+///
+/// * ΔBIC with the effective sample size of the refit's residual,
+///   n_eff ln(SSR₁/SSR₀) + q ln n_eff, n_eff = Σ n(1 − ρ₁)/(1 + ρ₁) over
+///   Fx and Fy (ρ₁ the lag-1 autocorrelation): below −10;
+/// * a practical gain: the RMSE falls by at least 5% of the RMSE, or by
+///   3% of the noise floor when the refit brings it within 15% of the floor;
+/// * every added parameter identified and interior: not on a bound, a
+///   finite Jacobian interval narrower than half its bounds;
+/// * the effect's physical signature in the record ([`signature::check`]).
 #[allow(clippy::too_many_arguments)]
-fn judge(
+pub(super) fn judge(
     cand: &mut Candidate,
     full: &FitProblem,
     e_params: &[&str],
@@ -118,12 +138,72 @@ fn judge(
     let ry1: Vec<f64> = (0..n1).map(|i| f1[i].y - full.fy()[i]).collect();
     let w1 = whiteness(&rx1, &ry1, opts.white_alpha);
     let after = &r1.result;
-    cand.delta_rmse_n = Some(after.rmse_n - result.rmse_n);
-    cand.delta_bic = Some(after.bic - result.bic);
     // Residuals are in body weights × weights; the noise floor in newtons.
     let noise_w = noise / full.body_weight();
     let dbn = (ssr1 - ssr0) / (noise_w * noise_w).max(1e-300) + q * (m as f64).ln();
+    // The rule's ΔBIC: the residual's own variance and its effective samples.
+    let n_eff = stats::effective_samples(n1, w1.lag1_fx) + stats::effective_samples(n1, w1.lag1_fy);
+    let dbe = n_eff * (ssr1.max(1e-300) / ssr0.max(1e-300)).ln() + q * n_eff.ln();
+    let near_floor = after.rmse_n <= 1.15 * noise;
+    let min_gain = if near_floor {
+        opts.min_gain * noise
+    } else {
+        opts.min_gain_share * result.rmse_n
+    };
+    let gain = result.rmse_n - after.rmse_n;
+    // Identified and interior.
+    let specs = full.model().params();
+    let mut weak = Vec::new();
+    for &name in e_params {
+        let Some(pr) = after.parameters.get(name) else {
+            continue;
+        };
+        let span = specs
+            .iter()
+            .find(|s| s.name == name)
+            .map_or(f64::INFINITY, |s| s.upper - s.lower);
+        if pr.at_bound {
+            weak.push(format!("{name} on its bound"));
+        } else if !pr.stderr.is_some_and(|e| e.is_finite() && 4.0 * e < span) {
+            weak.push(format!(
+                "{name} not identified (Jacobian interval wider than half its bounds)"
+            ));
+        }
+    }
+    // The signature, and where the gain lies, from the refit's residual.
+    let t = full.times();
+    let gains = signature::Gains::of(
+        t,
+        full.fx(),
+        full.fy(),
+        &baseline.forces,
+        f1,
+        &baseline.bounds,
+        baseline.measured_active_s,
+    );
+    let model_y: Vec<f64> = f1.iter().map(|v| v.y).collect();
+    let (refit_passive, _) = super::phases::model_peaks(
+        t,
+        &model_y,
+        opts.passive_s,
+        full.measurement().contact_time_s,
+        full.measurement().dt(),
+    );
+    let (present, why) = signature::check(
+        &cand.effect,
+        &signature::Evidence {
+            measured_passive: baseline.measured_passive,
+            refit_passive,
+            gains: &gains,
+            bw: full.body_weight(),
+            delta_rmse_n: after.rmse_n - result.rmse_n,
+        },
+    );
+    cand.delta_rmse_n = Some(after.rmse_n - result.rmse_n);
+    cand.delta_bic = Some(dbe);
     cand.delta_bic_noise = Some(dbn);
+    cand.effective_samples = Some(n_eff);
+    cand.min_gain_n = Some(min_gain);
     cand.f_test_p = Some(p);
     cand.residual_white_after = Some(w1.white);
     cand.rmse_after_n = Some(after.rmse_n);
@@ -131,20 +211,54 @@ fn judge(
         .iter()
         .map(|n| (n.to_string(), after.parameters.value(n).unwrap_or(f64::NAN)))
         .collect();
-    cand.significant = dbn < opts.bic_threshold
-        && p < opts.alpha
-        && result.rmse_n - after.rmse_n > opts.min_gain * noise;
+    cand.identified = Some(weak.is_empty());
+    cand.signature_present = present;
+    let bic_ok = dbe < opts.bic_threshold;
+    let gain_ok = gain >= min_gain;
+    cand.significant = bic_ok && gain_ok && weak.is_empty() && present;
+    let mut reasons = Vec::new();
+    if !bic_ok {
+        reasons.push(format!(
+            "ΔBIC {dbe:+.1} with {n_eff:.0} effective samples (lag-1 {:.2}/{:.2}) is not below {:.0}",
+            w1.lag1_fx, w1.lag1_fy, opts.bic_threshold
+        ));
+    }
+    if !gain_ok {
+        reasons.push(format!(
+            "the RMSE falls by {gain:.1} N, less than {min_gain:.1} N ({})",
+            if near_floor {
+                format!("{:.0}% of the noise floor", 100.0 * opts.min_gain)
+            } else {
+                format!("{:.0}% of the RMSE", 100.0 * opts.min_gain_share)
+            }
+        ));
+    }
+    reasons.extend(weak);
+    // The swing mass's "improves the shape" already says where.
+    let head = if why.contains(&gains.words()) {
+        String::new()
+    } else {
+        format!("{}; ", gains.words())
+    };
+    cand.judgement = format!(
+        "{head}{why}{}",
+        if reasons.is_empty() {
+            String::new()
+        } else {
+            format!("; {}", reasons.join("; "))
+        }
+    );
     cand.refit = Some(Box::new(r1));
 }
 
-/// Ranks: significant refits by ΔBIC at the noise floor, then the other
-/// refits by it, then the rest by screen gain; ties by name.
+/// Ranks: significant refits by the rule's ΔBIC, then the other refits by
+/// it, then the rest by screen gain; ties by name.
 pub(super) fn rank(cands: &mut [Candidate]) {
     cands.sort_by(|a, b| {
-        let key = |c: &Candidate| (!c.significant, c.delta_bic_noise.is_none());
+        let key = |c: &Candidate| (!c.significant, c.delta_bic.is_none());
         key(a)
             .cmp(&key(b))
-            .then_with(|| match (a.delta_bic_noise, b.delta_bic_noise) {
+            .then_with(|| match (a.delta_bic, b.delta_bic) {
                 (Some(x), Some(y)) => x.partial_cmp(&y).unwrap_or(std::cmp::Ordering::Equal),
                 _ => b
                     .screen_gain

@@ -13,7 +13,7 @@ use crate::problem::FitProblem;
 use crate::stats;
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
-use takeoff_model::{Effect, Model};
+use takeoff_model::{Effect, Model, Vec2};
 
 /// The fit's residual and the directions its parameters can move it in.
 pub(super) struct Baseline<'a> {
@@ -26,10 +26,26 @@ pub(super) struct Baseline<'a> {
     /// Its pseudo-inverse, for the projector onto the complement of the
     /// fitted directions (`None` without interior parameters).
     pinv: Option<DMatrix<f64>>,
+    /// The fit's forces at the compared samples (N).
+    pub forces: Vec<Vec2>,
+    /// The phase bounds (s from touch-down).
+    pub bounds: [(&'static str, f64, f64); 3],
+    /// The measured passive peak (N, s), if the record has one.
+    pub measured_passive: Option<[f64; 2]>,
+    /// Time of the measured active peak (s): compression before, extension after.
+    pub measured_active_s: f64,
+    /// The residual is structure, not noise (the fit does not fit to the noise).
+    pub structured: bool,
 }
 
 impl<'a> Baseline<'a> {
-    pub(super) fn of(artefacts: &'a FitArtefacts) -> Baseline<'a> {
+    /// The baseline of the fit `artefacts` of `problem`, whose misfit is `misfit`.
+    pub(super) fn of(
+        problem: &FitProblem,
+        artefacts: &'a FitArtefacts,
+        misfit: &Misfit,
+        opts: &DiagnoseOptions,
+    ) -> Baseline<'a> {
         let r0 = DVector::from_vec(artefacts.residuals().to_vec());
         let m = r0.len();
         let jac = artefacts.jacobian();
@@ -37,11 +53,22 @@ impl<'a> Baseline<'a> {
         let pinv: Option<DMatrix<f64>> = (jac.ncols() > 0)
             .then(|| jac.clone().pseudo_inverse(1e-12 * jac.norm()).ok())
             .flatten();
+        let t = problem.times();
         Baseline {
             r0,
             sigma2,
             jac,
             pinv,
+            forces: artefacts.forces().to_vec(),
+            bounds: super::phases::phase_bounds(
+                problem.measurement().contact_time_s,
+                opts.passive_s,
+                opts.late_s,
+                *t.last().unwrap_or(&0.0),
+            ),
+            measured_passive: misfit.peaks.measured_passive,
+            measured_active_s: misfit.peaks.measured_active[1],
+            structured: !misfit.fits_to_noise,
         }
     }
 

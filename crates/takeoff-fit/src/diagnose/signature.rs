@@ -1,0 +1,234 @@
+//! What each effect must leave in the record before a diagnosis may name it
+//! the cause: its physical signature, and where a refit's gain lies (phase ×
+//! component, measured from the refit's own residual).
+//!
+//! The table is keyed by effect name here rather than a method of the
+//! model crate's `Effect`: the model knows nothing of fitting, residuals or
+//! gains, and what counts as evidence is the diagnosis's rule (defended in
+//! docs/diagnosis.md). An effect without an entry (a user's effect, the
+//! `touchdown-state` candidate) has no signature beyond its gain.
+
+use takeoff_model::Vec2;
+
+/// Largest relative difference between the refitted model's passive peak
+/// and the measured one for the swing mass's signature.
+pub(super) const PEAK_FORCE_TOL: f64 = 0.20;
+
+/// Largest difference between their times (s).
+pub(super) const PEAK_TIME_TOL_S: f64 = 0.005;
+
+/// Share of the gain an effect's signature region must hold.
+const SHARE_COP_FX: f64 = 0.25;
+const SHARE_STIFFENING_ACTIVE_FY: f64 = 0.5;
+const SHARE_LENGTHENING_LATE: f64 = 0.25;
+const SHARE_DAMPING_EACH_HALF: f64 = 0.15;
+
+/// The squared error a refit removes, by phase and component (N²); the
+/// compression and extension halves (before and after the measured active
+/// peak) too.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Gains {
+    /// (phase, component, SSR before − after).
+    pub cells: Vec<(&'static str, &'static str, f64)>,
+    /// Before the measured active peak (compression).
+    pub compression: f64,
+    /// After it (extension).
+    pub extension: f64,
+}
+
+impl Gains {
+    /// From the forces before (`f0`) and after (`f1`) a refit against the
+    /// measured `fx`, `fy` at times `t`, with the phase `bounds` and the
+    /// measured active peak's time `t_active`.
+    pub(super) fn of(
+        t: &[f64],
+        fx: &[f64],
+        fy: &[f64],
+        f0: &[Vec2],
+        f1: &[Vec2],
+        bounds: &[(&'static str, f64, f64); 3],
+        t_active: f64,
+    ) -> Gains {
+        let mut g = Gains::default();
+        for &(name, a, b) in bounds {
+            let (mut gx, mut gy) = (0.0, 0.0);
+            for i in (0..t.len()).filter(|&i| t[i] >= a && t[i] < b) {
+                gx += (f0[i].x - fx[i]).powi(2) - (f1[i].x - fx[i]).powi(2);
+                gy += (f0[i].y - fy[i]).powi(2) - (f1[i].y - fy[i]).powi(2);
+            }
+            g.cells.push((name, "fx", gx));
+            g.cells.push((name, "fy", gy));
+        }
+        for i in 0..t.len() {
+            let d = (f0[i].x - fx[i]).powi(2) - (f1[i].x - fx[i]).powi(2)
+                + (f0[i].y - fy[i]).powi(2)
+                - (f1[i].y - fy[i]).powi(2);
+            if t[i] < t_active {
+                g.compression += d;
+            } else {
+                g.extension += d;
+            }
+        }
+        g
+    }
+
+    /// Total squared error removed (N²).
+    pub(super) fn total(&self) -> f64 {
+        self.cells.iter().map(|c| c.2).sum()
+    }
+
+    /// The squared error removed in the cells that gain (N²): the shares
+    /// are of this, so that a phase that loses does not inflate the others.
+    fn positive(&self) -> f64 {
+        self.cells.iter().map(|c| c.2.max(0.0)).sum()
+    }
+
+    /// Share of the gain in the cells that `keep` selects.
+    fn share(&self, keep: impl Fn(&str, &str) -> bool) -> f64 {
+        let tot = self.positive();
+        if tot <= 0.0 {
+            return 0.0;
+        }
+        self.cells
+            .iter()
+            .filter(|c| keep(c.0, c.1))
+            .map(|c| c.2)
+            .sum::<f64>()
+            / tot
+    }
+
+    /// Where the gain lies, in words: the cells holding at least 10% of it,
+    /// largest first ("its gain lies 62% in Fy passive, 30% in Fx active").
+    pub(super) fn words(&self) -> String {
+        let tot = self.positive();
+        if self.total() <= 0.0 {
+            return "the refit removes no squared error".into();
+        }
+        let mut cells: Vec<_> = self.cells.iter().filter(|c| c.2 / tot >= 0.1).collect();
+        cells.sort_by(|a, b| b.2.total_cmp(&a.2));
+        let parts: Vec<String> = cells
+            .iter()
+            .map(|c| {
+                format!(
+                    "{:.0}% in {} {}",
+                    100.0 * c.2 / tot,
+                    if c.1 == "fx" { "Fx" } else { "Fy" },
+                    c.0
+                )
+            })
+            .collect();
+        format!("its gain lies {}", parts.join(", "))
+    }
+}
+
+/// What the signature check sees.
+pub(super) struct Evidence<'a> {
+    /// The measured passive peak (N, s), if the record has one.
+    pub measured_passive: Option<[f64; 2]>,
+    /// The refitted model's passive peak (N, s), if it has one.
+    pub refit_passive: Option<[f64; 2]>,
+    /// Where the refit's gain lies.
+    pub gains: &'a Gains,
+    /// Body weight (N).
+    pub bw: f64,
+    /// RMSE change of the refit (N).
+    pub delta_rmse_n: f64,
+}
+
+/// Whether `effect`'s physical signature is in the record, and why, in words.
+pub(super) fn check(effect: &str, ev: &Evidence) -> (bool, String) {
+    let g = ev.gains;
+    let pct = |s: f64| format!("{:.0}%", 100.0 * s);
+    if g.total() <= 0.0 {
+        return (false, "the refit removes no squared error".into());
+    }
+    match effect {
+        "swing-mass" => match (ev.measured_passive, ev.refit_passive) {
+            (None, _) => (
+                false,
+                format!(
+                    "improves the shape (RMSE {:+.1} N; {}), but the record has no impact peak: not identified as a passive impact",
+                    ev.delta_rmse_n,
+                    g.words()
+                ),
+            ),
+            (Some(m), Some(p))
+                if (p[0] / m[0] - 1.0).abs() <= PEAK_FORCE_TOL
+                    && (p[1] - m[1]).abs() <= PEAK_TIME_TOL_S =>
+            {
+                (
+                    true,
+                    format!(
+                        "the record's impact peak ({:.2} BW at {:.1} ms) is reproduced by the refit ({:.2} BW at {:.1} ms)",
+                        m[0] / ev.bw,
+                        m[1] * 1e3,
+                        p[0] / ev.bw,
+                        p[1] * 1e3
+                    ),
+                )
+            }
+            (Some(m), p) => (
+                false,
+                format!(
+                    "the record has an impact peak ({:.2} BW at {:.1} ms) but the refit does not reproduce it ({}; within {:.0}% and {:.0} ms needed): not identified as a passive impact",
+                    m[0] / ev.bw,
+                    m[1] * 1e3,
+                    p.map_or("no passive peak".to_string(), |p| format!(
+                        "{:.2} BW at {:.1} ms",
+                        p[0] / ev.bw,
+                        p[1] * 1e3
+                    )),
+                    100.0 * PEAK_FORCE_TOL,
+                    PEAK_TIME_TOL_S * 1e3
+                ),
+            ),
+        },
+        "cop-shift" => {
+            let s = g.share(|_, c| c == "fx");
+            (
+                s >= SHARE_COP_FX,
+                format!(
+                    "{} of its gain is in Fx, the force direction (at least {} needed)",
+                    pct(s),
+                    pct(SHARE_COP_FX)
+                ),
+            )
+        }
+        "stiffening-spring" => {
+            let s = g.share(|p, c| p == "active" && c == "fy");
+            (
+                s >= SHARE_STIFFENING_ACTIVE_FY,
+                format!(
+                    "{} of its gain is in Fy of the active phase, the active peak's shape (at least {} needed)",
+                    pct(s),
+                    pct(SHARE_STIFFENING_ACTIVE_FY)
+                ),
+            )
+        }
+        "leg-lengthening" => {
+            let s = g.share(|p, _| p == "late");
+            (
+                s >= SHARE_LENGTHENING_LATE,
+                format!(
+                    "{} of its gain is in the late phase (at least {} needed)",
+                    pct(s),
+                    pct(SHARE_LENGTHENING_LATE)
+                ),
+            )
+        }
+        "leg-damping" => {
+            let tot = g.positive().max(1e-300);
+            let (c, e) = (g.compression / tot, g.extension / tot);
+            (
+                c >= SHARE_DAMPING_EACH_HALF && e >= SHARE_DAMPING_EACH_HALF,
+                format!(
+                    "its gain is {} in compression and {} in extension (a damper acts in both, with opposite signs; at least {} each needed)",
+                    pct(c),
+                    pct(e),
+                    pct(SHARE_DAMPING_EACH_HALF)
+                ),
+            )
+        }
+        _ => (true, "no signature beyond its gain".into()),
+    }
+}
