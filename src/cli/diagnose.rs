@@ -20,9 +20,12 @@ Examples:
 Fits the model, then reports the residual by phase (passive impact: the first 40 ms;
 active; the last 30 ms before take-off) and component, peak and impulse errors, the force
 direction error, whether the residual is noise or structure (against the noise floor of the
-recording itself), and every effect the model lacks, ranked: a candidate is significant
-when its refit lowers BIC by more than 10, passes a nested F-test at p < 0.001 and lowers
-the RMSE by more than 3% of the noise floor.";
+recording itself: flight and in-contact high-frequency content, never 0), and every effect
+the model lacks, ranked: a candidate is significant when its refit lowers BIC by more than
+10 counting the effective samples of its autocorrelated residual, lowers the RMSE by at
+least 5% (3% of the noise floor when it reaches the floor), its parameters are identified
+and off their bounds, and the effect's physical signature is in the record
+(docs/diagnosis.md).";
 
 /// Options of `diagnose`.
 #[derive(Debug, clap::Args)]

@@ -205,13 +205,7 @@ pub fn fit(f: &FitData) -> String {
         ),
         (
             "measured contact",
-            format!(
-                "{:.1} ms{}",
-                m.contact_time_s * 1e3,
-                m.noise_sd_n
-                    .map(|s| format!("; noise SD in flight {s:.1} N"))
-                    .unwrap_or_default()
-            ),
+            format!("{:.1} ms", m.contact_time_s * 1e3),
         ),
         (
             "RMSE",
@@ -446,7 +440,7 @@ pub fn diagnosis(d: &Diagnosis, phase_rule: &PhaseRule) -> String {
             opt(pk.contact_time_error_s, |e| format!("{:+.1} ms", e * 1e3)),
         ),
     ]));
-    let _ = writeln!(o, "<h3>Candidate effects, best first</h3>\n<p>A candidate is significant when its refit lowers BIC (variance at the noise floor) by more than 10, passes the nested F-test at p &lt; 0.001 and lowers the RMSE by more than 3% of the noise floor. Significant rows are shaded.</p>");
+    let _ = writeln!(o, "<h3>Candidate effects, best first</h3>\n<p>A candidate is significant when its refit lowers BIC by more than 10 counting the effective samples its residual's autocorrelation leaves (the ΔBIC shown), lowers the RMSE by at least 5% of the RMSE (3% of the noise floor when it brings the RMSE within 15% of the floor), its added parameters are identified and off their bounds, and the effect's physical signature is in the record (docs/diagnosis.md). Significant rows are shaded.</p>");
     let rows: Vec<Vec<String>> = d
         .candidates
         .iter()
@@ -469,8 +463,9 @@ pub fn diagnosis(d: &Diagnosis, phase_rule: &PhaseRule) -> String {
                 },
                 format!("num:{:.3}", c.score_p),
                 format!("num:{}", opt(c.delta_rmse_n, |v| signed(v, 1))),
-                format!("num:{}", opt(c.delta_bic_noise, |v| signed(v, 1))),
-                format!("num:{}", opt(c.f_test_p, |v| format!("{v:.2e}"))),
+                format!("num:{}", opt(c.delta_bic, |v| signed(v, 1))),
+                format!("num:{}", opt(c.effective_samples, |v| format!("{v:.0}"))),
+                if c.signature_present { "yes" } else { "no" }.to_string(),
                 c.residual_white_after
                     .map(|w| if w { "white" } else { "structured" }.to_string())
                     .unwrap_or_else(|| "–".into()),
@@ -486,7 +481,8 @@ pub fn diagnosis(d: &Diagnosis, phase_rule: &PhaseRule) -> String {
             "score p",
             "ΔRMSE (N)",
             "ΔBIC",
-            "F-test p",
+            "effective samples",
+            "signature",
             "residual after",
             "refitted values",
             "why",

@@ -92,7 +92,7 @@ impl Gains {
         self.cells
             .iter()
             .filter(|c| keep(c.0, c.1))
-            .map(|c| c.2)
+            .map(|c| c.2.max(0.0))
             .sum::<f64>()
             / tot
     }
