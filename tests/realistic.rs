@@ -261,3 +261,215 @@ fn the_measured_passive_peak_is_where_the_model_has_it() {
         }
     }
 }
+
+// ---------------------------------------------------------------------------
+// The diagnosis's verdicts (issue 12, items 1-5): the recordings with flight
+// on both sides and a correct sidecar. (The sidecar and stance-only cases are
+// tested apart.)
+
+/// The realistic fixtures whose expected verdict is the diagnosis's alone.
+const DIAGNOSIS_CASES: [&str; 8] = [
+    "control-lengthening",
+    "control-two-mass",
+    "cop-shift",
+    "leg-damping",
+    "zero-threshold",
+    "zero-threshold-quiet",
+    "rate-300hz",
+    "rate-1500hz",
+];
+
+/// `takeoff diagnose FILE --model MODEL --json --bootstrap 0`.
+fn diagnosis_of(path: &std::path::Path, model: &str) -> Value {
+    let dir = tempfile::tempdir().unwrap();
+    run_json(
+        dir.path(),
+        &[
+            "diagnose",
+            path.to_str().unwrap(),
+            "--model",
+            model,
+            "--json",
+            "--bootstrap",
+            "0",
+        ],
+        0,
+    )
+}
+
+/// The truth's pooled noise SD (N): √((σx² + σy²)/2) of the AR(1) noise,
+/// the white noise and the hum (amplitude A, SD A/√2; 0.3 of it on Fx).
+fn true_pooled_noise(t: &Value) -> f64 {
+    let r = &t["recording"];
+    let bw = f(&t["parameters"]["mass_kg"]) * 9.81;
+    let (white, hum) = (f(&r["white_noise_bw"]), f(&r["hum_bw"]));
+    let var = |c: &str, hum_share: f64| {
+        f(&r["ar1_noise"][c]["sd_bw"]).powi(2) + white.powi(2) + (hum_share * hum).powi(2) / 2.0
+    };
+    (bw * bw * (var("fx", f(&r["hum_on_fx"])) + var("fy", 1.0)) / 2.0).sqrt()
+}
+
+fn significant(d: &Value) -> Vec<String> {
+    d["candidates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["significant"] == true)
+        .map(|c| c["effect"].as_str().unwrap().to_string())
+        .collect()
+}
+
+#[test]
+fn the_diagnosis_reaches_the_expected_verdict() {
+    // The truth file's `expected`: nothing significant on the controls
+    // (coloured noise, hum, drift, zeros, 300 and 1500 Hz), the hidden effect
+    // first and significant, with its signature in the record.
+    for name in DIAGNOSIS_CASES {
+        let t = truth(name);
+        let d = diagnosis_of(&csv(name), t["start_model"].as_str().unwrap());
+        let expected: Vec<String> = t["expected"]["significant"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_str().unwrap().to_string())
+            .collect();
+        assert_eq!(significant(&d), expected, "{name}: {}", d["verdict"]);
+        if let Some(first) = t["expected"]["first_candidate"].as_str() {
+            let c = &d["candidates"][0];
+            assert_eq!(c["effect"], first, "{name}");
+            assert_eq!(c["signature_present"], true, "{name}: {}", c["judgement"]);
+            assert_eq!(c["identified"], true, "{name}: {}", c["judgement"]);
+            // The rule's ΔBIC is the one shown, and it is below −10.
+            assert!(f(&c["delta_bic"]) < -10.0, "{name}: {}", c["delta_bic"]);
+            assert!(d["verdict"].as_str().unwrap().starts_with(first), "{name}");
+        }
+        for c in d["candidates"].as_array().unwrap() {
+            // Significant only with the signature.
+            if c["significant"] == true {
+                assert_eq!(c["signature_present"], true, "{name}: {c}");
+            }
+        }
+        assert!(f(&d["noise_floor_N"]) > 0.0, "{name}");
+        assert_eq!(
+            d["peaks"]["measured_passive"].is_null(),
+            t["expected"]["passive_peak"] == false,
+            "{name}: {}",
+            d["peaks"]["measured_passive"]
+        );
+    }
+}
+
+#[test]
+fn the_hidden_leg_damping_is_found_and_takes_the_fit_to_the_floor() {
+    // Missed before issue 12: the screen (damping alone, the two-mass
+    // parameters held) removes nothing, because the two-mass fit absorbed
+    // the damping (c on its bound). The refit of all takes it back.
+    let t = truth("leg-damping");
+    let d = diagnosis_of(&csv("leg-damping"), "two-mass");
+    let c = &d["candidates"][0];
+    assert_eq!(c["effect"], "leg-damping");
+    let floor = f(&d["noise_floor_N"]);
+    assert!(f(&d["rmse_N"]) > 5.0 * floor, "{}", d["rmse_N"]);
+    assert!(
+        f(&c["rmse_after_N"]) < 1.15 * floor,
+        "{}",
+        c["rmse_after_N"]
+    );
+    // The refitted damping within 20% of the truth's b.
+    let b = c["fitted"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p[0] == "b")
+        .map(|p| f(&p[1]))
+        .unwrap();
+    let tb = f(&t["parameters"]["b"]);
+    assert!((b / tb - 1.0).abs() < 0.2, "b {b} vs {tb}");
+}
+
+#[test]
+fn the_noise_floor_is_the_recordings_noise() {
+    // Within ±25% of the truth's pooled SD, also at 300 Hz and on both
+    // zero-thresholded plates (zero-threshold-quiet: all flight samples are
+    // zeros, 0.0 N before issue 12).
+    for name in DIAGNOSIS_CASES {
+        let t = truth(name);
+        let d = diagnosis_of(&csv(name), t["start_model"].as_str().unwrap());
+        let (floor, truth) = (f(&d["noise_floor_N"]), true_pooled_noise(&t));
+        assert!(
+            (floor / truth - 1.0).abs() < 0.25,
+            "{name}: floor {floor:.2} N, truly {truth:.2} N ({})",
+            d["noise_source"]
+        );
+    }
+    let d = diagnosis_of(&csv("zero-threshold-quiet"), "two-mass");
+    assert!(
+        d["noise_source"]
+            .as_str()
+            .unwrap()
+            .contains("zero-thresholded"),
+        "{}",
+        d["noise_source"]
+    );
+}
+
+/// A copy of `name` (CSV and sidecar) in `dir` that keeps `keep` samples of
+/// flight farther than 10 ms from the contact on each side (and the samples
+/// within 10 ms of it).
+fn with_flight(dir: &std::path::Path, name: &str, keep: usize) -> PathBuf {
+    let t = truth(name);
+    let (td, to) = (
+        f(&t["contact"]["touchdown_s"]),
+        f(&t["contact"]["takeoff_s"]),
+    );
+    let text = std::fs::read_to_string(csv(name)).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    let rows: Vec<(f64, &str)> = lines
+        .map(|l| (l.split(',').next().unwrap().parse::<f64>().unwrap(), l))
+        .collect();
+    let before: Vec<usize> = (0..rows.len()).filter(|&i| rows[i].0 < td - 0.01).collect();
+    let after: Vec<usize> = (0..rows.len()).filter(|&i| rows[i].0 > to + 0.01).collect();
+    let first = before[before.len() - keep];
+    let last = after[keep - 1];
+    let mut out = String::from(header);
+    out.push('\n');
+    for r in &rows[first..=last] {
+        out.push_str(r.1);
+        out.push('\n');
+    }
+    let path = dir.join(format!("{name}-flight{keep}.csv"));
+    std::fs::write(&path, out).unwrap();
+    std::fs::copy(
+        fixture(&format!("realistic/{name}.json")),
+        path.with_extension("json"),
+    )
+    .unwrap();
+    path
+}
+
+#[test]
+fn the_noise_floor_does_not_hinge_on_a_few_flight_samples() {
+    // Issue 12: 12 instead of 20 flight samples moved the floor from 6 N to
+    // 54 N on a 300 Hz stance. Removing 8 of 20 (10 → 6 per side) moves it
+    // by less than 20%, and both stay within 25% of the truth.
+    let dir = tempfile::tempdir().unwrap();
+    let t = truth("rate-300hz");
+    let truth_sd = true_pooled_noise(&t);
+    let floors: Vec<f64> = [10, 6]
+        .iter()
+        .map(|&k| {
+            let d = diagnosis_of(&with_flight(dir.path(), "rate-300hz", k), "two-mass");
+            f(&d["noise_floor_N"])
+        })
+        .collect();
+    assert!(
+        (floors[1] / floors[0] - 1.0).abs() < 0.2,
+        "20 flight samples: {:.2} N; 12: {:.2} N",
+        floors[0],
+        floors[1]
+    );
+    for fl in &floors {
+        assert!((fl / truth_sd - 1.0).abs() < 0.25, "{fl} vs {truth_sd}");
+    }
+}

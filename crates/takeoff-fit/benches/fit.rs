@@ -1,8 +1,10 @@
 //! Benchmarks of identification: one two-mass trial with all nine effect
 //! parameters (and the touch-down alignment) free on one core, the shipped
-//! 30-jump squad on two cores, and a full diagnosis.
+//! 30-jump squad on two cores, a full diagnosis, and the diagnosis of real
+//! stances (Fukuchi et al. 2017, `fixtures/real/fukuchi2017`) on one core at
+//! the default settings (issue 12: at most 3 s each).
 //!
-//! Run: `cargo bench -p takeoff-fit [fit1|squad|diagnose]`. The trials are
+//! Run: `cargo bench -p takeoff-fit [fit1|squad|diagnose|diagnose-real]`. The trials are
 //! the shipped fixtures (read here with takeoff-io, a dev-dependency only).
 
 use std::path::{Path, PathBuf};
@@ -103,6 +105,45 @@ fn main() {
             t.elapsed().as_secs_f64(),
             evals as f64 / 30.0
         );
+    }
+    if want("diagnose-real") {
+        let dir = root().join("fixtures/real/fukuchi2017");
+        let mut worst: f64 = 0.0;
+        for name in [
+            "RBDS008_rearfoot_stance001",
+            "RBDS008_rearfoot_stance003",
+            "RBDS008_rearfoot_stance005",
+            "RBDS002_forefoot_stance001",
+            "RBDS002_forefoot_stance002",
+        ] {
+            for preset in ["spring-mass", "two-mass"] {
+                let p = problem(&dir.join(format!("{name}.csv")), preset);
+                let mut o = FitOptions::new(1);
+                o.bootstrap = 0;
+                let t0 = Instant::now();
+                let r = one.install(|| fit(&p, &o, &|_| {}));
+                let t1 = t0.elapsed().as_secs_f64();
+                let cands = candidates_for(p.model(), &Registry::builtin());
+                let d = one.install(|| {
+                    diagnose(
+                        &p,
+                        &r.result,
+                        &r.artefacts,
+                        &cands,
+                        &DiagnoseOptions::new(1),
+                        &|_| {},
+                    )
+                });
+                let t2 = t0.elapsed().as_secs_f64() - t1;
+                worst = worst.max(t2);
+                println!(
+                    "diagnose-real: {name} from {preset}, 1 core: fit {t1:.2} s + diagnosis {t2:.2} s; {} refitted; verdict: {}",
+                    d.candidates.iter().filter(|c| c.rmse_after_n.is_some()).count(),
+                    d.verdict
+                );
+            }
+        }
+        println!("diagnose-real: slowest diagnosis {worst:.2} s (issue 12: at most 3 s)");
     }
     if want("diagnose") {
         for (name, preset) in [("cop-shift", "two-mass"), ("paper-ladder", "spring-mass")] {

@@ -12,6 +12,9 @@ use crate::problem::FitProblem;
 use crate::result::FitResult;
 use crate::stats;
 
+/// The longest correlation time a residual is counted with (s).
+const MAX_CORRELATION_S: f64 = 0.005;
+
 /// Refits the `opts.refit_top` candidates of the largest positive screen
 /// gain (ties: the earlier one) and judges each against the fit `result`.
 pub(super) fn refit_best(
@@ -110,9 +113,12 @@ fn refit(
 ///   Fx and Fy (ρ₁ the lag-1 autocorrelation): below −10;
 /// * a practical gain: the RMSE falls by at least 5% of the RMSE, or by
 ///   3% of the noise floor when the refit brings it within 15% of the floor;
-/// * every added parameter identified and interior: not on a bound, a
-///   finite Jacobian interval narrower than half its bounds;
-/// * the effect's physical signature in the record ([`signature::check`]).
+/// * the effect's physical signature in the record ([`signature::check`]);
+/// * every added parameter identified and interior (not on a bound other
+///   than its natural value, a finite Jacobian interval narrower than half
+///   its bounds) — reported always, required when the effect has no
+///   signature beyond its gain (a parameter pushed to its bound while
+///   another effect is still missing does not undo a reproduced impact).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn judge(
     cand: &mut Candidate,
@@ -142,7 +148,14 @@ pub(super) fn judge(
     let noise_w = noise / full.body_weight();
     let dbn = (ssr1 - ssr0) / (noise_w * noise_w).max(1e-300) + q * (m as f64).ln();
     // The rule's ΔBIC: the residual's own variance and its effective samples.
-    let n_eff = stats::effective_samples(n1, w1.lag1_fx) + stats::effective_samples(n1, w1.lag1_fy);
+    // A lag-1 above exp(−dt/5 ms) is the shape of a misfit, not a process
+    // whose correlation length these samples can measure: it is counted as a
+    // correlation time of 5 ms (one independent value per 10 ms), so that the
+    // shortest structure the diagnosis names (an impact peak 10–15 ms wide)
+    // counts as at least one independent value.
+    let rho_max = (-full.measurement().dt() / MAX_CORRELATION_S).exp();
+    let n_eff = stats::effective_samples(n1, w1.lag1_fx.min(rho_max))
+        + stats::effective_samples(n1, w1.lag1_fy.min(rho_max));
     let dbe = n_eff * (ssr1.max(1e-300) / ssr0.max(1e-300)).ln() + q * n_eff.ln();
     let near_floor = after.rmse_n <= 1.15 * noise;
     let min_gain = if near_floor {
@@ -158,10 +171,8 @@ pub(super) fn judge(
         let Some(pr) = after.parameters.get(name) else {
             continue;
         };
-        let span = specs
-            .iter()
-            .find(|s| s.name == name)
-            .map_or(f64::INFINITY, |s| s.upper - s.lower);
+        let spec = specs.iter().find(|s| s.name == name);
+        let span = spec.map_or(f64::INFINITY, |s| s.upper - s.lower);
         if pr.at_bound {
             weak.push(format!("{name} on its bound"));
         } else if !pr.stderr.is_some_and(|e| e.is_finite() && 4.0 * e < span) {
@@ -215,7 +226,11 @@ pub(super) fn judge(
     cand.signature_present = present;
     let bic_ok = dbe < opts.bic_threshold;
     let gain_ok = gain >= min_gain;
-    cand.significant = bic_ok && gain_ok && weak.is_empty() && present;
+    // Parameters on a bound or not identified are reported (their values
+    // are not findings); they bar significance when the effect has no
+    // physical signature to check (the gain is then the only evidence).
+    let has_signature = signature::has_signature(&cand.effect);
+    cand.significant = bic_ok && gain_ok && present && (has_signature || weak.is_empty());
     let mut reasons = Vec::new();
     if !bic_ok {
         reasons.push(format!(
@@ -233,7 +248,17 @@ pub(super) fn judge(
             }
         ));
     }
-    reasons.extend(weak);
+    if !weak.is_empty() {
+        reasons.push(format!(
+            "{}: {}",
+            weak.join(", "),
+            if has_signature {
+                "these values are not findings"
+            } else {
+                "not identified, and the effect has no signature beyond its gain"
+            }
+        ));
+    }
     // The swing mass's "improves the shape" already says where.
     let head = if why.contains(&gains.words()) {
         String::new()

@@ -135,6 +135,14 @@ pub(super) struct Evidence<'a> {
     pub delta_rmse_n: f64,
 }
 
+/// Whether `effect` has a physical signature in this table.
+pub(super) fn has_signature(effect: &str) -> bool {
+    matches!(
+        effect,
+        "swing-mass" | "cop-shift" | "leg-damping" | "stiffening-spring" | "leg-lengthening"
+    )
+}
+
 /// Whether `effect`'s physical signature is in the record, and why, in words.
 pub(super) fn check(effect: &str, ev: &Evidence) -> (bool, String) {
     let g = ev.gains;
