@@ -166,8 +166,14 @@ fn the_papers_ladder_lowers_the_error_at_each_rung() {
             .map(|s| s.as_str().unwrap().to_string())
             .collect()
     };
+    // Rung 0: the paper adds leg lengthening first, but with the swing mass
+    // still missing its refit gains about 2% of a residual 130 times the
+    // noise floor (942.8 -> 922.3 N), below the practical gain of issue 12
+    // (5% of the RMSE): not significant. The swing mass (942.8 -> 385.9 N,
+    // the impact peak reproduced) is.
+    assert!(sig(0).contains(&"swing-mass".to_string()), "{:?}", sig(0));
     assert!(
-        sig(0).contains(&"leg-lengthening".to_string()),
+        !sig(0).contains(&"leg-lengthening".to_string()),
         "{:?}",
         sig(0)
     );
