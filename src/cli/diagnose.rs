@@ -99,17 +99,17 @@ pub fn describe(f: &Fitted, d: &Diagnosis) -> String {
     );
     let _ = writeln!(
         o,
-        "  RMSE {:.1} N ({:.3} BW); noise floor {:.1} N (from {}); residual {}",
+        "  RMSE {:.1} N ({:.3} BW); noise floor {:.1} N; residual {}",
         d.rmse_n,
         d.rmse_n / bw,
         d.noise_floor_n,
-        d.noise_source,
         if d.residual_white {
             "white (noise)"
         } else {
             "structured (not noise)"
         }
     );
+    let _ = writeln!(o, "  noise floor from {}", d.noise_source);
     let _ = writeln!(o, "  where it fails (model - measured):");
     let _ = writeln!(
         o,

@@ -208,17 +208,11 @@ fn component_floor(
     let (rho, colour) = match flight.as_ref().and_then(|f| f.lag1) {
         Some(r) => {
             let r = r.clamp(0.0, 0.9);
-            (
-                r,
-                format!(", corrected for lag-1 {r:.2} measured in flight"),
-            )
+            (r, format!(", lag-1 {r:.2} from the flight"))
         }
         None => {
             let r = ASSUMED_LAG1_1KHZ.powf(dt / 0.001);
-            (
-                r,
-                format!(", corrected for an assumed plate lag-1 of {r:.2}"),
-            )
+            (r, format!(", assumed plate lag-1 {r:.2}"))
         }
     };
     let c = stats::noise_from_residual_second_differences(r, rho);
@@ -334,8 +328,10 @@ pub fn noise_floor(problem: &FitProblem, rx: &[f64], ry: &[f64]) -> NoiseFloor {
     let dt = m.dt();
     let (sy, wy) = component_floor(flight_y, &cy, &my, &why, dt);
     let (sx, wx) = component_floor(flight_x, &cx, &mx, &why, dt);
-    let source = if wx == wy {
-        wy
+    // Fy's words; Fx's too when it was obtained another way.
+    let method = |w: &str| w.split(" (").next().unwrap_or("").to_string();
+    let source = if method(&wx) == method(&wy) {
+        format!("Fy: {wy}; Fx the same way")
     } else {
         format!("Fy: {wy}; Fx: {wx}")
     };

@@ -234,8 +234,8 @@ pub(super) fn judge(
     let mut reasons = Vec::new();
     if !bic_ok {
         reasons.push(format!(
-            "ΔBIC {dbe:+.1} with {n_eff:.0} effective samples (lag-1 {:.2}/{:.2}) is not below {:.0}",
-            w1.lag1_fx, w1.lag1_fy, opts.bic_threshold
+            "ΔBIC not below {:.0} (residual lag-1 {:.2} in Fx, {:.2} in Fy)",
+            opts.bic_threshold, w1.lag1_fx, w1.lag1_fy
         ));
     }
     if !gain_ok {

@@ -19,7 +19,7 @@ pub(super) const PEAK_TIME_TOL_S: f64 = 0.005;
 
 /// Share of the gain an effect's signature region must hold.
 const SHARE_COP_FX: f64 = 0.25;
-const SHARE_STIFFENING_ACTIVE_FY: f64 = 0.5;
+const SHARE_STIFFENING_FY: f64 = 0.5;
 const SHARE_LENGTHENING_LATE: f64 = 0.25;
 const SHARE_DAMPING_EACH_HALF: f64 = 0.15;
 
@@ -203,13 +203,16 @@ pub(super) fn check(effect: &str, ev: &Evidence) -> (bool, String) {
             )
         }
         "stiffening-spring" => {
-            let s = g.share(|p, c| p == "active" && c == "fy");
+            // A stiffer spring changes the leg force's magnitude, not its
+            // direction: the gain lies in Fy (the refitted spring-mass
+            // parameters spread it over the phases around the active peak).
+            let s = g.share(|_, c| c == "fy");
             (
-                s >= SHARE_STIFFENING_ACTIVE_FY,
+                s >= SHARE_STIFFENING_FY,
                 format!(
-                    "{} of its gain is in Fy of the active phase, the active peak's shape (at least {} needed)",
+                    "{} of its gain is in Fy, the leg force's magnitude (at least {} needed)",
                     pct(s),
-                    pct(SHARE_STIFFENING_ACTIVE_FY)
+                    pct(SHARE_STIFFENING_FY)
                 ),
             )
         }
