@@ -473,3 +473,73 @@ fn the_noise_floor_does_not_hinge_on_a_few_flight_samples() {
         assert!((fl / truth_sd - 1.0).abs() < 0.25, "{fl} vs {truth_sd}");
     }
 }
+
+// ---------------------------------------------------------------------------
+// Real stances (fixtures/real/fukuchi2017, CC BY, Fukuchi et al. 2017): the
+// diagnosis names a passive impact only with its signature.
+
+fn fukuchi(name: &str) -> PathBuf {
+    fixture(&format!("real/fukuchi2017/{name}.csv"))
+}
+
+#[test]
+fn no_passive_impact_is_claimed_on_forefoot_stances() {
+    // From the spring-mass model the swing mass is a candidate; on forefoot
+    // stances it must never be significant (issue 12: it was declared on
+    // both). Its refit may lower the RMSE, but the refitted model does not
+    // reproduce the record's early transient as an impact.
+    for name in ["RBDS002_forefoot_stance001", "RBDS002_forefoot_stance002"] {
+        let d = diagnosis_of(&fukuchi(name), "spring-mass");
+        let sm = d["candidates"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["effect"] == "swing-mass")
+            .unwrap_or_else(|| panic!("{name}: no swing-mass row"));
+        assert_eq!(sm["significant"], false, "{name}: {}", sm["judgement"]);
+        assert!(
+            !d["verdict"].as_str().unwrap().starts_with("swing-mass"),
+            "{name}: {}",
+            d["verdict"]
+        );
+        assert!(f(&d["noise_floor_N"]) > 0.0, "{name}");
+    }
+}
+
+#[test]
+fn a_swing_mass_named_on_a_rearfoot_stance_reproduces_its_impact_peak() {
+    for name in [
+        "RBDS008_rearfoot_stance001",
+        "RBDS008_rearfoot_stance003",
+        "RBDS008_rearfoot_stance005",
+    ] {
+        let d = diagnosis_of(&fukuchi(name), "spring-mass");
+        for c in d["candidates"].as_array().unwrap() {
+            if c["effect"] == "swing-mass" && c["significant"] == true {
+                assert_eq!(c["signature_present"], true, "{name}");
+                assert!(!d["peaks"]["measured_passive"].is_null(), "{name}");
+                assert!(
+                    c["judgement"]
+                        .as_str()
+                        .unwrap()
+                        .contains("is reproduced by the refit"),
+                    "{name}: {}",
+                    c["judgement"]
+                );
+            }
+        }
+        assert!(f(&d["noise_floor_N"]) > 0.0, "{name}");
+    }
+}
+
+#[test]
+fn the_rearfoot_impact_peak_is_found_where_it_is() {
+    // RBDS008 stance 3: the source's summary (impact peak 1366.1 N at 40 ms
+    // after the stance window's start, the first contact sample; 300 Hz)
+    // against the diagnosis's measured passive peak: within one sample and 1%.
+    let d = diagnosis_of(&fukuchi("RBDS008_rearfoot_stance003"), "two-mass");
+    let p = &d["peaks"]["measured_passive"];
+    assert!(!p.is_null(), "no passive peak found");
+    assert!((f(&p[0]) / 1366.1 - 1.0).abs() < 0.01, "{p}");
+    assert!((f(&p[1]) - 0.040).abs() <= 1.0 / 300.0 + 1e-3, "{p}");
+}

@@ -362,4 +362,77 @@ mod tests {
         let est = noise_from_second_differences(&noisy);
         assert!((est / 0.5 - 1.0).abs() < 0.15, "{est}");
     }
+
+    #[test]
+    fn the_censored_normal_sd_inverts_the_share_of_zeros() {
+        // Source: the normal distribution. With σ = 10, P(|X| < 15) =
+        // 2Φ(1.5) − 1 = 0.866 386; the estimate from that share and the
+        // threshold 15 must give σ back.
+        let share = 1.0 - 2.0 * normal_sf(1.5);
+        assert!((share - 0.866_386).abs() < 1e-5, "{share}");
+        let sd = censored_normal_sd(share, 15.0).unwrap();
+        assert!((sd - 10.0).abs() < 1e-6, "{sd}");
+        // All zeros, or none: no estimate.
+        assert!(censored_normal_sd(1.0, 15.0).is_none());
+        assert!(censored_normal_sd(0.0, 15.0).is_none());
+        // The quantile inverts the tail (z of 0.975 is 1.959 964).
+        assert!((normal_quantile(0.975) - 1.959_964).abs() < 1e-5);
+    }
+
+    #[test]
+    fn the_residual_noise_is_corrected_for_ar1_colour() {
+        // AR(1) noise of SD 1 and lag-1 0.5: the second difference has SD
+        // √(6 − 8ρ + 2ρ²) = √2.5; uncorrected, the white formula reads
+        // √(2.5/6) = 0.65 of the SD; corrected, within 10% of 1.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let rho: f64 = 0.5;
+        let mut x = 0.0;
+        let v: Vec<f64> = (0..4000)
+            .map(|_| {
+                x = rho * x + (1.0 - rho * rho).sqrt() * crate::synth::normal(&mut rng);
+                x
+            })
+            .collect();
+        let white = noise_from_residual_second_differences(&v, 0.0);
+        let corrected = noise_from_residual_second_differences(&v, rho);
+        assert!((white - 0.645).abs() < 0.06, "{white}");
+        assert!((corrected - 1.0).abs() < 0.1, "{corrected}");
+    }
+
+    #[test]
+    fn detrending_removes_a_drift_and_the_resolution_is_the_smallest_step() {
+        let t: Vec<f64> = (0..50).map(|i| i as f64 * 1e-3).collect();
+        let v: Vec<f64> = t.iter().map(|t| 3.0 + 40.0 * t).collect();
+        assert!(detrended(&t, &v).iter().all(|r| r.abs() < 1e-12));
+        assert_eq!(resolution(&[0.0, 0.5, 0.5, 2.0, 1.25]), Some(0.5));
+        assert_eq!(resolution(&[1.0, 1.0]), None);
+        // AR(1) effective samples: n(1 − ρ)/(1 + ρ); ρ < 0 counts as 0.
+        assert!((effective_samples(300, 0.5) - 100.0).abs() < 1e-9);
+        assert_eq!(effective_samples(300, -0.3), 300.0);
+    }
+
+    #[test]
+    fn the_passive_peak_needs_a_body_weight_and_a_real_dip() {
+        // A two-hump force of 1 kN body weight at 1 kHz: an impact of 2 BW
+        // at 10 ms, a trough of 1.5 BW at 20 ms, an active peak of 2.5 BW.
+        let bw = 1000.0;
+        let f = |t: f64| {
+            let imp = 2000.0 * (-((t - 0.010) / 0.004).powi(2)).exp();
+            let act = 2500.0 * (std::f64::consts::PI * t / 0.2).sin().powi(2);
+            imp.max(act)
+        };
+        let fy: Vec<f64> = (0..200).map(|i| f(i as f64 * 1e-3)).collect();
+        let (p, tr) = measured_passive_peak(&fy, 1e-3, 0.0, bw, 80).unwrap();
+        assert!((p as i64 - 10).abs() <= 1, "{p}");
+        assert!(tr > p && fy[tr] < fy[p] - 0.03 * bw);
+        // The trough between the humps is about 150 N (at 17 ms), a dip of
+        // 1.85 BW: noise of 300 N SD (2 smoothed SDs: 346 N) does not hide
+        // it. An impact of 0.9 BW is below the 1 BW floor.
+        assert!(measured_passive_peak(&fy, 1e-3, 300.0, bw, 80).is_some());
+        let low: Vec<f64> = fy.iter().map(|v| v * 0.45).collect();
+        assert!(measured_passive_peak(&low, 1e-3, 0.0, bw, 80).is_none());
+        // A rise without a dip has no passive peak.
+        let rise: Vec<f64> = (0..200).map(|i| 2500.0 * (i as f64 / 200.0)).collect();
+        assert!(measured_passive_peak(&rise, 1e-3, 0.0, bw, 80).is_none());
+    }
 }

@@ -250,7 +250,7 @@ fn component_floor(
     // The resolution of the values is a lower bound: quantisation noise of
     // a step q has SD q/√12.
     let q = stats::resolution(measured).map_or(0.0, |q| q / 12f64.sqrt());
-    if !(sd >= q) || !(sd > 0.0) {
+    if sd.is_nan() || sd < q || sd <= 0.0 {
         let q = if q > 0.0 { q } else { f64::MIN_POSITIVE };
         return (q, format!("the resolution of the values ({words})"));
     }
