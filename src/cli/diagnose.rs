@@ -23,9 +23,8 @@ direction error, whether the residual is noise or structure (against the noise f
 recording itself: flight and in-contact high-frequency content, never 0), and every effect
 the model lacks, ranked: a candidate is significant when its refit lowers BIC by more than
 10 counting the effective samples of its autocorrelated residual, lowers the RMSE by at
-least 5% (3% of the noise floor when it reaches the floor), its parameters are identified
-and off their bounds, and the effect's physical signature is in the record
-(docs/diagnosis.md).";
+least 5% (3% of the noise floor when it reaches the floor), and the effect's physical
+signature is in the record (docs/diagnosis.md).";
 
 /// Options of `diagnose`.
 #[derive(Debug, clap::Args)]

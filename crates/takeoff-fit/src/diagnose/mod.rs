@@ -10,21 +10,24 @@
 //!    projected on the effect's sensitivity, orthogonally to what the fitted
 //!    parameters can already do. The best few are refitted (a small GA over
 //!    the new effect's parameters, then Levenberg–Marquardt over all), and
-//!    judged by ΔBIC, a nested F-test and whether the residual becomes white.
+//!    judged against the residual they have to explain (docs/diagnosis.md).
 //!
-//! A candidate is significant only when the refit lowers BIC by more than 10
-//! (very strong evidence, Kass & Raftery 1995) with the likelihood's
-//! variance set to the recording's noise floor, the nested F-test's p is
-//! below 0.001, and the RMSE falls by more than 3% of the noise floor. On
-//! data whose model is complete, chance improvements from q extra parameters
-//! are about q noise variances, far from all three. (The usual BIC, whose
-//! variance is estimated from the residual itself, is reported too; when
-//! another missing effect leaves a large structured residual it hides real
-//! improvements, so it is not the criterion.)
+//! A candidate is significant only when (issue 12) its refit lowers BIC by
+//! more than 10 counting the effective samples of its autocorrelated
+//! residual (n_eff = Σ n(1 − ρ)/(1 + ρ), correlation counted up to 5 ms),
+//! lowers the RMSE by at least 5% of the RMSE (3% of the noise floor when it
+//! brings the RMSE within 15% of the floor), and the effect's physical
+//! signature is in the record (`signature`: for the swing mass, an impact
+//! peak the refit reproduces); added parameters on a bound or unidentified
+//! are reported, and bar significance for effects without a signature. The
+//! ΔBIC at the noise floor counting every sample, the criterion before, is
+//! reported too: on residuals 10–20× the noise with lag-1 0.96–1.00 it
+//! calls almost any refit significant.
 //!
-//! One file per step: `phases` (where it fails, the noise floor and the
-//! whiteness), `screen` (score and nonlinear screen), `refit` (refits,
-//! judgement and ranking), `explanation` (the words). The diagnosis starts
+//! One file per step: `phases` (where it fails, the noise floor, the peaks
+//! and the whiteness), `screen` (score and nonlinear screen), `refit`
+//! (refits, judgement and ranking), `signature` (what each effect must leave
+//! in the record), `explanation` (the words). The diagnosis starts
 //! from the fit's [`FitArtefacts`]: the optimum is not simulated again nor
 //! its Jacobian rebuilt, and each refit's own artefacts judge the refit.
 
