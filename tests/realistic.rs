@@ -3,10 +3,11 @@
 //! noise, hum and drift at measured magnitudes, zero-thresholded plates,
 //! 300 and 1500 Hz, wrong sidecars, stance-only records. Each fixture's
 //! `NAME.truth.json` holds the truth and the verdict a correct tool should
-//! reach (`expected`, issue 12). These tests hold what the tool does today
-//! and must keep doing: every file reads as written, the contact is found
-//! where the truth puts it, and the measured passive peak is where the
-//! model's is. The expected verdicts are data for issue 12, not tests here.
+//! reach (`expected`, issue 12). These tests hold that every file reads as
+//! written, the contact is found where the truth puts it, the measured
+//! passive peak is where the model's is, and (below) the diagnosis's
+//! expected verdicts on the recordings with flight and a correct sidecar,
+//! its noise floor, and its verdicts on the real Fukuchi 2017 stances.
 
 mod common;
 
