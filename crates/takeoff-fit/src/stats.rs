@@ -177,8 +177,11 @@ pub const PASSIVE_PEAK_MIN_BW: f64 = 1.0;
 /// dips of Fukuchi et al. 2017 are 0.05–0.06 BW).
 pub const PASSIVE_DIP_MIN_BW: f64 = 0.03;
 
-/// Smallest dip after a measured passive peak, in (smoothed) noise SDs.
-pub const PASSIVE_DIP_NOISE_SDS: f64 = 2.0;
+/// Smallest dip after a measured passive peak, in (smoothed) noise SDs of
+/// the noise floor, whose in-contact estimate on real 300 Hz plates is 3–8×
+/// the sensor's noise: one such SD (the heel-strike dip of Fukuchi's RBDS008
+/// stance 1 is 43 N against a floor of 37 N).
+pub const PASSIVE_DIP_NOISE_SDS: f64 = 1.0;
 
 /// The passive (impact) peak of a measured vertical force `fy` sampled every
 /// `dt` from touch-down, with noise SD `noise_sd` (N) and body weight `bw`
@@ -426,7 +429,7 @@ mod tests {
         assert!((p as i64 - 10).abs() <= 1, "{p}");
         assert!(tr > p && fy[tr] < fy[p] - 0.03 * bw);
         // The trough between the humps is about 150 N (at 17 ms), a dip of
-        // 1.85 BW: noise of 300 N SD (2 smoothed SDs: 346 N) does not hide
+        // 1.85 BW: noise of 300 N SD (one smoothed SD: 173 N) does not hide
         // it. An impact of 0.9 BW is below the 1 BW floor.
         assert!(measured_passive_peak(&fy, 1e-3, 300.0, bw, 80).is_some());
         let low: Vec<f64> = fy.iter().map(|v| v * 0.45).collect();
