@@ -33,6 +33,106 @@ pub fn noise_from_second_differences(v: &[f64]) -> f64 {
     1.4826 * mad / 6f64.sqrt()
 }
 
+/// Robust standard deviation: the median absolute deviation from the
+/// median × 1.4826 (the normal distribution's factor), which a few outliers
+/// (a spike, an impact's corner) do not move.
+pub fn robust_sd(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    let med = median(v);
+    let a: Vec<f64> = v.iter().map(|x| (x - med).abs()).collect();
+    1.4826 * median(&a)
+}
+
+/// Median (the mean of the middle two of an even count).
+pub fn median(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    let mut a = v.to_vec();
+    a.sort_by(f64::total_cmp);
+    let n = a.len();
+    if n % 2 == 1 {
+        a[n / 2]
+    } else {
+        0.5 * (a[n / 2 - 1] + a[n / 2])
+    }
+}
+
+/// `v` (sampled at times `t`) less its least-squares straight line: a
+/// plate's drift removed before its noise is measured.
+pub fn detrended(t: &[f64], v: &[f64]) -> Vec<f64> {
+    let (mt, mv) = (mean(t), mean(v));
+    let stt: f64 = t.iter().map(|x| (x - mt).powi(2)).sum();
+    let stv: f64 = t.iter().zip(v).map(|(x, y)| (x - mt) * (y - mv)).sum();
+    let b = if stt > 0.0 { stv / stt } else { 0.0 };
+    t.iter()
+        .zip(v)
+        .map(|(x, y)| y - mv - b * (x - mt))
+        .collect()
+}
+
+/// The standard normal quantile z with P(Z ≤ z) = `p`, by bisection on
+/// [`normal_sf`] (to 1e-10; `p` in (0, 1)).
+pub fn normal_quantile(p: f64) -> f64 {
+    let (mut lo, mut hi) = (-10.0, 10.0);
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if 1.0 - normal_sf(mid) < p {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// The SD of zero-mean normal noise of which a share `zero_share` of the
+/// samples fell inside ±`threshold` (a plate that writes exact zeros below
+/// `threshold`): σ = threshold / z, z the (1 + share)/2 quantile
+/// (a censored-normal estimate; the non-zero samples alone are the tails,
+/// whose SD is not the noise).
+pub fn censored_normal_sd(zero_share: f64, threshold: f64) -> Option<f64> {
+    (zero_share > 0.0 && zero_share < 1.0 && threshold > 0.0)
+        .then(|| threshold / normal_quantile((1.0 + zero_share) / 2.0))
+}
+
+/// Noise SD from second differences of a residual `v` (measured − a smooth
+/// fitted model, so the signal's curvature is not in it) with a robust
+/// scale, corrected for AR(1) colour of lag-1 `rho`: the second difference
+/// of AR(1) noise of SD σ has SD σ √(6 − 8ρ + 2ρ²) (√6 when white).
+pub fn noise_from_residual_second_differences(v: &[f64], rho: f64) -> f64 {
+    if v.len() < 5 {
+        return f64::NAN;
+    }
+    let d2: Vec<f64> = v.windows(3).map(|w| w[0] - 2.0 * w[1] + w[2]).collect();
+    robust_sd(&d2) / (6.0 - 8.0 * rho + 2.0 * rho * rho).sqrt()
+}
+
+/// The smallest step between distinct values of `v` (a plate's or a file's
+/// resolution), if there are two distinct values.
+pub fn resolution(v: &[f64]) -> Option<f64> {
+    let mut a = v.to_vec();
+    a.sort_by(f64::total_cmp);
+    a.windows(2)
+        .map(|w| w[1] - w[0])
+        .filter(|d| *d > 1e-12)
+        .min_by(f64::total_cmp)
+}
+
+/// Effective sample size of `n` samples of a series with lag-1
+/// autocorrelation `rho` (AR(1)): n (1 − ρ)/(1 + ρ), ρ clamped to [0, 0.999]
+/// (a negative ρ is not taken as extra information), at least 1.
+pub fn effective_samples(n: usize, rho: f64) -> f64 {
+    let r = if rho.is_finite() {
+        rho.clamp(0.0, 0.999)
+    } else {
+        0.0
+    };
+    (n as f64 * (1.0 - r) / (1.0 + r)).max(1.0)
+}
+
 /// Centred moving average over `k` samples (odd; shorter at the ends).
 pub fn moving_average(v: &[f64], k: usize) -> Vec<f64> {
     let h = k / 2;
@@ -64,6 +164,87 @@ pub fn measured_passive_phase(fy: &[f64], dt: f64, noise_sd: f64) -> Option<(usi
     let (a, b) = (p.saturating_sub(k), (p + k + 1).min(fy.len()));
     let raw = (a..b).max_by(|&x, &y| fy[x].total_cmp(&fy[y])).unwrap_or(p);
     Some((raw, t))
+}
+
+/// Smallest passive (impact) peak of a measured vertical force, in body
+/// weights: below it an early maximum is the first rise's wiggle, not an
+/// impact (the Fukuchi et al. 2017 heel strikes peak at 1.3–2.0 BW; a
+/// zero-thresholded plate's first samples wiggle at a few newtons).
+pub const PASSIVE_PEAK_MIN_BW: f64 = 1.0;
+
+/// Smallest dip after a measured passive peak, in body weights, whatever
+/// the noise: 3% BW (20 N for a 69 kg runner; the shallowest heel-strike
+/// dips of Fukuchi et al. 2017 are 0.05–0.06 BW).
+pub const PASSIVE_DIP_MIN_BW: f64 = 0.03;
+
+/// Smallest dip after a measured passive peak, in (smoothed) noise SDs of
+/// the noise floor, whose in-contact estimate on real 300 Hz plates is 3–8×
+/// the sensor's noise: one such SD (the heel-strike dip of Fukuchi's RBDS008
+/// stance 1 is 43 N against a floor of 37 N).
+pub const PASSIVE_DIP_NOISE_SDS: f64 = 1.0;
+
+/// The passive (impact) peak of a measured vertical force `fy` sampled every
+/// `dt` from touch-down, with noise SD `noise_sd` (N) and body weight `bw`
+/// (N), searched among the first `search` samples. Smoothed over about 3 ms
+/// above 500 Hz (not below, where an impact is only a few samples wide), it
+/// is the first local maximum of at least [`PASSIVE_PEAK_MIN_BW`] whose
+/// dip — the fall to a trough before the force exceeds the peak again,
+/// measured against the lower of the peak and the highest force after the
+/// trough (the second rise, to the active peak) — is at least
+/// [`PASSIVE_DIP_MIN_BW`] and [`PASSIVE_DIP_NOISE_SDS`] smoothed noise SDs
+/// (`noise_sd`/√k). Works without
+/// noise (`noise_sd` 0: the body-weight rules alone). Returns (index of the
+/// raw peak, index of the trough) into `fy`.
+pub fn measured_passive_peak(
+    fy: &[f64],
+    dt: f64,
+    noise_sd: f64,
+    bw: f64,
+    search: usize,
+) -> Option<(usize, usize)> {
+    let k = if dt < 1.0 / 500.0 {
+        ((0.003 / dt).round() as usize).max(1) | 1
+    } else {
+        1
+    };
+    let s = moving_average(fy, k);
+    let noise = if noise_sd.is_finite() {
+        noise_sd.max(0.0)
+    } else {
+        0.0
+    };
+    let min_dip = (PASSIVE_DIP_MIN_BW * bw).max(PASSIVE_DIP_NOISE_SDS * noise / (k as f64).sqrt());
+    let n = s.len();
+    // The highest force still to come after each sample: a dip counts only
+    // up to the rise that follows it (the active peak may be lower than an
+    // impact, as in a long-jump take-off).
+    let mut later = vec![f64::NEG_INFINITY; n + 1];
+    for j in (0..n).rev() {
+        later[j] = later[j + 1].max(s[j]);
+    }
+    for p in 1..search.min(n.saturating_sub(1)) {
+        if !(s[p] >= s[p - 1] && s[p] > s[p + 1] && s[p] >= PASSIVE_PEAK_MIN_BW * bw) {
+            continue;
+        }
+        // The deepest dip before the force exceeds the peak again, measured
+        // against the lower of the peak and the highest force after the dip.
+        let (mut trough, mut depth) = (p, f64::NEG_INFINITY);
+        let mut j = p + 1;
+        while j < n && s[j] <= s[p] {
+            let d = s[p].min(later[j + 1]) - s[j];
+            if d > depth {
+                (trough, depth) = (j, d);
+            }
+            j += 1;
+        }
+        if depth < min_dip {
+            continue;
+        }
+        let (a, b) = (p.saturating_sub(k), (p + k + 1).min(fy.len()));
+        let raw = (a..b).max_by(|&x, &y| fy[x].total_cmp(&fy[y])).unwrap_or(p);
+        return Some((raw, trough));
+    }
+    None
 }
 
 /// Autocorrelation of `v` at lags 1..=`h` (biased estimator, mean removed).
@@ -183,5 +364,78 @@ mod tests {
         let noisy: Vec<f64> = s.iter().zip(&w).map(|(a, b)| 100.0 * a + 0.5 * b).collect();
         let est = noise_from_second_differences(&noisy);
         assert!((est / 0.5 - 1.0).abs() < 0.15, "{est}");
+    }
+
+    #[test]
+    fn the_censored_normal_sd_inverts_the_share_of_zeros() {
+        // Source: the normal distribution. With σ = 10, P(|X| < 15) =
+        // 2Φ(1.5) − 1 = 0.866 386; the estimate from that share and the
+        // threshold 15 must give σ back.
+        let share = 1.0 - 2.0 * normal_sf(1.5);
+        assert!((share - 0.866_386).abs() < 1e-5, "{share}");
+        let sd = censored_normal_sd(share, 15.0).unwrap();
+        assert!((sd - 10.0).abs() < 1e-6, "{sd}");
+        // All zeros, or none: no estimate.
+        assert!(censored_normal_sd(1.0, 15.0).is_none());
+        assert!(censored_normal_sd(0.0, 15.0).is_none());
+        // The quantile inverts the tail (z of 0.975 is 1.959 964).
+        assert!((normal_quantile(0.975) - 1.959_964).abs() < 1e-5);
+    }
+
+    #[test]
+    fn the_residual_noise_is_corrected_for_ar1_colour() {
+        // AR(1) noise of SD 1 and lag-1 0.5: the second difference has SD
+        // √(6 − 8ρ + 2ρ²) = √2.5; uncorrected, the white formula reads
+        // √(2.5/6) = 0.65 of the SD; corrected, within 10% of 1.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let rho: f64 = 0.5;
+        let mut x = 0.0;
+        let v: Vec<f64> = (0..4000)
+            .map(|_| {
+                x = rho * x + (1.0 - rho * rho).sqrt() * crate::synth::normal(&mut rng);
+                x
+            })
+            .collect();
+        let white = noise_from_residual_second_differences(&v, 0.0);
+        let corrected = noise_from_residual_second_differences(&v, rho);
+        assert!((white - 0.645).abs() < 0.06, "{white}");
+        assert!((corrected - 1.0).abs() < 0.1, "{corrected}");
+    }
+
+    #[test]
+    fn detrending_removes_a_drift_and_the_resolution_is_the_smallest_step() {
+        let t: Vec<f64> = (0..50).map(|i| i as f64 * 1e-3).collect();
+        let v: Vec<f64> = t.iter().map(|t| 3.0 + 40.0 * t).collect();
+        assert!(detrended(&t, &v).iter().all(|r| r.abs() < 1e-12));
+        assert_eq!(resolution(&[0.0, 0.5, 0.5, 2.0, 1.25]), Some(0.5));
+        assert_eq!(resolution(&[1.0, 1.0]), None);
+        // AR(1) effective samples: n(1 − ρ)/(1 + ρ); ρ < 0 counts as 0.
+        assert!((effective_samples(300, 0.5) - 100.0).abs() < 1e-9);
+        assert_eq!(effective_samples(300, -0.3), 300.0);
+    }
+
+    #[test]
+    fn the_passive_peak_needs_a_body_weight_and_a_real_dip() {
+        // A two-hump force of 1 kN body weight at 1 kHz: an impact of 2 BW
+        // at 10 ms, a trough of 1.5 BW at 20 ms, an active peak of 2.5 BW.
+        let bw = 1000.0;
+        let f = |t: f64| {
+            let imp = 2000.0 * (-((t - 0.010) / 0.004).powi(2)).exp();
+            let act = 2500.0 * (std::f64::consts::PI * t / 0.2).sin().powi(2);
+            imp.max(act)
+        };
+        let fy: Vec<f64> = (0..200).map(|i| f(i as f64 * 1e-3)).collect();
+        let (p, tr) = measured_passive_peak(&fy, 1e-3, 0.0, bw, 80).unwrap();
+        assert!((p as i64 - 10).abs() <= 1, "{p}");
+        assert!(tr > p && fy[tr] < fy[p] - 0.03 * bw);
+        // The trough between the humps is about 150 N (at 17 ms), a dip of
+        // 1.85 BW: noise of 300 N SD (one smoothed SD: 173 N) does not hide
+        // it. An impact of 0.9 BW is below the 1 BW floor.
+        assert!(measured_passive_peak(&fy, 1e-3, 300.0, bw, 80).is_some());
+        let low: Vec<f64> = fy.iter().map(|v| v * 0.45).collect();
+        assert!(measured_passive_peak(&low, 1e-3, 0.0, bw, 80).is_none());
+        // A rise without a dip has no passive peak.
+        let rise: Vec<f64> = (0..200).map(|i| 2500.0 * (i as f64 / 200.0)).collect();
+        assert!(measured_passive_peak(&rise, 1e-3, 0.0, bw, 80).is_none());
     }
 }
