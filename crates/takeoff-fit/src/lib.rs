@@ -55,6 +55,7 @@ mod result;
 mod stats;
 pub mod synth;
 pub mod table1;
+pub mod touchdown_check;
 mod termination;
 mod uncertainty;
 
