@@ -55,8 +55,8 @@ mod result;
 mod stats;
 pub mod synth;
 pub mod table1;
-pub mod touchdown_check;
 mod termination;
+pub mod touchdown_check;
 mod uncertainty;
 
 pub use diagnose::{diagnose, DiagnoseOptions, Diagnosis};

@@ -284,7 +284,10 @@ impl TouchdownCheck {
     /// Adds the refit's α0 and vy (the diagnosis's `touchdown-state`
     /// candidate, the model's assumptions) and judges again.
     pub fn add_refit(&mut self, angle_of_attack_deg: f64, vy_m_s: f64, model: &str) {
-        for (q, v) in [("angle_of_attack_deg", angle_of_attack_deg), ("vy_m_s", vy_m_s)] {
+        for (q, v) in [
+            ("angle_of_attack_deg", angle_of_attack_deg),
+            ("vy_m_s", vy_m_s),
+        ] {
             self.estimates.push(Estimate {
                 quantity: q.into(),
                 value: v,

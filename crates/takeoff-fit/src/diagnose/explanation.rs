@@ -124,6 +124,17 @@ pub(super) fn verdict(
     white: bool,
 ) -> String {
     match candidates.iter().find(|c| c.significant) {
+        Some(c) if c.effect == super::TOUCHDOWN_STATE => format!(
+            "the touch-down state is wrong, not the model: freeing it lowers the RMSE from {:.1} N to {:.1} N (noise floor {:.1} N); {}",
+            rmse_n,
+            c.rmse_after_n.unwrap_or(f64::NAN),
+            noise,
+            c.fitted
+                .iter()
+                .map(|(n, v)| format!("{n} {v:.3}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
         Some(c) => format!(
             "{} is missing: adding it lowers the RMSE from {:.1} N to {:.1} N (noise floor {:.1} N)",
             c.effect,

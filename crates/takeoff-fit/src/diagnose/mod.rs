@@ -32,6 +32,9 @@ mod explanation;
 mod phases;
 mod refit;
 mod screen;
+mod touchdown;
+
+pub use touchdown::{CONTACT_MISS_SAMPLES, CONTACT_MISS_SHARE, TOUCHDOWN_STATE};
 
 pub use phases::{noise_floor, whiteness, PeakErrors, PhaseStats, Whiteness};
 
@@ -66,6 +69,8 @@ pub struct DiagnoseOptions {
     /// Also refit each candidate by a full GA (seeded with the local refit's
     /// start) and keep the better of the two.
     pub global_refit: bool,
+    /// Tolerances of the touch-down check and the kind of stance.
+    pub touchdown: crate::touchdown_check::CheckOptions,
 }
 
 impl DiagnoseOptions {
@@ -84,6 +89,7 @@ impl DiagnoseOptions {
             white_alpha: 0.01,
             fit,
             global_refit: true,
+            touchdown: crate::touchdown_check::CheckOptions::default(),
         }
     }
 }
@@ -121,6 +127,8 @@ pub struct Candidate {
     pub fitted: Vec<(String, f64)>,
     /// Significant by all criteria.
     pub significant: bool,
+    /// Whether the effect's physical signature is in the record (see docs/diagnosis.md).
+    pub signature_present: bool,
     /// Why it ranks where it does, in words.
     pub explanation: String,
     /// The refit with its artefacts (not serialised).
@@ -144,6 +152,8 @@ impl Candidate {
             rmse_after_n: None,
             fitted: Vec::new(),
             significant: false,
+            // Checked only for `touchdown-state` here (diagnose/touchdown.rs).
+            signature_present: true,
             explanation: String::new(),
             refit: None,
         }
@@ -177,6 +187,10 @@ pub struct Diagnosis {
     pub peaks: PeakErrors,
     /// Candidates, best first.
     pub candidates: Vec<Candidate>,
+    /// The touch-down state checked against the record (`null` in documents
+    /// written before it existed).
+    #[serde(default)]
+    pub touchdown_check: Option<crate::touchdown_check::TouchdownCheck>,
     /// One sentence: what the diagnosis concludes.
     pub verdict: String,
 }
@@ -210,6 +224,9 @@ pub fn diagnose(
         progress,
     );
     let mut cands: Vec<Candidate> = screened.into_iter().map(|s| s.candidate).collect();
+    let (td_cand, touchdown_check) =
+        touchdown::touchdown_state(problem, result, &baseline, misfit.noise, opts, progress);
+    cands.extend(td_cand);
     refit::rank(&mut cands);
     for c in cands.iter_mut() {
         c.explanation = explanation::finish_explanation(c, misfit.noise);
@@ -233,6 +250,7 @@ pub fn diagnose(
         phases: misfit.phases,
         peaks: misfit.peaks,
         candidates: cands,
+        touchdown_check: Some(touchdown_check),
         verdict,
     }
 }

@@ -70,7 +70,7 @@ pub(super) fn refit_best(
 /// fit, in case the new effect moves the optimum of the old parameters into
 /// another basin; the one of lower BIC is kept. (Seeding the GA with the old
 /// optimum instead lets its elite take over the population too early.)
-fn refit(
+pub(super) fn refit(
     full: &FitProblem,
     start: &[f64],
     seed: u64,
@@ -94,7 +94,7 @@ fn refit(
 /// Writes the refit `r1` of `full` (whose effect's own parameters are
 /// `e_params`) into `cand`, judged against the fit `result`.
 #[allow(clippy::too_many_arguments)]
-fn judge(
+pub(super) fn judge(
     cand: &mut Candidate,
     full: &FitProblem,
     e_params: &[&str],

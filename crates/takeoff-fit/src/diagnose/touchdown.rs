@@ -1,0 +1,193 @@
+//! The `touchdown-state` candidate: the angle of attack and the vertical
+//! velocity at touch-down freed (and the leg length too when that lowers the
+//! criterion), refitted from the current optimum and judged by the same rule
+//! as the physical effects ([`super::refit::judge`]).
+//!
+//! Its physical signature ([`Candidate::signature_present`]) is in the record
+//! when the touch-down check is inconsistent (an estimate from the record —
+//! the contact time's angle, or the refit's α0 or vy — differs from the given
+//! value beyond its tolerance, [`crate::touchdown_check`]) or the fitted
+//! model's contact time misses the measured one by more than
+//! [`CONTACT_MISS_SHARE`] of it (at least [`CONTACT_MISS_SAMPLES`] samples):
+//! a wrong angle of attack shows first as a wrong contact time, since a
+//! spring-mass stance spans 2 L0 cos α0. Without the signature the candidate
+//! is never significant.
+
+use super::refit::{judge, refit};
+use super::screen::Baseline;
+use super::{Candidate, DiagnoseOptions};
+use crate::fit::FitProgress;
+use crate::problem::FitProblem;
+use crate::result::FitResult;
+use crate::touchdown_check::{check, Given, TouchdownCheck};
+use takeoff_model::TOUCHDOWN_PARAMS;
+
+/// The candidate's name in `candidates[].effect`.
+pub const TOUCHDOWN_STATE: &str = "touchdown-state";
+
+/// A fitted contact time that differs from the measured one by more than
+/// this share of it is a miss (1.5%: 1.8 ms of a 123 ms take-off; the
+/// controls' fits miss by 0.3 ms, `sidecar-angle-plus6`'s by 2.9 ms).
+pub const CONTACT_MISS_SHARE: f64 = 0.015;
+/// ... and by at least this many sampling intervals (the measured contact
+/// time is known to about one).
+pub const CONTACT_MISS_SAMPLES: f64 = 2.0;
+
+// The touch-down parameters, as the model declares them (TOUCHDOWN_PARAMS).
+const VX: &str = TOUCHDOWN_PARAMS[1].name;
+const VY: &str = TOUCHDOWN_PARAMS[2].name;
+const LEG: &str = TOUCHDOWN_PARAMS[3].name;
+const ALPHA: &str = TOUCHDOWN_PARAMS[4].name;
+
+/// The touch-down check of the fit `result` and, unless α0 and vy are both
+/// already free, the `touchdown-state` candidate refitted and judged.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn touchdown_state(
+    problem: &FitProblem,
+    result: &FitResult,
+    baseline: &Baseline,
+    noise: f64,
+    opts: &DiagnoseOptions,
+    progress: &(dyn Fn(FitProgress) + Sync),
+) -> (Option<Candidate>, TouchdownCheck) {
+    let value = |n: &str| result.parameters.value(n).unwrap_or(f64::NAN);
+    let given = Given {
+        vx_m_s: value(VX),
+        vy_m_s: value(VY),
+        leg_length_m: value(LEG),
+        angle_of_attack_deg: value(ALPHA),
+    };
+    let mut td = check(problem.measurement(), &given, &opts.touchdown);
+    let is_free = |n: &str| result.free.iter().any(|f| f == n);
+    let freed: Vec<&str> = [ALPHA, VY].into_iter().filter(|n| !is_free(n)).collect();
+    if freed.is_empty() {
+        return (None, td);
+    }
+    let mut best: Option<Candidate> = None;
+    let with_leg: Vec<&str> = freed
+        .iter()
+        .copied()
+        .chain((!is_free(LEG)).then_some(LEG))
+        .collect();
+    let variants: Vec<Vec<&str>> = if with_leg.len() > freed.len() {
+        vec![freed, with_leg]
+    } else {
+        vec![freed]
+    };
+    for (v, names) in variants.iter().enumerate() {
+        let mut all_free: Vec<&str> = result.free.iter().map(String::as_str).collect();
+        all_free.extend(names.iter().copied());
+        let start = result.values();
+        let Ok(full) = problem.with_model(problem.model().clone(), start.clone(), &all_free) else {
+            continue;
+        };
+        let seed = opts.seed.wrapping_add(2000 + v as u64);
+        let r1 = refit(&full, &start, seed, opts, progress);
+        let mut cand = Candidate::unscreened(TOUCHDOWN_STATE);
+        judge(&mut cand, &full, names, r1, result, baseline, noise, opts);
+        // "When it lowers the criterion": the leg length is kept free only if
+        // the refit with it has the lower ΔBIC at the noise floor.
+        let better = match (&best, cand.delta_bic_noise) {
+            (None, _) => true,
+            (Some(b), Some(d)) => d < b.delta_bic_noise.unwrap_or(f64::INFINITY),
+            _ => false,
+        };
+        if better {
+            best = Some(cand);
+        }
+    }
+    let Some(mut cand) = best else {
+        return (None, td);
+    };
+    let refitted = |n: &str| {
+        cand.refit
+            .as_ref()
+            .and_then(|r| r.result.parameters.value(n))
+    };
+    if let (Some(a), Some(vy)) = (refitted(ALPHA), refitted(VY)) {
+        td.add_refit(a, vy, &result.model);
+    }
+    let ssr1 = cand.refit.as_ref().map_or(f64::NAN, |r| r.artefacts.cost());
+    cand.screen_gain = (baseline.r0.norm_squared() - ssr1) / baseline.sigma2;
+    let miss = contact_miss(problem, result);
+    cand.signature_present = !td.consistent || miss.is_some();
+    cand.significant = cand.significant && cand.signature_present;
+    cand.explanation = explain(&cand, &td, miss, result);
+    (Some(cand), td)
+}
+
+/// The fitted contact time's miss (model − measured, s), when it exceeds the
+/// rule of the module docs.
+fn contact_miss(problem: &FitProblem, result: &FitResult) -> Option<f64> {
+    let tc = result.measured_contact_time_s;
+    let model = result.model_summary.contact_time_s?;
+    let d = model - tc;
+    let limit = (CONTACT_MISS_SHARE * tc).max(CONTACT_MISS_SAMPLES * problem.measurement().dt());
+    (d.abs() > limit).then_some(d)
+}
+
+/// The candidate's explanation, from the numbers.
+fn explain(cand: &Candidate, td: &TouchdownCheck, miss: Option<f64>, result: &FitResult) -> String {
+    let mut parts = Vec::new();
+    let given_a = td.sidecar.angle_of_attack_deg.unwrap_or(f64::NAN);
+    let given_vy = td.sidecar.vy_m_s.unwrap_or(f64::NAN);
+    if let Some(e) = td
+        .estimates
+        .iter()
+        .find(|e| e.method == crate::touchdown_check::CONTACT_TIME)
+    {
+        parts.push(format!(
+            "the record's contact time implies {:.1} deg, the sidecar says {:.1} deg",
+            e.value, given_a
+        ));
+    }
+    if let Some(d) = miss {
+        parts.push(format!(
+            "the fitted model's contact time is {:.1} ms, the measured {:.1} ms ({:+.1} ms)",
+            (result.measured_contact_time_s + d) * 1e3,
+            result.measured_contact_time_s * 1e3,
+            d * 1e3
+        ));
+    }
+    let fitted: Vec<String> = cand
+        .fitted
+        .iter()
+        .map(|(n, v)| {
+            let given = result.parameters.value(n).unwrap_or(f64::NAN);
+            format!("{n} {} (given {})", short(*v), short(given))
+        })
+        .collect();
+    if let (Some(before), Some(after)) = (Some(result.rmse_n), cand.rmse_after_n) {
+        parts.push(format!(
+            "freeing the touch-down state lowers the RMSE from {:.1} N to {:.1} N with {}",
+            before,
+            after,
+            fitted.join(", ")
+        ));
+    }
+    if let Some(e) = td
+        .estimates
+        .iter()
+        .find(|e| e.method == crate::touchdown_check::REFIT && e.quantity == VY && !e.agrees)
+    {
+        parts.push(format!(
+            "the refit's vy ({:+.2} m/s) differs from the sidecar's ({:+.2} m/s) by more than {} m/s although the residual hardly changes: vy trades off against the leg lengthening, check the video",
+            e.value, given_vy, td.tolerance.vy_m_s
+        ));
+    }
+    if !cand.signature_present {
+        parts.push(
+            "the touch-down check is consistent and the fitted contact time matches the measured one: no sign of a wrong touch-down state".into(),
+        );
+    }
+    parts.join("; ")
+}
+
+/// A value with four significant digits.
+fn short(v: f64) -> String {
+    if v.abs() >= 100.0 {
+        format!("{v:.1}")
+    } else {
+        format!("{v:.3}")
+    }
+}
