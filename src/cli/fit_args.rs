@@ -6,10 +6,18 @@ use takeoff_io::ContactOptions;
 /// Fitting options.
 #[derive(Debug, Clone, clap::Args)]
 pub struct FitArgs {
-    /// Parameters to fit, comma-separated (default: every effect parameter and
-    /// touchdown_shift_s, the alignment of the model's touch-down with the
-    /// detected one; touch-down parameters stay fixed unless named here).
-    #[arg(long, value_name = "NAMES", value_delimiter = ',')]
+    /// Parameters to fit, comma-separated. The default: every effect parameter and
+    /// touchdown_shift_s (the alignment of the model's touch-down with the detected
+    /// one); the touch-down parameters stay fixed. `+NAME` adds to the default list
+    /// (`--free +angle_of_attack_deg,+vy_m_s`), `-NAME` removes from it
+    /// (`--free -touchdown_shift_s`), plain names replace it (`--free k,eps`: only
+    /// those); plain names and `+`/`-` together start from the plain names.
+    #[arg(
+        long,
+        value_name = "NAMES",
+        value_delimiter = ',',
+        allow_hyphen_values = true
+    )]
     pub free: Option<Vec<String>>,
     /// Seed of the genetic algorithm and the bootstrap: the same seed gives the same result.
     #[arg(long, default_value_t = 1)]
@@ -48,23 +56,72 @@ pub struct FitArgs {
     pub timing: bool,
 }
 
+/// The default free list of `model`: every effect parameter and the touch-down shift.
+pub fn default_free(model: &takeoff_model::Model) -> Vec<String> {
+    model.params()[takeoff_model::TOUCHDOWN_LEN..]
+        .iter()
+        .map(|s| s.name.to_string())
+        .chain(std::iter::once(
+            takeoff_fit::TOUCHDOWN_SHIFT.name.to_string(),
+        ))
+        .collect()
+}
+
 impl FitArgs {
-    /// The free parameter names for `model`.
-    pub fn free_names(&self, model: &takeoff_model::Model) -> Vec<String> {
-        match &self.free {
-            Some(list) => list
-                .iter()
-                .map(|s| s.trim().to_string())
-                .filter(|s| !s.is_empty())
-                .collect(),
-            None => model.params()[takeoff_model::TOUCHDOWN_LEN..]
-                .iter()
-                .map(|s| s.name.to_string())
-                .chain(std::iter::once(
-                    takeoff_fit::TOUCHDOWN_SHIFT.name.to_string(),
-                ))
-                .collect(),
+    /// The free parameter names for `model`: the default list
+    /// ([`default_free`]) changed by `--free` (see its help). Unknown names are
+    /// an error that lists the model's parameters.
+    pub fn free_names(&self, model: &takeoff_model::Model) -> anyhow::Result<Vec<String>> {
+        let Some(list) = &self.free else {
+            return Ok(default_free(model));
+        };
+        let known: Vec<&str> = model
+            .params()
+            .iter()
+            .map(|s| s.name)
+            .chain(std::iter::once(takeoff_fit::TOUCHDOWN_SHIFT.name))
+            .collect();
+        let items: Vec<(char, &str)> = list
+            .iter()
+            .map(|s| s.trim())
+            .filter(|s| !s.is_empty())
+            .map(|s| match s.chars().next() {
+                Some(c @ ('+' | '-')) => (c, s[1..].trim()),
+                // U+2212, the minus sign a word processor writes.
+                Some('\u{2212}') => ('-', s['\u{2212}'.len_utf8()..].trim()),
+                _ => ('=', s),
+            })
+            .collect();
+        for (_, name) in &items {
+            if !known.contains(name) {
+                anyhow::bail!(
+                    "--free: `{name}` is not a parameter of the {} model; its parameters: {}",
+                    model.name(),
+                    known.join(", ")
+                );
+            }
         }
+        let plain: Vec<String> = items
+            .iter()
+            .filter(|(op, _)| *op == '=')
+            .map(|(_, n)| n.to_string())
+            .collect();
+        let mut free = if plain.is_empty() {
+            default_free(model)
+        } else {
+            plain
+        };
+        for (op, name) in &items {
+            match op {
+                '+' if !free.iter().any(|f| f == name) => free.push(name.to_string()),
+                '-' => free.retain(|f| f != name),
+                _ => {}
+            }
+        }
+        // In the model's order, the shift last, whatever order they were named in.
+        free.sort_by_key(|f| known.iter().position(|k| k == f));
+        free.dedup();
+        Ok(free)
     }
 
     /// The residual weights.
@@ -127,5 +184,75 @@ impl FitArgs {
             which: self.contact,
             ..ContactOptions::default()
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Wrap {
+        #[command(flatten)]
+        fit: FitArgs,
+    }
+
+    /// The free list of the two-mass model for `takeoff … ARGS`.
+    fn free(args: &[&str]) -> anyhow::Result<Vec<String>> {
+        let w = Wrap::try_parse_from(std::iter::once("t").chain(args.iter().copied())).unwrap();
+        let model = takeoff_model::Model::preset("two-mass").unwrap();
+        w.fit.free_names(&model)
+    }
+
+    const DEFAULT: [&str; 10] = [
+        "k",
+        "eps",
+        "mu",
+        "lambda",
+        "c",
+        "d",
+        "nu",
+        "v2",
+        "v2_angle_deg",
+        "touchdown_shift_s",
+    ];
+
+    #[test]
+    fn without_free_the_effect_parameters_and_the_shift_are_free() {
+        assert_eq!(free(&[]).unwrap(), DEFAULT);
+    }
+
+    // Before issue 12, `--free angle_of_attack_deg` silently fixed k at its
+    // default: a plain list still replaces, `+` adds, `-` removes.
+    #[test]
+    fn plus_adds_to_the_defaults_and_minus_removes() {
+        let f = free(&["--free", "+angle_of_attack_deg,+vy_m_s"]).unwrap();
+        let mut expected: Vec<&str> = vec!["vy_m_s", "angle_of_attack_deg"];
+        expected.extend(DEFAULT);
+        assert_eq!(f, expected, "model order: touch-down first, shift last");
+        let f = free(&["--free", "-touchdown_shift_s"]).unwrap();
+        assert_eq!(f, DEFAULT[..9]);
+        let f = free(&["--free", "angle_of_attack_deg"]).unwrap();
+        assert_eq!(f, ["angle_of_attack_deg"]);
+        let f = free(&["--free", "k,eps,+vy_m_s,-eps"]).unwrap();
+        assert_eq!(f, ["vy_m_s", "k"]);
+        // The minus sign U+2212 as a word processor writes it.
+        let f = free(&["--free", "\u{2212}touchdown_shift_s"]).unwrap();
+        assert_eq!(f, DEFAULT[..9]);
+    }
+
+    #[test]
+    fn an_unknown_name_is_an_error_that_lists_the_parameters() {
+        let e = free(&["--free", "+alpha"]).unwrap_err().to_string();
+        assert!(
+            e.contains("`alpha` is not a parameter of the two-mass model"),
+            "{e}"
+        );
+        assert!(
+            e.contains("mass_kg, vx_m_s, vy_m_s, leg_length_m, angle_of_attack_deg, k, eps"),
+            "{e}"
+        );
+        assert!(e.ends_with("touchdown_shift_s"), "{e}");
     }
 }

@@ -95,7 +95,7 @@ pub fn problem_for(
 ) -> anyhow::Result<FitProblem> {
     let touchdown = trial_input::touchdown_params(&trial.loaded.touchdown);
     let r = model_args.resolve_parsed(default, &touchdown, &trial.sets)?;
-    let free = fit_args.free_names(&r.model);
+    let free = fit_args.free_names(&r.model)?;
     let free_refs: Vec<&str> = free.iter().map(String::as_str).collect();
     FitProblem::new(
         r.model,

@@ -2,7 +2,9 @@
 //! (spring–mass → leg lengthening → swing mass), as a tool.
 //!
 //! [`ladder`] starts from any model and adds, rung by rung, the best
-//! significant candidate of the diagnosis until none is left;
+//! significant candidate of the diagnosis until none is left; a significant
+//! `touchdown-state` is a rung too: it adds no effect but frees the touch-down
+//! parameters its refit freed for every rung after it;
 //! [`paper_ladder`] fits the paper's fixed sequence of presets.
 
 use crate::diagnose::{diagnose, DiagnoseOptions, Diagnosis, PhaseStats};
@@ -49,6 +51,10 @@ pub struct Rung {
     pub significant: Vec<String>,
     /// The diagnosis's verdict.
     pub verdict: String,
+    /// The touch-down check of this rung's diagnosis (`null` in documents
+    /// written before it existed).
+    #[serde(default)]
+    pub touchdown_check: Option<crate::touchdown_check::TouchdownCheck>,
     /// The rung's fit (its parameters re-simulate the rung in a report).
     pub fit: FitResult,
 }
@@ -76,6 +82,7 @@ fn rung(outcome: FitOutcome, d: Diagnosis, added: Option<String>) -> Rung {
             .map(|c| c.effect.clone())
             .collect(),
         verdict: d.verdict.clone(),
+        touchdown_check: d.touchdown_check.clone(),
         fit,
     }
 }
@@ -109,9 +116,13 @@ pub fn ladder(
         let Some(refit) = best.refit.clone() else {
             break;
         };
-        let effect = candidates.iter().find(|e| e.name() == best.effect).cloned();
-        let Some(effect) = effect else { break };
-        model = model.with_effect(effect)?;
+        // The touch-down state adds no effect: the model stays, and the
+        // parameters its refit freed stay free (the refit's free list below).
+        if best.effect != crate::diagnose::TOUCHDOWN_STATE {
+            let effect = candidates.iter().find(|e| e.name() == best.effect).cloned();
+            let Some(effect) = effect else { break };
+            model = model.with_effect(effect)?;
+        }
         // The refit's problem again (the same measurement, model and free
         // list as the refit's), and the refit's artefacts: nothing is
         // simulated again before the new rung's screen.
