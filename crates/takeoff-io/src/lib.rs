@@ -84,7 +84,7 @@ pub use error::{IoError, Location};
 pub use manifest::{parse_manifest, read_manifest, Manifest, ManifestRow};
 pub use meta::{
     parse_sidecar, read_sidecar, sidecar_bytes, sidecar_path, validate_meta, write_sidecar,
-    TrialMeta,
+    TouchdownSources, TrialMeta, ValueSource,
 };
 pub use read::{
     read_trial, read_trial_file, LoadedTrial, MetaOverrides, ReadOptions, TouchdownState,

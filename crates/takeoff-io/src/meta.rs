@@ -65,6 +65,59 @@ pub struct TrialMeta {
     pub citation: Option<String>,
 }
 
+/// Where one touch-down value came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ValueSource {
+    /// The trial's sidecar `NAME.json` (or the metadata of a trial made in memory).
+    Sidecar,
+    /// The C3D file itself (`PROCESSING:BODYMASS` for the mass).
+    C3d,
+    /// An override: `--set`, or a squad manifest's row.
+    Set,
+}
+
+impl ValueSource {
+    /// Its name as serialised: `sidecar`, `c3d`, `set`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ValueSource::Sidecar => "sidecar",
+            ValueSource::C3d => "c3d",
+            ValueSource::Set => "set",
+        }
+    }
+}
+
+/// Where each value of the touch-down state came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct TouchdownSources {
+    /// Body mass.
+    pub mass_kg: ValueSource,
+    /// Horizontal velocity.
+    pub vx_m_s: ValueSource,
+    /// Vertical velocity.
+    pub vy_m_s: ValueSource,
+    /// Leg length.
+    pub leg_length_m: ValueSource,
+    /// Angle of attack.
+    pub angle_of_attack_deg: ValueSource,
+}
+
+impl TouchdownSources {
+    /// The source of the touch-down parameter `name` (`mass_kg`, `vx_m_s`, `vy_m_s`,
+    /// `leg_length_m`, `angle_of_attack_deg`), `None` for any other name.
+    pub fn of(&self, name: &str) -> Option<ValueSource> {
+        match name {
+            "mass_kg" => Some(self.mass_kg),
+            "vx_m_s" => Some(self.vx_m_s),
+            "vy_m_s" => Some(self.vy_m_s),
+            "leg_length_m" => Some(self.leg_length_m),
+            "angle_of_attack_deg" => Some(self.angle_of_attack_deg),
+            _ => None,
+        }
+    }
+}
+
 /// The sidecar keys, in the order they are documented.
 pub const META_KEYS: [&str; 9] = [
     "mass_kg",

@@ -27,7 +27,9 @@ use crate::c3d::{parse_trial_c3d, C3dOptions};
 use crate::checks::{check_braking, check_flight, check_force_units_with_mass, check_with_mass};
 use crate::contact::{Contact, ContactOptions};
 use crate::error::IoError;
-use crate::meta::{read_sidecar, sidecar_path, validate_meta, TrialMeta};
+use crate::meta::{
+    read_sidecar, sidecar_path, validate_meta, TouchdownSources, TrialMeta, ValueSource,
+};
 use crate::trial::Trial;
 use crate::trial_csv::parse_trial_csv;
 
@@ -146,14 +148,27 @@ pub struct LoadedTrial {
     pub contact: Contact,
     /// The touch-down state from `meta`.
     pub touchdown: TouchdownState,
+    /// Where each of its values came from: the sidecar, the C3D file or an override.
+    pub sources: TouchdownSources,
     /// The options it was read with.
     pub options: ReadOptions,
 }
 
 impl LoadedTrial {
     /// Steps 2 to 5 of [`read_trial`] on a trial already read (by [`read_trial_file`], or
-    /// made in memory).
-    pub fn from_trial(mut trial: Trial, options: &ReadOptions) -> Result<LoadedTrial, IoError> {
+    /// made in memory). The trial's own metadata count as the sidecar's in
+    /// [`LoadedTrial::sources`] ([`read_trial`] tells a C3D file's apart).
+    pub fn from_trial(trial: Trial, options: &ReadOptions) -> Result<LoadedTrial, IoError> {
+        LoadedTrial::from_trial_noting(trial, options, &TrialMeta::default())
+    }
+
+    /// [`LoadedTrial::from_trial`] where `from_c3d` holds the values the C3D file gave
+    /// and the sidecar did not replace.
+    fn from_trial_noting(
+        mut trial: Trial,
+        options: &ReadOptions,
+        from_c3d: &TrialMeta,
+    ) -> Result<LoadedTrial, IoError> {
         let meta = options.overrides.apply(&trial.meta);
         let touchdown =
             TouchdownState::from_meta(&meta).map_err(|missing| IoError::IncompleteTouchdown {
@@ -180,6 +195,7 @@ impl LoadedTrial {
             meta,
             contact,
             touchdown,
+            sources: sources(&options.overrides, from_c3d),
             options: options.clone(),
         })
     }
@@ -227,7 +243,31 @@ impl LoadedTrial {
 /// assert!((trial.contact.contact_time_s() - 0.150).abs() < 0.001);
 /// ```
 pub fn read_trial(path: &Path, options: &ReadOptions) -> Result<LoadedTrial, IoError> {
-    LoadedTrial::from_trial(read_trial_file(path, &options.c3d)?, options)
+    let (trial, from_c3d) = read_trial_file_noting(path, &options.c3d)?;
+    LoadedTrial::from_trial_noting(trial, options, &from_c3d)
+}
+
+/// Where each touch-down value came from: an override (`overrides`) over the C3D file
+/// (`from_c3d`: what it gave and the sidecar did not replace) over the sidecar.
+fn sources(overrides: &MetaOverrides, from_c3d: &TrialMeta) -> TouchdownSources {
+    let pick = |set: bool, c3d: bool| match (set, c3d) {
+        (true, _) => ValueSource::Set,
+        (false, true) => ValueSource::C3d,
+        (false, false) => ValueSource::Sidecar,
+    };
+    let o = &overrides.meta;
+    let v_set = o.touchdown_velocity_m_s.is_some();
+    let v_c3d = from_c3d.touchdown_velocity_m_s.is_some();
+    TouchdownSources {
+        mass_kg: pick(o.mass_kg.is_some(), from_c3d.mass_kg.is_some()),
+        vx_m_s: pick(v_set || overrides.vx_m_s.is_some(), v_c3d),
+        vy_m_s: pick(v_set || overrides.vy_m_s.is_some(), v_c3d),
+        leg_length_m: pick(o.leg_length_m.is_some(), from_c3d.leg_length_m.is_some()),
+        angle_of_attack_deg: pick(
+            o.angle_of_attack_deg.is_some(),
+            from_c3d.angle_of_attack_deg.is_some(),
+        ),
+    }
 }
 
 /// The formats a trial file can have.
@@ -277,6 +317,12 @@ impl Format {
 /// assert_eq!(trial.meta.mass_kg, Some(71.5));
 /// ```
 pub fn read_trial_file(path: &Path, c3d: &C3dOptions) -> Result<Trial, IoError> {
+    Ok(read_trial_file_noting(path, c3d)?.0)
+}
+
+/// [`read_trial_file`], and the touch-down values the C3D file gave that the sidecar did
+/// not replace (for [`LoadedTrial::sources`]).
+fn read_trial_file_noting(path: &Path, c3d: &C3dOptions) -> Result<(Trial, TrialMeta), IoError> {
     let format = Format::of(path)?;
     let bytes = std::fs::read(path).map_err(|source| IoError::Read {
         path: path.to_path_buf(),
@@ -286,18 +332,34 @@ pub fn read_trial_file(path: &Path, c3d: &C3dOptions) -> Result<Trial, IoError> 
         Format::Csv => parse_trial_csv(path, &bytes)?,
         Format::C3d => parse_trial_c3d(path, &bytes, c3d)?,
     };
-    attach_sidecar(path, &mut trial.meta)?;
+    let own = trial.meta.clone();
+    let sidecar = attach_sidecar(path, &mut trial.meta)?;
     check_with_mass(&trial)?;
-    Ok(trial)
+    // What the C3D gave and the sidecar left (a sidecar that repeats the C3D's value
+    // counts as the sidecar's).
+    let kept = |c3d: Option<f64>, sc: Option<f64>| c3d.filter(|_| sc.is_none());
+    let from_c3d = TrialMeta {
+        mass_kg: kept(own.mass_kg, sidecar.mass_kg),
+        leg_length_m: kept(own.leg_length_m, sidecar.leg_length_m),
+        angle_of_attack_deg: kept(own.angle_of_attack_deg, sidecar.angle_of_attack_deg),
+        touchdown_velocity_m_s: own
+            .touchdown_velocity_m_s
+            .filter(|_| sidecar.touchdown_velocity_m_s.is_none()),
+        ..TrialMeta::default()
+    };
+    Ok((trial, from_c3d))
 }
 
-/// Reads the sidecar beside `path` if it exists and merges it over `meta`.
-fn attach_sidecar(path: &Path, meta: &mut TrialMeta) -> Result<(), IoError> {
+/// Reads the sidecar beside `path` if it exists and merges it over `meta`; returns the
+/// sidecar's values (none without a sidecar).
+fn attach_sidecar(path: &Path, meta: &mut TrialMeta) -> Result<TrialMeta, IoError> {
     let side: PathBuf = sidecar_path(path);
-    if side.is_file() {
-        meta.merge(&read_sidecar(&side)?);
+    if !side.is_file() {
+        return Ok(TrialMeta::default());
     }
-    Ok(())
+    let sidecar = read_sidecar(&side)?;
+    meta.merge(&sidecar);
+    Ok(sidecar)
 }
 
 #[cfg(test)]
@@ -581,5 +643,77 @@ mod tests {
         // Every field has a default: an empty object is the default options.
         let empty: ReadOptions = serde_json::from_str("{}").unwrap();
         assert_eq!(empty, ReadOptions::default());
+    }
+
+    /// One plate with a take-off-like contact (1 kHz, 50 ms flight, 150 ms contact, 50 ms
+    /// flight), written as a C3D file with `body_mass` in PROCESSING:BODYMASS.
+    fn c3d_trial(dir: &Path, body_mass: Option<f32>) -> PathBuf {
+        use crate::c3d::testfile::{contact, dorn_corners, write, PlateSpec};
+        let (grf, cop) = contact(
+            1000.0,
+            0.05,
+            0.15,
+            0.05,
+            [0.0, 1.0, 0.0],
+            [0.33, -3.257, 0.0],
+        );
+        let plate = PlateSpec {
+            plate_type: 2,
+            corners: dorn_corners(0.0),
+            origin: [4.0, -6.0, 69.0],
+            grf_lab: grf,
+            cop_lab: cop,
+            tz: 0.0,
+            sign: 1.0,
+        };
+        let path = dir.join("jump.c3d");
+        write(&path, 1000.0, &[plate], 1.0, body_mass);
+        path
+    }
+
+    #[test]
+    fn every_touchdown_value_says_where_it_came_from() {
+        let dir = tempfile::tempdir().unwrap();
+        let csv = contacts_csv(2000.0, &[(0.05, 0.2)], 0.25);
+        let path = write(dir.path(), "t", &csv, Some(FULL));
+        let l = read_trial(&path, &ReadOptions::default()).unwrap();
+        assert_eq!(l.sources.mass_kg, ValueSource::Sidecar);
+        assert_eq!(l.sources.angle_of_attack_deg, ValueSource::Sidecar);
+        // An override (--set, a manifest row) of the angle and of vy alone.
+        let mut o = ReadOptions::default();
+        o.overrides.meta.angle_of_attack_deg = Some(61.0);
+        o.overrides.vy_m_s = Some(-0.5);
+        let l = read_trial(&path, &o).unwrap();
+        assert_eq!(l.sources.angle_of_attack_deg, ValueSource::Set);
+        assert_eq!(l.sources.vy_m_s, ValueSource::Set);
+        assert_eq!(l.sources.vx_m_s, ValueSource::Sidecar);
+        assert_eq!(l.sources.leg_length_m, ValueSource::Sidecar);
+        assert_eq!(
+            serde_json::to_value(l.sources).unwrap()["vy_m_s"],
+            serde_json::json!("set")
+        );
+    }
+
+    #[test]
+    fn a_c3d_mass_is_the_c3d_s_unless_the_sidecar_gives_one() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = c3d_trial(dir.path(), Some(72.5));
+        std::fs::write(
+            path.with_extension("json"),
+            r#"{"touchdown_velocity_m_s": [8.2, -0.1], "leg_length_m": 1.19, "angle_of_attack_deg": 65}"#,
+        )
+        .unwrap();
+        let l = read_trial(&path, &ReadOptions::default()).unwrap();
+        assert_eq!(l.touchdown.mass_kg, 72.5);
+        assert_eq!(l.sources.mass_kg, ValueSource::C3d);
+        assert_eq!(l.sources.angle_of_attack_deg, ValueSource::Sidecar);
+        // The sidecar's mass replaces the C3D's, and says so.
+        std::fs::write(path.with_extension("json"), FULL).unwrap();
+        let l = read_trial(&path, &ReadOptions::default()).unwrap();
+        assert_eq!(l.touchdown.mass_kg, 75.0);
+        assert_eq!(l.sources.mass_kg, ValueSource::Sidecar);
+        // A trial made in memory: its metadata count as the sidecar's.
+        let l = LoadedTrial::from_trial(l.trial.clone(), &ReadOptions::default()).unwrap();
+        assert_eq!(l.sources.mass_kg, ValueSource::Sidecar);
     }
 }

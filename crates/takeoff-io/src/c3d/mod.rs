@@ -32,7 +32,7 @@
 mod plate;
 mod raw;
 #[cfg(test)]
-mod testfile;
+pub(crate) mod testfile;
 #[cfg(test)]
 mod tests_roundtrip;
 
