@@ -46,6 +46,7 @@ pub fn diagnose_options(fit: &FitArgs, refit: usize) -> anyhow::Result<DiagnoseO
     opts.refit_top = refit;
     opts.fit = fit.options()?;
     opts.fit.bootstrap = 0;
+    opts.touchdown = fit.touchdown_check()?;
     Ok(opts)
 }
 
@@ -152,6 +153,7 @@ pub fn describe(f: &Fitted, d: &Diagnosis) -> String {
         pk.model_active[1] * 1e3,
         pk.contact_time_error_s.map(|e| format!("{:+.1} ms", e * 1e3)).unwrap_or_else(|| "-".into())
     );
+    o += &super::fitted::describe_touchdown(f, d.touchdown_check.as_ref());
     let _ = writeln!(o, "  candidates (best first):");
     for c in &d.candidates {
         let _ = writeln!(

@@ -1,13 +1,15 @@
 //! `takeoff fit`: fit a model to one trial's ground reaction forces.
 
 use super::fit_args::FitArgs;
-use super::fitted::{fit_document, fit_trial, status_of, Fitted};
+use super::fitted::{
+    describe_touchdown, fit_document, fit_trial, status_of, touchdown_check, Fitted,
+};
 use super::model_args::ModelArgs;
 use super::output::{fmt_sig, ResultOutput};
 use super::{Context, Status};
 use std::fmt::Write as _;
 use std::path::PathBuf;
-use takeoff_fit::FitProgress;
+use takeoff_fit::{FitProgress, ParamSource};
 
 pub const EXAMPLES: &str = "\
 Examples:
@@ -97,26 +99,27 @@ pub fn describe(f: &Fitted) -> String {
         "  RMSE {:.1} N ({:.3} BW): Fx {:.1} N, Fy {:.1} N; R² {:.4}; BIC {:.1}",
         r.rmse_n, r.rmse_bw, r.rmse_fx_n, r.rmse_fy_n, r.r_squared, r.bic
     );
+    let check = touchdown_check(f, &f.touchdown_opts);
+    o += &describe_touchdown(f, Some(&check));
     let _ = writeln!(
         o,
-        "  {:<20} {:>11} {:<14} {:>26} {:>26}",
-        "parameter", "value", "unit", "95% bootstrap", "95% Jacobian (white noise)"
+        "  {:<20} {:>11} {:<14} {:>26} {:>26} {:<9}",
+        "parameter", "value", "unit", "95% bootstrap", "95% Jacobian (white noise)", "source"
     );
     let iv = |c: Option<[f64; 2]>| {
         c.map(|c| format!("[{}, {}]", fmt_sig(c[0]), fmt_sig(c[1])))
             .unwrap_or_else(|| "-".into())
     };
     for (name, p) in &r.parameters.0 {
-        let tag = if p.free { "" } else { " (fixed)" };
         let _ = writeln!(
             o,
-            "  {:<20} {:>11} {:<14} {:>26} {:>26}{}",
+            "  {:<20} {:>11} {:<14} {:>26} {:>26} {}",
             name,
             fmt_sig(p.value),
             p.unit,
             iv(p.ci95_bootstrap),
             iv(p.ci95),
-            tag
+            p.source.map_or("-", ParamSource::as_str)
         );
         if let Some(note) = &p.note {
             let _ = writeln!(o, "      {note}");

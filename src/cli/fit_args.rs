@@ -54,6 +54,17 @@ pub struct FitArgs {
     /// Record the wall time in the result (it then differs between reruns).
     #[arg(long)]
     pub timing: bool,
+    /// Warn when an estimate from the record differs from the given angle of
+    /// attack by more than this (deg).
+    #[arg(long, value_name = "DEG", default_value_t = takeoff_fit::touchdown_check::ANGLE_TOLERANCE_DEG)]
+    pub angle_tolerance: f64,
+    /// Warn when an estimate from the record differs from the given vy by more than this (m/s).
+    #[arg(long, value_name = "M_S", default_value_t = takeoff_fit::touchdown_check::VY_TOLERANCE_M_S)]
+    pub vy_tolerance: f64,
+    /// The stance is symmetric (running, hopping: the c.g. leaves as fast as it
+    /// lands), so the vertical impulse gives vy; not for a take-off.
+    #[arg(long)]
+    pub symmetric_stance: bool,
 }
 
 /// The default free list of `model`: every effect parameter and the touch-down shift.
@@ -161,6 +172,27 @@ impl FitArgs {
             anyhow::bail!("--margin {} s: choose between 0 and 0.5 s", self.margin);
         }
         Ok(o)
+    }
+
+    /// How the touch-down state is checked against the record.
+    pub fn touchdown_check(&self) -> anyhow::Result<takeoff_fit::touchdown_check::CheckOptions> {
+        if !(self.angle_tolerance > 0.0 && self.angle_tolerance.is_finite()) {
+            anyhow::bail!(
+                "--angle-tolerance {}: give a positive number of degrees, e.g. 3",
+                self.angle_tolerance
+            );
+        }
+        if !(self.vy_tolerance > 0.0 && self.vy_tolerance.is_finite()) {
+            anyhow::bail!(
+                "--vy-tolerance {}: give a positive velocity in m/s, e.g. 0.15",
+                self.vy_tolerance
+            );
+        }
+        Ok(takeoff_fit::touchdown_check::CheckOptions {
+            angle_of_attack_deg: self.angle_tolerance,
+            vy_m_s: self.vy_tolerance,
+            symmetric_stance: self.symmetric_stance,
+        })
     }
 
     /// C3D reading options.

@@ -8,17 +8,20 @@
 
 use super::fit_args::FitArgs;
 use super::model_args::{parse_sets, ModelArgs};
+use super::output::fmt_sig;
 use super::trial_input;
 use super::Status;
 use std::cell::Cell;
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use takeoff_fit::diagnose::{DiagnoseOptions, Diagnosis};
 use takeoff_fit::ladder::Rung;
+use takeoff_fit::touchdown_check::{CheckOptions, Given, TouchdownCheck};
 use takeoff_fit::{
     fit, FitArtefacts, FitError, FitOutcome, FitProblem, FitProgress, FitResult, Measurement,
-    ProblemSettings,
+    ParamSource, ProblemSettings,
 };
-use takeoff_io::LoadedTrial;
+use takeoff_io::{LoadedTrial, ValueSource};
 use takeoff_model::SimSettings;
 use takeoff_report::document::{
     ContactRecord, DiagnosisDocument, FitDocument, LadderDocument, PhaseRule, Sequence,
@@ -131,6 +134,8 @@ pub struct Fitted {
     pub result: FitResult,
     /// What the fit computed at its optimum (for the diagnosis).
     pub artefacts: FitArtefacts,
+    /// How its touch-down state is checked against the record.
+    pub touchdown_opts: CheckOptions,
 }
 
 impl Fitted {
@@ -148,14 +153,135 @@ pub fn fit_input(
     progress: &(dyn Fn(FitProgress) + Sync),
 ) -> anyhow::Result<Fitted> {
     let options = fit_args.options()?;
+    let touchdown_opts = fit_args.touchdown_check()?;
     let problem = problem_for(&trial, model_args, "two-mass", fit_args)?;
-    let FitOutcome { result, artefacts } = fit(&problem, &options, progress);
+    let FitOutcome {
+        mut result,
+        artefacts,
+    } = fit(&problem, &options, progress);
+    result.label_sources(|name| source_of(&trial, name));
     Ok(Fitted {
         trial,
         problem,
         result,
         artefacts,
+        touchdown_opts,
     })
+}
+
+/// Where the fixed value of parameter `name` came from on `trial`: the
+/// touch-down values as read (sidecar, C3D, `--set` or a manifest row), an
+/// effect parameter given with `--set`; `None` (the default) otherwise.
+pub fn source_of(trial: &TrialInput, name: &str) -> Option<ParamSource> {
+    if let Some(s) = trial.loaded.sources.of(name) {
+        return Some(match s {
+            ValueSource::Sidecar => ParamSource::Sidecar,
+            ValueSource::C3d => ParamSource::C3d,
+            ValueSource::Set => ParamSource::Set,
+        });
+    }
+    trial
+        .sets
+        .iter()
+        .any(|(n, _)| n == name)
+        .then_some(ParamSource::Set)
+}
+
+/// The touch-down check of a fit without a diagnosis (the model-free
+/// estimates of `takeoff_fit::touchdown_check`).
+pub fn touchdown_check(f: &Fitted, opts: &CheckOptions) -> TouchdownCheck {
+    // The values as read (sidecar, C3D, --set), also where the fit frees them.
+    let td = &f.loaded().touchdown;
+    let given = Given {
+        vx_m_s: td.velocity_m_s[0],
+        vy_m_s: td.velocity_m_s[1],
+        leg_length_m: td.leg_length_m,
+        angle_of_attack_deg: td.angle_of_attack_deg,
+    };
+    takeoff_fit::touchdown_check::check(f.problem.measurement(), &given, opts)
+}
+
+/// The touch-down state for people: each value with its source, the
+/// estimates from the record beside the given angle and vy, the warnings,
+/// what the plate cannot tell, and the free parameters.
+pub fn describe_touchdown(f: &Fitted, check: Option<&TouchdownCheck>) -> String {
+    let mut o = String::new();
+    let p = &f.result.parameters;
+    let src = |n: &str| {
+        p.get(n)
+            .and_then(|r| r.source)
+            .map_or("-", ParamSource::as_str)
+    };
+    let val = |n: &str| p.value(n).unwrap_or(f64::NAN);
+    let _ = writeln!(
+        o,
+        "  touch-down state: mass {} kg ({}), vx {:.2} m/s ({}), vy {:+.2} m/s ({}), leg length {:.3} m ({}), angle of attack {:.1} deg ({})",
+        fmt_sig(val("mass_kg")),
+        src("mass_kg"),
+        val("vx_m_s"),
+        src("vx_m_s"),
+        val("vy_m_s"),
+        src("vy_m_s"),
+        val("leg_length_m"),
+        src("leg_length_m"),
+        val("angle_of_attack_deg"),
+        src("angle_of_attack_deg"),
+    );
+    if let Some(c) = check {
+        for (q, label, unit, digits) in [
+            ("angle_of_attack_deg", "angle of attack", "deg", 1usize),
+            ("vy_m_s", "vy", "m/s", 2),
+        ] {
+            let given = if q == "vy_m_s" {
+                c.sidecar.vy_m_s
+            } else {
+                c.sidecar.angle_of_attack_deg
+            };
+            let mut line = format!(
+                "    {label}: given {:.*} {unit} ({})",
+                digits,
+                given.unwrap_or(f64::NAN),
+                f.loaded().sources.of(q).map_or("-", ValueSource::as_str)
+            );
+            for e in c.estimates.iter().filter(|e| e.quantity == q) {
+                line += &format!(
+                    "; {} {:.*} {unit}{}",
+                    e.method,
+                    digits,
+                    e.value,
+                    if e.used {
+                        if e.agrees {
+                            ""
+                        } else {
+                            " (disagrees)"
+                        }
+                    } else {
+                        " (assumption not met: not used)"
+                    }
+                );
+            }
+            let _ = writeln!(o, "{line}");
+        }
+        let _ = writeln!(
+            o,
+            "    touch-down check: {} (tolerance {} deg, {} m/s)",
+            if c.consistent {
+                "consistent"
+            } else {
+                "INCONSISTENT"
+            },
+            c.tolerance.angle_of_attack_deg,
+            c.tolerance.vy_m_s
+        );
+        for w in &c.warnings {
+            let _ = writeln!(o, "    warning: {w}");
+        }
+        for w in &c.cannot_tell {
+            let _ = writeln!(o, "    a force plate alone cannot tell {w}");
+        }
+    }
+    let _ = writeln!(o, "  free: {}", f.result.free.join(", "));
+    o
 }
 
 /// Reads, sets up and fits one trial (fit, batch, diagnose).

@@ -66,6 +66,7 @@ pub fn run_ladder(
     fo.bootstrap = 0;
     let mut opts = DiagnoseOptions::new(fit.seed);
     opts.fit = fo.clone();
+    opts.touchdown = fit.touchdown_check()?;
     let bar = ctx.spinner("ladder");
     let rungs = if paper {
         let td = &problem.base()[..takeoff_model::TOUCHDOWN_LEN];
@@ -75,6 +76,11 @@ pub fn run_ladder(
         ladder(&problem, &cands, &fo, &opts, max_added, &|_| bar.tick())?
     };
     bar.finish_and_clear();
+    let mut rungs = rungs;
+    for r in rungs.iter_mut() {
+        r.fit
+            .label_sources(|name| super::fitted::source_of(trial, name));
+    }
     Ok(rungs)
 }
 

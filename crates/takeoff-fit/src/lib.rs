@@ -68,7 +68,7 @@ pub use measurement::Measurement;
 pub use problem::{Evaluation, FitProblem, ProblemSettings, Weights, TOUCHDOWN_SHIFT};
 pub use result::{
     CorrelatedPair, Correlation, FitResult, FitSettingsRecord, ModelSummary, ParamResult,
-    Parameters, StartReport,
+    ParamSource, Parameters, StartReport,
 };
 pub use table1::Table1;
 pub use termination::{Converged, Termination};

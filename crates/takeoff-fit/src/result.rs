@@ -24,6 +24,41 @@ pub struct ParamResult {
     pub at_bound: bool,
     /// Why there is no error bar, or other remarks.
     pub note: Option<String>,
+    /// Where the value came from; `null` in documents written before it existed.
+    #[serde(default)]
+    pub source: Option<ParamSource>,
+}
+
+/// Where a parameter's value came from (`parameters.NAME.source` of a fit).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ParamSource {
+    /// The trial's sidecar JSON.
+    Sidecar,
+    /// The C3D file (its stored body mass).
+    C3d,
+    /// Given for the run: `--set`, or a squad manifest's row.
+    Set,
+    /// Estimated from the record.
+    Estimated,
+    /// Fitted (a free parameter).
+    Fitted,
+    /// The parameter's declared default.
+    Default,
+}
+
+impl ParamSource {
+    /// Its name as serialised.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ParamSource::Sidecar => "sidecar",
+            ParamSource::C3d => "c3d",
+            ParamSource::Set => "set",
+            ParamSource::Estimated => "estimated",
+            ParamSource::Fitted => "fitted",
+            ParamSource::Default => "default",
+        }
+    }
 }
 
 /// Parameters in the model's order, serialised as a JSON object name → result.
@@ -237,6 +272,20 @@ pub struct FitResult {
 }
 
 impl FitResult {
+    /// Sets every parameter's `source`: `fitted` when free, else what
+    /// `fixed` says of its name (the trial's sidecar, `--set`, …), else
+    /// `default`. The fit itself marks only `fitted` and `default`; the caller
+    /// knows where the fixed values came from.
+    pub fn label_sources(&mut self, fixed: impl Fn(&str) -> Option<ParamSource>) {
+        for (name, p) in self.parameters.0.iter_mut() {
+            p.source = Some(if p.free {
+                ParamSource::Fitted
+            } else {
+                fixed(name).unwrap_or(ParamSource::Default)
+            });
+        }
+    }
+
     /// Every parameter value: the model's, then `touchdown_shift_s`.
     pub fn values(&self) -> Vec<f64> {
         self.parameters.values()

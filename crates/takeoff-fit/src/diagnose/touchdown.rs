@@ -50,7 +50,13 @@ pub(super) fn touchdown_state(
     opts: &DiagnoseOptions,
     progress: &(dyn Fn(FitProgress) + Sync),
 ) -> (Option<Candidate>, TouchdownCheck) {
-    let value = |n: &str| result.parameters.value(n).unwrap_or(f64::NAN);
+    // The values the fit was given (its start), also where it frees them.
+    let value = |n: &str| {
+        problem
+            .model()
+            .index_of(n)
+            .map_or(f64::NAN, |i| problem.base()[i])
+    };
     let given = Given {
         vx_m_s: value(VX),
         vy_m_s: value(VY),
@@ -153,8 +159,12 @@ fn explain(cand: &Candidate, td: &TouchdownCheck, miss: Option<f64>, result: &Fi
         .fitted
         .iter()
         .map(|(n, v)| {
-            let given = result.parameters.value(n).unwrap_or(f64::NAN);
-            format!("{n} {} (given {})", short(*v), short(given))
+            let given = problem_given(td, n);
+            format!(
+                "{n} {} (given {})",
+                short(*v),
+                given.map_or("-".into(), short)
+            )
         })
         .collect();
     if let (Some(before), Some(after)) = (Some(result.rmse_n), cand.rmse_after_n) {
@@ -181,6 +191,16 @@ fn explain(cand: &Candidate, td: &TouchdownCheck, miss: Option<f64>, result: &Fi
         );
     }
     parts.join("; ")
+}
+
+/// The given value of `n` the check holds (α0, vy), else the leg length's.
+fn problem_given(td: &TouchdownCheck, n: &str) -> Option<f64> {
+    match n {
+        ALPHA => td.sidecar.angle_of_attack_deg,
+        VY => td.sidecar.vy_m_s,
+        LEG => Some(td.inputs.leg_length_m),
+        _ => None,
+    }
 }
 
 /// A value with four significant digits.

@@ -135,6 +135,12 @@ fn parameter_results(
             ci95_bootstrap: None,
             at_bound: false,
             note: None,
+            // The caller knows better where a fixed value came from (FitResult::label_sources).
+            source: Some(if free_j.is_some() {
+                ParamSource::Fitted
+            } else {
+                ParamSource::Default
+            }),
         };
         if let Some(j) = free_j {
             match art.interior().iter().position(|&c| c == j) {
