@@ -276,8 +276,12 @@ pub fn describe_touchdown(f: &Fitted, check: Option<&TouchdownCheck>) -> String 
         for w in &c.warnings {
             let _ = writeln!(o, "    warning: {w}");
         }
-        for w in &c.cannot_tell {
-            let _ = writeln!(o, "    a force plate alone cannot tell {w}");
+        if !c.cannot_tell.is_empty() {
+            let _ = writeln!(
+                o,
+                "    a force plate alone cannot tell {}",
+                c.cannot_tell.join("; nor ")
+            );
         }
     }
     let _ = writeln!(o, "  free: {}", f.result.free.join(", "));

@@ -40,6 +40,12 @@ pub const ANGLE_TOLERANCE_DEG: f64 = 3.0;
 /// the refit's vy on the controls (0.02 m/s).
 pub const VY_TOLERANCE_M_S: f64 = 0.15;
 
+/// The refit's estimates are used when its RMSE is within this many noise
+/// floors: a model that misses the forces by more cannot vouch for the
+/// touch-down state it needs (the refits of the realistic fixtures with the
+/// true model reach 1.0–1.02 floors; spring-mass on a two-mass record 128).
+pub const REFIT_RMSE_FACTOR: f64 = 2.0;
+
 /// `method` of the contact-time estimate of α0.
 pub const CONTACT_TIME: &str = "contact-time";
 /// `method` of the symmetric-stance estimate of vy.
@@ -255,13 +261,13 @@ pub fn check(m: &Measurement, given: &Given, opts: &CheckOptions) -> TouchdownCh
     });
     if !opts.symmetric_stance {
         cannot_tell.push(format!(
-            "the absolute vertical velocity of a take-off: the plate gives only its change over the contact ({:+.2} m/s), and a take-off leaves faster than it lands, so the symmetric-stance estimate ({:+.2} m/s) does not apply",
+            "the absolute vertical velocity of a take-off (the plate gives its change, {:+.2} m/s; -dvy/2 = {:+.2} m/s holds for a symmetric stance only)",
             inputs.delta_vy_m_s,
             -0.5 * inputs.delta_vy_m_s
         ));
     }
     cannot_tell.push(
-        "the leg length and the angle of attack apart: the contact time fixes L0 cos a0 (5 cm more leg moves the implied angle by about 2 deg)".into(),
+        "the leg length and the angle of attack apart (the contact time fixes L0 cos a0; 5 cm of leg is about 2 deg)".into(),
     );
     let mut out = TouchdownCheck {
         sidecar: AngleAndVy {
@@ -282,8 +288,19 @@ pub fn check(m: &Measurement, given: &Given, opts: &CheckOptions) -> TouchdownCh
 
 impl TouchdownCheck {
     /// Adds the refit's α0 and vy (the diagnosis's `touchdown-state`
-    /// candidate, the model's assumptions) and judges again.
-    pub fn add_refit(&mut self, angle_of_attack_deg: f64, vy_m_s: f64, model: &str) {
+    /// candidate) and judges again. They assume that the model describes the
+    /// stance, which the refit shows by its RMSE: they are used only when
+    /// `rmse_after_n` is within [`REFIT_RMSE_FACTOR`] times the noise floor
+    /// `noise_n`.
+    pub fn add_refit(
+        &mut self,
+        angle_of_attack_deg: f64,
+        vy_m_s: f64,
+        model: &str,
+        rmse_after_n: f64,
+        noise_n: f64,
+    ) {
+        let used = rmse_after_n <= REFIT_RMSE_FACTOR * noise_n;
         for (q, v) in [
             ("angle_of_attack_deg", angle_of_attack_deg),
             ("vy_m_s", vy_m_s),
@@ -293,9 +310,9 @@ impl TouchdownCheck {
                 value: v,
                 method: REFIT.into(),
                 assumptions: format!(
-                    "the {model} model describes the stance: the value that fits the forces best with the angle of attack and vy freed"
+                    "the {model} model describes the stance (used when the refit's RMSE, {rmse_after_n:.1} N, is within {REFIT_RMSE_FACTOR} times the noise floor, {noise_n:.1} N): the values that fit the forces best with the angle of attack and vy freed"
                 ),
-                used: true,
+                used,
                 difference: 0.0,
                 agrees: true,
             });
@@ -471,11 +488,17 @@ mod tests {
         };
         let mut c = check(&m, &given, &CheckOptions::default());
         assert!(c.consistent);
-        c.add_refit(66.3, -0.10, "two-mass");
+        c.add_refit(66.3, -0.10, "two-mass", 8.0, 7.9);
         assert!(c.consistent, "0.10 m/s is within 0.15");
         assert!(c.consistent_model_free());
         c.estimates.clear();
-        c.add_refit(66.3, -0.2, "two-mass");
+        c.add_refit(66.3, -0.2, "two-mass", 30.0, 7.9);
+        assert!(
+            c.consistent,
+            "a refit far above the noise floor is not used"
+        );
+        c.estimates.clear();
+        c.add_refit(66.3, -0.2, "two-mass", 8.0, 7.9);
         assert!(!c.consistent);
         assert_eq!(c.estimated.vy_m_s, Some(-0.2));
         assert!(c.warnings[0].contains("refit"), "{:?}", c.warnings);

@@ -110,8 +110,8 @@ pub(super) fn touchdown_state(
             .as_ref()
             .and_then(|r| r.result.parameters.value(n))
     };
-    if let (Some(a), Some(vy)) = (refitted(ALPHA), refitted(VY)) {
-        td.add_refit(a, vy, &result.model);
+    if let (Some(a), Some(vy), Some(rmse)) = (refitted(ALPHA), refitted(VY), cand.rmse_after_n) {
+        td.add_refit(a, vy, &result.model, rmse, noise);
     }
     let ssr1 = cand.refit.as_ref().map_or(f64::NAN, |r| r.artefacts.cost());
     cand.screen_gain = (baseline.r0.norm_squared() - ssr1) / baseline.sigma2;
@@ -175,11 +175,9 @@ fn explain(cand: &Candidate, td: &TouchdownCheck, miss: Option<f64>, result: &Fi
             fitted.join(", ")
         ));
     }
-    if let Some(e) = td
-        .estimates
-        .iter()
-        .find(|e| e.method == crate::touchdown_check::REFIT && e.quantity == VY && !e.agrees)
-    {
+    if let Some(e) = td.estimates.iter().find(|e| {
+        e.method == crate::touchdown_check::REFIT && e.quantity == VY && e.used && !e.agrees
+    }) {
         parts.push(format!(
             "the refit's vy ({:+.2} m/s) differs from the sidecar's ({:+.2} m/s) by more than {} m/s although the residual hardly changes: vy trades off against the leg lengthening, check the video",
             e.value, given_vy, td.tolerance.vy_m_s
