@@ -6,7 +6,9 @@
 //! reach (`expected`, issue 12). These tests hold what the tool does today
 //! and must keep doing: every file reads as written, the contact is found
 //! where the truth puts it, and the measured passive peak is where the
-//! model's is. The expected verdicts are data for issue 12, not tests here.
+//! model's is. The expected verdicts are data for issue 12; the
+//! touch-down-state verdicts of the `sidecar-*` fixtures and the controls are
+//! tests below.
 
 mod common;
 
@@ -259,5 +261,151 @@ fn the_measured_passive_peak_is_where_the_model_has_it() {
                 assert!((time - tt).abs() <= 1e-3, "{name}: {time} s vs {tt} s");
             }
         }
+    }
+}
+
+/// `takeoff diagnose NAME.csv --model START --json` (the truth's start model).
+fn diagnose(name: &str) -> Value {
+    let dir = tempfile::tempdir().unwrap();
+    let t = truth(name);
+    let path = csv(name);
+    let start = t["start_model"].as_str().unwrap();
+    let doc = run_json(
+        dir.path(),
+        &[
+            "diagnose",
+            path.to_str().unwrap(),
+            "--model",
+            start,
+            "--json",
+            "--bootstrap",
+            "0",
+        ],
+        0,
+    );
+    doc
+}
+
+/// The `touchdown-state` candidate of a diagnosis.
+fn touchdown_candidate(d: &Value) -> &Value {
+    d["candidates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["effect"] == "touchdown-state")
+        .unwrap_or_else(|| panic!("no touchdown-state candidate: {}", d["candidates"]))
+}
+
+/// The estimate of `quantity` by `method` in a diagnosis's touch-down check.
+fn estimate<'a>(d: &'a Value, quantity: &str, method: &str) -> &'a Value {
+    d["touchdown_check"]["estimates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["quantity"] == quantity && e["method"] == method)
+        .unwrap_or_else(|| panic!("no {method} estimate of {quantity}"))
+}
+
+/// The fitted value of `name` in a candidate's refit.
+fn fitted(c: &Value, name: &str) -> f64 {
+    c["fitted"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p[0] == name)
+        .map(|p| f(&p[1]))
+        .unwrap_or_else(|| panic!("{name} not fitted: {}", c["fitted"]))
+}
+
+// Issue 12: before, the diagnosis blamed `cop-shift` for a sidecar whose
+// angle is 6° off (k 11.4 kN/m against the truth's 16). Measured on this
+// branch: the contact time implies 66.6° (truth 65°, sidecar 71°), the refit
+// finds 64.94° and the RMSE falls from 124.8 N to 8.0 N (noise floor 8.0 N).
+#[test]
+fn sidecar_angle_plus6_the_touchdown_state_comes_first_and_recovers_the_angle() {
+    let name = "sidecar-angle-plus6";
+    let t = truth(name);
+    let d = diagnose(name);
+    let truth_angle = f(&t["sidecar"]["true_angle_of_attack_deg"]);
+    let c = &d["candidates"][0];
+    assert_eq!(c["effect"], "touchdown-state", "{}", d["verdict"]);
+    assert_eq!(c["significant"], true);
+    assert_eq!(c["signature_present"], true);
+    // The refit recovers the truth within 0.5° (measured 0.06°).
+    let a = fitted(c, "angle_of_attack_deg");
+    assert!((a - truth_angle).abs() < 0.5, "refit angle {a}");
+    // …and reaches the noise floor (within 10%).
+    assert!(f(&c["rmse_after_N"]) < 1.1 * f(&d["noise_floor_N"]));
+    let check = &d["touchdown_check"];
+    assert_eq!(check["consistent"], false);
+    assert_eq!(f(&check["sidecar"]["angle_of_attack_deg"]), 71.0);
+    // The model-free estimate lies within 2° of the truth (measured +1.6°)
+    // and more than the 3° tolerance from the sidecar.
+    let e = estimate(&d, "angle_of_attack_deg", "contact-time");
+    assert!((f(&e["value"]) - truth_angle).abs() < 2.0, "{e}");
+    assert_eq!(e["agrees"], false);
+    let w = check["warnings"][0].as_str().unwrap();
+    assert!(
+        w.starts_with("angle of attack: the record's contact time implies 66.")
+            && w.contains("the sidecar says 71.0 deg"),
+        "{w}"
+    );
+    assert!(d["verdict"]
+        .as_str()
+        .unwrap()
+        .starts_with("the touch-down state is wrong"));
+}
+
+// The truth note of `sidecar-vy-plus0.3`: with the wrong vy (0 instead of
+// −0.3 m/s) the fit reaches the noise floor, the lengthening absorbing the
+// error, so the residual cannot show it; the check must. Measured: the refit
+// of the touch-down state finds vy −0.23 m/s, 0.23 m/s from the sidecar
+// (tolerance 0.15), and flags it while not significant.
+#[test]
+fn sidecar_vy_plus0_3_is_flagged_by_the_touchdown_check() {
+    let name = "sidecar-vy-plus0.3";
+    let t = truth(name);
+    let d = diagnose(name);
+    let true_vy = f(&t["sidecar"]["true_vy_m_s"]);
+    let check = &d["touchdown_check"];
+    assert_eq!(check["consistent"], false, "{check}");
+    let e = estimate(&d, "vy_m_s", "refit");
+    assert_eq!(e["used"], true);
+    assert!(f(&e["difference"]).abs() > 0.15, "{e}");
+    assert!((f(&e["value"]) - true_vy).abs() < 0.1, "{e}");
+    let c = touchdown_candidate(&d);
+    assert_eq!(c["signature_present"], true);
+    // The angle is right in this sidecar: the model-free estimate agrees.
+    assert_eq!(
+        estimate(&d, "angle_of_attack_deg", "contact-time")["agrees"],
+        true
+    );
+    assert!(check["warnings"].as_array().unwrap().iter().any(|w| w
+        .as_str()
+        .unwrap()
+        .starts_with("vertical velocity: the refit")));
+}
+
+// The controls: the sidecar holds the truth, so the touch-down state must
+// not be significant and the check must agree (measured: contact-time
+// estimates 66.7° and 62.4° for a true 65°; refit shifts of vy 0.14 and
+// 0.01 m/s).
+#[test]
+fn on_the_controls_the_touchdown_state_is_not_significant() {
+    for name in ["control-two-mass", "control-lengthening"] {
+        let t = truth(name);
+        let d = diagnose(name);
+        let c = touchdown_candidate(&d);
+        assert_eq!(c["significant"], false, "{name}: {c}");
+        assert_eq!(c["signature_present"], false, "{name}: {c}");
+        assert_eq!(d["touchdown_check"]["consistent"], true, "{name}");
+        let e = estimate(&d, "angle_of_attack_deg", "contact-time");
+        let truth_angle = f(&t["parameters"]["angle_of_attack_deg"]);
+        assert!((f(&e["value"]) - truth_angle).abs() < 3.0, "{name}: {e}");
+        assert!(d["candidates"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|c| c["significant"] == false));
     }
 }
