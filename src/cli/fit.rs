@@ -103,7 +103,7 @@ pub fn describe(f: &Fitted) -> String {
     o += &describe_touchdown(f, Some(&check));
     let _ = writeln!(
         o,
-        "  {:<20} {:>11} {:<14} {:>26} {:>26} {:<9}",
+        "  {:<20} {:>11} {:<14} {:>26} {:>26} {}",
         "parameter", "value", "unit", "95% bootstrap", "95% Jacobian (white noise)", "source"
     );
     let iv = |c: Option<[f64; 2]>| {

@@ -117,8 +117,28 @@ pub(super) fn touchdown_state(
     cand.screen_gain = (baseline.r0.norm_squared() - ssr1) / baseline.sigma2;
     let miss = contact_miss(problem, result);
     cand.signature_present = !td.consistent || miss.is_some();
-    cand.significant = cand.significant && cand.signature_present;
+    // A freed value on its bound is not identified: the touch-down state
+    // then stands in for something else (on `fixtures/hidden/cop-shift` vy
+    // runs to its +5 m/s bound), and the candidate is not significant.
+    let on_bound: Vec<String> = cand
+        .refit
+        .as_ref()
+        .map(|r| {
+            cand.fitted
+                .iter()
+                .filter(|(n, _)| r.result.parameters.get(n).is_some_and(|p| p.at_bound))
+                .map(|(n, _)| n.clone())
+                .collect()
+        })
+        .unwrap_or_default();
+    cand.significant = cand.significant && cand.signature_present && on_bound.is_empty();
     cand.explanation = explain(&cand, &td, miss, result);
+    if !on_bound.is_empty() {
+        cand.explanation += &format!(
+            "; {} on its bound: not identified, so the touch-down state is not the cause",
+            on_bound.join(" and ")
+        );
+    }
     (Some(cand), td)
 }
 
