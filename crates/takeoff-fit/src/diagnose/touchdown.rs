@@ -33,6 +33,11 @@ pub const CONTACT_MISS_SHARE: f64 = 0.015;
 /// time is known to about one).
 pub const CONTACT_MISS_SAMPLES: f64 = 2.0;
 
+/// The refit that frees the leg length too is kept only if the fitted length
+/// lies within this share of the given one (10%: 10 cm of a 1 m leg, twice
+/// what the contact-time estimate's trade-off of 5 cm ≈ 2° makes of it).
+pub const LEG_SHARE: f64 = 0.10;
+
 // The touch-down parameters, as the model declares them (TOUCHDOWN_PARAMS).
 const VX: &str = TOUCHDOWN_PARAMS[1].name;
 const VY: &str = TOUCHDOWN_PARAMS[2].name;
@@ -92,7 +97,18 @@ pub(super) fn touchdown_state(
         let mut cand = Candidate::unscreened(TOUCHDOWN_STATE);
         judge(&mut cand, &full, names, r1, result, baseline, noise, opts);
         // "When it lowers the criterion": the leg length is kept free only if
-        // the refit with it has the lower ΔBIC at the noise floor.
+        // the refit with it has the lower ΔBIC at the noise floor, and only
+        // within LEG_SHARE of the given length: a video gets the leg length
+        // wrong by centimetres, and a refit that moves it further stands in
+        // for something else (on a Fukuchi heel strike, 0.95 → 1.47 m).
+        let leg_plausible = cand.refit.as_ref().is_none_or(|r| {
+            let l = r.result.parameters.value(LEG).unwrap_or(given.leg_length_m);
+            !names.contains(&LEG)
+                || (l - given.leg_length_m).abs() <= LEG_SHARE * given.leg_length_m
+        });
+        if !leg_plausible {
+            continue;
+        }
         let better = match (&best, cand.delta_bic_noise) {
             (None, _) => true,
             (Some(b), Some(d)) => d < b.delta_bic_noise.unwrap_or(f64::INFINITY),
