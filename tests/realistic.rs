@@ -409,3 +409,92 @@ fn on_the_controls_the_touchdown_state_is_not_significant() {
             .all(|c| c["significant"] == false));
     }
 }
+
+// Issue 12, item 1: where each value came from, in `fit --json`
+// (`parameters.NAME.source`) and the text; the final free list printed.
+#[test]
+fn every_parameter_says_where_its_value_came_from() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = csv("control-lengthening");
+    let cheap = [
+        "--bootstrap",
+        "0",
+        "--population",
+        "20",
+        "--generations",
+        "5",
+    ];
+    let mut args = vec![
+        "fit",
+        path.to_str().unwrap(),
+        "--model",
+        "spring-mass-lengthening",
+        "--set",
+        "angle_of_attack_deg=64",
+        "--set",
+        "eps=0.0025",
+        "--free",
+        "-eps",
+        "--json",
+    ];
+    args.extend(cheap);
+    let v = run_json(dir.path(), &args, 0);
+    let source = |n: &str| v["parameters"][n]["source"].as_str().unwrap().to_string();
+    assert_eq!(source("mass_kg"), "sidecar");
+    assert_eq!(source("vx_m_s"), "sidecar");
+    assert_eq!(source("angle_of_attack_deg"), "set");
+    assert_eq!(source("eps"), "set");
+    assert_eq!(source("k"), "fitted");
+    assert_eq!(source("touchdown_shift_s"), "fitted");
+    assert_eq!(v["free"], serde_json::json!(["k", "touchdown_shift_s"]));
+    // Not given and not free: the declared default.
+    let mut args = vec![
+        "fit",
+        path.to_str().unwrap(),
+        "--model",
+        "spring-mass-lengthening",
+        "--free",
+        "k",
+        "--json",
+    ];
+    args.extend(cheap);
+    let v = run_json(dir.path(), &args, 0);
+    assert_eq!(v["parameters"]["eps"]["source"], "default");
+    assert_eq!(v["parameters"]["touchdown_shift_s"]["source"], "default");
+    // The text prints the sources and the free list.
+    let mut args = vec![
+        "fit",
+        path.to_str().unwrap(),
+        "--model",
+        "spring-mass-lengthening",
+        "--free",
+        "+angle_of_attack_deg",
+    ];
+    args.extend(cheap);
+    let (code, out, err) = run(dir.path(), &args);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("  free: angle_of_attack_deg, k, eps, touchdown_shift_s\n"),
+        "{out}"
+    );
+    // Freed: the fitted value, and the check compares with the sidecar's.
+    assert!(
+        out.contains("leg length 1.190 m (sidecar), angle of attack "),
+        "{out}"
+    );
+    assert!(out.contains(" deg (fitted)\n"), "{out}");
+    assert!(
+        out.contains("    angle of attack: given 65.0 deg (sidecar); contact-time 62.4 deg\n"),
+        "{out}"
+    );
+    // An unknown name: an error that lists the model's parameters (exit 2).
+    let (code, _, err) = run(
+        dir.path(),
+        &["fit", path.to_str().unwrap(), "--free", "+alpha"],
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("`alpha` is not a parameter of the two-mass model"),
+        "{err}"
+    );
+}
