@@ -103,8 +103,8 @@ pub fn describe(f: &Fitted) -> String {
     o += &describe_touchdown(f, Some(&check));
     let _ = writeln!(
         o,
-        "  {:<20} {:>11} {:<14} {:>26} {:>26} {}",
-        "parameter", "value", "unit", "95% bootstrap", "95% Jacobian (white noise)", "source"
+        "  {:<20} {:>11} {:<14} {:>26} {:>26} source",
+        "parameter", "value", "unit", "95% bootstrap", "95% Jacobian (white noise)"
     );
     let iv = |c: Option<[f64; 2]>| {
         c.map(|c| format!("[{}, {}]", fmt_sig(c[0]), fmt_sig(c[1])))
