@@ -43,8 +43,10 @@ pub const VY_TOLERANCE_M_S: f64 = 0.15;
 /// The refit's estimates are used when its RMSE is within this many noise
 /// floors: a model that misses the forces by more cannot vouch for the
 /// touch-down state it needs (the refits of the realistic fixtures with the
-/// true model reach 1.0–1.02 floors; spring-mass on a two-mass record 128).
-pub const REFIT_RMSE_FACTOR: f64 = 2.0;
+/// true model reach 1.0–1.02 floors; spring-mass on a two-mass record 128,
+/// spring-mass with a swing mass but no lengthening 1.99, whose vy then
+/// stands in for the missing lengthening).
+pub const REFIT_RMSE_FACTOR: f64 = 1.5;
 
 /// `method` of the contact-time estimate of α0.
 pub const CONTACT_TIME: &str = "contact-time";

@@ -493,6 +493,73 @@ pub fn diagnosis(d: &Diagnosis, phase_rule: &PhaseRule) -> String {
         ],
         &rows,
     ));
+    if let Some(c) = &d.touchdown_check {
+        o.push_str(&touchdown_check(c));
+    }
+    o
+}
+
+/// The touch-down state against the record: the given values, every
+/// estimate, the warnings and what a force plate cannot tell.
+fn touchdown_check(c: &takeoff_fit::touchdown_check::TouchdownCheck) -> String {
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "<h3>Touch-down state against the record</h3>\n<p>{} (tolerances {} deg and {} m/s). An estimate whose assumptions the recording does not meet is shown, not used.</p>",
+        if c.consistent {
+            "Consistent"
+        } else {
+            "<b>Inconsistent</b>"
+        },
+        c.tolerance.angle_of_attack_deg,
+        c.tolerance.vy_m_s
+    );
+    let rows: Vec<Vec<String>> = c
+        .estimates
+        .iter()
+        .map(|e| {
+            let given = if e.quantity == "vy_m_s" {
+                c.sidecar.vy_m_s
+            } else {
+                c.sidecar.angle_of_attack_deg
+            };
+            vec![
+                format!(
+                    "{}<code>{}</code>",
+                    if e.used && !e.agrees { "sig:" } else { "" },
+                    esc(&e.quantity)
+                ),
+                format!("num:{}", opt(given, num)),
+                format!("num:{}", num(e.value)),
+                esc(&e.method),
+                if !e.used {
+                    "not used".into()
+                } else if e.agrees {
+                    "agrees".into()
+                } else {
+                    "<b>disagrees</b>".into()
+                },
+                esc(&e.assumptions),
+            ]
+        })
+        .collect();
+    o.push_str(&table(
+        &[
+            "quantity",
+            "given",
+            "estimate",
+            "method",
+            "verdict",
+            "assumptions",
+        ],
+        &rows,
+    ));
+    for w in &c.warnings {
+        let _ = writeln!(o, "<p>Warning: {}</p>", esc(w));
+    }
+    for t in &c.cannot_tell {
+        let _ = writeln!(o, "<p>A force plate alone cannot tell {}.</p>", esc(t));
+    }
     o
 }
 

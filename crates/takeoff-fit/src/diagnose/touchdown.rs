@@ -129,8 +129,14 @@ pub(super) fn touchdown_state(
     if let (Some(a), Some(vy), Some(rmse)) = (refitted(ALPHA), refitted(VY), cand.rmse_after_n) {
         td.add_refit(a, vy, &result.model, rmse, noise);
     }
+    // No screen runs for the touch-down state: its refit's squared-error
+    // gain in residual variances stands in for the screen gain, and as
+    // `score` the likelihood-ratio statistic, χ²(q) under "the given state
+    // is right", with q the freed parameters.
     let ssr1 = cand.refit.as_ref().map_or(f64::NAN, |r| r.artefacts.cost());
     cand.screen_gain = (baseline.r0.norm_squared() - ssr1) / baseline.sigma2;
+    cand.score = cand.screen_gain.max(0.0);
+    cand.score_p = crate::stats::chi2_sf(cand.score, cand.fitted.len() as f64);
     let miss = contact_miss(problem, result);
     cand.signature_present = !td.consistent || miss.is_some();
     // A freed value on its bound is not identified: the touch-down state
