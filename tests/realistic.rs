@@ -498,3 +498,45 @@ fn every_parameter_says_where_its_value_came_from() {
         "{err}"
     );
 }
+
+// A significant touch-down state is a rung of the ladder: the model stays,
+// and the angle of attack and vy stay free on the rungs after it.
+#[test]
+fn the_ladder_frees_a_wrong_touchdown_state_for_the_next_rungs() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = csv("sidecar-angle-plus6");
+    let v = run_json(
+        dir.path(),
+        &[
+            "ladder",
+            path.to_str().unwrap(),
+            "--from",
+            "two-mass",
+            "--max-added",
+            "1",
+            "--json",
+        ],
+        0,
+    );
+    let rungs = v["rungs"].as_array().unwrap();
+    assert_eq!(rungs.len(), 2, "{v}");
+    assert_eq!(rungs[0]["significant"][0], "touchdown-state");
+    assert_eq!(rungs[1]["added"], "touchdown-state");
+    assert_eq!(rungs[1]["model"], rungs[0]["model"]);
+    let free: Vec<&str> = rungs[1]["free"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s.as_str().unwrap())
+        .collect();
+    assert!(
+        free.contains(&"angle_of_attack_deg") && free.contains(&"vy_m_s"),
+        "{free:?}"
+    );
+    // The rung's fit is the refit: 124.8 N → the noise floor (8.0 N).
+    assert!(f(&rungs[1]["rmse_N"]) < 1.1 * f(&rungs[1]["noise_floor_N"]));
+    assert_eq!(
+        rungs[1]["fit"]["parameters"]["angle_of_attack_deg"]["source"],
+        "fitted"
+    );
+}

@@ -117,7 +117,10 @@ impl FitArgs {
             .filter(|(op, _)| *op == '=')
             .map(|(_, n)| n.to_string())
             .collect();
-        let mut free = if plain.is_empty() {
+        // Only `+`/`-` items change the defaults; plain names, or none at all
+        // (`--free ""`, which the fit refuses with the fix), replace them.
+        let only_changes = !items.is_empty() && plain.is_empty();
+        let mut free = if only_changes {
             default_free(model)
         } else {
             plain
