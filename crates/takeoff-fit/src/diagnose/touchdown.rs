@@ -148,7 +148,16 @@ pub(super) fn touchdown_state(
         .map(|r| {
             cand.fitted
                 .iter()
-                .filter(|(n, _)| r.result.parameters.get(n).is_some_and(|p| p.at_bound))
+                .filter(|(n, v)| {
+                    // On a bound, or outside the declared typical range (vy
+                    // −1.5 to +0.5 m/s, α0 50–80°): not a state a video misses.
+                    let typical = TOUCHDOWN_PARAMS
+                        .iter()
+                        .find(|s| s.name == n.as_str())
+                        .map(|s| s.typical);
+                    r.result.parameters.get(n).is_some_and(|p| p.at_bound)
+                        || typical.is_some_and(|(lo, hi)| *v < lo || *v > hi)
+                })
                 .map(|(n, _)| n.clone())
                 .collect()
         })
@@ -157,7 +166,7 @@ pub(super) fn touchdown_state(
     cand.explanation = explain(&cand, &td, miss, result);
     if !on_bound.is_empty() {
         cand.explanation += &format!(
-            "; {} on its bound: not identified, so the touch-down state is not the cause",
+            "; {} on its bound or outside its typical range: not identified, so the touch-down state is not the cause",
             on_bound.join(" and ")
         );
     }
