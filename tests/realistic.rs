@@ -7,7 +7,8 @@
 //! written, the contact is found where the truth puts it, the measured
 //! passive peak is where the model's is, and (below) the diagnosis's
 //! expected verdicts on the recordings with flight and a correct sidecar,
-//! its noise floor, and its verdicts on the real Fukuchi 2017 stances.
+//! its noise floor, its verdicts on the real Fukuchi 2017 stances, and the
+//! touch-down-state verdicts of the `sidecar-*` fixtures and the controls.
 
 mod common;
 
@@ -724,4 +725,281 @@ fn the_rearfoot_impact_peak_is_found_where_it_is() {
     assert!(!p.is_null(), "no passive peak found");
     assert!((f(&p[0]) / 1366.1 - 1.0).abs() < 0.01, "{p}");
     assert!((f(&p[1]) - 0.040).abs() <= 1.0 / 300.0 + 1e-3, "{p}");
+}
+
+/// `takeoff diagnose NAME.csv --model START --json` (the truth's start model).
+fn diagnose(name: &str) -> Value {
+    let dir = tempfile::tempdir().unwrap();
+    let t = truth(name);
+    let path = csv(name);
+    let start = t["start_model"].as_str().unwrap();
+    let doc = run_json(
+        dir.path(),
+        &[
+            "diagnose",
+            path.to_str().unwrap(),
+            "--model",
+            start,
+            "--json",
+            "--bootstrap",
+            "0",
+        ],
+        0,
+    );
+    doc
+}
+
+/// The `touchdown-state` candidate of a diagnosis.
+fn touchdown_candidate(d: &Value) -> &Value {
+    d["candidates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["effect"] == "touchdown-state")
+        .unwrap_or_else(|| panic!("no touchdown-state candidate: {}", d["candidates"]))
+}
+
+/// The estimate of `quantity` by `method` in a diagnosis's touch-down check.
+fn estimate<'a>(d: &'a Value, quantity: &str, method: &str) -> &'a Value {
+    d["touchdown_check"]["estimates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["quantity"] == quantity && e["method"] == method)
+        .unwrap_or_else(|| panic!("no {method} estimate of {quantity}"))
+}
+
+/// The fitted value of `name` in a candidate's refit.
+fn fitted(c: &Value, name: &str) -> f64 {
+    c["fitted"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| p[0] == name)
+        .map(|p| f(&p[1]))
+        .unwrap_or_else(|| panic!("{name} not fitted: {}", c["fitted"]))
+}
+
+// Issue 12: before, the diagnosis blamed `cop-shift` for a sidecar whose
+// angle is 6° off (k 11.4 kN/m against the truth's 16). Measured on this
+// branch: the contact time implies 66.6° (truth 65°, sidecar 71°), the refit
+// finds 64.94° and the RMSE falls from 124.8 N to 8.0 N (noise floor 8.0 N).
+#[test]
+fn sidecar_angle_plus6_the_touchdown_state_comes_first_and_recovers_the_angle() {
+    let name = "sidecar-angle-plus6";
+    let t = truth(name);
+    let d = diagnose(name);
+    let truth_angle = f(&t["sidecar"]["true_angle_of_attack_deg"]);
+    let c = &d["candidates"][0];
+    assert_eq!(c["effect"], "touchdown-state", "{}", d["verdict"]);
+    assert_eq!(c["significant"], true);
+    assert_eq!(c["signature_present"], true);
+    // The refit recovers the truth within 0.5° (measured 0.06°).
+    let a = fitted(c, "angle_of_attack_deg");
+    assert!((a - truth_angle).abs() < 0.5, "refit angle {a}");
+    // …and reaches the noise floor (within 10%).
+    assert!(f(&c["rmse_after_N"]) < 1.1 * f(&d["noise_floor_N"]));
+    let check = &d["touchdown_check"];
+    assert_eq!(check["consistent"], false);
+    assert_eq!(f(&check["sidecar"]["angle_of_attack_deg"]), 71.0);
+    // The model-free estimate lies within 2° of the truth (measured +1.6°)
+    // and more than the 3° tolerance from the sidecar.
+    let e = estimate(&d, "angle_of_attack_deg", "contact-time");
+    assert!((f(&e["value"]) - truth_angle).abs() < 2.0, "{e}");
+    assert_eq!(e["agrees"], false);
+    let w = check["warnings"][0].as_str().unwrap();
+    assert!(
+        w.starts_with("angle of attack: the record's contact time implies 66.")
+            && w.contains("the sidecar says 71.0 deg"),
+        "{w}"
+    );
+    assert!(d["verdict"]
+        .as_str()
+        .unwrap()
+        .starts_with("the touch-down state is wrong"));
+}
+
+// The truth note of `sidecar-vy-plus0.3`: with the wrong vy (0 instead of
+// −0.3 m/s) the fit reaches the noise floor, the lengthening absorbing the
+// error, so the residual cannot show it; the check must. Measured: the refit
+// of the touch-down state finds vy −0.23 m/s, 0.23 m/s from the sidecar
+// (tolerance 0.15), and flags it while not significant.
+#[test]
+fn sidecar_vy_plus0_3_is_flagged_by_the_touchdown_check() {
+    let name = "sidecar-vy-plus0.3";
+    let t = truth(name);
+    let d = diagnose(name);
+    let true_vy = f(&t["sidecar"]["true_vy_m_s"]);
+    let check = &d["touchdown_check"];
+    assert_eq!(check["consistent"], false, "{check}");
+    let e = estimate(&d, "vy_m_s", "refit");
+    assert_eq!(e["used"], true);
+    assert!(f(&e["difference"]).abs() > 0.15, "{e}");
+    assert!((f(&e["value"]) - true_vy).abs() < 0.1, "{e}");
+    let c = touchdown_candidate(&d);
+    assert_eq!(c["signature_present"], true);
+    // The angle is right in this sidecar: the model-free estimate agrees.
+    assert_eq!(
+        estimate(&d, "angle_of_attack_deg", "contact-time")["agrees"],
+        true
+    );
+    assert!(check["warnings"].as_array().unwrap().iter().any(|w| w
+        .as_str()
+        .unwrap()
+        .starts_with("vertical velocity: the refit")));
+}
+
+// The controls: the sidecar holds the truth, so the touch-down state must
+// not be significant and the check must agree (measured: contact-time
+// estimates 66.7° and 62.4° for a true 65°; refit shifts of vy 0.14 and
+// 0.01 m/s).
+#[test]
+fn on_the_controls_the_touchdown_state_is_not_significant() {
+    for name in ["control-two-mass", "control-lengthening"] {
+        let t = truth(name);
+        let d = diagnose(name);
+        let c = touchdown_candidate(&d);
+        assert_eq!(c["significant"], false, "{name}: {c}");
+        assert_eq!(c["signature_present"], false, "{name}: {c}");
+        assert_eq!(d["touchdown_check"]["consistent"], true, "{name}");
+        let e = estimate(&d, "angle_of_attack_deg", "contact-time");
+        let truth_angle = f(&t["parameters"]["angle_of_attack_deg"]);
+        assert!((f(&e["value"]) - truth_angle).abs() < 3.0, "{name}: {e}");
+        assert!(d["candidates"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|c| c["significant"] == false));
+    }
+}
+
+// Issue 12, item 1: where each value came from, in `fit --json`
+// (`parameters.NAME.source`) and the text; the final free list printed.
+#[test]
+fn every_parameter_says_where_its_value_came_from() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = csv("control-lengthening");
+    let cheap = [
+        "--bootstrap",
+        "0",
+        "--population",
+        "20",
+        "--generations",
+        "5",
+    ];
+    let mut args = vec![
+        "fit",
+        path.to_str().unwrap(),
+        "--model",
+        "spring-mass-lengthening",
+        "--set",
+        "angle_of_attack_deg=64",
+        "--set",
+        "eps=0.0025",
+        "--free",
+        "-eps",
+        "--json",
+    ];
+    args.extend(cheap);
+    let v = run_json(dir.path(), &args, 0);
+    let source = |n: &str| v["parameters"][n]["source"].as_str().unwrap().to_string();
+    assert_eq!(source("mass_kg"), "sidecar");
+    assert_eq!(source("vx_m_s"), "sidecar");
+    assert_eq!(source("angle_of_attack_deg"), "set");
+    assert_eq!(source("eps"), "set");
+    assert_eq!(source("k"), "fitted");
+    assert_eq!(source("touchdown_shift_s"), "fitted");
+    assert_eq!(v["free"], serde_json::json!(["k", "touchdown_shift_s"]));
+    // Not given and not free: the declared default.
+    let mut args = vec![
+        "fit",
+        path.to_str().unwrap(),
+        "--model",
+        "spring-mass-lengthening",
+        "--free",
+        "k",
+        "--json",
+    ];
+    args.extend(cheap);
+    let v = run_json(dir.path(), &args, 0);
+    assert_eq!(v["parameters"]["eps"]["source"], "default");
+    assert_eq!(v["parameters"]["touchdown_shift_s"]["source"], "default");
+    // The text prints the sources and the free list.
+    let mut args = vec![
+        "fit",
+        path.to_str().unwrap(),
+        "--model",
+        "spring-mass-lengthening",
+        "--free",
+        "+angle_of_attack_deg",
+    ];
+    args.extend(cheap);
+    let (code, out, err) = run(dir.path(), &args);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("  free: angle_of_attack_deg, k, eps, touchdown_shift_s\n"),
+        "{out}"
+    );
+    // Freed: the fitted value, and the check compares with the sidecar's.
+    assert!(
+        out.contains("leg length 1.190 m (sidecar), angle of attack "),
+        "{out}"
+    );
+    assert!(out.contains(" deg (fitted)\n"), "{out}");
+    assert!(
+        out.contains("    angle of attack: given 65.0 deg (sidecar); contact-time 62.4 deg\n"),
+        "{out}"
+    );
+    // An unknown name: an error that lists the model's parameters (exit 2).
+    let (code, _, err) = run(
+        dir.path(),
+        &["fit", path.to_str().unwrap(), "--free", "+alpha"],
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("`alpha` is not a parameter of the two-mass model"),
+        "{err}"
+    );
+}
+
+// A significant touch-down state is a rung of the ladder: the model stays,
+// and the angle of attack and vy stay free on the rungs after it.
+#[test]
+fn the_ladder_frees_a_wrong_touchdown_state_for_the_next_rungs() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = csv("sidecar-angle-plus6");
+    let v = run_json(
+        dir.path(),
+        &[
+            "ladder",
+            path.to_str().unwrap(),
+            "--from",
+            "two-mass",
+            "--max-added",
+            "1",
+            "--json",
+        ],
+        0,
+    );
+    let rungs = v["rungs"].as_array().unwrap();
+    assert_eq!(rungs.len(), 2, "{v}");
+    assert_eq!(rungs[0]["significant"][0], "touchdown-state");
+    assert_eq!(rungs[1]["added"], "touchdown-state");
+    assert_eq!(rungs[1]["model"], rungs[0]["model"]);
+    let free: Vec<&str> = rungs[1]["free"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s.as_str().unwrap())
+        .collect();
+    assert!(
+        free.contains(&"angle_of_attack_deg") && free.contains(&"vy_m_s"),
+        "{free:?}"
+    );
+    // The rung's fit is the refit: 124.8 N → the noise floor (8.0 N).
+    assert!(f(&rungs[1]["rmse_N"]) < 1.1 * f(&rungs[1]["noise_floor_N"]));
+    assert_eq!(
+        rungs[1]["fit"]["parameters"]["angle_of_attack_deg"]["source"],
+        "fitted"
+    );
 }

@@ -56,6 +56,7 @@ mod stats;
 pub mod synth;
 pub mod table1;
 mod termination;
+pub mod touchdown_check;
 mod uncertainty;
 
 pub use diagnose::{diagnose, DiagnoseOptions, Diagnosis};
@@ -67,7 +68,7 @@ pub use measurement::Measurement;
 pub use problem::{Evaluation, FitProblem, ProblemSettings, Weights, TOUCHDOWN_SHIFT};
 pub use result::{
     CorrelatedPair, Correlation, FitResult, FitSettingsRecord, ModelSummary, ParamResult,
-    Parameters, StartReport,
+    ParamSource, Parameters, StartReport,
 };
 pub use table1::Table1;
 pub use termination::{Converged, Termination};

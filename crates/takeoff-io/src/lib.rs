@@ -94,7 +94,7 @@ pub use error::{IoError, LayoutRemedy, Location};
 pub use manifest::{parse_manifest, read_manifest, Manifest, ManifestRow};
 pub use meta::{
     parse_sidecar, read_sidecar, sidecar_bytes, sidecar_path, validate_meta, write_sidecar,
-    TrialMeta,
+    TouchdownSources, TrialMeta, ValueSource,
 };
 pub use mot::parse_trial_mot;
 pub use read::{

@@ -36,6 +36,9 @@ mod phases;
 mod refit;
 mod screen;
 mod signature;
+mod touchdown;
+
+pub use touchdown::{CONTACT_MISS_SAMPLES, CONTACT_MISS_SHARE, TOUCHDOWN_STATE};
 
 pub use phases::{noise_floor, whiteness, NoiseFloor, PeakErrors, PhaseStats, Whiteness};
 
@@ -74,6 +77,8 @@ pub struct DiagnoseOptions {
     /// Also refit each candidate by a full GA (seeded with the local refit's
     /// start) and keep the better of the two.
     pub global_refit: bool,
+    /// Tolerances of the touch-down check and the kind of stance.
+    pub touchdown: crate::touchdown_check::CheckOptions,
 }
 
 impl DiagnoseOptions {
@@ -93,6 +98,7 @@ impl DiagnoseOptions {
             white_alpha: 0.01,
             fit,
             global_refit: true,
+            touchdown: crate::touchdown_check::CheckOptions::default(),
         }
     }
 }
@@ -210,6 +216,10 @@ pub struct Diagnosis {
     pub peaks: PeakErrors,
     /// Candidates, best first.
     pub candidates: Vec<Candidate>,
+    /// The touch-down state checked against the record (`null` in documents
+    /// written before it existed).
+    #[serde(default)]
+    pub touchdown_check: Option<crate::touchdown_check::TouchdownCheck>,
     /// One sentence: what the diagnosis concludes.
     pub verdict: String,
 }
@@ -243,6 +253,9 @@ pub fn diagnose(
         progress,
     );
     let mut cands: Vec<Candidate> = screened.into_iter().map(|s| s.candidate).collect();
+    let (td_cand, touchdown_check) =
+        touchdown::touchdown_state(problem, result, &baseline, misfit.noise, opts, progress);
+    cands.extend(td_cand);
     refit::rank(&mut cands);
     for c in cands.iter_mut() {
         c.explanation = explanation::finish_explanation(c, misfit.noise);
@@ -266,6 +279,7 @@ pub fn diagnose(
         phases: misfit.phases,
         peaks: misfit.peaks,
         candidates: cands,
+        touchdown_check: Some(touchdown_check),
         verdict,
     }
 }

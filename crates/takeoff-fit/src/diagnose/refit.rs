@@ -83,7 +83,7 @@ pub(super) fn refit_best(
 /// fit, in case the new effect moves the optimum of the old parameters into
 /// another basin; the one of lower BIC is kept. (Seeding the GA with the old
 /// optimum instead lets its elite take over the population too early.)
-fn refit(
+pub(super) fn refit(
     full: &FitProblem,
     start: &[f64],
     seed: u64,
