@@ -240,6 +240,12 @@ pub(super) fn check(effect: &str, ev: &Evidence) -> (bool, String) {
                 ),
             )
         }
+        // Checked where the candidate is made (diagnose/touchdown.rs), from
+        // the touch-down check and the contact time, not from the gain.
+        super::touchdown::TOUCHDOWN_STATE => (
+            true,
+            "its signature is the record's own: a touch-down check that disagrees with the given state, or a contact time the fit misses".into(),
+        ),
         _ => (true, "no signature beyond its gain".into()),
     }
 }
