@@ -96,8 +96,12 @@ def row(name, p, dt):
     sig = ",".join(c["effect"] for c in cands if c.get("significant")) or "none"
     tc = d.get("touchdown_check")
     if isinstance(tc, dict):
-        est = tc.get("estimated", {})
-        check = f"{est.get('angle_of_attack_deg', float('nan')):.1f} deg, {est.get('vy_m_s', float('nan')):+.2f} m/s{'' if tc.get('consistent') else ' (inconsistent)'}"
+        est = tc.get("estimated") or {}
+        num = lambda v, fmt: "-" if v is None else format(v, fmt)
+        check = (
+            f"{num(est.get('angle_of_attack_deg'), '.1f')} deg, {num(est.get('vy_m_s'), '+.2f')} m/s"
+            f"{'' if tc.get('consistent') else ' (inconsistent)'}"
+        )
     else:
         check = "-"
     floor = d.get("noise_floor_N", float("nan"))

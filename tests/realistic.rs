@@ -389,8 +389,12 @@ fn with_contact_n_only_that_stance_is_the_fits_flight() {
         assert!(code == 0 || code == 3, "contact {k}: exit {code}: {err}");
         let d: Value = serde_json::from_str(&out).unwrap();
         let floor = f(&d["noise_floor_N"]);
+        // The plate is zero-thresholded at 300 Hz: the floor comes from the
+        // in-contact residual (24-37 N on these stances, docs/diagnosis.md),
+        // an upper bound of the sensor's ~10 N; what the neighbourhood must
+        // prevent is the 470-474 N of the other stances counted as flight.
         assert!(
-            floor > 0.0 && floor < 20.0,
+            floor > 0.0 && floor < 50.0,
             "contact {k}: noise floor {floor} N"
         );
         let td = f(&d["fit"]["contact"]["touchdown_s"]);

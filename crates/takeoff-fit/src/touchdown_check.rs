@@ -302,19 +302,27 @@ impl TouchdownCheck {
         rmse_after_n: f64,
         noise_n: f64,
     ) {
-        let used = rmse_after_n <= REFIT_RMSE_FACTOR * noise_n;
+        let close = rmse_after_n <= REFIT_RMSE_FACTOR * noise_n;
         for (q, v) in [
             ("angle_of_attack_deg", angle_of_attack_deg),
             ("vy_m_s", vy_m_s),
         ] {
+            // A value outside the declared typical range of a touch-down
+            // (vy −1.5 to +0.5 m/s, α0 50–80°) is the refit standing in for
+            // something else, not an estimate (a Fukuchi forefoot stance,
+            // whose in-contact noise floor is 83 N, refitted vy to +3 m/s).
+            let typical = takeoff_model::TOUCHDOWN_PARAMS
+                .iter()
+                .find(|s| s.name == q)
+                .is_none_or(|s| v >= s.typical.0 && v <= s.typical.1);
             self.estimates.push(Estimate {
                 quantity: q.into(),
                 value: v,
                 method: REFIT.into(),
                 assumptions: format!(
-                    "the {model} model describes the stance (used when the refit's RMSE, {rmse_after_n:.1} N, is within {REFIT_RMSE_FACTOR} times the noise floor, {noise_n:.1} N): the values that fit the forces best with the angle of attack and vy freed"
+                    "the {model} model describes the stance (used when the refit's RMSE, {rmse_after_n:.1} N, is within {REFIT_RMSE_FACTOR} times the noise floor, {noise_n:.1} N, and the value within the typical range of a touch-down): the values that fit the forces best with the angle of attack and vy freed"
                 ),
-                used,
+                used: close && typical,
                 difference: 0.0,
                 agrees: true,
             });

@@ -215,7 +215,12 @@ mod tests {
             &|_| {},
         );
         assert_eq!(problem.evaluations(), before);
-        assert_eq!(d.candidates.len(), cands.len());
+        // Every candidate effect, and the touch-down state refitted.
+        assert_eq!(d.candidates.len(), cands.len() + 1);
+        assert!(d
+            .candidates
+            .iter()
+            .any(|c| c.effect == crate::diagnose::TOUCHDOWN_STATE));
         // The refitted candidate keeps its own artefacts, of its own model.
         let refit = d.candidates.iter().find_map(|c| c.refit.as_ref()).unwrap();
         assert_eq!(refit.artefacts.params(), &refit.result.values()[..]);
