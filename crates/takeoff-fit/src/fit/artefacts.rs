@@ -222,7 +222,12 @@ mod tests {
             .iter()
             .any(|c| c.effect == crate::diagnose::TOUCHDOWN_STATE));
         // The refitted candidate keeps its own artefacts, of its own model.
-        let refit = d.candidates.iter().find_map(|c| c.refit.as_ref()).unwrap();
+        let refit = d
+            .candidates
+            .iter()
+            .filter(|c| c.effect != crate::diagnose::TOUCHDOWN_STATE)
+            .find_map(|c| c.refit.as_ref())
+            .unwrap();
         assert_eq!(refit.artefacts.params(), &refit.result.values()[..]);
         assert!(refit.artefacts.params().len() > problem.specs().len());
     }
