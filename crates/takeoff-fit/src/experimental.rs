@@ -84,16 +84,20 @@ pub fn cg_path(m: &Measurement, td: &TouchDown) -> Option<Vec<PathSample>> {
     Some(path)
 }
 
-/// Noise of the vertical force from the flight samples (or its second differences).
+/// Noise of the vertical force from the flight samples (more than 10 ms
+/// from the contact), or 0 with fewer than 8: the passive-peak detector then
+/// holds to its body-weight rules alone. (The second differences of the raw
+/// contact samples are not the noise at 300 Hz, where the signal's curvature
+/// dominates them; the diagnosis's own floor needs a fitted model.)
 fn noise_sd(m: &Measurement) -> f64 {
     let flight: Vec<f64> = (0..m.time_s.len())
         .filter(|&i| m.time_s[i] < -0.01 || m.time_s[i] > m.contact_time_s + 0.01)
         .map(|i| m.fy_n[i])
         .collect();
-    if flight.len() >= 20 {
+    if flight.len() >= 8 {
         crate::stats::sd(&flight)
     } else {
-        crate::stats::noise_from_second_differences(&m.fy_n)
+        0.0
     }
 }
 
@@ -131,12 +135,19 @@ pub fn derive(m: &Measurement, td: &TouchDown) -> Option<Experimental> {
     }
     let t_flight = (vy + (vy * vy + 2.0 * GRAVITY * ye).max(0.0).sqrt()) / GRAVITY;
     let fy: Vec<f64> = idx.iter().map(|&i| m.fy_n[i]).collect();
-    let passive =
-        crate::stats::measured_passive_phase(&fy, m.dt(), noise_sd(m)).map(|(_, trough)| {
-            let part: f64 = fy[..=trough].windows(2).map(|w| 0.5 * (w[0] + w[1])).sum();
-            let all: f64 = fy.windows(2).map(|w| 0.5 * (w[0] + w[1])).sum();
-            part / all
-        });
+    let passive = {
+        // The diagnosis's detector, over the first 40% of the contact.
+        let search = idx
+            .iter()
+            .take_while(|&&i| m.time_s[i] <= 0.4 * m.contact_time_s)
+            .count();
+        crate::stats::measured_passive_peak(&fy, m.dt(), noise_sd(m), m.body_weight(), search)
+    }
+    .map(|(_, trough)| {
+        let part: f64 = fy[..=trough].windows(2).map(|w| 0.5 * (w[0] + w[1])).sum();
+        let all: f64 = fy.windows(2).map(|w| 0.5 * (w[0] + w[1])).sum();
+        part / all
+    });
     Some(Experimental {
         k_n_per_m: if best.0 > 0.0 {
             best.1 / best.0

@@ -17,22 +17,6 @@ pub fn sd(v: &[f64]) -> f64 {
     (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len().max(2) - 1) as f64).sqrt()
 }
 
-/// Noise standard deviation from the high-frequency content of a smooth
-/// signal plus white noise: the second difference of white noise of SD σ has
-/// SD σ√6, while a smooth signal sampled finely contributes almost nothing.
-pub fn noise_from_second_differences(v: &[f64]) -> f64 {
-    if v.len() < 5 {
-        return f64::NAN;
-    }
-    let d2: Vec<f64> = v.windows(3).map(|w| w[0] - 2.0 * w[1] + w[2]).collect();
-    // A robust scale (median absolute deviation × 1.4826) ignores the few
-    // large second differences at the impact's corners.
-    let mut a: Vec<f64> = d2.iter().map(|x| x.abs()).collect();
-    a.sort_by(f64::total_cmp);
-    let mad = a[a.len() / 2];
-    1.4826 * mad / 6f64.sqrt()
-}
-
 /// Robust standard deviation: the median absolute deviation from the
 /// median × 1.4826 (the normal distribution's factor), which a few outliers
 /// (a spike, an impact's corner) do not move.
@@ -142,28 +126,6 @@ pub fn moving_average(v: &[f64], k: usize) -> Vec<f64> {
             v[a..b].iter().sum::<f64>() / (b - a) as f64
         })
         .collect()
-}
-
-/// The passive phase of a measured vertical force sampled every `dt` from
-/// touch-down: smoothed over about 3 ms (not at all below 500 Hz, where the
-/// impact is only a few samples wide), a peak of at least 20% of the largest
-/// force, and a dip deeper than twice the smoothed noise (`noise_sd` / √k,
-/// N) as well as 2% of the peak. Returns (peak index, trough index) into `fy`.
-pub fn measured_passive_phase(fy: &[f64], dt: f64, noise_sd: f64) -> Option<(usize, usize)> {
-    let k = ((0.003 / dt).round() as usize).max(1) | 1;
-    let smooth = moving_average(fy, k);
-    let peak = smooth.iter().cloned().fold(0.0, f64::max);
-    let dip = 2.0 * noise_sd / (k as f64).sqrt();
-    let (p, t) = takeoff_model::signal::passive_phase_thresholds(
-        smooth.len(),
-        |i| smooth[i],
-        0.2 * peak,
-        dip,
-    )?;
-    // Report the raw samples' maximum near the smoothed peak.
-    let (a, b) = (p.saturating_sub(k), (p + k + 1).min(fy.len()));
-    let raw = (a..b).max_by(|&x, &y| fy[x].total_cmp(&fy[y])).unwrap_or(p);
-    Some((raw, t))
 }
 
 /// Smallest passive (impact) peak of a measured vertical force, in body
@@ -360,9 +322,10 @@ mod tests {
         let s: Vec<f64> = (0..400).map(|i| (i as f64 * 0.03).sin()).collect();
         assert!(chi2_sf(ljung_box(&s, 10), 10.0) < 1e-6);
         assert!(runs_z(&s) < -10.0);
-        // The noise of a smooth signal is recovered from its second differences.
+        // The noise of a smooth signal is recovered from its second differences
+        // (white noise: no colour correction).
         let noisy: Vec<f64> = s.iter().zip(&w).map(|(a, b)| 100.0 * a + 0.5 * b).collect();
-        let est = noise_from_second_differences(&noisy);
+        let est = noise_from_residual_second_differences(&noisy, 0.0);
         assert!((est / 0.5 - 1.0).abs() < 0.15, "{est}");
     }
 
