@@ -31,6 +31,11 @@ pub struct FitOptions {
     pub start_in_population: bool,
     /// Record the wall time in the result (breaks byte-identical reruns).
     pub record_timing: bool,
+    /// Further Levenberg–Marquardt starts, each a full parameter vector
+    /// (the model's parameters, then the touch-down shift): a smaller
+    /// model's optimum with the new effect's parameters at their neutral
+    /// values, say. Refined after the GA's starts; the best of all is kept.
+    pub warm_starts: Vec<Vec<f64>>,
 }
 
 impl FitOptions {
@@ -46,6 +51,7 @@ impl FitOptions {
             bootstrap_block_s: 0.02,
             start_in_population: false,
             record_timing: false,
+            warm_starts: Vec::new(),
         }
     }
 }
@@ -128,16 +134,22 @@ pub fn fit(
             starts.push(ind);
         }
     }
+    // Every start in search coordinates with its cost: the GA's, then the warm ones.
+    let mut all: Vec<(Vec<f64>, f64)> = starts
+        .iter()
+        .map(|s| (problem.search_from_genes(&s.genes), s.cost))
+        .collect();
+    for w in &opts.warm_starts {
+        let s0 = problem.search_from_params(w);
+        let c0 = problem.evaluate_search(&s0).cost();
+        all.push((s0, c0));
+    }
     let mut reports = Vec::new();
     let mut best: Option<(lm::LmOutcome, f64)> = None;
-    for (i, s) in starts.iter().enumerate() {
-        let out = lm::refine(
-            problem,
-            &problem.search_from_genes(&s.genes),
-            opts.lm_patience,
-        );
+    for (i, (s0, c0)) in all.iter().enumerate() {
+        let out = lm::refine(problem, s0, opts.lm_patience);
         reports.push(StartReport {
-            start_cost: s.cost,
+            start_cost: *c0,
             evaluations: out.evaluations,
             cost: out.cost,
             termination: out.termination.clone(),
@@ -145,11 +157,11 @@ pub fn fit(
         });
         progress(FitProgress::Refinement {
             index: i + 1,
-            of: starts.len(),
+            of: all.len(),
         });
         // Keep the lowest cost; a tie keeps the earlier start (deterministic).
         if best.as_ref().is_none_or(|(b, _)| out.cost < b.cost) {
-            best = Some((out, s.cost));
+            best = Some((out, *c0));
         }
     }
     let (best, _) = best.expect("at least one start");
