@@ -12,6 +12,17 @@ use crate::measurement::Measurement;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use takeoff_model::{Model, ParamSpec, Scale, SimSettings, Vec2};
 
+/// Most integrator steps of one simulation during the global search. A
+/// two-mass take-off at the search's tolerance takes about 30 steps; a
+/// candidate that needs 30× more lies in a stiff corner of the parameter
+/// space (a coupling near its upper bounds), where no measured take-off's
+/// optimum lies, and is stopped there (its residual then counts the forces
+/// it did not reach as misses, so it ranks badly). Measured on the drop jump
+/// of ../shared/realdata/dropjump-geiger (two-mass, one core): a few such
+/// candidates took 7 of the fit's 8.7 s; capped, the fit takes 1.2 s and
+/// ends 0.1 N (of 462 N) from the uncapped optimum.
+pub const COARSE_MAX_STEPS: usize = 1000;
+
 /// The measurement's own parameter: how far the model's touch-down lies
 /// after the detected one. A threshold detects touch-down a fraction of a
 /// sample late, and on the passive peak's slope (about 1 N/µs) a shift of
@@ -446,13 +457,15 @@ impl FitProblem {
     }
 
     /// Settings for the global search: the refinement's tolerances relaxed
-    /// to `rtol` (GRF error about `rtol` relative: enough to rank candidates).
+    /// to `rtol` (GRF error about `rtol` relative: enough to rank candidates),
+    /// and at most [`COARSE_MAX_STEPS`] steps.
     pub fn coarse_settings(&self, rtol: f64) -> SimSettings {
         let mut s = self.settings;
         s.method = takeoff_model::Method::DormandPrince {
             rtol,
             atol: rtol * 1e-2,
         };
+        s.limits.max_steps = s.limits.max_steps.min(COARSE_MAX_STEPS);
         s
     }
 
