@@ -21,7 +21,8 @@ Examples:
 
 The touch-down state (mass_kg, vx_m_s, vy_m_s, leg_length_m, angle_of_attack_deg) comes
 from the trial's sidecar JSON and can be set or overridden with --set. Exit status: 0 fitted,
-3 fitted but not converged, 1 failed, 2 bad input.";
+3 fitted but the best refinement did not converge, 1 failed, 2 bad input. A best minimum
+reached by one start only is a warning (exit 0): `--restarts N` shows the spread over seeds.";
 
 /// Options of `fit`.
 #[derive(Debug, clap::Args)]
@@ -49,7 +50,16 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                 bar.set_position(index as u64 + 1);
                 bar.set_message(format!("GA {best:.3}"));
             }
-            FitProgress::Refinement { .. } => bar.set_message("refining"),
+            FitProgress::Refinement {
+                index,
+                of,
+                run,
+                runs,
+            } => bar.set_message(if runs > 1 {
+                format!("run {run}/{runs}: start {index}/{of}")
+            } else {
+                format!("start {index}/{of}")
+            }),
             FitProgress::Bootstrap { .. } => bar.set_message("bootstrap"),
         },
     )?;
@@ -94,11 +104,20 @@ pub fn describe(f: &Fitted) -> String {
         r.n_failed_simulations,
         r.seed
     );
+    let _ = writeln!(o, "  search: {}", r.status);
+    if r.termination.converged() && !r.converged {
+        let _ = writeln!(
+            o,
+            "      a warning: the best minimum is not shown to be reproducible; \
+             --restarts 3 reruns the fit with 3 more seeds and reports the spread"
+        );
+    }
     let _ = writeln!(
         o,
         "  RMSE {:.1} N ({:.3} BW): Fx {:.1} N, Fy {:.1} N; R² {:.4}; BIC {:.1}",
         r.rmse_n, r.rmse_bw, r.rmse_fx_n, r.rmse_fy_n, r.r_squared, r.bic
     );
+    o += &describe_minima(r);
     let check = touchdown_check(f, &f.touchdown_opts);
     o += &describe_touchdown(f, Some(&check));
     let _ = writeln!(
@@ -155,4 +174,81 @@ pub fn describe(f: &Fitted) -> String {
         r.model_summary.x_jump_m.unwrap_or(f64::NAN)
     );
     o
+}
+
+/// The distinct minima (when there is more than one) and the spread over
+/// the restarts (when asked for), for people.
+pub fn describe_minima(r: &takeoff_fit::FitResult) -> String {
+    let mut o = String::new();
+    if r.minima.len() > 1 {
+        let _ = writeln!(
+            o,
+            "  {} distinct minima (best first; \"=\": cost equal to the best's within the noise):",
+            r.minima.len()
+        );
+        let names: Vec<&str> = r.free.iter().map(String::as_str).collect();
+        let mut head = format!("    {:>3} {:>9} {:>6} {:>1}", "#", "RMSE (N)", "starts", "");
+        for n in &names {
+            let _ = write!(head, " {:>11}", short(n));
+        }
+        let _ = writeln!(o, "{}", head.trim_end());
+        const SHOWN: usize = 6;
+        for (i, m) in r.minima.iter().take(SHOWN).enumerate() {
+            let mut line = format!(
+                "    {:>3} {:>9.1} {:>6} {:>1}",
+                i + 1,
+                m.rmse_n,
+                m.starts,
+                if m.equal_to_best { "=" } else { "" }
+            );
+            for n in &names {
+                let v = m.parameters.get(n).map_or("-".into(), fmt_sig);
+                let _ = write!(line, " {v:>11}");
+            }
+            let _ = writeln!(o, "{line}");
+        }
+        if r.minima.len() > SHOWN {
+            let _ = writeln!(
+                o,
+                "    … and {} more (`minima` in --json)",
+                r.minima.len() - SHOWN
+            );
+        }
+    }
+    if let Some(x) = &r.restarts {
+        let seeds = match (x.seeds.first(), x.seeds.last()) {
+            (Some(a), Some(b)) if x.seeds.len() > 1 => format!("seeds {a}-{b}"),
+            (Some(a), _) => format!("seed {a}"),
+            _ => String::new(),
+        };
+        let _ = writeln!(
+            o,
+            "  restarts ({} runs, {seeds}): {} of {} reached the best (seed {}); RMSE {:.1}-{:.1} N",
+            x.seeds.len(),
+            x.reached_best,
+            x.seeds.len(),
+            x.best_seed,
+            x.rmse_n[0],
+            x.rmse_n[1]
+        );
+        for (name, [lo, hi]) in &x.parameters.0 {
+            let _ = writeln!(
+                o,
+                "    {:<20} {:>11} .. {}",
+                name,
+                fmt_sig(*lo),
+                fmt_sig(*hi)
+            );
+        }
+    }
+    o
+}
+
+/// A column heading of at most 11 characters.
+fn short(name: &str) -> String {
+    if name.chars().count() <= 11 {
+        name.to_string()
+    } else {
+        name.chars().take(10).chain(std::iter::once('…')).collect()
+    }
 }

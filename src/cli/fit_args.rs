@@ -37,6 +37,19 @@ pub struct FitArgs {
     /// GA generations.
     #[arg(long, value_name = "N", default_value_t = takeoff_fit::GaSettings::DEFAULT.generations)]
     pub generations: usize,
+    /// Levenberg–Marquardt starts from the GA: its individuals are grouped into
+    /// basins, and the best two of the best basin and the best of each next one
+    /// are refined, N in all (1: the GA's best alone). The result lists the
+    /// distinct minima they end in (`minima`).
+    #[arg(long, value_name = "N", default_value_t = takeoff_fit::DEFAULT_LM_STARTS)]
+    pub starts: usize,
+    /// Rerun the whole fit (GA and refinements) N more times with the seeds
+    /// seed+1 … seed+N: the result keeps the best minimum of all runs and reports
+    /// the spread of the runs' optima (`restarts`: the RMSE and each free
+    /// parameter's range, how many runs reached the best). Applies to every fit
+    /// the command runs.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub restarts: usize,
     /// Levenberg–Marquardt evaluation budget per start, as a multiple of (free parameters + 1).
     #[arg(long, value_name = "N", default_value_t = 30)]
     pub patience: usize,
@@ -190,6 +203,11 @@ impl FitArgs {
             anyhow::bail!("--patience 0: give at least 1");
         }
         o.lm_patience = self.patience;
+        if self.starts == 0 {
+            anyhow::bail!("--starts 0: give at least 1 (the GA's best alone)");
+        }
+        o.lm_starts = self.starts;
+        o.restarts = self.restarts;
         if !(self.margin >= 0.0 && self.margin <= 0.5) {
             anyhow::bail!("--margin {} s: choose between 0 and 0.5 s", self.margin);
         }

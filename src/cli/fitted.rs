@@ -304,11 +304,13 @@ pub fn fit_trial(
     fit_input(trial, model_args, fit_args, progress)
 }
 
-/// The exit status a fit result deserves.
+/// The exit status a fit result deserves: not converged (exit 3) when the
+/// best refinement did not converge; a best minimum reached by one start
+/// only (`converged` false, `status` says so) is a warning, not exit 3.
 pub fn status_of(r: &FitResult) -> Status {
     if !r.rmse_n.is_finite() {
         Status::Failed
-    } else if r.converged {
+    } else if r.termination.converged() {
         Status::Ok
     } else {
         Status::NotConverged

@@ -97,6 +97,10 @@ pub struct Individual {
 pub struct GaOutcome {
     /// The final population, best first.
     pub population: Vec<Individual>,
+    /// The initial (Latin hypercube) population, evaluated, best first: the
+    /// cost over the whole typical range, where the basins the final
+    /// population left behind still show.
+    pub initial: Vec<Individual>,
     /// Generations run (after the initial one).
     pub generations: usize,
     /// Best cost after each generation (index 0: the initial population).
@@ -136,6 +140,7 @@ pub fn run(
     let sim = problem.coarse_settings(settings.rtol);
     let mut pop = evaluate(problem, genes, &sim);
     sort(&mut pop);
+    let initial = pop.clone();
     let mut history = vec![pop[0].cost];
     progress(0, pop[0].cost);
     let mut stall = 0;
@@ -177,6 +182,7 @@ pub fn run(
     }
     GaOutcome {
         population: pop,
+        initial,
         generations: gens,
         history,
     }

@@ -62,13 +62,15 @@ mod uncertainty;
 pub use diagnose::{diagnose, DiagnoseOptions, Diagnosis};
 pub use error::{FitError, GaSettingsError, MeasurementError};
 pub use experimental::Experimental;
-pub use fit::{fit, refine_from, FitArtefacts, FitOptions, FitOutcome, FitProgress};
+pub use fit::{
+    fit, refine_from, FitArtefacts, FitOptions, FitOutcome, FitProgress, DEFAULT_LM_STARTS,
+};
 pub use ga::GaSettings;
 pub use measurement::Measurement;
 pub use problem::{Evaluation, FitProblem, ProblemSettings, Weights, TOUCHDOWN_SHIFT};
 pub use result::{
-    CorrelatedPair, Correlation, FitResult, FitSettingsRecord, ModelSummary, ParamResult,
-    ParamSource, Parameters, StartReport,
+    CorrelatedPair, Correlation, FitResult, FitSettingsRecord, Minimum, MinimumStart, ModelSummary,
+    NamedValues, ParamResult, ParamSource, Parameters, RestartsReport, StartReport, StartSource,
 };
 pub use table1::Table1;
 pub use termination::{Converged, Termination};

@@ -151,12 +151,119 @@ pub struct StartReport {
     pub converged: bool,
 }
 
+/// Values by name in a fixed order, serialised as a JSON object name → value.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct NamedValues<T>(pub Vec<(String, T)>);
+
+impl<T: Copy> NamedValues<T> {
+    /// The value of `name`.
+    pub fn get(&self, name: &str) -> Option<T> {
+        self.0.iter().find(|(n, _)| n == name).map(|(_, v)| *v)
+    }
+}
+
+impl<T: Serialize> Serialize for NamedValues<T> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(self.0.len()))?;
+        for (k, v) in &self.0 {
+            m.serialize_entry(k, v)?;
+        }
+        m.end()
+    }
+}
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for NamedValues<T> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V<T>(std::marker::PhantomData<T>);
+        impl<'de, T: Deserialize<'de>> serde::de::Visitor<'de> for V<T> {
+            type Value = NamedValues<T>;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("an object of values by name")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut a: A,
+            ) -> Result<NamedValues<T>, A::Error> {
+                let mut out = Vec::new();
+                while let Some((k, v)) = a.next_entry::<String, T>()? {
+                    out.push((k, v));
+                }
+                Ok(NamedValues(out))
+            }
+        }
+        d.deserialize_map(V(std::marker::PhantomData))
+    }
+}
+
+/// Where a local refinement started.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StartSource {
+    /// The best individual (or the runner-up) of a cluster of the GA's
+    /// individuals: one basin of the cost.
+    GaCluster,
+    /// A full parameter vector given by the caller (a smaller model's optimum, say).
+    WarmStart,
+    /// The parameters a refinement alone started from (no GA).
+    Given,
+}
+
+/// One start that ended in a minimum.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct MinimumStart {
+    /// Seed of the run it belongs to (the fit's seed, or a restart's).
+    pub seed: u64,
+    /// Where it started.
+    pub source: StartSource,
+    /// Which one of its kind, from 1: the GA cluster (1 = the cluster of the
+    /// GA's best) or the warm start.
+    pub index: usize,
+}
+
+/// One distinct local minimum the refinements ended in.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Minimum {
+    /// Sum of squared residuals (body weights) at its best end point.
+    pub cost: f64,
+    /// RMSE over both components there (N).
+    #[serde(rename = "rmse_N")]
+    pub rmse_n: f64,
+    /// The free parameters' values there, in the declared units.
+    pub parameters: NamedValues<f64>,
+    /// How many starts ended in it.
+    pub starts: usize,
+    /// True when its cost cannot be told from the best's (the difference is
+    /// within the 95% threshold of a χ² test with one degree of freedom on the
+    /// noise variance the best residual holds); the best's is `true`.
+    pub equal_to_best: bool,
+    /// Where those starts came from, in the order they were refined.
+    pub from: Vec<MinimumStart>,
+}
+
+/// The spread of the optimum over complete reruns with other seeds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RestartsReport {
+    /// The seeds of every run, the fit's own first.
+    pub seeds: Vec<u64>,
+    /// The seed of the run whose best minimum is the result.
+    pub best_seed: u64,
+    /// How many runs ended (with their best) in the overall best minimum.
+    pub reached_best: usize,
+    /// The RMSE of each run's best minimum, [lowest, highest] (N).
+    #[serde(rename = "rmse_N")]
+    pub rmse_n: [f64; 2],
+    /// Per free parameter, [lowest, highest] over the runs' best minima.
+    pub parameters: NamedValues<[f64; 2]>,
+}
+
 /// The settings a fit ran with (recorded so that a rerun can be verified).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FitSettingsRecord {
     /// GA settings.
     pub ga: crate::ga::GaSettings,
-    /// Number of Levenberg–Marquardt starts from the best GA individuals.
+    /// Number of Levenberg–Marquardt starts from the GA's clusters (two in
+    /// the best one, one in each of the next), warm starts not counted.
     pub lm_starts: usize,
     /// Bootstrap replicates (0: none).
     pub bootstrap_replicates: usize,
@@ -239,10 +346,17 @@ pub struct FitResult {
     pub n_samples: usize,
     /// Free parameters.
     pub n_free: usize,
-    /// True when the best local refinement converged.
+    /// True when the best minimum is reproducible: reached by at least two
+    /// starts, and its best refinement converged (`termination`). A fit whose
+    /// best was reached once is `false` here though its refinement converged;
+    /// `status` says which.
     pub converged: bool,
     /// Why the best refinement stopped.
     pub termination: Termination,
+    /// The search's outcome in words: how many starts, how many reached the
+    /// best, and whether its refinement converged ("converged: best of 4
+    /// starts, reached by 2", "best of 4 starts, reached once: …").
+    pub status: String,
     /// Simulations of the problem run until the result was made: the GA,
     /// every refinement with its finite-difference Jacobians, the optimum
     /// (once: its residuals, forces and summary come from one simulation) and
@@ -258,6 +372,12 @@ pub struct FitResult {
     pub ga_history: Vec<f64>,
     /// The local refinements.
     pub starts: Vec<StartReport>,
+    /// The distinct minima the refinements ended in, best first (at least
+    /// the best).
+    pub minima: Vec<Minimum>,
+    /// The spread of the optimum over reruns with other seeds; `None` when
+    /// none were asked for.
+    pub restarts: Option<RestartsReport>,
     /// Settings.
     pub settings: FitSettingsRecord,
     /// Measured contact time (s).

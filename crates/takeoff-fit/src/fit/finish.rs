@@ -20,7 +20,10 @@ pub(super) fn finish(
     progress: &(dyn Fn(FitProgress) + Sync),
     clock: std::time::Instant,
 ) -> FitOutcome {
-    let art = FitArtefacts::at(problem, &search.best.search);
+    let minima = search.minima.report(problem);
+    let status = search.minima.status();
+    let converged = search.minima.converged();
+    let art = search.minima.artefacts;
     let cov = uncertainty::covariance(art.jacobian(), art.cost());
     let boot = bootstrap(problem, opts, &art, progress);
     let free_names: Vec<String> = problem
@@ -59,13 +62,16 @@ pub(super) fn finish(
         bic: g.bic,
         n_samples: problem.n_samples(),
         n_free: problem.n_free(),
-        converged: search.best.converged,
+        converged,
         termination: search.best.termination.clone(),
+        status,
         n_evaluations: problem.evaluations(),
         n_failed_simulations: problem.failures(),
         ga_generations: search.generations,
         ga_history: search.history,
         starts: search.starts,
+        minima,
+        restarts: search.restarts,
         settings: FitSettingsRecord {
             ga: opts.ga,
             lm_starts: opts.lm_starts,

@@ -1,16 +1,18 @@
-//! The fitting pipeline: GA → Levenberg–Marquardt from the best few →
-//! the optimum's artefacts (residuals, simulation, Jacobian) → uncertainty
+//! The fitting pipeline: GA → Levenberg–Marquardt from the GA's distinct
+//! basins and the warm starts → the distinct minima ([`minima`]) → the
+//! optimum's artefacts (residuals, simulation, Jacobian) → uncertainty
 //! (Jacobian and block bootstrap) → result ([`finish`]).
 
 mod artefacts;
 mod finish;
+mod minima;
 
 pub use artefacts::{FitArtefacts, FitOutcome};
 
 use crate::ga::{self, GaSettings};
 use crate::lm;
 use crate::problem::FitProblem;
-use crate::result::StartReport;
+use crate::result::{MinimumStart, RestartsReport, StartReport, StartSource};
 
 /// Options of a fit.
 #[derive(Debug, Clone, PartialEq)]
@@ -19,7 +21,10 @@ pub struct FitOptions {
     pub seed: u64,
     /// GA settings.
     pub ga: GaSettings,
-    /// Levenberg–Marquardt starts from the best distinct GA individuals.
+    /// Levenberg–Marquardt starts from the GA: the GA's individuals are
+    /// clustered into basins ([`minima`]), and the best two of the best
+    /// basin and the best of each next one are refined, this many in all
+    /// (fewer when the GA found fewer basins). 1: the GA's best alone.
     pub lm_starts: usize,
     /// Levenberg–Marquardt evaluation budget per start, as a multiple of (free + 1).
     pub lm_patience: usize,
@@ -36,22 +41,32 @@ pub struct FitOptions {
     /// model's optimum with the new effect's parameters at their neutral
     /// values, say. Refined after the GA's starts; the best of all is kept.
     pub warm_starts: Vec<Vec<f64>>,
+    /// Complete reruns (GA and refinements) with the seeds seed + 1 …
+    /// seed + `restarts`: the result keeps the best minimum over all runs and
+    /// reports the spread of the runs' optima (`FitResult::restarts`).
+    /// 0: none.
+    pub restarts: usize,
 }
 
+/// The default [`FitOptions::lm_starts`]: measured on the fixtures and the
+/// Fukuchi stances (docs/performance.md, *Issue 13*).
+pub const DEFAULT_LM_STARTS: usize = 4;
+
 impl FitOptions {
-    /// Defaults for `seed`: [`GaSettings::DEFAULT`], 3 starts, 200 bootstrap
-    /// replicates in 20 ms blocks.
+    /// Defaults for `seed`: [`GaSettings::DEFAULT`], [`DEFAULT_LM_STARTS`]
+    /// starts, 200 bootstrap replicates in 20 ms blocks, no restarts.
     pub fn new(seed: u64) -> FitOptions {
         FitOptions {
             seed,
             ga: GaSettings::DEFAULT,
-            lm_starts: 3,
+            lm_starts: DEFAULT_LM_STARTS,
             lm_patience: 30,
             bootstrap: 200,
             bootstrap_block_s: 0.02,
             start_in_population: false,
             record_timing: false,
             warm_starts: Vec::new(),
+            restarts: 0,
         }
     }
 }
@@ -68,12 +83,16 @@ pub enum FitProgress {
         /// Best cost so far.
         best: f64,
     },
-    /// A local refinement finished.
+    /// A local refinement starts.
     Refinement {
-        /// Index.
+        /// Which start, from 1.
         index: usize,
-        /// Of how many.
+        /// Of how many starts in this run.
         of: usize,
+        /// Which run, from 1 (the fit's own; then the restarts).
+        run: usize,
+        /// Of how many runs (1 without restarts).
+        runs: usize,
     },
     /// A bootstrap replicate finished.
     Bootstrap {
@@ -82,15 +101,42 @@ pub enum FitProgress {
     },
 }
 
-/// How the search ended: the best local refinement and what led to it.
+/// One refinement's end and where it started.
+struct End {
+    /// The refinement.
+    lm: lm::LmOutcome,
+    /// Where it started.
+    from: MinimumStart,
+}
+
+/// How the search ended: the best local refinement, the distinct minima,
+/// and what led to them.
 struct Search {
     /// The refinement with the lowest cost.
     best: lm::LmOutcome,
-    /// Every refinement, in order.
+    /// Every refinement, in order (over every run).
     starts: Vec<StartReport>,
-    /// GA generations run (0 without a GA).
+    /// GA generations run (0 without a GA; the first run's).
     generations: usize,
-    /// Best GA cost per generation.
+    /// Best GA cost per generation (the first run's).
+    history: Vec<f64>,
+    /// The distinct minima, best first, with the artefacts of the best.
+    minima: minima::Minima,
+    /// The search coordinates (of the free parameters) of every distinct
+    /// minimum whose cost cannot be told from the best's
+    /// (`Minimum::equal_to_best`), the best first: the basins of equal cost
+    /// an interval has to cover.
+    #[allow(dead_code)]
+    equal_minima: Vec<Vec<f64>>,
+    /// The spread over the restarts, if any were run.
+    restarts: Option<RestartsReport>,
+}
+
+/// One complete run: the GA with `seed`, then the refinements.
+struct Run {
+    ends: Vec<End>,
+    reports: Vec<StartReport>,
+    generations: usize,
     history: Vec<f64>,
 }
 
@@ -101,13 +147,63 @@ pub fn fit(
     progress: &(dyn Fn(FitProgress) + Sync),
 ) -> FitOutcome {
     let clock = std::time::Instant::now();
+    let runs = opts.restarts + 1;
+    let mut all: Vec<Run> = Vec::with_capacity(runs);
+    for r in 0..runs {
+        all.push(run(
+            problem,
+            opts,
+            opts.seed.wrapping_add(r as u64),
+            r + 1,
+            runs,
+            progress,
+        ));
+    }
+    let generations = all[0].generations;
+    let history = std::mem::take(&mut all[0].history);
+    let seeds: Vec<u64> = (0..runs)
+        .map(|r| opts.seed.wrapping_add(r as u64))
+        .collect();
+    let mut starts = Vec::new();
+    let mut ends = Vec::new();
+    let mut run_of_end = Vec::new();
+    for (r, run) in all.into_iter().enumerate() {
+        starts.extend(run.reports);
+        run_of_end.extend(std::iter::repeat_n(r, run.ends.len()));
+        ends.extend(run.ends);
+    }
+    let found = minima::cluster(problem, ends, runs);
+    let restarts = (opts.restarts > 0).then(|| found.restarts_report(problem, &seeds, &run_of_end));
+    let equal_minima = found.equal_minima();
+    let search = Search {
+        best: found.best_end().clone(),
+        starts,
+        generations,
+        history,
+        minima: found,
+        equal_minima,
+        restarts,
+    };
+    finish::finish(problem, opts, search, progress, clock)
+}
+
+/// One run of the search with `seed`: the GA, its basins' starts and the
+/// warm starts, each refined.
+fn run(
+    problem: &FitProblem,
+    opts: &FitOptions,
+    seed: u64,
+    index: usize,
+    runs: usize,
+    progress: &(dyn Fn(FitProgress) + Sync),
+) -> Run {
     let start_genes = opts
         .start_in_population
         .then(|| problem.genes_from_search(&problem.search_from_params(problem.base())));
     let ga_out = ga::run(
         problem,
         &opts.ga,
-        opts.seed,
+        seed,
         start_genes.as_deref(),
         &|g, best| {
             progress(FitProgress::Generation {
@@ -117,66 +213,66 @@ pub fn fit(
             })
         },
     );
-
-    // Distinct starts: skip individuals within 1% of the range (in every gene) of one already chosen.
-    let mut starts: Vec<&ga::Individual> = Vec::new();
-    for ind in &ga_out.population {
-        if starts.len() >= opts.lm_starts.max(1) {
-            break;
-        }
-        let close = starts.iter().any(|s| {
-            s.genes
-                .iter()
-                .zip(&ind.genes)
-                .all(|(a, b)| (a - b).abs() < 0.01)
-        });
-        if !close {
-            starts.push(ind);
-        }
-    }
-    // Every start in search coordinates with its cost: the GA's, then the warm ones.
-    let mut all: Vec<(Vec<f64>, f64)> = starts
+    let basins = minima::basin_starts(problem, &ga_out, opts.lm_starts.max(1));
+    // Every start in search coordinates with its cost and origin: the GA's, then the warm ones.
+    let mut todo: Vec<(Vec<f64>, f64, MinimumStart)> = basins
         .iter()
-        .map(|s| (problem.search_from_genes(&s.genes), s.cost))
+        .map(|(ind, cluster)| {
+            (
+                problem.search_from_genes(&ind.genes),
+                ind.cost,
+                MinimumStart {
+                    seed,
+                    source: StartSource::GaCluster,
+                    index: cluster + 1,
+                },
+            )
+        })
         .collect();
-    for w in &opts.warm_starts {
+    for (i, w) in opts.warm_starts.iter().enumerate() {
         let s0 = problem.search_from_params(w);
         let c0 = problem.evaluate_search(&s0).cost();
-        all.push((s0, c0));
+        todo.push((
+            s0,
+            c0,
+            MinimumStart {
+                seed,
+                source: StartSource::WarmStart,
+                index: i + 1,
+            },
+        ));
     }
     let mut reports = Vec::new();
-    let mut best: Option<(lm::LmOutcome, f64)> = None;
-    for (i, (s0, c0)) in all.iter().enumerate() {
-        let out = lm::refine(problem, s0, opts.lm_patience);
+    let mut ends = Vec::new();
+    for (i, (s0, c0, from)) in todo.into_iter().enumerate() {
+        progress(FitProgress::Refinement {
+            index: i + 1,
+            of: basins.len() + opts.warm_starts.len(),
+            run: index,
+            runs,
+        });
+        let out = lm::refine(problem, &s0, opts.lm_patience);
         reports.push(StartReport {
-            start_cost: *c0,
+            start_cost: c0,
             evaluations: out.evaluations,
             cost: out.cost,
             termination: out.termination.clone(),
             converged: out.converged,
         });
-        progress(FitProgress::Refinement {
-            index: i + 1,
-            of: all.len(),
-        });
-        // Keep the lowest cost; a tie keeps the earlier start (deterministic).
-        if best.as_ref().is_none_or(|(b, _)| out.cost < b.cost) {
-            best = Some((out, *c0));
-        }
+        ends.push(End { lm: out, from });
     }
-    let (best, _) = best.expect("at least one start");
-    let search = Search {
-        best,
-        starts: reports,
+    Run {
+        ends,
+        reports,
         generations: ga_out.generations,
         history: ga_out.history,
-    };
-    finish::finish(problem, opts, search, progress, clock)
+    }
 }
 
 /// Refines from the full parameter vector `start` (model parameters, then the
 /// touch-down shift) by Levenberg–Marquardt alone, then reports as [`fit()`]
-/// does. Used to refit a model that gained an effect, from the old optimum.
+/// does (one start: its minimum is reached once). Used to refit a model that
+/// gained an effect, from the old optimum.
 pub fn refine_from(
     problem: &FitProblem,
     start: &[f64],
@@ -186,6 +282,12 @@ pub fn refine_from(
     let clock = std::time::Instant::now();
     let s0 = problem.search_from_params(start);
     let start_cost = problem.evaluate_search(&s0).cost();
+    progress(FitProgress::Refinement {
+        index: 1,
+        of: 1,
+        run: 1,
+        runs: 1,
+    });
     let out = lm::refine(problem, &s0, opts.lm_patience);
     let reports = vec![StartReport {
         start_cost,
@@ -194,11 +296,27 @@ pub fn refine_from(
         termination: out.termination.clone(),
         converged: out.converged,
     }];
+    let found = minima::cluster(
+        problem,
+        vec![End {
+            lm: out,
+            from: MinimumStart {
+                seed: opts.seed,
+                source: StartSource::Given,
+                index: 1,
+            },
+        }],
+        1,
+    );
+    let equal_minima = found.equal_minima();
     let search = Search {
-        best: out,
+        best: found.best_end().clone(),
         starts: reports,
         generations: 0,
         history: Vec::new(),
+        minima: found,
+        equal_minima,
+        restarts: None,
     };
     finish::finish(problem, opts, search, progress, clock)
 }
