@@ -119,7 +119,8 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                         bar.inc(1);
                         return JumpOutcome {
                             trial: row.trial.clone(),
-                            status: if r.converged {
+                            // As status_of: a best reached once is fitted (a warning).
+                            status: if r.termination.converged() {
                                 "fitted"
                             } else {
                                 "not-converged"

@@ -189,9 +189,9 @@ pub fn fit(f: &FitData) -> String {
     let m = &f.measured;
     let mut o = String::new();
     let status = if r.converged {
-        esc(&r.termination.to_string())
+        format!("{} ({})", esc(&r.status), esc(&r.termination.to_string()))
     } else {
-        format!("<b>not converged</b> ({})", esc(&r.termination.to_string()))
+        format!("<b>{}</b> ({})", esc(&r.status), esc(&r.termination.to_string()))
     };
     o.push_str(&key_values(&[
         ("trial", format!("<code>{}</code>", esc(&f.trial))),

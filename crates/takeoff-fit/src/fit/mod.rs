@@ -50,7 +50,7 @@ pub struct FitOptions {
 
 /// The default [`FitOptions::lm_starts`]: measured on the fixtures and the
 /// Fukuchi stances (docs/performance.md, *Issue 13*).
-pub const DEFAULT_LM_STARTS: usize = 4;
+pub const DEFAULT_LM_STARTS: usize = 6;
 
 impl FitOptions {
     /// Defaults for `seed`: [`GaSettings::DEFAULT`], [`DEFAULT_LM_STARTS`]
