@@ -4,7 +4,10 @@
 //! stances (Fukuchi et al. 2017, `fixtures/real/fukuchi2017`) on one core at
 //! the default settings (issue 12: at most 3 s each).
 //!
-//! Run: `cargo bench -p takeoff-fit [fit1|squad|diagnose|diagnose-real]`. The trials are
+//! Every fixture and Fukuchi stance is fitted once at the defaults on one
+//! core by `fit-all` (issue 13: at most 1 s each).
+//!
+//! Run: `cargo bench -p takeoff-fit [fit1|fit-all|squad|diagnose|diagnose-real]`. The trials are
 //! the shipped fixtures (read here with takeoff-io, a dev-dependency only).
 
 use std::path::{Path, PathBuf};
@@ -19,9 +22,15 @@ fn root() -> PathBuf {
 
 /// A fixture as a fitting problem with every effect parameter free.
 fn problem(path: &Path, preset: &str) -> FitProblem {
-    let loaded = takeoff_io::read_trial(path, &Default::default()).expect("fixture");
+    problem_of(path, Model::preset(preset).expect("preset")).expect("fixture")
+}
+
+/// A fixture as a fitting problem of `model` with every effect parameter
+/// free; `None` when the fixture is not read with the default options (the
+/// stance-only records, which need the plate's zero).
+fn problem_of(path: &Path, model: Model) -> Option<FitProblem> {
+    let loaded = takeoff_io::read_trial(path, &Default::default()).ok()?;
     let (trial, c, m) = (&loaded.trial, &loaded.contact, &loaded.meta);
-    let model = Model::preset(preset).expect("preset");
     let mut base = model.defaults();
     let v = m.touchdown_velocity_m_s.expect("velocity");
     base[..5].copy_from_slice(&[
@@ -41,7 +50,40 @@ fn problem(path: &Path, preset: &str) -> FitProblem {
     };
     let mut free: Vec<&str> = model.params()[5..].iter().map(|s| s.name).collect();
     free.push("touchdown_shift_s");
-    FitProblem::new(model, base, &free, meas, ProblemSettings::DEFAULT).expect("problem")
+    Some(FitProblem::new(model, base, &free, meas, ProblemSettings::DEFAULT).expect("problem"))
+}
+
+/// The CSVs of `dir` (relative to the repository) whose names pass `keep`, sorted.
+fn csvs(dir: &str, keep: impl Fn(&str) -> bool) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(root().join(dir))
+        .expect("fixture folder")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "csv"))
+        .filter(|p| keep(&p.file_name().unwrap_or_default().to_string_lossy()))
+        .collect();
+    v.sort();
+    v
+}
+
+/// The model a fixture's truth names (`NAME.truth.json`: `effects`), else two-mass.
+fn truth_model(csv: &Path) -> Model {
+    let truth = csv.with_extension("truth.json");
+    let Ok(text) = std::fs::read_to_string(truth) else {
+        return Model::preset("two-mass").expect("preset");
+    };
+    // The effects list, read without a JSON dependency: `"effects": ["a", "b"]`.
+    let list = text
+        .split_once("\"effects\"")
+        .and_then(|(_, r)| r.split_once('['))
+        .and_then(|(_, r)| r.split_once(']'))
+        .map(|(l, _)| l.to_string())
+        .expect("effects in the truth file");
+    let names: Vec<String> = list
+        .split(',')
+        .map(|n| n.trim().trim_matches('"').to_string())
+        .filter(|n| !n.is_empty())
+        .collect();
+    Model::from_effect_names(&names, &Registry::builtin()).expect("model")
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -86,6 +128,53 @@ fn main() {
                 median(times)
             );
         }
+    }
+    if want("fit-all") {
+        // Issue 13: every fixture (the model its truth names) and every
+        // Fukuchi stance (two-mass), one core, the default settings (6
+        // starts, 200 bootstrap replicates); the faster of two runs, since
+        // the machine is shared.
+        let mut files = csvs("fixtures/hidden", |_| true);
+        files.extend(csvs("fixtures/realistic", |_| true));
+        files.extend(csvs("fixtures/real/fukuchi2017", |n| n.contains("_stance")));
+        let mut worst = (0.0, String::new());
+        println!("| fixture | model | fit (s) | simulations | minima | status |");
+        println!("|---|---|---:|---:|---:|---|");
+        for f in &files {
+            let name = f
+                .strip_prefix(root())
+                .unwrap_or(f)
+                .display()
+                .to_string()
+                .trim_start_matches("../../fixtures/")
+                .to_string();
+            let model = truth_model(f);
+            let model_name = model.name().to_string();
+            let Some(p) = problem_of(f, model) else {
+                println!("| {name} | {model_name} | not read with the defaults | | | |");
+                continue;
+            };
+            let mut best = f64::INFINITY;
+            let mut last = None;
+            for _ in 0..2 {
+                let o = FitOptions::new(1);
+                let t = Instant::now();
+                let r = one.install(|| fit(&p.with_data(p.fx().to_vec(), p.fy().to_vec()), &o, &|_| {}));
+                best = best.min(t.elapsed().as_secs_f64());
+                last = Some(r.result);
+            }
+            let r = last.expect("ran");
+            println!(
+                "| {name} | {model_name} | {best:.2} | {} | {} | {} |",
+                r.n_evaluations,
+                r.minima.len(),
+                r.status
+            );
+            if best > worst.0 {
+                worst = (best, name);
+            }
+        }
+        println!("fit-all: slowest fit {:.2} s ({}) (issue 13: at most 1 s)", worst.0, worst.1);
     }
     if want("squad") {
         let dir = root().join("fixtures/squad");

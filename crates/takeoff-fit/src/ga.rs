@@ -46,9 +46,14 @@ impl GaSettings {
     /// Defaults that find the basin of the two-mass model's nine parameters
     /// from far starts (measured: population 48 × 40 generations found it for
     /// 2 of 3 far truths, 100 × 80 for 3 of 3; docs/performance-history.md).
+    /// Since the refinements start from the GA's distinct basins (issue 13),
+    /// 40 generations of 100 find the same optima: on the synthetic fixtures
+    /// within 0.34% of the RMSE of 80 generations with 37% fewer simulations,
+    /// on the Fukuchi stances as often better as worse (6 and 4 of 26 fits by
+    /// more than 2%) with 19% fewer (docs/performance.md, *Issue 13*).
     pub const DEFAULT: GaSettings = GaSettings {
         population: 100,
-        generations: 80,
+        generations: 40,
         elite: 2,
         tournament: 2,
         crossover_probability: 0.9,

@@ -191,7 +191,11 @@ pub fn fit(f: &FitData) -> String {
     let status = if r.converged {
         format!("{} ({})", esc(&r.status), esc(&r.termination.to_string()))
     } else {
-        format!("<b>{}</b> ({})", esc(&r.status), esc(&r.termination.to_string()))
+        format!(
+            "<b>{}</b> ({})",
+            esc(&r.status),
+            esc(&r.termination.to_string())
+        )
     };
     o.push_str(&key_values(&[
         ("trial", format!("<code>{}</code>", esc(&f.trial))),
