@@ -159,7 +159,8 @@ fn main() {
             for _ in 0..2 {
                 let o = FitOptions::new(1);
                 let t = Instant::now();
-                let r = one.install(|| fit(&p.with_data(p.fx().to_vec(), p.fy().to_vec()), &o, &|_| {}));
+                let r = one
+                    .install(|| fit(&p.with_data(p.fx().to_vec(), p.fy().to_vec()), &o, &|_| {}));
                 best = best.min(t.elapsed().as_secs_f64());
                 last = Some(r.result);
             }
@@ -174,7 +175,10 @@ fn main() {
                 worst = (best, name);
             }
         }
-        println!("fit-all: slowest fit {:.2} s ({}) (issue 13: at most 1 s)", worst.0, worst.1);
+        println!(
+            "fit-all: slowest fit {:.2} s ({}) (issue 13: at most 1 s)",
+            worst.0, worst.1
+        );
     }
     if want("squad") {
         let dir = root().join("fixtures/squad");
