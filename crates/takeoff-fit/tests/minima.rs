@@ -189,3 +189,23 @@ fn restarts_report_the_seeds_and_the_spread_of_the_optimum() {
         .collect();
     assert_eq!(seeds.into_iter().collect::<Vec<_>>(), [1, 2, 3]);
 }
+
+#[test]
+fn restarts_and_minima_are_the_same_at_one_and_two_threads() {
+    let p = problem();
+    let mut o = options(4);
+    o.restarts = 1;
+    let at = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| fit(&p.with_data(p.fx().to_vec(), p.fy().to_vec()), &o, &|_| {}))
+            .result
+    };
+    let (a, b) = (at(1), at(2));
+    assert_eq!(a.minima, b.minima);
+    assert_eq!(a.restarts, b.restarts);
+    assert_eq!(a.status, b.status);
+    assert_eq!(a.parameters, b.parameters);
+}
