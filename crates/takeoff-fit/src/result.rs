@@ -359,8 +359,9 @@ pub struct FitResult {
     pub status: String,
     /// Simulations of the problem run until the result was made: the GA,
     /// every refinement with its finite-difference Jacobians, the optimum
-    /// (once: its residuals, forces and summary come from one simulation) and
-    /// the Jacobian there. Not counted: the bootstrap's replicates (two
+    /// (once: its residuals, forces and summary come from one simulation),
+    /// the Jacobian there, and one simulation for the RMSE of each further
+    /// distinct minimum (and of each restart's best that is not one). Not counted: the bootstrap's replicates (two
     /// simulations each, on copies of the problem). A problem fitted twice
     /// (a diagnosis's local and global refit of one candidate) counts both fits.
     pub n_evaluations: usize,

@@ -209,3 +209,23 @@ fn restarts_and_minima_are_the_same_at_one_and_two_threads() {
     assert_eq!(a.status, b.status);
     assert_eq!(a.parameters, b.parameters);
 }
+
+#[test]
+fn a_warm_start_is_refined_once_however_many_restarts() {
+    let p = problem();
+    let mut o = options(2);
+    o.restarts = 2;
+    // The truth as a warm start (model parameters, then the touch-down shift).
+    o.warm_starts = vec![p.base().to_vec()];
+    let r = fit(&p, &o, &|_| {}).result;
+    let warm_from: Vec<_> = r
+        .minima
+        .iter()
+        .flat_map(|m| m.from.iter())
+        .filter(|s| s.source == StartSource::WarmStart)
+        .collect();
+    assert_eq!(warm_from.len(), 1, "{:?}", r.minima);
+    assert_eq!((warm_from[0].seed, warm_from[0].index), (1, 1));
+    // 3 runs of 2 GA starts, and the warm start once.
+    assert_eq!(r.starts.len(), 7);
+}

@@ -43,8 +43,8 @@ pub struct FitOptions {
     pub warm_starts: Vec<Vec<f64>>,
     /// Complete reruns (GA and refinements) with the seeds seed + 1 …
     /// seed + `restarts`: the result keeps the best minimum over all runs and
-    /// reports the spread of the runs' optima (`FitResult::restarts`).
-    /// 0: none.
+    /// reports the spread of the runs' optima (`FitResult::restarts`). The
+    /// warm starts are refined in the first run only. 0: none.
     pub restarts: usize,
 }
 
@@ -229,7 +229,10 @@ fn run(
             )
         })
         .collect();
-    for (i, w) in opts.warm_starts.iter().enumerate() {
+    // The warm starts in the first run only: refined again in a restart they
+    // would end where they ended, and count as reaching their minimum again.
+    let warm: &[Vec<f64>] = if index == 1 { &opts.warm_starts } else { &[] };
+    for (i, w) in warm.iter().enumerate() {
         let s0 = problem.search_from_params(w);
         let c0 = problem.evaluate_search(&s0).cost();
         todo.push((
@@ -247,7 +250,7 @@ fn run(
     for (i, (s0, c0, from)) in todo.into_iter().enumerate() {
         progress(FitProgress::Refinement {
             index: i + 1,
-            of: basins.len() + opts.warm_starts.len(),
+            of: basins.len() + warm.len(),
             run: index,
             runs,
         });
