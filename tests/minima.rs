@@ -187,3 +187,48 @@ fn realistic_fixtures_seeds_agree_or_say_so() {
 fn fukuchi_stances_seeds_agree_or_say_so() {
     seeds_agree_or_say_so("real/fukuchi2017", |n| n.contains("_stance"));
 }
+
+/// `--starts 1`: the best is reached once, a warning with the fix, exit 0;
+/// `--restarts 1`: the spread over seeds 1 and 2; `--starts 0`: refused.
+#[test]
+fn the_command_line_says_reached_once_and_reports_restarts() {
+    let dir = tempfile::tempdir().unwrap();
+    let demo = fixture("trials/demo.csv").display().to_string();
+    let base = [
+        "fit",
+        &demo,
+        "--model",
+        "spring-mass",
+        "--bootstrap",
+        "0",
+        "-q",
+    ];
+    let (code, out, err) = run(dir.path(), &[&base[..], &["--starts", "1"]].concat());
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.lines().nth(1).unwrap().starts_with("  converged ("),
+        "{out}"
+    );
+    assert!(
+        out.contains("  search: best of 1 start, reached once: its refinement converged, but no other start confirmed the minimum\n"),
+        "{out}"
+    );
+    assert!(out.contains("--restarts 3 reruns the fit"), "{out}");
+    let v = run_json(
+        dir.path(),
+        &[&base[..], &["--restarts", "1", "--json"]].concat(),
+        0,
+    );
+    let x = &v["restarts"];
+    assert_eq!(x["seeds"], serde_json::json!([1, 2]), "{x}");
+    assert_eq!(v["settings"]["lm_starts"], 6);
+    let rmse = v["rmse_N"].as_f64().unwrap();
+    assert!(
+        (x["rmse_N"][0].as_f64().unwrap() - rmse).abs() <= 1e-9 * rmse,
+        "{x}"
+    );
+    assert!(x["parameters"]["k"][0].as_f64().unwrap() <= x["parameters"]["k"][1].as_f64().unwrap());
+    let (code, _, err) = run(dir.path(), &[&base[..], &["--starts", "0"]].concat());
+    assert_eq!(code, 2);
+    assert!(err.contains("--starts 0: give at least 1"), "{err}");
+}

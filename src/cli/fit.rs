@@ -98,7 +98,11 @@ pub fn describe(f: &Fitted) -> String {
     let _ = writeln!(
         o,
         "  {}{}; {} simulations, {} failed; seed {}",
-        if r.converged { "" } else { "NOT CONVERGED: " },
+        if r.termination.converged() {
+            ""
+        } else {
+            "NOT CONVERGED: "
+        },
         r.termination,
         r.n_evaluations,
         r.n_failed_simulations,
