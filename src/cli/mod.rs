@@ -29,7 +29,8 @@ pub enum Status {
     Failed,
     /// Bad input or usage (exit 2).
     BadInput,
-    /// Fitted, but not converged (exit 3).
+    /// Fitted, but the best refinement did not converge (exit 3); a best
+    /// minimum reached by one start only is a warning, not this.
     NotConverged,
 }
 
