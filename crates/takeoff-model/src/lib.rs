@@ -81,7 +81,7 @@ pub use effect::{
 pub use effects::{CopShift, LegDamping, LegLengthening, LegSpring, StiffeningSpring, SwingMass};
 pub use error::{DeclarationError, ModelError, SettingsError};
 pub use integrate::{Limits, Method};
-pub use model::{Model, MAX_BODIES};
+pub use model::{canonical_name, canonical_order, Model, MAX_BODIES};
 pub use outcome::{Collapse, Divergence, Outcome};
 pub use param::{ParamSpec, Scale};
 pub use registry::{preset_effects, Registry, PRESETS};

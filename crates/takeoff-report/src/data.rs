@@ -86,10 +86,17 @@ impl ModelRun {
                 }
             })?,
         };
-        let params = r.model_values();
-        if params.len() != model.len() {
+        // By name: a document written before models were put in one
+        // canonical order lists its parameters in the order it was spelt.
+        let params: Vec<f64> = model
+            .params()
+            .iter()
+            .map(|s| r.parameters.value(s.name).unwrap_or(f64::NAN))
+            .collect();
+        let held = r.model_values().len();
+        if held != model.len() || params.iter().any(|v| v.is_nan()) {
             return Err(ReportError::ParameterCount {
-                held: params.len(),
+                held,
                 model: r.model.clone(),
                 wanted: model.len(),
             });
