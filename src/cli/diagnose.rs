@@ -8,6 +8,7 @@ use super::{Context, Status};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use takeoff_fit::diagnose::{candidates_for, diagnose, DiagnoseOptions, Diagnosis};
+use takeoff_fit::FitProgress;
 use takeoff_model::Registry;
 
 pub const EXAMPLES: &str = "\
@@ -54,8 +55,25 @@ pub fn diagnose_options(fit: &FitArgs, refit: usize) -> anyhow::Result<DiagnoseO
 
 /// Diagnoses a fitted trial against every built-in effect it lacks.
 pub fn diagnose_fitted(f: &Fitted, opts: &DiagnoseOptions) -> Diagnosis {
+    diagnose_fitted_with(f, opts, &|_| {})
+}
+
+/// [`diagnose_fitted`] with its progress reported.
+pub fn diagnose_fitted_with(
+    f: &Fitted,
+    opts: &DiagnoseOptions,
+    progress: &(dyn Fn(FitProgress) + Sync),
+) -> Diagnosis {
     let cands = candidates_for(f.problem.model(), &Registry::builtin());
-    diagnose(&f.problem, &f.result, &f.artefacts, &cands, opts, &|_| {})
+    diagnose(&f.problem, &f.result, &f.artefacts, &cands, opts, progress)
+}
+
+/// The progress bar's message for a diagnosis refit: "refit 2/3: leg-damping".
+pub fn refit_message(p: FitProgress) -> Option<String> {
+    match p {
+        FitProgress::Candidate { name, index, of } => Some(format!("refit {index}/{of}: {name}")),
+        _ => None,
+    }
 }
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
@@ -67,15 +85,22 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         &a.fit,
         &takeoff_io::TrialMeta::default(),
         &|p| {
-            if let takeoff_fit::FitProgress::Generation { index, .. } = p {
+            if let FitProgress::Generation { index, .. } = p {
                 bar.set_position(index as u64 + 1);
             }
         },
     )?;
     bar.suspend(|| f.trial.note_warnings(ctx));
+    if let Some(n) = &f.nested_note {
+        bar.suspend(|| ctx.note(format!("note: {n}")));
+    }
     bar.set_message("diagnosis");
     let opts = diagnose_options(&a.fit, a.refit)?;
-    let d = diagnose_fitted(&f, &opts);
+    let d = diagnose_fitted_with(&f, &opts, &|p| {
+        if let Some(m) = refit_message(p) {
+            bar.set_message(m);
+        }
+    });
     bar.finish_and_clear();
     let doc = diagnosis_document(&f, &d, &opts);
     a.output.write_json(ctx, &doc)?;

@@ -51,10 +51,14 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
             }
             FitProgress::Refinement { .. } => bar.set_message("refining"),
             FitProgress::Bootstrap { .. } => bar.set_message("bootstrap"),
+            FitProgress::Rung { .. } | FitProgress::Candidate { .. } => {}
         },
     )?;
     bar.finish_and_clear();
     f.trial.note_warnings(ctx);
+    if let Some(n) = &f.nested_note {
+        ctx.note(format!("note: {n}"));
+    }
     let doc = fit_document(&f);
     a.output.write_json(ctx, &doc)?;
     if let Some(dir) = &a.output.report {

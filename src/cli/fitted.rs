@@ -18,7 +18,7 @@ use takeoff_fit::diagnose::{DiagnoseOptions, Diagnosis};
 use takeoff_fit::ladder::Rung;
 use takeoff_fit::touchdown_check::{CheckOptions, Given, TouchdownCheck};
 use takeoff_fit::{
-    fit, FitArtefacts, FitError, FitOutcome, FitProblem, FitProgress, FitResult, Measurement,
+    FitArtefacts, FitError, FitOutcome, FitProblem, FitProgress, FitResult, Measurement,
     ParamSource, ProblemSettings,
 };
 use takeoff_io::{LoadedTrial, ValueSource};
@@ -140,6 +140,9 @@ pub struct Fitted {
     pub artefacts: FitArtefacts,
     /// How its touch-down state is checked against the record.
     pub touchdown_opts: CheckOptions,
+    /// Set when the nested fit kept the refinement from a smaller model's
+    /// optimum because the fit ended above it (`takeoff_fit::nested`).
+    pub nested_note: Option<String>,
 }
 
 impl Fitted {
@@ -159,10 +162,14 @@ pub fn fit_input(
     let options = fit_args.options()?;
     let touchdown_opts = fit_args.touchdown_check()?;
     let problem = problem_for(&trial, model_args, "two-mass", fit_args)?;
+    // Nested never worse: a model that contains smaller presets is fitted
+    // through them, each optimum a warm start of the next (takeoff_fit::nested).
+    let nested = takeoff_fit::nested::fit_nested(&problem, &options, progress);
+    let nested_note = nested.note;
     let FitOutcome {
         mut result,
         artefacts,
-    } = fit(&problem, &options, progress);
+    } = nested.outcome;
     result.label_sources(|name| source_of(&trial, name));
     Ok(Fitted {
         trial,
@@ -170,6 +177,7 @@ pub fn fit_input(
         result,
         artefacts,
         touchdown_opts,
+        nested_note,
     })
 }
 

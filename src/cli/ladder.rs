@@ -9,6 +9,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use takeoff_fit::diagnose::{candidates_for, DiagnoseOptions};
 use takeoff_fit::ladder::{ladder, paper_ladder, Rung};
+use takeoff_fit::FitProgress;
 use takeoff_model::Registry;
 use takeoff_report::document::Sequence;
 
@@ -68,12 +69,21 @@ pub fn run_ladder(
     opts.fit = fo.clone();
     opts.touchdown = fit.touchdown_check()?;
     let bar = ctx.spinner("ladder");
+    let shown = std::sync::Mutex::new(Shown::new(from));
+    let report = |p: FitProgress| {
+        if let Ok(mut s) = shown.lock() {
+            if s.update(p) {
+                bar.set_message(s.text());
+            }
+        }
+        bar.tick();
+    };
     let rungs = if paper {
         let td = &problem.base()[..takeoff_model::TOUCHDOWN_LEN];
-        paper_ladder(&problem, td, &fo, &opts, &|_| bar.tick())?
+        paper_ladder(&problem, td, &fo, &opts, &report)?
     } else {
         let cands = candidates_for(problem.model(), &Registry::builtin());
-        ladder(&problem, &cands, &fo, &opts, max_added, &|_| bar.tick())?
+        ladder(&problem, &cands, &fo, &opts, max_added, &report)?
     };
     bar.finish_and_clear();
     let mut rungs = rungs;
@@ -82,6 +92,55 @@ pub fn run_ladder(
             .label_sources(|name| super::fitted::source_of(trial, name));
     }
     Ok(rungs)
+}
+
+/// What the ladder's spinner shows: the rung being fitted and the
+/// diagnosis refit under way, "rung 2: + swing-mass · refit 2/3: leg-damping".
+#[derive(Debug, Clone, PartialEq)]
+pub struct Shown {
+    from: String,
+    rung: String,
+    refit: String,
+}
+
+impl Shown {
+    /// Before any report, on a ladder from the model `from`.
+    pub fn new(from: &str) -> Shown {
+        Shown {
+            from: from.to_string(),
+            rung: String::new(),
+            refit: String::new(),
+        }
+    }
+
+    /// Takes one progress report; true when the text changed.
+    pub fn update(&mut self, p: FitProgress) -> bool {
+        let before = (self.rung.clone(), self.refit.clone());
+        match p {
+            FitProgress::Rung { index, added } => {
+                self.rung = match added {
+                    Some(e) => format!("rung {index}: + {e}"),
+                    None => format!("rung {index}: {}", self.from),
+                };
+                self.refit.clear();
+            }
+            FitProgress::Candidate { name, index, of } => {
+                self.refit = format!("refit {index}/{of}: {name}");
+            }
+            _ => {}
+        }
+        before != (self.rung.clone(), self.refit.clone())
+    }
+
+    /// The spinner's message.
+    pub fn text(&self) -> String {
+        match (self.rung.is_empty(), self.refit.is_empty()) {
+            (true, true) => "ladder".into(),
+            (false, true) => self.rung.clone(),
+            (true, false) => self.refit.clone(),
+            (false, false) => format!("{} · {}", self.rung, self.refit),
+        }
+    }
 }
 
 /// The ladder `--paper` chooses.
@@ -143,4 +202,32 @@ pub fn describe(rungs: &[Rung]) -> String {
         );
     }
     o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_spinner_names_the_rung_and_the_refit() {
+        let mut s = Shown::new("spring-mass");
+        assert_eq!(s.text(), "ladder");
+        assert!(s.update(FitProgress::Rung {
+            index: 0,
+            added: None
+        }));
+        assert_eq!(s.text(), "rung 0: spring-mass");
+        assert!(s.update(FitProgress::Candidate {
+            name: "leg-damping",
+            index: 2,
+            of: 3
+        }));
+        assert_eq!(s.text(), "rung 0: spring-mass · refit 2/3: leg-damping");
+        assert!(!s.update(FitProgress::Bootstrap { of: 0 }));
+        assert!(s.update(FitProgress::Rung {
+            index: 2,
+            added: Some("swing-mass")
+        }));
+        assert_eq!(s.text(), "rung 2: + swing-mass");
+    }
 }

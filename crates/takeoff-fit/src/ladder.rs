@@ -6,10 +6,17 @@
 //! `touchdown-state` is a rung too: it adds no effect but frees the touch-down
 //! parameters its refit freed for every rung after it;
 //! [`paper_ladder`] fits the paper's fixed sequence of presets.
+//!
+//! Nested never worse ([`crate::nested`]): every rung is fitted also from
+//! the previous rung's optimum with the added parameters at their neutral
+//! values, and its cost (the sum of squared weighted residuals, on the same
+//! samples) is never above the previous rung's; a starting model that
+//! contains smaller presets is fitted through them ([`fit_nested`]).
 
 use crate::diagnose::{diagnose, DiagnoseOptions, Diagnosis, PhaseStats};
 use crate::error::FitError;
-use crate::fit::{fit, FitOptions, FitOutcome, FitProgress};
+use crate::fit::{FitOptions, FitOutcome, FitProgress};
+use crate::nested::{fit_extending, fit_nested, Parent};
 use crate::problem::FitProblem;
 use crate::result::FitResult;
 use serde::{Deserialize, Serialize};
@@ -57,9 +64,14 @@ pub struct Rung {
     pub touchdown_check: Option<crate::touchdown_check::TouchdownCheck>,
     /// The rung's fit (its parameters re-simulate the rung in a report).
     pub fit: FitResult,
+    /// Set (and written) only when the rung's fit ended above the previous
+    /// rung's cost and the refinement from the previous optimum was kept
+    /// instead: what happened, with the costs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
 }
 
-fn rung(outcome: FitOutcome, d: Diagnosis, added: Option<String>) -> Rung {
+fn rung(outcome: FitOutcome, d: Diagnosis, added: Option<String>, note: Option<String>) -> Rung {
     // The artefacts served the rung's diagnosis; a rung keeps what is written.
     let FitOutcome { result: fit, .. } = outcome;
     Rung {
@@ -84,12 +96,16 @@ fn rung(outcome: FitOutcome, d: Diagnosis, added: Option<String>) -> Rung {
         verdict: d.verdict.clone(),
         touchdown_check: d.touchdown_check.clone(),
         fit,
+        note,
     }
 }
 
 /// From `problem`'s model, add the best significant effect of each
 /// diagnosis until none is left (or `max_added` were added). `candidates`
-/// are the effects it may add.
+/// are the effects it may add. The first rung is fitted through the presets
+/// its model contains ([`fit_nested`]); each next rung is the diagnosis's
+/// refit of the added effect, fitted also from the previous rung's optimum
+/// and never above its cost ([`crate::nested::fit_extending`]).
 pub fn ladder(
     problem: &FitProblem,
     candidates: &[Arc<dyn Effect>],
@@ -98,7 +114,13 @@ pub fn ladder(
     max_added: usize,
     progress: &(dyn Fn(FitProgress) + Sync),
 ) -> Result<Vec<Rung>, FitError> {
-    let first = fit(problem, fit_opts, progress);
+    progress(FitProgress::Rung {
+        index: 0,
+        added: None,
+    });
+    let nested = fit_nested(problem, fit_opts, progress);
+    let first_note = nested.note;
+    let first = nested.outcome;
     let mut d = diagnose(
         problem,
         &first.result,
@@ -107,7 +129,7 @@ pub fn ladder(
         opts,
         progress,
     );
-    let mut rungs = vec![rung(first, d.clone(), None)];
+    let mut rungs = vec![rung(first, d.clone(), None, first_note)];
     let mut model = problem.model().clone();
     for _ in 0..max_added {
         let Some(best) = d.candidates.iter().find(|c| c.significant).cloned() else {
@@ -128,6 +150,15 @@ pub fn ladder(
         // simulated again before the new rung's screen.
         let free: Vec<&str> = refit.result.free.iter().map(String::as_str).collect();
         let p = problem.with_model(model.clone(), refit.result.values(), &free)?;
+        let added = candidates
+            .iter()
+            .map(|e| e.name())
+            .find(|n| *n == best.effect)
+            .unwrap_or(crate::diagnose::TOUCHDOWN_STATE);
+        progress(FitProgress::Rung {
+            index: rungs.len(),
+            added: Some(added),
+        });
         d = diagnose(
             &p,
             &refit.result,
@@ -136,14 +167,22 @@ pub fn ladder(
             opts,
             progress,
         );
-        rungs.push(rung(*refit, d.clone(), Some(best.effect.clone())));
+        rungs.push(rung(
+            *refit,
+            d.clone(),
+            Some(best.effect.clone()),
+            best.nested_note.clone(),
+        ));
     }
     Ok(rungs)
 }
 
 /// The paper's ladder: spring-mass → spring-mass-lengthening → two-mass,
-/// each fitted from scratch with every effect parameter (and the touch-down
-/// shift) free, each diagnosed against the built-in effects it lacks.
+/// each with every effect parameter (and the touch-down shift) free, each
+/// diagnosed against the built-in effects it lacks. Each preset is fitted
+/// from scratch and also from the previous rung's optimum with the added
+/// parameters at their neutral values, never above the previous rung's
+/// cost ([`crate::nested::fit_extending`]).
 pub fn paper_ladder(
     like: &FitProblem,
     touchdown: &[f64],
@@ -153,7 +192,8 @@ pub fn paper_ladder(
 ) -> Result<Vec<Rung>, FitError> {
     let registry = Registry::builtin();
     let mut rungs: Vec<Rung> = Vec::new();
-    let mut previous: Option<Model> = None;
+    // The previous rung: its model, optimum and cost.
+    let mut previous: Option<(Model, Vec<f64>, f64)> = None;
     for name in ["spring-mass", "spring-mass-lengthening", "two-mass"] {
         let model = Model::preset(name)?;
         let mut start = model.defaults();
@@ -164,18 +204,31 @@ pub fn paper_ladder(
             .collect();
         free.push(crate::problem::TOUCHDOWN_SHIFT.name);
         let p = like.with_model(model.clone(), start, &free)?;
-        let r = fit(&p, fit_opts, progress);
-        let cands = crate::diagnose::candidates_for(&model, &registry);
-        let d = diagnose(&p, &r.result, &r.artefacts, &cands, opts, progress);
-        let added = previous.as_ref().and_then(|prev| {
+        let added = previous.as_ref().and_then(|(prev, _, _)| {
             model
                 .effect_names()
                 .into_iter()
                 .find(|e| !prev.has_effect(e))
-                .map(String::from)
         });
-        rungs.push(rung(r, d, added));
-        previous = Some(model);
+        progress(FitProgress::Rung {
+            index: rungs.len(),
+            added,
+        });
+        let parents: Vec<Parent> = previous
+            .iter()
+            .map(|(m, values, cost)| Parent {
+                model: m,
+                values,
+                cost: *cost,
+            })
+            .collect();
+        let e = fit_extending(&p, &parents, &[], fit_opts, true, progress);
+        let r = e.outcome;
+        let cands = crate::diagnose::candidates_for(&model, &registry);
+        let d = diagnose(&p, &r.result, &r.artefacts, &cands, opts, progress);
+        let kept = (r.artefacts.params().to_vec(), r.artefacts.cost());
+        rungs.push(rung(r, d, added.map(String::from), e.note));
+        previous = Some((model, kept.0, kept.1));
     }
     Ok(rungs)
 }

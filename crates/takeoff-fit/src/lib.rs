@@ -50,6 +50,7 @@ mod ga;
 pub mod ladder;
 mod lm;
 mod measurement;
+pub mod nested;
 mod problem;
 mod result;
 mod stats;

@@ -74,8 +74,10 @@ pub struct DiagnoseOptions {
     pub white_alpha: f64,
     /// Fit options of the refits (the bootstrap is skipped).
     pub fit: FitOptions,
-    /// Also refit each candidate by a full GA (seeded with the local refit's
-    /// start) and keep the better of the two.
+    /// Refit each candidate by a full fit (the GA's starts, plus the warm
+    /// starts from the fit's optimum and the screen's); when false, only the
+    /// warm starts are refined by Levenberg–Marquardt. Either way the refit
+    /// never ends above the fit it extends (`crate::nested`).
     pub global_refit: bool,
     /// Tolerances of the touch-down check and the kind of stance.
     pub touchdown: crate::touchdown_check::CheckOptions,
@@ -160,6 +162,11 @@ pub struct Candidate {
     /// The refit with its artefacts (not serialised).
     #[serde(skip)]
     pub refit: Option<Box<FitOutcome>>,
+    /// Set when the refit ended above the fit it extends and the refinement
+    /// from that fit's optimum was kept instead (`crate::nested`); also in
+    /// the judgement (not serialised).
+    #[serde(skip)]
+    pub nested_note: Option<String>,
 }
 
 impl Candidate {
@@ -185,6 +192,7 @@ impl Candidate {
             judgement: String::new(),
             explanation: String::new(),
             refit: None,
+            nested_note: None,
         }
     }
 }
@@ -243,18 +251,30 @@ pub fn diagnose(
     let misfit = phases::Misfit::of(problem, result, artefacts, opts);
     let baseline = screen::Baseline::of(problem, artefacts, &misfit, opts);
     let mut screened = screen::screen(problem, artefacts, candidates, &misfit, &baseline, opts);
+    let planned = refit::plan(&screened, &baseline, opts);
+    let of = planned.len() + usize::from(touchdown::refits(result));
     refit::refit_best(
         problem,
         result,
+        artefacts,
         &mut screened,
+        &planned,
+        of,
         &baseline,
         misfit.noise,
         opts,
         progress,
     );
     let mut cands: Vec<Candidate> = screened.into_iter().map(|s| s.candidate).collect();
-    let (td_cand, touchdown_check) =
-        touchdown::touchdown_state(problem, result, &baseline, misfit.noise, opts, progress);
+    let (td_cand, touchdown_check) = touchdown::touchdown_state(
+        problem,
+        result,
+        &baseline,
+        misfit.noise,
+        opts,
+        (planned.len() + 1, of),
+        progress,
+    );
     cands.extend(td_cand);
     refit::rank(&mut cands);
     for c in cands.iter_mut() {
@@ -282,6 +302,17 @@ pub fn diagnose(
         touchdown_check: Some(touchdown_check),
         verdict,
     }
+}
+
+/// The parameters of `larger` that `smaller` lacks (an added effect's own,
+/// wherever the canonical order puts them), in `larger`'s order.
+pub(crate) fn added_params(smaller: &Model, larger: &Model) -> Vec<&'static str> {
+    larger
+        .params()
+        .iter()
+        .filter(|s| smaller.index_of(s.name).is_err())
+        .map(|s| s.name)
+        .collect()
 }
 
 /// Every registered effect that is not in `model`: the default candidates.

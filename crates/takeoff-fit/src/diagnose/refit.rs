@@ -7,7 +7,8 @@ use super::phases::whiteness;
 use super::screen::{Baseline, Screened};
 use super::signature;
 use super::{Candidate, DiagnoseOptions};
-use crate::fit::{fit, refine_from, FitOutcome, FitProgress};
+use crate::fit::{FitArtefacts, FitOutcome, FitProgress};
+use crate::nested::{fit_extending, Parent};
 use crate::problem::FitProblem;
 use crate::result::FitResult;
 use crate::stats;
@@ -15,17 +16,14 @@ use crate::stats;
 /// The longest correlation time a residual is counted with (s).
 const MAX_CORRELATION_S: f64 = 0.005;
 
-/// Refits the `opts.refit_top` candidates of the largest positive screen
-/// gain (ties: the earlier one) and judges each against the fit `result`.
-pub(super) fn refit_best(
-    problem: &FitProblem,
-    result: &FitResult,
-    screened: &mut [Screened],
+/// The candidates [`refit_best`] refits, in its order: the `opts.refit_top`
+/// of the largest positive screen gain (ties: the earlier one), or of any
+/// gain when the residual is structured.
+pub(super) fn plan(
+    screened: &[Screened],
     baseline: &Baseline,
-    noise: f64,
     opts: &DiagnoseOptions,
-    progress: &(dyn Fn(FitProgress) + Sync),
-) {
+) -> Vec<usize> {
     let mut order: Vec<usize> = (0..screened.len()).collect();
     order.sort_by(|&a, &b| {
         let (sa, sb) = (
@@ -36,7 +34,42 @@ pub(super) fn refit_best(
             .unwrap_or(std::cmp::Ordering::Equal)
             .then(a.cmp(&b))
     });
-    for &c in order.iter().take(opts.refit_top) {
+    order
+        .into_iter()
+        .take(opts.refit_top)
+        .filter(|&c| {
+            let s = &screened[c];
+            // A structured residual gets its refits even when the screen
+            // (the effect's own parameters alone, the others held) removes
+            // nothing: the fitted parameters may have absorbed the missing
+            // effect (a hidden leg damping pushes the two-mass fit's c to its
+            // bound), and only the refit of all can take it back.
+            s.model.is_some()
+                && s.start.is_some()
+                && !(s.candidate.screen_gain.is_nan()
+                    || (s.candidate.screen_gain <= 0.0 && !baseline.structured))
+        })
+        .collect()
+}
+
+/// Refits the candidates of [`plan`] (`planned`) and judges each against
+/// the fit `result` of `problem` (whose optimum's artefacts are
+/// `artefacts`). `of` counts every refit of the diagnosis (these and the
+/// touch-down state's), for [`FitProgress::Candidate`].
+#[allow(clippy::too_many_arguments)]
+pub(super) fn refit_best(
+    problem: &FitProblem,
+    result: &FitResult,
+    artefacts: &FitArtefacts,
+    screened: &mut [Screened],
+    planned: &[usize],
+    of: usize,
+    baseline: &Baseline,
+    noise: f64,
+    opts: &DiagnoseOptions,
+    progress: &(dyn Fn(FitProgress) + Sync),
+) {
+    for (n, &c) in planned.iter().enumerate() {
         let s = &mut screened[c];
         let Some(me) = s.model.take() else {
             continue;
@@ -44,27 +77,29 @@ pub(super) fn refit_best(
         let Some((start, _)) = s.start.clone() else {
             continue;
         };
-        // A structured residual gets its refits even when the screen (the
-        // effect's own parameters alone, the others held) removes nothing:
-        // the fitted parameters may have absorbed the missing effect (a
-        // hidden leg damping pushes the two-mass fit's c to its bound), and
-        // only the refit of all can take it back.
-        if s.candidate.screen_gain.is_nan()
-            || (s.candidate.screen_gain <= 0.0 && !baseline.structured)
-        {
-            continue;
-        }
-        let e_params: Vec<&str> = me.params()[problem.model().len()..]
-            .iter()
-            .map(|s| s.name)
-            .collect();
+        let name = me
+            .effect_names()
+            .into_iter()
+            .find(|e| *e == s.candidate.effect)
+            .unwrap_or("effect");
+        progress(FitProgress::Candidate {
+            name,
+            index: n + 1,
+            of,
+        });
+        let e_params = super::added_params(problem.model(), &me);
         let mut all_free: Vec<&str> = result.free.iter().map(String::as_str).collect();
         all_free.extend(e_params.iter().copied());
         let Ok(full) = problem.with_model(me.clone(), start.clone(), &all_free) else {
             continue;
         };
         let seed = opts.seed.wrapping_add(1000 + c as u64);
-        let r1 = refit(&full, &start, seed, opts, progress);
+        let parent = Parent {
+            model: problem.model(),
+            values: artefacts.params(),
+            cost: artefacts.cost(),
+        };
+        let r1 = refit(&full, &parent, &[start], seed, opts, progress);
         judge(
             &mut s.candidate,
             &full,
@@ -78,30 +113,33 @@ pub(super) fn refit_best(
     }
 }
 
-/// The whole extended model fitted twice: Levenberg–Marquardt from the
-/// screen's optimum `start`, and (unless switched off) an independent global
-/// fit, in case the new effect moves the optimum of the old parameters into
-/// another basin; the one of lower BIC is kept. (Seeding the GA with the old
-/// optimum instead lets its elite take over the population too early.)
+/// The whole extended model fitted once, nested never worse
+/// ([`crate::nested::fit_extending`]): a [`crate::fit()`] (its GA's starts)
+/// whose warm starts are the parent's optimum with the new parameters at
+/// their neutral values and the screen's optimum `extra`, in case the new
+/// effect moves the optimum of the old parameters into another basin; the
+/// best is kept, and never above the parent's cost. Without
+/// `opts.global_refit` only the warm starts are refined. A note of the
+/// guarantee's fallback joins the candidate's judgement.
 pub(super) fn refit(
     full: &FitProblem,
-    start: &[f64],
+    parent: &Parent,
+    extra: &[Vec<f64>],
     seed: u64,
     opts: &DiagnoseOptions,
     progress: &(dyn Fn(FitProgress) + Sync),
-) -> FitOutcome {
+) -> (FitOutcome, Option<String>) {
     let mut fo = opts.fit.clone();
     fo.seed = seed;
-    let local = refine_from(full, start, &fo, progress);
-    if !opts.global_refit {
-        return local;
-    }
-    let global = fit(full, &fo, progress);
-    if global.result.bic < local.result.bic {
-        global
-    } else {
-        local
-    }
+    let e = fit_extending(
+        full,
+        std::slice::from_ref(parent),
+        extra,
+        &fo,
+        opts.global_refit,
+        progress,
+    );
+    (e.outcome, e.note)
 }
 
 /// Writes the refit `r1` of `full` (which added the free parameters
@@ -124,12 +162,13 @@ pub(super) fn judge(
     cand: &mut Candidate,
     full: &FitProblem,
     e_params: &[&str],
-    r1: FitOutcome,
+    r1: (FitOutcome, Option<String>),
     result: &FitResult,
     baseline: &Baseline,
     noise: f64,
     opts: &DiagnoseOptions,
 ) {
+    let (r1, nested_note) = r1;
     let m = baseline.m();
     let ssr0 = baseline.r0.norm_squared();
     let p0 = result.n_free as f64;
@@ -232,6 +271,8 @@ pub(super) fn judge(
     let has_signature = signature::has_signature(&cand.effect);
     cand.significant = bic_ok && gain_ok && present && (has_signature || weak.is_empty());
     let mut reasons = Vec::new();
+    reasons.extend(nested_note.clone());
+    cand.nested_note = nested_note;
     if !bic_ok {
         reasons.push(format!(
             "ΔBIC not below {:.0} (residual lag-1 {:.2} in Fx, {:.2} in Fy)",

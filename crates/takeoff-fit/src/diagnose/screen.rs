@@ -105,9 +105,13 @@ pub(super) fn screen(
         let Ok(me) = model.with_effect(e.clone()) else {
             continue;
         };
-        // Old optimum + the effect's defaults, then the shift.
-        let mut base: Vec<f64> = params[..model.len()].to_vec();
-        base.extend(e.params().iter().map(|s| s.default));
+        // Old optimum + the effect's defaults, then the shift (by name: the
+        // effect takes its canonical place among the others).
+        let mut base: Vec<f64> = me
+            .params()
+            .iter()
+            .map(|s| model.index_of(s.name).map_or(s.default, |i| params[i]))
+            .collect();
         base.push(params[model.len()]);
         let mut cand = Candidate::unscreened(e.name());
         score(
@@ -152,7 +156,6 @@ fn score(
     opts: &DiagnoseOptions,
     cand: &mut Candidate,
 ) {
-    let model = problem.model();
     let Some(k) = e.params().iter().position(|s| s.neutral.is_some()) else {
         return;
     };
@@ -160,7 +163,9 @@ fn score(
     let neutral = spec.neutral.unwrap_or(spec.default);
     let span = spec.typical.1 - spec.typical.0;
     let probe = (neutral + 0.1 * span).clamp(spec.lower, spec.upper);
-    let ik = model.len() + k;
+    let Ok(ik) = me.index_of(spec.name) else {
+        return;
+    };
     let mut pn = base.to_vec();
     pn[ik] = neutral.clamp(spec.lower, spec.upper);
     let mut pp = base.to_vec();
@@ -210,10 +215,7 @@ fn own_parameters(
     seed: u64,
     opts: &DiagnoseOptions,
 ) -> Option<(Vec<f64>, f64)> {
-    let e_params: Vec<&str> = me.params()[problem.model().len()..]
-        .iter()
-        .map(|s| s.name)
-        .collect();
+    let e_params = super::added_params(problem.model(), me);
     let sub = problem
         .with_model(me.clone(), base.to_vec(), &e_params)
         .ok()?;

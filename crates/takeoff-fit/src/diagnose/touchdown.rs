@@ -17,6 +17,7 @@ use super::refit::{judge, refit};
 use super::screen::Baseline;
 use super::{Candidate, DiagnoseOptions};
 use crate::fit::FitProgress;
+use crate::nested::Parent;
 use crate::problem::FitProblem;
 use crate::result::FitResult;
 use crate::touchdown_check::{check, Given, TouchdownCheck};
@@ -44,8 +45,17 @@ const VY: &str = TOUCHDOWN_PARAMS[2].name;
 const LEG: &str = TOUCHDOWN_PARAMS[3].name;
 const ALPHA: &str = TOUCHDOWN_PARAMS[4].name;
 
+/// True when [`touchdown_state`] refits (α0 or vy is still fixed in `result`).
+pub(super) fn refits(result: &FitResult) -> bool {
+    [ALPHA, VY]
+        .iter()
+        .any(|n| !result.free.iter().any(|f| f == n))
+}
+
 /// The touch-down check of the fit `result` and, unless α0 and vy are both
-/// already free, the `touchdown-state` candidate refitted and judged.
+/// already free, the `touchdown-state` candidate refitted (nested never
+/// worse: from the fit's optimum, [`crate::nested::fit_extending`]) and
+/// judged; its refit is candidate `index` of the diagnosis's `of` refits.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn touchdown_state(
     problem: &FitProblem,
@@ -53,6 +63,7 @@ pub(super) fn touchdown_state(
     baseline: &Baseline,
     noise: f64,
     opts: &DiagnoseOptions,
+    (index, of): (usize, usize),
     progress: &(dyn Fn(FitProgress) + Sync),
 ) -> (Option<Candidate>, TouchdownCheck) {
     // The values the fit was given (its start), also where it frees them.
@@ -74,6 +85,11 @@ pub(super) fn touchdown_state(
     if freed.is_empty() {
         return (None, td);
     }
+    progress(FitProgress::Candidate {
+        name: TOUCHDOWN_STATE,
+        index,
+        of,
+    });
     let mut best: Option<Candidate> = None;
     let with_leg: Vec<&str> = freed
         .iter()
@@ -93,7 +109,12 @@ pub(super) fn touchdown_state(
             continue;
         };
         let seed = opts.seed.wrapping_add(2000 + v as u64);
-        let r1 = refit(&full, &start, seed, opts, progress);
+        let parent = Parent {
+            model: problem.model(),
+            values: &start,
+            cost: baseline.r0.norm_squared(),
+        };
+        let r1 = refit(&full, &parent, &[], seed, opts, progress);
         let mut cand = Candidate::unscreened(TOUCHDOWN_STATE);
         judge(&mut cand, &full, names, r1, result, baseline, noise, opts);
         // "When it lowers the criterion": the leg length is kept free only if

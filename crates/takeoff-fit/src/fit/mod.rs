@@ -80,6 +80,23 @@ pub enum FitProgress {
         /// Total replicates.
         of: usize,
     },
+    /// A ladder starts fitting rung `index` (0: the starting model).
+    Rung {
+        /// Rung index.
+        index: usize,
+        /// The effect it adds (`touchdown-state` for the touch-down state;
+        /// none on the first rung).
+        added: Option<&'static str>,
+    },
+    /// A diagnosis starts refitting a candidate.
+    Candidate {
+        /// The candidate: an effect's name or `touchdown-state`.
+        name: &'static str,
+        /// Its place among the diagnosis's refits (from 1).
+        index: usize,
+        /// How many the diagnosis refits.
+        of: usize,
+    },
 }
 
 /// How the search ended: the best local refinement and what led to it.
