@@ -35,6 +35,8 @@ mod raw;
 pub(crate) mod testfile;
 #[cfg(test)]
 mod tests_roundtrip;
+#[cfg(test)]
+mod tests_twin;
 
 use std::path::Path;
 use std::str::FromStr;

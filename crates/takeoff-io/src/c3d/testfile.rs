@@ -117,6 +117,20 @@ pub(crate) fn write_with(
     body_mass: Option<f32>,
     declare_plates: bool,
 ) {
+    write_frames(path, rate, plates, scale, body_mass, declare_plates, 4);
+}
+
+/// As [`write_with`], with `per_frame` analog samples per point frame (the
+/// sample count must be a multiple of it; 1 takes any count).
+pub(crate) fn write_frames(
+    path: &std::path::Path,
+    rate: f64,
+    plates: &[PlateSpec],
+    scale: f32,
+    body_mass: Option<f32>,
+    declare_plates: bool,
+    per_frame: usize,
+) {
     let mut c = C3d::new();
     for g in [
         "POINT",
@@ -135,7 +149,6 @@ pub(crate) fn write_with(
             .insert("PROCESSING", "BODYMASS", Parameter::float(m));
     }
     let n = plates.first().map_or(0, |p| p.grf_lab.len());
-    let per_frame = 4usize;
     assert_eq!(n % per_frame, 0);
     let type4 = plates.iter().any(|p| p.plate_type == 4);
     c.points.frame_rate = (rate / per_frame as f64) as f32;
