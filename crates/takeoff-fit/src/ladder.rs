@@ -64,10 +64,10 @@ pub struct Rung {
     pub touchdown_check: Option<crate::touchdown_check::TouchdownCheck>,
     /// The rung's fit (its parameters re-simulate the rung in a report).
     pub fit: FitResult,
-    /// Set (and written) only when the rung's fit ended above the previous
-    /// rung's cost and the refinement from the previous optimum was kept
-    /// instead: what happened, with the costs.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// `null` unless the rung's fit ended above the previous rung's cost and
+    /// the refinement from the previous optimum was kept instead: then what
+    /// happened, with the costs (absent in documents written before it).
+    #[serde(default)]
     pub note: Option<String>,
 }
 
