@@ -85,7 +85,7 @@ fn starts_from(full: &FitProblem, parent: &Parent) -> Option<(Vec<f64>, Vec<f64>
         }
         let (lo, hi) = full.search_range(j);
         let u = (search[j] - lo) / (hi - lo);
-        if u < OFF_BOUND_SHARE || u > 1.0 - OFF_BOUND_SHARE {
+        if !(OFF_BOUND_SHARE..=1.0 - OFF_BOUND_SHARE).contains(&u) {
             let s = lo + u.clamp(OFF_BOUND_SHARE, 1.0 - OFF_BOUND_SHARE) * (hi - lo);
             let mut probe = full.search_from_params(&inside);
             probe[j] = s;
@@ -285,4 +285,142 @@ fn link_problem(problem: &FitProblem, link: &Model) -> Option<FitProblem> {
         .filter(|n| *n == TOUCHDOWN_SHIFT.name || link.index_of(n).is_ok())
         .collect();
     problem.with_model(link.clone(), start, &free).ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ga::GaSettings;
+    use crate::problem::ProblemSettings;
+    use crate::synth::{record, Recording};
+
+    /// A two-mass trial at the defaults (Table 1's means), and the problem
+    /// of `model` on it with every effect parameter free.
+    fn problem(model: &Model) -> (FitProblem, Vec<f64>) {
+        let truth_model = Model::preset("two-mass").unwrap();
+        let truth = truth_model.defaults();
+        let trial = record(&truth_model, &truth, &Recording::new(3)).unwrap();
+        let meas = trial.measurement(75.0, "nested test");
+        let free: Vec<&str> = model.params()[takeoff_model::TOUCHDOWN_LEN..]
+            .iter()
+            .map(|s| s.name)
+            .collect();
+        let base = model
+            .nested_start(&truth_model, &truth)
+            .unwrap_or(model.defaults());
+        let p =
+            FitProblem::new(model.clone(), base, &free, meas, ProblemSettings::DEFAULT).unwrap();
+        (p, truth)
+    }
+
+    /// A search that cannot find much: 4 individuals, 1 generation, one
+    /// refinement of 2 × (n + 1) evaluations.
+    fn poor() -> FitOptions {
+        let mut o = FitOptions::new(5);
+        o.ga = GaSettings {
+            population: 4,
+            generations: 1,
+            stall_generations: 1,
+            ..GaSettings::DEFAULT
+        };
+        o.lm_starts = 1;
+        o.lm_patience = 2;
+        o.bootstrap = 0;
+        o
+    }
+
+    #[test]
+    fn a_warm_start_from_the_parent_keeps_a_poor_search_at_the_parents_cost() {
+        // The parent: the two-mass model at its truth (cost = the noise's).
+        // The same model with a poor search from scratch ends far above it;
+        // with the parent's optimum as a warm start, never above it.
+        let tm = Model::preset("two-mass").unwrap();
+        let (p, truth) = problem(&tm);
+        let mut values = truth.clone();
+        values.push(0.0);
+        let parent_cost = p.evaluate(&values).cost();
+        let alone = fit(&p, &poor(), &|_| {});
+        assert!(
+            alone.artefacts.cost() > 10.0 * parent_cost,
+            "the poor search alone: {} vs {parent_cost}",
+            alone.artefacts.cost()
+        );
+        let parent = Parent {
+            model: &tm,
+            values: &values,
+            cost: parent_cost,
+        };
+        let e = fit_extending(&p, &[parent.clone()], &[], &poor(), true, &|_| {});
+        assert!(e.outcome.artefacts.cost() <= parent_cost, "{e:?}");
+        // Without the GA, the warm start alone.
+        let e = fit_extending(&p, &[parent], &[], &poor(), false, &|_| {});
+        assert!(e.outcome.artefacts.cost() <= parent_cost);
+    }
+
+    #[test]
+    fn a_fit_above_its_parent_falls_back_to_the_parents_optimum_and_says_so() {
+        let tm = Model::preset("two-mass").unwrap();
+        let (p, truth) = problem(&tm);
+        let mut values = truth.clone();
+        values.push(0.0);
+        let parent_cost = p.evaluate(&values).cost();
+        let worse = fit(&p, &poor(), &|_| {});
+        let e = guarantee(&p, worse, &[(values, parent_cost)], &poor(), &|_| {});
+        assert!(e.outcome.artefacts.cost() <= parent_cost);
+        let note = e.note.expect("the fallback is noted");
+        assert!(note.contains("above its parent's cost"), "{note}");
+    }
+
+    #[test]
+    fn the_parents_optimum_extended_by_neutral_values_costs_what_the_parent_did() {
+        // Source: ParamSpec::neutral, the value at which an effect has no
+        // influence: the spring-mass-lengthening optimum in the two-mass
+        // model, with μ at its bound 1e-9 (the neutral 0 lies below it),
+        // simulates the same stance to 1e-6 of the cost. The start moved off
+        // the bounds has μ = 1e-3 of its range inside.
+        let sml = Model::preset("spring-mass-lengthening").unwrap();
+        let tm = Model::preset("two-mass").unwrap();
+        let (ps, _) = problem(&sml);
+        let (pt, _) = problem(&tm);
+        let r = fit(
+            &ps,
+            &FitOptions {
+                bootstrap: 0,
+                ..FitOptions::new(1)
+            },
+            &|_| {},
+        );
+        let parent = Parent {
+            model: &sml,
+            values: r.artefacts.params(),
+            cost: r.artefacts.cost(),
+        };
+        let (exact, inside) = starts_from(&pt, &parent).unwrap();
+        let ce = pt.evaluate(&exact).cost();
+        assert!(
+            (ce - parent.cost).abs() <= 1e-6 * parent.cost,
+            "{ce} vs {}",
+            parent.cost
+        );
+        let mu = tm.index_of("mu").unwrap();
+        assert_eq!(exact[mu], 1e-9);
+        assert!((inside[mu] - 1e-3).abs() < 1e-6, "{}", inside[mu]);
+        // A fit through the chain is never above the chain's smaller models.
+        let e = fit_nested(
+            &pt,
+            &FitOptions {
+                bootstrap: 0,
+                ..FitOptions::new(1)
+            },
+            &|_| {},
+        );
+        assert!(e.outcome.artefacts.cost() <= parent.cost);
+        assert_eq!(
+            preset_chain(&tm)
+                .iter()
+                .map(|m| m.name().to_string())
+                .collect::<Vec<_>>(),
+            ["spring-mass", "spring-mass-lengthening"]
+        );
+    }
 }
