@@ -350,7 +350,14 @@ mod tests {
             values: &values,
             cost: parent_cost,
         };
-        let e = fit_extending(&p, &[parent.clone()], &[], &poor(), true, &|_| {});
+        let e = fit_extending(
+            &p,
+            std::slice::from_ref(&parent),
+            &[],
+            &poor(),
+            true,
+            &|_| {},
+        );
         assert!(e.outcome.artefacts.cost() <= parent_cost, "{e:?}");
         // Without the GA, the warm start alone.
         let e = fit_extending(&p, &[parent], &[], &poor(), false, &|_| {});
