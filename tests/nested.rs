@@ -216,10 +216,11 @@ fn every_rung_of_every_ladder_fits_at_least_as_well_as_the_one_before() {
                 i - 1
             ));
         }
-        // Never a rung's note without a reason to write it.
+        // A rung's note is null, or says why the guarantee acted.
         for r in doc["rungs"].as_array().unwrap() {
-            if let Some(n) = r.get("note") {
-                assert!(n.as_str().unwrap().contains("parent"), "{name}: {n}");
+            assert!(r.get("note").is_some(), "{name}: every rung has a note");
+            if let Some(n) = r["note"].as_str() {
+                assert!(n.contains("parent"), "{name}: {n}");
             }
         }
     }

@@ -11,8 +11,9 @@ pub struct ModelArgs {
     #[arg(long, value_name = "MODEL", conflicts_with = "effects")]
     pub model: Option<String>,
     /// A comma-separated list of effects instead of a preset, e.g.
-    /// `leg-spring,leg-lengthening,cop-shift`. Known: leg-spring,
-    /// leg-lengthening, swing-mass, cop-shift, leg-damping, stiffening-spring.
+    /// `leg-spring,leg-lengthening,cop-shift`, in any order (the same set is
+    /// the same model). Known: leg-spring, leg-lengthening, swing-mass,
+    /// cop-shift, leg-damping, stiffening-spring.
     #[arg(long, value_name = "LIST", value_delimiter = ',')]
     pub effects: Option<Vec<String>>,
     /// Set a parameter, in the unit of its name or declaration (repeatable):

@@ -8,9 +8,12 @@
 //! 2. **Which effect is missing**: every candidate effect not in the model is
 //!    screened by a score (Lagrange-multiplier) statistic — the residual
 //!    projected on the effect's sensitivity, orthogonally to what the fitted
-//!    parameters can already do. The best few are refitted (a small GA over
-//!    the new effect's parameters, then Levenberg–Marquardt over all), and
-//!    judged against the residual they have to explain (docs/diagnosis.md).
+//!    parameters can already do, and a small GA over the new effect's own
+//!    parameters. The best few are refitted, nested never worse
+//!    ([`crate::nested`]: one fit of the whole model, also started from the
+//!    fit's optimum with the new parameters at their neutral values and from
+//!    the screen's optimum, never kept above the fit's cost), and judged
+//!    against the residual they have to explain (docs/diagnosis.md).
 //!
 //! A candidate is significant only when (issue 12) its refit lowers BIC by
 //! more than 10 counting the effective samples of its autocorrelated

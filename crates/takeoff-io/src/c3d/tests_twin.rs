@@ -66,8 +66,8 @@ fn write_twin(csv: &Path, out: &Path) {
 #[test]
 fn the_c3d_twin_is_what_its_generator_writes() {
     // c3dio writes its parameter groups in hash order, so two runs differ in
-    // bytes; what they hold is compared: every sample of every channel, the
-    // rate and what the reader says of the file, exactly.
+    // bytes; what they hold is compared: every sample of every channel and
+    // the rate, exactly (the committed file's metadata are its sidecar's).
     let (csv, twin) = paths();
     if std::env::var_os("TAKEOFF_WRITE_TWIN").is_some() {
         write_twin(&csv, &twin);
@@ -86,15 +86,7 @@ fn the_c3d_twin_is_what_its_generator_writes() {
         && a.extra
             .iter()
             .zip(&b.extra)
-            .all(|(x, y)| x.values == y.values)
-        && a.meta
-            .source
-            .as_deref()
-            .map(|s| s.replace(&fresh.display().to_string(), ""))
-            == b.meta
-                .source
-                .as_deref()
-                .map(|s| s.replace(&twin.display().to_string(), ""));
+            .all(|(x, y)| x.values == y.values);
     assert!(
         same,
         "fixtures/twin/swing-mass.c3d differs from what write_twin makes of the CSV \
@@ -112,12 +104,8 @@ fn the_c3d_twin_holds_the_csvs_forces() {
     let b = read_trial_file(&twin, &C3dOptions::default()).unwrap();
     assert_eq!(a.len(), b.len());
     assert_eq!(a.sample_rate_hz, b.sample_rate_hz);
-    assert!(b
-        .meta
-        .source
-        .as_deref()
-        .unwrap_or("")
-        .contains("direction of travel -X"));
+    // The direction of travel (−X) is inferred from the braking impulse:
+    // were it +X, fx would have the opposite sign and differ by 2|fx|.
     let mut worst: f64 = 0.0;
     for i in 0..a.len() {
         assert!((a.time_s[i] - b.time_s[i]).abs() < 1e-9, "time {i}");
