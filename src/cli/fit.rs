@@ -9,7 +9,8 @@ use super::output::{fmt_sig, ResultOutput};
 use super::{Context, Status};
 use std::fmt::Write as _;
 use std::path::PathBuf;
-use takeoff_fit::{FitProgress, ParamSource};
+use takeoff_fit::identifiability::Verdict;
+use takeoff_fit::{FitProgress, FitResult, ParamSource};
 
 pub const EXAMPLES: &str = "\
 Examples:
@@ -34,12 +35,21 @@ pub struct Args {
     pub fit: FitArgs,
     #[command(flatten)]
     pub output: ResultOutput,
+    /// Profile likelihoods of these free parameters, comma-separated (e.g.
+    /// `--profile k,mu`): each fixed on a grid out to its bounds, the others
+    /// refitted, the 95% interval where the cost crosses χ²₁(0.95) = 3.84
+    /// (docs/uncertainty.md). They decide the identifiability verdict.
+    #[arg(long, value_name = "NAMES", value_delimiter = ',')]
+    pub profile: Vec<String>,
+    /// Grid points of each profile on each side of the optimum.
+    #[arg(long, value_name = "N", default_value_t = takeoff_fit::profile::ProfileOptions::DEFAULT.points)]
+    pub profile_points: usize,
 }
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     a.output.check_report_target()?;
     let bar = ctx.progress(a.fit.generations as u64 + 1, "GA");
-    let f = fit_trial(
+    let mut f = fit_trial(
         &a.trial,
         &a.model,
         &a.fit,
@@ -53,6 +63,36 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
             FitProgress::Bootstrap { .. } => bar.set_message("bootstrap"),
         },
     )?;
+    if !a.profile.is_empty() {
+        if a.profile_points == 0 {
+            anyhow::bail!(
+                "--profile-points 0: give at least 1 (the default is {})",
+                takeoff_fit::profile::ProfileOptions::DEFAULT.points
+            );
+        }
+        let names: Vec<&str> = a
+            .profile
+            .iter()
+            .map(|s| s.trim())
+            .filter(|s| !s.is_empty())
+            .collect();
+        let opts = takeoff_fit::profile::ProfileOptions {
+            points: a.profile_points,
+            ..takeoff_fit::profile::ProfileOptions::DEFAULT
+        };
+        bar.set_length(2 * opts.points as u64);
+        takeoff_fit::profile::profile_into(
+            &f.problem,
+            &mut f.result,
+            &f.artefacts,
+            &names,
+            &opts,
+            &|name, done, _| {
+                bar.set_position(done as u64);
+                bar.set_message(format!("profile of {name}"));
+            },
+        )?;
+    }
     bar.finish_and_clear();
     f.trial.note_warnings(ctx);
     let doc = fit_document(&f);
@@ -106,6 +146,7 @@ pub fn describe(f: &Fitted) -> String {
         "  {:<20} {:>11} {:<14} {:>26} {:>26} source",
         "parameter", "value", "unit", "95% bootstrap", "95% Jacobian (white noise)"
     );
+    let verdict = |name: &str| r.identifiability.get(name).map(|v| v.verdict);
     let iv = |c: Option<[f64; 2]>| {
         c.map(|c| format!("[{}, {}]", fmt_sig(c[0]), fmt_sig(c[1])))
             .unwrap_or_else(|| "-".into())
@@ -113,7 +154,8 @@ pub fn describe(f: &Fitted) -> String {
     for (name, p) in &r.parameters.0 {
         let _ = writeln!(
             o,
-            "  {:<20} {:>11} {:<14} {:>26} {:>26} {}",
+            "{} {:<20} {:>11} {:<14} {:>26} {:>26} {}",
+            verdict(name).map_or(' ', Verdict::marker),
             name,
             fmt_sig(p.value),
             p.unit,
@@ -121,9 +163,28 @@ pub fn describe(f: &Fitted) -> String {
             iv(p.ci95),
             p.source.map_or("-", ParamSource::as_str)
         );
+        if let Some(v) = r.identifiability.get(name) {
+            if v.verdict != Verdict::Identified {
+                let _ = writeln!(o, "      {}: {}", v.verdict.as_str(), v.reason);
+            }
+        }
         if let Some(note) = &p.note {
             let _ = writeln!(o, "      {note}");
         }
+    }
+    o += &legend(r);
+    for (name, p) in &r.profiles.0 {
+        let unit = r.parameters.get(name).map_or("", |p| p.unit.as_str());
+        let _ = writeln!(
+            o,
+            "  profile of {name}: 95% interval {} ({} points, {:.0} effective samples){}",
+            p.interval_text(unit),
+            p.values.len(),
+            p.effective_samples,
+            p.below_optimum
+                .map(|d| format!("; a lower cost on the grid (Δ(-2 ln L) {d:.1}): the fit's optimum is not the best"))
+                .unwrap_or_default()
+        );
     }
     if !r.correlation.flagged.is_empty() {
         let pairs: Vec<String> = r
@@ -155,4 +216,23 @@ pub fn describe(f: &Fitted) -> String {
         r.model_summary.x_jump_m.unwrap_or(f64::NAN)
     );
     o
+}
+
+/// The legend of the verdict markers, with a count, when some free
+/// parameter is not identified or only weakly.
+fn legend(r: &FitResult) -> String {
+    let count = |v: Verdict| {
+        r.identifiability
+            .0
+            .iter()
+            .filter(|(_, p)| p.verdict == v)
+            .count()
+    };
+    let (weak, not) = (count(Verdict::Weak), count(Verdict::NotIdentified));
+    if weak + not == 0 {
+        return String::new();
+    }
+    format!(
+        "  ! not identified ({not}): the record does not determine it, its value is not a finding; ? weakly identified ({weak})\n"
+    )
 }

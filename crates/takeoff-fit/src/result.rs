@@ -214,6 +214,14 @@ pub struct FitResult {
     pub correlation: Correlation,
     /// Which interval reports show first, and why.
     pub uncertainty_shown_first: String,
+    /// Per free parameter, whether the record determines it: `{verdict,
+    /// reason}` (`crate::identifiability`); empty in documents written before it existed.
+    #[serde(default)]
+    pub identifiability: crate::identifiability::Identifiability,
+    /// Profile likelihoods of the parameters asked for (`--profile`), by
+    /// name; empty when none were.
+    #[serde(default)]
+    pub profiles: crate::profile::Profiles,
     /// Root-mean-square error over both components (N).
     #[serde(rename = "rmse_N")]
     pub rmse_n: f64,

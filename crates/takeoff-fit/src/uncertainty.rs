@@ -101,8 +101,26 @@ pub fn block_bootstrap(
     if cols.is_empty() || jac.ncols() != cols.len() {
         return None;
     }
-    // Solve the normal equations through the pseudo-inverse of J (SVD).
-    let pinv = jac.clone().pseudo_inverse(1e-12 * jac.norm()).ok()?;
+    // Solve the normal equations through the pseudo-inverse of J (SVD), with
+    // the columns scaled to unit norm first: unscaled, the tolerance
+    // 1e-12 |J| (set by the largest column, eps's ~1e3 per m/deg) cut off the
+    // direction of a parameter whose column is small in its own units (the
+    // coupling's c, ~1e-9 per N/m^nu), which then never moved, a zero-width
+    // interval ([5.527e7, 5.527e7] on RBDS008's stance). The step of column
+    // k is then (J_n⁺ r)_k / |J_k|.
+    let p = cols.len();
+    let scale: Vec<f64> = (0..p)
+        .map(|c| jac.column(c).norm())
+        .map(|s| if s.is_finite() && s > 0.0 { s } else { 1.0 })
+        .collect();
+    let jn = DMatrix::from_fn(m, p, |r, c| jac[(r, c)] / scale[c]);
+    let pinv = jn.clone().pseudo_inverse(1e-12 * jn.norm()).ok()?;
+    // Each component's resampled residual is centred on its mean: the
+    // residual is orthogonal to J at the optimum, but a constant offset is
+    // not, so uncentred blocks shift every replicate by J⁺ (r̄ 1), the
+    // bias that put an estimate outside its own interval.
+    let mean_x = residuals[..n].iter().sum::<f64>() / n as f64;
+    let mean_y = residuals[n..].iter().sum::<f64>() / n as f64;
     let bw = problem.body_weight();
     let w = problem.weights();
     // Fitted forces (N) = measured + residual in newtons.
@@ -128,8 +146,8 @@ pub fn block_bootstrap(
                     if filled == n {
                         break;
                     }
-                    e[filled] = residuals[i];
-                    e[n + filled] = residuals[n + i];
+                    e[filled] = residuals[i] - mean_x;
+                    e[n + filled] = residuals[n + i] - mean_y;
                     filled += 1;
                 }
             }
@@ -143,7 +161,7 @@ pub fn block_bootstrap(
                 let ds = &pinv * &r;
                 for (k, &j) in cols.iter().enumerate() {
                     let (lo, hi) = problem.search_range(j);
-                    s[j] = (s[j] - ds[k]).clamp(lo, hi);
+                    s[j] = (s[j] - ds[k] / scale[k]).clamp(lo, hi);
                 }
                 if step < corrections {
                     let p = problem.with_data(data_x.clone(), data_y.clone());

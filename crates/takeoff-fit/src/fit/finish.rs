@@ -6,7 +6,9 @@
 
 use super::{FitArtefacts, FitOptions, FitOutcome, FitProgress, Search};
 use crate::experimental;
+use crate::identifiability::{self, Identifiability};
 use crate::problem::FitProblem;
+use crate::profile::Profiles;
 use crate::result::*;
 use crate::uncertainty;
 use nalgebra::DMatrix;
@@ -28,8 +30,12 @@ pub(super) fn finish(
         .iter()
         .map(|s| s.name.to_string())
         .collect();
-    let parameters = parameter_results(problem, &art, cov.as_ref(), &boot);
+    let mut parameters = parameter_results(problem, &art, cov.as_ref(), &boot);
     let correlation = correlation(&free_names, art.interior(), cov.as_ref());
+    // The minima of statistically equal cost to the best (search
+    // coordinates of the free parameters): the optimiser's to hand over.
+    let equal_minima: &[Vec<f64>] = &[];
+    let widened = cover_equal_minima(problem, &mut parameters, equal_minima);
     let g = Goodness::of(problem, &art);
     let model = problem.model();
     let p_best = art.params();
@@ -43,11 +49,9 @@ pub(super) fn finish(
         parameters,
         free: free_names,
         correlation,
-        uncertainty_shown_first: if opts.bootstrap > 0 {
-            "bootstrap: force-plate residuals are correlated in time, so the Jacobian interval (which assumes white residuals) is too narrow".into()
-        } else {
-            "jacobian: no bootstrap was run".into()
-        },
+        uncertainty_shown_first: shown_first(opts.bootstrap > 0, widened),
+        identifiability: Identifiability::default(),
+        profiles: Profiles::default(),
         rmse_n: g.rmse,
         rmse_bw: g.rmse / g.bw,
         rmse_fx_n: g.rmse_fx,
@@ -80,6 +84,8 @@ pub(super) fn finish(
         experimental: experimental_values(problem, p_best),
         wall_time_s: opts.record_timing.then(|| clock.elapsed().as_secs_f64()),
     };
+    let mut result = result;
+    result.identifiability = identifiability::of(&result, problem.specs());
     FitOutcome {
         result,
         artefacts: art,
@@ -149,7 +155,7 @@ fn parameter_results(
                         let se_s = c[(k, k)].sqrt();
                         let (stderr, ci95) = jacobian_interval(spec, s_best[j], p_best[i], se_s);
                         r.stderr = Some(stderr);
-                        r.ci95 = Some(ci95);
+                        r.ci95 = Some(clip_to_bounds(spec, ci95, &mut r.note));
                     }
                     None => {
                         r.note = Some(
@@ -173,6 +179,93 @@ fn parameter_results(
         params.push((spec.name.to_string(), r));
     }
     Parameters(params)
+}
+
+/// The Jacobian interval `ci` clipped to the bounds of `spec`; when it had
+/// to be, `note` says so (the interval ±1.96 SE assumes a cost quadratic
+/// out to the bounds, which it is not: the verdict then says not identified).
+fn clip_to_bounds(spec: &ParamSpec, ci: [f64; 2], note: &mut Option<String>) -> [f64; 2] {
+    let clipped = [ci[0].max(spec.lower), ci[1].min(spec.upper)];
+    if clipped != ci {
+        let n = format!(
+            "the Jacobian interval [{}, {}] is shown clipped to the bounds",
+            identifiability::fmt(ci[0]),
+            identifiability::fmt(ci[1]),
+        );
+        *note = Some(match note.take() {
+            Some(o) => format!("{o}; {n}"),
+            None => n,
+        });
+    }
+    clipped
+}
+
+/// Widens each free parameter's reported 95% interval (the bootstrap's when
+/// it ran, else the Jacobian's) to cover its values at `equal_minima`, the
+/// other minima of statistically equal cost to the best (search coordinates
+/// of the free parameters, the layout of [`FitArtefacts::search`]): the
+/// bootstrap resamples the basin of the best alone, and so does the
+/// Jacobian. A parameter whose interval grew says so in its note. Returns
+/// how many minima were covered (those of the right length).
+pub(crate) fn cover_equal_minima(
+    problem: &FitProblem,
+    params: &mut Parameters,
+    equal_minima: &[Vec<f64>],
+) -> usize {
+    let n_free = problem.n_free();
+    let minima: Vec<&Vec<f64>> = equal_minima.iter().filter(|m| m.len() == n_free).collect();
+    if minima.is_empty() {
+        return 0;
+    }
+    for (j, &i) in problem.free().iter().enumerate() {
+        let spec = &problem.specs()[i];
+        let (mlo, mhi) = minima
+            .iter()
+            .map(|m| spec.from_search(m[j]).clamp(spec.lower, spec.upper))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
+        let r = &mut params.0[i].1;
+        let slot = if r.ci95_bootstrap.is_some() {
+            &mut r.ci95_bootstrap
+        } else {
+            &mut r.ci95
+        };
+        // A parameter on its bound has no interval: the minima make one.
+        let rep = slot.unwrap_or([r.value, r.value]);
+        let wide = [rep[0].min(mlo), rep[1].max(mhi)];
+        if wide == rep {
+            continue;
+        }
+        *slot = Some(wide);
+        let n = format!(
+            "95% interval widened to [{}, {}] to cover {} other minima of equal cost",
+            identifiability::fmt(wide[0]),
+            identifiability::fmt(wide[1]),
+            minima.len()
+        );
+        r.note = Some(match r.note.take() {
+            Some(o) => format!("{o}; {n}"),
+            None => n,
+        });
+    }
+    minima.len()
+}
+
+/// Which interval reports show first, and why; and, with `widened` other
+/// minima of equal cost, that the bootstrap resampled the best's basin alone.
+fn shown_first(bootstrap: bool, widened: usize) -> String {
+    let mut s: String = if bootstrap {
+        "bootstrap: force-plate residuals are correlated in time, so the Jacobian interval (which assumes white residuals) is too narrow".into()
+    } else {
+        "jacobian: no bootstrap was run".into()
+    };
+    if widened > 0 {
+        s += &format!(
+            "; the bootstrap resampled only the basin of the best minimum, and {widened} other minima of equal cost exist: the intervals shown first are widened to cover them"
+        );
+    }
+    s
 }
 
 /// The standard error in the declared unit and the 95% interval (±1.96

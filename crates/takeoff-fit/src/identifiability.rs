@@ -1,0 +1,484 @@
+//! Which free parameters the record determines: a verdict per parameter
+//! (`identified`, `weakly identified`, `not identified`) with the reason in
+//! words, from what the fit measured at its optimum (bounds, the Jacobian
+//! interval, the bootstrap, the correlations) and, where one was computed,
+//! the parameter's profile likelihood ([`crate::profile`]).
+//!
+//! The rules (docs/uncertainty.md), in the order they are tried:
+//!
+//! * **not identified**: the optimum lies on a bound; the profile is flat
+//!   (it stays below the 95% threshold up to both bounds); JᵀJ is singular
+//!   (no Jacobian interval); the Jacobian 95% interval leaves the bounds;
+//!   the bootstrap interval has zero width; the estimate lies outside its
+//!   own reported interval. With a profile that closes on both sides, the
+//!   profile decides instead of the Jacobian and bootstrap approximations.
+//! * **weakly identified**: the profile is open on one side; the reported
+//!   95% interval is wider, on the search scale, than half the parameter's
+//!   typical range (`ParamSpec::typical`); or the parameter is nearly
+//!   collinear with the others: its variance inflation factor
+//!   VIF = (R⁻¹)ⱼⱼ (R the correlation matrix of the interior parameters)
+//!   exceeds 10, the conventional limit (for a pair, |ρ| > 0.949).
+//! * **identified** otherwise.
+
+use crate::profile::Profile;
+use crate::result::FitResult;
+use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
+use takeoff_model::ParamSpec;
+
+/// A variance inflation factor above this makes a parameter weakly
+/// identified: the conventional limit of regression diagnostics
+/// (Kutner et al., *Applied Linear Statistical Models*, 5th ed., §10.5). For
+/// two parameters VIF = 1/(1 − ρ²), so the limit is |ρ| > 0.949.
+pub const VIF_LIMIT: f64 = 10.0;
+
+/// The verdict on one free parameter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Verdict {
+    /// The record determines it: a closed interval, narrower than half its
+    /// typical range, not collinear with the others.
+    #[serde(rename = "identified")]
+    Identified,
+    /// Determined only roughly: a wide interval, a profile open on one
+    /// side, or nearly collinear with another parameter.
+    #[serde(rename = "weakly identified")]
+    Weak,
+    /// Not determined by the record: its value is not a finding.
+    #[serde(rename = "not identified")]
+    NotIdentified,
+}
+
+impl Verdict {
+    /// Its name as serialised.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Verdict::Identified => "identified",
+            Verdict::Weak => "weakly identified",
+            Verdict::NotIdentified => "not identified",
+        }
+    }
+    /// One character for tables: ` ` identified, `?` weakly, `!` not identified.
+    pub fn marker(self) -> char {
+        match self {
+            Verdict::Identified => ' ',
+            Verdict::Weak => '?',
+            Verdict::NotIdentified => '!',
+        }
+    }
+}
+
+/// A free parameter's verdict and why.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ParamVerdict {
+    /// The verdict.
+    pub verdict: Verdict,
+    /// Why, in words.
+    pub reason: String,
+}
+
+/// Values keyed by free-parameter name, in the free list's order, serialised
+/// as a JSON object name → value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Named<T>(pub Vec<(String, T)>);
+
+impl<T> Default for Named<T> {
+    fn default() -> Self {
+        Named(Vec::new())
+    }
+}
+
+impl<T> Named<T> {
+    /// The value of `name`.
+    pub fn get(&self, name: &str) -> Option<&T> {
+        self.0.iter().find(|(n, _)| n == name).map(|(_, v)| v)
+    }
+    /// True when empty.
+    pub fn is_empty(&self) -> bool {
+        self.0.is_empty()
+    }
+    /// Sets the value of `name` (replacing it, else appended).
+    pub fn set(&mut self, name: &str, value: T) {
+        match self.0.iter_mut().find(|(n, _)| n == name) {
+            Some((_, v)) => *v = value,
+            None => self.0.push((name.to_string(), value)),
+        }
+    }
+}
+
+impl<T: Serialize> Serialize for Named<T> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(self.0.len()))?;
+        for (k, v) in &self.0 {
+            m.serialize_entry(k, v)?;
+        }
+        m.end()
+    }
+}
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for Named<T> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V<T>(std::marker::PhantomData<T>);
+        impl<'de, T: Deserialize<'de>> serde::de::Visitor<'de> for V<T> {
+            type Value = Named<T>;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("an object keyed by parameter name")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut a: A,
+            ) -> Result<Named<T>, A::Error> {
+                let mut out = Vec::new();
+                while let Some((k, v)) = a.next_entry::<String, T>()? {
+                    out.push((k, v));
+                }
+                Ok(Named(out))
+            }
+        }
+        d.deserialize_map(V(std::marker::PhantomData))
+    }
+}
+
+/// The verdict of every free parameter (`identifiability` of a fit result).
+pub type Identifiability = Named<ParamVerdict>;
+
+/// What the fit measured of one free parameter, on the search scale unless
+/// said otherwise: the facts a verdict is drawn from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Facts {
+    /// The estimate's search coordinate.
+    pub estimate: f64,
+    /// `Some(true)` on the lower bound, `Some(false)` on the upper, `None` inside.
+    pub on_bound: Option<bool>,
+    /// The Jacobian 95% interval as computed (±1.96 SE), before any clipping
+    /// to the bounds; `None` when JᵀJ is singular (or the parameter is on a bound).
+    pub jacobian: Option<[f64; 2]>,
+    /// The bootstrap's 95% percentile interval, if it ran.
+    pub bootstrap: Option<[f64; 2]>,
+    /// The interval reported as the 95% interval (after widening to the
+    /// minima of equal cost).
+    pub reported: Option<[f64; 2]>,
+    /// Its variance inflation factor and the parameter it is most
+    /// correlated with (name, ρ), if it has a Jacobian column.
+    pub collinearity: Option<(f64, Option<(String, f64)>)>,
+}
+
+/// The verdict on the parameter declared by `spec` with facts `f` and
+/// profile `profile` (if one was computed).
+pub fn assess(spec: &ParamSpec, f: &Facts, profile: Option<&Profile>) -> ParamVerdict {
+    let (lo, hi) = (spec.to_search(spec.lower), spec.to_search(spec.upper));
+    let v = |s: f64| fmt(spec.from_search(s));
+    let iv = |i: [f64; 2]| format!("[{}, {}]", v(i[0]), v(i[1]));
+    let not = |reason: String| ParamVerdict {
+        verdict: Verdict::NotIdentified,
+        reason,
+    };
+    let weak = |reason: String| ParamVerdict {
+        verdict: Verdict::Weak,
+        reason,
+    };
+    if let Some(lower) = f.on_bound {
+        let (which, b) = if lower {
+            ("lower", spec.lower)
+        } else {
+            ("upper", spec.upper)
+        };
+        return not(format!(
+            "at its {which} bound {} {}: the record does not hold it inside the bounds",
+            fmt(b),
+            spec.unit
+        ));
+    }
+    let profile_closed = match profile {
+        Some(p) if p.open_lower() && p.open_upper() => {
+            return not(format!(
+                "not identified (structurally or practically — the profile is flat): the cost stays within the 95% threshold from {} to {}",
+                fmt(p.values.first().copied().unwrap_or(spec.lower)),
+                fmt(p.values.last().copied().unwrap_or(spec.upper))
+            ))
+        }
+        Some(p) if p.open_lower() || p.open_upper() => {
+            return weak(format!(
+                "the profile likelihood is open to the {} bound (95% profile interval {})",
+                if p.open_lower() { "lower" } else { "upper" },
+                p.interval_text(spec.unit)
+            ))
+        }
+        Some(_) => true,
+        None => false,
+    };
+    if !profile_closed {
+        let Some(j) = f.jacobian else {
+            return not(
+                "JᵀJ is singular: the record does not determine it apart from the other free parameters"
+                    .into(),
+            );
+        };
+        let width = hi - lo;
+        if j[0] < lo - 1e-9 * width || j[1] > hi + 1e-9 * width {
+            return not(format!(
+                "its Jacobian 95% interval {} leaves the bounds [{}, {}] {}",
+                iv(j),
+                fmt(spec.lower),
+                fmt(spec.upper),
+                spec.unit
+            ));
+        }
+        if let Some(b) = f.bootstrap {
+            if b[1] - b[0] <= 1e-9 * width {
+                return not(format!(
+                    "the bootstrap replicates did not move it (zero-width interval at {}): the resampled records do not measure it",
+                    v(b[0])
+                ));
+            }
+        }
+        if let Some(r) = f.reported {
+            if f.estimate < r[0] || f.estimate > r[1] {
+                return not(format!(
+                    "the estimate {} lies outside its own 95% interval {}",
+                    v(f.estimate),
+                    iv(r)
+                ));
+            }
+        }
+    }
+    let (tlo, thi) = (
+        spec.to_search(spec.typical.0),
+        spec.to_search(spec.typical.1),
+    );
+    let interval = match profile {
+        Some(p) => p
+            .interval()
+            .map(|i| [spec.to_search(i[0]), spec.to_search(i[1])]),
+        None => f.reported,
+    };
+    if let Some(i) = interval {
+        if i[1] - i[0] > 0.5 * (thi - tlo) {
+            return weak(format!(
+                "its 95% interval {} is wider than half its typical range {}–{} {}",
+                iv(i),
+                fmt(spec.typical.0),
+                fmt(spec.typical.1),
+                spec.unit
+            ));
+        }
+    }
+    if let Some((vif, partner)) = &f.collinearity {
+        if *vif > VIF_LIMIT {
+            let with = partner
+                .as_ref()
+                .map(|(n, r)| format!(", most with {n} (ρ = {r:+.2})"))
+                .unwrap_or_default();
+            return weak(format!(
+                "nearly collinear with the other free parameters: variance inflation factor {vif:.0} > {VIF_LIMIT:.0}{with}"
+            ));
+        }
+    }
+    ParamVerdict {
+        verdict: Verdict::Identified,
+        reason: match (profile, interval) {
+            (Some(p), _) => format!(
+                "the profile likelihood closes on both sides (95% profile interval {})",
+                p.interval_text(spec.unit)
+            ),
+            (None, Some(i)) => format!("95% interval {} {}", iv(i), spec.unit),
+            (None, None) => "interior, with a finite interval".into(),
+        },
+    }
+}
+
+/// The verdict of every free parameter of `result` (its parameters,
+/// correlations and profiles); `specs` declares its parameters (the
+/// problem's [`crate::FitProblem::specs`]).
+pub fn of(result: &FitResult, specs: &[ParamSpec]) -> Identifiability {
+    let corr = &result.correlation;
+    let n = corr.names.len();
+    let rho = DMatrix::from_fn(n, n, |a, b| {
+        corr.matrix
+            .get(a)
+            .and_then(|r| r.get(b))
+            .copied()
+            .unwrap_or(f64::NAN)
+    });
+    let vif = if n > 0 {
+        variance_inflation(&rho)
+    } else {
+        Vec::new()
+    };
+    let mut out = Identifiability::default();
+    for name in &result.free {
+        let (Some(spec), Some(p)) = (
+            specs.iter().find(|s| s.name == name.as_str()),
+            result.parameters.get(name),
+        ) else {
+            continue;
+        };
+        let est = spec.to_search(p.value);
+        let to_s = |c: [f64; 2]| [spec.to_search(c[0]), spec.to_search(c[1])];
+        let on_bound = p.at_bound.then(|| {
+            (est - spec.to_search(spec.lower)).abs() <= (spec.to_search(spec.upper) - est).abs()
+        });
+        let se_s = p.stderr.map(|e| match spec.scale {
+            takeoff_model::Scale::Linear => e,
+            takeoff_model::Scale::Log => e / (p.value * std::f64::consts::LN_10),
+        });
+        let collinearity = corr.names.iter().position(|c| c == name).map(|a| {
+            let partner = (0..n)
+                .filter(|&b| b != a)
+                .max_by(|&x, &y| rho[(a, x)].abs().total_cmp(&rho[(a, y)].abs()))
+                .map(|b| (corr.names[b].clone(), rho[(a, b)]));
+            (vif[a], partner)
+        });
+        let f = Facts {
+            estimate: est,
+            on_bound,
+            jacobian: se_s.map(|se| [est - 1.96 * se, est + 1.96 * se]),
+            bootstrap: p.ci95_bootstrap.map(to_s),
+            reported: p.ci95_bootstrap.or(p.ci95).map(to_s),
+            collinearity,
+        };
+        out.set(name, assess(spec, &f, result.profiles.get(name)));
+    }
+    out
+}
+
+/// Variance inflation factors (R⁻¹)ⱼⱼ of a correlation matrix; infinite
+/// where R is singular.
+pub fn variance_inflation(rho: &DMatrix<f64>) -> Vec<f64> {
+    let n = rho.nrows();
+    match rho.clone().try_inverse() {
+        Some(inv) => (0..n)
+            .map(|j| {
+                let v = inv[(j, j)];
+                if v.is_finite() && v > 0.0 {
+                    v
+                } else {
+                    f64::INFINITY
+                }
+            })
+            .collect(),
+        None => vec![f64::INFINITY; n],
+    }
+}
+
+/// A number with four significant digits, as in the tables.
+pub(crate) fn fmt(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if !(1e-3..1e5).contains(&a) {
+        format!("{v:.3e}")
+    } else {
+        let digits = (3 - a.log10().floor() as i32).max(0) as usize;
+        format!("{v:.digits$}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use takeoff_model::Model;
+
+    fn spec(name: &str) -> ParamSpec {
+        let m = Model::preset("two-mass").unwrap();
+        m.params().iter().find(|s| s.name == name).unwrap().clone()
+    }
+
+    fn facts(estimate: f64, iv: [f64; 2]) -> Facts {
+        Facts {
+            estimate,
+            on_bound: None,
+            jacobian: Some(iv),
+            bootstrap: Some(iv),
+            reported: Some(iv),
+            collinearity: Some((1.5, None)),
+        }
+    }
+
+    #[test]
+    fn each_rule_gives_its_verdict() {
+        // lambda: linear, bounds 0.05–0.95, typical 0.1–0.45 (half: 0.175).
+        let l = spec("lambda");
+        let ok = assess(&l, &facts(0.3, [0.25, 0.35]), None);
+        assert_eq!(ok.verdict, Verdict::Identified, "{}", ok.reason);
+        let wide = assess(&l, &facts(0.3, [0.1, 0.5]), None);
+        assert_eq!(wide.verdict, Verdict::Weak);
+        assert!(
+            wide.reason.contains("wider than half its typical range"),
+            "{}",
+            wide.reason
+        );
+        let leaves = assess(&l, &facts(0.3, [-0.2, 0.8]), None);
+        assert_eq!(leaves.verdict, Verdict::NotIdentified);
+        assert!(
+            leaves.reason.contains("leaves the bounds"),
+            "{}",
+            leaves.reason
+        );
+        let mut zero = facts(0.3, [0.25, 0.35]);
+        zero.bootstrap = Some([0.3, 0.3]);
+        let z = assess(&l, &zero, None);
+        assert_eq!(z.verdict, Verdict::NotIdentified);
+        assert!(z.reason.contains("zero-width"), "{}", z.reason);
+        let outside = assess(&l, &facts(0.2, [0.25, 0.35]), None);
+        assert_eq!(outside.verdict, Verdict::NotIdentified);
+        assert!(
+            outside.reason.contains("outside its own"),
+            "{}",
+            outside.reason
+        );
+        let mut bound = facts(0.95, [0.25, 0.35]);
+        bound.on_bound = Some(false);
+        let b = assess(&l, &bound, None);
+        assert!(
+            b.reason.starts_with("at its upper bound 0.9500"),
+            "{}",
+            b.reason
+        );
+        let mut singular = facts(0.3, [0.25, 0.35]);
+        singular.jacobian = None;
+        assert_eq!(assess(&l, &singular, None).verdict, Verdict::NotIdentified);
+        let mut collinear = facts(0.3, [0.25, 0.35]);
+        collinear.collinearity = Some((12.0, Some(("mu".into(), 0.96))));
+        let c = assess(&l, &collinear, None);
+        assert_eq!(c.verdict, Verdict::Weak);
+        assert!(
+            c.reason.contains("most with mu (ρ = +0.96)"),
+            "{}",
+            c.reason
+        );
+    }
+
+    #[test]
+    fn a_log_parameter_is_judged_in_decades() {
+        // d: log scale, typical 1e6–1e9 (3 decades; half: 1.5 decades).
+        let d = spec("d");
+        let f = |a: f64, b: f64| facts(7.0, [a, b]);
+        assert_eq!(assess(&d, &f(6.5, 7.9), None).verdict, Verdict::Identified);
+        assert_eq!(assess(&d, &f(6.0, 7.6), None).verdict, Verdict::Weak);
+    }
+
+    #[test]
+    fn the_variance_inflation_of_a_pair_is_one_over_one_minus_rho_squared() {
+        // Source: VIF_j = 1/(1 − R_j²), R_j² = ρ² for two regressors.
+        let r = DMatrix::from_row_slice(2, 2, &[1.0, 0.95, 0.95, 1.0]);
+        let v = variance_inflation(&r);
+        assert!((v[0] - 1.0 / (1.0 - 0.95f64 * 0.95)).abs() < 1e-9, "{v:?}");
+        assert!(v[0] > VIF_LIMIT && 1.0 / (1.0 - 0.94f64 * 0.94) < VIF_LIMIT);
+    }
+
+    #[test]
+    fn verdicts_serialise_as_words() {
+        let v = ParamVerdict {
+            verdict: Verdict::Weak,
+            reason: "r".into(),
+        };
+        let mut n = Identifiability::default();
+        n.set("k", v);
+        let j = serde_json::to_string(&n).unwrap();
+        assert_eq!(j, r#"{"k":{"verdict":"weakly identified","reason":"r"}}"#);
+        let back: Identifiability = serde_json::from_str(&j).unwrap();
+        assert_eq!(back, n);
+    }
+}

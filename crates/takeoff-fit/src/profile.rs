@@ -1,0 +1,326 @@
+//! Profile likelihoods, the identifiability tool of Data2Dynamics and pyPESTO
+//! (Raue et al. 2009, *Bioinformatics* 25:1923): one free parameter is fixed
+//! on a grid that runs from the optimum to each of its bounds, the others are
+//! re-optimised by Levenberg–Marquardt at each grid point, starting from the
+//! neighbouring point's optimum (continuation), and the cost is recorded.
+//!
+//! The likelihood is Gaussian on the noise the residual holds, with the
+//! residual's autocorrelation counted the way the diagnosis counts it: the
+//! m compared samples carry the information of n_eff = Σ n(1 − ρ)/(1 + ρ)
+//! independent ones over Fx and Fy (ρ the lag-1 autocorrelation of the
+//! optimum's residual, capped at exp(−dt / 5 ms): [`crate::stats::effective_samples`]),
+//! so −2 ln L = n_eff ln(SSR/m) + const and
+//! Δ(−2 ln L) = n_eff ln(SSR(θ)/SSR̂). The 95% profile interval is where
+//! Δ(−2 ln L) < χ²₁(0.95) = 3.84; a side whose grid reaches the bound
+//! without crossing is open to that bound.
+
+use crate::fit::FitArtefacts;
+use crate::identifiability::fmt;
+use crate::lm;
+use crate::problem::FitProblem;
+use crate::result::FitResult;
+use crate::stats;
+use serde::{Deserialize, Serialize};
+
+/// χ²₁(0.95): the 95% threshold of Δ(−2 ln L) for one parameter.
+pub const THRESHOLD_95: f64 = 3.841_458_820_694_124;
+
+/// A lag-1 autocorrelation above exp(−dt/5 ms) is the shape of a misfit,
+/// counted as a correlation time of 5 ms (as the diagnosis's ΔBIC does).
+const MAX_CORRELATION_S: f64 = 0.005;
+
+/// How a profile is computed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProfileOptions {
+    /// Grid points on each side of the optimum (the last one on the bound).
+    pub points: usize,
+    /// Levenberg–Marquardt evaluation budget per grid point, as a multiple
+    /// of (free parameters + 1).
+    pub patience: usize,
+}
+
+impl ProfileOptions {
+    /// 8 points per side, patience 10: about 0.5 s per parameter of the
+    /// two-mass model on a Fukuchi stance (docs/uncertainty.md).
+    pub const DEFAULT: ProfileOptions = ProfileOptions {
+        points: 8,
+        patience: 10,
+    };
+}
+
+/// The profile likelihood of one free parameter.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Profile {
+    /// Grid values in the declared unit, ascending, the optimum among them.
+    pub values: Vec<f64>,
+    /// The cost (sum of squared weighted residuals) re-optimised over the
+    /// other free parameters at each value; `null` where every simulation failed.
+    pub costs: Vec<Option<f64>>,
+    /// Δ(−2 ln L) = n_eff ln(cost / lowest cost) at each value (the lowest
+    /// cost: the fit's optimum's, or a lower one the profile found).
+    pub delta: Vec<Option<f64>>,
+    /// The threshold of Δ(−2 ln L): χ²₁(0.95) = 3.84.
+    pub threshold: f64,
+    /// The estimate (the optimum's value).
+    pub optimum: f64,
+    /// The effective samples the likelihood counts.
+    pub effective_samples: f64,
+    /// The 95% profile interval's lower end; `null`: open to the lower bound.
+    pub lower: Option<f64>,
+    /// Its upper end; `null`: open to the upper bound.
+    pub upper: Option<f64>,
+    /// n_eff ln(lowest cost / the fit's optimum's cost) when below −0.5: the
+    /// profile found a better minimum than the fit did; else `null`.
+    pub below_optimum: Option<f64>,
+}
+
+impl Profile {
+    /// True when open to the lower bound.
+    pub fn open_lower(&self) -> bool {
+        self.lower.is_none()
+    }
+    /// True when open to the upper bound.
+    pub fn open_upper(&self) -> bool {
+        self.upper.is_none()
+    }
+    /// The interval when closed on both sides.
+    pub fn interval(&self) -> Option<[f64; 2]> {
+        Some([self.lower?, self.upper?])
+    }
+    /// "[a, b] unit", an open end written "open to the lower (upper) bound".
+    pub fn interval_text(&self, unit: &str) -> String {
+        let end = |v: Option<f64>, which: &str| {
+            v.map(fmt)
+                .unwrap_or_else(|| format!("open to the {which} bound"))
+        };
+        format!(
+            "[{}, {}] {unit}",
+            end(self.lower, "lower"),
+            end(self.upper, "upper")
+        )
+    }
+}
+
+/// Profiles of a fit (`profiles` of a fit result): name → profile.
+pub type Profiles = crate::identifiability::Named<Profile>;
+
+/// Why a profile could not be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ProfileError {
+    /// The parameter is not free in this fit.
+    #[error("--profile {name}: not a free parameter of this fit (free: {free}); free it with --free +{name} or profile one of those")]
+    NotFree {
+        /// The name asked for.
+        name: String,
+        /// The free parameters.
+        free: String,
+    },
+}
+
+/// Profiles `names` of the fit of `problem` (its result `result` and the
+/// optimum's artefacts `art`), stores them in `result.profiles` and draws
+/// the verdicts again with them. `progress(name, done, of)` after each grid point.
+pub fn profile_into(
+    problem: &FitProblem,
+    result: &mut FitResult,
+    art: &FitArtefacts,
+    names: &[&str],
+    opts: &ProfileOptions,
+    progress: &(dyn Fn(&str, usize, usize) + Sync),
+) -> Result<(), ProfileError> {
+    for name in names {
+        let p = profile(problem, result, art, name, opts, &|d, of| {
+            progress(name, d, of)
+        })?;
+        result.profiles.set(name, p);
+    }
+    result.identifiability = crate::identifiability::of(result, problem.specs());
+    Ok(())
+}
+
+/// The profile of free parameter `name` of the fit of `problem` (its result
+/// `result`, the optimum's artefacts `art`). `progress(done, of)` after each grid point.
+pub fn profile(
+    problem: &FitProblem,
+    result: &FitResult,
+    art: &FitArtefacts,
+    name: &str,
+    opts: &ProfileOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<Profile, ProfileError> {
+    let specs = problem.free_specs();
+    let names: Vec<&str> = specs.iter().map(|s| s.name).collect();
+    let Some(j) = names.iter().position(|n| *n == name) else {
+        return Err(ProfileError::NotFree {
+            name: name.to_string(),
+            free: names.join(", "),
+        });
+    };
+    let spec = specs[j].clone();
+    art.assert_fits(problem);
+    let s_hat = art.search()[j];
+    let cost_hat = art.cost().max(1e-300);
+    let n_eff = effective_samples(problem, art.residuals());
+    let (lo, hi) = problem.search_range(j);
+    let range = hi - lo;
+    // The first step: half the Jacobian standard error, else 1e-3 of the range.
+    let se = result
+        .parameters
+        .get(name)
+        .and_then(|p| p.stderr)
+        .map(|e| match spec.scale {
+            takeoff_model::Scale::Linear => e,
+            takeoff_model::Scale::Log => {
+                e / (result.parameters.value(name).unwrap_or(1.0) * std::f64::consts::LN_10)
+            }
+        })
+        .filter(|e| e.is_finite() && *e > 0.0)
+        .unwrap_or(2e-3 * range);
+    let h0 = (0.5 * se).max(1e-4 * range);
+    let others: Vec<&str> = names
+        .iter()
+        .enumerate()
+        .filter(|&(i, _)| i != j)
+        .map(|(_, n)| *n)
+        .collect();
+    let total = 2 * opts.points.max(1);
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let side = |dir: f64| -> Vec<(f64, Option<f64>)> {
+        let dist = if dir < 0.0 { s_hat - lo } else { hi - s_hat };
+        let n = opts.points.max(1);
+        if dist <= 1e-9 * range {
+            done.fetch_add(n, std::sync::atomic::Ordering::Relaxed);
+            return Vec::new();
+        }
+        let h0 = h0.min(dist);
+        let g = if n > 1 {
+            (dist / h0).powf(1.0 / (n - 1) as f64)
+        } else {
+            1.0
+        };
+        let mut start: Vec<f64> = (0..names.len())
+            .filter(|&i| i != j)
+            .map(|i| art.search()[i])
+            .collect();
+        let mut out = Vec::new();
+        for i in 0..n {
+            let s = if i + 1 == n {
+                s_hat + dir * dist
+            } else {
+                s_hat + dir * h0 * g.powi(i as i32)
+            };
+            let cost = cost_at(
+                problem,
+                art.params(),
+                j,
+                s,
+                &others,
+                &mut start,
+                opts.patience,
+            );
+            out.push((s, cost));
+            let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            progress(d, total);
+            // Well past the threshold: the rest of this side says nothing more.
+            if cost.is_some_and(|c| n_eff * (c.max(1e-300) / cost_hat).ln() > 4.0 * THRESHOLD_95) {
+                done.fetch_add(n - 1 - i, std::sync::atomic::Ordering::Relaxed);
+                break;
+            }
+        }
+        out
+    };
+    let (down, up) = rayon::join(|| side(-1.0), || side(1.0));
+    // Δ from the lowest cost seen: a grid point below the fit's optimum
+    // (another basin, reached by the continuation) is the better estimate.
+    let cost_min = down
+        .iter()
+        .chain(&up)
+        .filter_map(|&(_, c)| c)
+        .fold(cost_hat, f64::min)
+        .max(1e-300);
+    let delta = |c: Option<f64>| c.map(|c| n_eff * (c.max(1e-300) / cost_min).ln());
+    let mut grid: Vec<(f64, Option<f64>)> = down.into_iter().rev().collect();
+    grid.push((s_hat, Some(cost_hat)));
+    grid.extend(up);
+    let deltas: Vec<Option<f64>> = grid.iter().map(|&(_, c)| delta(c)).collect();
+    // Walking out from the lowest point to each side, the first crossing of
+    // the threshold, by linear interpolation on the search scale; none: open.
+    let pts: Vec<(f64, f64)> = grid
+        .iter()
+        .zip(&deltas)
+        .filter_map(|(&(s, _), d)| d.map(|d| (s, d)))
+        .collect();
+    let i_min = (0..pts.len())
+        .min_by(|&a, &b| pts[a].1.total_cmp(&pts[b].1))
+        .unwrap_or(0);
+    let cross = |order: &mut dyn Iterator<Item = usize>| -> Option<f64> {
+        let mut prev = pts[i_min];
+        for i in order {
+            let (s, d) = pts[i];
+            if d >= THRESHOLD_95 {
+                let f = (THRESHOLD_95 - prev.1) / (d - prev.1);
+                return Some(prev.0 + f.clamp(0.0, 1.0) * (s - prev.0));
+            }
+            prev = (s, d);
+        }
+        None
+    };
+    let lower = cross(&mut (0..i_min).rev()).map(|s| spec.from_search(s));
+    let upper = cross(&mut (i_min + 1..pts.len())).map(|s| spec.from_search(s));
+    let lowest = n_eff * (cost_min / cost_hat).ln();
+    Ok(Profile {
+        values: grid.iter().map(|&(s, _)| spec.from_search(s)).collect(),
+        costs: grid.iter().map(|&(_, c)| c).collect(),
+        delta: deltas,
+        threshold: THRESHOLD_95,
+        optimum: art.params()[problem.free()[j]],
+        effective_samples: n_eff,
+        lower,
+        upper,
+        below_optimum: (lowest < -0.5).then_some(lowest),
+    })
+}
+
+/// The cost with free parameter `j` fixed at search coordinate `s` and the
+/// `others` re-optimised from `start` (updated to their optimum).
+fn cost_at(
+    problem: &FitProblem,
+    best: &[f64],
+    j: usize,
+    s: f64,
+    others: &[&str],
+    start: &mut Vec<f64>,
+    patience: usize,
+) -> Option<f64> {
+    let i = problem.free()[j];
+    let spec = &problem.specs()[i];
+    let mut base = best.to_vec();
+    base[i] = spec.from_search(s).clamp(spec.lower, spec.upper);
+    if others.is_empty() {
+        let c = problem.evaluate(&base).cost();
+        return c.is_finite().then_some(c);
+    }
+    let reduced = problem
+        .with_model(problem.model().clone(), base, others)
+        .ok()?;
+    let out = lm::refine(&reduced, start, patience);
+    if !out.cost.is_finite() {
+        return None;
+    }
+    *start = out.search;
+    Some(out.cost)
+}
+
+/// n_eff over Fx and Fy of the residual `r` (Fx samples, then Fy).
+fn effective_samples(problem: &FitProblem, r: &[f64]) -> f64 {
+    let n = problem.n_samples();
+    let rho_max = (-problem.measurement().dt() / MAX_CORRELATION_S).exp();
+    let lag1 = |v: &[f64]| {
+        stats::autocorrelation(v, 1)
+            .first()
+            .copied()
+            .unwrap_or(0.0)
+            .min(rho_max)
+    };
+    stats::effective_samples(n, lag1(&r[..n])) + stats::effective_samples(n, lag1(&r[n..]))
+}
