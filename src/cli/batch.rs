@@ -310,7 +310,12 @@ fn summary_csv(outcomes: &[JumpOutcome]) -> String {
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = vec!["trial".to_string(), "status".into()];
     header.extend(names.iter().cloned());
-    header.extend(["rmse_N".to_string(), "rmse_bw".into(), "message".into()]);
+    header.extend([
+        "not_identified".to_string(),
+        "rmse_N".into(),
+        "rmse_bw".into(),
+        "message".into(),
+    ]);
     let _ = w.write_record(&header);
     for o in outcomes {
         let mut row = vec![o.trial.clone(), o.status.to_string()];
@@ -323,6 +328,23 @@ fn summary_csv(outcomes: &[JumpOutcome]) -> String {
                     .unwrap_or_default(),
             );
         }
+        // The parameters whose values are not findings (identifiability).
+        row.push(
+            o.result
+                .as_ref()
+                .map(|r| {
+                    r.identifiability
+                        .0
+                        .iter()
+                        .filter(|(_, v)| {
+                            v.verdict == takeoff_fit::identifiability::Verdict::NotIdentified
+                        })
+                        .map(|(n, _)| n.as_str())
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                })
+                .unwrap_or_default(),
+        );
         row.push(
             o.result
                 .as_ref()

@@ -312,7 +312,7 @@ fn cost_at(
 }
 
 /// n_eff over Fx and Fy of the residual `r` (Fx samples, then Fy).
-fn effective_samples(problem: &FitProblem, r: &[f64]) -> f64 {
+pub(crate) fn effective_samples(problem: &FitProblem, r: &[f64]) -> f64 {
     let n = problem.n_samples();
     let rho_max = (-problem.measurement().dt() / MAX_CORRELATION_S).exp();
     let lag1 = |v: &[f64]| {

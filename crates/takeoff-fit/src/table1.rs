@@ -1,5 +1,6 @@
 //! The paper's Table 1 and the comparison of a squad's fits with it.
 
+use crate::identifiability::Verdict;
 use crate::result::FitResult;
 use serde::{Deserialize, Serialize};
 
@@ -49,6 +50,10 @@ pub struct Row {
     pub paper_experimental_note: Option<String>,
     /// This squad's fitted values.
     pub squad_model: Option<MeanSd>,
+    /// Fits whose value of this parameter was not identified
+    /// (`identifiability`), left out of `squad_model`.
+    #[serde(default)]
+    pub squad_not_identified: usize,
     /// This squad's values derived from the forces alone.
     pub squad_experimental: Option<MeanSd>,
 }
@@ -145,11 +150,23 @@ pub fn compare(fits: &[FitResult]) -> Table1 {
     let rows = TABLE1
         .iter()
         .map(|d| {
+            // A value the record does not determine is not a finding: it is
+            // left out of the squad's mean, and counted.
+            let not_identified = |f: &FitResult| {
+                f.identifiability
+                    .get(d.name)
+                    .is_some_and(|v| v.verdict == Verdict::NotIdentified)
+            };
             let model_vals: Vec<f64> = fits
                 .iter()
+                .filter(|f| !not_identified(f))
                 .filter_map(|f| f.parameters.value(d.name))
                 .map(d.to_row)
                 .collect();
+            let left_out = fits
+                .iter()
+                .filter(|f| f.parameters.value(d.name).is_some() && not_identified(f))
+                .count();
             let exp_vals: Vec<f64> = fits
                 .iter()
                 .filter_map(|f| f.experimental.as_ref())
@@ -176,6 +193,7 @@ pub fn compare(fits: &[FitResult]) -> Table1 {
                 }),
                 paper_experimental_note: d.experimental.and_then(|e| e.2.map(String::from)),
                 squad_model: MeanSd::of(&model_vals),
+                squad_not_identified: left_out,
                 squad_experimental: MeanSd::of(&exp_vals),
             }
         })
@@ -221,6 +239,23 @@ impl Table1 {
             );
         }
         out += &format!("squad: {} fits\n", self.n_fits);
+        let left: Vec<String> = self
+            .rows
+            .iter()
+            .filter(|r| r.squad_not_identified > 0)
+            .map(|r| {
+                format!(
+                    "{} of {} ({})",
+                    r.squad_not_identified, self.n_fits, r.symbol
+                )
+            })
+            .collect();
+        if !left.is_empty() {
+            out += &format!(
+                "left out of the squad model (not identified by the record): {}\n",
+                left.join(", ")
+            );
+        }
         out
     }
 
@@ -230,17 +265,18 @@ impl Table1 {
             Some(m) => format!("{},{},{}", m.mean, m.sd, m.n),
             None => ",,".into(),
         };
-        let mut out = String::from("symbol,parameter,unit,paper_model_mean,paper_model_sd,paper_model_n,paper_experimental_mean,paper_experimental_sd,paper_experimental_n,squad_model_mean,squad_model_sd,squad_model_n,squad_experimental_mean,squad_experimental_sd,squad_experimental_n\n");
+        let mut out = String::from("symbol,parameter,unit,paper_model_mean,paper_model_sd,paper_model_n,paper_experimental_mean,paper_experimental_sd,paper_experimental_n,squad_model_mean,squad_model_sd,squad_model_n,squad_experimental_mean,squad_experimental_sd,squad_experimental_n,squad_not_identified\n");
         for r in &self.rows {
             out += &format!(
-                "{},{},{},{},{},{},{}\n",
+                "{},{},{},{},{},{},{},{}\n",
                 r.symbol,
                 r.parameter,
                 r.unit,
                 c(&Some(r.paper_model)),
                 c(&r.paper_experimental),
                 c(&r.squad_model),
-                c(&r.squad_experimental)
+                c(&r.squad_experimental),
+                r.squad_not_identified
             );
         }
         out

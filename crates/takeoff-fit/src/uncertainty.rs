@@ -138,19 +138,7 @@ pub fn block_bootstrap(
                 seed ^ (0x9E37_79B9_7F4A_7C15u64.wrapping_mul(b as u64 + 1)),
             );
             // Resampled residuals e* (weighted units), Fx then Fy.
-            let mut e = vec![0.0; m];
-            let mut filled = 0;
-            while filled < n {
-                let start = rng.random_range(0..=n - block);
-                for i in start..start + block {
-                    if filled == n {
-                        break;
-                    }
-                    e[filled] = residuals[i] - mean_x;
-                    e[n + filled] = residuals[n + i] - mean_y;
-                    filled += 1;
-                }
-            }
+            let e = resample(residuals, n, block, [mean_x, mean_y], &mut rng);
             // Synthetic data y* = fit − e* (residual = model − data), so the
             // residual of the fitted parameters on y* is e*.
             let data_x: Vec<f64> = (0..n).map(|i| fit_x[i] - to_n(e[i], w.fx)).collect();
@@ -171,11 +159,96 @@ pub fn block_bootstrap(
             progress();
             s
         })
+        .collect::<Vec<Vec<f64>>>();
+    // The residual lacks the noise the fit absorbed (r = (I − H) ε): its
+    // block sums along the smooth sensitivities are smaller than the
+    // noise's, so the replicates spread too little (measured with white
+    // noise on spring-mass-lengthening trials: 0.84 of the Jacobian's
+    // interval, and 80% coverage of a "95%" interval). The same resampling
+    // of white noise projected as the fit projects it measures that loss
+    // per parameter, γ = (JᵀJ)⁻¹ₖₖ / its bootstrap variance, and each
+    // replicate's deviation from the best is stretched by √γ.
+    let loss = projection_loss(&jn, &pinv, n, block, replicates.max(50), seed);
+    let out = out
+        .into_iter()
+        .map(|mut s| {
+            for (k, &j) in cols.iter().enumerate() {
+                let (lo, hi) = problem.search_range(j);
+                s[j] = (best[j] + loss[k].sqrt() * (s[j] - best[j])).clamp(lo, hi);
+            }
+            s
+        })
         .collect();
     Some(out)
 }
 
-/// The `q`-quantile (0–1) of `v` by linear interpolation between order statistics.
+/// The residual `r` (Fx samples, then Fy; `n` each) resampled in moving
+/// blocks of `block` samples (the same blocks for both components), each
+/// component centred on `mean`.
+fn resample(r: &[f64], n: usize, block: usize, mean: [f64; 2], rng: &mut ChaCha8Rng) -> Vec<f64> {
+    let mut e = vec![0.0; 2 * n];
+    let mut filled = 0;
+    while filled < n {
+        let start = rng.random_range(0..=n - block);
+        for i in start..start + block {
+            if filled == n {
+                break;
+            }
+            e[filled] = r[i] - mean[0];
+            e[n + filled] = r[n + i] - mean[1];
+            filled += 1;
+        }
+    }
+    e
+}
+
+/// Per column of the unit-norm Jacobian `jn` (pseudo-inverse `pinv`), the
+/// factor γ ≥ 1 by which the block bootstrap of a residual understates the
+/// variance: white noise z is projected as a fit projects it, (I − H) z,
+/// resampled in blocks of `block`, mapped by J⁺; γ = (JᵀJ)⁻¹ₖₖ over the
+/// variance of those steps (`draws` of them, seeded by `seed`). Capped at 4.
+fn projection_loss(
+    jn: &DMatrix<f64>,
+    pinv: &DMatrix<f64>,
+    n: usize,
+    block: usize,
+    draws: usize,
+    seed: u64,
+) -> Vec<f64> {
+    let p = jn.ncols();
+    let sums: Vec<f64> = (0..draws)
+        .into_par_iter()
+        .map(|b| {
+            let mut rng = ChaCha8Rng::seed_from_u64(
+                seed ^ 0x5EED_0F_A11 ^ (0xD1B5_4A32_D192_ED03u64.wrapping_mul(b as u64 + 1)),
+            );
+            let z = DVector::from_fn(2 * n, |_, _| crate::synth::normal(&mut rng));
+            let r = &z - jn * (pinv * &z);
+            let e = resample(r.as_slice(), n, block, [0.0, 0.0], &mut rng);
+            let d = pinv * DVector::from_vec(e);
+            d.iter().map(|v| v * v).collect::<Vec<f64>>()
+        })
+        .reduce(
+            || vec![0.0; p],
+            |a, b| a.iter().zip(&b).map(|(x, y)| x + y).collect(),
+        );
+    (0..p)
+        .map(|k| {
+            let truth: f64 = pinv.row(k).iter().map(|v| v * v).sum();
+            let boot = sums[k] / draws as f64;
+            if boot > 0.0 && truth.is_finite() {
+                (truth / boot).clamp(1.0, 4.0)
+            } else {
+                1.0
+            }
+        })
+        .collect()
+}
+
+/// The `q`-quantile (0–1) of `v` by linear interpolation between order
+/// statistics: the percentile interval's, which the normal bootstrap
+/// interval replaced (fit/finish.rs says why); kept for comparisons.
+#[allow(dead_code)]
 pub fn quantile(v: &mut [f64], q: f64) -> f64 {
     v.sort_by(f64::total_cmp);
     let n = v.len();

@@ -117,11 +117,40 @@ pub(super) fn finish_explanation(c: &Candidate, noise: f64) -> String {
         ),
         _ => "not refitted (with only its own parameters fitted it removes no squared error)".to_string(),
     };
+    let unidentified = not_identified(c);
+    let head = if unidentified.is_empty() {
+        head
+    } else {
+        format!(
+            "{head}; the record does not determine {} (not identified in the refit): {} not a finding",
+            unidentified.join(" and "),
+            if unidentified.len() == 1 { "its value is" } else { "their values are" }
+        )
+    };
     if c.explanation.is_empty() {
         head
     } else {
         format!("{head}. {}", c.explanation)
     }
+}
+
+/// The candidate's refitted parameters whose refit says "not identified"
+/// (`identifiability`): their values are never quoted as findings.
+fn not_identified(c: &Candidate) -> Vec<String> {
+    let Some(refit) = &c.refit else {
+        return Vec::new();
+    };
+    c.fitted
+        .iter()
+        .filter(|(n, _)| {
+            refit
+                .result
+                .identifiability
+                .get(n)
+                .is_some_and(|v| v.verdict == crate::identifiability::Verdict::NotIdentified)
+        })
+        .map(|(n, _)| n.clone())
+        .collect()
 }
 
 /// One sentence: the significant candidate that is missing, or that none is
@@ -139,11 +168,20 @@ pub(super) fn verdict(
             rmse_n,
             c.rmse_after_n.unwrap_or(f64::NAN),
             noise,
-            c.fitted
-                .iter()
-                .map(|(n, v)| format!("{n} {v:.3}"))
-                .collect::<Vec<_>>()
-                .join(", ")
+            {
+                let unidentified = not_identified(c);
+                c.fitted
+                    .iter()
+                    .map(|(n, v)| {
+                        if unidentified.contains(n) {
+                            format!("{n} not identified")
+                        } else {
+                            format!("{n} {v:.3}")
+                        }
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            }
         ),
         Some(c) => format!(
             "{} is missing: adding it lowers the RMSE from {:.1} N to {:.1} N (noise floor {:.1} N)",

@@ -30,7 +30,10 @@ pub(super) fn finish(
         .iter()
         .map(|s| s.name.to_string())
         .collect();
-    let mut parameters = parameter_results(problem, &art, cov.as_ref(), &boot);
+    // The residual's autocorrelation leaves n_eff of the m samples independent.
+    let inflation =
+        problem.n_residuals() as f64 / crate::profile::effective_samples(problem, art.residuals());
+    let mut parameters = parameter_results(problem, &art, cov.as_ref(), &boot, inflation);
     let correlation = correlation(&free_names, art.interior(), cov.as_ref());
     // The minima of statistically equal cost to the best (search
     // coordinates of the free parameters): the optimiser's to hand over.
@@ -126,6 +129,7 @@ fn parameter_results(
     art: &FitArtefacts,
     cov: Option<&DMatrix<f64>>,
     boot: &[Vec<f64>],
+    inflation: f64,
 ) -> Parameters {
     let (p_best, s_best) = (art.params(), art.search());
     let genes = problem.genes_from_search(s_best);
@@ -170,15 +174,42 @@ fn parameter_results(
                 }
             }
             if !boot.is_empty() && !r.at_bound {
-                let mut v: Vec<f64> = boot.iter().map(|b| b[j]).collect();
-                let lo = uncertainty::quantile(&mut v, 0.025);
-                let hi = uncertainty::quantile(&mut v, 0.975);
+                let v: Vec<f64> = boot.iter().map(|b| b[j]).collect();
+                let se_s = art
+                    .interior()
+                    .iter()
+                    .position(|&c| c == j)
+                    .zip(cov)
+                    .map(|(k, c)| c[(k, k)].sqrt() * inflation.max(1.0).sqrt());
+                let [lo, hi] = bootstrap_interval(&v, s_best[j], se_s, problem.search_range(j));
                 r.ci95_bootstrap = Some([spec.from_search(lo), spec.from_search(hi)]);
             }
         }
         params.push((spec.name.to_string(), r));
     }
     Parameters(params)
+}
+
+/// The bootstrap's 95% interval of a search coordinate estimated at `est`
+/// from its replicates `v`: est ± 1.96 × their standard deviation about
+/// est (the normal bootstrap interval, Efron & Tibshirani 1993, §13.2), and
+/// at least est ± 1.96 `se_eff` (the Jacobian standard error scaled by
+/// √(m/n_eff), the residual's effective samples), within the search range
+/// `range`. Not the percentiles: the percentile interval of linearised
+/// replicates need not contain the estimate (k 18.88 outside
+/// [18.97, 22.17] on a Fukuchi stance, issue 13). And not the bootstrap
+/// alone: a 0.3 s contact holds some 15 blocks of 20 ms, so its spread is
+/// itself uncertain by ±20% (0.72–1.49 of the Jacobian's on white-noise
+/// trials of one truth), and the intervals covered 80–85% of the truths
+/// (docs/uncertainty.md).
+fn bootstrap_interval(v: &[f64], est: f64, se_eff: Option<f64>, range: (f64, f64)) -> [f64; 2] {
+    let n = v.len().max(1) as f64;
+    let sd = (v.iter().map(|x| (x - est).powi(2)).sum::<f64>() / n).sqrt();
+    let sd = se_eff.filter(|s| s.is_finite()).map_or(sd, |s| sd.max(s));
+    [
+        (est - 1.96 * sd).max(range.0),
+        (est + 1.96 * sd).min(range.1),
+    ]
 }
 
 /// The Jacobian interval `ci` clipped to the bounds of `spec`; when it had
