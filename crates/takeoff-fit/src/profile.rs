@@ -244,7 +244,7 @@ pub fn profile(
     grid.extend(up);
     let deltas: Vec<Option<f64>> = grid.iter().map(|&(_, c)| delta(c)).collect();
     // Walking out from the lowest point to each side, the first crossing of
-    // the threshold, by linear interpolation on the search scale; none: open.
+    // the threshold, interpolated on the search scale; none: open.
     let pts: Vec<(f64, f64)> = grid
         .iter()
         .zip(&deltas)
@@ -258,7 +258,9 @@ pub fn profile(
         for i in order {
             let (s, d) = pts[i];
             if d >= THRESHOLD_95 {
-                let f = (THRESHOLD_95 - prev.1) / (d - prev.1);
+                // Linear in √Δ: exact where the profile is quadratic.
+                let r = |x: f64| x.max(0.0).sqrt();
+                let f = (r(THRESHOLD_95) - r(prev.1)) / (r(d) - r(prev.1)).max(1e-300);
                 return Some(prev.0 + f.clamp(0.0, 1.0) * (s - prev.0));
             }
             prev = (s, d);

@@ -430,3 +430,55 @@ fn experimental_values(problem: &FitProblem, p_best: &[f64]) -> Option<experimen
     }
     experimental::derive(&aligned, &td)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::synth::{record, Recording};
+    use crate::{fit, FitOptions, ProblemSettings};
+    use takeoff_model::Model;
+
+    #[test]
+    fn the_reported_interval_covers_every_minimum_of_equal_cost() {
+        // Source: by construction: a hand-made second minimum 1500 N/m above
+        // the best k (search coordinates, the layout of FitArtefacts::search)
+        // must lie inside k's reported interval after widening, and the
+        // interval's other end is untouched.
+        let model = Model::preset("spring-mass-lengthening").unwrap();
+        let truth = model.defaults();
+        let trial = record(&model, &truth, &Recording::new(2)).unwrap();
+        let problem = FitProblem::new(
+            model.clone(),
+            truth.clone(),
+            &["k", "eps"],
+            trial.measurement(truth[0], "t"),
+            ProblemSettings::DEFAULT,
+        )
+        .unwrap();
+        let mut opts = FitOptions::new(2);
+        opts.bootstrap = 50;
+        let out = fit(&problem, &opts, &|_| {});
+        let mut params = out.result.parameters.clone();
+        let before = params.get("k").unwrap().ci95_bootstrap.unwrap();
+        let s = out.artefacts.search();
+        let other = vec![s[0] + 1500.0, s[1]];
+        assert_eq!(
+            cover_equal_minima(&problem, &mut params, &[other.clone()]),
+            1
+        );
+        let k = params.get("k").unwrap();
+        let after = k.ci95_bootstrap.unwrap();
+        assert_eq!(after[0], before[0]);
+        assert_eq!(after[1], other[0]);
+        assert!(
+            k.note.as_deref().unwrap().contains("cover 1 other minima"),
+            "{:?}",
+            k.note
+        );
+        // eps, the same at both minima, keeps its interval and says nothing.
+        assert_eq!(params.get("eps"), out.result.parameters.get("eps"));
+        // A list of the wrong length is not a minimum of this problem.
+        assert_eq!(cover_equal_minima(&problem, &mut params, &[vec![1.0]]), 0);
+        assert!(shown_first(true, 1).contains("only the basin of the best minimum"));
+    }
+}
