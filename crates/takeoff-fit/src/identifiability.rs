@@ -17,7 +17,9 @@
 //!   typical range (`ParamSpec::typical`); or the parameter is nearly
 //!   collinear with the others: its variance inflation factor
 //!   VIF = (R⁻¹)ⱼⱼ (R the correlation matrix of the interior parameters)
-//!   exceeds 10, the conventional limit (for a pair, |ρ| > 0.949).
+//!   exceeds 10, the conventional limit (for a pair, |ρ| > 0.949); with a
+//!   profile, whose refits of the others carry the collinearity into its
+//!   width, the profile interval's width alone.
 //! * **identified** otherwise.
 
 use crate::profile::Profile;
@@ -263,7 +265,8 @@ pub fn assess(spec: &ParamSpec, f: &Facts, profile: Option<&Profile>) -> ParamVe
             ));
         }
     }
-    if let Some((vif, partner)) = &f.collinearity {
+    // A profile re-optimises the others: collinearity shows in its width.
+    if let (None, Some((vif, partner))) = (profile, &f.collinearity) {
         if *vif > VIF_LIMIT {
             let with = partner
                 .as_ref()
