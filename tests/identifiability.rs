@@ -120,9 +120,34 @@ fn profiles_from_the_command_line_decide_the_verdict() {
             verdict(&fit, name)
         );
     }
-    // Not a free parameter: the fix in the error.
+    // Drawn in the report, one panel per parameter, and shown in its table.
     let dir = tempfile::tempdir().unwrap();
     let trial = fixture(STANCE);
+    let (code, _, err) = run(
+        dir.path(),
+        &[
+            "fit",
+            trial.to_str().unwrap(),
+            "--model",
+            "two-mass",
+            "--profile",
+            "k,mu",
+            "--profile-points",
+            "4",
+            "--report",
+            "rep",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let svg = std::fs::read_to_string(dir.path().join("rep/profiles.svg")).unwrap();
+    assert_eq!(
+        svg.matches("95% threshold 3.84").count(),
+        2,
+        "one panel each"
+    );
+    let html = std::fs::read_to_string(dir.path().join("rep/index.html")).unwrap();
+    assert!(html.contains("determined by the record?") && html.contains("not identified"));
+    // Not a free parameter: the fix in the error.
     let (code, _, err) = run(
         dir.path(),
         &[

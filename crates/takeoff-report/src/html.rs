@@ -266,6 +266,16 @@ pub fn fit(f: &FitData) -> String {
                 interval(p.ci95_bootstrap),
                 interval(p.ci95),
                 state.to_string(),
+                r.identifiability
+                    .get(name)
+                    .map(|v| {
+                        format!(
+                            "{}<br><small>{}</small>",
+                            esc(v.verdict.as_str()),
+                            esc(&v.reason)
+                        )
+                    })
+                    .unwrap_or_default(),
                 format!(
                     "{}{}",
                     esc(&meaning),
@@ -285,6 +295,7 @@ pub fn fit(f: &FitData) -> String {
             "95% bootstrap",
             "95% Jacobian (white noise)",
             "",
+            "determined by the record?",
             "meaning",
         ],
         &rows,

@@ -25,6 +25,7 @@ mod html;
 mod ladder;
 mod maps;
 mod plot;
+mod profile;
 mod squad;
 
 pub mod document;
@@ -146,6 +147,15 @@ pub fn render(input: &Input) -> Result<Rendered, ReportError> {
                 svg: force::force_length(f)?,
             },
         ];
+        let mut figures = figures;
+        if let Some(svg) = profile::profiles(r) {
+            figures.push(Figure {
+                file: "profiles.svg".into(),
+                title: "profile likelihoods".into(),
+                caption: "Profile likelihood of each parameter asked for (--profile): the parameter fixed on a grid out to its bounds, the other free parameters refitted at each point; Δ(−2 ln L) = n_eff ln(SSR/SSR_min) over the value (blue, cut at three thresholds), the 95% threshold χ²₁(0.95) = 3.84 (red) and the fit's optimum (grey). Where the curve crosses the red line on both sides the parameter is determined; a curve that stays beneath it up to a bound is open on that side; one that never rises is not identified (Raue et al. 2009).".into(),
+                svg: svg?,
+            });
+        }
         sections.push(Section {
             id: "fit".into(),
             heading: format!("Fit of {}", r.model),
