@@ -163,7 +163,8 @@ pub fn describe(f: &Fitted) -> String {
             iv(p.ci95),
             p.source.map_or("-", ParamSource::as_str)
         );
-        if let Some(v) = r.identifiability.get(name) {
+        // On a bound, the note below says why.
+        if let Some(v) = r.identifiability.get(name).filter(|_| !p.at_bound) {
             if v.verdict != Verdict::Identified {
                 let _ = writeln!(o, "      {}: {}", v.verdict.as_str(), v.reason);
             }

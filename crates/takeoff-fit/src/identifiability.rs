@@ -15,11 +15,9 @@
 //! * **weakly identified**: the profile is open on one side; the reported
 //!   95% interval is wider, on the search scale, than half the parameter's
 //!   typical range (`ParamSpec::typical`); or the parameter is nearly
-//!   collinear with the others: its variance inflation factor
-//!   VIF = (R⁻¹)ⱼⱼ (R the correlation matrix of the interior parameters)
-//!   exceeds 10, the conventional limit (for a pair, |ρ| > 0.949); with a
-//!   profile, whose refits of the others carry the collinearity into its
-//!   width, the profile interval's width alone.
+//!   collinear with another: |ρ| > 0.95 ([`RHO_LIMIT`]); with a profile,
+//!   whose refits of the others carry the collinearity into its width, the
+//!   profile interval's width alone.
 //! * **identified** otherwise.
 
 use crate::profile::Profile;
@@ -28,11 +26,16 @@ use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 use takeoff_model::ParamSpec;
 
-/// A variance inflation factor above this makes a parameter weakly
-/// identified: the conventional limit of regression diagnostics
-/// (Kutner et al., *Applied Linear Statistical Models*, 5th ed., §10.5). For
-/// two parameters VIF = 1/(1 − ρ²), so the limit is |ρ| > 0.949.
-pub const VIF_LIMIT: f64 = 10.0;
+/// A correlation beyond this with another free parameter makes a parameter
+/// weakly identified: the record then determines a combination of the two
+/// better than either. For a pair the variance inflation factor is
+/// 1/(1 − ρ²), 10.3 at 0.95: the conventional limit of 10 of regression
+/// diagnostics (Kutner et al., *Applied Linear Statistical Models*, 5th
+/// ed., §10.5). Pairwise, not the multiple VIF, so that the reason names
+/// the partner the user can see in the correlation line (in the two-mass
+/// model the multiple VIF exceeds 10 for every parameter, the well
+/// determined k included).
+pub const RHO_LIMIT: f64 = 0.95;
 
 /// The verdict on one free parameter.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -160,9 +163,9 @@ pub struct Facts {
     /// The interval reported as the 95% interval (after widening to the
     /// minima of equal cost).
     pub reported: Option<[f64; 2]>,
-    /// Its variance inflation factor and the parameter it is most
-    /// correlated with (name, ρ), if it has a Jacobian column.
-    pub collinearity: Option<(f64, Option<(String, f64)>)>,
+    /// The parameter it is most correlated with (name, ρ), if it has a
+    /// Jacobian column and another parameter does.
+    pub collinearity: Option<(String, f64)>,
 }
 
 /// The verdict on the parameter declared by `spec` with facts `f` and
@@ -266,14 +269,10 @@ pub fn assess(spec: &ParamSpec, f: &Facts, profile: Option<&Profile>) -> ParamVe
         }
     }
     // A profile re-optimises the others: collinearity shows in its width.
-    if let (None, Some((vif, partner))) = (profile, &f.collinearity) {
-        if *vif > VIF_LIMIT {
-            let with = partner
-                .as_ref()
-                .map(|(n, r)| format!(", most with {n} (ρ = {r:+.2})"))
-                .unwrap_or_default();
+    if let (None, Some((partner, rho))) = (profile, &f.collinearity) {
+        if rho.abs() > RHO_LIMIT {
             return weak(format!(
-                "nearly collinear with the other free parameters: variance inflation factor {vif:.0} > {VIF_LIMIT:.0}{with}"
+                "nearly collinear with {partner} (ρ = {rho:+.3}, beyond ±{RHO_LIMIT}): the record determines a combination of the two better than either"
             ));
         }
     }
@@ -303,11 +302,6 @@ pub fn of(result: &FitResult, specs: &[ParamSpec]) -> Identifiability {
             .copied()
             .unwrap_or(f64::NAN)
     });
-    let vif = if n > 0 {
-        variance_inflation(&rho)
-    } else {
-        Vec::new()
-    };
     let mut out = Identifiability::default();
     for name in &result.free {
         let (Some(spec), Some(p)) = (
@@ -325,12 +319,11 @@ pub fn of(result: &FitResult, specs: &[ParamSpec]) -> Identifiability {
             takeoff_model::Scale::Linear => e,
             takeoff_model::Scale::Log => e / (p.value * std::f64::consts::LN_10),
         });
-        let collinearity = corr.names.iter().position(|c| c == name).map(|a| {
-            let partner = (0..n)
+        let collinearity = corr.names.iter().position(|c| c == name).and_then(|a| {
+            (0..n)
                 .filter(|&b| b != a)
                 .max_by(|&x, &y| rho[(a, x)].abs().total_cmp(&rho[(a, y)].abs()))
-                .map(|b| (corr.names[b].clone(), rho[(a, b)]));
-            (vif[a], partner)
+                .map(|b| (corr.names[b].clone(), rho[(a, b)]))
         });
         let f = Facts {
             estimate: est,
@@ -343,25 +336,6 @@ pub fn of(result: &FitResult, specs: &[ParamSpec]) -> Identifiability {
         out.set(name, assess(spec, &f, result.profiles.get(name)));
     }
     out
-}
-
-/// Variance inflation factors (R⁻¹)ⱼⱼ of a correlation matrix; infinite
-/// where R is singular.
-pub fn variance_inflation(rho: &DMatrix<f64>) -> Vec<f64> {
-    let n = rho.nrows();
-    match rho.clone().try_inverse() {
-        Some(inv) => (0..n)
-            .map(|j| {
-                let v = inv[(j, j)];
-                if v.is_finite() && v > 0.0 {
-                    v
-                } else {
-                    f64::INFINITY
-                }
-            })
-            .collect(),
-        None => vec![f64::INFINITY; n],
-    }
 }
 
 /// A number with four significant digits, as in the tables.
@@ -395,7 +369,7 @@ mod tests {
             jacobian: Some(iv),
             bootstrap: Some(iv),
             reported: Some(iv),
-            collinearity: Some((1.5, None)),
+            collinearity: Some(("k".into(), 0.5)),
         }
     }
 
@@ -443,14 +417,17 @@ mod tests {
         singular.jacobian = None;
         assert_eq!(assess(&l, &singular, None).verdict, Verdict::NotIdentified);
         let mut collinear = facts(0.3, [0.25, 0.35]);
-        collinear.collinearity = Some((12.0, Some(("mu".into(), 0.96))));
+        collinear.collinearity = Some(("mu".into(), -0.96));
         let c = assess(&l, &collinear, None);
         assert_eq!(c.verdict, Verdict::Weak);
         assert!(
-            c.reason.contains("most with mu (ρ = +0.96)"),
+            c.reason.starts_with("nearly collinear with mu (ρ = -0.960"),
             "{}",
             c.reason
         );
+        // 0.94: the pair's VIF 8.6, below the limit 10.
+        collinear.collinearity = Some(("mu".into(), 0.94));
+        assert_eq!(assess(&l, &collinear, None).verdict, Verdict::Identified);
     }
 
     #[test]
@@ -460,15 +437,6 @@ mod tests {
         let f = |a: f64, b: f64| facts(7.0, [a, b]);
         assert_eq!(assess(&d, &f(6.5, 7.9), None).verdict, Verdict::Identified);
         assert_eq!(assess(&d, &f(6.0, 7.6), None).verdict, Verdict::Weak);
-    }
-
-    #[test]
-    fn the_variance_inflation_of_a_pair_is_one_over_one_minus_rho_squared() {
-        // Source: VIF_j = 1/(1 − R_j²), R_j² = ρ² for two regressors.
-        let r = DMatrix::from_row_slice(2, 2, &[1.0, 0.95, 0.95, 1.0]);
-        let v = variance_inflation(&r);
-        assert!((v[0] - 1.0 / (1.0 - 0.95f64 * 0.95)).abs() < 1e-9, "{v:?}");
-        assert!(v[0] > VIF_LIMIT && 1.0 / (1.0 - 0.94f64 * 0.94) < VIF_LIMIT);
     }
 
     #[test]

@@ -117,14 +117,25 @@ pub(super) fn finish_explanation(c: &Candidate, noise: f64) -> String {
         ),
         _ => "not refitted (with only its own parameters fitted it removes no squared error)".to_string(),
     };
-    let unidentified = not_identified(c);
+    // Those the refit's judgement has not already set aside.
+    let unidentified: Vec<String> = not_identified(c)
+        .into_iter()
+        .filter(|n| {
+            !c.judgement.contains(&format!("{n} not identified"))
+                && !c.judgement.contains(&format!("{n} on its bound"))
+        })
+        .collect();
     let head = if unidentified.is_empty() {
         head
     } else {
         format!(
-            "{head}; the record does not determine {} (not identified in the refit): {} not a finding",
-            unidentified.join(" and "),
-            if unidentified.len() == 1 { "its value is" } else { "their values are" }
+            "{head}; the record does not determine {} (not identified in the refit): {}",
+            unidentified.join(", "),
+            if unidentified.len() == 1 {
+                "its value is not a finding"
+            } else {
+                "their values are not findings"
+            }
         )
     };
     if c.explanation.is_empty() {
