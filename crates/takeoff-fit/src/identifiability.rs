@@ -209,6 +209,13 @@ pub fn assess(spec: &ParamSpec, f: &Facts, profile: Option<&Profile>) -> ParamVe
                 p.interval_text(spec.unit)
             ))
         }
+        Some(p) if p.below_optimum.is_some() => {
+            return weak(format!(
+                "the profile reached a lower cost than the fit's optimum (Δ(−2 ln L) {:.1}): the estimate is not the record's best; 95% profile interval {}",
+                p.below_optimum.unwrap_or(0.0),
+                p.interval_text(spec.unit)
+            ))
+        }
         Some(_) => true,
         None => false,
     };
