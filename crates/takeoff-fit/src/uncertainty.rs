@@ -220,7 +220,7 @@ fn projection_loss(
         .into_par_iter()
         .map(|b| {
             let mut rng = ChaCha8Rng::seed_from_u64(
-                seed ^ 0x5EED_0F_A11 ^ (0xD1B5_4A32_D192_ED03u64.wrapping_mul(b as u64 + 1)),
+                seed ^ 0x0005_EED0_FA11 ^ (0xD1B5_4A32_D192_ED03u64.wrapping_mul(b as u64 + 1)),
             );
             let z = DVector::from_fn(2 * n, |_, _| crate::synth::normal(&mut rng));
             let r = &z - jn * (pinv * &z);

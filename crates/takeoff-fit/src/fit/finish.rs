@@ -463,7 +463,7 @@ mod tests {
         let s = out.artefacts.search();
         let other = vec![s[0] + 1500.0, s[1]];
         assert_eq!(
-            cover_equal_minima(&problem, &mut params, &[other.clone()]),
+            cover_equal_minima(&problem, &mut params, std::slice::from_ref(&other)),
             1
         );
         let k = params.get("k").unwrap();
