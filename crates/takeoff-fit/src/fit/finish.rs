@@ -6,7 +6,9 @@
 
 use super::{FitArtefacts, FitOptions, FitOutcome, FitProgress, Search};
 use crate::experimental;
+use crate::identifiability::{self, Identifiability};
 use crate::problem::FitProblem;
+use crate::profile::Profiles;
 use crate::result::*;
 use crate::uncertainty;
 use nalgebra::DMatrix;
@@ -31,8 +33,15 @@ pub(super) fn finish(
         .iter()
         .map(|s| s.name.to_string())
         .collect();
-    let parameters = parameter_results(problem, &art, cov.as_ref(), &boot);
+    // The residual's autocorrelation leaves n_eff of the m samples independent.
+    let inflation =
+        problem.n_residuals() as f64 / crate::profile::effective_samples(problem, art.residuals());
+    let mut parameters = parameter_results(problem, &art, cov.as_ref(), &boot, inflation);
     let correlation = correlation(&free_names, art.interior(), cov.as_ref());
+    // The other minima of statistically equal cost to the best (search
+    // coordinates of the free parameters; the first is the best itself).
+    let equal_minima = search.equal_minima.get(1..).unwrap_or(&[]);
+    let widened = cover_equal_minima(problem, &mut parameters, equal_minima);
     let g = Goodness::of(problem, &art);
     let model = problem.model();
     let p_best = art.params();
@@ -46,11 +55,9 @@ pub(super) fn finish(
         parameters,
         free: free_names,
         correlation,
-        uncertainty_shown_first: if opts.bootstrap > 0 {
-            "bootstrap: force-plate residuals are correlated in time, so the Jacobian interval (which assumes white residuals) is too narrow".into()
-        } else {
-            "jacobian: no bootstrap was run".into()
-        },
+        uncertainty_shown_first: shown_first(opts.bootstrap > 0, widened),
+        identifiability: Identifiability::default(),
+        profiles: Profiles::default(),
         rmse_n: g.rmse,
         rmse_bw: g.rmse / g.bw,
         rmse_fx_n: g.rmse_fx,
@@ -86,6 +93,8 @@ pub(super) fn finish(
         experimental: experimental_values(problem, p_best),
         wall_time_s: opts.record_timing.then(|| clock.elapsed().as_secs_f64()),
     };
+    let mut result = result;
+    result.identifiability = identifiability::of(&result, problem.specs());
     FitOutcome {
         result,
         artefacts: art,
@@ -126,6 +135,7 @@ fn parameter_results(
     art: &FitArtefacts,
     cov: Option<&DMatrix<f64>>,
     boot: &[Vec<f64>],
+    inflation: f64,
 ) -> Parameters {
     let (p_best, s_best) = (art.params(), art.search());
     let genes = problem.genes_from_search(s_best);
@@ -155,7 +165,7 @@ fn parameter_results(
                         let se_s = c[(k, k)].sqrt();
                         let (stderr, ci95) = jacobian_interval(spec, s_best[j], p_best[i], se_s);
                         r.stderr = Some(stderr);
-                        r.ci95 = Some(ci95);
+                        r.ci95 = Some(clip_to_bounds(spec, ci95, &mut r.note));
                     }
                     None => {
                         r.note = Some(
@@ -170,15 +180,129 @@ fn parameter_results(
                 }
             }
             if !boot.is_empty() && !r.at_bound {
-                let mut v: Vec<f64> = boot.iter().map(|b| b[j]).collect();
-                let lo = uncertainty::quantile(&mut v, 0.025);
-                let hi = uncertainty::quantile(&mut v, 0.975);
+                let v: Vec<f64> = boot.iter().map(|b| b[j]).collect();
+                let se_s = art
+                    .interior()
+                    .iter()
+                    .position(|&c| c == j)
+                    .zip(cov)
+                    .map(|(k, c)| c[(k, k)].sqrt() * inflation.max(1.0).sqrt());
+                let [lo, hi] = bootstrap_interval(&v, s_best[j], se_s, problem.search_range(j));
                 r.ci95_bootstrap = Some([spec.from_search(lo), spec.from_search(hi)]);
             }
         }
         params.push((spec.name.to_string(), r));
     }
     Parameters(params)
+}
+
+/// The bootstrap's 95% interval of a search coordinate estimated at `est`
+/// from its replicates `v`: est ± 1.96 × their standard deviation about
+/// est (the normal bootstrap interval, Efron & Tibshirani 1993, §13.2), and
+/// at least est ± 1.96 `se_eff` (the Jacobian standard error scaled by
+/// √(m/n_eff), the residual's effective samples), within the search range
+/// `range`. Not the percentiles: the percentile interval of linearised
+/// replicates need not contain the estimate (k 18.88 outside
+/// [18.97, 22.17] on a Fukuchi stance, issue 13). And not the bootstrap
+/// alone: a 0.3 s contact holds some 15 blocks of 20 ms, so its spread is
+/// itself uncertain by ±20% (0.72–1.49 of the Jacobian's on white-noise
+/// trials of one truth), and the intervals covered 80–85% of the truths
+/// (docs/uncertainty.md).
+fn bootstrap_interval(v: &[f64], est: f64, se_eff: Option<f64>, range: (f64, f64)) -> [f64; 2] {
+    let n = v.len().max(1) as f64;
+    let sd = (v.iter().map(|x| (x - est).powi(2)).sum::<f64>() / n).sqrt();
+    let sd = se_eff.filter(|s| s.is_finite()).map_or(sd, |s| sd.max(s));
+    [
+        (est - 1.96 * sd).max(range.0),
+        (est + 1.96 * sd).min(range.1),
+    ]
+}
+
+/// The Jacobian interval `ci` clipped to the bounds of `spec`; when it had
+/// to be, `note` says so (the interval ±1.96 SE assumes a cost quadratic
+/// out to the bounds, which it is not: the verdict then says not identified).
+fn clip_to_bounds(spec: &ParamSpec, ci: [f64; 2], note: &mut Option<String>) -> [f64; 2] {
+    let clipped = [ci[0].max(spec.lower), ci[1].min(spec.upper)];
+    if clipped != ci {
+        let n = format!(
+            "the Jacobian interval [{}, {}] is shown clipped to the bounds",
+            identifiability::fmt(ci[0]),
+            identifiability::fmt(ci[1]),
+        );
+        *note = Some(match note.take() {
+            Some(o) => format!("{o}; {n}"),
+            None => n,
+        });
+    }
+    clipped
+}
+
+/// Widens each free parameter's reported 95% interval (the bootstrap's when
+/// it ran, else the Jacobian's) to cover its values at `equal_minima`, the
+/// other minima of statistically equal cost to the best (search coordinates
+/// of the free parameters, the layout of [`FitArtefacts::search`]): the
+/// bootstrap resamples the basin of the best alone, and so does the
+/// Jacobian. A parameter whose interval grew says so in its note. Returns
+/// how many minima were covered (those of the right length).
+pub(crate) fn cover_equal_minima(
+    problem: &FitProblem,
+    params: &mut Parameters,
+    equal_minima: &[Vec<f64>],
+) -> usize {
+    let n_free = problem.n_free();
+    let minima: Vec<&Vec<f64>> = equal_minima.iter().filter(|m| m.len() == n_free).collect();
+    if minima.is_empty() {
+        return 0;
+    }
+    for (j, &i) in problem.free().iter().enumerate() {
+        let spec = &problem.specs()[i];
+        let (mlo, mhi) = minima
+            .iter()
+            .map(|m| spec.from_search(m[j]).clamp(spec.lower, spec.upper))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
+        let r = &mut params.0[i].1;
+        let slot = if r.ci95_bootstrap.is_some() {
+            &mut r.ci95_bootstrap
+        } else {
+            &mut r.ci95
+        };
+        // A parameter on its bound has no interval: the minima make one.
+        let rep = slot.unwrap_or([r.value, r.value]);
+        let wide = [rep[0].min(mlo), rep[1].max(mhi)];
+        if wide == rep {
+            continue;
+        }
+        *slot = Some(wide);
+        let n = format!(
+            "95% interval widened to [{}, {}] to cover {} other minima of equal cost",
+            identifiability::fmt(wide[0]),
+            identifiability::fmt(wide[1]),
+            minima.len()
+        );
+        r.note = Some(match r.note.take() {
+            Some(o) => format!("{o}; {n}"),
+            None => n,
+        });
+    }
+    minima.len()
+}
+
+/// Which interval reports show first, and why; and, with `widened` other
+/// minima of equal cost, that the bootstrap resampled the best's basin alone.
+fn shown_first(bootstrap: bool, widened: usize) -> String {
+    let mut s: String = if bootstrap {
+        "bootstrap: force-plate residuals are correlated in time, so the Jacobian interval (which assumes white residuals) is too narrow".into()
+    } else {
+        "jacobian: no bootstrap was run".into()
+    };
+    if widened > 0 {
+        s += &format!(
+            "; the bootstrap resampled only the basin of the best minimum, and {widened} other minima of equal cost exist: the intervals shown first are widened to cover them"
+        );
+    }
+    s
 }
 
 /// The standard error in the declared unit and the 95% interval (±1.96
@@ -311,4 +435,56 @@ fn experimental_values(problem: &FitProblem, p_best: &[f64]) -> Option<experimen
         *t -= shift;
     }
     experimental::derive(&aligned, &td)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::synth::{record, Recording};
+    use crate::{fit, FitOptions, ProblemSettings};
+    use takeoff_model::Model;
+
+    #[test]
+    fn the_reported_interval_covers_every_minimum_of_equal_cost() {
+        // Source: by construction: a hand-made second minimum 1500 N/m above
+        // the best k (search coordinates, the layout of FitArtefacts::search)
+        // must lie inside k's reported interval after widening, and the
+        // interval's other end is untouched.
+        let model = Model::preset("spring-mass-lengthening").unwrap();
+        let truth = model.defaults();
+        let trial = record(&model, &truth, &Recording::new(2)).unwrap();
+        let problem = FitProblem::new(
+            model.clone(),
+            truth.clone(),
+            &["k", "eps"],
+            trial.measurement(truth[0], "t"),
+            ProblemSettings::DEFAULT,
+        )
+        .unwrap();
+        let mut opts = FitOptions::new(2);
+        opts.bootstrap = 50;
+        let out = fit(&problem, &opts, &|_| {});
+        let mut params = out.result.parameters.clone();
+        let before = params.get("k").unwrap().ci95_bootstrap.unwrap();
+        let s = out.artefacts.search();
+        let other = vec![s[0] + 1500.0, s[1]];
+        assert_eq!(
+            cover_equal_minima(&problem, &mut params, std::slice::from_ref(&other)),
+            1
+        );
+        let k = params.get("k").unwrap();
+        let after = k.ci95_bootstrap.unwrap();
+        assert_eq!(after[0], before[0]);
+        assert_eq!(after[1], other[0]);
+        assert!(
+            k.note.as_deref().unwrap().contains("cover 1 other minima"),
+            "{:?}",
+            k.note
+        );
+        // eps, the same at both minima, keeps its interval and says nothing.
+        assert_eq!(params.get("eps"), out.result.parameters.get("eps"));
+        // A list of the wrong length is not a minimum of this problem.
+        assert_eq!(cover_equal_minima(&problem, &mut params, &[vec![1.0]]), 0);
+        assert!(shown_first(true, 1).contains("only the basin of the best minimum"));
+    }
 }

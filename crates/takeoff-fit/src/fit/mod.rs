@@ -143,7 +143,6 @@ struct Search {
     /// minimum whose cost cannot be told from the best's
     /// (`Minimum::equal_to_best`), the best first: the basins of equal cost
     /// an interval has to cover.
-    #[allow(dead_code)]
     equal_minima: Vec<Vec<f64>>,
     /// The spread over the restarts, if any were run.
     restarts: Option<RestartsReport>,
