@@ -9,7 +9,8 @@
 //! * **not identified**: the optimum lies on a bound; the profile is flat
 //!   (it stays below the 95% threshold up to both bounds); JᵀJ is singular
 //!   (no Jacobian interval); the Jacobian 95% interval leaves the bounds;
-//!   the bootstrap interval has zero width; the estimate lies outside its
+//!   the bootstrap interval has zero width or spans nine tenths of the
+//!   bounds ([`SPAN_LIMIT`]); the estimate lies outside its
 //!   own reported interval. With a profile that closes on both sides, the
 //!   profile decides instead of the Jacobian and bootstrap approximations.
 //! * **weakly identified**: the profile is open on one side; the reported
@@ -36,6 +37,13 @@ use takeoff_model::ParamSpec;
 /// model the multiple VIF exceeds 10 for every parameter, the well
 /// determined k included).
 pub const RHO_LIMIT: f64 = 0.95;
+
+/// A bootstrap interval as wide as this share of the bounds (on the search
+/// scale) makes a parameter not identified: the resampled records scatter
+/// it over nearly everything the bounds allow, so its value is the bounds',
+/// not the record's. The reported interval, widened to cover other minima
+/// of equal cost, is not used: those minima are a finding of the search.
+pub const SPAN_LIMIT: f64 = 0.9;
 
 /// The verdict on one free parameter.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -243,6 +251,15 @@ pub fn assess(spec: &ParamSpec, f: &Facts, profile: Option<&Profile>) -> ParamVe
                     v(b[0])
                 ));
             }
+            if b[1] - b[0] >= SPAN_LIMIT * width {
+                return not(format!(
+                    "its bootstrap 95% interval {} spans its bounds [{}, {}] {}: the resampled records put it anywhere",
+                    iv(b),
+                    fmt(spec.lower),
+                    fmt(spec.upper),
+                    spec.unit
+                ));
+            }
         }
         if let Some(r) = f.reported {
             if f.estimate < r[0] || f.estimate > r[1] {
@@ -405,6 +422,18 @@ mod tests {
         let z = assess(&l, &zero, None);
         assert_eq!(z.verdict, Verdict::NotIdentified);
         assert!(z.reason.contains("zero-width"), "{}", z.reason);
+        // Bounds 0.05–0.95 (width 0.9): a bootstrap interval 0.82 wide
+        // spans more than 0.9 × 0.9 = 0.81 of them, one 0.80 wide does not
+        // (and is only wider than half the typical range).
+        let mut span = facts(0.5, [0.45, 0.55]);
+        span.bootstrap = Some([0.08, 0.90]);
+        let sp = assess(&l, &span, None);
+        assert_eq!(sp.verdict, Verdict::NotIdentified, "{}", sp.reason);
+        assert!(sp.reason.contains("spans its bounds"), "{}", sp.reason);
+        span.bootstrap = Some([0.10, 0.90]);
+        span.reported = Some([0.10, 0.90]);
+        let sp = assess(&l, &span, None);
+        assert_eq!(sp.verdict, Verdict::Weak, "{}", sp.reason);
         let outside = assess(&l, &facts(0.2, [0.25, 0.35]), None);
         assert_eq!(outside.verdict, Verdict::NotIdentified);
         assert!(

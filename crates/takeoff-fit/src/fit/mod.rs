@@ -10,7 +10,7 @@ mod minima;
 pub use artefacts::{FitArtefacts, FitOutcome};
 
 use crate::ga::{self, GaSettings};
-use crate::lm;
+use crate::lm::{self, LmOutcome};
 use crate::problem::FitProblem;
 use crate::result::{MinimumStart, RestartsReport, StartReport, StartSource};
 
@@ -280,11 +280,65 @@ fn run(
         });
         ends.push(End { lm: out, from });
     }
+    polish_best(problem, &mut ends, &mut reports, opts.lm_patience);
     Run {
         ends,
         reports,
         generations: ga_out.generations,
         history: ga_out.history,
+    }
+}
+
+/// The most budgets the best start's refinement is continued by when it
+/// ran out of evaluations before converging ([`polish_best`]).
+const POLISH_ROUNDS: usize = 4;
+
+/// Continues the refinement of the lowest end in `ends` from where it
+/// stopped, with a fresh budget, while it ran out of evaluations before
+/// converging (up to [`POLISH_ROUNDS`] times), and writes the continued end
+/// into its `reports` row (evaluations summed). The other starts keep their
+/// budget: a start that stopped early above the best does not decide the
+/// optimum, while the best one's unfinished descent along a flat valley would
+/// make the whole fit "not converged" (the raw Fukuchi excerpt at 300 Hz:
+/// stopped at 86.21 N after 326 evaluations, converged at 85.97 N after
+/// 1359, three more budgets).
+fn polish_best(
+    problem: &FitProblem,
+    ends: &mut [End],
+    reports: &mut [StartReport],
+    patience: usize,
+) {
+    let Some(best) = (0..ends.len()).min_by(|&a, &b| ends[a].lm.cost.total_cmp(&ends[b].lm.cost))
+    else {
+        return;
+    };
+    for _ in 0..POLISH_ROUNDS {
+        let e = &ends[best].lm;
+        if e.converged
+            || !matches!(
+                e.termination,
+                crate::termination::Termination::EvaluationLimit
+            )
+        {
+            return;
+        }
+        let more = lm::refine(problem, &e.search, patience);
+        let used = e.evaluations + more.evaluations;
+        let keep = more.cost <= e.cost;
+        let r = &mut reports[best];
+        r.evaluations = used;
+        if keep {
+            r.cost = more.cost;
+            r.termination = more.termination.clone();
+            r.converged = more.converged;
+            ends[best].lm = LmOutcome {
+                evaluations: used,
+                ..more
+            };
+        } else {
+            ends[best].lm.evaluations = used;
+            return;
+        }
     }
 }
 
