@@ -23,6 +23,17 @@ use takeoff_model::{Model, ParamSpec, Scale, SimSettings, Vec2};
 /// ends 0.1 N (of 462 N) from the uncapped optimum.
 pub const COARSE_MAX_STEPS: usize = 1000;
 
+/// Most integrator steps of one simulation in the refinement, for the same
+/// reason at the fine tolerance: the paper's two-mass take-off takes 60
+/// steps, and 3 000 over a stance of 0.1–0.3 s still follow an oscillation of
+/// 1 kHz, beyond what a force plate resolves. A refinement that wanders into
+/// a stiffer corner is stopped there and sees the forces it did not reach as
+/// misses. Measured on one core: the leg-lengthening fixture's fit (two-mass)
+/// took 2.9 s at 20 000 steps, 82 of its 10 711 simulations failed ones in
+/// that corner; the drop jump's diagnosis 22.8 s against 10.3 s capped
+/// (docs/performance.md).
+pub const FINE_MAX_STEPS: usize = 3_000;
+
 /// The measurement's own parameter: how far the model's touch-down lies
 /// after the detected one. A threshold detects touch-down a fraction of a
 /// sample late, and on the passive peak's slope (about 1 N/µs) a shift of
@@ -219,7 +230,7 @@ impl FitProblem {
         let window_end = times.last().copied().unwrap_or(0.0);
         let mut settings = settings;
         settings.limits.max_duration = settings.limits.max_duration.min(window_end + 0.01);
-        settings.limits.max_steps = settings.limits.max_steps.min(20_000);
+        settings.limits.max_steps = settings.limits.max_steps.min(FINE_MAX_STEPS);
         let lo = idx
             .iter()
             .map(|&i| specs[i].to_search(specs[i].lower))

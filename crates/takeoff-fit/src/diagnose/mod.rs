@@ -82,6 +82,14 @@ pub struct DiagnoseOptions {
     /// warm starts are refined by Levenberg–Marquardt. Either way the refit
     /// never ends above the fit it extends (`crate::nested`).
     pub global_refit: bool,
+    /// The most Levenberg–Marquardt starts from the GA's basins a refit
+    /// makes (the fit's own `fit.lm_starts` when smaller); the warm starts
+    /// (the fit's optimum extended, the screen's optimum) come on top. A
+    /// refit extends a fit whose basins were already counted, so its warm
+    /// start carries the known optimum; the GA's starts are the insurance
+    /// against the new effect moving it into another basin, and two of them
+    /// measured as good as six on every fixture's ladder (docs/performance.md).
+    pub refit_starts: usize,
     /// Tolerances of the touch-down check and the kind of stance.
     pub touchdown: crate::touchdown_check::CheckOptions,
 }
@@ -103,6 +111,7 @@ impl DiagnoseOptions {
             white_alpha: 0.01,
             fit,
             global_refit: true,
+            refit_starts: 2,
             touchdown: crate::touchdown_check::CheckOptions::default(),
         }
     }

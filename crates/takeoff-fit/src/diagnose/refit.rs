@@ -131,6 +131,7 @@ pub(super) fn refit(
 ) -> (FitOutcome, Option<String>) {
     let mut fo = opts.fit.clone();
     fo.seed = seed;
+    fo.lm_starts = fo.lm_starts.min(opts.refit_starts.max(1));
     let e = fit_extending(
         full,
         std::slice::from_ref(parent),
