@@ -419,7 +419,7 @@ fn cases() -> Vec<Case> {
                 formula: "F = c2 * v * |v|, v = d(l - r)/dt",
                 library: false,
             }),
-            sets: vec![("c2", 15.0)],
+            sets: vec![("c2", 30.0)],
             rate_hz: 1000.0,
         },
         Case {
@@ -673,7 +673,14 @@ fn write_case(dir: &Path, case: &Case, seed: u64, reg: &Registry) {
             "takeoff_s": takeoff_s,
             "contact_time_s": t.contact_time_s,
         },
-        "sidecar": "exact: the true mass, touch-down velocity, leg length and angle of attack",
+        // The sidecar is exact (the shape of fixtures/realistic's truth).
+        "sidecar": {
+            "error": {"angle_of_attack_deg": 0.0, "vy_m_s": 0.0},
+            "angle_of_attack_deg": g(&p, "angle_of_attack_deg"),
+            "vy_m_s": g(&p, "vy_m_s"),
+            "true_angle_of_attack_deg": g(&p, "angle_of_attack_deg"),
+            "true_vy_m_s": g(&p, "vy_m_s"),
+        },
         "hidden": hidden,
         "expected": expected,
     });
