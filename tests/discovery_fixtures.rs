@@ -137,7 +137,10 @@ fn the_hidden_force_follows_its_formula_and_peaks_where_the_truth_says() {
         let effect = h["effect"].as_str().unwrap();
         let p = &h["parameters"];
         let tr = &h["trace"];
-        let (ts, fs) = (floats(&tr["time_after_touchdown_s"]), floats(&tr["force_N"]));
+        let (ts, fs) = (
+            floats(&tr["time_after_touchdown_s"]),
+            floats(&tr["force_N"]),
+        );
         let (drs, vs) = (
             floats(&tr["leg_compression_m"]),
             floats(&tr["leg_compression_rate_m_s"]),
@@ -164,7 +167,10 @@ fn the_hidden_force_follows_its_formula_and_peaks_where_the_truth_says() {
         let at = &h["at_peak"];
         let pt = f(&h["peak_time_s"]);
         let biggest = fs.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-        assert!(biggest <= peak.abs() + 1e-6, "{name}: {biggest} N > {peak} N");
+        assert!(
+            biggest <= peak.abs() + 1e-6,
+            "{name}: {biggest} N > {peak} N"
+        );
         let g = formula(
             effect,
             p,
@@ -276,15 +282,48 @@ fn every_fixture_reads_and_today_s_two_mass_fit_falls_short_where_a_force_is_hid
         // are the brief's: above 2× the floor where a force is missing,
         // within 1.3× where none is.
         if t["expected"]["missing_force_present"] == true {
-            assert!(
-                ratio > 2.0,
-                "{name}: RMSE {rmse} N, noise floor {floor} N"
-            );
+            assert!(ratio > 2.0, "{name}: RMSE {rmse} N, noise floor {floor} N");
         } else {
-            assert!(
-                ratio < 1.3,
-                "{name}: RMSE {rmse} N, noise floor {floor} N"
-            );
+            assert!(ratio < 1.3, "{name}: RMSE {rmse} N, noise floor {floor} N");
         }
+    }
+}
+
+#[test]
+fn the_user_defined_effects_conserve_energy_in_the_simulator() {
+    // Each hidden effect declares its stored energy and power
+    // (`Effect::energy`); the energy balance at take-off closes only if
+    // they are consistent with its force. Tolerance as in
+    // examples/custom_effect.rs: 1e-6 of 3 kJ (the order of the kinetic
+    // energy at touch-down, ½ · 75 kg · 8.2² m²/s² = 2.5 kJ).
+    let reg = make_discovery::registry();
+    for name in ["active-push", "bottoming", "quadratic-damping"] {
+        let t = truth(name);
+        let effects: Vec<String> = t["effects"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_str().unwrap().to_string())
+            .collect();
+        let model = takeoff_model::Model::from_effect_names(&effects, &reg).unwrap();
+        let p: Vec<f64> = model
+            .params()
+            .iter()
+            .map(|s| f(&t["parameters"][s.name]))
+            .collect();
+        let sim = model
+            .simulate(&p, &takeoff_model::SimSettings::PRECISE)
+            .unwrap();
+        let te = sim.takeoff_time().expect("took off");
+        // The truth's contact time is the simulated one.
+        assert!(
+            (te - f(&t["contact"]["contact_time_s"])).abs() < 1e-12,
+            "{name}"
+        );
+        let (de, w) = sim.energy_balance(te).expect("energy tracked");
+        assert!(
+            (de - w).abs() < 1e-6 * 3000.0,
+            "{name}: dE {de} J, work {w} J"
+        );
     }
 }
