@@ -149,10 +149,12 @@ fn the_hidden_force_follows_its_formula_and_peaks_where_the_truth_says() {
         // A sample every 1 ms over the whole stance.
         assert_eq!(ts.len(), (tc / 1e-3).floor() as usize + 1, "{name}");
         for i in 0..ts.len() {
-            // The trace holds the force to 1 µN and the state to 1 nm,
+            // The trace holds the force to 1 µN and the state to 1 nm and
             // 1 nm/s; the rate is a 1 µs central difference of the
-            // interpolated state (its error far below 1 mm/s): 0.05 N
-            // covers c2 · 2|v| · 1 mm/s at c2 = 30, |v| < 5 m/s.
+            // interpolated state. Measured: at most 7 mN apart, on
+            // quadratic-damping (2 · c2 · |v| ≈ 280 N per m/s turns the
+            // difference's ~2e-5 m/s error into it), below 10 µN elsewhere;
+            // 0.05 N is 7× the largest.
             let g = formula(effect, p, ts[i], drs[i], vs[i]);
             assert!(
                 (g - fs[i]).abs() < 0.05,
