@@ -43,6 +43,7 @@
 //! ```
 
 pub mod diagnose;
+pub mod discover;
 mod error;
 pub mod experimental;
 mod fit;

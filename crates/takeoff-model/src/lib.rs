@@ -78,7 +78,10 @@ pub use dynamics::{Dynamics, GRAVITY};
 pub use effect::{
     BodySpec, Effect, EnergyTerms, Hooks, Leg, Own, Pivot, Point, RestLength, Setup, Snapshot,
 };
-pub use effects::{CopShift, LegDamping, LegLengthening, LegSpring, StiffeningSpring, SwingMass};
+pub use effects::{
+    CopShift, Discovered, DiscoveredSpec, LegDamping, LegLengthening, LegSpring, StiffeningSpring,
+    SwingMass,
+};
 pub use error::{DeclarationError, ModelError, SettingsError};
 pub use integrate::{Limits, Method};
 pub use model::{canonical_name, canonical_order, Model, MAX_BODIES};

@@ -240,6 +240,11 @@ pub struct Diagnosis {
     /// written before it existed).
     #[serde(default)]
     pub touchdown_check: Option<crate::touchdown_check::TouchdownCheck>,
+    /// The force the fitted model lacks, what it follows and the effect it
+    /// proposes (`crate::discover`; `null` when the fit has no stance to
+    /// look at, and in documents written before it existed).
+    #[serde(default)]
+    pub missing_force: Option<crate::discover::MissingForce>,
     /// One sentence: what the diagnosis concludes.
     pub verdict: String,
 }
@@ -261,6 +266,14 @@ pub fn diagnose(
 ) -> Diagnosis {
     artefacts.assert_fits(problem);
     let misfit = phases::Misfit::of(problem, result, artefacts, opts);
+    let missing_force = crate::discover::discover(
+        problem,
+        result,
+        artefacts,
+        misfit.noise,
+        &opts.fit,
+        progress,
+    );
     let baseline = screen::Baseline::of(problem, artefacts, &misfit, opts);
     let mut screened = screen::screen(problem, artefacts, candidates, &misfit, &baseline, opts);
     let planned = refit::plan(&screened, &baseline, opts);
@@ -312,6 +325,7 @@ pub fn diagnose(
         peaks: misfit.peaks,
         candidates: cands,
         touchdown_check: Some(touchdown_check),
+        missing_force,
         verdict,
     }
 }

@@ -7,6 +7,7 @@
 //! [`LegDamping`] and [`StiffeningSpring`].
 
 pub(crate) mod cop_shift;
+pub mod discovered;
 mod leg_damping;
 pub(crate) mod leg_lengthening;
 mod leg_spring;
@@ -17,6 +18,7 @@ use crate::decoded::LegForce;
 use crate::effect::{Leg, RestLength};
 
 pub use cop_shift::CopShift;
+pub use discovered::{Discovered, DiscoveredSpec};
 pub use leg_damping::LegDamping;
 pub use leg_lengthening::LegLengthening;
 pub use leg_spring::LegSpring;

@@ -1,0 +1,699 @@
+//! Beyond the library: the force a fitted model lacks, estimated per sample,
+//! split along and across the leg, with its uncertainty; what state of the
+//! model it follows; and the shape an effect would need to supply it
+//! (docs/discovery.md).
+//!
+//! 1. **The missing force.** The measured GRF minus the fitted model's, at
+//!    the compared samples inside the model's stance, turned into the leg's
+//!    frame (along: from the foot to the body; across: the direction of
+//!    increasing leg angle) and smoothed by a Gaussian kernel whose width is
+//!    chosen by leave-one-block-out cross-validation ([`smooth`]). Its
+//!    standard error is the noise floor times the kernel's noise gain,
+//!    inflated for the smoothed residual's own correlation.
+//! 2. **What it follows.** Each shape of the library ([`library`]) adds a
+//!    force along the leg; projected off the fit's Jacobian (what the fitted
+//!    parameters can absorb is not evidence), fitted to the residual, and
+//!    scored by ΔBIC at the residual's effective sample size. Per variable
+//!    the best shape; the variables ranked by ΔBIC; each with the share of
+//!    the (smoothed) missing force it explains.
+//! 3. **Present or not.** A missing force is reported present when the fit
+//!    is not at the noise floor and the smoothed force stays beyond three
+//!    standard errors for at least [`MIN_STRETCH_S`]: a control fitted by
+//!    its own model has neither.
+
+pub mod library;
+pub mod propose;
+pub mod smooth;
+
+use crate::fit::{FitArtefacts, FitOptions, FitProgress};
+use crate::problem::FitProblem;
+use crate::result::FitResult;
+use library::{Scored, States, Term};
+use nalgebra::DVector;
+use serde::{Deserialize, Serialize};
+use takeoff_model::DiscoveredSpec;
+
+/// The shortest stretch (s) over which the smoothed missing force must stay
+/// beyond three standard errors to count as present: longer than any
+/// bandwidth's single excursion of coloured noise, shorter than an impact
+/// peak (10–15 ms).
+pub const MIN_STRETCH_S: f64 = 0.010;
+
+/// A fit whose RMSE is within this factor of the noise floor lacks nothing
+/// the record can show (the diagnosis's "fits to noise" rule).
+pub const FLOOR_FACTOR: f64 = 1.15;
+
+/// Two variables whose ΔBIC differ by less than this cannot be told apart
+/// by the record (a Bayes factor below e⁵ ≈ 150, "very strong" on Kass and
+/// Raftery's scale, is not claimed as a distinction).
+pub const DISTINCT_BIC: f64 = 10.0;
+
+/// One dependence of the missing force.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Dependence {
+    /// The state variable (or product) it follows: `time`,
+    /// `leg_compression`, `leg_compression_rate`, `leg_angle`,
+    /// `swing_displacement`, `swing_velocity`, or `a*b`.
+    pub variable: String,
+    /// The best shape of that variable, as a formula.
+    pub term: String,
+    /// The shape in words.
+    pub shape: String,
+    /// Share of the smoothed missing force (its squared norm in the
+    /// weighted residual space) that the shape explains, 0–1.
+    pub explained_share: f64,
+    /// ΔBIC of adding this shape to the fit (negative is better).
+    pub delta_bic: f64,
+    /// The force along the leg is `amplitude` × term.
+    pub amplitude: f64,
+    /// Unit of `amplitude`.
+    pub amplitude_unit: String,
+    /// The shape's grid choices (SI units), e.g. a bump's centre and width.
+    pub settings: Vec<(String, f64)>,
+    /// RMSE after refitting the whole model with this dependence as an
+    /// effect (N), when it was refitted.
+    #[serde(rename = "refit_rmse_N")]
+    pub refit_rmse_n: Option<f64>,
+    /// ΔBIC of that refit.
+    pub refit_delta_bic: Option<f64>,
+}
+
+/// The missing force over the stance, for figures.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct MissingSeries {
+    /// Time since the model's touch-down (s).
+    pub time_s: Vec<f64>,
+    /// Smoothed missing force along the leg (N, + pushing the body away
+    /// from the foot).
+    #[serde(rename = "along_N")]
+    pub along_n: Vec<f64>,
+    /// Smoothed missing force across the leg (N, + in the direction of
+    /// increasing leg angle, i.e. forwards).
+    #[serde(rename = "across_N")]
+    pub across_n: Vec<f64>,
+    /// Standard error of either smoothed component (N).
+    #[serde(rename = "se_N")]
+    pub se_n: Vec<f64>,
+    /// The best dependence's force along the leg at the samples (N).
+    #[serde(rename = "best_along_N")]
+    pub best_along_n: Vec<f64>,
+    /// The best dependence's variable at the samples (its SI unit).
+    pub best_variable: Vec<f64>,
+}
+
+/// What the fitted model lacks (`diagnose --json`: `missing_force`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MissingForce {
+    /// True when a missing force stands out of the noise (module docs).
+    pub present: bool,
+    /// The dependences, best first (one per variable, those that explain
+    /// any of it).
+    pub depends_on: Vec<Dependence>,
+    /// Share of the smoothed missing force's squared magnitude along the leg.
+    pub along_leg_share: f64,
+    /// The smoothed missing force's largest magnitude (N), signed by its
+    /// dominant component (+ along: pushing; + across: forwards).
+    #[serde(rename = "peak_N")]
+    pub peak_n: f64,
+    /// Its time after touch-down (s).
+    pub peak_time_s: f64,
+    /// Where it stays beyond half its peak (s after touch-down).
+    pub half_peak_window_s: [f64; 2],
+    /// The kernel bandwidth the cross-validation chose (s).
+    pub bandwidth_s: f64,
+    /// RMSE of the fit whose residual this is (N).
+    #[serde(rename = "fit_rmse_N")]
+    pub fit_rmse_n: f64,
+    /// The noise floor it was judged against (N).
+    #[serde(rename = "noise_floor_N")]
+    pub noise_floor_n: f64,
+    /// The longest stretch beyond three standard errors (s).
+    pub significant_stretch_s: f64,
+    /// True when the two best variables are within [`DISTINCT_BIC`]: the
+    /// record cannot tell them apart.
+    pub ambiguous: bool,
+    /// The effect the best dependence proposes, as a spec to add to a model
+    /// (`null` when nothing is present).
+    pub proposed_effect: Option<ProposedEffect>,
+    /// The finding in words.
+    pub summary: String,
+    /// The series for the figure.
+    pub series: MissingSeries,
+}
+
+/// An effect made from a discovered dependence and refitted with the whole
+/// model: save `spec` as a file and add it to any model with
+/// `--effects …,discovered:FILE.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ProposedEffect {
+    /// The effect's name (`discovered-time`, …).
+    pub name: String,
+    /// The formula of the force along the leg.
+    pub formula: String,
+    /// The spec, with the refit's values (the file `discovered:` reads).
+    pub spec: DiscoveredSpec,
+    /// RMSE of the refit with it (N).
+    #[serde(rename = "rmse_after_N")]
+    pub rmse_after_n: f64,
+    /// ΔBIC of adding it, at the fit residual's effective sample size.
+    pub delta_bic: f64,
+    /// Whether a missing force still stands out after it (the diagnosis
+    /// again, on the refit).
+    pub missing_after: bool,
+    /// The refit's missing force in words.
+    pub after: String,
+    /// Its force along the leg over the refit's stance: the largest
+    /// magnitude (N, signed) and its time (s after touch-down).
+    #[serde(rename = "force_peak_N")]
+    pub force_peak_n: f64,
+    /// Time of `force_peak_N` (s after touch-down).
+    pub force_peak_time_s: f64,
+    /// The refitted dependences, best first: variable, RMSE after (N), ΔBIC.
+    pub refits: Vec<(String, f64, f64)>,
+}
+
+/// The model's state at each compared sample in its stance, and the leg's
+/// unit vectors there; `None` without a simulation.
+struct Frame {
+    /// Indices of the compared samples inside the model's stance.
+    idx: Vec<usize>,
+    states: States,
+    /// Unit vectors from the foot to the body, (x, y).
+    e_r: Vec<(f64, f64)>,
+    /// Unit vectors of increasing leg angle.
+    e_t: Vec<(f64, f64)>,
+}
+
+fn frame(problem: &FitProblem, artefacts: &FitArtefacts) -> Option<Frame> {
+    let sim = artefacts.simulation()?;
+    let n_model = problem.model().len();
+    let shift = artefacts.params().get(n_model).copied().unwrap_or(0.0);
+    let end = sim.end_time();
+    let times = problem.times();
+    let mut f = Frame {
+        idx: Vec::new(),
+        states: States::default(),
+        e_r: Vec::new(),
+        e_t: Vec::new(),
+    };
+    let swing = problem.model().effect_names().contains(&"swing-mass");
+    let (mut sd, mut sv) = (Vec::new(), Vec::new());
+    let h = 1e-4;
+    let out = |i: &takeoff_model::Instant, name: &str| {
+        i.outputs
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, v)| *v)
+            .unwrap_or(0.0)
+    };
+    for (k, &t) in times.iter().enumerate() {
+        let tm = t - shift;
+        if !(0.0..=end).contains(&tm) {
+            continue;
+        }
+        let i = sim.instant(tm);
+        let (a, b) = ((tm - h).max(0.0), (tm + h).min(end));
+        if b <= a {
+            continue;
+        }
+        let (ia, ib) = (sim.instant(a), sim.instant(b));
+        let alpha = i.leg_angle_deg.to_radians();
+        f.idx.push(k);
+        f.states.time.push(tm);
+        f.states.compression.push(i.shortening_m);
+        f.states
+            .compression_rate
+            .push((ib.shortening_m - ia.shortening_m) / (b - a));
+        f.states.angle.push(alpha);
+        f.e_r.push((-alpha.cos(), alpha.sin()));
+        f.e_t.push((alpha.sin(), alpha.cos()));
+        if swing {
+            sd.push(out(&i, "swing_dq_m"));
+            sv.push((out(&ib, "swing_dq_m") - out(&ia, "swing_dq_m")) / (b - a));
+        }
+    }
+    if swing {
+        f.states.swing_displacement = Some(sd);
+        f.states.swing_velocity = Some(sv);
+    }
+    (f.idx.len() >= 8).then_some(f)
+}
+
+/// Lag-1 autocorrelation of `x`.
+fn lag1(x: &[f64]) -> f64 {
+    let n = x.len();
+    if n < 3 {
+        return 0.0;
+    }
+    let m = x.iter().sum::<f64>() / n as f64;
+    let d: Vec<f64> = x.iter().map(|v| v - m).collect();
+    let den: f64 = d.iter().map(|v| v * v).sum();
+    if den <= 0.0 {
+        return 0.0;
+    }
+    d.windows(2).map(|w| w[0] * w[1]).sum::<f64>() / den
+}
+
+/// Effective samples of a residual of `n` samples with lag-1 `rho`.
+fn effective(n: usize, rho: f64) -> f64 {
+    let r = rho.clamp(0.0, 0.99);
+    (n as f64 * (1.0 - r) / (1.0 + r)).max(2.0)
+}
+
+/// The missing force of the fit (`artefacts` of `problem`) against the
+/// noise floor `noise_n` (N) and the fit's RMSE `rmse_n` (N); `None` when
+/// the fit has no simulation or fewer than 8 samples in its stance.
+pub fn missing_force(
+    problem: &FitProblem,
+    artefacts: &FitArtefacts,
+    noise_n: f64,
+    rmse_n: f64,
+) -> Option<MissingForce> {
+    estimate(problem, artefacts, noise_n, rmse_n).map(|e| e.missing)
+}
+
+/// What [`estimate`] finds, with what [`discover`] needs to go on.
+struct Estimate {
+    missing: MissingForce,
+    terms: Vec<Term>,
+    /// The term of each dependence.
+    term_of: Vec<usize>,
+    n_eff: f64,
+}
+
+fn estimate(
+    problem: &FitProblem,
+    artefacts: &FitArtefacts,
+    noise_n: f64,
+    rmse_n: f64,
+) -> Option<Estimate> {
+    let fr = frame(problem, artefacts)?;
+    let n = problem.n_samples();
+    let f = artefacts.forces();
+    let (fx, fy) = (problem.fx(), problem.fy());
+    // Data − model, in the leg's frame.
+    let mut along = Vec::with_capacity(fr.idx.len());
+    let mut across = Vec::with_capacity(fr.idx.len());
+    for (j, &k) in fr.idx.iter().enumerate() {
+        let d = (fx[k] - f[k].x, fy[k] - f[k].y);
+        along.push(d.0 * fr.e_r[j].0 + d.1 * fr.e_r[j].1);
+        across.push(d.0 * fr.e_t[j].0 + d.1 * fr.e_t[j].1);
+    }
+    let t = &fr.states.time;
+    let sa = smooth::smooth(t, &along)?;
+    let sc = smooth::smooth(t, &across)?;
+    // One bandwidth for both, the wider (a force has one time scale).
+    let (sa, sc) = if (sa.bandwidth_s - sc.bandwidth_s).abs() > 0.0 {
+        let h = sa.bandwidth_s.max(sc.bandwidth_s);
+        (at_bandwidth(t, &along, h), at_bandwidth(t, &across, h))
+    } else {
+        (sa, sc)
+    };
+    let h = sa.bandwidth_s;
+    // The noise left after smoothing, and its correlation.
+    let rest: Vec<f64> = along.iter().zip(&sa.values).map(|(a, b)| a - b).collect();
+    let rho = lag1(&rest).clamp(0.0, 0.95);
+    let inflation = ((1.0 + rho) / (1.0 - rho)).sqrt();
+    let se: Vec<f64> = sa
+        .noise_gain
+        .iter()
+        .map(|g| noise_n * g * inflation)
+        .collect();
+    // The longest stretch beyond 3 SE, either component.
+    let dt = problem.measurement().dt();
+    let (mut best_run, mut run) = (0.0f64, 0.0f64);
+    for j in 0..t.len() {
+        if sa.values[j].abs() > 3.0 * se[j] || sc.values[j].abs() > 3.0 * se[j] {
+            run += dt;
+            best_run = best_run.max(run);
+        } else {
+            run = 0.0;
+        }
+    }
+    let present = rmse_n > FLOOR_FACTOR * noise_n && best_run >= MIN_STRETCH_S - 0.5 * dt;
+    let ea: f64 = sa.values.iter().map(|v| v * v).sum();
+    let ec: f64 = sc.values.iter().map(|v| v * v).sum();
+    let along_leg_share = if ea + ec > 0.0 { ea / (ea + ec) } else { 0.0 };
+    let (mut peak_j, mut peak_m) = (0, 0.0);
+    for j in 0..t.len() {
+        let m = sa.values[j].hypot(sc.values[j]);
+        if m > peak_m {
+            peak_m = m;
+            peak_j = j;
+        }
+    }
+    let peak_n = if along_leg_share >= 0.5 {
+        peak_m * sa.values[peak_j].signum()
+    } else {
+        peak_m * sc.values[peak_j].signum()
+    };
+    let half: Vec<usize> = (0..t.len())
+        .filter(|&j| sa.values[j].hypot(sc.values[j]) >= 0.5 * peak_m)
+        .collect();
+    let half_peak_window_s = [
+        half.first().map_or(0.0, |&j| t[j]),
+        half.last().map_or(0.0, |&j| t[j]),
+    ];
+
+    // The dependences: each term's force along the leg in the residual's
+    // space, projected off the Jacobian, fitted to the residual.
+    let bw = problem.body_weight();
+    let w = problem.weights();
+    let (wx, wy) = (w.fx / bw, w.fy / bw);
+    let residual = DVector::from_column_slice(artefacts.residuals());
+    let q = library::basis(artefacts.jacobian());
+    let rho_r = lag1(&artefacts.residuals()[..n]).max(lag1(&artefacts.residuals()[n..]));
+    let n_eff = 2.0 * effective(n, rho_r.min((-dt / 0.005).exp()));
+    // The smoothed missing force in the residual's space (model − data is
+    // the residual, so the missing force is its negative).
+    let mut smoothed = DVector::zeros(2 * n);
+    for (j, &k) in fr.idx.iter().enumerate() {
+        let (a, c) = (sa.values[j], sc.values[j]);
+        smoothed[k] = -wx * (a * fr.e_r[j].0 + c * fr.e_t[j].0);
+        smoothed[n + k] = -wy * (a * fr.e_r[j].1 + c * fr.e_t[j].1);
+    }
+    let s_norm = smoothed.norm_squared();
+    let terms = library::terms(&fr.states);
+    let mut scored: Vec<Scored> = terms
+        .iter()
+        .enumerate()
+        .filter_map(|(i, term)| {
+            let mut col = DVector::zeros(2 * n);
+            for (j, &k) in fr.idx.iter().enumerate() {
+                col[k] = wx * term.values[j] * fr.e_r[j].0;
+                col[n + k] = wy * term.values[j] * fr.e_r[j].1;
+            }
+            library::score(i, &col, &q, &residual, term.grid_parameters, n_eff)
+        })
+        .collect();
+    scored.sort_by(|a, b| a.delta_bic.total_cmp(&b.delta_bic));
+    let mut depends_on: Vec<Dependence> = Vec::new();
+    let mut term_of: Vec<usize> = Vec::new();
+    let mut best_scored: Option<&Scored> = None;
+    for s in &scored {
+        let term = &terms[s.index];
+        if depends_on.iter().any(|d| d.variable == term.variable) {
+            continue;
+        }
+        // The term's force in the residual's space, `projected`, cancels
+        // residual (r + projected is the refit's residual), so it compares
+        // with the missing force, −smoothed. Its share of the latter.
+        let share = if s_norm > 0.0 {
+            (1.0 - (&s.projected + &smoothed).norm_squared() / s_norm).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        if best_scored.is_none() {
+            best_scored = Some(s);
+        }
+        term_of.push(s.index);
+        depends_on.push(Dependence {
+            variable: term.variable.to_string(),
+            term: term.term.clone(),
+            shape: term.shape.clone(),
+            explained_share: share,
+            delta_bic: s.delta_bic,
+            amplitude: s.amplitude,
+            amplitude_unit: term.unit.clone(),
+            settings: term
+                .settings
+                .iter()
+                .map(|(k, v)| (k.to_string(), *v))
+                .collect(),
+            refit_rmse_n: None,
+            refit_delta_bic: None,
+        });
+    }
+    let ambiguous =
+        depends_on.len() >= 2 && (depends_on[1].delta_bic - depends_on[0].delta_bic) < DISTINCT_BIC;
+    let (best_along_n, best_variable) = match best_scored {
+        Some(s) => {
+            let term = &terms[s.index];
+            (
+                term.values.iter().map(|v| v * s.amplitude).collect(),
+                variable_values(&fr.states, term.variable),
+            )
+        }
+        None => (Vec::new(), Vec::new()),
+    };
+    let mut mf = MissingForce {
+        present,
+        depends_on,
+        along_leg_share,
+        peak_n,
+        peak_time_s: t[peak_j],
+        half_peak_window_s,
+        bandwidth_s: h,
+        fit_rmse_n: rmse_n,
+        noise_floor_n: noise_n,
+        significant_stretch_s: best_run,
+        ambiguous,
+        proposed_effect: None,
+        summary: String::new(),
+        series: MissingSeries {
+            time_s: t.clone(),
+            along_n: sa.values,
+            across_n: sc.values,
+            se_n: se,
+            best_along_n,
+            best_variable,
+        },
+    };
+    mf.summary = summary(&mf, noise_n);
+    Some(Estimate {
+        missing: mf,
+        terms,
+        term_of,
+        n_eff,
+    })
+}
+
+/// [`missing_force`], and when a force is missing along the leg, the best
+/// [`propose::REFIT_TOP`] dependences a leg force can follow refitted as
+/// effects with the whole model (`opts`, warm starts only): the refits
+/// re-rank them (the refitted first, by ΔBIC), the best becomes
+/// `proposed_effect` when its ΔBIC is below −10, and the diagnosis is run
+/// again on its refit.
+pub fn discover(
+    problem: &FitProblem,
+    result: &FitResult,
+    artefacts: &FitArtefacts,
+    noise_n: f64,
+    opts: &FitOptions,
+    progress: &(dyn Fn(FitProgress) + Sync),
+) -> Option<MissingForce> {
+    let e = estimate(problem, artefacts, noise_n, result.rmse_n)?;
+    let mut mf = e.missing;
+    if !mf.present || mf.along_leg_share < 0.5 {
+        return Some(mf);
+    }
+    let specs: Vec<(usize, DiscoveredSpec)> = mf
+        .depends_on
+        .iter()
+        .enumerate()
+        .filter_map(|(k, d)| propose::spec_of(d, &e.terms[e.term_of[k]]).map(|s| (k, s)))
+        .take(propose::REFIT_TOP)
+        .collect();
+    let mut props = propose::refit_all(problem, result, artefacts, &specs, e.n_eff, opts, progress);
+    props.sort_by(|a, b| a.delta_bic.total_cmp(&b.delta_bic));
+    // Re-rank: the refitted dependences first, by their refit.
+    let mut order: Vec<usize> = props.iter().map(|p| p.dependence).collect();
+    for k in 0..mf.depends_on.len() {
+        if !order.contains(&k) {
+            order.push(k);
+        }
+    }
+    let old = std::mem::take(&mut mf.depends_on);
+    let mut deps: Vec<Option<Dependence>> = old.into_iter().map(Some).collect();
+    mf.depends_on = order.iter().filter_map(|&k| deps[k].take()).collect();
+    for p in &props {
+        let rmse = p.rmse_n;
+        if let Some(d) = mf
+            .depends_on
+            .iter_mut()
+            .find(|d| d.variable == p.spec.variable.name())
+        {
+            d.refit_rmse_n = Some(rmse);
+            d.refit_delta_bic = Some(p.delta_bic);
+        }
+    }
+    mf.ambiguous = match (props.first(), props.get(1)) {
+        (Some(a), Some(b)) => b.delta_bic - a.delta_bic < DISTINCT_BIC,
+        _ => mf.ambiguous,
+    };
+    if let Some(best) = props.first().filter(|p| p.delta_bic < -DISTINCT_BIC) {
+        let after = missing_force(
+            &best.problem,
+            &best.outcome.artefacts,
+            noise_n,
+            best.outcome.result.rmse_n,
+        );
+        let (peak, peak_t, window) =
+            effect_peak(&best.problem, &best.outcome.artefacts, &best.spec);
+        mf.peak_n = peak;
+        mf.peak_time_s = peak_t;
+        mf.half_peak_window_s = window;
+        mf.proposed_effect = Some(ProposedEffect {
+            name: best.spec.variable.effect_name().to_string(),
+            formula: best.spec.formula(),
+            spec: best.spec.clone(),
+            rmse_after_n: best.outcome.result.rmse_n,
+            delta_bic: best.delta_bic,
+            missing_after: after.as_ref().is_some_and(|a| a.present),
+            after: after.map(|a| a.summary).unwrap_or_default(),
+            force_peak_n: peak,
+            force_peak_time_s: peak_t,
+            refits: props
+                .iter()
+                .map(|p| (p.spec.variable.name().to_string(), p.rmse_n, p.delta_bic))
+                .collect(),
+        });
+    }
+    mf.summary = summary(&mf, noise_n);
+    Some(mf)
+}
+
+/// The largest force (N, signed) the effect of `spec` exerts along the leg
+/// over the refit's stance, and its time (s after touch-down).
+fn effect_peak(
+    problem: &FitProblem,
+    artefacts: &FitArtefacts,
+    spec: &DiscoveredSpec,
+) -> (f64, f64, [f64; 2]) {
+    let Some(fr) = frame(problem, artefacts) else {
+        return (0.0, 0.0, [0.0, 0.0]);
+    };
+    let mut q = vec![spec.amplitude];
+    q.extend(spec.shape.own());
+    let force: Vec<f64> = (0..fr.states.time.len())
+        .map(|j| {
+            let z = spec.variable.value_of(
+                fr.states.time[j],
+                fr.states.compression[j],
+                fr.states.compression_rate[j],
+                fr.states.angle[j],
+            );
+            q[0] * spec.shape.eval(spec.variable, z, &q[1..])
+        })
+        .collect();
+    let (mut best, mut at) = (0.0f64, 0.0);
+    for (j, f) in force.iter().enumerate() {
+        if f.abs() > best.abs() {
+            best = *f;
+            at = fr.states.time[j];
+        }
+    }
+    let half: Vec<f64> = force
+        .iter()
+        .zip(&fr.states.time)
+        .filter(|(f, _)| f.abs() >= 0.5 * best.abs() && f.signum() == best.signum())
+        .map(|(_, t)| *t)
+        .collect();
+    let window = [
+        half.first().copied().unwrap_or(0.0),
+        half.last().copied().unwrap_or(0.0),
+    ];
+    (best, at, window)
+}
+
+fn at_bandwidth(t: &[f64], y: &[f64], h: f64) -> smooth::Smoothed {
+    smooth::smooth_with(t, y, h)
+}
+
+/// The values of `variable` at the samples (SI units; products multiplied).
+fn variable_values(s: &States, variable: &str) -> Vec<f64> {
+    let one = |name: &str| -> Vec<f64> {
+        match name {
+            "time" => s.time.clone(),
+            "leg_compression" => s.compression.clone(),
+            "leg_compression_rate" => s.compression_rate.clone(),
+            "leg_angle" => s.angle.clone(),
+            "swing_displacement" => s.swing_displacement.clone().unwrap_or_default(),
+            "swing_velocity" => s.swing_velocity.clone().unwrap_or_default(),
+            _ => Vec::new(),
+        }
+    };
+    match variable.split_once('*') {
+        Some((a, b)) => one(a).iter().zip(one(b)).map(|(x, y)| x * y).collect(),
+        None => one(variable),
+    }
+}
+
+/// The finding in the domain's words.
+fn summary(m: &MissingForce, noise_n: f64) -> String {
+    if !m.present {
+        return format!(
+            "no missing force stands out of the noise (floor {noise_n:.1} N): no stretch of {:.0} ms beyond three standard errors, or the fit is within {:.0}% of the floor",
+            MIN_STRETCH_S * 1e3,
+            (FLOOR_FACTOR - 1.0) * 100.0
+        );
+    }
+    let dir = if m.along_leg_share >= 0.5 {
+        if m.peak_n >= 0.0 {
+            "along the leg (pushing)"
+        } else {
+            "along the leg (pulling)"
+        }
+    } else if m.peak_n >= 0.0 {
+        "across the leg (forwards)"
+    } else {
+        "across the leg (backwards)"
+    };
+    let mut s = format!(
+        "a force {dir} of about {:.0} N is missing, largest at {:.0} ms, above half its peak from {:.0} to {:.0} ms ({:.0}% of it along the leg)",
+        m.peak_n.abs(),
+        m.peak_time_s * 1e3,
+        m.half_peak_window_s[0] * 1e3,
+        m.half_peak_window_s[1] * 1e3,
+        m.along_leg_share * 100.0
+    );
+    if let Some(d) = m.depends_on.first() {
+        s.push_str(&format!(
+            "; it follows {} ({}, explains {:.0}%)",
+            d.variable.replace('_', " "),
+            d.shape,
+            d.explained_share * 100.0
+        ));
+        if let Some(e) = m.depends_on.get(1) {
+            let other = match e.refit_rmse_n {
+                Some(r) => format!("its refit reaches {r:.1} N"),
+                None => format!("{:.0}%", e.explained_share * 100.0),
+            };
+            if m.ambiguous {
+                s.push_str(&format!(
+                    "; the record cannot tell it from {} ({other}, ΔBIC within {DISTINCT_BIC})",
+                    e.variable.replace('_', " ")
+                ));
+            } else {
+                s.push_str(&format!(", not {} ({other})", e.variable.replace('_', " ")));
+            }
+        }
+        s.push_str(match d.variable.as_str() {
+            "time" => ": an active push, as from an arm swing or a late extension of the hip and knee, follows time rather than the leg's state",
+            "leg_compression" => ": a leg whose force grows with compression beyond what the spring gives (a stop, a stiffer tissue)",
+            "leg_compression_rate" => ": a damping that follows the rate of compression",
+            "leg_angle" => ": a force that follows the leg's rotation",
+            "swing_displacement" | "swing_velocity" => ": a coupling of the swing mass beyond the model's",
+            _ => "",
+        });
+    }
+    if let Some(p) = &m.proposed_effect {
+        s.push_str(&format!(
+            ". Added as `{}` ({}), it lowers the RMSE from {:.1} N to {:.1} N (noise floor {:.1} N){}",
+            p.name,
+            p.formula,
+            m.fit_rmse_n,
+            p.rmse_after_n,
+            noise_n,
+            if p.missing_after {
+                "; a missing force still stands out after it"
+            } else {
+                "; nothing stands out of the noise after it"
+            }
+        ));
+    }
+    if m.along_leg_share < 0.5 {
+        s.push_str("; mostly across the leg, which a leg force cannot supply (a moment at the hip or a moving centre of pressure)");
+    }
+    s
+}
