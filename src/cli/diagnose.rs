@@ -39,6 +39,11 @@ pub struct Args {
     /// How many of the best-screened candidates to refit.
     #[arg(long, value_name = "N", default_value_t = 3)]
     pub refit: usize,
+    /// Write the proposed effect (a force the library lacks, found in the
+    /// residual; `missing_force.proposed_effect`) to this file, to add it to
+    /// any model with `--effects ...,discovered:FILE.json`.
+    #[arg(long, value_name = "FILE.json")]
+    pub save_effect: Option<PathBuf>,
     #[command(flatten)]
     pub output: ResultOutput,
 }
@@ -109,7 +114,35 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         super::report::write_noted(ctx, &input, dir, a.output.force)?;
     }
     a.output.print(&doc, || describe(&f, &d))?;
+    if let Some(path) = &a.save_effect {
+        save_effect(ctx, &d, path, a.output.force)?;
+    }
     Ok(status_of(&f.result))
+}
+
+/// Writes the diagnosis's proposed effect to `path` (refusing to replace a
+/// file without `force`), or says why there is none.
+pub fn save_effect(
+    ctx: &Context,
+    d: &Diagnosis,
+    path: &std::path::Path,
+    force: bool,
+) -> anyhow::Result<()> {
+    let Some(p) = d.missing_force.as_ref().and_then(|m| m.proposed_effect.as_ref()) else {
+        ctx.note(format!(
+            "note: --save-effect {}: nothing written, the diagnosis proposes no effect (no missing force along the leg stands out, or no shape of the library explains it)",
+            path.display()
+        ));
+        return Ok(());
+    };
+    super::output::write_file(path, serde_json::to_string_pretty(&p.spec)?.as_bytes(), force)?;
+    ctx.note(format!(
+        "wrote {} ({}); add it with --effects ...,discovered:{}",
+        path.display(),
+        p.name,
+        path.display()
+    ));
+    Ok(())
 }
 
 /// The diagnosis for people.
@@ -191,6 +224,62 @@ pub fn describe(f: &Fitted, d: &Diagnosis) -> String {
             c.explanation
         );
     }
+    if let Some(m) = &d.missing_force {
+        o += &describe_missing(m);
+    }
     let _ = writeln!(o, "  verdict: {}", d.verdict);
     o
+}
+
+/// The missing force for people: the finding, then the dependences.
+pub fn describe_missing(m: &takeoff_fit::discover::MissingForce) -> String {
+    let mut o = String::new();
+    let _ = writeln!(o, "  missing force: {}", m.summary);
+    if !m.present {
+        return o;
+    }
+    let _ = writeln!(
+        o,
+        "    {:<38} {:<44} {:>8} {:>12}",
+        "follows (best first)", "shape", "explains", "refit RMSE N"
+    );
+    for d in m.depends_on.iter().take(5) {
+        let _ = writeln!(
+            o,
+            "    {:<38} {:<44} {:>7.0}% {:>12}",
+            d.variable,
+            d.term,
+            d.explained_share * 100.0,
+            d.refit_rmse_n
+                .map(|r| format!("{r:.1}"))
+                .unwrap_or_else(|| "-".into())
+        );
+    }
+    if let Some(p) = &m.proposed_effect {
+        let _ = writeln!(
+            o,
+            "    proposed effect: {} = {} ({}); save it with --save-effect FILE.json and add it with --effects ...,discovered:FILE.json",
+            p.name,
+            p.formula,
+            spec_values(&p.spec)
+        );
+    }
+    o
+}
+
+/// A discovered spec's values in words: `A = 459 N, c = 79.8 ms, w = 20.1 ms`.
+fn spec_values(s: &takeoff_model::DiscoveredSpec) -> String {
+    use takeoff_model::effects::discovered::Shape;
+    let a = format!("A = {:.4} {}", s.amplitude, s.amplitude_unit());
+    let unit = s.variable.unit();
+    let (scale, shown) = if unit == "s" { (1e3, "ms") } else { (1.0, unit) };
+    match s.shape {
+        Shape::Bump { centre, width } => format!(
+            "{a}, c = {:.4} {shown}, w = {:.4} {shown}",
+            centre * scale,
+            width * scale
+        ),
+        Shape::Hinge { threshold } => format!("{a}, z0 = {:.4} {shown}", threshold * scale),
+        Shape::Linear | Shape::Square => a,
+    }
 }

@@ -50,11 +50,49 @@ pub fn parse_sets(sets: &[String]) -> anyhow::Result<Vec<(String, f64)>> {
         .collect()
 }
 
+/// The effect names of `list` with every `discovered:FILE.json` read and
+/// registered under its effect's name, and the registry holding them.
+pub fn with_discovered(list: &[String]) -> anyhow::Result<(Vec<String>, Registry)> {
+    let mut registry = Registry::builtin();
+    let mut names = Vec::with_capacity(list.len());
+    for item in list {
+        let item = item.trim();
+        let Some(file) = item.strip_prefix("discovered:") else {
+            names.push(item.to_string());
+            continue;
+        };
+        let path = std::path::Path::new(file);
+        let text = std::fs::read_to_string(path).with_context(|| {
+            format!(
+                "--effects {item}: cannot read {} (write one with `takeoff diagnose TRIAL --save-effect {}`)",
+                path.display(),
+                path.display()
+            )
+        })?;
+        let spec: takeoff_model::DiscoveredSpec = serde_json::from_str(&text).map_err(|e| {
+            anyhow::anyhow!(
+                "{}:{}:{}: not a discovered effect ({e}); the file `takeoff diagnose --save-effect` writes has `variable`, `shape`, `amplitude` and `amplitude_limit`",
+                path.display(),
+                e.line(),
+                e.column()
+            )
+        })?;
+        let effect = takeoff_model::Discovered::new(spec)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        names.push(takeoff_model::Effect::name(&effect).to_string());
+        registry.register(std::sync::Arc::new(effect));
+    }
+    Ok((names, registry))
+}
+
 impl ModelArgs {
     /// The model these options name (`default` when neither option is given).
     pub fn model(&self, default: &str) -> anyhow::Result<Model> {
         match (&self.model, &self.effects) {
-            (_, Some(list)) => Ok(Model::from_effect_names(list, &Registry::builtin())?),
+            (_, Some(list)) => {
+                let (names, registry) = with_discovered(list)?;
+                Ok(Model::from_effect_names(&names, &registry)?)
+            }
             (Some(name), None) => Ok(Model::preset(name)?),
             (None, None) => Ok(Model::preset(default)?),
         }

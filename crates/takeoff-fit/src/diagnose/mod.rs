@@ -305,13 +305,23 @@ pub fn diagnose(
     for c in cands.iter_mut() {
         c.explanation = explanation::finish_explanation(c, misfit.noise);
     }
-    let verdict = explanation::verdict(
+    let mut verdict = explanation::verdict(
         &cands,
         result.rmse_n,
         misfit.noise,
         misfit.fits_to_noise,
         misfit.white.white,
     );
+    // Beyond the library: when no library effect is significant, the
+    // discovered force (if one was proposed) is the finding.
+    if !cands.iter().any(|c| c.significant) {
+        if let Some(p) = missing_force.as_ref().and_then(|m| m.proposed_effect.as_ref()) {
+            verdict.push_str(&format!(
+                "; beyond the library, a discovered force `{}` ({}) lowers it to {:.1} N (see missing force)",
+                p.name, p.formula, p.rmse_after_n
+            ));
+        }
+    }
     Diagnosis {
         model: result.model.clone(),
         effects: result.effects.clone(),

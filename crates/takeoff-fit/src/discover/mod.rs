@@ -68,8 +68,9 @@ pub struct Dependence {
     pub amplitude: f64,
     /// Unit of `amplitude`.
     pub amplitude_unit: String,
-    /// The shape's grid choices (SI units), e.g. a bump's centre and width.
-    pub settings: Vec<(String, f64)>,
+    /// The shape's grid choices by name (SI units), e.g. a bump's centre
+    /// and width.
+    pub settings: std::collections::BTreeMap<String, f64>,
     /// RMSE after refitting the whole model with this dependence as an
     /// effect (N), when it was refitted.
     #[serde(rename = "refit_rmse_N")]
@@ -168,8 +169,20 @@ pub struct ProposedEffect {
     pub force_peak_n: f64,
     /// Time of `force_peak_N` (s after touch-down).
     pub force_peak_time_s: f64,
-    /// The refitted dependences, best first: variable, RMSE after (N), ΔBIC.
-    pub refits: Vec<(String, f64, f64)>,
+    /// The refitted dependences, best first.
+    pub refits: Vec<Refit>,
+}
+
+/// One dependence refitted as an effect.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Refit {
+    /// Its variable.
+    pub variable: String,
+    /// RMSE of the refit (N).
+    #[serde(rename = "rmse_N")]
+    pub rmse_n: f64,
+    /// ΔBIC of adding it.
+    pub delta_bic: f64,
 }
 
 /// The model's state at each compared sample in its stance, and the leg's
@@ -545,7 +558,11 @@ pub fn discover(
             force_peak_time_s: peak_t,
             refits: props
                 .iter()
-                .map(|p| (p.spec.variable.name().to_string(), p.rmse_n, p.delta_bic))
+                .map(|p| Refit {
+                    variable: p.spec.variable.name().to_string(),
+                    rmse_n: p.rmse_n,
+                    delta_bic: p.delta_bic,
+                })
                 .collect(),
         });
     }
