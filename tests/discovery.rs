@@ -12,8 +12,7 @@ use common::{fixture, run, run_json};
 use serde_json::Value;
 
 fn truth(name: &str) -> Value {
-    let text =
-        std::fs::read_to_string(fixture(&format!("discovery/{name}.truth.json"))).unwrap();
+    let text = std::fs::read_to_string(fixture(&format!("discovery/{name}.truth.json"))).unwrap();
     serde_json::from_str(&text).unwrap()
 }
 
@@ -32,7 +31,12 @@ fn each_hidden_force_outside_the_library_is_found_named_and_fitted_to_the_floor(
     // the refit's RMSE over the noise floor is issue 14's acceptance.
     // Measured when written: active-push 7.8 N (floor 8.3), bottoming 7.7
     // (7.6), quadratic-damping 9.1 (8.7), active-push-300hz 8.0 (8.7).
-    for name in ["active-push", "bottoming", "quadratic-damping", "active-push-300hz"] {
+    for name in [
+        "active-push",
+        "bottoming",
+        "quadratic-damping",
+        "active-push-300hz",
+    ] {
         let t = truth(name);
         let d = diagnose(name, &["--refit", "0"]);
         let m = &d["missing_force"];
@@ -49,7 +53,11 @@ fn each_hidden_force_outside_the_library_is_found_named_and_fitted_to_the_floor(
             "{name}: the hidden force acts along the leg"
         );
         let p = &m["proposed_effect"];
-        assert!(p.is_object(), "{name}: no effect proposed: {}", m["summary"]);
+        assert!(
+            p.is_object(),
+            "{name}: no effect proposed: {}",
+            m["summary"]
+        );
         let floor = d["noise_floor_N"].as_f64().unwrap();
         let after = p["rmse_after_N"].as_f64().unwrap();
         assert!(
@@ -67,7 +75,8 @@ fn each_hidden_force_outside_the_library_is_found_named_and_fitted_to_the_floor(
             (peak - true_peak).abs() <= 0.1 * true_peak.abs(),
             "{name}: peak {peak} N, truth {true_peak} N"
         );
-        let dt = p["force_peak_time_s"].as_f64().unwrap() - t["hidden"]["peak_time_s"].as_f64().unwrap();
+        let dt =
+            p["force_peak_time_s"].as_f64().unwrap() - t["hidden"]["peak_time_s"].as_f64().unwrap();
         assert!(dt.abs() <= 0.005, "{name}: peak time off by {dt} s");
         assert!(
             p["spec"]["variable"].as_str().unwrap() == want,
@@ -130,10 +139,22 @@ fn a_library_effect_is_still_found_by_the_library() {
         let want = t["expected"]["library_effect"].as_str().unwrap();
         let d = diagnose(name, &[]);
         let first = &d["candidates"][0];
-        assert_eq!(first["effect"].as_str().unwrap(), want, "{name}: {}", d["verdict"]);
-        assert_eq!(first["significant"], true, "{name}: {}", first["explanation"]);
+        assert_eq!(
+            first["effect"].as_str().unwrap(),
+            want,
+            "{name}: {}",
+            d["verdict"]
+        );
+        assert_eq!(
+            first["significant"], true,
+            "{name}: {}",
+            first["explanation"]
+        );
         assert!(
-            !d["verdict"].as_str().unwrap().contains("beyond the library"),
+            !d["verdict"]
+                .as_str()
+                .unwrap()
+                .contains("beyond the library"),
             "{name}: {}",
             d["verdict"]
         );
@@ -191,4 +212,47 @@ fn a_saved_effect_fits_another_trial_and_a_bad_file_is_named() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("bad.json:3:"), "{err}");
     assert!(err.contains("--save-effect"), "{err}");
+}
+
+#[test]
+fn the_ladder_ends_at_the_discovered_force_and_leaves_the_library_its_own() {
+    // Source: issue 14 part 4; measured when written: active-push
+    // spring-mass 994.3 → swing-mass 503.9 → leg-lengthening 71.8 →
+    // discovered-time 7.8 N (floor 8.3); control-library ends with the
+    // library's leg-damping at 8.2 N.
+    let dir = tempfile::tempdir().unwrap();
+    let trial = fixture("discovery/active-push.csv");
+    let l = run_json(
+        dir.path(),
+        &["ladder", trial.to_str().unwrap(), "--json"],
+        0,
+    );
+    let rungs = l["rungs"].as_array().unwrap();
+    let added: Vec<&str> = rungs.iter().filter_map(|r| r["added"].as_str()).collect();
+    assert_eq!(
+        added,
+        ["swing-mass", "leg-lengthening", "discovered-time"],
+        "no library effect stacked in before the discovered force"
+    );
+    let last = rungs.last().unwrap();
+    let floor = last["noise_floor_N"].as_f64().unwrap();
+    assert!(last["rmse_N"].as_f64().unwrap() <= 1.2 * floor, "{last}");
+
+    let trial = fixture("discovery/control-library.csv");
+    let l = run_json(
+        dir.path(),
+        &["ladder", trial.to_str().unwrap(), "--json"],
+        0,
+    );
+    let added: Vec<&str> = l["rungs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|r| r["added"].as_str())
+        .collect();
+    assert_eq!(added.last(), Some(&"leg-damping"), "{added:?}");
+    assert!(
+        !added.iter().any(|a| a.starts_with("discovered")),
+        "{added:?}"
+    );
 }

@@ -128,14 +128,22 @@ pub fn save_effect(
     path: &std::path::Path,
     force: bool,
 ) -> anyhow::Result<()> {
-    let Some(p) = d.missing_force.as_ref().and_then(|m| m.proposed_effect.as_ref()) else {
+    let Some(p) = d
+        .missing_force
+        .as_ref()
+        .and_then(|m| m.proposed_effect.as_ref())
+    else {
         ctx.note(format!(
             "note: --save-effect {}: nothing written, the diagnosis proposes no effect (no missing force along the leg stands out, or no shape of the library explains it)",
             path.display()
         ));
         return Ok(());
     };
-    super::output::write_file(path, serde_json::to_string_pretty(&p.spec)?.as_bytes(), force)?;
+    super::output::write_file(
+        path,
+        serde_json::to_string_pretty(&p.spec)?.as_bytes(),
+        force,
+    )?;
     ctx.note(format!(
         "wrote {} ({}); add it with --effects ...,discovered:{}",
         path.display(),
@@ -272,7 +280,11 @@ fn spec_values(s: &takeoff_model::DiscoveredSpec) -> String {
     use takeoff_model::effects::discovered::Shape;
     let a = format!("A = {:.4} {}", s.amplitude, s.amplitude_unit());
     let unit = s.variable.unit();
-    let (scale, shown) = if unit == "s" { (1e3, "ms") } else { (1.0, unit) };
+    let (scale, shown) = if unit == "s" {
+        (1e3, "ms")
+    } else {
+        (1.0, unit)
+    };
     match s.shape {
         Shape::Bump { centre, width } => format!(
             "{a}, c = {:.4} {shown}, w = {:.4} {shown}",

@@ -100,8 +100,42 @@ fn rung(outcome: FitOutcome, d: Diagnosis, added: Option<String>, note: Option<S
     }
 }
 
+/// A library effect is added only when its refit removes at least this
+/// share of the squared error the diagnosis's discovered force removes
+/// (docs/discovery.md): on a hidden stop (bottoming) the library's
+/// stiffening spring took 65% of it (85.0 → 50.5 N against 85.0 → 7.7 N)
+/// and would have been the first of several partial explanations; where a
+/// library effect is the truth its refit removes as much as the discovered
+/// force (100% on both library controls of fixtures/discovery).
+pub const LIBRARY_SHARE: f64 = 0.8;
+
+/// The discovered force's spec and refit when the ladder should add it
+/// instead of `library` (the diagnosis's best significant library
+/// candidate, if any): a proposed effect exists, and `library` is absent or
+/// removes less than [`LIBRARY_SHARE`] of the squared error it removes.
+fn discovered_instead(
+    d: &Diagnosis,
+    library: Option<&crate::diagnose::Candidate>,
+) -> Option<(takeoff_model::DiscoveredSpec, Box<FitOutcome>)> {
+    let m = d.missing_force.as_ref()?;
+    let p = m.proposed_effect.as_ref()?;
+    let refit = m.refit.clone()?;
+    let r0 = d.rmse_n * d.rmse_n;
+    let gain_disc = r0 - p.rmse_after_n * p.rmse_after_n;
+    if gain_disc <= 0.0 {
+        return None;
+    }
+    let take = match library.and_then(|c| c.rmse_after_n) {
+        None => true,
+        Some(after) => r0 - after * after < LIBRARY_SHARE * gain_disc,
+    };
+    take.then(|| (p.spec.clone(), refit))
+}
+
 /// From `problem`'s model, add the best significant effect of each
-/// diagnosis until none is left (or `max_added` were added). `candidates`
+/// diagnosis until none is left (or `max_added` were added): a library
+/// effect, or the diagnosis's discovered force when it explains clearly
+/// more ([`LIBRARY_SHARE`]). `candidates`
 /// are the effects it may add. The first rung is fitted through the presets
 /// its model contains ([`fit_nested`]); each next rung is the diagnosis's
 /// refit of the added effect, fitted also from the previous rung's optimum
@@ -132,7 +166,37 @@ pub fn ladder(
     let mut rungs = vec![rung(first, d.clone(), None, first_note)];
     let mut model = problem.model().clone();
     for _ in 0..max_added {
-        let Some(best) = d.candidates.iter().find(|c| c.significant).cloned() else {
+        let library = d.candidates.iter().find(|c| c.significant).cloned();
+        if let Some((spec, refit)) = discovered_instead(&d, library.as_ref()) {
+            // Beyond the library: the discovered force explains what the
+            // best library effect explains only in part (or nothing in the
+            // library does).
+            let Ok(effect) = takeoff_model::Discovered::new(spec) else {
+                break;
+            };
+            let name = takeoff_model::Effect::name(&effect);
+            let Ok(m) = model.with_effect(Arc::new(effect)) else {
+                break;
+            };
+            model = m;
+            let free: Vec<&str> = refit.result.free.iter().map(String::as_str).collect();
+            let p = problem.with_model(model.clone(), refit.result.values(), &free)?;
+            progress(FitProgress::Rung {
+                index: rungs.len(),
+                added: Some(name),
+            });
+            d = diagnose(
+                &p,
+                &refit.result,
+                &refit.artefacts,
+                candidates,
+                opts,
+                progress,
+            );
+            rungs.push(rung(*refit, d.clone(), Some(name.to_string()), None));
+            continue;
+        }
+        let Some(best) = library else {
             break;
         };
         let Some(refit) = best.refit.clone() else {

@@ -24,6 +24,7 @@ mod force;
 mod html;
 mod ladder;
 mod maps;
+mod missing;
 mod plot;
 mod profile;
 mod squad;
@@ -165,19 +166,34 @@ pub fn render(input: &Input) -> Result<Rendered, ReportError> {
         });
     }
     if let Some(d) = &input.diagnosis {
+        let mut figures = vec![Figure {
+            file: "diagnosis.svg".into(),
+            title: "residual by phase and the candidates' refits".into(),
+            caption: format!(
+                "Left: RMS of the residual (model − measured) by phase and component against the noise floor of the recording ({:.1} N). Right: the RMSE each refitted candidate effect would leave (blue: significant), against the RMSE now (orange) and the noise floor (dashed).",
+                d.noise_floor_n
+            ),
+            svg: diagnosis::diagnosis(d, &input.phase_rule)?,
+        }];
+        if let Some(m) = d.missing_force.as_ref().filter(|m| m.present) {
+            if let Some(svg) = missing::missing(m) {
+                figures.push(Figure {
+                    file: "missing_force.svg".into(),
+                    title: "the force the model lacks".into(),
+                    caption: format!(
+                        "Left: the missing force (measured − model) over the model's stance, along the leg (blue, + pushing the body away from the foot) and across it (orange, + forwards), smoothed by a Gaussian kernel of {:.0} ms chosen by cross-validation over 10 ms blocks, with its 95% band from the noise floor (shaded); dashed: the force of the dependence it follows best, once the fitted parameters re-adjust. Right: the missing force along the leg against that variable, with the dependence's shape. {}",
+                        m.bandwidth_s * 1e3,
+                        m.summary
+                    ),
+                    svg: svg?,
+                });
+            }
+        }
         sections.push(Section {
             id: "diagnosis".into(),
             heading: "Diagnosis: where the model fails and what it lacks".into(),
             html: html::diagnosis(d, &input.phase_rule),
-            figures: vec![Figure {
-                file: "diagnosis.svg".into(),
-                title: "residual by phase and the candidates' refits".into(),
-                caption: format!(
-                    "Left: RMS of the residual (model − measured) by phase and component against the noise floor of the recording ({:.1} N). Right: the RMSE each refitted candidate effect would leave (blue: significant), against the RMSE now (orange) and the noise floor (dashed).",
-                    d.noise_floor_n
-                ),
-                svg: diagnosis::diagnosis(d, &input.phase_rule)?,
-            }],
+            figures,
             after: String::new(),
         });
     }

@@ -315,7 +315,10 @@ pub fn diagnose(
     // Beyond the library: when no library effect is significant, the
     // discovered force (if one was proposed) is the finding.
     if !cands.iter().any(|c| c.significant) {
-        if let Some(p) = missing_force.as_ref().and_then(|m| m.proposed_effect.as_ref()) {
+        if let Some(p) = missing_force
+            .as_ref()
+            .and_then(|m| m.proposed_effect.as_ref())
+        {
             verdict.push_str(&format!(
                 "; beyond the library, a discovered force `{}` ({}) lowers it to {:.1} N (see missing force)",
                 p.name, p.formula, p.rmse_after_n

@@ -25,7 +25,7 @@ pub mod library;
 pub mod propose;
 pub mod smooth;
 
-use crate::fit::{FitArtefacts, FitOptions, FitProgress};
+use crate::fit::{FitArtefacts, FitOptions, FitOutcome, FitProgress};
 use crate::problem::FitProblem;
 use crate::result::FitResult;
 use library::{Scored, States, Term};
@@ -103,7 +103,7 @@ pub struct MissingSeries {
 }
 
 /// What the fitted model lacks (`diagnose --json`: `missing_force`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct MissingForce {
     /// True when a missing force stands out of the noise (module docs).
     pub present: bool,
@@ -140,6 +140,10 @@ pub struct MissingForce {
     pub summary: String,
     /// The series for the figure.
     pub series: MissingSeries,
+    /// The proposed effect's refit with its artefacts, for the ladder (not
+    /// serialised).
+    #[serde(skip)]
+    pub refit: Option<Box<FitOutcome>>,
 }
 
 /// An effect made from a discovered dependence and refitted with the whole
@@ -463,6 +467,7 @@ fn estimate(
         ambiguous,
         proposed_effect: None,
         summary: String::new(),
+        refit: None,
         series: MissingSeries {
             time_s: t.clone(),
             along_n: sa.values,
@@ -565,6 +570,7 @@ pub fn discover(
                 })
                 .collect(),
         });
+        mf.refit = Some(Box::new(best.outcome.clone()));
     }
     mf.summary = summary(&mf, noise_n);
     Some(mf)
