@@ -169,6 +169,7 @@ fn a_fit_that_runs_out_of_budget_says_it_did_not_converge() {
     o.ga.population = 8;
     o.lm_starts = 1;
     o.lm_patience = 1;
+    o.polish_rounds = 0;
     o.bootstrap = 0;
     let r = fit(&problem, &o, &|_| {}).result;
     assert!(!r.converged);

@@ -46,6 +46,10 @@ pub struct FitOptions {
     /// reports the spread of the runs' optima (`FitResult::restarts`). The
     /// warm starts are refined in the first run only. 0: none.
     pub restarts: usize,
+    /// How many more budgets the best start's refinement may take when it
+    /// ran out of evaluations before converging (default
+    /// [`DEFAULT_POLISH_ROUNDS`]; 0: none, every start gets one budget).
+    pub polish_rounds: usize,
 }
 
 /// The default [`FitOptions::lm_starts`]: measured on the fixtures and the
@@ -67,6 +71,7 @@ impl FitOptions {
             record_timing: false,
             warm_starts: Vec::new(),
             restarts: 0,
+            polish_rounds: DEFAULT_POLISH_ROUNDS,
         }
     }
 }
@@ -280,7 +285,13 @@ fn run(
         });
         ends.push(End { lm: out, from });
     }
-    polish_best(problem, &mut ends, &mut reports, opts.lm_patience);
+    polish_best(
+        problem,
+        &mut ends,
+        &mut reports,
+        opts.lm_patience,
+        opts.polish_rounds,
+    );
     Run {
         ends,
         reports,
@@ -289,13 +300,14 @@ fn run(
     }
 }
 
-/// The most budgets the best start's refinement is continued by when it
-/// ran out of evaluations before converging ([`polish_best`]).
-const POLISH_ROUNDS: usize = 4;
+/// The default of [`FitOptions::polish_rounds`]: the most budgets the best
+/// start's refinement is continued by when it ran out of evaluations before
+/// converging ([`polish_best`]).
+pub const DEFAULT_POLISH_ROUNDS: usize = 4;
 
 /// Continues the refinement of the lowest end in `ends` from where it
 /// stopped, with a fresh budget, while it ran out of evaluations before
-/// converging (up to [`POLISH_ROUNDS`] times), and writes the continued end
+/// converging (up to `rounds` times), and writes the continued end
 /// into its `reports` row (evaluations summed). The other starts keep their
 /// budget: a start that stopped early above the best does not decide the
 /// optimum, while the best one's unfinished descent along a flat valley would
@@ -307,12 +319,13 @@ fn polish_best(
     ends: &mut [End],
     reports: &mut [StartReport],
     patience: usize,
+    rounds: usize,
 ) {
     let Some(best) = (0..ends.len()).min_by(|&a, &b| ends[a].lm.cost.total_cmp(&ends[b].lm.cost))
     else {
         return;
     };
-    for _ in 0..POLISH_ROUNDS {
+    for _ in 0..rounds {
         let e = &ends[best].lm;
         if e.converged
             || !matches!(
