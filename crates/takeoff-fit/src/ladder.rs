@@ -125,6 +125,13 @@ fn discovered_instead(
     if gain_disc <= 0.0 {
         return None;
     }
+    // A wrong touch-down state is corrected first: it is the input, not a
+    // missing effect, and a force fitted around a guessed angle of attack
+    // would be blamed for the guess (the raw Fukuchi stance: freeing the
+    // state takes 160.2 → 109.5 N, a time bump alone 75.5 N).
+    if library.is_some_and(|c| c.effect == crate::diagnose::TOUCHDOWN_STATE) {
+        return None;
+    }
     let take = match library.and_then(|c| c.rmse_after_n) {
         None => true,
         Some(after) => r0 - after * after < LIBRARY_SHARE * gain_disc,
@@ -167,7 +174,19 @@ pub fn ladder(
     let mut model = problem.model().clone();
     for _ in 0..max_added {
         let library = d.candidates.iter().find(|c| c.significant).cloned();
-        if let Some((spec, refit)) = discovered_instead(&d, library.as_ref()) {
+        // One discovered force per ladder: it describes what the library
+        // leaves; a second would be fitted to the first one's misfit (on
+        // the raw Fukuchi stance a time bump, then a compression term).
+        let discovered_already = model
+            .effect_names()
+            .iter()
+            .any(|n| n.starts_with("discovered"));
+        let instead = if discovered_already {
+            None
+        } else {
+            discovered_instead(&d, library.as_ref())
+        };
+        if let Some((spec, refit)) = instead {
             // Beyond the library: the discovered force explains what the
             // best library effect explains only in part (or nothing in the
             // library does).

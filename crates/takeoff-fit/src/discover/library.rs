@@ -292,7 +292,9 @@ pub fn score(
 ) -> Option<Scored> {
     let projected = column - q * (q.transpose() * column);
     let pp = projected.norm_squared();
-    if pp <= 1e-300 || !pp.is_finite() {
+    // Nothing left after the projection (to rounding): the parameters
+    // absorb the term entirely.
+    if pp <= 1e-20 * column.norm_squared() || pp <= 1e-300 || !pp.is_finite() {
         return None;
     }
     // Minimise |r + a φ̃|².

@@ -39,6 +39,11 @@ use takeoff_model::DiscoveredSpec;
 /// peak (10–15 ms).
 pub const MIN_STRETCH_S: f64 = 0.010;
 
+/// A bump in time centred this early (s after touch-down) lies in the
+/// passive phase of the diagnosis (its first 40 ms), where an impact acts:
+/// it is described as a transient, not an active push.
+pub const IMPACT_PHASE_S: f64 = 0.040;
+
 /// A fit whose RMSE is within this factor of the noise floor lacks nothing
 /// the record can show (the diagnosis's "fits to noise" rule).
 pub const FLOOR_FACTOR: f64 = 1.15;
@@ -339,8 +344,8 @@ fn estimate(
     // The longest stretch beyond 3 SE, either component.
     let dt = problem.measurement().dt();
     let (mut best_run, mut run) = (0.0f64, 0.0f64);
-    for j in 0..t.len() {
-        if sa.values[j].abs() > 3.0 * se[j] || sc.values[j].abs() > 3.0 * se[j] {
+    for ((a, c), e) in sa.values.iter().zip(&sc.values).zip(&se) {
+        if a.abs() > 3.0 * e || c.abs() > 3.0 * e {
             run += dt;
             best_run = best_run.max(run);
         } else {
@@ -691,7 +696,12 @@ fn summary(m: &MissingForce, noise_n: f64) -> String {
                 s.push_str(&format!(", not {} ({other})", e.variable.replace('_', " ")));
             }
         }
+        let early = d
+            .settings
+            .get("centre_s")
+            .is_some_and(|c| *c <= IMPACT_PHASE_S);
         s.push_str(match d.variable.as_str() {
+            "time" if early => ": a short transient early in the stance, where the impact of touch-down acts: a distal mass decelerated at touch-down (the swing-mass effect) or a heel strike the model's foot does not have, more than an active push",
             "time" => ": an active push, as from an arm swing or a late extension of the hip and knee, follows time rather than the leg's state",
             "leg_compression" => ": a leg whose force grows with compression beyond what the spring gives (a stop, a stiffer tissue)",
             "leg_compression_rate" => ": a damping that follows the rate of compression",

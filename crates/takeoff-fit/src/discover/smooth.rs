@@ -146,9 +146,12 @@ mod tests {
 
     #[test]
     fn a_smooth_bump_is_kept_and_white_noise_averaged_out() {
-        // A 400 N Gaussian bump (sd 15 ms) at 1 kHz plus uniform noise of
-        // sd 10 N (±17.3 N): the smoothed bump's peak within 5% of 400 N,
-        // and the residual noise below a third of the sample noise.
+        // A 400 N Gaussian bump (sd σ = 15 ms) at 1 kHz plus uniform noise of
+        // sd 10 N (±17.3 N). Source: a Gaussian of sd σ smoothed by a
+        // Gaussian kernel of sd h keeps its area and has the sd √(σ² + h²),
+        // so its peak is 400 σ/√(σ² + h²) (379.5 N at h = 5 ms); the
+        // smoothed peak within 8 N of that, and the residual noise below a
+        // third of the sample noise.
         let t: Vec<f64> = (0..250).map(|i| i as f64 * 1e-3).collect();
         let mut seed = 7;
         let truth: Vec<f64> = t
@@ -158,7 +161,17 @@ mod tests {
         let y: Vec<f64> = truth.iter().map(|v| v + 34.64 * lcg(&mut seed)).collect();
         let s = smooth(&t, &y).unwrap();
         let peak = s.values.iter().cloned().fold(f64::MIN, f64::max);
-        assert!((peak - 400.0).abs() < 20.0, "{peak} at h {}", s.bandwidth_s);
+        let h = s.bandwidth_s;
+        let expected = 400.0 * 0.015 / (0.015f64.powi(2) + h * h).sqrt();
+        assert!(
+            (peak - expected).abs() < 8.0,
+            "{peak} at h {h}: expected {expected}"
+        );
+        assert!(h <= 0.008, "a 15 ms bump is not smoothed away: h {h}");
+        let truth: Vec<f64> = t
+            .iter()
+            .map(|&x| expected * (-0.5 * (x - 0.1).powi(2) / (0.015f64.powi(2) + h * h)).exp())
+            .collect();
         let rms = (s
             .values
             .iter()
