@@ -327,7 +327,10 @@ fn estimate(
     // One bandwidth for both, the wider (a force has one time scale).
     let (sa, sc) = if (sa.bandwidth_s - sc.bandwidth_s).abs() > 0.0 {
         let h = sa.bandwidth_s.max(sc.bandwidth_s);
-        (at_bandwidth(t, &along, h), at_bandwidth(t, &across, h))
+        (
+            smooth::smooth_with(t, &along, h),
+            smooth::smooth_with(t, &across, h),
+        )
     } else {
         (sa, sc)
     };
@@ -622,10 +625,6 @@ fn effect_peak(
         half.last().copied().unwrap_or(0.0),
     ];
     (best, at, window)
-}
-
-fn at_bandwidth(t: &[f64], y: &[f64], h: f64) -> smooth::Smoothed {
-    smooth::smooth_with(t, y, h)
 }
 
 /// The values of `variable` at the samples (SI units; products multiplied).
