@@ -3,6 +3,7 @@
 //! resumes; the same seed gives byte-identical results at any thread count;
 //! a fit that runs out of budget says so with its own exit code.
 
+#[path = "../common/mod.rs"]
 mod common;
 
 use common::*;
