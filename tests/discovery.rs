@@ -237,6 +237,30 @@ fn the_ladder_ends_at_the_discovered_force_and_leaves_the_library_its_own() {
     let last = rungs.last().unwrap();
     let floor = last["noise_floor_N"].as_f64().unwrap();
     assert!(last["rmse_N"].as_f64().unwrap() <= 1.2 * floor, "{last}");
+    // The document rebuilds its discovered force on its own: the rung's fit
+    // records its definition, and `takeoff report` re-simulates every rung.
+    let spec = &last["fit"]["discovered_effects"][0];
+    assert_eq!(spec["variable"], "time", "{spec}");
+    assert_eq!(spec["shape"]["kind"], "bump", "{spec}");
+    let doc = dir.path().join("ladder.json");
+    std::fs::write(&doc, serde_json::to_string(&l).unwrap()).unwrap();
+    let out = dir.path().join("report");
+    let (code, _, err) = run(
+        dir.path(),
+        &[
+            "report",
+            doc.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(
+        html.contains("two-mass+discovered-time"),
+        "the last rung is drawn"
+    );
+    assert!(!html.contains("cannot rebuild"), "every rung re-simulated");
 
     let trial = fixture("discovery/control-library.csv");
     let l = run_json(

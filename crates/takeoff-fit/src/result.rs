@@ -309,6 +309,11 @@ pub struct FitResult {
     pub model: String,
     /// Its effects, in order.
     pub effects: Vec<String>,
+    /// The definitions of the discovered forces among `effects` (none for a
+    /// model of the library's effects only), so that the document rebuilds
+    /// its model on its own (`takeoff report`, a ladder's rungs).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub discovered_effects: Vec<takeoff_model::DiscoveredSpec>,
     /// Random seed of the GA and the bootstrap.
     pub seed: u64,
     /// Checksum of the input data.

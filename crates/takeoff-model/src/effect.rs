@@ -199,6 +199,13 @@ pub trait Effect: Send + Sync + fmt::Debug {
     /// The parameters, in the order in which [`Effect::forces`] receives them.
     fn params(&self) -> &[ParamSpec];
 
+    /// The definition of an effect made from data rather than code (a force
+    /// the diagnosis discovered), so that a result document can rebuild the
+    /// model it was fitted with. `None` for effects defined in code.
+    fn discovered_spec(&self) -> Option<&crate::effects::discovered::DiscoveredSpec> {
+        None
+    }
+
     /// Which hooks this effect implements (default: all, which is always
     /// correct; naming fewer only saves time).
     fn hooks(&self) -> Hooks {

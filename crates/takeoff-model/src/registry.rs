@@ -40,6 +40,16 @@ impl Registry {
         }
     }
 
+    /// The built-in effects and the discovered forces of `specs` (as a
+    /// result document records them), or the first spec's error in words.
+    pub fn builtin_with(specs: &[crate::DiscoveredSpec]) -> Result<Registry, String> {
+        let mut registry = Registry::builtin();
+        for spec in specs {
+            registry.register(Arc::new(crate::Discovered::new(spec.clone())?));
+        }
+        Ok(registry)
+    }
+
     /// Adds an effect (a user's own, for example). An effect of the same
     /// name is replaced.
     pub fn register(&mut self, effect: Arc<dyn Effect>) {

@@ -79,12 +79,20 @@ impl ModelRun {
     pub fn from_result(r: &FitResult, model: Option<Model>) -> Result<ModelRun, ReportError> {
         let model = match model {
             Some(m) => m,
-            None => Model::from_effect_names(&r.effects, &Registry::builtin()).map_err(|e| {
-                ReportError::Rebuild {
-                    model: r.model.clone(),
-                    source: e,
-                }
-            })?,
+            None => {
+                let registry = Registry::builtin_with(&r.discovered_effects).map_err(|e| {
+                    ReportError::Discovered {
+                        model: r.model.clone(),
+                        message: e,
+                    }
+                })?;
+                Model::from_effect_names(&r.effects, &registry).map_err(|e| {
+                    ReportError::Rebuild {
+                        model: r.model.clone(),
+                        source: e,
+                    }
+                })?
+            }
         };
         // By name: a document written before models were put in one
         // canonical order lists its parameters in the order it was spelt.

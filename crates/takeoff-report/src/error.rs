@@ -55,6 +55,14 @@ pub enum ReportError {
         /// Why.
         source: ModelError,
     },
+    /// A result whose recorded discovered force is not a valid definition.
+    #[error("cannot rebuild the discovered force of the model {model}: {message}; the result's `discovered_effects` was edited or damaged, so run the fit again")]
+    Discovered {
+        /// The model's name.
+        model: String,
+        /// What is wrong with the definition.
+        message: String,
+    },
     /// A result whose parameters do not fit its model.
     #[error("the result holds {held} model parameters, the model {model} has {wanted}")]
     ParameterCount {

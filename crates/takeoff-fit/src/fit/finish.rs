@@ -50,6 +50,11 @@ pub(super) fn finish(
         tool_version: env!("CARGO_PKG_VERSION").into(),
         model: model.name().to_string(),
         effects: model.effect_names().iter().map(|s| s.to_string()).collect(),
+        discovered_effects: model
+            .effects()
+            .iter()
+            .filter_map(|e| e.discovered_spec().cloned())
+            .collect(),
         seed: opts.seed,
         input_checksum: problem.measurement().checksum.clone(),
         parameters,

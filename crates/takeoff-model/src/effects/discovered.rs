@@ -344,6 +344,9 @@ impl Effect for Discovered {
     fn signature(&self) -> &'static str {
         "the force the diagnosis found missing, with the dependence it found"
     }
+    fn discovered_spec(&self) -> Option<&DiscoveredSpec> {
+        Some(&self.spec)
+    }
     fn params(&self) -> &[ParamSpec] {
         &self.params
     }
