@@ -68,6 +68,46 @@ pub struct Term {
     pub effect: Option<(Variable, Shape)>,
 }
 
+/// Values per unit amplitude of the effect `(variable, shape)` at the
+/// samples of `s`, computed by the effect's own formula
+/// ([`Variable::value_of`], [`Shape::eval`]), so that the column scored here
+/// is exactly the force the proposed effect would add.
+fn column(s: &States, variable: Variable, shape: Shape) -> Vec<f64> {
+    let own = shape.own();
+    (0..s.time.len())
+        .map(|i| {
+            let z = variable.value_of(
+                s.time[i],
+                s.compression[i],
+                s.compression_rate[i],
+                s.angle[i],
+            );
+            shape.eval(variable, z, &own)
+        })
+        .collect()
+}
+
+/// A term of the effect `(variable, shape)`, its values from [`column`].
+fn effect_term(
+    s: &States,
+    (variable, shape): (Variable, Shape),
+    term: String,
+    words: String,
+    unit: &str,
+    settings: Vec<(&'static str, f64)>,
+) -> Term {
+    Term {
+        variable: variable.name(),
+        term,
+        shape: words,
+        values: column(s, variable, shape),
+        unit: unit.into(),
+        grid_parameters: settings.len(),
+        settings,
+        effect: Some((variable, shape)),
+    }
+}
+
 /// The library of [`Term`]s for `s`.
 pub fn terms(s: &States) -> Vec<Term> {
     let n = s.time.len();
@@ -80,143 +120,111 @@ pub fn terms(s: &States) -> Vec<Term> {
     for &w in &[0.008, 0.012, 0.018, 0.025, 0.035] {
         let mut c = 0.005;
         while c < t_end {
-            out.push(Term {
-                variable: "time",
-                term: format!("gauss(time; {:.0} ms, {:.0} ms)", c * 1e3, w * 1e3),
-                shape: format!(
-                    "a bump in time centred {:.0} ms after touch-down, {:.0} ms wide (sd)",
-                    c * 1e3,
-                    w * 1e3
-                ),
-                values: s
-                    .time
-                    .iter()
-                    .map(|&t| (-0.5 * ((t - c) / w).powi(2)).exp())
-                    .collect(),
-                unit: "N".into(),
-                grid_parameters: 2,
-                settings: vec![("centre_s", c), ("width_s", w)],
-                effect: Some((
+            out.push(effect_term(
+                s,
+                (
                     Variable::Time,
                     Shape::Bump {
                         centre: c,
                         width: w,
                     },
-                )),
-            });
+                ),
+                format!("gauss(time; {:.0} ms, {:.0} ms)", c * 1e3, w * 1e3),
+                format!(
+                    "a bump in time centred {:.0} ms after touch-down, {:.0} ms wide (sd)",
+                    c * 1e3,
+                    w * 1e3
+                ),
+                "N",
+                vec![("centre_s", c), ("width_s", w)],
+            ));
             c += 0.005;
         }
     }
-    out.push(Term {
-        variable: "time",
-        term: "time".into(),
-        shape: "a force growing in proportion to the time since touch-down".into(),
-        values: s.time.clone(),
-        unit: "N/s".into(),
-        grid_parameters: 0,
-        settings: vec![],
-        effect: Some((Variable::Time, Shape::Linear)),
-    });
+    out.push(effect_term(
+        s,
+        (Variable::Time, Shape::Linear),
+        "time".into(),
+        "a force growing in proportion to the time since touch-down".into(),
+        "N/s",
+        vec![],
+    ));
     // leg compression.
-    let c = &s.compression;
-    out.push(Term {
-        variable: "leg_compression",
-        term: "leg_compression".into(),
-        shape: "proportional to the leg's compression (a stiffer leg)".into(),
-        values: c.clone(),
-        unit: "N/m".into(),
-        grid_parameters: 0,
-        settings: vec![],
-        effect: Some((Variable::LegCompression, Shape::Linear)),
-    });
-    out.push(Term {
-        variable: "leg_compression",
-        term: "leg_compression^2".into(),
-        shape: "growing with the square of the leg's compression".into(),
-        values: c.iter().map(|v| v * v.abs()).collect(),
-        unit: "N/m^2".into(),
-        grid_parameters: 0,
-        settings: vec![],
-        effect: Some((Variable::LegCompression, Shape::Square)),
-    });
-    let c_max = c.iter().cloned().fold(0.0, f64::max);
+    out.push(effect_term(
+        s,
+        (Variable::LegCompression, Shape::Linear),
+        "leg_compression".into(),
+        "proportional to the leg's compression (a stiffer leg)".into(),
+        "N/m",
+        vec![],
+    ));
+    out.push(effect_term(
+        s,
+        (Variable::LegCompression, Shape::Square),
+        "leg_compression^2".into(),
+        "growing with the square of the leg's compression".into(),
+        "N/m^2",
+        vec![],
+    ));
+    let c_max = s.compression.iter().cloned().fold(0.0, f64::max);
     if c_max > 1e-3 {
         for q in [0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9] {
             let rb = q * c_max;
-            out.push(Term {
-                variable: "leg_compression",
-                term: format!("max(0, leg_compression - {:.3} m)", rb),
-                shape: format!(
+            out.push(effect_term(
+                s,
+                (Variable::LegCompression, Shape::Hinge { threshold: rb }),
+                format!("max(0, leg_compression - {:.3} m)", rb),
+                format!(
                     "a stop that engages beyond {:.1} cm of compression (bottoming out)",
                     rb * 100.0
                 ),
-                values: c.iter().map(|v| (v - rb).max(0.0)).collect(),
-                unit: "N/m".into(),
-                grid_parameters: 1,
-                settings: vec![("threshold_m", rb)],
-                effect: Some((Variable::LegCompression, Shape::Hinge { threshold: rb })),
-            });
+                "N/m",
+                vec![("threshold_m", rb)],
+            ));
         }
     }
     // compression rate.
-    let v = &s.compression_rate;
-    out.push(Term {
-        variable: "leg_compression_rate",
-        term: "leg_compression_rate".into(),
-        shape: "proportional to the compression rate (a linear damper)".into(),
-        values: v.clone(),
-        unit: "N s/m".into(),
-        grid_parameters: 0,
-        settings: vec![],
-        effect: Some((Variable::LegCompressionRate, Shape::Linear)),
-    });
-    out.push(Term {
-        variable: "leg_compression_rate",
-        term: "leg_compression_rate^2".into(),
-        shape: "growing with the square of the compression rate, signed v|v| (a drag-like damper)"
-            .into(),
-        values: v.iter().map(|x| x * x.abs()).collect(),
-        unit: "N s^2/m^2".into(),
-        grid_parameters: 0,
-        settings: vec![],
-        effect: Some((Variable::LegCompressionRate, Shape::Square)),
-    });
-    out.push(Term {
-        variable: "leg_compression*leg_compression_rate",
-        term: "leg_compression*leg_compression_rate".into(),
-        shape: "compression times compression rate (Hunt–Crossley contact damping)".into(),
-        values: c.iter().zip(v).map(|(a, b)| a * b).collect(),
-        unit: "N s/m^2".into(),
-        grid_parameters: 0,
-        settings: vec![],
-        effect: Some((Variable::CompressionTimesRate, Shape::Linear)),
-    });
+    out.push(effect_term(
+        s,
+        (Variable::LegCompressionRate, Shape::Linear),
+        "leg_compression_rate".into(),
+        "proportional to the compression rate (a linear damper)".into(),
+        "N s/m",
+        vec![],
+    ));
+    out.push(effect_term(
+        s,
+        (Variable::LegCompressionRate, Shape::Square),
+        "leg_compression_rate^2".into(),
+        "growing with the square of the compression rate, signed v|v| (a drag-like damper)".into(),
+        "N s^2/m^2",
+        vec![],
+    ));
+    out.push(effect_term(
+        s,
+        (Variable::CompressionTimesRate, Shape::Linear),
+        "leg_compression*leg_compression_rate".into(),
+        "compression times compression rate (Hunt–Crossley contact damping)".into(),
+        "N s/m^2",
+        vec![],
+    ));
     // leg angle about the vertical.
-    let a: Vec<f64> = s
-        .angle
-        .iter()
-        .map(|x| x - std::f64::consts::FRAC_PI_2)
-        .collect();
-    out.push(Term {
-        variable: "leg_angle",
-        term: "leg_angle - 90 deg".into(),
-        shape: "growing with the leg's rotation past the vertical".into(),
-        values: a.clone(),
-        unit: "N/rad".into(),
-        grid_parameters: 0,
-        settings: vec![],
-        effect: Some((Variable::LegAngle, Shape::Linear)),
-    });
-    out.push(Term {
-        variable: "leg_angle",
-        term: "(leg_angle - 90 deg)^2".into(),
-        shape: "growing with the square of the leg's angle from the vertical".into(),
-        values: a.iter().map(|x| x * x).collect(),
-        unit: "N/rad^2".into(),
-        grid_parameters: 0,
-        settings: vec![],
-        effect: Some((Variable::LegAngle, Shape::Square)),
-    });
+    out.push(effect_term(
+        s,
+        (Variable::LegAngle, Shape::Linear),
+        "leg_angle - 90 deg".into(),
+        "growing with the leg's rotation past the vertical".into(),
+        "N/rad",
+        vec![],
+    ));
+    out.push(effect_term(
+        s,
+        (Variable::LegAngle, Shape::Square),
+        "(leg_angle - 90 deg)^2".into(),
+        "growing with the square of the leg's angle from the vertical".into(),
+        "N/rad^2",
+        vec![],
+    ));
     if let Some(d) = &s.swing_displacement {
         out.push(Term {
             variable: "swing_displacement",
