@@ -58,34 +58,6 @@ pub const SEED0: u64 = 1400;
 /// force along the leg (N).
 pub const FORCE_OUTPUT: &str = "hidden_force_N";
 
-/// Lag-1 autocorrelation of the sensor noise at 1 kHz (measured 0.11–0.23,
-/// `fixtures/realistic/README.md`).
-const LAG1_AT_1KHZ: f64 = 0.2;
-
-/// The recording quirks of a real plate at `rate_hz`: the magnitudes
-/// measured in `fixtures/realistic/README.md`, as in
-/// `examples/make_realistic.rs` (hum is set in [`Recording`]).
-fn real_plate(rate_hz: f64) -> Quirks {
-    let lag1 = LAG1_AT_1KHZ.powf(1000.0 / rate_hz);
-    Quirks {
-        noise: [Ar1 { sd_bw: 0.007, lag1 }, Ar1 { sd_bw: 0.015, lag1 }],
-        hum_hz: 50.0,
-        drift: [
-            Drift {
-                bw_per_s: -0.0007,
-                wander_bw: 0.0,
-                wander_hz: 0.0,
-            },
-            Drift {
-                bw_per_s: 0.003,
-                wander_bw: 0.0,
-                wander_hz: 0.0,
-            },
-        ],
-        ..Quirks::NONE
-    }
-}
-
 // ---------------------------------------------------------------------------
 // The hidden effects: user-defined, through the public `Effect` trait.
 // ---------------------------------------------------------------------------
@@ -502,7 +474,7 @@ fn write_case(dir: &Path, case: &Case, seed: u64, reg: &Registry) {
         hum_bw: 0.002,
         seed,
     };
-    let quirks = real_plate(case.rate_hz);
+    let quirks = Quirks::real_plate(case.rate_hz);
     let t: SyntheticTrial = record_with(&model, &p, &rec, &quirks).expect("valid parameters");
     let g = |v: &[f64], n: &str| v[model.index_of(n).expect("param")];
     let meta = TrialMeta {

@@ -29,32 +29,6 @@ use takeoff_model::{Model, Registry, SimSettings, Vec2, GRAVITY};
 /// The folder written.
 const DIR: &str = "fixtures/realistic";
 
-/// Lag-1 autocorrelation of the sensor noise at 1 kHz (measured 0.11–0.23).
-const LAG1_AT_1KHZ: f64 = 0.2;
-
-/// The recording quirks of a real plate at `rate_hz`, from the measured
-/// magnitudes above (zero-thresholding off).
-fn real_plate(rate_hz: f64) -> Quirks {
-    let lag1 = LAG1_AT_1KHZ.powf(1000.0 / rate_hz);
-    Quirks {
-        noise: [Ar1 { sd_bw: 0.007, lag1 }, Ar1 { sd_bw: 0.015, lag1 }],
-        hum_hz: 50.0,
-        drift: [
-            Drift {
-                bw_per_s: -0.0007,
-                wander_bw: 0.0,
-                wander_hz: 0.0,
-            },
-            Drift {
-                bw_per_s: 0.003,
-                wander_bw: 0.0,
-                wander_hz: 0.0,
-            },
-        ],
-        ..Quirks::NONE
-    }
-}
-
 /// One fixture.
 struct Case {
     name: &'static str,
@@ -267,7 +241,7 @@ fn write_case(case: &Case, seed: u64, reg: &Registry) {
         hum_bw: 0.002,
         seed,
     };
-    let mut plate = real_plate(case.rate_hz);
+    let mut plate = Quirks::real_plate(case.rate_hz);
     for a in &mut plate.noise {
         a.sd_bw *= case.noise_scale;
     }

@@ -171,6 +171,39 @@ impl Quirks {
     };
 }
 
+/// Lag-1 autocorrelation of a real plate's sensor noise at 1 kHz (0.11–0.23
+/// measured on the recordings in `fixtures/realistic/README.md`).
+pub const REAL_LAG1_AT_1KHZ: f64 = 0.2;
+
+impl Quirks {
+    /// The recording quirks of a real plate at `rate_hz`, with the
+    /// magnitudes measured on real recordings (`fixtures/realistic/README.md`):
+    /// AR(1) noise of 0.7% BW in fx and 1.5% BW in fy, its lag-1
+    /// autocorrelation [`REAL_LAG1_AT_1KHZ`] at 1 kHz (scaled to the rate),
+    /// 50 Hz hum, a baseline drift of −0.07% and +0.3% BW per second;
+    /// zero-thresholding off. The fixture generators start from it.
+    pub fn real_plate(rate_hz: f64) -> Quirks {
+        let lag1 = REAL_LAG1_AT_1KHZ.powf(1000.0 / rate_hz);
+        Quirks {
+            noise: [Ar1 { sd_bw: 0.007, lag1 }, Ar1 { sd_bw: 0.015, lag1 }],
+            hum_hz: 50.0,
+            drift: [
+                Drift {
+                    bw_per_s: -0.0007,
+                    wander_bw: 0.0,
+                    wander_hz: 0.0,
+                },
+                Drift {
+                    bw_per_s: 0.003,
+                    wander_bw: 0.0,
+                    wander_hz: 0.0,
+                },
+            ],
+            ..Quirks::NONE
+        }
+    }
+}
+
 /// What a sidecar gets wrong about the touch-down state, added to the
 /// truth (0: nothing).
 #[derive(Debug, Clone, Copy, PartialEq)]
