@@ -7,7 +7,11 @@
 //! Every fixture and Fukuchi stance is fitted once at the defaults on one
 //! core by `fit-all` (issue 13: at most 1 s each).
 //!
-//! Run: `cargo bench -p takeoff-fit [fit1|fit-all|squad|diagnose|diagnose-real]`. The trials are
+//! `discover` times the search for a missing force alone (issue 14: it adds at
+//! most 1 s to a diagnosis on one core) on the discovery fixtures and the
+//! Fukuchi stances.
+//!
+//! Run: `cargo bench -p takeoff-fit [fit1|fit-all|squad|diagnose|diagnose-real|discover]`. The trials are
 //! the shipped fixtures (read here with takeoff-io, a dev-dependency only).
 
 use std::path::{Path, PathBuf};
@@ -237,6 +241,64 @@ fn main() {
             }
         }
         println!("diagnose-real: slowest diagnosis {worst:.2} s (issue 12: at most 3 s)");
+    }
+    if want("discover") {
+        let mut cases: Vec<(PathBuf, &str)> = csvs("fixtures/discovery", |_| true)
+            .into_iter()
+            .map(|p| (p, "two-mass"))
+            .collect();
+        let real = root().join("fixtures/real/fukuchi2017");
+        for name in [
+            "RBDS008_rearfoot_stance001",
+            "RBDS008_rearfoot_stance003",
+            "RBDS002_forefoot_stance001",
+        ] {
+            for preset in ["spring-mass", "two-mass"] {
+                cases.push((real.join(format!("{name}.csv")), preset));
+            }
+        }
+        let mut times = Vec::new();
+        for (path, preset) in &cases {
+            let Some(p) = problem_of(path, Model::preset(preset).expect("preset")) else {
+                continue;
+            };
+            let mut o = FitOptions::new(1);
+            o.bootstrap = 0;
+            let r = one.install(|| fit(&p, &o, &|_| {}));
+            let f = r.artefacts.forces();
+            let (fx, fy) = (p.fx(), p.fy());
+            let rx: Vec<f64> = (0..p.n_samples()).map(|i| f[i].x - fx[i]).collect();
+            let ry: Vec<f64> = (0..p.n_samples()).map(|i| f[i].y - fy[i]).collect();
+            let noise = takeoff_fit::diagnose::noise_floor(&p, &rx, &ry).pooled();
+            let t0 = Instant::now();
+            let mf = one.install(|| {
+                takeoff_fit::discover::discover(&p, &r.result, &r.artefacts, noise, &o, &|_| {})
+            });
+            let t = t0.elapsed().as_secs_f64();
+            times.push(t);
+            let what = match &mf {
+                Some(m) if m.present => format!(
+                    "present, top {}, {} refits",
+                    m.depends_on.first().map_or("none", |d| d.variable.as_str()),
+                    m.depends_on
+                        .iter()
+                        .filter(|d| d.refit_rmse_n.is_some())
+                        .count()
+                ),
+                Some(_) => "not present".to_string(),
+                None => "no estimate".to_string(),
+            };
+            println!(
+                "discover: {} from {preset}, 1 core: {t:.2} s ({what})",
+                path.file_stem().unwrap_or_default().to_string_lossy()
+            );
+        }
+        let worst = times.iter().cloned().fold(0.0, f64::max);
+        println!(
+            "discover: median {:.2} s, slowest {worst:.2} s over {} cases (issue 14: at most 1 s)",
+            median(times.clone()),
+            times.len()
+        );
     }
     if want("diagnose") {
         for (name, preset) in [("cop-shift", "two-mass"), ("paper-ladder", "spring-mass")] {

@@ -20,6 +20,14 @@ use takeoff_model::effects::discovered::{Discovered, DiscoveredSpec, Shape};
 /// (fixtures/discovery/README.md); each refit costs 0.3–0.8 s on one core.
 pub const REFIT_TOP: usize = 2;
 
+/// The evaluation budget of each refinement of a refit, per (free + 1)
+/// (a fit's is 30). Half a fit's: the refits rank the dependences and
+/// measure what the best removes, from the fit's own optimum; on the
+/// discovery fixtures and two Fukuchi stances every RMSE after the proposed
+/// effect came out the same to 0.1 N as with 30, and the slowest refit used
+/// 2 861 evaluations instead of 4 163 (docs/performance.md, *Issue 14*).
+pub const REFIT_PATIENCE: usize = 15;
+
 /// The amplitude limit of a proposed effect, as a multiple of the linear
 /// estimate: wide enough for the refit to move it, narrow enough that the
 /// bound says something.
@@ -118,6 +126,7 @@ pub fn refit_all(
         };
         let mut fo = opts.clone();
         fo.bootstrap = 0;
+        fo.lm_patience = fo.lm_patience.min(REFIT_PATIENCE);
         let e = fit_extending(&full, &[parent], &[start], &fo, false, progress);
         let ssr0 = artefacts.cost().max(1e-300);
         let ssr1 = e.outcome.artefacts.cost().max(1e-300).min(ssr0);
