@@ -52,6 +52,13 @@ fn each_hidden_force_outside_the_library_is_found_named_and_fitted_to_the_floor(
             m["along_leg_share"].as_f64().unwrap() > 0.5,
             "{name}: the hidden force acts along the leg"
         );
+        // The figure's curves are those of the first dependence, also when
+        // the refits re-ranked it (bottoming: time first by the linear
+        // screen, compression after the refits): its variable's values are
+        // the time only when the first dependence is time.
+        let series = &m["series"];
+        let same = series["best_variable"] == series["time_s"];
+        assert_eq!(same, want == "time", "{name}: the figure shows {want}");
         let p = &m["proposed_effect"];
         assert!(
             p.is_object(),

@@ -42,6 +42,7 @@ pub fn missing(m: &MissingForce) -> Option<Result<String, ReportError>> {
                 .chain(s.along_n.iter().zip(&band).map(|(a, b)| a + b))
                 .chain(s.along_n.iter().zip(&band).map(|(a, b)| a - b))
                 .chain(s.best_along_n.iter().copied())
+                .chain(s.best_unabsorbed_along_n.iter().copied())
                 .chain([0.0]),
         );
         let mut c = chart(
@@ -101,8 +102,18 @@ pub fn missing(m: &MissingForce) -> Option<Result<String, ReportError>> {
                     4,
                     MEASURED.stroke_width(2),
                 ))?
-                .label(format!("follows {}: {}", d.variable, d.term))
-                .legend(legend_line(MEASURED, 2));
+                .label(format!("the force: {}", d.term))
+                .legend(legend_dashed!(MEASURED, 2));
+                if s.best_unabsorbed_along_n.len() == n {
+                    c.draw_series(LineSeries::new(
+                        t.iter()
+                            .copied()
+                            .zip(s.best_unabsorbed_along_n.iter().copied()),
+                        MEASURED.stroke_width(2),
+                    ))?
+                    .label("its part the fit cannot absorb")
+                    .legend(legend_line(MEASURED, 2));
+                }
             }
         }
         c.configure_series_labels()
@@ -126,6 +137,7 @@ pub fn missing(m: &MissingForce) -> Option<Result<String, ReportError>> {
             s.along_n
                 .iter()
                 .chain(&s.best_along_n)
+                .chain(&s.best_unabsorbed_along_n)
                 .copied()
                 .chain([0.0]),
         );
@@ -157,13 +169,25 @@ pub fn missing(m: &MissingForce) -> Option<Result<String, ReportError>> {
             .zip(s.best_along_n.iter().copied())
             .collect();
         line.sort_by(|a, b| a.0.total_cmp(&b.0));
-        c.draw_series(LineSeries::new(line, MEASURED.stroke_width(2)))?
-            .label(format!(
-                "{} (explains {:.0}%)",
-                d.term,
-                d.explained_share * 100.0
-            ))
-            .legend(legend_line(MEASURED, 2));
+        c.draw_series(DashedLineSeries::new(line, 6, 4, MEASURED.stroke_width(2)))?
+            .label(format!("the force: {}", d.term))
+            .legend(legend_dashed!(MEASURED, 2));
+        if s.best_unabsorbed_along_n.len() == n {
+            // In time order: the unabsorbed part is not a function of the
+            // variable (compression passes each value twice), so it is drawn
+            // as the path the stance traces.
+            let seen: Vec<(f64, f64)> = x
+                .iter()
+                .copied()
+                .zip(s.best_unabsorbed_along_n.iter().copied())
+                .collect();
+            c.draw_series(LineSeries::new(seen, MEASURED.stroke_width(2)))?
+                .label(format!(
+                    "its part the fit cannot absorb (explains {:.0}%)",
+                    d.explained_share * 100.0
+                ))
+                .legend(legend_line(MEASURED, 2));
+        }
         c.configure_series_labels()
             .position(SeriesLabelPosition::UpperLeft)
             .margin(6)

@@ -103,6 +103,13 @@ pub struct MissingSeries {
     /// The best dependence's force along the leg at the samples (N).
     #[serde(rename = "best_along_N")]
     pub best_along_n: Vec<f64>,
+    /// The part of the best dependence's force along the leg that the
+    /// fitted parameters cannot absorb (its projection off the fit's
+    /// Jacobian, N): what the missing force shows of it. The force itself
+    /// (`best_along_N`) is larger where the fit's parameters would re-adjust
+    /// to take the rest.
+    #[serde(rename = "best_unabsorbed_along_N", default)]
+    pub best_unabsorbed_along_n: Vec<f64>,
     /// The best dependence's variable at the samples (its SI unit).
     pub best_variable: Vec<f64>,
 }
@@ -300,7 +307,17 @@ struct Estimate {
     terms: Vec<Term>,
     /// The term of each dependence.
     term_of: Vec<usize>,
+    /// The curves of each dependence.
+    curves: Vec<Curves>,
     n_eff: f64,
+}
+
+/// One dependence's curves along the stance (the series' `best_…` keys).
+#[derive(Debug, Clone, Default)]
+struct Curves {
+    along: Vec<f64>,
+    unabsorbed: Vec<f64>,
+    variable: Vec<f64>,
 }
 
 fn estimate(
@@ -414,7 +431,7 @@ fn estimate(
     scored.sort_by(|a, b| a.delta_bic.total_cmp(&b.delta_bic));
     let mut depends_on: Vec<Dependence> = Vec::new();
     let mut term_of: Vec<usize> = Vec::new();
-    let mut best_scored: Option<&Scored> = None;
+    let mut scored_of: Vec<&Scored> = Vec::new();
     for s in &scored {
         let term = &terms[s.index];
         if depends_on.iter().any(|d| d.variable == term.variable) {
@@ -428,9 +445,7 @@ fn estimate(
         } else {
             0.0
         };
-        if best_scored.is_none() {
-            best_scored = Some(s);
-        }
+        scored_of.push(s);
         term_of.push(s.index);
         depends_on.push(Dependence {
             variable: term.variable.to_string(),
@@ -451,16 +466,30 @@ fn estimate(
     }
     let ambiguous =
         depends_on.len() >= 2 && (depends_on[1].delta_bic - depends_on[0].delta_bic) < DISTINCT_BIC;
-    let (best_along_n, best_variable) = match best_scored {
-        Some(s) => {
+    // Each dependence's curves for the figure: the series shows the first,
+    // and [`discover`] swaps them when its refits re-rank the dependences.
+    let curves: Vec<Curves> = scored_of
+        .iter()
+        .map(|s| {
             let term = &terms[s.index];
-            (
-                term.values.iter().map(|v| v * s.amplitude).collect(),
-                variable_values(&fr.states, term.variable),
-            )
-        }
-        None => (Vec::new(), Vec::new()),
-    };
+            let p = &s.projected;
+            Curves {
+                along: term.values.iter().map(|v| v * s.amplitude).collect(),
+                unabsorbed: fr
+                    .idx
+                    .iter()
+                    .enumerate()
+                    .map(|(j, &k)| p[k] / wx * fr.e_r[j].0 + p[n + k] / wy * fr.e_r[j].1)
+                    .collect(),
+                variable: variable_values(&fr.states, term.variable),
+            }
+        })
+        .collect();
+    let Curves {
+        along: best_along_n,
+        unabsorbed: best_unabsorbed_along_n,
+        variable: best_variable,
+    } = curves.first().cloned().unwrap_or_default();
     let mut mf = MissingForce {
         present,
         depends_on,
@@ -482,6 +511,7 @@ fn estimate(
             across_n: sc.values,
             se_n: se,
             best_along_n,
+            best_unabsorbed_along_n,
             best_variable,
         },
     };
@@ -490,6 +520,7 @@ fn estimate(
         missing: mf,
         terms,
         term_of,
+        curves,
         n_eff,
     })
 }
@@ -532,6 +563,12 @@ pub fn discover(
     let old = std::mem::take(&mut mf.depends_on);
     let mut deps: Vec<Option<Dependence>> = old.into_iter().map(Some).collect();
     mf.depends_on = order.iter().filter_map(|&k| deps[k].take()).collect();
+    // The figure follows the new first.
+    if let Some(c) = order.first().and_then(|&k| e.curves.get(k)) {
+        mf.series.best_along_n = c.along.clone();
+        mf.series.best_unabsorbed_along_n = c.unabsorbed.clone();
+        mf.series.best_variable = c.variable.clone();
+    }
     for p in &props {
         let rmse = p.rmse_n;
         if let Some(d) = mf
