@@ -52,6 +52,140 @@ pub fn find_clipping(trial: &Trial) -> Vec<TrialWarning> {
     out
 }
 
+/// The largest force (N, either axis) that [`find_impossible_force`] accepts when the body
+/// mass is not known: 50 kN, above any take-off (a long-jump take-off peaks at about 5 kN,
+/// 6–8 body weights; a drop jump from 1 m at about 10 body weights) for any body mass up to
+/// [`crate::meta::limits::MASS_KG`]'s 200 kg at 25 body weights.
+pub const MAX_FORCE_N: f64 = 50_000.0;
+/// The largest force, in body weights, that [`find_impossible_force`] accepts when the body
+/// mass is known: 100 BW, many times what a take-off reaches (below 15 BW).
+pub const MAX_FORCE_BW: f64 = 100.0;
+/// A single sample this many times larger (in magnitude) than both its neighbours is a spike
+/// no force plate measures: a plate's signal is band-limited, so at any rate a real
+/// sample is never fifty times both samples beside it.
+pub const SPIKE_RATIO: f64 = 50.0;
+/// Spikes smaller than this (N) are left to the contact detector (which ignores short
+/// spikes in flight): they do not change a fit.
+pub const SPIKE_MIN_N: f64 = 1000.0;
+
+/// A force sample no force plate measures ([`find_impossible_force`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImpossibleSample {
+    /// The column: [`FX_COLUMN`] or [`FY_COLUMN`].
+    pub column: &'static str,
+    /// The sample's index.
+    pub index: usize,
+    /// Its value, N.
+    pub value_n: f64,
+    /// Why it is impossible, in words (what follows "N at t s").
+    pub problem: String,
+}
+
+impl ImpossibleSample {
+    /// The error for this sample at `at` (the file, and its line where known), at `time_s`.
+    pub fn error(&self, at: crate::error::Location, time_s: f64) -> IoError {
+        IoError::ImpossibleForce {
+            at,
+            value: force_words(self.value_n),
+            time_s,
+            problem: self.problem.clone(),
+            fix: "remove the sample or interpolate it from its neighbours, and check the export (the units and scaling of the force channels)".to_string(),
+        }
+    }
+}
+
+/// A force in words: plain with one decimal below 1 MN, in scientific notation above.
+pub(crate) fn force_words(v: f64) -> String {
+    if v.abs() >= 1e6 {
+        format!("{v:.3e}")
+    } else {
+        format!("{v:.1}")
+    }
+}
+
+/// The first force sample (fy, then fx) that no force plate measures: above [`MAX_FORCE_N`]
+/// (without a body weight) or [`MAX_FORCE_BW`] body weights (with `weight_n`, m·g), or a
+/// single sample of at least [`SPIKE_MIN_N`] that is [`SPIKE_RATIO`] times both its
+/// neighbours. `None` when every sample is plausible.
+///
+/// ```
+/// use takeoff_io::checks::find_impossible_force;
+/// let mut fy: Vec<f64> = (0..100).map(|i| 1500.0 * (i as f64 / 99.0 * 3.14).sin()).collect();
+/// let fx = vec![0.0; 100];
+/// assert!(find_impossible_force(&fx, &fy, None).is_none());
+/// fy[50] = 1e16;
+/// let bad = find_impossible_force(&fx, &fy, None).unwrap();
+/// assert_eq!((bad.column, bad.index), ("fy_N", 50));
+/// ```
+pub fn find_impossible_force(
+    fx: &[f64],
+    fy: &[f64],
+    weight_n: Option<f64>,
+) -> Option<ImpossibleSample> {
+    let ceiling = match weight_n {
+        Some(w) if w.is_finite() && w > 0.0 => MAX_FORCE_BW * w,
+        _ => MAX_FORCE_N,
+    };
+    let ceiling_words = match weight_n {
+        Some(w) if w.is_finite() && w > 0.0 => {
+            format!(
+                "more than {MAX_FORCE_BW:.0} body weights ({:.0} N for {:.1} kg)",
+                ceiling,
+                w / G
+            )
+        }
+        _ => format!("above {:.0} kN", MAX_FORCE_N / 1000.0),
+    };
+    for (column, values) in [(FY_COLUMN, fy), (FX_COLUMN, fx)] {
+        for (i, &v) in values.iter().enumerate() {
+            if v.abs() > ceiling {
+                let bw = weight_n
+                    .filter(|w| *w > 0.0)
+                    .map(|w| format!(", {} body weights,", force_words(v / w)))
+                    .unwrap_or_default();
+                return Some(ImpossibleSample {
+                    column,
+                    index: i,
+                    value_n: v,
+                    problem: format!(
+                        "is{bw} {ceiling_words}: no force plate measures that from a jump (a take-off peaks at 2–15 body weights, a few kN)"
+                    ),
+                });
+            }
+            if v.abs() < SPIKE_MIN_N {
+                continue;
+            }
+            let before = i.checked_sub(1).map(|k| values[k]);
+            let after = values.get(i + 1).copied();
+            let neighbours: Vec<f64> = before.into_iter().chain(after).collect();
+            let largest = neighbours.iter().fold(0.0f64, |m, n| m.max(n.abs()));
+            if !neighbours.is_empty() && v.abs() > SPIKE_RATIO * largest {
+                let around = match (before, after) {
+                    (Some(b), Some(a)) => {
+                        format!("{} N before, {} N after", force_words(b), force_words(a))
+                    }
+                    (Some(b), None) => {
+                        format!("{} N before, the record's last sample", force_words(b))
+                    }
+                    (None, Some(a)) => {
+                        format!("the record's first sample, {} N after", force_words(a))
+                    }
+                    (None, None) => String::new(),
+                };
+                return Some(ImpossibleSample {
+                    column,
+                    index: i,
+                    value_n: v,
+                    problem: format!(
+                        "is more than {SPIKE_RATIO:.0} times its neighbours ({around}): a single sample no force plate measures (a spike or a transmission error)"
+                    ),
+                });
+            }
+        }
+    }
+    None
+}
+
 /// Below this many body weights, a peak vertical force is not a contact in newtons.
 pub const MIN_PEAK_BW: f64 = 0.2;
 /// Peak vertical forces of a real contact lie within this range of body weights.
@@ -174,6 +308,57 @@ pub fn check_braking(
     (early > REVERSED_FX_MIN_BW * weight && early > late).then_some(TrialWarning::ReversedFx {
         early_mean_n: early,
         late_mean_n: late,
+    })
+}
+
+/// The share of a body weight the first half's mean forward force must exceed for
+/// [`check_reversed_fx`] to refuse the trial: 0.2 BW, four times the warning's
+/// [`REVERSED_FX_MIN_BW`]. Every one of the 172 real stances of `../shared/realdata` (jog,
+/// sprint, treadmill, drop jump; `examples/input_checks.rs`) brakes in its first half, by
+/// 0.12 BW or more, and the models cannot push forward before mid-stance (the leg points
+/// back from the foot to the body until the body passes over it): a record above this
+/// threshold is certainly against the direction of travel, and a fit to it would be
+/// meaningless. Between the two thresholds the evidence is weaker (a quiet or oddly
+/// filtered plate), so it stays a warning and the fit goes on.
+pub const REVERSED_FX_ERROR_BW: f64 = 0.2;
+
+/// Refuses a trial whose horizontal force pushes forward in the first half of the contact
+/// by more than [`REVERSED_FX_ERROR_BW`] body weights (and more than in the second half):
+/// [`IoError::ReversedFx`] with the fix. `first..=last` are the contact's samples.
+pub fn check_reversed_fx(
+    trial: &Trial,
+    first: usize,
+    last: usize,
+    mass_kg: f64,
+) -> Result<(), IoError> {
+    let Some(TrialWarning::ReversedFx {
+        early_mean_n,
+        late_mean_n,
+    }) = check_braking(trial, first, last, mass_kg)
+    else {
+        return Ok(());
+    };
+    let weight = mass_kg * G;
+    if early_mean_n <= REVERSED_FX_ERROR_BW * weight {
+        return Ok(());
+    }
+    let c3d = trial
+        .path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("c3d"));
+    let fix = if c3d {
+        "give the direction of travel the other way round (e.g. --travel=-y for +y), or negate fx_N"
+            .to_string()
+    } else {
+        "negate fx_N (multiply the column by -1) so that x points in the running direction"
+            .to_string()
+    };
+    Err(IoError::ReversedFx {
+        path: trial.path.clone(),
+        early_mean_n,
+        late_mean_n,
+        early_bw: early_mean_n / weight,
+        fix,
     })
 }
 
@@ -304,8 +489,27 @@ pub fn check_c3d_mass(time: &[f64], fy: &[f64], stored_kg: f64) -> Option<TrialW
 /// Runs the checks that need the body mass, if it is known and plausible.
 pub(crate) fn check_with_mass(trial: &Trial) -> Result<(), IoError> {
     match trial.meta.mass_kg {
-        Some(m) if (limits::MASS_KG.0..=limits::MASS_KG.1).contains(&m) => check_force_units(trial),
+        Some(m) if (limits::MASS_KG.0..=limits::MASS_KG.1).contains(&m) => {
+            check_force_units(trial)?;
+            check_force_ceiling(trial, m)
+        }
         _ => Ok(()),
+    }
+}
+
+/// [`find_impossible_force`] with the body weight of `mass_kg` (the readers ran it without);
+/// the sample is named by its number and time (the line is the reader's).
+pub(crate) fn check_force_ceiling(trial: &Trial, mass_kg: f64) -> Result<(), IoError> {
+    if !(mass_kg.is_finite() && mass_kg > 0.0) {
+        return Ok(());
+    }
+    match find_impossible_force(&trial.fx_n, &trial.fy_n, Some(mass_kg * G)) {
+        Some(bad) => {
+            let mut at = crate::error::Location::file(&trial.path);
+            at.column = Some(format!("{}, sample {}", bad.column, bad.index + 1));
+            Err(bad.error(at, trial.time_s.get(bad.index).copied().unwrap_or(f64::NAN)))
+        }
+        None => Ok(()),
     }
 }
 

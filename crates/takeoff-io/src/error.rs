@@ -85,6 +85,151 @@ pub enum IoError {
         source: std::io::Error,
     },
 
+    /// The path exists but is not a regular file (a folder, a FIFO, a device).
+    #[error("{} is {kind}, not a {role}; {fix}", path.display())]
+    NotAFile {
+        /// The path.
+        path: PathBuf,
+        /// What the file was to be ("trial file", "sidecar", "manifest").
+        role: String,
+        /// What it is instead ("a folder", "a FIFO (named pipe)", "a device").
+        kind: String,
+        /// What to do.
+        fix: String,
+    },
+
+    /// The file is larger than the reader holds ([`crate::file::FileRole::limit`]).
+    #[error("{} is {size}, more than the {limit} a {role} may have; {fix}", path.display())]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// What the file is ("trial file", "sidecar", "manifest").
+        role: String,
+        /// Its size, in words.
+        size: String,
+        /// The limit, in words.
+        limit: String,
+        /// What to do.
+        fix: String,
+    },
+
+    /// The text is not UTF-8 (UTF-16 with or without a byte-order mark, or NUL bytes).
+    #[error("{}: the file is saved as {found}, not as UTF-8 text; save it as UTF-8 (in a spreadsheet: Save As, \"CSV UTF-8\"; in an editor: encoding UTF-8)", path.display())]
+    Encoding {
+        /// The file.
+        path: PathBuf,
+        /// What it looks like ("UTF-16 (little-endian, with a byte-order mark)").
+        found: String,
+    },
+
+    /// A force sample no force plate measures: above the plausible ceiling, or a single
+    /// sample far above both its neighbours.
+    #[error("{at}: {value} N at {time_s} s {problem}; {fix}")]
+    ImpossibleForce {
+        /// File, line (text files) and column.
+        at: Location,
+        /// The value, formatted (`1e+30`, `61250`).
+        value: String,
+        /// Time of the sample, s.
+        time_s: f64,
+        /// Why no plate measures it.
+        problem: String,
+        /// What to do.
+        fix: String,
+    },
+
+    /// The times are not in the unit their column says (milliseconds in `time_s`).
+    #[error("{at}: {problem}; {fix}")]
+    TimeUnits {
+        /// File and column.
+        at: Location,
+        /// What the times look like.
+        problem: String,
+        /// What to do.
+        fix: String,
+    },
+
+    /// A header names a column with an empty name.
+    #[error("{at}: the header's column {position} has no name (the header has {}); {fix}", found.join(", "))]
+    EmptyColumnName {
+        /// File and line of the header.
+        at: Location,
+        /// The column's position, from 1.
+        position: usize,
+        /// The header's names.
+        found: Vec<String>,
+        /// What to do.
+        fix: String,
+    },
+
+    /// A sidecar key appears twice (JSON keeps the last one silently).
+    #[error("{at}: key {key:?} appears twice (first on line {first_line}); remove the duplicate and keep the value you mean (JSON readers silently use the last one)")]
+    SidecarDuplicateKey {
+        /// Sidecar file and the line of the second occurrence.
+        at: Location,
+        /// The key.
+        key: String,
+        /// The line of the first occurrence.
+        first_line: u64,
+    },
+
+    /// A sidecar value is written as a number JSON does not have (`NaN`, `Infinity`, or one
+    /// out of range such as `1e400`).
+    #[error("{at}: {text} is not a JSON number{why}; {fix}")]
+    SidecarNumber {
+        /// Sidecar file and line.
+        at: Location,
+        /// The text found.
+        text: String,
+        /// Why, where there is more to say (" (it is beyond the largest number, about 1.8e308)").
+        why: String,
+        /// What to do.
+        fix: String,
+    },
+
+    /// A C3D parameter has a value no recording has (`ANALOG:RATE` of 1e-30 Hz).
+    #[error("{}: {parameter} {problem}; {fix}", path.display())]
+    C3dImplausible {
+        /// The file.
+        path: PathBuf,
+        /// The parameter, `GROUP:NAME`.
+        parameter: String,
+        /// What is wrong with its value.
+        problem: String,
+        /// What to do.
+        fix: String,
+    },
+
+    /// The horizontal force pushes forward in the first half of the contact by far more
+    /// than any real stance ([`crate::checks::REVERSED_FX_ERROR_BW`]): the x axis points
+    /// against the direction of travel.
+    #[error("{}, column fx_N: the horizontal force pushes forward in the first half of the contact (mean {early_mean_n:+.0} N, {early_bw:+.2} body weights) and {late} in the second (mean {late_mean_n:+.0} N), but a take-off brakes first (every real stance tried brakes, by 0.12 body weights or more): the horizontal axis points against the direction of travel; {fix}", path.display(), late = if late_mean_n < early_mean_n { "less so" } else { "more" })]
+    ReversedFx {
+        /// The file.
+        path: PathBuf,
+        /// Mean fx over the first half of the contact, N.
+        early_mean_n: f64,
+        /// Mean fx over the second half, N.
+        late_mean_n: f64,
+        /// The first half's mean in body weights.
+        early_bw: f64,
+        /// What to do (negate fx_N; for a C3D file, give the direction of travel).
+        fix: String,
+    },
+
+    /// The C3D plate chosen carries no load.
+    #[error("{}: plate {plate} carries no load (its vertical force stays within {peak_n:.1} N); {fix}", path.display())]
+    C3dUnloadedPlate {
+        /// The file.
+        path: PathBuf,
+        /// The plate (1-based).
+        plate: usize,
+        /// The largest |vertical force| of the plate, N.
+        peak_n: f64,
+        /// What to do.
+        fix: String,
+    },
+
     /// The file could not be written.
     #[error("cannot write {}: {source}; check that the folder exists, that you may write to it and that the disk is not full", path.display())]
     Write {
@@ -484,6 +629,12 @@ impl IoError {
         use IoError::*;
         match self {
             Read { path, .. }
+            | NotAFile { path, .. }
+            | TooLarge { path, .. }
+            | Encoding { path, .. }
+            | C3dUnloadedPlate { path, .. }
+            | C3dImplausible { path, .. }
+            | ReversedFx { path, .. }
             | Write { path, .. }
             | AlreadyExists { path }
             | UnsupportedExtension { path, .. }
@@ -513,6 +664,11 @@ impl IoError {
             | TimeNotIncreasing { at, .. }
             | IrregularSampling { at, .. }
             | SidecarSyntax { at, .. }
+            | ImpossibleForce { at, .. }
+            | TimeUnits { at, .. }
+            | EmptyColumnName { at, .. }
+            | SidecarDuplicateKey { at, .. }
+            | SidecarNumber { at, .. }
             | ManifestMissingFile { at, .. }
             | ManifestDuplicate { at, .. }
             | ManifestCell { at, .. } => Some(&at.path),
@@ -531,6 +687,11 @@ impl IoError {
             | TimeNotIncreasing { at, .. }
             | IrregularSampling { at, .. }
             | SidecarSyntax { at, .. }
+            | ImpossibleForce { at, .. }
+            | TimeUnits { at, .. }
+            | EmptyColumnName { at, .. }
+            | SidecarDuplicateKey { at, .. }
+            | SidecarNumber { at, .. }
             | ManifestMissingFile { at, .. }
             | ManifestDuplicate { at, .. }
             | ManifestCell { at, .. } => at.line,

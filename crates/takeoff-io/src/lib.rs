@@ -73,6 +73,7 @@ pub mod checks;
 pub mod columns;
 pub mod contact;
 pub mod error;
+pub mod file;
 pub mod manifest;
 pub mod meta;
 pub mod mot;

@@ -80,16 +80,25 @@ pub struct Manifest {
 /// metadata cell that is not a number, half a velocity, and a file that does not exist
 /// (with the row's line).
 pub fn read_manifest(path: &Path) -> Result<Manifest, IoError> {
-    let bytes = std::fs::read(path).map_err(|source| IoError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = crate::file::read_input(path, crate::file::FileRole::Manifest)?;
     let manifest = parse_manifest(path, &bytes)?;
     for row in &manifest.rows {
-        if !row.file.is_file() {
+        let Some(found) = crate::file::exists(&row.file) else {
             return Err(IoError::ManifestMissingFile {
                 at: Location::line(path, row.line),
                 file: row.file.clone(),
+            });
+        };
+        if let Some(kind) = crate::file::not_a_file_kind(&found) {
+            let fix = if kind == "a folder" {
+                "name the trial file inside the folder (the path is relative to the manifest's folder), or remove the row"
+            } else {
+                "save the trial to a regular file and name that, or remove the row"
+            };
+            return Err(IoError::ManifestCell {
+                at: Location::cell(path, row.line, "file"),
+                problem: format!("{} is {kind}, not a trial file", row.file.display()),
+                fix: fix.to_string(),
             });
         }
     }
@@ -99,6 +108,7 @@ pub fn read_manifest(path: &Path) -> Result<Manifest, IoError> {
 /// Parses manifest bytes and resolves the file paths against `path`'s folder, without
 /// touching the file system.
 pub fn parse_manifest(path: &Path, bytes: &[u8]) -> Result<Manifest, IoError> {
+    crate::file::check_not_utf16(path, bytes)?;
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(IoError::Empty {
@@ -252,6 +262,7 @@ pub fn parse_manifest(path: &Path, bytes: &[u8]) -> Result<Manifest, IoError> {
             source: None,
             citation: None,
         };
+        check_row_values(path, line, &overrides)?;
         rows.push(ManifestRow {
             line,
             trial,
@@ -263,6 +274,33 @@ pub fn parse_manifest(path: &Path, bytes: &[u8]) -> Result<Manifest, IoError> {
         path: path.to_path_buf(),
         rows,
     })
+}
+
+/// The plausibility checks of [`crate::validate_meta`] on a row's own values, so that a
+/// wrong value (a mass of 0) is named by its manifest line and column rather than blamed on
+/// the trial file.
+fn check_row_values(path: &Path, line: u64, row: &TrialMeta) -> Result<(), IoError> {
+    match crate::meta::validate_meta(row, path) {
+        Err(IoError::Implausible {
+            key,
+            value,
+            problem,
+            fix,
+            ..
+        }) => {
+            let column = if key == "touchdown_velocity_m_s" {
+                "vx_m_s, vy_m_s".to_string()
+            } else {
+                key.clone()
+            };
+            Err(IoError::ManifestCell {
+                at: Location::cell(path, line, &column),
+                problem: format!("{key} = {value}: {problem}"),
+                fix: format!("{fix} (in this row of the manifest)"),
+            })
+        }
+        other => other,
+    }
 }
 
 #[cfg(test)]
@@ -377,6 +415,45 @@ mod tests {
         let err = parse(&format!("{HEADER}a,j1.csv,,\n")).unwrap_err();
         assert!(matches!(err, IoError::RaggedRow { .. }), "{err}");
         assert!(matches!(parse(""), Err(IoError::Empty { .. })));
+    }
+
+    #[test]
+    fn an_implausible_value_is_named_by_its_manifest_line() {
+        let err = parse(&format!(
+            "{HEADER}a,j1.csv,61,9.1,-0.3,1.0,62\nb,j2.csv,0,,,,\n"
+        ))
+        .unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "squad/manifest.csv line 3, column mass_kg: mass_kg = 0: a mass must be positive; give the athlete's body mass in kg, e.g. mass_kg=72.5 (in this row of the manifest)"
+        );
+        let err = parse(&format!("{HEADER}a,j1.csv,61,34,-1,1.0,62\n")).unwrap_err();
+        assert!(
+            err.to_string()
+                .starts_with("squad/manifest.csv line 2, column vx_m_s, vy_m_s: touchdown_velocity_m_s = [34, -1]"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn a_folder_as_a_trial_is_called_a_folder() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("j1.csv")).unwrap();
+        let path = dir.path().join("manifest.csv");
+        std::fs::write(&path, format!("{HEADER}a,j1.csv,,,,,\n")).unwrap();
+        let err = read_manifest(&path).unwrap_err();
+        assert!(
+            err.to_string().contains("line 2, column file:")
+                && err.to_string().contains(
+                    "j1.csv is a folder, not a trial file; name the trial file inside the folder"
+                ),
+            "{err}"
+        );
+        let err = read_manifest(dir.path()).unwrap_err();
+        assert!(
+            err.to_string().contains("is a folder, not a manifest"),
+            "{err}"
+        );
     }
 
     #[test]

@@ -260,10 +260,7 @@ pub fn sidecar_path(trial: &Path) -> PathBuf {
 
 /// Reads a sidecar file. See [`parse_sidecar`] for what is checked.
 pub fn read_sidecar(path: &Path) -> Result<TrialMeta, IoError> {
-    let bytes = std::fs::read(path).map_err(|source| IoError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = crate::file::read_input(path, crate::file::FileRole::Sidecar)?;
     parse_sidecar(path, &bytes)
 }
 
@@ -273,6 +270,7 @@ pub fn read_sidecar(path: &Path) -> Result<TrialMeta, IoError> {
 /// absent. A malformed file, a value of the wrong type or an unknown key is an error naming
 /// the file and the key, with the closest known key for a misspelling.
 pub fn parse_sidecar(path: &Path, bytes: &[u8]) -> Result<TrialMeta, IoError> {
+    crate::file::check_not_utf16(path, bytes)?;
     let text = std::str::from_utf8(bytes).map_err(|e| IoError::SidecarSyntax {
         at: Location::file(path),
         message: format!(
@@ -288,10 +286,8 @@ pub fn parse_sidecar(path: &Path, bytes: &[u8]) -> Result<TrialMeta, IoError> {
                 .to_string(),
         });
     }
-    let value: Value = serde_json::from_str(text).map_err(|e| IoError::SidecarSyntax {
-        at: Location::line(path, e.line() as u64),
-        message: format!("{e}"),
-    })?;
+    let value: Value = serde_json::from_str(text).map_err(|e| syntax_error(path, text, &e))?;
+    check_duplicate_keys(path, text)?;
     let Value::Object(map) = value else {
         return Err(IoError::SidecarType {
             path: path.to_path_buf(),
@@ -325,6 +321,112 @@ pub fn parse_sidecar(path: &Path, bytes: &[u8]) -> Result<TrialMeta, IoError> {
         }
     }
     Ok(meta)
+}
+
+/// The error for JSON that does not parse: numbers JSON does not have (`NaN`, `Infinity`,
+/// `1e400`) get their own message and fix; anything else is a syntax error at its line.
+fn syntax_error(path: &Path, text: &str, e: &serde_json::Error) -> IoError {
+    let line = e.line() as u64;
+    let at = Location::line(path, line);
+    // The text from the error's column on (serde_json counts columns from 1, in bytes; a
+    // number out of range is reported at its end, so look back over the token).
+    let row = text.lines().nth(e.line().saturating_sub(1)).unwrap_or("");
+    let col = e.column().min(row.len());
+    let is_num = |c: char| c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '+');
+    let start = row[..col]
+        .char_indices()
+        .rev()
+        .take_while(|(_, c)| is_num(*c))
+        .last()
+        .map_or(col, |(i, _)| i);
+    let token: String = row[start..].chars().take_while(|c| is_num(*c)).collect();
+    let fix = "write a finite number in the key's unit (e.g. \"mass_kg\": 72.5), or null or leave the key out if the value is unknown".to_string();
+    let lower = token.to_ascii_lowercase();
+    let non_finite = [
+        "nan",
+        "-nan",
+        "infinity",
+        "-infinity",
+        "+infinity",
+        "inf",
+        "-inf",
+    ];
+    if e.to_string().starts_with("number out of range") {
+        return IoError::SidecarNumber {
+            at,
+            text: token,
+            why: " (it is beyond the largest number a double holds, about 1.8e308)".to_string(),
+            fix,
+        };
+    }
+    if non_finite.contains(&lower.as_str()) {
+        return IoError::SidecarNumber {
+            at,
+            text: token,
+            why: " (JSON has no NaN or infinity)".to_string(),
+            fix,
+        };
+    }
+    IoError::SidecarSyntax {
+        at,
+        message: format!("{e}"),
+    }
+}
+
+/// The keys of a top-level JSON object, in file order (duplicates kept).
+struct KeysInOrder(Vec<String>);
+
+impl<'de> Deserialize<'de> for KeysInOrder {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = KeysInOrder;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a JSON object")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<KeysInOrder, A::Error> {
+                let mut keys = Vec::new();
+                while let Some(k) = map.next_key::<String>()? {
+                    map.next_value::<serde::de::IgnoredAny>()?;
+                    keys.push(k);
+                }
+                Ok(KeysInOrder(keys))
+            }
+        }
+        d.deserialize_map(V)
+    }
+}
+
+/// A key given twice in a sidecar object is an error naming the key and both lines (a JSON
+/// reader keeps the last value silently).
+fn check_duplicate_keys(path: &Path, text: &str) -> Result<(), IoError> {
+    let Ok(KeysInOrder(keys)) = serde_json::from_str::<KeysInOrder>(text) else {
+        return Ok(());
+    };
+    for (i, key) in keys.iter().enumerate() {
+        if keys[..i].contains(key) {
+            // The lines of the key's occurrences, `"key"` followed by `:`.
+            let quoted = serde_json::to_string(key).unwrap_or_default();
+            let mut lines = Vec::new();
+            for (start, _) in text.match_indices(&quoted) {
+                let rest = text[start + quoted.len()..].trim_start();
+                if rest.starts_with(':') {
+                    lines.push(text[..start].matches('\n').count() as u64 + 1);
+                }
+            }
+            let first_line = lines.first().copied().unwrap_or(1);
+            let second = lines.get(1).copied().unwrap_or(first_line);
+            return Err(IoError::SidecarDuplicateKey {
+                at: Location::line(path, second),
+                key: key.clone(),
+                first_line,
+            });
+        }
+    }
+    Ok(())
 }
 
 fn unknown_key(path: &Path, key: &str) -> IoError {
@@ -653,6 +755,38 @@ mod tests {
         assert!(err.to_string().contains("expected a JSON object"), "{err}");
         let err = parse_sidecar(p(), b"  \n").unwrap_err();
         assert!(matches!(err, IoError::Empty { .. }));
+    }
+
+    #[test]
+    fn numbers_json_does_not_have_are_named_with_the_fix() {
+        for (text, token) in [
+            ("{\n  \"mass_kg\": NaN\n}", "NaN"),
+            ("{\n  \"mass_kg\": Infinity\n}", "Infinity"),
+            ("{\n  \"mass_kg\": -Infinity\n}", "-Infinity"),
+            ("{\n  \"mass_kg\": 1e400\n}", "1e400"),
+        ] {
+            let err = parse_sidecar(p(), text.as_bytes()).unwrap_err();
+            assert!(matches!(err, IoError::SidecarNumber { .. }), "{err}");
+            let msg = err.to_string();
+            assert!(
+                msg.starts_with(&format!("jump07.json line 2: {token} is not a JSON number")),
+                "{msg}"
+            );
+            assert!(msg.contains("write a finite number"), "{msg}");
+            assert!(!msg.contains("quote the keys"), "{msg}");
+        }
+    }
+
+    #[test]
+    fn a_key_given_twice_is_an_error_naming_both_lines() {
+        let text = "{\n  \"mass_kg\": 72,\n  \"leg_length_m\": 1.0,\n  \"mass_kg\": 27\n}";
+        let err = parse_sidecar(p(), text.as_bytes()).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "jump07.json line 4: key \"mass_kg\" appears twice (first on line 2); remove the duplicate and keep the value you mean (JSON readers silently use the last one)"
+        );
+        // One of each is fine.
+        parse_sidecar(p(), b"{\"mass_kg\": 72, \"trial\": \"mass_kg\"}").unwrap();
     }
 
     #[test]

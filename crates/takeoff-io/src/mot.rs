@@ -68,6 +68,7 @@ pub fn parse_trial_mot(
     options: &TextOptions,
 ) -> Result<Trial, IoError> {
     options.check(path)?;
+    crate::file::check_not_utf16(path, bytes)?;
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     let end = bytes
         .split(|b| *b == b'\n')
@@ -84,7 +85,7 @@ pub fn parse_trial_mot(
     let table = skip_lines(after, k - 1);
     let dialect = dialect(options, &header, header_line);
     let mut labels = Vec::new();
-    let (mut trial, (chosen, how)) = parse_table(path, bytes, table, dialect, |h| {
+    let table = parse_table(path, bytes, table, dialect, |h| {
         if let Some(map) = &options.columns {
             return resolve_mapped(path, h, map, options.rate_hz, header_line);
         }
@@ -92,6 +93,8 @@ pub fn parse_trial_mot(
         labels = resolved.plates.iter().map(|p| p.label.clone()).collect();
         Ok(resolved)
     })?;
+    table.check_forces()?;
+    let (mut trial, (chosen, how)) = (table.trial, table.choice);
     let name = path
         .file_name()
         .map_or_else(String::new, |n| n.to_string_lossy().to_string());

@@ -37,10 +37,12 @@ use serde::{Deserialize, Serialize};
 
 use crate::c3d::{parse_trial_c3d, C3dOptions};
 use crate::checks::{
-    check_braking, check_c3d_mass, check_flight, check_force_units_with_mass, check_with_mass,
+    check_braking, check_c3d_mass, check_flight, check_force_ceiling, check_force_units_with_mass,
+    check_reversed_fx, check_with_mass,
 };
 use crate::contact::{detect_contact_with_weight, Contact, ContactOptions, ZeroThreshold};
 use crate::error::IoError;
+use crate::file::{read_input, FileRole};
 use crate::meta::{
     read_sidecar, sidecar_path, validate_meta, TouchdownSources, TrialMeta, ValueSource,
 };
@@ -210,6 +212,7 @@ impl LoadedTrial {
             // again with the mass that will be used.
             check_force_units_with_mass(&trial, touchdown.mass_kg)?;
         }
+        check_force_ceiling(&trial, touchdown.mass_kg)?;
         let weight = touchdown.mass_kg * crate::trial::G;
         let contact =
             detect_contact_with_weight(&trial.time_s, &trial.fy_n, &options.contact, Some(weight))
@@ -217,7 +220,14 @@ impl LoadedTrial {
                     path: trial.path.clone(),
                     source,
                 })?;
+        check_contact_time(&trial, &contact)?;
         trial.warnings.extend(check_flight(&trial, &contact));
+        check_reversed_fx(
+            &trial,
+            contact.i_touchdown,
+            contact.i_takeoff,
+            touchdown.mass_kg,
+        )?;
         trial.warnings.extend(check_braking(
             &trial,
             contact.i_touchdown,
@@ -287,6 +297,53 @@ impl LoadedTrial {
 pub fn read_trial(path: &Path, options: &ReadOptions) -> Result<LoadedTrial, IoError> {
     let (trial, from_c3d) = read_trial_file_noting(path, &options.c3d, &options.text)?;
     LoadedTrial::from_trial_noting(trial, options, &from_c3d)
+}
+
+/// The longest contact takeoff accepts, s: a take-off lasts 0.1–0.2 s, a running stance
+/// up to about 0.4 s, a drop jump about 0.5 s. A contact of minutes is a record whose time
+/// base is wrong (milliseconds read as seconds, or a wrong C3D `ANALOG:RATE`).
+pub const MAX_CONTACT_S: f64 = 5.0;
+
+/// A contact longer than [`MAX_CONTACT_S`] is a wrong time base: the error says which unit
+/// the times look like and how to fix it.
+fn check_contact_time(trial: &Trial, contact: &Contact) -> Result<(), IoError> {
+    let t = contact.contact_time_s();
+    if t <= MAX_CONTACT_S {
+        return Ok(());
+    }
+    let c3d = matches!(Format::of(&trial.path), Ok(Format::C3d));
+    let looks_ms = (0.02..=MAX_CONTACT_S).contains(&(t / 1000.0));
+    let problem = format!(
+        "the contact lasts {t:.1} s ({:.0} samples at {} Hz), far longer than a take-off (0.1–0.5 s){}",
+        t * trial.sample_rate_hz,
+        trial.sample_rate_hz,
+        if looks_ms && !c3d {
+            ": the times look like milliseconds"
+        } else {
+            ""
+        }
+    );
+    let fix = if c3d {
+        "the file's ANALOG:RATE (the analog sampling rate) looks wrong; export the trial again with the rate the plate was sampled at"
+            .to_string()
+    } else if looks_ms {
+        format!(
+            "divide the times by 1000 (a contact of {:.0} ms), or name the column {} to have them read in milliseconds",
+            t,
+            crate::trial_csv::TIME_MS_COLUMN
+        )
+    } else {
+        "check the time column's unit and the sampling rate".to_string()
+    };
+    Err(IoError::TimeUnits {
+        at: crate::error::Location {
+            path: trial.path.clone(),
+            line: None,
+            column: (!c3d).then(|| crate::trial::TIME_COLUMN.to_string()),
+        },
+        problem,
+        fix,
+    })
 }
 
 /// Where each touch-down value came from: an override (`overrides`) over the C3D file
@@ -382,10 +439,12 @@ fn read_trial_file_noting(
     text: &TextOptions,
 ) -> Result<(Trial, TrialMeta), IoError> {
     let format = Format::of(path)?;
-    let bytes = std::fs::read(path).map_err(|source| IoError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let role = if format == Format::C3d {
+        FileRole::C3dTrial
+    } else {
+        FileRole::TextTrial
+    };
+    let bytes = read_input(path, role)?;
     let mut trial = match format {
         Format::Text => parse_trial_text(path, &bytes, text)?,
         Format::Mot => parse_trial_mot(path, &bytes, c3d.plate, text)?,
@@ -417,11 +476,15 @@ fn read_trial_file_noting(
 }
 
 /// Reads the sidecar beside `path` if it exists and merges it over `meta`; returns the
-/// sidecar's values (none without a sidecar).
+/// sidecar's values (none without a sidecar). Something of the sidecar's name that is not a
+/// regular file (a folder, a FIFO) is an error, not "no sidecar".
 fn attach_sidecar(path: &Path, meta: &mut TrialMeta) -> Result<TrialMeta, IoError> {
     let side: PathBuf = sidecar_path(path);
-    if !side.is_file() {
+    let Some(found) = crate::file::exists(&side) else {
         return Ok(TrialMeta::default());
+    };
+    if let Some(kind) = crate::file::not_a_file_kind(&found) {
+        return Err(crate::file::not_a_file(&side, FileRole::Sidecar, kind));
     }
     let sidecar = read_sidecar(&side)?;
     meta.merge(&sidecar);

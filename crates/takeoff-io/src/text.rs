@@ -230,6 +230,7 @@ pub fn parse_trial_text(
     options: &TextOptions,
 ) -> Result<Trial, IoError> {
     options.check(path)?;
+    crate::file::check_not_utf16(path, bytes)?;
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     let (header_line, header) = first_line(bytes);
     let dialect = dialect(options, &header, 1);
@@ -239,11 +240,16 @@ pub fn parse_trial_text(
         ..dialect
     };
     let table = skip_lines(bytes, header_line - 1);
-    let (trial, _) = parse_table(path, bytes, table, dialect, |h| match &options.columns {
+    let table = parse_table(path, bytes, table, dialect, |h| match &options.columns {
         None => resolve_columns(path, h).map(Resolved::takeoff),
         Some(map) => resolve_mapped(path, h, map, options.rate_hz, header_line),
     })?;
+    table.check_forces()?;
+    let trial = table.trial;
     check_mapped_time(path, &trial, options)?;
+    if options.columns.is_none() {
+        check_plain_time(path, &trial)?;
+    }
     Ok(trial)
 }
 
@@ -315,6 +321,31 @@ pub(crate) fn check_mapped_time(
         _ => {}
     }
     Ok(())
+}
+
+/// Without a mapping the times are in `time_s` (or `time_ms`, converted): times that step
+/// too slowly for a force plate (below 20 Hz) are milliseconds written as seconds, as a
+/// `time_ms` column renamed to `time_s` gives.
+fn check_plain_time(path: &Path, trial: &Trial) -> Result<(), IoError> {
+    if trial.sample_rate_hz >= MIN_PLAUSIBLE_RATE_HZ {
+        return Ok(());
+    }
+    Err(IoError::TimeUnits {
+        at: crate::error::Location {
+            path: path.to_path_buf(),
+            line: None,
+            column: Some(crate::trial::TIME_COLUMN.to_string()),
+        },
+        problem: format!(
+            "the times step by {} s ({:.3} Hz), too slow for a force plate: the times look like milliseconds",
+            1.0 / trial.sample_rate_hz,
+            trial.sample_rate_hz
+        ),
+        fix: format!(
+            "divide the times by 1000, or name the column {} (read in milliseconds)",
+            crate::trial_csv::TIME_MS_COLUMN
+        ),
+    })
 }
 
 /// `bytes` after its first `n` lines.
@@ -470,14 +501,14 @@ mod tests {
     fn bom_blank_lines_quoted_headers_and_a_trailing_separator() {
         let text = "\u{feff}\n\"time_s\";\"fx_N\";\"fy_N\";\r\n".to_string()
             + &(0..12)
-                .map(|i| format!("{},0;-3,5;701,25;\r\n\r\n", i))
+                .map(|i| format!("0,{:03};-3,5;701,25;\r\n\r\n", i))
                 .collect::<String>();
         let t = read(&text, &TextOptions::default()).unwrap();
         assert_eq!(t.len(), 12);
         assert_eq!(t.fx_n[3], -3.5);
         assert_eq!(t.fy_n[11], 701.25);
         assert!(t.extra.is_empty(), "the trailing separator is no column");
-        assert!((t.sample_rate_hz - 1.0).abs() < 1e-12);
+        assert!((t.sample_rate_hz - 1000.0).abs() < 1e-6);
     }
 
     #[test]
@@ -523,9 +554,17 @@ mod tests {
     fn a_mapping_reads_any_names_units_and_signs() {
         let text = table(&["Zeit [ms]", "Fx", "FZ"], ";", ',', "\n").replace(";0,0", ";0");
         // The times are in ms: 0, 0.001, ... ms read as ms give 1 MHz.
-        let t = read(&text, &mapped("time=zeit [MS]:ms,fx=-fx,fy=Fz:kN", None)).unwrap();
+        // (Fz as kN would be 700 kN, which no plate measures: read as N × 2 here.)
+        let t = read(&text, &mapped("time=zeit [MS]:ms,fx=-fx,fy=Fz*2", None)).unwrap();
         assert_eq!(t.fx_n[0], 12.5);
-        assert_eq!(t.fy_n[0], 700_250.0);
+        assert_eq!(t.fy_n[0], 1400.5);
+        let err = read(&text, &mapped("time=zeit [MS]:ms,fx=-fx,fy=Fz:kN", None)).unwrap_err();
+        assert!(
+            err.to_string().starts_with(
+                "lab.txt line 2, column fy_N: 700250.0 N at 0 s is above 50 kN: no force plate measures that"
+            ),
+            "{err}"
+        );
         assert!(
             (t.sample_rate_hz - 1e6).abs() < 1e-3,
             "{}",

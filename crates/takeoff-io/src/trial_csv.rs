@@ -17,12 +17,16 @@
 use std::path::Path;
 
 use crate::atomic::{sha256_hex, write_atomic};
-use crate::checks::find_clipping;
+use crate::checks::{find_clipping, find_impossible_force};
 use crate::columns::TimeUnit;
 use crate::error::{IoError, Location};
 use crate::meta::{number_fix, TrialMeta};
 use crate::suggest::closest;
 use crate::trial::{Channel, Trial, MIN_ROWS, REQUIRED_COLUMNS};
+
+/// A time column in milliseconds that a takeoff CSV may have instead of `time_s`: read and
+/// converted to seconds.
+pub const TIME_MS_COLUMN: &str = "time_ms";
 
 /// Largest relative deviation of one sampling interval from the file's mean interval.
 ///
@@ -45,11 +49,12 @@ pub const SAMPLING_TOLERANCE: f64 = 0.25;
 /// This is the strict comma-separated reader; [`crate::parse_trial_text`] also reads tab-
 /// and semicolon-separated text, decimal commas and other column names.
 pub fn parse_trial_csv(path: &Path, bytes: &[u8]) -> Result<Trial, IoError> {
+    crate::file::check_not_utf16(path, bytes)?;
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     parse_table(path, bytes, bytes, Dialect::CSV, |header| {
         resolve_columns(path, header).map(Resolved::takeoff)
     })
-    .map(|(trial, _)| trial)
+    .map(|table| table.trial)
 }
 
 /// How the cells of a table are written.
@@ -101,7 +106,7 @@ impl Resolved {
     /// The takeoff columns `time_s`, `fx_N`, `fy_N`, read as they are.
     pub(crate) fn takeoff(c: Columns) -> Resolved {
         Resolved {
-            time: Some((c.time, TimeUnit::Seconds)),
+            time: Some((c.time, c.time_unit)),
             rate_hz: None,
             plates: vec![PlateColumns {
                 label: String::new(),
@@ -116,6 +121,31 @@ impl Resolved {
 /// Why the plate read was read: as asked, the only one, or the largest vertical impulse.
 pub(crate) type PlateChoice = (usize, &'static str);
 
+/// A table read into a trial ([`parse_table`]).
+pub(crate) struct Table {
+    /// The trial.
+    pub trial: Trial,
+    /// The plate read and why.
+    pub choice: PlateChoice,
+    /// The file's line of each sample.
+    pub lines: Vec<u64>,
+}
+
+impl Table {
+    /// The first force sample no force plate measures ([`find_impossible_force`], without a
+    /// body weight), as an error naming its line.
+    pub(crate) fn check_forces(&self) -> Result<(), IoError> {
+        let t = &self.trial;
+        match find_impossible_force(&t.fx_n, &t.fy_n, None) {
+            Some(bad) => Err(bad.error(
+                Location::cell(&t.path, self.lines[bad.index], bad.column),
+                t.time_s[bad.index],
+            )),
+            None => Ok(()),
+        }
+    }
+}
+
 /// Reads a table of numbers (`table`: from its header line on) into a trial; `whole` is the
 /// file as read, for the checksum. `resolve` finds the columns in the header (trimmed,
 /// without a trailing empty name).
@@ -125,7 +155,7 @@ pub(crate) fn parse_table(
     table: &[u8],
     dialect: Dialect,
     resolve: impl FnOnce(&[String]) -> Result<Resolved, IoError>,
-) -> Result<(Trial, PlateChoice), IoError> {
+) -> Result<Table, IoError> {
     if table.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(IoError::Empty {
             path: path.to_path_buf(),
@@ -148,10 +178,22 @@ pub(crate) fn parse_table(
         .iter()
         .map(|h| String::from_utf8_lossy(h).trim().to_string())
         .collect();
-    // A trailing delimiter (`a;b;c;`, as some exports write every line) is no column.
-    let trailing = header.len() > 1 && header.last().is_some_and(String::is_empty);
-    if trailing {
+    // Trailing delimiters (`a;b;c;`, as some exports write every line) are no columns:
+    // empty names at the end of the header are dropped, and the rows' cells under them must
+    // be empty (they are ignored).
+    let mut trailing = 0;
+    while header.len() > 1 && header.last().is_some_and(String::is_empty) {
         header.pop();
+        trailing += 1;
+    }
+    if let Some(i) = header.iter().position(String::is_empty) {
+        return Err(IoError::EmptyColumnName {
+            at: Location::line(path, dialect.header_line),
+            position: i + 1,
+            found: header.clone(),
+            fix: "name the column, or remove it (two separators in a row make an empty column)"
+                .to_string(),
+        });
     }
     let resolved = resolve(&header)?;
 
@@ -171,17 +213,25 @@ pub(crate) fn parse_table(
             // A line holding only spaces.
             continue;
         }
-        let cells = if record.len() == n_cols + 1
+        // Empty cells after the last named column (trailing separators) are ignored, as
+        // many as the header has empty names at its end, and at least one.
+        let beyond = record.len().saturating_sub(n_cols);
+        let cells = if beyond > 0
+            && beyond <= trailing.max(1)
             && record
-                .get(n_cols)
-                .is_some_and(|c| c.trim_ascii().is_empty())
+                .iter()
+                .skip(n_cols)
+                .all(|c| c.trim_ascii().is_empty())
         {
             n_cols
         } else {
             record.len()
         };
         if cells != n_cols {
-            let fix = if cells > n_cols && dialect.delimiter == b',' {
+            let extra_empty_named = cells > n_cols && trailing > 0;
+            let fix = if extra_empty_named {
+                "the header ends in separators with no column names, so the cells under them are ignored only when empty; remove the trailing separators or name the columns"
+            } else if cells > n_cols && dialect.delimiter == b',' {
                 "if the numbers use a decimal comma (12,5), use a dot; otherwise remove the extra cells"
             } else if cells > n_cols {
                 "remove the extra cells, or name their columns in the header"
@@ -289,7 +339,11 @@ pub(crate) fn parse_table(
         warnings: Vec::new(),
     };
     trial.warnings = find_clipping(&trial);
-    Ok((trial, (chosen, how)))
+    Ok(Table {
+        trial,
+        choice: (chosen, how),
+        lines,
+    })
 }
 
 /// Parses one cell (surrounding spaces allowed) as f64 without allocating; with
@@ -329,6 +383,8 @@ fn csv_error(path: &Path, e: &csv::Error, offset: u64) -> IoError {
 /// Indices of the required columns in the header.
 pub(crate) struct Columns {
     time: usize,
+    /// Seconds for `time_s`; milliseconds for a `time_ms` column read in its place.
+    time_unit: TimeUnit,
     fx: usize,
     fy: usize,
 }
@@ -354,9 +410,17 @@ pub(crate) fn resolve_columns(path: &Path, header: &[String]) -> Result<Columns,
     }
     let find = |name: &str| header.iter().position(|h| h == name);
     let mut idx = [0usize; 3];
+    let mut time_unit = TimeUnit::Seconds;
     for (k, required) in REQUIRED_COLUMNS.iter().enumerate() {
-        match find(required) {
-            Some(i) => idx[k] = i,
+        // Times in milliseconds are read as such from a column named time_ms.
+        let ms = (k == 0).then(|| find(TIME_MS_COLUMN)).flatten();
+        match find(required).or(ms) {
+            Some(i) => {
+                if Some(i) == ms {
+                    time_unit = TimeUnit::Milliseconds;
+                }
+                idx[k] = i
+            }
             None => {
                 return Err(IoError::MissingColumn {
                     path: path.to_path_buf(),
@@ -369,6 +433,7 @@ pub(crate) fn resolve_columns(path: &Path, header: &[String]) -> Result<Columns,
     }
     Ok(Columns {
         time: idx[0],
+        time_unit,
         fx: idx[1],
         fy: idx[2],
     })
@@ -392,6 +457,18 @@ fn missing_column_fix(required: &str, header: &[String]) -> String {
                     );
                 }
             }
+        }
+    }
+    // A time column in milliseconds under another name: it must be called time_ms to be
+    // read as milliseconds (renaming it time_s would make every time 1000 times too long).
+    if required == REQUIRED_COLUMNS[0] {
+        if let Some(h) = header.iter().find(|h| {
+            let l = h.to_ascii_lowercase();
+            l.starts_with('t') && (l.ends_with("ms") || l.contains("(ms)") || l.contains("msec"))
+        }) {
+            return format!(
+                "if column {h:?} holds milliseconds, rename it to {TIME_MS_COLUMN} (read in ms and converted to s), or divide it by 1000 and name it {required}"
+            );
         }
     }
     // Only header names that are not already a required column are candidates.

@@ -197,6 +197,7 @@ pub fn parse_trial_c3d(path: &Path, bytes: &[u8], options: &C3dOptions) -> Resul
     plate.face_the_athlete(layout.rate_hz);
     let (travel, travel_how) = choose_travel(path, &c3d, &plate.lab, options.travel, length_scale)?;
     let axes = ModelAxes::project(path, &plate, travel)?;
+    check_plate_values(path, &raw, &layout, &plate, &axes)?;
     let meta = c3d_meta(path, &raw, &layout, &plate, travel, travel_how);
     let mut trial = Trial {
         path: path.to_path_buf(),
@@ -237,7 +238,7 @@ fn open(path: &Path, bytes: &[u8]) -> Result<(Raw, C3d), IoError> {
     let parsed = std::panic::catch_unwind(|| C3d::from_bytes(&patched));
     match parsed {
         Ok(Ok(c3d)) => Ok((raw, c3d)),
-        Ok(Err(e)) => Err(invalid(path, format!("c3dio: {e:?}"))),
+        Ok(Err(e)) => Err(invalid(path, c3dio_words(&e))),
         Err(_) => Err(invalid(path, "c3dio failed on this file")),
     }
 }
@@ -265,6 +266,19 @@ impl Layout {
         if !(rate_hz > 0.0 && rate_hz.is_finite()) {
             return Err(invalid(path, format!("ANALOG:RATE is {rate_hz}")));
         }
+        if !(ANALOG_RATE_HZ.0..=ANALOG_RATE_HZ.1).contains(&rate_hz) {
+            return Err(IoError::C3dImplausible {
+                path: path.to_path_buf(),
+                parameter: "ANALOG:RATE".to_string(),
+                problem: format!(
+                    "is {:e} Hz, not a force plate's sampling rate ({} Hz to {} kHz)",
+                    c3d.analog.rate,
+                    ANALOG_RATE_HZ.0,
+                    ANALOG_RATE_HZ.1 / 1000.0
+                ),
+                fix: "correct ANALOG:RATE to the rate the plate was sampled at, or export the trial again".to_string(),
+            });
+        }
         let rows = c3d.analog.rows();
         if rows < MIN_ROWS {
             return Err(IoError::TooFewRows {
@@ -278,6 +292,134 @@ impl Layout {
             rate_hz,
             rows,
         })
+    }
+}
+
+/// The analog sampling rates a force plate is recorded at, Hz: `ANALOG:RATE` outside is a
+/// damaged or mistyped parameter (with 1e-30 Hz a take-off would last 1e29 s).
+pub const ANALOG_RATE_HZ: (f64, f64) = (10.0, 200_000.0);
+
+/// Largest |force| (N) of a plate that carries no load: the plate's noise and offset, far
+/// below the body weight of anyone standing on it.
+pub const UNLOADED_MAX_N: f64 = 100.0;
+
+/// Step 6b: the plate carries a load, and no sample is one a plate does not measure
+/// ([`crate::checks::find_impossible_force`]); a sample above the ceiling names the scale
+/// parameters that make it.
+fn check_plate_values(
+    path: &Path,
+    raw: &Raw,
+    layout: &Layout,
+    plate: &ChosenPlate,
+    axes: &ModelAxes,
+) -> Result<(), IoError> {
+    let largest = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let peak = largest(&axes.fy)
+        .max(largest(&axes.fx))
+        .max(largest(&axes.fz));
+    if peak < UNLOADED_MAX_N {
+        let fix = match (plate.how, layout.plates) {
+            (_, 1) => "the file's only plate carries no load: check that the take-off is on this plate and that its channels were recorded".to_string(),
+            ("as requested", n) => format!(
+                "choose the plate the athlete stood on (1 to {n}), or leave the choice to takeoff (the plate with the largest vertical impulse)"
+            ),
+            (_, n) => format!(
+                "none of the {n} plates carries a load: check that the force-plate channels were recorded and exported"
+            ),
+        };
+        return Err(IoError::C3dUnloadedPlate {
+            path: path.to_path_buf(),
+            plate: plate.k + 1,
+            peak_n: peak,
+            fix,
+        });
+    }
+    if let Some(bad) = crate::checks::find_impossible_force(&axes.fx, &axes.fy, None) {
+        let mut at = crate::error::Location::file(path);
+        at.column = Some(format!(
+            "{}, plate {}, sample {}",
+            bad.column,
+            plate.k + 1,
+            bad.index + 1
+        ));
+        let mut err = bad.error(at, bad.index as f64 / layout.rate_hz);
+        if bad.value_n.abs() > crate::checks::MAX_FORCE_N {
+            let gen = raw
+                .get("ANALOG", "GEN_SCALE")
+                .and_then(raw::Param::number)
+                .map_or_else(|| "missing".to_string(), |g| format!("{:e}", g as f32));
+            if let IoError::ImpossibleForce { fix, .. } = &mut err {
+                *fix = format!(
+                    "check the scale of the analog channels: ANALOG:GEN_SCALE (here {gen}, usually 1) and the plate's ANALOG:SCALE, then export the trial again; a single such sample: remove or interpolate it"
+                );
+            }
+        }
+        return Err(err);
+    }
+    Ok(())
+}
+
+/// c3dio's error in plain words (not its internal data).
+fn c3dio_words(e: &c3dio::C3dParseError) -> String {
+    use c3dio::C3dParseError as E;
+    let param = |s: &str| {
+        [
+            "FORCE_PLATFORM",
+            "ANALOG",
+            "POINT",
+            "TRIAL",
+            "EVENT",
+            "PROCESSING",
+            "SUBJECTS",
+        ]
+        .iter()
+        .find_map(|g| {
+            s.strip_prefix(g)
+                .and_then(|r| r.strip_prefix('_'))
+                .map(|r| format!("{g}:{r}"))
+        })
+        .unwrap_or_else(|| s.to_string())
+    };
+    match e {
+        E::ReadError(err) => format!("reading it failed: {err}"),
+        E::InsufficientBlocks(what) => format!("the {} section is cut short", what.to_lowercase()),
+        E::MissingGroup(g) | E::GroupNotFound(g) => format!("the parameter group {g} is missing"),
+        E::MissingParameter(p) | E::RequiredParameterNotFound(p) => {
+            format!("the parameter {} is missing", param(p))
+        }
+        E::ParameterNotFound(g, p) => format!("the parameter {g}:{p} is missing"),
+        E::InvalidData(_, name) => format!(
+            "the parameter {} has values or dimensions the C3D format does not allow",
+            param(name)
+        ),
+        E::InvalidParameterFormat(p)
+        | E::InvalidParameterDimensions(p)
+        | E::InvalidParameterType(p) => {
+            format!("the parameter {} is malformed", param(p))
+        }
+        E::InvalidEventLabel(..)
+        | E::MissingEventTime(_)
+        | E::MissingEventLabel(_)
+        | E::TooManyEvents(_)
+        | E::NoParameterTimeEvents => "its events are damaged".to_string(),
+        E::NumFramesMismatch(a, b) => {
+            format!("the header and the parameters disagree on the number of frames ({a} and {b})")
+        }
+        E::FrameRateMismatch(a, b) => {
+            format!("the header and the parameters disagree on the frame rate ({a} and {b} Hz)")
+        }
+        E::ScaleFactorMismatch(a, b) => {
+            format!("the header and the parameters disagree on the scale factor ({a} and {b})")
+        }
+        E::AnalogOffsetScaleMismatch | E::InsufficientAnalogOffsets => {
+            "ANALOG:OFFSET and ANALOG:SCALE do not have one value per analog channel".to_string()
+        }
+        E::AnalogBytesPerFrameMismatch => {
+            "the analog data do not fit the header's samples per frame".to_string()
+        }
+        E::NotEnoughData => "the data section is shorter than its parameters say".to_string(),
+        E::MissingPointScale => "POINT:SCALE is missing".to_string(),
+        _ => "its header or parameter section is damaged".to_string(),
     }
 }
 

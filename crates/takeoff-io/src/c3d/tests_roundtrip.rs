@@ -480,3 +480,77 @@ fn a_stored_mass_is_held_to_the_weight_the_plate_measured_standing() {
     let trial = read_trial_file(&path, &C3dOptions::default()).unwrap();
     assert!(trial.warnings.is_empty(), "{:?}", trial.warnings);
 }
+
+/// `path` with the float parameter `group:name` set to `value` in place.
+fn patch_float(path: &Path, group: &str, name: &str, value: f32) {
+    let mut bytes = std::fs::read(path).unwrap();
+    let raw = raw::parse(path, &bytes).unwrap();
+    let p = raw.get(group, name).unwrap();
+    assert!(matches!(p.data, raw::Data::Float(_)), "{group}:{name}");
+    bytes[p.data_offset..p.data_offset + 4].copy_from_slice(&value.to_le_bytes());
+    std::fs::write(path, bytes).unwrap();
+}
+
+#[test]
+fn implausible_rates_and_scales_are_named_with_the_parameter() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = tmp(&dir, "rate.c3d");
+    write(&path, RATE, &two_plates(1.0, 2), 1.0, None);
+    patch_float(&path, "ANALOG", "RATE", 1e-30);
+    let err = read_trial_file(&path, &C3dOptions::default()).unwrap_err();
+    assert!(matches!(err, IoError::C3dImplausible { .. }), "{err}");
+    assert!(
+        err.to_string().contains("ANALOG:RATE is 1e-30 Hz, not a force plate's sampling rate (10 Hz to 200 kHz); correct ANALOG:RATE"),
+        "{err}"
+    );
+    let path = tmp(&dir, "gen.c3d");
+    write(&path, RATE, &two_plates(1.0, 2), 1.0, None);
+    patch_float(&path, "ANALOG", "GEN_SCALE", 1e30);
+    let err = read_trial_file(&path, &C3dOptions::default()).unwrap_err();
+    assert!(matches!(err, IoError::ImpossibleForce { .. }), "{err}");
+    let msg = err.to_string();
+    assert!(msg.contains("is above 50 kN"), "{msg}");
+    assert!(
+        msg.contains("ANALOG:GEN_SCALE (here 1e30, usually 1)"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn an_unloaded_plate_is_called_so_not_not_newtons() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = tmp(&dir, "two.c3d");
+    write(&path, RATE, &two_plates(1.0, 2), 1.0, None);
+    std::fs::write(path.with_extension("json"), r#"{"mass_kg": 70}"#).unwrap();
+    let asked = C3dOptions {
+        plate: Some(1),
+        travel: None,
+    };
+    let err = read_trial_file(&path, &asked).unwrap_err();
+    assert!(
+        matches!(err, IoError::C3dUnloadedPlate { plate: 1, .. }),
+        "{err}"
+    );
+    let msg = err.to_string();
+    assert!(msg.contains("plate 1 carries no load"), "{msg}");
+    assert!(
+        msg.contains("choose the plate the athlete stood on (1 to 2)"),
+        "{msg}"
+    );
+    assert!(!msg.contains("newtons"), "{msg}");
+    // The loaded plate is read.
+    read_trial_file(&path, &C3dOptions::default()).unwrap();
+}
+
+#[test]
+fn c3dio_errors_are_plain_words() {
+    let e = c3dio::C3dParseError::InvalidParameterFormat("FORCE_PLATFORM_TYPE".to_string());
+    assert_eq!(
+        c3dio_words(&e),
+        "the parameter FORCE_PLATFORM:TYPE is malformed"
+    );
+    let e = c3dio::C3dParseError::MissingParameter("ANALOG_RATE".to_string());
+    assert_eq!(c3dio_words(&e), "the parameter ANALOG:RATE is missing");
+    let e = c3dio::C3dParseError::NumFramesMismatch(3, 4);
+    assert!(!c3dio_words(&e).contains("NumFrames"));
+}
