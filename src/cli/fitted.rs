@@ -115,6 +115,7 @@ pub fn problem_for(
             simulation: SimSettings::DEFAULT,
         },
     )
+    .map(|p| p.with_censoring(trial_input::censoring(&trial.loaded)))
     .map_err(with_flag_hint)
 }
 

@@ -71,6 +71,32 @@ pub fn measurement_at(loaded: &LoadedTrial, touchdown_s: f64) -> Measurement {
     }
 }
 
+/// The clip levels of the trial's clipped (saturated) channels, as found by the reader
+/// ([`takeoff_io::TrialWarning::Clipped`]): the fit censors the samples at them.
+pub fn censoring(loaded: &LoadedTrial) -> takeoff_fit::Censoring {
+    let mut c = takeoff_fit::Censoring::default();
+    let fx_max = loaded
+        .trial
+        .fx_n
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max);
+    for w in &loaded.trial.warnings {
+        if let takeoff_io::TrialWarning::Clipped {
+            column, value_n, ..
+        } = w
+        {
+            match column.as_str() {
+                takeoff_io::trial::FY_COLUMN => c.fy_max_n = Some(*value_n),
+                takeoff_io::trial::FX_COLUMN if *value_n == fx_max => c.fx_max_n = Some(*value_n),
+                takeoff_io::trial::FX_COLUMN => c.fx_min_n = Some(*value_n),
+                _ => {}
+            }
+        }
+    }
+    c
+}
+
 /// What a command says of a zero-thresholded plate.
 pub fn zero_threshold_note(z: &ZeroThreshold) -> String {
     match z.threshold_n {

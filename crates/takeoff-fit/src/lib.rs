@@ -71,7 +71,7 @@ pub use fit::{
 };
 pub use ga::GaSettings;
 pub use measurement::Measurement;
-pub use problem::{Evaluation, FitProblem, ProblemSettings, Weights, TOUCHDOWN_SHIFT};
+pub use problem::{Censoring, Evaluation, FitProblem, ProblemSettings, Weights, TOUCHDOWN_SHIFT};
 pub use result::{
     CorrelatedPair, Correlation, FitResult, FitSettingsRecord, Minimum, MinimumStart, ModelSummary,
     NamedValues, ParamResult, ParamSource, Parameters, RestartsReport, StartReport, StartSource,

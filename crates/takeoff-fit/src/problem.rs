@@ -106,6 +106,50 @@ impl ProblemSettings {
     }
 }
 
+/// The clip levels of a saturated plate ([`FitProblem::with_censoring`]): a measured sample
+/// at exactly a clip level is censored, its true value lies at or beyond the level. Its
+/// residual counts only where the model is on the near side of the level (below a maximum,
+/// above a minimum), as the model's distance from the level; beyond it the model agrees with
+/// what the plate could show, and the residual is 0. Recorded in the result as `censored`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Censoring {
+    /// The vertical force's clip level (its maximum), N.
+    #[serde(rename = "fy_max_N", default, skip_serializing_if = "Option::is_none")]
+    pub fy_max_n: Option<f64>,
+    /// The horizontal force's upper clip level, N.
+    #[serde(rename = "fx_max_N", default, skip_serializing_if = "Option::is_none")]
+    pub fx_max_n: Option<f64>,
+    /// The horizontal force's lower clip level, N.
+    #[serde(rename = "fx_min_N", default, skip_serializing_if = "Option::is_none")]
+    pub fx_min_n: Option<f64>,
+    /// The compared samples that are censored (fx and fy together).
+    #[serde(default)]
+    pub samples: usize,
+}
+
+impl Censoring {
+    /// Whether no level is given.
+    pub fn is_empty(&self) -> bool {
+        self.fy_max_n.is_none() && self.fx_max_n.is_none() && self.fx_min_n.is_none()
+    }
+}
+
+/// Per compared sample: 0 a plain residual, +1 censored at a maximum, −1 at a minimum.
+fn censor_marks(values: &[f64], max: Option<f64>, min: Option<f64>) -> Vec<i8> {
+    values
+        .iter()
+        .map(|&v| {
+            if max == Some(v) {
+                1
+            } else if min == Some(v) {
+                -1
+            } else {
+                0
+            }
+        })
+        .collect()
+}
+
 /// A fitting problem. Evaluations are `&self` and thread-safe, so a
 /// population can be evaluated in parallel; the count of evaluations and of
 /// failed simulations is kept in atomics.
@@ -129,6 +173,10 @@ pub struct FitProblem {
     settings: SimSettings,
     margin_s: f64,
     measurement: Measurement,
+    /// The clip levels, and per compared sample whether fx and fy are censored.
+    censoring: Censoring,
+    censor_fx: Vec<i8>,
+    censor_fy: Vec<i8>,
     evaluations: AtomicUsize,
     failures: AtomicUsize,
 }
@@ -255,9 +303,34 @@ impl FitProblem {
             settings,
             margin_s,
             measurement,
+            censoring: Censoring::default(),
+            censor_fx: Vec::new(),
+            censor_fy: Vec::new(),
             evaluations: AtomicUsize::new(0),
             failures: AtomicUsize::new(0),
         })
+    }
+
+    /// This problem with the measured samples at the clip levels of `censoring` censored (see
+    /// [`Censoring`]); `censoring.samples` is set to the number of compared samples it marks.
+    /// Empty levels leave the problem as it is.
+    pub fn with_censoring(mut self, censoring: Censoring) -> FitProblem {
+        if censoring.is_empty() {
+            return self;
+        }
+        self.censor_fy = censor_marks(&self.fy, censoring.fy_max_n, None);
+        self.censor_fx = censor_marks(&self.fx, censoring.fx_max_n, censoring.fx_min_n);
+        let marked = |m: &[i8]| m.iter().filter(|v| **v != 0).count();
+        self.censoring = Censoring {
+            samples: marked(&self.censor_fx) + marked(&self.censor_fy),
+            ..censoring
+        };
+        self
+    }
+
+    /// The clip levels the residuals are censored at (empty when none).
+    pub fn censoring(&self) -> Censoring {
+        self.censoring
     }
 
     /// The same measurement and settings with another model, start and free
@@ -269,7 +342,10 @@ impl FitProblem {
         base: Vec<f64>,
         free: &[&str],
     ) -> Result<FitProblem, FitError> {
-        FitProblem::new(model, base, free, self.measurement.clone(), self.given)
+        Ok(
+            FitProblem::new(model, base, free, self.measurement.clone(), self.given)?
+                .with_censoring(self.censoring),
+        )
     }
 
     /// The model.
@@ -371,6 +447,10 @@ impl FitProblem {
             settings: self.settings,
             margin_s: self.margin_s,
             measurement: self.measurement.clone(),
+            // The replicate's samples at the clipped positions stay censored.
+            censoring: self.censoring,
+            censor_fx: self.censor_fx.clone(),
+            censor_fy: self.censor_fy.clone(),
             evaluations: AtomicUsize::new(0),
             failures: AtomicUsize::new(0),
         }
@@ -502,6 +582,19 @@ impl FitProblem {
                 for i in 0..n {
                     r[i] = wx * (f[i].x - self.fx[i]);
                     r[n + i] = wy * (f[i].y - self.fy[i]);
+                }
+                // Censored samples: no residual where the model is beyond the clip level
+                // (the plate could not have shown more).
+                let censor = |r: &mut f64, mark: i8| {
+                    if (mark > 0 && *r > 0.0) || (mark < 0 && *r < 0.0) {
+                        *r = 0.0;
+                    }
+                };
+                for (i, &m) in self.censor_fx.iter().enumerate() {
+                    censor(&mut r[i], m);
+                }
+                for (i, &m) in self.censor_fy.iter().enumerate() {
+                    censor(&mut r[n + i], m);
                 }
                 if !took_off || r.iter().any(|v| !v.is_finite()) {
                     self.failures.fetch_add(1, Ordering::Relaxed);

@@ -329,6 +329,10 @@ pub struct FitResult {
     /// name; empty when none were.
     #[serde(default)]
     pub profiles: crate::profile::Profiles,
+    /// The clip levels of a saturated plate at which the residuals were censored
+    /// ([`crate::Censoring`]); absent when no sample was.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub censored: Option<crate::Censoring>,
     /// Root-mean-square error over both components (N).
     #[serde(rename = "rmse_N")]
     pub rmse_n: f64,

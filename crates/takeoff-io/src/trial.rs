@@ -114,7 +114,9 @@ impl std::fmt::Display for TrialWarning {
             } => write!(
                 f,
                 "column {column} stays at its extreme {value_n} N for {samples} samples from {start_s} s: \
-                 the force plate probably saturated, so the peak force is underestimated; \
+                 the force plate probably saturated, so the true force there is at or beyond \
+                 {value_n} N: a fit treats these samples as censored (a residual only where \
+                 the model is on this side of {value_n} N; `censored` in the result); \
                  record again with a larger amplifier range"
             ),
             TrialWarning::ShortFlight {

@@ -58,6 +58,7 @@ pub(super) fn finish(
         uncertainty_shown_first: shown_first(opts.bootstrap > 0, widened),
         identifiability: Identifiability::default(),
         profiles: Profiles::default(),
+        censored: Some(problem.censoring()).filter(|c| !c.is_empty()),
         rmse_n: g.rmse,
         rmse_bw: g.rmse / g.bw,
         rmse_fx_n: g.rmse_fx,
