@@ -5,6 +5,7 @@
 
 #[path = "../common/mod.rs"]
 mod common;
+mod input;
 
 use common::*;
 use std::path::Path;
@@ -468,24 +469,8 @@ fn force_signs_are_checked_with_the_fix() {
     );
     assert!(!err.contains("kilonewtons"), "{err}");
 
-    let fx = demo_negated(dir.path(), "fx_N");
-    let (c, _, err) = run(
-        dir.path(),
-        &[
-            "fit",
-            fx.to_str().unwrap(),
-            "--model",
-            "spring-mass",
-            "--bootstrap",
-            "0",
-        ],
-    );
-    assert_eq!(c, 0, "{err}");
-    assert!(
-        err.contains("warning: fx_N pushes forward in the first half of the contact")
-            && err.contains("negate fx_N"),
-        "{err}"
-    );
+    // fx negated on the demo trial (+1.1 BW forward in the first half) is refused:
+    // tests/reliability/input.rs::fx_against_the_direction_of_travel_is_refused_with_negate_fx.
     // The shipped trial itself brakes first: no such warning.
     let (c, _, err) = run(
         dir.path(),
