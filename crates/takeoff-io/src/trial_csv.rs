@@ -198,9 +198,11 @@ pub(crate) fn parse_table(
     let resolved = resolve(&header)?;
 
     let n_cols = header.len();
-    let mut values: Vec<Vec<f64>> =
-        vec![Vec::with_capacity(table.len() / (8 * n_cols) + 1); n_cols];
-    let mut lines: Vec<u64> = Vec::with_capacity(table.len() / (8 * n_cols) + 1);
+    // One row per line at most: reserve exactly that (a guess from the byte count would
+    // grow the columns by doubling, up to twice the memory they need).
+    let rows_max = table.iter().filter(|b| **b == b'\n').count() + 1;
+    let mut values: Vec<Vec<f64>> = vec![Vec::with_capacity(rows_max); n_cols];
+    let mut lines: Vec<u64> = Vec::with_capacity(rows_max);
     let mut record = csv::ByteRecord::new();
     loop {
         match reader.read_byte_record(&mut record) {
