@@ -141,7 +141,7 @@ pub fn find_impossible_force(
             if v.abs() > ceiling {
                 let bw = weight_n
                     .filter(|w| *w > 0.0)
-                    .map(|w| format!(", {} body weights,", force_words(v / w)))
+                    .map(|w| format!(" {} body weights,", force_words(v / w)))
                     .unwrap_or_default();
                 return Some(ImpossibleSample {
                     column,
@@ -811,5 +811,57 @@ mod tests {
             text.contains("multiply fy_N by -1000 (a peak of 2400 N = 3.5 body weights)"),
             "{text}"
         );
+    }
+
+    #[test]
+    fn impossible_forces_are_found_with_their_reason() {
+        let fy: Vec<f64> = (0..200)
+            .map(|i| {
+                let t = i as f64 / 1000.0;
+                if (0.05..0.17).contains(&t) {
+                    2000.0 * (std::f64::consts::PI * (t - 0.05) / 0.12).sin()
+                } else {
+                    (i % 5) as f64
+                }
+            })
+            .collect();
+        let fx = vec![0.0; 200];
+        assert_eq!(find_impossible_force(&fx, &fy, None), None);
+        assert_eq!(find_impossible_force(&fx, &fy, Some(75.0 * G)), None);
+        // A ceiling: 1e30 N, or 40 kN for a 30 kg athlete (136 BW) though below 50 kN.
+        let mut high = fy.clone();
+        high[100] = 1e30;
+        let bad = find_impossible_force(&fx, &high, None).unwrap();
+        assert_eq!((bad.column, bad.index), ("fy_N", 100));
+        assert!(bad.problem.starts_with("is above 50 kN"), "{}", bad.problem);
+        high[100] = 40_000.0;
+        assert_eq!(find_impossible_force(&fx, &high, None), None);
+        let bad = find_impossible_force(&fx, &high, Some(30.0 * G)).unwrap();
+        assert!(
+            bad.problem
+                .starts_with("is 136.0 body weights, more than 100 body weights"),
+            "{}",
+            bad.problem
+        );
+        // A spike in flight, and one in fx; a sharp but real rise is not one.
+        let mut spiky = fy.clone();
+        spiky[20] = 1500.0;
+        let bad = find_impossible_force(&fx, &spiky, None).unwrap();
+        assert_eq!(bad.index, 20);
+        assert!(
+            bad.problem.contains("more than 50 times its neighbours"),
+            "{}",
+            bad.problem
+        );
+        let mut fx_spike = fx.clone();
+        fx_spike[30] = -2000.0;
+        assert_eq!(
+            find_impossible_force(&fx_spike, &fy, None).unwrap().column,
+            "fx_N"
+        );
+        let mut step = fy.clone();
+        step[49] = 0.0;
+        step[50] = 1200.0; // a touch-down within one sample: its neighbour after is large
+        assert_eq!(find_impossible_force(&fx, &step, None), None);
     }
 }

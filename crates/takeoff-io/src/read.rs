@@ -958,4 +958,98 @@ mod tests {
         let l = LoadedTrial::from_trial(l.trial.clone(), &ReadOptions::default()).unwrap();
         assert_eq!(l.sources.mass_kg, ValueSource::Sidecar);
     }
+
+    #[test]
+    fn a_contact_of_minutes_says_the_times_look_like_milliseconds() {
+        let dir = tempfile::tempdir().unwrap();
+        // 1 kHz with the times × 1000 read with a rate that passes the rate check: times in
+        // ms at 20 kHz (0.05 "s" steps), so the 120 ms contact lasts 120 "s".
+        let mut csv = String::from("time_s,fx_N,fy_N\n");
+        for i in 0..6000 {
+            let t = i as f64 * 0.05;
+            let f = if (50.0..170.0).contains(&t) {
+                1800.0 * (std::f64::consts::PI * (t - 50.0) / 120.0).sin()
+            } else {
+                0.0
+            };
+            csv += &format!("{t},{},{f}\n", -0.1 * f);
+        }
+        let path = write(dir.path(), "slow", &csv, Some(FULL));
+        let err = read_trial(&path, &ReadOptions::default()).unwrap_err();
+        assert!(matches!(err, IoError::TimeUnits { .. }), "{err}");
+        let msg = err.to_string();
+        assert!(
+            msg.contains("column time_s: the contact lasts 119.6 s"),
+            "{msg}"
+        );
+        assert!(
+            msg.contains("the times look like milliseconds; divide the times by 1000"),
+            "{msg}"
+        );
+    }
+
+    #[test]
+    fn a_force_above_100_body_weights_is_refused_once_the_mass_is_known() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut csv = contacts_csv(1800.0, &[(0.05, 0.17)], 0.25);
+        csv = csv.replacen("0.1,-180", "0.1,-180", 1);
+        let lines: Vec<String> = csv
+            .lines()
+            .enumerate()
+            .map(|(i, l)| {
+                if i == 101 {
+                    "0.1,0,45000".to_string()
+                } else {
+                    l.to_string()
+                }
+            })
+            .collect();
+        let path = write(dir.path(), "heavy", &(lines.join("\n") + "\n"), Some(FULL));
+        // 45 kN is below the 50 kN ceiling, but 61 BW for 75 kg is fine too ...
+        read_trial(&path, &ReadOptions::default()).unwrap();
+        // ... and 115 BW for 40 kg is not.
+        let mut options = ReadOptions::default();
+        options.overrides.meta.mass_kg = Some(40.0);
+        let err = read_trial(&path, &options).unwrap_err();
+        assert!(
+            err.to_string().contains(
+                "column fy_N, sample 101: 45000.0 N at 0.1 s is 114.7 body weights, more than 100"
+            ),
+            "{err}"
+        );
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_sidecar_fifo_is_an_error_not_no_sidecar() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = write(
+            dir.path(),
+            "j",
+            &contacts_csv(1800.0, &[(0.05, 0.17)], 0.25),
+            None,
+        );
+        let side = dir.path().join("j.json");
+        if std::process::Command::new("mkfifo")
+            .arg(&side)
+            .status()
+            .is_ok_and(|s| s.success())
+        {
+            let err = read_trial_file(&path, &C3dOptions::default()).unwrap_err();
+            assert!(matches!(err, IoError::NotAFile { .. }), "{err}");
+            assert!(
+                err.to_string()
+                    .contains("j.json is a FIFO (named pipe), not a sidecar"),
+                "{err}"
+            );
+        }
+        std::fs::remove_file(&side).ok();
+        std::fs::create_dir(&side).unwrap();
+        let err = read_trial_file(&path, &C3dOptions::default()).unwrap_err();
+        assert!(
+            err.to_string()
+                .contains("j.json is a folder, not a sidecar"),
+            "{err}"
+        );
+    }
 }
