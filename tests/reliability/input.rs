@@ -404,5 +404,5 @@ fn a_clipped_trial_is_fitted_with_the_clipped_samples_censored_and_says_so() {
         ],
         0,
     );
-    assert!(v.get("censored").is_none());
+    assert!(v["censored"].is_null());
 }

@@ -114,13 +114,13 @@ impl ProblemSettings {
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Censoring {
     /// The vertical force's clip level (its maximum), N.
-    #[serde(rename = "fy_max_N", default, skip_serializing_if = "Option::is_none")]
+    #[serde(rename = "fy_max_N", default)]
     pub fy_max_n: Option<f64>,
     /// The horizontal force's upper clip level, N.
-    #[serde(rename = "fx_max_N", default, skip_serializing_if = "Option::is_none")]
+    #[serde(rename = "fx_max_N", default)]
     pub fx_max_n: Option<f64>,
     /// The horizontal force's lower clip level, N.
-    #[serde(rename = "fx_min_N", default, skip_serializing_if = "Option::is_none")]
+    #[serde(rename = "fx_min_N", default)]
     pub fx_min_n: Option<f64>,
     /// The compared samples that are censored (fx and fy together).
     #[serde(default)]

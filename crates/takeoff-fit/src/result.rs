@@ -330,8 +330,9 @@ pub struct FitResult {
     #[serde(default)]
     pub profiles: crate::profile::Profiles,
     /// The clip levels of a saturated plate at which the residuals were censored
-    /// ([`crate::Censoring`]); absent when no sample was.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// ([`crate::Censoring`]); `null` when no sample was (and in documents written before
+    /// it existed).
+    #[serde(default)]
     pub censored: Option<crate::Censoring>,
     /// Root-mean-square error over both components (N).
     #[serde(rename = "rmse_N")]
