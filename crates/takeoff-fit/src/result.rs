@@ -334,6 +334,11 @@ pub struct FitResult {
     /// name; empty when none were.
     #[serde(default)]
     pub profiles: crate::profile::Profiles,
+    /// The clip levels of a saturated plate at which the residuals were censored
+    /// ([`crate::Censoring`]); `null` when no sample was (and in documents written before
+    /// it existed).
+    #[serde(default)]
+    pub censored: Option<crate::Censoring>,
     /// Root-mean-square error over both components (N).
     #[serde(rename = "rmse_N")]
     pub rmse_n: f64,
