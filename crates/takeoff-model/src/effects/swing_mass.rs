@@ -122,6 +122,18 @@ const PARAMS: [ParamSpec; 7] = [
     },
 ];
 
+/// The first step (s) that keeps the GRF within 1e-6 of its peak when the
+/// coupling exponent ν is not an integer: |Δ|^ν grows from touch-down as
+/// t^ν, whose higher derivatives are unbounded at t = 0, and Hairer's
+/// starting step (a few ms) then errs by up to 1e-5 of the peak, which the
+/// error estimate does not see (issue 15: ν = 2.25 gave 9.7e-6). Measured
+/// on 100 random two-mass cases with ν in 2–3.3 against a 1e-13 reference
+/// (`tests/edge_cases.rs`): a first step of 1e-3 s leaves 28 above 1e-6
+/// (worst 8.3e-6), 1e-4 s none (worst 8.1e-7), at 4% more evaluations;
+/// shorter steps gain nothing. An integer ν is smooth (a polynomial in t)
+/// and keeps the heuristic's step.
+pub(crate) const FIRST_STEP_NON_INTEGER_NU: f64 = 1e-4;
+
 /// |x|^ν, with a fast path for integer exponents (the default ν = 3) and
 /// [`crate::fastmath`] (to ~2e-14 relative) for the rest.
 #[inline]
@@ -303,6 +315,9 @@ impl Effect for SwingMass {
     }
     fn output_names(&self) -> &[&'static str] {
         &["swing_dq_m", "swing_ds_m"]
+    }
+    fn first_step(&self, p: &[f64]) -> Option<f64> {
+        (p[4].fract() != 0.0).then_some(FIRST_STEP_NON_INTEGER_NU)
     }
     fn builtin(&self, p: &[f64], setup: &Setup) -> Option<Builtin> {
         Some(Builtin::SwingMass(Coupling {
