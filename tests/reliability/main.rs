@@ -5,6 +5,7 @@
 
 #[path = "../common/mod.rs"]
 mod common;
+mod model;
 
 use common::*;
 use std::path::Path;

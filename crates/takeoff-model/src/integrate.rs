@@ -57,7 +57,10 @@ impl Method {
     /// Fig. 5 grid of angle of attack × stiffness; the spring–mass models
     /// below 6e-7 but for the stiffest, steepest corner of that grid,
     /// 1.2e-6, a 29 ms bounce taken in four steps; measured in
-    /// `docs/performance-history.md`).
+    /// `docs/performance-history.md`). With a non-integer coupling exponent
+    /// this holds through the swing mass's bounded first step
+    /// ([`OdeSystem::first_step`]; 8.1e-7 at worst over 100 random two-mass
+    /// cases with ν in 2–3.3, `tests/edge_cases.rs`).
     ///
     /// The tolerance is essentially absolute (0.4 µm, 0.4 µm/s per step):
     /// positions are O(1 m) and velocities O(5–10 m/s), and a relative

@@ -104,17 +104,19 @@ impl Outcome {
 #[serde(rename_all = "kebab-case")]
 pub enum TakeOff {
     /// The foot leaves when the ground can no longer push: the vertical
-    /// ground reaction force returns to zero. The leg spring is unilateral
-    /// (it pushes, never pulls): once it is relaxed the stance goes on while
-    /// the coupled swing mass still presses the leg onto the ground, and the
-    /// GRF falls continuously to zero. The default.
-    #[default]
+    /// ground reaction force returns to zero (the leg spring may then be in
+    /// tension: the ground is the unilateral element). Fy falls continuously
+    /// to zero and is never negative; Fx does not vanish with it (a pinned
+    /// foot, no friction limit). A ground force that returns to zero while
+    /// the leg is still being compressed is [`Collapse::FootLifted`].
     GroundForce,
     /// The paper's convention: take-off when the leg force returns to zero
     /// (Δr = 0, paper Sec. 2.1). With a swing mass the coupling may still
     /// carry load then, and the GRF drops to zero in one step (41–260 N at
-    /// the end of a two-mass stance); in a drop jump it can pull on the
-    /// ground before.
+    /// the end of a two-mass stance); the GRF may pull on the ground in
+    /// mid-stance. The default, because the synthetic trials in `fixtures/`
+    /// were made with it (docs/physics.md §2.6).
+    #[default]
     LegForce,
 }
 
@@ -129,7 +131,7 @@ impl TakeOff {
 
     /// The criterion of results written before there was a choice: the
     /// paper's (for reading them back).
-    pub(crate) fn legacy() -> TakeOff {
+    pub(crate) const fn legacy() -> TakeOff {
         TakeOff::LegForce
     }
 }

@@ -20,9 +20,10 @@ pub struct SimSettings {
     /// Integrate the non-conservative work alongside the motion, so that the
     /// energy balance can be checked ([`Simulation::energy_balance`]).
     pub track_energy: bool,
-    /// When the foot leaves the ground ([`TakeOff::GroundForce`] unless
-    /// asked; results written before it existed read as the paper's
-    /// [`TakeOff::LegForce`] they were computed with).
+    /// When the foot leaves the ground: the paper's [`TakeOff::LegForce`]
+    /// unless [`TakeOff::GroundForce`] is asked for (results written before
+    /// the choice existed read as the criterion they were computed with,
+    /// the paper's).
     #[serde(default = "TakeOff::legacy")]
     pub takeoff: TakeOff,
 }
@@ -33,14 +34,14 @@ impl SimSettings {
         method: Method::DEFAULT,
         limits: Limits::DEFAULT,
         track_energy: false,
-        takeoff: TakeOff::GroundForce,
+        takeoff: TakeOff::LegForce,
     };
     /// Tight tolerances with energy tracking, for verification.
     pub const PRECISE: SimSettings = SimSettings {
         method: Method::PRECISE,
         limits: Limits::DEFAULT,
         track_energy: true,
-        takeoff: TakeOff::GroundForce,
+        takeoff: TakeOff::LegForce,
     };
 }
 

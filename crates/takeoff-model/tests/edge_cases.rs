@@ -10,9 +10,13 @@ use common::{rel, simulate};
 use takeoff_model::integrate::{integrate, Limits, Method, OdeSystem, Stop};
 use takeoff_model::{Collapse, Model, Outcome, SimSettings, Simulation, TakeOff, Vec2, GRAVITY};
 
-/// The paper's take-off criterion (the leg force returns to zero).
-const PAPER: SimSettings = SimSettings {
-    takeoff: TakeOff::LegForce,
+/// The paper's take-off criterion (the leg force returns to zero), the
+/// default.
+const PAPER: SimSettings = SimSettings::DEFAULT;
+
+/// The default settings with the ground-force criterion (docs/physics.md §2.6).
+const GROUND: SimSettings = SimSettings {
+    takeoff: TakeOff::GroundForce,
     ..SimSettings::DEFAULT
 };
 
@@ -73,8 +77,8 @@ fn a_body_falling_through_the_ground_ahead_of_the_foot_collapses() {
     let expected = l0 + 3.36e-3 * (end.leg_angle_deg - 50.0);
     assert!(rel(end.rest_length_m, expected, 1.0) < 1e-9);
     // With the swing mass: the paper's criterion collapses the same way
-    // (before: "took off" at 843 ms with the c.g. at −0.011 m); the default
-    // one sees the ground let go at 25.9 ms while the leg is still being
+    // (before: "took off" at 843 ms with the c.g. at −0.011 m); the
+    // ground-force one sees the ground let go at 25.9 ms while the leg is still being
     // compressed (the swing mass's rebound), which is not a take-off either.
     let two = run("two-mass", &FALLING, &PAPER);
     assert!(
@@ -88,7 +92,7 @@ fn a_body_falling_through_the_ground_ahead_of_the_foot_collapses() {
         "{:?}",
         two.outcome()
     );
-    let lifted = run("two-mass", &FALLING, &SimSettings::DEFAULT);
+    let lifted = run("two-mass", &FALLING, &GROUND);
     let Outcome::Collapsed { time_s, reason } = *lifted.outcome() else {
         panic!("{:?}", lifted.outcome());
     };
@@ -100,8 +104,9 @@ fn a_body_falling_through_the_ground_ahead_of_the_foot_collapses() {
 #[test]
 fn no_cell_of_a_soft_slow_grid_takes_off_from_below_the_ground() {
     // Source: geometry and the event's definition. 192 cells of k 1–5 kN/m,
-    // vx 2–5 m/s, vy −1–0 m/s, α0 40–70° (90 kg); before issue 15, 14 cells
-    // of spring-mass-lengthening "took off" at the wrap of the leg angle.
+    // vx 2–5 m/s, vy −1–0 m/s, α0 40–70° (90 kg); before issue 15, 27 of
+    // the 174 take-offs of spring-mass-lengthening happened on the ground at
+    // the wrap of the leg angle (the issue's own grid: 14 of 192 cells).
     // Every take-off now happens above the ground, with the leg angle in
     // (0°, 180°) and the leg force back at zero.
     let (mut took_off, mut collapsed, mut slow) = (0, 0, 0);
@@ -138,6 +143,7 @@ fn no_cell_of_a_soft_slow_grid_takes_off_from_below_the_ground() {
     }
     eprintln!("soft, slow grid: {took_off} took off, {collapsed} collapsed, {slow} time limit");
     assert_eq!(took_off + collapsed + slow, 192);
+    assert_eq!((took_off, collapsed, slow), (147, 44, 1));
 }
 
 /// The spring–mass model in polar coordinates about the foot: the
@@ -304,9 +310,10 @@ fn the_foot_leaves_when_the_ground_can_no_longer_push() {
     // (`tests/polar_reference.rs` checks the take-off time against them).
     // At the paper's means the paper's criterion ends the two-mass stance
     // at 120.64 ms with the coupling still pressing: Fy 83.2 N, then 0. The
-    // default goes on until the vertical GRF reaches zero, 1.40 ms later.
+    // ground-force criterion goes on until the vertical GRF reaches zero,
+    // 1.40 ms later.
     let paper = simulate("two-mass", &[], &PAPER);
-    let ground = simulate("two-mass", &[], &SimSettings::DEFAULT);
+    let ground = simulate("two-mass", &[], &GROUND);
     let (tp, tg) = (
         paper.takeoff_time().unwrap(),
         ground.takeoff_time().unwrap(),
@@ -344,7 +351,7 @@ fn the_foot_leaves_when_the_ground_can_no_longer_push() {
         (50_000.0, 85.0),
     ] {
         let set = [("k", k), ("angle_of_attack_deg", a)];
-        let s = simulate("two-mass", &set, &SimSettings::DEFAULT);
+        let s = simulate("two-mass", &set, &GROUND);
         if let Some(t) = s.takeoff_time() {
             assert!(min_fy(&s) >= -1e-9, "{set:?}");
             assert!(before(&s, t).y.abs() < 1e-6, "{set:?}");
@@ -354,7 +361,7 @@ fn the_foot_leaves_when_the_ground_can_no_longer_push() {
     // bit for bit.
     for preset in ["spring-mass", "spring-mass-lengthening"] {
         let (a, b) = (
-            simulate(preset, &[], &SimSettings::DEFAULT),
+            simulate(preset, &[], &GROUND),
             simulate(preset, &[], &PAPER),
         );
         assert_eq!(
@@ -385,7 +392,7 @@ fn a_swing_mass_that_pulls_on_the_ground_in_mid_stance_lifts_the_foot() {
     assert!(paper.took_off());
     let m = min_fy(&paper);
     assert!((m + 27.1).abs() < 0.5, "{m}");
-    let ground = run("two-mass", &set, &SimSettings::DEFAULT);
+    let ground = run("two-mass", &set, &GROUND);
     let Outcome::Collapsed { time_s, reason } = *ground.outcome() else {
         panic!("{:?}", ground.outcome());
     };
