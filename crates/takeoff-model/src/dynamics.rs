@@ -445,6 +445,10 @@ impl<T: Terms> OdeSystem for System<T> {
         collapse(&self.core.setup, self.terms.pivot(t), y)
     }
     fn at_event(&self, t: f64, y: &[f64]) -> Option<Collapse> {
+        if !self.core.ground_event {
+            // (No evaluation where the answer is known.)
+            return None;
+        }
         let mut dy = [0.0; crate::integrate::MAX_DIM];
         let e = equations::<_, true>(&self.core, &self.terms, t, y, &mut dy[..y.len()]);
         lifted(&self.core, &e)
@@ -514,6 +518,9 @@ impl OdeSystem for Dynamics {
         collapse(&self.core.setup, self.pivot(t), y)
     }
     fn at_event(&self, t: f64, y: &[f64]) -> Option<Collapse> {
+        if !self.core.ground_event {
+            return None;
+        }
         let mut dy = [0.0; crate::integrate::MAX_DIM];
         lifted(&self.core, &self.evaluate(t, y, &mut dy[..y.len()]))
     }

@@ -259,7 +259,7 @@ fn the_default_tolerance_gives_the_grf_to_1e6_for_any_coupling_exponent() {
     // default gave 9.7e-6 of the peak at ν = 2.25 (2.3e-6 at 2.5 and 2.75)
     // and 69 of these 100 random cases exceeded 1e-6 (worst 1.05e-5):
     // |Δ|^ν is not smooth at touch-down for a non-integer ν. The swing
-    // mass's first step of 0.1 ms (`Effect::first_step`) brings all below.
+    // mass's bounded first step (`Effect::first_step`) brings all below.
     for nu in [2.0, 2.25, 2.5, 2.75, 3.0, 3.3, 4.0] {
         let e = grf_error(
             &simulate("two-mass", &[("nu", nu)], &SimSettings::DEFAULT),
