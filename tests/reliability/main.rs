@@ -6,6 +6,7 @@
 #[path = "../common/mod.rs"]
 mod common;
 mod input;
+mod model;
 
 use common::*;
 use std::path::Path;
