@@ -54,8 +54,8 @@ def main():
     a = ap.parse_args()
     root, out = Path(a.realdata), Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    print(f"| stance | exit | s | RMSE N | floor N (source) | first candidate | significant | touch-down check | verdict |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print(f"| stance | exit | s | RMSE N | floor N (source) | first candidate | significant | touch-down check | missing force | verdict |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for folder, sets in SETS.items():
         for pattern, mass, speed, height in sets:
             files = sorted((root / folder).glob(pattern))
@@ -83,12 +83,12 @@ def main():
 def row(name, p, dt):
     if p.returncode not in (0, 3) or not p.stdout.strip():
         err = p.stderr.strip().splitlines()
-        print(f"| {name} | {p.returncode} | {dt:.1f} | - | - | - | - | - | {err[0][:120] if err else ''} |")
+        print(f"| {name} | {p.returncode} | {dt:.1f} | - | - | - | - | - | - | {err[0][:120] if err else ''} |")
         return
     try:
         d = json.loads(p.stdout)
     except json.JSONDecodeError:
-        print(f"| {name} | {p.returncode} | {dt:.1f} | unreadable JSON | | | | | |")
+        print(f"| {name} | {p.returncode} | {dt:.1f} | unreadable JSON | | | | | | |")
         return
     d = d.get("diagnosis", d)
     cands = d.get("candidates", [])
@@ -105,9 +105,20 @@ def row(name, p, dt):
     else:
         check = "-"
     floor = d.get("noise_floor_N", float("nan"))
+    mf = d.get("missing_force") or {}
+    if mf.get("present"):
+        dep = (mf.get("depends_on") or [{}])[0]
+        pe = mf.get("proposed_effect") or {}
+        after = pe.get("rmse_after_N")
+        missing = (
+            f"{dep.get('variable', '-')}, {mf.get('peak_N', 0):+.0f} N at {1e3 * mf.get('peak_time_s', 0):.0f} ms"
+            f"{'' if after is None else f', proposed: {after:.1f} N'}{' (ambiguous)' if mf.get('ambiguous') else ''}"
+        )
+    else:
+        missing = "none" if mf else "-"
     print(
         f"| {name} | {p.returncode} | {dt:.1f} | {d.get('rmse_N', float('nan')):.1f} | {floor:.1f} ({d.get('noise_source', '')}) "
-        f"| {first} | {sig} | {check} | {d.get('verdict', '')[:140]} |"
+        f"| {first} | {sig} | {check} | {missing} | {d.get('verdict', '')[:140]} |"
     )
 
 
