@@ -4,9 +4,11 @@
 //! the physics lives in `takeoff-model`, the fitting in `takeoff-fit`, the
 //! file formats in `takeoff-io`.
 //!
-//! Exit codes: 0 done; 1 the work failed (a fit, a batch with failed jumps);
-//! 2 bad input or usage (the message says what to fix); 3 fitted, but the fit
-//! did not converge.
+//! Exit codes: 0 done (also when standard output was closed by its reader,
+//! `takeoff … | head`); 1 the work failed (a fit that produced nothing, a
+//! batch with failed jumps, an output that could not be written: a full disk,
+//! a folder that cannot be created); 2 bad input or usage (the message says
+//! what to fix); 3 fitted, but the fit did not converge.
 
 mod cli;
 
@@ -16,16 +18,18 @@ use std::process::ExitCode;
 fn main() -> ExitCode {
     let args = cli::Cli::parse();
     match cli::run(args) {
-        Ok(code) => code.into(),
+        Ok(code) => {
+            cli::explain_status(code);
+            code.into()
+        }
         Err(err) => {
-            eprintln!("error: {err}");
-            for cause in err.chain().skip(1) {
-                eprintln!("  because: {cause}");
+            if err.chain().any(|c| c.is::<cli::ClosedPipe>()) {
+                return cli::Status::Ok.into();
             }
-            if let Some(hint) = cli::hint(&err) {
-                eprintln!("  hint: {hint}");
+            for line in cli::error_lines(&err) {
+                cli::print_err(line);
             }
-            cli::Status::BadInput.into()
+            cli::status_of_error(&err).into()
         }
     }
 }

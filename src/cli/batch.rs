@@ -5,7 +5,6 @@ use super::fitted::{fit_document, fit_trial, status_of, Fitted};
 use super::model_args::ModelArgs;
 use super::output::write_file;
 use super::{Context, Status};
-use anyhow::Context as _;
 use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -76,9 +75,19 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     if let Some(dir) = &a.report {
         super::report::check_target(dir, a.force || a.resume)?;
     }
+    a.fit.check_limits()?;
+    if let Some(jobs) = a.jobs {
+        super::limits::count(
+            "jobs",
+            jobs,
+            1,
+            256,
+            "each job is a thread fitting one jump; more than the cores only waits",
+        )?;
+        super::limits::memory("jobs", jobs, jobs as f64, 64.0 * 1048576.0, "jobs")?;
+    }
     let manifest = takeoff_io::read_manifest(&a.manifest)?;
-    std::fs::create_dir_all(&a.out)
-        .with_context(|| format!("cannot create the folder {}", a.out.display()))?;
+    super::output::create_folder(&a.out)?;
     let result_path = |trial: &str| a.out.join(format!("{trial}.json"));
     if !a.resume && !a.force {
         let existing: Vec<String> = manifest
@@ -201,8 +210,8 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         .iter()
         .filter(|o| o.message == "kept from an earlier run")
         .count();
-    println!(
-        "{} jumps: {} fitted, {} not converged, {} failed{}; results in {}",
+    super::output::print_out(&format!(
+        "{} jumps: {} fitted, {} not converged, {} failed{}; results in {}\n",
         outcomes.len(),
         outcomes.len() - failed - unconverged,
         unconverged,
@@ -213,7 +222,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
             String::new()
         },
         a.out.display()
-    );
+    ))?;
     if let Some(dir) = &a.report {
         let mut input = takeoff_report::Input::default();
         let squad = squad_of(&a.out, outcomes, &mut input.notes)?;
@@ -228,8 +237,18 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         ctx.note(format!("report written to {}", index.display()));
     }
     Ok(if failed > 0 {
+        super::explain(format!(
+            "error: {failed} of {} jumps failed (each with its reason above and in {})",
+            summary.jumps.len(),
+            a.out.join("summary.csv").display()
+        ));
         Status::Failed
     } else if unconverged > 0 {
+        super::explain(format!(
+            "warning: {unconverged} of {} fits did not converge (their best points are kept; see {})",
+            summary.jumps.len(),
+            a.out.join("summary.csv").display()
+        ));
         Status::NotConverged
     } else {
         Status::Ok

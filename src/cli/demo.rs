@@ -1,11 +1,9 @@
 //! `takeoff demo`: the main job on a shipped trial, no arguments needed.
 
 use super::fit::describe;
-use super::fitted::{
-    diagnosis_document, fit_document, fit_input, ladder_document, read_input, status_of,
-};
+use super::fitted::{diagnosis_document, fit_document, fit_input, ladder_document, read_input};
 use super::model_args::ModelArgs;
-use super::output::write_file;
+use super::output::{print_out, write_file};
 use super::{Context, Status};
 use clap::Parser as _;
 use std::path::PathBuf;
@@ -73,10 +71,10 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         }
     })?;
     bar.finish_and_clear();
-    print!("{}", describe(&f));
+    print_out(&describe(&f))?;
     let out = a.out.join("fit.json");
     write_file(&out, &pretty(&fit_document(&f))?, true)?;
-    println!("result written to {}", out.display());
+    print_out(&format!("result written to {}\n", out.display()))?;
 
     // The diagnosis and the paper's ladder on the same trial, then the report.
     ctx.note("diagnosing the fit ...");
@@ -84,23 +82,23 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     let d = super::diagnose::diagnose_fitted(&f, &opts);
     let diagnosis = diagnosis_document(&f, &d, &opts);
     write_file(&a.out.join("diagnosis.json"), &pretty(&diagnosis)?, true)?;
-    println!("diagnosis: {}", d.verdict);
+    print_out(&format!("diagnosis: {}\n", d.verdict))?;
     ctx.note("walking the paper's ladder ...");
     let rungs = super::ladder::run_ladder(ctx, &f.trial, "spring-mass", true, &fit_args, 4)?;
     let ladder = ladder_document(&f.trial, Sequence::Paper, rungs);
     write_file(&a.out.join("ladder.json"), &pretty(&ladder)?, true)?;
-    print!("{}", super::ladder::describe(&ladder.rungs));
+    print_out(&super::ladder::describe(&ladder.rungs))?;
     ctx.note("drawing the report ...");
     let mut input = super::report::diagnosis_input(&f, &diagnosis);
     input.title = format!("takeoff demo: the two-mass model on {}", trial.display());
     let measured = input.fit.as_ref().map(|x| x.measured.clone());
     input.ladder = Some(LadderData::new(&ladder, measured));
     let index = super::report::write(ctx, &input, &a.out, true)?;
-    println!(
-        "report written to {} (open it in a browser)",
+    print_out(&format!(
+        "report written to {} (open it in a browser)\n",
         index.display()
-    );
-    Ok(status_of(&f.result))
+    ))?;
+    Ok(super::fitted::status_explained(&f.result))
 }
 
 /// A document as the files hold it.

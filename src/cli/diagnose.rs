@@ -1,7 +1,7 @@
 //! `takeoff diagnose`: fit, show where the model fails, rank the missing effects.
 
 use super::fit_args::FitArgs;
-use super::fitted::{diagnosis_document, fit_trial, status_of, Fitted};
+use super::fitted::{diagnosis_document, fit_trial, Fitted};
 use super::model_args::ModelArgs;
 use super::output::ResultOutput;
 use super::{Context, Status};
@@ -83,6 +83,14 @@ pub fn refit_message(p: FitProgress) -> Option<String> {
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     a.output.check_report_target()?;
+    a.fit.check_limits()?;
+    super::limits::count(
+        "refit",
+        a.refit,
+        0,
+        100,
+        "each candidate refitted is a whole fit; the default is 3",
+    )?;
     let bar = ctx.progress(a.fit.generations as u64 + 1, "fit");
     let f = fit_trial(
         &a.trial,
@@ -117,7 +125,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     if let Some(path) = &a.save_effect {
         save_effect(ctx, &d, path, a.output.force)?;
     }
-    Ok(status_of(&f.result))
+    Ok(super::fitted::status_explained(&f.result))
 }
 
 /// Writes the diagnosis's proposed effect to `path` (refusing to replace a

@@ -1,9 +1,7 @@
 //! `takeoff fit`: fit a model to one trial's ground reaction forces.
 
 use super::fit_args::FitArgs;
-use super::fitted::{
-    describe_touchdown, fit_document, fit_trial, status_of, touchdown_check, Fitted,
-};
+use super::fitted::{describe_touchdown, fit_document, fit_trial, touchdown_check, Fitted};
 use super::model_args::ModelArgs;
 use super::output::{fmt_sig, ResultOutput};
 use super::{Context, Status};
@@ -49,6 +47,16 @@ pub struct Args {
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     a.output.check_report_target()?;
+    a.fit.check_limits()?;
+    if !a.profile.is_empty() {
+        super::limits::count(
+            "profile-points",
+            a.profile_points,
+            1,
+            1000,
+            "each point is a refit of the other parameters",
+        )?;
+    }
     let bar = ctx.progress(a.fit.generations as u64 + 1, "GA");
     let mut f = fit_trial(
         &a.trial,
@@ -116,7 +124,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         super::report::write_noted(ctx, &input, dir, a.output.force)?;
     }
     a.output.print(&doc, || describe(&f))?;
-    Ok(status_of(&f.result))
+    Ok(super::fitted::status_explained(&f.result))
 }
 
 /// The fit for people.

@@ -59,7 +59,7 @@ pub struct FitArgs {
     pub plate: Option<usize>,
     /// For a C3D trial: the direction of travel as a lab axis, e.g. `+y` or
     /// `-x` (default: inferred from the markers, else the plate's long axis).
-    #[arg(long, value_name = "AXIS")]
+    #[arg(long, value_name = "AXIS", allow_hyphen_values = true)]
     pub travel: Option<String>,
     /// For a text or OpenSim file: which columns hold the time and the forces,
     /// `time=NAME[:s|ms|frame],fx=[-]NAME[*FACTOR][:N|kN|daN|lbf],fy=…`, names
@@ -190,8 +190,79 @@ impl FitArgs {
         Ok(Weights { fx, fy })
     }
 
+    /// Checks every size option against a stated bound and the memory the
+    /// machine can hold ([`super::limits`]), before any work.
+    pub fn check_limits(&self) -> anyhow::Result<()> {
+        use super::limits::{count, memory};
+        // Memory first: the estimate says more than the bound.
+        memory(
+            "population",
+            self.population,
+            self.population as f64,
+            320.0,
+            "individuals",
+        )?;
+        memory(
+            "bootstrap",
+            self.bootstrap,
+            self.bootstrap as f64,
+            256.0,
+            "replicates",
+        )?;
+        count(
+            "population",
+            self.population,
+            4,
+            100_000,
+            "a larger GA does not find a better minimum and takes days; the default is 100",
+        )?;
+        count(
+            "generations",
+            self.generations,
+            1,
+            100_000,
+            "each generation simulates the whole population; the default is 40",
+        )?;
+        count(
+            "bootstrap",
+            self.bootstrap,
+            0,
+            100_000,
+            "each replicate is a refit; 200, the default, gives the 95% intervals to about 1%",
+        )?;
+        count(
+            "starts",
+            self.starts,
+            1,
+            1000,
+            "each start is a refinement; the default is 6",
+        )?;
+        count(
+            "restarts",
+            self.restarts,
+            0,
+            1000,
+            "each restart is a whole fit; 3 shows the spread",
+        )?;
+        count(
+            "patience",
+            self.patience,
+            1,
+            100_000,
+            "the budget per start is this × (free parameters + 1) simulations; the default is 30",
+        )?;
+        if let Some(p) = self.plate {
+            count("plate", p, 1, 10_000, "plates are counted from 1")?;
+        }
+        if let Some(c) = self.contact {
+            count("contact", c, 1, 1_000_000, "contacts are counted from 1")?;
+        }
+        Ok(())
+    }
+
     /// The fit options.
     pub fn options(&self) -> anyhow::Result<FitOptions> {
+        self.check_limits()?;
         let mut o = FitOptions::new(self.seed);
         o.bootstrap = self.bootstrap;
         o.ga.population = self.population;

@@ -80,6 +80,19 @@ pub fn read_input(
     extra_meta: &takeoff_io::TrialMeta,
 ) -> anyhow::Result<TrialInput> {
     let sets = parse_sets(set)?;
+    if let Some(plate) = fit_args.plate {
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase())
+            .unwrap_or_default();
+        if matches!(ext.as_str(), "csv" | "tsv" | "txt") {
+            anyhow::bail!(
+                "--plate {plate}: {} is a text trial, which holds the forces of one plate; \
+                 drop --plate (it chooses a plate of a C3D or OpenSim .mot/.sto file)",
+                path.display()
+            );
+        }
+    }
     let options = trial_input::read_options(fit_args, &sets, extra_meta)?;
     READS.with(|r| r.set(r.get() + 1));
     let loaded = takeoff_io::read_trial(path, &options)?;
@@ -171,6 +184,7 @@ pub fn fit_input(
         artefacts,
     } = nested.outcome;
     result.label_sources(|name| source_of(&trial, name));
+    never_converged_without_a_cost(&mut result);
     Ok(Fitted {
         trial,
         problem,
@@ -310,6 +324,40 @@ pub fn fit_trial(
 ) -> anyhow::Result<Fitted> {
     let trial = read_input(path, &model_args.set, fit_args, extra_meta)?;
     fit_input(trial, model_args, fit_args, progress)
+}
+
+/// A result whose cost is not finite (a force the model cannot follow, such
+/// as a cell of 1e308) is never "converged": its termination says why.
+pub fn never_converged_without_a_cost(r: &mut FitResult) {
+    if !r.rmse_n.is_finite() {
+        r.converged = false;
+        if r.termination.converged() {
+            r.termination = takeoff_fit::Termination::Numerical(NO_COST.into());
+        }
+    }
+}
+
+/// Why a fit without a finite cost failed, as its termination and the
+/// messages say it.
+pub const NO_COST: &str = "the cost is not finite: the measured or the model's forces hold \
+     values no force plate measures (check the trial for huge or missing values)";
+
+/// [`status_of`], and the reason on stderr when it is not 0.
+pub fn status_explained(r: &FitResult) -> Status {
+    let s = status_of(r);
+    match s {
+        Status::Failed => super::explain(format!(
+            "error: the fit produced no result: {NO_COST}; RMSE {}",
+            r.rmse_n
+        )),
+        Status::NotConverged => super::explain(format!(
+            "warning: the fit did not converge ({}): its best point is reported; \
+             try more --generations, a larger --population or --patience",
+            r.termination
+        )),
+        _ => {}
+    }
+    s
 }
 
 /// The exit status a fit result deserves: not converged (exit 3) when the

@@ -154,6 +154,14 @@ pub fn sequence(paper: bool) -> Sequence {
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     a.output.check_report_target()?;
+    a.fit.check_limits()?;
+    super::limits::count(
+        "max-added",
+        a.max_added,
+        0,
+        20,
+        "each rung adds one effect; the library has fewer",
+    )?;
     let trial = read_input(&a.trial, &a.set, &a.fit, &takeoff_io::TrialMeta::default())?;
     trial.note_warnings(ctx);
     let rungs = run_ladder(ctx, &trial, &a.from, a.paper, &a.fit, a.max_added)?;

@@ -8,6 +8,7 @@ mod fit_args;
 mod fitted;
 mod hint;
 mod ladder;
+mod limits;
 mod model_args;
 mod output;
 mod report;
@@ -19,6 +20,72 @@ mod trial_input;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+pub use output::{print_err, ClosedPipe, WorkFailed};
+
+/// Set once a command has said on stderr why it ends with a non-zero status.
+static EXPLAINED: AtomicBool = AtomicBool::new(false);
+
+/// The lines that report `err` on stderr: `error: …`, then each cause that
+/// the message above it does not already say (`because: …`), then the hint.
+pub fn error_lines(err: &anyhow::Error) -> Vec<String> {
+    let mut lines = vec![format!("error: {err}")];
+    let mut said = err.to_string();
+    for cause in err.chain().skip(1) {
+        let text = cause.to_string();
+        if !said.contains(&text) {
+            lines.push(format!("  because: {text}"));
+        }
+        said += &text;
+    }
+    if let Some(hint) = hint(err) {
+        lines.push(format!("  hint: {hint}"));
+    }
+    lines
+}
+
+/// The exit status of an error: 1 when the work could not be completed for
+/// a reason that is not the input's ([`WorkFailed`], an output that cannot
+/// be written), 2 (bad input or usage) otherwise.
+pub fn status_of_error(err: &anyhow::Error) -> Status {
+    let failed = err.chain().any(|c| {
+        c.is::<WorkFailed>()
+            || matches!(
+                c.downcast_ref::<takeoff_io::IoError>(),
+                Some(takeoff_io::IoError::Write { .. })
+            )
+    });
+    if failed {
+        Status::Failed
+    } else {
+        Status::BadInput
+    }
+}
+
+/// Says why on stderr (always, also with `--quiet`), and remembers that the
+/// non-zero status of the command is explained.
+pub fn explain(why: impl std::fmt::Display) {
+    EXPLAINED.store(true, Ordering::SeqCst);
+    print_err(why);
+}
+
+/// Makes sure a non-zero status is never silent: when the command did not
+/// say why ([`explain`]), a line naming the status does.
+pub fn explain_status(status: Status) {
+    if EXPLAINED.load(Ordering::SeqCst) {
+        return;
+    }
+    match status {
+        Status::Ok => {}
+        Status::Failed => print_err("error: the work failed (exit 1); see the output above"),
+        Status::BadInput => print_err("error: bad input (exit 2)"),
+        Status::NotConverged => print_err(
+            "warning: the fit did not converge (exit 3): its best point is reported; \
+             try more --generations, a larger --population or --patience",
+        ),
+    }
+}
 
 /// Outcome of a command, mapped to the process exit code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -161,7 +228,7 @@ impl Context {
     /// A note on stderr (suppressed by `--quiet`).
     pub fn note(&self, msg: impl std::fmt::Display) {
         if !self.quiet {
-            eprintln!("{msg}");
+            print_err(msg);
         }
     }
 }

@@ -1,7 +1,6 @@
 //! Writing results: atomic files, parameter tables, JSON.
 
 use super::Context;
-use anyhow::Context as _;
 use std::path::{Path, PathBuf};
 use takeoff_model::Model;
 
@@ -53,23 +52,135 @@ impl ResultOutput {
         text: impl FnOnce() -> String,
     ) -> anyhow::Result<()> {
         if self.json {
-            println!("{}", serde_json::to_string_pretty(json)?);
+            print_out(&format!("{}\n", serde_json::to_string_pretty(json)?))
         } else {
-            print!("{}", text());
+            print_out(&text())
         }
-        Ok(())
     }
+}
+
+/// Standard output was closed by its reader (`takeoff … | head`): the
+/// command ends quietly with exit 0, as other Unix tools do.
+#[derive(Debug)]
+pub struct ClosedPipe;
+
+impl std::fmt::Display for ClosedPipe {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("standard output was closed by its reader")
+    }
+}
+
+impl std::error::Error for ClosedPipe {}
+
+/// The work could not be completed for a reason that is not the input's
+/// fault (a full disk, a folder that cannot be written): exit 1.
+#[derive(Debug)]
+pub struct WorkFailed(pub String);
+
+impl std::fmt::Display for WorkFailed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for WorkFailed {}
+
+/// Writes `text` to the locked standard output and flushes it, checked: a
+/// closed pipe is [`ClosedPipe`] (exit 0, nothing said), any other failure
+/// (a full disk) is [`WorkFailed`] (exit 1, with the message).
+pub fn print_out(text: &str) -> anyhow::Result<()> {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Err(ClosedPipe.into()),
+        Err(e) => Err(WorkFailed(format!(
+            "cannot write the result to standard output: {e}; free space on the disk it is \
+             redirected to, or write the result to a file with --out"
+        ))
+        .into()),
+    }
+}
+
+/// Writes one line to standard error, ignoring failures (a closed or full
+/// stderr must not stop the work nor panic).
+pub fn print_err(text: impl std::fmt::Display) {
+    use std::io::Write as _;
+    let _ = writeln!(std::io::stderr().lock(), "{text}");
 }
 
 /// Writes `bytes` to `path` atomically (a temporary file in the same folder,
 /// then a rename), refusing to replace an existing file unless `force`.
 pub fn write_file(path: &Path, bytes: &[u8], force: bool) -> anyhow::Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("cannot create the folder {}", dir.display()))?;
+        create_folder(dir)?;
     }
-    takeoff_io::write_atomic(path, bytes, force)?;
+    match takeoff_io::write_atomic(path, bytes, force) {
+        Ok(()) => Ok(()),
+        Err(e @ takeoff_io::IoError::Write { .. }) => Err(WorkFailed(e.to_string()).into()),
+        Err(e) => Err(e.into()),
+    }
+}
+
+/// Creates `dir` (and its parents), and removes its own stale temporaries
+/// ([`clean_stale_temporaries`]); a failure says what to do (exit 1).
+pub fn create_folder(dir: &Path) -> anyhow::Result<()> {
+    if let Err(e) = std::fs::create_dir_all(dir) {
+        let fix = if dir.exists() || e.kind() == std::io::ErrorKind::AlreadyExists {
+            "a file of that name is in the way: remove or rename it, or choose another output folder"
+        } else if e.kind() == std::io::ErrorKind::PermissionDenied {
+            "you may not write there: choose a folder you own (for example in your home folder)"
+        } else {
+            "check the path and that the disk is not full, or choose another output folder"
+        };
+        return Err(WorkFailed(format!(
+            "cannot create the folder {}: {e}; {fix}",
+            dir.display()
+        ))
+        .into());
+    }
+    clean_stale_temporaries(dir);
     Ok(())
+}
+
+/// Removes the hidden temporaries `.NAME.<pid>.<n>.tmp` that an atomic write
+/// killed before its rename left in `dir`: only files of exactly that form
+/// whose process is no longer alive (`/proc/<pid>` absent), never a file of a
+/// running write. Returns how many were removed; failures are ignored.
+pub fn clean_stale_temporaries(dir: &Path) -> usize {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return 0;
+    };
+    let mut removed = 0;
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let Some(pid) = name.to_str().and_then(stale_temporary_pid) else {
+            continue;
+        };
+        if pid == std::process::id() || Path::new(&format!("/proc/{pid}")).exists() {
+            continue;
+        }
+        if e.file_type().is_ok_and(|t| t.is_file()) && std::fs::remove_file(e.path()).is_ok() {
+            removed += 1;
+        }
+    }
+    removed
+}
+
+/// The pid of a temporary name `.NAME.<pid>.<n>.tmp`, if `name` is one.
+fn stale_temporary_pid(name: &str) -> Option<u32> {
+    let rest = name.strip_prefix('.')?.strip_suffix(".tmp")?;
+    let mut parts = rest.rsplitn(3, '.');
+    let n = parts.next()?;
+    let pid = parts.next()?;
+    let stem = parts.next()?;
+    if stem.is_empty() || n.is_empty() || !n.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    if pid.is_empty() || !pid.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    pid.parse().ok().filter(|p| *p > 0)
 }
 
 /// The parameters as a JSON object: name → {value, unit, defaulted}.
@@ -86,6 +197,17 @@ pub fn params_json(model: &Model, params: &[f64], defaulted: &[&str]) -> serde_j
         );
     }
     serde_json::Value::Object(map)
+}
+
+/// A number for people in a message: as Rust writes it when short, in
+/// scientific notation when huge or tiny (never a 300-digit decimal).
+pub fn fmt_num(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() || (1e-4..1e9).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
 }
 
 /// A value with a sensible number of significant digits for people.
@@ -132,5 +254,34 @@ mod tests {
         assert_eq!(fmt_sig(0.00336), "0.003360");
         assert_eq!(fmt_sig(5.31), "5.310");
         assert_eq!(fmt_sig(28183829.3), "2.818e7");
+        assert_eq!(fmt_num(1e308), "1e308");
+        assert_eq!(fmt_num(0.001), "0.001");
+        assert_eq!(fmt_num(-3.0), "-3");
+    }
+
+    #[test]
+    fn only_temporary_names_of_dead_processes_are_stale() {
+        assert_eq!(stale_temporary_pid(".fit.json.123.0.tmp"), Some(123));
+        assert_eq!(stale_temporary_pid(".a.b.json.9.12.tmp"), Some(9));
+        for name in [
+            "fit.json",
+            ".fit.json.tmp",
+            ".fit.json.x.0.tmp",
+            "..1.0.tmp",
+            ".fit.json.12.tmp",
+        ] {
+            assert_eq!(stale_temporary_pid(name), None, "{name}");
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let dead = dir.path().join(".fit.json.999999999.0.tmp");
+        let alive = dir
+            .path()
+            .join(format!(".fit.json.{}.0.tmp", std::process::id()));
+        let other = dir.path().join("victim.tmp");
+        for p in [&dead, &alive, &other] {
+            std::fs::write(p, "x").unwrap();
+        }
+        assert_eq!(clean_stale_temporaries(dir.path()), 1);
+        assert!(!dead.exists() && alive.exists() && other.exists());
     }
 }

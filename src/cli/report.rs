@@ -4,7 +4,6 @@
 use super::fitted::{Fitted, TrialInput};
 use super::report_load;
 use super::{Context, Status};
-use anyhow::Context as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use takeoff_report::document::{DiagnosisDocument, FitDocument, LadderDocument};
@@ -58,7 +57,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         "report written in {:.1} s",
         start.elapsed().as_secs_f64()
     ));
-    println!("report: {}", index.display());
+    super::output::print_out(&format!("report: {}\n", index.display()))?;
     Ok(Status::Ok)
 }
 
@@ -117,8 +116,7 @@ pub fn check_target(dir: &Path, force: bool) -> anyhow::Result<()> {
 /// nothing is written when any file exists and `force` is not given.
 /// Returns the path of `index.html`.
 pub fn write_rendered(dir: &Path, r: &report::Rendered, force: bool) -> anyhow::Result<PathBuf> {
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("cannot create the folder {}", dir.display()))?;
+    super::output::create_folder(dir)?;
     if !force {
         let existing: Vec<&str> = r
             .files
@@ -135,7 +133,7 @@ pub fn write_rendered(dir: &Path, r: &report::Rendered, force: bool) -> anyhow::
         }
     }
     for (name, bytes) in &r.files {
-        takeoff_io::write_atomic(&dir.join(name), bytes, true)?;
+        super::output::write_file(&dir.join(name), bytes, true)?;
     }
     Ok(dir.join("index.html"))
 }

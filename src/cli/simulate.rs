@@ -42,6 +42,17 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
             a.dt
         );
     }
+    if a.out.is_some() {
+        // The stance lasts at most 1 s (the integrator's limit): at most
+        // 1 / dt samples, each a row in memory and a line of text.
+        super::limits::memory(
+            "dt",
+            super::output::fmt_num(a.dt),
+            1.0 / a.dt + 1.0,
+            400.0,
+            "samples",
+        )?;
+    }
     let r = a.model.resolve("two-mass", &[])?;
     let sim = r.model.simulate(&r.params, &SimSettings::DEFAULT)?;
     let summary = sim.summary();
@@ -62,13 +73,17 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
             params_json(&r.model, &r.params, &r.defaulted),
         );
         obj.insert("defaulted".into(), serde_json::to_value(&r.defaulted)?);
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        super::output::print_out(&format!("{}\n", serde_json::to_string_pretty(&v)?))?;
     } else {
-        print!("{}", describe(&r.model, &r.params, &r.defaulted, &summary));
+        super::output::print_out(&describe(&r.model, &r.params, &r.defaulted, &summary))?;
     }
     Ok(if sim.took_off() {
         Status::Ok
     } else {
+        super::explain(format!(
+            "error: the jumper did not take off: {}",
+            summary.outcome.describe()
+        ));
         Status::Failed
     })
 }

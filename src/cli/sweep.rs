@@ -57,6 +57,11 @@ fn parse_axis(name: &str, flag: &str, s: &str) -> anyhow::Result<Axis> {
     if n == 0 || n > 1000 {
         anyhow::bail!("--{flag} {s}: N must be between 1 and 1000");
     }
+    if !(from.is_finite() && to.is_finite()) {
+        anyhow::bail!(
+            "--{flag} {s}: FROM and TO must be finite numbers, for example --{flag} 40:85:46"
+        );
+    }
     Ok(Axis::new(name, from, to, n))
 }
 
@@ -68,6 +73,14 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     let x = parse_axis("angle_of_attack_deg", "alpha", &a.alpha)?;
     let y = parse_axis("k", "stiffness", &a.stiffness)?;
     let cells = (x.n * y.n) as u64;
+    // Each cell: its values and outcome in memory, a row of text in each file.
+    super::limits::memory(
+        "alpha and --stiffness",
+        format!("{} × {}", x.n, y.n),
+        cells as f64,
+        1024.0,
+        "cells",
+    )?;
     let bar = ctx.progress(cells, "sweep");
     let grid = sweep(&r.model, &r.params, &x, &y, &SimSettings::DEFAULT, &|| {
         bar.inc(1)
@@ -103,22 +116,28 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         ctx.note(format!("report written to {}", index.display()));
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&doc)?);
+        super::output::print_out(&format!("{}\n", serde_json::to_string_pretty(&doc)?))?;
     } else {
-        println!(
-            "optimum angle of attack per stiffness ({}):",
+        let mut text = format!(
+            "optimum angle of attack per stiffness ({}):\n",
             r.model.name()
         );
         let step = (y.n / 10).max(1);
         for (j, best) in grid.best_along_x().iter().enumerate().step_by(step) {
             match best {
-                Some((alpha, d)) => println!(
+                Some((alpha, d)) => writeln!(
+                    text,
                     "  k = {:6.1} kN/m: alpha0 = {alpha:5.1} deg, x_jump = {d:.2} m",
                     grid.y_values[j] / 1e3
                 ),
-                None => println!("  k = {:6.1} kN/m: no take-off", grid.y_values[j] / 1e3),
-            }
+                None => writeln!(
+                    text,
+                    "  k = {:6.1} kN/m: no take-off",
+                    grid.y_values[j] / 1e3
+                ),
+            }?;
         }
+        super::output::print_out(&text)?;
     }
     let failed = grid.outcome.iter().filter(|o| *o != "took-off").count();
     if failed > 0 {

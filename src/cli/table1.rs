@@ -84,9 +84,9 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         ctx.note(format!("wrote {}", path.display()));
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&table)?);
+        super::output::print_out(&format!("{}\n", serde_json::to_string_pretty(&table)?))?;
     } else {
-        print!("{}", table.to_text());
+        super::output::print_out(&table.to_text())?;
     }
     Ok(Status::Ok)
 }

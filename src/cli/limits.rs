@@ -1,0 +1,133 @@
+//! Bounds on the size and step options, checked before any work: a size
+//! that the machine cannot hold (or that no fit needs) is bad input (exit 2)
+//! with a message naming the option, the limit and why.
+//!
+//! Memory is estimated as items × bytes per item and compared with a
+//! ceiling: half the memory available (`MemAvailable` of /proc/meminfo), a
+//! quarter of the process's address-space limit (`ulimit -v`) when one is
+//! set, and at most [`MAX_CEILING`].
+
+use anyhow::bail;
+
+/// The largest memory ceiling, whatever the machine has: 4 GiB.
+pub const MAX_CEILING: u64 = 4 << 30;
+
+/// The memory a command may plan to use, and how it was found.
+#[derive(Debug, Clone)]
+pub struct Ceiling {
+    /// Bytes.
+    pub bytes: u64,
+    /// Where the number comes from, for the message.
+    pub source: String,
+}
+
+/// Reads the ceiling from /proc (Linux); elsewhere [`MAX_CEILING`].
+pub fn ceiling() -> Ceiling {
+    let mut bytes = MAX_CEILING;
+    let mut source = format!("at most {}", gib(MAX_CEILING as f64));
+    if let Some(avail) = proc_value("/proc/meminfo", "MemAvailable:").map(|kib| kib * 1024 / 2) {
+        if avail < bytes {
+            bytes = avail;
+            source = format!("half the available memory, /proc/meminfo MemAvailable");
+        }
+    }
+    if let Some(limit) = address_space_limit().map(|b| b / 4) {
+        if limit < bytes {
+            bytes = limit;
+            source = "a quarter of the address-space limit (ulimit -v)".into();
+        }
+    }
+    Ceiling { bytes, source }
+}
+
+/// The first number after `key` in the file `path`.
+fn proc_value(path: &str, key: &str) -> Option<u64> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let line = text.lines().find(|l| l.starts_with(key))?;
+    line[key.len()..].split_whitespace().next()?.parse().ok()
+}
+
+/// The soft address-space limit in bytes, if one is set.
+fn address_space_limit() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/self/limits").ok()?;
+    let line = text.lines().find(|l| l.starts_with("Max address space"))?;
+    line["Max address space".len()..]
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
+}
+
+/// Bytes for people: `3.9 GiB`, `512 MiB`.
+pub fn gib(bytes: f64) -> String {
+    if bytes >= (1u64 << 30) as f64 {
+        format!("{:.1} GiB", bytes / (1u64 << 30) as f64)
+    } else {
+        format!("{:.0} MiB", (bytes / (1u64 << 20) as f64).ceil())
+    }
+}
+
+/// Checks a count option `--flag value` against `min..=max`; `why` says
+/// what the upper bound protects (shown with it).
+pub fn count(flag: &str, value: usize, min: usize, max: usize, why: &str) -> anyhow::Result<()> {
+    if value < min {
+        bail!("--{flag} {value}: give at least {min}");
+    }
+    if value > max {
+        bail!("--{flag} {value}: at most {max} ({why})");
+    }
+    Ok(())
+}
+
+/// Checks that `items` × `bytes_each` of `--flag value` fits under the
+/// ceiling; the message gives the estimate, the ceiling and the largest
+/// value that fits.
+pub fn memory(
+    flag: &str,
+    value: impl std::fmt::Display,
+    items: f64,
+    bytes_each: f64,
+    what: &str,
+) -> anyhow::Result<()> {
+    let c = ceiling();
+    let need = items * bytes_each;
+    if !(need <= c.bytes as f64) {
+        bail!(
+            "--{flag} {value} needs about {} of memory ({} {what} × {bytes_each:.0} B), more than the \
+             {} this run may use ({}); choose a value that needs less (at most about {:.3e} {what})",
+            gib(need),
+            super::output::fmt_num(items),
+            gib(c.bytes as f64),
+            c.source,
+            c.bytes as f64 / bytes_each
+        );
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counts_and_memory_are_refused_with_the_option_the_limit_and_why() {
+        let e = count("population", 4_000_000_000, 4, 100_000, "no fit needs more")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("--population 4000000000: at most 100000 (no fit needs more)"),
+            "{e}"
+        );
+        let e = memory("dt", 1e-12, 1e12, 400.0, "samples")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("--dt 0.000000000001 needs about") || e.contains("--dt 1e-12 needs about"),
+            "{e}"
+        );
+        assert!(e.contains("GiB") && e.contains("samples × 400 B"), "{e}");
+        assert!(memory("dt", 0.001, 1000.0, 400.0, "samples").is_ok());
+        let c = ceiling();
+        assert!(c.bytes > 0 && c.bytes <= MAX_CEILING);
+    }
+}
