@@ -35,7 +35,7 @@ run report-fit report "$out/fit.json" --out "$out/report-fit" --force
 run report-diagnosis report "$out/diagnosis.json" --out "$out/report-diagnosis" --force
 run report-ladder report "$out/ladder.json" --out "$out/report-ladder" --force
 run report-batch report "$out/batch" --out "$out/report-batch" --force
-run demo demo --out "$out/demo"
+run demo demo --out "$out/demo" --force
 # The output folder's own path appears in messages and reports; name it OUT
 # so that captures into two folders compare equal.
 grep -rlF "$out" "$out" | while read -r f; do sed -i "s#$out#OUT#g" "$f"; done

@@ -21,7 +21,7 @@ if [[ -z "$report" ]]; then
     report=target/check-report/demo
     mkdir -p "$(dirname "$report")"
     cargo build --release --quiet
-    ./target/release/takeoff --quiet demo --out "$report" >/dev/null
+    ./target/release/takeoff --quiet demo --out "$report" --force >/dev/null
 fi
 index="$report/index.html"
 [[ -f "$index" ]] || { echo "error: $index does not exist" >&2; exit 2; }

@@ -62,6 +62,35 @@ struct JumpOutcome {
     drawn: Option<FitData>,
 }
 
+/// Refuses a trial name that is not a plain file name: the name becomes
+/// `--out/<trial>.json`, so a separator, `..`, an absolute path or an empty
+/// name would write outside `--out` (or over summary.json).
+fn check_trial_name(manifest: &Path, line: u64, trial: &str) -> anyhow::Result<()> {
+    let why = if trial.trim().is_empty() {
+        Some("it is empty")
+    } else if trial == "." || trial.contains("..") {
+        Some("it holds `..` or is `.`")
+    } else if trial.contains(['/', '\\']) {
+        Some("it holds a path separator")
+    } else if trial.chars().any(char::is_control) {
+        Some("it holds control characters")
+    } else if trial.eq_ignore_ascii_case("summary") {
+        Some("summary.json is the batch's own summary")
+    } else {
+        None
+    };
+    match why {
+        Some(why) => anyhow::bail!(
+            "{} line {line}: the trial name `{}` cannot name a result file ({why}); the result \
+             is written to --out/<trial>.json, so give a plain file name such as jump01 \
+             (letters, digits, `-`, `_`, no `/` and no `..`)",
+            manifest.display(),
+            super::output::tidy_message(trial)
+        ),
+        None => Ok(()),
+    }
+}
+
 /// A fit document that is complete and belongs to the same input.
 fn finished(path: &Path, checksum: &str) -> Option<FitResult> {
     let text = std::fs::read_to_string(path).ok()?;
@@ -84,9 +113,14 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
             256,
             "each job is a thread fitting one jump; more than the cores only waits",
         )?;
-        super::limits::memory("jobs", jobs, jobs as f64, 64.0 * 1048576.0, "jobs")?;
+        super::limits::memory("jobs", jobs, jobs as f64, 64.0 * 1048576.0, "jobs", |n| {
+            format!("give --jobs {} or fewer", n.floor().max(1.0))
+        })?;
     }
     let manifest = takeoff_io::read_manifest(&a.manifest)?;
+    for row in &manifest.rows {
+        check_trial_name(&a.manifest, row.line, &row.trial)?;
+    }
     super::output::create_folder(&a.out)?;
     let result_path = |trial: &str| a.out.join(format!("{trial}.json"));
     if !a.resume && !a.force {
@@ -171,10 +205,10 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                         trial: row.trial.clone(),
                         status: "failed",
                         // The flag that answers the error, as the final message would give it.
-                        message: match super::hint(&e) {
+                        message: super::output::tidy_message(&match super::hint(&e) {
                             Some(hint) => format!("{e:#}; {hint}"),
                             None => format!("{e:#}"),
-                        },
+                        }),
                         result: None,
                         drawn: None,
                     },

@@ -14,6 +14,7 @@ pub const EXAMPLES: &str = "\
 Examples:
   takeoff demo
   takeoff demo --out my-demo/
+  takeoff demo --force              # replace the results of an earlier demo
 
 Fits the two-mass model to fixtures/trials/demo.csv (a synthetic take-off near the
 paper's means, its truth in fixtures/trials/demo.truth.csv), diagnoses the fit, walks the
@@ -30,6 +31,35 @@ pub struct Args {
     /// The trial to use (default: the shipped demo trial).
     #[arg(long, value_name = "TRIAL")]
     trial: Option<PathBuf>,
+    /// Replace the results and the report of an earlier demo in the folder.
+    #[arg(long)]
+    force: bool,
+}
+
+/// The documents the demo writes beside its report.
+const DOCUMENTS: [&str; 3] = ["fit.json", "diagnosis.json", "ladder.json"];
+
+/// Refuses, before any work, a folder that holds an earlier demo's files
+/// when `--force` is not given.
+fn check_out(dir: &std::path::Path, force: bool) -> anyhow::Result<()> {
+    if force {
+        return Ok(());
+    }
+    let existing: Vec<&str> = DOCUMENTS
+        .iter()
+        .copied()
+        .chain(["index.html"])
+        .filter(|n| dir.join(n).exists())
+        .collect();
+    if !existing.is_empty() {
+        anyhow::bail!(
+            "{} already holds the results of an earlier demo ({}), left untouched; use --force \
+             to replace them, or --out ANOTHER_FOLDER",
+            dir.display(),
+            existing.join(", ")
+        );
+    }
+    Ok(())
 }
 
 /// The shipped demo trial, found next to the executable's source tree or the
@@ -46,6 +76,7 @@ fn demo_trial() -> anyhow::Result<PathBuf> {
 }
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
+    check_out(&a.out, a.force)?;
     let trial = match a.trial {
         Some(t) => t,
         None => demo_trial()?,
@@ -73,7 +104,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     bar.finish_and_clear();
     print_out(&describe(&f))?;
     let out = a.out.join("fit.json");
-    write_file(&out, &pretty(&fit_document(&f))?, true)?;
+    write_file(&out, &pretty(&fit_document(&f))?, a.force)?;
     print_out(&format!("result written to {}\n", out.display()))?;
 
     // The diagnosis and the paper's ladder on the same trial, then the report.
@@ -81,19 +112,23 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     let opts = super::diagnose::diagnose_options(&fit_args, 3)?;
     let d = super::diagnose::diagnose_fitted(&f, &opts);
     let diagnosis = diagnosis_document(&f, &d, &opts);
-    write_file(&a.out.join("diagnosis.json"), &pretty(&diagnosis)?, true)?;
+    write_file(
+        &a.out.join("diagnosis.json"),
+        &pretty(&diagnosis)?,
+        a.force,
+    )?;
     print_out(&format!("diagnosis: {}\n", d.verdict))?;
     ctx.note("walking the paper's ladder ...");
     let rungs = super::ladder::run_ladder(ctx, &f.trial, "spring-mass", true, &fit_args, 4)?;
     let ladder = ladder_document(&f.trial, Sequence::Paper, rungs);
-    write_file(&a.out.join("ladder.json"), &pretty(&ladder)?, true)?;
+    write_file(&a.out.join("ladder.json"), &pretty(&ladder)?, a.force)?;
     print_out(&super::ladder::describe(&ladder.rungs))?;
     ctx.note("drawing the report ...");
     let mut input = super::report::diagnosis_input(&f, &diagnosis);
     input.title = format!("takeoff demo: the two-mass model on {}", trial.display());
     let measured = input.fit.as_ref().map(|x| x.measured.clone());
     input.ladder = Some(LadderData::new(&ladder, measured));
-    let index = super::report::write(ctx, &input, &a.out, true)?;
+    let index = super::report::write(ctx, &input, &a.out, a.force)?;
     print_out(&format!(
         "report written to {} (open it in a browser)\n",
         index.display()

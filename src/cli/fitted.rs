@@ -80,6 +80,7 @@ pub fn read_input(
     extra_meta: &takeoff_io::TrialMeta,
 ) -> anyhow::Result<TrialInput> {
     let sets = parse_sets(set)?;
+    super::output::check_looks_like_a_table(path)?;
     if let Some(plate) = fit_args.plate {
         let ext = path
             .extension()

@@ -24,11 +24,11 @@ pub struct Ceiling {
 /// Reads the ceiling from /proc (Linux); elsewhere [`MAX_CEILING`].
 pub fn ceiling() -> Ceiling {
     let mut bytes = MAX_CEILING;
-    let mut source = format!("at most {}", gib(MAX_CEILING as f64));
+    let mut source = "the most any run may plan for".to_string();
     if let Some(avail) = proc_value("/proc/meminfo", "MemAvailable:").map(|kib| kib * 1024 / 2) {
         if avail < bytes {
             bytes = avail;
-            source = format!("half the available memory, /proc/meminfo MemAvailable");
+            source = "half the available memory, /proc/meminfo MemAvailable".into();
         }
     }
     if let Some(limit) = address_space_limit().map(|b| b / 4) {
@@ -60,7 +60,9 @@ fn address_space_limit() -> Option<u64> {
 
 /// Bytes for people: `3.9 GiB`, `512 MiB`.
 pub fn gib(bytes: f64) -> String {
-    if bytes >= (1u64 << 30) as f64 {
+    if bytes >= (1u64 << 40) as f64 {
+        format!("{:.2e} GiB", bytes / (1u64 << 30) as f64)
+    } else if bytes >= (1u64 << 30) as f64 {
         format!("{:.1} GiB", bytes / (1u64 << 30) as f64)
     } else {
         format!("{:.0} MiB", (bytes / (1u64 << 20) as f64).ceil())
@@ -88,18 +90,19 @@ pub fn memory(
     items: f64,
     bytes_each: f64,
     what: &str,
+    fix: impl Fn(f64) -> String,
 ) -> anyhow::Result<()> {
     let c = ceiling();
     let need = items * bytes_each;
     if !(need <= c.bytes as f64) {
         bail!(
             "--{flag} {value} needs about {} of memory ({} {what} × {bytes_each:.0} B), more than the \
-             {} this run may use ({}); choose a value that needs less (at most about {:.3e} {what})",
+             {} this run may use ({}); {}",
             gib(need),
-            super::output::fmt_num(items),
+            if items < 1e9 { format!("{items:.0}") } else { format!("{items:.3e}") },
             gib(c.bytes as f64),
             c.source,
-            c.bytes as f64 / bytes_each
+            fix(c.bytes as f64 / bytes_each)
         );
     }
     Ok(())
@@ -118,15 +121,12 @@ mod tests {
             e.contains("--population 4000000000: at most 100000 (no fit needs more)"),
             "{e}"
         );
-        let e = memory("dt", 1e-12, 1e12, 400.0, "samples")
+        let e = memory("dt", "1e-12", 1e12, 400.0, "samples", |n| format!("at most {n:.0}"))
             .unwrap_err()
             .to_string();
-        assert!(
-            e.contains("--dt 0.000000000001 needs about") || e.contains("--dt 1e-12 needs about"),
-            "{e}"
-        );
-        assert!(e.contains("GiB") && e.contains("samples × 400 B"), "{e}");
-        assert!(memory("dt", 0.001, 1000.0, 400.0, "samples").is_ok());
+        assert!(e.contains("--dt 1e-12 needs about"), "{e}");
+        assert!(e.contains("GiB") && e.contains("1.000e12 samples × 400 B"), "{e}");
+        assert!(memory("dt", 0.001, 1000.0, 400.0, "samples", |_| String::new()).is_ok());
         let c = ceiling();
         assert!(c.bytes > 0 && c.bytes <= MAX_CEILING);
     }

@@ -30,17 +30,18 @@ static EXPLAINED: AtomicBool = AtomicBool::new(false);
 /// The lines that report `err` on stderr: `error: …`, then each cause that
 /// the message above it does not already say (`because: …`), then the hint.
 pub fn error_lines(err: &anyhow::Error) -> Vec<String> {
-    let mut lines = vec![format!("error: {err}")];
+    let tidy = output::tidy_message;
+    let mut lines = vec![format!("error: {}", tidy(&err.to_string()))];
     let mut said = err.to_string();
     for cause in err.chain().skip(1) {
         let text = cause.to_string();
         if !said.contains(&text) {
-            lines.push(format!("  because: {text}"));
+            lines.push(format!("  because: {}", tidy(&text)));
         }
         said += &text;
     }
     if let Some(hint) = hint(err) {
-        lines.push(format!("  hint: {hint}"));
+        lines.push(format!("  hint: {}", tidy(&hint)));
     }
     lines
 }
@@ -228,7 +229,7 @@ impl Context {
     /// A note on stderr (suppressed by `--quiet`).
     pub fn note(&self, msg: impl std::fmt::Display) {
         if !self.quiet {
-            print_err(msg);
+            print_err(output::tidy_message(&msg.to_string()));
         }
     }
 }

@@ -33,13 +33,27 @@ impl ResultOutput {
     }
 
     /// Writes the document `json` to `--out` (atomically), if given.
+    /// When `--out` cannot be written (a full disk, a folder that cannot be
+    /// created), the finished result is not thrown away: it is written to
+    /// the temporary folder instead and the error says where.
     pub fn write_json(&self, ctx: &Context, json: &impl serde::Serialize) -> anyhow::Result<()> {
         if let Some(out) = &self.out {
-            write_file(
-                out,
-                serde_json::to_string_pretty(json)?.as_bytes(),
-                self.force,
-            )?;
+            let text = serde_json::to_string_pretty(json)?;
+            if let Err(e) = write_file(out, text.as_bytes(), self.force) {
+                if !e.chain().any(|c| c.is::<WorkFailed>()) {
+                    return Err(e);
+                }
+                let stem = out
+                    .file_stem()
+                    .map_or("result".into(), |s| s.to_string_lossy().to_string());
+                let rescue = std::env::temp_dir()
+                    .join(format!("takeoff-{stem}-{}.json", std::process::id()));
+                let kept = match takeoff_io::write_atomic(&rescue, text.as_bytes(), false) {
+                    Ok(()) => format!("the finished result was written to {} instead", rescue.display()),
+                    Err(_) => "the result could not be kept elsewhere either; run again with --json to print it".into(),
+                };
+                return Err(WorkFailed(format!("{e:#}; {kept}")).into());
+            }
             ctx.note(format!("wrote {}", out.display()));
         }
         Ok(())
@@ -283,5 +297,114 @@ mod tests {
         }
         assert_eq!(clean_stale_temporaries(dir.path()), 1);
         assert!(!dead.exists() && alive.exists() && other.exists());
+    }
+}
+
+/// A message made safe to print and to store (stderr, summary.csv): control
+/// characters (what a binary file's bytes become) replaced by `?`, and any
+/// plain decimal of more than 12 integer digits (1e308 printed by `{:.1}`)
+/// rewritten in scientific notation.
+pub fn tidy_message(s: &str) -> String {
+    let chars: Vec<char> = s.chars().collect();
+    let mut out = String::with_capacity(s.len());
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        if c.is_ascii_digit() && (i == 0 || !chars[i - 1].is_alphanumeric()) {
+            let start = i;
+            while i < chars.len() && chars[i].is_ascii_digit() {
+                i += 1;
+            }
+            let int_digits = i - start;
+            let mut end = i;
+            if end + 1 < chars.len() && chars[end] == '.' && chars[end + 1].is_ascii_digit() {
+                end += 1;
+                while end < chars.len() && chars[end].is_ascii_digit() {
+                    end += 1;
+                }
+            }
+            let token: String = chars[start..end].iter().collect();
+            match token.parse::<f64>() {
+                Ok(v) if int_digits > 12 => {
+                    out += &format!("{v:.3e}");
+                    i = end;
+                }
+                _ => out.push_str(&chars[start..i].iter().collect::<String>()),
+            }
+            continue;
+        }
+        out.push(if c.is_control() && c != '\n' && c != '\t' {
+            '?'
+        } else {
+            c
+        });
+        i += 1;
+    }
+    out
+}
+
+/// Refuses, without quoting it, a text trial that does not look like a
+/// table: a regular file none of whose first five lines holds a comma, a tab
+/// or a semicolon (a file named by mistake, such as /etc/passwd, whose first
+/// line would otherwise be echoed in the message and in summary.csv). Binary
+/// content, FIFOs and the rest are left to the reader.
+pub fn check_looks_like_a_table(path: &Path) -> anyhow::Result<()> {
+    use std::io::Read as _;
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    if !matches!(ext.as_str(), "csv" | "tsv" | "txt") {
+        return Ok(());
+    }
+    if !std::fs::metadata(path).is_ok_and(|m| m.is_file()) {
+        return Ok(());
+    }
+    let mut head = Vec::new();
+    if std::fs::File::open(path)
+        .and_then(|f| f.take(4096).read_to_end(&mut head))
+        .is_err()
+        || head.is_empty()
+        || head.contains(&0)
+    {
+        return Ok(());
+    }
+    let text = String::from_utf8_lossy(&head);
+    let mut lines = text.lines().filter(|l| !l.trim().is_empty()).take(5).peekable();
+    if lines.peek().is_none() {
+        return Ok(());
+    }
+    if !lines.any(|l| l.contains([',', '\t', ';'])) {
+        anyhow::bail!(
+            "{} does not look like a trial table: none of its first lines holds cells separated \
+             by commas, tabs or semicolons; give a trial CSV with the header time_s,fx_N,fy_N \
+             (docs/formats.md)",
+            path.display()
+        );
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tidy_tests {
+    use super::*;
+
+    #[test]
+    fn messages_lose_control_characters_and_300_digit_numbers() {
+        let huge = format!("peaks at {:.1} N", 1e308);
+        assert_eq!(tidy_message(&huge), "peaks at 1.000e308 N");
+        assert_eq!(tidy_message("a\u{0}b\u{1}c 12.5 N"), "a?b?c 12.5 N");
+        assert_eq!(tidy_message("line 214, fy_N 1800"), "line 214, fy_N 1800");
+    }
+
+    #[test]
+    fn a_file_that_is_no_table_is_refused_unquoted() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("passwd.csv");
+        std::fs::write(&p, "root:x:0:0:root:/root:/bin/bash\ndaemon:x:1:1\n").unwrap();
+        let e = check_looks_like_a_table(&p).unwrap_err().to_string();
+        assert!(e.contains("does not look like a trial table") && !e.contains("root:x"), "{e}");
+        std::fs::write(&p, "time_s,fx_N,fy_N\n0,0,0\n").unwrap();
+        assert!(check_looks_like_a_table(&p).is_ok());
     }
 }

@@ -51,6 +51,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
             1.0 / a.dt + 1.0,
             400.0,
             "samples",
+            |n| format!("give --dt {} s or more", super::output::fmt_num(1.0 / n)),
         )?;
     }
     let r = a.model.resolve("two-mass", &[])?;

@@ -80,6 +80,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         cells as f64,
         1024.0,
         "cells",
+        |n| format!("give fewer grid points (at most {n:.0} cells)"),
     )?;
     let bar = ctx.progress(cells, "sweep");
     let grid = sweep(&r.model, &r.params, &x, &y, &SimSettings::DEFAULT, &|| {
