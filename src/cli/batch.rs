@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use takeoff_fit::FitResult;
-use takeoff_report::document::{BatchDocument, BatchJump, Document};
+use takeoff_report::document::{BatchDocument, BatchJump, Document, Provenance};
 use takeoff_report::{FitData, JumpData, Measured, SquadData};
 
 pub const EXAMPLES: &str = "\
@@ -91,12 +91,85 @@ fn check_trial_name(manifest: &Path, line: u64, trial: &str) -> anyhow::Result<(
     }
 }
 
-/// A fit document that is complete and belongs to the same input.
-fn finished(path: &Path, checksum: &str) -> Option<FitResult> {
-    let text = std::fs::read_to_string(path).ok()?;
-    match Document::from_json(&text).ok()? {
-        Document::Fit(doc) => (doc.result.input_checksum == checksum).then_some(doc.result),
-        _ => None,
+/// What decided a jump's result: the trial's and its sidecar's contents,
+/// the manifest row, the model, the free list, the seed and every fitting
+/// and reading option, and the tool's version ([`Provenance`]).
+fn provenance(a: &Args, row: &takeoff_io::ManifestRow) -> Provenance {
+    let sha = |b: &[u8]| takeoff_io::sha256_hex(b);
+    let file = |p: &Path| match std::fs::read(p) {
+        Ok(b) => sha(&b),
+        Err(_) => "none".to_string(),
+    };
+    let sidecar = row.file.with_extension("json");
+    let mut parts = std::collections::BTreeMap::new();
+    parts.insert("trial".to_string(), file(&row.file));
+    parts.insert(
+        "sidecar".to_string(),
+        if sidecar.is_file() {
+            file(&sidecar)
+        } else {
+            "none".into()
+        },
+    );
+    parts.insert(
+        "manifest_row".to_string(),
+        sha(format!("{}|{}|{:?}", row.trial, row.file.display(), row.overrides).as_bytes()),
+    );
+    parts.insert(
+        "model".to_string(),
+        sha(format!("{:?}", a.model).as_bytes()),
+    );
+    parts.insert(
+        "free".to_string(),
+        sha(format!("{:?}", a.fit.free).as_bytes()),
+    );
+    parts.insert(
+        "settings".to_string(),
+        sha(format!("{:?}", a.fit).as_bytes()),
+    );
+    parts.insert(
+        "tool_version".to_string(),
+        env!("CARGO_PKG_VERSION").to_string(),
+    );
+    let text: String = parts.iter().map(|(k, v)| format!("{k}={v}\n")).collect();
+    Provenance {
+        key: sha(text.as_bytes()),
+        parts,
+    }
+}
+
+/// An earlier result of a jump, checked against what would decide it now.
+enum Earlier {
+    /// Complete, and decided by the same inputs and settings: kept.
+    Same(Box<FitResult>),
+    /// There is none (or it is not a complete fit document): fitted.
+    None,
+    /// Made from other inputs or settings: refitted, saying why.
+    Stale(String),
+}
+
+/// The earlier result at `path`, compared with `now`.
+fn earlier(path: &Path, now: &Provenance) -> Earlier {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return Earlier::None;
+    };
+    let Ok(Document::Fit(doc)) = Document::from_json(&text) else {
+        return Earlier::None;
+    };
+    match &doc.provenance {
+        Some(p) if p.key == now.key => Earlier::Same(Box::new(doc.result)),
+        Some(p) => Earlier::Stale(format!(
+            "refitted: the earlier result was made with another {}",
+            now.changed(p)
+                .iter()
+                .map(|n| n.replace('_', " "))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )),
+        None => Earlier::Stale(
+            "refitted: the earlier result records no provenance (an older takeoff wrote it)"
+                .into(),
+        ),
     }
 }
 
@@ -154,11 +227,19 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
             .par_iter()
             .map(|row| {
                 let out_path = result_path(&row.trial);
+                let prov = provenance(&a, row);
+                let mut refit_note = None;
                 if a.resume {
-                    let checksum = std::fs::read(&row.file)
-                        .map(|b| takeoff_io::sha256_hex(&b))
-                        .unwrap_or_default();
-                    if let Some(r) = finished(&out_path, &checksum) {
+                    let r = match earlier(&out_path, &prov) {
+                        Earlier::Same(r) => Some(*r),
+                        Earlier::Stale(why) => {
+                            bar.suspend(|| ctx.note(format!("{}: {why}", row.trial)));
+                            refit_note = Some(why);
+                            None
+                        }
+                        Earlier::None => None,
+                    };
+                    if let Some(r) = r {
                         bar.inc(1);
                         return JumpOutcome {
                             trial: row.trial.clone(),
@@ -177,7 +258,9 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                 let outcome = match fit_trial(&row.file, &a.model, &a.fit, &row.overrides, &|_| {})
                 {
                     Ok(f) => {
-                        let written = serde_json::to_string_pretty(&fit_document(&f))
+                        let mut doc = fit_document(&f);
+                        doc.provenance = Some(prov);
+                        let written = serde_json::to_string_pretty(&doc)
                             .map_err(anyhow::Error::from)
                             .and_then(|s| write_file(&out_path, s.as_bytes(), true));
                         match written {
@@ -188,7 +271,10 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                                     Status::NotConverged => "not-converged",
                                     _ => "failed",
                                 },
-                                message: f.result.termination.to_string(),
+                                message: match &refit_note {
+                                    Some(why) => format!("{}; {why}", f.result.termination),
+                                    None => f.result.termination.to_string(),
+                                },
                                 drawn: a.report.as_ref().map(|_| drawn(&f)),
                                 result: Some(f.result),
                             },

@@ -77,6 +77,35 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
             a.dir.display()
         );
     }
+    let mut models: Vec<(String, Vec<String>)> = Vec::new();
+    for (name, r) in &fits {
+        match models.iter_mut().find(|(m, _)| *m == r.model) {
+            Some((_, names)) => names.push(name.clone()),
+            None => models.push((r.model.clone(), vec![name.clone()])),
+        }
+    }
+    if models.len() > 1 {
+        let list: Vec<String> = models
+            .iter()
+            .map(|(m, names)| {
+                format!(
+                    "{m}: {} ({}{})",
+                    names.len(),
+                    names.iter().take(3).cloned().collect::<Vec<_>>().join(", "),
+                    if names.len() > 3 { ", ..." } else { "" }
+                )
+            })
+            .collect();
+        anyhow::bail!(
+            "{} holds fits of {} models ({}); a table averages the parameters of one model: \
+             move the others to another folder, or refit the squad with one --model \
+             (takeoff batch MANIFEST --model NAME --out {} --force)",
+            a.dir.display(),
+            models.len(),
+            list.join("; "),
+            a.dir.display()
+        );
+    }
     let results: Vec<FitResult> = fits.into_iter().map(|(_, r)| r).collect();
     let table = takeoff_fit::table1::compare(&results);
     if let Some(path) = &a.csv {

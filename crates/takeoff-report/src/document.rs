@@ -130,6 +130,43 @@ pub struct FitDocument {
     pub read_options: serde_json::Value,
     /// The contact that was fitted.
     pub contact: ContactRecord,
+    /// What decided the result, as hashes (written by `takeoff batch`, which
+    /// keeps a result on `--resume` only when every part matches); absent
+    /// from the documents of the other commands.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub provenance: Option<Provenance>,
+}
+
+/// What decided a fit result: each part as a SHA-256 (hex) of its
+/// content, and one key over them all.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Provenance {
+    /// The SHA-256 of the parts, `name=value` a line in their (sorted) order.
+    pub key: String,
+    /// Each part by name: `trial` and `sidecar` (the files' contents),
+    /// `manifest_row`, `model` (model, effects, `--set`), `free`,
+    /// `settings` (the seed and every fitting and reading option) and
+    /// `tool_version` (the version itself).
+    pub parts: std::collections::BTreeMap<String, String>,
+}
+
+impl Provenance {
+    /// The names of the parts that differ from `other`'s (present in one
+    /// only, or with another value).
+    pub fn changed(&self, other: &Provenance) -> Vec<String> {
+        let mut names: Vec<String> = self
+            .parts
+            .iter()
+            .filter(|(k, v)| other.parts.get(*k) != Some(*v))
+            .map(|(k, _)| k.clone())
+            .collect();
+        for k in other.parts.keys() {
+            if !self.parts.contains_key(k) {
+                names.push(k.clone());
+            }
+        }
+        names
+    }
 }
 
 impl FitDocument {
@@ -147,6 +184,7 @@ impl FitDocument {
             trial,
             read_options,
             contact,
+            provenance: None,
         }
     }
 }
