@@ -167,8 +167,7 @@ fn earlier(path: &Path, now: &Provenance) -> Earlier {
                 .join(", ")
         )),
         None => Earlier::Stale(
-            "refitted: the earlier result records no provenance (an older takeoff wrote it)"
-                .into(),
+            "refitted: the earlier result records no provenance (an older takeoff wrote it)".into(),
         ),
     }
 }

@@ -102,7 +102,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         }
     })?;
     bar.finish_and_clear();
-    print_out(&describe(&f))?;
+    print_out(&super::output::tidy_message(&describe(&f)))?;
     let out = a.out.join("fit.json");
     write_file(&out, &pretty(&fit_document(&f))?, a.force)?;
     print_out(&format!("result written to {}\n", out.display()))?;
@@ -112,11 +112,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     let opts = super::diagnose::diagnose_options(&fit_args, 3)?;
     let d = super::diagnose::diagnose_fitted(&f, &opts);
     let diagnosis = diagnosis_document(&f, &d, &opts);
-    write_file(
-        &a.out.join("diagnosis.json"),
-        &pretty(&diagnosis)?,
-        a.force,
-    )?;
+    write_file(&a.out.join("diagnosis.json"), &pretty(&diagnosis)?, a.force)?;
     print_out(&format!("diagnosis: {}\n", d.verdict))?;
     ctx.note("walking the paper's ladder ...");
     let rungs = super::ladder::run_ladder(ctx, &f.trial, "spring-mass", true, &fit_args, 4)?;

@@ -201,7 +201,12 @@ impl FitArgs {
             self.population as f64,
             320.0,
             "individuals",
-            |n| format!("give --population {:.0} or less (the default is 100)", n.floor()),
+            |n| {
+                format!(
+                    "give --population {:.0} or less (the default is 100)",
+                    n.floor()
+                )
+            },
         )?;
         memory(
             "bootstrap",
@@ -209,7 +214,12 @@ impl FitArgs {
             self.bootstrap as f64,
             256.0,
             "replicates",
-            |n| format!("give --bootstrap {:.0} or less (the default is 200)", n.floor()),
+            |n| {
+                format!(
+                    "give --bootstrap {:.0} or less (the default is 200)",
+                    n.floor()
+                )
+            },
         )?;
         count(
             "population",

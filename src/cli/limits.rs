@@ -121,11 +121,16 @@ mod tests {
             e.contains("--population 4000000000: at most 100000 (no fit needs more)"),
             "{e}"
         );
-        let e = memory("dt", "1e-12", 1e12, 400.0, "samples", |n| format!("at most {n:.0}"))
-            .unwrap_err()
-            .to_string();
+        let e = memory("dt", "1e-12", 1e12, 400.0, "samples", |n| {
+            format!("at most {n:.0}")
+        })
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("--dt 1e-12 needs about"), "{e}");
-        assert!(e.contains("GiB") && e.contains("1.000e12 samples × 400 B"), "{e}");
+        assert!(
+            e.contains("GiB") && e.contains("1.000e12 samples × 400 B"),
+            "{e}"
+        );
         assert!(memory("dt", 0.001, 1000.0, 400.0, "samples", |_| String::new()).is_ok());
         let c = ceiling();
         assert!(c.bytes > 0 && c.bytes <= MAX_CEILING);

@@ -68,7 +68,7 @@ impl ResultOutput {
         if self.json {
             print_out(&format!("{}\n", serde_json::to_string_pretty(json)?))
         } else {
-            print_out(&text())
+            print_out(&tidy_message(&text()))
         }
     }
 }
@@ -370,7 +370,11 @@ pub fn check_looks_like_a_table(path: &Path) -> anyhow::Result<()> {
         return Ok(());
     }
     let text = String::from_utf8_lossy(&head);
-    let mut lines = text.lines().filter(|l| !l.trim().is_empty()).take(5).peekable();
+    let mut lines = text
+        .lines()
+        .filter(|l| !l.trim().is_empty())
+        .take(5)
+        .peekable();
     if lines.peek().is_none() {
         return Ok(());
     }
@@ -403,7 +407,10 @@ mod tidy_tests {
         let p = dir.path().join("passwd.csv");
         std::fs::write(&p, "root:x:0:0:root:/root:/bin/bash\ndaemon:x:1:1\n").unwrap();
         let e = check_looks_like_a_table(&p).unwrap_err().to_string();
-        assert!(e.contains("does not look like a trial table") && !e.contains("root:x"), "{e}");
+        assert!(
+            e.contains("does not look like a trial table") && !e.contains("root:x"),
+            "{e}"
+        );
         std::fs::write(&p, "time_s,fx_N,fy_N\n0,0,0\n").unwrap();
         assert!(check_looks_like_a_table(&p).is_ok());
     }

@@ -76,7 +76,12 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         obj.insert("defaulted".into(), serde_json::to_value(&r.defaulted)?);
         super::output::print_out(&format!("{}\n", serde_json::to_string_pretty(&v)?))?;
     } else {
-        super::output::print_out(&describe(&r.model, &r.params, &r.defaulted, &summary))?;
+        super::output::print_out(&super::output::tidy_message(&describe(
+            &r.model,
+            &r.params,
+            &r.defaulted,
+            &summary,
+        )))?;
     }
     Ok(if sim.took_off() {
         Status::Ok

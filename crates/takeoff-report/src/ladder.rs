@@ -34,8 +34,14 @@ pub fn ladder(l: &LadderData) -> Result<String, ReportError> {
     } else {
         (1.0, 10.0)
     };
+    // Never an absurd log axis (an RMSE of 1e308 or 1e-300): at most
+    // ±crate::plot::AXIS_LIMIT, at least a millionth of a newton.
+    let (lo, hi) = (
+        lo.clamp(1e-6, crate::plot::AXIS_LIMIT),
+        hi.clamp(1e-6, crate::plot::AXIS_LIMIT),
+    );
     let bottom_ = 10f64.powf((lo * 0.6).log10().floor());
-    let top = hi * 2.5;
+    let top = (hi * 2.5).max(bottom_ * 10.0);
     let with_panels = l.measured.is_some() && l.runs.iter().any(Option::is_some);
     let rows = if with_panels { n.div_ceil(COLUMNS) } else { 0 };
     let (width, chart_h, panel_h) = (1000u32, 400u32, 270u32);

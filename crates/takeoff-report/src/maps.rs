@@ -351,7 +351,7 @@ fn draw_map(main: &Area<'_>, f: &MapFigure<'_>) -> Drawn {
 /// Draws the colour bar beside the map, with the contour levels.
 fn draw_colour_bar(bar: &Area<'_>, f: &MapFigure<'_>) -> Drawn {
     let (vmin, vmax, lv) = (f.vmin, f.vmax, &f.lv);
-    let br = vmin..vmax;
+    let br = crate::plot::sane_range(vmin..vmax).0;
     let bf = |v: &f64| tick(*v);
     let mut b = ChartBuilder::on(bar)
         .margin_top(10)

@@ -93,8 +93,76 @@ pub type Chart<'a, 'b> = ChartContext<
     Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
 >;
 
+/// The largest magnitude an axis reaches: no quantity the figures draw
+/// (forces in N, lengths in m, times in s, stiffness in N/m, costs) comes
+/// near it, and beyond it plotters' tick computation can loop for ever.
+pub const AXIS_LIMIT: f64 = 1e12;
+
+/// What [`sane_range`] did to a range.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RangeFix {
+    /// Nothing: the range was finite, ordered and moderate.
+    None,
+    /// Not finite or not ordered: replaced by 0..1.
+    Replaced,
+    /// Beyond ±[`AXIS_LIMIT`] or too narrow for its magnitude: clamped or widened.
+    Clamped,
+}
+
+/// A range that plotters can draw ticks for: both ends finite, ordered,
+/// within ±[`AXIS_LIMIT`], and at least 1e-9 of its magnitude wide. A range
+/// that is not becomes one (0..1 when nothing of it is usable), and says so.
+pub fn sane_range(r: std::ops::Range<f64>) -> (std::ops::Range<f64>, RangeFix) {
+    let (lo, hi) = (r.start, r.end);
+    if !(lo.is_finite() && hi.is_finite()) || lo > hi {
+        return (0.0..1.0, RangeFix::Replaced);
+    }
+    let mut fix = RangeFix::None;
+    let (mut lo, mut hi) = (lo, hi);
+    if lo < -AXIS_LIMIT || hi > AXIS_LIMIT {
+        lo = lo.clamp(-AXIS_LIMIT, AXIS_LIMIT);
+        hi = hi.clamp(-AXIS_LIMIT, AXIS_LIMIT);
+        fix = RangeFix::Clamped;
+    }
+    let magnitude = lo.abs().max(hi.abs()).max(1e-12);
+    if hi - lo < 1e-9 * magnitude {
+        let mid = 0.5 * (lo + hi);
+        let half = 0.5e-6 * magnitude;
+        lo = mid - half;
+        hi = mid + half;
+        if fix == RangeFix::None && r.end > r.start {
+            fix = RangeFix::Clamped;
+        }
+    }
+    (lo..hi, fix)
+}
+
+/// The note a figure shows when an axis had to be fixed ([`sane_range`]).
+pub const RANGE_NOTE: &str =
+    "note: values beyond ±1e12 or not finite are outside this figure (check the data)";
+
+/// [`sane_range`] of `x` and `y`, drawing [`RANGE_NOTE`] at the top of
+/// `area` when either needed a fix.
+pub fn sane_ranges(
+    area: &Area<'_>,
+    x: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
+    let (x, fx) = sane_range(x);
+    let (y, fy) = sane_range(y);
+    if fx != RangeFix::None || fy != RangeFix::None {
+        let _ = area.draw(&Text::new(
+            RANGE_NOTE.to_string(),
+            (4, 2),
+            font(TICK).color(&HIGHLIGHT),
+        ));
+    }
+    (x, y)
+}
+
 /// The one set-up of the figures' cartesian charts: `frame` on `area`,
-/// titled `caption` (with its style) when given, over `x` × `y`.
+/// titled `caption` (with its style) when given, over `x` × `y` (made
+/// drawable by [`sane_ranges`], with a note when they were not).
 pub fn chart<'a, 'b>(
     area: &'a Area<'b>,
     frame: Frame,
@@ -102,6 +170,7 @@ pub fn chart<'a, 'b>(
     x: std::ops::Range<f64>,
     y: std::ops::Range<f64>,
 ) -> Result<Chart<'a, 'b>, DrawingAreaErrorKind<std::io::Error>> {
+    let (x, y) = sane_ranges(area, x, y);
     let mut b = ChartBuilder::on(area);
     if let Some((text, style)) = caption {
         b.caption(text, style);
@@ -182,7 +251,7 @@ pub fn padded(lo: f64, hi: f64, pad: f64) -> std::ops::Range<f64> {
         (0.0, 1.0)
     };
     let span = (hi - lo).abs().max(1e-9 * lo.abs().max(1.0)).max(1e-12);
-    (lo - pad * span)..(hi + pad * span)
+    sane_range((lo - pad * span)..(hi + pad * span)).0
 }
 
 /// Minimum and maximum of finite values (`(inf, -inf)` when there are none).
@@ -323,6 +392,29 @@ pub(crate) use legend_dashed;
 /// A legend entry: a marker in `color`.
 pub fn legend_dot(color: RGBColor, size: i32) -> impl Fn((i32, i32)) -> Circle<(i32, i32), i32> {
     move |(x, y)| Circle::new((x + 10, y), size, color.filled())
+}
+
+#[cfg(test)]
+mod range_tests {
+    use super::*;
+
+    #[test]
+    fn absurd_ranges_become_drawable_and_say_so() {
+        assert_eq!(sane_range(0.0..2000.0), (0.0..2000.0, RangeFix::None));
+        assert_eq!(sane_range(f64::NAN..1.0).1, RangeFix::Replaced);
+        assert_eq!(sane_range(0.0..f64::INFINITY).1, RangeFix::Replaced);
+        assert_eq!(sane_range(3.0..1.0).1, RangeFix::Replaced);
+        let (r, f) = sane_range(-1e308..1e308);
+        assert_eq!(
+            (r.start, r.end, f),
+            (-AXIS_LIMIT, AXIS_LIMIT, RangeFix::Clamped)
+        );
+        let (r, _) = sane_range(1e11..1e11 + 1e-9);
+        assert!(r.end - r.start >= 1e-9 * 1e11, "{r:?}");
+        let (r, f) = sane_range(5.0..5.0);
+        assert!(r.end > r.start && f == RangeFix::None);
+        assert!(padded(0.0, 1e308, 0.1).end <= AXIS_LIMIT);
+    }
 }
 
 #[cfg(test)]
