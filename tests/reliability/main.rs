@@ -5,6 +5,8 @@
 
 #[path = "../common/mod.rs"]
 mod common;
+mod fuzz;
+mod output;
 
 use common::*;
 use std::path::Path;

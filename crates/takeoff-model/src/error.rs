@@ -73,7 +73,13 @@ pub enum ModelError {
         got: usize,
     },
     /// A parameter value is outside its physical bounds or not finite.
-    #[error("{name} = {value} {unit} is outside its physical range [{lower}, {upper}]")]
+    #[error(
+        "{name} = {}{} is outside its physical range [{}, {}]",
+        number(*value),
+        unit_suffix(unit),
+        number(*lower),
+        number(*upper)
+    )]
     OutOfBounds {
         /// Parameter name.
         name: String,
@@ -190,4 +196,55 @@ pub enum SettingsError {
         /// The axis's parameter.
         axis: String,
     },
+}
+
+/// A number in a message: as Rust writes it when moderate, in scientific
+/// notation when huge or tiny (1e308, 1e-9, never a 300-digit decimal).
+fn number(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() || (1e-4..1e9).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// A unit after a value: ` N/m`; nothing for a dimensionless `1` or `-`
+/// (not "mu = -1 1").
+fn unit_suffix(unit: &str) -> String {
+    match unit.trim() {
+        "" | "1" | "-" => String::new(),
+        u => format!(" {u}"),
+    }
+}
+
+#[cfg(test)]
+mod message_tests {
+    use super::*;
+
+    #[test]
+    fn a_dimensionless_value_out_of_bounds_reads_well() {
+        let e = ModelError::OutOfBounds {
+            name: "mu".into(),
+            value: -1.0,
+            unit: "1".into(),
+            lower: 1e-9,
+            upper: 1.0,
+        };
+        assert_eq!(
+            e.to_string(),
+            "mu = -1 is outside its physical range [1e-9, 1]"
+        );
+        let e = ModelError::OutOfBounds {
+            name: "k".into(),
+            value: 1e308,
+            unit: "N/m".into(),
+            lower: 1000.0,
+            upper: 1e5,
+        };
+        assert_eq!(
+            e.to_string(),
+            "k = 1e308 N/m is outside its physical range [1000, 100000]"
+        );
+    }
 }
