@@ -184,8 +184,13 @@ impl FitArgs {
         }
         let fx: f64 = parts[0].trim().parse().map_err(|_| bad())?;
         let fy: f64 = parts[1].trim().parse().map_err(|_| bad())?;
-        if !(fx >= 0.0 && fy >= 0.0 && fx + fy > 0.0) {
-            return Err(bad());
+        // Finite and at most 1000 each: only their ratio matters, and a
+        // weight like 1e308 overflows the residuals' squares.
+        if !(fx >= 0.0 && fy >= 0.0 && fx + fy > 0.0 && fx <= 1000.0 && fy <= 1000.0) {
+            return Err(anyhow::anyhow!(
+                "--weights {}: expected two non-negative numbers FX,FY of at most 1000, not both 0, e.g. --weights 1,2",
+                self.weights
+            ));
         }
         Ok(Weights { fx, fy })
     }

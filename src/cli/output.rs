@@ -302,8 +302,8 @@ mod tests {
 
 /// A message made safe to print and to store (stderr, summary.csv): control
 /// characters (what a binary file's bytes become) replaced by `?`, and any
-/// plain decimal of more than 12 integer digits (1e308 printed by `{:.1}`)
-/// rewritten in scientific notation.
+/// plain decimal of more than 20 integer digits (1e308 printed by `{:.1}`;
+/// a u64 the user typed has at most 20) rewritten in scientific notation.
 pub fn tidy_message(s: &str) -> String {
     let chars: Vec<char> = s.chars().collect();
     let mut out = String::with_capacity(s.len());
@@ -325,7 +325,7 @@ pub fn tidy_message(s: &str) -> String {
             }
             let token: String = chars[start..end].iter().collect();
             match token.parse::<f64>() {
-                Ok(v) if int_digits > 12 => {
+                Ok(v) if int_digits > 20 => {
                     out += &format!("{v:.3e}");
                     i = end;
                 }
@@ -399,6 +399,10 @@ mod tidy_tests {
         assert_eq!(tidy_message(&huge), "peaks at 1.000e308 N");
         assert_eq!(tidy_message("a\u{0}b\u{1}c 12.5 N"), "a?b?c 12.5 N");
         assert_eq!(tidy_message("line 214, fy_N 1800"), "line 214, fy_N 1800");
+        assert_eq!(
+            tidy_message("--jobs 18446744073709551615"),
+            "--jobs 18446744073709551615"
+        );
     }
 
     #[test]

@@ -5,7 +5,7 @@
 //! never a hang, always exit 0–3, and a non-zero exit always says why.
 //!
 //! `TAKEOFF_FUZZ_SEED` chooses another seed, `TAKEOFF_FUZZ_CASES` the cases
-//! per command (default 6: the test runs in well under a minute in release).
+//! per command (default 16: the test runs in well under a minute in release).
 
 use super::common::*;
 use rand::seq::IndexedRandom as _;
@@ -46,8 +46,8 @@ const REALS: &[&str] = &[
 /// Seeds.
 const SEEDS: &[&str] = &["0", "1", "18446744073709551615", "-1", "", "1.5"];
 
-/// One run: exit code and stderr, or a failure of the harness's checks.
-fn check(dir: &Path, args: &[String]) {
+/// Runs one command line under the limits and checks it; returns its exit code.
+fn check(dir: &Path, args: &[String]) -> i32 {
     let bin = env!("CARGO_BIN_EXE_takeoff");
     let mut child = Command::new("sh")
         .arg("-c")
@@ -95,6 +95,7 @@ fn check(dir: &Path, args: &[String]) {
             "takeoff {args:?} exited {code} with an empty stderr"
         );
     }
+    code
 }
 
 /// Random options of a fit (each present with probability ½); the GA stays
@@ -102,7 +103,7 @@ fn check(dir: &Path, args: &[String]) {
 fn fit_options(rng: &mut ChaCha8Rng) -> Vec<String> {
     let mut a: Vec<String> = Vec::new();
     let mut opt = |rng: &mut ChaCha8Rng, flag: &str, pool: &[&str], default: Option<&str>| {
-        if rng.random_bool(0.35) {
+        if rng.random_bool(0.12) {
             a.push(flag.into());
             a.push(pool.choose(rng).unwrap().to_string());
         } else if let Some(d) = default {
@@ -414,23 +415,26 @@ fn random_option_values_never_panic_hang_or_exit_silently() {
     let cases: usize = std::env::var("TAKEOFF_FUZZ_CASES")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(6);
+        .unwrap_or(16);
     let dir = tempfile::tempdir().unwrap();
     setup(dir.path());
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let start = Instant::now();
     let mut n = 0;
+    let mut codes = [0usize; 4];
     for command in [
         "fit", "diagnose", "ladder", "simulate", "sweep", "batch", "table1", "report", "demo",
     ] {
         for i in 0..cases {
             let args = case(&mut rng, dir.path(), command, n + i);
-            check(dir.path(), &args);
+            codes[check(dir.path(), &args) as usize] += 1;
         }
         n += cases;
     }
     eprintln!(
-        "fuzz: {n} command lines (seed {seed}) in {:.1} s",
+        "fuzz: {n} command lines (seed {seed}) in {:.1} s; exit 0/1/2/3: {codes:?}",
         start.elapsed().as_secs_f64()
     );
+    // The pools reach past the refusals: some lines do work.
+    assert!(codes[0] + codes[3] > 0, "every line was refused: {codes:?}");
 }
