@@ -94,7 +94,7 @@ pub fn memory(
 ) -> anyhow::Result<()> {
     let c = ceiling();
     let need = items * bytes_each;
-    if !(need <= c.bytes as f64) {
+    if need.is_nan() || need > c.bytes as f64 {
         bail!(
             "--{flag} {value} needs about {} of memory ({} {what} × {bytes_each:.0} B), more than the \
              {} this run may use ({}); {}",
