@@ -126,8 +126,11 @@ pub fn print_err(text: impl std::fmt::Display) {
 /// Writes `bytes` to `path` atomically (a temporary file in the same folder,
 /// then a rename), refusing to replace an existing file unless `force`.
 pub fn write_file(path: &Path, bytes: &[u8], force: bool) -> anyhow::Result<()> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        create_folder(dir)?;
+    match path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        Some(dir) => create_folder(dir)?,
+        None => {
+            clean_stale_temporaries(Path::new("."));
+        }
     }
     match takeoff_io::write_atomic(path, bytes, force) {
         Ok(()) => Ok(()),
