@@ -209,7 +209,7 @@ impl FitArgs {
             |n| {
                 format!(
                     "give --population {:.0} or less (the default is 100)",
-                    n.floor()
+                    n.floor().min(100_000.0)
                 )
             },
         )?;
@@ -222,7 +222,7 @@ impl FitArgs {
             |n| {
                 format!(
                     "give --bootstrap {:.0} or less (the default is 200)",
-                    n.floor()
+                    n.floor().min(100_000.0)
                 )
             },
         )?;

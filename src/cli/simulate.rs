@@ -51,7 +51,12 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
             1.0 / a.dt + 1.0,
             400.0,
             "samples",
-            |n| format!("give --dt {} s or more", super::output::fmt_num(1.0 / n)),
+            |n| {
+                // 1 / n rounded up to two significant digits.
+                let x = 1.0 / n;
+                let e = 10f64.powf(x.log10().floor() - 1.0);
+                format!("give --dt {:.1e} s or more", (x / e).ceil() * e)
+            },
         )?;
     }
     let r = a.model.resolve("two-mass", &[])?;
