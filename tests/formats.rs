@@ -83,7 +83,12 @@ fn check(
         .as_object()
         .unwrap_or_else(|| panic!("{place} is not an object"));
     let got: Vec<&str> = obj.keys().map(String::as_str).collect();
-    let want: Vec<&str> = rows.iter().map(|(k, _)| k.as_str()).collect();
+    // `provenance` is written by `takeoff batch` only (docs/formats.md says so).
+    let want: Vec<&str> = rows
+        .iter()
+        .map(|(k, _)| k.as_str())
+        .filter(|k| *k != "provenance" || obj.contains_key("provenance"))
+        .collect();
     if got != want {
         problems.push(format!("{place}: written {got:?}\n  documented {want:?}"));
     }
