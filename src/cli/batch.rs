@@ -5,12 +5,11 @@ use super::fitted::{fit_document, fit_trial, status_of, Fitted};
 use super::model_args::ModelArgs;
 use super::output::write_file;
 use super::{Context, Status};
-use anyhow::Context as _;
 use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use takeoff_fit::FitResult;
-use takeoff_report::document::{BatchDocument, BatchJump, Document};
+use takeoff_report::document::{BatchDocument, BatchJump, Document, Provenance};
 use takeoff_report::{FitData, JumpData, Measured, SquadData};
 
 pub const EXAMPLES: &str = "\
@@ -63,12 +62,113 @@ struct JumpOutcome {
     drawn: Option<FitData>,
 }
 
-/// A fit document that is complete and belongs to the same input.
-fn finished(path: &Path, checksum: &str) -> Option<FitResult> {
-    let text = std::fs::read_to_string(path).ok()?;
-    match Document::from_json(&text).ok()? {
-        Document::Fit(doc) => (doc.result.input_checksum == checksum).then_some(doc.result),
-        _ => None,
+/// Refuses a trial name that is not a plain file name: the name becomes
+/// `--out/<trial>.json`, so a separator, `..`, an absolute path or an empty
+/// name would write outside `--out` (or over summary.json).
+fn check_trial_name(manifest: &Path, line: u64, trial: &str) -> anyhow::Result<()> {
+    let why = if trial.trim().is_empty() {
+        Some("it is empty")
+    } else if trial == "." || trial.contains("..") {
+        Some("it holds `..` or is `.`")
+    } else if trial.contains(['/', '\\']) {
+        Some("it holds a path separator")
+    } else if trial.chars().any(char::is_control) {
+        Some("it holds control characters")
+    } else if trial.eq_ignore_ascii_case("summary") {
+        Some("summary.json is the batch's own summary")
+    } else {
+        None
+    };
+    match why {
+        Some(why) => anyhow::bail!(
+            "{} line {line}: the trial name `{}` cannot name a result file ({why}); the result \
+             is written to --out/<trial>.json, so give a plain file name such as jump01 \
+             (letters, digits, `-`, `_`, no `/` and no `..`)",
+            manifest.display(),
+            super::output::tidy_message(trial)
+        ),
+        None => Ok(()),
+    }
+}
+
+/// What decided a jump's result: the trial's and its sidecar's contents,
+/// the manifest row, the model, the free list, the seed and every fitting
+/// and reading option, and the tool's version ([`Provenance`]).
+fn provenance(a: &Args, row: &takeoff_io::ManifestRow) -> Provenance {
+    let sha = |b: &[u8]| takeoff_io::sha256_hex(b);
+    let file = |p: &Path| match std::fs::read(p) {
+        Ok(b) => sha(&b),
+        Err(_) => "none".to_string(),
+    };
+    let sidecar = row.file.with_extension("json");
+    let mut parts = std::collections::BTreeMap::new();
+    parts.insert("trial".to_string(), file(&row.file));
+    parts.insert(
+        "sidecar".to_string(),
+        if sidecar.is_file() {
+            file(&sidecar)
+        } else {
+            "none".into()
+        },
+    );
+    parts.insert(
+        "manifest_row".to_string(),
+        sha(format!("{}|{}|{:?}", row.trial, row.file.display(), row.overrides).as_bytes()),
+    );
+    parts.insert(
+        "model".to_string(),
+        sha(format!("{:?}", a.model).as_bytes()),
+    );
+    parts.insert(
+        "free".to_string(),
+        sha(format!("{:?}", a.fit.free).as_bytes()),
+    );
+    parts.insert(
+        "settings".to_string(),
+        sha(format!("{:?}", a.fit).as_bytes()),
+    );
+    parts.insert(
+        "tool_version".to_string(),
+        env!("CARGO_PKG_VERSION").to_string(),
+    );
+    let text: String = parts.iter().map(|(k, v)| format!("{k}={v}\n")).collect();
+    Provenance {
+        key: sha(text.as_bytes()),
+        parts,
+    }
+}
+
+/// An earlier result of a jump, checked against what would decide it now.
+enum Earlier {
+    /// Complete, and decided by the same inputs and settings: kept.
+    Same(Box<FitResult>),
+    /// There is none (or it is not a complete fit document): fitted.
+    None,
+    /// Made from other inputs or settings: refitted, saying why.
+    Stale(String),
+}
+
+/// The earlier result at `path`, compared with `now`.
+fn earlier(path: &Path, now: &Provenance) -> Earlier {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return Earlier::None;
+    };
+    let Ok(Document::Fit(doc)) = Document::from_json(&text) else {
+        return Earlier::None;
+    };
+    match &doc.provenance {
+        Some(p) if p.key == now.key => Earlier::Same(Box::new(doc.result)),
+        Some(p) => Earlier::Stale(format!(
+            "refitted: the earlier result was made with another {}",
+            now.changed(p)
+                .iter()
+                .map(|n| n.replace('_', " "))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )),
+        None => Earlier::Stale(
+            "refitted: the earlier result records no provenance (an older takeoff wrote it)".into(),
+        ),
     }
 }
 
@@ -76,9 +176,24 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     if let Some(dir) = &a.report {
         super::report::check_target(dir, a.force || a.resume)?;
     }
+    a.fit.check_limits()?;
+    if let Some(jobs) = a.jobs {
+        super::limits::count(
+            "jobs",
+            jobs,
+            1,
+            256,
+            "each job is a thread fitting one jump; more than the cores only waits",
+        )?;
+        super::limits::memory("jobs", jobs, jobs as f64, 64.0 * 1048576.0, "jobs", |n| {
+            format!("give --jobs {} or fewer", n.floor().max(1.0))
+        })?;
+    }
     let manifest = takeoff_io::read_manifest(&a.manifest)?;
-    std::fs::create_dir_all(&a.out)
-        .with_context(|| format!("cannot create the folder {}", a.out.display()))?;
+    for row in &manifest.rows {
+        check_trial_name(&a.manifest, row.line, &row.trial)?;
+    }
+    super::output::create_folder(&a.out)?;
     let result_path = |trial: &str| a.out.join(format!("{trial}.json"));
     if !a.resume && !a.force {
         let existing: Vec<String> = manifest
@@ -111,11 +226,19 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
             .par_iter()
             .map(|row| {
                 let out_path = result_path(&row.trial);
+                let prov = provenance(&a, row);
+                let mut refit_note = None;
                 if a.resume {
-                    let checksum = std::fs::read(&row.file)
-                        .map(|b| takeoff_io::sha256_hex(&b))
-                        .unwrap_or_default();
-                    if let Some(r) = finished(&out_path, &checksum) {
+                    let r = match earlier(&out_path, &prov) {
+                        Earlier::Same(r) => Some(*r),
+                        Earlier::Stale(why) => {
+                            bar.suspend(|| ctx.note(format!("{}: {why}", row.trial)));
+                            refit_note = Some(why);
+                            None
+                        }
+                        Earlier::None => None,
+                    };
+                    if let Some(r) = r {
                         bar.inc(1);
                         return JumpOutcome {
                             trial: row.trial.clone(),
@@ -134,7 +257,9 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                 let outcome = match fit_trial(&row.file, &a.model, &a.fit, &row.overrides, &|_| {})
                 {
                     Ok(f) => {
-                        let written = serde_json::to_string_pretty(&fit_document(&f))
+                        let mut doc = fit_document(&f);
+                        doc.provenance = Some(prov);
+                        let written = serde_json::to_string_pretty(&doc)
                             .map_err(anyhow::Error::from)
                             .and_then(|s| write_file(&out_path, s.as_bytes(), true));
                         match written {
@@ -145,7 +270,10 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                                     Status::NotConverged => "not-converged",
                                     _ => "failed",
                                 },
-                                message: f.result.termination.to_string(),
+                                message: match &refit_note {
+                                    Some(why) => format!("{}; {why}", f.result.termination),
+                                    None => f.result.termination.to_string(),
+                                },
                                 drawn: a.report.as_ref().map(|_| drawn(&f)),
                                 result: Some(f.result),
                             },
@@ -162,10 +290,10 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
                         trial: row.trial.clone(),
                         status: "failed",
                         // The flag that answers the error, as the final message would give it.
-                        message: match super::hint(&e) {
+                        message: super::output::tidy_message(&match super::hint(&e) {
                             Some(hint) => format!("{e:#}; {hint}"),
                             None => format!("{e:#}"),
-                        },
+                        }),
                         result: None,
                         drawn: None,
                     },
@@ -201,8 +329,8 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         .iter()
         .filter(|o| o.message == "kept from an earlier run")
         .count();
-    println!(
-        "{} jumps: {} fitted, {} not converged, {} failed{}; results in {}",
+    super::output::print_out(&format!(
+        "{} jumps: {} fitted, {} not converged, {} failed{}; results in {}\n",
         outcomes.len(),
         outcomes.len() - failed - unconverged,
         unconverged,
@@ -213,7 +341,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
             String::new()
         },
         a.out.display()
-    );
+    ))?;
     if let Some(dir) = &a.report {
         let mut input = takeoff_report::Input::default();
         let squad = squad_of(&a.out, outcomes, &mut input.notes)?;
@@ -228,8 +356,18 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         ctx.note(format!("report written to {}", index.display()));
     }
     Ok(if failed > 0 {
+        super::explain(format!(
+            "error: {failed} of {} jumps failed (each with its reason above and in {})",
+            summary.jumps.len(),
+            a.out.join("summary.csv").display()
+        ));
         Status::Failed
     } else if unconverged > 0 {
+        super::explain(format!(
+            "warning: {unconverged} of {} fits did not converge (their best points are kept; see {})",
+            summary.jumps.len(),
+            a.out.join("summary.csv").display()
+        ));
         Status::NotConverged
     } else {
         Status::Ok

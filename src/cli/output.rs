@@ -1,7 +1,6 @@
 //! Writing results: atomic files, parameter tables, JSON.
 
 use super::Context;
-use anyhow::Context as _;
 use std::path::{Path, PathBuf};
 use takeoff_model::Model;
 
@@ -34,13 +33,27 @@ impl ResultOutput {
     }
 
     /// Writes the document `json` to `--out` (atomically), if given.
+    /// When `--out` cannot be written (a full disk, a folder that cannot be
+    /// created), the finished result is not thrown away: it is written to
+    /// the temporary folder instead and the error says where.
     pub fn write_json(&self, ctx: &Context, json: &impl serde::Serialize) -> anyhow::Result<()> {
         if let Some(out) = &self.out {
-            write_file(
-                out,
-                serde_json::to_string_pretty(json)?.as_bytes(),
-                self.force,
-            )?;
+            let text = serde_json::to_string_pretty(json)?;
+            if let Err(e) = write_file(out, text.as_bytes(), self.force) {
+                if !e.chain().any(|c| c.is::<WorkFailed>()) {
+                    return Err(e);
+                }
+                let stem = out
+                    .file_stem()
+                    .map_or("result".into(), |s| s.to_string_lossy().to_string());
+                let rescue = std::env::temp_dir()
+                    .join(format!("takeoff-{stem}-{}.json", std::process::id()));
+                let kept = match takeoff_io::write_atomic(&rescue, text.as_bytes(), false) {
+                    Ok(()) => format!("the finished result was written to {} instead", rescue.display()),
+                    Err(_) => "the result could not be kept elsewhere either; run again with --json to print it".into(),
+                };
+                return Err(WorkFailed(format!("{e:#}; {kept}")).into());
+            }
             ctx.note(format!("wrote {}", out.display()));
         }
         Ok(())
@@ -53,23 +66,138 @@ impl ResultOutput {
         text: impl FnOnce() -> String,
     ) -> anyhow::Result<()> {
         if self.json {
-            println!("{}", serde_json::to_string_pretty(json)?);
+            print_out(&format!("{}\n", serde_json::to_string_pretty(json)?))
         } else {
-            print!("{}", text());
+            print_out(&tidy_message(&text()))
         }
-        Ok(())
     }
+}
+
+/// Standard output was closed by its reader (`takeoff … | head`): the
+/// command ends quietly with exit 0, as other Unix tools do.
+#[derive(Debug)]
+pub struct ClosedPipe;
+
+impl std::fmt::Display for ClosedPipe {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("standard output was closed by its reader")
+    }
+}
+
+impl std::error::Error for ClosedPipe {}
+
+/// The work could not be completed for a reason that is not the input's
+/// fault (a full disk, a folder that cannot be written): exit 1.
+#[derive(Debug)]
+pub struct WorkFailed(pub String);
+
+impl std::fmt::Display for WorkFailed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for WorkFailed {}
+
+/// Writes `text` to the locked standard output and flushes it, checked: a
+/// closed pipe is [`ClosedPipe`] (exit 0, nothing said), any other failure
+/// (a full disk) is [`WorkFailed`] (exit 1, with the message).
+pub fn print_out(text: &str) -> anyhow::Result<()> {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Err(ClosedPipe.into()),
+        Err(e) => Err(WorkFailed(format!(
+            "cannot write the result to standard output: {e}; free space on the disk it is \
+             redirected to, or write the result to a file with --out"
+        ))
+        .into()),
+    }
+}
+
+/// Writes one line to standard error, ignoring failures (a closed or full
+/// stderr must not stop the work nor panic).
+pub fn print_err(text: impl std::fmt::Display) {
+    use std::io::Write as _;
+    let _ = writeln!(std::io::stderr().lock(), "{text}");
 }
 
 /// Writes `bytes` to `path` atomically (a temporary file in the same folder,
 /// then a rename), refusing to replace an existing file unless `force`.
 pub fn write_file(path: &Path, bytes: &[u8], force: bool) -> anyhow::Result<()> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("cannot create the folder {}", dir.display()))?;
+    match path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        Some(dir) => create_folder(dir)?,
+        None => {
+            clean_stale_temporaries(Path::new("."));
+        }
     }
-    takeoff_io::write_atomic(path, bytes, force)?;
+    match takeoff_io::write_atomic(path, bytes, force) {
+        Ok(()) => Ok(()),
+        Err(e @ takeoff_io::IoError::Write { .. }) => Err(WorkFailed(e.to_string()).into()),
+        Err(e) => Err(e.into()),
+    }
+}
+
+/// Creates `dir` (and its parents), and removes its own stale temporaries
+/// ([`clean_stale_temporaries`]); a failure says what to do (exit 1).
+pub fn create_folder(dir: &Path) -> anyhow::Result<()> {
+    if let Err(e) = std::fs::create_dir_all(dir) {
+        let fix = if dir.exists() || e.kind() == std::io::ErrorKind::AlreadyExists {
+            "a file of that name is in the way: remove or rename it, or choose another output folder"
+        } else if e.kind() == std::io::ErrorKind::PermissionDenied {
+            "you may not write there: choose a folder you own (for example in your home folder)"
+        } else {
+            "check the path and that the disk is not full, or choose another output folder"
+        };
+        return Err(WorkFailed(format!(
+            "cannot create the folder {}: {e}; {fix}",
+            dir.display()
+        ))
+        .into());
+    }
+    clean_stale_temporaries(dir);
     Ok(())
+}
+
+/// Removes the hidden temporaries `.NAME.<pid>.<n>.tmp` that an atomic write
+/// killed before its rename left in `dir`: only files of exactly that form
+/// whose process is no longer alive (`/proc/<pid>` absent), never a file of a
+/// running write. Returns how many were removed; failures are ignored.
+pub fn clean_stale_temporaries(dir: &Path) -> usize {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return 0;
+    };
+    let mut removed = 0;
+    for e in entries.flatten() {
+        let name = e.file_name();
+        let Some(pid) = name.to_str().and_then(stale_temporary_pid) else {
+            continue;
+        };
+        if pid == std::process::id() || Path::new(&format!("/proc/{pid}")).exists() {
+            continue;
+        }
+        if e.file_type().is_ok_and(|t| t.is_file()) && std::fs::remove_file(e.path()).is_ok() {
+            removed += 1;
+        }
+    }
+    removed
+}
+
+/// The pid of a temporary name `.NAME.<pid>.<n>.tmp`, if `name` is one.
+fn stale_temporary_pid(name: &str) -> Option<u32> {
+    let rest = name.strip_prefix('.')?.strip_suffix(".tmp")?;
+    let mut parts = rest.rsplitn(3, '.');
+    let n = parts.next()?;
+    let pid = parts.next()?;
+    let stem = parts.next()?;
+    if stem.is_empty() || n.is_empty() || !n.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    if pid.is_empty() || !pid.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    pid.parse().ok().filter(|p| *p > 0)
 }
 
 /// The parameters as a JSON object: name → {value, unit, defaulted}.
@@ -86,6 +214,17 @@ pub fn params_json(model: &Model, params: &[f64], defaulted: &[&str]) -> serde_j
         );
     }
     serde_json::Value::Object(map)
+}
+
+/// A number for people in a message: as Rust writes it when short, in
+/// scientific notation when huge or tiny (never a 300-digit decimal).
+pub fn fmt_num(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() || (1e-4..1e9).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
 }
 
 /// A value with a sensible number of significant digits for people.
@@ -132,5 +271,154 @@ mod tests {
         assert_eq!(fmt_sig(0.00336), "0.003360");
         assert_eq!(fmt_sig(5.31), "5.310");
         assert_eq!(fmt_sig(28183829.3), "2.818e7");
+        assert_eq!(fmt_num(1e308), "1e308");
+        assert_eq!(fmt_num(0.001), "0.001");
+        assert_eq!(fmt_num(-3.0), "-3");
+    }
+
+    #[test]
+    fn only_temporary_names_of_dead_processes_are_stale() {
+        assert_eq!(stale_temporary_pid(".fit.json.123.0.tmp"), Some(123));
+        assert_eq!(stale_temporary_pid(".a.b.json.9.12.tmp"), Some(9));
+        for name in [
+            "fit.json",
+            ".fit.json.tmp",
+            ".fit.json.x.0.tmp",
+            "..1.0.tmp",
+            ".fit.json.12.tmp",
+        ] {
+            assert_eq!(stale_temporary_pid(name), None, "{name}");
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let dead = dir.path().join(".fit.json.999999999.0.tmp");
+        let alive = dir
+            .path()
+            .join(format!(".fit.json.{}.0.tmp", std::process::id()));
+        let other = dir.path().join("victim.tmp");
+        for p in [&dead, &alive, &other] {
+            std::fs::write(p, "x").unwrap();
+        }
+        assert_eq!(clean_stale_temporaries(dir.path()), 1);
+        assert!(!dead.exists() && alive.exists() && other.exists());
+    }
+}
+
+/// A message made safe to print and to store (stderr, summary.csv): control
+/// characters (what a binary file's bytes become) replaced by `?`, and any
+/// plain decimal of more than 20 integer digits (1e308 printed by `{:.1}`;
+/// a u64 the user typed has at most 20) rewritten in scientific notation.
+pub fn tidy_message(s: &str) -> String {
+    let chars: Vec<char> = s.chars().collect();
+    let mut out = String::with_capacity(s.len());
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        if c.is_ascii_digit() && (i == 0 || !chars[i - 1].is_alphanumeric()) {
+            let start = i;
+            while i < chars.len() && chars[i].is_ascii_digit() {
+                i += 1;
+            }
+            let int_digits = i - start;
+            let mut end = i;
+            if end + 1 < chars.len() && chars[end] == '.' && chars[end + 1].is_ascii_digit() {
+                end += 1;
+                while end < chars.len() && chars[end].is_ascii_digit() {
+                    end += 1;
+                }
+            }
+            let token: String = chars[start..end].iter().collect();
+            match token.parse::<f64>() {
+                Ok(v) if int_digits > 20 => {
+                    out += &format!("{v:.3e}");
+                    i = end;
+                }
+                _ => out.push_str(&chars[start..i].iter().collect::<String>()),
+            }
+            continue;
+        }
+        out.push(if c.is_control() && c != '\n' && c != '\t' {
+            '?'
+        } else {
+            c
+        });
+        i += 1;
+    }
+    out
+}
+
+/// Refuses, without quoting it, a text trial that does not look like a
+/// table: a regular file none of whose first five lines holds a comma, a tab
+/// or a semicolon (a file named by mistake, such as /etc/passwd, whose first
+/// line would otherwise be echoed in the message and in summary.csv). Binary
+/// content, FIFOs and the rest are left to the reader.
+pub fn check_looks_like_a_table(path: &Path) -> anyhow::Result<()> {
+    use std::io::Read as _;
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
+    if !matches!(ext.as_str(), "csv" | "tsv" | "txt") {
+        return Ok(());
+    }
+    if !std::fs::metadata(path).is_ok_and(|m| m.is_file()) {
+        return Ok(());
+    }
+    let mut head = Vec::new();
+    if std::fs::File::open(path)
+        .and_then(|f| f.take(4096).read_to_end(&mut head))
+        .is_err()
+        || head.is_empty()
+        || head.contains(&0)
+    {
+        return Ok(());
+    }
+    let text = String::from_utf8_lossy(&head);
+    let mut lines = text
+        .lines()
+        .filter(|l| !l.trim().is_empty())
+        .take(5)
+        .peekable();
+    if lines.peek().is_none() {
+        return Ok(());
+    }
+    if !lines.any(|l| l.contains([',', '\t', ';'])) {
+        anyhow::bail!(
+            "{} does not look like a trial table: none of its first lines holds cells separated \
+             by commas, tabs or semicolons; give a trial CSV with the header time_s,fx_N,fy_N \
+             (docs/formats.md)",
+            path.display()
+        );
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tidy_tests {
+    use super::*;
+
+    #[test]
+    fn messages_lose_control_characters_and_300_digit_numbers() {
+        let huge = format!("peaks at {:.1} N", 1e308);
+        assert_eq!(tidy_message(&huge), "peaks at 1.000e308 N");
+        assert_eq!(tidy_message("a\u{0}b\u{1}c 12.5 N"), "a?b?c 12.5 N");
+        assert_eq!(tidy_message("line 214, fy_N 1800"), "line 214, fy_N 1800");
+        assert_eq!(
+            tidy_message("--jobs 18446744073709551615"),
+            "--jobs 18446744073709551615"
+        );
+    }
+
+    #[test]
+    fn a_file_that_is_no_table_is_refused_unquoted() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("passwd.csv");
+        std::fs::write(&p, "root:x:0:0:root:/root:/bin/bash\ndaemon:x:1:1\n").unwrap();
+        let e = check_looks_like_a_table(&p).unwrap_err().to_string();
+        assert!(
+            e.contains("does not look like a trial table") && !e.contains("root:x"),
+            "{e}"
+        );
+        std::fs::write(&p, "time_s,fx_N,fy_N\n0,0,0\n").unwrap();
+        assert!(check_looks_like_a_table(&p).is_ok());
     }
 }

@@ -5,8 +5,10 @@
 
 #[path = "../common/mod.rs"]
 mod common;
+mod fuzz;
 mod input;
 mod model;
+mod output;
 
 use common::*;
 use std::path::Path;
