@@ -7,7 +7,6 @@
 mod common;
 mod fuzz;
 mod input;
-mod model;
 mod output;
 
 use common::*;
