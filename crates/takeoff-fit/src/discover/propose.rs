@@ -24,8 +24,10 @@ pub const REFIT_TOP: usize = 2;
 /// (a fit's is 30). Half a fit's: the refits rank the dependences and
 /// measure what the best removes, from the fit's own optimum; on the
 /// discovery fixtures and two Fukuchi stances every RMSE after the proposed
-/// effect came out the same to 0.1 N as with 30, and the slowest refit used
-/// 2 861 evaluations instead of 4 163 (docs/performance.md, *Issue 14*).
+/// effect came out the same to 0.1 N as with 30 (on the guide's raw Fukuchi
+/// excerpt the runner-up's refit ends at 72.8 instead of 70.8 N), and the
+/// slowest refit used 2 861 evaluations instead of 4 163
+/// (docs/performance.md, *Issue 14*).
 pub const REFIT_PATIENCE: usize = 15;
 
 /// The amplitude limit of a proposed effect, as a multiple of the linear
