@@ -9,42 +9,12 @@
 //! The figure is in docs/uncertainty.md.
 
 use rayon::prelude::*;
-use takeoff_fit::synth::{record_with, Ar1, Drift, Quirks, Recording};
+use takeoff_fit::synth::{record_with, Quirks, Recording};
 use takeoff_fit::{fit, FitOptions, FitProblem, FitResult, ProblemSettings};
 use takeoff_model::Model;
 
 /// Trials per model.
 const TRIALS: usize = 60;
-
-/// The "real plate" of fixtures/realistic/README.md at 1 kHz.
-fn real_plate() -> Quirks {
-    Quirks {
-        noise: [
-            Ar1 {
-                sd_bw: 0.007,
-                lag1: 0.2,
-            },
-            Ar1 {
-                sd_bw: 0.015,
-                lag1: 0.2,
-            },
-        ],
-        hum_hz: 50.0,
-        drift: [
-            Drift {
-                bw_per_s: -0.0007,
-                wander_bw: 0.0,
-                wander_hz: 0.0,
-            },
-            Drift {
-                bw_per_s: 0.003,
-                wander_bw: 0.0,
-                wander_hz: 0.0,
-            },
-        ],
-        ..Quirks::NONE
-    }
-}
 
 /// The i-th of a low-discrepancy sequence in [0, 1) (golden-ratio steps,
 /// one offset per dimension), so that the truths cover the typical ranges evenly.
@@ -76,7 +46,7 @@ fn fitted(model: &Model, varied: &[&str], free: &[&str], i: usize) -> (FitResult
     let mut rec = Recording::new(5000 + i as u64);
     rec.noise_bw = 0.0;
     rec.hum_bw = 0.002;
-    let trial = record_with(model, &t, &rec, &real_plate()).unwrap();
+    let trial = record_with(model, &t, &rec, &Quirks::real_plate(1000.0)).unwrap();
     let meas = trial.measurement(t[0], format!("coverage-{i}"));
     // The fit starts from the defaults (the paper's means), not the truth.
     let mut base = model.defaults();
