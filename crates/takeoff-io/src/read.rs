@@ -991,8 +991,7 @@ mod tests {
     #[test]
     fn a_force_above_100_body_weights_is_refused_once_the_mass_is_known() {
         let dir = tempfile::tempdir().unwrap();
-        let mut csv = contacts_csv(1800.0, &[(0.05, 0.17)], 0.25);
-        csv = csv.replacen("0.1,-180", "0.1,-180", 1);
+        let csv = contacts_csv(1800.0, &[(0.05, 0.17)], 0.25);
         let lines: Vec<String> = csv
             .lines()
             .enumerate()
