@@ -5,7 +5,11 @@
 //! (`kind`, `schema_version`, `read_options`, the ladder's `contact`; the
 //! ladder's `kind` renamed `sequence`) and the rounding of the equations of
 //! motion written once (issue 11's item 5: at most 1.5e-8 relative in any
-//! number of these documents).
+//! number of these documents). Regenerated for issue 15: the settings
+//! record the take-off criterion (`settings.simulation.takeoff`), and the
+//! swing mass's bounded first step for a non-integer ν makes those
+//! simulations more accurate, which moves the fits (the demo's k by 4e-5
+//! relative, its RMSE by 1.4e-6; the first rung's 346.6 N to 346.5 N).
 //!
 //! Keys (and their order) and strings must match exactly. Numbers must match
 //! to 1e-9 relative: the run is deterministic and gives the same bits on

@@ -7,6 +7,7 @@
 mod common;
 mod fuzz;
 mod input;
+mod model;
 mod output;
 
 use common::*;

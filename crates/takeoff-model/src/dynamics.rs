@@ -28,7 +28,7 @@
 use crate::effect::{Pivot, Point, Setup};
 use crate::integrate::{integrate, integrate_blocks, Limits, Method, OdeSystem, Solution};
 use crate::model::{Model, MAX_BODIES};
-use crate::outcome::Collapse;
+use crate::outcome::{Collapse, TakeOff};
 use crate::touchdown::{TouchDown, TOUCHDOWN_LEN};
 use crate::vec2::Vec2;
 
@@ -94,8 +94,19 @@ pub struct Dynamics {
 
 impl Dynamics {
     /// Resolves the touch-down setup for `params` (already checked) and
-    /// returns the dynamics with the initial state.
+    /// returns the dynamics with the initial state, with the default
+    /// take-off criterion ([`TakeOff::LegForce`], the paper's).
     pub fn new(model: Model, params: Vec<f64>, track_energy: bool) -> (Dynamics, Vec<f64>) {
+        Dynamics::with_takeoff(model, params, track_energy, TakeOff::default())
+    }
+
+    /// [`Dynamics::new`] with the take-off criterion `takeoff`.
+    pub fn with_takeoff(
+        model: Model,
+        params: Vec<f64>,
+        track_energy: bool,
+        takeoff: TakeOff,
+    ) -> (Dynamics, Vec<f64>) {
         let td = TouchDown::from_slice(&params);
         let m = td.mass_kg;
         let a0 = td.angle_of_attack_deg.to_radians();
@@ -203,6 +214,10 @@ impl Dynamics {
                 inv_masses,
                 inv_body_mass: 1.0 / m1,
                 dim,
+                // With no extra mass the two criteria coincide (F_G is the
+                // leg force along the leg), and the leg force is the event.
+                ground_event: takeoff == TakeOff::GroundForce && nb > 0,
+                first_step: first_step(&slots),
             },
             hooked: Hooked::new(slots, nb, track_energy),
             kernel,
@@ -243,6 +258,25 @@ impl Dynamics {
     /// Number of extra point masses.
     pub fn n_bodies(&self) -> usize {
         self.n_bodies
+    }
+
+    /// The take-off event function at state `y`: the vertical GRF (N) under
+    /// [`TakeOff::GroundForce`] with an extra mass, else the leg force (N).
+    /// The stance ends where it crosses from positive to non-positive.
+    pub fn takeoff_event(&self, t: f64, y: &[f64]) -> f64 {
+        let mut dy = [0.0; crate::integrate::MAX_DIM];
+        let e = self.evaluate(t, y, &mut dy[..y.len()]);
+        event(&self.core, &e)
+    }
+
+    /// The take-off criterion in force: [`TakeOff::LegForce`] where the two
+    /// coincide (no extra mass).
+    pub fn takeoff(&self) -> TakeOff {
+        if self.core.ground_event {
+            TakeOff::GroundForce
+        } else {
+            TakeOff::LegForce
+        }
     }
 
     /// True when the last state variable is the accumulated non-conservative work.
@@ -363,7 +397,7 @@ impl Dynamics {
                 core: self.core.clone(),
                 terms: terms.stepper(),
             };
-            run(&sys, y0, t_end, method, limits)
+            run(&sys, 0.0, y0, t_end, method, limits)
         })
     }
 }
@@ -372,15 +406,16 @@ impl Dynamics {
 /// dimension needs.
 fn run<T: Terms>(
     sys: &System<T>,
+    t0: f64,
     y0: &[f64],
     t_end: f64,
     method: Method,
     limits: &Limits,
 ) -> Solution {
     match T::BLOCKS {
-        1 => integrate_blocks::<_, 1>(sys, 0.0, y0, t_end, method, limits),
-        2 => integrate_blocks::<_, 2>(sys, 0.0, y0, t_end, method, limits),
-        _ => integrate(sys, 0.0, y0, t_end, method, limits),
+        1 => integrate_blocks::<_, 1>(sys, t0, y0, t_end, method, limits),
+        2 => integrate_blocks::<_, 2>(sys, t0, y0, t_end, method, limits),
+        _ => integrate(sys, t0, y0, t_end, method, limits),
     }
 }
 
@@ -401,11 +436,56 @@ impl<T: Terms> OdeSystem for System<T> {
     }
     #[inline(always)]
     fn eval(&self, t: f64, y: &[f64], dy: &mut [f64]) -> f64 {
-        equations::<_, false>(&self.core, &self.terms, t, y, dy).leg_force
+        event(
+            &self.core,
+            &equations::<_, false>(&self.core, &self.terms, t, y, dy),
+        )
     }
     fn check(&self, t: f64, y: &[f64]) -> Option<Collapse> {
         collapse(&self.core.setup, self.terms.pivot(t), y)
     }
+    fn at_event(&self, t: f64, y: &[f64]) -> Option<Collapse> {
+        if !self.core.ground_event {
+            // (No evaluation where the answer is known.)
+            return None;
+        }
+        let mut dy = [0.0; crate::integrate::MAX_DIM];
+        let e = equations::<_, true>(&self.core, &self.terms, t, y, &mut dy[..y.len()]);
+        lifted(&self.core, &e)
+    }
+    fn first_step(&self) -> f64 {
+        self.core.first_step
+    }
+}
+
+/// The longest first step of a model's effects (s; unbounded when none
+/// asks for one, [`crate::Effect::first_step`]).
+fn first_step(slots: &[Slot]) -> f64 {
+    slots
+        .iter()
+        .filter_map(|s| s.effect.first_step(&s.params))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The take-off event function of an evaluation: the vertical GRF under the
+/// ground-force criterion (with an extra mass), else the leg force.
+#[inline(always)]
+fn event(core: &Core, e: &Eval) -> f64 {
+    if core.ground_event {
+        e.grf.y
+    } else {
+        e.leg_force
+    }
+}
+
+/// At a take-off event under the ground-force criterion: whether the ground
+/// let go while the leg was still being compressed (its force positive and
+/// growing, dΔr/dt > 0), which is the swing mass's rebound lifting the foot
+/// in mid-stance (the paper's criterion pulled on the ground there), not a
+/// take-off.
+fn lifted(core: &Core, e: &Eval) -> Option<Collapse> {
+    let compressing = e.leg_force > 0.0 && e.rest.rate - e.leg.rate > 0.0;
+    (core.ground_event && compressing).then_some(Collapse::FootLifted)
 }
 
 /// Whether the leg collapsed at state `y` with the pivot `pivot`.
@@ -429,12 +509,22 @@ impl OdeSystem for Dynamics {
         // Only the derivative and the event function (the leg force) are
         // needed here, which lets a kernel skip the leg angle when no effect
         // reads it.
-        with_terms!(self, |terms| equations::<_, false>(
+        let e = with_terms!(self, |terms| equations::<_, false>(
             &self.core, terms, t, y, dy
-        )
-        .leg_force)
+        ));
+        event(&self.core, &e)
     }
     fn check(&self, t: f64, y: &[f64]) -> Option<Collapse> {
         collapse(&self.core.setup, self.pivot(t), y)
+    }
+    fn at_event(&self, t: f64, y: &[f64]) -> Option<Collapse> {
+        if !self.core.ground_event {
+            return None;
+        }
+        let mut dy = [0.0; crate::integrate::MAX_DIM];
+        lifted(&self.core, &self.evaluate(t, y, &mut dy[..y.len()]))
+    }
+    fn first_step(&self) -> f64 {
+        self.core.first_step
     }
 }

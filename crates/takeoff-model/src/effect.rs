@@ -284,6 +284,14 @@ pub trait Effect: Send + Sync + fmt::Debug {
         &[]
     }
 
+    /// The longest first step (s) the adaptive integrator may take with
+    /// parameters `p`, for an effect whose force is not smooth at touch-down
+    /// (the error estimate does not see such a start); `None`, the default,
+    /// leaves the first step to the integrator's heuristic.
+    fn first_step(&self, _p: &[f64]) -> Option<f64> {
+        None
+    }
+
     /// This effect as a built-in, its parameters `p` decoded for the setup
     /// (`None`, the default, for every other effect). Only the crate's own effects may return `Some`: the core then
     /// evaluates their physics with its compiled kernel instead of the hooks.

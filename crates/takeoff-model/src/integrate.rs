@@ -57,7 +57,10 @@ impl Method {
     /// Fig. 5 grid of angle of attack × stiffness; the spring–mass models
     /// below 6e-7 but for the stiffest, steepest corner of that grid,
     /// 1.2e-6, a 29 ms bounce taken in four steps; measured in
-    /// `docs/performance-history.md`).
+    /// `docs/performance-history.md`). With a non-integer coupling exponent
+    /// this holds through the swing mass's bounded first step
+    /// ([`OdeSystem::first_step`]; 8.1e-7 at worst over 100 random two-mass
+    /// cases with ν in 2–3.3, `tests/edge_cases.rs`).
     ///
     /// The tolerance is essentially absolute (0.4 µm, 0.4 µm/s per step):
     /// positions are O(1 m) and velocities O(5–10 m/s), and a relative
@@ -107,6 +110,18 @@ pub trait OdeSystem {
     /// collapsing). Returning `Some(reason)` ends the integration.
     fn check(&self, _t: f64, _y: &[f64]) -> Option<Collapse> {
         None
+    }
+    /// A terminal condition checked at the located event instead of the
+    /// event (for a take-off: the foot lifted while the leg was still being
+    /// compressed). [`OdeSystem::check`] is checked there too.
+    fn at_event(&self, _t: f64, _y: &[f64]) -> Option<Collapse> {
+        None
+    }
+    /// The longest first step (s) of the adaptive method: the system's own
+    /// bound where its equations are not smooth at the start (unbounded by
+    /// default: Hairer's starting-step heuristic decides).
+    fn first_step(&self) -> f64 {
+        f64::INFINITY
     }
 }
 
@@ -525,6 +540,11 @@ fn push_dense<const NB: usize>(
     coef.extend_from_slice(&step);
 }
 
+/// The shortest first step (s) that a stance is looked for in: a leg whose
+/// event function is negative at the end of a step before it was ever
+/// positive is tried again with a tenth of the step, down to this.
+const START_FLOOR: f64 = 1e-6;
+
 /// The PI step-size controller of Hairer's DOPRI5: β = 0.04, safety 0.9.
 const BETA: f64 = 0.04;
 /// The controller's exponent of the current error, 1/5 − 0.75 β.
@@ -839,6 +859,9 @@ pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
                 limits,
             );
             sol.evaluations += 1;
+            // The system may cap the first step (a coupling |Δ|^ν with a
+            // non-integer ν is not smooth at touch-down).
+            let h0 = dir * h0.abs().min(sys.first_step()).max(limits.min_step * 10.0);
             (true, rtol, atol, h0, false)
         }
         Method::FixedDormandPrince { dt } => (false, 0.0, 0.0, dir * dt, false),
@@ -910,6 +933,19 @@ pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
                     }
                 }
             }
+            if adaptive && !armed && g_new < 0.0 && hh.abs() > START_FLOOR {
+                // The event function is negative at the end of a step
+                // before it was ever positive: either the leg was never
+                // loaded, or its whole stance fits inside the step (a steep
+                // leg's few milliseconds inside the first 10 ms step, issue
+                // 15). Only a shorter step tells: retry a tenth as long,
+                // down to a microsecond, below which the leg counts as
+                // never loaded.
+                h = hh * 0.1;
+                control.last_rejected = true;
+                sol.rejected += 1;
+                continue;
+            }
             dp5_dense(hh, &mut w);
         }
 
@@ -927,7 +963,14 @@ pub(crate) fn integrate_blocks<S: OdeSystem, const NB: usize>(
             let mut ye = [0.0; MAX_DIM];
             dense_eval(coef, (te - t) / hh, &mut ye[..n]);
             sol.y_end = ye[..n].to_vec();
-            sol.stop = Stop::Event { t: te };
+            // A body on the ground (or a collapsed leg, or a foot lifted by
+            // the swing mass while the leg is still compressed) at the event
+            // is a collapse, not a take-off.
+            let ye = &ye[..n];
+            sol.stop = match sys.check(te, ye).or_else(|| sys.at_event(te, ye)) {
+                Some(reason) => Stop::Terminal { t: te, reason },
+                None => Stop::Event { t: te },
+            };
             return sol;
         }
         if g_new > 0.0 {

@@ -85,7 +85,7 @@ pub use effects::{
 pub use error::{DeclarationError, ModelError, SettingsError};
 pub use integrate::{Limits, Method};
 pub use model::{canonical_name, canonical_order, Model, MAX_BODIES};
-pub use outcome::{Collapse, Divergence, Outcome};
+pub use outcome::{Collapse, Divergence, Outcome, TakeOff};
 pub use param::{ParamSpec, Scale};
 pub use registry::{preset_effects, Registry, PRESETS};
 pub use simulate::{Instant, SimSettings, Simulation};

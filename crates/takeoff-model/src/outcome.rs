@@ -11,7 +11,8 @@ use std::fmt;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum Outcome {
-    /// The leg force returned to zero while the leg extended.
+    /// The foot left the ground: the take-off event of the criterion in
+    /// force ([`TakeOff`]) crossed zero.
     TookOff {
         /// Take-off time after touch-down (s).
         time_s: f64,
@@ -92,6 +93,49 @@ impl Outcome {
     }
 }
 
+/// When the foot leaves the ground: the criterion of the take-off event
+/// (derived in `docs/physics.md` §2.6).
+///
+/// The two differ only in models with an extra point mass (the swing mass):
+/// with none, the ground reaction force is the leg force along the leg,
+/// F_G = F_leg e_r, so its vertical part F_leg sin α vanishes when the leg
+/// force does (0 < α < 180° while the body is above the ground).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TakeOff {
+    /// The foot leaves when the ground can no longer push: the vertical
+    /// ground reaction force returns to zero (the leg spring may then be in
+    /// tension: the ground is the unilateral element). Fy falls continuously
+    /// to zero and is never negative; Fx does not vanish with it (a pinned
+    /// foot, no friction limit). A ground force that returns to zero while
+    /// the leg is still being compressed is [`Collapse::FootLifted`].
+    GroundForce,
+    /// The paper's convention: take-off when the leg force returns to zero
+    /// (Δr = 0, paper Sec. 2.1). With a swing mass the coupling may still
+    /// carry load then, and the GRF drops to zero in one step (41–260 N at
+    /// the end of a two-mass stance); the GRF may pull on the ground in
+    /// mid-stance. The default, because the synthetic trials in `fixtures/`
+    /// were made with it (docs/physics.md §2.6).
+    #[default]
+    LegForce,
+}
+
+impl TakeOff {
+    /// The criterion's name, as it is serialised (`ground-force`, `leg-force`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            TakeOff::GroundForce => "ground-force",
+            TakeOff::LegForce => "leg-force",
+        }
+    }
+
+    /// The criterion of results written before there was a choice: the
+    /// paper's (for reading them back).
+    pub(crate) const fn legacy() -> TakeOff {
+        TakeOff::LegForce
+    }
+}
+
 /// Why the leg collapsed: the terminal conditions the equations of motion
 /// check after every accepted step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -102,6 +146,10 @@ pub enum Collapse {
     BodyOnGround,
     /// The leg became shorter than a fifth of its touch-down length.
     LegShortened,
+    /// The vertical ground force returned to zero while the leg was still
+    /// being compressed: the swing mass's rebound lifted the foot in
+    /// mid-stance (under [`TakeOff::GroundForce`]).
+    FootLifted,
 }
 
 /// Why the solution diverged.
@@ -117,7 +165,11 @@ pub enum Divergence {
 
 impl Collapse {
     /// Every reason, for parsing.
-    const ALL: [Collapse; 2] = [Collapse::BodyOnGround, Collapse::LegShortened];
+    const ALL: [Collapse; 3] = [
+        Collapse::BodyOnGround,
+        Collapse::LegShortened,
+        Collapse::FootLifted,
+    ];
 
     /// The sentence that says what happened.
     pub fn as_str(self) -> &'static str {
@@ -125,6 +177,9 @@ impl Collapse {
             Collapse::BodyOnGround => "the body mass reached the ground: the leg collapsed",
             Collapse::LegShortened => {
                 "the leg shortened to less than 20% of its length: it collapsed"
+            }
+            Collapse::FootLifted => {
+                "the ground force returned to zero while the leg was still being compressed: the swing mass lifted the foot before take-off"
             }
         }
     }

@@ -6,7 +6,7 @@ use crate::effect::Point;
 use crate::error::ModelError;
 use crate::integrate::{Limits, Method, Solution, Stop, MAX_DIM};
 use crate::model::Model;
-use crate::outcome::{Divergence, Outcome};
+use crate::outcome::{Divergence, Outcome, TakeOff};
 use crate::vec2::Vec2;
 use serde::{Deserialize, Serialize};
 
@@ -20,6 +20,12 @@ pub struct SimSettings {
     /// Integrate the non-conservative work alongside the motion, so that the
     /// energy balance can be checked ([`Simulation::energy_balance`]).
     pub track_energy: bool,
+    /// When the foot leaves the ground: the paper's [`TakeOff::LegForce`]
+    /// unless [`TakeOff::GroundForce`] is asked for (results written before
+    /// the choice existed read as the criterion they were computed with,
+    /// the paper's).
+    #[serde(default = "TakeOff::legacy")]
+    pub takeoff: TakeOff,
 }
 
 impl SimSettings {
@@ -28,12 +34,14 @@ impl SimSettings {
         method: Method::DEFAULT,
         limits: Limits::DEFAULT,
         track_energy: false,
+        takeoff: TakeOff::LegForce,
     };
     /// Tight tolerances with energy tracking, for verification.
     pub const PRECISE: SimSettings = SimSettings {
         method: Method::PRECISE,
         limits: Limits::DEFAULT,
         track_energy: true,
+        takeoff: TakeOff::LegForce,
     };
 }
 
@@ -97,7 +105,8 @@ pub struct Simulation {
 
 impl Simulation {
     pub(crate) fn run(model: Model, params: Vec<f64>, settings: &SimSettings) -> Simulation {
-        let (dynamics, y0) = Dynamics::new(model, params, settings.track_energy);
+        let (dynamics, y0) =
+            Dynamics::with_takeoff(model, params, settings.track_energy, settings.takeoff);
         let solution = dynamics.integrate(
             &y0,
             settings.limits.max_duration,

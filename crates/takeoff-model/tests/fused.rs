@@ -17,7 +17,7 @@ use std::sync::Arc;
 use takeoff_model::integrate::OdeSystem;
 use takeoff_model::{
     BodySpec, Effect, EnergyTerms, Hooks, Leg, Model, Own, ParamSpec, Pivot, Registry, RestLength,
-    Setup, SimSettings, Simulation, Snapshot, Vec2, PRESETS,
+    Setup, SimSettings, Simulation, Snapshot, TakeOff, Vec2, PRESETS,
 };
 
 /// A built-in effect seen as a user's effect: every hook delegated, the
@@ -80,6 +80,9 @@ impl Effect for Hidden {
     }
     fn outputs(&self, p: &[f64], snap: &Snapshot<'_>, own: &Own<'_>) -> Vec<(&'static str, f64)> {
         self.0.outputs(p, snap, own)
+    }
+    fn first_step(&self, p: &[f64]) -> Option<f64> {
+        self.0.first_step(p)
     }
     fn output_names(&self) -> &[&'static str] {
         self.0.output_names()
@@ -263,7 +266,14 @@ fn compare_sims(a: &Simulation, b: &Simulation, label: &str) {
             f(*u, *v, &format!("dy[{j}]"), 1.0);
             f(*w, *v, &format!("eval dy[{j}]"), 1.0);
         }
-        f(event, eb.leg_force, "event", peak);
+        // The take-off event: the vertical GRF under the ground-force
+        // criterion with an extra mass, else the leg force.
+        let expected = match db.takeoff() {
+            TakeOff::GroundForce => eb.grf.y,
+            TakeOff::LegForce => eb.leg_force,
+        };
+        f(event, expected, "event", peak);
+        f(db.takeoff_event(t, &yb), expected, "takeoff_event", peak);
         f(ea.grf.x, eb.grf.x, "grf.x", peak);
         f(ea.grf.y, eb.grf.y, "grf.y", peak);
         f(ea.leg_force, eb.leg_force, "leg force", peak);

@@ -21,6 +21,9 @@ struct Polar {
     c: f64,
     d: f64,
     nu: f64,
+    /// The event: the vertical GRF (the ground-force criterion) instead of
+    /// the leg force (the paper's).
+    ground: bool,
 }
 
 impl OdeSystem for Polar {
@@ -43,12 +46,44 @@ impl OdeSystem for Polar {
         // (8d)
         let sdd = -a * aldd + s * ald * ald - 2.0 * qd * ald + fs / self.m2 - g * al.cos();
         dy.copy_from_slice(&[r1d, r1dd, ald, aldd, qd, qdd, sd, sdd]);
-        self.k * (ell - r1)
+        if !self.ground {
+            return self.k * (ell - r1);
+        }
+        // The GRF is Σ m (p̈ + g ŷ), with the accelerations in the leg frame
+        // (docs/physics.md §2.4): p̈1 = (r̈1 − r1 α̇²) e_r + (r1 α̈ + 2 ṙ1 α̇) e_t,
+        // p̈2 = (ä − 2ḃα̇ − bα̈ − aα̇²) e_r + (b̈ + 2ȧα̇ + aα̈ − bα̇²) e_t,
+        // a = r2(t0) + Δq, b = Δs; the vertical parts of e_r, e_t are
+        // sin α, cos α.
+        let a1r = r1dd - r1 * ald * ald;
+        let a1t = r1 * aldd + 2.0 * r1d * ald;
+        let a2r = qdd - 2.0 * sd * ald - s * aldd - a * ald * ald;
+        let a2t = sdd + 2.0 * qd * ald + a * aldd - s * ald * ald;
+        let (sa, ca) = (al.sin(), al.cos());
+        self.m1 * (a1r * sa + a1t * ca + g) + self.m2 * (a2r * sa + a2t * ca + g)
     }
 }
 
 #[test]
 fn cartesian_model_matches_the_polar_equations_8a_to_8d() {
+    // The paper's take-off (the leg force returns to zero, the default) and
+    // the ground-force criterion (the vertical GRF does, docs/physics.md
+    // §2.6): the polar equations with either event function end where the
+    // Cartesian model does.
+    let ground = takeoff_model::SimSettings {
+        takeoff: takeoff_model::TakeOff::GroundForce,
+        ..takeoff_model::SimSettings::PRECISE
+    };
+    let (t_leg, x_leg) = polar_against_cartesian(&takeoff_model::SimSettings::PRECISE, false);
+    let (t_ground, x_ground) = polar_against_cartesian(&ground, true);
+    // The ground lets go after the leg relaxes (the coupling still presses).
+    assert!(t_ground > t_leg, "{t_ground} vs {t_leg}");
+    eprintln!("take-off {t_leg} s / {t_ground} s, x_JUMP {x_leg} m / {x_ground} m");
+}
+
+/// Integrates the polar equations 8a–d with the event of `settings`'s
+/// criterion (`ground`: the vertical GRF) and compares them with the
+/// Cartesian model's stance; returns its take-off time and x_JUMP.
+fn polar_against_cartesian(settings: &takeoff_model::SimSettings, ground: bool) -> (f64, f64) {
     let model = Model::preset("two-mass").unwrap();
     let mut p = common::paper_params(&model);
     model.set(&mut p, "c", 2e7).unwrap();
@@ -80,12 +115,11 @@ fn cartesian_model_matches_the_polar_equations_8a_to_8d() {
         c: get("c"),
         d: get("d"),
         nu: get("nu"),
+        ground,
     };
     let yp0 = [r1, r1d, al, ald, 0.0, qd, 0.0, sd];
     let ref_sol = integrate(&polar, 0.0, &yp0, 1.0, Method::PRECISE, &Limits::DEFAULT);
-    let cart = model
-        .simulate(&p, &takeoff_model::SimSettings::PRECISE)
-        .unwrap();
+    let cart = model.simulate(&p, settings).unwrap();
     let (tp, tc) = (ref_sol.t_end(), cart.takeoff_time().unwrap());
     assert!((tp - tc).abs() < 1e-9, "take-off {tp} vs {tc}");
     let mut yp = [0.0; 8];
@@ -107,6 +141,16 @@ fn cartesian_model_matches_the_polar_equations_8a_to_8d() {
             "m2 at t = {t}"
         );
     }
+    // The GRF's vertical part at the take-off: zero under the ground-force
+    // criterion, what the coupling still carries under the paper's.
+    let fy = cart.grf_at(tc * (1.0 - 1e-12)).y;
+    if ground {
+        assert!(fy.abs() < 1e-6, "Fy at take-off {fy}");
+    } else {
+        // (1.03 N with this elastic coupling; 83 N at the paper's means.)
+        assert!(fy > 1.0, "Fy at take-off {fy}");
+    }
+    (tc, cart.jump_distance().unwrap())
 }
 
 #[test]
@@ -163,6 +207,7 @@ fn reading_r2_as_a_constant_breaks_energy_conservation() {
         c: 2e5,
         d: 0.0,
         nu: 1.0,
+        ground: false,
     };
     let al: f64 = 65f64.to_radians();
     let y0 = [

@@ -48,6 +48,11 @@ pub(super) struct Core {
     pub(super) inv_body_mass: f64,
     /// Length of the state vector.
     pub(super) dim: usize,
+    /// The take-off event is the vertical GRF ([`crate::TakeOff::GroundForce`]
+    /// with an extra mass), else the leg force.
+    pub(super) ground_event: bool,
+    /// The longest first step of the adaptive integrator (s).
+    pub(super) first_step: f64,
 }
 
 /// The model-specific parts of the equations of motion, called in the

@@ -122,6 +122,31 @@ const PARAMS: [ParamSpec; 7] = [
     },
 ];
 
+/// The first step (s) that keeps the GRF within 1e-6 of its peak when the
+/// coupling exponent ν is not an integer: |Δ|^ν grows from touch-down as
+/// t^ν, whose higher derivatives are unbounded at t = 0, and Hairer's
+/// starting step (a few ms) then errs by up to 1e-5 of the peak, which the
+/// error estimate does not see (issue 15: ν = 2.25 gave 9.7e-6). Measured
+/// on 100 random two-mass cases with ν in 2–3.3 against a 1e-13 reference
+/// (`tests/edge_cases.rs`): a first step of 1e-3 s leaves 28 above 1e-6
+/// (worst 8.3e-6), 1e-4 s none (worst 8.1e-7), at 4% more evaluations;
+/// shorter steps gain nothing. An integer ν is smooth (a polynomial in t)
+/// and keeps the heuristic's step; see [`first_step_for`] for the steps in
+/// between.
+const FIRST_STEP_NON_INTEGER_NU: f64 = 1e-4;
+
+/// The first-step bound for the exponent `nu`: [`FIRST_STEP_NON_INTEGER_NU`]
+/// from 0.05 to 0.5 from the nearest integer, growing as (0.05/δ)² closer
+/// to it at a distance δ (the non-smooth part of t^(n+δ) = t^n e^(δ ln t)
+/// is of order δ), and none at an integer. Continuous in ν: a bound
+/// switched on by "ν is not an integer" made the simulation jump where a
+/// fit's finite differences step off ν = 3, which moved the demo's fit; a
+/// bound growing as (0.25/δ)² left a GRF error of 2.8e-6 near an integer.
+fn first_step_for(nu: f64) -> Option<f64> {
+    let delta = (nu - nu.round()).abs();
+    (delta > 0.0).then(|| FIRST_STEP_NON_INTEGER_NU * (0.05 / delta).powi(2).max(1.0))
+}
+
 /// |x|^ν, with a fast path for integer exponents (the default ν = 3) and
 /// [`crate::fastmath`] (to ~2e-14 relative) for the rest.
 #[inline]
@@ -303,6 +328,9 @@ impl Effect for SwingMass {
     }
     fn output_names(&self) -> &[&'static str] {
         &["swing_dq_m", "swing_ds_m"]
+    }
+    fn first_step(&self, p: &[f64]) -> Option<f64> {
+        first_step_for(p[4])
     }
     fn builtin(&self, p: &[f64], setup: &Setup) -> Option<Builtin> {
         Some(Builtin::SwingMass(Coupling {

@@ -167,13 +167,26 @@ pub(crate) fn atan2(y: f64, x: f64) -> f64 {
 /// α = π/2 + atan(x/y) with |x/y| < 1: one division and [`atan_scaled`].
 /// Anything else (flatter legs, zeros, NaN) goes to
 /// [`atan2`].
+///
+/// The angle is continuous wherever a body can go from a stance: its range
+/// is [−90°, 270°), cut straight below the foot, not at the ground ahead of
+/// it. `atan2`'s own range (−180°, 180°] would wrap a body that falls
+/// forwards through the ground ahead of the foot from +180° to −180°, and
+/// with it a lengthening leg's rest length ℓ(α) (issue 15: a 1.2 m drop in
+/// ℓ that fired a take-off while the leg still carried 1149 N). Above the
+/// ground (y > 0) the value is `atan2`'s, bit for bit.
 #[inline(always)]
 pub(crate) fn leg_angle(rel: Vec2) -> f64 {
     let (x, y) = (rel.x, rel.y);
     // False for NaN too.
     let in_range = x.abs() < y;
     if !in_range {
-        return atan2(y, -x);
+        let a = atan2(y, -x);
+        return if a < -std::f64::consts::FRAC_PI_2 {
+            a + std::f64::consts::TAU
+        } else {
+            a
+        };
     }
     std::f64::consts::FRAC_PI_2 + leg_angle_fast(x, y)
 }
@@ -292,12 +305,13 @@ mod tests {
     #[test]
     fn leg_angle_falls_back_outside_the_fast_range() {
         // Exactly the library's value where the general routine decides:
-        // 45° and 135° themselves, flat legs, below the ground, zero, NaN.
+        // 45° and 135° themselves, flat legs, below the ground behind the
+        // foot, zero, NaN.
         for (x, y) in [
             (1.0, 1.0),
             (-1.0, 1.0),
             (-2.0, 0.5),
-            (0.3, -1.0),
+            (-0.3, -1.0),
             (0.0, 0.0),
         ] {
             assert_eq!(
@@ -310,5 +324,22 @@ mod tests {
         assert!(leg_angle(Vec2::new(0.5, f64::NAN)).is_nan());
         // A vertical leg is 90° exactly.
         assert_eq!(leg_angle(Vec2::new(0.0, 1.19)), std::f64::consts::FRAC_PI_2);
+    }
+
+    #[test]
+    fn leg_angle_is_continuous_through_the_ground_ahead_of_the_foot() {
+        // Source: geometry. A body ahead of the foot (x > 0) passing through
+        // the ground goes on past 180° (atan2 would jump to −180°); below the
+        // ground it is 360° minus the library's |angle|.
+        let pi = std::f64::consts::PI;
+        let above = leg_angle(Vec2::new(1.0, 1e-9));
+        let on = leg_angle(Vec2::new(1.0, 0.0));
+        let below = leg_angle(Vec2::new(1.0, -1e-9));
+        assert!((above - (pi - 1e-9)).abs() < 1e-15, "{above}");
+        assert_eq!(on, pi);
+        assert!((below - (pi + 1e-9)).abs() < 1e-15, "{below}");
+        let deep = leg_angle(Vec2::new(0.3, -1.0));
+        assert_eq!(deep, atan2(-1.0, -0.3) + std::f64::consts::TAU);
+        assert!(deep > pi && deep < 1.5 * pi, "{deep}");
     }
 }
