@@ -76,11 +76,14 @@ fn the_fukuchi_stance_says_which_parameters_it_does_not_determine() {
         }
     }
     // c: not identified, whichever way the record shows it (on the
-    // optimum this seed reaches, its bootstrap interval spans the bounds).
+    // optimum this seed reaches, 74.3 N, its bootstrap interval reaches
+    // the lower bound 0: the record does not exclude c = 0).
     let (c, reason) = verdict(&fit, "c");
     assert_eq!(c, "not identified", "{reason}");
     assert!(
-        reason.contains("leaves the bounds") || reason.contains("spans its bounds"),
+        reason.contains("leaves the bounds")
+            || reason.contains("spans its bounds")
+            || reason.contains("reaches its lower bound 0"),
         "{reason}"
     );
     // Every Jacobian interval is shown inside the bounds, and one that was

@@ -9,8 +9,8 @@
 //! * **not identified**: the optimum lies on a bound; the profile is flat
 //!   (it stays below the 95% threshold up to both bounds); JᵀJ is singular
 //!   (no Jacobian interval); the Jacobian 95% interval leaves the bounds;
-//!   the bootstrap interval has zero width or spans nine tenths of the
-//!   bounds ([`SPAN_LIMIT`]); the estimate lies outside its
+//!   the bootstrap interval has zero width, reaches a bound, or spans nine
+//!   tenths of the bounds ([`SPAN_LIMIT`]); the estimate lies outside its
 //!   own reported interval. With a profile that closes on both sides, the
 //!   profile decides instead of the Jacobian and bootstrap approximations.
 //! * **weakly identified**: the profile is open on one side; the reported
@@ -251,6 +251,28 @@ pub fn assess(spec: &ParamSpec, f: &Facts, profile: Option<&Profile>) -> ParamVe
                     v(b[0])
                 ));
             }
+            // A percentile interval ends on a bound when at least 2.5% of
+            // the replicates ended there: those records put the parameter
+            // on the bound, as the on-bound rule above does for the fit's
+            // own record (Jacobian intervals are not clipped, so only the
+            // bootstrap's can end exactly on one).
+            let on_lower = b[0] <= lo + 1e-9 * width;
+            let on_upper = b[1] >= hi - 1e-9 * width;
+            if (on_lower || on_upper) && b[1] - b[0] < SPAN_LIMIT * width {
+                let (which, bound) = if on_lower {
+                    ("lower", spec.lower)
+                } else {
+                    ("upper", spec.upper)
+                };
+                return not(format!(
+                    "its bootstrap 95% interval {} reaches its {which} bound {} {}: resampled records put it on the bound, so the record does not exclude {} = {}",
+                    iv(b),
+                    fmt(bound),
+                    spec.unit,
+                    spec.name,
+                    fmt(bound)
+                ));
+            }
             if b[1] - b[0] >= SPAN_LIMIT * width {
                 return not(format!(
                     "its bootstrap 95% interval {} spans its bounds [{}, {}] {}: the resampled records put it anywhere",
@@ -434,6 +456,25 @@ mod tests {
         span.reported = Some([0.10, 0.90]);
         let sp = assess(&l, &span, None);
         assert_eq!(sp.verdict, Verdict::Weak, "{}", sp.reason);
+        // A bootstrap interval ending on the lower bound 0.05 (within 1e-9
+        // of the width 0.9) is not identified; one ending 0.001 above it is
+        // only wide.
+        let mut reach = facts(0.3, [0.25, 0.35]);
+        reach.bootstrap = Some([0.05, 0.35]);
+        let r = assess(&l, &reach, None);
+        assert_eq!(r.verdict, Verdict::NotIdentified, "{}", r.reason);
+        assert!(
+            r.reason.contains("reaches its lower bound 0.05000")
+                && r.reason.contains("does not exclude lambda = 0.05000"),
+            "{}",
+            r.reason
+        );
+        reach.bootstrap = Some([0.051, 0.35]);
+        let r = assess(&l, &reach, None);
+        assert_eq!(r.verdict, Verdict::Identified, "{}", r.reason);
+        reach.bootstrap = Some([0.25, 0.95]);
+        let r = assess(&l, &reach, None);
+        assert!(r.reason.contains("reaches its upper bound"), "{}", r.reason);
         let outside = assess(&l, &facts(0.2, [0.25, 0.35]), None);
         assert_eq!(outside.verdict, Verdict::NotIdentified);
         assert!(
