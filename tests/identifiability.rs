@@ -131,11 +131,25 @@ fn the_fukuchi_stance_says_which_parameters_it_does_not_determine() {
         on_bound >= 1,
         "no parameter on a bound: the rule is not exercised"
     );
-    // The leg stiffness is determined (identified, or weakly when the block
-    // bootstrap of this 94 N structured misfit widens its interval), never
-    // "not identified".
+    // The leg stiffness is determined locally: its Jacobian interval is
+    // finite and inside the bounds (at the 74.3 N optimum, [2234, 8012]
+    // N/m). Only the bootstrap, whose resampled records fall into other
+    // basins of this 74 N structured misfit (a soft leg with a heavy swing
+    // mass, mu 0.70, beside a stiff one, mu 0.03), may deny it: then the
+    // reason names the bootstrap, not the curvature.
     let (k, reason) = verdict(&fit, "k");
-    assert_ne!(k, "not identified", "{reason}");
+    let kp = &fit["parameters"]["k"];
+    let (lo, hi) = (
+        kp["ci95"][0].as_f64().unwrap(),
+        kp["ci95"][1].as_f64().unwrap(),
+    );
+    assert!(
+        1000.0 < lo && lo < hi && hi < 1e6,
+        "k's Jacobian interval [{lo}, {hi}]"
+    );
+    if k == "not identified" {
+        assert!(reason.starts_with("its bootstrap 95% interval"), "{reason}");
+    }
 }
 
 #[test]
