@@ -318,7 +318,11 @@ fn the_same_seed_gives_byte_identical_json_at_one_and_two_threads() {
 #[test]
 fn a_fit_out_of_budget_exits_3_and_still_reports_its_best_point() {
     let dir = tempfile::tempdir().unwrap();
-    let demo = fixture("trials/demo.csv");
+    // A real stance: ten free parameters in a sloppy landscape, which one
+    // evaluation budget of Levenberg–Marquardt cannot finish (on the demo's
+    // synthetic stance a GA of 4 can land where LM stalls at once, and
+    // stalling counts as converged).
+    let demo = fixture("real/fukuchi2017/RBDS008_rearfoot_stance001.csv");
     let (c, out, err) = run(
         dir.path(),
         &[
