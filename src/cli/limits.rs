@@ -136,3 +136,38 @@ mod tests {
         assert!(c.bytes > 0 && c.bytes <= MAX_CEILING);
     }
 }
+
+/// The most threads the global pool may have, from `RAYON_NUM_THREADS`
+/// (the fit's GA and profiles run on it): as for `--jobs`, each is a
+/// thread, and more than the cores only waits (5000 made a spring-mass
+/// fit of the demo take over a minute instead of 0.3 s).
+pub const MAX_THREADS: usize = 256;
+
+/// Checks `RAYON_NUM_THREADS` before any work: unset, empty or 0 lets
+/// rayon use one thread per core; a whole number up to [`MAX_THREADS`] is
+/// used as it is; anything else is bad input, named with the fix.
+pub fn threads_from_env() -> anyhow::Result<()> {
+    let value = match std::env::var("RAYON_NUM_THREADS") {
+        Ok(v) => v,
+        Err(std::env::VarError::NotPresent) => return Ok(()),
+        Err(std::env::VarError::NotUnicode(_)) => bail!(
+            "RAYON_NUM_THREADS is not text; give a thread count from 1 to {MAX_THREADS}, or unset it"
+        ),
+    };
+    let trimmed = value.trim();
+    if trimmed.is_empty() {
+        return Ok(());
+    }
+    let shown: String = trimmed.chars().take(24).collect();
+    let Ok(n) = trimmed.parse::<u64>() else {
+        bail!(
+            "RAYON_NUM_THREADS={shown}: not a whole number of threads; give 1 to {MAX_THREADS} (0 or unset: one per core)"
+        );
+    };
+    if n > MAX_THREADS as u64 {
+        bail!(
+            "RAYON_NUM_THREADS={n}: at most {MAX_THREADS} (each is a thread; more than the cores only waits); give fewer, or unset it for one per core"
+        );
+    }
+    Ok(())
+}

@@ -167,6 +167,7 @@ enum Command {
 
 /// Runs the parsed command.
 pub fn run(cli: Cli) -> anyhow::Result<Status> {
+    limits::threads_from_env()?;
     let ctx = Context { quiet: cli.quiet };
     match cli.command {
         Command::Demo(a) => demo::run(&ctx, a),

@@ -406,3 +406,41 @@ fn a_clipped_trial_is_fitted_with_the_clipped_samples_censored_and_says_so() {
     );
     assert!(v["censored"].is_null());
 }
+
+#[test]
+fn an_absurd_rayon_thread_count_is_refused_before_any_work() {
+    // Source: the audit: RAYON_NUM_THREADS=5000 made a spring-mass fit of
+    // the demo run for over a minute (5000 threads for a GA of 100). The
+    // limit is the one of --jobs, 256; 0 and empty mean one per core.
+    let dir = tempfile::tempdir().unwrap();
+    let demo = fixture("trials/demo.csv");
+    let fit = |threads: &str| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_takeoff"))
+            .args(["fit", demo.to_str().unwrap(), "--model", "spring-mass"])
+            .args(["--bootstrap", "0", "--json", "-q"])
+            .env("RAYON_NUM_THREADS", threads)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        (
+            out.status.code().unwrap(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let (c, err) = fit("5000");
+    assert_eq!(c, 2, "{err}");
+    assert!(err.contains("RAYON_NUM_THREADS=5000: at most 256"), "{err}");
+    let (c, err) = fit("two");
+    assert_eq!(c, 2, "{err}");
+    assert!(
+        err.contains("RAYON_NUM_THREADS=two: not a whole number"),
+        "{err}"
+    );
+    // At the limit and at the defaults the fit runs.
+    for ok in ["256", "0", "", "1"] {
+        let (c, err) = fit(ok);
+        assert_eq!(c, 0, "RAYON_NUM_THREADS={ok:?}: {err}");
+    }
+    let (c, _) = fit("257");
+    assert_eq!(c, 2, "one above the limit");
+}
