@@ -1,6 +1,7 @@
 //! Command-line interface: argument definitions and dispatch.
 
 mod batch;
+mod convert;
 mod demo;
 mod diagnose;
 mod fit;
@@ -163,6 +164,9 @@ enum Command {
     /// Draw a result as SVG figures and a self-contained index.html.
     #[command(after_help = report::EXAMPLES)]
     Report(report::Args),
+    /// List a C3D file's force plates, or write one plate's forces as a CSV.
+    #[command(after_help = convert::EXAMPLES)]
+    Convert(convert::Args),
 }
 
 /// Runs the parsed command.
@@ -178,6 +182,7 @@ pub fn run(cli: Cli) -> anyhow::Result<Status> {
         Command::Diagnose(a) => diagnose::run(&ctx, a),
         Command::Ladder(a) => ladder::run(&ctx, a),
         Command::Report(a) => report::run(&ctx, a),
+        Command::Convert(a) => convert::run(&ctx, a),
     }
 }
 

@@ -583,7 +583,7 @@ pub enum IoError {
     },
 
     /// The plate's type is not supported.
-    #[error("{}: plate {plate} is of TYPE {plate_type}, which takeoff does not read (types 2 and 4 are supported); {fix}", path.display())]
+    #[error("{}: plate {plate} is of TYPE {plate_type}, which takeoff does not read (it reads types 1 to 4); {fix}", path.display())]
     C3dUnsupportedPlate {
         /// The file.
         path: PathBuf,

@@ -84,7 +84,10 @@ pub mod trial;
 pub mod trial_csv;
 
 pub use atomic::{sha256_hex, write_atomic};
-pub use c3d::{parse_trial_c3d, C3dOptions, TravelDirection};
+pub use c3d::{
+    c3d_contents, convert_c3d_plate, parse_trial_c3d, C3dContents, C3dConversion, C3dOptions,
+    PlateLoad, PlateSummary, TravelDirection,
+};
 pub use checks::{check_braking, check_c3d_mass, check_flight, check_force_units, find_clipping};
 pub use columns::{ColumnMap, ColumnMapError, ForceColumn, TimeColumn, TimeUnit};
 pub use contact::{

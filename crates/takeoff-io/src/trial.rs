@@ -84,6 +84,22 @@ pub enum TrialWarning {
         /// Its duration, s.
         duration_s: f64,
     },
+    /// A C3D file ends before the frames its header and parameters announce (its last
+    /// block cut short): the frames present are read.
+    C3dTruncated {
+        /// Frames read.
+        frames_read: usize,
+        /// Frames announced.
+        frames_expected: usize,
+        /// The missing stretch, s (None when the file gives no frame rate).
+        missing_s: Option<f64>,
+    },
+    /// What the C3D reader had to assume to read a file that deviates from the format (a
+    /// processor byte of 0, a parameter section that ends without its terminator).
+    C3dNote {
+        /// The note, in the format's words.
+        note: String,
+    },
     /// The horizontal force pushes forward in the first half of the contact, where a
     /// take-off brakes: the x axis points against the direction of travel.
     ReversedFx {
@@ -176,6 +192,23 @@ impl std::fmt::Display for TrialWarning {
                  (--set mass_kg={plate_kg:.1})",
                 (plate_kg / stored_kg - 1.0) * 100.0
             ),
+            TrialWarning::C3dTruncated {
+                frames_read,
+                frames_expected,
+                missing_s,
+            } => {
+                let missing = frames_expected - frames_read;
+                let seconds = missing_s.map_or_else(String::new, |s| format!(", {s:.3} s"));
+                write!(
+                    f,
+                    "the C3D file ends {missing} frame{}{seconds} before the {frames_expected} \
+                     frames its header announces (its last block is cut short): the \
+                     {frames_read} frames present are read and the end of the record is \
+                     missing; copy or export the file again for the whole record",
+                    if missing == 1 { "" } else { "s" },
+                )
+            }
+            TrialWarning::C3dNote { note } => f.write_str(note),
             TrialWarning::ReversedFx {
                 early_mean_n,
                 late_mean_n,

@@ -1,17 +1,23 @@
-//! C3D import: ground-reaction forces of one force plate as a [`Trial`].
+//! C3D import: ground-reaction forces of one force plate as a [`Trial`], and what a file
+//! holds ([`c3d_contents`]), for every file layout and force-plate type of the C3D format.
 //!
-//! The file is parsed with c3dio 0.8, which returns the analog channels already scaled
-//! (`(value − ANALOG:OFFSET) · ANALOG:SCALE · ANALOG:GEN_SCALE`), and the plate parameters
-//! (`TYPE`, `CORNERS`, `ORIGIN`, `CHANNEL`). The header and parameters are first walked by
-//! a bounds-checked reader of this crate, which rejects damaged or truncated files, supplies
-//! what c3dio 0.8 loses (`CAL_MATRIX`, `POINT:UNITS` without markers) and works around its
-//! panics (see `raw`).
+//! The file is read by this crate's own reader (`raw`; why not c3dio: see there and
+//! `docs/formats.md`): Intel, DEC and SGI/MIPS, integer and floating point, the parameter
+//! section wherever the header points, parameters of any stored type, analog-only files,
+//! and a file whose last block is cut short, read as far as it goes (with a
+//! [`TrialWarning::C3dTruncated`]). Analog channels are scaled as
+//! `(value − ANALOG:OFFSET) · ANALOG:SCALE · ANALOG:GEN_SCALE` (`OFFSET` unsigned when
+//! `ANALOG:FORMAT` is `UNSIGNED`, as the samples are).
 //!
-//! From a plate's six channels to the model's axes:
+//! From a plate's channels to the model's axes:
 //!
-//! 1. Force F and moment M in plate axes: type 2 as recorded, type 4 as `CAL_MATRIX ·
-//!    channels`. Forces in N; moments in the channel's unit (`Nmm` → × 0.001, `Nm` → × 1;
-//!    other units, e.g. volts before a type-4 calibration, are taken as N·(POINT:UNITS)).
+//! 1. Force F and moment M at the transducer origin, in plate axes, by
+//!    `FORCE_PLATFORM:TYPE` (see `plate`): type 1 Fx, Fy, Fz, COPx, COPy, Tz (the COP
+//!    itself); type 2 Fx, Fy, Fz, Mx, My, Mz as recorded; type 3 the eight Kistler
+//!    channels with the sensor offsets a, b, az0 of `FORCE_PLATFORM:ORIGIN`; type 4
+//!    `CAL_MATRIX · channels`. Forces in N; moments in the channel's unit (`Nmm` → × 0.001,
+//!    `Nm` → × 1; other units, e.g. volts before a type-4 calibration, are taken as
+//!    N·(POINT:UNITS)). Types 5 to 7 are refused, naming the type.
 //! 2. To the lab: `F_lab = s · R · F`, R from the plate's `CORNERS` (see `plate`), and
 //!    s = ±1 chosen so that the vertical impulse is positive: the force on the athlete,
 //!    whichever sign convention the software used for the force on the plate.
@@ -29,10 +35,13 @@
 //! mass comes from `PROCESSING:BODYMASS` when present (noted in `meta.source`; a sidecar
 //! overrides it).
 
+mod contents;
 mod plate;
 mod raw;
 #[cfg(test)]
 pub(crate) mod testfile;
+#[cfg(test)]
+mod tests_layouts;
 #[cfg(test)]
 mod tests_roundtrip;
 #[cfg(test)]
@@ -41,16 +50,18 @@ mod tests_twin;
 use std::path::Path;
 use std::str::FromStr;
 
-use c3dio::{C3d, ForcePlatformType};
 use serde::{Deserialize, Serialize};
 
 use crate::atomic::sha256_hex;
 use crate::checks::find_clipping;
 use crate::error::IoError;
 use crate::meta::TrialMeta;
-use crate::trial::{Channel, Trial, MIN_ROWS};
-use plate::{calibrate, cop_plate, cross, dot, plate_axes, surface_offset, to_lab, V3};
-use raw::Raw;
+use crate::trial::{Channel, Trial, TrialWarning, MIN_ROWS};
+pub use contents::{
+    c3d_contents, convert_c3d_plate, C3dContents, C3dConversion, PlateLoad, PlateSummary,
+};
+use plate::{calibrate, cop_plate, cross, dot, kistler, plate_axes, surface_offset, to_lab, V3};
+use raw::{Frames, Raw};
 
 /// A horizontal lab axis, the direction of travel. Written `+X`, `-Y`, ... (as displayed)
 /// in JSON.
@@ -180,25 +191,182 @@ struct PlateLab {
     centre: V3,
     /// Index of the vertical lab axis.
     up: usize,
+    /// Why `FORCE_PLATFORM:ZERO` was not applied, where it was not.
+    zero_note: Option<String>,
+}
+
+/// A force plate as `FORCE_PLATFORM` describes it.
+#[derive(Debug, Clone)]
+struct PlateDesc {
+    /// `FORCE_PLATFORM:TYPE` (0 when it is not a whole number from 1 to 255).
+    plate_type: u8,
+    /// `FORCE_PLATFORM:CORNERS`, lab coordinates, m.
+    corners: [V3; 4],
+    /// `FORCE_PLATFORM:ORIGIN` as stored, m.
+    origin: V3,
+    /// `FORCE_PLATFORM:CHANNEL`: analog channels from 1 (0: none), as many as its rows.
+    channels: Vec<usize>,
+}
+
+/// The analog channels a plate of `plate_type` uses, None for a type takeoff does not read.
+fn channels_of_type(plate_type: u8) -> Option<usize> {
+    match plate_type {
+        1 | 2 | 4 => Some(6),
+        3 => Some(8),
+        _ => None,
+    }
+}
+
+/// A C3D file read: header, parameters, data and plates.
+struct Opened {
+    raw: Raw,
+    frames: Frames,
+    plates: Vec<PlateDesc>,
+    /// Metres per unit of `POINT:UNITS`.
+    length_scale: f64,
+    /// Per analog channel, `ANALOG:UNITS` (empty where absent).
+    units: Vec<String>,
+    /// What the reader had to assume or could not read.
+    warnings: Vec<TrialWarning>,
+}
+
+/// Step 1: the file read (`raw`), its plates described.
+fn open(path: &Path, bytes: &[u8]) -> Result<Opened, IoError> {
+    let raw = raw::parse(path, bytes)?;
+    let frames = raw::read_frames(path, &raw, bytes)?;
+    let length_scale = length_scale(&raw);
+    let plates = describe_plates(path, &raw, length_scale)?;
+    let mut warnings: Vec<TrialWarning> = raw
+        .notes
+        .iter()
+        .map(|n| TrialWarning::C3dNote { note: n.clone() })
+        .collect();
+    if frames.frames_read < frames.frames_expected {
+        let rate = raw.frame_rate();
+        warnings.push(TrialWarning::C3dTruncated {
+            frames_read: frames.frames_read,
+            frames_expected: frames.frames_expected,
+            missing_s: (rate > 0.0)
+                .then(|| (frames.frames_expected - frames.frames_read) as f64 / rate),
+        });
+    }
+    let units = raw
+        .get("ANALOG", "UNITS")
+        .and_then(raw::Param::strings)
+        .unwrap_or_default();
+    Ok(Opened {
+        raw,
+        frames,
+        plates,
+        length_scale,
+        units,
+        warnings,
+    })
+}
+
+/// The plates of `FORCE_PLATFORM`, each parameter read whatever its stored type.
+fn describe_plates(path: &Path, raw: &Raw, length_scale: f64) -> Result<Vec<PlateDesc>, IoError> {
+    let used = raw
+        .get("FORCE_PLATFORM", "USED")
+        .and_then(raw::Param::count)
+        .unwrap_or(0.0);
+    if !(used >= 1.0) {
+        return Ok(Vec::new());
+    }
+    let n = used as usize;
+    let values = |name: &str, per_plate: usize, required: bool| -> Result<Vec<f64>, IoError> {
+        let v = match raw.get("FORCE_PLATFORM", name) {
+            Some(p) => {
+                if name == "CHANNEL" || name == "TYPE" {
+                    p.counts()
+                } else {
+                    p.numbers()
+                }
+            }
+            None => None,
+        };
+        match v {
+            Some(v) if v.len() >= per_plate * n => Ok(v),
+            Some(v) if required => Err(invalid(
+                path,
+                format!(
+                    "FORCE_PLATFORM:{name} has {} values for the {n} plates of FORCE_PLATFORM:USED ({} needed)",
+                    v.len(),
+                    per_plate * n
+                ),
+            )),
+            None if required => Err(invalid(
+                path,
+                format!("FORCE_PLATFORM:USED declares {n} plates but FORCE_PLATFORM:{name} is missing"),
+            )),
+            _ => Ok(vec![0.0; per_plate * n]),
+        }
+    };
+    let types = values("TYPE", 1, true)?;
+    let corners = values("CORNERS", 12, true)?;
+    let origin = values("ORIGIN", 3, false)?;
+    let channel = raw.get("FORCE_PLATFORM", "CHANNEL");
+    let rows = match channel {
+        Some(p) if p.dims.len() >= 2 => usize::from(p.dims[0]),
+        Some(p) => p.counts().map_or(0, |v| v.len() / n),
+        None => 0,
+    };
+    let channels = values("CHANNEL", rows.max(1), true)?;
+    Ok((0..n)
+        .map(|k| {
+            let t = types[k];
+            let corner = |c: usize| -> V3 {
+                std::array::from_fn(|i| corners[12 * k + 3 * c + i] * length_scale)
+            };
+            PlateDesc {
+                plate_type: if t.fract() == 0.0 && (1.0..=255.0).contains(&t) {
+                    t as u8
+                } else {
+                    0
+                },
+                corners: std::array::from_fn(corner),
+                origin: std::array::from_fn(|i| origin[3 * k + i] * length_scale),
+                channels: (0..rows)
+                    .map(|r| {
+                        let c = channels[rows * k + r];
+                        if c.fract() == 0.0 && c >= 0.0 {
+                            c as usize
+                        } else {
+                            0
+                        }
+                    })
+                    .collect(),
+            }
+        })
+        .collect())
 }
 
 /// Parses C3D bytes (`path` for messages; no sidecar is read): one force plate's forces and
 /// centre of pressure in the model's axes, as the [module docs](self) describe.
 ///
-/// The steps: open the file (`open`: the raw checks, then c3dio), check its layout
-/// (`Layout::of`), choose the plate (`choose_plate`) and the sign of its force
-/// (`ChosenPlate::face_the_athlete`), the direction of travel (`choose_travel`), project on
-/// the model's axes (`ModelAxes::project`) and note what the file says (`c3d_meta`).
+/// The steps: read the file (`open`), check its layout (`Layout::of`), choose the plate
+/// (`choose_plate`) and the sign of its force (`ChosenPlate::face_the_athlete`), the
+/// direction of travel (`choose_travel`), project on the model's axes
+/// (`ModelAxes::project`) and note what the file says (`c3d_meta`). A file cut short in
+/// its data is read as far as it goes, with a [`TrialWarning::C3dTruncated`].
 pub fn parse_trial_c3d(path: &Path, bytes: &[u8], options: &C3dOptions) -> Result<Trial, IoError> {
-    let (raw, c3d) = open(path, bytes)?;
-    let layout = Layout::of(path, &c3d)?;
-    let length_scale = length_scale(&raw);
-    let mut plate = choose_plate(path, &c3d, &raw, &layout, options.plate, length_scale)?;
+    parse_plate(path, bytes, options).map(|(trial, _)| trial)
+}
+
+/// [`parse_trial_c3d`], with the plate chosen.
+fn parse_plate(
+    path: &Path,
+    bytes: &[u8],
+    options: &C3dOptions,
+) -> Result<(Trial, ChosenPlate), IoError> {
+    let opened = open(path, bytes)?;
+    let layout = Layout::of(path, &opened)?;
+    let mut plate = choose_plate(path, &opened, &layout, options.plate)?;
     plate.face_the_athlete(layout.rate_hz);
-    let (travel, travel_how) = choose_travel(path, &c3d, &plate.lab, options.travel, length_scale)?;
+    let (travel, travel_how) = choose_travel(path, &opened, &plate.lab, options.travel)?;
     let axes = ModelAxes::project(path, &plate, travel)?;
-    check_plate_values(path, &raw, &layout, &plate, &axes)?;
-    let meta = c3d_meta(path, &raw, &layout, &plate, travel, travel_how);
+    check_plate_values(path, &opened.raw, &layout, &plate, &axes)?;
+    let meta = c3d_meta(path, &opened.raw, &layout, &plate, travel, travel_how);
     let mut trial = Trial {
         path: path.to_path_buf(),
         time_s: (0..layout.rows)
@@ -225,22 +393,15 @@ pub fn parse_trial_c3d(path: &Path, bytes: &[u8], options: &C3dOptions) -> Resul
         checksum: sha256_hex(bytes),
         warnings: Vec::new(),
     };
-    trial.warnings = find_clipping(&trial);
-    Ok(trial)
-}
-
-/// Step 1: the file checked by this crate's raw reader, then parsed by c3dio.
-fn open(path: &Path, bytes: &[u8]) -> Result<(Raw, C3d), IoError> {
-    let raw = raw::parse(path, bytes)?;
-    let patched = raw::without_events(&raw, bytes);
-    // The raw reader rejects what is known to make c3dio 0.8 panic; this is the last line of
-    // defence against what is not known, so that a bad file is an error, never a crash.
-    let parsed = std::panic::catch_unwind(|| C3d::from_bytes(&patched));
-    match parsed {
-        Ok(Ok(c3d)) => Ok((raw, c3d)),
-        Ok(Err(e)) => Err(invalid(path, c3dio_words(&e))),
-        Err(_) => Err(invalid(path, "c3dio failed on this file")),
+    trial.warnings = opened.warnings;
+    if let Some(note) = plate.lab.zero_note.take() {
+        trial.warnings.push(TrialWarning::C3dNote { note });
     }
+    trial.warnings.extend(find_clipping(&trial));
+    // The plate's samples are in the trial now.
+    plate.lab.force = Vec::new();
+    plate.lab.cop = Vec::new();
+    Ok((trial, plate))
 }
 
 /// What the analog data hold: plates, rate and samples.
@@ -254,17 +415,40 @@ struct Layout {
 }
 
 impl Layout {
-    /// Step 2: at least one plate, a usable rate, enough samples.
-    fn of(path: &Path, c3d: &C3d) -> Result<Layout, IoError> {
-        let plates = c3d.forces.len();
+    /// Step 2: at least one plate, analog data, a usable rate, enough samples.
+    fn of(path: &Path, opened: &Opened) -> Result<Layout, IoError> {
+        let plates = opened.plates.len();
         if plates == 0 {
             return Err(IoError::C3dNoForcePlate {
                 path: path.to_path_buf(),
             });
         }
-        let rate_hz = f64::from(c3d.analog.rate);
+        let rows = opened.frames.analog.first().map_or(0, Vec::len);
+        if opened.frames.analog.is_empty() || opened.raw.header.analog_per_frame == 0 {
+            return Err(invalid(
+                path,
+                format!(
+                    "FORCE_PLATFORM describes {plates} force plate{} but the file holds no analog samples (ANALOG:USED {}, {} analog samples per frame in the header), so there are no forces to read",
+                    if plates == 1 { "" } else { "s" },
+                    opened.raw.analog_channels(),
+                    opened.raw.header.analog_per_frame
+                ),
+            ));
+        }
+        let rate_hz = opened.frames.analog_rate_hz;
         if !(rate_hz > 0.0 && rate_hz.is_finite()) {
-            return Err(invalid(path, format!("ANALOG:RATE is {rate_hz}")));
+            return Err(IoError::C3dImplausible {
+                path: path.to_path_buf(),
+                parameter: "ANALOG:RATE".to_string(),
+                problem: if opened.raw.get("ANALOG", "RATE").is_some() {
+                    format!("is {rate_hz} Hz")
+                } else {
+                    "is missing and the header gives no frame rate to derive it from".to_string()
+                },
+                fix:
+                    "give ANALOG:RATE, the rate the plate was sampled at, or export the trial again"
+                        .to_string(),
+            });
         }
         if !(ANALOG_RATE_HZ.0..=ANALOG_RATE_HZ.1).contains(&rate_hz) {
             return Err(IoError::C3dImplausible {
@@ -272,14 +456,13 @@ impl Layout {
                 parameter: "ANALOG:RATE".to_string(),
                 problem: format!(
                     "is {:e} Hz, not a force plate's sampling rate ({} Hz to {} kHz)",
-                    c3d.analog.rate,
+                    rate_hz as f32,
                     ANALOG_RATE_HZ.0,
                     ANALOG_RATE_HZ.1 / 1000.0
                 ),
                 fix: "correct ANALOG:RATE to the rate the plate was sampled at, or export the trial again".to_string(),
             });
         }
-        let rows = c3d.analog.rows();
         if rows < MIN_ROWS {
             return Err(IoError::TooFewRows {
                 path: path.to_path_buf(),
@@ -359,87 +542,13 @@ fn check_plate_values(
     Ok(())
 }
 
-/// c3dio's error in plain words (not its internal data).
-fn c3dio_words(e: &c3dio::C3dParseError) -> String {
-    use c3dio::C3dParseError as E;
-    let param = |s: &str| {
-        [
-            "FORCE_PLATFORM",
-            "ANALOG",
-            "POINT",
-            "TRIAL",
-            "EVENT",
-            "PROCESSING",
-            "SUBJECTS",
-        ]
-        .iter()
-        .find_map(|g| {
-            s.strip_prefix(g)
-                .and_then(|r| r.strip_prefix('_'))
-                .map(|r| format!("{g}:{r}"))
-        })
-        .unwrap_or_else(|| s.to_string())
-    };
-    match e {
-        E::ReadError(err) => format!("reading it failed: {err}"),
-        E::InsufficientBlocks(what) => format!("the {} section is cut short", what.to_lowercase()),
-        E::MissingGroup(g) | E::GroupNotFound(g) => format!("the parameter group {g} is missing"),
-        E::MissingParameter(p) | E::RequiredParameterNotFound(p) => {
-            format!("the parameter {} is missing", param(p))
-        }
-        E::ParameterNotFound(g, p) => format!("the parameter {g}:{p} is missing"),
-        E::InvalidData(_, name) => format!(
-            "the parameter {} has values or dimensions the C3D format does not allow",
-            param(name)
-        ),
-        E::InvalidParameterFormat(p)
-        | E::InvalidParameterDimensions(p)
-        | E::InvalidParameterType(p) => {
-            format!("the parameter {} is malformed", param(p))
-        }
-        E::InvalidEventLabel(..)
-        | E::MissingEventTime(_)
-        | E::MissingEventLabel(_)
-        | E::TooManyEvents(_)
-        | E::NoParameterTimeEvents => "its events are damaged".to_string(),
-        E::NumFramesMismatch(a, b) => {
-            format!("the header and the parameters disagree on the number of frames ({a} and {b})")
-        }
-        E::FrameRateMismatch(a, b) => {
-            format!("the header and the parameters disagree on the frame rate ({a} and {b} Hz)")
-        }
-        E::ScaleFactorMismatch(a, b) => {
-            format!("the header and the parameters disagree on the scale factor ({a} and {b})")
-        }
-        E::AnalogOffsetScaleMismatch | E::InsufficientAnalogOffsets => {
-            "ANALOG:OFFSET and ANALOG:SCALE do not have one value per analog channel".to_string()
-        }
-        E::AnalogBytesPerFrameMismatch => {
-            "the analog data do not fit the header's samples per frame".to_string()
-        }
-        E::NotEnoughData => "the data section is shorter than its parameters say".to_string(),
-        E::MissingPointScale => "POINT:SCALE is missing".to_string(),
-        _ => "its header or parameter section is damaged".to_string(),
-    }
-}
-
-/// The C3D type number of plate `k`.
-fn plate_type(c3d: &C3d, k: usize) -> u8 {
-    match c3d.forces[k].plate_type {
-        ForcePlatformType::Type1 => 1,
-        ForcePlatformType::Type2 => 2,
-        ForcePlatformType::Type3 => 3,
-        ForcePlatformType::Type4 => 4,
-    }
-}
-
 /// The error for plate `k`, whose type this crate does not read.
-fn unsupported(path: &Path, c3d: &C3d, k: usize) -> IoError {
-    let count = c3d.forces.len();
+fn unsupported(path: &Path, opened: &Opened, k: usize) -> IoError {
+    let count = opened.plates.len();
     IoError::C3dUnsupportedPlate {
         path: path.to_path_buf(),
         plate: k + 1,
-        plate_type: plate_type(c3d, k),
+        plate_type: opened.plates[k].plate_type,
         fix: if count > 1 {
             format!("choose another plate (1 to {count}) or export forces and moments (TYPE 2)")
         } else {
@@ -479,73 +588,66 @@ fn vertical_impulse(lab: &PlateLab, rate_hz: f64) -> f64 {
     lab.force.iter().map(|f| f[lab.up]).sum::<f64>() * dt
 }
 
-/// Step 3: every supported plate in the lab (so that a damaged plate is an error whichever
-/// is asked for), then the one asked for, else the one with the largest vertical impulse.
+/// Step 3: every plate of a type takeoff reads, in the lab; then the one asked for, else
+/// the readable one with the largest vertical impulse.
 fn choose_plate(
     path: &Path,
-    c3d: &C3d,
-    raw: &Raw,
+    opened: &Opened,
     layout: &Layout,
     asked: Option<usize>,
-    length_scale: f64,
 ) -> Result<ChosenPlate, IoError> {
     let count = layout.plates;
-    let mut plates: Vec<Option<PlateLab>> = Vec::with_capacity(count);
-    for k in 0..count {
-        plates.push(if matches!(plate_type(c3d, k), 2 | 4) {
-            Some(plate_lab(path, c3d, raw, k, length_scale)?)
-        } else {
-            None
-        });
-    }
-    let (k, how) = match asked {
-        Some(p) if p == 0 || p > count => {
+    if let Some(p) = asked {
+        if p == 0 || p > count {
             return Err(IoError::C3dPlateOutOfRange {
                 path: path.to_path_buf(),
                 plate: p,
                 count,
-            })
+            });
         }
-        Some(p) => {
-            if plates[p - 1].is_none() {
-                return Err(unsupported(path, c3d, p - 1));
+        let k = p - 1;
+        let lab = plate_lab(path, opened, k)?;
+        return Ok(ChosenPlate {
+            k,
+            plate_type: opened.plates[k].plate_type,
+            how: "as requested",
+            lab,
+        });
+    }
+    let mut first_err = None;
+    let mut best: Option<(usize, f64, PlateLab)> = None;
+    for k in 0..count {
+        match plate_lab(path, opened, k) {
+            Ok(lab) => {
+                let impulse = vertical_impulse(&lab, layout.rate_hz).abs();
+                if best.as_ref().is_none_or(|b| impulse > b.1) {
+                    best = Some((k, impulse, lab));
+                }
             }
-            (p - 1, "as requested")
-        }
-        None => {
-            let best = plates
-                .iter()
-                .enumerate()
-                .filter_map(|(k, p)| {
-                    p.as_ref()
-                        .map(|p| (k, vertical_impulse(p, layout.rate_hz).abs()))
-                })
-                .max_by(|a, b| a.1.total_cmp(&b.1));
-            match best {
-                Some((k, _)) => (k, "the largest vertical impulse"),
-                None => return Err(unsupported(path, c3d, 0)),
+            Err(e) => {
+                first_err.get_or_insert(e);
             }
         }
-    };
-    let Some(lab) = plates.swap_remove(k) else {
-        return Err(unsupported(path, c3d, k));
-    };
-    Ok(ChosenPlate {
-        k,
-        plate_type: plate_type(c3d, k),
-        how,
-        lab,
-    })
+    }
+    match (best, first_err) {
+        (Some((k, _, lab)), _) => Ok(ChosenPlate {
+            k,
+            plate_type: opened.plates[k].plate_type,
+            how: "the largest vertical impulse",
+            lab,
+        }),
+        (None, Some(e)) => Err(e),
+        (None, None) => Err(unsupported(path, opened, 0)),
+    }
 }
 
 /// Step 5: the direction of travel as given, else from the markers, else from the braking
 /// force; with how it was found, for `meta.source`.
 fn choose_travel(
     path: &Path,
-    c3d: &C3d,
+    opened: &Opened,
     lab: &PlateLab,
     given: Option<TravelDirection>,
-    length_scale: f64,
 ) -> Result<(TravelDirection, &'static str), IoError> {
     match given {
         Some(t) if t.axis() == lab.up => Err(invalid(
@@ -553,13 +655,15 @@ fn choose_travel(
             format!("the direction of travel {t} is the lab's vertical axis"),
         )),
         Some(t) => Ok((t, "as given")),
-        None => Ok(match travel_from_markers(c3d, lab.up, length_scale) {
-            Some(t) => (t, "from the marker trajectories"),
-            None => (
-                travel_from_forces(lab),
-                "from the braking force, no markers moved",
-            ),
-        }),
+        None => Ok(
+            match travel_from_markers(&opened.frames, lab.up, opened.length_scale) {
+                Some(t) => (t, "from the marker trajectories"),
+                None => (
+                    travel_from_forces(lab),
+                    "from the braking force, no markers moved",
+                ),
+            },
+        ),
     }
 }
 
@@ -691,33 +795,69 @@ fn moment_scale(unit: &str, length_scale: f64) -> f64 {
     }
 }
 
+/// Metres per unit of a length channel (type-1 COP), `POINT:UNITS` when it names none.
+fn length_unit_scale(unit: &str, length_scale: f64) -> f64 {
+    match unit.trim().to_ascii_lowercase().as_str() {
+        "mm" => 0.001,
+        "cm" => 0.01,
+        "m" => 1.0,
+        _ => length_scale,
+    }
+}
+
+/// The analog samples of `FORCE_PLATFORM:ZERO` (first and last frame, from 1), over
+/// which each plate channel's baseline is taken and subtracted, as the format asks; None
+/// when it is absent, `[0, 0]`, or ends before it starts (no zeroing).
+fn zero_window(opened: &Opened) -> Option<std::ops::Range<usize>> {
+    let z = opened
+        .raw
+        .get("FORCE_PLATFORM", "ZERO")
+        .and_then(raw::Param::counts)?;
+    let (first, last) = (*z.first()? as usize, *z.get(1)? as usize);
+    let per = opened.frames.per_frame;
+    let n = opened.frames.analog.first().map_or(0, Vec::len);
+    let range = (first.max(1) - 1) * per..(last * per).min(n);
+    (first >= 1 && last >= first && range.start < range.end).then_some(range)
+}
+
 /// Forces and COP of plate `k` in the lab.
-fn plate_lab(
-    path: &Path,
-    c3d: &C3d,
-    raw: &Raw,
-    k: usize,
-    length_scale: f64,
-) -> Result<PlateLab, IoError> {
-    let fp = &c3d.forces[k];
-    let n = c3d.analog.rows();
-    let mut cols = [0usize; 6];
-    for (j, col) in cols.iter_mut().enumerate() {
-        let ch = usize::from(fp.channels[j]);
-        if ch == 0 || ch > c3d.analog.cols() {
+fn plate_lab(path: &Path, opened: &Opened, k: usize) -> Result<PlateLab, IoError> {
+    let desc = &opened.plates[k];
+    let Some(needed) = channels_of_type(desc.plate_type) else {
+        return Err(unsupported(path, opened, k));
+    };
+    let analog = &opened.frames.analog;
+    let n = analog.first().map_or(0, Vec::len);
+    if desc.channels.len() < needed {
+        return Err(invalid(
+            path,
+            format!(
+                "plate {} is TYPE {} ({needed} channels) but FORCE_PLATFORM:CHANNEL gives it {}",
+                k + 1,
+                desc.plate_type,
+                desc.channels.len()
+            ),
+        ));
+    }
+    let mut cols = Vec::with_capacity(needed);
+    for &ch in &desc.channels[..needed] {
+        if ch == 0 || ch > analog.len() {
             return Err(invalid(
                 path,
                 format!(
                     "FORCE_PLATFORM:CHANNEL of plate {} names analog channel {ch}, but the file has {}",
                     k + 1,
-                    c3d.analog.cols()
+                    analog.len()
                 ),
             ));
         }
-        *col = ch - 1;
+        cols.push(ch - 1);
     }
-    let cal: Option<Vec<f64>> = if fp.plate_type == ForcePlatformType::Type4 {
-        let all = raw
+    let length_scale = opened.length_scale;
+    let unit = |j: usize| opened.units.get(cols[j]).map_or("", String::as_str);
+    let cal: Option<Vec<f64>> = if desc.plate_type == 4 {
+        let all = opened
+            .raw
             .get("FORCE_PLATFORM", "CAL_MATRIX")
             .and_then(raw::Param::numbers)
             .unwrap_or_default();
@@ -736,24 +876,19 @@ fn plate_lab(
     } else {
         None
     };
-    let units = &c3d.analog.units;
-    let m_scale: Vec<f64> = (3..6)
-        .map(|j| moment_scale(units.get(cols[j]).map_or("", String::as_str), length_scale))
-        .collect();
-    let m_scale = if cal.is_some() {
-        vec![length_scale; 3]
-    } else {
-        m_scale
+    // Per type: moment (or COP) scales of channels 4 to 6.
+    let scale456: [f64; 3] = match desc.plate_type {
+        4 => [length_scale; 3],
+        1 => [
+            length_unit_scale(unit(3), length_scale),
+            length_unit_scale(unit(4), length_scale),
+            moment_scale(unit(5), length_scale),
+        ],
+        3 => [1.0; 3],
+        _ => std::array::from_fn(|j| moment_scale(unit(j + 3), length_scale)),
     };
 
-    let corners: [V3; 4] = std::array::from_fn(|c| {
-        let v = fp.corners[c];
-        [
-            f64::from(v[0]) * length_scale,
-            f64::from(v[1]) * length_scale,
-            f64::from(v[2]) * length_scale,
-        ]
-    });
+    let corners = desc.corners;
     let axes = plate_axes(&corners).ok_or_else(|| {
         invalid(
             path,
@@ -764,62 +899,100 @@ fn plate_lab(
         )
     })?;
     let centre: V3 = std::array::from_fn(|i| corners.iter().map(|c| c[i]).sum::<f64>() / 4.0);
-    let o = *fp.origin;
-    let offset = surface_offset([
-        f64::from(o[0]) * length_scale,
-        f64::from(o[1]) * length_scale,
-        f64::from(o[2]) * length_scale,
-    ]);
+    let o = desc.origin;
+    // Type 3: ORIGIN is the sensor offsets (a, b) and az0, the depth of the sensor plane
+    // below the surface; the moments are taken about the sensor plane's centre.
+    let offset = if desc.plate_type == 3 {
+        [0.0, 0.0, -o[2].abs()]
+    } else {
+        surface_offset(o)
+    };
     let up = (0..3)
         .max_by(|&a, &b| axes[2][a].abs().total_cmp(&axes[2][b].abs()))
         .unwrap_or(2);
 
+    // Force and moment in plate axes from the channels (linear in them).
+    let plate_fm = |ch: &[f64]| -> (V3, V3) {
+        match desc.plate_type {
+            3 => kistler(std::array::from_fn(|j| ch[j]), o[0].abs(), o[1].abs()),
+            1 => ([ch[0], ch[1], ch[2]], [0.0; 3]),
+            _ => {
+                let mut six: [f64; 6] = std::array::from_fn(|j| ch[j]);
+                if let Some(cal) = &cal {
+                    six = calibrate(cal, six);
+                }
+                (
+                    [six[0], six[1], six[2]],
+                    [
+                        six[3] * scale456[0],
+                        six[4] * scale456[1],
+                        six[5] * scale456[2],
+                    ],
+                )
+            }
+        }
+    };
+    let row = |i: usize| -> Vec<f64> { cols.iter().map(|&c| analog[c][i]).collect() };
+    // FORCE_PLATFORM:ZERO: each channel's mean over the window is subtracted, unless the
+    // plate is loaded there (its vertical force over the window above half its peak: a
+    // standing trial), where zeroing would remove the athlete's weight.
+    let mut zero_note = None;
+    let baseline: Vec<f64> = match zero_window(opened) {
+        Some(w) if !w.is_empty() => {
+            let mean: Vec<f64> = (0..cols.len())
+                .map(|j| w.clone().map(|i| analog[cols[j]][i]).sum::<f64>() / w.len() as f64)
+                .collect();
+            let fz0 = plate_fm(&mean).0[2];
+            let peak = (0..n).fold(0.0f64, |m, i| m.max(plate_fm(&row(i)).0[2].abs()));
+            if fz0.abs() > 0.5 * peak {
+                zero_note = Some(format!(
+                    "plate {} carries {:.0} N over the frames FORCE_PLATFORM:ZERO names for its baseline ({}–{}), so that baseline is not subtracted",
+                    k + 1,
+                    fz0.abs(),
+                    w.start / opened.frames.per_frame.max(1) + 1,
+                    w.end / opened.frames.per_frame.max(1)
+                ));
+                vec![0.0; cols.len()]
+            } else {
+                mean
+            }
+        }
+        _ => vec![0.0; cols.len()],
+    };
     let mut force = Vec::with_capacity(n);
     let mut cop = Vec::with_capacity(n);
+    let lab_point = |c: V3| {
+        let l = to_lab(&axes, c);
+        [l[0] + centre[0], l[1] + centre[1], l[2] + centre[2]]
+    };
     for i in 0..n {
-        let mut ch = [0.0; 6];
-        for (j, &c) in cols.iter().enumerate() {
-            ch[j] = c3d.analog.get(i, c).copied().unwrap_or(f64::NAN);
-        }
-        if let Some(cal) = &cal {
-            ch = calibrate(cal, ch);
-        }
-        let f = [ch[0], ch[1], ch[2]];
-        let m = [ch[3] * m_scale[0], ch[4] * m_scale[1], ch[5] * m_scale[2]];
+        let ch: Vec<f64> = row(i).iter().zip(&baseline).map(|(v, b)| v - b).collect();
+        let (f, m) = plate_fm(&ch);
         force.push(to_lab(&axes, f));
-        cop.push(cop_plate(f, m, offset, COP_MIN_FZ_N).map(|c| {
-            let l = to_lab(&axes, c);
-            [l[0] + centre[0], l[1] + centre[1], l[2] + centre[2]]
-        }));
+        if desc.plate_type == 1 {
+            cop.push(
+                (f[2].abs() >= COP_MIN_FZ_N)
+                    .then(|| lab_point([ch[3] * scale456[0], ch[4] * scale456[1], 0.0])),
+            );
+        } else {
+            cop.push(cop_plate(f, m, offset, COP_MIN_FZ_N).map(lab_point));
+        }
     }
     Ok(PlateLab {
         force,
         cop,
         centre,
         up,
+        zero_note,
     })
 }
 
 /// The horizontal lab direction in which the markers move, if they move far enough.
-fn travel_from_markers(c3d: &C3d, up: usize, length_scale: f64) -> Option<TravelDirection> {
-    let points = &c3d.points;
-    let (frames, markers) = (points.rows(), points.cols());
-    let valid = |p: &c3dio::MarkerPoint| {
-        p.residual >= 0.0 && p.point.iter().all(|v| v.is_finite()) && p.point != [0.0, 0.0, 0.0]
-    };
+fn travel_from_markers(frames: &Frames, up: usize, length_scale: f64) -> Option<TravelDirection> {
     let mut moves: [Vec<f64>; 3] = Default::default();
-    for j in 0..markers {
-        let first = (0..frames)
-            .filter_map(|i| points.get(i, j))
-            .find(|p| valid(p));
-        let last = (0..frames)
-            .rev()
-            .filter_map(|i| points.get(i, j))
-            .find(|p| valid(p));
-        if let (Some(a), Some(b)) = (first, last) {
-            for (axis, m) in moves.iter_mut().enumerate() {
-                m.push(f64::from(b.point[axis] - a.point[axis]) * length_scale);
-            }
+    for d in frames.marker_moves.iter().flatten() {
+        for (axis, m) in moves.iter_mut().enumerate() {
+            m.push(d[axis] * length_scale);
         }
     }
     if moves[0].is_empty() {

@@ -7,6 +7,15 @@
 //!   the plate's +x,+y quadrant), the plate's unit axes in the lab are
 //!   x̂ = (c1 − c2)/|c1 − c2|, ẑ = x̂ × (c1 − c4) normalised, ŷ = ẑ × x̂. The rotation
 //!   R = [x̂ ŷ ẑ] maps plate to lab: `v_lab = R · v_plate`.
+//! * **Type 1.** The six channels are Fx, Fy, Fz, the centre of pressure (x, y) relative to
+//!   the centre of the plate's surface, in plate axes, and the free moment Tz.
+//! * **Type 3** (Kistler, eight channels fx12, fx34, fy14, fy23, fz1, fz2, fz3, fz4; ORIGIN
+//!   holds the sensor offsets a, b and az0, the depth of the sensor plane below the
+//!   surface): F = (fx12 + fx34, fy14 + fy23, fz1 + fz2 + fz3 + fz4) and, about the centre of
+//!   the sensor plane, Mx = b·(fz1 + fz2 − fz3 − fz4), My = a·(−fz1 + fz2 + fz3 − fz4),
+//!   Mz = b·(−fx12 + fx34) + a·(fy14 − fy23) (Kistler's formulae, as in ezc3d). The surface
+//!   centre lies at (0, 0, −|az0|) from that point, which gives Kistler's
+//!   COP = ((Fx·az0 − My)/Fz, (Fy·az0 + Mx)/Fz) through the formula below.
 //! * **Calibration.** Type 2: the six channels are Fx, Fy, Fz, Mx, My, Mz in plate axes.
 //!   Type 4: the six channels are multiplied by the 6×6 `FORCE_PLATFORM:CAL_MATRIX`
 //!   (stored first index fastest, so element (row i, column j) is value `6·j + i`).
@@ -91,6 +100,21 @@ pub(crate) fn cop_plate(f: V3, m: V3, offset: V3, min_fz: f64) -> Option<V3> {
     Some([-ms[1] / f[2], ms[0] / f[2], 0.0])
 }
 
+/// Force and moment (N, and N·(unit of a and b)) of a type-3 plate's eight channels
+/// `[fx12, fx34, fy14, fy23, fz1, fz2, fz3, fz4]`, with sensor offsets `a` and `b`, about the
+/// centre of the sensor plane.
+pub(crate) fn kistler(ch: [f64; 8], a: f64, b: f64) -> (V3, V3) {
+    let [fx12, fx34, fy14, fy23, fz1, fz2, fz3, fz4] = ch;
+    (
+        [fx12 + fx34, fy14 + fy23, fz1 + fz2 + fz3 + fz4],
+        [
+            b * (fz1 + fz2 - fz3 - fz4),
+            a * (-fz1 + fz2 + fz3 - fz4),
+            b * (-fx12 + fx34) + a * (fy14 - fy23),
+        ],
+    )
+}
+
 /// `C · raw` for a 6×6 matrix stored first index fastest.
 pub(crate) fn calibrate(cal: &[f64], raw: [f64; 6]) -> [f64; 6] {
     let mut out = [0.0; 6];
@@ -137,6 +161,20 @@ mod tests {
             "{cop:?}"
         );
         assert!(cop_plate([0.0, 0.0, 5.0], m, offset, 10.0).is_none());
+    }
+
+    #[test]
+    fn kistler_channels_by_hand() {
+        // a = 0.12 m, b = 0.2 m, 1000 N on sensor 2 alone: Mx = b·1000 = 200 N·m,
+        // My = a·1000 = 120 N·m; with az0 = 0 the COP is (−My/Fz, Mx/Fz) = (−0.12, 0.2) m,
+        // the position of Kistler's sensor 2 (x towards sensors 1 and 4, y towards 1 and 2).
+        let (f, m) = kistler([10.0, 20.0, 30.0, 40.0, 0.0, 1000.0, 0.0, 0.0], 0.12, 0.2);
+        assert_eq!(f, [30.0, 70.0, 1000.0]);
+        assert!((m[0] - 200.0).abs() < 1e-12 && (m[1] - 120.0).abs() < 1e-12);
+        // Mz = b·(−10 + 20) + a·(30 − 40) = 2 − 1.2.
+        assert!((m[2] - 0.8).abs() < 1e-12, "{m:?}");
+        let cop = cop_plate(f, m, [0.0, 0.0, 0.0], 10.0).unwrap();
+        assert!((cop[0] + 0.12).abs() < 1e-12 && (cop[1] - 0.2).abs() < 1e-12);
     }
 
     #[test]

@@ -1,19 +1,33 @@
-//! A bounds-checked reader of the C3D header and parameter section.
+//! The C3D reader: header, parameter section and data section, every read bounds-checked.
 //!
-//! c3dio 0.8 indexes the parameter bytes without bounds checks, loses
-//! `FORCE_PLATFORM:CAL_MATRIX` (its `get_cal_matrix_vector` appends the matrices after `N`
-//! empty entries, so every plate gets `None`) and drops `POINT:UNITS` when a file has no
-//! markers. This module walks the same structure with every read checked, so that a damaged
-//! file becomes an [`IoError`] before c3dio sees it, and gives the parameters takeoff needs.
+//! **Why a reader of its own.** Until issue 17 takeoff parsed C3D files with c3dio 0.8. Run
+//! over the 92 files of the c3d.org test suite (`scripts/c3d-suite.py`), c3dio refused files
+//! that every other reader opens: parameters that do not start in block 2 (sample_08,
+//! sample_23), a header scale factor that differs from `POINT:SCALE` (sample_06), a missing
+//! `POINT:UNITS` or `ANALOG:RATE` (sample_16, sample_28), `FORCE_PLATFORM:CHANNEL` or `USED`
+//! stored with another legal type than it expected (sample_11), a last data block a few
+//! hundred bytes short (sample_13); it also lost `FORCE_PLATFORM:CAL_MATRIX`, panicked on
+//! unchecked header fields, and its errors printed its internal data. Each would have needed
+//! a change upstream, and the format is small: so takeoff reads it here, as the C3D User
+//! Guide (c3d.org, "The C3D file format") describes it, tolerant where the suite's files
+//! deviate and checked everywhere, so that no byte of a file can make it panic.
 //!
-//! Layout (C3D User Guide, c3d.org, "The C3D file format"): 512-byte blocks; block 1 is the
-//! header; the parameter section starts at the block named in header byte 1 (always 2 in
-//! practice) with 4 bytes `[reserved, reserved, blocks, processor]` (processor 84 Intel,
-//! 85 DEC, 86 MIPS) and then records. A record is `name length (i8, < 0 = locked)`,
-//! `id (i8, < 0 = group, > 0 = parameter of that group)`, the name, a 16-bit offset to the
-//! next record counted from the offset's own position, and for a parameter: data type
-//! (−1 char, 1 byte, 2 int16, 4 float), number of dimensions, the dimensions, the data
-//! (first dimension varying fastest), a description length and the description.
+//! Layout: 512-byte blocks. Block 1 is the header: byte 0 the first parameter block, byte 1
+//! the key 0x50; then 16-bit words: 2 markers, 3 analog samples per frame (all channels),
+//! 4 first frame, 5 last frame, 6 interpolation gap, 7–8 the scale (float; negative: the
+//! data are floating point), 9 the first data block, 10 analog samples per channel per
+//! frame, 11–12 the frame rate (float). The parameter section starts with 4 bytes
+//! `[reserved, reserved, blocks, processor]` (processor 84 Intel, 85 DEC, 86 SGI/MIPS) and
+//! then records: `name length (i8, < 0 = locked)`, `id (i8, < 0 = group, > 0 = parameter of
+//! that group)`, the name, a 16-bit offset to the next record counted from the offset's own
+//! position (0: the last record), and for a parameter: data type (−1 char, 1 byte, 2 int16,
+//! 4 float), number of dimensions, the dimensions, the data (first dimension fastest), a
+//! description length and the description. The data section holds, per frame, each
+//! marker's x, y, z and a residual word, then the analog samples, channel fastest.
+//!
+//! Processor formats: Intel little-endian IEEE; SGI/MIPS big-endian IEEE; DEC
+//! little-endian 16-bit integers and VAX F-floats (the two 16-bit halves of the IEEE word
+//! swapped and the exponent biased by 2 more, i.e. IEEE value × 4).
 
 use std::path::Path;
 
@@ -48,6 +62,15 @@ impl Processor {
             Processor::Dec => f32::from_bits(u32::from_le_bytes([b[2], b[3], b[0], b[1]])) / 4.0,
         }
     }
+
+    /// The processor's name as the C3D documentation gives it.
+    pub(crate) fn name(self) -> &'static str {
+        match self {
+            Processor::Intel => "Intel",
+            Processor::Dec => "DEC",
+            Processor::Mips => "SGI/MIPS",
+        }
+    }
 }
 
 /// A parameter's data.
@@ -72,7 +95,7 @@ pub(crate) struct Param {
 }
 
 impl Param {
-    /// The values as f64 (numbers only).
+    /// The values as f64, whatever the stored type (16-bit integers signed).
     pub fn numbers(&self) -> Option<Vec<f64>> {
         match &self.data {
             Data::Int(v) => Some(v.iter().map(|&x| f64::from(x)).collect()),
@@ -82,25 +105,48 @@ impl Param {
         }
     }
 
+    /// The values as f64, 16-bit integers read unsigned (counts, channel numbers, the
+    /// offsets of unsigned analog data), bytes unsigned.
+    pub fn counts(&self) -> Option<Vec<f64>> {
+        match &self.data {
+            Data::Int(v) => Some(v.iter().map(|&x| f64::from(x as u16)).collect()),
+            _ => self.numbers(),
+        }
+    }
+
     /// The first value as f64.
     pub fn number(&self) -> Option<f64> {
         self.numbers()?.first().copied()
     }
 
+    /// The first value as a count (see [`Param::counts`]).
+    pub fn count(&self) -> Option<f64> {
+        self.counts()?.first().copied()
+    }
+
     /// The text of a character parameter, trimmed (the first string of an array).
     pub fn text(&self) -> Option<String> {
-        match &self.data {
-            Data::Char(v) => {
-                let first = self
-                    .dims
-                    .first()
-                    .copied()
-                    .map_or(v.len(), usize::from)
-                    .min(v.len());
-                Some(String::from_utf8_lossy(&v[..first]).trim().to_string())
-            }
-            _ => None,
+        self.strings()?.into_iter().next()
+    }
+
+    /// The strings of a character parameter, trimmed: `dims[0]` characters each.
+    pub fn strings(&self) -> Option<Vec<String>> {
+        let Data::Char(v) = &self.data else {
+            return None;
+        };
+        let width = self.dims.first().map_or(v.len(), |&d| usize::from(d));
+        if width == 0 || v.is_empty() {
+            return Some(Vec::new());
         }
+        Some(
+            v.chunks(width)
+                .map(|c| {
+                    String::from_utf8_lossy(c)
+                        .trim_matches(|ch: char| ch.is_whitespace() || ch == '\0')
+                        .to_string()
+                })
+                .collect(),
+        )
     }
 }
 
@@ -113,6 +159,7 @@ pub(crate) struct Header {
     pub last_frame: u16,
     pub scale: f32,
     pub data_block: u16,
+    pub frame_rate: f32,
 }
 
 /// Header and parameters of a C3D file.
@@ -120,10 +167,31 @@ pub(crate) struct Header {
 pub(crate) struct Raw {
     pub header: Header,
     pub params: Vec<Param>,
+    pub processor: Processor,
+    /// What the reader had to assume, for the user (a processor guessed, a parameter
+    /// section that ends without its terminator).
+    pub notes: Vec<String>,
+}
+
+/// The data section as read.
+#[derive(Debug, Clone)]
+pub(crate) struct Frames {
+    /// Analog channels (as `ANALOG:USED`), scaled: `(value − OFFSET) · SCALE · GEN_SCALE`.
+    pub analog: Vec<Vec<f64>>,
+    /// Analog samples per second.
+    pub analog_rate_hz: f64,
+    /// Analog samples per channel per frame.
+    pub per_frame: usize,
+    /// Frames present in the file.
+    pub frames_read: usize,
+    /// Frames the header and parameters announce.
+    pub frames_expected: usize,
+    /// Per marker: last − first valid position, in `POINT:UNITS` (None: never valid).
+    pub marker_moves: Vec<Option<[f64; 3]>>,
 }
 
 impl Raw {
-    /// The last parameter `group:name` (case-insensitive), as c3dio keeps the last.
+    /// The last parameter `group:name` (case-insensitive).
     pub fn get(&self, group: &str, name: &str) -> Option<&Param> {
         self.params
             .iter()
@@ -131,51 +199,95 @@ impl Raw {
             .find(|p| p.group.eq_ignore_ascii_case(group) && p.name.eq_ignore_ascii_case(name))
     }
 
-    /// Bytes per frame of the data section.
-    pub fn bytes_per_frame(&self) -> usize {
-        let float = self.header.scale < 0.0;
-        let word = if float { 4 } else { 2 };
-        usize::from(self.header.n_points) * 4 * word
-            + usize::from(self.header.analog_per_frame) * word
+    /// True when the data are stored as floats (negative scale).
+    pub fn is_float(&self) -> bool {
+        self.header.scale < 0.0
     }
 
-    /// Frames as c3dio 0.8 counts them (`Points::calc_num_frames`), before it cuts the count
-    /// to the data present.
-    pub fn frames(&self) -> Result<usize, String> {
-        let h = &self.header;
-        let mut frames = usize::from(h.last_frame) - usize::from(h.first_frame) + 1;
-        let point_frames = match self.get("POINT", "FRAMES").map(|p| &p.data) {
-            Some(Data::Int(v)) => v.first().map_or(0, |&x| usize::from(x as u16)),
-            Some(Data::Float(v)) => v.first().map_or(0, |&x| x.max(0.0) as usize),
+    /// Bytes per data word.
+    pub fn word(&self) -> usize {
+        if self.is_float() {
+            4
+        } else {
+            2
+        }
+    }
+
+    /// Analog channels: `ANALOG:USED`, else the header's samples per frame over its
+    /// samples per channel.
+    pub fn analog_channels(&self) -> usize {
+        match self.get("ANALOG", "USED").and_then(Param::count) {
+            Some(n) if n >= 0.0 => n as usize,
             _ => 0,
+        }
+    }
+
+    /// Bytes per frame of the data section.
+    pub fn bytes_per_frame(&self) -> usize {
+        usize::from(self.header.n_points) * 4 * self.word()
+            + usize::from(self.header.analog_per_frame) * self.word()
+    }
+
+    /// The first block of the data section: the header's word 9, else `POINT:DATA_START`.
+    pub fn data_block(&self) -> usize {
+        let h = usize::from(self.header.data_block);
+        if h > 0 {
+            return h;
+        }
+        self.get("POINT", "DATA_START")
+            .and_then(Param::count)
+            .map_or(0, |d| d as usize)
+    }
+
+    /// Frames the file announces: the header's count, or the parameters' when they say
+    /// more (`POINT:FRAMES` as an unsigned integer or a float, `POINT:LONG_FRAMES`,
+    /// `TRIAL:ACTUAL_START_FIELD`/`END_FIELD`), as files with more than 65535 frames store
+    /// it.
+    pub fn frames(&self) -> usize {
+        let h = &self.header;
+        let mut frames =
+            (usize::from(h.last_frame) + 1).saturating_sub(usize::from(h.first_frame).max(1));
+        let as_count = |p: &Param| -> Option<usize> {
+            match &p.data {
+                Data::Float(v) => v
+                    .first()
+                    .filter(|x| x.is_finite() && **x >= 0.0)
+                    .map(|&x| x as usize),
+                _ => p.count().map(|x| x as usize),
+            }
         };
-        if frames != point_frames {
-            frames = point_frames;
+        if let Some(n) = self.get("POINT", "FRAMES").and_then(as_count) {
+            frames = frames.max(n);
+        }
+        if let Some(n) = self.get("POINT", "LONG_FRAMES").and_then(as_count) {
+            frames = frames.max(n);
         }
         let field = |name: &str| -> Option<usize> {
-            match self.get("TRIAL", name).map(|p| &p.data) {
-                Some(Data::Int(v)) if v.len() == 2 => {
-                    Some(usize::from(v[0] as u16) + usize::from(v[1] as u16) * 65535)
-                }
+            let v = self.get("TRIAL", name)?.counts()?;
+            match v[..] {
+                [lo, hi] => Some(lo as usize + hi as usize * 65536),
+                [lo] => Some(lo as usize),
                 _ => None,
             }
         };
         if let (Some(start), Some(end)) = (field("ACTUAL_START_FIELD"), field("ACTUAL_END_FIELD")) {
-            if end < start {
-                return Err("TRIAL:ACTUAL_END_FIELD is before TRIAL:ACTUAL_START_FIELD".to_string());
+            if end >= start {
+                frames = frames.max(end - start + 1);
             }
-            frames = end - start + 1;
         }
-        let long = match self.get("POINT", "LONG_FRAMES").map(|p| &p.data) {
-            Some(Data::Int(v)) => v.first().map(|&x| usize::from(x as u16)),
-            Some(Data::Float(v)) => v.first().map(|&x| x.max(0.0) as usize),
-            Some(_) => Some(0),
-            None => None,
-        };
-        if let Some(long) = long {
-            frames = frames.max(long);
+        frames
+    }
+
+    /// The frame rate: the header's, else `POINT:RATE`.
+    pub fn frame_rate(&self) -> f64 {
+        let h = f64::from(self.header.frame_rate);
+        if h > 0.0 && h.is_finite() {
+            return h;
         }
-        Ok(frames)
+        self.get("POINT", "RATE")
+            .and_then(Param::number)
+            .filter(|r| *r > 0.0 && r.is_finite())
+            .unwrap_or(0.0)
     }
 }
 
@@ -197,7 +309,26 @@ fn truncated(path: &Path, what: &str, expected: usize, found: usize) -> IoError 
     }
 }
 
-/// Reads and checks header and parameters, and that the data section is complete.
+/// The processor of a parameter section whose processor byte is none of 84, 85, 86 (some
+/// writers leave it 0): the format in which the header's frame rate and scale read as
+/// plausible numbers, Intel first.
+fn guess_processor(bytes: &[u8]) -> Option<Processor> {
+    [Processor::Intel, Processor::Dec, Processor::Mips]
+        .into_iter()
+        .find(|p| {
+            let f = |at: usize| p.f32([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]]);
+            let (scale, rate) = (f(12), f(20));
+            let points = p.u16([bytes[2], bytes[3]]);
+            scale.is_finite()
+                && scale != 0.0
+                && scale.abs() < 1e6
+                && scale.abs() > 1e-9
+                && (0.0..1e6).contains(&rate)
+                && points < 20000
+        })
+}
+
+/// Reads and checks the header and the parameters.
 pub(crate) fn parse(path: &Path, bytes: &[u8]) -> Result<Raw, IoError> {
     if bytes.len() < 512 {
         return Err(truncated(path, "the header block", 512, bytes.len()));
@@ -212,12 +343,10 @@ pub(crate) fn parse(path: &Path, bytes: &[u8]) -> Result<Raw, IoError> {
         ));
     }
     let param_block = usize::from(bytes[0]);
-    if param_block != 2 {
+    if param_block < 2 {
         return Err(invalid(
             path,
-            format!(
-                "the parameters start in block {param_block}; c3dio reads them only from block 2"
-            ),
+            format!("the header places the parameters in block {param_block}, before block 2"),
         ));
     }
     let pstart = 512 * (param_block - 1);
@@ -229,183 +358,122 @@ pub(crate) fn parse(path: &Path, bytes: &[u8]) -> Result<Raw, IoError> {
             bytes.len(),
         ));
     }
+    let mut notes = Vec::new();
     let processor = match bytes[pstart + 3] {
         0x54 => Processor::Intel,
         0x55 => Processor::Dec,
         0x56 => Processor::Mips,
         other => {
-            return Err(invalid(
-                path,
-                format!("unknown processor type {other} (84, 85 or 86 expected)"),
-            ))
+            match guess_processor(bytes) {
+                Some(p) => {
+                    notes.push(format!(
+                    "the parameter section names no processor (byte {other}); read as {}, the format in which its header makes sense",
+                    p.name()
+                ));
+                    p
+                }
+                None => return Err(invalid(
+                    path,
+                    format!(
+                        "unknown processor type {other} (84 Intel, 85 DEC or 86 SGI/MIPS expected)"
+                    ),
+                )),
+            }
         }
     };
     let w = |i: usize| processor.u16([bytes[i], bytes[i + 1]]);
+    let f = |i: usize| processor.f32([bytes[i], bytes[i + 1], bytes[i + 2], bytes[i + 3]]);
     let header = Header {
         n_points: w(2),
         analog_per_frame: w(4),
         first_frame: w(6),
         last_frame: w(8),
-        scale: processor.f32([bytes[12], bytes[13], bytes[14], bytes[15]]),
+        scale: f(12),
         data_block: w(16),
+        frame_rate: f(20),
     };
-    if header.last_frame < header.first_frame {
+    // The section is as long as byte 2 of its first block says; files that say 0 or too
+    // little are read up to the data section or the end of the file.
+    let blocks = usize::from(bytes[pstart + 2]).max(1);
+    let data_block = usize::from(header.data_block);
+    let mut pend = pstart + 512 * blocks;
+    if data_block > param_block {
+        pend = pend.max(512 * (data_block - 1));
+    }
+    let pend = pend.min(bytes.len());
+    let params = walk(&bytes[pstart..pend], pstart, processor, &mut notes)?;
+    let raw = Raw {
+        header,
+        params,
+        processor,
+        notes,
+    };
+    if raw.data_block() <= param_block && raw.bytes_per_frame() > 0 {
         return Err(invalid(
             path,
             format!(
-                "the header's last frame {} is before its first frame {}",
-                header.last_frame, header.first_frame
+                "the data section starts in block {}, before the parameters end",
+                raw.data_block()
             ),
-        ));
-    }
-    let data_block = usize::from(header.data_block);
-    if data_block <= param_block {
-        return Err(invalid(
-            path,
-            format!("the data section starts in block {data_block}, before the parameters end"),
-        ));
-    }
-    let data_start = 512 * (data_block - 1);
-    if bytes.len() < 512 * data_block {
-        return Err(truncated(
-            path,
-            "the parameter section",
-            512 * data_block,
-            bytes.len(),
-        ));
-    }
-    let params = walk(path, &bytes[512..data_start], processor)?;
-    let raw = Raw { header, params };
-    check_for_c3dio(path, &raw)?;
-    // c3dio sizes its marker grid from the header alone, before it looks at the data: a
-    // header announcing more marker data than the file holds would make it allocate without
-    // bound.
-    let have = bytes.len() - data_start;
-    let word = if raw.header.scale < 0.0 { 4 } else { 2 };
-    let header_frames =
-        usize::from(raw.header.last_frame) - usize::from(raw.header.first_frame) + 1;
-    let marker_bytes = header_frames * usize::from(raw.header.n_points) * 4 * word;
-    if marker_bytes > have {
-        return Err(truncated(
-            path,
-            &format!(
-                "the marker data the header announces ({header_frames} frames of {} markers)",
-                raw.header.n_points
-            ),
-            data_start + marker_bytes,
-            bytes.len(),
-        ));
-    }
-    let frames = raw.frames().map_err(|p| invalid(path, p))?;
-    let need = frames.saturating_mul(raw.bytes_per_frame());
-    if have < need {
-        return Err(truncated(
-            path,
-            &format!("the data section ({frames} frames)"),
-            data_start.saturating_add(need),
-            bytes.len(),
         ));
     }
     Ok(raw)
 }
 
-/// Walks the parameter records exactly as c3dio 0.8 does, checking every read.
-fn walk(path: &Path, block: &[u8], p: Processor) -> Result<Vec<Param>, IoError> {
-    let damaged = |at: usize| {
-        invalid(
-            path,
-            format!("the parameter section is damaged at byte {}", 512 + at),
-        )
-    };
+/// Walks the parameter records. A record that runs past the section, or an offset that
+/// points backwards, ends the walk (sample_18 of the c3d.org suite ends its section with an
+/// empty group and a bad offset); the parameters read until then are kept, with a note.
+fn walk(
+    block: &[u8],
+    base: usize,
+    p: Processor,
+    notes: &mut Vec<String>,
+) -> Result<Vec<Param>, IoError> {
     let mut groups: Vec<(i8, String)> = Vec::new();
     let mut pending: Vec<(i8, Param)> = Vec::new();
     let mut index = 4;
-    loop {
-        if index + 1 >= block.len() {
-            break;
-        }
+    let mut ended_badly = None;
+    while index + 1 < block.len() {
+        let name_len = usize::from((block[index] as i8).unsigned_abs());
         let id = block[index + 1] as i8;
-        if id == 0 {
+        if name_len == 0 || id == 0 {
             break;
         }
-        let name_len = block[index] as i8;
-        if name_len == i8::MIN {
-            return Err(damaged(index));
-        }
-        let name_len = usize::from(name_len.unsigned_abs());
-        let mut i = index + 2;
-        let name = block.get(i..i + name_len).ok_or_else(|| damaged(index))?;
-        let name = String::from_utf8_lossy(name).to_string();
-        i += name_len;
-        let off = block.get(i..i + 2).ok_or_else(|| damaged(index))?;
-        let next = usize::from(p.u16([off[0], off[1]])) + i;
-        i += 2;
-        if id < 0 {
-            let desc_len = usize::from(*block.get(i).ok_or_else(|| damaged(index))?);
-            block
-                .get(i + 1..i + 1 + desc_len)
-                .ok_or_else(|| damaged(index))?;
-            groups.push((id.wrapping_abs(), name));
-        } else {
-            let ty = *block.get(i).ok_or_else(|| damaged(index))? as i8;
-            let size = match ty {
-                -1 | 1 => 1,
-                2 => 2,
-                4 => 4,
-                other => {
-                    return Err(invalid(
-                        path,
-                        format!("parameter {name} has the unknown data type {other}"),
-                    ))
+        match record(block, index, name_len, id, p) {
+            Some((next, Record::Group(name))) => {
+                groups.push((id.wrapping_abs(), name));
+                match next {
+                    Some(n) if n > index => index = n,
+                    Some(_) => {
+                        ended_badly = Some(index);
+                        break;
+                    }
+                    None => break,
                 }
-            };
-            let ndims = usize::from(*block.get(i + 1).ok_or_else(|| damaged(index))?);
-            let dims = block
-                .get(i + 2..i + 2 + ndims)
-                .ok_or_else(|| damaged(index))?
-                .to_vec();
-            // c3dio drops zero dimensions (and ones, except for characters) and reads
-            // product(remaining) values, at least one.
-            let count = dims
-                .iter()
-                .filter(|&&d| d != 0 && (ty == -1 || d != 1))
-                .try_fold(1usize, |acc, &d| acc.checked_mul(usize::from(d)))
-                .filter(|&c| c <= block.len())
-                .ok_or_else(|| damaged(index))?;
-            let start = i + 2 + ndims;
-            let raw = block
-                .get(start..start + count * size)
-                .ok_or_else(|| damaged(index))?;
-            let desc_at = start + count * size;
-            let desc_len = usize::from(*block.get(desc_at).ok_or_else(|| damaged(index))?);
-            block
-                .get(desc_at + 1..desc_at + 1 + desc_len)
-                .ok_or_else(|| damaged(index))?;
-            let data = match ty {
-                -1 => Data::Char(raw.to_vec()),
-                1 => Data::Byte(raw.to_vec()),
-                2 => Data::Int(raw.chunks_exact(2).map(|c| p.i16([c[0], c[1]])).collect()),
-                _ => Data::Float(
-                    raw.chunks_exact(4)
-                        .map(|c| p.f32([c[0], c[1], c[2], c[3]]))
-                        .collect(),
-                ),
-            };
-            pending.push((
-                id,
-                Param {
-                    group: String::new(),
-                    name: name.to_ascii_uppercase(),
-                    dims,
-                    data,
-                    data_offset: 512 + start,
-                },
-            ));
+            }
+            Some((next, Record::Param(mut param))) => {
+                param.data_offset += base;
+                pending.push((id, param));
+                match next {
+                    Some(n) if n > index => index = n,
+                    Some(_) => {
+                        ended_badly = Some(index);
+                        break;
+                    }
+                    None => break,
+                }
+            }
+            None => {
+                ended_badly = Some(index);
+                break;
+            }
         }
-        if next <= index {
-            return Err(damaged(index));
-        }
-        index = next;
+    }
+    if let Some(at) = ended_badly {
+        notes.push(format!(
+            "the parameter section is damaged at byte {}: the parameters before it were read",
+            base + at
+        ));
     }
     Ok(pending
         .into_iter()
@@ -420,68 +488,207 @@ fn walk(path: &Path, block: &[u8], p: Processor) -> Result<Vec<Param>, IoError> 
         .collect())
 }
 
-/// Rejects parameter combinations on which c3dio 0.8 would panic instead of returning an
-/// error.
-fn check_for_c3dio(path: &Path, raw: &Raw) -> Result<(), IoError> {
-    let analog = raw
-        .get("ANALOG", "USED")
-        .and_then(Param::number)
-        .unwrap_or(0.0);
-    if analog > 0.0 {
-        let per_frame = f64::from(raw.header.analog_per_frame);
-        let per_channel = per_frame / analog;
-        if per_frame == 0.0 || per_channel.fract() != 0.0 {
-            return Err(invalid(
-                path,
-                format!(
-                    "the header has {per_frame} analog samples per frame, which is not a multiple of the {analog} channels of ANALOG:USED"
-                ),
-            ));
-        }
+enum Record {
+    Group(String),
+    Param(Param),
+}
+
+/// One record at `index`: the index of the next (None: this was the last), and the record.
+/// None when the record runs past the section.
+fn record(
+    block: &[u8],
+    index: usize,
+    name_len: usize,
+    id: i8,
+    p: Processor,
+) -> Option<(Option<usize>, Record)> {
+    let mut i = index + 2;
+    let name = block.get(i..i + name_len)?;
+    let name = String::from_utf8_lossy(name).trim().to_ascii_uppercase();
+    i += name_len;
+    let off = block.get(i..i + 2)?;
+    let off = usize::from(p.u16([off[0], off[1]]));
+    let next = (off != 0).then_some(i + off);
+    i += 2;
+    if id < 0 {
+        return Some((next, Record::Group(name)));
     }
-    let used = raw
-        .get("FORCE_PLATFORM", "USED")
+    let ty = *block.get(i)? as i8;
+    let size = match ty {
+        -1 | 1 => 1,
+        2 => 2,
+        4 => 4,
+        _ => return None,
+    };
+    let ndims = usize::from(*block.get(i + 1)?);
+    let dims = block.get(i + 2..i + 2 + ndims)?.to_vec();
+    let count = dims
+        .iter()
+        .try_fold(1usize, |acc, &d| acc.checked_mul(usize::from(d)))?;
+    let start = i + 2 + ndims;
+    let raw = block.get(start..start.checked_add(count.checked_mul(size)?)?)?;
+    let data = match ty {
+        -1 => Data::Char(raw.to_vec()),
+        1 => Data::Byte(raw.to_vec()),
+        2 => Data::Int(raw.chunks_exact(2).map(|c| p.i16([c[0], c[1]])).collect()),
+        _ => Data::Float(
+            raw.chunks_exact(4)
+                .map(|c| p.f32([c[0], c[1], c[2], c[3]]))
+                .collect(),
+        ),
+    };
+    Some((
+        next,
+        Record::Param(Param {
+            group: String::new(),
+            name,
+            dims,
+            data,
+            data_offset: start,
+        }),
+    ))
+}
+
+/// Reads the data section: every analog channel, scaled, and how far each marker moved.
+/// A file that ends before the frames it announces is read as far as it goes
+/// (`frames_read < frames_expected`); the caller warns.
+pub(crate) fn read_frames(path: &Path, raw: &Raw, bytes: &[u8]) -> Result<Frames, IoError> {
+    let h = &raw.header;
+    let word = raw.word();
+    let float = raw.is_float();
+    let p = raw.processor;
+    let channels = raw.analog_channels();
+    let per_frame = usize::from(h.analog_per_frame);
+    let per_channel = if channels == 0 {
+        0
+    } else if per_frame % channels != 0 {
+        return Err(invalid(
+            path,
+            format!(
+                "the header has {per_frame} analog samples per frame, which is not a multiple of the {channels} channels of ANALOG:USED"
+            ),
+        ));
+    } else {
+        per_frame / channels
+    };
+    let data_block = raw.data_block();
+    if data_block == 0 {
+        return Err(invalid(
+            path,
+            "neither the header nor POINT:DATA_START says where the data section starts",
+        ));
+    }
+    let start = 512 * (data_block - 1);
+    let frame_bytes = raw.bytes_per_frame();
+    let expected = raw.frames();
+    let have = bytes.len().saturating_sub(start);
+    let frames_read = if frame_bytes == 0 {
+        0
+    } else {
+        expected.min(have / frame_bytes)
+    };
+    if frames_read == 0 && expected > 0 && frame_bytes > 0 {
+        return Err(truncated(
+            path,
+            &format!("the data section ({expected} frames)"),
+            start.saturating_add(expected.saturating_mul(frame_bytes)),
+            bytes.len(),
+        ));
+    }
+
+    // Analog scaling.
+    let unsigned = raw
+        .get("ANALOG", "FORMAT")
+        .and_then(Param::text)
+        .is_some_and(|f| f.eq_ignore_ascii_case("UNSIGNED"));
+    let per_channel_values = |name: &str, default: f64, as_count: bool| -> Vec<f64> {
+        let v = raw
+            .get("ANALOG", name)
+            .and_then(|p| if as_count { p.counts() } else { p.numbers() })
+            .unwrap_or_default();
+        (0..channels)
+            .map(|c| v.get(c).copied().unwrap_or(default))
+            .collect()
+    };
+    let scale = per_channel_values("SCALE", 1.0, false);
+    let offset = per_channel_values("OFFSET", 0.0, unsigned);
+    let gen_scale = raw
+        .get("ANALOG", "GEN_SCALE")
         .and_then(Param::number)
-        .unwrap_or(0.0);
-    if used > 0.0 {
-        match raw.get("FORCE_PLATFORM", "CHANNEL") {
-            None => return Err(invalid(path, "FORCE_PLATFORM:CHANNEL is missing")),
-            Some(ch) => {
-                let n = ch.numbers().map_or(0, |v| v.len());
-                if n < used as usize * 6 {
-                    return Err(invalid(
-                        path,
-                        format!("FORCE_PLATFORM:CHANNEL has {n} entries for {used} plates"),
-                    ));
+        .unwrap_or(1.0);
+    let factor: Vec<f64> = scale.iter().map(|s| s * gen_scale).collect();
+
+    let frame_rate = raw.frame_rate();
+    let analog_rate_hz = match raw.get("ANALOG", "RATE").and_then(Param::number) {
+        Some(r) if r > 0.0 => r,
+        Some(r) if per_channel == 0 || frame_rate == 0.0 => r,
+        _ => frame_rate * per_channel as f64,
+    };
+
+    let n_points = usize::from(h.n_points);
+    let point_scale = if float { 1.0 } else { f64::from(h.scale).abs() };
+    let mut first: Vec<Option<[f64; 3]>> = vec![None; n_points];
+    let mut last: Vec<Option<[f64; 3]>> = vec![None; n_points];
+    let mut analog: Vec<Vec<f64>> = (0..channels)
+        .map(|_| Vec::with_capacity(frames_read * per_channel))
+        .collect();
+
+    let read = |at: usize| -> f64 {
+        if float {
+            f64::from(p.f32([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]]))
+        } else if unsigned {
+            f64::from(p.u16([bytes[at], bytes[at + 1]]))
+        } else {
+            f64::from(p.i16([bytes[at], bytes[at + 1]]))
+        }
+    };
+    let read_signed = |at: usize| -> f64 {
+        if float {
+            f64::from(p.f32([bytes[at], bytes[at + 1], bytes[at + 2], bytes[at + 3]]))
+        } else {
+            f64::from(p.i16([bytes[at], bytes[at + 1]]))
+        }
+    };
+    for frame in 0..frames_read {
+        let base = start + frame * frame_bytes;
+        for m in 0..n_points {
+            let at = base + m * 4 * word;
+            let xyz = [
+                read_signed(at) * point_scale,
+                read_signed(at + word) * point_scale,
+                read_signed(at + 2 * word) * point_scale,
+            ];
+            let residual = read_signed(at + 3 * word);
+            let valid = residual >= 0.0 && xyz.iter().all(|v| v.is_finite()) && xyz != [0.0; 3];
+            if valid {
+                if first[m].is_none() {
+                    first[m] = Some(xyz);
                 }
+                last[m] = Some(xyz);
+            }
+        }
+        let abase = base + n_points * 4 * word;
+        for s in 0..per_channel {
+            for (c, values) in analog.iter_mut().enumerate() {
+                let at = abase + (s * channels + c) * word;
+                values.push((read(at) - offset[c]) * factor[c]);
             }
         }
     }
-    Ok(())
-}
-
-/// Patches a copy of the file so that c3dio skips the events (takeoff does not use them):
-/// c3dio 0.8 indexes the header with the event count from `EVENT:USED` unchecked.
-pub(crate) fn without_events(raw: &Raw, bytes: &[u8]) -> Vec<u8> {
-    let mut out = bytes.to_vec();
-    // Header words 150 (key 12345 = events with labels) and 151 (event count).
-    for b in &mut out[298..302] {
-        *b = 0;
-    }
-    for p in raw
-        .params
+    let marker_moves = first
         .iter()
-        .filter(|p| p.group.eq_ignore_ascii_case("EVENT") && p.name.eq_ignore_ascii_case("USED"))
-    {
-        let width = match p.data {
-            Data::Int(_) => 2,
-            Data::Float(_) => 4,
-            _ => 1,
-        };
-        if let Some(slot) = out.get_mut(p.data_offset..p.data_offset + width) {
-            // Zero is 0 in every format (int, IEEE and DEC float).
-            slot.fill(0);
-        }
-    }
-    out
+        .zip(&last)
+        .map(|(a, b)| match (a, b) {
+            (Some(a), Some(b)) => Some([b[0] - a[0], b[1] - a[1], b[2] - a[2]]),
+            _ => None,
+        })
+        .collect();
+    Ok(Frames {
+        analog,
+        analog_rate_hz,
+        per_frame: per_channel,
+        frames_read,
+        frames_expected: expected,
+        marker_moves,
+    })
 }
