@@ -549,6 +549,10 @@ fn record(
     ))
 }
 
+fn n_points_any(raw: &Raw) -> bool {
+    raw.header.n_points > 0
+}
+
 /// Reads the data section: every analog channel, scaled, and how far each marker moved.
 /// A file that ends before the frames it announces is read as far as it goes
 /// (`frames_read < frames_expected`); the caller warns.
@@ -588,9 +592,17 @@ pub(crate) fn read_frames(path: &Path, raw: &Raw, bytes: &[u8]) -> Result<Frames
         expected.min(have / frame_bytes)
     };
     if frames_read == 0 && expected > 0 && frame_bytes > 0 {
+        let what = if n_points_any(raw) {
+            format!(
+                "the marker data the header announces ({expected} frames of {} markers)",
+                h.n_points
+            )
+        } else {
+            format!("the data section ({expected} frames)")
+        };
         return Err(truncated(
             path,
-            &format!("the data section ({expected} frames)"),
+            &what,
             start.saturating_add(expected.saturating_mul(frame_bytes)),
             bytes.len(),
         ));

@@ -1,18 +1,18 @@
-//! Small synthetic C3D files with known forces, written with c3dio, for the tests.
-
-use c3dio::prelude::*;
-use c3dio::{ForcePlatform, ForcePlatformCorners, ForcePlatformOrigin};
+//! Small synthetic C3D files with known forces, written byte by byte for the tests: every
+//! processor format (Intel, DEC, SGI/MIPS), integer or floating point, plate types 1 to 4,
+//! the parameter section at any block, analog-only files.
 
 use super::plate::{cross, plate_axes, V3};
+use super::raw::Processor;
 
 /// One synthetic plate.
 #[derive(Clone)]
 pub(crate) struct PlateSpec {
-    /// 2 or 4 (or 1 for an unsupported plate).
+    /// 1 to 4 (any other number is written as it is, for an unsupported plate).
     pub plate_type: u8,
     /// Corners in mm.
     pub corners: [V3; 4],
-    /// ORIGIN as stored, mm.
+    /// ORIGIN as stored, mm (type 3: the sensor offsets a, b and az0).
     pub origin: V3,
     /// Ground-reaction force on the athlete in the lab, N, per sample.
     pub grf_lab: Vec<V3>,
@@ -58,9 +58,9 @@ fn solve_upper(c: &[[f64; 6]; 6], b: [f64; 6]) -> [f64; 6] {
     x
 }
 
-/// The six channel values of a plate at sample `i` (forces N, moments N·mm or, for type 4,
-/// volts).
-fn channels(p: &PlateSpec, i: usize) -> [f64; 6] {
+/// The channel values of a plate at sample `i`: type 1 N, mm, N·mm; type 2 N and N·mm;
+/// type 3 the eight Kistler forces, N; type 4 volts (N·m through the calibration).
+pub(crate) fn channels(p: &PlateSpec, i: usize) -> Vec<f64> {
     let axes = plate_axes(&p.corners).expect("test corners span a plane");
     let dot = |a: V3, b: V3| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
     let to_plate = |v: V3| [dot(axes[0], v), dot(axes[1], v), dot(axes[2], v)];
@@ -69,7 +69,9 @@ fn channels(p: &PlateSpec, i: usize) -> [f64; 6] {
     // Surface centre relative to the transducer origin (plate axes, m), as the reader has it.
     let o = p.origin;
     let mut offset = [o[0] / 1000.0, o[1] / 1000.0, o[2] / 1000.0];
-    if offset[2] > 0.0 {
+    if p.plate_type == 3 {
+        offset = [0.0, 0.0, -offset[2].abs()];
+    } else if offset[2] > 0.0 {
         offset = [-offset[0], -offset[1], -offset[2]];
     }
     let centre: V3 = std::array::from_fn(|k| p.corners.iter().map(|c| c[k]).sum::<f64>() / 4000.0);
@@ -78,20 +80,162 @@ fn channels(p: &PlateSpec, i: usize) -> [f64; 6] {
     let at = [offset[0] + rel[0], offset[1] + rel[1], offset[2]];
     let m = cross(at, f);
     let m = [m[0], m[1], m[2] + p.tz];
-    let fm = [
-        f[0],
-        f[1],
-        f[2],
-        m[0] * 1000.0,
-        m[1] * 1000.0,
-        m[2] * 1000.0,
-    ];
-    if p.plate_type == 4 {
-        // Type 4 moments are in N·(POINT:UNITS) = N·m here: undo the × 1000.
-        let fm = [fm[0], fm[1], fm[2], m[0], m[1], m[2]];
-        solve_upper(&cal_matrix(), fm)
-    } else {
-        fm
+    match p.plate_type {
+        1 => vec![
+            f[0],
+            f[1],
+            f[2],
+            rel[0] * 1000.0,
+            rel[1] * 1000.0,
+            p.tz * 1000.0,
+        ],
+        3 => {
+            // One of the eight-channel loads with this force and moment (see
+            // `plate::kistler`): fy14 = fy23, and fz1 − fz2 + fz3 − fz4 = 0.
+            let (a, b) = (o[0].abs() / 1000.0, o[1].abs() / 1000.0);
+            let (x, y) = (m[0] / b, m[1] / a);
+            vec![
+                f[0] / 2.0 - m[2] / (2.0 * b),
+                f[0] / 2.0 + m[2] / (2.0 * b),
+                f[1] / 2.0,
+                f[1] / 2.0,
+                (f[2] + x - y) / 4.0,
+                (f[2] + x + y) / 4.0,
+                (f[2] - x + y) / 4.0,
+                (f[2] - x - y) / 4.0,
+            ]
+        }
+        // Type 4 moments are in N·(POINT:UNITS) = N·m here.
+        4 => solve_upper(&cal_matrix(), [f[0], f[1], f[2], m[0], m[1], m[2]]).to_vec(),
+        _ => vec![
+            f[0],
+            f[1],
+            f[2],
+            m[0] * 1000.0,
+            m[1] * 1000.0,
+            m[2] * 1000.0,
+        ],
+    }
+}
+
+/// How a synthetic file is laid out.
+#[derive(Clone, Debug)]
+pub(crate) struct FileLayout {
+    pub processor: Processor,
+    /// Floating point (else 16-bit integers).
+    pub float: bool,
+    /// Block of the parameter section (2 in most files; more puts empty blocks before it).
+    pub param_block: u8,
+    /// A frame rate of 0 in the header and in POINT:RATE: an analog-only file.
+    pub no_frame_rate: bool,
+    /// Write the counts (`USED`, `CHANNEL`, `TYPE`) as bytes, not 16-bit integers.
+    pub counts_as_bytes: bool,
+    /// ANALOG:SCALE of force (and type-3, type-4) channels; integer files need one that
+    /// keeps the values in range.
+    pub force_scale: f64,
+    /// ANALOG:SCALE of moment and COP channels.
+    pub other_scale: f64,
+}
+
+impl Default for FileLayout {
+    fn default() -> Self {
+        FileLayout {
+            processor: Processor::Intel,
+            float: true,
+            param_block: 2,
+            no_frame_rate: false,
+            counts_as_bytes: false,
+            force_scale: 1.0,
+            other_scale: 1.0,
+        }
+    }
+}
+
+impl FileLayout {
+    fn u16(&self, v: u16) -> [u8; 2] {
+        match self.processor {
+            Processor::Mips => v.to_be_bytes(),
+            _ => v.to_le_bytes(),
+        }
+    }
+
+    fn f32(&self, v: f32) -> [u8; 4] {
+        match self.processor {
+            Processor::Intel => v.to_le_bytes(),
+            Processor::Mips => v.to_be_bytes(),
+            Processor::Dec => {
+                let l = (v * 4.0).to_le_bytes();
+                [l[2], l[3], l[0], l[1]]
+            }
+        }
+    }
+
+    /// The value a channel holds after storage: f32, or the nearest multiple of `scale`.
+    pub(crate) fn stored(&self, v: f64, scale: f64) -> f64 {
+        if self.float {
+            f64::from((v / scale) as f32) * scale
+        } else {
+            (v / scale).round().clamp(-32768.0, 32767.0) * scale
+        }
+    }
+}
+
+/// A parameter value to write.
+enum Value {
+    Int(Vec<i16>),
+    Byte(Vec<u8>),
+    Float(Vec<f32>),
+    /// Strings padded to a common width.
+    Text(Vec<String>),
+}
+
+struct Params {
+    layout: FileLayout,
+    bytes: Vec<u8>,
+}
+
+impl Params {
+    fn group(&mut self, id: i8, name: &str) {
+        self.bytes.push(name.len() as u8);
+        self.bytes.push((-id) as u8);
+        self.bytes.extend(name.as_bytes());
+        self.bytes.extend(self.layout.u16(3));
+        self.bytes.push(0);
+    }
+
+    fn param(&mut self, id: i8, name: &str, dims: &[u8], value: Value) {
+        let (ty, data): (i8, Vec<u8>) = match value {
+            Value::Int(v) => (2, v.iter().flat_map(|&x| self.layout.u16(x as u16)).collect()),
+            Value::Byte(v) => (1, v),
+            Value::Float(v) => (4, v.iter().flat_map(|&x| self.layout.f32(x)).collect()),
+            Value::Text(v) => {
+                let w = usize::from(dims[0]);
+                (
+                    -1,
+                    v.iter()
+                        .flat_map(|s| format!("{s:w$}").into_bytes().into_iter().take(w))
+                        .collect(),
+                )
+            }
+        };
+        self.bytes.push(name.len() as u8);
+        self.bytes.push(id as u8);
+        self.bytes.extend(name.as_bytes());
+        let off = 2 + 1 + 1 + dims.len() + data.len() + 1;
+        self.bytes.extend(self.layout.u16(off as u16));
+        self.bytes.push(ty as u8);
+        self.bytes.push(dims.len() as u8);
+        self.bytes.extend(dims);
+        self.bytes.extend(data);
+        self.bytes.push(0);
+    }
+
+    fn count(&mut self, id: i8, name: &str, dims: &[u8], v: Vec<u16>) {
+        if self.layout.counts_as_bytes {
+            self.param(id, name, dims, Value::Byte(v.iter().map(|&x| x as u8).collect()));
+        } else {
+            self.param(id, name, dims, Value::Int(v.iter().map(|&x| x as i16).collect()));
+        }
     }
 }
 
@@ -131,104 +275,201 @@ pub(crate) fn write_frames(
     declare_plates: bool,
     per_frame: usize,
 ) {
-    let mut c = C3d::new();
-    for g in [
-        "POINT",
-        "ANALOG",
-        "FORCE_PLATFORM",
-        "EVENT",
-        "EVENT_CONTEXT",
-        "MANUFACTURER",
-        "SEG",
-        "TRIAL",
-    ] {
-        c.parameters.insert_group(g, String::new());
+    let layout = FileLayout {
+        force_scale: f64::from(scale),
+        other_scale: f64::from(scale),
+        ..FileLayout::default()
+    };
+    let bytes = file_bytes(&layout, rate, plates, body_mass, declare_plates, per_frame);
+    std::fs::write(path, bytes).expect("the test file is written");
+}
+
+/// The ANALOG:SCALE of channel `j` of a plate of `plate_type`.
+pub(crate) fn channel_scale(layout: &FileLayout, plate_type: u8, j: usize) -> f64 {
+    if matches!(plate_type, 3 | 4) || j < 3 {
+        layout.force_scale
+    } else {
+        layout.other_scale
     }
-    if let Some(m) = body_mass {
-        c.parameters
-            .insert("PROCESSING", "BODYMASS", Parameter::float(m));
-    }
+}
+
+/// The bytes of a C3D file (see [`write_frames`]) laid out as `layout` says.
+pub(crate) fn file_bytes(
+    layout: &FileLayout,
+    rate: f64,
+    plates: &[PlateSpec],
+    body_mass: Option<f32>,
+    declare_plates: bool,
+    per_frame: usize,
+) -> Vec<u8> {
     let n = plates.first().map_or(0, |p| p.grf_lab.len());
     assert_eq!(n % per_frame, 0);
-    let type4 = plates.iter().any(|p| p.plate_type == 4);
-    c.points.frame_rate = (rate / per_frame as f64) as f32;
-    c.points.first_frame = 1;
-    c.points.last_frame = (n / per_frame) as u16;
-    c.points.scale_factor = 1.0;
-    c.points.units = if type4 {
-        ['m', ' ', ' ', ' ']
-    } else {
-        ['m', 'm', ' ', ' ']
-    };
-    let nch = 6 * plates.len();
-    c.analog.rate = rate as f32;
-    c.analog.samples_per_channel_per_frame = per_frame as u16;
-    c.analog.samples_per_frame = (per_frame * nch) as u16;
-    c.analog.labels = (0..nch).map(|i| format!("CH{i}")).collect();
-    c.analog.descriptions = vec![String::new(); nch];
-    c.analog.units = plates
+    let frames = n / per_frame;
+    let widths: Vec<usize> = plates
         .iter()
-        .flat_map(|p| {
-            if p.plate_type == 4 {
-                vec!["V"; 6]
-            } else {
-                vec!["N", "N", "N", "Nmm", "Nmm", "Nmm"]
-            }
-        })
-        .map(str::to_string)
+        .map(|p| if p.plate_type == 3 { 8 } else { 6 })
         .collect();
-    c.analog.scales = vec![scale; nch];
-    c.analog.gen_scale = 1.0;
-    c.analog.offset = AnalogOffset::Signed(vec![0; nch]);
-    c.analog.bits = 16;
-    for i in 0..n {
-        let row: Vec<f64> = plates.iter().flat_map(|p| channels(p, i)).collect();
-        c.analog.push_row(row);
+    let nch: usize = widths.iter().sum();
+    let type4 = plates.iter().any(|p| p.plate_type == 4);
+    // Lengths in m when a type-4 plate's moments are in N·m, else mm.
+    let unit = if type4 { 0.001 } else { 1.0 };
+    let frame_rate = if layout.no_frame_rate {
+        0.0
+    } else {
+        (rate / per_frame as f64) as f32
+    };
+
+    let mut p = Params {
+        layout: layout.clone(),
+        bytes: Vec::new(),
+    };
+    p.group(1, "POINT");
+    p.group(2, "ANALOG");
+    p.group(3, "FORCE_PLATFORM");
+    p.group(4, "PROCESSING");
+    p.count(1, "USED", &[], vec![0]);
+    p.param(1, "SCALE", &[], Value::Float(vec![-1.0]));
+    p.param(1, "RATE", &[], Value::Float(vec![frame_rate]));
+    p.count(1, "FRAMES", &[], vec![frames as u16]);
+    let units = if type4 { "m" } else { "mm" };
+    p.param(1, "UNITS", &[2], Value::Text(vec![units.to_string()]));
+    p.count(2, "USED", &[], vec![nch as u16]);
+    p.param(2, "RATE", &[], Value::Float(vec![rate as f32]));
+    p.param(2, "GEN_SCALE", &[], Value::Float(vec![1.0]));
+    let mut scales = Vec::new();
+    let mut ch_units = Vec::new();
+    for pl in plates {
+        for j in 0..if pl.plate_type == 3 { 8 } else { 6 } {
+            scales.push(channel_scale(layout, pl.plate_type, j) as f32);
+            ch_units.push(match (pl.plate_type, j) {
+                (4, _) => "V",
+                (3, _) | (_, 0..=2) => "N",
+                (1, 3 | 4) => "mm",
+                _ => "Nmm",
+            });
+        }
     }
-    for (k, p) in plates.iter().enumerate().filter(|_| declare_plates) {
-        let mut fp = ForcePlatform {
-            plate_type: match p.plate_type {
-                1 => ForcePlatformType::Type1,
-                4 => ForcePlatformType::Type4,
-                _ => ForcePlatformType::Type2,
-            },
-            ..ForcePlatform::default()
-        };
-        let mut corners = ForcePlatformCorners::new();
-        let unit = if type4 { 0.001 } else { 1.0 };
-        for j in 0..4 {
-            corners[j] = p.corners[j].map(|v| (v * unit) as f32);
+    p.param(2, "SCALE", &[nch as u8], Value::Float(scales.clone()));
+    p.param(2, "OFFSET", &[nch as u8], Value::Int(vec![0; nch]));
+    p.param(
+        2,
+        "UNITS",
+        &[4, nch as u8],
+        Value::Text(ch_units.iter().map(|s| s.to_string()).collect()),
+    );
+    p.param(
+        2,
+        "LABELS",
+        &[4, nch as u8],
+        Value::Text((0..nch).map(|i| format!("CH{i}")).collect()),
+    );
+    p.param(2, "FORMAT", &[6], Value::Text(vec!["SIGNED".to_string()]));
+    p.count(2, "BITS", &[], vec![16]);
+    let np = if declare_plates { plates.len() } else { 0 };
+    p.count(3, "USED", &[], vec![np as u16]);
+    if np > 0 {
+        p.count(
+            3,
+            "TYPE",
+            &[np as u8],
+            plates.iter().map(|pl| u16::from(pl.plate_type)).collect(),
+        );
+        let corners: Vec<f32> = plates
+            .iter()
+            .flat_map(|pl| pl.corners.iter().flatten().map(|v| (v * unit) as f32))
+            .collect();
+        p.param(3, "CORNERS", &[3, 4, np as u8], Value::Float(corners));
+        let origin: Vec<f32> = plates
+            .iter()
+            .flat_map(|pl| pl.origin.iter().map(|v| (v * unit) as f32))
+            .collect();
+        p.param(3, "ORIGIN", &[3, np as u8], Value::Float(origin));
+        let mut channel = Vec::new();
+        let mut next = 1u16;
+        for w in &widths {
+            for r in 0..8 {
+                channel.push(if r < *w { next + r as u16 } else { 0 });
+            }
+            next += *w as u16;
         }
-        fp.corners = corners;
-        let mut origin = ForcePlatformOrigin::new();
-        for j in 0..3 {
-            origin[j] = (p.origin[j] * unit) as f32;
-        }
-        fp.origin = origin;
-        let base = (6 * k + 1) as u8;
-        fp.channels = [base, base + 1, base + 2, base + 3, base + 4, base + 5, 0, 0];
+        p.count(3, "CHANNEL", &[8, np as u8], channel);
+        p.count(3, "ZERO", &[2], vec![0, 0]);
         if type4 {
-            // c3dio writes matrix[i] as values 6i..6i+5; C3D stores element (row r,
-            // column j) at 6j + r: so matrix[j][r] = C[r][j].
+            // Element (row r, column j) of plate k at 36k + 6j + r.
             let cal = cal_matrix();
-            let mut m = [[0.0f32; 6]; 6];
-            for (j, row) in m.iter_mut().enumerate() {
-                for (r, v) in row.iter_mut().enumerate() {
-                    *v = if p.plate_type == 4 {
-                        cal[r][j] as f32
-                    } else if r == j {
-                        1.0
-                    } else {
-                        0.0
-                    };
+            let mut m = Vec::new();
+            for pl in plates {
+                for j in 0..6 {
+                    for (r, row) in cal.iter().enumerate() {
+                        m.push(if pl.plate_type == 4 {
+                            row[j] as f32
+                        } else if r == j {
+                            1.0
+                        } else {
+                            0.0
+                        });
+                    }
                 }
             }
-            fp.cal_matrix = Some(m);
+            p.param(3, "CAL_MATRIX", &[6, 6, np as u8], Value::Float(m));
         }
-        c.forces.force_platforms.push(fp);
     }
-    c.write(path.to_str().expect("test paths are UTF-8"))
-        .expect("c3dio writes the test file");
+    if let Some(m) = body_mass {
+        p.param(4, "BODYMASS", &[], Value::Float(vec![m]));
+    }
+    let mut params = vec![0u8, 0, 0, 83 + processor_code(layout.processor)];
+    params.extend(p.bytes);
+    params.extend([0, 0]);
+    let blocks = params.len().div_ceil(512);
+    params[2] = blocks as u8;
+    params.resize(blocks * 512, 0);
+
+    let param_block = usize::from(layout.param_block);
+    let data_block = param_block + blocks;
+    let mut out = vec![0u8; 512];
+    out[0] = layout.param_block;
+    out[1] = 0x50;
+    let words: [(usize, u16); 7] = [
+        (2, 0),
+        (4, (nch * per_frame) as u16),
+        (6, 1),
+        (8, frames as u16),
+        (10, 0),
+        (16, data_block as u16),
+        (18, per_frame as u16),
+    ];
+    for (at, v) in words {
+        out[at..at + 2].copy_from_slice(&layout.u16(v));
+    }
+    let point_scale = if layout.float { -1.0 } else { 1.0 };
+    out[12..16].copy_from_slice(&layout.f32(point_scale));
+    out[20..24].copy_from_slice(&layout.f32(frame_rate));
+    out.resize(512 * (param_block - 1), 0);
+    out.extend(params);
+    for i in 0..n {
+        for pl in plates {
+            for (j, v) in channels(pl, i).into_iter().enumerate() {
+                let s = channel_scale(layout, pl.plate_type, j);
+                if layout.float {
+                    out.extend(layout.f32((v / s) as f32));
+                } else {
+                    let q = (v / s).round().clamp(-32768.0, 32767.0) as i16;
+                    out.extend(layout.u16(q as u16));
+                }
+            }
+        }
+    }
+    let len = out.len().div_ceil(512) * 512;
+    out.resize(len, 0);
+    out
+}
+
+fn processor_code(p: Processor) -> u8 {
+    match p {
+        Processor::Intel => 1,
+        Processor::Dec => 2,
+        Processor::Mips => 3,
+    }
 }
 
 /// A take-off-like contact at `rate`: `pre` s flight, `tc` s contact, `post` s flight.

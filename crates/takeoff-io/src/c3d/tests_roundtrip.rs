@@ -1,8 +1,8 @@
-//! C3D files written with c3dio, with known forces, read back.
+//! Synthetic C3D files (`testfile`), with known forces, read back.
 
 use std::path::{Path, PathBuf};
 
-use super::testfile::{contact, dorn_corners, write, write_with, PlateSpec};
+use super::testfile::{self, contact, dorn_corners, write, write_with, PlateSpec};
 use super::*;
 use crate::error::IoError;
 use crate::read::read_trial_file;
@@ -130,7 +130,7 @@ fn type4_calibration_matrix_round_trip_to_1e_3_newton() {
 fn analog_scale_is_applied_exactly_once() {
     let dir = tempfile::tempdir().unwrap();
     let plates = two_plates(1.0, 2);
-    // c3dio stores value / SCALE and reads (value − OFFSET)·SCALE·GEN_SCALE.
+    // The writer stores value / SCALE; the reader takes (value − OFFSET)·SCALE·GEN_SCALE.
     let path = tmp(&dir, "scaled.c3d");
     write(&path, RATE, &plates, 0.25, None);
     let trial = read_trial_file(&path, &C3dOptions::default()).unwrap();
@@ -294,8 +294,9 @@ fn plate_number_out_of_range_and_unsupported_type() {
     assert!(matches!(err, IoError::C3dPlateOutOfRange { .. }), "{err}");
 
     let mut plates = two_plates(1.0, 2);
-    plates[0].plate_type = 1;
-    let path = tmp(&dir, "type1.c3d");
+    // TYPE 5 (eight channels through a calibration matrix) is not read.
+    plates[0].plate_type = 5;
+    let path = tmp(&dir, "type5.c3d");
     write(&path, RATE, &plates, 1.0, None);
     let err = read_trial_file(
         &path,
@@ -310,7 +311,7 @@ fn plate_number_out_of_range_and_unsupported_type() {
             err,
             IoError::C3dUnsupportedPlate {
                 plate: 1,
-                plate_type: 1,
+                plate_type: 5,
                 ..
             }
         ),
@@ -336,7 +337,8 @@ fn truncated_files() {
     let path = tmp(&dir, "full.c3d");
     write(&path, RATE, &two_plates(1.0, 2), 1.0, None);
     let bytes = std::fs::read(&path).unwrap();
-    for cut in [0, 100, 511, 700, 1100, bytes.len() - 1, bytes.len() - 2000] {
+    // Cut in the header or the parameter section: an error.
+    for cut in [0, 100, 511, 700, 1023] {
         let err = parse_trial_c3d(Path::new("jump.c3d"), &bytes[..cut], &C3dOptions::default())
             .unwrap_err();
         assert!(
@@ -349,20 +351,40 @@ fn truncated_files() {
             "{err}"
         );
     }
+    // Cut in the data section: read as far as it goes, with a warning. The file has 12
+    // channels × 4 samples per frame × 4 bytes = 192 bytes per frame (1 kHz: 4 ms).
+    let data_start = 512 * (usize::from(bytes[16]) - 1);
+    let frames = usize::from(u16::from_le_bytes([bytes[8], bytes[9]]));
+    let whole = parse_trial_c3d(Path::new("jump.c3d"), &bytes, &C3dOptions::default()).unwrap();
+    assert!(whole.warnings.is_empty(), "{:?}", whole.warnings);
+    let cut = data_start + 192 * (frames - 3) + 100;
+    let short = parse_trial_c3d(Path::new("jump.c3d"), &bytes[..cut], &C3dOptions::default())
+        .unwrap();
+    assert_eq!(short.len(), whole.len() - 12);
+    assert_eq!(short.fy_n[..], whole.fy_n[..short.len()]);
+    let [crate::TrialWarning::C3dTruncated {
+        frames_read,
+        frames_expected,
+        missing_s,
+    }] = short.warnings[..]
+    else {
+        panic!("{:?}", short.warnings)
+    };
+    assert_eq!(frames_expected - frames_read, 3);
+    assert!((missing_s.unwrap() - 0.012).abs() < 1e-9);
+    let text = short.warnings[0].to_string();
+    assert!(
+        text.starts_with("the C3D file ends 3 frames, 0.012 s before the"),
+        "{text}"
+    );
+    // Cut before the first whole frame: nothing to read.
     let err = parse_trial_c3d(
         Path::new("jump.c3d"),
-        &bytes[..bytes.len() - 1],
+        &bytes[..data_start + 100],
         &C3dOptions::default(),
     )
     .unwrap_err();
-    assert!(
-        err.to_string().contains(&format!(
-            "needs {} bytes but the file has {}",
-            bytes.len(),
-            bytes.len() - 1
-        )),
-        "{err}"
-    );
+    assert!(matches!(err, IoError::C3dTruncated { .. }), "{err}");
 }
 
 #[test]
@@ -371,7 +393,7 @@ fn header_announcing_huge_marker_data_is_rejected_before_allocating() {
     let path = tmp(&dir, "full.c3d");
     write(&path, RATE, &two_plates(1.0, 2), 1.0, None);
     let mut bytes = std::fs::read(&path).unwrap();
-    // 65535 markers × 65535 frames would be a grid of about 100 GB in c3dio.
+    // 65535 markers × 65535 frames: about 69 GB of data announced; nothing is allocated.
     bytes[2..4].copy_from_slice(&u16::MAX.to_le_bytes());
     bytes[6..8].copy_from_slice(&1u16.to_le_bytes());
     bytes[8..10].copy_from_slice(&u16::MAX.to_le_bytes());
@@ -393,34 +415,26 @@ fn not_a_c3d_file() {
 }
 
 #[test]
-fn damaged_files_never_panic_and_never_reach_c3dio_unchecked() {
-    // Deterministic mutations of a valid file: single bytes set to extreme values in the
-    // header and the parameter section, and truncations.
+fn damaged_files_never_panic() {
+    // Deterministic mutations of a valid file: single bytes of the header and the
+    // parameter section set to extreme values. Each read returns Ok or Err (a panic fails
+    // the test).
     let dir = tempfile::tempdir().unwrap();
     let path = tmp(&dir, "m.c3d");
     write(&path, RATE, &two_plates(1.0, 2), 1.0, Some(70.0));
     let bytes = std::fs::read(&path).unwrap();
     let param_end = 512 * (usize::from(bytes[16]) - 1);
-    let mut fallback = 0;
+    let mut errors = 0;
     for at in 0..param_end {
         for value in [0u8, 1, 0x7f, 0x80, 0xff] {
             let mut m = bytes.clone();
             m[at] = value;
-            if let Err(IoError::C3dInvalid { problem, .. }) =
-                parse_trial_c3d(&path, &m, &C3dOptions::default())
-            {
-                if problem == "c3dio failed on this file" {
-                    fallback += 1;
-                }
+            if parse_trial_c3d(&path, &m, &C3dOptions::default()).is_err() {
+                errors += 1;
             }
         }
     }
-    // A mutation that gets past the checks and still makes c3dio panic is caught, but
-    // should be rare: each one is a missing check.
-    assert!(
-        fallback == 0,
-        "{fallback} mutations were caught only by catch_unwind"
-    );
+    assert!(errors > 0);
 }
 
 #[test]
@@ -543,14 +557,42 @@ fn an_unloaded_plate_is_called_so_not_not_newtons() {
 }
 
 #[test]
-fn c3dio_errors_are_plain_words() {
-    let e = c3dio::C3dParseError::InvalidParameterFormat("FORCE_PLATFORM_TYPE".to_string());
-    assert_eq!(
-        c3dio_words(&e),
-        "the parameter FORCE_PLATFORM:TYPE is malformed"
+fn messages_never_show_the_readers_internals() {
+    // The example: a parameter stored as a byte where 16-bit integers are usual.
+    let dir = tempfile::tempdir().unwrap();
+    let path = tmp(&dir, "bytes.c3d");
+    let layout = testfile::FileLayout {
+        counts_as_bytes: true,
+        ..testfile::FileLayout::default()
+    };
+    let plates = two_plates(1.0, 2);
+    std::fs::write(
+        &path,
+        testfile::file_bytes(&layout, RATE, &plates, None, true, 4),
+    )
+    .unwrap();
+    let trial = read_trial_file(&path, &C3dOptions::default()).unwrap();
+    assert!(max_errors(&trial, &plates[1]).0 < 1e-3);
+    // A plate whose CHANNEL names a channel the file lacks: in the format's words.
+    let mut bytes = std::fs::read(&path).unwrap();
+    let raw = raw::parse(&path, &bytes).unwrap();
+    let at = raw.get("FORCE_PLATFORM", "CHANNEL").unwrap().data_offset;
+    bytes[at] = 99;
+    let err = parse_trial_c3d(
+        &path,
+        &bytes,
+        &C3dOptions {
+            plate: Some(1),
+            travel: None,
+        },
+    )
+    .unwrap_err();
+    let msg = err.to_string();
+    assert!(
+        msg.contains("FORCE_PLATFORM:CHANNEL of plate 1 names analog channel 99, but the file has 12"),
+        "{msg}"
     );
-    let e = c3dio::C3dParseError::MissingParameter("ANALOG_RATE".to_string());
-    assert_eq!(c3dio_words(&e), "the parameter ANALOG:RATE is missing");
-    let e = c3dio::C3dParseError::NumFramesMismatch(3, 4);
-    assert!(!c3dio_words(&e).contains("NumFrames"));
+    for internal in ["Byte(", "Int(", "Float(", "InvalidData", "{", "u16"] {
+        assert!(!msg.contains(internal), "{msg}");
+    }
 }

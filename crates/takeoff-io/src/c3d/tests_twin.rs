@@ -5,8 +5,9 @@
 //! CSV of one trial can be held to the same ladder (`tests/nested.rs`).
 //!
 //! Made by [`write_twin`] from the CSV alone (deterministic: the same
-//! samples on every run; the bytes differ in the order of the parameter
-//! groups, which c3dio writes in hash order). To write it again after a change of the CSV or of the
+//! samples on every run; the committed file was written by c3dio, before
+//! takeoff wrote its test files itself, so its bytes differ from a fresh
+//! one's in the parameter section). To write it again after a change of the CSV or of the
 //! writer: `TAKEOFF_WRITE_TWIN=1 cargo test --release -p takeoff-io twin`.
 
 use std::path::{Path, PathBuf};
@@ -65,8 +66,8 @@ fn write_twin(csv: &Path, out: &Path) {
 
 #[test]
 fn the_c3d_twin_is_what_its_generator_writes() {
-    // c3dio writes its parameter groups in hash order, so two runs differ in
-    // bytes; what they hold is compared: every sample of every channel and
+    // The committed file and a fresh one differ in the bytes of their
+    // parameter sections; what they hold is compared: every sample of every channel and
     // the rate, exactly (the committed file's metadata are its sidecar's).
     let (csv, twin) = paths();
     if std::env::var_os("TAKEOFF_WRITE_TWIN").is_some() {
