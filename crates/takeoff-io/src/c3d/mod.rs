@@ -270,7 +270,7 @@ fn describe_plates(path: &Path, raw: &Raw, length_scale: f64) -> Result<Vec<Plat
         .get("FORCE_PLATFORM", "USED")
         .and_then(raw::Param::count)
         .unwrap_or(0.0);
-    if !(used >= 1.0) {
+    if used.is_nan() || used < 1.0 {
         return Ok(Vec::new());
     }
     let n = used as usize;

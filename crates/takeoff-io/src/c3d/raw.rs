@@ -363,23 +363,23 @@ pub(crate) fn parse(path: &Path, bytes: &[u8]) -> Result<Raw, IoError> {
         0x54 => Processor::Intel,
         0x55 => Processor::Dec,
         0x56 => Processor::Mips,
-        other => {
-            match guess_processor(bytes) {
-                Some(p) => {
-                    notes.push(format!(
+        other => match guess_processor(bytes) {
+            Some(p) => {
+                notes.push(format!(
                     "the parameter section names no processor (byte {other}); read as {}, the format in which its header makes sense",
                     p.name()
                 ));
-                    p
-                }
-                None => return Err(invalid(
+                p
+            }
+            None => {
+                return Err(invalid(
                     path,
                     format!(
                         "unknown processor type {other} (84 Intel, 85 DEC or 86 SGI/MIPS expected)"
                     ),
-                )),
+                ))
             }
-        }
+        },
     };
     let w = |i: usize| processor.u16([bytes[i], bytes[i + 1]]);
     let f = |i: usize| processor.f32([bytes[i], bytes[i + 1], bytes[i + 2], bytes[i + 3]]);
@@ -586,11 +586,9 @@ pub(crate) fn read_frames(path: &Path, raw: &Raw, bytes: &[u8]) -> Result<Frames
     let frame_bytes = raw.bytes_per_frame();
     let expected = raw.frames();
     let have = bytes.len().saturating_sub(start);
-    let frames_read = if frame_bytes == 0 {
-        0
-    } else {
-        expected.min(have / frame_bytes)
-    };
+    let frames_read = have
+        .checked_div(frame_bytes)
+        .map_or(0, |whole| expected.min(whole));
     if frames_read == 0 && expected > 0 && frame_bytes > 0 {
         let what = if n_points_any(raw) {
             format!(

@@ -205,7 +205,10 @@ impl Params {
 
     fn param(&mut self, id: i8, name: &str, dims: &[u8], value: Value) {
         let (ty, data): (i8, Vec<u8>) = match value {
-            Value::Int(v) => (2, v.iter().flat_map(|&x| self.layout.u16(x as u16)).collect()),
+            Value::Int(v) => (
+                2,
+                v.iter().flat_map(|&x| self.layout.u16(x as u16)).collect(),
+            ),
             Value::Byte(v) => (1, v),
             Value::Float(v) => (4, v.iter().flat_map(|&x| self.layout.f32(x)).collect()),
             Value::Text(v) => {
@@ -232,9 +235,19 @@ impl Params {
 
     fn count(&mut self, id: i8, name: &str, dims: &[u8], v: Vec<u16>) {
         if self.layout.counts_as_bytes {
-            self.param(id, name, dims, Value::Byte(v.iter().map(|&x| x as u8).collect()));
+            self.param(
+                id,
+                name,
+                dims,
+                Value::Byte(v.iter().map(|&x| x as u8).collect()),
+            );
         } else {
-            self.param(id, name, dims, Value::Int(v.iter().map(|&x| x as i16).collect()));
+            self.param(
+                id,
+                name,
+                dims,
+                Value::Int(v.iter().map(|&x| x as i16).collect()),
+            );
         }
     }
 }

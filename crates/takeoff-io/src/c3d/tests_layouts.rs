@@ -8,8 +8,7 @@ use std::path::Path;
 
 use super::raw::Processor;
 use super::testfile::{
-    cal_matrix, channel_scale, channels, contact, dorn_corners, file_bytes, FileLayout,
-    PlateSpec,
+    cal_matrix, channel_scale, channels, contact, dorn_corners, file_bytes, FileLayout, PlateSpec,
 };
 use super::*;
 
@@ -23,14 +22,7 @@ fn plates(plate_type: u8) -> Vec<PlateSpec> {
     } else {
         [4.0, -6.0, 69.0]
     };
-    let (grf, cop) = contact(
-        RATE,
-        0.05,
-        0.15,
-        0.05,
-        [0.0, 1.0, 0.0],
-        [0.33, -3.257, 0.0],
-    );
+    let (grf, cop) = contact(RATE, 0.05, 0.15, 0.05, [0.0, 1.0, 0.0], [0.33, -3.257, 0.0]);
     let idle = PlateSpec {
         plate_type,
         corners: dorn_corners(902.0),
@@ -91,7 +83,7 @@ fn read(bytes: &[u8]) -> Result<Trial, IoError> {
 fn errors(trial: &Trial, layout: &FileLayout, plate: &PlateSpec) -> (f64, f64) {
     let fz = trial.channel("fz_N").unwrap();
     let (mut stored, mut truth) = (0.0f64, 0.0f64);
-    for i in 0..trial.len() {
+    for (i, &fz_i) in fz.iter().enumerate() {
         let ch: Vec<f64> = channels(plate, i)
             .iter()
             .enumerate()
@@ -103,12 +95,12 @@ fn errors(trial: &Trial, layout: &FileLayout, plate: &PlateSpec) -> (f64, f64) {
         stored = stored
             .max((trial.fx_n[i] - fx).abs())
             .max((trial.fy_n[i] - fy).abs())
-            .max((fz[i] - fzz).abs());
+            .max((fz_i - fzz).abs());
         let g = plate.grf_lab[i];
         truth = truth
             .max((trial.fx_n[i] - g[1]).abs())
             .max((trial.fy_n[i] - g[2]).abs())
-            .max((fz[i] - g[0]).abs());
+            .max((fz_i - g[0]).abs());
     }
     (stored, truth)
 }
@@ -254,7 +246,9 @@ fn the_listing_names_types_loads_and_the_mass_source() {
     }
     match &c.plates[2].load {
         PlateLoad::Unreadable { reason } => assert!(
-            reason.starts_with("plate 3 is of TYPE 6, which takeoff does not read (it reads types 1 to 4)"),
+            reason.starts_with(
+                "plate 3 is of TYPE 6, which takeoff does not read (it reads types 1 to 4)"
+            ),
             "{reason}"
         ),
         other => panic!("{other:?}"),

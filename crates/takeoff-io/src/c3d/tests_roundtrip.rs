@@ -358,8 +358,8 @@ fn truncated_files() {
     let whole = parse_trial_c3d(Path::new("jump.c3d"), &bytes, &C3dOptions::default()).unwrap();
     assert!(whole.warnings.is_empty(), "{:?}", whole.warnings);
     let cut = data_start + 192 * (frames - 3) + 100;
-    let short = parse_trial_c3d(Path::new("jump.c3d"), &bytes[..cut], &C3dOptions::default())
-        .unwrap();
+    let short =
+        parse_trial_c3d(Path::new("jump.c3d"), &bytes[..cut], &C3dOptions::default()).unwrap();
     assert_eq!(short.len(), whole.len() - 12);
     assert_eq!(short.fy_n[..], whole.fy_n[..short.len()]);
     let [crate::TrialWarning::C3dTruncated {
@@ -589,7 +589,9 @@ fn messages_never_show_the_readers_internals() {
     .unwrap_err();
     let msg = err.to_string();
     assert!(
-        msg.contains("FORCE_PLATFORM:CHANNEL of plate 1 names analog channel 99, but the file has 12"),
+        msg.contains(
+            "FORCE_PLATFORM:CHANNEL of plate 1 names analog channel 99, but the file has 12"
+        ),
         "{msg}"
     );
     for internal in ["Byte(", "Int(", "Float(", "InvalidData", "{", "u16"] {
