@@ -105,6 +105,20 @@ EXPECTED = {
        ["2persons_integer", "hands_real_no6dof", "real", "tools_integer_6dofLimbs"]},
 }
 
+# The numbers readmes give (markers, analog channels, frames, frame rate Hz, analog rate Hz),
+# checked against `--list`.
+DOCUMENTED = {
+    **{f"sample_02/{v}.c3d": (36, 16, 89, 50.0, 200.0) for v in
+       ["dec_int", "dec_real", "pc_int", "pc_real", "sgi_int", "sgi_real"]},
+    "sample_07/16bitanalog.c3d": (27, 40, 237, 60.0, 600.0),
+    **{f"sample_08/{v}.c3d": (26, 16, 450, 50.0, 200.0) for v in
+       ["EB015PI", "TESTAPI", "TESTBPI", "TESTCPI", "TESTDPI"]},
+    "sample_10/TYPE-2.C3D": (13, 6, 199, 60.0, 1200.0),
+    "sample_10/TYPE-4.C3D": (13, 6, 199, 60.0, 1200.0),
+    "sample_10/TYPE-2a.c3d": (25, 20, 360, 60.0, 960.0),
+    "sample_10/TYPE-4a.c3d": (25, 20, 360, 60.0, 960.0),
+}
+
 
 def vendor(rel, listing):
     if listing and listing.get("manufacturer"):
@@ -142,7 +156,7 @@ def main():
             if n.lower().endswith(".c3d"):
                 files.append(os.path.relpath(os.path.join(root, n), args.suite))
     files.sort()
-    rows, counts, mismatches = [], {}, []
+    rows, counts, mismatches, documented = [], {}, [], []
     tmp = tempfile.mkdtemp()
     for rel in files:
         path = os.path.join(args.suite, rel)
@@ -153,6 +167,11 @@ def main():
             plates = " ".join(
                 f"{p['number']}:T{p['plate_type']}" + {"carries": "", "no_load": "(0)", "unreadable": "(x)"}[p["load"]]
                 for p in listing["plates"]) or "none"
+        if rel in DOCUMENTED:
+            got = (listing["markers"], listing["analog_channels"],
+                   listing["frames"] + listing["frames_missing"],
+                   round(listing["frame_rate_hz"], 2), round(listing["analog_rate_hz"], 2)) if listing else None
+            documented.append((rel, DOCUMENTED[rel], got))
         code, out, err = run(args, ["convert", path, "--out", os.path.join(tmp, "p.csv"), "--force", "--json", "-q"])
         outcome, detail = classify(code, out, err, listing)
         peak = contact = ""
@@ -193,6 +212,31 @@ def main():
         peak = max(abs(float(x["fy_N"])) for x in cols[0])
         print(f"sample_10 {a} vs {b}, plate 1: largest difference fx {worst['fx_N']:.2f} N, "
               f"fy {worst['fy_N']:.2f} N, fz {worst['fz_N']:.2f} N (peak fy {peak:.1f} N)")
+    # Files the readmes say hold identical data in other layouts: the same forces.
+    groups = {
+        "sample_01 (6 processor/storage variants)": [f"sample_01/Eb015{v}.c3d" for v in ["pi", "pr", "si", "sr", "vi", "vr"]],
+        "sample_02 (6 processor/storage variants)": [f"sample_02/{v}.c3d" for v in
+                                                     ["pc_int", "pc_real", "dec_int", "dec_real", "sgi_int", "sgi_real"]],
+        "sample_08 (parameters in blocks 2, 2, 11, 2, 7)": [f"sample_08/{v}.c3d" for v in
+                                                           ["EB015PI", "TESTAPI", "TESTBPI", "TESTCPI", "TESTDPI"]],
+    }
+    for name, members in groups.items():
+        tables = []
+        for rel in members:
+            out = os.path.join(tmp, "g.csv")
+            run(args, ["convert", os.path.join(args.suite, rel), "--out", out, "--force", "-q"])
+            with open(out) as f:
+                tables.append([(float(r["fx_N"]), float(r["fy_N"]), float(r["fz_N"])) for r in csv.DictReader(f)])
+        worst = max(abs(a - b) for t in tables[1:] for ra, rb in zip(tables[0], t) for a, b in zip(ra, rb))
+        same_len = all(len(t) == len(tables[0]) for t in tables)
+        print(f"{name}: largest force difference from {members[0].split('/')[1]} {worst:.2e} N"
+              f"{'' if same_len else ' (lengths differ)'}")
+    agree = [d for d in documented if d[1] == d[2]]
+    print(f"numbers the readmes give (markers, analog channels, frames, rates): "
+          f"{len(agree)} of {len(documented)} files agree")
+    for rel, want, got in documented:
+        if want != got:
+            mismatches.append((rel, "readme " + str(want), "read " + str(got), ""))
     for m in mismatches:
         print("MISMATCH", *m, sep="\t")
     return 1 if mismatches else 0

@@ -235,10 +235,11 @@ fn open(path: &Path, bytes: &[u8]) -> Result<Opened, IoError> {
     let raw = raw::parse(path, bytes)?;
     let frames = raw::read_frames(path, &raw, bytes)?;
     let length_scale = length_scale(&raw);
-    let plates = describe_plates(path, &raw, length_scale)?;
+    let (plates, channel_note) = describe_plates(path, &raw, length_scale)?;
     let mut warnings: Vec<TrialWarning> = raw
         .notes
         .iter()
+        .chain(&channel_note)
         .map(|n| TrialWarning::C3dNote { note: n.clone() })
         .collect();
     if frames.frames_read < frames.frames_expected {
@@ -265,13 +266,22 @@ fn open(path: &Path, bytes: &[u8]) -> Result<Opened, IoError> {
 }
 
 /// The plates of `FORCE_PLATFORM`, each parameter read whatever its stored type.
-fn describe_plates(path: &Path, raw: &Raw, length_scale: f64) -> Result<Vec<PlateDesc>, IoError> {
+///
+/// One repair, with a note: a `FORCE_PLATFORM:CHANNEL` with fewer rows than its plates'
+/// types need (6 rows for TYPE-3 plates of 8 channels, sample_11's evart.c3d) whose values
+/// are just 1, 2, 3, … is read as the plates' channels in order, 8 for a TYPE 3 plate and 6
+/// for the others, when `ANALOG:USED` holds them all.
+fn describe_plates(
+    path: &Path,
+    raw: &Raw,
+    length_scale: f64,
+) -> Result<(Vec<PlateDesc>, Option<String>), IoError> {
     let used = raw
         .get("FORCE_PLATFORM", "USED")
         .and_then(raw::Param::count)
         .unwrap_or(0.0);
     if used.is_nan() || used < 1.0 {
-        return Ok(Vec::new());
+        return Ok((Vec::new(), None));
     }
     let n = used as usize;
     let values = |name: &str, per_plate: usize, required: bool| -> Result<Vec<f64>, IoError> {
@@ -312,7 +322,7 @@ fn describe_plates(path: &Path, raw: &Raw, length_scale: f64) -> Result<Vec<Plat
         None => 0,
     };
     let channels = values("CHANNEL", rows.max(1), true)?;
-    Ok((0..n)
+    let mut plates: Vec<PlateDesc> = (0..n)
         .map(|k| {
             let t = types[k];
             let corner = |c: usize| -> V3 {
@@ -338,7 +348,42 @@ fn describe_plates(path: &Path, raw: &Raw, length_scale: f64) -> Result<Vec<Plat
                     .collect(),
             }
         })
-        .collect())
+        .collect();
+    let needs: Vec<usize> = plates
+        .iter()
+        .map(|p| channels_of_type(p.plate_type).unwrap_or(6))
+        .collect();
+    let in_order = channels
+        .iter()
+        .take(rows * n)
+        .enumerate()
+        .all(|(i, &c)| c == (i + 1) as f64);
+    let total: usize = needs.iter().sum();
+    if needs.iter().any(|&w| w > rows) && in_order && total <= raw.analog_channels() {
+        let mut next = 1;
+        for (p, &w) in plates.iter_mut().zip(&needs) {
+            p.channels = (next..next + w).collect();
+            next += w;
+        }
+        let note = format!(
+            "FORCE_PLATFORM:CHANNEL has {rows} rows, fewer than the plates' types need, and numbers the channels 1 to {}: read as the plates' channels in order ({}), {total} of the {} of ANALOG:USED",
+            rows * n,
+            plates
+                .iter()
+                .enumerate()
+                .map(|(k, p)| format!(
+                    "plate {}: {}–{}",
+                    k + 1,
+                    p.channels.first().copied().unwrap_or(0),
+                    p.channels.last().copied().unwrap_or(0)
+                ))
+                .collect::<Vec<_>>()
+                .join(", "),
+            raw.analog_channels()
+        );
+        return Ok((plates, Some(note)));
+    }
+    Ok((plates, None))
 }
 
 /// Parses C3D bytes (`path` for messages; no sidecar is read): one force plate's forces and
