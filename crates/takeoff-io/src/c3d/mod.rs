@@ -551,8 +551,18 @@ fn check_plate_values(
             ("as requested", n) => format!(
                 "choose the plate the athlete stood on (1 to {n}), or leave the choice to takeoff (the plate with the largest vertical impulse)"
             ),
-            (_, n) => format!(
+            (_, n) if plate.unreadable.is_empty() => format!(
                 "none of the {n} plates carries a load: check that the force-plate channels were recorded and exported"
+            ),
+            (_, n) => format!(
+                "none of the {} plates takeoff can read of the {n} carries a load, and {}; choose a plate with a load, or export the others as forces and moments (TYPE 2)",
+                n - plate.unreadable.len(),
+                plate
+                    .unreadable
+                    .iter()
+                    .map(|(k, why)| format!("plate {k} cannot be read ({why})"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
             ),
         };
         return Err(IoError::C3dUnloadedPlate {
@@ -613,6 +623,9 @@ struct ChosenPlate {
     how: &'static str,
     /// Its forces and COP.
     lab: PlateLab,
+    /// The plates passed over because takeoff cannot read them (chosen by impulse only):
+    /// number and why.
+    unreadable: Vec<(usize, String)>,
 }
 
 impl ChosenPlate {
@@ -657,9 +670,11 @@ fn choose_plate(
             plate_type: opened.plates[k].plate_type,
             how: "as requested",
             lab,
+            unreadable: Vec::new(),
         });
     }
     let mut first_err = None;
+    let mut unreadable = Vec::new();
     let mut best: Option<(usize, f64, PlateLab)> = None;
     for k in 0..count {
         match plate_lab(path, opened, k) {
@@ -670,6 +685,12 @@ fn choose_plate(
                 }
             }
             Err(e) => {
+                let text = e.to_string();
+                let prefix = format!("{}: ", path.display());
+                let why = text.strip_prefix(&prefix).unwrap_or(&text);
+                // The problem, without its fix (the message gives its own).
+                let why = why.split("; ").next().unwrap_or(why);
+                unreadable.push((k + 1, why.to_string()));
                 first_err.get_or_insert(e);
             }
         }
@@ -680,6 +701,7 @@ fn choose_plate(
             plate_type: opened.plates[k].plate_type,
             how: "the largest vertical impulse",
             lab,
+            unreadable,
         }),
         (None, Some(e)) => Err(e),
         (None, None) => Err(unsupported(path, opened, 0)),

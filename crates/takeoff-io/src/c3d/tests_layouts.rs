@@ -259,3 +259,20 @@ fn the_listing_names_types_loads_and_the_mass_source() {
         Some((70.0, "the C3D parameter PROCESSING:BODYMASS".to_string()))
     );
 }
+
+#[test]
+fn an_unloaded_plate_beside_one_takeoff_cannot_read_says_both() {
+    let mut plates = plates(2);
+    plates[1].plate_type = 6;
+    let bytes = file_bytes(&FileLayout::default(), RATE, &plates, None, true, 4);
+    let err = read(&bytes).unwrap_err();
+    assert!(
+        matches!(err, IoError::C3dUnloadedPlate { plate: 1, .. }),
+        "{err}"
+    );
+    let msg = err.to_string();
+    assert!(
+        msg.contains("none of the 1 plates takeoff can read of the 2 carries a load, and plate 2 cannot be read (plate 2 is of TYPE 6, which takeoff does not read (it reads types 1 to 4))"),
+        "{msg}"
+    );
+}
