@@ -87,7 +87,8 @@ EXPECTED = {
         "Walking_Hybrid_1_3", "Walking_Hybrid_1_4", "Walking_Hybrid_1_5", "Walking_Hybrid_2"]},
     "sample_26/Capture0008_Standing.c3d": "read*",
     "sample_26/Standing_Hybrid_1.c3d": "no-plate",
-    # Not confirmed by the readme (Qualisys standing trial): both plates read below 30 N.
+    # Not in the readme (a Qualisys collection): the raw channels of both plates stay within
+    # 0.06 V (below 30 N) throughout: nobody stood on them.
     "sample_26/Standing_Hybrid_2.c3d": "no-load",
     "sample_27/kyowadengyo.c3d": "read",
     "sample_28/dynamic.C3D": "read",
