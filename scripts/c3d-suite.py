@@ -59,7 +59,10 @@ EXPECTED = {
     "sample_10/TYPE-3.c3d": "read",
     "sample_10/TYPE-4.C3D": "read",
     "sample_10/TYPE-4a.c3d": "read",
-    # "very poor quality analog data due to local lab artifacts".
+    # "very poor quality analog data due to local lab artifacts". evart.c3d: its channels move
+    # by hundreds of counts, but by its own scales (ANALOG:SCALE 1 V for all, 24 values for 28
+    # channels, GEN_SCALE 0.000488) its plates stay below 40 N; CHANNEL has 6 rows for
+    # 8-channel plates (read in order, with a warning). Not confirmed by the readme.
     "sample_11/2198928.c3d": "read",
     "sample_11/evart.c3d": "no-load",
     # Phoenix: no FORCE_PLATFORM:USED; the last block is cut short (warning).
@@ -181,7 +184,8 @@ def main():
             contact = (f"{detail['contact_s'][0]:.3f}–{detail['contact_s'][1]:.3f} s"
                        if detail["contact_s"] else "no single contact")
         else:
-            contact = detail.split(": ", 1)[-1][:90]
+            # The message without "error: " and the file's path, which the table names.
+            contact = detail.removeprefix("error: ").removeprefix(path + ": ")[:110]
         expected = EXPECTED.get(rel, "?")
         ok = expected == outcome
         if not ok:

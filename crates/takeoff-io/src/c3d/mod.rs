@@ -239,6 +239,7 @@ fn open(path: &Path, bytes: &[u8]) -> Result<Opened, IoError> {
     let mut warnings: Vec<TrialWarning> = raw
         .notes
         .iter()
+        .chain(&frames.notes)
         .chain(&channel_note)
         .map(|n| TrialWarning::C3dNote { note: n.clone() })
         .collect();

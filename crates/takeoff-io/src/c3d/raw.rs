@@ -188,6 +188,8 @@ pub(crate) struct Frames {
     pub frames_expected: usize,
     /// Per marker: last − first valid position, in `POINT:UNITS` (None: never valid).
     pub marker_moves: Vec<Option<[f64; 3]>>,
+    /// What the data section made the reader assume (scales missing for some channels).
+    pub notes: Vec<String>,
 }
 
 impl Raw {
@@ -620,6 +622,19 @@ pub(crate) fn read_frames(path: &Path, raw: &Raw, bytes: &[u8]) -> Result<Frames
             .map(|c| v.get(c).copied().unwrap_or(default))
             .collect()
     };
+    let mut notes = Vec::new();
+    for (name, default) in [("SCALE", "1"), ("OFFSET", "0")] {
+        let have = raw
+            .get("ANALOG", name)
+            .and_then(Param::numbers)
+            .map_or(0, |v| v.len());
+        if have < channels {
+            notes.push(format!(
+                "ANALOG:{name} has {have} values for the {channels} channels of ANALOG:USED: channels {} to {channels} are read with {name} {default}, so their values may not be in their units",
+                have + 1
+            ));
+        }
+    }
     let scale = per_channel_values("SCALE", 1.0, false);
     let offset = per_channel_values("OFFSET", 0.0, unsigned);
     let gen_scale = raw
@@ -700,5 +715,6 @@ pub(crate) fn read_frames(path: &Path, raw: &Raw, bytes: &[u8]) -> Result<Frames
         frames_read,
         frames_expected: expected,
         marker_moves,
+        notes,
     })
 }
