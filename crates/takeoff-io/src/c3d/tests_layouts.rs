@@ -276,3 +276,27 @@ fn an_unloaded_plate_beside_one_takeoff_cannot_read_says_both() {
         "{msg}"
     );
 }
+
+#[test]
+fn a_parameter_section_naming_no_processor_is_read_in_the_format_its_header_fits() {
+    let plates = plates(2);
+    for processor in [Processor::Intel, Processor::Dec, Processor::Mips] {
+        let layout = FileLayout {
+            processor,
+            ..FileLayout::default()
+        };
+        let mut bytes = file_bytes(&layout, RATE, &plates, None, true, 4);
+        let expected = read(&bytes).unwrap();
+        bytes[512 + 3] = 0;
+        let trial = read(&bytes).unwrap();
+        assert_eq!(trial.fy_n, expected.fy_n, "{}", processor.name());
+        let note = trial.warnings[0].to_string();
+        assert_eq!(
+            note,
+            format!(
+                "the parameter section names no processor (byte 0); read as {}, the format in which its header makes sense",
+                processor.name()
+            )
+        );
+    }
+}
