@@ -135,6 +135,8 @@ pub(crate) struct FileLayout {
     pub force_scale: f64,
     /// ANALOG:SCALE of moment and COP channels.
     pub other_scale: f64,
+    /// Integer samples unsigned (`ANALOG:FORMAT` `UNSIGNED`, `OFFSET` 32768).
+    pub unsigned: bool,
 }
 
 impl Default for FileLayout {
@@ -147,6 +149,7 @@ impl Default for FileLayout {
             counts_as_bytes: false,
             force_scale: 1.0,
             other_scale: 1.0,
+            unsigned: false,
         }
     }
 }
@@ -363,7 +366,12 @@ pub(crate) fn file_bytes(
         }
     }
     p.param(2, "SCALE", &[nch as u8], Value::Float(scales.clone()));
-    p.param(2, "OFFSET", &[nch as u8], Value::Int(vec![0; nch]));
+    let offset = if layout.unsigned && !layout.float {
+        32768u16 as i16
+    } else {
+        0
+    };
+    p.param(2, "OFFSET", &[nch as u8], Value::Int(vec![offset; nch]));
     p.param(
         2,
         "UNITS",
@@ -376,7 +384,12 @@ pub(crate) fn file_bytes(
         &[4, nch as u8],
         Value::Text((0..nch).map(|i| format!("CH{i}")).collect()),
     );
-    p.param(2, "FORMAT", &[6], Value::Text(vec!["SIGNED".to_string()]));
+    let format = if layout.unsigned {
+        "UNSIGNED"
+    } else {
+        "SIGNED"
+    };
+    p.param(2, "FORMAT", &[8], Value::Text(vec![format.to_string()]));
     p.count(2, "BITS", &[], vec![16]);
     let np = if declare_plates { plates.len() } else { 0 };
     p.count(3, "USED", &[], vec![np as u16]);
@@ -465,6 +478,9 @@ pub(crate) fn file_bytes(
                 let s = channel_scale(layout, pl.plate_type, j);
                 if layout.float {
                     out.extend(layout.f32((v / s) as f32));
+                } else if layout.unsigned {
+                    let q = ((v / s).round() + 32768.0).clamp(0.0, 65535.0) as u16;
+                    out.extend(layout.u16(q));
                 } else {
                     let q = (v / s).round().clamp(-32768.0, 32767.0) as i16;
                     out.extend(layout.u16(q as u16));

@@ -1,5 +1,5 @@
 //! Synthetic files of every processor format (Intel, DEC, SGI/MIPS), integer and floating
-//! point, and every plate type takeoff reads (1 to 4), read back to 1e-3 N of the values
+//! point (signed and unsigned), and every plate type takeoff reads (1 to 4), read back to 1e-3 N of the values
 //! the file holds, computed by hand from its stored channels; and the layouts of the
 //! c3d.org suite that c3dio could not read (parameters after block 2, an analog-only file
 //! with a frame rate of 0, counts stored as bytes).
@@ -110,13 +110,20 @@ fn every_plate_type_in_every_processor_format_to_1e_3_newton() {
     for plate_type in 1..=4u8 {
         let plates = plates(plate_type);
         for processor in [Processor::Intel, Processor::Dec, Processor::Mips] {
-            for float in [true, false] {
-                let layout = layout(processor, float, plate_type);
+            for (float, unsigned) in [(true, false), (false, false), (false, true)] {
+                let layout = FileLayout {
+                    unsigned,
+                    ..layout(processor, float, plate_type)
+                };
                 let bytes = file_bytes(&layout, RATE, &plates, Some(71.5), true, 4);
                 let what = format!(
                     "TYPE {plate_type}, {} {}",
                     processor.name(),
-                    if float { "float" } else { "integer" }
+                    match (float, unsigned) {
+                        (true, _) => "float",
+                        (false, false) => "signed integer",
+                        (false, true) => "unsigned integer",
+                    }
                 );
                 let trial = read(&bytes).unwrap_or_else(|e| panic!("{what}: {e}"));
                 assert_eq!(trial.len(), plates[1].grf_lab.len(), "{what}");
