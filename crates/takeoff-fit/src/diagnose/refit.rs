@@ -196,7 +196,7 @@ pub(super) fn judge(
     let rho_max = (-full.measurement().dt() / MAX_CORRELATION_S).exp();
     let n_eff = stats::effective_samples(n1, w1.lag1_fx.min(rho_max))
         + stats::effective_samples(n1, w1.lag1_fy.min(rho_max));
-    let dbe = n_eff * (ssr1.max(1e-300) / ssr0.max(1e-300)).ln() + q * n_eff.ln();
+    let dbe = delta_bic(n_eff, ssr0, ssr1, q);
     let near_floor = after.rmse_n <= 1.15 * noise;
     let min_gain = if near_floor {
         opts.min_gain * noise
@@ -318,6 +318,16 @@ pub(super) fn judge(
     cand.refit = Some(Box::new(r1));
 }
 
+/// The change of the Bayesian information criterion when a candidate adds
+/// `q` parameters and takes the residual sum of squares from `ssr0` to
+/// `ssr1`, at `n_eff` effective samples: n ln(SSR₁/SSR₀) + q ln n (Schwarz
+/// 1978; the variance profiled out, so the likelihood term is n ln SSR).
+/// Negative favours the candidate; the rule asks for less than
+/// `bic_threshold` (−10, "very strong" on Kass & Raftery's scale).
+pub(crate) fn delta_bic(n_eff: f64, ssr0: f64, ssr1: f64, q: f64) -> f64 {
+    n_eff * (ssr1.max(1e-300) / ssr0.max(1e-300)).ln() + q * n_eff.ln()
+}
+
 /// Ranks: significant refits by the rule's ΔBIC, then the other refits by
 /// it, then the rest by screen gain; ties by name.
 pub(super) fn rank(cands: &mut [Candidate]) {
@@ -334,4 +344,34 @@ pub(super) fn rank(cands: &mut [Candidate]) {
             })
             .then_with(|| a.effect.cmp(&b.effect))
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::delta_bic;
+
+    #[test]
+    fn delta_bic_adds_the_penalty_of_the_new_parameters() {
+        // Source: by hand. n = 100, q = 2: the penalty is 2 ln 100 = 9.2103.
+        // Halving the SSR: 100 ln 0.5 + 9.2103 = −60.104 (strong evidence).
+        let strong = delta_bic(100.0, 2.0, 1.0, 2.0);
+        assert!((strong - (-60.1044)).abs() < 1e-3, "{strong}");
+        // 5% less SSR: 100 ln 0.95 = −5.129, plus the penalty: +4.081, not
+        // below the rule's −10 although the fit improved (a penalty with the
+        // wrong sign would give −14.34 and pass the rule).
+        let weak = delta_bic(100.0, 1.0, 0.95, 2.0);
+        assert!(
+            (weak - 4.0810).abs() < 1e-3,
+            "ΔBIC {weak}: the penalty q ln n must be added"
+        );
+        assert!(weak > -10.0);
+        // At the threshold: ln(SSR₁/SSR₀) = (−10 − 9.2103)/100 puts ΔBIC on
+        // −10 exactly; 1% of that SSR ratio to either side falls either side.
+        let at = ((-10.0 - 2.0 * 100f64.ln()) / 100.0).exp();
+        assert!((delta_bic(100.0, 1.0, at, 2.0) + 10.0).abs() < 1e-9);
+        assert!(delta_bic(100.0, 1.0, 0.99 * at, 2.0) < -10.0);
+        assert!(delta_bic(100.0, 1.0, 1.01 * at, 2.0) > -10.0);
+        // No change, no new parameter: zero.
+        assert_eq!(delta_bic(50.0, 3.0, 3.0, 0.0), 0.0);
+    }
 }
