@@ -115,7 +115,11 @@ fn a_full_stderr_does_not_panic() {
 #[test]
 fn sizes_beyond_the_machine_are_refused_before_any_work() {
     let dir = tempfile::tempdir().unwrap();
-    let d = demo();
+    // "Before any work": the trial and the manifest named here do not
+    // exist, so a command that read them before checking its sizes would
+    // fail on the file ("cannot read"), not on the size. (No clock: the
+    // order of the checks is what is tested.)
+    let d = "never-read/trial.csv".to_string();
     for (args, needles) in [
         (
             vec!["fit", &d, "--bootstrap", "18446744073709551615"],
@@ -148,7 +152,7 @@ fn sizes_beyond_the_machine_are_refused_before_any_work() {
         (
             vec![
                 "batch",
-                "m.csv",
+                "never-read/m.csv",
                 "--out",
                 "f",
                 "--jobs",
@@ -157,12 +161,11 @@ fn sizes_beyond_the_machine_are_refused_before_any_work() {
             vec!["--jobs"],
         ),
     ] {
-        let start = std::time::Instant::now();
         let (c, _, err) = run(dir.path(), &args);
         assert_eq!(c, 2, "{args:?}: {err}");
         assert!(
-            start.elapsed().as_secs_f64() < 5.0,
-            "{args:?} did work first"
+            !err.contains("cannot read") && !err.contains("does not exist"),
+            "{args:?} read its input before checking its sizes: {err}"
         );
         for n in needles {
             assert!(err.contains(n), "{args:?}: `{n}` not in {err}");
