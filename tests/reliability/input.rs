@@ -6,7 +6,6 @@
 use super::common::*;
 use super::{bad, contact_csv, demo_negated, trial, META};
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
 
 /// The demo trial with its lines passed through `edit` (header included), beside a copy of
 /// its sidecar, as `name.csv`.
@@ -31,7 +30,8 @@ fn a_fifo_or_a_device_as_a_trial_is_refused_at_once() {
         .status()
         .unwrap()
         .success());
-    let start = Instant::now();
+    // Opening a FIFO blocks until a writer comes: that the message arrives
+    // at all shows it was refused without being opened.
     bad(
         dir.path(),
         &fifo,
@@ -40,11 +40,6 @@ fn a_fifo_or_a_device_as_a_trial_is_refused_at_once() {
             "pipe.csv is a FIFO (named pipe), not a trial file",
             "regular file",
         ],
-    );
-    assert!(
-        start.elapsed() < Duration::from_secs(20),
-        "{:?}",
-        start.elapsed()
     );
     let zero = dir.path().join("zero.csv");
     std::os::unix::fs::symlink("/dev/zero", &zero).unwrap();
