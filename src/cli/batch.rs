@@ -1,15 +1,11 @@
 //! `takeoff batch`: fit every jump of a squad manifest in parallel.
 
 use super::fit_args::FitArgs;
-use super::fitted::{fit_document, fit_trial, status_of, Fitted};
+use super::fitted::watch;
 use super::model_args::ModelArgs;
-use super::output::write_file;
 use super::{Context, Status};
-use rayon::prelude::*;
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-use takeoff_fit::FitResult;
-use takeoff_report::document::{BatchDocument, BatchJump, Document, Provenance};
+use takeoff_app::{BatchOptions, Fitted, JumpOutcome, Progress};
 use takeoff_report::{FitData, JumpData, Measured, SquadData};
 
 pub const EXAMPLES: &str = "\
@@ -49,127 +45,9 @@ pub struct Args {
     /// this folder; an earlier report there is replaced with --force or --resume.
     #[arg(long, value_name = "DIR")]
     pub report: Option<PathBuf>,
-}
-
-/// How one jump ended.
-struct JumpOutcome {
-    trial: String,
-    status: &'static str,
-    message: String,
-    result: Option<FitResult>,
-    /// The fit with its measurement still in memory, for `--report` (a
-    /// jump kept from an earlier run has none: its trial was not read).
-    drawn: Option<FitData>,
-}
-
-/// Refuses a trial name that is not a plain file name: the name becomes
-/// `--out/<trial>.json`, so a separator, `..`, an absolute path or an empty
-/// name would write outside `--out` (or over summary.json).
-fn check_trial_name(manifest: &Path, line: u64, trial: &str) -> anyhow::Result<()> {
-    let why = if trial.trim().is_empty() {
-        Some("it is empty")
-    } else if trial == "." || trial.contains("..") {
-        Some("it holds `..` or is `.`")
-    } else if trial.contains(['/', '\\']) {
-        Some("it holds a path separator")
-    } else if trial.chars().any(char::is_control) {
-        Some("it holds control characters")
-    } else if trial.eq_ignore_ascii_case("summary") {
-        Some("summary.json is the batch's own summary")
-    } else {
-        None
-    };
-    match why {
-        Some(why) => anyhow::bail!(
-            "{} line {line}: the trial name `{}` cannot name a result file ({why}); the result \
-             is written to --out/<trial>.json, so give a plain file name such as jump01 \
-             (letters, digits, `-`, `_`, no `/` and no `..`)",
-            manifest.display(),
-            super::output::tidy_message(trial)
-        ),
-        None => Ok(()),
-    }
-}
-
-/// What decided a jump's result: the trial's and its sidecar's contents,
-/// the manifest row, the model, the free list, the seed and every fitting
-/// and reading option, and the tool's version ([`Provenance`]).
-fn provenance(a: &Args, row: &takeoff_io::ManifestRow) -> Provenance {
-    let sha = |b: &[u8]| takeoff_io::sha256_hex(b);
-    let file = |p: &Path| match std::fs::read(p) {
-        Ok(b) => sha(&b),
-        Err(_) => "none".to_string(),
-    };
-    let sidecar = row.file.with_extension("json");
-    let mut parts = std::collections::BTreeMap::new();
-    parts.insert("trial".to_string(), file(&row.file));
-    parts.insert(
-        "sidecar".to_string(),
-        if sidecar.is_file() {
-            file(&sidecar)
-        } else {
-            "none".into()
-        },
-    );
-    parts.insert(
-        "manifest_row".to_string(),
-        sha(format!("{}|{}|{:?}", row.trial, row.file.display(), row.overrides).as_bytes()),
-    );
-    parts.insert(
-        "model".to_string(),
-        sha(format!("{:?}", a.model).as_bytes()),
-    );
-    parts.insert(
-        "free".to_string(),
-        sha(format!("{:?}", a.fit.free).as_bytes()),
-    );
-    parts.insert(
-        "settings".to_string(),
-        sha(format!("{:?}", a.fit).as_bytes()),
-    );
-    parts.insert(
-        "tool_version".to_string(),
-        env!("CARGO_PKG_VERSION").to_string(),
-    );
-    let text: String = parts.iter().map(|(k, v)| format!("{k}={v}\n")).collect();
-    Provenance {
-        key: sha(text.as_bytes()),
-        parts,
-    }
-}
-
-/// An earlier result of a jump, checked against what would decide it now.
-enum Earlier {
-    /// Complete, and decided by the same inputs and settings: kept.
-    Same(Box<FitResult>),
-    /// There is none (or it is not a complete fit document): fitted.
-    None,
-    /// Made from other inputs or settings: refitted, saying why.
-    Stale(String),
-}
-
-/// The earlier result at `path`, compared with `now`.
-fn earlier(path: &Path, now: &Provenance) -> Earlier {
-    let Ok(text) = std::fs::read_to_string(path) else {
-        return Earlier::None;
-    };
-    let Ok(Document::Fit(doc)) = Document::from_json(&text) else {
-        return Earlier::None;
-    };
-    match &doc.provenance {
-        Some(p) if p.key == now.key => Earlier::Same(Box::new(doc.result)),
-        Some(p) => Earlier::Stale(format!(
-            "refitted: the earlier result was made with another {}",
-            now.changed(p)
-                .iter()
-                .map(|n| n.replace('_', " "))
-                .collect::<Vec<_>>()
-                .join(", ")
-        )),
-        None => Earlier::Stale(
-            "refitted: the earlier result records no provenance (an older takeoff wrote it)".into(),
-        ),
-    }
+    /// Print the batch's summary document (summary.json) instead of the text line.
+    #[arg(long)]
+    pub json: bool,
 }
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
@@ -177,162 +55,56 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         super::report::check_target(dir, a.force || a.resume)?;
     }
     a.fit.check_limits()?;
-    if let Some(jobs) = a.jobs {
-        super::limits::count(
-            "jobs",
-            jobs,
-            1,
-            256,
-            "each job is a thread fitting one jump; more than the cores only waits",
-        )?;
-        super::limits::memory("jobs", jobs, jobs as f64, 64.0 * 1048576.0, "jobs", |n| {
-            format!("give --jobs {} or fewer", n.floor().max(1.0))
-        })?;
-    }
-    let manifest = takeoff_io::read_manifest(&a.manifest)?;
-    for row in &manifest.rows {
-        check_trial_name(&a.manifest, row.line, &row.trial)?;
-    }
+    let o = BatchOptions {
+        manifest: a.manifest.clone(),
+        out: a.out.clone(),
+        fit: a.fit.options(a.model.spec())?,
+        read: a.fit.read_settings(a.model.sets()?),
+        jobs: a.jobs,
+        resume: a.resume,
+        force: a.force,
+        keep_fits: a.report.is_some(),
+    };
     super::output::create_folder(&a.out)?;
-    let result_path = |trial: &str| a.out.join(format!("{trial}.json"));
-    if !a.resume && !a.force {
-        let existing: Vec<String> = manifest
-            .rows
-            .iter()
-            .filter(|r| result_path(&r.trial).exists())
-            .map(|r| r.trial.clone())
-            .collect();
-        if !existing.is_empty() {
-            anyhow::bail!(
-                "{} already holds results for {} of the jumps ({}{}); use --resume to keep them and fit the rest, or --force to refit them all",
-                a.out.display(),
-                existing.len(),
-                existing.iter().take(3).cloned().collect::<Vec<_>>().join(", "),
-                if existing.len() > 3 { ", ..." } else { "" }
-            );
-        }
-    }
-    let jobs = a
-        .jobs
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if jobs == 0 {
-        anyhow::bail!("--jobs 0: give at least 1");
-    }
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
-    let bar = ctx.progress(manifest.rows.len() as u64, "jumps");
-    let outcomes: Vec<JumpOutcome> = pool.install(|| {
-        manifest
-            .rows
-            .par_iter()
-            .map(|row| {
-                let out_path = result_path(&row.trial);
-                let prov = provenance(&a, row);
-                let mut refit_note = None;
-                if a.resume {
-                    let r = match earlier(&out_path, &prov) {
-                        Earlier::Same(r) => Some(*r),
-                        Earlier::Stale(why) => {
-                            bar.suspend(|| ctx.note(format!("{}: {why}", row.trial)));
-                            refit_note = Some(why);
-                            None
-                        }
-                        Earlier::None => None,
-                    };
-                    if let Some(r) = r {
-                        bar.inc(1);
-                        return JumpOutcome {
-                            trial: row.trial.clone(),
-                            // As status_of: a best reached once is fitted (a warning).
-                            status: if r.termination.converged() {
-                                "fitted"
-                            } else {
-                                "not-converged"
-                            },
-                            message: "kept from an earlier run".into(),
-                            result: Some(r),
-                            drawn: None,
-                        };
-                    }
-                }
-                let outcome = match fit_trial(&row.file, &a.model, &a.fit, &row.overrides, &|_| {})
-                {
-                    Ok(f) => {
-                        let mut doc = fit_document(&f);
-                        doc.provenance = Some(prov);
-                        let written = serde_json::to_string_pretty(&doc)
-                            .map_err(anyhow::Error::from)
-                            .and_then(|s| write_file(&out_path, s.as_bytes(), true));
-                        match written {
-                            Ok(()) => JumpOutcome {
-                                trial: row.trial.clone(),
-                                status: match status_of(&f.result) {
-                                    Status::Ok => "fitted",
-                                    Status::NotConverged => "not-converged",
-                                    _ => "failed",
-                                },
-                                message: match &refit_note {
-                                    Some(why) => format!("{}; {why}", f.result.termination),
-                                    None => f.result.termination.to_string(),
-                                },
-                                drawn: a.report.as_ref().map(|_| drawn(&f)),
-                                result: Some(f.result),
-                            },
-                            Err(e) => JumpOutcome {
-                                trial: row.trial.clone(),
-                                status: "failed",
-                                message: format!("could not write {}: {e:#}", out_path.display()),
-                                result: None,
-                                drawn: None,
-                            },
-                        }
-                    }
-                    Err(e) => JumpOutcome {
-                        trial: row.trial.clone(),
-                        status: "failed",
-                        // The flag that answers the error, as the final message would give it.
-                        message: super::output::tidy_message(&match super::hint(&e) {
-                            Some(hint) => format!("{e:#}; {hint}"),
-                            None => format!("{e:#}"),
-                        }),
-                        result: None,
-                        drawn: None,
-                    },
-                };
-                bar.inc(1);
-                if outcome.status == "failed" {
-                    bar.suspend(|| {
-                        ctx.note(format!("{}: failed: {}", outcome.trial, outcome.message))
-                    });
-                }
-                outcome
+    // The number of jumps for the bar: the manifest is read again by the batch.
+    let rows = takeoff_io::read_manifest(&a.manifest)?.rows.len();
+    let bar = ctx.progress(rows as u64, "jumps");
+    let outcome = takeoff_app::batch(
+        &o,
+        // The flag that answers the error, as the final message would give it.
+        &|e| {
+            super::output::tidy_message(&match super::hint(e) {
+                Some(hint) => format!("{e:#}; {hint}"),
+                None => format!("{e:#}"),
             })
-            .collect()
-    });
+        },
+        &watch(|p| {
+            if let Progress::Jump {
+                trial,
+                status,
+                message,
+                refit,
+            } = p
+            {
+                if let Some(why) = refit {
+                    bar.suspend(|| ctx.note(format!("{trial}: {why}")));
+                }
+                if status == "failed" {
+                    bar.suspend(|| ctx.note(format!("{trial}: failed: {message}")));
+                }
+                bar.inc(1);
+            }
+        }),
+    )?;
     bar.finish_and_clear();
-    write_file(
-        &a.out.join("summary.csv"),
-        summary_csv(&outcomes).as_bytes(),
-        true,
-    )?;
-    let summary = summary_document(&a.manifest, &outcomes);
-    write_file(
-        &a.out.join("summary.json"),
-        serde_json::to_string_pretty(&summary)?.as_bytes(),
-        true,
-    )?;
-    let failed = outcomes.iter().filter(|o| o.status == "failed").count();
-    let unconverged = outcomes
-        .iter()
-        .filter(|o| o.status == "not-converged")
-        .count();
-    let kept = outcomes
-        .iter()
-        .filter(|o| o.message == "kept from an earlier run")
-        .count();
-    super::output::print_out(&format!(
+    let failed = outcome.count("failed");
+    let unconverged = outcome.count("not-converged");
+    let kept = outcome.jumps.iter().filter(|o| o.kept).count();
+    let n = outcome.jumps.len();
+    let text = format!(
         "{} jumps: {} fitted, {} not converged, {} failed{}; results in {}\n",
-        outcomes.len(),
-        outcomes.len() - failed - unconverged,
+        n,
+        n - failed - unconverged,
         unconverged,
         failed,
         if kept > 0 {
@@ -341,10 +113,18 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
             String::new()
         },
         a.out.display()
-    ))?;
+    );
+    if a.json {
+        super::output::print_out(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(outcome.document())?
+        ))?;
+    } else {
+        super::output::print_out(&text)?;
+    }
     if let Some(dir) = &a.report {
         let mut input = takeoff_report::Input::default();
-        let squad = squad_of(&a.out, outcomes, &mut input.notes)?;
+        let squad = squad_of(&a.out, outcome.jumps, &mut input.notes)?;
         input.title = format!(
             "Squad {}: {} jumps",
             a.manifest.display(),
@@ -357,15 +137,13 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     }
     Ok(if failed > 0 {
         super::explain(format!(
-            "error: {failed} of {} jumps failed (each with its reason above and in {})",
-            summary.jumps.len(),
+            "error: {failed} of {n} jumps failed (each with its reason above and in {})",
             a.out.join("summary.csv").display()
         ));
         Status::Failed
     } else if unconverged > 0 {
         super::explain(format!(
-            "warning: {unconverged} of {} fits did not converge (their best points are kept; see {})",
-            summary.jumps.len(),
+            "warning: {unconverged} of {n} fits did not converge (their best points are kept; see {})",
             a.out.join("summary.csv").display()
         ));
         Status::NotConverged
@@ -400,7 +178,7 @@ fn squad_of(
             name: o.trial,
             status: o.status.to_string(),
             message: o.message,
-            fit: o.drawn,
+            fit: o.fitted.as_deref().map(drawn),
             result: None,
         };
         if j.fit.is_none() {
@@ -418,91 +196,4 @@ fn squad_of(
         jumps.push(j);
     }
     super::report_load::squad_of(dir, jumps)
-}
-
-/// summary.json: every jump, its status and its fit document.
-fn summary_document(manifest: &Path, outcomes: &[JumpOutcome]) -> BatchDocument {
-    let jumps = outcomes
-        .iter()
-        .map(|o| BatchJump {
-            trial: o.trial.clone(),
-            status: o.status.to_string(),
-            message: o.message.clone(),
-            result: o.result.as_ref().map(|_| format!("{}.json", o.trial)),
-        })
-        .collect();
-    BatchDocument::new(manifest.display().to_string(), jumps)
-}
-
-/// summary.csv: trial, status, each fitted parameter, rmse_N, message.
-fn summary_csv(outcomes: &[JumpOutcome]) -> String {
-    let mut names: Vec<String> = Vec::new();
-    for o in outcomes {
-        if let Some(r) = &o.result {
-            for n in &r.free {
-                if !names.contains(n) {
-                    names.push(n.clone());
-                }
-            }
-        }
-    }
-    let mut w = csv::Writer::from_writer(Vec::new());
-    let mut header = vec!["trial".to_string(), "status".into()];
-    header.extend(names.iter().cloned());
-    header.extend([
-        "not_identified".to_string(),
-        "rmse_N".into(),
-        "rmse_bw".into(),
-        "message".into(),
-    ]);
-    let _ = w.write_record(&header);
-    for o in outcomes {
-        let mut row = vec![o.trial.clone(), o.status.to_string()];
-        for n in &names {
-            row.push(
-                o.result
-                    .as_ref()
-                    .and_then(|r| r.parameters.value(n))
-                    .map(|v| format!("{v}"))
-                    .unwrap_or_default(),
-            );
-        }
-        // The parameters whose values are not findings (identifiability).
-        row.push(
-            o.result
-                .as_ref()
-                .map(|r| {
-                    r.identifiability
-                        .0
-                        .iter()
-                        .filter(|(_, v)| {
-                            v.verdict == takeoff_fit::identifiability::Verdict::NotIdentified
-                        })
-                        .map(|(n, _)| n.as_str())
-                        .collect::<Vec<_>>()
-                        .join(" ")
-                })
-                .unwrap_or_default(),
-        );
-        row.push(
-            o.result
-                .as_ref()
-                .map(|r| format!("{}", r.rmse_n))
-                .unwrap_or_default(),
-        );
-        row.push(
-            o.result
-                .as_ref()
-                .map(|r| format!("{}", r.rmse_bw))
-                .unwrap_or_default(),
-        );
-        row.push(o.message.clone());
-        let _ = w.write_record(&row);
-    }
-    let bytes = w.into_inner().unwrap_or_default();
-    let mut s = String::from_utf8(bytes).unwrap_or_default();
-    if !s.ends_with('\n') {
-        let _ = writeln!(s);
-    }
-    s
 }

@@ -1,13 +1,12 @@
 //! `takeoff demo`: the main job on a shipped trial, no arguments needed.
 
 use super::fit::describe;
-use super::fitted::{diagnosis_document, fit_document, fit_input, ladder_document, read_input};
-use super::model_args::ModelArgs;
+use super::fitted::{note_warnings, watch};
 use super::output::{print_out, write_file};
 use super::{Context, Status};
 use clap::Parser as _;
 use std::path::PathBuf;
-use takeoff_report::document::Sequence;
+use takeoff_app::{ModelSpec, Progress};
 use takeoff_report::LadderData;
 
 pub const EXAMPLES: &str = "\
@@ -81,46 +80,56 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         Some(t) => t,
         None => demo_trial()?,
     };
-    let model = ModelArgs {
-        model: Some("two-mass".into()),
-        effects: None,
-        set: Vec::new(),
-    };
     // The defaults of `takeoff fit`, as if typed on the command line.
     let fit_args = crate::cli::DefaultFitArgs::try_parse_from(["fit"])?.fit;
+    let fit_opts = fit_args.options(ModelSpec::preset("two-mass"))?;
     ctx.note(format!(
         "fitting the two-mass model to {} ...",
         trial.display()
     ));
     // The trial is read once; the fit, the diagnosis and the ladder share it.
-    let input = read_input(&trial, &[], &fit_args, &takeoff_io::TrialMeta::default())?;
-    input.note_warnings(ctx);
+    let input = takeoff_app::Trial::read(&trial, &fit_args.read_settings(Vec::new()))?;
+    note_warnings(ctx, &input);
     let bar = ctx.progress(fit_args.generations as u64 + 1, "GA");
-    let f = fit_input(input, &model, &fit_args, &|p| {
-        if let takeoff_fit::FitProgress::Generation { index, .. } = p {
-            bar.set_position(index as u64 + 1);
-        }
-    })?;
+    let f = takeoff_app::fit(
+        input,
+        &fit_opts,
+        &watch(|p| {
+            if let Progress::Fit(takeoff_fit::FitProgress::Generation { index, .. }) = p {
+                bar.set_position(index as u64 + 1);
+            }
+        }),
+    )?;
     bar.finish_and_clear();
     print_out(&super::output::tidy_message(&describe(&f)))?;
     let out = a.out.join("fit.json");
-    write_file(&out, &pretty(&fit_document(&f))?, a.force)?;
+    write_file(&out, &pretty(&f.document())?, a.force)?;
     print_out(&format!("result written to {}\n", out.display()))?;
 
     // The diagnosis and the paper's ladder on the same trial, then the report.
     ctx.note("diagnosing the fit ...");
-    let opts = super::diagnose::diagnose_options(&fit_args, 3)?;
-    let d = super::diagnose::diagnose_fitted(&f, &opts);
-    let diagnosis = diagnosis_document(&f, &d, &opts);
+    let dopts = takeoff_app::DiagnoseOptions {
+        fit: fit_opts.clone(),
+        refit: 3,
+    };
+    let d = takeoff_app::fitting::diagnose_fitted(f, &dopts, &takeoff_app::Silent)?;
+    let diagnosis = d.document();
     write_file(&a.out.join("diagnosis.json"), &pretty(&diagnosis)?, a.force)?;
-    print_out(&format!("diagnosis: {}\n", d.verdict))?;
+    print_out(&format!("diagnosis: {}\n", d.diagnosis.verdict))?;
     ctx.note("walking the paper's ladder ...");
-    let rungs = super::ladder::run_ladder(ctx, &f.trial, "spring-mass", true, &fit_args, 4)?;
-    let ladder = ladder_document(&f.trial, Sequence::Paper, rungs);
+    let lopts = takeoff_app::LadderOptions {
+        from: ModelSpec::preset("spring-mass"),
+        paper: true,
+        max_added: 4,
+        fit: fit_opts,
+    };
+    let f = &d.fitted;
+    let l = super::ladder::walk(ctx, f.trial.clone(), &lopts)?;
+    let ladder = l.document();
     write_file(&a.out.join("ladder.json"), &pretty(&ladder)?, a.force)?;
     print_out(&super::ladder::describe(&ladder.rungs))?;
     ctx.note("drawing the report ...");
-    let mut input = super::report::diagnosis_input(&f, &diagnosis);
+    let mut input = super::report::diagnosis_input(f, &diagnosis);
     input.title = format!("takeoff demo: the two-mass model on {}", trial.display());
     let measured = input.fit.as_ref().map(|x| x.measured.clone());
     input.ladder = Some(LadderData::new(&ladder, measured));

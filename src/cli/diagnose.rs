@@ -1,15 +1,15 @@
 //! `takeoff diagnose`: fit, show where the model fails, rank the missing effects.
 
 use super::fit_args::FitArgs;
-use super::fitted::{diagnosis_document, fit_trial, Fitted};
+use super::fitted::{note_warnings, watch};
 use super::model_args::ModelArgs;
 use super::output::ResultOutput;
 use super::{Context, Status};
 use std::fmt::Write as _;
 use std::path::PathBuf;
-use takeoff_fit::diagnose::{candidates_for, diagnose, DiagnoseOptions, Diagnosis};
+use takeoff_app::{Fitted, Progress};
+use takeoff_fit::diagnose::Diagnosis;
 use takeoff_fit::FitProgress;
-use takeoff_model::Registry;
 
 pub const EXAMPLES: &str = "\
 Examples:
@@ -48,31 +48,6 @@ pub struct Args {
     pub output: ResultOutput,
 }
 
-/// The options of a diagnosis that refits the best `refit` candidates.
-pub fn diagnose_options(fit: &FitArgs, refit: usize) -> anyhow::Result<DiagnoseOptions> {
-    let mut opts = DiagnoseOptions::new(fit.seed);
-    opts.refit_top = refit;
-    opts.fit = fit.options()?;
-    opts.fit.bootstrap = 0;
-    opts.touchdown = fit.touchdown_check()?;
-    Ok(opts)
-}
-
-/// Diagnoses a fitted trial against every built-in effect it lacks.
-pub fn diagnose_fitted(f: &Fitted, opts: &DiagnoseOptions) -> Diagnosis {
-    diagnose_fitted_with(f, opts, &|_| {})
-}
-
-/// [`diagnose_fitted`] with its progress reported.
-pub fn diagnose_fitted_with(
-    f: &Fitted,
-    opts: &DiagnoseOptions,
-    progress: &(dyn Fn(FitProgress) + Sync),
-) -> Diagnosis {
-    let cands = candidates_for(f.problem.model(), &Registry::builtin());
-    diagnose(&f.problem, &f.result, &f.artefacts, &cands, opts, progress)
-}
-
 /// The progress bar's message for a diagnosis refit: "refit 2/3: leg-damping".
 pub fn refit_message(p: FitProgress) -> Option<String> {
     match p {
@@ -83,47 +58,45 @@ pub fn refit_message(p: FitProgress) -> Option<String> {
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     a.output.check_report_target()?;
-    a.fit.check_limits()?;
-    super::limits::count(
-        "refit",
-        a.refit,
-        0,
-        100,
-        "each candidate refitted is a whole fit; the default is 3",
-    )?;
+    let opts = takeoff_app::DiagnoseOptions {
+        fit: a.fit.options(a.model.spec())?,
+        refit: a.refit,
+    };
+    opts.check_limits()?;
+    let settings = a.fit.read_settings(a.model.sets()?);
+    let trial = takeoff_app::Trial::read(&a.trial, &settings)?;
+    note_warnings(ctx, &trial);
     let bar = ctx.progress(a.fit.generations as u64 + 1, "fit");
-    let f = fit_trial(
-        &a.trial,
-        &a.model,
-        &a.fit,
-        &takeoff_io::TrialMeta::default(),
-        &|p| {
-            if let FitProgress::Generation { index, .. } = p {
-                bar.set_position(index as u64 + 1);
+    let d = takeoff_app::diagnose(
+        trial,
+        &opts,
+        &watch(|p| match p {
+            Progress::Fit(FitProgress::Generation { index, .. }) => {
+                bar.set_position(index as u64 + 1)
             }
-        },
+            Progress::Stage(s) => bar.set_message(s),
+            Progress::Fit(p) => {
+                if let Some(m) = refit_message(p) {
+                    bar.set_message(m);
+                }
+            }
+            _ => {}
+        }),
     )?;
-    bar.suspend(|| f.trial.note_warnings(ctx));
-    if let Some(n) = &f.nested_note {
-        bar.suspend(|| ctx.note(format!("note: {n}")));
-    }
-    bar.set_message("diagnosis");
-    let opts = diagnose_options(&a.fit, a.refit)?;
-    let d = diagnose_fitted_with(&f, &opts, &|p| {
-        if let Some(m) = refit_message(p) {
-            bar.set_message(m);
-        }
-    });
     bar.finish_and_clear();
-    let doc = diagnosis_document(&f, &d, &opts);
+    let f = &d.fitted;
+    if let Some(n) = &f.nested_note {
+        ctx.note(format!("note: {n}"));
+    }
+    let doc = d.document();
     a.output.write_json(ctx, &doc)?;
     if let Some(dir) = &a.output.report {
-        let input = super::report::diagnosis_input(&f, &doc);
+        let input = super::report::diagnosis_input(f, &doc);
         super::report::write_noted(ctx, &input, dir, a.output.force)?;
     }
-    a.output.print(&doc, || describe(&f, &d))?;
+    a.output.print(&doc, || describe(f, &d.diagnosis))?;
     if let Some(path) = &a.save_effect {
-        save_effect(ctx, &d, path, a.output.force)?;
+        save_effect(ctx, &d.diagnosis, path, a.output.force)?;
     }
     Ok(super::fitted::status_explained(&f.result))
 }

@@ -1,12 +1,13 @@
 //! `takeoff fit`: fit a model to one trial's ground reaction forces.
 
 use super::fit_args::FitArgs;
-use super::fitted::{describe_touchdown, fit_document, fit_trial, touchdown_check, Fitted};
+use super::fitted::{describe_touchdown, note_warnings, watch};
 use super::model_args::ModelArgs;
 use super::output::{fmt_sig, ResultOutput};
 use super::{Context, Status};
 use std::fmt::Write as _;
 use std::path::PathBuf;
+use takeoff_app::{Fitted, Progress};
 use takeoff_fit::identifiability::Verdict;
 use takeoff_fit::{FitProgress, FitResult, ParamSource};
 
@@ -47,77 +48,46 @@ pub struct Args {
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     a.output.check_report_target()?;
-    a.fit.check_limits()?;
-    if !a.profile.is_empty() {
-        super::limits::count(
-            "profile-points",
-            a.profile_points,
-            1,
-            1000,
-            "each point is a refit of the other parameters",
-        )?;
-    }
+    let mut opts = a.fit.options(a.model.spec())?;
+    opts.profile = a.profile.clone();
+    opts.profile_points = a.profile_points;
+    opts.check_limits()?;
+    let settings = a.fit.read_settings(a.model.sets()?);
+    let trial = takeoff_app::Trial::read(&a.trial, &settings)?;
     let bar = ctx.progress(a.fit.generations as u64 + 1, "GA");
-    let mut f = fit_trial(
-        &a.trial,
-        &a.model,
-        &a.fit,
-        &takeoff_io::TrialMeta::default(),
-        &|p| match p {
-            FitProgress::Generation { index, best, .. } => {
+    let f = takeoff_app::fit(
+        trial,
+        &opts,
+        &watch(|p| match p {
+            Progress::Fit(FitProgress::Generation { index, best, .. }) => {
                 bar.set_position(index as u64 + 1);
                 bar.set_message(format!("GA {best:.3}"));
             }
-            FitProgress::Refinement {
+            Progress::Fit(FitProgress::Refinement {
                 index,
                 of,
                 run,
                 runs,
-            } => bar.set_message(if runs > 1 {
+            }) => bar.set_message(if runs > 1 {
                 format!("run {run}/{runs}: start {index}/{of}")
             } else {
                 format!("start {index}/{of}")
             }),
-            FitProgress::Bootstrap { .. } => bar.set_message("bootstrap"),
-            FitProgress::Rung { .. } | FitProgress::Candidate { .. } => {}
-        },
-    )?;
-    if !a.profile.is_empty() {
-        if a.profile_points == 0 {
-            anyhow::bail!(
-                "--profile-points 0: give at least 1 (the default is {})",
-                takeoff_fit::profile::ProfileOptions::DEFAULT.points
-            );
-        }
-        let names: Vec<&str> = a
-            .profile
-            .iter()
-            .map(|s| s.trim())
-            .filter(|s| !s.is_empty())
-            .collect();
-        let opts = takeoff_fit::profile::ProfileOptions {
-            points: a.profile_points,
-            ..takeoff_fit::profile::ProfileOptions::DEFAULT
-        };
-        bar.set_length(2 * opts.points as u64);
-        takeoff_fit::profile::profile_into(
-            &f.problem,
-            &mut f.result,
-            &f.artefacts,
-            &names,
-            &opts,
-            &|name, done, _| {
+            Progress::Fit(FitProgress::Bootstrap { .. }) => bar.set_message("bootstrap"),
+            Progress::Profile { name, done, of } => {
+                bar.set_length(of as u64);
                 bar.set_position(done as u64);
                 bar.set_message(format!("profile of {name}"));
-            },
-        )?;
-    }
+            }
+            _ => {}
+        }),
+    )?;
     bar.finish_and_clear();
-    f.trial.note_warnings(ctx);
+    note_warnings(ctx, &f.trial);
     if let Some(n) = &f.nested_note {
         ctx.note(format!("note: {n}"));
     }
-    let doc = fit_document(&f);
+    let doc = f.document();
     a.output.write_json(ctx, &doc)?;
     if let Some(dir) = &a.output.report {
         let input = super::report::fit_input(&f, &doc);
@@ -174,7 +144,7 @@ pub fn describe(f: &Fitted) -> String {
         r.rmse_n, r.rmse_bw, r.rmse_fx_n, r.rmse_fy_n, r.r_squared, r.bic
     );
     o += &describe_minima(r);
-    let check = touchdown_check(f, &f.touchdown_opts);
+    let check = f.touchdown_check();
     o += &describe_touchdown(f, Some(&check));
     let _ = writeln!(
         o,

@@ -1,7 +1,6 @@
 //! Options shared by every command that fits: `fit`, `batch`, `diagnose`, `ladder`.
 
-use takeoff_fit::{FitOptions, Weights};
-use takeoff_io::ContactOptions;
+use takeoff_app::{FitOptions, ModelSpec, ReadSettings};
 
 /// Fitting options.
 #[derive(Debug, Clone, clap::Args)]
@@ -99,79 +98,9 @@ pub struct FitArgs {
     pub symmetric_stance: bool,
 }
 
-/// The default free list of `model`: every effect parameter and the touch-down shift.
-pub fn default_free(model: &takeoff_model::Model) -> Vec<String> {
-    model.params()[takeoff_model::TOUCHDOWN_LEN..]
-        .iter()
-        .map(|s| s.name.to_string())
-        .chain(std::iter::once(
-            takeoff_fit::TOUCHDOWN_SHIFT.name.to_string(),
-        ))
-        .collect()
-}
-
 impl FitArgs {
-    /// The free parameter names for `model`: the default list
-    /// ([`default_free`]) changed by `--free` (see its help). Unknown names are
-    /// an error that lists the model's parameters.
-    pub fn free_names(&self, model: &takeoff_model::Model) -> anyhow::Result<Vec<String>> {
-        let Some(list) = &self.free else {
-            return Ok(default_free(model));
-        };
-        let known: Vec<&str> = model
-            .params()
-            .iter()
-            .map(|s| s.name)
-            .chain(std::iter::once(takeoff_fit::TOUCHDOWN_SHIFT.name))
-            .collect();
-        let items: Vec<(char, &str)> = list
-            .iter()
-            .map(|s| s.trim())
-            .filter(|s| !s.is_empty())
-            .map(|s| match s.chars().next() {
-                Some(c @ ('+' | '-')) => (c, s[1..].trim()),
-                // U+2212, the minus sign a word processor writes.
-                Some('\u{2212}') => ('-', s['\u{2212}'.len_utf8()..].trim()),
-                _ => ('=', s),
-            })
-            .collect();
-        for (_, name) in &items {
-            if !known.contains(name) {
-                anyhow::bail!(
-                    "--free: `{name}` is not a parameter of the {} model; its parameters: {}",
-                    model.name(),
-                    known.join(", ")
-                );
-            }
-        }
-        let plain: Vec<String> = items
-            .iter()
-            .filter(|(op, _)| *op == '=')
-            .map(|(_, n)| n.to_string())
-            .collect();
-        // Only `+`/`-` items change the defaults; plain names, or none at all
-        // (`--free ""`, which the fit refuses with the fix), replace them.
-        let only_changes = !items.is_empty() && plain.is_empty();
-        let mut free = if only_changes {
-            default_free(model)
-        } else {
-            plain
-        };
-        for (op, name) in &items {
-            match op {
-                '+' if !free.iter().any(|f| f == name) => free.push(name.to_string()),
-                '-' => free.retain(|f| f != name),
-                _ => {}
-            }
-        }
-        // In the model's order, the shift last, whatever order they were named in.
-        free.sort_by_key(|f| known.iter().position(|k| k == f));
-        free.dedup();
-        Ok(free)
-    }
-
-    /// The residual weights.
-    pub fn weights(&self) -> anyhow::Result<Weights> {
+    /// The residual weights `FX,FY` as two numbers (checked by the app crate).
+    pub fn weights(&self) -> anyhow::Result<[f64; 2]> {
         let parts: Vec<&str> = self.weights.split(',').collect();
         let bad = || {
             anyhow::anyhow!(
@@ -184,195 +113,51 @@ impl FitArgs {
         }
         let fx: f64 = parts[0].trim().parse().map_err(|_| bad())?;
         let fy: f64 = parts[1].trim().parse().map_err(|_| bad())?;
-        // Finite and at most 1000 each: only their ratio matters, and a
-        // weight like 1e308 overflows the residuals' squares.
-        if !(fx >= 0.0 && fy >= 0.0 && fx + fy > 0.0 && fx <= 1000.0 && fy <= 1000.0) {
-            return Err(anyhow::anyhow!(
-                "--weights {}: expected two non-negative numbers FX,FY of at most 1000, not both 0, e.g. --weights 1,2",
-                self.weights
-            ));
-        }
-        Ok(Weights { fx, fy })
+        Ok([fx, fy])
     }
 
-    /// Checks every size option against a stated bound and the memory the
-    /// machine can hold ([`super::limits`]), before any work.
-    pub fn check_limits(&self) -> anyhow::Result<()> {
-        use super::limits::{count, memory};
-        // Memory first: the estimate says more than the bound.
-        memory(
-            "population",
-            self.population,
-            self.population as f64,
-            320.0,
-            "individuals",
-            |n| {
-                format!(
-                    "give --population {:.0} or less (the default is 100)",
-                    n.floor().min(100_000.0)
-                )
-            },
-        )?;
-        memory(
-            "bootstrap",
-            self.bootstrap,
-            self.bootstrap as f64,
-            256.0,
-            "replicates",
-            |n| {
-                format!(
-                    "give --bootstrap {:.0} or less (the default is 200)",
-                    n.floor().min(100_000.0)
-                )
-            },
-        )?;
-        count(
-            "population",
-            self.population,
-            4,
-            100_000,
-            "a larger GA does not find a better minimum and takes days; the default is 100",
-        )?;
-        count(
-            "generations",
-            self.generations,
-            1,
-            100_000,
-            "each generation simulates the whole population; the default is 40",
-        )?;
-        count(
-            "bootstrap",
-            self.bootstrap,
-            0,
-            100_000,
-            "each replicate is a refit; 200, the default, gives the 95% intervals to about 1%",
-        )?;
-        count(
-            "starts",
-            self.starts,
-            1,
-            1000,
-            "each start is a refinement; the default is 6",
-        )?;
-        count(
-            "restarts",
-            self.restarts,
-            0,
-            1000,
-            "each restart is a whole fit; 3 shows the spread",
-        )?;
-        count(
-            "patience",
-            self.patience,
-            1,
-            100_000,
-            "the budget per start is this × (free parameters + 1) simulations; the default is 30",
-        )?;
-        if let Some(p) = self.plate {
-            count("plate", p, 1, 10_000, "plates are counted from 1")?;
-        }
-        if let Some(c) = self.contact {
-            count("contact", c, 1, 1_000_000, "contacts are counted from 1")?;
-        }
-        Ok(())
-    }
-
-    /// The fit options.
-    pub fn options(&self) -> anyhow::Result<FitOptions> {
-        self.check_limits()?;
-        let mut o = FitOptions::new(self.seed);
-        o.bootstrap = self.bootstrap;
-        o.ga.population = self.population;
-        o.ga.generations = self.generations;
-        o.ga.validate()
-            .map_err(|e| anyhow::anyhow!("GA settings: {e}"))?;
-        o.record_timing = self.timing;
-        if self.patience == 0 {
-            anyhow::bail!("--patience 0: give at least 1");
-        }
-        o.lm_patience = self.patience;
-        if self.starts == 0 {
-            anyhow::bail!("--starts 0: give at least 1 (the GA's best alone)");
-        }
-        o.lm_starts = self.starts;
-        o.restarts = self.restarts;
-        if !(self.margin >= 0.0 && self.margin <= 0.5) {
-            anyhow::bail!("--margin {} s: choose between 0 and 0.5 s", self.margin);
-        }
-        Ok(o)
-    }
-
-    /// How the touch-down state is checked against the record.
-    pub fn touchdown_check(&self) -> anyhow::Result<takeoff_fit::touchdown_check::CheckOptions> {
-        if !(self.angle_tolerance > 0.0 && self.angle_tolerance.is_finite()) {
-            anyhow::bail!(
-                "--angle-tolerance {}: give a positive number of degrees, e.g. 3",
-                self.angle_tolerance
-            );
-        }
-        if !(self.vy_tolerance > 0.0 && self.vy_tolerance.is_finite()) {
-            anyhow::bail!(
-                "--vy-tolerance {}: give a positive velocity in m/s, e.g. 0.15",
-                self.vy_tolerance
-            );
-        }
-        Ok(takeoff_fit::touchdown_check::CheckOptions {
-            angle_of_attack_deg: self.angle_tolerance,
-            vy_m_s: self.vy_tolerance,
+    /// The fitting options of these arguments with the model `model`.
+    pub fn options(&self, model: ModelSpec) -> anyhow::Result<FitOptions> {
+        Ok(FitOptions {
+            model,
+            free: self.free.clone(),
+            seed: self.seed,
+            bootstrap: self.bootstrap,
+            weights: self.weights()?,
+            margin_s: self.margin,
+            population: self.population,
+            generations: self.generations,
+            starts: self.starts,
+            restarts: self.restarts,
+            patience: self.patience,
+            timing: self.timing,
+            angle_tolerance_deg: self.angle_tolerance,
+            vy_tolerance_m_s: self.vy_tolerance,
             symmetric_stance: self.symmetric_stance,
+            profile: Vec::new(),
+            profile_points: takeoff_fit::profile::ProfileOptions::DEFAULT.points,
         })
     }
 
-    /// C3D reading options.
-    pub fn c3d(&self) -> anyhow::Result<takeoff_io::C3dOptions> {
-        let travel = match &self.travel {
-            Some(t) => Some(
-                t.parse::<takeoff_io::TravelDirection>()
-                    .map_err(|e| anyhow::anyhow!("--travel {t}: {e}"))?,
-            ),
-            None => None,
-        };
-        Ok(takeoff_io::C3dOptions {
+    /// How to read the trial: these reading options, and `set` (`--set`, parsed).
+    pub fn read_settings(&self, set: Vec<(String, f64)>) -> ReadSettings {
+        ReadSettings {
             plate: self.plate,
-            travel,
-        })
-    }
-
-    /// Text and OpenSim reading options: `--columns`, `--rate`, `--delimiter`.
-    pub fn text(&self) -> anyhow::Result<takeoff_io::TextOptions> {
-        let columns = match &self.columns {
-            Some(c) => Some(
-                c.parse::<takeoff_io::ColumnMap>()
-                    .map_err(|e| anyhow::anyhow!("--columns {c}: {e}"))?,
-            ),
-            None => None,
-        };
-        let delimiter = match &self.delimiter {
-            Some(d) => Some(
-                d.parse::<takeoff_io::Delimiter>()
-                    .map_err(|e| anyhow::anyhow!("--delimiter {e}"))?,
-            ),
-            None => None,
-        };
-        Ok(takeoff_io::TextOptions {
-            delimiter,
-            columns,
+            travel: self.travel.clone(),
+            columns: self.columns.clone(),
             rate_hz: self.rate,
-        })
+            delimiter: self.delimiter.clone(),
+            contact: self.contact,
+            baseline_n: self.baseline,
+            set,
+            meta: takeoff_io::TrialMeta::default(),
+        }
     }
 
-    /// Contact detection options.
-    pub fn contact(&self) -> anyhow::Result<ContactOptions> {
-        if let Some(b) = self.baseline.filter(|b| !b.is_finite()) {
-            anyhow::bail!(
-                "--baseline {b}: give the unloaded plate's force in N, e.g. --baseline 0"
-            );
-        }
-        Ok(ContactOptions {
-            which: self.contact,
-            baseline_n: self.baseline,
-            ..ContactOptions::default()
-        })
+    /// Checks every size option before any work.
+    pub fn check_limits(&self) -> anyhow::Result<()> {
+        self.options(ModelSpec::default())?.check_limits()?;
+        self.read_settings(Vec::new()).check_limits()
     }
 }
 
@@ -391,7 +176,7 @@ mod tests {
     fn free(args: &[&str]) -> anyhow::Result<Vec<String>> {
         let w = Wrap::try_parse_from(std::iter::once("t").chain(args.iter().copied())).unwrap();
         let model = takeoff_model::Model::preset("two-mass").unwrap();
-        w.fit.free_names(&model)
+        w.fit.options(ModelSpec::default())?.free_names(&model)
     }
 
     const DEFAULT: [&str; 10] = [

@@ -1,17 +1,15 @@
 //! `takeoff ladder`: add the missing effect, refit, diagnose again.
 
 use super::fit_args::FitArgs;
-use super::fitted::{ladder_document, problem_for, read_input, TrialInput};
-use super::model_args::ModelArgs;
+use super::fitted::{note_warnings, watch};
+use super::model_args::parse_sets;
 use super::output::ResultOutput;
 use super::{Context, Status};
 use std::fmt::Write as _;
 use std::path::PathBuf;
-use takeoff_fit::diagnose::{candidates_for, DiagnoseOptions};
-use takeoff_fit::ladder::{ladder, paper_ladder, Rung};
+use takeoff_app::{LadderOptions, ModelSpec, Progress};
+use takeoff_fit::ladder::Rung;
 use takeoff_fit::FitProgress;
-use takeoff_model::Registry;
-use takeoff_report::document::Sequence;
 
 pub const EXAMPLES: &str = "\
 Examples:
@@ -29,9 +27,10 @@ the paper's fixed ladder instead: spring-mass -> spring-mass-lengthening -> two-
 pub struct Args {
     /// The trial (CSV with sidecar, or C3D).
     pub trial: PathBuf,
-    /// The model to start from (a preset).
-    #[arg(long, value_name = "MODEL", default_value = "spring-mass")]
-    pub from: String,
+    /// The model to start from: a preset or a comma-separated list of effects, as
+    /// --model takes (default: spring-mass).
+    #[arg(long, value_name = "MODEL")]
+    pub from: Option<String>,
     /// Fit the paper's fixed ladder instead.
     #[arg(long)]
     pub paper: bool,
@@ -45,53 +44,6 @@ pub struct Args {
     pub max_added: usize,
     #[command(flatten)]
     pub output: ResultOutput,
-}
-
-/// Walks a ladder from the preset `from` on a trial read once (the paper's
-/// fixed ladder when `paper`); returns the rungs.
-pub fn run_ladder(
-    ctx: &Context,
-    trial: &TrialInput,
-    from: &str,
-    paper: bool,
-    fit: &FitArgs,
-    max_added: usize,
-) -> anyhow::Result<Vec<Rung>> {
-    let model_args = ModelArgs {
-        model: Some(from.to_string()),
-        effects: None,
-        set: Vec::new(),
-    };
-    let problem = problem_for(trial, &model_args, from, fit)?;
-    let mut fo = fit.options()?;
-    fo.bootstrap = 0;
-    let mut opts = DiagnoseOptions::new(fit.seed);
-    opts.fit = fo.clone();
-    opts.touchdown = fit.touchdown_check()?;
-    let bar = ctx.spinner("ladder");
-    let shown = std::sync::Mutex::new(Shown::new(from));
-    let report = |p: FitProgress| {
-        if let Ok(mut s) = shown.lock() {
-            if s.update(p) {
-                bar.set_message(s.text());
-            }
-        }
-        bar.tick();
-    };
-    let rungs = if paper {
-        let td = &problem.base()[..takeoff_model::TOUCHDOWN_LEN];
-        paper_ladder(&problem, td, &fo, &opts, &report)?
-    } else {
-        let cands = candidates_for(problem.model(), &Registry::builtin());
-        ladder(&problem, &cands, &fo, &opts, max_added, &report)?
-    };
-    bar.finish_and_clear();
-    let mut rungs = rungs;
-    for r in rungs.iter_mut() {
-        r.fit
-            .label_sources(|name| super::fitted::source_of(trial, name));
-    }
-    Ok(rungs)
 }
 
 /// What the ladder's spinner shows: the rung being fitted and the
@@ -143,36 +95,65 @@ impl Shown {
     }
 }
 
-/// The ladder `--paper` chooses.
-pub fn sequence(paper: bool) -> Sequence {
-    if paper {
-        Sequence::Paper
-    } else {
-        Sequence::Automatic
-    }
-}
-
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     a.output.check_report_target()?;
-    a.fit.check_limits()?;
-    super::limits::count(
-        "max-added",
-        a.max_added,
-        0,
-        20,
-        "each rung adds one effect; the library has fewer",
-    )?;
-    let trial = read_input(&a.trial, &a.set, &a.fit, &takeoff_io::TrialMeta::default())?;
-    trial.note_warnings(ctx);
-    let rungs = run_ladder(ctx, &trial, &a.from, a.paper, &a.fit, a.max_added)?;
-    let doc = ladder_document(&trial, sequence(a.paper), rungs);
+    let opts = LadderOptions {
+        from: from_spec(a.from.as_deref()),
+        paper: a.paper,
+        max_added: a.max_added,
+        fit: a.fit.options(ModelSpec::default())?,
+    };
+    opts.check_limits()?;
+    let trial = takeoff_app::Trial::read(&a.trial, &a.fit.read_settings(parse_sets(&a.set)?))?;
+    note_warnings(ctx, &trial);
+    let l = walk(ctx, trial, &opts)?;
+    let doc = l.document();
     a.output.write_json(ctx, &doc)?;
     if let Some(dir) = &a.output.report {
-        let input = super::report::ladder_input(&trial, &doc);
+        let input = super::report::ladder_input(&l.trial, &doc);
         super::report::write_noted(ctx, &input, dir, a.output.force)?;
     }
     a.output.print(&doc, || describe(&doc.rungs))?;
     Ok(Status::Ok)
+}
+
+/// The model spec of `--from`: a preset or a list of effects.
+pub fn from_spec(from: Option<&str>) -> ModelSpec {
+    ModelSpec {
+        model: from.map(str::to_string),
+        effects: None,
+    }
+}
+
+/// Walks the ladder of `opts` on `trial` with a spinner naming the rung and the refit.
+pub fn walk(
+    ctx: &Context,
+    trial: takeoff_app::Trial,
+    opts: &LadderOptions,
+) -> anyhow::Result<takeoff_app::Laddered> {
+    let first = opts
+        .from
+        .model(takeoff_app::DEFAULT_LADDER_FROM)
+        .map(|m| m.name().to_string())
+        .unwrap_or_default();
+    let bar = ctx.spinner("ladder");
+    let shown = std::sync::Mutex::new(Shown::new(&first));
+    let l = takeoff_app::ladder(
+        trial,
+        opts,
+        &watch(|p| {
+            if let Progress::Fit(p) = p {
+                if let Ok(mut s) = shown.lock() {
+                    if s.update(p) {
+                        bar.set_message(s.text());
+                    }
+                }
+            }
+            bar.tick();
+        }),
+    );
+    bar.finish_and_clear();
+    l
 }
 
 /// The ladder as a table with a step chart in text.

@@ -8,7 +8,6 @@ mod fit_args;
 mod fitted;
 mod hint;
 mod ladder;
-mod limits;
 mod model_args;
 mod output;
 mod report;
@@ -16,13 +15,13 @@ mod report_load;
 mod simulate;
 mod sweep;
 mod table1;
-mod trial_input;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 pub use output::{print_err, ClosedPipe, WorkFailed};
+use takeoff_app::limits;
 
 /// Set once a command has said on stderr why it ends with a non-zero status.
 static EXPLAINED: AtomicBool = AtomicBool::new(false);

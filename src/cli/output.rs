@@ -200,22 +200,6 @@ fn stale_temporary_pid(name: &str) -> Option<u32> {
     pid.parse().ok().filter(|p| *p > 0)
 }
 
-/// The parameters as a JSON object: name → {value, unit, defaulted}.
-pub fn params_json(model: &Model, params: &[f64], defaulted: &[&str]) -> serde_json::Value {
-    let mut map = serde_json::Map::new();
-    for (s, v) in model.params().iter().zip(params) {
-        map.insert(
-            s.name.to_string(),
-            serde_json::json!({
-                "value": v,
-                "unit": s.unit,
-                "defaulted": defaulted.contains(&s.name),
-            }),
-        );
-    }
-    serde_json::Value::Object(map)
-}
-
 /// A number for people in a message: as Rust writes it when short, in
 /// scientific notation when huge or tiny (never a 300-digit decimal).
 pub fn fmt_num(v: f64) -> String {
@@ -346,52 +330,6 @@ pub fn tidy_message(s: &str) -> String {
     out
 }
 
-/// Refuses, without quoting it, a text trial that does not look like a
-/// table: a regular file none of whose first five lines holds a comma, a tab
-/// or a semicolon (a file named by mistake, such as /etc/passwd, whose first
-/// line would otherwise be echoed in the message and in summary.csv). Binary
-/// content, FIFOs and the rest are left to the reader.
-pub fn check_looks_like_a_table(path: &Path) -> anyhow::Result<()> {
-    use std::io::Read as _;
-    let ext = path
-        .extension()
-        .map(|e| e.to_string_lossy().to_ascii_lowercase())
-        .unwrap_or_default();
-    if !matches!(ext.as_str(), "csv" | "tsv" | "txt") {
-        return Ok(());
-    }
-    if !std::fs::metadata(path).is_ok_and(|m| m.is_file()) {
-        return Ok(());
-    }
-    let mut head = Vec::new();
-    if std::fs::File::open(path)
-        .and_then(|f| f.take(4096).read_to_end(&mut head))
-        .is_err()
-        || head.is_empty()
-        || head.contains(&0)
-    {
-        return Ok(());
-    }
-    let text = String::from_utf8_lossy(&head);
-    let mut lines = text
-        .lines()
-        .filter(|l| !l.trim().is_empty())
-        .take(5)
-        .peekable();
-    if lines.peek().is_none() {
-        return Ok(());
-    }
-    if !lines.any(|l| l.contains([',', '\t', ';'])) {
-        anyhow::bail!(
-            "{} does not look like a trial table: none of its first lines holds cells separated \
-             by commas, tabs or semicolons; give a trial CSV with the header time_s,fx_N,fy_N \
-             (docs/formats.md)",
-            path.display()
-        );
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tidy_tests {
     use super::*;
@@ -406,19 +344,5 @@ mod tidy_tests {
             tidy_message("--jobs 18446744073709551615"),
             "--jobs 18446744073709551615"
         );
-    }
-
-    #[test]
-    fn a_file_that_is_no_table_is_refused_unquoted() {
-        let dir = tempfile::tempdir().unwrap();
-        let p = dir.path().join("passwd.csv");
-        std::fs::write(&p, "root:x:0:0:root:/root:/bin/bash\ndaemon:x:1:1\n").unwrap();
-        let e = check_looks_like_a_table(&p).unwrap_err().to_string();
-        assert!(
-            e.contains("does not look like a trial table") && !e.contains("root:x"),
-            "{e}"
-        );
-        std::fs::write(&p, "time_s,fx_N,fy_N\n0,0,0\n").unwrap();
-        assert!(check_looks_like_a_table(&p).is_ok());
     }
 }

@@ -1,11 +1,11 @@
 //! `takeoff report`: SVG figures and an `index.html` for a result file or
 //! folder; and the `--report DIR` of the other commands.
 
-use super::fitted::{Fitted, TrialInput};
 use super::report_load;
 use super::{Context, Status};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+use takeoff_app::{Fitted, Trial as TrialInput};
 use takeoff_report::document::{DiagnosisDocument, FitDocument, LadderDocument};
 use takeoff_report::{self as report, Input};
 

@@ -8,7 +8,6 @@
 //! and placed at the contact it records; the model is simulated again from
 //! the recorded parameters.
 
-use super::trial_input;
 use anyhow::Context as _;
 use std::path::{Path, PathBuf};
 use takeoff_fit::{FitResult, Measurement};
@@ -94,7 +93,7 @@ fn measurement_of(
     // Read with the recorded options, the trial gives the recorded contact
     // again; the measured curves are placed at the recorded touch-down all the
     // same, so that an edited file is drawn where the fit saw it.
-    let m = trial_input::measurement_at(&loaded, contact.touchdown_s);
+    let m = takeoff_app::trial::measurement_at(&loaded, contact.touchdown_s);
     for_result(result, m)
 }
 

@@ -1,17 +1,21 @@
 //! `takeoff simulate`: one take-off from touch-down to take-off.
 
 use super::model_args::ModelArgs;
-use super::output::{fmt_sig, params_json, params_text, write_file};
+use super::output::{fmt_sig, params_text, write_file};
 use super::{Context, Status};
 use std::fmt::Write as _;
 use std::path::PathBuf;
-use takeoff_model::{SimSettings, Simulation, Summary};
+use takeoff_fit::FitResult;
+use takeoff_model::Summary;
+use takeoff_report::document::Document;
 
 pub const EXAMPLES: &str = "\
 Examples:
   takeoff simulate --model two-mass
   takeoff simulate --model spring-mass --set k=20000 --set angle_of_attack_deg=60 --json
   takeoff simulate --effects leg-spring,leg-lengthening,cop-shift --out stance.csv --dt 0.0005
+  takeoff simulate --from fit.json --out fitted-stance.csv
+  takeoff simulate --from ladder.json --rung 1 --set k=16000 --json
 
 Unset parameters take the paper's mean values (m = 75 kg, r0 = 1.19 m, vx = 8.2 m/s,
 vy = 0, alpha0 = 65 deg, Table 1 model means, nu = 3, c = 0); the output lists them.";
@@ -21,6 +25,14 @@ vy = 0, alpha0 = 65 deg, Table 1 model means, nu = 3, c = 0); the output lists t
 pub struct Args {
     #[command(flatten)]
     model: ModelArgs,
+    /// Simulate the fitted model of a result again (a fit, diagnosis or ladder
+    /// document, `--out` of those commands), at its fitted values; `--set` overrides
+    /// them.
+    #[arg(long, value_name = "RESULT.json", conflicts_with_all = ["model", "effects"])]
+    from: Option<PathBuf>,
+    /// With --from a ladder: the rung to simulate, from 0 (default: the last).
+    #[arg(long, value_name = "N", requires = "from")]
+    rung: Option<usize>,
     /// Print one JSON object instead of text.
     #[arg(long)]
     json: bool,
@@ -59,33 +71,33 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
             },
         )?;
     }
-    let r = a.model.resolve("two-mass", &[])?;
-    let sim = r.model.simulate(&r.params, &SimSettings::DEFAULT)?;
-    let summary = sim.summary();
+    let sim = match &a.from {
+        Some(path) => {
+            let doc = super::report_load::read_document(path)?;
+            let result =
+                fit_in(doc, a.rung).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+            takeoff_app::simulate_result(&result, &a.model.sets()?, &path.display().to_string())?
+        }
+        None => takeoff_app::simulate(&takeoff_app::SimulateOptions {
+            model: a.model.spec(),
+            set: a.model.sets()?,
+        })?,
+    };
     if let Some(path) = &a.out {
-        write_file(path, time_series_csv(&sim, a.dt).as_bytes(), a.force)?;
+        write_file(path, sim.time_series_csv(a.dt).as_bytes(), a.force)?;
         ctx.note(format!("wrote the time series to {}", path.display()));
     }
     if a.json {
-        let mut v = serde_json::to_value(&summary)?;
-        let obj = v.as_object_mut().expect("summary is an object");
-        obj.insert("model".into(), r.model.name().into());
-        obj.insert(
-            "effects".into(),
-            serde_json::to_value(r.model.effect_names())?,
-        );
-        obj.insert(
-            "parameters".into(),
-            params_json(&r.model, &r.params, &r.defaulted),
-        );
-        obj.insert("defaulted".into(), serde_json::to_value(&r.defaulted)?);
-        super::output::print_out(&format!("{}\n", serde_json::to_string_pretty(&v)?))?;
+        super::output::print_out(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&sim.document())?
+        ))?;
     } else {
         super::output::print_out(&super::output::tidy_message(&describe(
-            &r.model,
-            &r.params,
-            &r.defaulted,
-            &summary,
+            &sim.model,
+            &sim.params,
+            &sim.defaulted,
+            &sim.summary,
         )))?;
     }
     Ok(if sim.took_off() {
@@ -93,10 +105,33 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     } else {
         super::explain(format!(
             "error: the jumper did not take off: {}",
-            summary.outcome.describe()
+            sim.summary.outcome.describe()
         ));
         Status::Failed
     })
+}
+
+/// The fit a result document holds: a fit's, a diagnosis's fit, a ladder's rung
+/// (`rung`, default the last).
+fn fit_in(doc: Document, rung: Option<usize>) -> anyhow::Result<FitResult> {
+    match doc {
+        Document::Fit(d) => Ok(d.result),
+        Document::Diagnosis(d) => Ok(d.fit.result),
+        Document::Ladder(d) => {
+            let n = d.rungs.len();
+            let i = rung.unwrap_or(n.saturating_sub(1));
+            d.rungs.into_iter().nth(i).map(|r| r.fit).ok_or_else(|| {
+                anyhow::anyhow!(
+                    "--rung {i}: the ladder has rungs 0 to {}",
+                    n.saturating_sub(1)
+                )
+            })
+        }
+        other => anyhow::bail!(
+            "a {} document holds no fit to simulate; give a fit, diagnosis or ladder result",
+            other.kind()
+        ),
+    }
 }
 
 /// The summary for people.
@@ -172,50 +207,4 @@ fn describe(
     let _ = writeln!(o, "parameters:");
     o += &params_text(model, params, defaulted);
     o
-}
-
-/// The time series every `dt` from touch-down to take-off as CSV.
-fn time_series_csv(sim: &Simulation, dt: f64) -> String {
-    let rows = sim.time_series(dt);
-    let extra: Vec<&'static str> = rows
-        .first()
-        .map(|r| r.outputs.iter().map(|o| o.0).collect())
-        .unwrap_or_default();
-    let mut out = String::from(
-        "time_s,fx_N,fy_N,cg_x_m,cg_y_m,leg_length_m,rest_length_m,k_dyn_N_per_m,cg_vx_m_s,cg_vy_m_s,shortening_m,leg_angle_deg,leg_force_N,cop_x_m",
-    );
-    for e in &extra {
-        out.push(',');
-        out.push_str(e);
-    }
-    out.push('\n');
-    for r in rows {
-        let k = r
-            .k_dyn_n_per_m
-            .map(|k| format!("{k:.3}"))
-            .unwrap_or_default();
-        let _ = write!(
-            out,
-            "{:.6},{:.4},{:.4},{:.7},{:.7},{:.7},{:.7},{},{:.6},{:.6},{:.7},{:.5},{:.4},{:.7}",
-            r.time_s,
-            r.fx_n,
-            r.fy_n,
-            r.cg.pos.x,
-            r.cg.pos.y,
-            r.leg_length_m,
-            r.rest_length_m,
-            k,
-            r.cg.vel.x,
-            r.cg.vel.y,
-            r.shortening_m,
-            r.leg_angle_deg,
-            r.leg_force_n,
-            r.cop_x_m
-        );
-        for (_, v) in &r.outputs {
-            let _ = write!(out, ",{v:.7}");
-        }
-        out.push('\n');
-    }
-    out
 }

@@ -69,7 +69,11 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     if let Some(dir) = &a.report {
         super::report::check_target(dir, a.force)?;
     }
-    let r = a.model.resolve("two-mass", &[])?;
+    let r = a.model.spec().resolve(
+        takeoff_app::simulate::DEFAULT_SIMULATE_MODEL,
+        &[],
+        &a.model.sets()?,
+    )?;
     let x = parse_axis("angle_of_attack_deg", "alpha", &a.alpha)?;
     let y = parse_axis("k", "stiffness", &a.stiffness)?;
     let cells = (x.n * y.n) as u64;

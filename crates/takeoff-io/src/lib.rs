@@ -15,6 +15,8 @@
 //! * Other layouts: tab- or semicolon-separated text with a decimal comma and the lab's
 //!   own column names ([`text`], [`columns`]: [`TextOptions`], [`ColumnMap`]), OpenSim
 //!   `.mot`/`.sto` files ([`mot`]).
+//! * [`load_arrays`]: the same from arrays in memory ([`TrialArrays`]: time, forces and the
+//!   touch-down values), checked as a file is ([`memory`] module).
 //! * [`read_trial_file`]: the file and its sidecar alone, as a [`Trial`] ([`trial`] module).
 //! * [`detect_contact`] / [`Trial::detect_contact`]: touch-down and take-off from the
 //!   vertical force with a noise-derived threshold and hysteresis ([`contact`] module).
@@ -75,6 +77,7 @@ pub mod contact;
 pub mod error;
 pub mod file;
 pub mod manifest;
+pub mod memory;
 pub mod meta;
 pub mod mot;
 pub mod read;
@@ -93,6 +96,7 @@ pub use contact::{
 };
 pub use error::{IoError, LayoutRemedy, Location};
 pub use manifest::{parse_manifest, read_manifest, Manifest, ManifestRow};
+pub use memory::{load_arrays, trial_of_arrays, TrialArrays};
 pub use meta::{
     parse_sidecar, read_sidecar, sidecar_bytes, sidecar_path, validate_meta, write_sidecar,
     TouchdownSources, TrialMeta, ValueSource,
