@@ -331,7 +331,11 @@ fn syntax_error(path: &Path, text: &str, e: &serde_json::Error) -> IoError {
     // The text from the error's column on (serde_json counts columns from 1, in bytes; a
     // number out of range is reported at its end, so look back over the token).
     let row = text.lines().nth(e.line().saturating_sub(1)).unwrap_or("");
-    let col = e.column().min(row.len());
+    let mut col = e.column().min(row.len());
+    // A column inside a multi-byte character (serde_json counts bytes) is moved to its start.
+    while !row.is_char_boundary(col) {
+        col -= 1;
+    }
     let is_num = |c: char| c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '+');
     let start = row[..col]
         .char_indices()
