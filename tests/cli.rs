@@ -54,7 +54,7 @@ fn simulate_writes_the_time_series() {
     let mut lines = text.lines();
     let header = lines.next().unwrap();
     assert!(header
-        .starts_with("time_s,fx_N,fy_N,cg_x_m,cg_y_m,leg_length_m,rest_length_m,k_dyn_N_per_m"));
+        .starts_with("time_s,fx_N,fy_N,cg_x_m,cg_y_m,body_distance_m,rest_length_m,k_dyn_N_per_m"));
     let rows: Vec<&str> = lines.collect();
     // Spring–mass at the paper's means: contact about 112 ms → 57 rows at 2 ms.
     assert!((50..65).contains(&rows.len()), "{} rows", rows.len());

@@ -65,9 +65,10 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         force: a.force,
         keep_fits: a.report.is_some(),
     };
+    // Everything checked before anything is written; the folder then created (stale
+    // temporaries of a killed run removed).
+    let rows = takeoff_app::batch::check(&o)?.rows.len();
     super::output::create_folder(&a.out)?;
-    // The number of jumps for the bar: the manifest is read again by the batch.
-    let rows = takeoff_io::read_manifest(&a.manifest)?.rows.len();
     let bar = ctx.progress(rows as u64, "jumps");
     let outcome = takeoff_app::batch(
         &o,

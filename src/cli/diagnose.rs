@@ -90,6 +90,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     }
     let doc = d.document();
     a.output.write_json(ctx, &doc)?;
+    a.output.write_curves(ctx, || Ok(f.curves()))?;
     if let Some(dir) = &a.output.report {
         let input = super::report::diagnosis_input(f, &doc);
         super::report::write_noted(ctx, &input, dir, a.output.force)?;

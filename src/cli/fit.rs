@@ -89,6 +89,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     }
     let doc = f.document();
     a.output.write_json(ctx, &doc)?;
+    a.output.write_curves(ctx, || Ok(f.curves()))?;
     if let Some(dir) = &a.output.report {
         let input = super::report::fit_input(&f, &doc);
         super::report::write_noted(ctx, &input, dir, a.output.force)?;

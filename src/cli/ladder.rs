@@ -109,6 +109,7 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     let l = walk(ctx, trial, &opts)?;
     let doc = l.document();
     a.output.write_json(ctx, &doc)?;
+    a.output.write_curves(ctx, || l.curves())?;
     if let Some(dir) = &a.output.report {
         let input = super::report::ladder_input(&l.trial, &doc);
         super::report::write_noted(ctx, &input, dir, a.output.force)?;

@@ -8,7 +8,8 @@ use takeoff_app::ModelSpec;
 #[derive(Debug, Clone, clap::Args)]
 pub struct ModelArgs {
     /// A preset: spring-mass, spring-mass-lengthening or two-mass (or a comma-separated
-    /// list of effects, as --effects takes).
+    /// list of effects, as --effects takes). Default: two-mass, for every command that
+    /// takes it.
     #[arg(long, value_name = "MODEL", conflicts_with = "effects")]
     pub model: Option<String>,
     /// A comma-separated list of effects instead of a preset, e.g.

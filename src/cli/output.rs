@@ -20,16 +20,38 @@ pub struct ResultOutput {
     /// Also write a report (SVG figures and index.html) into this folder.
     #[arg(long, value_name = "DIR")]
     pub report: Option<PathBuf>,
+    /// Also write the measured and model forces as CSV, sample by sample: time,
+    /// Fx and Fy measured and modelled, the residuals, in N and body weights; a
+    /// ladder's rungs one after the other, told by the `rung` column
+    /// (docs/formats.md).
+    #[arg(long, value_name = "FILE.csv")]
+    pub curves: Option<PathBuf>,
 }
 
 impl ResultOutput {
     /// Refuses, before any work, a report folder that would be overwritten
     /// without `--force`.
     pub fn check_report_target(&self) -> anyhow::Result<()> {
+        if let Some(path) = self.curves.as_ref().filter(|p| !self.force && p.exists()) {
+            return Err(takeoff_io::IoError::AlreadyExists { path: path.clone() }.into());
+        }
         match &self.report {
             Some(dir) => super::report::check_target(dir, self.force),
             None => Ok(()),
         }
+    }
+
+    /// Writes the curves to `--curves` (atomically), if given.
+    pub fn write_curves(
+        &self,
+        ctx: &Context,
+        curves: impl FnOnce() -> anyhow::Result<takeoff_app::Curves>,
+    ) -> anyhow::Result<()> {
+        if let Some(path) = &self.curves {
+            write_file(path, curves()?.to_csv().as_bytes(), self.force)?;
+            ctx.note(format!("wrote the curves to {}", path.display()));
+        }
+        Ok(())
     }
 
     /// Writes the document `json` to `--out` (atomically), if given.

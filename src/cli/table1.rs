@@ -34,15 +34,17 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     for s in &t.skipped {
         ctx.note(format!("skipped {s}: not a fit result"));
     }
-    let table = t.table;
     if let Some(path) = &a.csv {
-        write_file(path, table.to_csv().as_bytes(), a.force)?;
+        write_file(path, t.table.to_csv().as_bytes(), a.force)?;
         ctx.note(format!("wrote {}", path.display()));
     }
     if a.json {
-        super::output::print_out(&format!("{}\n", serde_json::to_string_pretty(&table)?))?;
+        super::output::print_out(&format!(
+            "{}\n",
+            serde_json::to_string_pretty(&t.document())?
+        ))?;
     } else {
-        super::output::print_out(&table.to_text())?;
+        super::output::print_out(&t.table.to_text())?;
     }
     Ok(Status::Ok)
 }

@@ -207,15 +207,10 @@ fn write(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     Ok(takeoff_io::write_atomic(path, bytes, true)?)
 }
 
-/// Fits every jump of `o.manifest` in parallel into `o.out`: `<trial>.json` per jump,
-/// `summary.csv` and `summary.json`. A jump that fails is reported with its reason and
-/// the others go on; `error_text` turns a jump's error into its message (the binary adds
-/// the option that fixes it).
-pub fn batch(
-    o: &BatchOptions,
-    error_text: &(dyn Fn(&anyhow::Error) -> String + Sync),
-    monitor: &dyn Monitor,
-) -> anyhow::Result<BatchOutcome> {
+/// Checks a batch before any work, writing nothing: the sizes, the manifest and its
+/// trial names, and the results already in the folder (refused without `resume` or
+/// `force`). Returns the manifest.
+pub fn check(o: &BatchOptions) -> anyhow::Result<takeoff_io::Manifest> {
     o.fit.check_limits()?;
     o.read.check_limits()?;
     if let Some(jobs) = o.jobs {
@@ -233,12 +228,6 @@ pub fn batch(
     let manifest = takeoff_io::read_manifest(&o.manifest)?;
     for row in &manifest.rows {
         check_trial_name(&o.manifest, row.line, &row.trial)?;
-    }
-    if let Err(e) = std::fs::create_dir_all(&o.out) {
-        anyhow::bail!(
-            "cannot create the folder {}: {e}; check the path and that the disk is not full, or choose another output folder",
-            o.out.display()
-        );
     }
     let result_path = |trial: &str| o.out.join(format!("{trial}.json"));
     if !o.resume && !o.force {
@@ -258,6 +247,26 @@ pub fn batch(
             );
         }
     }
+    Ok(manifest)
+}
+
+/// Fits every jump of `o.manifest` in parallel into `o.out`: `<trial>.json` per jump,
+/// `summary.csv` and `summary.json`. A jump that fails is reported with its reason and
+/// the others go on; `error_text` turns a jump's error into its message (the binary adds
+/// the option that fixes it).
+pub fn batch(
+    o: &BatchOptions,
+    error_text: &(dyn Fn(&anyhow::Error) -> String + Sync),
+    monitor: &dyn Monitor,
+) -> anyhow::Result<BatchOutcome> {
+    let manifest = check(o)?;
+    if let Err(e) = std::fs::create_dir_all(&o.out) {
+        anyhow::bail!(
+            "cannot create the folder {}: {e}; check the path and that the disk is not full, or choose another output folder",
+            o.out.display()
+        );
+    }
+    let result_path = |trial: &str| o.out.join(format!("{trial}.json"));
     let jobs = o
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -390,6 +399,9 @@ impl Monitor for Quiet<'_> {
 
 /// summary.json: every jump, its status and its fit document.
 fn summary_document(manifest: &Path, jumps: &[JumpOutcome]) -> BatchDocument {
+    let model = jumps
+        .iter()
+        .find_map(|j| j.result.as_ref().map(|r| r.model.clone()));
     let jumps = jumps
         .iter()
         .map(|o| BatchJump {
@@ -399,7 +411,7 @@ fn summary_document(manifest: &Path, jumps: &[JumpOutcome]) -> BatchDocument {
             result: o.result.as_ref().map(|_| format!("{}.json", o.trial)),
         })
         .collect();
-    BatchDocument::new(manifest.display().to_string(), jumps)
+    BatchDocument::new(manifest.display().to_string(), model, jumps)
 }
 
 /// summary.csv: trial, status, each fitted parameter, rmse_N, message.

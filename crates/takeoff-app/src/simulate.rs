@@ -100,25 +100,39 @@ impl Simulated {
         serde_json::Value::Object(map)
     }
 
-    /// The simulation's document (`takeoff simulate --json`): the summary, the model,
-    /// its effects, the parameters and which were defaulted.
+    /// The simulation's document (`takeoff simulate --json`): the keys every document
+    /// starts with (`kind` `simulation`, `schema_version`, `tool`, `tool_version`,
+    /// `trial` null, `model`), the effects, the parameters, which were defaulted, the
+    /// result it was simulated from (`from`, null), then the summary.
     pub fn document(&self) -> serde_json::Value {
-        let mut v = serde_json::to_value(&self.summary).expect("a summary serialises");
-        let obj = v.as_object_mut().expect("summary is an object");
-        obj.insert("model".into(), self.model.name().into());
-        obj.insert(
+        use takeoff_report::document::{SCHEMA_VERSION, TOOL, TOOL_VERSION};
+        let mut doc = serde_json::Map::new();
+        doc.insert("kind".into(), "simulation".into());
+        doc.insert("schema_version".into(), SCHEMA_VERSION.into());
+        doc.insert("tool".into(), TOOL.into());
+        doc.insert("tool_version".into(), TOOL_VERSION.into());
+        doc.insert("trial".into(), serde_json::Value::Null);
+        doc.insert("model".into(), self.model.name().into());
+        doc.insert(
             "effects".into(),
             serde_json::to_value(self.model.effect_names()).expect("names serialise"),
         );
-        obj.insert("parameters".into(), self.params_json());
-        obj.insert(
+        doc.insert("parameters".into(), self.params_json());
+        doc.insert(
             "defaulted".into(),
             serde_json::to_value(&self.defaulted).expect("names serialise"),
         );
-        if let Some(from) = &self.from {
-            obj.insert("from".into(), from.clone().into());
+        doc.insert(
+            "from".into(),
+            self.from
+                .clone()
+                .map_or(serde_json::Value::Null, serde_json::Value::from),
+        );
+        let summary = serde_json::to_value(&self.summary).expect("a summary serialises");
+        if let serde_json::Value::Object(m) = summary {
+            doc.extend(m);
         }
-        v
+        serde_json::Value::Object(doc)
     }
 
     /// The time series every `dt` seconds from touch-down to take-off, as CSV
@@ -174,4 +188,4 @@ pub fn time_series_csv(sim: &Simulation, dt: f64) -> String {
 }
 
 /// The header of the time series CSV, before the effects' own outputs.
-pub const TIME_SERIES_HEADER: &str = "time_s,fx_N,fy_N,cg_x_m,cg_y_m,leg_length_m,rest_length_m,k_dyn_N_per_m,cg_vx_m_s,cg_vy_m_s,shortening_m,leg_angle_deg,leg_force_N,cop_x_m";
+pub const TIME_SERIES_HEADER: &str = "time_s,fx_N,fy_N,cg_x_m,cg_y_m,body_distance_m,rest_length_m,k_dyn_N_per_m,cg_vx_m_s,cg_vy_m_s,shortening_m,leg_angle_deg,leg_force_N,cop_x_m";

@@ -41,6 +41,8 @@ pub fn read_results(dir: &Path) -> anyhow::Result<(NamedResults, Vec<String>)> {
 
 /// A squad beside Table 1.
 pub struct Table1Outcome {
+    /// The model of the fits.
+    pub model: String,
     /// The comparison.
     pub table: Table1,
     /// The files of the folder that are not fit results.
@@ -90,10 +92,32 @@ pub fn table1(dir: &Path) -> anyhow::Result<Table1Outcome> {
         );
     }
     let names = fits.iter().map(|(n, _)| n.clone()).collect();
+    let model = models[0].0.clone();
     let results: Vec<FitResult> = fits.into_iter().map(|(_, r)| r).collect();
     Ok(Table1Outcome {
+        model,
         table: takeoff_fit::table1::compare(&results),
         skipped,
         fits: names,
     })
+}
+
+impl Table1Outcome {
+    /// The document `takeoff table1 --json` prints: the keys every document starts with
+    /// (`kind` `table1`, `schema_version`, `tool`, `tool_version`, `trial` null,
+    /// `model`), then the table.
+    pub fn document(&self) -> serde_json::Value {
+        use takeoff_report::document::{SCHEMA_VERSION, TOOL, TOOL_VERSION};
+        let mut doc = serde_json::Map::new();
+        doc.insert("kind".into(), "table1".into());
+        doc.insert("schema_version".into(), SCHEMA_VERSION.into());
+        doc.insert("tool".into(), TOOL.into());
+        doc.insert("tool_version".into(), TOOL_VERSION.into());
+        doc.insert("trial".into(), serde_json::Value::Null);
+        doc.insert("model".into(), self.model.clone().into());
+        if let Ok(serde_json::Value::Object(m)) = serde_json::to_value(&self.table) {
+            doc.extend(m);
+        }
+        serde_json::Value::Object(doc)
+    }
 }

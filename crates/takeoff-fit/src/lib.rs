@@ -56,6 +56,7 @@ pub mod nested;
 mod problem;
 pub mod profile;
 mod result;
+mod serde_forms;
 mod stats;
 pub mod synth;
 pub mod table1;

@@ -66,7 +66,10 @@ pub struct Instant {
     pub fy_n: f64,
     /// Whole-body c.g. position and velocity (m, m/s).
     pub cg: Point,
-    /// Length of the leg spring r: pivot to body mass m1 (m).
+    /// Length of the leg spring r: pivot to body mass m1 (m); written
+    /// `body_distance_m` (the parameter `leg_length_m` is the c.g.'s distance at
+    /// touch-down, another length in the two-mass model).
+    #[serde(rename = "body_distance_m")]
     pub leg_length_m: f64,
     /// Relaxed leg length ℓ(α) (m).
     pub rest_length_m: f64,

@@ -33,6 +33,16 @@ use takeoff_model::SweepGrid;
 /// The schema version this build writes and the newest it reads.
 pub const SCHEMA_VERSION: u32 = 1;
 
+/// The tool that writes the documents (`tool`).
+pub const TOOL: &str = "takeoff";
+
+/// Its version (`tool_version`): the workspace's.
+pub const TOOL_VERSION: &str = env!("CARGO_PKG_VERSION");
+
+fn tool() -> String {
+    TOOL.to_string()
+}
+
 /// A marker type for one document kind: serialised as its name, and
 /// deserialised only from its name, so that a document read as the wrong
 /// type fails with a message instead of being misread.
@@ -247,6 +257,15 @@ pub struct DiagnosisDocument {
     pub kind: DiagnosisKind,
     /// [`SCHEMA_VERSION`] when written.
     pub schema_version: u32,
+    /// `takeoff` (absent from documents written before issue 16).
+    #[serde(default = "tool")]
+    pub tool: String,
+    /// The version that wrote it (empty for documents written before issue 16).
+    #[serde(default)]
+    pub tool_version: String,
+    /// The trial file as given (that of the fit; empty before issue 16).
+    #[serde(default)]
+    pub trial: String,
     /// The diagnosis, its fields at the top level of the document.
     #[serde(flatten)]
     pub diagnosis: Diagnosis,
@@ -262,6 +281,9 @@ impl DiagnosisDocument {
         DiagnosisDocument {
             kind: DiagnosisKind,
             schema_version: SCHEMA_VERSION,
+            tool: fit.result.tool.clone(),
+            tool_version: fit.result.tool_version.clone(),
+            trial: fit.trial.clone(),
             diagnosis,
             phase_rule,
             fit,
@@ -296,8 +318,17 @@ pub struct LadderDocument {
     pub kind: LadderKind,
     /// [`SCHEMA_VERSION`] when written.
     pub schema_version: u32,
+    /// `takeoff` (absent from documents written before issue 16).
+    #[serde(default = "tool")]
+    pub tool: String,
+    /// The version that wrote it (empty before issue 16).
+    #[serde(default)]
+    pub tool_version: String,
     /// The trial file as given on the command line.
     pub trial: String,
+    /// The last rung's model: where the ladder ended (empty before issue 16).
+    #[serde(default)]
+    pub model: String,
     /// Which ladder.
     pub sequence: Sequence,
     /// The options the trial was read with (opaque here; see the module docs).
@@ -320,7 +351,10 @@ impl LadderDocument {
         LadderDocument {
             kind: LadderKind,
             schema_version: SCHEMA_VERSION,
+            tool: tool(),
+            tool_version: TOOL_VERSION.to_string(),
             trial,
+            model: rungs.last().map(|r| r.model.clone()).unwrap_or_default(),
             sequence,
             read_options,
             contact,
@@ -349,6 +383,19 @@ pub struct BatchDocument {
     pub kind: BatchKind,
     /// [`SCHEMA_VERSION`] when written.
     pub schema_version: u32,
+    /// `takeoff` (absent from documents written before issue 16).
+    #[serde(default = "tool")]
+    pub tool: String,
+    /// The version that wrote it (empty before issue 16).
+    #[serde(default)]
+    pub tool_version: String,
+    /// No one trial: always `null` (the jumps' documents name theirs).
+    #[serde(default)]
+    pub trial: Option<String>,
+    /// The model fitted to every jump (`null` when no jump was fitted, and before
+    /// issue 16).
+    #[serde(default)]
+    pub model: Option<String>,
     /// The manifest as given on the command line.
     pub manifest: String,
     /// The jumps.
@@ -357,10 +404,14 @@ pub struct BatchDocument {
 
 impl BatchDocument {
     /// A batch document of the current schema.
-    pub fn new(manifest: String, jumps: Vec<BatchJump>) -> BatchDocument {
+    pub fn new(manifest: String, model: Option<String>, jumps: Vec<BatchJump>) -> BatchDocument {
         BatchDocument {
             kind: BatchKind,
             schema_version: SCHEMA_VERSION,
+            tool: tool(),
+            tool_version: TOOL_VERSION.to_string(),
+            trial: None,
+            model,
             manifest,
             jumps,
         }
@@ -374,6 +425,15 @@ pub struct SweepDocument {
     pub kind: SweepKind,
     /// [`SCHEMA_VERSION`] when written.
     pub schema_version: u32,
+    /// `takeoff` (absent from documents written before issue 16).
+    #[serde(default = "tool")]
+    pub tool: String,
+    /// The version that wrote it (empty before issue 16).
+    #[serde(default)]
+    pub tool_version: String,
+    /// No trial: always `null`.
+    #[serde(default)]
+    pub trial: Option<String>,
     /// The grid, its fields at the top level of the document.
     #[serde(flatten)]
     pub grid: SweepGrid,
@@ -385,6 +445,9 @@ impl SweepDocument {
         SweepDocument {
             kind: SweepKind,
             schema_version: SCHEMA_VERSION,
+            tool: tool(),
+            tool_version: TOOL_VERSION.to_string(),
+            trial: None,
             grid,
         }
     }
@@ -521,6 +584,7 @@ mod tests {
     fn a_batch_summary_round_trips() {
         let doc = BatchDocument::new(
             "m.csv".into(),
+            Some("two-mass".into()),
             vec![BatchJump {
                 trial: "jump01".into(),
                 status: "fitted".into(),

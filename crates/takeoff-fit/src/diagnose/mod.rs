@@ -160,7 +160,9 @@ pub struct Candidate {
     /// RMSE after the refit (N).
     #[serde(rename = "rmse_after_N")]
     pub rmse_after_n: Option<f64>,
-    /// The refitted values of the effect's own parameters.
+    /// The refitted values of the effect's own parameters (written as an object
+    /// keyed by name).
+    #[serde(with = "crate::serde_forms::pairs")]
     pub fitted: Vec<(String, f64)>,
     /// Significant by all criteria.
     pub significant: bool,

@@ -44,12 +44,16 @@ pub struct PhaseStats {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PeakErrors {
     /// Measured passive peak (N) and its time (s), if the measured Fy has one.
+    #[serde(with = "crate::serde_forms::opt_peak")]
     pub measured_passive: Option<[f64; 2]>,
     /// Model passive peak (N) and time (s), if the model's Fy has one.
+    #[serde(with = "crate::serde_forms::opt_peak")]
     pub model_passive: Option<[f64; 2]>,
     /// Measured active peak of Fy after the passive phase (N, s).
+    #[serde(with = "crate::serde_forms::peak")]
     pub measured_active: [f64; 2],
     /// Model active peak (N, s).
+    #[serde(with = "crate::serde_forms::peak")]
     pub model_active: [f64; 2],
     /// Model contact time − measured (s).
     pub contact_time_error_s: Option<f64>,
