@@ -111,6 +111,40 @@ impl Curves {
         self
     }
 
+    /// The numeric columns of [`Curves::to_csv`] by name (all but `model`; `rung` as a
+    /// number), in [`COLUMNS`]'s order: what a data frame is built from.
+    pub fn columns(&self) -> Vec<(&'static str, Vec<f64>)> {
+        let bw = self.body_weight_n;
+        let col = |f: &dyn Fn(&CurveRow) -> f64| self.rows.iter().map(f).collect::<Vec<f64>>();
+        let rx = |r: &CurveRow| r.fx_model_n - r.fx_measured_n;
+        let ry = |r: &CurveRow| r.fy_model_n - r.fy_measured_n;
+        vec![
+            ("rung", col(&|r| r.rung as f64)),
+            ("time_s", col(&|r| r.time_s)),
+            ("trial_time_s", col(&|r| r.time_s + self.touchdown_s)),
+            ("fx_measured_N", col(&|r| r.fx_measured_n)),
+            ("fy_measured_N", col(&|r| r.fy_measured_n)),
+            ("fx_model_N", col(&|r| r.fx_model_n)),
+            ("fy_model_N", col(&|r| r.fy_model_n)),
+            ("fx_residual_N", col(&rx)),
+            ("fy_residual_N", col(&ry)),
+            ("fx_measured_bw", col(&|r| r.fx_measured_n / bw)),
+            ("fy_measured_bw", col(&|r| r.fy_measured_n / bw)),
+            ("fx_model_bw", col(&|r| r.fx_model_n / bw)),
+            ("fy_model_bw", col(&|r| r.fy_model_n / bw)),
+            ("fx_residual_bw", col(&|r| rx(r) / bw)),
+            ("fy_residual_bw", col(&|r| ry(r) / bw)),
+        ]
+    }
+
+    /// Each row's model name (the `model` column).
+    pub fn model_column(&self) -> Vec<&str> {
+        self.rows
+            .iter()
+            .map(|r| self.models.get(r.rung).map_or("", String::as_str))
+            .collect()
+    }
+
     /// The curves as CSV ([`COLUMNS`]); every number as the shortest text that reads back
     /// to the same double.
     pub fn to_csv(&self) -> String {

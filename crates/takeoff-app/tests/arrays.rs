@@ -87,3 +87,23 @@ fn a_cancelled_fit_stops_with_cancelled() {
     assert!(e.is::<takeoff_app::Cancelled>(), "{e}");
     assert_eq!(seen.load(std::sync::atomic::Ordering::SeqCst), 3);
 }
+
+#[test]
+fn the_curves_columns_are_the_csv_columns() {
+    let trial = Trial::read(&demo(), &ReadSettings::default()).unwrap();
+    let f = fit(trial, &quick(), &Silent).unwrap();
+    let c = f.curves();
+    let cols = c.columns();
+    let names: Vec<&str> = cols.iter().map(|(n, _)| *n).collect();
+    let mut want: Vec<&str> = takeoff_app::curves::COLUMNS.to_vec();
+    want.retain(|n| *n != "model");
+    assert_eq!(names, want);
+    let csv = c.to_csv();
+    let second: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+    assert_eq!(second[1], "two-mass");
+    assert_eq!(c.model_column()[0], "two-mass");
+    for (k, (_, v)) in cols.iter().enumerate() {
+        let cell = if k == 0 { second[0] } else { second[k + 1] };
+        assert_eq!(cell.parse::<f64>().unwrap(), v[0], "{}", names[k]);
+    }
+}

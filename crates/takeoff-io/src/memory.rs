@@ -33,6 +33,40 @@ pub struct TrialArrays {
     pub meta: TrialMeta,
 }
 
+impl TrialArrays {
+    /// Arrays of time (s) and forces (N) named `name`, with no metadata yet.
+    pub fn new(
+        name: impl Into<PathBuf>,
+        time_s: Vec<f64>,
+        fx_n: Vec<f64>,
+        fy_n: Vec<f64>,
+    ) -> TrialArrays {
+        TrialArrays {
+            name: name.into(),
+            time_s,
+            fx_n,
+            fy_n,
+            meta: TrialMeta::default(),
+        }
+    }
+
+    /// With the touch-down state: body mass (kg), c.g. velocity `[vx, vy]` (m/s, x
+    /// forward, y up), leg length (m) and angle of attack (deg from the horizontal).
+    pub fn with_touchdown(
+        mut self,
+        mass_kg: f64,
+        velocity_m_s: [f64; 2],
+        leg_length_m: f64,
+        angle_of_attack_deg: f64,
+    ) -> TrialArrays {
+        self.meta.mass_kg = Some(mass_kg);
+        self.meta.touchdown_velocity_m_s = Some(velocity_m_s);
+        self.meta.leg_length_m = Some(leg_length_m);
+        self.meta.angle_of_attack_deg = Some(angle_of_attack_deg);
+        self
+    }
+}
+
 /// The trial of `arrays`, its samples checked as a trial CSV's are, and its sidecar
 /// values `arrays.meta` (step 1 of [`crate::read_trial`]).
 ///
