@@ -58,8 +58,14 @@ fn the_ladder_on_a_real_heel_strike_finds_the_impact_and_names_no_unreproduced_s
         0,
     );
     let p = &d["peaks"]["measured_passive"];
-    assert!((p[0].as_f64().unwrap() / 1195.1 - 1.0).abs() < 0.01, "{p}");
-    assert!((p[1].as_f64().unwrap() - 0.040).abs() < 0.0045, "{p}");
+    assert!(
+        (p["force_N"].as_f64().unwrap() / 1195.1 - 1.0).abs() < 0.01,
+        "{p}"
+    );
+    assert!(
+        (p["time_s"].as_f64().unwrap() - 0.040).abs() < 0.0045,
+        "{p}"
+    );
     let sm = d["candidates"]
         .as_array()
         .unwrap()

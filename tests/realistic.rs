@@ -256,7 +256,7 @@ fn the_measured_passive_peak_is_where_the_model_has_it() {
         match t["passive_peak"].as_object() {
             None => assert!(measured.is_null(), "{name}: passive peak {measured}"),
             Some(p) => {
-                let (force, time) = (f(&measured[0]), f(&measured[1]));
+                let (force, time) = (f(&measured["force_N"]), f(&measured["time_s"]));
                 let (tf, tt) = (f(&p["force_N"]), f(&p["time_after_touchdown_s"]));
                 assert!(
                     (force / tf - 1.0).abs() < 0.01,
@@ -563,13 +563,7 @@ fn the_hidden_leg_damping_is_found_and_takes_the_fit_to_the_floor() {
         c["rmse_after_N"]
     );
     // The refitted damping within 20% of the truth's b.
-    let b = c["fitted"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|p| p[0] == "b")
-        .map(|p| f(&p[1]))
-        .unwrap();
+    let b = f(&c["fitted"]["b"]);
     let tb = f(&t["parameters"]["b"]);
     assert!((b / tb - 1.0).abs() < 0.2, "b {b} vs {tb}");
 }
@@ -727,8 +721,8 @@ fn the_rearfoot_impact_peak_is_found_where_it_is() {
     let d = diagnosis_of(&fukuchi("RBDS008_rearfoot_stance003"), "two-mass");
     let p = &d["peaks"]["measured_passive"];
     assert!(!p.is_null(), "no passive peak found");
-    assert!((f(&p[0]) / 1366.1 - 1.0).abs() < 0.01, "{p}");
-    assert!((f(&p[1]) - 0.040).abs() <= 1.0 / 300.0 + 1e-3, "{p}");
+    assert!((f(&p["force_N"]) / 1366.1 - 1.0).abs() < 0.01, "{p}");
+    assert!((f(&p["time_s"]) - 0.040).abs() <= 1.0 / 300.0 + 1e-3, "{p}");
 }
 
 /// `takeoff diagnose NAME.csv --model START --json` (the truth's start model).
@@ -775,12 +769,8 @@ fn estimate<'a>(d: &'a Value, quantity: &str, method: &str) -> &'a Value {
 
 /// The fitted value of `name` in a candidate's refit.
 fn fitted(c: &Value, name: &str) -> f64 {
-    c["fitted"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|p| p[0] == name)
-        .map(|p| f(&p[1]))
+    c["fitted"][name]
+        .as_f64()
         .unwrap_or_else(|| panic!("{name} not fitted: {}", c["fitted"]))
 }
 
