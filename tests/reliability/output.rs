@@ -495,3 +495,54 @@ fn a_cost_that_is_not_finite_is_never_converged_and_says_why() {
         assert!(!v["termination"].as_str().unwrap().starts_with("converged"));
     }
 }
+
+#[test]
+fn a_resumed_batch_refits_when_a_discovered_effect_file_changes() {
+    // The effect file decides the fit as much as the trial does: --resume
+    // compares its contents, not its name.
+    let dir = tempfile::tempdir().unwrap();
+    copy_jump(dir.path(), "jump01");
+    manifest(dir.path(), &[("jump01", "jump01.csv")]);
+    let effect = dir.path().join("push.json");
+    let spec = |centre: f64| {
+        format!(
+            "{{\"variable\": \"time\", \"shape\": {{\"kind\": \"bump\", \"centre\": {centre}, \"width\": 0.02}}, \"amplitude\": 400.0, \"amplitude_limit\": 4000.0}}"
+        )
+    };
+    std::fs::write(&effect, spec(0.08)).unwrap();
+    let effects = format!("leg-spring,discovered:{}", effect.display());
+    let batch = |resume: bool| {
+        let mut args = vec![
+            "batch",
+            "m.csv",
+            "--out",
+            "fits",
+            "--jobs",
+            "1",
+            "--effects",
+            &effects,
+            "--bootstrap",
+            "0",
+            "--population",
+            "20",
+            "--generations",
+            "5",
+        ];
+        if resume {
+            args.push("--resume");
+        }
+        run(dir.path(), &args)
+    };
+    let (c, _, err) = batch(false);
+    assert!(c == 0 || c == 3, "{err}");
+    let (_, out, err) = batch(true);
+    assert!(out.contains("1 kept from an earlier run"), "{out}\n{err}");
+    // The same name, another bump: refitted, and the line says why.
+    std::fs::write(&effect, spec(0.05)).unwrap();
+    let (_, out, err) = batch(true);
+    assert!(!out.contains("kept from an earlier run"), "{out}");
+    assert!(
+        err.contains("jump01: refitted: the earlier result was made with another effect file"),
+        "{err}"
+    );
+}

@@ -149,6 +149,26 @@ fn provenance(o: &BatchOptions, row: &takeoff_io::ManifestRow) -> Provenance {
         "model".to_string(),
         sha(format!("{:?}|{:?}", o.fit.model, o.read.set).as_bytes()),
     );
+    // A discovered effect (`--effects ...,discovered:FILE.json`) is named by
+    // its file; what decides the fit is the file's contents, so a changed
+    // effect file refits on --resume.
+    let effect_files: Vec<String> = o
+        .fit
+        .model
+        .effects
+        .iter()
+        .flatten()
+        .chain(o.fit.model.model.iter())
+        .flat_map(|spec| spec.split(','))
+        .filter_map(|item| item.trim().strip_prefix("discovered:"))
+        .map(|f| format!("{f}:{}", file(Path::new(f))))
+        .collect();
+    if !effect_files.is_empty() {
+        parts.insert(
+            "effect_file".to_string(),
+            sha(effect_files.join("|").as_bytes()),
+        );
+    }
     parts.insert(
         "free".to_string(),
         sha(format!("{:?}", o.fit.free).as_bytes()),
