@@ -43,6 +43,8 @@ impl<'py> Kwargs<'py> {
         py: Python<'py>,
         function: &'static str,
     ) -> PyResult<Self> {
+        takeoff_app::limits::threads_from_env()
+            .map_err(|e| PyValueError::new_err(format!("{function}(): {e}")))?;
         let dict = match dict {
             Some(d) => d.copy()?,
             None => PyDict::new(py),
@@ -611,6 +613,46 @@ fn table1(py: Python<'_>, folder: PathBuf) -> PyResult<String> {
     pretty(&t.table)
 }
 
+/// What a C3D file holds (`takeoff convert FILE --list --json`): its format,
+/// rates, frames and every force plate (type, corners, channels, load).
+#[pyfunction]
+fn c3d_list(py: Python<'_>, path: PathBuf) -> PyResult<String> {
+    let monitor = PyMonitor::new(None);
+    let run = || -> anyhow::Result<String> {
+        let bytes = takeoff_io::file::read_input(&path, takeoff_io::file::FileRole::C3dTrial)?;
+        Ok(serde_json::to_string_pretty(&takeoff_io::c3d_contents(
+            &path, &bytes,
+        )?)?)
+    };
+    run().map_err(|e| to_py(py, &monitor, e))
+}
+
+/// Writes one plate of a C3D file as takeoff reads it (`takeoff convert FILE
+/// --plate N --out FILE.csv --json`); returns the conversion's summary.
+#[pyfunction]
+#[pyo3(signature = (path, out, plate=None, travel=None, force=false))]
+fn c3d_convert(
+    py: Python<'_>,
+    path: PathBuf,
+    out: PathBuf,
+    plate: Option<usize>,
+    travel: Option<String>,
+    force: bool,
+) -> PyResult<String> {
+    let monitor = PyMonitor::new(None);
+    let run = || -> anyhow::Result<String> {
+        let settings = ReadSettings {
+            plate,
+            travel,
+            ..ReadSettings::default()
+        };
+        settings.check_limits()?;
+        let done = takeoff_io::convert_c3d_plate(&path, &settings.c3d()?, &out, force)?;
+        Ok(serde_json::to_string_pretty(&done)?)
+    };
+    run().map_err(|e| to_py(py, &monitor, e))
+}
+
 /// The version of the takeoff tool this module was built from.
 #[pyfunction]
 fn version() -> &'static str {
@@ -627,6 +669,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(batch, m)?)?;
     m.add_function(wrap_pyfunction!(table1, m)?)?;
+    m.add_function(wrap_pyfunction!(c3d_list, m)?)?;
+    m.add_function(wrap_pyfunction!(c3d_convert, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
     Ok(())
 }

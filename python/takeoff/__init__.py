@@ -57,6 +57,8 @@ __all__ = [
     "batch",
     "table1",
     "load",
+    "c3d_plates",
+    "convert",
     "FitResult",
     "Diagnosis",
     "Ladder",
@@ -500,6 +502,49 @@ def table1(folder: PathLike) -> Table1:
         >>> takeoff.table1("fits").to_dataframe()
     """
     return Table1(_native.table1(os.fspath(folder)))
+
+
+def c3d_plates(path: PathLike) -> Dict[str, Any]:
+    """What a C3D file holds (``takeoff convert FILE --list``): the processor
+    format, the rates, the frames (and any missing at the end), and every
+    force plate: its type (1-4), corners in the lab (m), channels and the
+    load it carries. Use it to choose ``plate=`` for :func:`read_trial`.
+
+    Example::
+
+        >>> info = takeoff.c3d_plates("trial.c3d")
+        >>> [(p["number"], p["plate_type"], p["load"]) for p in info["plates"]]
+    """
+    return json.loads(_native.c3d_list(os.fspath(path)))
+
+
+def convert(
+    path: PathLike,
+    out: PathLike,
+    *,
+    plate: Optional[int] = None,
+    travel: Optional[str] = None,
+    force: bool = False,
+):
+    """Writes one force plate of a C3D file as takeoff reads it
+    (``takeoff convert FILE --plate N --out FILE.csv``): every analog sample
+    from the first, ``time_s`` (s), ``fx_N`` along the direction of travel,
+    ``fy_N`` vertical up, ``fz_N`` lateral (N, force on the athlete) and the
+    centre of pressure (m). ``plate`` counts from 1 (default: the plate with
+    the take-off); ``travel`` is the direction of travel as a lab axis
+    (``"+y"``); ``force=True`` replaces an existing ``out``.
+
+    Returns the CSV as a pandas DataFrame; its summary (plate, type,
+    contact, warnings) is in ``.attrs["conversion"]``.
+    """
+    import pandas as pd
+
+    summary = json.loads(
+        _native.c3d_convert(os.fspath(path), os.fspath(out), plate, travel, force)
+    )
+    frame = pd.read_csv(os.fspath(out))
+    frame.attrs["conversion"] = summary
+    return frame
 
 
 def load(path: PathLike) -> Document:

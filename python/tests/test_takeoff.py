@@ -258,3 +258,21 @@ def test_help_shows_an_example_and_units():
     doc = takeoff.fit.__doc__
     assert "Example" in doc and "N/m" in doc
     assert "m/s" in takeoff.Trial.from_arrays.__doc__
+
+
+def test_a_c3d_file_lists_its_plates_and_converts_as_the_command_line_does(tmp_path):
+    # Source: fixtures/twin/swing-mass.c3d holds the forces of
+    # fixtures/hidden/swing-mass.csv on one TYPE-2 plate (its generator).
+    c3d = ROOT / "fixtures" / "twin" / "swing-mass.c3d"
+    info = takeoff.c3d_plates(c3d)
+    assert [p["plate_type"] for p in info["plates"]] == [2]
+    assert info["plates"][0]["load"] == "carries"
+    df = takeoff.convert(c3d, tmp_path / "py.csv", plate=1)
+    r = run_cli("convert", str(c3d), "--plate", "1", "--out", str(tmp_path / "cli.csv"))
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "py.csv").read_bytes() == (tmp_path / "cli.csv").read_bytes()
+    assert list(df.columns[:4]) == ["time_s", "fx_N", "fy_N", "fz_N"]
+    trial = takeoff.read_trial(c3d)
+    assert abs(trial.contact["contact_time_s"] - (df.attrs["conversion"]["contact_s"][1] - df.attrs["conversion"]["contact_s"][0])) < 1e-9
+    with pytest.raises(takeoff.BadInput, match="--plate 2|plate 2"):
+        takeoff.convert(c3d, tmp_path / "x.csv", plate=2)
