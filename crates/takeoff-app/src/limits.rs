@@ -108,35 +108,6 @@ pub fn memory(
     Ok(())
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn counts_and_memory_are_refused_with_the_option_the_limit_and_why() {
-        let e = count("population", 4_000_000_000, 4, 100_000, "no fit needs more")
-            .unwrap_err()
-            .to_string();
-        assert!(
-            e.contains("--population 4000000000: at most 100000 (no fit needs more)"),
-            "{e}"
-        );
-        let e = memory("dt", "1e-12", 1e12, 400.0, "samples", |n| {
-            format!("at most {n:.0}")
-        })
-        .unwrap_err()
-        .to_string();
-        assert!(e.contains("--dt 1e-12 needs about"), "{e}");
-        assert!(
-            e.contains("GiB") && e.contains("1.000e12 samples × 400 B"),
-            "{e}"
-        );
-        assert!(memory("dt", 0.001, 1000.0, 400.0, "samples", |_| String::new()).is_ok());
-        let c = ceiling();
-        assert!(c.bytes > 0 && c.bytes <= MAX_CEILING);
-    }
-}
-
 /// The most threads the global pool may have, from `RAYON_NUM_THREADS`
 /// (the fit's GA and profiles run on it): as for `--jobs`, each is a
 /// thread, and more than the cores only waits (5000 made a spring-mass
@@ -170,4 +141,33 @@ pub fn threads_from_env() -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counts_and_memory_are_refused_with_the_option_the_limit_and_why() {
+        let e = count("population", 4_000_000_000, 4, 100_000, "no fit needs more")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("--population 4000000000: at most 100000 (no fit needs more)"),
+            "{e}"
+        );
+        let e = memory("dt", "1e-12", 1e12, 400.0, "samples", |n| {
+            format!("at most {n:.0}")
+        })
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("--dt 1e-12 needs about"), "{e}");
+        assert!(
+            e.contains("GiB") && e.contains("1.000e12 samples × 400 B"),
+            "{e}"
+        );
+        assert!(memory("dt", 0.001, 1000.0, 400.0, "samples", |_| String::new()).is_ok());
+        let c = ceiling();
+        assert!(c.bytes > 0 && c.bytes <= MAX_CEILING);
+    }
 }
