@@ -610,7 +610,7 @@ fn batch(
 fn table1(py: Python<'_>, folder: PathBuf) -> PyResult<String> {
     let monitor = PyMonitor::new(None);
     let t = takeoff_app::table1(&folder).map_err(|e| to_py(py, &monitor, e))?;
-    pretty(&t.table)
+    pretty(&t.document())
 }
 
 /// What a C3D file holds (`takeoff convert FILE --list --json`): its format,

@@ -276,3 +276,13 @@ def test_a_c3d_file_lists_its_plates_and_converts_as_the_command_line_does(tmp_p
     assert abs(trial.contact["contact_time_s"] - (df.attrs["conversion"]["contact_s"][1] - df.attrs["conversion"]["contact_s"][0])) < 1e-9
     with pytest.raises(takeoff.BadInput, match="--plate 2|plate 2"):
         takeoff.convert(c3d, tmp_path / "x.csv", plate=2)
+
+
+def test_curves_are_the_command_lines_curves_byte_for_byte(tmp_path):
+    out = tmp_path / "curves.csv"
+    r = run_cli("diagnose", "fixtures/trials/demo.csv", "--model", "spring-mass", "--bootstrap", "0", "--curves", str(out), "--json")
+    assert r.returncode == 0, r.stderr
+    os.chdir(ROOT)
+    d = takeoff.diagnose("fixtures/trials/demo.csv", model="spring-mass", bootstrap=0)
+    assert d.curves_csv == out.read_text()
+    assert json.loads(r.stdout)["verdict"] == d.verdict
