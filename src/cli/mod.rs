@@ -4,6 +4,7 @@ mod batch;
 mod convert;
 mod demo;
 mod diagnose;
+mod explore;
 mod fit;
 mod fit_args;
 mod fitted;
@@ -166,6 +167,9 @@ enum Command {
     /// List a C3D file's force plates, or write one plate's forces as a CSV.
     #[command(after_help = convert::EXAMPLES)]
     Convert(convert::Args),
+    /// Adjust a model by hand over a trial's measured forces, live, in a local browser page.
+    #[command(after_help = explore::EXAMPLES)]
+    Explore(explore::Args),
 }
 
 /// Runs the parsed command.
@@ -183,6 +187,7 @@ pub fn run(cli: Cli) -> anyhow::Result<Status> {
         Command::Ladder(a) => ladder::run(&ctx, a),
         Command::Report(a) => report::run(&ctx, a),
         Command::Convert(a) => convert::run(&ctx, a),
+        Command::Explore(a) => explore::run(&ctx, a),
     }
 }
 
