@@ -25,17 +25,19 @@ const state = {
   busy: false,
 };
 // Latencies (ms) from a slider's input event to the redrawn curve, for docs/performance.md.
-window.exploreStats = { latencies: [], server_ms: [], draws: 0 };
+window.exploreStats = { latencies: [], server_ms: [], draw_ms: [], draws: 0 };
 window.exploreState = state;
 
-function url(path, query) {
-  return path + "?token=" + encodeURIComponent(TOKEN) + (query ? "&" + query : "");
+function url(path) {
+  return path + (path.includes("?") ? "&" : "?") + "token=" + encodeURIComponent(TOKEN);
 }
 
 async function call(path, body) {
+  // Maps and simulations coalesce each in their own slot (a map never drops a curve).
+  const client = CLIENT + (path === "/api/map" ? ":map" : "");
   const opts = body === undefined
-    ? { headers: { "X-Client": CLIENT } }
-    : { method: "POST", headers: { "X-Client": CLIENT, "Content-Type": "application/json" },
+    ? { headers: { "X-Client": client } }
+    : { method: "POST", headers: { "X-Client": client, "Content-Type": "application/json" },
         body: JSON.stringify(body) };
   const r = await fetch(url(path), opts);
   if (r.status === 409) return { superseded: true };
@@ -74,8 +76,14 @@ async function sendSim() {
       state.sim = sim;
       const key = sim.effects.join(",");
       if (key !== state.specKey) buildSliders(sim.specs, key);
-      state.params = Object.assign({}, sim.params);
+      // The model's parameters: those the page holds stay (a newer value may be on its
+      // way), a new effect's take the server's start, a removed effect's go.
+      const params = {};
+      for (const k in sim.params) params[k] = k in state.params ? state.params[k] : sim.params[k];
+      state.params = params;
+      const t0 = performance.now();
       draw();
+      window.exploreStats.draw_ms.push(performance.now() - t0);
       if (since !== null) {
         window.exploreStats.latencies.push(performance.now() - since);
         window.exploreStats.server_ms.push(sim.server_ms);
@@ -308,6 +316,7 @@ function draw() {
   $("passive-peak").textContent = s.passive_peak_N ? `${fmt(s.passive_peak_N * scale)} ${unit}` : (s.passive_peak_n ? `${fmt(s.passive_peak_n * scale)} ${unit}` : "none");
   $("model-name").textContent = sim.model;
   $("command").value = commandLine();
+  drawMapPoint();
   window.exploreStats.draws++;
   document.body.dataset.ready = "1";
 }
@@ -367,8 +376,8 @@ function drawMap() {
   el("text", Object.assign({ x: (MAP.x0 + MAP.x1) / 2, y: MAP.y1 + 27, "text-anchor": "middle" }, axis), svg).textContent = "angle of attack (deg)";
   // Colour bar.
   for (let q = 0; q < 20; q++) el("rect", { x: 372, y: MAP.y1 - (q + 1) * 14, width: 12, height: 14.5, fill: color(q / 19) }, svg);
-  el("text", Object.assign({ x: 387, y: MAP.y1 }, axis), svg).textContent = fmt(lo) + " m";
-  el("text", Object.assign({ x: 387, y: MAP.y1 - 275 }, axis), svg).textContent = fmt(hi) + " m";
+  el("text", Object.assign({ x: 387, y: MAP.y1 }, axis), svg).textContent = fmt(lo.toPrecision(3)) + " m";
+  el("text", Object.assign({ x: 387, y: MAP.y1 - 272 }, axis), svg).textContent = fmt(hi.toPrecision(3)) + " m";
   drawMapPoint();
 }
 
@@ -459,7 +468,9 @@ function showDiagnosis(d) {
     const li = document.createElement("li");
     li.className = c.significant ? "sig" : "";
     li.dataset.effect = c.effect;
-    li.textContent = `${c.effect}: RMSE ${fmt(c.rmse_after_N)} N (Δ ${fmt(c.delta_rmse_N)} N, ΔBIC ${fmt(c.delta_bic)})${c.significant ? " — significant" : ""}`;
+    li.textContent = c.rmse_after_N !== null && c.rmse_after_N !== undefined
+      ? `${c.effect}: refitted, RMSE ${fmt(c.rmse_after_N)} N (Δ ${fmt(c.delta_rmse_N)} N, ΔBIC ${fmt(c.delta_bic)})${c.significant ? " — significant" : ""}`
+      : `${c.effect}: screened only (gain ${fmt(c.screen_gain)}), not refitted`;
     li.title = c.explanation || "";
     if (known.has(c.effect)) {
       li.addEventListener("click", () => {
