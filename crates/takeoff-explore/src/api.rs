@@ -670,3 +670,97 @@ fn rebuild(p: &FitProblem) -> anyhow::Result<FitProblem> {
     )?
     .with_censoring(p.censoring()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::time::{Duration, Instant};
+
+    fn session() -> Arc<Session> {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../fixtures/trials/demo.csv"
+        );
+        let trial = Trial::read(path.as_ref(), &takeoff_app::ReadSettings::default()).unwrap();
+        Arc::new(Session::with_model(trial, "two-mass").unwrap())
+    }
+
+    fn request(client: &str) -> Request {
+        Request {
+            method: "POST".into(),
+            path: "/api/simulate".into(),
+            query: Vec::new(),
+            headers: vec![("x-client".into(), client.into())],
+            body: b"{}".to_vec(),
+        }
+    }
+
+    /// Runs a request of `client` whose work takes `ms`, in a thread; its status and value.
+    fn spawn(
+        s: &Arc<Session>,
+        client: &'static str,
+        ms: u64,
+        tag: i64,
+    ) -> std::thread::JoinHandle<(u16, Value)> {
+        let s = Arc::clone(s);
+        std::thread::spawn(move || {
+            let r = s.coalesced(&request(client), |_| {
+                std::thread::sleep(Duration::from_millis(ms));
+                Ok(json!(tag))
+            });
+            match r {
+                Ok(v) => (200, v),
+                Err(Bad(status, _)) => (status, Value::Null),
+            }
+        })
+    }
+
+    #[test]
+    fn a_storm_runs_one_request_at_a_time_and_keeps_only_the_newest_waiting() {
+        let s = session();
+        let first = spawn(&s, "a", 400, 1);
+        std::thread::sleep(Duration::from_millis(80));
+        let waiting: Vec<_> = (2..6)
+            .map(|i| {
+                let h = spawn(&s, "a", 0, i);
+                std::thread::sleep(Duration::from_millis(30));
+                h
+            })
+            .collect();
+        // Another client is not held up by the first's storm.
+        let t0 = Instant::now();
+        assert_eq!(spawn(&s, "b", 0, 9).join().unwrap(), (200, json!(9)));
+        assert!(t0.elapsed() < Duration::from_millis(200));
+        assert_eq!(first.join().unwrap(), (200, json!(1)));
+        let got: Vec<(u16, Value)> = waiting.into_iter().map(|h| h.join().unwrap()).collect();
+        assert_eq!(
+            got,
+            vec![
+                (409, Value::Null),
+                (409, Value::Null),
+                (409, Value::Null),
+                (200, json!(5))
+            ]
+        );
+    }
+
+    #[test]
+    fn the_start_and_a_simulation_carry_what_the_page_draws() {
+        let s = session();
+        let init = s.init().ok().unwrap();
+        assert_eq!(
+            init["start"]["effects"],
+            json!(["leg-spring", "leg-lengthening", "swing-mass"])
+        );
+        let n = init["times"].as_array().unwrap().len();
+        let a = Asked {
+            effects: vec!["leg-spring".into()],
+            params: vec![("k".into(), 1e9)],
+        };
+        let v = s.simulate(a).ok().unwrap();
+        assert_eq!(v["model"], "spring-mass");
+        assert_eq!(v["fx_model"].as_array().unwrap().len(), n);
+        // Clamped to the declared upper bound.
+        assert_eq!(v["params"]["k"], json!(100000.0));
+    }
+}

@@ -376,8 +376,8 @@ function drawMap() {
   el("text", Object.assign({ x: (MAP.x0 + MAP.x1) / 2, y: MAP.y1 + 27, "text-anchor": "middle" }, axis), svg).textContent = "angle of attack (deg)";
   // Colour bar.
   for (let q = 0; q < 20; q++) el("rect", { x: 372, y: MAP.y1 - (q + 1) * 14, width: 12, height: 14.5, fill: color(q / 19) }, svg);
-  el("text", Object.assign({ x: 387, y: MAP.y1 }, axis), svg).textContent = fmt(lo.toPrecision(3)) + " m";
-  el("text", Object.assign({ x: 387, y: MAP.y1 - 272 }, axis), svg).textContent = fmt(hi.toPrecision(3)) + " m";
+  el("text", Object.assign({ x: 387, y: MAP.y1 }, axis), svg).textContent = fmt(+lo.toPrecision(3)) + " m";
+  el("text", Object.assign({ x: 387, y: MAP.y1 - 272 }, axis), svg).textContent = fmt(+hi.toPrecision(3)) + " m";
   drawMapPoint();
 }
 
@@ -392,7 +392,9 @@ function drawMapPoint() {
   const [y0, y1] = [m.y_values[0], m.y_values[m.y_values.length - 1]];
   const cx = MAP.x0 + ((a - x0) / (x1 - x0)) * (MAP.x1 - MAP.x0);
   const cy = MAP.y1 - ((k - y0) / (y1 - y0)) * (MAP.y1 - MAP.y0);
-  const inside = cx >= MAP.x0 && cx <= MAP.x1 && cy >= MAP.y0 && cy <= MAP.y1;
+  const inside = cx >= MAP.x0 - 0.5 && cx <= MAP.x1 + 0.5 && cy >= MAP.y0 - 0.5 && cy <= MAP.y1 + 0.5;
+  // Off the map: the next map spans the current point (the server widens its axes).
+  if (!inside) scheduleMap();
   const g = el("g", { id: "map-point" }, svg);
   el("circle", { cx, cy, r: 6, fill: "none", stroke: inside ? "#d00" : "#999", "stroke-width": 2.5 }, g);
   el("circle", { cx, cy, r: 1.5, fill: "#d00" }, g);
