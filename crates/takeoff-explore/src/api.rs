@@ -573,8 +573,9 @@ impl Session {
 }
 
 /// Rounds of Levenberg–Marquardt "fit from here" runs at most, each from the last's end,
-/// while the RMSE still falls by more than 1e-6 relative: one round's budget
-/// (`--patience` × (free + 1)) can end short of the optimum from a start far from it.
+/// until one converges with the RMSE falling by at most 1e-6 relative (or a round ends
+/// worse): one round's budget (`--patience` × (free + 1)) can end short of the optimum
+/// from a start far from it.
 pub const FIT_ROUNDS: usize = 4;
 
 /// Fits from `p` (and for a diagnosis, diagnoses the fit); the outcome for the page.
@@ -591,11 +592,13 @@ fn run_job(
         let before = outcome.result.rmse_n;
         start = outcome.artefacts.params().to_vec();
         let next = takeoff_fit::refine_from(problem, &start, fo, &|_| {});
-        let better = next.result.rmse_n < before;
-        if better {
-            outcome = next;
+        // A round from the last's end that ends no worse (within rounding) is kept: from
+        // the optimum it converges at once, and says so.
+        if next.result.rmse_n > before * (1.0 + 1e-12) {
+            break;
         }
-        if !better || before - outcome.result.rmse_n <= 1e-6 * before {
+        outcome = next;
+        if outcome.result.converged && before - outcome.result.rmse_n <= 1e-6 * before {
             break;
         }
     }

@@ -423,7 +423,9 @@ async function runJob(kind) {
     const o = j.outcome;
     state.lastFit = { params: Object.assign({}, o.params), document: o.document };
     await animateTo(o.params);
-    status(`fitted: RMSE ${fmt(o.rmse_N)} N in ${j.evaluations} evaluations${o.converged ? "" : " (not converged)"}`);
+    // One start (this one): the result's `converged` also asks for a second start
+    // reaching the minimum, which only `takeoff fit`'s global search gives; say how LM ended.
+    status(`fitted: RMSE ${fmt(o.rmse_N)} N in ${j.evaluations} evaluations; ${o.document.termination}`);
     $("fit").dataset.rmse = o.rmse_N;
     if (o.diagnosis) showDiagnosis(o.diagnosis);
   } catch (e) {
