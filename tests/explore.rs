@@ -612,6 +612,24 @@ fn the_page_in_a_headless_browser() {
     assert!((fitted / cli - 1.0).abs() < 0.01, "{fitted} vs {cli}");
     browser.screenshot(&shots().join("3-fitted.png"));
 
+    // The command line the page offers simulates the same take-off.
+    let command = browser.js("return document.getElementById('command').value;");
+    let words: Vec<&str> = command.as_str().unwrap().split_whitespace().collect();
+    assert_eq!(&words[..3], &["takeoff", "simulate", "--effects"]);
+    let out = Command::new(env!("CARGO_BIN_EXE_takeoff"))
+        .args(&words[1..])
+        .arg("--json")
+        .current_dir(root())
+        .output()
+        .unwrap();
+    let sim: Value = serde_json::from_slice(&out.stdout).expect("simulate --json");
+    let page = browser.js("return window.exploreState.sim.summary.x_jump_m;");
+    let (a, b) = (sim["x_jump_m"].as_f64().unwrap(), page.as_f64().unwrap());
+    assert!(
+        (a / b - 1.0).abs() < 1e-4,
+        "x_JUMP {a} by the command, {b} on the page"
+    );
+
     // Diagnose: the candidates listed.
     browser.js("document.getElementById('diagnose').click();");
     browser.wait(
