@@ -410,7 +410,9 @@ async function runJob(kind) {
   for (const b of ["fit", "diagnose"]) $(b).disabled = true;
   try {
     status(kind === "fit" ? "fitting from here…" : "fitting, then diagnosing…");
-    const { job } = await call("/api/" + kind, asked());
+    const started = await call("/api/" + kind, asked());
+    if (started.superseded) throw new Error("a fit is already running; wait for it");
+    const job = started.job;
     let j;
     for (;;) {
       await new Promise((r) => setTimeout(r, 100));
