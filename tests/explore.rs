@@ -373,16 +373,21 @@ impl Browser {
             .and_then(|l| l.local_addr())
             .map_err(|e| e.to_string())?
             .port();
-        let mut child = Command::new(&driver)
+        let child = Command::new(&driver)
             .arg(format!("--port={port}"))
             .stdout(Stdio::null())
             .stderr(Stdio::null())
             .spawn()
             .map_err(|e| format!("{}: {e}", driver.display()))?;
+        // Owned at once, so that chromedriver is stopped however this ends.
+        let mut browser = Browser {
+            driver: child,
+            port,
+            session: String::new(),
+        };
         let t0 = Instant::now();
         while TcpStream::connect(("127.0.0.1", port)).is_err() {
             if t0.elapsed() > Duration::from_secs(20) {
-                let _ = child.kill();
                 return Err("chromedriver did not start".into());
             }
             std::thread::sleep(Duration::from_millis(50));
@@ -398,14 +403,10 @@ impl Browser {
         }}});
         let v = http_json(port, "POST", "/session", Some(&caps));
         let Some(session) = v["value"]["sessionId"].as_str() else {
-            let _ = child.kill();
             return Err(format!("chromedriver gave no session: {v}"));
         };
-        Ok(Browser {
-            driver: child,
-            port,
-            session: session.to_string(),
-        })
+        browser.session = session.to_string();
+        Ok(browser)
     }
 
     fn cmd(&self, method: &str, what: &str, body: Option<&Value>) -> Value {
@@ -452,6 +453,11 @@ impl Browser {
 
 impl Drop for Browser {
     fn drop(&mut self) {
+        if self.session.is_empty() {
+            let _ = self.driver.kill();
+            let _ = self.driver.wait();
+            return;
+        }
         let _ = http_json(
             self.port,
             "DELETE",
