@@ -636,6 +636,54 @@ fn the_page_in_a_headless_browser() {
         "x_JUMP {a} by the command, {b} on the page"
     );
 
+    // Save: at the fit's optimum, the fit's result document; the curves and the figure.
+    browser.js("document.getElementById('save').click();");
+    browser.js("document.getElementById('csv').click();");
+    browser.js("document.getElementById('svg').click();");
+    browser.wait("window.exploreStats.downloads.length === 3", 10);
+    let by_name = |n: &str| {
+        let saved = browser.js("return window.exploreStats.downloads;");
+        let names: Vec<Value> = saved
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|d| d["name"].clone())
+            .collect();
+        saved
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|d| d["name"] == n)
+            .unwrap_or_else(|| panic!("no {n} in {names:?}"))["text"]
+            .as_str()
+            .unwrap()
+            .to_string()
+    };
+    let doc: Value = serde_json::from_str(&by_name("fit.json")).unwrap();
+    assert_eq!(doc["kind"], "fit");
+    assert!((doc["rmse_N"].as_f64().unwrap() / cli - 1.0).abs() < 0.01);
+    assert!(by_name("curves.csv").starts_with("rung,model,time_s"));
+    let svg = by_name("figure.svg");
+    assert!(
+        svg.contains("<svg") && svg.contains("id=\"fy-model\""),
+        "{}",
+        &svg[..200]
+    );
+    // Moved off the optimum, Save writes the hand-set values as a simulate document.
+    browser.js(
+        "const s = document.getElementById('slider-eps'); s.value = Math.round(s.max * 0.5);
+         s.dispatchEvent(new Event('input'));",
+    );
+    browser.wait(
+        "!window.exploreState.inFlight && !window.exploreState.pending",
+        10,
+    );
+    browser.js("document.getElementById('save').click();");
+    browser.wait("window.exploreStats.downloads.length === 4", 10);
+    let doc: Value = serde_json::from_str(&by_name("simulate.json")).unwrap();
+    assert_eq!(doc["model"], "two-mass");
+    assert!(doc["x_jump_m"].as_f64().is_some());
+
     // Diagnose: the candidates listed.
     browser.js("document.getElementById('diagnose').click();");
     browser.wait(

@@ -25,7 +25,7 @@ const state = {
   busy: false,
 };
 // Latencies (ms) from a slider's input event to the redrawn curve, for docs/performance.md.
-window.exploreStats = { latencies: [], server_ms: [], draw_ms: [], draws: 0 };
+window.exploreStats = { latencies: [], server_ms: [], draw_ms: [], draws: 0, downloads: [] };
 window.exploreState = state;
 
 function url(path) {
@@ -497,6 +497,7 @@ function showDiagnosis(d) {
 // ---- saving ----
 
 function download(name, type, text) {
+  window.exploreStats.downloads.push({ name, type, text });
   const a = document.createElement("a");
   a.href = URL.createObjectURL(new Blob([text], { type }));
   a.download = name;
