@@ -507,6 +507,12 @@ fn the_page_in_a_headless_browser() {
     let browser = match Browser::start() {
         Ok(b) => b,
         Err(why) => {
+            // CI installs the browser and sets TAKEOFF_REQUIRE_BROWSER: there
+            // a missing browser is a failure, not a skip.
+            assert!(
+                std::env::var_os("TAKEOFF_REQUIRE_BROWSER").is_none(),
+                "TAKEOFF_REQUIRE_BROWSER is set but the browser test cannot run: {why}"
+            );
             eprintln!("SKIPPED the browser test: {why}");
             return;
         }
