@@ -595,17 +595,18 @@ fn the_page_in_a_headless_browser() {
         median(&mut s2),
         max(&storm)
     );
-    // What the page and the server do per move (simulate, answer, redraw) is held to the
-    // issue's 50 ms; the end-to-end figure also holds the browser's process hops, which a
-    // loaded machine stretches (docs/performance.md), so it is only held to 250 ms here.
-    // TAKEOFF_EXPLORE_LATENCY_MS=50 holds it to 50 ms.
-    let own = median(&mut s3) + median(&mut draw.clone());
-    assert!(own < 50.0, "server + drawing {own} ms");
-    let limit = std::env::var("TAKEOFF_EXPLORE_LATENCY_MS")
+    // Speed is measured, not asserted (docs/performance.md, issue 19: no test depends on
+    // the wall clock): the figures above are printed. TAKEOFF_EXPLORE_LATENCY_MS=50 turns
+    // them into a check for a measuring run on a quiet machine: server + drawing per move
+    // and the end-to-end median both within that many ms.
+    if let Some(limit) = std::env::var("TAKEOFF_EXPLORE_LATENCY_MS")
         .ok()
         .and_then(|v| v.parse::<f64>().ok())
-        .unwrap_or(250.0);
-    assert!(median(&mut s1) < limit, "{single:?}");
+    {
+        let own = median(&mut s3) + median(&mut draw.clone());
+        assert!(own < limit, "server + drawing {own} ms");
+        assert!(median(&mut s1) < limit, "{single:?}");
+    }
     assert!(s2.len() <= 200);
 
     // Fit from here: the RMSE of `takeoff fit`.
