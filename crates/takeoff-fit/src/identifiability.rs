@@ -529,4 +529,101 @@ mod tests {
         let back: Identifiability = serde_json::from_str(&j).unwrap();
         assert_eq!(back, n);
     }
+
+    fn profile(lower: Option<f64>, upper: Option<f64>, below: Option<f64>) -> Profile {
+        Profile {
+            values: vec![0.1, 0.3, 0.5],
+            costs: vec![Some(1.0); 3],
+            delta: vec![Some(0.0); 3],
+            threshold: 3.841,
+            optimum: 0.3,
+            effective_samples: 50.0,
+            lower,
+            upper,
+            below_optimum: below,
+        }
+    }
+
+    #[test]
+    fn a_profile_decides_the_verdict_on_each_side_of_its_rules() {
+        // Source: the rules (module docs): a profile closed on both sides
+        // decides over the Jacobian and bootstrap approximations; flat
+        // (open both ways) is not identified; open one way, or below the
+        // fit's optimum, is weakly identified; closed but wider than half
+        // the typical range (lambda: 0.175) is weak by width.
+        let l = spec("lambda");
+        // The Jacobian interval leaves the bounds: without a profile, not
+        // identified; a closed profile overrides it.
+        let leaving = facts(0.3, [-0.2, 0.8]);
+        assert_eq!(assess(&l, &leaving, None).verdict, Verdict::NotIdentified);
+        let closed = assess(&l, &leaving, Some(&profile(Some(0.25), Some(0.35), None)));
+        assert_eq!(closed.verdict, Verdict::Identified, "{}", closed.reason);
+        assert_eq!(
+            closed.reason,
+            "the profile likelihood closes on both sides (95% profile interval [0.2500, 0.3500] 1)"
+        );
+        let ok = facts(0.3, [0.25, 0.35]);
+        let flat = assess(&l, &ok, Some(&profile(None, None, None)));
+        assert_eq!(flat.verdict, Verdict::NotIdentified);
+        assert!(
+            flat.reason.contains("the profile is flat")
+                && flat.reason.contains("from 0.1000 to 0.5000"),
+            "{}",
+            flat.reason
+        );
+        let low = assess(&l, &ok, Some(&profile(None, Some(0.35), None)));
+        assert_eq!(low.verdict, Verdict::Weak);
+        assert!(
+            low.reason.contains("open to the lower bound"),
+            "{}",
+            low.reason
+        );
+        let up = assess(&l, &ok, Some(&profile(Some(0.25), None, None)));
+        assert_eq!(up.verdict, Verdict::Weak);
+        assert!(
+            up.reason.contains("open to the upper bound"),
+            "{}",
+            up.reason
+        );
+        let below = assess(&l, &ok, Some(&profile(Some(0.25), Some(0.35), Some(-4.8))));
+        assert_eq!(below.verdict, Verdict::Weak);
+        assert!(
+            below
+                .reason
+                .contains("lower cost than the fit's optimum (Δ(−2 ln L) -4.8)"),
+            "{}",
+            below.reason
+        );
+        // Width: 0.35 wide is more than 0.175, 0.17 wide is not.
+        let wide = assess(&l, &ok, Some(&profile(Some(0.10), Some(0.45), None)));
+        assert_eq!(wide.verdict, Verdict::Weak);
+        assert!(
+            wide.reason.contains("wider than half its typical range"),
+            "{}",
+            wide.reason
+        );
+        let narrow = assess(&l, &ok, Some(&profile(Some(0.20), Some(0.37), None)));
+        assert_eq!(narrow.verdict, Verdict::Identified, "{}", narrow.reason);
+    }
+
+    #[test]
+    fn verdicts_have_their_words_and_marks_and_names_their_values() {
+        // Source: the table's legend (docs/uncertainty.md).
+        assert_eq!(Verdict::Identified.as_str(), "identified");
+        assert_eq!(Verdict::Weak.as_str(), "weakly identified");
+        assert_eq!(Verdict::NotIdentified.as_str(), "not identified");
+        assert_eq!(Verdict::Identified.marker(), ' ');
+        assert_eq!(Verdict::Weak.marker(), '?');
+        assert_eq!(Verdict::NotIdentified.marker(), '!');
+        let mut n: Named<u32> = Named::default();
+        assert!(n.is_empty());
+        n.set("k", 1);
+        n.set("mu", 2);
+        n.set("k", 3);
+        assert!(!n.is_empty());
+        assert_eq!(n.0.len(), 2, "setting a name again replaces its value");
+        assert_eq!(n.get("k"), Some(&3));
+        assert_eq!(n.get("mu"), Some(&2));
+        assert_eq!(n.get("nu"), None);
+    }
 }
