@@ -607,6 +607,30 @@ mod tests {
     }
 
     #[test]
+    fn a_jacobian_interval_on_a_bound_stays_inside_and_one_beyond_either_bound_leaves() {
+        // Source: the rule "the Jacobian 95% interval leaves the bounds",
+        // with a tolerance of 1e-9 of the bounds' width for rounding: an
+        // interval ending exactly on a bound (lambda: 0.05 and 0.95) does not
+        // leave them; one 1e-6 beyond either end does, each end on its own.
+        let l = spec("lambda");
+        let mut f = facts(0.5, [0.05, 0.95]);
+        f.bootstrap = None;
+        f.reported = Some([0.45, 0.55]);
+        let on = assess(&l, &f, None);
+        assert!(!on.reason.contains("leaves the bounds"), "{}", on.reason);
+        for j in [[0.05 - 1e-6, 0.55], [0.45, 0.95 + 1e-6]] {
+            f.jacobian = Some(j);
+            let r = assess(&l, &f, None);
+            assert_eq!(r.verdict, Verdict::NotIdentified, "{j:?}: {}", r.reason);
+            assert!(
+                r.reason.contains("leaves the bounds"),
+                "{j:?}: {}",
+                r.reason
+            );
+        }
+    }
+
+    #[test]
     fn verdicts_have_their_words_and_marks_and_names_their_values() {
         // Source: the table's legend (docs/uncertainty.md).
         assert_eq!(Verdict::Identified.as_str(), "identified");
