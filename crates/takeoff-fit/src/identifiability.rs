@@ -654,6 +654,20 @@ mod tests {
     }
 
     #[test]
+    fn a_bootstrap_over_the_whole_bounds_spans_them_rather_than_reaching_one() {
+        // Source: the rules' order: an interval from bound to bound (0.05 to
+        // 0.95, all of lambda's width) reaches both bounds, but the reason
+        // is that it spans them (nine tenths or more), not that it touches
+        // one.
+        let l = spec("lambda");
+        let mut f = facts(0.5, [0.45, 0.55]);
+        f.bootstrap = Some([0.05, 0.95]);
+        let r = assess(&l, &f, None);
+        assert_eq!(r.verdict, Verdict::NotIdentified);
+        assert!(r.reason.contains("spans its bounds"), "{}", r.reason);
+    }
+
+    #[test]
     fn verdicts_have_their_words_and_marks_and_names_their_values() {
         // Source: the table's legend (docs/uncertainty.md).
         assert_eq!(Verdict::Identified.as_str(), "identified");
