@@ -526,12 +526,13 @@ fn ladder(
 /// Simulates one take-off; returns the simulation's document and its time
 /// series as CSV (every `dt` seconds).
 #[pyfunction]
-#[pyo3(signature = (options=None, from_result=None, dt=0.0005))]
+#[pyo3(signature = (options=None, from_result=None, dt=0.0005, rung=None))]
 fn simulate(
     py: Python<'_>,
     options: Option<&Bound<'_, PyDict>>,
     from_result: Option<String>,
     dt: f64,
+    rung: Option<usize>,
 ) -> PyResult<(String, String)> {
     let kw = Kwargs::new(options, py, "simulate")?;
     let model = model_spec(&kw)?;
@@ -545,36 +546,16 @@ fn simulate(
     }
     let sim = match from_result {
         Some(text) => {
-            let result = fit_result_of(&text).map_err(|e| to_py(py, &monitor, e))?;
+            let result = takeoff_report::document::Document::from_json(&text)
+                .map_err(anyhow::Error::from)
+                .and_then(|doc| takeoff_app::simulate::fit_in(doc, rung))
+                .map_err(|e| to_py(py, &monitor, e))?;
             takeoff_app::simulate_result(&result, &set, "a result document")
         }
         None => takeoff_app::simulate(&SimulateOptions { model, set }),
     }
     .map_err(|e| to_py(py, &monitor, e))?;
     Ok((pretty(&sim.document())?, sim.time_series_csv(dt)))
-}
-
-/// The fit result inside any result document that holds one (a fit, a
-/// diagnosis's fit, a ladder's last rung).
-fn fit_result_of(text: &str) -> anyhow::Result<takeoff_fit::FitResult> {
-    let v: serde_json::Value = serde_json::from_str(text)?;
-    let fit = if v.get("parameters").is_some() {
-        v
-    } else if let Some(f) = v.get("fit") {
-        f.clone()
-    } else if let Some(last) = v
-        .get("rungs")
-        .and_then(|r| r.as_array())
-        .and_then(|r| r.last())
-    {
-        last.get("fit")
-            .or_else(|| last.get("diagnosis").and_then(|d| d.get("fit")))
-            .cloned()
-            .ok_or_else(|| anyhow::anyhow!("the ladder's last rung holds no fit"))?
-    } else {
-        anyhow::bail!("the document holds no fit (kind {:?})", v.get("kind"));
-    };
-    Ok(serde_json::from_value(fit)?)
 }
 
 /// Fits a squad from its manifest into a folder; returns the batch document.

@@ -403,6 +403,7 @@ def simulate(
     *,
     effects: Optional[Union[str, Sequence[str]]] = None,
     from_result: Optional[Union[Document, PathLike]] = None,
+    rung: Optional[int] = None,
     dt: float = 0.0005,
     **params: float,
 ) -> Simulation:
@@ -413,7 +414,8 @@ def simulate(
     ``angle_of_attack_deg=62``, ``vx_m_s=8.2``); the others take the paper's
     means. ``from_result`` re-simulates a fitted result (a
     :class:`FitResult`, :class:`Diagnosis`, :class:`Ladder` or the path of
-    its JSON) at its fitted values, the keywords over them. ``dt`` is the
+    its JSON) at its fitted values, the keywords over them (a ladder's last
+    rung, or ``rung``, counted from 0, as ``--rung``). ``dt`` is the
     step of the time series in s.
 
     Returns a :class:`Simulation`: ``.summary`` (contact time in s, x_JUMP
@@ -439,7 +441,7 @@ def simulate(
         else:
             with open(os.fspath(from_result), encoding="utf-8") as f:
                 from_text = f.read()
-    text, series = _native.simulate(opts, from_text, dt)
+    text, series = _native.simulate(opts, from_text, dt, rung)
     pd_free = _csv_columns(series)
     return Simulation(text, pd_free)
 

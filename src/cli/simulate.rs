@@ -5,9 +5,7 @@ use super::output::{fmt_sig, params_text, write_file};
 use super::{Context, Status};
 use std::fmt::Write as _;
 use std::path::PathBuf;
-use takeoff_fit::FitResult;
 use takeoff_model::Summary;
-use takeoff_report::document::Document;
 
 pub const EXAMPLES: &str = "\
 Examples:
@@ -74,8 +72,8 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     let sim = match &a.from {
         Some(path) => {
             let doc = super::report_load::read_document(path)?;
-            let result =
-                fit_in(doc, a.rung).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+            let result = takeoff_app::simulate::fit_in(doc, a.rung)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
             takeoff_app::simulate_result(&result, &a.model.sets()?, &path.display().to_string())?
         }
         None => takeoff_app::simulate(&takeoff_app::SimulateOptions {
@@ -109,29 +107,6 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
         ));
         Status::Failed
     })
-}
-
-/// The fit a result document holds: a fit's, a diagnosis's fit, a ladder's rung
-/// (`rung`, default the last).
-fn fit_in(doc: Document, rung: Option<usize>) -> anyhow::Result<FitResult> {
-    match doc {
-        Document::Fit(d) => Ok(d.result),
-        Document::Diagnosis(d) => Ok(d.fit.result),
-        Document::Ladder(d) => {
-            let n = d.rungs.len();
-            let i = rung.unwrap_or(n.saturating_sub(1));
-            d.rungs.into_iter().nth(i).map(|r| r.fit).ok_or_else(|| {
-                anyhow::anyhow!(
-                    "--rung {i}: the ladder has rungs 0 to {}",
-                    n.saturating_sub(1)
-                )
-            })
-        }
-        other => anyhow::bail!(
-            "a {} document holds no fit to simulate; give a fit, diagnosis or ladder result",
-            other.kind()
-        ),
-    }
 }
 
 /// The summary for people.

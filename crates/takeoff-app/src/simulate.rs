@@ -5,6 +5,7 @@ use crate::curves::{model_of, params_of};
 use crate::model::ModelSpec;
 use takeoff_fit::FitResult;
 use takeoff_model::{Model, SimSettings, Simulation, Summary};
+use takeoff_report::document::Document;
 
 /// What to simulate.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -189,3 +190,26 @@ pub fn time_series_csv(sim: &Simulation, dt: f64) -> String {
 
 /// The header of the time series CSV, before the effects' own outputs.
 pub const TIME_SERIES_HEADER: &str = "time_s,fx_N,fy_N,cg_x_m,cg_y_m,body_distance_m,rest_length_m,k_dyn_N_per_m,cg_vx_m_s,cg_vy_m_s,shortening_m,leg_angle_deg,leg_force_N,cop_x_m";
+
+/// The fit a result document holds: a fit's, a diagnosis's fit, a ladder's rung
+/// (`rung`, default the last).
+pub fn fit_in(doc: Document, rung: Option<usize>) -> anyhow::Result<FitResult> {
+    match doc {
+        Document::Fit(d) => Ok(d.result),
+        Document::Diagnosis(d) => Ok(d.fit.result),
+        Document::Ladder(d) => {
+            let n = d.rungs.len();
+            let i = rung.unwrap_or(n.saturating_sub(1));
+            d.rungs.into_iter().nth(i).map(|r| r.fit).ok_or_else(|| {
+                anyhow::anyhow!(
+                    "--rung {i}: the ladder has rungs 0 to {}",
+                    n.saturating_sub(1)
+                )
+            })
+        }
+        other => anyhow::bail!(
+            "a {} document holds no fit to simulate; give a fit, diagnosis or ladder result",
+            other.kind()
+        ),
+    }
+}
