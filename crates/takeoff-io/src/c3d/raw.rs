@@ -441,34 +441,30 @@ fn walk(
         if name_len == 0 || id == 0 {
             break;
         }
-        match record(block, index, name_len, id, p) {
+        let next = match record(block, index, name_len, id, p) {
             Some((next, Record::Group(name))) => {
                 groups.push((id.wrapping_abs(), name));
-                match next {
-                    Some(n) if n > index => index = n,
-                    Some(_) => {
-                        ended_badly = Some(index);
-                        break;
-                    }
-                    None => break,
-                }
+                next
             }
             Some((next, Record::Param(mut param))) => {
                 param.data_offset += base;
                 pending.push((id, param));
-                match next {
-                    Some(n) if n > index => index = n,
-                    Some(_) => {
-                        ended_badly = Some(index);
-                        break;
-                    }
-                    None => break,
-                }
+                next
             }
             None => {
                 ended_badly = Some(index);
                 break;
             }
+        };
+        // The next record must lie further on; one pointing back (or at
+        // itself) is a damaged section, read up to here.
+        match next {
+            Some(n) if n > index => index = n,
+            Some(_) => {
+                ended_badly = Some(index);
+                break;
+            }
+            None => break,
         }
     }
     if let Some(at) = ended_badly {
