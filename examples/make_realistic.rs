@@ -174,10 +174,10 @@ fn cases() -> Vec<Case> {
             )
         },
         Case {
-            end_in_contact: Some(0),
+            end_in_contact: Some(3),
             ..base(
                 "stance-only-no-flight-after",
-                "two-mass; the record ends at the last sample at or before take-off (no flight after)",
+                "two-mass; the record ends 3 samples before take-off, the plate still loaded (no flight after: the vertical force falls to zero continuously, so a record that ends at take-off would show a sample of flight)",
             )
         },
         Case {
@@ -295,6 +295,13 @@ fn write_case(case: &Case, seed: u64, reg: &Registry) {
 
     let bw = g(&p, "mass_kg") * GRAVITY;
     let peak = passive_peak(&model, &p, bw);
+    // The force the stance starts with: a leg damper's step, which the
+    // plate's filter spreads over the sample before touch-down too.
+    let touchdown_step = model
+        .simulate(&p, &SimSettings::PRECISE)
+        .expect("valid")
+        .grf_at(0.0)
+        .norm();
     let ar = |a: &Ar1| json!({"sd_bw": a.sd_bw, "lag1": a.lag1});
     let dr = |d: &Drift| json!({"bw_per_s": d.bw_per_s, "wander_bw": d.wander_bw, "wander_hz": d.wander_hz});
     let params = |v: &[f64]| -> Value {
@@ -342,6 +349,7 @@ fn write_case(case: &Case, seed: u64, reg: &Registry) {
             "touchdown_s": t.touchdown_s,
             "takeoff_s": takeoff_s,
             "contact_time_s": t.contact_time_s,
+            "touchdown_step_N": touchdown_step,
         },
         "passive_peak": peak.map(|(ts, f)| json!({
             "time_after_touchdown_s": ts,

@@ -1,7 +1,7 @@
 //! `takeoff convert`, end to end: the listing, a plate written as a CSV, a file cut short,
 //! and bad input (exit 2, with the file and the fix). The C3D file is the repository's
 //! synthetic twin of `fixtures/hidden/swing-mass.csv` (`fixtures/twin/README.md`): one
-//! TYPE-2 plate, 279 samples at 1 kHz, the athlete running towards −X.
+//! TYPE-2 plate, 280 samples at 1 kHz, the athlete running towards −X.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -47,7 +47,7 @@ fn list_shows_the_plates_and_their_load() {
     let s = text(&out.stdout);
     assert!(s.contains("C3D, Intel floating point; 0 markers"), "{s}");
     assert!(
-        s.contains("6 analog channels at 1000 Hz, 279 samples each"),
+        s.contains("6 analog channels at 1000 Hz, 280 samples each"),
         "{s}"
     );
     assert!(
@@ -59,7 +59,7 @@ fn list_shows_the_plates_and_their_load() {
     let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
     assert_eq!(v["plates"][0]["plate_type"], 2);
     assert_eq!(v["plates"][0]["load"], "carries");
-    assert_eq!(v["analog_samples"], 279);
+    assert_eq!(v["analog_samples"], 280);
 }
 
 #[test]
@@ -79,7 +79,7 @@ fn a_plate_is_written_as_the_csv_takeoff_reads() {
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     let s = text(&out.stdout);
     assert!(
-        s.contains("plate 1 (TYPE 2), 279 samples at 1000 Hz"),
+        s.contains("plate 1 (TYPE 2), 280 samples at 1000 Hz"),
         "{s}"
     );
     assert!(s.contains("direction of travel -X"), "{s}");
@@ -114,7 +114,7 @@ fn a_plate_is_written_as_the_csv_takeoff_reads() {
 fn a_file_cut_short_is_converted_as_far_as_it_goes_with_a_warning() {
     let dir = tempfile::tempdir().unwrap();
     let bytes = std::fs::read(fixture("twin/swing-mass.c3d")).unwrap();
-    // 6 float channels: 24 bytes a frame; 50 bytes less leaves 276 whole frames of 279.
+    // 6 float channels: 24 bytes a frame; 50 bytes less leaves 277 whole frames of 280.
     let cut = dir.path().join("cut.c3d");
     std::fs::write(&cut, &bytes[..bytes.len() - 50]).unwrap();
     let csv = dir.path().join("cut.csv");
@@ -128,11 +128,11 @@ fn a_file_cut_short_is_converted_as_far_as_it_goes_with_a_warning() {
     let err = text(&out.stderr);
     assert!(
         err.contains(
-            "cut.c3d: the C3D file ends 3 frames, 0.003 s before the 279 frames its header announces"
+            "cut.c3d: the C3D file ends 3 frames, 0.003 s before the 280 frames its header announces"
         ),
         "{err}"
     );
-    assert_eq!(columns(&csv).1.len(), 276);
+    assert_eq!(columns(&csv).1.len(), 277);
 }
 
 #[test]

@@ -186,9 +186,14 @@ fn the_contact_is_found_where_the_truth_puts_it() {
             assert_eq!(code, 0, "{name}: {err}");
             let c = &v.unwrap()["contact"];
             // Within one sample of the true touch-down and take-off, under
-            // coloured noise, drift, zeros and every rate.
+            // coloured noise, drift, zeros and every rate; within one and a
+            // half where the force starts with a step (a leg damper), which
+            // the plate's filter spreads over the half sample before it
+            // (docs/physics.md §4.3).
+            let step = f(&t["contact"]["touchdown_step_N"]) > 1.0;
+            let tol = if step { 1.5 * dt } else { dt };
             assert!(
-                (f(&c["touchdown_s"]) - td).abs() <= dt,
+                (f(&c["touchdown_s"]) - td).abs() <= tol,
                 "{name}: touch-down at {} s, truly {td} s",
                 c["touchdown_s"]
             );
@@ -230,8 +235,9 @@ fn the_contact_is_found_where_the_truth_puts_it() {
 fn the_measured_passive_peak_is_where_the_model_has_it() {
     // The diagnosis reads the measured passive peak from the record; on
     // these fixtures the noise (≤ 11 N) is small beside the peak (5.7–7.3
-    // kN), so it must land within 1 ms and 1% of the noise-free model's
-    // (the truth's `passive_peak`), and not exist where the truth has none.
+    // kN), so it must land within 1 ms (in the record's time) and 1% of the
+    // noise-free model's (the truth's `passive_peak`), and not exist where
+    // the truth has none.
     for name in names() {
         let t = truth(&name);
         if t["file"]["flight_samples_before"] == 0 || t["file"]["flight_samples_after"] == 0 {
@@ -262,7 +268,15 @@ fn the_measured_passive_peak_is_where_the_model_has_it() {
                     (force / tf - 1.0).abs() < 0.01,
                     "{name}: {force} N vs {tf} N"
                 );
-                assert!((time - tt).abs() <= 1e-3, "{name}: {time} s vs {tt} s");
+                // In the record's time: the measured peak is timed from the
+                // detected touch-down, the truth's from the true one.
+                let detected = f(&d["fit"]["contact"]["touchdown_s"]);
+                let true_td = f(&t["contact"]["touchdown_s"]);
+                let (at, truly) = (detected + time, true_td + tt);
+                assert!(
+                    (at - truly).abs() <= 1e-3,
+                    "{name}: at {at} s in the record, truly {truly} s"
+                );
             }
         }
     }
@@ -319,13 +333,19 @@ fn stance_only_records_are_warned_with_the_consequence_or_refused_with_the_fix()
             }
         } else {
             // The first sample is 0.14 ms after touch-down, below the threshold: the
-            // short-flight warning, and the contact within a sample of the truth.
+            // short-flight warning, and the contact within one and a half samples of
+            // the truth (the vertical force falls to zero continuously at take-off, so
+            // the threshold, set from one flight only, ends the contact about a
+            // sample early).
             assert!(
                 err.contains("of flight before the contact"),
                 "{name}: {err}"
             );
             assert!(err.contains("may be short"), "{name}: {err}");
-            assert!((tc - true_tc).abs() <= dt, "{name}: {tc} s vs {true_tc} s");
+            assert!(
+                (tc - true_tc).abs() <= 1.5 * dt,
+                "{name}: {tc} s vs {true_tc} s"
+            );
         }
     }
 }

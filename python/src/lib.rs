@@ -194,7 +194,20 @@ fn fit_options(kw: &Kwargs<'_>, model: ModelSpec) -> PyResult<FitOptions> {
         symmetric_stance: kw.take("symmetric_stance")?.unwrap_or(d.symmetric_stance),
         profile: kw.names("profile")?.unwrap_or_default(),
         profile_points: kw.take("profile_points")?.unwrap_or(d.profile_points),
+        takeoff: take_off(kw)?.unwrap_or(d.takeoff),
     })
+}
+
+/// `take_off="ground-force"` or `"leg-force"` (`--take-off`).
+fn take_off(kw: &Kwargs<'_>) -> PyResult<Option<takeoff_app::TakeOff>> {
+    match kw.take::<String>("take_off")?.as_deref() {
+        None => Ok(None),
+        Some("ground-force") => Ok(Some(takeoff_app::TakeOff::GroundForce)),
+        Some("leg-force") => Ok(Some(takeoff_app::TakeOff::LegForce)),
+        Some(other) => Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "take_off={other:?}: choose \"ground-force\" (the default) or \"leg-force\" (the paper's)"
+        ))),
+    }
 }
 
 /// Where a trial comes from: `{"path": ...}` or `{"arrays": {...}}` (the
@@ -537,6 +550,7 @@ fn simulate(
     let kw = Kwargs::new(options, py, "simulate")?;
     let model = model_spec(&kw)?;
     let set = kw.sets()?;
+    let takeoff = take_off(&kw)?;
     kw.finish()?;
     let monitor = PyMonitor::new(None);
     if !(dt.is_finite() && (1e-6..=0.01).contains(&dt)) {
@@ -546,13 +560,20 @@ fn simulate(
     }
     let sim = match from_result {
         Some(text) => {
-            let result = takeoff_report::document::Document::from_json(&text)
+            let mut result = takeoff_report::document::Document::from_json(&text)
                 .map_err(anyhow::Error::from)
                 .and_then(|doc| takeoff_app::simulate::fit_in(doc, rung))
                 .map_err(|e| to_py(py, &monitor, e))?;
+            if let Some(t) = takeoff {
+                result.settings.simulation.takeoff = t;
+            }
             takeoff_app::simulate_result(&result, &set, "a result document")
         }
-        None => takeoff_app::simulate(&SimulateOptions { model, set }),
+        None => takeoff_app::simulate(&SimulateOptions {
+            model,
+            set,
+            takeoff: takeoff.unwrap_or_default(),
+        }),
     }
     .map_err(|e| to_py(py, &monitor, e))?;
     Ok((pretty(&sim.document())?, sim.time_series_csv(dt)))

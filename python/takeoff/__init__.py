@@ -302,7 +302,8 @@ def fit(
     ``weights`` (Fx, Fy), ``margin`` (s), ``population``, ``generations``,
     ``starts``, ``restarts``, ``patience``, ``timing``, ``angle_tolerance``
     (deg), ``vy_tolerance`` (m/s), ``symmetric_stance``, ``profile`` (names),
-    ``profile_points``, and the reading options of :func:`read_trial`.
+    ``profile_points``, ``take_off`` (``"ground-force"``, the default, or the
+    paper's ``"leg-force"``), and the reading options of :func:`read_trial`.
     ``progress=True`` prints the progress on stderr; a callable gets each
     step as a dict.
 
@@ -405,6 +406,7 @@ def simulate(
     from_result: Optional[Union[Document, PathLike]] = None,
     rung: Optional[int] = None,
     dt: float = 0.0005,
+    take_off: Optional[str] = None,
     **params: float,
 ) -> Simulation:
     """Simulates one take-off (``takeoff simulate``).
@@ -416,7 +418,9 @@ def simulate(
     :class:`FitResult`, :class:`Diagnosis`, :class:`Ladder` or the path of
     its JSON) at its fitted values, the keywords over them (a ladder's last
     rung, or ``rung``, counted from 0, as ``--rung``). ``dt`` is the
-    step of the time series in s.
+    step of the time series in s. ``take_off`` is when the foot leaves the
+    ground: ``"ground-force"`` (the vertical GRF returns to zero; the
+    default, or a result's own criterion) or ``"leg-force"`` (the paper's).
 
     Returns a :class:`Simulation`: ``.summary`` (contact time in s, x_JUMP
     in m, take-off velocity, Δr_MAX in m, F_MAX in N, the passive peak) and
@@ -434,6 +438,8 @@ def simulate(
         opts["model"] = model
     if effects is not None:
         opts["effects"] = effects
+    if take_off is not None:
+        opts["take_off"] = take_off
     from_text = None
     if from_result is not None:
         if isinstance(from_result, Document):

@@ -1,5 +1,6 @@
 //! Options shared by every command that fits: `fit`, `batch`, `diagnose`, `ladder`.
 
+use super::take_off::TakeOffArg;
 use takeoff_app::{FitOptions, ModelSpec, ReadSettings};
 
 /// Fitting options.
@@ -96,6 +97,11 @@ pub struct FitArgs {
     /// lands), so the vertical impulse gives vy; not for a take-off.
     #[arg(long)]
     pub symmetric_stance: bool,
+    /// When the model's foot leaves the ground: when the vertical GRF returns to
+    /// zero, or the paper's criterion, when the leg force does (the two differ
+    /// only with a swing mass; docs/physics.md §2.6).
+    #[arg(long, value_name = "CRITERION", value_enum, default_value_t = TakeOffArg::GroundForce)]
+    pub take_off: TakeOffArg,
 }
 
 impl FitArgs {
@@ -136,6 +142,7 @@ impl FitArgs {
             symmetric_stance: self.symmetric_stance,
             profile: Vec::new(),
             profile_points: takeoff_fit::profile::ProfileOptions::DEFAULT.points,
+            takeoff: self.take_off.into(),
         })
     }
 

@@ -17,6 +17,7 @@ mod report_load;
 mod simulate;
 mod sweep;
 mod table1;
+mod take_off;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;

@@ -43,6 +43,12 @@ pub struct Args {
     /// Replace an existing output file.
     #[arg(long)]
     force: bool,
+    /// When the foot leaves the ground: when the vertical GRF returns to zero, or
+    /// the paper's criterion, when the leg force does (the two differ only with a
+    /// swing mass; docs/physics.md §2.6). With --from: the result's own criterion
+    /// unless this is given.
+    #[arg(long, value_name = "CRITERION", value_enum)]
+    take_off: Option<super::take_off::TakeOffArg>,
 }
 
 pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
@@ -72,13 +78,17 @@ pub fn run(ctx: &Context, a: Args) -> anyhow::Result<Status> {
     let sim = match &a.from {
         Some(path) => {
             let doc = super::report_load::read_document(path)?;
-            let result = takeoff_app::simulate::fit_in(doc, a.rung)
+            let mut result = takeoff_app::simulate::fit_in(doc, a.rung)
                 .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+            if let Some(t) = a.take_off {
+                result.settings.simulation.takeoff = t.into();
+            }
             takeoff_app::simulate_result(&result, &a.model.sets()?, &path.display().to_string())?
         }
         None => takeoff_app::simulate(&takeoff_app::SimulateOptions {
             model: a.model.spec(),
             set: a.model.sets()?,
+            takeoff: a.take_off.map(Into::into).unwrap_or_default(),
         })?,
     };
     if let Some(path) = &a.out {

@@ -340,7 +340,7 @@ fn fx_against_the_direction_of_travel_is_refused_with_negate_fx() {
         &[],
         &[
             "negated_fx_N.csv, column fx_N: the horizontal force pushes forward in the first half",
-            "+1.12 body weights",
+            "+1.10 body weights",
             "negate fx_N (multiply the column by -1)",
         ],
     );

@@ -229,7 +229,7 @@ fn forces_of(problem: &FitProblem, r: &FitResult) -> anyhow::Result<Vec<Vec2>> {
     let mut f = vec![Vec2::ZERO; problem.n_samples()];
     if let Ok(sim) = model.simulate(&params, problem.settings()) {
         let times: Vec<f64> = problem.times().iter().map(|t| t - shift).collect();
-        sim.sample_grf(&times, &mut f);
+        sim.sample_record(&times, problem.period(), &mut f);
     }
     Ok(f)
 }

@@ -35,7 +35,10 @@ pub fn problem_for(
         ProblemSettings {
             weights: opts.weights()?,
             margin_s: opts.margin_s,
-            simulation: SimSettings::DEFAULT,
+            simulation: SimSettings {
+                takeoff: opts.takeoff,
+                ..SimSettings::DEFAULT
+            },
         },
     )
     .map(|p| p.with_censoring(censoring(&trial.loaded)))

@@ -47,6 +47,7 @@ pub use options::{DEFAULT_LADDER_FROM, DEFAULT_MODEL};
 pub use simulate::{simulate, simulate_result, SimulateOptions, Simulated};
 pub use table1::{table1, Table1Outcome};
 pub use takeoff_io::TrialArrays;
+pub use takeoff_model::TakeOff;
 pub use trial::{reads_on_this_thread, Trial};
 
 use std::sync::atomic::{AtomicBool, Ordering};

@@ -162,6 +162,10 @@ pub struct FitOptions {
     pub profile: Vec<String>,
     /// Grid points of each profile on each side of the optimum.
     pub profile_points: usize,
+    /// When the model's foot leaves the ground (`--take-off`): when the vertical GRF
+    /// returns to zero (the default), or the paper's criterion, when the leg force does
+    /// (docs/physics.md §2.6). The two differ only with a swing mass.
+    pub takeoff: takeoff_model::TakeOff,
 }
 
 impl Default for FitOptions {
@@ -184,6 +188,7 @@ impl Default for FitOptions {
             symmetric_stance: false,
             profile: Vec::new(),
             profile_points: takeoff_fit::profile::ProfileOptions::DEFAULT.points,
+            takeoff: takeoff_model::TakeOff::default(),
         }
     }
 }

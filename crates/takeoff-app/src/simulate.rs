@@ -4,7 +4,7 @@
 use crate::curves::{model_of, params_of};
 use crate::model::ModelSpec;
 use takeoff_fit::FitResult;
-use takeoff_model::{Model, SimSettings, Simulation, Summary};
+use takeoff_model::{Model, SimSettings, Simulation, Summary, TakeOff};
 use takeoff_report::document::Document;
 
 /// What to simulate.
@@ -15,6 +15,8 @@ pub struct SimulateOptions {
     /// Parameter values, in the unit of the name or declaration (`k`, N/m); the others
     /// take their declared defaults (the paper's means).
     pub set: Vec<(String, f64)>,
+    /// When the foot leaves the ground (`--take-off`; see [`crate::FitOptions::takeoff`]).
+    pub takeoff: TakeOff,
 }
 
 /// The default model of `simulate` (and `sweep`).
@@ -40,7 +42,11 @@ pub struct Simulated {
 /// Simulates `opts.model` (default two-mass) with `opts.set` over its defaults.
 pub fn simulate(opts: &SimulateOptions) -> anyhow::Result<Simulated> {
     let r = opts.model.resolve(DEFAULT_SIMULATE_MODEL, &[], &opts.set)?;
-    let simulation = r.model.simulate(&r.params, &SimSettings::DEFAULT)?;
+    let settings = SimSettings {
+        takeoff: opts.takeoff,
+        ..SimSettings::DEFAULT
+    };
+    let simulation = r.model.simulate(&r.params, &settings)?;
     let summary = simulation.summary();
     Ok(Simulated {
         model: r.model,

@@ -401,6 +401,12 @@ impl FitProblem {
     pub fn weights(&self) -> Weights {
         self.weights
     }
+    /// The measurement's sampling interval (s): the model's force steps are
+    /// seen through a box filter this wide ([`takeoff_model::Simulation::sample_record`]).
+    pub fn period(&self) -> f64 {
+        self.measurement.dt()
+    }
+
     /// Samples after the measured take-off that are compared too (s).
     pub fn margin_s(&self) -> f64 {
         self.margin_s
@@ -508,7 +514,8 @@ impl FitProblem {
     }
 
     /// Model GRF at the compared sample times for a full parameter vector
-    /// (model parameters, then the touch-down shift), and whether the
+    /// (model parameters, then the touch-down shift), as the plate records
+    /// it (force steps through a one-sample box filter), and whether the
     /// simulation ran through the window. `None` when the parameters are invalid.
     pub fn model_forces(&self, p: &[f64]) -> Option<(Vec<Vec2>, bool, takeoff_model::Simulation)> {
         self.model_forces_with(p, &self.settings)
@@ -525,11 +532,12 @@ impl FitProblem {
         let sim = self.model.simulate(&p[..n_model], settings).ok()?;
         let shift = p.get(n_model).copied().unwrap_or(0.0);
         let mut f = vec![Vec2::ZERO; self.times.len()];
+        let period = self.period();
         if shift == 0.0 {
-            sim.sample_grf(&self.times, &mut f);
+            sim.sample_record(&self.times, period, &mut f);
         } else {
             let shifted: Vec<f64> = self.times.iter().map(|t| t - shift).collect();
-            sim.sample_grf(&shifted, &mut f);
+            sim.sample_record(&shifted, period, &mut f);
         }
         // A stance still going at the end of the compared window is a valid
         // prediction (a contact longer than measured), not a failure.

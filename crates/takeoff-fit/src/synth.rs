@@ -268,7 +268,8 @@ pub fn record_with(
     let times: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
     let rel: Vec<f64> = times.iter().map(|t| t - touchdown).collect();
     let mut f = vec![Vec2::ZERO; n];
-    sim.sample_grf(&rel, &mut f);
+    // What the plate records: force steps through its anti-aliasing filter.
+    sim.sample_record(&rel, dt, &mut f);
     let bw = params[takeoff_model::TOUCHDOWN_PARAMS
         .iter()
         .position(|p| p.name == "mass_kg")

@@ -95,7 +95,7 @@ pub struct Dynamics {
 impl Dynamics {
     /// Resolves the touch-down setup for `params` (already checked) and
     /// returns the dynamics with the initial state, with the default
-    /// take-off criterion ([`TakeOff::LegForce`], the paper's).
+    /// take-off criterion ([`TakeOff::GroundForce`]).
     pub fn new(model: Model, params: Vec<f64>, track_energy: bool) -> (Dynamics, Vec<f64>) {
         Dynamics::with_takeoff(model, params, track_energy, TakeOff::default())
     }

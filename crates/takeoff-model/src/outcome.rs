@@ -108,15 +108,16 @@ pub enum TakeOff {
     /// tension: the ground is the unilateral element). Fy falls continuously
     /// to zero and is never negative; Fx does not vanish with it (a pinned
     /// foot, no friction limit). A ground force that returns to zero while
-    /// the leg is still being compressed is [`Collapse::FootLifted`].
+    /// the leg is still being compressed is [`Collapse::FootLifted`]. The
+    /// default: the foot is released by the ground, not by the leg.
+    #[default]
     GroundForce,
     /// The paper's convention: take-off when the leg force returns to zero
     /// (Δr = 0, paper Sec. 2.1). With a swing mass the coupling may still
     /// carry load then, and the GRF drops to zero in one step (41–260 N at
     /// the end of a two-mass stance); the GRF may pull on the ground in
-    /// mid-stance. The default, because the synthetic trials in `fixtures/`
-    /// were made with it (docs/physics.md §2.6).
-    #[default]
+    /// mid-stance. Kept to reproduce the paper and results computed with it
+    /// (docs/physics.md §2.6).
     LegForce,
 }
 

@@ -20,8 +20,8 @@ pub struct SimSettings {
     /// Integrate the non-conservative work alongside the motion, so that the
     /// energy balance can be checked ([`Simulation::energy_balance`]).
     pub track_energy: bool,
-    /// When the foot leaves the ground: the paper's [`TakeOff::LegForce`]
-    /// unless [`TakeOff::GroundForce`] is asked for (results written before
+    /// When the foot leaves the ground: [`TakeOff::GroundForce`] unless the
+    /// paper's [`TakeOff::LegForce`] is asked for (results written before
     /// the choice existed read as the criterion they were computed with,
     /// the paper's).
     #[serde(default = "TakeOff::legacy")]
@@ -34,14 +34,14 @@ impl SimSettings {
         method: Method::DEFAULT,
         limits: Limits::DEFAULT,
         track_energy: false,
-        takeoff: TakeOff::LegForce,
+        takeoff: TakeOff::GroundForce,
     };
     /// Tight tolerances with energy tracking, for verification.
     pub const PRECISE: SimSettings = SimSettings {
         method: Method::PRECISE,
         limits: Limits::DEFAULT,
         track_energy: true,
-        takeoff: TakeOff::LegForce,
+        takeoff: TakeOff::GroundForce,
     };
 }
 
@@ -230,6 +230,67 @@ impl Simulation {
             }
             self.solution.state_in_step(step, t, &mut y[..n]);
             *o = self.dynamics.grf(t, &y[..n], &mut dy[..n]);
+        }
+    }
+
+    /// The steps of the GRF at the ends of the stance: (time (s), jump (N))
+    /// for touch-down (the force the stance starts with) and, when the foot
+    /// took off, for take-off (minus the force it ends with). A jump below
+    /// 1e-6 N is no step (the leg force returns to zero within the event's
+    /// tolerance) and is left out.
+    pub fn steps(&self) -> Vec<(f64, Vec2)> {
+        const NO_STEP_N: f64 = 1e-6;
+        let mut steps = Vec::with_capacity(2);
+        if self.solution.steps() == 0 {
+            return steps;
+        }
+        let start = self.grf_at(0.0);
+        if start.norm() > NO_STEP_N {
+            steps.push((0.0, start));
+        }
+        if let Some(t) = self.takeoff_time() {
+            let end = self.grf_at(t);
+            if end.norm() > NO_STEP_N {
+                steps.push((t, -end));
+            }
+        }
+        steps
+    }
+
+    /// What a force plate sampling every `period_s` records of this stance
+    /// at `times` (N): the GRF sampled at each time, as [`Simulation::sample_grf`],
+    /// except that each step of the force ([`Simulation::steps`]: touch-down
+    /// with a leg damper, take-off with a swing mass whose pinned foot still
+    /// holds a horizontal force) is seen through a box filter one period
+    /// wide, as a plate's anti-aliasing filter sees it. A sample within half a
+    /// period of a step takes the part of the jump that the window holds, so
+    /// the record, and a fit's cost, change continuously with the time of the
+    /// step (a point sample would switch the whole jump at one instant:
+    /// docs/physics.md §4.3). Where the force is continuous the two agree
+    /// exactly. A `period_s` that is not positive and finite samples points.
+    pub fn sample_record(&self, times: &[f64], period_s: f64, out: &mut [Vec2]) {
+        self.sample_grf(times, out);
+        if !(period_s > 0.0 && period_s.is_finite()) {
+            return;
+        }
+        let half = 0.5 * period_s;
+        for (ts, jump) in self.steps() {
+            // The point sample holds the jump from `ts` on (from just after
+            // it at take-off, where the stance's last instant is in contact).
+            let at_takeoff = ts > 0.0;
+            for (t, o) in times.iter().zip(out.iter_mut()) {
+                let u = t - ts;
+                if u.abs() >= half {
+                    continue;
+                }
+                let point = if u > 0.0 || (u == 0.0 && !at_takeoff) {
+                    1.0
+                } else {
+                    0.0
+                };
+                let boxed = u / period_s + 0.5;
+                *o += jump * (boxed - point);
+            }
         }
     }
 

@@ -10,15 +10,15 @@ use common::{rel, simulate};
 use takeoff_model::integrate::{integrate, Limits, Method, OdeSystem, Stop};
 use takeoff_model::{Collapse, Model, Outcome, SimSettings, Simulation, TakeOff, Vec2, GRAVITY};
 
-/// The paper's take-off criterion (the leg force returns to zero), the
-/// default.
-const PAPER: SimSettings = SimSettings::DEFAULT;
-
-/// The default settings with the ground-force criterion (docs/physics.md §2.6).
-const GROUND: SimSettings = SimSettings {
-    takeoff: TakeOff::GroundForce,
+/// The default settings with the paper's take-off criterion (the leg force
+/// returns to zero).
+const PAPER: SimSettings = SimSettings {
+    takeoff: TakeOff::LegForce,
     ..SimSettings::DEFAULT
 };
+
+/// The ground-force criterion (docs/physics.md §2.6), the default.
+const GROUND: SimSettings = SimSettings::DEFAULT;
 
 /// A reference an order of magnitude tighter than [`Method::PRECISE`].
 const TIGHT: SimSettings = SimSettings {
@@ -399,4 +399,101 @@ fn a_swing_mass_that_pulls_on_the_ground_in_mid_stance_lifts_the_foot() {
     assert_eq!(reason, Collapse::FootLifted);
     assert!((time_s - 0.019084).abs() < 1e-5, "{time_s}");
     assert!(min_fy(&ground) >= -1e-9);
+}
+
+/// The jump at take-off of the default two-mass stance at the paper's means,
+/// and the take-off time.
+fn takeoff_step() -> (Simulation, f64, Vec2) {
+    let s = simulate("two-mass", &[], &GROUND);
+    let tg = s.takeoff_time().unwrap();
+    let end = s.grf_at(tg);
+    (s, tg, end)
+}
+
+#[test]
+fn a_force_step_is_recorded_through_a_box_one_period_wide() {
+    // Source: the formula of docs/physics.md §4.3, by hand. At 1 kHz a
+    // sample a fraction u of a period after a step holds the share
+    // u + 1/2 of its window after the step (between −1/2 and +1/2).
+    let period = 1e-3;
+    let (s, tg, end) = takeoff_step();
+    // The pinned foot's horizontal force at take-off (physics §2.6), Fy 0.
+    assert!((end.x + 196.0).abs() < 1.0, "{end:?}");
+    assert!(end.y.abs() < 1e-6, "{end:?}");
+    assert_eq!(s.steps(), vec![(tg, -end)]);
+    let us = [-0.6, -0.4, -0.1, 0.0, 0.1, 0.4, 0.6];
+    let times: Vec<f64> = us.iter().map(|u| tg + u * period).collect();
+    let mut rec = vec![Vec2::ZERO; times.len()];
+    s.sample_record(&times, period, &mut rec);
+    // In contact: the force, less the share of the window after take-off
+    // times the force it ends with; after: the share before it.
+    let expected = [
+        s.grf_at(times[0]).x,
+        s.grf_at(times[1]).x - 0.1 * end.x,
+        s.grf_at(times[2]).x - 0.4 * end.x,
+        0.5 * end.x,
+        0.4 * end.x,
+        0.1 * end.x,
+        0.0,
+    ];
+    for ((u, r), e) in us.iter().zip(&rec).zip(expected) {
+        assert!((r.x - e).abs() < 1e-9, "u = {u}: {} vs {e}", r.x);
+    }
+    // A leg damper steps at touch-down: the sample 0.3 of a period before it
+    // holds 0.2 of the jump, the one 0.2 after it misses 0.3 of it.
+    let d = simulate("spring-mass", &[], &GROUND);
+    let m = Model::preset("spring-mass")
+        .unwrap()
+        .with_effect(std::sync::Arc::new(takeoff_model::LegDamping))
+        .unwrap();
+    let mut p = m.defaults();
+    m.set(&mut p, "b", 1500.0).unwrap();
+    let damped = m.simulate(&p, &GROUND).unwrap();
+    let j0 = damped.grf_at(0.0);
+    assert!(j0.norm() > 1000.0, "{j0:?}");
+    let times = [-0.3 * period, 0.2 * period];
+    let mut rec = [Vec2::ZERO; 2];
+    damped.sample_record(&times, period, &mut rec);
+    assert!((rec[0] - j0 * 0.2).norm() < 1e-9, "{:?}", rec[0]);
+    let f = damped.grf_at(times[1]);
+    assert!((rec[1] - (f - j0 * 0.3)).norm() < 1e-9, "{:?}", rec[1]);
+    // Without a step the record is the point sample, bit for bit.
+    assert!(d.steps().is_empty(), "{:?}", d.steps());
+    let times: Vec<f64> = (0..300).map(|i| i as f64 * period - 0.01).collect();
+    let (mut a, mut b) = (vec![Vec2::ZERO; 300], vec![Vec2::ZERO; 300]);
+    d.sample_grf(&times, &mut a);
+    d.sample_record(&times, period, &mut b);
+    assert_eq!(a, b);
+}
+
+#[test]
+fn the_record_of_a_step_is_continuous_in_the_take_off_time() {
+    // Source: the formula (docs/physics.md §4.3). Sliding a 1 kHz sample
+    // grid across the take-off in 1 µs steps, a point sample switches the
+    // whole −196 N step at once; the record changes by at most the step's
+    // share of a microsecond (0.2 N) plus the force's slope times it.
+    let period = 1e-3;
+    let (s, tg, _) = takeoff_step();
+    let grid = |shift: f64| -> Vec<f64> {
+        (0..5)
+            .map(|i| tg - 2.0 * period + i as f64 * period + shift)
+            .collect()
+    };
+    let (mut worst_point, mut worst_record) = (0.0f64, 0.0f64);
+    let mut last: Option<(Vec<Vec2>, Vec<Vec2>)> = None;
+    for k in 0..=1000 {
+        let times = grid(k as f64 * 1e-6);
+        let (mut a, mut b) = (vec![Vec2::ZERO; 5], vec![Vec2::ZERO; 5]);
+        s.sample_grf(&times, &mut a);
+        s.sample_record(&times, period, &mut b);
+        if let Some((pa, pb)) = &last {
+            for i in 0..5 {
+                worst_point = worst_point.max((a[i] - pa[i]).norm());
+                worst_record = worst_record.max((b[i] - pb[i]).norm());
+            }
+        }
+        last = Some((a, b));
+    }
+    assert!(worst_point > 190.0, "{worst_point}");
+    assert!(worst_record < 0.5, "{worst_record}");
 }

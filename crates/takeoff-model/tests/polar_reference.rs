@@ -65,15 +65,16 @@ impl OdeSystem for Polar {
 
 #[test]
 fn cartesian_model_matches_the_polar_equations_8a_to_8d() {
-    // The paper's take-off (the leg force returns to zero, the default) and
-    // the ground-force criterion (the vertical GRF does, docs/physics.md
-    // §2.6): the polar equations with either event function end where the
-    // Cartesian model does.
-    let ground = takeoff_model::SimSettings {
-        takeoff: takeoff_model::TakeOff::GroundForce,
+    // The paper's take-off (the leg force returns to zero) and the
+    // ground-force criterion (the vertical GRF does, docs/physics.md §2.6,
+    // the default): the polar equations with either event function end
+    // where the Cartesian model does.
+    let paper = takeoff_model::SimSettings {
+        takeoff: takeoff_model::TakeOff::LegForce,
         ..takeoff_model::SimSettings::PRECISE
     };
-    let (t_leg, x_leg) = polar_against_cartesian(&takeoff_model::SimSettings::PRECISE, false);
+    let ground = takeoff_model::SimSettings::PRECISE;
+    let (t_leg, x_leg) = polar_against_cartesian(&paper, false);
     let (t_ground, x_ground) = polar_against_cartesian(&ground, true);
     // The ground lets go after the leg relaxes (the coupling still presses).
     assert!(t_ground > t_leg, "{t_ground} vs {t_leg}");

@@ -42,6 +42,12 @@ pub struct States {
     pub swing_displacement: Option<Vec<f64>>,
     /// Its rate (m/s).
     pub swing_velocity: Option<Vec<f64>>,
+    /// The share of each sample's window after touch-down (1 but for a sample
+    /// within half a period of it): a force that starts with a step is
+    /// recorded through the plate's box filter
+    /// ([`takeoff_model::Simulation::sample_record`]), and so is the column of
+    /// a term that would add one. Empty: 1 everywhere.
+    pub record_weight: Vec<f64>,
 }
 
 /// One candidate shape.
@@ -82,7 +88,10 @@ fn column(s: &States, variable: Variable, shape: Shape) -> Vec<f64> {
                 s.compression_rate[i],
                 s.angle[i],
             );
-            shape.eval(variable, z, &own)
+            // A term that is not zero at touch-down steps there: the sample
+            // sees the part of its window after the step (to first order in
+            // the sample's time; the model's record takes the exact jump).
+            shape.eval(variable, z, &own) * s.record_weight.get(i).copied().unwrap_or(1.0)
         })
         .collect()
 }

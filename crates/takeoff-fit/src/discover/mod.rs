@@ -254,6 +254,9 @@ fn frame(problem: &FitProblem, artefacts: &FitArtefacts) -> Option<Frame> {
             .compression_rate
             .push((ib.shortening_m - ia.shortening_m) / (b - a));
         f.states.angle.push(alpha);
+        f.states
+            .record_weight
+            .push((tm / problem.period() + 0.5).min(1.0));
         f.e_r.push((-alpha.cos(), alpha.sin()));
         f.e_t.push((alpha.sin(), alpha.cos()));
         if swing {

@@ -14,11 +14,15 @@ use crate::result::FitResult;
 use std::sync::Arc;
 use takeoff_model::effects::discovered::{Discovered, DiscoveredSpec, Shape};
 
-/// How many dependences are refitted, best linear score first. On the
-/// discovery fixtures the true variable was first or second by its linear
-/// score on every case, and the refit ranked it first
-/// (fixtures/discovery/README.md); each refit costs 0.3–0.8 s on one core.
-pub const REFIT_TOP: usize = 2;
+/// How many dependences are refitted, best linear score first: four, the
+/// best term of each variable a leg force can follow (time, compression,
+/// its rate, leg angle). The linear score alone misleads where the fit has
+/// taken part of the missing force up in another effect: on
+/// `fixtures/discovery/quadratic-damping` the true variable, the rate, is
+/// fifth by its linear score (8.7% explained, the two-mass fit absorbing the
+/// damper's push at touch-down in a heavy swing mass) and first by its
+/// refit. Each refit costs 0.3–0.8 s on one core.
+pub const REFIT_TOP: usize = 4;
 
 /// The evaluation budget of each refinement of a refit, per (free + 1)
 /// (a fit's is 30). Half a fit's: the refits rank the dependences and
