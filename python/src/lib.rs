@@ -204,7 +204,7 @@ fn take_off(kw: &Kwargs<'_>) -> PyResult<Option<takeoff_app::TakeOff>> {
         None => Ok(None),
         Some("ground-force") => Ok(Some(takeoff_app::TakeOff::GroundForce)),
         Some("leg-force") => Ok(Some(takeoff_app::TakeOff::LegForce)),
-        Some(other) => Err(pyo3::exceptions::PyValueError::new_err(format!(
+        Some(other) => Err(PyValueError::new_err(format!(
             "take_off={other:?}: choose \"ground-force\" (the default) or \"leg-force\" (the paper's)"
         ))),
     }

@@ -151,6 +151,23 @@ def test_a_changed_stiffness_changes_the_jump():
     assert soft.summary["dr_max_m"] > stiff.summary["dr_max_m"]
 
 
+def test_the_papers_take_off_criterion_is_a_keyword():
+    # Source: docs/physics.md section 2.6: with a swing mass the ground lets go
+    # after the leg force returns to zero; the CLI's --take-off leg-force.
+    r = run_cli("simulate", "--model", "two-mass", "--take-off", "leg-force", "--json")
+    assert r.returncode == 0, r.stderr
+    cli_doc = json.loads(r.stdout)
+    paper = takeoff.simulate("two-mass", take_off="leg-force")
+    ground = takeoff.simulate("two-mass")
+    assert paper.document["take_off"] == "leg-force"
+    assert ground.document["take_off"] == "ground-force"
+    assert paper.summary["contact_time_s"] == cli_doc["contact_time_s"]
+    dt = ground.summary["contact_time_s"] - paper.summary["contact_time_s"]
+    assert abs(dt - 1.46e-3) < 0.02e-3
+    with pytest.raises(ValueError, match="leg-force"):
+        takeoff.simulate("two-mass", take_off="paper")
+
+
 def test_simulate_from_a_fit_reproduces_its_model_curve():
     os.chdir(ROOT)
     r = takeoff.fit("fixtures/trials/demo.csv", model="spring-mass", bootstrap=0)

@@ -132,3 +132,34 @@ fn a_non_integer_coupling_exponent_keeps_the_grf_within_1e6_of_its_peak() {
         );
     }
 }
+
+#[test]
+fn the_take_off_criterion_is_the_ground_force_unless_the_papers_is_asked_for() {
+    // Source: docs/physics.md §2.6. With a swing mass the ground lets go
+    // after the leg force has returned to zero (the coupling still presses):
+    // 1.46 ms later at simulate's defaults, and 1.7 mm shorter (the leg in
+    // tension for the last part). Without one the two are the same instant.
+    let dir = tempfile::tempdir().unwrap();
+    let (c, ground) = simulate(dir.path(), &["--model", "two-mass"]);
+    assert_eq!(c, 0, "{ground}");
+    let (c, paper) = simulate(
+        dir.path(),
+        &["--model", "two-mass", "--take-off", "leg-force"],
+    );
+    assert_eq!(c, 0, "{paper}");
+    assert_eq!(ground["take_off"], "ground-force");
+    assert_eq!(paper["take_off"], "leg-force");
+    let t = |v: &serde_json::Value| v["contact_time_s"].as_f64().unwrap();
+    let x = |v: &serde_json::Value| v["x_jump_m"].as_f64().unwrap();
+    let dt = t(&ground) - t(&paper);
+    assert!((dt - 1.46e-3).abs() < 0.02e-3, "{dt}");
+    let dx = x(&ground) - x(&paper);
+    assert!((dx + 1.67e-3).abs() < 0.1e-3, "{dx}");
+    let (_, a) = simulate(dir.path(), &["--model", "spring-mass"]);
+    let (_, b) = simulate(
+        dir.path(),
+        &["--model", "spring-mass", "--take-off", "leg-force"],
+    );
+    assert_eq!(t(&a), t(&b));
+    assert_eq!(x(&a), x(&b));
+}

@@ -37,6 +37,8 @@ pub struct Simulated {
     /// The fitted result it was simulated from, as its document names it (for
     /// `simulate --from`).
     pub from: Option<String>,
+    /// The take-off criterion it was simulated with.
+    pub takeoff: TakeOff,
 }
 
 /// Simulates `opts.model` (default two-mass) with `opts.set` over its defaults.
@@ -55,6 +57,7 @@ pub fn simulate(opts: &SimulateOptions) -> anyhow::Result<Simulated> {
         simulation,
         summary,
         from: None,
+        takeoff: opts.takeoff,
     })
 }
 
@@ -71,9 +74,18 @@ pub fn simulate_result(
         params[model.index_of(name)?] = *value;
     }
     model.check(&params)?;
+    let takeoff = result.settings.simulation.takeoff;
     let simulation = model
         .simulate(&params, &result.settings.simulation)
-        .or_else(|_| model.simulate(&params, &SimSettings::DEFAULT))?;
+        .or_else(|_| {
+            model.simulate(
+                &params,
+                &SimSettings {
+                    takeoff,
+                    ..SimSettings::DEFAULT
+                },
+            )
+        })?;
     let summary = simulation.summary();
     Ok(Simulated {
         model,
@@ -82,6 +94,7 @@ pub fn simulate_result(
         simulation,
         summary,
         from: Some(from.to_string()),
+        takeoff,
     })
 }
 
@@ -135,6 +148,7 @@ impl Simulated {
                 .clone()
                 .map_or(serde_json::Value::Null, serde_json::Value::from),
         );
+        doc.insert("take_off".into(), self.takeoff.as_str().into());
         let summary = serde_json::to_value(&self.summary).expect("a summary serialises");
         if let serde_json::Value::Object(m) = summary {
             doc.extend(m);

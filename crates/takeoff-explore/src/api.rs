@@ -567,6 +567,7 @@ impl Session {
             simulation,
             summary,
             from: None,
+            takeoff: SimSettings::DEFAULT.takeoff,
         };
         Ok(sim.document())
     }
