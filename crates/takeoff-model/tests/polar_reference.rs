@@ -239,3 +239,138 @@ fn reading_r2_as_a_constant_breaks_energy_conservation() {
         "literal reading drifts only {drift_literal:e}"
     );
 }
+
+/// The body mass alone on a leg pinned at the foot, in polar coordinates
+/// about the foot: [r, ṙ, α, α̇], position (−r cos α, r sin α). Newton in the
+/// rotating frame, written from scratch for this check:
+///
+///   r̈ = r α̇² + F/m − g sin α,   α̈ = −(2 ṙ α̇ + g cos α)/r,
+///
+/// with the leg force along the leg F = k Δ + b Δ̇ + k2 max(Δ, 0)²,
+/// Δ = ℓ(α) − r, ℓ(α) = ℓ0 + ε (α − α0), Δ̇ = ε α̇ − ṙ (the leg's rest length
+/// grows with its angle, Eq. 2; the damper sees the rate of the spring's
+/// compression, the stiffening term its compression).
+struct PointPolar {
+    m: f64,
+    k: f64,
+    b: f64,
+    k2: f64,
+    eps_rad: f64,
+    l0: f64,
+    alpha0: f64,
+}
+
+impl PointPolar {
+    fn force(&self, y: &[f64]) -> f64 {
+        let (r, rd, al, ald) = (y[0], y[1], y[2], y[3]);
+        let dr = self.l0 + self.eps_rad * (al - self.alpha0) - r;
+        let drd = self.eps_rad * ald - rd;
+        self.k * dr + self.b * drd + self.k2 * dr.max(0.0).powi(2)
+    }
+}
+
+impl OdeSystem for PointPolar {
+    fn dim(&self) -> usize {
+        4
+    }
+    fn eval(&self, _t: f64, y: &[f64], dy: &mut [f64]) -> f64 {
+        let (r, rd, al, ald) = (y[0], y[1], y[2], y[3]);
+        let f = self.force(y);
+        let g = GRAVITY;
+        dy[0] = rd;
+        dy[1] = r * ald * ald + f / self.m - g * al.sin();
+        dy[2] = ald;
+        dy[3] = -(2.0 * rd * ald + g * al.cos()) / r;
+        // Take-off: the leg force (and with it the vertical GRF, F sin α)
+        // returns to zero.
+        f
+    }
+}
+
+#[test]
+fn damping_stiffening_and_lengthening_match_the_polar_equations() {
+    // Source: the independent polar equations above. The Cartesian model
+    // with leg-spring, leg-lengthening, leg-damping and stiffening-spring
+    // (b = 300 N s/m, k2 = 2e5 N/m², ε = 3.36 mm/deg) must give the same
+    // stance: the take-off time to 1e-9 s, the body's path to 1e-9 m and the
+    // GRF F (−cos α, sin α) to 1e-6 of its peak, each effect alone and all
+    // together, at a flat and a steep angle of attack.
+    let base = Model::preset("spring-mass-lengthening").unwrap();
+    let damping = std::sync::Arc::new(takeoff_model::LegDamping);
+    let stiffening = std::sync::Arc::new(takeoff_model::StiffeningSpring);
+    let models = [
+        base.with_effect(damping.clone()).unwrap(),
+        base.with_effect(stiffening.clone()).unwrap(),
+        base.with_effect(damping)
+            .unwrap()
+            .with_effect(stiffening)
+            .unwrap(),
+    ];
+    for model in &models {
+        for angle in [58.0, 72.0] {
+            let mut p = common::paper_params(model);
+            model.set(&mut p, "angle_of_attack_deg", angle).unwrap();
+            let value = |n: &str, v: f64| model.index_of(n).map_or(0.0, |_| v);
+            let (b, k2) = (value("b", 300.0), value("k2", 2e5));
+            if b > 0.0 {
+                model.set(&mut p, "b", b).unwrap();
+            }
+            if k2 > 0.0 {
+                model.set(&mut p, "k2", k2).unwrap();
+            }
+            let get = |n: &str| p[model.index_of(n).unwrap()];
+            let (dynamics, y0) = Dynamics::new(model.clone(), p.clone(), false);
+            let setup = *dynamics.setup();
+            let (x, y, vx, vy) = (y0[0], y0[1], y0[2], y0[3]);
+            let r = (x * x + y * y).sqrt();
+            let al = y.atan2(-x);
+            let (er, et) = ((-al.cos(), al.sin()), (al.sin(), al.cos()));
+            let polar = PointPolar {
+                m: get("mass_kg"),
+                k: get("k"),
+                b,
+                k2,
+                eps_rad: get("eps").to_degrees(),
+                l0: setup.leg0,
+                alpha0: setup.angle0,
+            };
+            let yp0 = [r, vx * er.0 + vy * er.1, al, (vx * et.0 + vy * et.1) / r];
+            let reference = integrate(&polar, 0.0, &yp0, 1.0, Method::PRECISE, &Limits::DEFAULT);
+            let cart = model
+                .simulate(&p, &takeoff_model::SimSettings::PRECISE)
+                .unwrap();
+            let name = format!("{} at {angle} deg", model.name());
+            let (tp, tc) = (reference.t_end(), cart.takeoff_time().unwrap());
+            assert!((tp - tc).abs() < 1e-9, "{name}: take-off {tp} vs {tc}");
+            let mut yp = [0.0; 4];
+            let mut peak = 0.0f64;
+            let mut worst = 0.0f64;
+            for i in 0..=200 {
+                let t = tc * i as f64 / 200.0;
+                reference.state_at(t, &mut yp);
+                let yc = cart.state_at(t);
+                let (x, y) = (-yp[0] * yp[2].cos(), yp[0] * yp[2].sin());
+                assert!(
+                    (x - yc[0]).abs() < 1e-9 && (y - yc[1]).abs() < 1e-9,
+                    "{name}: body at t = {t}"
+                );
+                let f = polar.force(&yp);
+                let grf = (-f * yp[2].cos(), f * yp[2].sin());
+                let g = cart.grf_at(t);
+                peak = peak.max(f.abs());
+                worst = worst.max((grf.0 - g.x).abs().max((grf.1 - g.y).abs()));
+            }
+            assert!(worst < 1e-6 * peak, "{name}: GRF off by {worst} N of {peak} N");
+            // The effects do something: the stance differs from the base
+            // model's by more than the tolerance.
+            let q: Vec<f64> = base
+                .params()
+                .iter()
+                .map(|s| p[model.index_of(s.name).unwrap()])
+                .collect();
+            let plain = base.simulate(&q, &takeoff_model::SimSettings::PRECISE);
+            let plain = plain.unwrap().takeoff_time().unwrap();
+            assert!((plain - tc).abs() > 1e-4, "{name}: {plain} vs {tc}");
+        }
+    }
+}
