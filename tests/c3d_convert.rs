@@ -114,9 +114,14 @@ fn a_plate_is_written_as_the_csv_takeoff_reads() {
 fn a_file_cut_short_is_converted_as_far_as_it_goes_with_a_warning() {
     let dir = tempfile::tempdir().unwrap();
     let bytes = std::fs::read(fixture("twin/swing-mass.c3d")).unwrap();
-    // 6 float channels: 24 bytes a frame; 50 bytes less leaves 277 whole frames of 280.
+    // 6 float channels: 24 bytes a frame, from the header's first data block
+    // (word 9, 1-based 512-byte blocks); 50 bytes less than the 280 frames
+    // leaves 277 whole frames (the padding of the last block goes first).
+    let first_block = u16::from_le_bytes([bytes[16], bytes[17]]) as usize;
+    let data_end = (first_block - 1) * 512 + 280 * 24;
+    assert!(data_end <= bytes.len());
     let cut = dir.path().join("cut.c3d");
-    std::fs::write(&cut, &bytes[..bytes.len() - 50]).unwrap();
+    std::fs::write(&cut, &bytes[..data_end - 50]).unwrap();
     let csv = dir.path().join("cut.csv");
     let out = takeoff(&[
         "convert",

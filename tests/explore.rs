@@ -609,7 +609,20 @@ fn the_page_in_a_headless_browser() {
     }
     assert!(s2.len() <= 200);
 
-    // Fit from here: the RMSE of `takeoff fit`.
+    // Fit from here: the RMSE of `takeoff fit`. "Fit from here" is a local
+    // refinement (the global search is `takeoff fit`): from the drag's end, k
+    // at its upper bound of 100 kN/m, it ends in a local minimum (119.3 N at
+    // k 19.9 kN/m since the ground-force take-off; measured with
+    // `takeoff_fit::refine_from`, which reaches 3.93 N from any k of
+    // 3–80 kN/m). So the slider goes back into the range first.
+    browser.js(
+        "const s = document.getElementById('slider-k'); s.value = Math.round(s.max * 0.55);
+         s.dispatchEvent(new Event('input'));",
+    );
+    browser.wait(
+        "!window.exploreState.busy && !window.exploreState.inFlight",
+        30,
+    );
     let cli = cli_fit_rmse();
     browser.js("document.getElementById('fit').click();");
     browser.wait("document.getElementById('fit').dataset.rmse !== undefined && !window.exploreState.busy && !window.exploreState.inFlight", 60);

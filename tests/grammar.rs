@@ -85,7 +85,7 @@ fn every_document_starts_with_the_same_keys() {
     let mut args = vec!["batch", "m.csv", "--out", "fits", "--json"];
     args.extend_from_slice(&QUICK);
     let (c, out, err) = run(dir.path(), &args);
-    assert!(c == 0 || c == 3, "{err}");
+    assert_eq!(c, batch_exit(&dir.path().join("fits")), "{err}");
     let v: Value = serde_json::from_str(&out).unwrap_or_else(|e| panic!("{e}: {out}"));
     has_header("batch", &v);
     assert_eq!(v["kind"], "batch");

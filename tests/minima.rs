@@ -56,6 +56,7 @@ fn fit(csv: &Path, seed: u64) -> Value {
     let a: Vec<&str> = args.iter().map(String::as_str).collect();
     let (code, out, err) = run(dir.path(), &a);
     assert!(code == 0 || code == 3, "takeoff {a:?} exited {code}\n{err}");
+    // (Which of the two is the document's to say: checked below.)
     let v: Value = serde_json::from_str(&out).unwrap_or_else(|e| panic!("{e}: {out}"));
     // Exit 3 exactly when the best refinement did not converge.
     let lm_converged = v["termination"].as_str().unwrap().starts_with("converged");

@@ -24,7 +24,7 @@
 
 mod common;
 
-use common::{fixture, root, run};
+use common::{fit_exit, fixture, root, run};
 use serde_json::Value;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -259,7 +259,7 @@ fn the_order_of_effects_never_changes_a_fit() {
         serde_json::json!(["leg-spring", "swing-mass", "cop-shift"])
     );
     for (p, o) in perms.iter().zip(&outs) {
-        assert!(o.0 == 0 || o.0 == 3, "{p:?} exited {}: {}", o.0, o.2);
+        assert_eq!(o.0, fit_exit(&doc), "{p:?} exited {}: {}", o.0, o.2);
         assert!(o.1 == *first, "{p:?} differs from {:?}", perms[0]);
     }
 }

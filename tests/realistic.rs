@@ -406,8 +406,8 @@ fn with_contact_n_only_that_stance_is_the_fits_flight() {
                 "--json",
             ],
         );
-        assert!(code == 0 || code == 3, "contact {k}: exit {code}: {err}");
         let d: Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(code, fit_exit(&d["fit"]), "contact {k}: exit {code}: {err}");
         let floor = f(&d["noise_floor_N"]);
         // The plate is zero-thresholded at 300 Hz: the floor comes from the
         // in-contact residual (24-37 N on these stances, docs/diagnosis.md),
@@ -457,7 +457,8 @@ fn the_report_reads_the_same_neighbourhood_and_baseline_again() {
         ];
         args.extend_from_slice(&extra);
         let (code, _, err) = run(dir.path(), &args);
-        assert!(code == 0 || code == 3, "{name}: exit {code}: {err}");
+        let doc = fit_file(&dir.path().join(&out));
+        assert_eq!(code, fit_exit(&doc), "{name}: exit {code}: {err}");
         let second = format!("{name}-R2");
         let (code, _, err) = run(dir.path(), &["report", &out, "--out", &second]);
         assert_eq!(code, 0, "{name}: {err}");

@@ -73,3 +73,48 @@ pub fn truth_row(path: &Path, trial: Option<&str>) -> Vec<(String, f64)> {
     }
     panic!("no truth for {trial:?} in {}", path.display());
 }
+
+/// The exit code a fit document implies (`src/cli/fitted.rs::status_of`,
+/// docs/reliability.md): 3 when its best refinement did not converge (its
+/// best point is still reported), else 0. A best minimum reached by one start
+/// only (`converged` false with a converged `termination`) is a warning, not
+/// exit 3.
+#[allow(dead_code)]
+pub fn fit_exit(doc: &serde_json::Value) -> i32 {
+    let termination = doc["termination"]
+        .as_str()
+        .unwrap_or_else(|| panic!("not a fit document: no `termination`: {doc}"));
+    // Every converged termination reads "converged (…)".
+    if termination.starts_with("converged") {
+        0
+    } else {
+        3
+    }
+}
+
+/// The fit document in the file `path`.
+#[allow(dead_code)]
+pub fn fit_file(path: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The exit code a batch's output folder implies: 3 when one of its fits
+/// (`NAME.json` of kind `fit`) did not converge, else 0.
+#[allow(dead_code)]
+pub fn batch_exit(folder: &Path) -> i32 {
+    let mut fits = 0;
+    let mut code = 0;
+    for entry in std::fs::read_dir(folder).expect("the batch folder") {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "json") {
+            let doc = fit_file(&path);
+            if doc["kind"] == "fit" {
+                fits += 1;
+                code = code.max(fit_exit(&doc));
+            }
+        }
+    }
+    assert!(fits > 0, "no fit in {}", folder.display());
+    code
+}

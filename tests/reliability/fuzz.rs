@@ -207,7 +207,7 @@ fn setup(dir: &Path) {
             "fits/fit.json",
         ],
     );
-    assert!(c == 0 || c == 3, "{err}");
+    assert_eq!(c, fit_exit(&fit_file(&dir.join("fits/fit.json"))), "{err}");
     // A result with absurd values for `report`.
     let mut v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("fits/fit.json")).unwrap()).unwrap();

@@ -139,7 +139,7 @@ fn metadata_problems_are_bad_input() {
         ],
     );
     // ... and --set fills it in.
-    let (c, _, err) = run(
+    let (c, out, err) = run(
         dir.path(),
         &[
             "fit",
@@ -158,9 +158,12 @@ fn metadata_problems_are_bad_input() {
             "leg_length_m=1.19",
             "--set",
             "angle_of_attack_deg=65",
+            "--json",
         ],
     );
-    assert!(c == 0 || c == 3, "{err}");
+    let doc: serde_json::Value =
+        serde_json::from_str(&out).unwrap_or_else(|e| panic!("{e}: {out}"));
+    assert_eq!(c, fit_exit(&doc), "{err}");
     // Implausible values.
     for (meta, needle) in [
         (

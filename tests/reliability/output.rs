@@ -331,7 +331,7 @@ fn a_resumed_batch_refits_results_made_from_other_inputs_or_settings() {
         run(dir.path(), &args)
     };
     let (c, _, err) = batch(&[]);
-    assert!(c == 0 || c == 3, "{err}");
+    assert_eq!(c, batch_exit(&dir.path().join("fits")), "{err}");
     let v: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(dir.path().join("fits/jump01.json")).unwrap(),
     )
@@ -339,7 +339,7 @@ fn a_resumed_batch_refits_results_made_from_other_inputs_or_settings() {
     assert_eq!(v["provenance"]["key"].as_str().unwrap().len(), 64);
     // Unchanged: both kept.
     let (c, out, err) = batch(&["--resume"]);
-    assert!(c == 0 || c == 3, "{err}");
+    assert_eq!(c, batch_exit(&dir.path().join("fits")), "{err}");
     assert!(out.contains("2 kept from an earlier run"), "{out}");
     // A corrected sidecar: that jump is refitted, and the line says why.
     let sidecar = dir.path().join("jump01.json");
@@ -348,7 +348,7 @@ fn a_resumed_batch_refits_results_made_from_other_inputs_or_settings() {
     meta["mass_kg"] = (meta["mass_kg"].as_f64().unwrap() + 1.0).into();
     std::fs::write(&sidecar, meta.to_string()).unwrap();
     let (c, out, err) = batch(&["--resume"]);
-    assert!(c == 0 || c == 3, "{err}");
+    assert_eq!(c, batch_exit(&dir.path().join("fits")), "{err}");
     assert!(out.contains("1 kept from an earlier run"), "{out}");
     assert!(
         err.contains("jump01: refitted: the earlier result was made with another sidecar"),
@@ -362,7 +362,7 @@ fn a_resumed_batch_refits_results_made_from_other_inputs_or_settings() {
         let mut args = vec!["--resume"];
         args.extend_from_slice(extra);
         let (c, out, err) = batch(&args);
-        assert!(c == 0 || c == 3, "{err}");
+        assert_eq!(c, batch_exit(&dir.path().join("fits")), "{err}");
         assert!(
             !out.contains("kept from an earlier run"),
             "{extra:?}: {out}"
@@ -399,7 +399,7 @@ fn table1_refuses_fits_of_different_models() {
         args[5] = model.into();
         let refs: Vec<&str> = args.iter().map(String::as_str).collect();
         let (c, _, err) = run(dir.path(), &refs);
-        assert!(c == 0 || c == 3, "{err}");
+        assert_eq!(c, fit_exit(&fit_file(&fits.join(name))), "{err}");
     }
     let (c, _, err) = run(dir.path(), &["table1", "fits"]);
     assert_eq!(c, 2, "{err}");
@@ -537,7 +537,7 @@ fn a_resumed_batch_refits_when_a_discovered_effect_file_changes() {
         run(dir.path(), &args)
     };
     let (c, _, err) = batch(false);
-    assert!(c == 0 || c == 3, "{err}");
+    assert_eq!(c, batch_exit(&dir.path().join("fits")), "{err}");
     let (_, out, err) = batch(true);
     assert!(out.contains("1 kept from an earlier run"), "{out}\n{err}");
     // The same name, another bump: refitted, and the line says why.

@@ -150,7 +150,10 @@ pub enum IoError {
     },
 
     /// A header names a column with an empty name.
-    #[error("{at}: the header's column {position} has no name (the header has {}); {fix}", found.join(", "))]
+    #[error(
+        "{at}: the header's column {position} has no name (the header has {}); {fix}",
+        shown(found)
+    )]
     EmptyColumnName {
         /// File and line of the header.
         at: Location,
@@ -275,7 +278,7 @@ pub enum IoError {
     },
 
     /// A required column is not in the header.
-    #[error("{}: required column {column} is missing (the header has {}); {fix}", path.display(), found.join(", "))]
+    #[error("{}: required column {column} is missing (the header has {}); {fix}", path.display(), shown(found))]
     MissingColumn {
         /// The file.
         path: PathBuf,
@@ -288,7 +291,7 @@ pub enum IoError {
     },
 
     /// A column name appears twice in the header.
-    #[error("{}: column {column} appears twice in the header; keep one of them", path.display())]
+    #[error("{}: column {} appears twice in the header; keep one of them", path.display(), printable(column))]
     DuplicateColumn {
         /// The file.
         path: PathBuf,
@@ -297,7 +300,7 @@ pub enum IoError {
     },
 
     /// A column is known but not allowed here (for example an unknown manifest column).
-    #[error("{}: unknown column {column}; {fix}", path.display())]
+    #[error("{}: unknown column {}; {fix}", path.display(), printable(column))]
     UnknownColumn {
         /// The file.
         path: PathBuf,
@@ -698,4 +701,28 @@ impl IoError {
             _ => None,
         }
     }
+}
+
+/// `text` as a message may quote it: control characters (a tab, a NUL byte
+/// of a file saved as UTF-16) written as escapes (`\t`, `\u{0}`), so that a
+/// message never carries raw bytes of a file to the terminal.
+pub fn printable(text: &str) -> String {
+    text.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_debug().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
+
+/// The header's names as a message lists them: [`printable`], comma-separated.
+fn shown(names: &[String]) -> String {
+    names
+        .iter()
+        .map(|n| printable(n))
+        .collect::<Vec<_>>()
+        .join(", ")
 }

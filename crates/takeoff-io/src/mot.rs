@@ -140,7 +140,7 @@ fn resolve_plates(
         return Err(layout(
             format!(
                 "no column \"time\" in the header (line {header_line}: {})",
-                header.join(", ")
+                crate::error::printable(&header.join(", "))
             ),
             "name the columns with a mapping, e.g. time=NAME,fx=NAME,fy=NAME",
             LayoutRemedy::Columns,
@@ -165,7 +165,7 @@ fn resolve_plates(
         return Err(layout(
             format!(
                 "no force plate in the header (line {header_line}: {}): OpenSim names them …ground_force_vx and …ground_force_vy",
-                header.join(", ")
+                crate::error::printable(&header.join(", "))
             ),
             "name the columns with a mapping, e.g. time=time,fx=NAME,fy=NAME",
             LayoutRemedy::Columns,

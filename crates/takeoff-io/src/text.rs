@@ -385,7 +385,7 @@ pub(crate) fn mapped_missing(
         path: path.to_path_buf(),
         problem: format!(
             "the column mapping's {key}={name} names no column of the header (line {header_line}: {})",
-            header.join(", ")
+            crate::error::printable(&header.join(", "))
         ),
         fix,
         remedy: LayoutRemedy::Columns,

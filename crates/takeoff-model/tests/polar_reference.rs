@@ -360,7 +360,10 @@ fn damping_stiffening_and_lengthening_match_the_polar_equations() {
                 peak = peak.max(f.abs());
                 worst = worst.max((grf.0 - g.x).abs().max((grf.1 - g.y).abs()));
             }
-            assert!(worst < 1e-6 * peak, "{name}: GRF off by {worst} N of {peak} N");
+            assert!(
+                worst < 1e-6 * peak,
+                "{name}: GRF off by {worst} N of {peak} N"
+            );
             // The effects do something: the stance differs from the base
             // model's by more than the tolerance.
             let q: Vec<f64> = base
