@@ -156,4 +156,103 @@ mod tests {
             "parameter `a` has bounds [1, 0]: the lower must be below the upper"
         );
     }
+
+    #[test]
+    fn bounds_are_inclusive_and_nothing_beyond_them_or_non_finite_is_inside() {
+        let s = spec("k", Scale::Linear, 1000.0, 100_000.0, 15_000.0);
+        for (v, inside) in [
+            (1000.0, true),
+            (100_000.0, true),
+            (15_000.0, true),
+            (999.999, false),
+            (100_000.001, false),
+            (f64::NAN, false),
+            (f64::INFINITY, false),
+        ] {
+            assert_eq!(s.contains(v), inside, "{v}");
+        }
+        // Linear search coordinates are the value itself; log ones its log10.
+        assert_eq!(s.to_search(3.7e4), 3.7e4);
+        assert_eq!(s.from_search(3.7e4), 3.7e4);
+        let d = spec("d", Scale::Log, 1e5, 1e10, 1e7);
+        assert!((d.to_search(1e8) - 8.0).abs() < 1e-12);
+        assert!((d.from_search(6.5) / 10f64.powf(6.5) - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn each_declaration_rule_decides_on_both_sides_of_its_limit() {
+        let ok = |s: ParamSpec| validate_specs(&[s]);
+        let base = spec("a", Scale::Linear, 0.0, 1.0, 0.5);
+        // The default on either bound is inside; a hair beyond is not.
+        assert!(ok(ParamSpec {
+            default: 0.0,
+            ..base
+        })
+        .is_ok());
+        assert!(ok(ParamSpec {
+            default: 1.0,
+            ..base
+        })
+        .is_ok());
+        assert!(matches!(
+            ok(ParamSpec {
+                default: -1e-9,
+                ..base
+            }),
+            Err(DeclarationError::DefaultOutside { .. })
+        ));
+        // Equal bounds are unordered; a NaN bound too.
+        for (lower, upper) in [(1.0, 1.0), (f64::NAN, 1.0), (0.0, f64::NAN)] {
+            assert!(
+                matches!(
+                    ok(ParamSpec {
+                        lower,
+                        upper,
+                        ..base
+                    }),
+                    Err(DeclarationError::BoundsUnordered { .. })
+                ),
+                "[{lower}, {upper}]"
+            );
+        }
+        // The typical range may reach both bounds, must lie inside and be
+        // ordered.
+        assert!(ok(ParamSpec {
+            typical: (0.0, 1.0),
+            ..base
+        })
+        .is_ok());
+        assert!(ok(ParamSpec {
+            typical: (0.2, 0.3),
+            ..base
+        })
+        .is_ok());
+        for typical in [(-0.1, 0.5), (0.5, 1.1), (0.5, 0.5), (0.6, 0.4)] {
+            assert!(
+                matches!(
+                    ok(ParamSpec { typical, ..base }),
+                    Err(DeclarationError::TypicalOutside { .. })
+                ),
+                "{typical:?}"
+            );
+        }
+        // A log scale needs a positive lower bound, and any positive one does.
+        let log = spec("d", Scale::Log, 1e-6, 1.0, 0.5);
+        assert!(ok(log.clone()).is_ok());
+        assert!(matches!(
+            ok(ParamSpec {
+                lower: 0.0,
+                typical: (0.1, 1.0),
+                ..log
+            }),
+            Err(DeclarationError::LogScaleNotPositive { .. })
+        ));
+        // A name used twice, only when it is the same name.
+        let b = spec("b", Scale::Linear, 0.0, 1.0, 0.5);
+        assert!(validate_specs(&[base.clone(), b.clone()]).is_ok());
+        assert_eq!(
+            validate_specs(&[base.clone(), b, base]),
+            Err(DeclarationError::NameTwice { name: "a" })
+        );
+    }
 }
