@@ -451,12 +451,26 @@ fn a_force_step_is_recorded_through_a_box_one_period_wide() {
     let damped = m.simulate(&p, &GROUND).unwrap();
     let j0 = damped.grf_at(0.0);
     assert!(j0.norm() > 1000.0, "{j0:?}");
-    let times = [-0.3 * period, 0.2 * period];
-    let mut rec = [Vec2::ZERO; 2];
+    let times = [-0.3 * period, 0.2 * period, 0.0];
+    let mut rec = [Vec2::ZERO; 3];
     damped.sample_record(&times, period, &mut rec);
     assert!((rec[0] - j0 * 0.2).norm() < 1e-9, "{:?}", rec[0]);
     let f = damped.grf_at(times[1]);
     assert!((rec[1] - (f - j0 * 0.3)).norm() < 1e-9, "{:?}", rec[1]);
+    // A sample at the instant of touch-down holds half the jump (the point
+    // sample there is already in contact).
+    assert!((rec[2] - j0 * 0.5).norm() < 1e-9, "{:?}", rec[2]);
+    // A period that is not positive and finite samples points, also at the
+    // step (no box of zero, negative, infinite or undefined width).
+    let (s, tg, _) = takeoff_step();
+    let times: Vec<f64> = (0..9).map(|i| tg + (i as f64 - 4.0) * 2e-4).collect();
+    let mut point = vec![Vec2::ZERO; times.len()];
+    s.sample_grf(&times, &mut point);
+    for bad in [0.0, -1e-3, f64::INFINITY, f64::NAN] {
+        let mut rec = vec![Vec2::ZERO; times.len()];
+        s.sample_record(&times, bad, &mut rec);
+        assert_eq!(rec, point, "period {bad}");
+    }
     // Without a step the record is the point sample, bit for bit.
     assert!(d.steps().is_empty(), "{:?}", d.steps());
     let times: Vec<f64> = (0..300).map(|i| i as f64 * period - 0.01).collect();
