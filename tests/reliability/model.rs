@@ -49,29 +49,25 @@ fn a_body_falling_through_the_ground_is_a_collapse_not_a_take_off() {
     );
     assert_eq!(v["took_off"], false);
     assert!(v["x_jump_m"].is_null());
-    // Two-mass, the paper's criterion: the body reaches the ground.
-    let mut args = vec!["--model", "two-mass", "--take-off", "leg-force"];
-    args.extend_from_slice(&FALLING);
-    let (c, v) = simulate(dir.path(), &args);
-    assert_eq!(c, 1, "{v}");
-    assert_eq!(v["outcome"]["kind"], "collapsed");
-    assert_eq!(
-        v["outcome"]["reason"],
-        "the body mass reached the ground: the leg collapsed"
-    );
-    // The default, the ground-force criterion: the swing mass's rebound lets
-    // the ground go at 25.9 ms while the leg is still compressed, which is
-    // no take-off either (crates/takeoff-model/tests/edge_cases.rs).
-    let mut args = vec!["--model", "two-mass"];
-    args.extend_from_slice(&FALLING);
-    let (c, v) = simulate(dir.path(), &args);
-    assert_eq!(c, 1, "{v}");
-    assert_eq!(v["outcome"]["kind"], "collapsed");
-    assert_eq!(
-        v["outcome"]["reason"],
-        "the ground force returned to zero while the leg was still being compressed: the swing mass lifted the foot before take-off"
-    );
-    assert_eq!(v["took_off"], false);
+    // Two-mass: under the paper's criterion the body reaches the ground; under
+    // the default, the ground-force criterion, the swing mass's rebound lets
+    // the ground go at 25.9 ms while the leg is still compressed, which is no
+    // take-off either (crates/takeoff-model/tests/edge_cases.rs).
+    for (criterion, reason) in [
+        ("leg-force", "the body mass reached the ground: the leg collapsed"),
+        (
+            "ground-force",
+            "the ground force returned to zero while the leg was still being compressed: the swing mass lifted the foot before take-off",
+        ),
+    ] {
+        let mut args = vec!["--model", "two-mass", "--take-off", criterion];
+        args.extend_from_slice(&FALLING);
+        let (c, v) = simulate(dir.path(), &args);
+        assert_eq!(c, 1, "{criterion}: {v}");
+        assert_eq!(v["outcome"]["kind"], "collapsed", "{criterion}");
+        assert_eq!(v["outcome"]["reason"], reason, "{criterion}");
+        assert_eq!(v["took_off"], false, "{criterion}");
+    }
 }
 
 #[test]

@@ -88,7 +88,7 @@ pub use model::{canonical_name, canonical_order, Model, MAX_BODIES};
 pub use outcome::{Collapse, Divergence, Outcome, TakeOff};
 pub use param::{ParamSpec, Scale};
 pub use registry::{preset_effects, Registry, PRESETS};
-pub use simulate::{Instant, SimSettings, Simulation};
+pub use simulate::{step_record_share, Instant, SimSettings, Simulation};
 pub use summary::Summary;
 pub use sweep::{sweep, Axis, SweepGrid};
 pub use touchdown::{TouchDown, TOUCHDOWN_LEN, TOUCHDOWN_PARAMS};

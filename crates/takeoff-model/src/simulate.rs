@@ -98,6 +98,26 @@ pub struct Instant {
     pub outputs: Vec<(&'static str, f64)>,
 }
 
+/// What a sample `u` seconds after a force step records of the jump beyond
+/// what a point sample there holds: the share of its window (one
+/// `period_s` wide, centred on the sample) that lies after the step, less
+/// the point sample's 0 or 1 ([`Simulation::sample_record`]); zero beyond
+/// half a period. `holds_at_zero`: whether the point sample at the step's
+/// own instant already holds the jump (at touch-down it does, at take-off
+/// not). Shared with the fit's shapes of a missing force, which must be
+/// recorded as the model's force is.
+pub fn step_record_share(u: f64, period_s: f64, holds_at_zero: bool) -> f64 {
+    if u.is_nan() || u.abs() >= 0.5 * period_s {
+        return 0.0;
+    }
+    let point = if u > 0.0 || (u == 0.0 && holds_at_zero) {
+        1.0
+    } else {
+        0.0
+    };
+    u / period_s + 0.5 - point
+}
+
 /// A simulated take-off.
 #[derive(Debug, Clone)]
 pub struct Simulation {
@@ -273,23 +293,13 @@ impl Simulation {
         if !(period_s > 0.0 && period_s.is_finite()) {
             return;
         }
-        let half = 0.5 * period_s;
         for (ts, jump) in self.steps() {
-            // The point sample holds the jump from `ts` on (from just after
-            // it at take-off, where the stance's last instant is in contact).
-            let at_takeoff = ts > 0.0;
+            // The point sample holds the jump from `ts` on: at touch-down
+            // from that instant, at take-off from just after it (the
+            // stance's last instant is in contact).
+            let at_touchdown = ts == 0.0;
             for (t, o) in times.iter().zip(out.iter_mut()) {
-                let u = t - ts;
-                if u.abs() >= half {
-                    continue;
-                }
-                let point = if u > 0.0 || (u == 0.0 && !at_takeoff) {
-                    1.0
-                } else {
-                    0.0
-                };
-                let boxed = u / period_s + 0.5;
-                *o += jump * (boxed - point);
+                *o += jump * step_record_share(t - ts, period_s, at_touchdown);
             }
         }
     }

@@ -42,12 +42,13 @@ pub struct States {
     pub swing_displacement: Option<Vec<f64>>,
     /// Its rate (m/s).
     pub swing_velocity: Option<Vec<f64>>,
-    /// The share of each sample's window after touch-down (1 but for a sample
-    /// within half a period of it): a force that starts with a step is
-    /// recorded through the plate's box filter
-    /// ([`takeoff_model::Simulation::sample_record`]), and so is the column of
-    /// a term that would add one. Empty: 1 everywhere.
-    pub record_weight: Vec<f64>,
+    /// The model's state at touch-down (time, compression, its rate, leg
+    /// angle), when the frame has it: a term not zero there would start with
+    /// a step, which the plate records through its box filter.
+    pub touchdown: Option<[f64; 4]>,
+    /// Per sample, the share of a touch-down step it records beyond its
+    /// point value ([`takeoff_model::step_record_share`]); empty: none.
+    pub touchdown_share: Vec<f64>,
 }
 
 /// One candidate shape.
@@ -80,6 +81,9 @@ pub struct Term {
 /// is exactly the force the proposed effect would add.
 fn column(s: &States, variable: Variable, shape: Shape) -> Vec<f64> {
     let own = shape.own();
+    let jump = s.touchdown.map_or(0.0, |[t, c, r, a]| {
+        shape.eval(variable, variable.value_of(t, c, r, a), &own)
+    });
     (0..s.time.len())
         .map(|i| {
             let z = variable.value_of(
@@ -88,10 +92,10 @@ fn column(s: &States, variable: Variable, shape: Shape) -> Vec<f64> {
                 s.compression_rate[i],
                 s.angle[i],
             );
-            // A term that is not zero at touch-down steps there: the sample
-            // sees the part of its window after the step (to first order in
-            // the sample's time; the model's record takes the exact jump).
-            shape.eval(variable, z, &own) * s.record_weight.get(i).copied().unwrap_or(1.0)
+            // A term that is not zero at touch-down steps there, and is
+            // recorded as the model's force is (`Simulation::sample_record`).
+            let share = s.touchdown_share.get(i).copied().unwrap_or(0.0);
+            shape.eval(variable, z, &own) + jump * share
         })
         .collect()
 }

@@ -235,6 +235,17 @@ fn frame(problem: &FitProblem, artefacts: &FitArtefacts) -> Option<Frame> {
             .map(|(_, v)| *v)
             .unwrap_or(0.0)
     };
+    // The state at touch-down, as each sample's (a forward difference for
+    // the rate).
+    if end > h {
+        let (i0, ib) = (sim.instant(0.0), sim.instant(h));
+        f.states.touchdown = Some([
+            0.0,
+            i0.shortening_m,
+            (ib.shortening_m - i0.shortening_m) / h,
+            i0.leg_angle_deg.to_radians(),
+        ]);
+    }
     for (k, &t) in times.iter().enumerate() {
         let tm = t - shift;
         if !(0.0..=end).contains(&tm) {
@@ -255,8 +266,8 @@ fn frame(problem: &FitProblem, artefacts: &FitArtefacts) -> Option<Frame> {
             .push((ib.shortening_m - ia.shortening_m) / (b - a));
         f.states.angle.push(alpha);
         f.states
-            .record_weight
-            .push((tm / problem.period() + 0.5).min(1.0));
+            .touchdown_share
+            .push(takeoff_model::step_record_share(tm, problem.period(), true));
         f.e_r.push((-alpha.cos(), alpha.sin()));
         f.e_t.push((alpha.sin(), alpha.cos()));
         if swing {
