@@ -528,3 +528,98 @@ impl OdeSystem for Dynamics {
         self.core.first_step
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn setup() -> Setup {
+        Setup {
+            mass: 70.0,
+            body_mass: 70.0,
+            leg0: 1.0,
+            angle0: 1.0,
+            gravity: GRAVITY,
+        }
+    }
+
+    /// A state with m1 at `pos`, at rest.
+    fn state(pos: Vec2) -> [f64; 4] {
+        [pos.x, pos.y, 0.0, 0.0]
+    }
+
+    #[test]
+    fn the_leg_collapses_below_a_fifth_of_its_length_from_a_moving_pivot() {
+        // The rule (collapse): m1 on or below the ground, or closer to the
+        // pivot than 0.2 r1(t0). The pivot is away from the origin (a
+        // moving centre of pressure), so the distance must be taken from it.
+        let pivot = Pivot {
+            pos: Vec2::new(0.5, 0.0),
+            vel: Vec2::ZERO,
+        };
+        let s = setup();
+        let near = state(Vec2::new(0.5, 0.19));
+        assert_eq!(collapse(&s, pivot, &near), Some(Collapse::LegShortened));
+        let clear = state(Vec2::new(0.5, 0.21));
+        assert_eq!(collapse(&s, pivot, &clear), None);
+        // 0.6 from the origin but 0.1 from the pivot: shortened.
+        let off = state(Vec2::new(0.6, 0.0001));
+        assert_eq!(collapse(&s, pivot, &off), Some(Collapse::LegShortened));
+        // 0.52 from the pivot, 0.15 from the origin: standing.
+        let far = state(Vec2::new(0.0, 0.15));
+        assert_eq!(collapse(&s, pivot, &far), None);
+        // On the ground, however far from the pivot.
+        let down = state(Vec2::new(2.0, 0.0));
+        assert_eq!(collapse(&s, pivot, &down), Some(Collapse::BodyOnGround));
+        let below = state(Vec2::new(2.0, -1e-9));
+        assert_eq!(collapse(&s, pivot, &below), Some(Collapse::BodyOnGround));
+    }
+
+    #[test]
+    fn the_first_step_is_bounded_only_when_an_effect_asks() {
+        let spring = Model::preset("spring-mass").unwrap();
+        let (d, _) = Dynamics::new(spring.clone(), spring.defaults(), false);
+        assert_eq!(OdeSystem::first_step(&d), f64::INFINITY);
+        // The two-mass model with a non-integer ν asks for a bounded first
+        // step (swing_mass::first_step_for); the core passes it on.
+        let two = Model::preset("two-mass").unwrap();
+        let mut p = two.defaults();
+        two.set(&mut p, "nu", 3.3).unwrap();
+        // ν = 3.3 is 0.3 from an integer: FIRST_STEP_NON_INTEGER_NU, 1e-4 s.
+        let asked = two
+            .effects()
+            .iter()
+            .zip(two.param_ranges())
+            .find_map(|(e, r)| e.first_step(&p[r.clone()]));
+        assert_eq!(asked, Some(1e-4));
+        let asked = 1e-4;
+        let (d, _) = Dynamics::new(two.clone(), p.clone(), false);
+        assert_eq!(OdeSystem::first_step(&d), asked);
+        // Closer to an integer than 0.05 the bound grows as (0.05/δ)²:
+        // ν = 3.02 gives 1e-4 · 2.5² = 6.25e-4 s.
+        two.set(&mut p, "nu", 3.02).unwrap();
+        let (d, _) = Dynamics::new(two.clone(), p.clone(), false);
+        let h = OdeSystem::first_step(&d);
+        assert!((h - 6.25e-4).abs() < 1e-15, "{h}");
+        // An integer ν is smooth: no bound.
+        two.set(&mut p, "nu", 3.0).unwrap();
+        let (d, _) = Dynamics::new(two, p, false);
+        assert_eq!(OdeSystem::first_step(&d), f64::INFINITY);
+    }
+
+    #[test]
+    fn outputs_are_exactly_what_the_effects_report() {
+        // No effect of the spring–mass model reports anything.
+        let spring = Model::preset("spring-mass").unwrap();
+        let (d, y0) = Dynamics::new(spring.clone(), spring.defaults(), false);
+        assert!(d.outputs(0.0, &y0).is_empty(), "{:?}", d.outputs(0.0, &y0));
+        // The swing mass reports its displacements, zero at touch-down
+        // (it starts on its attachment point; to rounding of r1 λ).
+        let two = Model::preset("two-mass").unwrap();
+        let (d, y0) = Dynamics::new(two.clone(), two.defaults(), false);
+        let out = d.outputs(0.0, &y0);
+        let names: Vec<_> = out.iter().map(|o| o.0).collect();
+        assert_eq!(names, ["swing_dq_m", "swing_ds_m"]);
+        assert!(out.iter().all(|o| o.1.abs() < 1e-15), "{out:?}");
+    }
+}

@@ -1244,4 +1244,220 @@ mod tests {
             exact.evaluations()
         );
     }
+
+    /// y' = −50 (y − cos t), an event function that never crosses: a fast
+    /// transient that rejects the steps a loose first guess makes.
+    struct Relaxing;
+    impl OdeSystem for Relaxing {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn eval(&self, t: f64, y: &[f64], dy: &mut [f64]) -> f64 {
+            dy[0] = -50.0 * (y[0] - t.cos());
+            1.0
+        }
+        fn first_step(&self) -> f64 {
+            0.5
+        }
+    }
+
+    #[test]
+    fn every_evaluation_and_rejected_step_is_counted() {
+        // Source: the schemes' stage counts. Dormand–Prince with FSAL takes
+        // 6 new evaluations per attempted step (accepted or rejected), after
+        // the start's 1 and the initial-step heuristic's 1; RK4 takes 4 per
+        // step after the start's 1; no event, so no search.
+        let lim = Limits {
+            max_duration: 10.0,
+            ..Limits::DEFAULT
+        };
+        let method = Method::DormandPrince {
+            rtol: 1e-10,
+            atol: 1e-12,
+        };
+        let limits = Limits {
+            max_step: 1.0,
+            ..lim
+        };
+        let sol = integrate(&Relaxing, 0.0, &[3.0], 2.0, method, &limits);
+        assert!(
+            matches!(sol.stop(), Stop::Reached { .. }),
+            "{:?}",
+            sol.stop()
+        );
+        let attempted = sol.steps() + sol.rejected_steps();
+        assert!(
+            sol.rejected_steps() >= 2,
+            "{} rejected",
+            sol.rejected_steps()
+        );
+        assert_eq!(sol.evaluations(), 2 + 6 * attempted);
+        let fixed = integrate(&Relaxing, 0.0, &[3.0], 1.0, Method::Rk4 { dt: 0.01 }, &lim);
+        assert_eq!(fixed.steps(), 100);
+        assert_eq!(fixed.rejected_steps(), 0);
+        assert_eq!(fixed.evaluations(), 1 + 4 * 100);
+        // Analytic: the transient (3 − 2500/2501) e^(−50 t) has died by
+        // t = 2, leaving the forced response y = (2500 cos t + 50 sin t)/2501.
+        let exact = (2500.0 * 2f64.cos() + 50.0 * 2f64.sin()) / 2501.0;
+        assert!(
+            (sol.y_end()[0] - exact).abs() < 1e-9,
+            "{} vs {exact}",
+            sol.y_end()[0]
+        );
+    }
+
+    #[test]
+    fn rk4_converges_at_fourth_order_on_a_forced_problem() {
+        // Source: analytic (the forced response above, with its transient
+        // (3 − 2500/2501) e^(−50 t) kept), and RK4's global error O(dt⁴):
+        // halving dt divides the error by about 16. The forcing depends on
+        // t, so each stage's time is checked, not only its state.
+        let exact = |t: f64| {
+            (2500.0 * t.cos() + 50.0 * t.sin()) / 2501.0
+                + (3.0 - 2500.0 / 2501.0) * (-50.0 * t).exp()
+        };
+        let lim = Limits {
+            max_duration: 10.0,
+            ..Limits::DEFAULT
+        };
+        let error = |dt: f64| {
+            let sol = integrate(&Relaxing, 0.0, &[3.0], 0.5, Method::Rk4 { dt }, &lim);
+            (sol.y_end()[0] - exact(0.5)).abs()
+        };
+        let (coarse, fine) = (error(0.004), error(0.002));
+        let order = (coarse / fine).log2();
+        assert!(coarse < 1e-6, "error {coarse} at dt = 4 ms");
+        assert!(
+            (order - 4.0).abs() < 0.3,
+            "observed order {order} ({coarse} vs {fine})"
+        );
+    }
+
+    /// An event function that falls below zero at once: a leg never loaded.
+    struct NeverLoaded;
+    impl OdeSystem for NeverLoaded {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn eval(&self, t: f64, _y: &[f64], dy: &mut [f64]) -> f64 {
+            dy[0] = 1.0;
+            -t
+        }
+    }
+
+    #[test]
+    fn a_start_that_is_never_positive_stops_after_the_step_that_shows_it() {
+        // Fixed steps: the first step of 10 ms shows g < 0 before it was
+        // ever positive; integration stops at its end, t = 10 ms, y = 0.01.
+        let lim = Limits {
+            max_duration: 10.0,
+            ..Limits::DEFAULT
+        };
+        let sol = integrate(
+            &NeverLoaded,
+            0.0,
+            &[0.0],
+            1.0,
+            Method::Rk4 { dt: 0.01 },
+            &lim,
+        );
+        assert_eq!(sol.stop(), Stop::NegativeStart { t: 0.01 });
+        assert_eq!(sol.t_end(), 0.01);
+        assert!((sol.y_end()[0] - 0.01).abs() < 1e-15);
+        // Adaptive: shorter steps are tried down to START_FLOOR, and the
+        // stop is at the end of the last, at most START_FLOOR after t0.
+        let sol = integrate(&NeverLoaded, 0.0, &[0.0], 1.0, Method::DEFAULT, &lim);
+        let Stop::NegativeStart { t } = sol.stop() else {
+            panic!("{:?}", sol.stop());
+        };
+        assert!(t > 0.0 && t <= START_FLOOR, "t = {t}");
+        assert_eq!(sol.t_end(), t);
+    }
+
+    /// y' = −y, and an event function that never crosses.
+    struct Decay;
+    impl OdeSystem for Decay {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn eval(&self, _t: f64, y: &[f64], dy: &mut [f64]) -> f64 {
+            dy[0] = -y[0];
+            1.0
+        }
+    }
+
+    #[test]
+    fn the_starting_step_is_hairers_by_hand() {
+        // Source: HINIT (Hairer, Nørsett & Wanner, Solving ODE I, §II.4) by
+        // hand for y' = −y, y0 = 1, rtol 1e-6, atol 1e-9: sk = 1.001e-6,
+        // d0 = d1 = 1/sk, h0 = 0.01 d0/d1 = 0.01; the Euler step gives
+        // f1 = −0.99, d2 = |f1 − f0|/sk/h0 = 1/sk = 999 000.999…;
+        // h1 = (0.01/max(d1, d2))^(1/5) = (1.001e-8)^(1/5)
+        // = 0.025 123 886 1…, below 100 h0 = 1 (and the largest step, 1 s).
+        let lim = Limits {
+            max_step: 1.0,
+            ..Limits::DEFAULT
+        };
+        let h = initial_step(&Decay, 0.0, &[1.0], &[-1.0], 1.0, 1e-6, 1e-9, &lim);
+        let expected = 1.001e-8f64.powf(0.2);
+        assert!((h - 0.025_123_886_1).abs() < 1e-10, "h = {h}");
+        assert!((h - expected).abs() < 1e-15, "h = {h} vs {expected}");
+        // Backwards: the same step, negative.
+        let back = initial_step(&Decay, 0.0, &[1.0], &[-1.0], -1.0, 1e-6, 1e-9, &lim);
+        assert!((back + expected).abs() < 1e-15, "h = {back}");
+        // A state at zero has no scale: h0 = 1e-6, then h1 = (0.01/d1)^(1/5)
+        // with d1 = 0 and d2 = 0 (f is zero along the Euler step from y = 0)
+        // falls to max(1e-6 · 1e-3, 1e-6) = 1e-6, below 100 h0 = 1e-4.
+        let h = initial_step(&Decay, 0.0, &[0.0], &[0.0], 1.0, 1e-6, 1e-9, &lim);
+        assert_eq!(h, 1e-6);
+        // Bounded by the largest step, and below by 10 × the smallest.
+        let tight = Limits {
+            max_step: 1e-3,
+            ..lim
+        };
+        let h = initial_step(&Decay, 0.0, &[1.0], &[-1.0], 1.0, 1e-6, 1e-9, &tight);
+        assert_eq!(h, 1e-3);
+        let floor = Limits {
+            min_step: 0.01,
+            ..lim
+        };
+        let h = initial_step(&Decay, 0.0, &[1.0], &[-1.0], 1.0, 1e-6, 1e-9, &floor);
+        assert_eq!(h, 0.1);
+    }
+
+    /// A constant state and an event function of time alone, cos t.
+    struct Clock;
+    impl OdeSystem for Clock {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn eval(&self, t: f64, _y: &[f64], dy: &mut [f64]) -> f64 {
+            dy[0] = 0.0;
+            t.cos()
+        }
+    }
+
+    #[test]
+    fn an_event_of_time_is_found_at_its_time_in_few_evaluations() {
+        // Source: analytic, cos t crosses zero at π/2. The event search must
+        // evaluate the event at the time of its trial point (not only the
+        // state there), and the Anderson–Björck steps converge
+        // superlinearly: a handful of evaluations, where bisection to
+        // 1e-14 would take about 45.
+        let lim = Limits {
+            max_duration: 10.0,
+            max_step: 0.7,
+            ..Limits::DEFAULT
+        };
+        let sol = integrate(&Clock, 0.0, &[1.0], 5.0, Method::DEFAULT, &lim);
+        let Stop::Event { t } = sol.stop() else {
+            panic!("no event: {:?}", sol.stop());
+        };
+        assert!((t - std::f64::consts::FRAC_PI_2).abs() < 1e-13, "t = {t}");
+        let search = sol.evaluations() - 2 - 6 * (sol.steps() + sol.rejected_steps());
+        assert!(
+            (1..=8).contains(&search),
+            "{search} evaluations to locate the event"
+        );
+    }
 }

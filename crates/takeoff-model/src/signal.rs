@@ -281,4 +281,52 @@ mod tests {
         assert_eq!(got, Some((2, 4)));
         assert_eq!(read.get(), 6, "samples read");
     }
+
+    #[test]
+    fn brent_takes_parabolic_steps_where_they_are_exact() {
+        // Source: Brent (1973), ch. 5. On a parabola the interpolating
+        // parabola is the function itself, so after the golden start the
+        // parabolic steps land on the vertex; on smooth maxima the method
+        // converges superlinearly. The bounds are this implementation's
+        // evaluation counts (2026-12-24); a safeguard that rejected good
+        // parabolic steps, or kept the wrong points for the next parabola,
+        // falls back to golden-section steps and needs more.
+        use std::cell::Cell;
+        type Case = (fn(f64) -> f64, f64, f64, f64, usize);
+        let cases: [Case; 4] = [
+            (|t| 3.0 - (t - 0.3).powi(2), 0.0, 1.0, 0.3, BRENT_PARABOLA),
+            (
+                |t| 3.0 - (t - 0.8).powi(2),
+                0.0,
+                1.0,
+                0.8,
+                BRENT_PARABOLA_RIGHT,
+            ),
+            (|t| t * (-t).exp(), 0.0, 4.0, 1.0, BRENT_TEXP),
+            (f64::sin, 0.0, 3.0, std::f64::consts::FRAC_PI_2, BRENT_SIN),
+        ];
+        for (f, a, b, at, most) in cases {
+            let n = Cell::new(0);
+            let (t, _) = brent_max(
+                |t| {
+                    n.set(n.get() + 1);
+                    f(t)
+                },
+                a,
+                b,
+                1e-10,
+            );
+            assert!((t - at).abs() < 1e-7, "argmax {t} vs {at}");
+            assert!(
+                n.get() <= most,
+                "{} evaluations for the maximum at {at}, at most {most}",
+                n.get()
+            );
+        }
+    }
+    // (golden_max needs about 52–55 on these cases: 48–51 golden steps.)
+    const BRENT_PARABOLA: usize = 25;
+    const BRENT_PARABOLA_RIGHT: usize = 8;
+    const BRENT_TEXP: usize = 14;
+    const BRENT_SIN: usize = 11;
 }

@@ -140,3 +140,25 @@ impl TouchDown {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_touchdown_declarations_obey_the_declaration_rules() {
+        // The touch-down state is declared like an effect's parameters but
+        // belongs to no effect, so Model::new never checks it.
+        crate::param::validate_specs(&TOUCHDOWN_PARAMS).unwrap();
+        for p in &TOUCHDOWN_PARAMS {
+            assert!(
+                p.lower <= p.typical.0 && p.typical.0 < p.typical.1 && p.typical.1 <= p.upper,
+                "{}: typical {:?} within [{}, {}]",
+                p.name,
+                p.typical,
+                p.lower,
+                p.upper
+            );
+        }
+    }
+}

@@ -430,4 +430,98 @@ mod tests {
         };
         assert!(Discovered::new(bad).is_err());
     }
+
+    fn spec(variable: Variable, shape: Shape) -> DiscoveredSpec {
+        DiscoveredSpec {
+            variable,
+            shape,
+            amplitude: 1.0,
+            amplitude_limit: 1e6,
+            note: String::new(),
+        }
+    }
+
+    #[test]
+    fn each_variable_is_read_from_the_state_and_each_amplitude_has_its_unit() {
+        // Source: the definitions by hand at t = 0.1 s, Δr = 0.05 m,
+        // dΔr/dt = 2 m/s, α = 100°; units by dimensional analysis, N per
+        // unit of the shape (a bump has none; a square z|z| the unit of z²).
+        let (t, dr, rate, alpha) = (0.1, 0.05, 2.0, 100f64.to_radians());
+        let value = |v: Variable| v.value_of(t, dr, rate, alpha);
+        assert_eq!(value(Variable::Time), 0.1);
+        assert_eq!(value(Variable::LegCompression), 0.05);
+        assert_eq!(value(Variable::LegCompressionRate), 2.0);
+        assert!((value(Variable::LegAngle) - 10f64.to_radians()).abs() < 1e-15);
+        assert!((value(Variable::CompressionTimesRate) - 0.1).abs() < 1e-15);
+        let units = [
+            (Variable::Time, "N/s", "N/s^2"),
+            (Variable::LegCompression, "N/m", "N/m^2"),
+            (Variable::LegCompressionRate, "N s/m", "N s^2/m^2"),
+            (Variable::LegAngle, "N/rad", "N/rad^2"),
+            (Variable::CompressionTimesRate, "N s/m^2", "N s^2/m^4"),
+        ];
+        for (v, linear, square) in units {
+            assert_eq!(spec(v, Shape::Linear).amplitude_unit(), linear, "{v:?}");
+            let hinge = Shape::Hinge { threshold: 0.0 };
+            assert_eq!(spec(v, hinge).amplitude_unit(), linear, "{v:?}");
+            assert_eq!(spec(v, Shape::Square).amplitude_unit(), square, "{v:?}");
+            let bump = Shape::Bump {
+                centre: 0.0,
+                width: 1.0,
+            };
+            assert_eq!(spec(v, bump).amplitude_unit(), "N", "{v:?}");
+            // The amplitude parameter carries that unit.
+            let e = Discovered::new(spec(v, Shape::Square)).unwrap();
+            assert_eq!(e.params()[0].unit, square);
+        }
+        // Off its centre a bump is below 1, so the amplitude is a factor:
+        // 450 N e^(−½) one width away.
+        let bump = Discovered::new(DiscoveredSpec {
+            amplitude: 450.0,
+            ..spec(
+                Variable::Time,
+                Shape::Bump {
+                    centre: 0.08,
+                    width: 0.02,
+                },
+            )
+        })
+        .unwrap();
+        let f = bump.force(&[450.0, 0.08, 0.02], 0.10, 0.0, 0.0, 1.0);
+        assert!((f - 450.0 * (-0.5f64).exp()).abs() < 1e-12, "{f}");
+    }
+
+    #[test]
+    fn a_discovered_force_linear_in_compression_is_a_stiffer_leg_spring() {
+        // Source: Eq. 5. A leg force A Δr added to the spring k Δr is the
+        // spring k + A: the same stance, to the integrator's tolerance.
+        use crate::model::Model;
+        use crate::registry::Registry;
+        use crate::simulate::SimSettings;
+        use std::sync::Arc;
+        let spring = Registry::builtin().get("leg-spring").unwrap();
+        let extra = Discovered::new(DiscoveredSpec {
+            amplitude: 4_000.0,
+            ..spec(Variable::LegCompression, Shape::Linear)
+        })
+        .unwrap();
+        let with = Model::new("leg-spring+discovered", vec![spring, Arc::new(extra)]).unwrap();
+        let mut p = with.defaults();
+        with.set(&mut p, "k", 18_000.0).unwrap();
+        let plain = Model::preset("spring-mass").unwrap();
+        let mut q = plain.defaults();
+        plain.set(&mut q, "k", 22_000.0).unwrap();
+        let settings = SimSettings::PRECISE;
+        let (a, b) = (
+            with.simulate(&p, &settings).unwrap(),
+            plain.simulate(&q, &settings).unwrap(),
+        );
+        let (ta, tb) = (a.takeoff_time().unwrap(), b.takeoff_time().unwrap());
+        assert!((ta - tb).abs() < 1e-9, "take-off {ta} vs {tb} s");
+        for i in 0..50 {
+            let t = ta.min(tb) * i as f64 / 50.0;
+            let (fa, fb) = (a.grf_at(t), b.grf_at(t));
+            assert!((fa - fb).norm() < 1e-6, "t = {t}: {fa:?} vs {fb:?}");
+        }
+    }
 }
