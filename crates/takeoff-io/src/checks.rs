@@ -717,6 +717,16 @@ mod tests {
             text.contains("the contact time of 199.0 ms may be short"),
             "{text}"
         );
+        // The same record starting 5 s late (a C3D's first frame, a cut
+        // export): the flight is measured from the first sample, not from 0.
+        let mut late = t.clone();
+        late.time_s.iter_mut().for_each(|x| *x += 5.0);
+        assert!(check_flight(&late, &contact(20, 5.0205, 219, 5.2185)).is_empty());
+        let w = check_flight(&late, &contact(20, 5.0195, 219, 5.2185));
+        assert!(
+            matches!(w[..], [TrialWarning::ShortFlight { side: FlightSide::Before, samples: 20, flight_s, .. }] if (flight_s - 0.0195).abs() < 1e-9),
+            "{w:?}"
+        );
         // 0.5 ms after: the take-off side.
         let w = check_flight(&t, &contact(20, 0.0205, 238, 0.2385));
         assert!(
@@ -797,6 +807,45 @@ mod tests {
         // A take-off record without standing: nothing.
         let t = stance(-300.0, 100.0, 1.0);
         assert!(check_c3d_mass(&t.time_s, &t.fy_n, 55.14).is_none());
+        // No stored mass to check (0, negative, not finite), or times that
+        // do not match the forces: no verdict, though the plate weighs 69.3 kg.
+        let (time, fy) = standing_then_stance(0.8, 69.3 * G);
+        for stored in [0.0, -55.14, f64::INFINITY, f64::NAN] {
+            assert!(check_c3d_mass(&time, &fy, stored).is_none(), "{stored}");
+        }
+        assert!(check_c3d_mass(&time[1..], &fy, 55.14).is_none());
+    }
+
+    #[test]
+    fn the_force_ceiling_is_a_hundred_body_weights_or_fifty_kilonewtons_without_a_weight() {
+        // 100 BW of 70 kg is 68 646.5 N: 60 kN passes with the weight and is
+        // impossible without it (above 50 kN); a weight that is no weight
+        // (0, negative, NaN) falls back to the absolute ceiling, words and all.
+        // (A smooth rise, so that no sample is a spike.)
+        let fy = [0.0, 30_000.0, 60_000.0, 30_000.0];
+        let fx = [0.0; 4];
+        assert!(find_impossible_force(&fx, &fy, Some(70.0 * G)).is_none());
+        let bad = find_impossible_force(&fx, &fy, Some(40.0 * G)).expect("40 kg: above 100 BW");
+        assert_eq!((bad.column, bad.index, bad.value_n), ("fy_N", 2, 60_000.0));
+        assert!(
+            bad.problem
+                .contains("more than 100 body weights (39227 N for 40.0 kg)"),
+            "{}",
+            bad.problem
+        );
+        for weight in [None, Some(0.0), Some(-686.0), Some(f64::NAN)] {
+            let bad = find_impossible_force(&fx, &fy, weight).expect("above 50 kN");
+            assert!(
+                bad.problem.contains("above 50 kN"),
+                "{weight:?}: {}",
+                bad.problem
+            );
+            assert!(
+                !bad.problem.contains("more than"),
+                "{weight:?}: {}",
+                bad.problem
+            );
+        }
     }
 
     #[test]

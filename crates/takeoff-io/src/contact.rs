@@ -1349,4 +1349,147 @@ mod tests {
             .to_string();
         assert!(!text.contains("falls to"), "{text}");
     }
+
+    #[test]
+    fn a_record_that_starts_late_gives_the_same_contact_shifted() {
+        // Recordings rarely start at t = 0 (a C3D's first frame, a cut
+        // export). Moving the time axis by 3.7 s must move touch-down and
+        // take-off by 3.7 s and change nothing else: the sample interval is
+        // the span over the count, not the last time over it.
+        let (time, mut fy) = signal(1000.0, 0.4, &[(0.1, 0.15, 2000.0)]);
+        add_noise(&mut fy, 3.0, 12.0, 7);
+        let late: Vec<f64> = time.iter().map(|t| t + 3.7).collect();
+        let opts = ContactOptions::default();
+        let a = detect_contact(&time, &fy, &opts).unwrap();
+        let b = detect_contact(&late, &fy, &opts).unwrap();
+        assert!((b.touchdown_s - a.touchdown_s - 3.7).abs() < 1e-9);
+        assert!((b.takeoff_s - a.takeoff_s - 3.7).abs() < 1e-9);
+        assert_eq!((a.i_touchdown, a.i_takeoff), (b.i_touchdown, b.i_takeoff));
+        assert_eq!(a.noise_sd_n, b.noise_sd_n);
+        assert!((a.baseline_n - b.baseline_n).abs() < 1e-9);
+        assert!((b.contact_time_s() - a.contact_time_s()).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_plate_is_zero_thresholded_from_three_zeros_and_a_tenth_of_the_flight() {
+        // The rule (zero_threshold): at least 3 exact zeros among the flight
+        // samples and at least ZERO_SHARE_MIN (10%) of them.
+        let flight = |zeros: usize, n: usize| -> Vec<f64> {
+            (0..n)
+                .map(|i| if i < zeros { 0.0 } else { 4.0 + (i % 5) as f64 })
+                .collect()
+        };
+        let idx = |n: usize| (0..n).collect::<Vec<_>>();
+        // 3 of 30: exactly 10%, zeroed; the threshold is the least non-zero.
+        let z = zero_threshold(&flight(3, 30), &idx(30)).unwrap();
+        assert_eq!(z.zero_share, 0.1);
+        assert_eq!(z.threshold_n, Some(4.0));
+        assert_eq!(z.flight_samples, 30);
+        // 3 of 31: below 10%; 2 of 10: too few zeros, whatever their share.
+        assert!(zero_threshold(&flight(3, 31), &idx(31)).is_none());
+        assert!(zero_threshold(&flight(2, 10), &idx(10)).is_none());
+        // 4 of 40: 10% again, zeroed; 4 of 41 not.
+        assert!(zero_threshold(&flight(4, 40), &idx(40)).is_some());
+        assert!(zero_threshold(&flight(4, 41), &idx(41)).is_none());
+        // Only the flight samples named count.
+        let fy = flight(3, 30);
+        assert!(zero_threshold(&fy, &(3..30).collect::<Vec<_>>()).is_none());
+    }
+
+    #[test]
+    fn with_too_little_flight_the_noise_comes_from_the_quietest_window_unless_the_baseline_is_given(
+    ) {
+        // Fewer than 10 flight samples beyond the 10 ms margins: the noise is
+        // the quietest window's (pass 1), still a flight estimate; with a
+        // given baseline there is no flight to measure it: unknown.
+        let (time, mut fy) = signal(1000.0, 0.175, &[(0.012, 0.15, 2000.0)]);
+        add_noise(&mut fy, 2.0, 0.0, 11);
+        let c = detect_contact(&time, &fy, &ContactOptions::default()).unwrap();
+        assert_eq!(c.noise_source, NoiseSource::Flight, "{c:?}");
+        assert!(c.noise_sd_n > 0.5 && c.noise_sd_n < 5.0, "{}", c.noise_sd_n);
+        let given = ContactOptions {
+            baseline_n: Some(0.0),
+            ..ContactOptions::default()
+        };
+        let c = detect_contact(&time, &fy, &given).unwrap();
+        assert_eq!(c.noise_source, NoiseSource::Unknown, "{c:?}");
+        assert_eq!(c.noise_sd_n, 0.0);
+    }
+
+    #[test]
+    fn the_median_of_an_even_count_is_the_mean_of_the_middle_two() {
+        // By hand: sorted 1, 2, 4, 9, 10, 30 → (4 + 9)/2; odd counts the middle one.
+        assert_eq!(median(&mut [30.0, 1.0, 9.0, 4.0, 10.0, 2.0]), 6.5);
+        assert_eq!(median(&mut [3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(&mut [5.0, 1.0]), 3.0);
+    }
+
+    /// A trapezoid at 1 kHz over 0.5 s on a constant offset: 3 N/ms up
+    /// from 0.1 s to 300 N at 0.2 s, flat to 0.3 s, down to 0 by 0.4 s.
+    fn trapezoid(offset: f64) -> (Vec<f64>, Vec<f64>) {
+        let time: Vec<f64> = (0..500).map(|i| i as f64 / 1000.0).collect();
+        let fy = time
+            .iter()
+            .map(|&t| {
+                let f = if t < 0.1 {
+                    0.0
+                } else if t < 0.2 {
+                    3000.0 * (t - 0.1)
+                } else if t < 0.3 {
+                    300.0
+                } else if t < 0.4 {
+                    300.0 - 3000.0 * (t - 0.3)
+                } else {
+                    0.0
+                };
+                offset + f
+            })
+            .collect();
+        (time, fy)
+    }
+
+    #[test]
+    fn the_crossings_of_a_linear_ramp_are_exact() {
+        // Source: analytic. Noise-free flight: the thresholds are the floor,
+        // 20 N on and 10 N off above the baseline (here the 7 N offset); a
+        // contact found by the first is timed where the force crosses the
+        // second. A straight line is its own interpolant, so touch-down is
+        // where 3000 (t − 0.1) = 10, t = 0.103 333 s, and take-off where
+        // 300 − 3000 (t − 0.3) = 10, t = 0.396 667 s; the samples either
+        // side are not on the baseline (9 and 12 N, 12 and 9 N above it).
+        let (time, fy) = trapezoid(7.0);
+        let c = detect_contact(&time, &fy, &ContactOptions::default()).unwrap();
+        assert!((c.baseline_n - 7.0).abs() < 1e-9, "{}", c.baseline_n);
+        // (The thresholds are reported as forces: baseline + floor.)
+        assert_eq!((c.threshold_on_n, c.threshold_off_n), (27.0, 17.0));
+        assert!(
+            (c.touchdown_s - (0.1 + 10.0 / 3000.0)).abs() < 1e-9,
+            "{}",
+            c.touchdown_s
+        );
+        assert!(
+            (c.takeoff_s - (0.3 + 290.0 / 3000.0)).abs() < 1e-9,
+            "{}",
+            c.takeoff_s
+        );
+    }
+
+    #[test]
+    fn a_loaded_stretch_shorter_than_the_minimum_contact_is_not_a_contact() {
+        // A 20 ms bump of 1500 N in the flight before a stance (a foot
+        // brushing the plate): shorter than min_contact_s (30 ms), so the
+        // record has one contact; 40 ms would be a second.
+        let bump = |tc: f64| {
+            let (time, fy) = signal(1000.0, 0.6, &[(0.05, tc, 1500.0), (0.3, 0.15, 2000.0)]);
+            detect_contact(&time, &fy, &ContactOptions::default())
+        };
+        let c = bump(0.020).unwrap();
+        assert_eq!(c.contacts_in_record, 1);
+        assert!((c.touchdown_s - 0.3).abs() < 1e-3, "{}", c.touchdown_s);
+        let two = bump(0.040);
+        assert!(
+            matches!(&two, Err(_)) || two.as_ref().unwrap().contacts_in_record == 2,
+            "{two:?}"
+        );
+    }
 }

@@ -291,4 +291,31 @@ mod tests {
         assert_eq!(size_words(2_100_000_000), "2 GiB");
         assert_eq!(size_words(256 << 20), "256 MiB");
     }
+
+    #[test]
+    fn sizes_are_named_in_binary_units() {
+        assert_eq!(size_words(3), "3 bytes");
+        assert_eq!(size_words(1023), "1023 bytes");
+        assert_eq!(size_words(1024), "1 KiB");
+        assert_eq!(size_words(12_800), "12.5 KiB");
+        assert_eq!(size_words(256 << 20), "256 MiB");
+        assert_eq!(size_words((1 << 20) - 1), "1024 KiB");
+        assert_eq!(size_words(2 << 30), "2 GiB");
+    }
+
+    #[test]
+    fn a_file_of_exactly_the_limit_is_read_and_one_byte_more_is_too_large() {
+        let dir = tempfile::tempdir().unwrap();
+        let at = dir.path().join("at.json");
+        std::fs::write(&at, vec![b' '; MAX_SIDECAR_BYTES as usize]).unwrap();
+        let bytes = read_input(&at, FileRole::Sidecar).unwrap();
+        assert_eq!(bytes.len() as u64, MAX_SIDECAR_BYTES);
+        let over = dir.path().join("over.json");
+        std::fs::write(&over, vec![b' '; MAX_SIDECAR_BYTES as usize + 1]).unwrap();
+        let err = read_input(&over, FileRole::Sidecar).unwrap_err();
+        assert!(matches!(err, IoError::TooLarge { .. }), "{err}");
+        assert_eq!(err.path(), Some(over.as_path()));
+        let msg = err.to_string();
+        assert!(msg.contains("1 MiB (1048577 bytes)"), "{msg}");
+    }
 }

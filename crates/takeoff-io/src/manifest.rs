@@ -467,4 +467,11 @@ mod tests {
         assert_eq!(err.line(), Some(3));
         assert!(err.to_string().contains("nope.csv does not exist"), "{err}");
     }
+
+    #[test]
+    fn an_athlete_cell_names_the_athlete_and_an_empty_one_names_none() {
+        let m = parse("trial,file,athlete\na1,a/j1.csv,Ann\na2,a/j2.csv,\n").unwrap();
+        assert_eq!(m.rows[0].overrides.athlete.as_deref(), Some("Ann"));
+        assert_eq!(m.rows[1].overrides.athlete, None);
+    }
 }

@@ -951,4 +951,57 @@ mod tests {
             assert!(err.to_string().starts_with("jump07.csv, "), "{err}");
         }
     }
+
+    #[test]
+    fn each_touchdown_value_names_its_own_source() {
+        let sources = TouchdownSources {
+            mass_kg: ValueSource::C3d,
+            vx_m_s: ValueSource::Set,
+            vy_m_s: ValueSource::Sidecar,
+            leg_length_m: ValueSource::Set,
+            angle_of_attack_deg: ValueSource::C3d,
+        };
+        assert_eq!(sources.of("mass_kg"), Some(ValueSource::C3d));
+        assert_eq!(sources.of("vx_m_s"), Some(ValueSource::Set));
+        assert_eq!(sources.of("vy_m_s"), Some(ValueSource::Sidecar));
+        assert_eq!(sources.of("leg_length_m"), Some(ValueSource::Set));
+        assert_eq!(sources.of("angle_of_attack_deg"), Some(ValueSource::C3d));
+        assert_eq!(sources.of("k"), None);
+    }
+
+    #[test]
+    fn an_implausible_mass_gets_the_fix_its_size_suggests() {
+        // Above 200 kg: below 450 it looks like pounds (a 200 kg athlete is
+        // 441 lb); above 1000 like grams or newtons; in between neither.
+        let fix = |m: f64| {
+            let meta = TrialMeta {
+                mass_kg: Some(m),
+                ..TrialMeta::default()
+            };
+            validate_meta(&meta, p()).unwrap_err().to_string()
+        };
+        assert!(
+            fix(160.0 * 2.2046).contains("this looks like pounds"),
+            "{}",
+            fix(352.7)
+        );
+        assert!(fix(449.0).contains("this looks like pounds"));
+        let between = fix(600.0);
+        assert!(
+            !between.contains("pounds") && !between.contains("grams"),
+            "{between}"
+        );
+        assert!(
+            between.contains("give the athlete's body mass in kg"),
+            "{between}"
+        );
+        assert!(fix(72_500.0).contains("this looks like grams or newtons"));
+        assert!(fix(10.0).contains("outside 20–200 kg"), "{}", fix(10.0));
+        assert!(!fix(10.0).contains("pounds"), "{}", fix(10.0));
+        let meta = TrialMeta {
+            mass_kg: Some(199.0),
+            ..TrialMeta::default()
+        };
+        validate_meta(&meta, p()).unwrap();
+    }
 }

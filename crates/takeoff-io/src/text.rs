@@ -90,6 +90,11 @@ impl fmt::Display for Delimiter {
 impl FromStr for Delimiter {
     type Err = String;
     fn from_str(s: &str) -> Result<Delimiter, String> {
+        // A tab typed as itself (`$'\t'` in a shell) is whitespace to trim:
+        // take it before trimming.
+        if s.trim_matches(' ') == "\t" {
+            return Ok(Delimiter::Tab);
+        }
         match s.trim().to_ascii_lowercase().as_str() {
             "comma" | "," => Ok(Delimiter::Comma),
             "tab" | "\\t" | "\t" => Ok(Delimiter::Tab),
@@ -659,6 +664,27 @@ mod tests {
         assert_eq!(
             serde_json::to_string(&TextOptions::default()).unwrap(),
             "{}"
+        );
+    }
+
+    #[test]
+    fn separators_are_named_in_words_or_by_the_character() {
+        for (text, d) in [
+            ("comma", Delimiter::Comma),
+            (",", Delimiter::Comma),
+            (" Comma ", Delimiter::Comma),
+            ("tab", Delimiter::Tab),
+            ("\\t", Delimiter::Tab),
+            ("\t", Delimiter::Tab),
+            ("semicolon", Delimiter::Semicolon),
+            (";", Delimiter::Semicolon),
+        ] {
+            assert_eq!(text.parse::<Delimiter>(), Ok(d), "{text:?}");
+        }
+        let err = "pipe".parse::<Delimiter>().unwrap_err();
+        assert_eq!(
+            err,
+            "\"pipe\" is not a separator; use comma, tab or semicolon"
         );
     }
 }

@@ -836,4 +836,20 @@ mod tests {
         let back = crate::read::read_trial_file(&path, &Default::default()).unwrap();
         assert_eq!(back.fy_n, t.fy_n);
     }
+
+    #[test]
+    fn a_cell_that_is_not_utf8_is_named_with_its_line() {
+        let mut bytes = b"time_s,fx_N,fy_N\n0,1,2\n0.001,".to_vec();
+        bytes.extend([0xff, 0xfe]);
+        bytes.extend(b",3\n");
+        let err = parse_trial_csv(Path::new("jump07.csv"), &bytes).unwrap_err();
+        // Cells are read as bytes and shown with the replacement character:
+        // the cell is named by line and column like any other that is not a
+        // number.
+        let msg = err.to_string();
+        assert_eq!(
+            msg,
+            "jump07.csv line 3, column fx_N: \"\u{fffd}\u{fffd}\" is not a number; write a plain number, for example 812.5"
+        );
+    }
 }

@@ -163,6 +163,45 @@ impl Effect for Springs {
     }
 }
 
+/// A second effect with an internal state, a clock: ds/dt = 1, s(0) = 0,
+/// and no force. Its state comes after the springs' activation, so its
+/// offset in the state vector is not the first.
+#[derive(Debug)]
+struct Clock;
+
+impl Effect for Clock {
+    fn name(&self) -> &'static str {
+        "test-clock"
+    }
+    fn description(&self) -> &'static str {
+        "a state that counts the time since touch-down"
+    }
+    fn signature(&self) -> &'static str {
+        "a test effect"
+    }
+    fn params(&self) -> &[ParamSpec] {
+        &[]
+    }
+    fn hooks(&self) -> Hooks {
+        Hooks {
+            states: true,
+            ..Hooks::NONE
+        }
+    }
+    fn states(&self) -> usize {
+        1
+    }
+    fn state_derivatives(&self, _p: &[f64], _snap: &Snapshot<'_>, _own: &Own<'_>, d: &mut [f64]) {
+        d[0] = 1.0;
+    }
+    fn output_names(&self) -> &[&'static str] {
+        &["clock_s"]
+    }
+    fn outputs(&self, _p: &[f64], _snap: &Snapshot<'_>, own: &Own<'_>) -> Vec<(&'static str, f64)> {
+        vec![("clock_s", own.state[0])]
+    }
+}
+
 fn model(springs: Springs) -> (Model, Vec<f64>) {
     let spring = Registry::builtin().get("leg-spring").unwrap();
     let model = Model::new("leg-spring+test-springs", vec![spring, Arc::new(springs)]).unwrap();
@@ -226,6 +265,7 @@ fn an_effects_internal_state_follows_its_equation_and_reaches_the_leg() {
     for springs in [Springs::single(), Springs::twin()] {
         let n = springs.weights.len();
         let (model, p) = model(springs);
+        let model = model.with_effect(Arc::new(Clock)).unwrap();
         let sim = model.simulate(&p, &SimSettings::PRECISE).unwrap();
         let t_end = sim.takeoff_time().unwrap();
         for i in 0..=20 {
@@ -242,6 +282,19 @@ fn an_effects_internal_state_follows_its_equation_and_reaches_the_leg() {
             assert!(
                 (s - exact).abs() < 1e-8,
                 "{n} masses, t = {t} s: activation {s} vs e^(-t/tau) = {exact}"
+            );
+            // Each effect reads its own state: the clock is t.
+            let clock: Vec<f64> = inst
+                .outputs
+                .iter()
+                .filter(|(name, _)| *name == "clock_s")
+                .map(|&(_, v)| v)
+                .collect();
+            assert_eq!(clock.len(), 1, "{:?}", inst.outputs);
+            assert!(
+                (clock[0] - t).abs() < 1e-12,
+                "{n} masses: clock {} at t = {t} s",
+                clock[0]
             );
         }
         // The push reaches the leg: at touch-down the leg spring is relaxed

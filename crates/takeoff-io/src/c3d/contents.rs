@@ -88,7 +88,7 @@ pub struct C3dContents {
 }
 
 /// What each plate type's channels hold.
-fn layout_words(plate_type: u8) -> &'static str {
+pub(super) fn layout_words(plate_type: u8) -> &'static str {
     match plate_type {
         1 => "Fx, Fy, Fz, COP x, COP y, Tz",
         2 => "Fx, Fy, Fz, Mx, My, Mz",

@@ -261,6 +261,7 @@ fn the_listing_names_types_loads_and_the_mass_source() {
         other => panic!("{other:?}"),
     }
     assert_eq!(c.plates[1].channels, vec![7, 8, 9, 10, 11, 12]);
+    assert_eq!(c.plates[1].layout, "Fx, Fy, Fz, Mx, My, Mz");
     assert_eq!(
         c.body_mass,
         Some((70.0, "the C3D parameter PROCESSING:BODYMASS".to_string()))
@@ -306,4 +307,51 @@ fn a_parameter_section_naming_no_processor_is_read_in_the_format_its_header_fits
             )
         );
     }
+}
+
+#[test]
+fn each_plate_type_is_named_with_its_channels() {
+    for (plate_type, words) in [
+        (1, "Fx, Fy, Fz, COP x, COP y, Tz"),
+        (2, "Fx, Fy, Fz, Mx, My, Mz"),
+        (3, "Kistler fx12, fx34, fy14, fy23, fz1..fz4"),
+        (4, "6 channels through CAL_MATRIX"),
+        (5, "8 channels through CAL_MATRIX (not read)"),
+        (6, "12 channels through CAL_MATRIX (not read)"),
+        (7, "Kistler 8 channels through CAL_MATRIX (not read)"),
+        (9, "a type the C3D format does not define (not read)"),
+    ] {
+        assert_eq!(
+            super::contents::layout_words(plate_type),
+            words,
+            "TYPE {plate_type}"
+        );
+    }
+}
+
+#[test]
+fn the_header_frame_rate_falls_back_to_point_rate() {
+    // A header frame rate of 0 (some exporters write none) with POINT:RATE
+    // given: the frame rate is POINT:RATE (RATE / 4 analog samples a frame).
+    let mut bytes = file_bytes(&FileLayout::default(), RATE, &plates(2), None, true, 4);
+    let raw = super::raw::parse(Path::new("h.c3d"), &bytes).unwrap();
+    assert_eq!(raw.frame_rate(), RATE / 4.0);
+    bytes[20..24].copy_from_slice(&0f32.to_le_bytes());
+    let raw = super::raw::parse(Path::new("h.c3d"), &bytes).unwrap();
+    assert_eq!(raw.header.frame_rate, 0.0);
+    assert_eq!(raw.frame_rate(), RATE / 4.0);
+}
+
+#[test]
+fn a_data_section_before_the_parameters_end_is_refused() {
+    // The header's data block (word 9, bytes 16–17) moved onto the
+    // parameter block: the samples would be read from the parameters.
+    let mut bytes = file_bytes(&FileLayout::default(), RATE, &plates(2), None, true, 4);
+    bytes[16..18].copy_from_slice(&2u16.to_le_bytes());
+    let err = super::raw::parse(Path::new("early.c3d"), &bytes).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("the data section starts in block 2, before the parameters end"),
+        "{err}"
+    );
 }

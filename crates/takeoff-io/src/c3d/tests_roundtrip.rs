@@ -317,8 +317,78 @@ fn plate_number_out_of_range_and_unsupported_type() {
         ),
         "{err}"
     );
+    // Two plates: the fix offers the other one.
+    assert!(
+        err.to_string()
+            .contains("choose another plate (1 to 2) or export forces and moments (TYPE 2)"),
+        "{err}"
+    );
     // Without a choice, the supported plate is used.
     read_trial_file(&path, &C3dOptions::default()).unwrap();
+    // One plate, unsupported: there is no other to choose.
+    let path = tmp(&dir, "one-type5.c3d");
+    write(&path, RATE, &plates[..1], 1.0, None);
+    let err = read_trial_file(&path, &C3dOptions::default()).unwrap_err();
+    assert!(
+        matches!(err, IoError::C3dUnsupportedPlate { plate: 1, .. }),
+        "{err}"
+    );
+    let msg = err.to_string();
+    assert!(
+        msg.contains(
+            "export the plate as forces and moments (TYPE 2) from the acquisition software"
+        ),
+        "{msg}"
+    );
+    assert!(!msg.contains("choose another plate"), "{msg}");
+}
+
+/// `path` with the integer parameter `group:name` set to `values` in place.
+fn patch_counts(path: &Path, group: &str, name: &str, values: &[u16]) {
+    let mut bytes = std::fs::read(path).unwrap();
+    let raw = raw::parse(path, &bytes).unwrap();
+    let p = raw.get(group, name).unwrap();
+    assert!(
+        matches!(&p.data, raw::Data::Int(v) if v.len() == values.len()),
+        "{group}:{name}"
+    );
+    for (i, v) in values.iter().enumerate() {
+        let at = p.data_offset + 2 * i;
+        bytes[at..at + 2].copy_from_slice(&v.to_le_bytes());
+    }
+    std::fs::write(path, bytes).unwrap();
+}
+
+#[test]
+fn force_platform_zero_subtracts_each_channels_mean_over_its_frames() {
+    // FORCE_PLATFORM:ZERO = [1, 10]: analog samples 0..40 at 4 per frame.
+    // The active plate reads 50 N more vertically over its first 20
+    // samples, so the window's mean is 25 N: every sample of the zeroed
+    // record is 25 N below the raw one (the stance is far above that, so
+    // the plate is not loaded in the window and is zeroed).
+    let dir = tempfile::tempdir().unwrap();
+    let mut plates = two_plates(1.0, 2);
+    for f in plates[1].grf_lab.iter_mut().take(20) {
+        f[2] += 50.0;
+    }
+    let path = tmp(&dir, "zero.c3d");
+    write(&path, RATE, &plates, 1.0, None);
+    let raw_trial = read_trial_file(&path, &C3dOptions::default()).unwrap();
+    patch_counts(&path, "FORCE_PLATFORM", "ZERO", &[1, 10]);
+    let zeroed = read_trial_file(&path, &C3dOptions::default()).unwrap();
+    assert_eq!(raw_trial.time_s, zeroed.time_s);
+    let window: f64 = raw_trial.fy_n[..40].iter().sum::<f64>() / 40.0;
+    assert!((window.abs() - 25.0).abs() < 1e-3, "window mean {window} N");
+    for (i, (a, b)) in raw_trial.fy_n.iter().zip(&zeroed.fy_n).enumerate() {
+        assert!(
+            (a - b - window).abs() < 1e-3,
+            "sample {i}: {a} N raw, {b} N zeroed"
+        );
+    }
+    // Horizontal channels carried nothing in the window: unchanged.
+    for (a, b) in raw_trial.fx_n.iter().zip(&zeroed.fx_n) {
+        assert!((a - b).abs() < 1e-3, "{a} vs {b}");
+    }
 }
 
 #[test]
