@@ -163,3 +163,88 @@ pub fn derive(m: &Measurement, td: &TouchDown) -> Option<Experimental> {
         passive_phase_impulse_share: passive,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::synth::{record, Recording};
+    use takeoff_model::{Model, SimSettings};
+
+    /// A noise-free 1 kHz recording of the spring–mass model at `k`, its
+    /// touch-down state and the simulation it was made from.
+    fn recorded(k: f64, noise_bw: f64) -> (Measurement, TouchDown, takeoff_model::Simulation) {
+        let model = Model::preset("spring-mass").unwrap();
+        let mut p = model.defaults();
+        model.set(&mut p, "k", k).unwrap();
+        let rec = Recording {
+            noise_bw,
+            ..Recording::new(3)
+        };
+        let trial = record(&model, &p, &rec).unwrap();
+        let sim = model.simulate(&p, &SimSettings::PRECISE).unwrap();
+        (
+            trial.measurement(p[0], "synthetic"),
+            TouchDown::from_slice(&p),
+            sim,
+        )
+    }
+
+    #[test]
+    fn the_forces_of_a_linear_spring_give_back_its_stiffness_and_its_path() {
+        // Source: the model the record was made from. Integrating its GRF
+        // twice from the touch-down state retraces its c.g. path (to the
+        // scheme's O(dt²) at 1 kHz); Eq. 3 on that path gives k itself (the
+        // force of a linear spring is k Δr); no lengthening (ε = 0); the
+        // take-off velocity and the flight parabola are the model's.
+        let k = 22_000.0;
+        let (m, td, sim) = recorded(k, 0.0);
+        let e = derive(&m, &td).unwrap();
+        assert!((e.k_n_per_m / k - 1.0).abs() < 0.01, "k {}", e.k_n_per_m);
+        assert!(e.eps_m_per_deg.abs() < 2e-4, "eps {}", e.eps_m_per_deg);
+        let s = sim.summary();
+        assert!(
+            (e.dr_max_m / s.dr_max_m - 1.0).abs() < 0.01,
+            "{} vs {}",
+            e.dr_max_m,
+            s.dr_max_m
+        );
+        let v = sim.final_cg().vel;
+        let [vx, vy] = e.takeoff_velocity_m_s;
+        assert!(
+            (vx - v.x).abs() < 0.02 && (vy - v.y).abs() < 0.02,
+            "{vx}, {vy} vs {v:?}"
+        );
+        let jump = sim.jump_distance().unwrap();
+        assert!(
+            (e.x_jump_m - jump).abs() < 0.02,
+            "x_jump {} vs {jump}",
+            e.x_jump_m
+        );
+        assert!((e.takeoff_leg_length_m - td.leg_length_m).abs() < 0.003);
+        // The path itself, sample by sample: it starts from the touch-down
+        // state at the first sample of the contact (touch-down falls between
+        // samples), so it is compared as displacement from there.
+        let path = cg_path(&m, &td).unwrap();
+        let (p0, c0) = (path[0].pos_m, sim.instant(path[0].time_s).cg.pos);
+        for s in path.iter().step_by(10) {
+            let cg = sim.instant(s.time_s).cg.pos;
+            let (dx, dy) = (
+                s.pos_m[0] - p0[0] - (cg.x - c0.x),
+                s.pos_m[1] - p0[1] - (cg.y - c0.y),
+            );
+            let d = dx.hypot(dy);
+            assert!(d < 1e-3, "t = {} s: {d} m off the model's c.g.", s.time_s);
+        }
+    }
+
+    #[test]
+    fn the_noise_is_measured_on_the_flight_more_than_10_ms_from_the_contact() {
+        // 1% body weight of white noise on a 75 kg record: 7.35 N.
+        let (m, _, _) = recorded(22_000.0, 0.01);
+        let sd = noise_sd(&m);
+        let expected = 0.01 * m.body_weight();
+        assert!((sd / expected - 1.0).abs() < 0.2, "{sd} vs {expected} N");
+        let (m, _, _) = recorded(22_000.0, 0.0);
+        assert!(noise_sd(&m) < 1e-9);
+    }
+}

@@ -780,3 +780,147 @@ fn summary(m: &MissingForce, noise_n: f64) -> String {
     }
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fit::FitArtefacts;
+    use crate::problem::ProblemSettings;
+    use crate::synth::{record, Recording};
+    use takeoff_model::Model;
+
+    #[test]
+    fn lag1_is_the_sample_autocorrelation_by_hand() {
+        // Alternating ±1: mean 0, Σ d² = 4, Σ d_i d_{i+1} = −3 → −0.75.
+        assert!((lag1(&[1.0, -1.0, 1.0, -1.0]) + 0.75).abs() < 1e-15);
+        // 1, 2, 3, 4, 5: d = −2…2, Σ d² = 10, Σ d_i d_{i+1} = 2 − 0 + 0 + 2 → 0.4.
+        assert!((lag1(&[1.0, 2.0, 3.0, 4.0, 5.0]) - 0.4).abs() < 1e-15);
+        // Too short, or constant: no correlation to measure.
+        assert_eq!(lag1(&[1.0, 2.0]), 0.0);
+        assert_eq!(lag1(&[3.0; 6]), 0.0);
+        // n (1 − ρ)/(1 + ρ), at least 2.
+        assert!((effective(100, 0.5) - 100.0 / 3.0).abs() < 1e-12);
+        assert_eq!(effective(100, -0.3), 100.0);
+        assert_eq!(effective(3, 0.9), 2.0);
+    }
+
+    /// The spring–mass problem at its truth on a 1 kHz recording with 1% BW
+    /// of white noise, with `extra` (N, at stance time t) added to Fy.
+    fn at_truth(extra: impl Fn(f64) -> f64) -> (FitProblem, FitArtefacts, f64) {
+        let model = Model::preset("spring-mass").unwrap();
+        let truth = model.defaults();
+        let trial = record(&model, &truth, &Recording::new(5)).unwrap();
+        let mut m = trial.measurement(truth[0], "synthetic-5");
+        for (f, &t) in m.fy_n.iter_mut().zip(&m.time_s) {
+            *f += extra(t);
+        }
+        let noise = 0.01 * truth[0] * takeoff_model::GRAVITY;
+        let problem =
+            FitProblem::new(model, truth.clone(), &["k"], m, ProblemSettings::DEFAULT).unwrap();
+        let mut p = truth;
+        p.push(0.0);
+        let artefacts = FitArtefacts::at(&problem, &problem.search_from_params(&p));
+        (problem, artefacts, noise)
+    }
+
+    #[test]
+    fn a_force_added_to_the_record_is_found_where_and_as_large_as_it_is() {
+        // Source: recovery of a known missing force. A 400 N Gaussian bump
+        // (SD 12 ms) in Fy at 60 ms of stance, where the leg is nearly
+        // vertical, so along the leg; the model at the truth lacks it.
+        let bump = |t: f64| 400.0 * (-0.5 * ((t - 0.06) / 0.012).powi(2)).exp();
+        let (problem, artefacts, noise) = at_truth(bump);
+        // (Residuals are in body weights.)
+        let rmse = (artefacts.cost() / problem.n_residuals() as f64).sqrt() * problem.body_weight();
+        let m = missing_force(&problem, &artefacts, noise, rmse).unwrap();
+        assert!(m.present, "{}", m.summary);
+        assert!((m.peak_n / 400.0 - 1.0).abs() < 0.2, "peak {} N", m.peak_n);
+        assert!(
+            (m.peak_time_s - 0.06).abs() < 0.006,
+            "at {} s",
+            m.peak_time_s
+        );
+        assert!(
+            m.along_leg_share > 0.8,
+            "along the leg: {}",
+            m.along_leg_share
+        );
+        // Half its peak within about ±1.18 SD (±14 ms) of the centre.
+        let [a, b] = m.half_peak_window_s;
+        assert!(
+            (a - 0.046).abs() < 0.008 && (b - 0.074).abs() < 0.008,
+            "{a}–{b} s"
+        );
+        assert!(
+            m.significant_stretch_s > 0.02,
+            "{} s",
+            m.significant_stretch_s
+        );
+    }
+
+    #[test]
+    fn a_record_the_model_explains_has_no_missing_force() {
+        // The model at its truth: the residual is the noise; no stretch of
+        // the smoothed residual stays beyond 3 SE for MIN_STRETCH_S.
+        let (problem, artefacts, noise) = at_truth(|_| 0.0);
+        // (Residuals are in body weights.)
+        let rmse = (artefacts.cost() / problem.n_residuals() as f64).sqrt() * problem.body_weight();
+        let m = missing_force(&problem, &artefacts, noise, rmse).unwrap();
+        assert!(!m.present, "{}", m.summary);
+        assert!(
+            m.significant_stretch_s < MIN_STRETCH_S,
+            "{} s beyond 3 SE",
+            m.significant_stretch_s
+        );
+        assert!(
+            (rmse / noise - 1.0).abs() < 0.15,
+            "rmse {rmse} vs noise {noise}"
+        );
+    }
+
+    #[test]
+    fn the_added_force_is_proposed_as_an_effect_of_its_size_that_takes_the_fit_to_the_noise() {
+        // The bump above, now through the whole discovery: fit k, look for
+        // the missing force, propose a discovered effect and refit with it.
+        let bump = |t: f64| 400.0 * (-0.5 * ((t - 0.06) / 0.012).powi(2)).exp();
+        let (problem, _, noise) = at_truth(bump);
+        let opts = crate::FitOptions::new(5);
+        let out = crate::fit(&problem, &opts, &|_| {});
+        let m = discover(&problem, &out.result, &out.artefacts, noise, &opts, &|_| {}).unwrap();
+        // It follows time: a bump centred at 60 ms, 12 ms wide, as added.
+        assert_eq!(m.depends_on[0].variable, "time", "{}", m.summary);
+        assert!(m.depends_on[0].explained_share > 0.9, "{}", m.summary);
+        let p = m.proposed_effect.as_ref().expect("an effect is proposed");
+        assert_eq!(p.name, "discovered-time");
+        let takeoff_model::effects::discovered::Shape::Bump { centre, width } = p.spec.shape else {
+            panic!("{:?}", p.spec.shape)
+        };
+        assert!((centre - 0.06).abs() < 0.003, "centre {centre} s");
+        assert!((width - 0.012).abs() < 0.002, "width {width} s");
+        // Its force peaks near 400 N at 60 ms: a leg force's share of the
+        // vertical bump (the leg is some 20° off vertical there).
+        assert!(
+            (p.force_peak_n - 400.0).abs() < 50.0,
+            "peak {} N",
+            p.force_peak_n
+        );
+        assert!(
+            (p.force_peak_time_s - 0.06).abs() < 0.005,
+            "at {} s",
+            p.force_peak_time_s
+        );
+        // The refit with it more than halves the RMSE (67.6 → 27.8 N on
+        // 2026-12-24); a purely vertical push is not all a leg force, so a
+        // force (horizontal) is still missing after it.
+        assert!(
+            p.rmse_after_n < 0.5 * out.result.rmse_n,
+            "{} vs {}",
+            p.rmse_after_n,
+            out.result.rmse_n
+        );
+        assert!(p.missing_after);
+        // The refit's numbers are recorded on the dependence they refitted.
+        assert_eq!(m.depends_on[0].refit_rmse_n, Some(p.rmse_after_n));
+        assert_eq!(m.depends_on[0].refit_delta_bic, Some(p.delta_bic));
+    }
+}

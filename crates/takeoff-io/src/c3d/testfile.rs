@@ -137,6 +137,10 @@ pub(crate) struct FileLayout {
     pub other_scale: f64,
     /// Integer samples unsigned (`ANALOG:FORMAT` `UNSIGNED`, `OFFSET` 32768).
     pub unsigned: bool,
+    /// Rows of `FORCE_PLATFORM:CHANNEL` (8, the widest type's, in most files;
+    /// fewer writes the plates' channels numbered 1 to rows × plates in order,
+    /// as some exporters do).
+    pub channel_rows: usize,
 }
 
 impl Default for FileLayout {
@@ -150,6 +154,7 @@ impl Default for FileLayout {
             force_scale: 1.0,
             other_scale: 1.0,
             unsigned: false,
+            channel_rows: 8,
         }
     }
 }
@@ -411,14 +416,19 @@ pub(crate) fn file_bytes(
             .collect();
         p.param(3, "ORIGIN", &[3, np as u8], Value::Float(origin));
         let mut channel = Vec::new();
-        let mut next = 1u16;
-        for w in &widths {
-            for r in 0..8 {
-                channel.push(if r < *w { next + r as u16 } else { 0 });
+        let rows = layout.channel_rows;
+        if rows < 8 {
+            channel = (1..=(rows * np) as u16).collect();
+        } else {
+            let mut next = 1u16;
+            for w in &widths {
+                for r in 0..8 {
+                    channel.push(if r < *w { next + r as u16 } else { 0 });
+                }
+                next += *w as u16;
             }
-            next += *w as u16;
         }
-        p.count(3, "CHANNEL", &[8, np as u8], channel);
+        p.count(3, "CHANNEL", &[rows as u8, np as u8], channel);
         p.count(3, "ZERO", &[2], vec![0, 0]);
         if type4 {
             // Element (row r, column j) of plate k at 36k + 6j + r.

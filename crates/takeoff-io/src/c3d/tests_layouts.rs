@@ -355,3 +355,48 @@ fn a_data_section_before_the_parameters_end_is_refused() {
         "{err}"
     );
 }
+
+#[test]
+fn a_channel_table_too_short_for_the_types_but_numbered_in_order_is_read_in_order() {
+    // FORCE_PLATFORM:CHANNEL with 4 rows for two 6-channel plates, numbered
+    // 1 to 8: the plates' channels are 1–6 and 7–12 of the 12 analog
+    // channels, read as the full table reads them, with a note.
+    let plates = plates(2);
+    let full = read(&file_bytes(
+        &FileLayout::default(),
+        RATE,
+        &plates,
+        None,
+        true,
+        4,
+    ))
+    .unwrap();
+    let short = FileLayout {
+        channel_rows: 4,
+        ..FileLayout::default()
+    };
+    let bytes = file_bytes(&short, RATE, &plates, None, true, 4);
+    let trial = read(&bytes).unwrap();
+    assert_eq!(trial.fy_n, full.fy_n);
+    assert_eq!(trial.fx_n, full.fx_n);
+    let c = c3d_contents(Path::new("short.c3d"), &bytes).unwrap();
+    assert_eq!(c.plates[0].channels, vec![1, 2, 3, 4, 5, 6]);
+    assert_eq!(c.plates[1].channels, vec![7, 8, 9, 10, 11, 12]);
+}
+
+#[test]
+fn a_force_platform_parameter_shorter_than_its_plates_is_refused_by_name() {
+    // FORCE_PLATFORM:USED patched from 2 to 3: TYPE holds 2 values for the 3
+    // plates.
+    let mut bytes = file_bytes(&FileLayout::default(), RATE, &plates(2), None, true, 4);
+    let raw = super::raw::parse(Path::new("used.c3d"), &bytes).unwrap();
+    let at = raw.get("FORCE_PLATFORM", "USED").unwrap().data_offset;
+    bytes[at..at + 2].copy_from_slice(&3u16.to_le_bytes());
+    let err = read(&bytes).unwrap_err();
+    assert!(
+        err.to_string().contains(
+            "FORCE_PLATFORM:TYPE has 2 values for the 3 plates of FORCE_PLATFORM:USED (3 needed)"
+        ),
+        "{err}"
+    );
+}
