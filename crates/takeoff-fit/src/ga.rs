@@ -278,4 +278,42 @@ mod tests {
         mutate(&mut y, 1.0, 20.0, &mut r2);
         assert_eq!(x, y);
     }
+
+    #[test]
+    fn each_settings_rule_decides_on_both_sides_of_its_limit() {
+        let ok = GaSettings::DEFAULT;
+        ok.validate().unwrap();
+        let with = |f: &dyn Fn(&mut GaSettings)| {
+            let mut s = GaSettings::DEFAULT;
+            f(&mut s);
+            s.validate()
+        };
+        assert!(with(&|s| s.population = 4).is_ok());
+        assert!(matches!(
+            with(&|s| s.population = 3),
+            Err(GaSettingsError::PopulationTooSmall { population: 3 })
+        ));
+        assert!(with(&|s| s.elite = 99).is_ok());
+        assert!(matches!(
+            with(&|s| s.elite = 100),
+            Err(GaSettingsError::EliteTooLarge { .. })
+        ));
+        assert!(with(&|s| s.tournament = 1).is_ok());
+        assert!(matches!(
+            with(&|s| s.tournament = 0),
+            Err(GaSettingsError::NoTournament)
+        ));
+        for p in [0.0, 0.5, 1.0] {
+            assert!(with(&|s| s.crossover_probability = p).is_ok(), "{p}");
+        }
+        for p in [-0.01, 1.01, f64::NAN] {
+            assert!(
+                matches!(
+                    with(&|s| s.crossover_probability = p),
+                    Err(GaSettingsError::CrossoverProbability { .. })
+                ),
+                "{p}"
+            );
+        }
+    }
 }

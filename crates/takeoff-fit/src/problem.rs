@@ -693,4 +693,51 @@ mod tests {
             FitError::NothingFree
         );
     }
+
+    #[test]
+    fn the_typical_range_in_genes_is_where_the_global_search_starts() {
+        // Genes are the search coordinate scaled to [0, 1] over the bounds:
+        // linear for k, log10 for d. By hand from the declarations.
+        let model = Model::preset("two-mass").unwrap();
+        let truth = model.defaults();
+        let trial = record(&model, &truth, &Recording::new(2)).unwrap();
+        let p = FitProblem::new(
+            model.clone(),
+            truth.clone(),
+            &["k", "d"],
+            trial.measurement(truth[0], "genes"),
+            ProblemSettings::DEFAULT,
+        )
+        .unwrap();
+        let k = &model.params()[model.index_of("k").unwrap()];
+        let lin = |v: f64| (v - k.lower) / (k.upper - k.lower);
+        let (a, b) = p.typical_genes(0);
+        assert!((a - lin(k.typical.0)).abs() < 1e-12 && (b - lin(k.typical.1)).abs() < 1e-12);
+        assert!(a > 0.0 && b < 1.0 && a < b, "({a}, {b})");
+        let d = &model.params()[model.index_of("d").unwrap()];
+        let log = |v: f64| (v.log10() - d.lower.log10()) / (d.upper.log10() - d.lower.log10());
+        let (a, b) = p.typical_genes(1);
+        assert!(
+            (a - log(d.typical.0)).abs() < 1e-12 && (b - log(d.typical.1)).abs() < 1e-12,
+            "({a}, {b})"
+        );
+        // d: 1e5–1e10, typical 1e6–1e9: genes 0.2 and 0.8.
+        assert!(
+            (a - 0.2).abs() < 1e-12 && (b - 0.8).abs() < 1e-12,
+            "({a}, {b})"
+        );
+    }
+
+    #[test]
+    fn a_time_that_does_not_increase_is_named_by_its_sample() {
+        let model = Model::preset("spring-mass").unwrap();
+        let truth = model.defaults();
+        let trial = record(&model, &truth, &Recording::new(2)).unwrap();
+        let mut m = trial.measurement(truth[0], "times");
+        m.time_s[7] = m.time_s[6];
+        assert_eq!(
+            m.validate(),
+            Err(crate::MeasurementError::TimesNotIncreasing { index: 7 })
+        );
+    }
 }

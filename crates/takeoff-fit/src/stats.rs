@@ -401,4 +401,55 @@ mod tests {
         let rise: Vec<f64> = (0..200).map(|i| 2500.0 * (i as f64 / 200.0)).collect();
         assert!(measured_passive_peak(&rise, 1e-3, 0.0, bw, 80).is_none());
     }
+
+    #[test]
+    fn sd_and_the_moving_average_by_hand() {
+        // 1, 2, 3, 4: mean 2.5, Σ(x − m)² = 5, over n − 1 = 3.
+        assert!((sd(&[1.0, 2.0, 3.0, 4.0]) - (5.0f64 / 3.0).sqrt()).abs() < 1e-15);
+        // A 3-sample window, shorter at the ends.
+        let m = moving_average(&[3.0, 6.0, 9.0, 0.0, 3.0], 3);
+        assert_eq!(m, vec![4.5, 6.0, 5.0, 4.0, 1.5]);
+        assert_eq!(moving_average(&[1.0, 5.0], 1), vec![1.0, 5.0]);
+    }
+
+    #[test]
+    fn a_passive_peak_needs_its_dip_and_is_smoothed_over_3_ms_above_500_hz() {
+        // 1 kHz, body weight 700 N, piecewise linear: up to 1400 N (2 BW)
+        // at sample 20, down by `depth` at 30, flat to 35, up to the active
+        // peak of 2100 N at 60, down to 0 at 100.
+        let bw = 700.0;
+        let record = |depth: f64| -> Vec<f64> {
+            let knots = [
+                (0.0, 0.0),
+                (20.0, 1400.0),
+                (30.0, 1400.0 - depth),
+                (35.0, 1400.0 - depth),
+                (60.0, 2100.0),
+                (100.0, 0.0),
+            ];
+            (0..100)
+                .map(|i| {
+                    let x = i as f64;
+                    let w = knots
+                        .windows(2)
+                        .find(|w| x >= w[0].0 && x <= w[1].0)
+                        .unwrap();
+                    let (a, b) = (w[0], w[1]);
+                    a.1 + (b.1 - a.1) * (x - a.0) / (b.0 - a.0)
+                })
+                .collect()
+        };
+        // The smallest dip is 3% BW (21 N) without noise: 40 N is a peak,
+        // 10 N is not.
+        let deep = record(40.0);
+        let (peak, trough) = measured_passive_peak(&deep, 0.001, 0.0, bw, 40).unwrap();
+        assert_eq!(peak, 20);
+        assert!((30..=35).contains(&trough), "trough at {trough}");
+        assert!(measured_passive_peak(&record(10.0), 0.001, 0.0, bw, 40).is_none());
+        // With noise the dip must also reach one smoothed noise SD: at
+        // 1 kHz the smoothing is 3 samples, so 100 N of noise asks for
+        // 100/√3 = 57.7 N: the 40 N dip no longer counts, 70 N does.
+        assert!(measured_passive_peak(&deep, 0.001, 100.0, bw, 40).is_none());
+        assert!(measured_passive_peak(&record(70.0), 0.001, 100.0, bw, 40).is_some());
+    }
 }
