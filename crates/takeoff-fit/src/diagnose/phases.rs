@@ -535,3 +535,19 @@ impl Misfit {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_pooled_floor_is_the_rms_of_the_two_components() {
+        // √((3² + 4²)/2) = √12.5.
+        let f = NoiseFloor {
+            sx: 3.0,
+            sy: 4.0,
+            source: String::new(),
+        };
+        assert!((f.pooled() - 12.5f64.sqrt()).abs() < 1e-15);
+    }
+}
