@@ -1488,7 +1488,7 @@ mod tests {
         assert!((c.touchdown_s - 0.3).abs() < 1e-3, "{}", c.touchdown_s);
         let two = bump(0.040);
         assert!(
-            matches!(&two, Err(_)) || two.as_ref().unwrap().contacts_in_record == 2,
+            two.is_err() || two.as_ref().unwrap().contacts_in_record == 2,
             "{two:?}"
         );
     }
