@@ -361,11 +361,12 @@ fn patch_counts(path: &Path, group: &str, name: &str, values: &[u16]) {
 
 #[test]
 fn force_platform_zero_subtracts_each_channels_mean_over_its_frames() {
-    // FORCE_PLATFORM:ZERO = [1, 10]: analog samples 0..40 at 4 per frame.
-    // The active plate reads 50 N more vertically over its first 20
-    // samples, so the window's mean is 25 N: every sample of the zeroed
-    // record is 25 N below the raw one (the stance is far above that, so
-    // the plate is not loaded in the window and is zeroed).
+    // FORCE_PLATFORM:ZERO = [2, 11]: frames 2 to 11, analog samples 4..44
+    // at 4 per frame. The active plate reads 50 N more vertically over its
+    // first 20 samples, so the window's mean is 16 × 50 / 40 = 20 N: every
+    // sample of the zeroed record is 20 N below the raw one (the stance is
+    // far above that, so the plate is not loaded in the window and is
+    // zeroed).
     let dir = tempfile::tempdir().unwrap();
     let mut plates = two_plates(1.0, 2);
     for f in plates[1].grf_lab.iter_mut().take(20) {
@@ -374,11 +375,11 @@ fn force_platform_zero_subtracts_each_channels_mean_over_its_frames() {
     let path = tmp(&dir, "zero.c3d");
     write(&path, RATE, &plates, 1.0, None);
     let raw_trial = read_trial_file(&path, &C3dOptions::default()).unwrap();
-    patch_counts(&path, "FORCE_PLATFORM", "ZERO", &[1, 10]);
+    patch_counts(&path, "FORCE_PLATFORM", "ZERO", &[2, 11]);
     let zeroed = read_trial_file(&path, &C3dOptions::default()).unwrap();
     assert_eq!(raw_trial.time_s, zeroed.time_s);
-    let window: f64 = raw_trial.fy_n[..40].iter().sum::<f64>() / 40.0;
-    assert!((window.abs() - 25.0).abs() < 1e-3, "window mean {window} N");
+    let window: f64 = raw_trial.fy_n[4..44].iter().sum::<f64>() / 40.0;
+    assert!((window.abs() - 20.0).abs() < 1e-3, "window mean {window} N");
     for (i, (a, b)) in raw_trial.fy_n.iter().zip(&zeroed.fy_n).enumerate() {
         assert!(
             (a - b - window).abs() < 1e-3,
