@@ -539,6 +539,71 @@ impl Misfit {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::problem::ProblemSettings;
+    use crate::synth::{record, Recording};
+    use takeoff_model::Model;
+
+    /// The noise floor of a spring–mass record at its truth (1 kHz, 1% BW
+    /// of white noise, 50 ms of flight either side), after `edit` of the
+    /// measurement.
+    fn floor_of(edit: impl Fn(&mut crate::Measurement)) -> (NoiseFloor, f64) {
+        let model = Model::preset("spring-mass").unwrap();
+        let truth = model.defaults();
+        let trial = record(&model, &truth, &Recording::new(9)).unwrap();
+        let mut m = trial.measurement(truth[0], "floor");
+        edit(&mut m);
+        let noise = 0.01 * m.body_weight();
+        let problem =
+            FitProblem::new(model, truth.clone(), &["k"], m, ProblemSettings::DEFAULT).unwrap();
+        let mut p = truth;
+        p.push(0.0);
+        let a = FitArtefacts::at(&problem, &problem.search_from_params(&p));
+        let (f, n) = (a.forces(), problem.n_samples());
+        let rx: Vec<f64> = (0..n).map(|i| f[i].x - problem.fx()[i]).collect();
+        let ry: Vec<f64> = (0..n).map(|i| f[i].y - problem.fy()[i]).collect();
+        (noise_floor(&problem, &rx, &ry), noise)
+    }
+
+    #[test]
+    fn the_floor_of_white_noise_is_its_sd_from_flight_and_contact() {
+        // Source: the recording's known noise, 7.35 N in each component.
+        let (f, noise) = floor_of(|_| {});
+        assert!(
+            (f.sx / noise - 1.0).abs() < 0.2,
+            "sx {} vs {noise} ({})",
+            f.sx,
+            f.source
+        );
+        assert!(
+            (f.sy / noise - 1.0).abs() < 0.2,
+            "sy {} vs {noise} ({})",
+            f.sy,
+            f.source
+        );
+        assert!(!f.source.contains("zero-thresholded"), "{}", f.source);
+    }
+
+    #[test]
+    fn a_zero_thresholded_flight_gives_the_censored_estimate_not_zero() {
+        // The plate's software zeroes everything below 8 N: the flight's Fy
+        // is mostly exact zeros, which must not read as a floor of 0 N
+        // (what the last round's real recordings showed).
+        let (f, noise) = floor_of(|m| {
+            let tc = m.contact_time_s;
+            for (v, &t) in m.fy_n.iter_mut().zip(&m.time_s) {
+                if (t < 0.0 || t > tc) && v.abs() < 8.0 {
+                    *v = 0.0;
+                }
+            }
+        });
+        assert!(f.source.contains("zero-thresholded below"), "{}", f.source);
+        assert!(
+            f.sy > 0.5 * noise && f.sy < 2.0 * noise,
+            "sy {} vs {noise} ({})",
+            f.sy,
+            f.source
+        );
+    }
 
     #[test]
     fn the_pooled_floor_is_the_rms_of_the_two_components() {
