@@ -374,4 +374,36 @@ mod tests {
         // No change, no new parameter: zero.
         assert_eq!(delta_bic(50.0, 3.0, 3.0, 0.0), 0.0);
     }
+
+    #[test]
+    fn significant_refits_rank_first_by_their_delta_bic_then_the_rest() {
+        use super::super::Candidate;
+        use super::rank;
+        let cand = |effect: &str, significant: bool, bic: Option<f64>, screen: f64| {
+            let mut c = Candidate::unscreened(effect);
+            c.significant = significant;
+            c.delta_bic = bic;
+            c.screen_gain = screen;
+            c
+        };
+        let mut cands = vec![
+            cand("e-unrefitted-small", false, None, 0.1),
+            cand("d-refitted", false, Some(-50.0), 0.0),
+            cand("c-significant-weak", true, Some(-12.0), 0.0),
+            cand("b-unrefitted-large", false, None, 0.9),
+            cand("a-significant-strong", true, Some(-80.0), 0.0),
+        ];
+        rank(&mut cands);
+        let order: Vec<&str> = cands.iter().map(|c| c.effect.as_str()).collect();
+        assert_eq!(
+            order,
+            [
+                "a-significant-strong",
+                "c-significant-weak",
+                "d-refitted",
+                "b-unrefitted-large",
+                "e-unrefitted-small"
+            ]
+        );
+    }
 }
