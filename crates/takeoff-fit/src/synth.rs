@@ -358,6 +358,35 @@ pub fn record_with(
     })
 }
 
+/// For the crate's unit tests: the spring–mass model at its defaults
+/// recorded at 1 kHz with 1% BW of white noise (seed `seed`), the recording
+/// changed by `edit`, as a problem with k free, its artefacts at the truth
+/// (no touch-down shift), and the noise SD (N).
+#[cfg(test)]
+pub(crate) fn spring_mass_at_truth(
+    seed: u64,
+    edit: impl Fn(&mut crate::Measurement),
+) -> (crate::FitProblem, crate::FitArtefacts, f64) {
+    let model = Model::preset("spring-mass").unwrap();
+    let truth = model.defaults();
+    let trial = record(&model, &truth, &Recording::new(seed)).unwrap();
+    let mut m = trial.measurement(truth[0], format!("synthetic-{seed}"));
+    edit(&mut m);
+    let noise = 0.01 * m.body_weight();
+    let problem = crate::FitProblem::new(
+        model,
+        truth.clone(),
+        &["k"],
+        m,
+        crate::ProblemSettings::DEFAULT,
+    )
+    .unwrap();
+    let mut p = truth;
+    p.push(0.0);
+    let artefacts = crate::FitArtefacts::at(&problem, &problem.search_from_params(&p));
+    (problem, artefacts, noise)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -90,12 +90,10 @@ impl fmt::Display for Delimiter {
 impl FromStr for Delimiter {
     type Err = String;
     fn from_str(s: &str) -> Result<Delimiter, String> {
-        // A tab typed as itself (`$'\t'` in a shell) is whitespace to trim:
-        // take it before trimming.
-        if s.trim_matches(' ') == "\t" {
-            return Ok(Delimiter::Tab);
-        }
-        match s.trim().to_ascii_lowercase().as_str() {
+        // Trim whitespace but a tab: a tab typed as itself (`$'\t'` in a
+        // shell) is the separator, not padding.
+        let name = s.trim_matches(|c: char| c.is_whitespace() && c != '\t');
+        match name.to_ascii_lowercase().as_str() {
             "comma" | "," => Ok(Delimiter::Comma),
             "tab" | "\\t" | "\t" => Ok(Delimiter::Tab),
             "semicolon" | ";" => Ok(Delimiter::Semicolon),

@@ -592,9 +592,8 @@ mod tests {
             .zip(two.param_ranges())
             .find_map(|(e, r)| e.first_step(&p[r.clone()]));
         assert_eq!(asked, Some(1e-4));
-        let asked = 1e-4;
         let (d, _) = Dynamics::new(two.clone(), p.clone(), false);
-        assert_eq!(OdeSystem::first_step(&d), asked);
+        assert_eq!(OdeSystem::first_step(&d), 1e-4);
         // Closer to an integer than 0.05 the bound grows as (0.05/δ)²:
         // ν = 3.02 gives 1e-4 · 2.5² = 6.25e-4 s.
         two.set(&mut p, "nu", 3.02).unwrap();

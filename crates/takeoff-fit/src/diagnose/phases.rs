@@ -539,25 +539,12 @@ impl Misfit {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::problem::ProblemSettings;
-    use crate::synth::{record, Recording};
-    use takeoff_model::Model;
 
     /// The noise floor of a spring–mass record at its truth (1 kHz, 1% BW
     /// of white noise, 50 ms of flight either side), after `edit` of the
     /// measurement.
     fn floor_of(edit: impl Fn(&mut crate::Measurement)) -> (NoiseFloor, f64) {
-        let model = Model::preset("spring-mass").unwrap();
-        let truth = model.defaults();
-        let trial = record(&model, &truth, &Recording::new(9)).unwrap();
-        let mut m = trial.measurement(truth[0], "floor");
-        edit(&mut m);
-        let noise = 0.01 * m.body_weight();
-        let problem =
-            FitProblem::new(model, truth.clone(), &["k"], m, ProblemSettings::DEFAULT).unwrap();
-        let mut p = truth;
-        p.push(0.0);
-        let a = FitArtefacts::at(&problem, &problem.search_from_params(&p));
+        let (problem, a, noise) = crate::synth::spring_mass_at_truth(9, edit);
         let (f, n) = (a.forces(), problem.n_samples());
         let rx: Vec<f64> = (0..n).map(|i| f[i].x - problem.fx()[i]).collect();
         let ry: Vec<f64> = (0..n).map(|i| f[i].y - problem.fy()[i]).collect();

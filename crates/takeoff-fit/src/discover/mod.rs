@@ -785,9 +785,6 @@ fn summary(m: &MissingForce, noise_n: f64) -> String {
 mod tests {
     use super::*;
     use crate::fit::FitArtefacts;
-    use crate::problem::ProblemSettings;
-    use crate::synth::{record, Recording};
-    use takeoff_model::Model;
 
     #[test]
     fn lag1_is_the_sample_autocorrelation_by_hand() {
@@ -807,20 +804,11 @@ mod tests {
     /// The spring–mass problem at its truth on a 1 kHz recording with 1% BW
     /// of white noise, with `extra` (N, at stance time t) added to Fy.
     fn at_truth(extra: impl Fn(f64) -> f64) -> (FitProblem, FitArtefacts, f64) {
-        let model = Model::preset("spring-mass").unwrap();
-        let truth = model.defaults();
-        let trial = record(&model, &truth, &Recording::new(5)).unwrap();
-        let mut m = trial.measurement(truth[0], "synthetic-5");
-        for (f, &t) in m.fy_n.iter_mut().zip(&m.time_s) {
-            *f += extra(t);
-        }
-        let noise = 0.01 * truth[0] * takeoff_model::GRAVITY;
-        let problem =
-            FitProblem::new(model, truth.clone(), &["k"], m, ProblemSettings::DEFAULT).unwrap();
-        let mut p = truth;
-        p.push(0.0);
-        let artefacts = FitArtefacts::at(&problem, &problem.search_from_params(&p));
-        (problem, artefacts, noise)
+        crate::synth::spring_mass_at_truth(5, |m| {
+            for (f, &t) in m.fy_n.iter_mut().zip(&m.time_s) {
+                *f += extra(t);
+            }
+        })
     }
 
     #[test]
