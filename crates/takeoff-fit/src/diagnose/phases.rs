@@ -131,6 +131,17 @@ const ASSUMED_LAG1_1KHZ: f64 = 0.2;
 /// neighbourhood, not other stances of a long record.
 const FLIGHT_REACH_S: f64 = 0.3;
 
+/// An RMSE within this factor of the noise floor is "at the floor" (15%:
+/// the spread of a noise SD estimated from a few hundred samples, and of the
+/// floor's own estimate).
+pub(super) const NEAR_FLOOR: f64 = 1.15;
+
+/// Whether an RMSE of `rmse` N is at a noise floor of `noise` N
+/// ([`NEAR_FLOOR`]).
+pub(super) fn near_floor(rmse: f64, noise: f64) -> bool {
+    rmse <= NEAR_FLOOR * noise
+}
+
 /// One component's flight estimate.
 struct FlightEstimate {
     sd: f64,
@@ -524,7 +535,7 @@ impl Misfit {
                 .contact_time_s
                 .map(|c| c + params[problem.model().len()] - result.measured_contact_time_s),
         };
-        let fits_to_noise = white.white && result.rmse_n <= 1.15 * noise;
+        let fits_to_noise = white.white && near_floor(result.rmse_n, noise);
         Misfit {
             noise,
             noise_source,
@@ -601,5 +612,236 @@ mod tests {
             source: String::new(),
         };
         assert!((f.pooled() - 12.5f64.sqrt()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_phases_are_the_first_40_ms_the_last_30_ms_and_between() {
+        // Source: by hand. A 150 ms contact: passive to 40 ms, late from
+        // 120 ms to the end of the record plus 1 s.
+        let b = phase_bounds(0.150, 0.040, 0.030, 0.2);
+        assert_eq!(b[0], ("passive", f64::NEG_INFINITY, 0.040));
+        assert_eq!(b[1], ("active", 0.040, 0.150 - 0.030));
+        assert_eq!(b[2], ("late", 0.150 - 0.030, 1.2));
+        // A 60 ms contact: the passive phase is at most a third of it (20 ms).
+        let b = phase_bounds(0.060, 0.040, 0.030, 0.1);
+        assert_eq!(b[0].2, 0.020);
+        assert_eq!(b[1], ("active", 0.020, 0.060 - 0.030));
+        // 45 ms: the late phase would start before the passive one ends.
+        let b = phase_bounds(0.045, 0.040, 0.030, 0.1);
+        assert_eq!(b[1], ("active", 0.015, 0.015));
+        assert_eq!(b[2].1, 0.015);
+    }
+
+    /// A passive peak of 1500 N (SD 4 ms) at 15 ms on a half-sine of 2000 N
+    /// over a 200 ms contact, sampled at 1 kHz from 20 ms before touch-down.
+    fn two_peaks() -> (Vec<f64>, Vec<f64>) {
+        let t: Vec<f64> = (-20..=200).map(|i| i as f64 * 1e-3).collect();
+        let fy = t
+            .iter()
+            .map(|&t| {
+                if t < 0.0 {
+                    0.0
+                } else {
+                    1500.0 * (-0.5 * ((t - 0.015) / 0.004).powi(2)).exp()
+                        + 2000.0 * (std::f64::consts::PI * t / 0.2).sin()
+                }
+            })
+            .collect();
+        (t, fy)
+    }
+
+    #[test]
+    fn the_peaks_are_the_impact_and_the_active_maximum_after_its_trough() {
+        // Source: the curve's own maxima. The impact sums to 1500 + 2000
+        // sin(0.075 π) = 1966.9 N at the 15 ms sample (the rising half-sine
+        // moves the continuous maximum some 0.1 ms later); the active peak is
+        // 2000 N at 100 ms.
+        let (t, fy) = two_peaks();
+        let (passive, active) = model_peaks(&t, &fy, 0.040, 0.2, 1e-3);
+        let p = passive.expect("the model's impact peak");
+        assert!((p[0] - 1966.9).abs() < 0.1, "{p:?}");
+        assert!((p[1] - 0.015).abs() < 1e-12, "{p:?}");
+        assert!((active[0] - 2000.0).abs() < 1e-9, "{active:?}");
+        assert!((active[1] - 0.100).abs() < 1e-12, "{active:?}");
+        // The measured detector (noise 5 N, body weight 735 N) sees the same.
+        let (passive, active) = peaks_of(&t, &fy, 0.040, 0.2, Some((5.0, 735.0)), 1e-3);
+        let p = passive.expect("the record's impact peak");
+        assert!((p[1] - 0.015).abs() < 0.002, "{p:?}");
+        assert!((p[0] / 1966.9 - 1.0).abs() < 0.02, "{p:?}");
+        assert!((active[1] - 0.100).abs() < 1e-12, "{active:?}");
+        // A half-sine alone has no impact; its only peak is the active one.
+        let plain: Vec<f64> = t
+            .iter()
+            .map(|&t| 2000.0 * (std::f64::consts::PI * t.max(0.0) / 0.2).sin())
+            .collect();
+        let (passive, active) = model_peaks(&t, &plain, 0.040, 0.2, 1e-3);
+        assert_eq!(passive, None);
+        assert!((active[1] - 0.100).abs() < 1e-12, "{active:?}");
+    }
+
+    /// (x, y) turned by `deg` away from the vertical: the angle atan2(x, y)
+    /// grows by `deg`.
+    fn turned(x: f64, y: f64, deg: f64) -> Vec2 {
+        let (s, c) = deg.to_radians().sin_cos();
+        Vec2::new(x * c + y * s, y * c - x * s)
+    }
+
+    #[test]
+    fn the_phase_statistics_of_a_known_offset_and_a_known_turn() {
+        // Source: by hand. A model 5 N above the measured Fy everywhere: in
+        // every phase the Fy bias and RMS are 5 N, the impulse error
+        // 5 N × n × dt, the share of the squared error n / N; Fx is exact.
+        let (problem, _, _) = crate::synth::spring_mass_at_truth(9, |_| {});
+        let opts = DiagnoseOptions::new(1);
+        let (fx, fy) = (problem.fx(), problem.fy());
+        let n = problem.n_samples();
+        let dt = problem.measurement().dt();
+        let f: Vec<Vec2> = (0..n).map(|i| Vec2::new(fx[i], fy[i] + 5.0)).collect();
+        let stats = phases(&problem, &f, &opts);
+        assert_eq!(stats.len(), 6);
+        let total: usize = stats.iter().filter(|s| s.component == "fy").map(|s| s.n).sum();
+        assert_eq!(total, n);
+        for s in &stats {
+            if s.component == "fy" {
+                assert!((s.bias_n - 5.0).abs() < 1e-9, "{s:?}");
+                assert!((s.rms_n - 5.0).abs() < 1e-9, "{s:?}");
+                let impulse = 5.0 * s.n as f64 * dt;
+                assert!((s.impulse_error_ns - impulse).abs() < 1e-9, "{s:?}");
+                assert!((s.share - s.n as f64 / n as f64).abs() < 1e-12, "{s:?}");
+            } else {
+                assert!(s.bias_n.abs() < 1e-12 && s.rms_n.abs() < 1e-12, "{s:?}");
+                assert_eq!(s.share, 0.0);
+            }
+        }
+        // The force turned by 2° where the measured force exceeds 0.2 BW and
+        // by 20° where it does not: the direction error counts only the
+        // former, 2° in every phase that has such samples.
+        let bw = problem.body_weight();
+        let f: Vec<Vec2> = (0..n)
+            .map(|i| {
+                let big = fx[i].hypot(fy[i]) > 0.2 * bw;
+                turned(fx[i], fy[i], if big { 2.0 } else { 20.0 })
+            })
+            .collect();
+        let stats = phases(&problem, &f, &opts);
+        let mut seen = 0;
+        for s in &stats {
+            match (s.component.as_str(), s.direction_error_deg) {
+                ("fx", Some(d)) => {
+                    assert!((d - 2.0).abs() < 1e-9, "{s:?}");
+                    seen += 1;
+                }
+                ("fy", d) => assert_eq!(d, None),
+                _ => {}
+            }
+        }
+        assert!(seen >= 2, "{stats:?}");
+    }
+
+    #[test]
+    fn a_fit_at_the_truth_fits_to_the_noise_and_one_with_a_missing_force_does_not() {
+        // Source: recovery of a known truth. At 1% BW of white noise the
+        // refitted spring–mass model leaves a white residual at the floor;
+        // a 400 N bump the model lacks leaves structure far above it.
+        let opts = DiagnoseOptions::new(4);
+        for (bump, expected) in [(0.0, true), (400.0, false)] {
+            let (problem, _, _) = crate::synth::spring_mass_at_truth(4, |m| {
+                for (f, &t) in m.fy_n.iter_mut().zip(&m.time_s) {
+                    *f += bump * (-0.5 * ((t - 0.06) / 0.012).powi(2)).exp();
+                }
+            });
+            let out = crate::fit(&problem, &opts.fit, &|_| {});
+            let misfit = Misfit::of(&problem, &out.result, &out.artefacts, &opts);
+            assert_eq!(
+                misfit.fits_to_noise, expected,
+                "bump {bump} N: RMSE {} N, floor {} N, white {}",
+                out.result.rmse_n, misfit.noise, misfit.white.white
+            );
+        }
+    }
+
+    #[test]
+    fn an_rmse_is_at_the_floor_within_fifteen_percent() {
+        // Source: NEAR_FLOOR = 1.15; a 10 N floor.
+        assert!(near_floor(11.49, 10.0));
+        assert!(!near_floor(11.51, 10.0));
+        assert!(near_floor(3.0, 10.0));
+    }
+
+    /// Residuals of `n` samples of white noise of SD `sd` (N), seed `seed`.
+    fn white(n: usize, sd: f64, seed: u64) -> Vec<f64> {
+        use rand::SeedableRng;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        (0..n).map(|_| sd * crate::synth::normal(&mut rng)).collect()
+    }
+
+    fn flight_of(sd: f64) -> Option<FlightEstimate> {
+        Some(FlightEstimate {
+            sd,
+            weight: 100.0,
+            lag1: Some(0.0),
+            words: "flight".into(),
+        })
+    }
+
+    #[test]
+    fn flight_and_contact_are_combined_only_within_a_factor_two() {
+        // Source: by hand, the rule of `component_floor`: the logarithms
+        // weighted 100 : 0.2 × 500 when the two agree within a factor 2,
+        // else the in-contact estimate alone.
+        let r = white(500, 14.0, 1);
+        let measured: Vec<f64> = (0..500).map(|i| 1000.0 + 0.123 * i as f64).collect();
+        let c = stats::noise_from_residual_second_differences(&r, 0.0);
+        assert!((c / 14.0 - 1.0).abs() < 0.15, "{c}");
+        let combined = |f: f64| ((100.0 * f.ln() + 100.0 * c.ln()) / 200.0).exp();
+        for f in [10.0, 0.51 * c, 1.99 * c] {
+            let (sd, words) = component_floor(flight_of(f), &r, &measured, "", 1e-3);
+            assert!((sd - combined(f)).abs() < 1e-9 * sd, "{f}: {sd} ({words})");
+            assert!(words.contains("weighted 100:100"), "{words}");
+        }
+        for f in [0.49 * c, 2.01 * c] {
+            let (sd, words) = component_floor(flight_of(f), &r, &measured, "", 1e-3);
+            assert_eq!(sd, c, "{f}: {words}");
+            assert!(words.contains("not used"), "{words}");
+        }
+        // No flight: the in-contact estimate, with the plate's assumed colour.
+        let (sd, words) = component_floor(None, &r, &measured, "no flight", 1e-3);
+        let rho = ASSUMED_LAG1_1KHZ;
+        assert_eq!(sd, stats::noise_from_residual_second_differences(&r, rho));
+        assert!(words.contains("assumed plate lag-1 0.20"), "{words}");
+    }
+
+    #[test]
+    fn the_values_resolution_bounds_the_floor_from_below() {
+        // Source: quantisation noise of a step q has SD q/√12. Values in
+        // steps of 5 N: at least 1.443 N.
+        let measured: Vec<f64> = (0..500).map(|i| 5.0 * (200 + i % 37) as f64).collect();
+        let q = 5.0 / 12f64.sqrt();
+        let (sd, words) = component_floor(None, &white(500, 0.5, 2), &measured, "", 1e-3);
+        assert!((sd - q).abs() < 1e-12, "{sd} ({words})");
+        assert!(words.starts_with("the resolution of the values"), "{words}");
+        // Noise above the resolution is the floor itself.
+        let r = white(500, 3.0, 3);
+        let (sd, _) = component_floor(None, &r, &measured, "", 1e-3);
+        let c = stats::noise_from_residual_second_differences(&r, ASSUMED_LAG1_1KHZ);
+        assert!(c > q);
+        assert_eq!(sd, c);
+    }
+
+    #[test]
+    fn a_side_of_the_flight_too_short_to_detrend_is_taken_about_the_mean() {
+        // Source: by hand. A plate offset of 50 N with 1 N of noise: 40
+        // samples after the contact, 2 before (too few to fit a line). Both
+        // sides' residuals are about 1 N; taken about −mean they would be
+        // 100 N (what a sign error makes of them).
+        let noise = white(42, 1.0, 4);
+        let t: Vec<f64> = (0..42)
+            .map(|i| if i < 2 { -0.05 + 0.001 * i as f64 } else { 0.2 + 0.001 * i as f64 })
+            .collect();
+        let v: Vec<f64> = noise.iter().map(|e| 50.0 + e).collect();
+        let before: Vec<bool> = t.iter().map(|t| *t < 0.0).collect();
+        let f = flight_estimate(&t, &v, &before, None).expect("42 flight samples");
+        assert!(f.sd > 0.7 && f.sd < 1.3, "{}", f.sd);
+        assert_eq!(f.weight, 42.0);
     }
 }

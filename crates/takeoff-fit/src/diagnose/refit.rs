@@ -186,7 +186,7 @@ pub(super) fn judge(
     let after = &r1.result;
     // Residuals are in body weights × weights; the noise floor in newtons.
     let noise_w = noise / full.body_weight();
-    let dbn = (ssr1 - ssr0) / (noise_w * noise_w).max(1e-300) + q * (m as f64).ln();
+    let dbn = delta_bic_at_noise(ssr0, ssr1, noise_w, q, m);
     // The rule's ΔBIC: the residual's own variance and its effective samples.
     // A lag-1 above exp(−dt/5 ms) is the shape of a misfit, not a process
     // whose correlation length these samples can measure: it is counted as a
@@ -197,13 +197,12 @@ pub(super) fn judge(
     let n_eff = stats::effective_samples(n1, w1.lag1_fx.min(rho_max))
         + stats::effective_samples(n1, w1.lag1_fy.min(rho_max));
     let dbe = delta_bic(n_eff, ssr0, ssr1, q);
-    let near_floor = after.rmse_n <= 1.15 * noise;
-    let min_gain = if near_floor {
-        opts.min_gain * noise
-    } else {
-        opts.min_gain_share * result.rmse_n
-    };
-    let gain = result.rmse_n - after.rmse_n;
+    let practical = PracticalGain::of(result.rmse_n, after.rmse_n, noise, opts);
+    let PracticalGain {
+        gain,
+        min_gain,
+        near_floor,
+    } = practical;
     // Identified and interior.
     let specs = full.model().params();
     let mut weak = Vec::new();
@@ -265,7 +264,7 @@ pub(super) fn judge(
     cand.identified = Some(weak.is_empty());
     cand.signature_present = present;
     let bic_ok = dbe < opts.bic_threshold;
-    let gain_ok = gain >= min_gain;
+    let gain_ok = practical.ok();
     // Parameters on a bound or not identified are reported (their values
     // are not findings); they bar significance when the effect has no
     // physical signature to check (the gain is then the only evidence).
@@ -316,6 +315,49 @@ pub(super) fn judge(
         }
     );
     cand.refit = Some(Box::new(r1));
+}
+
+/// The practical-gain rule of [`judge`]: the RMSE must fall by at least
+/// `min_gain_share` of it (5%), or by `min_gain` of the noise floor (3%)
+/// when the refit brings it to the floor ([`super::phases::near_floor`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct PracticalGain {
+    /// How far the RMSE falls (N).
+    pub gain: f64,
+    /// How far it must fall (N).
+    pub min_gain: f64,
+    /// The refit's RMSE is at the noise floor.
+    pub near_floor: bool,
+}
+
+impl PracticalGain {
+    /// The rule for an RMSE going from `rmse0` to `rmse1` (N) over a noise
+    /// floor of `noise` (N).
+    pub(super) fn of(rmse0: f64, rmse1: f64, noise: f64, opts: &DiagnoseOptions) -> PracticalGain {
+        let near_floor = super::phases::near_floor(rmse1, noise);
+        let min_gain = if near_floor {
+            opts.min_gain * noise
+        } else {
+            opts.min_gain_share * rmse0
+        };
+        PracticalGain {
+            gain: rmse0 - rmse1,
+            min_gain,
+            near_floor,
+        }
+    }
+
+    /// Whether the fall meets the rule.
+    pub(super) fn ok(&self) -> bool {
+        self.gain >= self.min_gain
+    }
+}
+
+/// The ΔBIC reported as `delta_bic_noise`: the variance taken as the noise
+/// floor's `sigma²` (in the residuals' units) and every one of the `m`
+/// residuals counted, (SSR₁ − SSR₀)/σ² + q ln m.
+pub(super) fn delta_bic_at_noise(ssr0: f64, ssr1: f64, sigma: f64, q: f64, m: usize) -> f64 {
+    (ssr1 - ssr0) / (sigma * sigma).max(1e-300) + q * (m as f64).ln()
 }
 
 /// The change of the Bayesian information criterion when a candidate adds

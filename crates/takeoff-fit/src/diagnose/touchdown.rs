@@ -124,8 +124,7 @@ pub(super) fn touchdown_state(
         // for something else (on a Fukuchi heel strike, 0.95 → 1.47 m).
         let leg_plausible = cand.refit.as_ref().is_none_or(|r| {
             let l = r.result.parameters.value(LEG).unwrap_or(given.leg_length_m);
-            !names.contains(&LEG)
-                || (l - given.leg_length_m).abs() <= LEG_SHARE * given.leg_length_m
+            !names.contains(&LEG) || leg_within_share(l, given.leg_length_m)
         });
         if !leg_plausible {
             continue;
@@ -158,7 +157,11 @@ pub(super) fn touchdown_state(
     cand.screen_gain = (baseline.r0.norm_squared() - ssr1) / baseline.sigma2;
     cand.score = cand.screen_gain.max(0.0);
     cand.score_p = crate::stats::chi2_sf(cand.score, cand.fitted.len() as f64);
-    let miss = contact_miss(problem, result);
+    let miss = contact_miss(
+        result.measured_contact_time_s,
+        result.model_summary.contact_time_s,
+        problem.measurement().dt(),
+    );
     cand.signature_present = !td.consistent || miss.is_some();
     // A freed value on its bound is not identified: the touch-down state
     // then stands in for something else (on `fixtures/hidden/cop-shift` vy
@@ -172,12 +175,8 @@ pub(super) fn touchdown_state(
                 .filter(|(n, v)| {
                     // On a bound, or outside the declared typical range (vy
                     // −1.5 to +0.5 m/s, α0 50–80°): not a state a video misses.
-                    let typical = TOUCHDOWN_PARAMS
-                        .iter()
-                        .find(|s| s.name == n.as_str())
-                        .map(|s| s.typical);
                     r.result.parameters.get(n).is_some_and(|p| p.at_bound)
-                        || typical.is_some_and(|(lo, hi)| *v < lo || *v > hi)
+                        || outside_typical(n, *v)
                 })
                 .map(|(n, _)| n.clone())
                 .collect()
@@ -195,13 +194,27 @@ pub(super) fn touchdown_state(
 }
 
 /// The fitted contact time's miss (model − measured, s), when it exceeds the
-/// rule of the module docs.
-fn contact_miss(problem: &FitProblem, result: &FitResult) -> Option<f64> {
-    let tc = result.measured_contact_time_s;
-    let model = result.model_summary.contact_time_s?;
-    let d = model - tc;
-    let limit = (CONTACT_MISS_SHARE * tc).max(CONTACT_MISS_SAMPLES * problem.measurement().dt());
+/// rule of the module docs: `tc` measured, `model` the fitted model's (none
+/// when it did not take off), sampled every `dt` s.
+fn contact_miss(tc: f64, model: Option<f64>, dt: f64) -> Option<f64> {
+    let d = model? - tc;
+    let limit = (CONTACT_MISS_SHARE * tc).max(CONTACT_MISS_SAMPLES * dt);
     (d.abs() > limit).then_some(d)
+}
+
+/// Whether a refitted leg length `fitted` lies within [`LEG_SHARE`] of the
+/// `given` one (m).
+fn leg_within_share(fitted: f64, given: f64) -> bool {
+    (fitted - given).abs() <= LEG_SHARE * given
+}
+
+/// Whether the touch-down value `v` of parameter `name` lies outside the
+/// typical range the model declares for it (false for other parameters).
+fn outside_typical(name: &str, v: f64) -> bool {
+    TOUCHDOWN_PARAMS
+        .iter()
+        .find(|s| s.name == name)
+        .is_some_and(|s| v < s.typical.0 || v > s.typical.1)
 }
 
 /// The candidate's explanation, from the numbers.
@@ -279,5 +292,75 @@ fn short(v: f64) -> String {
         format!("{v:.1}")
     } else {
         format!("{v:.3}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_contact_time_misses_by_more_than_one_and_a_half_percent_and_two_samples() {
+        // Source: by hand. A 120 ms contact at 1 kHz: 1.5% is 1.8 ms, two
+        // samples 2 ms, so the limit is 2 ms.
+        assert_eq!(contact_miss(0.120, Some(0.1219), 0.001), None);
+        let m = contact_miss(0.120, Some(0.1221), 0.001).expect("2.1 ms is a miss");
+        assert!((m - 0.0021).abs() < 1e-12, "{m}");
+        let m = contact_miss(0.120, Some(0.1179), 0.001).expect("−2.1 ms too");
+        assert!((m + 0.0021).abs() < 1e-12, "{m}");
+        // At 300 Hz two samples are 6.67 ms.
+        assert_eq!(contact_miss(0.120, Some(0.1265), 1.0 / 300.0), None);
+        assert!(contact_miss(0.120, Some(0.1268), 1.0 / 300.0).is_some());
+        // A 300 ms stance at 1 kHz: 1.5% is 4.5 ms, more than two samples.
+        assert_eq!(contact_miss(0.300, Some(0.3044), 0.001), None);
+        assert!(contact_miss(0.300, Some(0.3046), 0.001).is_some());
+        // A model that did not take off has no contact time to miss.
+        assert_eq!(contact_miss(0.120, None, 0.001), None);
+    }
+
+    #[test]
+    fn a_freed_leg_length_is_kept_within_ten_percent_of_the_given_one() {
+        // Source: LEG_SHARE = 10%; a 0.95 m leg: 0.855–1.045 m.
+        assert!(leg_within_share(1.04, 0.95));
+        assert!(leg_within_share(0.86, 0.95));
+        assert!(!leg_within_share(1.05, 0.95));
+        assert!(!leg_within_share(0.85, 0.95));
+        // (A Fukuchi heel strike's 0.95 → 1.47 m, module docs.)
+        assert!(!leg_within_share(1.47, 0.95));
+    }
+
+    #[test]
+    fn a_freed_state_outside_its_typical_range_is_flagged() {
+        // Source: the model's declared typical ranges (takeoff_model
+        // TOUCHDOWN_PARAMS): α0 50–80°, vy −1.5 to +0.5 m/s.
+        assert!(outside_typical(ALPHA, 49.9));
+        assert!(!outside_typical(ALPHA, 50.1));
+        assert!(!outside_typical(ALPHA, 79.9));
+        assert!(outside_typical(ALPHA, 80.1));
+        assert!(outside_typical(VY, -1.6));
+        assert!(!outside_typical(VY, -1.4));
+        assert!(!outside_typical(VY, 0.4));
+        assert!(outside_typical(VY, 0.6));
+        // Not a touch-down parameter: nothing to be outside of.
+        assert!(!outside_typical("k_N_per_m", 1e9));
+    }
+
+    #[test]
+    fn the_given_values_are_the_sidecar_s_and_the_leg_length_the_inputs() {
+        // The values a freed parameter is quoted against in the explanation.
+        let (problem, _, _) = crate::synth::spring_mass_at_truth(3, |_| {});
+        let given = Given {
+            vx_m_s: 9.5,
+            vy_m_s: -0.3,
+            leg_length_m: 1.04,
+            angle_of_attack_deg: 61.0,
+        };
+        let td = check(problem.measurement(), &given, &Default::default());
+        assert_eq!(problem_given(&td, ALPHA), Some(61.0));
+        assert_eq!(problem_given(&td, VY), Some(-0.3));
+        assert_eq!(problem_given(&td, LEG), Some(1.04));
+        assert_eq!(problem_given(&td, "k_N_per_m"), None);
+        assert_eq!(short(123.456), "123.5");
+        assert_eq!(short(-0.30012), "-0.300");
     }
 }
