@@ -22,10 +22,9 @@ pub(super) fn explain(
     let bounds = phase_bounds(tc, opts.passive_s, opts.late_s, *t.last().unwrap_or(&0.0));
     // With the best step δ = −gᵀr/gᵀg along the effect's sensitivity, each
     // phase × component loses −2δ Σ g r − δ² Σ g² of squared error: its share
-    // of the total loss (gᵀr)²/gᵀg says where the effect helps.
+    // of what the phases that gain lose says where the effect helps.
     let gg = g.norm_squared().max(1e-300);
     let delta = -g.dot(r) / gg;
-    let total = (g.dot(r) * g.dot(r) / gg).max(1e-300);
     let mut gains = Vec::new();
     for (name, a, b) in bounds {
         for (comp, off) in [("fx", 0usize), ("fy", n)] {
@@ -34,7 +33,7 @@ pub(super) fn explain(
                 gr += g[off + i] * r[off + i];
                 g2 += g[off + i] * g[off + i];
             }
-            gains.push((name, comp, (-2.0 * delta * gr - delta * delta * g2) / total));
+            gains.push((name, comp, -2.0 * delta * gr - delta * delta * g2));
         }
     }
     // Shares of the phases where the effect helps (some phases may lose).
@@ -211,5 +210,106 @@ pub(super) fn verdict(
             noise,
             if white { "" } else { ", residual not white" }
         ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::phases::{PeakErrors, PhaseStats};
+    use super::*;
+
+    /// A phase row with the given bias and RMS (N).
+    fn row(phase: &str, component: &str, from_s: f64, to_s: f64, bias_n: f64) -> PhaseStats {
+        PhaseStats {
+            phase: phase.into(),
+            component: component.into(),
+            from_s,
+            to_s,
+            n: 10,
+            bias_n,
+            rms_n: 2.0 * bias_n.abs(),
+            share: 0.5,
+            impulse_error_ns: 0.0,
+            direction_error_deg: None,
+        }
+    }
+
+    #[test]
+    fn a_sensitivity_that_meets_the_residual_in_one_phase_holds_all_of_it_there() {
+        // Source: by hand. The sensitivity g is 1 on Fy in the active phase
+        // and 0 elsewhere, the residual r = −3 g: the best step removes all
+        // of it, and all of it is in Fy active.
+        let (problem, _, _) = crate::synth::spring_mass_at_truth(2, |_| {});
+        let opts = DiagnoseOptions::new(1);
+        let n = problem.n_samples();
+        let t = problem.times();
+        let tc = problem.measurement().contact_time_s;
+        let [_, (_, a, b), _] = phase_bounds(tc, opts.passive_s, opts.late_s, t[n - 1]);
+        let mut g = DVector::zeros(2 * n);
+        for i in (0..n).filter(|&i| t[i] >= a && t[i] < b) {
+            g[n + i] = 1.0;
+        }
+        let r = -3.0 * &g;
+        let bw = problem.body_weight();
+        let phases = [
+            row("passive", "fy", -0.05, a, 10.0),
+            row("active", "fy", a, b, -0.1 * bw),
+            row("active", "fx", a, b, 5.0),
+        ];
+        let peaks = PeakErrors {
+            measured_passive: None,
+            model_passive: None,
+            measured_active: [2.0 * bw, 0.1],
+            model_active: [2.0 * bw, 0.1],
+            contact_time_error_s: None,
+        };
+        let effect = problem.model().effects()[0].clone();
+        let words = explain(&problem, effect.as_ref(), &g, &r, &phases, &peaks, &opts);
+        let head = format!(
+            "Fy in the active phase ({:.0}-{:.0} ms) holds 100% of what it can explain: there the model is too low by 0.10 BW on average (RMS 0.20 BW)",
+            a * 1e3,
+            b * 1e3
+        );
+        assert!(words.starts_with(&head), "{words}");
+        // A sensitivity that nowhere meets the residual explains nothing.
+        let words = explain(
+            &problem,
+            effect.as_ref(),
+            &g,
+            &(0.0 * &r),
+            &phases,
+            &peaks,
+            &opts,
+        );
+        assert!(
+            words.starts_with("its sensitivity does not meet the residual"),
+            "{words}"
+        );
+    }
+
+    #[test]
+    fn a_value_the_judgement_set_aside_is_not_named_again_as_not_identified() {
+        // A refit of k whose verdict is "not identified": named once.
+        let (problem, _, _) = crate::synth::spring_mass_at_truth(2, |_| {});
+        let mut out = crate::fit(&problem, &crate::FitOptions::new(2), &|_| {});
+        let k = problem.model().params()[0].name;
+        out.result.identifiability.set(
+            k,
+            crate::identifiability::ParamVerdict {
+                verdict: crate::identifiability::Verdict::NotIdentified,
+                reason: String::new(),
+            },
+        );
+        let mut c = Candidate::unscreened("an-effect");
+        c.fitted = vec![(k.to_string(), 1.0)];
+        c.refit = Some(Box::new(out));
+        let named =
+            |c: &Candidate| finish_explanation(c, 5.0).contains("the record does not determine");
+        assert!(named(&c));
+        // Already said by the judgement, either way: not repeated.
+        c.judgement = format!("{k} on its bound: these values are not findings");
+        assert!(!named(&c), "{}", finish_explanation(&c, 5.0));
+        c.judgement = format!("{k} not identified (Jacobian interval wider than half its bounds)");
+        assert!(!named(&c), "{}", finish_explanation(&c, 5.0));
     }
 }

@@ -699,7 +699,11 @@ mod tests {
         let f: Vec<Vec2> = (0..n).map(|i| Vec2::new(fx[i], fy[i] + 5.0)).collect();
         let stats = phases(&problem, &f, &opts);
         assert_eq!(stats.len(), 6);
-        let total: usize = stats.iter().filter(|s| s.component == "fy").map(|s| s.n).sum();
+        let total: usize = stats
+            .iter()
+            .filter(|s| s.component == "fy")
+            .map(|s| s.n)
+            .sum();
         assert_eq!(total, n);
         for s in &stats {
             if s.component == "fy" {
@@ -772,7 +776,9 @@ mod tests {
     fn white(n: usize, sd: f64, seed: u64) -> Vec<f64> {
         use rand::SeedableRng;
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        (0..n).map(|_| sd * crate::synth::normal(&mut rng)).collect()
+        (0..n)
+            .map(|_| sd * crate::synth::normal(&mut rng))
+            .collect()
     }
 
     fn flight_of(sd: f64) -> Option<FlightEstimate> {
@@ -836,7 +842,13 @@ mod tests {
         // 100 N (what a sign error makes of them).
         let noise = white(42, 1.0, 4);
         let t: Vec<f64> = (0..42)
-            .map(|i| if i < 2 { -0.05 + 0.001 * i as f64 } else { 0.2 + 0.001 * i as f64 })
+            .map(|i| {
+                if i < 2 {
+                    -0.05 + 0.001 * i as f64
+                } else {
+                    0.2 + 0.001 * i as f64
+                }
+            })
             .collect();
         let v: Vec<f64> = noise.iter().map(|e| 50.0 + e).collect();
         let before: Vec<bool> = t.iter().map(|t| *t < 0.0).collect();

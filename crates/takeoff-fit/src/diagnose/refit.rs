@@ -390,7 +390,49 @@ pub(super) fn rank(cands: &mut [Candidate]) {
 
 #[cfg(test)]
 mod tests {
-    use super::delta_bic;
+    use super::{delta_bic, delta_bic_at_noise, PracticalGain};
+    use crate::DiagnoseOptions;
+
+    #[test]
+    fn the_practical_gain_is_5_percent_of_the_rmse_or_3_percent_of_the_floor_at_it() {
+        // Source: by hand, the defaults min_gain_share 5%, min_gain 3%.
+        let opts = DiagnoseOptions::new(1);
+        let of = |a: f64, b: f64| PracticalGain::of(a, b, 5.0, &opts);
+        // Far from a 5 N floor: 5% of 40 N is 2 N.
+        let far = of(40.0, 30.0);
+        assert!(!far.near_floor);
+        assert!((far.min_gain - 2.0).abs() < 1e-12 && (far.gain - 10.0).abs() < 1e-12);
+        assert!(far.ok());
+        assert!(of(40.0, 37.99).ok());
+        assert!(!of(40.0, 38.01).ok());
+        // To 5.74 N, within 15% of the floor: 3% of 5 N = 0.15 N, not 5% of
+        // the RMSE (0.29 N).
+        let at = of(5.90, 5.74);
+        assert!(
+            at.near_floor && (at.min_gain - 0.15).abs() < 1e-12,
+            "{at:?}"
+        );
+        assert!(at.ok());
+        assert!(!of(5.88, 5.74).ok());
+        // To 5.76 N the refit is not at the floor: 5% of 6 N = 0.3 N.
+        let above = of(6.0, 5.76);
+        assert!(
+            !above.near_floor && (above.min_gain - 0.3).abs() < 1e-12,
+            "{above:?}"
+        );
+        assert!(!above.ok());
+    }
+
+    #[test]
+    fn the_delta_bic_at_the_noise_floor_counts_every_residual() {
+        // Source: by hand. SSR 2 → 1.5 at σ = 0.1: −0.5/0.01 = −50, plus
+        // 2 ln 100 = 9.2103 for two parameters and 100 residuals.
+        let d = delta_bic_at_noise(2.0, 1.5, 0.1, 2.0, 100);
+        assert!((d - (-50.0 + 2.0 * 100f64.ln())).abs() < 1e-12, "{d}");
+        assert!((d + 40.7897).abs() < 1e-4, "{d}");
+        // No change: the penalty alone.
+        assert!((delta_bic_at_noise(1.0, 1.0, 0.1, 1.0, 50) - 50f64.ln()).abs() < 1e-12);
+    }
 
     #[test]
     fn delta_bic_adds_the_penalty_of_the_new_parameters() {

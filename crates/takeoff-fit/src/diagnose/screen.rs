@@ -205,6 +205,18 @@ fn score(
     );
 }
 
+/// The screen's GA: 24 individuals, at most 12 generations, stopped after 6
+/// without gain (at most 312 evaluations a candidate, against the fit's
+/// 100 × 40), with the fit's other settings.
+fn screen_ga(fit: &ga::GaSettings) -> ga::GaSettings {
+    ga::GaSettings {
+        population: 24,
+        generations: 12,
+        stall_generations: 6,
+        ..*fit
+    }
+}
+
 /// A small GA over the effect's own parameters of `me`, from `base` with
 /// every other parameter held: the best point (all parameters) and its cost
 /// at the fit's tolerances.
@@ -219,12 +231,7 @@ fn own_parameters(
     let sub = problem
         .with_model(me.clone(), base.to_vec(), &e_params)
         .ok()?;
-    let settings = ga::GaSettings {
-        population: 24,
-        generations: 12,
-        stall_generations: 6,
-        ..opts.fit.ga
-    };
+    let settings = screen_ga(&opts.fit.ga);
     let start_genes = sub.genes_from_search(&sub.search_from_params(base));
     let out = ga::run(&sub, &settings, seed, Some(&start_genes), &|_, _| {});
     let best = &out.population[0];
@@ -232,4 +239,80 @@ fn own_parameters(
     // The GA ranks with coarse tolerances: re-evaluate at the fit's.
     let ssr = sub.evaluate(&start).cost();
     Some((start, ssr))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::synth::{record, Recording};
+
+    /// The screen of the leg damper on a spring–mass fit (k free) of a
+    /// record made with a damper of `b` N s/m (1 kHz, 1% BW of noise).
+    fn damper_screen(b: f64) -> (Candidate, f64) {
+        let damper = takeoff_model::Registry::builtin()
+            .get("leg-damping")
+            .unwrap();
+        let spring = Model::preset("spring-mass").unwrap();
+        let truth_model = spring.with_effect(damper.clone()).unwrap();
+        let mut truth = truth_model.defaults();
+        truth[truth_model.index_of("b").unwrap()] = b;
+        let trial = record(&truth_model, &truth, &Recording::new(8)).unwrap();
+        let m = trial.measurement(truth[0], "damper");
+        let start = spring.defaults();
+        let problem =
+            FitProblem::new(spring, start, &["k"], m, crate::ProblemSettings::DEFAULT).unwrap();
+        let opts = DiagnoseOptions::new(8);
+        let out = crate::fit(&problem, &opts.fit, &|_| {});
+        let misfit = Misfit::of(&problem, &out.result, &out.artefacts, &opts);
+        let baseline = Baseline::of(&problem, &out.artefacts, &misfit, &opts);
+        let ssr0 = baseline.r0.norm_squared() / baseline.sigma2;
+        let mut s = screen(
+            &problem,
+            &out.artefacts,
+            &[damper],
+            &misfit,
+            &baseline,
+            &opts,
+        );
+        assert_eq!(s.len(), 1);
+        (s.remove(0).candidate, ssr0)
+    }
+
+    #[test]
+    fn a_damper_the_record_holds_removes_most_of_its_structure_and_one_it_lacks_little() {
+        // Source: recovery of a known truth. With b = 400 N s/m in the
+        // record the screen's damper removes most of the squared error
+        // (never more than there is: SSR₀/σ² noise variances); without one
+        // it removes a few noise variances at most.
+        let (with, ssr0) = damper_screen(400.0);
+        assert!(
+            with.screen_gain > 0.5 * ssr0 && with.screen_gain < ssr0,
+            "gain {} of {ssr0}",
+            with.screen_gain
+        );
+        assert!(with.score > 100.0, "score {}", with.score);
+        let (without, ssr0) = damper_screen(0.0);
+        assert!(
+            without.screen_gain > -1e-9 && without.screen_gain < 20.0,
+            "gain {} of {ssr0}",
+            without.screen_gain
+        );
+    }
+
+    #[test]
+    fn the_screen_s_ga_is_small_and_keeps_the_fit_s_other_settings() {
+        // 24 × (12 + 1) = 312 evaluations at most, the cost docs/performance.md
+        // counts per candidate.
+        let fit = ga::GaSettings {
+            crossover_probability: 0.61,
+            ..ga::GaSettings::DEFAULT
+        };
+        let s = screen_ga(&fit);
+        assert_eq!(
+            (s.population, s.generations, s.stall_generations),
+            (24, 12, 6)
+        );
+        assert_eq!(s.crossover_probability, 0.61);
+        assert_eq!(s.rtol, fit.rtol);
+    }
 }

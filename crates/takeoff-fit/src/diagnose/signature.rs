@@ -249,3 +249,136 @@ pub(super) fn check(effect: &str, ev: &Evidence) -> (bool, String) {
         _ => (true, "no signature beyond its gain".into()),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Gains from five samples against a measured (1, 2) N, by hand:
+    ///
+    /// | t (s) | phase | f0 | f1 | gain x | gain y |
+    /// |---|---|---|---|---|---|
+    /// | −0.010 | passive | (2, 2) | (1, 2) | 1 − 0 = 1 | 0 |
+    /// | 0.005 | passive | (3, 5) | (2, 3) | 4 − 1 = 3 | 9 − 1 = 8 |
+    /// | 0.020 | passive | (1, 3) | (1, 6) | 0 | 1 − 16 = −15 |
+    /// | 0.050 | active | (1, 6) | (1, 2) | 0 | 16 |
+    /// | 0.130 | late | (4, 2) | (2, 2) | 9 − 1 = 8 | 0 |
+    fn five() -> Gains {
+        let t = [-0.010, 0.005, 0.020, 0.050, 0.130];
+        let f0 = [(2.0, 2.0), (3.0, 5.0), (1.0, 3.0), (1.0, 6.0), (4.0, 2.0)];
+        let f1 = [(1.0, 2.0), (2.0, 3.0), (1.0, 6.0), (1.0, 2.0), (2.0, 2.0)];
+        let v = |f: &[(f64, f64)]| f.iter().map(|&(x, y)| Vec2::new(x, y)).collect::<Vec<_>>();
+        let bounds = super::super::phases::phase_bounds(0.150, 0.040, 0.030, 0.130);
+        Gains::of(&t, &[1.0; 5], &[2.0; 5], &v(&f0), &v(&f1), &bounds, 0.030)
+    }
+
+    #[test]
+    fn the_gains_by_phase_component_and_half_by_hand() {
+        let g = five();
+        assert_eq!(
+            g.cells,
+            vec![
+                ("passive", "fx", 4.0),
+                ("passive", "fy", -7.0),
+                ("active", "fx", 0.0),
+                ("active", "fy", 16.0),
+                ("late", "fx", 8.0),
+                ("late", "fy", 0.0),
+            ]
+        );
+        // Before the active peak at 30 ms: 1 + 11 − 15; after: 16 + 8.
+        assert_eq!(g.compression, -3.0);
+        assert_eq!(g.extension, 24.0);
+        assert_eq!(g.total(), 21.0);
+        // Shares are of the cells that gain (28 N²): Fx holds 12 of it.
+        assert!((g.share(|_, c| c == "fx") - 12.0 / 28.0).abs() < 1e-15);
+        assert!((g.share(|p, _| p == "late") - 8.0 / 28.0).abs() < 1e-15);
+        assert_eq!(
+            g.words(),
+            "its gain lies 57% in Fy active, 29% in Fx late, 14% in Fx passive"
+        );
+        assert_eq!(Gains::default().share(|_, _| true), 0.0);
+    }
+
+    fn evidence(
+        gains: &Gains,
+        measured: Option<[f64; 2]>,
+        refit: Option<[f64; 2]>,
+    ) -> Evidence<'_> {
+        Evidence {
+            measured_passive: measured,
+            refit_passive: refit,
+            gains,
+            bw: 700.0,
+            delta_rmse_n: -5.0,
+        }
+    }
+
+    #[test]
+    fn a_passive_impact_needs_the_record_s_peak_reproduced_within_20_percent_and_5_ms() {
+        // Source: PEAK_FORCE_TOL 20%, PEAK_TIME_TOL_S 5 ms; a 1000 N impact
+        // at 15 ms.
+        let g = five();
+        let m = Some([1000.0, 0.015]);
+        let swing = |refit: Option<[f64; 2]>| check("swing-mass", &evidence(&g, m, refit)).0;
+        assert!(swing(Some([1150.0, 0.0185])));
+        assert!(swing(Some([810.0, 0.0115])));
+        assert!(!swing(Some([1210.0, 0.015])), "21% too high");
+        assert!(!swing(Some([790.0, 0.015])), "21% too low");
+        assert!(!swing(Some([1000.0, 0.0205])), "5.5 ms late");
+        assert!(!swing(Some([1000.0, 0.0095])), "5.5 ms early");
+        assert!(!swing(None), "the refit has no impact");
+        let (present, why) = check("swing-mass", &evidence(&g, None, Some([1000.0, 0.015])));
+        assert!(!present);
+        assert!(why.contains("the record has no impact peak"), "{why}");
+    }
+
+    /// Gains with `a` N² in `(phase, component)` and `b` N² in the other cell.
+    fn two_cells(
+        a: (&'static str, &'static str, f64),
+        b: (&'static str, &'static str, f64),
+    ) -> Gains {
+        Gains {
+            cells: vec![a, b],
+            compression: 0.0,
+            extension: 0.0,
+        }
+    }
+
+    #[test]
+    fn each_signature_share_decides_on_both_sides_of_its_limit() {
+        // Source: by hand; the limits SHARE_COP_FX 25%, SHARE_STIFFENING_FY
+        // 50%, SHARE_LENGTHENING_LATE 25%, out of 100 N² gained.
+        let is = |effect: &str, g: &Gains| check(effect, &evidence(g, None, None)).0;
+        let fx_fy = |x: f64| two_cells(("active", "fx", x), ("active", "fy", 100.0 - x));
+        assert!(is("cop-shift", &fx_fy(26.0)));
+        assert!(!is("cop-shift", &fx_fy(24.0)));
+        assert!(is("stiffening-spring", &fx_fy(49.0)));
+        assert!(!is("stiffening-spring", &fx_fy(51.0)));
+        let late = |l: f64| two_cells(("late", "fy", l), ("active", "fy", 100.0 - l));
+        assert!(is("leg-lengthening", &late(26.0)));
+        assert!(!is("leg-lengthening", &late(24.0)));
+        // A phase that loses does not count against the others: 26 N² late
+        // and 74 N² active of 100 gained, with 50 N² lost in Fx passive.
+        let mut g = late(26.0);
+        g.cells.push(("passive", "fx", -50.0));
+        assert!(is("leg-lengthening", &g));
+        // A damper gains in both halves, at least 15% each.
+        let halves = |c: f64, e: f64| Gains {
+            compression: c,
+            extension: e,
+            ..fx_fy(50.0)
+        };
+        assert!(is("leg-damping", &halves(84.0, 16.0)));
+        assert!(is("leg-damping", &halves(16.0, 84.0)));
+        assert!(!is("leg-damping", &halves(90.0, 10.0)));
+        assert!(!is("leg-damping", &halves(10.0, 90.0)));
+        // No gain, no signature; an effect without one passes on its gain.
+        let none = fx_fy(0.0);
+        let lost = two_cells(("active", "fy", -1.0), ("late", "fy", 0.0));
+        assert!(!is("cop-shift", &lost));
+        assert!(!is("a-user-effect", &lost));
+        assert!(is("a-user-effect", &none));
+        assert!(has_signature("leg-damping") && !has_signature("a-user-effect"));
+    }
+}

@@ -175,8 +175,7 @@ pub(super) fn touchdown_state(
                 .filter(|(n, v)| {
                     // On a bound, or outside the declared typical range (vy
                     // −1.5 to +0.5 m/s, α0 50–80°): not a state a video misses.
-                    r.result.parameters.get(n).is_some_and(|p| p.at_bound)
-                        || outside_typical(n, *v)
+                    r.result.parameters.get(n).is_some_and(|p| p.at_bound) || outside_typical(n, *v)
                 })
                 .map(|(n, _)| n.clone())
                 .collect()
