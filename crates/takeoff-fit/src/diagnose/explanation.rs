@@ -235,10 +235,11 @@ mod tests {
     }
 
     #[test]
-    fn a_sensitivity_that_meets_the_residual_in_one_phase_holds_all_of_it_there() {
-        // Source: by hand. The sensitivity g is 1 on Fy in the active phase
-        // and 0 elsewhere, the residual r = −3 g: the best step removes all
-        // of it, and all of it is in Fy active.
+    fn the_share_of_a_phase_is_what_the_best_step_removes_there() {
+        // Source: by hand. The sensitivity g is 2 on Fy and 1 on Fx in the
+        // active phase and 0 elsewhere, the residual r = −3 g: the best step
+        // (δ = 3) removes all of it, 9 Σ g² in each cell, so Fy active holds
+        // 4/(4 + 1) = 80%.
         let (problem, _, _) = crate::synth::spring_mass_at_truth(2, |_| {});
         let opts = DiagnoseOptions::new(1);
         let n = problem.n_samples();
@@ -247,7 +248,8 @@ mod tests {
         let [_, (_, a, b), _] = phase_bounds(tc, opts.passive_s, opts.late_s, t[n - 1]);
         let mut g = DVector::zeros(2 * n);
         for i in (0..n).filter(|&i| t[i] >= a && t[i] < b) {
-            g[n + i] = 1.0;
+            g[n + i] = 2.0;
+            g[i] = 1.0;
         }
         let r = -3.0 * &g;
         let bw = problem.body_weight();
@@ -266,7 +268,7 @@ mod tests {
         let effect = problem.model().effects()[0].clone();
         let words = explain(&problem, effect.as_ref(), &g, &r, &phases, &peaks, &opts);
         let head = format!(
-            "Fy in the active phase ({:.0}-{:.0} ms) holds 100% of what it can explain: there the model is too low by 0.10 BW on average (RMS 0.20 BW)",
+            "Fy in the active phase ({:.0}-{:.0} ms) holds 80% of what it can explain: there the model is too low by 0.10 BW on average (RMS 0.20 BW)",
             a * 1e3,
             b * 1e3
         );
