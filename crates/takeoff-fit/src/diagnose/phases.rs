@@ -604,6 +604,32 @@ mod tests {
     }
 
     #[test]
+    fn a_flight_that_disagrees_leaves_the_floor_to_the_contact_s_own_samples() {
+        // An alternating ±20 N in the flight only (another machine's hum on
+        // the unloaded plate): the flight's SD, some 21 N, is more than twice
+        // the contact's, so the floor is the in-contact estimate from the
+        // contact's samples alone: the recording's 7.35 N within 20%.
+        let (f, noise) = floor_of(|m| {
+            let tc = m.contact_time_s;
+            for (i, &t) in m.time_s.iter().enumerate() {
+                if t < 0.0 || t > tc {
+                    let hum = if i % 2 == 0 { 20.0 } else { -20.0 };
+                    m.fx_n[i] += hum;
+                    m.fy_n[i] += hum;
+                }
+            }
+        });
+        assert!(f.source.contains("not used"), "{}", f.source);
+        for s in [f.sx, f.sy] {
+            assert!(
+                (s / noise - 1.0).abs() < 0.2,
+                "{s} vs {noise} ({})",
+                f.source
+            );
+        }
+    }
+
+    #[test]
     fn the_pooled_floor_is_the_rms_of_the_two_components() {
         // √((3² + 4²)/2) = √12.5.
         let f = NoiseFloor {
@@ -717,22 +743,31 @@ mod tests {
                 assert_eq!(s.share, 0.0);
             }
         }
-        // The force turned by 2° where the measured force exceeds 0.2 BW and
-        // by 20° where it does not: the direction error counts only the
-        // former, 2° in every phase that has such samples.
+        // The force turned by 1° + |F|/BW degrees where the measured force
+        // exceeds 0.2 BW and by 20° where it does not: the direction error
+        // is the mean over the former weighted by |F|, Σ|F|(1 + |F|/BW) /
+        // Σ|F|, in every phase that has such samples.
         let bw = problem.body_weight();
+        let big = |i: usize| fx[i].hypot(fy[i]) > 0.2 * bw;
         let f: Vec<Vec2> = (0..n)
             .map(|i| {
-                let big = fx[i].hypot(fy[i]) > 0.2 * bw;
-                turned(fx[i], fy[i], if big { 2.0 } else { 20.0 })
+                let a = fx[i].hypot(fy[i]);
+                turned(fx[i], fy[i], if big(i) { 1.0 + a / bw } else { 20.0 })
             })
             .collect();
         let stats = phases(&problem, &f, &opts);
+        let t = problem.times();
         let mut seen = 0;
         for s in &stats {
             match (s.component.as_str(), s.direction_error_deg) {
                 ("fx", Some(d)) => {
-                    assert!((d - 2.0).abs() < 1e-9, "{s:?}");
+                    let (mut w, mut wd) = (0.0, 0.0);
+                    for i in (0..n).filter(|&i| t[i] >= s.from_s && t[i] <= s.to_s && big(i)) {
+                        let a = fx[i].hypot(fy[i]);
+                        w += a;
+                        wd += a * (1.0 + a / bw);
+                    }
+                    assert!((d - wd / w).abs() < 1e-9, "{d} vs {} ({s:?})", wd / w);
                     seen += 1;
                 }
                 ("fy", d) => assert_eq!(d, None),
