@@ -193,9 +193,7 @@ pub(super) fn judge(
     // correlation time of 5 ms (one independent value per 10 ms), so that the
     // shortest structure the diagnosis names (an impact peak 10–15 ms wide)
     // counts as at least one independent value.
-    let rho_max = (-full.measurement().dt() / MAX_CORRELATION_S).exp();
-    let n_eff = stats::effective_samples(n1, w1.lag1_fx.min(rho_max))
-        + stats::effective_samples(n1, w1.lag1_fy.min(rho_max));
+    let n_eff = effective_residuals(n1, w1.lag1_fx, w1.lag1_fy, full.measurement().dt());
     let dbe = delta_bic(n_eff, ssr0, ssr1, q);
     let practical = PracticalGain::of(result.rmse_n, after.rmse_n, noise, opts);
     let PracticalGain {
@@ -212,13 +210,7 @@ pub(super) fn judge(
         };
         let spec = specs.iter().find(|s| s.name == name);
         let span = spec.map_or(f64::INFINITY, |s| s.upper - s.lower);
-        if pr.at_bound {
-            weak.push(format!("{name} on its bound"));
-        } else if !pr.stderr.is_some_and(|e| e.is_finite() && 4.0 * e < span) {
-            weak.push(format!(
-                "{name} not identified (Jacobian interval wider than half its bounds)"
-            ));
-        }
+        weak.extend(weakness(name, pr.at_bound, pr.stderr, span));
     }
     // The signature, and where the gain lies, from the refit's residual.
     let t = full.times();
@@ -353,6 +345,37 @@ impl PracticalGain {
     }
 }
 
+/// The effective number of residuals of `n` samples in each of Fx and Fy
+/// whose lag-1 autocorrelations are `lag1_fx`, `lag1_fy`, sampled every
+/// `dt` s: Σ n(1 − ρ)/(1 + ρ), with ρ at most exp(−dt / 5 ms) (see
+/// [`judge`]).
+pub(super) fn effective_residuals(n: usize, lag1_fx: f64, lag1_fy: f64, dt: f64) -> f64 {
+    let rho_max = (-dt / MAX_CORRELATION_S).exp();
+    stats::effective_samples(n, lag1_fx.min(rho_max))
+        + stats::effective_samples(n, lag1_fy.min(rho_max))
+}
+
+/// Why an added parameter's refitted value is not a finding, if it is not:
+/// on a bound (`at_bound`), or without a finite standard error `stderr`
+/// below a quarter of its bounds' `span` (a 95% interval wider than half
+/// of them).
+pub(super) fn weakness(
+    name: &str,
+    at_bound: bool,
+    stderr: Option<f64>,
+    span: f64,
+) -> Option<String> {
+    if at_bound {
+        Some(format!("{name} on its bound"))
+    } else if !stderr.is_some_and(|e| e.is_finite() && 4.0 * e < span) {
+        Some(format!(
+            "{name} not identified (Jacobian interval wider than half its bounds)"
+        ))
+    } else {
+        None
+    }
+}
+
 /// The ΔBIC reported as `delta_bic_noise`: the variance taken as the noise
 /// floor's `sigma²` (in the residuals' units) and every one of the `m`
 /// residuals counted, (SSR₁ − SSR₀)/σ² + q ln m.
@@ -421,6 +444,39 @@ mod tests {
             "{above:?}"
         );
         assert!(!above.ok());
+    }
+
+    #[test]
+    fn the_effective_residuals_count_a_correlation_time_of_at_most_5_ms() {
+        // Source: by hand. 100 samples a component: white, 200; lag-1 0.5,
+        // 2 × 100/3; lag-1 0.99 at 1 kHz is taken as exp(−0.2) = 0.8187,
+        // 2 × 100 × 0.1813/1.8187 = 19.93.
+        use super::effective_residuals;
+        assert!((effective_residuals(100, 0.0, 0.0, 1e-3) - 200.0).abs() < 1e-12);
+        assert!((effective_residuals(100, 0.5, 0.0, 1e-3) - (100.0 / 3.0 + 100.0)).abs() < 1e-9);
+        let r: f64 = (-0.2f64).exp();
+        let capped = 200.0 * (1.0 - r) / (1.0 + r);
+        assert!((effective_residuals(100, 0.99, 0.99, 1e-3) - capped).abs() < 1e-9);
+        assert!((capped - 19.93).abs() < 0.01, "{capped}");
+        // At 300 Hz the cap is exp(−0.667) = 0.513: 0.5 is below it.
+        assert!((effective_residuals(100, 0.5, 0.5, 1.0 / 300.0) - 200.0 / 3.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn an_added_parameter_is_a_finding_inside_its_bounds_with_a_quarter_span_se() {
+        // Source: by hand. Bounds 0–1000: a standard error below 250 (a 95%
+        // interval ±490, narrower than half the bounds) is identified.
+        use super::weakness;
+        assert_eq!(weakness("b", false, Some(249.0), 1000.0), None);
+        let w = weakness("b", false, Some(251.0), 1000.0).unwrap();
+        assert!(w.starts_with("b not identified"), "{w}");
+        assert!(weakness("b", false, None, 1000.0).is_some());
+        assert!(weakness("b", false, Some(f64::NAN), 1000.0).is_some());
+        assert!(weakness("b", false, Some(f64::INFINITY), f64::INFINITY).is_some());
+        assert_eq!(
+            weakness("b", true, Some(1.0), 1000.0).unwrap(),
+            "b on its bound"
+        );
     }
 
     #[test]

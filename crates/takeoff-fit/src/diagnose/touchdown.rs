@@ -129,12 +129,10 @@ pub(super) fn touchdown_state(
         if !leg_plausible {
             continue;
         }
-        let better = match (&best, cand.delta_bic_noise) {
-            (None, _) => true,
-            (Some(b), Some(d)) => d < b.delta_bic_noise.unwrap_or(f64::INFINITY),
-            _ => false,
-        };
-        if better {
+        if lower_criterion(
+            best.as_ref().map(|b| b.delta_bic_noise),
+            cand.delta_bic_noise,
+        ) {
             best = Some(cand);
         }
     }
@@ -199,6 +197,17 @@ fn contact_miss(tc: f64, model: Option<f64>, dt: f64) -> Option<f64> {
     let d = model? - tc;
     let limit = (CONTACT_MISS_SHARE * tc).max(CONTACT_MISS_SAMPLES * dt);
     (d.abs() > limit).then_some(d)
+}
+
+/// Whether a variant's ΔBIC at the noise floor `d` replaces the best so
+/// far, `best` (`None` before the first; `Some(None)` when it has none): the
+/// first variant always, a later one only with a lower criterion.
+fn lower_criterion(best: Option<Option<f64>>, d: Option<f64>) -> bool {
+    match (best, d) {
+        (None, _) => true,
+        (Some(b), Some(d)) => d < b.unwrap_or(f64::INFINITY),
+        _ => false,
+    }
 }
 
 /// Whether a refitted leg length `fitted` lies within [`LEG_SHARE`] of the
@@ -315,6 +324,17 @@ mod tests {
         assert!(contact_miss(0.300, Some(0.3046), 0.001).is_some());
         // A model that did not take off has no contact time to miss.
         assert_eq!(contact_miss(0.120, None, 0.001), None);
+    }
+
+    #[test]
+    fn a_later_variant_replaces_the_first_only_with_a_lower_criterion() {
+        assert!(lower_criterion(None, None));
+        assert!(lower_criterion(None, Some(5.0)));
+        assert!(lower_criterion(Some(Some(-10.0)), Some(-10.5)));
+        assert!(!lower_criterion(Some(Some(-10.0)), Some(-9.5)));
+        assert!(!lower_criterion(Some(Some(-10.0)), Some(-10.0)));
+        assert!(lower_criterion(Some(None), Some(1e9)));
+        assert!(!lower_criterion(Some(Some(-10.0)), None));
     }
 
     #[test]
