@@ -493,4 +493,54 @@ mod tests {
         assert_eq!(cover_equal_minima(&problem, &mut params, &[vec![1.0]]), 0);
         assert!(shown_first(true, 1).contains("only the basin of the best minimum"));
     }
+
+    #[test]
+    fn a_log_parameters_standard_error_is_its_search_error_times_value_ln10() {
+        // Source: the delta method: for s = log10 v, dv/ds = v ln 10, so
+        // SE(v) = v ln 10 · SE(s); d = 1e7 with SE(s) = 0.1 decade gives
+        // 1e7 · 2.302585… · 0.1 = 2.302585e6 N s/m^(ν+1), and the interval is
+        // 10^(7 ± 0.196). A linear parameter keeps its search error.
+        let two_mass = Model::preset("two-mass").unwrap();
+        let spec = |name: &str| {
+            two_mass
+                .params()
+                .iter()
+                .find(|s| s.name == name)
+                .unwrap()
+                .clone()
+        };
+        let (se, [lo, hi]) = jacobian_interval(&spec("d"), 7.0, 1e7, 0.1);
+        assert!(
+            (se / (1e7 * std::f64::consts::LN_10 * 0.1) - 1.0).abs() < 1e-12,
+            "{se}"
+        );
+        assert!((se - 2.302_585e6).abs() < 1.0, "{se}");
+        assert!((lo / 10f64.powf(6.804) - 1.0).abs() < 1e-12, "{lo}");
+        assert!((hi / 10f64.powf(7.196) - 1.0).abs() < 1e-12, "{hi}");
+        let (se, iv) = jacobian_interval(&spec("k"), 20_000.0, 20_000.0, 500.0);
+        assert_eq!(se, 500.0);
+        assert_eq!(iv, [20_000.0 - 980.0, 20_000.0 + 980.0]);
+    }
+
+    #[test]
+    fn the_information_criteria_add_2k_and_k_ln_m_to_the_gaussian_deviance() {
+        // Source: AIC = m ln(SSR/m) + 2k, BIC = m ln(SSR/m) + k ln m (the
+        // Goodness docs), from the problem's own m, k and the cost.
+        let (problem, art, _) = crate::synth::spring_mass_at_truth(4, |_| {});
+        let g = Goodness::of(&problem, &art);
+        let m = problem.n_residuals() as f64;
+        let k = problem.n_free() as f64;
+        assert!(m > 100.0 && k >= 1.0, "m {m}, k {k}");
+        let ll = m * (art.cost() / m).ln();
+        assert!(
+            (g.aic - (ll + 2.0 * k)).abs() < 1e-9 * ll.abs(),
+            "{}",
+            g.aic
+        );
+        assert!(
+            (g.bic - (ll + k * m.ln())).abs() < 1e-9 * ll.abs(),
+            "{}",
+            g.bic
+        );
+    }
 }

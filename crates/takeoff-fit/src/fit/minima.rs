@@ -374,3 +374,63 @@ fn free_values(problem: &FitProblem, names: &[&str], s: &[f64]) -> NamedValues<f
             .collect(),
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::result::{MinimumStart, StartSource};
+    use crate::termination::Termination;
+
+    /// An end point at search coordinates `search` that reports `cost`.
+    fn end(search: Vec<f64>, cost: f64, index: usize) -> End {
+        End {
+            lm: LmOutcome {
+                search,
+                cost,
+                termination: Termination::GradientVanished,
+                converged: true,
+                evaluations: 1,
+            },
+            from: MinimumStart {
+                seed: 1,
+                source: StartSource::Given,
+                index,
+            },
+        }
+    }
+
+    #[test]
+    fn a_far_minimum_is_of_equal_cost_within_chi2_times_the_noise_variance_and_not_beyond() {
+        // Source: the module docs: the cost tolerance is χ²₀.₉₅(1) σ̂², with
+        // σ̂² = SSR/(m − p) of the best end point. A second end point far
+        // away in k (a fifth of its search range: beyond any reach) whose
+        // cost is 0.9 of that tolerance above the best is a distinct minimum
+        // of equal cost; one 1.1 of it above is a distinct minimum of higher
+        // cost.
+        let (problem, artefacts, _) = crate::synth::spring_mass_at_truth(3, |_| {});
+        let best = artefacts.search().to_vec();
+        let cost = artefacts.cost();
+        let (m, p) = (problem.n_residuals(), problem.n_free());
+        let tolerance = CHI2_95_1 * cost / (m - p) as f64;
+        let (lo, hi) = problem.search_range(0);
+        let mut far = best.clone();
+        far[0] = if best[0] - lo > hi - best[0] {
+            best[0] - 0.2 * (hi - lo)
+        } else {
+            best[0] + 0.2 * (hi - lo)
+        };
+        for (share, equal) in [(0.9, true), (1.1, false)] {
+            let ends = vec![
+                end(best.clone(), cost, 1),
+                end(far.clone(), cost + share * tolerance, 2),
+            ];
+            let minima = cluster(&problem, ends, 1);
+            assert_eq!(minima.found.len(), 2, "distinct in k");
+            assert_eq!(
+                minima.found[1].equal_to_best, equal,
+                "{share} of the tolerance"
+            );
+            assert_eq!(minima.equal_minima().len(), if equal { 2 } else { 1 });
+        }
+    }
+}
