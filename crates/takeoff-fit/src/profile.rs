@@ -326,3 +326,71 @@ pub(crate) fn effective_samples(problem: &FitProblem, r: &[f64]) -> f64 {
     };
     stats::effective_samples(n, lag1(&r[..n])) + stats::effective_samples(n, lag1(&r[n..]))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The search coordinate of each grid value of `p` next to its optimum
+    /// (below, above), minus the optimum's.
+    fn first_steps(p: &Profile) -> (f64, f64) {
+        let i = p.values.iter().position(|&v| v == p.optimum).unwrap();
+        (p.optimum - p.values[i - 1], p.values[i + 1] - p.optimum)
+    }
+
+    #[test]
+    fn the_first_step_is_half_the_standard_error_and_without_one_a_thousandth_of_the_range() {
+        // Source: the rule in `profile`: h0 = max(SE/2, 1e-4 of the range),
+        // the standard error replaced by 2e-3 of the range where it is not
+        // positive (or missing). k is linear (search = value), its range
+        // 99 000 N/m: SE 1000 → 500; SE 10 → the floor 9.9; SE 0 or none →
+        // 99.
+        let (problem, out) = crate::synth::spring_mass_fitted(6);
+        let opts = ProfileOptions {
+            points: 3,
+            patience: 10,
+        };
+        let (lo, hi) = problem.search_range(0);
+        let range = hi - lo;
+        assert_eq!(range, 99_000.0);
+        for (stderr, step) in [
+            (Some(1000.0), 500.0),
+            (Some(10.0), 9.9),
+            (Some(0.0), 99.0),
+            (None, 99.0),
+        ] {
+            let mut result = out.result.clone();
+            for (name, r) in result.parameters.0.iter_mut() {
+                if name == "k" {
+                    r.stderr = stderr;
+                }
+            }
+            let p = profile(&problem, &result, &out.artefacts, "k", &opts, &|_, _| {}).unwrap();
+            let (down, up) = first_steps(&p);
+            assert!((down / step - 1.0).abs() < 1e-6, "{stderr:?}: {down}");
+            assert!((up / step - 1.0).abs() < 1e-6, "{stderr:?}: {up}");
+        }
+    }
+
+    #[test]
+    fn a_profile_that_finds_a_lower_cost_than_its_estimate_says_by_how_much() {
+        // Source: the Profile docs: below_optimum = n_eff ln(lowest cost /
+        // the estimate's cost) when below −0.5. Profiled from a point 10 SE
+        // off the optimum (k moved), the grid towards the optimum reaches a
+        // far lower cost; at the optimum itself (tests/profile.rs) it is null.
+        let (problem, out) = crate::synth::spring_mass_fitted(6);
+        let se = out.result.parameters.get("k").unwrap().stderr.unwrap();
+        let mut s = out.artefacts.search().to_vec();
+        s[0] += 10.0 * se;
+        let off = crate::FitArtefacts::at(&problem, &s);
+        let opts = ProfileOptions::DEFAULT;
+        let p = profile(&problem, &out.result, &off, "k", &opts, &|_, _| {}).unwrap();
+        let lowest = p.costs.iter().flatten().copied().fold(f64::INFINITY, f64::min);
+        let want = p.effective_samples * (lowest / off.cost()).ln();
+        assert!(want < -10.0, "{want}");
+        let got = p.below_optimum.expect("a lower cost is reported");
+        assert!((got / want - 1.0).abs() < 1e-12, "{got} vs {want}");
+        // Δ counts from the lowest cost: 0 there.
+        assert!(p.delta.iter().flatten().any(|&d| d == 0.0));
+    }
+}

@@ -387,6 +387,20 @@ pub(crate) fn spring_mass_at_truth(
     (problem, artefacts, noise)
 }
 
+/// For the crate's unit tests: the problem of [`spring_mass_at_truth`]
+/// (seed `seed`, the recording unchanged) fitted with
+/// `FitOptions::new(seed)` and no bootstrap.
+#[cfg(test)]
+pub(crate) fn spring_mass_fitted(seed: u64) -> (crate::FitProblem, crate::FitOutcome) {
+    let (problem, _, _) = spring_mass_at_truth(seed, |_| {});
+    let opts = crate::FitOptions {
+        bootstrap: 0,
+        ..crate::FitOptions::new(seed)
+    };
+    let out = crate::fit(&problem, &opts, &|_| {});
+    (problem, out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
