@@ -687,4 +687,45 @@ mod tests {
         assert_eq!(n.get("mu"), Some(&2));
         assert_eq!(n.get("nu"), None);
     }
+
+    #[test]
+    fn a_fits_jacobian_interval_is_the_estimate_plus_and_minus_1_96_standard_errors() {
+        // Source: by hand: k (linear, bounds 1 000–100 000 N/m) at 95 000
+        // with SE 3 000 has the interval 95 000 ± 5 880, whose upper end
+        // 100 880 leaves the upper bound; with SE 2 000, ± 3 920, it stays
+        // inside (98 920). At 7 000 with SE 3 000 the lower end 1 120 stays
+        // inside; at 6 000, 120 leaves the lower bound.
+        let (problem, out) = crate::synth::spring_mass_fitted(6);
+        let verdict = |value: f64, se: f64| {
+            let mut result = out.result.clone();
+            for (name, r) in result.parameters.0.iter_mut() {
+                if name == "k" {
+                    r.value = value;
+                    r.stderr = Some(se);
+                    r.ci95 = None;
+                    r.ci95_bootstrap = None;
+                    r.at_bound = false;
+                }
+            }
+            result.profiles = Default::default();
+            of(&result, problem.specs()).get("k").unwrap().clone()
+        };
+        for (value, se, leaves) in [
+            (95_000.0, 3_000.0, true),
+            (95_000.0, 2_000.0, false),
+            (7_000.0, 3_000.0, false),
+            (6_000.0, 3_000.0, true),
+        ] {
+            let v = verdict(value, se);
+            assert_eq!(
+                v.reason.contains("leaves the bounds"),
+                leaves,
+                "k = {value} ± {se}: {}",
+                v.reason
+            );
+            if leaves {
+                assert_eq!(v.verdict, Verdict::NotIdentified);
+            }
+        }
+    }
 }
