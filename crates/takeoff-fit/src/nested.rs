@@ -430,4 +430,40 @@ mod tests {
             ["spring-mass", "spring-mass-lengthening"]
         );
     }
+
+    #[test]
+    fn only_a_new_parameter_on_a_bound_is_moved_off_it_the_others_start_where_they_are() {
+        // Source: by hand from the swing mass's declarations: started from
+        // spring-mass-lengthening's defaults, the two-mass model's new
+        // parameters are c = 0 (its lower bound; range 0–2e8, so moved to
+        // 1e-3 of it: 2e5), μ = 1e-9 (its lower bound; moved to ≈ 1e-3) and,
+        // well inside their ranges, λ = 0.252 (0.224 of 0.05–0.95), log10 d
+        // = 7.45 (0.49 of 5–10), ν = 3 (0.4 of 1–6), v2 = 5.31 (0.354 of
+        // 0–15): those start where they are.
+        let sml = Model::preset("spring-mass-lengthening").unwrap();
+        let tm = Model::preset("two-mass").unwrap();
+        let (pt, _) = problem(&tm);
+        let mut values = sml.defaults();
+        values.push(0.0);
+        let parent = Parent {
+            model: &sml,
+            values: &values,
+            cost: 1.0,
+        };
+        let (exact, inside) = starts_from(&pt, &parent).unwrap();
+        let at = |v: &[f64], name: &str| v[tm.index_of(name).unwrap()];
+        assert_eq!(at(&exact, "c"), 0.0);
+        assert!((at(&inside, "c") - 2e5).abs() < 1e-6, "{}", at(&inside, "c"));
+        assert_eq!(at(&exact, "mu"), 1e-9);
+        assert!((at(&inside, "mu") - 1e-3).abs() < 1e-6, "{}", at(&inside, "mu"));
+        for (name, value) in [
+            ("lambda", 0.252),
+            ("d", 10f64.powf(7.45)),
+            ("nu", 3.0),
+            ("v2", 5.31),
+        ] {
+            assert!((at(&exact, name) / value - 1.0).abs() < 1e-12, "{name}");
+            assert_eq!(at(&inside, name), at(&exact, name), "{name}");
+        }
+    }
 }
