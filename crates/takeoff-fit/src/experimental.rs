@@ -247,4 +247,46 @@ mod tests {
         let (m, _, _) = recorded(22_000.0, 0.0);
         assert!(noise_sd(&m) < 1e-9);
     }
+
+    #[test]
+    fn the_path_of_a_linearly_changing_force_is_the_exact_cubic() {
+        // Source: by hand: under an acceleration linear in time, a(t) = a0
+        // + b t, the c.g. moves exactly as x0 + v0 t + a0 t²/2 + b t³/6, and
+        // the scheme's step dt·v + dt²(a_i/3 + a_j/6) is that cubic's step
+        // (exact to rounding). Here ax = −20 + 200 t and ay = 10 − 100 t
+        // (m/s²) over 0.2 s at 1 kHz, from the touch-down state of
+        // TouchDown::PAPER_MEAN.
+        let td = TouchDown::PAPER_MEAN;
+        let mass = td.mass_kg;
+        let time_s: Vec<f64> = (0..260).map(|i| (i as f64 - 10.0) / 1000.0).collect();
+        let (ax, bx, ay, by) = (-20.0, 200.0, 10.0, -100.0);
+        let m = Measurement {
+            fx_n: time_s.iter().map(|t| mass * (ax + bx * t)).collect(),
+            fy_n: time_s
+                .iter()
+                .map(|t| mass * (ay + by * t + takeoff_model::GRAVITY))
+                .collect(),
+            time_s,
+            contact_time_s: 0.2,
+            mass_kg: mass,
+            checksum: "linear".into(),
+        };
+        let path = cg_path(&m, &td).unwrap();
+        assert_eq!(path.len(), 201);
+        let a0 = td.angle_of_attack_deg.to_radians();
+        let (x0, y0) = (-td.leg_length_m * a0.cos(), td.leg_length_m * a0.sin());
+        for s in &path {
+            let t = s.time_s;
+            let x = x0 + td.vx_m_s * t + ax * t * t / 2.0 + bx * t.powi(3) / 6.0;
+            let y = y0 + td.vy_m_s * t + ay * t * t / 2.0 + by * t.powi(3) / 6.0;
+            let (vx, vy) = (
+                td.vx_m_s + ax * t + bx * t * t / 2.0,
+                td.vy_m_s + ay * t + by * t * t / 2.0,
+            );
+            assert!((s.pos_m[0] - x).abs() < 1e-9, "x at {t} s: {} vs {x}", s.pos_m[0]);
+            assert!((s.pos_m[1] - y).abs() < 1e-9, "y at {t} s: {} vs {y}", s.pos_m[1]);
+            assert!((s.vel_m_s[0] - vx).abs() < 1e-9, "vx at {t} s");
+            assert!((s.vel_m_s[1] - vy).abs() < 1e-9, "vy at {t} s");
+        }
+    }
 }
