@@ -283,8 +283,16 @@ mod tests {
                 td.vx_m_s + ax * t + bx * t * t / 2.0,
                 td.vy_m_s + ay * t + by * t * t / 2.0,
             );
-            assert!((s.pos_m[0] - x).abs() < 1e-9, "x at {t} s: {} vs {x}", s.pos_m[0]);
-            assert!((s.pos_m[1] - y).abs() < 1e-9, "y at {t} s: {} vs {y}", s.pos_m[1]);
+            assert!(
+                (s.pos_m[0] - x).abs() < 1e-9,
+                "x at {t} s: {} vs {x}",
+                s.pos_m[0]
+            );
+            assert!(
+                (s.pos_m[1] - y).abs() < 1e-9,
+                "y at {t} s: {} vs {y}",
+                s.pos_m[1]
+            );
             assert!((s.vel_m_s[0] - vx).abs() < 1e-9, "vx at {t} s");
             assert!((s.vel_m_s[1] - vy).abs() < 1e-9, "vy at {t} s");
         }

@@ -453,9 +453,17 @@ mod tests {
         let (exact, inside) = starts_from(&pt, &parent).unwrap();
         let at = |v: &[f64], name: &str| v[tm.index_of(name).unwrap()];
         assert_eq!(at(&exact, "c"), 0.0);
-        assert!((at(&inside, "c") - 2e5).abs() < 1e-6, "{}", at(&inside, "c"));
+        assert!(
+            (at(&inside, "c") - 2e5).abs() < 1e-6,
+            "{}",
+            at(&inside, "c")
+        );
         assert_eq!(at(&exact, "mu"), 1e-9);
-        assert!((at(&inside, "mu") - 1e-3).abs() < 1e-6, "{}", at(&inside, "mu"));
+        assert!(
+            (at(&inside, "mu") - 1e-3).abs() < 1e-6,
+            "{}",
+            at(&inside, "mu")
+        );
         for (name, value) in [
             ("lambda", 0.252),
             ("d", 10f64.powf(7.45)),

@@ -385,7 +385,12 @@ mod tests {
         let off = crate::FitArtefacts::at(&problem, &s);
         let opts = ProfileOptions::DEFAULT;
         let p = profile(&problem, &out.result, &off, "k", &opts, &|_, _| {}).unwrap();
-        let lowest = p.costs.iter().flatten().copied().fold(f64::INFINITY, f64::min);
+        let lowest = p
+            .costs
+            .iter()
+            .flatten()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
         let want = p.effective_samples * (lowest / off.cost()).ln();
         assert!(want < -10.0, "{want}");
         let got = p.below_optimum.expect("a lower cost is reported");

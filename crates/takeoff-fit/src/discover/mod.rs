@@ -282,6 +282,14 @@ fn frame(problem: &FitProblem, artefacts: &FitArtefacts) -> Option<Frame> {
     (f.idx.len() >= 8).then_some(f)
 }
 
+/// The force along the leg (N) at compared sample `k` of `v`, a vector in
+/// the weighted residual space (the `n` Fx samples, then the `n` Fy samples,
+/// weighted by `wx`, `wy` per newton): unweighted, then projected on the
+/// leg's unit vector `e_r`.
+fn along_leg(v: &DVector<f64>, n: usize, k: usize, (wx, wy): (f64, f64), e_r: (f64, f64)) -> f64 {
+    v[k] / wx * e_r.0 + v[n + k] / wy * e_r.1
+}
+
 /// Lag-1 autocorrelation of `x`.
 fn lag1(x: &[f64]) -> f64 {
     let n = x.len();
@@ -493,7 +501,7 @@ fn estimate(
                     .idx
                     .iter()
                     .enumerate()
-                    .map(|(j, &k)| p[k] / wx * fr.e_r[j].0 + p[n + k] / wy * fr.e_r[j].1)
+                    .map(|(j, &k)| along_leg(p, n, k, (wx, wy), fr.e_r[j]))
                     .collect(),
                 variable: variable_values(&fr.states, term.variable),
             }
@@ -822,6 +830,12 @@ mod tests {
         let rmse = (artefacts.cost() / problem.n_residuals() as f64).sqrt() * problem.body_weight();
         let m = missing_force(&problem, &artefacts, noise, rmse).unwrap();
         assert!(m.present, "{}", m.summary);
+        assert!(
+            m.summary
+                .starts_with("a force along the leg (pushing) of about"),
+            "{}",
+            m.summary
+        );
         assert!((m.peak_n / 400.0 - 1.0).abs() < 0.2, "peak {} N", m.peak_n);
         assert!(
             (m.peak_time_s - 0.06).abs() < 0.006,
@@ -855,6 +869,12 @@ mod tests {
         let rmse = (artefacts.cost() / problem.n_residuals() as f64).sqrt() * problem.body_weight();
         let m = missing_force(&problem, &artefacts, noise, rmse).unwrap();
         assert!(!m.present, "{}", m.summary);
+        assert!(
+            m.summary
+                .starts_with("no missing force stands out of the noise (floor 7.4 N)"),
+            "{}",
+            m.summary
+        );
         assert!(
             m.significant_stretch_s < MIN_STRETCH_S,
             "{} s beyond 3 SE",
@@ -910,5 +930,139 @@ mod tests {
         // The refit's numbers are recorded on the dependence they refitted.
         assert_eq!(m.depends_on[0].refit_rmse_n, Some(p.rmse_after_n));
         assert_eq!(m.depends_on[0].refit_delta_bic, Some(p.delta_bic));
+    }
+
+    #[test]
+    fn a_residual_space_vector_along_the_leg_is_its_unweighted_force_dotted_with_the_leg() {
+        // Source: by hand: at sample 1 of n = 3, weights 2 and 4 per newton,
+        // v holds the force (3, 4) N as (6, 16); along e_r = (0.6, 0.8) it
+        // is 3·0.6 + 4·0.8 = 5 N, along (0.8, −0.6) it is 0.
+        let v = DVector::from_vec(vec![0.0, 6.0, 0.0, 0.0, 16.0, 0.0]);
+        assert!((along_leg(&v, 3, 1, (2.0, 4.0), (0.6, 0.8)) - 5.0).abs() < 1e-12);
+        assert!(along_leg(&v, 3, 1, (2.0, 4.0), (0.8, -0.6)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_compression_rate_at_touch_down_is_the_bodys_speed_into_the_leg() {
+        // Source: by hand: at touch-down the c.g. lies at r0 (−cos α0,
+        // sin α0) from the foot, so the leg shortens at −v·e_r = vx cos α0 −
+        // vy sin α0 (the forward difference over 0.1 ms is that to ~1e-3:
+        // the shortening accelerates at some 40 m/s² there); the rate at the
+        // first compared sample, 0.8 ms later, is within 2% of it.
+        let (problem, artefacts, _) = at_truth(|_| 0.0);
+        let td = takeoff_model::TouchDown::from_slice(problem.base());
+        let a0 = td.angle_of_attack_deg.to_radians();
+        let rate = td.vx_m_s * a0.cos() - td.vy_m_s * a0.sin();
+        assert!(rate > 1.0, "{rate} m/s");
+        let fr = frame(&problem, &artefacts).unwrap();
+        let [t, dr, drate, angle] = fr.states.touchdown.unwrap();
+        assert_eq!((t, dr), (0.0, 0.0));
+        assert!((angle - a0).abs() < 1e-12);
+        assert!((drate / rate - 1.0).abs() < 1e-3, "{drate} vs {rate} m/s");
+        assert!(fr.states.time[0] < 0.001);
+        assert!((fr.states.compression_rate[0] / rate - 1.0).abs() < 0.02);
+    }
+
+    #[test]
+    fn the_swing_velocity_is_the_rate_of_the_swing_displacement() {
+        // Source: the derivative by its definition: the states' swing
+        // velocity against the central difference of the swing
+        // displacement over the neighbouring samples (1 ms apart), on the
+        // two-mass model at its truth; the difference is O(dt²) of a motion
+        // of some 20 ms.
+        let model = takeoff_model::Model::preset("two-mass").unwrap();
+        let truth = model.defaults();
+        let trial = crate::synth::record(&model, &truth, &crate::synth::Recording::new(5)).unwrap();
+        let problem = FitProblem::new(
+            model,
+            truth.clone(),
+            &["k"],
+            trial.measurement(truth[0], "two-mass"),
+            crate::ProblemSettings::DEFAULT,
+        )
+        .unwrap();
+        let mut p = truth;
+        p.push(0.0);
+        let artefacts = FitArtefacts::at(&problem, &problem.search_from_params(&p));
+        let fr = frame(&problem, &artefacts).unwrap();
+        let (t, sd) = (&fr.states.time, fr.states.swing_displacement.unwrap());
+        let sv = fr.states.swing_velocity.unwrap();
+        assert_eq!((sd.len(), sv.len()), (t.len(), t.len()));
+        let peak = sv.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        assert!(peak > 0.1, "swing velocity peak {peak} m/s");
+        for j in 1..t.len() - 1 {
+            let central = (sd[j + 1] - sd[j - 1]) / (t[j + 1] - t[j - 1]);
+            assert!(
+                (sv[j] - central).abs() < 0.05 * peak,
+                "at {} s: {} vs {central} m/s",
+                t[j],
+                sv[j]
+            );
+        }
+    }
+
+    #[test]
+    fn a_record_the_model_reproduces_exactly_has_no_missing_force_in_any_direction() {
+        // Source: by hand: data equal to the model's forces leave a zero
+        // residual: nothing smoothed, so no share along the leg (0, not
+        // 0/0), no peak, no stretch.
+        let (problem, artefacts, noise) = at_truth(|_| 0.0);
+        let f = artefacts.forces();
+        let n = problem.n_samples();
+        let exact = problem.with_data(
+            (0..n).map(|i| f[i].x).collect(),
+            (0..n).map(|i| f[i].y).collect(),
+        );
+        let art = FitArtefacts::at(&exact, artefacts.search());
+        assert_eq!(art.cost(), 0.0);
+        let m = missing_force(&exact, &art, noise, 0.0).unwrap();
+        assert!(!m.present);
+        assert_eq!(m.along_leg_share, 0.0);
+        assert_eq!(m.peak_n, 0.0);
+        assert_eq!(m.significant_stretch_s, 0.0);
+    }
+
+    #[test]
+    fn a_force_across_the_leg_counts_where_it_stays_beyond_three_standard_errors() {
+        // Source: the module docs (3.): the stretch is the longest run of
+        // samples (1 ms each) where either smoothed component lies beyond
+        // three of its standard errors, here computed from the series
+        // itself; a 150 N Gaussian bump (SD 12 ms) in Fx at 90 ms, where
+        // the leg is vertical, is across the leg and present.
+        let bump = |t: f64| 150.0 * (-0.5 * ((t - 0.09) / 0.012).powi(2)).exp();
+        let (problem, artefacts, noise) = crate::synth::spring_mass_at_truth(5, |m| {
+            for (f, &t) in m.fx_n.iter_mut().zip(&m.time_s) {
+                *f += bump(t);
+            }
+        });
+        let rmse = (artefacts.cost() / problem.n_residuals() as f64).sqrt() * problem.body_weight();
+        // The floor as given and twice it: the standard errors scale with it.
+        for floor in [noise, 2.0 * noise] {
+            let m = missing_force(&problem, &artefacts, floor, rmse).unwrap();
+            let s = &m.series;
+            let (mut best, mut run) = (0usize, 0usize);
+            for j in 0..s.time_s.len() {
+                if s.along_n[j].abs() > 3.0 * s.se_n[j] || s.across_n[j].abs() > 3.0 * s.se_n[j] {
+                    run += 1;
+                    best = best.max(run);
+                } else {
+                    run = 0;
+                }
+            }
+            let dt = problem.measurement().dt();
+            assert!(
+                (m.significant_stretch_s - best as f64 * dt).abs() < 1e-9,
+                "floor {floor}: {} s vs {best} samples",
+                m.significant_stretch_s
+            );
+            assert!(m.significant_stretch_s > 0.02, "{}", m.summary);
+            assert!(m.along_leg_share < 0.5, "{}", m.along_leg_share);
+            assert!(m.present, "{}", m.summary);
+            assert!(
+                m.summary.contains("across the leg (forwards)"),
+                "{}",
+                m.summary
+            );
+        }
     }
 }
