@@ -111,8 +111,7 @@ pub const LIBRARY_SHARE: f64 = 0.8;
 
 /// The discovered force's spec and refit when the ladder should add it
 /// instead of `library` (the diagnosis's best significant library
-/// candidate, if any): a proposed effect exists, and `library` is absent or
-/// removes less than [`LIBRARY_SHARE`] of the squared error it removes.
+/// candidate, if any): a proposed effect exists, and [`discovered_wins`].
 fn discovered_instead(
     d: &Diagnosis,
     library: Option<&crate::diagnose::Candidate>,
@@ -120,23 +119,33 @@ fn discovered_instead(
     let m = d.missing_force.as_ref()?;
     let p = m.proposed_effect.as_ref()?;
     let refit = m.refit.clone()?;
-    let r0 = d.rmse_n * d.rmse_n;
-    let gain_disc = r0 - p.rmse_after_n * p.rmse_after_n;
+    let library = library.map(|c| (c.effect.as_str(), c.rmse_after_n));
+    discovered_wins(d.rmse_n, p.rmse_after_n, library).then(|| (p.spec.clone(), refit))
+}
+
+/// Whether a discovered force whose refit takes the fit's RMSE `rmse_n`
+/// to `after_n` (N) is added rather than `library` (the best significant
+/// library candidate's effect and its refit's RMSE, if any): the discovered
+/// force removes some squared error, `library` is not the touch-down state,
+/// and `library` is absent or removes less than [`LIBRARY_SHARE`] of the
+/// squared error the discovered force removes.
+fn discovered_wins(rmse_n: f64, after_n: f64, library: Option<(&str, Option<f64>)>) -> bool {
+    let r0 = rmse_n * rmse_n;
+    let gain_disc = r0 - after_n * after_n;
     if gain_disc <= 0.0 {
-        return None;
+        return false;
     }
     // A wrong touch-down state is corrected first: it is the input, not a
     // missing effect, and a force fitted around a guessed angle of attack
     // would be blamed for the guess (the raw Fukuchi stance: freeing the
     // state takes 160.2 → 109.5 N, a time bump alone 75.5 N).
-    if library.is_some_and(|c| c.effect == crate::diagnose::TOUCHDOWN_STATE) {
-        return None;
+    if library.is_some_and(|(effect, _)| effect == crate::diagnose::TOUCHDOWN_STATE) {
+        return false;
     }
-    let take = match library.and_then(|c| c.rmse_after_n) {
+    match library.and_then(|(_, after)| after) {
         None => true,
         Some(after) => r0 - after * after < LIBRARY_SHARE * gain_disc,
-    };
-    take.then(|| (p.spec.clone(), refit))
+    }
 }
 
 /// From `problem`'s model, add the best significant effect of each
@@ -314,4 +323,46 @@ pub fn paper_ladder(
         previous = Some((model, kept.0, kept.1));
     }
     Ok(rungs)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::diagnose::TOUCHDOWN_STATE;
+
+    #[test]
+    fn the_discovered_force_is_added_unless_the_touch_down_state_or_a_library_effect_does_as_well()
+    {
+        // Source: by hand: 100 N → 50 N removes 10 000 − 2 500 = 7 500 N²;
+        // 80% of it is 6 000 N². A library refit to 70 N removes 5 100 N²
+        // (less: the discovered force is added), one to 60 N removes
+        // 6 400 N² (not less: the library effect is). The touch-down state
+        // is corrected first whatever it removes; a discovered force that
+        // removes nothing is never added.
+        assert!(discovered_wins(100.0, 50.0, None));
+        assert!(discovered_wins(100.0, 50.0, Some(("leg-damping", None))));
+        assert!(discovered_wins(
+            100.0,
+            50.0,
+            Some(("leg-damping", Some(70.0)))
+        ));
+        assert!(!discovered_wins(
+            100.0,
+            50.0,
+            Some(("leg-damping", Some(60.0)))
+        ));
+        assert!(discovered_wins(
+            100.0,
+            50.0,
+            Some(("leg-damping", Some(95.0)))
+        ));
+        assert!(!discovered_wins(
+            100.0,
+            50.0,
+            Some((TOUCHDOWN_STATE, Some(95.0)))
+        ));
+        assert!(!discovered_wins(100.0, 50.0, Some((TOUCHDOWN_STATE, None))));
+        assert!(!discovered_wins(100.0, 100.0, None));
+        assert!(!discovered_wins(100.0, 101.0, None));
+    }
 }
