@@ -216,34 +216,6 @@ mod tests {
         }
     }
 
-    /// The two-mass model's problem on its own noisy record (seed 3) with
-    /// every effect parameter free, and the search coordinates of its truth
-    /// with the coupling's c (truth: 0, its lower bound) 1e-3 of its range
-    /// inside; the index of c among the free parameters.
-    fn two_mass_near_c_bound() -> (FitProblem, Vec<f64>, usize) {
-        let model = takeoff_model::Model::preset("two-mass").unwrap();
-        let truth = model.defaults();
-        let trial = crate::synth::record(&model, &truth, &crate::synth::Recording::new(3)).unwrap();
-        let free: Vec<&str> = model.params()[takeoff_model::TOUCHDOWN_LEN..]
-            .iter()
-            .map(|s| s.name)
-            .collect();
-        let c = free.iter().position(|n| *n == "c").unwrap();
-        let problem = FitProblem::new(
-            model.clone(),
-            truth.clone(),
-            &free,
-            trial.measurement(truth[0], "two-mass"),
-            crate::ProblemSettings::DEFAULT,
-        )
-        .unwrap();
-        let mut p = truth;
-        p.push(0.0);
-        p[model.index_of("c").unwrap()] = 2e5;
-        let s0 = problem.search_from_params(&p);
-        (problem, s0, c)
-    }
-
     #[test]
     fn a_parameter_that_reaches_its_bound_is_returned_on_it_with_the_cost_there() {
         // Source: the module docs: a parameter within 1e-6 of its range of
@@ -251,13 +223,17 @@ mod tests {
         // evaluations) the one pass moves c to within 1e-6 of its range of
         // 0 (its truth) and ends; the refinement returns c = 0 exactly,
         // and the cost of the point it returns, not of the pass's end.
-        let (problem, s0, c) = two_mass_near_c_bound();
+        let (problem, s0, c) = crate::synth::two_mass_near_c_bound();
         let r = refine(&problem, &s0, 2);
         assert_eq!(r.search[c], 0.0);
         assert_eq!(r.cost, problem.evaluate_search(&r.search).cost());
         // The pass alone stops short of the bound, at another cost.
         let one = pass(&problem, s0.clone(), (0..s0.len()).collect(), 2);
-        assert!(one.search[c] > 0.0 && one.search[c] <= 1e-6 * 2e8, "{}", one.search[c]);
+        assert!(
+            one.search[c] > 0.0 && one.search[c] <= 1e-6 * 2e8,
+            "{}",
+            one.search[c]
+        );
         assert_ne!(one.cost, r.cost);
     }
 
@@ -267,10 +243,15 @@ mod tests {
         // made): the first pass (patience 5) pins c and a second pass
         // refines the others, so the refinement made more evaluations
         // than its first pass.
-        let (problem, s0, _) = two_mass_near_c_bound();
+        let (problem, s0, _) = crate::synth::two_mass_near_c_bound();
         let first = pass(&problem, s0.clone(), (0..s0.len()).collect(), 5);
         let r = refine(&problem, &s0, 10);
-        assert!(r.evaluations > first.evaluations, "{} vs {}", r.evaluations, first.evaluations);
+        assert!(
+            r.evaluations > first.evaluations,
+            "{} vs {}",
+            r.evaluations,
+            first.evaluations
+        );
         assert!(r.evaluations <= 10 * (s0.len() + 1));
     }
 }

@@ -401,6 +401,35 @@ pub(crate) fn spring_mass_fitted(seed: u64) -> (crate::FitProblem, crate::FitOut
     (problem, out)
 }
 
+/// For the crate's unit tests: the two-mass model's problem on its own noisy record (seed 3) with
+/// every effect parameter free, and the search coordinates of its truth
+/// with the coupling's c (truth: 0, its lower bound) 1e-3 of its range
+/// inside; the index of c among the free parameters.
+#[cfg(test)]
+pub(crate) fn two_mass_near_c_bound() -> (crate::FitProblem, Vec<f64>, usize) {
+    let model = Model::preset("two-mass").unwrap();
+    let truth = model.defaults();
+    let trial = record(&model, &truth, &Recording::new(3)).unwrap();
+    let free: Vec<&str> = model.params()[takeoff_model::TOUCHDOWN_LEN..]
+        .iter()
+        .map(|s| s.name)
+        .collect();
+    let c = free.iter().position(|n| *n == "c").unwrap();
+    let problem = crate::FitProblem::new(
+        model.clone(),
+        truth.clone(),
+        &free,
+        trial.measurement(truth[0], "two-mass"),
+        crate::ProblemSettings::DEFAULT,
+    )
+    .unwrap();
+    let mut p = truth;
+    p.push(0.0);
+    p[model.index_of("c").unwrap()] = 2e5;
+    let s0 = problem.search_from_params(&p);
+    (problem, s0, c)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -406,3 +406,49 @@ pub fn refine_from(
     };
     finish::finish(problem, opts, search, progress, clock)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::termination::Termination;
+
+    #[test]
+    fn a_continued_refinement_keeps_the_evaluations_it_had_and_adds_each_rounds() {
+        // Source: the polish_best docs (evaluations summed): a best end that
+        // ran out of evaluations after (say) 1000, continued with patience 1
+        // (a budget of 10 per round), reports and keeps 1000 plus every
+        // round's, in its row and in its end alike.
+        let (problem, s0, _) = crate::synth::two_mass_near_c_bound();
+        let cost = problem.evaluate_search(&s0).cost();
+        let lm = LmOutcome {
+            search: s0,
+            cost,
+            termination: Termination::EvaluationLimit,
+            converged: false,
+            evaluations: 1000,
+        };
+        let from = MinimumStart {
+            seed: 1,
+            source: StartSource::Given,
+            index: 1,
+        };
+        let mut ends = vec![End { lm, from }];
+        let mut reports = vec![StartReport {
+            start_cost: cost,
+            cost,
+            evaluations: 1000,
+            termination: Termination::EvaluationLimit,
+            converged: false,
+        }];
+        polish_best(&problem, &mut ends, &mut reports, 1, 3);
+        let (e, r) = (&ends[0].lm, &reports[0]);
+        assert!(e.cost < cost, "the rounds lower the cost");
+        assert_eq!(r.evaluations, e.evaluations);
+        assert!(
+            e.evaluations > 1000 && e.evaluations <= 1000 + 3 * 10,
+            "{} evaluations",
+            e.evaluations
+        );
+        assert_eq!((r.cost, r.converged), (e.cost, e.converged));
+    }
+}
