@@ -650,7 +650,8 @@ mod tests {
         let trial = record(&model, &truth, &Recording::new(2)).unwrap();
         let settings = ProblemSettings::DEFAULT
             .with_weights(Weights { fx: 2.0, fy: 0.5 })
-            .with_margin_s(0.01);
+            .with_margin_s(0.01)
+            .with_simulation(SimSettings::PRECISE);
         let p = FitProblem::new(
             model.clone(),
             truth.clone(),
@@ -667,6 +668,11 @@ mod tests {
         assert_eq!(q.margin_s(), 0.01);
         assert_eq!(q.problem_settings(), settings);
         assert_eq!(q.settings(), p.settings());
+        // The integrator given is the one it simulates with (its limits
+        // fitted to the record).
+        assert_ne!(SimSettings::PRECISE.method, SimSettings::DEFAULT.method);
+        assert_eq!(p.settings().method, SimSettings::PRECISE.method);
+        assert_eq!(settings.simulation, SimSettings::PRECISE);
         assert_eq!(q.times(), p.times());
         assert_eq!(q.measurement(), p.measurement());
         assert_eq!(q.model().name(), bigger.name());

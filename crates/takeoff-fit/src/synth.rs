@@ -613,6 +613,37 @@ mod tests {
     }
 
     #[test]
+    fn a_real_plate_drifts_by_its_measured_rates() {
+        // Source: the real_plate docs (fixtures/realistic/README.md): a
+        // baseline drift of −0.07% BW/s in fx and +0.3% BW/s in fy. 20 s at
+        // 500 Hz with its AR(1) noise (0.7% and 1.5% BW, lag-1 0.04 at
+        // 500 Hz): the regression slope's standard error is σ/√Σ(t − t̄)²,
+        // 1.2e-5 and 2.6e-5 BW/s (×1.04 for the correlation); the tolerance
+        // is five of those.
+        let rate = 500.0;
+        let s = flight(&Quirks::real_plate(rate), 0.0, 0.0, rate, 20.0);
+        let s = &s[..10_000];
+        let t: Vec<f64> = (0..s.len()).map(|i| i as f64 / rate).collect();
+        let mt = mean(&t);
+        let sxx: f64 = t.iter().map(|a| (a - mt).powi(2)).sum();
+        for (c, (want, sigma)) in [(-0.0007, 0.007), (0.003, 0.015)].into_iter().enumerate() {
+            let y: Vec<f64> = s.iter().map(|v| v[c]).collect();
+            let my = mean(&y);
+            let slope = t
+                .iter()
+                .zip(&y)
+                .map(|(a, b)| (a - mt) * (b - my))
+                .sum::<f64>()
+                / sxx;
+            let se = 1.04 * sigma / sxx.sqrt();
+            assert!(
+                (slope - want).abs() < 5.0 * se,
+                "component {c}: slope {slope} BW/s vs {want} (SE {se})"
+            );
+        }
+    }
+
+    #[test]
     fn zero_thresholding_writes_zeros_where_the_vertical_force_is_small() {
         let (model, p, bw) = spring_mass();
         let rec = Recording::new(8);
