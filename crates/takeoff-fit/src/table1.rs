@@ -305,4 +305,39 @@ mod tests {
         assert!(t.to_text().contains("Leg stiffness"));
         assert_eq!(t.to_csv().lines().count(), 8);
     }
+
+    #[test]
+    fn the_squads_experimental_values_are_the_mean_of_its_fits_derived_k_and_eps() {
+        // Source: by hand: two fits whose forces give k = 14 000 and 18 000
+        // N/m and ε = 2e-3 and 4e-3 m/deg: the rows' squad experimental
+        // values are 16 ± 2.83 kN/m and 3 ± 1.41 × 10⁻³ m/deg (the sample
+        // SD of two values is |a − b|/√2); a row without an experimental
+        // value (λ) has none.
+        let (_, out) = crate::synth::spring_mass_fitted(6);
+        let with = |k: f64, eps: f64| {
+            let mut f = out.result.clone();
+            f.experimental = Some(crate::experimental::Experimental {
+                k_n_per_m: k,
+                eps_m_per_deg: eps,
+                dr_max_m: 0.05,
+                takeoff_leg_length_m: 1.2,
+                takeoff_leg_angle_deg: 110.0,
+                takeoff_velocity_m_s: [7.0, 3.0],
+                x_jump_m: 5.0,
+                passive_phase_impulse_share: None,
+            });
+            f
+        };
+        let t = compare(&[with(14_000.0, 2e-3), with(18_000.0, 4e-3)]);
+        let row = |symbol: &str| t.rows.iter().find(|r| r.symbol == symbol).unwrap();
+        let k = row("k").squad_experimental.unwrap();
+        assert_eq!(k.n, 2);
+        assert!((k.mean - 16.0).abs() < 1e-12, "{k:?}");
+        assert!((k.sd - 4.0 / 2f64.sqrt()).abs() < 1e-12, "{k:?}");
+        let eps = row("eps").squad_experimental.expect("ε from the forces");
+        assert_eq!(eps.n, 2);
+        assert!((eps.mean - 3.0).abs() < 1e-12, "{eps:?}");
+        assert!((eps.sd - 2.0 / 2f64.sqrt()).abs() < 1e-12, "{eps:?}");
+        assert!(row("lambda").squad_experimental.is_none());
+    }
 }
