@@ -213,6 +213,10 @@ fn sort(pop: &mut [Individual]) {
     pop.sort_by(|a, b| a.cost.total_cmp(&b.cost));
 }
 
+/// Index of the lowest cost among `k` individuals drawn from `pop` with
+/// replacement; a tie keeps the earlier draw (as [`sort`] keeps the earlier
+/// individual), so a seed decides the parents even where costs tie (every
+/// failed simulation costs `f64::MAX`).
 fn tournament(pop: &[Individual], k: usize, rng: &mut ChaCha8Rng) -> usize {
     let mut best = rng.random_range(0..pop.len());
     for _ in 1..k {
@@ -313,6 +317,38 @@ mod tests {
                     Err(GaSettingsError::CrossoverProbability { .. })
                 ),
                 "{p}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_tournament_picks_the_lowest_cost_drawn_and_on_a_tie_the_first_drawn() {
+        // Source: by construction: the same seed replays the draws. Costs
+        // all equal: the first of k = 4 draws wins; costs equal to the
+        // index: the lowest index drawn.
+        let pop = |cost: &dyn Fn(usize) -> f64| -> Vec<Individual> {
+            (0..8)
+                .map(|i| Individual {
+                    genes: vec![i as f64 / 8.0],
+                    cost: cost(i),
+                })
+                .collect()
+        };
+        for seed in 0..20 {
+            let mut replay = ChaCha8Rng::seed_from_u64(seed);
+            let draws: Vec<usize> = (0..4).map(|_| replay.random_range(0..8)).collect();
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            assert_eq!(
+                tournament(&pop(&|_| f64::MAX), 4, &mut rng),
+                draws[0],
+                "{draws:?}"
+            );
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let lowest = *draws.iter().min().unwrap();
+            assert_eq!(
+                tournament(&pop(&|i| i as f64), 4, &mut rng),
+                lowest,
+                "{draws:?}"
             );
         }
     }

@@ -295,4 +295,26 @@ mod tests {
         assert_eq!(quantile(&mut v, 0.25), 2.0);
         assert!((quantile(&mut v, 0.1) - 1.4).abs() < 1e-12);
     }
+
+    #[test]
+    fn each_seed_draws_its_own_projection_loss_and_the_same_seed_the_same() {
+        // Source: by construction: γ is a Monte Carlo estimate (50 draws of
+        // white noise) whose draws the seed decides, every bit of it: seeds
+        // 0, 1 and 2 give three different estimates (of one γ strictly
+        // between its caps, for a slow sine over the samples of Fx and Fy
+        // resampled in blocks of 10 of 60), the same seed the same one.
+        let n = 60;
+        let col = DVector::from_fn(2 * n, |i, _| ((i % n) as f64 * 0.05).sin() + 0.5);
+        let jn = DMatrix::from_column_slice(2 * n, 1, (&col / col.norm()).as_slice());
+        let pinv = jn.transpose();
+        let gamma = |seed: u64| projection_loss(&jn, &pinv, n, 10, 50, seed)[0];
+        let g: Vec<f64> = [0, 1, 2].iter().map(|&s| gamma(s)).collect();
+        for (i, a) in g.iter().enumerate() {
+            assert!(*a > 1.0 && *a < 4.0, "γ {a} at a cap");
+            for b in &g[i + 1..] {
+                assert_ne!(a, b, "{g:?}");
+            }
+        }
+        assert_eq!(gamma(2), g[2]);
+    }
 }
