@@ -215,4 +215,43 @@ mod tests {
             assert!((-1.0..=3.0).contains(&s));
         }
     }
+
+    #[test]
+    fn a_parameter_that_reaches_its_bound_is_returned_on_it_with_the_cost_there() {
+        // Source: the module docs: a parameter within 1e-6 of its range of
+        // a bound is held on it. With patience 2 (a budget of 20
+        // evaluations) the one pass moves c to within 1e-6 of its range of
+        // 0 (its truth) and ends; the refinement returns c = 0 exactly,
+        // and the cost of the point it returns, not of the pass's end.
+        let (problem, s0, c) = crate::synth::two_mass_near_c_bound();
+        let r = refine(&problem, &s0, 2);
+        assert_eq!(r.search[c], 0.0);
+        assert_eq!(r.cost, problem.evaluate_search(&r.search).cost());
+        // The pass alone stops short of the bound, at another cost.
+        let one = pass(&problem, s0.clone(), (0..s0.len()).collect(), 2);
+        assert!(
+            one.search[c] > 0.0 && one.search[c] <= 1e-6 * 2e8,
+            "{}",
+            one.search[c]
+        );
+        assert_ne!(one.cost, r.cost);
+    }
+
+    #[test]
+    fn the_evaluations_of_every_pass_are_counted() {
+        // Source: the LmOutcome docs (the residual evaluations the solver
+        // made): the first pass (patience 5) pins c and a second pass
+        // refines the others, so the refinement made more evaluations
+        // than its first pass.
+        let (problem, s0, _) = crate::synth::two_mass_near_c_bound();
+        let first = pass(&problem, s0.clone(), (0..s0.len()).collect(), 5);
+        let r = refine(&problem, &s0, 10);
+        assert!(
+            r.evaluations > first.evaluations,
+            "{} vs {}",
+            r.evaluations,
+            first.evaluations
+        );
+        assert!(r.evaluations <= 10 * (s0.len() + 1));
+    }
 }

@@ -387,6 +387,49 @@ pub(crate) fn spring_mass_at_truth(
     (problem, artefacts, noise)
 }
 
+/// For the crate's unit tests: the problem of [`spring_mass_at_truth`]
+/// (seed `seed`, the recording unchanged) fitted with
+/// `FitOptions::new(seed)` and no bootstrap.
+#[cfg(test)]
+pub(crate) fn spring_mass_fitted(seed: u64) -> (crate::FitProblem, crate::FitOutcome) {
+    let (problem, _, _) = spring_mass_at_truth(seed, |_| {});
+    let opts = crate::FitOptions {
+        bootstrap: 0,
+        ..crate::FitOptions::new(seed)
+    };
+    let out = crate::fit(&problem, &opts, &|_| {});
+    (problem, out)
+}
+
+/// For the crate's unit tests: the two-mass model's problem on its own noisy record (seed 3) with
+/// every effect parameter free, and the search coordinates of its truth
+/// with the coupling's c (truth: 0, its lower bound) 1e-3 of its range
+/// inside; the index of c among the free parameters.
+#[cfg(test)]
+pub(crate) fn two_mass_near_c_bound() -> (crate::FitProblem, Vec<f64>, usize) {
+    let model = Model::preset("two-mass").unwrap();
+    let truth = model.defaults();
+    let trial = record(&model, &truth, &Recording::new(3)).unwrap();
+    let free: Vec<&str> = model.params()[takeoff_model::TOUCHDOWN_LEN..]
+        .iter()
+        .map(|s| s.name)
+        .collect();
+    let c = free.iter().position(|n| *n == "c").unwrap();
+    let problem = crate::FitProblem::new(
+        model.clone(),
+        truth.clone(),
+        &free,
+        trial.measurement(truth[0], "two-mass"),
+        crate::ProblemSettings::DEFAULT,
+    )
+    .unwrap();
+    let mut p = truth;
+    p.push(0.0);
+    p[model.index_of("c").unwrap()] = 2e5;
+    let s0 = problem.search_from_params(&p);
+    (problem, s0, c)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -567,6 +610,37 @@ mod tests {
         let x: Vec<f64> = s.iter().map(|v| v[0]).collect();
         let se = 0.01 * (2.0 / x.len() as f64).sqrt();
         assert!((amplitude(&x, rate, 0.25) - 0.004).abs() < 4.0 * se);
+    }
+
+    #[test]
+    fn a_real_plate_drifts_by_its_measured_rates() {
+        // Source: the real_plate docs (fixtures/realistic/README.md): a
+        // baseline drift of −0.07% BW/s in fx and +0.3% BW/s in fy. 20 s at
+        // 500 Hz with its AR(1) noise (0.7% and 1.5% BW, lag-1 0.04 at
+        // 500 Hz): the regression slope's standard error is σ/√Σ(t − t̄)²,
+        // 1.2e-5 and 2.6e-5 BW/s (×1.04 for the correlation); the tolerance
+        // is five of those.
+        let rate = 500.0;
+        let s = flight(&Quirks::real_plate(rate), 0.0, 0.0, rate, 20.0);
+        let s = &s[..10_000];
+        let t: Vec<f64> = (0..s.len()).map(|i| i as f64 / rate).collect();
+        let mt = mean(&t);
+        let sxx: f64 = t.iter().map(|a| (a - mt).powi(2)).sum();
+        for (c, (want, sigma)) in [(-0.0007, 0.007), (0.003, 0.015)].into_iter().enumerate() {
+            let y: Vec<f64> = s.iter().map(|v| v[c]).collect();
+            let my = mean(&y);
+            let slope = t
+                .iter()
+                .zip(&y)
+                .map(|(a, b)| (a - mt) * (b - my))
+                .sum::<f64>()
+                / sxx;
+            let se = 1.04 * sigma / sxx.sqrt();
+            assert!(
+                (slope - want).abs() < 5.0 * se,
+                "component {c}: slope {slope} BW/s vs {want} (SE {se})"
+            );
+        }
     }
 
     #[test]
