@@ -579,7 +579,7 @@ mod tests {
     #[test]
     fn drift_has_its_slope_and_its_wander() {
         // 20 s at 500 Hz with white noise σ = 0.01 BW: the regression
-        // slope's standard error is σ/√(Σ(t − t̄)²) ≈ 3.9e-5 BW/s.
+        // slope's standard error is σ/√(Σ(t − t̄)²) ≈ 0.01/√(10⁴ · 20²/12) = 1.7e-5 BW/s.
         let mut q = Quirks::NONE;
         q.drift[1] = Drift {
             bw_per_s: 0.003,
