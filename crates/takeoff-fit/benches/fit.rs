@@ -14,48 +14,15 @@
 //! Run: `cargo bench -p takeoff-fit [fit1|fit-all|squad|diagnose|diagnose-real|discover]`. The trials are
 //! the shipped fixtures (read here with takeoff-io, a dev-dependency only).
 
+#[path = "../tests/fixture/mod.rs"]
+mod fixture;
+
+use fixture::{problem, problem_of, root};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 use takeoff_fit::diagnose::{candidates_for, diagnose, DiagnoseOptions};
-use takeoff_fit::{fit, FitOptions, FitProblem, Measurement, ProblemSettings};
+use takeoff_fit::{fit, FitOptions, FitProblem};
 use takeoff_model::{Model, Registry};
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-/// A fixture as a fitting problem with every effect parameter free.
-fn problem(path: &Path, preset: &str) -> FitProblem {
-    problem_of(path, Model::preset(preset).expect("preset")).expect("fixture")
-}
-
-/// A fixture as a fitting problem of `model` with every effect parameter
-/// free; `None` when the fixture is not read with the default options (the
-/// stance-only records, which need the plate's zero).
-fn problem_of(path: &Path, model: Model) -> Option<FitProblem> {
-    let loaded = takeoff_io::read_trial(path, &Default::default()).ok()?;
-    let (trial, c, m) = (&loaded.trial, &loaded.contact, &loaded.meta);
-    let mut base = model.defaults();
-    let v = m.touchdown_velocity_m_s.expect("velocity");
-    base[..5].copy_from_slice(&[
-        m.mass_kg.expect("mass"),
-        v[0],
-        v[1],
-        m.leg_length_m.expect("leg"),
-        m.angle_of_attack_deg.expect("angle"),
-    ]);
-    let meas = Measurement {
-        time_s: trial.time_s.iter().map(|t| t - c.touchdown_s).collect(),
-        fx_n: trial.fx_n.clone(),
-        fy_n: trial.fy_n.clone(),
-        contact_time_s: c.contact_time_s(),
-        mass_kg: m.mass_kg.expect("mass"),
-        checksum: trial.checksum.clone(),
-    };
-    let mut free: Vec<&str> = model.params()[5..].iter().map(|s| s.name).collect();
-    free.push("touchdown_shift_s");
-    Some(FitProblem::new(model, base, &free, meas, ProblemSettings::DEFAULT).expect("problem"))
-}
 
 /// The CSVs of `dir` (relative to the repository) whose names pass `keep`, sorted.
 fn csvs(dir: &str, keep: impl Fn(&str) -> bool) -> Vec<PathBuf> {
