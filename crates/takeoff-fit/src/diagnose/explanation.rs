@@ -237,9 +237,10 @@ mod tests {
     #[test]
     fn the_share_of_a_phase_is_what_the_best_step_removes_there() {
         // Source: by hand. The sensitivity g is 2 on Fy and 1 on Fx in the
-        // active phase and 0 elsewhere, the residual r = −3 g: the best step
-        // (δ = 3) removes all of it, 9 Σ g² in each cell, so Fy active holds
-        // 4/(4 + 1) = 80%.
+        // active phase and 0 elsewhere, the residual −6 and −2.5 N there:
+        // per sample pair gᵀr = −14.5 and gᵀg = 5, the best step δ = 2.9;
+        // Fy loses −2δ(−12) − δ²·4 = 35.96, Fx −2δ(−2.5) − δ² = 6.09, so Fy
+        // active holds 35.96/42.05 = 86%.
         let (problem, _, _) = crate::synth::spring_mass_at_truth(2, |_| {});
         let opts = DiagnoseOptions::new(1);
         let n = problem.n_samples();
@@ -251,7 +252,10 @@ mod tests {
             g[n + i] = 2.0;
             g[i] = 1.0;
         }
-        let r = -3.0 * &g;
+        let mut r: DVector<f64> = -3.0 * &g;
+        for i in 0..n {
+            r[i] *= 2.5 / 3.0;
+        }
         let bw = problem.body_weight();
         let phases = [
             row("passive", "fy", -0.05, a, 10.0),
@@ -268,7 +272,7 @@ mod tests {
         let effect = problem.model().effects()[0].clone();
         let words = explain(&problem, effect.as_ref(), &g, &r, &phases, &peaks, &opts);
         let head = format!(
-            "Fy in the active phase ({:.0}-{:.0} ms) holds 80% of what it can explain: there the model is too low by 0.10 BW on average (RMS 0.20 BW)",
+            "Fy in the active phase ({:.0}-{:.0} ms) holds 86% of what it can explain: there the model is too low by 0.10 BW on average (RMS 0.20 BW)",
             a * 1e3,
             b * 1e3
         );

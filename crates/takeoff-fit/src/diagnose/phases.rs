@@ -749,20 +749,29 @@ mod tests {
         // Σ|F|, in every phase that has such samples.
         let bw = problem.body_weight();
         let big = |i: usize| fx[i].hypot(fy[i]) > 0.2 * bw;
+        // One sample of the active phase where the model has no force at all
+        // has no direction to compare: it is left out.
+        let t = problem.times();
+        let none = (0..n).find(|&i| t[i] > 0.06 && big(i)).unwrap();
         let f: Vec<Vec2> = (0..n)
             .map(|i| {
                 let a = fx[i].hypot(fy[i]);
-                turned(fx[i], fy[i], if big(i) { 1.0 + a / bw } else { 20.0 })
+                if i == none {
+                    Vec2::new(0.0, 0.0)
+                } else {
+                    turned(fx[i], fy[i], if big(i) { 1.0 + a / bw } else { 20.0 })
+                }
             })
             .collect();
         let stats = phases(&problem, &f, &opts);
-        let t = problem.times();
         let mut seen = 0;
         for s in &stats {
             match (s.component.as_str(), s.direction_error_deg) {
                 ("fx", Some(d)) => {
                     let (mut w, mut wd) = (0.0, 0.0);
-                    for i in (0..n).filter(|&i| t[i] >= s.from_s && t[i] <= s.to_s && big(i)) {
+                    let counted =
+                        |i: usize| t[i] >= s.from_s && t[i] <= s.to_s && big(i) && i != none;
+                    for i in (0..n).filter(|&i| counted(i)) {
                         let a = fx[i].hypot(fy[i]);
                         w += a;
                         wd += a * (1.0 + a / bw);
@@ -890,5 +899,99 @@ mod tests {
         let f = flight_estimate(&t, &v, &before, None).expect("42 flight samples");
         assert!(f.sd > 0.7 && f.sd < 1.3, "{}", f.sd);
         assert_eq!(f.weight, 42.0);
+    }
+
+    #[test]
+    fn a_censored_flight_estimate_needs_eight_values_above_the_threshold() {
+        // Source: MIN_FLIGHT = 8. 100 flight samples of a plate that zeroes
+        // below 9 N: 7 values above it are too few, 8 are enough.
+        let t: Vec<f64> = (0..100).map(|i| -0.3 + 0.001 * i as f64).collect();
+        let before = vec![true; 100];
+        let flight = |k: usize| {
+            let v: Vec<f64> = (0..100).map(|i| if i < k { 9.5 } else { 0.0 }).collect();
+            let share = (100 - k) as f64 / 100.0;
+            flight_estimate(&t, &v, &before, Some((share, 9.0)))
+        };
+        assert!(flight(7).is_none());
+        let f = flight(8).expect("8 values above the threshold");
+        assert_eq!(f.sd, stats::censored_normal_sd(0.92, 9.0).unwrap());
+        assert_eq!(f.weight, CENSORED_WEIGHT * 100.0);
+        assert!(f.words.contains("92% of 100 flight samples"), "{}", f.words);
+    }
+
+    #[test]
+    fn the_flight_measures_the_noise_colour_as_its_lag_1_autocorrelation() {
+        // Source: the generating process. AR(1) noise with ρ = 0.5, 150
+        // samples either side: the estimate is within 0.2 of 0.5 (its SE is
+        // about 1/√300 = 0.06, plus the detrending's bias of −(1 + 3ρ)/n).
+        use rand::SeedableRng;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(6);
+        let mut x = 0.0;
+        let (mut t, mut v) = (Vec::new(), Vec::new());
+        for i in 0..300 {
+            x = 0.5 * x + 0.75f64.sqrt() * 5.0 * crate::synth::normal(&mut rng);
+            t.push(if i < 150 {
+                -0.2 + 0.001 * i as f64
+            } else {
+                0.3 + 0.001 * i as f64
+            });
+            v.push(x);
+        }
+        let before: Vec<bool> = t.iter().map(|t| *t < 0.0).collect();
+        let f = flight_estimate(&t, &v, &before, None).unwrap();
+        let lag1 = f.lag1.expect("300 samples measure a colour");
+        assert!((lag1 - 0.5).abs() < 0.2, "lag-1 {lag1}");
+        assert!((f.sd / 5.0 - 1.0).abs() < 0.2, "sd {}", f.sd);
+    }
+
+    #[test]
+    fn flight_samples_count_only_within_300_ms_of_the_contact() {
+        // Another stance from 350 ms after the take-off, in a record that
+        // runs on: beyond the flight's reach, so the flight still agrees with
+        // the contact and the two are combined.
+        use rand::SeedableRng;
+        let (f, _) = floor_of(|m| {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+            let dt = m.time_s[1] - m.time_s[0];
+            let tc = m.contact_time_s;
+            let mut t = *m.time_s.last().unwrap();
+            let sd = 0.01 * m.body_weight();
+            while t < tc + 0.6 {
+                t += dt;
+                let next = if t > tc + 0.35 {
+                    1000.0 * (std::f64::consts::PI * (t - tc - 0.35) / 0.25).sin()
+                } else {
+                    0.0
+                };
+                m.time_s.push(t);
+                m.fx_n.push(sd * crate::synth::normal(&mut rng));
+                m.fy_n.push(next + sd * crate::synth::normal(&mut rng));
+            }
+        });
+        assert!(
+            f.source.starts_with("Fy: flight, ") && f.source.contains("weighted"),
+            "{}",
+            f.source
+        );
+    }
+
+    #[test]
+    fn an_impact_is_searched_in_the_first_40_percent_of_the_contact() {
+        // A 500 N bump (SD 4 ms) at 130 ms of a 200 ms half-sine: 65% into
+        // the contact, so not an impact peak of the record.
+        let (t, _) = two_peaks();
+        let fy: Vec<f64> = t
+            .iter()
+            .map(|&t| {
+                if t < 0.0 {
+                    0.0
+                } else {
+                    500.0 * (-0.5 * ((t - 0.13) / 0.004).powi(2)).exp()
+                        + 2000.0 * (std::f64::consts::PI * t / 0.2).sin()
+                }
+            })
+            .collect();
+        let (passive, _) = peaks_of(&t, &fy, 0.040, 0.2, Some((5.0, 735.0)), 1e-3);
+        assert_eq!(passive, None);
     }
 }

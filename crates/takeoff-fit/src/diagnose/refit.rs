@@ -175,8 +175,7 @@ pub(super) fn judge(
     let p0 = result.n_free as f64;
     let q = e_params.len() as f64;
     let ssr1 = r1.artefacts.cost();
-    let dof = (m as f64 - p0 - q).max(1.0);
-    let fstat = ((ssr0 - ssr1).max(0.0) / q) / (ssr1 / dof);
+    let (fstat, dof) = f_statistic(ssr0, ssr1, m, p0, q);
     let p = stats::f_sf(fstat, q, dof);
     let f1 = r1.artefacts.forces();
     let n1 = full.n_samples();
@@ -261,7 +260,7 @@ pub(super) fn judge(
     // are not findings); they bar significance when the effect has no
     // physical signature to check (the gain is then the only evidence).
     let has_signature = signature::has_signature(&cand.effect);
-    cand.significant = bic_ok && gain_ok && present && (has_signature || weak.is_empty());
+    cand.significant = significant(bic_ok, gain_ok, present, has_signature, weak.is_empty());
     let mut reasons = Vec::new();
     reasons.extend(nested_note.clone());
     cand.nested_note = nested_note;
@@ -343,6 +342,27 @@ impl PracticalGain {
     pub(super) fn ok(&self) -> bool {
         self.gain >= self.min_gain
     }
+}
+
+/// The F statistic of adding `q` parameters to `p0` fitted ones, the
+/// residual sum of squares going from `ssr0` to `ssr1` over `m` residuals,
+/// and its denominator's degrees of freedom m − p0 − q (at least 1).
+pub(super) fn f_statistic(ssr0: f64, ssr1: f64, m: usize, p0: f64, q: f64) -> (f64, f64) {
+    let dof = (m as f64 - p0 - q).max(1.0);
+    (((ssr0 - ssr1).max(0.0) / q) / (ssr1 / dof), dof)
+}
+
+/// The rule of [`judge`]: significant when the ΔBIC, the practical gain and
+/// the effect's signature all say so, and its parameters are identified
+/// unless the effect has a signature to check.
+pub(super) fn significant(
+    bic_ok: bool,
+    gain_ok: bool,
+    present: bool,
+    has_signature: bool,
+    identified: bool,
+) -> bool {
+    bic_ok && gain_ok && present && (has_signature || identified)
 }
 
 /// The effective number of residuals of `n` samples in each of Fx and Fy
@@ -447,6 +467,45 @@ mod tests {
     }
 
     #[test]
+    fn the_f_statistic_by_hand() {
+        // Source: by hand. SSR 2 → 1 adding one parameter to two over 103
+        // residuals: 100 degrees of freedom, F = (1/1)/(1/100) = 100.
+        use super::f_statistic;
+        let (f, dof) = f_statistic(2.0, 1.0, 103, 2.0, 1.0);
+        assert_eq!(dof, 100.0);
+        assert!((f - 100.0).abs() < 1e-12, "{f}");
+        // Two parameters: half of it. A refit that is worse: 0.
+        assert!((f_statistic(2.0, 1.0, 104, 2.0, 2.0).0 - 50.0).abs() < 1e-12);
+        assert_eq!(f_statistic(1.0, 1.5, 103, 2.0, 1.0).0, 0.0);
+        // More parameters than residuals: one degree of freedom.
+        assert_eq!(f_statistic(2.0, 1.0, 3, 2.0, 2.0).1, 1.0);
+    }
+
+    #[test]
+    fn significance_needs_every_criterion_and_fails_when_exactly_one_does() {
+        use super::significant;
+        // (ΔBIC, gain, signature present, has a signature, identified)
+        assert!(significant(true, true, true, true, true));
+        assert!(
+            !significant(false, true, true, true, true),
+            "ΔBIC alone fails"
+        );
+        assert!(
+            !significant(true, false, true, true, true),
+            "the gain alone fails"
+        );
+        assert!(
+            !significant(true, true, false, true, true),
+            "the signature alone fails"
+        );
+        // Not identified: enough when the effect has a signature to check,
+        // not when its gain is the only evidence.
+        assert!(significant(true, true, true, true, false));
+        assert!(!significant(true, true, true, false, false));
+        assert!(significant(true, true, true, false, true));
+    }
+
+    #[test]
     fn the_effective_residuals_count_a_correlation_time_of_at_most_5_ms() {
         // Source: by hand. 100 samples a component: white, 200; lag-1 0.5,
         // 2 × 100/3; lag-1 0.99 at 1 kHz is taken as exp(−0.2) = 0.8187,
@@ -527,11 +586,13 @@ mod tests {
             c
         };
         let mut cands = vec![
+            // (Screen gains opposite to the ΔBIC order and to the names':
+            // among refits the ΔBIC decides.)
             cand("e-unrefitted-small", false, None, 0.1),
             cand("d-refitted", false, Some(-50.0), 0.0),
-            cand("c-significant-weak", true, Some(-12.0), 0.0),
+            cand("c-significant-weak", true, Some(-12.0), 0.5),
             cand("b-unrefitted-large", false, None, 0.9),
-            cand("a-significant-strong", true, Some(-80.0), 0.0),
+            cand("a-significant-strong", true, Some(-80.0), 0.2),
         ];
         rank(&mut cands);
         let order: Vec<&str> = cands.iter().map(|c| c.effect.as_str()).collect();
