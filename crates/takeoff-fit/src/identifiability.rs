@@ -728,4 +728,38 @@ mod tests {
             }
         }
     }
+
+    #[test]
+    fn a_log_scale_parameter_s_interval_is_taken_on_its_search_scale() {
+        // Source: by hand (the delta method). k declared on a log scale
+        // (bounds 10³–10⁵ N/m: search 3–5) at 50 000 N/m: SE 20 000 is
+        // 20 000/(50 000 ln 10) = 0.1737 decades, the interval
+        // 4.699 ± 0.340 reaches 5.039, beyond the upper bound; SE 15 000
+        // (0.1303 decades, ± 0.255) stays inside, at 4.954.
+        let (problem, out) = crate::synth::spring_mass_fitted(6);
+        let mut specs = problem.specs().to_vec();
+        for s in specs.iter_mut().filter(|s| s.name == "k") {
+            s.scale = takeoff_model::Scale::Log;
+        }
+        for (se, leaves) in [(20_000.0, true), (15_000.0, false)] {
+            let mut result = out.result.clone();
+            for (name, r) in result.parameters.0.iter_mut() {
+                if name == "k" {
+                    r.value = 50_000.0;
+                    r.stderr = Some(se);
+                    r.ci95 = None;
+                    r.ci95_bootstrap = None;
+                    r.at_bound = false;
+                }
+            }
+            result.profiles = Default::default();
+            let v = of(&result, &specs).get("k").unwrap().clone();
+            assert_eq!(
+                v.reason.contains("leaves the bounds"),
+                leaves,
+                "SE {se}: {}",
+                v.reason
+            );
+        }
+    }
 }

@@ -746,4 +746,33 @@ mod tests {
             Err(crate::MeasurementError::TimesNotIncreasing { index: 7 })
         );
     }
+
+    #[test]
+    fn a_simulation_that_fails_leaves_the_whole_weighted_record_as_residual() {
+        // Source: the rule of `evaluate_simulated`: without a model force
+        // every residual is −w F / BW (weights 3 and 0.25 here).
+        let (p0, _, _) = crate::synth::spring_mass_at_truth(4, |_| {});
+        let problem = FitProblem::new(
+            p0.model().clone(),
+            p0.base().to_vec(),
+            &["k"],
+            p0.measurement().clone(),
+            ProblemSettings {
+                weights: Weights { fx: 3.0, fy: 0.25 },
+                ..ProblemSettings::DEFAULT
+            },
+        )
+        .unwrap();
+        let mut p = problem.base().to_vec();
+        p.push(0.0);
+        p[0] = -1.0; // a negative mass: nothing to simulate
+        let e = problem.evaluate(&p);
+        let (n, bw) = (problem.n_samples(), problem.body_weight());
+        for i in 0..n {
+            assert!((e.residuals[i] + 3.0 * problem.fx()[i] / bw).abs() < 1e-12);
+            assert!((e.residuals[n + i] + 0.25 * problem.fy()[i] / bw).abs() < 1e-12);
+        }
+        assert!(!e.took_off);
+        assert_eq!(problem.failures(), 1);
+    }
 }

@@ -221,9 +221,12 @@ pub fn profile(
             out.push((s, cost));
             let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             progress(d, total);
-            // Well past the threshold: the rest of this side says nothing more.
+            // Well past the threshold: the rest of this side says nothing more
+            // (its points are counted done, and said so).
             if cost.is_some_and(|c| n_eff * (c.max(1e-300) / cost_hat).ln() > 4.0 * THRESHOLD_95) {
-                done.fetch_add(n - 1 - i, std::sync::atomic::Ordering::Relaxed);
+                let skipped = n - 1 - i;
+                let d = done.fetch_add(skipped, std::sync::atomic::Ordering::Relaxed) + skipped;
+                progress(d, total);
                 break;
             }
         }
@@ -397,5 +400,34 @@ mod tests {
         assert!((got / want - 1.0).abs() < 1e-12, "{got} vs {want}");
         // Δ counts from the lowest cost: 0 there.
         assert!(p.delta.iter().flatten().any(|&d| d == 0.0));
+    }
+
+    #[test]
+    fn the_progress_counts_every_grid_point_once_also_those_a_side_skips() {
+        // A side well past the threshold skips its remaining points and
+        // counts them done: the count ends at the total, never beyond.
+        let (problem, out) = crate::synth::spring_mass_fitted(6);
+        let seen = std::sync::Mutex::new(Vec::new());
+        let p = profile(
+            &problem,
+            &out.result,
+            &out.artefacts,
+            "k",
+            &ProfileOptions::DEFAULT,
+            &|d, of| seen.lock().unwrap().push((d, of)),
+        )
+        .unwrap();
+        let seen = seen.into_inner().unwrap();
+        let total = seen[0].1;
+        assert!(
+            seen.iter().all(|&(d, of)| of == total && d <= total),
+            "{seen:?}"
+        );
+        assert_eq!(seen.iter().map(|s| s.0).max(), Some(total), "{seen:?}");
+        assert!(
+            p.costs.len() < total,
+            "no side skipped: {} of {total}",
+            p.costs.len()
+        );
     }
 }

@@ -1065,4 +1065,39 @@ mod tests {
             );
         }
     }
+
+    #[test]
+    fn each_variable_a_missing_force_follows_is_named_in_the_domain_s_words() {
+        // The summary's sentence for each variable the force can follow
+        // (the bump's own finding, its variable replaced).
+        let bump = |t: f64| 400.0 * (-0.5 * ((t - 0.06) / 0.012).powi(2)).exp();
+        let (problem, artefacts, noise) = at_truth(bump);
+        let rmse = (artefacts.cost() / problem.n_residuals() as f64).sqrt() * problem.body_weight();
+        let mut m = missing_force(&problem, &artefacts, noise, rmse).unwrap();
+        m.depends_on.truncate(1);
+        assert!(!m.depends_on.is_empty(), "{}", m.summary);
+        for (variable, words) in [
+            ("leg_angle", "a force that follows the leg's rotation"),
+            (
+                "leg_compression",
+                "a leg whose force grows with compression",
+            ),
+            (
+                "leg_compression_rate",
+                "a damping that follows the rate of compression",
+            ),
+            (
+                "swing_velocity",
+                "a coupling of the swing mass beyond the model's",
+            ),
+        ] {
+            m.depends_on[0].variable = variable.into();
+            let s = summary(&m, noise);
+            assert!(s.contains(words), "{variable}: {s}");
+            assert!(
+                s.contains(&format!("it follows {}", variable.replace('_', " "))),
+                "{s}"
+            );
+        }
+    }
 }
