@@ -452,4 +452,29 @@ mod tests {
         assert!(measured_passive_peak(&deep, 0.001, 100.0, bw, 40).is_none());
         assert!(measured_passive_peak(&record(70.0), 0.001, 100.0, bw, 40).is_some());
     }
+
+    #[test]
+    fn a_flat_topped_impact_peaks_at_the_last_sample_of_its_top() {
+        // At 300 Hz (no smoothing) a plate of 1 N resolution records an
+        // impact whose top is two equal samples: 1400, 1400 N at samples 5
+        // and 6 of a rise to 1400 N, a dip to 1200 N and the active peak.
+        // Only the last of the top falls on its other side: it is the peak.
+        let bw = 700.0;
+        let fy = [
+            0.0, 300.0, 700.0, 1000.0, 1300.0, 1400.0, 1400.0, 1300.0, 1200.0, 1250.0, 1500.0,
+            1800.0, 2000.0, 1800.0, 1200.0, 500.0, 0.0,
+        ];
+        let (peak, trough) = measured_passive_peak(&fy, 1.0 / 300.0, 0.0, bw, 10).unwrap();
+        assert_eq!((peak, trough), (6, 8));
+    }
+
+    #[test]
+    fn the_f_tail_meets_the_table_at_small_denominators_too() {
+        // Source: F tables: F(5, 20) exceeds 2.711 with probability 0.05.
+        assert!(
+            (f_sf(2.711, 5.0, 20.0) - 0.05).abs() < 3e-3,
+            "{}",
+            f_sf(2.711, 5.0, 20.0)
+        );
+    }
 }

@@ -560,6 +560,19 @@ mod tests {
     }
 
     #[test]
+    fn the_hum_in_fx_is_three_tenths_of_fy_s_in_phase() {
+        // Mains hum couples into both channels from the same source: in a
+        // flight with no noise Fx is 0.3 × Fy, sample by sample.
+        let mut q = Quirks::NONE;
+        q.hum_hz = 50.0;
+        let s = flight(&q, 0.0, 0.002, 1000.0, 0.2);
+        assert!(s.iter().any(|v| v[1].abs() > 0.0015), "a hum of 0.002 BW");
+        for v in &s {
+            assert!((v[0] - 0.3 * v[1]).abs() < 1e-15, "{v:?}");
+        }
+    }
+
+    #[test]
     fn hum_at_60_hz_has_its_amplitude() {
         // 10 s at 1 kHz: 600 whole periods. With white noise σ the
         // projection's amplitude has standard error σ·√(2/n) = 1.4e-4 BW;
