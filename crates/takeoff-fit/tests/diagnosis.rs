@@ -113,6 +113,46 @@ fn a_hidden_swing_mass_is_found_by_its_impact_peak() {
 }
 
 #[test]
+fn the_progress_names_each_refitted_candidate_in_turn() {
+    // What a user watches during the refits: each refitted candidate's name,
+    // counted 1..of, the touch-down state's among them.
+    let path = fixture::root().join("fixtures/hidden/swing-mass.csv");
+    let model = Model::preset("spring-mass-lengthening").unwrap();
+    let problem = fixture::problem_of(&path, model).unwrap();
+    let opts = DiagnoseOptions::new(1);
+    let out = fit(&problem, &opts.fit, &|_| {});
+    let cands = candidates_for(problem.model(), &Registry::builtin());
+    let seen = std::sync::Mutex::new(Vec::new());
+    let d = diagnose(&problem, &out.result, &out.artefacts, &cands, &opts, &|p| {
+        if let takeoff_fit::FitProgress::Candidate { name, index, of } = p {
+            seen.lock().unwrap().push((name.to_string(), index, of));
+        }
+    });
+    // (The search for a missing force reports its terms' refits first.)
+    let seen: Vec<_> = seen
+        .into_inner()
+        .unwrap()
+        .into_iter()
+        .filter(|s| !s.0.starts_with("discovered-"))
+        .collect();
+    let mut named: Vec<&str> = seen.iter().map(|s| s.0.as_str()).collect();
+    let mut refitted: Vec<&str> = d
+        .candidates
+        .iter()
+        .filter(|c| c.delta_bic.is_some())
+        .map(|c| c.effect.as_str())
+        .collect();
+    named.sort();
+    refitted.sort();
+    assert_eq!(named, refitted, "{seen:?}");
+    let of = seen[0].2;
+    assert_eq!(of, seen.len(), "{seen:?}");
+    let mut index: Vec<usize> = seen.iter().map(|s| s.1).collect();
+    index.sort();
+    assert_eq!(index, (1..=of).collect::<Vec<_>>(), "{seen:?}");
+}
+
+#[test]
 fn controls_fit_to_the_noise_and_name_no_effect() {
     // Source: fixtures/hidden/control-*.truth.json: made by the start model.
     for (name, start) in [

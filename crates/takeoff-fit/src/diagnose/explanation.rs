@@ -312,6 +312,22 @@ mod tests {
         let named =
             |c: &Candidate| finish_explanation(c, 5.0).contains("the record does not determine");
         assert!(named(&c));
+        // An identified parameter is not named.
+        let mut identified = c.clone();
+        if let Some(r) = identified.refit.as_mut() {
+            r.result.identifiability.set(
+                k,
+                crate::identifiability::ParamVerdict {
+                    verdict: crate::identifiability::Verdict::Identified,
+                    reason: String::new(),
+                },
+            );
+        }
+        assert!(
+            !named(&identified),
+            "{}",
+            finish_explanation(&identified, 5.0)
+        );
         // Already said by the judgement, either way: not repeated.
         c.judgement = format!("{k} on its bound: these values are not findings");
         assert!(!named(&c), "{}", finish_explanation(&c, 5.0));

@@ -594,7 +594,12 @@ mod tests {
                 }
             }
         });
-        assert!(f.source.contains("zero-thresholded below"), "{}", f.source);
+        // The threshold is the smallest value the plate kept, just above 8 N.
+        assert!(
+            f.source.contains("zero-thresholded below 8."),
+            "{}",
+            f.source
+        );
         assert!(
             f.sy > 0.5 * noise && f.sy < 2.0 * noise,
             "sy {} vs {noise} ({})",
