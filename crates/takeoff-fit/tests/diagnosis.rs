@@ -89,6 +89,22 @@ fn a_hidden_leg_lengthening_is_found_in_the_late_phase() {
     // Source: fixtures/hidden/leg-lengthening.truth.json.
     let d = found("leg-lengthening", "spring-mass", "leg-lengthening");
     let c = &d.candidates[0];
+    // The touch-down state's explanation quotes the contact time's angle.
+    let td = d.touchdown_check.as_ref().expect("a touch-down check");
+    let angle = td
+        .estimates
+        .iter()
+        .find(|e| e.method == takeoff_fit::touchdown_check::CONTACT_TIME)
+        .expect("the contact time's estimate")
+        .value;
+    let state = d
+        .candidates
+        .iter()
+        .find(|c| c.effect == "touchdown-state")
+        .unwrap();
+    let words =
+        format!("the record's contact time implies {angle:.1} deg, the sidecar says 65.0 deg");
+    assert!(state.explanation.contains(&words), "{}", state.explanation);
     assert!(
         c.judgement.contains("of its gain is in the late phase"),
         "{}",

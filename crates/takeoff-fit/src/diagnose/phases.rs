@@ -867,6 +867,17 @@ mod tests {
     }
 
     #[test]
+    fn a_residual_without_curvature_leaves_the_floor_to_the_flight() {
+        // A residual along a straight line has no second differences: no
+        // in-contact estimate (0 is not a noise SD), so the flight's 5 N.
+        let r: Vec<f64> = (0..200).map(|i| 0.5 * i as f64).collect();
+        let measured: Vec<f64> = (0..200).map(|i| 1000.0 + 0.123 * i as f64).collect();
+        let (sd, words) = component_floor(flight_of(5.0), &r, &measured, "", 1e-3);
+        assert_eq!(sd, 5.0, "{words}");
+        assert_eq!(words, "flight");
+    }
+
+    #[test]
     fn the_values_resolution_bounds_the_floor_from_below() {
         // Source: quantisation noise of a step q has SD q/√12. Values in
         // steps of 5 N: at least 1.443 N.

@@ -542,5 +542,24 @@ mod tests {
             "{}",
             g.bic
         );
+        // Two free parameters (2k ≠ 2/k): AIC − BIC = 4 − 2 ln m.
+        let two = problem
+            .with_model(
+                problem.model().clone(),
+                problem.base().to_vec(),
+                &["k", "leg_length_m"],
+            )
+            .unwrap();
+        let mut p = problem.base().to_vec();
+        p.push(0.0);
+        let art2 = crate::FitArtefacts::at(&two, &two.search_from_params(&p));
+        let g2 = Goodness::of(&two, &art2);
+        assert_eq!(two.n_free(), 2);
+        assert!(
+            (g2.aic - g2.bic - (4.0 - 2.0 * m.ln())).abs() < 1e-9,
+            "AIC {} BIC {}",
+            g2.aic,
+            g2.bic
+        );
     }
 }
