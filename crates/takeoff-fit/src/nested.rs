@@ -362,6 +362,14 @@ mod tests {
         // Without the GA, the warm start alone.
         let e = fit_extending(&p, &[parent], &[], &poor(), false, &|_| {});
         assert!(e.outcome.artefacts.cost() <= parent_cost);
+        // Without the GA and without a parent, the better of two starts'
+        // refinements, in either order: the truth's, not the poor search's.
+        let far = alone.artefacts.params().to_vec();
+        for extra in [[far.clone(), values.clone()], [values.clone(), far]] {
+            let e = fit_extending(&p, &[], &extra, &poor(), false, &|_| {});
+            let cost = e.outcome.artefacts.cost();
+            assert!(cost <= parent_cost, "{cost} vs {parent_cost}");
+        }
     }
 
     #[test]
