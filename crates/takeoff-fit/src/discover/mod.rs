@@ -547,6 +547,12 @@ fn estimate(
     })
 }
 
+/// Whether a refitted dependence with this ΔBIC becomes `proposed_effect`:
+/// below −[`DISTINCT_BIC`] (the model with it "very strongly" better).
+fn proposes(delta_bic: f64) -> bool {
+    delta_bic < -DISTINCT_BIC
+}
+
 /// [`missing_force`], and when a force is missing along the leg, the best
 /// [`propose::REFIT_TOP`] dependences a leg force can follow refitted as
 /// effects with the whole model (`opts`, warm starts only): the refits
@@ -606,7 +612,7 @@ pub fn discover(
         (Some(a), Some(b)) => b.delta_bic - a.delta_bic < DISTINCT_BIC,
         _ => mf.ambiguous,
     };
-    if let Some(best) = props.first().filter(|p| p.delta_bic < -DISTINCT_BIC) {
+    if let Some(best) = props.first().filter(|p| proposes(p.delta_bic)) {
         let after = missing_force(
             &best.problem,
             &best.outcome.artefacts,
@@ -1099,5 +1105,13 @@ mod tests {
                 "{s}"
             );
         }
+    }
+
+    #[test]
+    fn a_dependence_is_proposed_only_below_a_delta_bic_of_minus_10() {
+        assert!(proposes(-10.1));
+        assert!(!proposes(-9.9));
+        assert!(!proposes(5.0), "a worse model is never proposed");
+        assert!(proposes(-400.0));
     }
 }
