@@ -1114,4 +1114,51 @@ mod tests {
         assert!(!proposes(5.0), "a worse model is never proposed");
         assert!(proposes(-400.0));
     }
+
+    #[test]
+    fn coloured_noise_at_the_truth_is_not_a_missing_force() {
+        // Source: recovery of a known truth. The spring–mass model at its
+        // truth on a record whose 1% BW of noise is AR(1) with lag-1 0.7
+        // (a plate's colour at a high rate): the standard error is inflated
+        // by √((1 + ρ)/(1 − ρ)) for the colour, so the noise's slow wander
+        // is not taken for a force.
+        use crate::synth::{record_with, Ar1, Quirks, Recording};
+        let model = takeoff_model::Model::preset("spring-mass").unwrap();
+        let truth = model.defaults();
+        let quirks = Quirks {
+            noise: [Ar1 {
+                sd_bw: 0.01,
+                lag1: 0.7,
+            }; 2],
+            ..Quirks::NONE
+        };
+        let rec = Recording {
+            noise_bw: 0.0,
+            ..Recording::new(21)
+        };
+        let trial = record_with(&model, &truth, &rec, &quirks).unwrap();
+        let m = trial.measurement(truth[0], "coloured");
+        let noise = 0.01 * m.body_weight();
+        let problem = FitProblem::new(
+            model,
+            truth.clone(),
+            &["k"],
+            m,
+            crate::ProblemSettings::DEFAULT,
+        )
+        .unwrap();
+        let mut p = truth;
+        p.push(0.0);
+        let artefacts = FitArtefacts::at(&problem, &problem.search_from_params(&p));
+        let rmse = (artefacts.cost() / problem.n_residuals() as f64).sqrt() * problem.body_weight();
+        let m = missing_force(&problem, &artefacts, noise, rmse).unwrap();
+        assert!(!m.present, "{}", m.summary);
+        // Not only because the fit is at the floor: no stretch stays beyond
+        // three (coloured) standard errors for MIN_STRETCH_S.
+        assert!(
+            m.significant_stretch_s < MIN_STRETCH_S,
+            "{} s beyond 3 SE",
+            m.significant_stretch_s
+        );
+    }
 }
