@@ -372,6 +372,18 @@ pub(crate) fn spring_mass_at_truth(
     let trial = record(&model, &truth, &Recording::new(seed)).unwrap();
     let mut m = trial.measurement(truth[0], format!("synthetic-{seed}"));
     edit(&mut m);
+    spring_mass_problem_at_truth(m)
+}
+
+/// For the crate's unit tests: the spring–mass model at its defaults on the
+/// measurement `m` (recorded from those defaults), as a problem with k free,
+/// its artefacts at the truth (no touch-down shift), and 1% BW (N).
+#[cfg(test)]
+pub(crate) fn spring_mass_problem_at_truth(
+    m: crate::Measurement,
+) -> (crate::FitProblem, crate::FitArtefacts, f64) {
+    let model = Model::preset("spring-mass").unwrap();
+    let truth = model.defaults();
     let noise = 0.01 * m.body_weight();
     let problem = crate::FitProblem::new(
         model,

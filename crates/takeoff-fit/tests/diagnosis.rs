@@ -11,12 +11,17 @@
 mod fixture;
 
 use takeoff_fit::diagnose::{candidates_for, diagnose, DiagnoseOptions, Diagnosis};
-use takeoff_fit::fit;
+use takeoff_fit::{fit, FitProgress};
 use takeoff_model::{Model, Registry};
 
 /// The diagnosis of `fixtures/hidden/NAME.csv` fitted with `start` (every
 /// effect parameter free), seed 1.
 fn diagnosis(name: &str, start: &str) -> Diagnosis {
+    diagnosis_with(name, start, &|_| {})
+}
+
+/// [`diagnosis`], reporting its progress.
+fn diagnosis_with(name: &str, start: &str, progress: &(dyn Fn(FitProgress) + Sync)) -> Diagnosis {
     let path = fixture::root().join(format!("fixtures/hidden/{name}.csv"));
     let model = Model::preset(start).expect("preset");
     let problem = fixture::problem_of(&path, model).expect("fixture");
@@ -29,7 +34,7 @@ fn diagnosis(name: &str, start: &str) -> Diagnosis {
         &out.artefacts,
         &cands,
         &opts,
-        &|_| {},
+        progress,
     )
 }
 
@@ -132,15 +137,9 @@ fn a_hidden_swing_mass_is_found_by_its_impact_peak() {
 fn the_progress_names_each_refitted_candidate_in_turn() {
     // What a user watches during the refits: each refitted candidate's name,
     // counted 1..of, the touch-down state's among them.
-    let path = fixture::root().join("fixtures/hidden/swing-mass.csv");
-    let model = Model::preset("spring-mass-lengthening").unwrap();
-    let problem = fixture::problem_of(&path, model).unwrap();
-    let opts = DiagnoseOptions::new(1);
-    let out = fit(&problem, &opts.fit, &|_| {});
-    let cands = candidates_for(problem.model(), &Registry::builtin());
     let seen = std::sync::Mutex::new(Vec::new());
-    let d = diagnose(&problem, &out.result, &out.artefacts, &cands, &opts, &|p| {
-        if let takeoff_fit::FitProgress::Candidate { name, index, of } = p {
+    let d = diagnosis_with("swing-mass", "spring-mass-lengthening", &|p| {
+        if let FitProgress::Candidate { name, index, of } = p {
             seen.lock().unwrap().push((name.to_string(), index, of));
         }
     });

@@ -815,6 +815,11 @@ mod tests {
         assert_eq!(effective(3, 0.9), 2.0);
     }
 
+    /// The RMSE of `artefacts` in newtons (the residuals are in body weights).
+    fn rmse_of(problem: &FitProblem, artefacts: &FitArtefacts) -> f64 {
+        (artefacts.cost() / problem.n_residuals() as f64).sqrt() * problem.body_weight()
+    }
+
     /// The spring–mass problem at its truth on a 1 kHz recording with 1% BW
     /// of white noise, with `extra` (N, at stance time t) added to Fy.
     fn at_truth(extra: impl Fn(f64) -> f64) -> (FitProblem, FitArtefacts, f64) {
@@ -832,8 +837,7 @@ mod tests {
         // vertical, so along the leg; the model at the truth lacks it.
         let bump = |t: f64| 400.0 * (-0.5 * ((t - 0.06) / 0.012).powi(2)).exp();
         let (problem, artefacts, noise) = at_truth(bump);
-        // (Residuals are in body weights.)
-        let rmse = (artefacts.cost() / problem.n_residuals() as f64).sqrt() * problem.body_weight();
+        let rmse = rmse_of(&problem, &artefacts);
         let m = missing_force(&problem, &artefacts, noise, rmse).unwrap();
         assert!(m.present, "{}", m.summary);
         assert!(
@@ -871,8 +875,7 @@ mod tests {
         // The model at its truth: the residual is the noise; no stretch of
         // the smoothed residual stays beyond 3 SE for MIN_STRETCH_S.
         let (problem, artefacts, noise) = at_truth(|_| 0.0);
-        // (Residuals are in body weights.)
-        let rmse = (artefacts.cost() / problem.n_residuals() as f64).sqrt() * problem.body_weight();
+        let rmse = rmse_of(&problem, &artefacts);
         let m = missing_force(&problem, &artefacts, noise, rmse).unwrap();
         assert!(!m.present, "{}", m.summary);
         assert!(
@@ -1041,7 +1044,7 @@ mod tests {
                 *f += bump(t);
             }
         });
-        let rmse = (artefacts.cost() / problem.n_residuals() as f64).sqrt() * problem.body_weight();
+        let rmse = rmse_of(&problem, &artefacts);
         // The floor as given and twice it: the standard errors scale with it.
         for floor in [noise, 2.0 * noise] {
             let m = missing_force(&problem, &artefacts, floor, rmse).unwrap();
@@ -1078,7 +1081,7 @@ mod tests {
         // (the bump's own finding, its variable replaced).
         let bump = |t: f64| 400.0 * (-0.5 * ((t - 0.06) / 0.012).powi(2)).exp();
         let (problem, artefacts, noise) = at_truth(bump);
-        let rmse = (artefacts.cost() / problem.n_residuals() as f64).sqrt() * problem.body_weight();
+        let rmse = rmse_of(&problem, &artefacts);
         let mut m = missing_force(&problem, &artefacts, noise, rmse).unwrap();
         m.depends_on.truncate(1);
         assert!(!m.depends_on.is_empty(), "{}", m.summary);
@@ -1137,20 +1140,9 @@ mod tests {
             ..Recording::new(21)
         };
         let trial = record_with(&model, &truth, &rec, &quirks).unwrap();
-        let m = trial.measurement(truth[0], "coloured");
-        let noise = 0.01 * m.body_weight();
-        let problem = FitProblem::new(
-            model,
-            truth.clone(),
-            &["k"],
-            m,
-            crate::ProblemSettings::DEFAULT,
-        )
-        .unwrap();
-        let mut p = truth;
-        p.push(0.0);
-        let artefacts = FitArtefacts::at(&problem, &problem.search_from_params(&p));
-        let rmse = (artefacts.cost() / problem.n_residuals() as f64).sqrt() * problem.body_weight();
+        let (problem, artefacts, noise) =
+            crate::synth::spring_mass_problem_at_truth(trial.measurement(truth[0], "coloured"));
+        let rmse = rmse_of(&problem, &artefacts);
         let m = missing_force(&problem, &artefacts, noise, rmse).unwrap();
         assert!(!m.present, "{}", m.summary);
         // Not only because the fit is at the floor: no stretch stays beyond
