@@ -238,6 +238,29 @@ mod tests {
     }
 
     #[test]
+    fn a_passive_peak_is_looked_for_in_the_first_40_percent_of_the_contact() {
+        // A 300 N bump followed by a 300 N dip (each 4 ms SD, 8% of the
+        // contact apart) on the noise-free spring–mass record: at 15% of
+        // the contact it is an impact peak with its dip, and the passive
+        // phase's impulse share is reported; the same shape at 70% (after
+        // the active peak) is not an impact, and there is none.
+        let share_with_bump_at = |at: f64| {
+            let (mut m, td, _) = recorded(22_000.0, 0.0);
+            let tc = m.contact_time_s;
+            let g = |t: f64, c: f64| (-0.5 * ((t - c) / 0.004).powi(2)).exp();
+            for (f, &t) in m.fy_n.iter_mut().zip(&m.time_s) {
+                if (0.0..=tc).contains(&t) {
+                    *f += 300.0 * (g(t, at * tc) - g(t, (at + 0.08) * tc));
+                }
+            }
+            derive(&m, &td).unwrap().passive_phase_impulse_share
+        };
+        let early = share_with_bump_at(0.15);
+        assert!(early.is_some_and(|s| s > 0.0 && s < 0.3), "{early:?}");
+        assert_eq!(share_with_bump_at(0.70), None);
+    }
+
+    #[test]
     fn the_noise_is_measured_on_the_flight_more_than_10_ms_from_the_contact() {
         // 1% body weight of white noise on a 75 kg record: 7.35 N.
         let (m, _, _) = recorded(22_000.0, 0.01);

@@ -234,16 +234,30 @@ fn sbx(a: &mut [f64], b: &mut [f64], eta: f64, rng: &mut ChaCha8Rng) {
         if rng.random::<f64>() < 0.5 {
             continue;
         }
-        let u: f64 = rng.random();
-        let beta = if u <= 0.5 {
-            (2.0 * u).powf(1.0 / (eta + 1.0))
-        } else {
-            (1.0 / (2.0 * (1.0 - u))).powf(1.0 / (eta + 1.0))
-        };
-        let (x1, x2) = (a[j], b[j]);
-        a[j] = (0.5 * ((1.0 + beta) * x1 + (1.0 - beta) * x2)).clamp(0.0, 1.0);
-        b[j] = (0.5 * ((1.0 - beta) * x1 + (1.0 + beta) * x2)).clamp(0.0, 1.0);
+        let beta = sbx_spread(rng.random(), eta);
+        (a[j], b[j]) = sbx_children(a[j], b[j], beta);
     }
+}
+
+/// SBX's spread factor β for a uniform draw `u` and distribution index
+/// `eta` (Deb & Agrawal 1995): (2u)^(1/(η+1)) below ½, else
+/// (1/(2(1 − u)))^(1/(η+1)); 1 at u = ½ (the children are the parents).
+fn sbx_spread(u: f64, eta: f64) -> f64 {
+    if u <= 0.5 {
+        (2.0 * u).powf(1.0 / (eta + 1.0))
+    } else {
+        (1.0 / (2.0 * (1.0 - u))).powf(1.0 / (eta + 1.0))
+    }
+}
+
+/// SBX's children of genes `x1`, `x2` with spread `beta`: they keep the
+/// parents' mean and lie β times the parents' distance apart, clamped to
+/// [0, 1].
+fn sbx_children(x1: f64, x2: f64, beta: f64) -> (f64, f64) {
+    (
+        (0.5 * ((1.0 + beta) * x1 + (1.0 - beta) * x2)).clamp(0.0, 1.0),
+        (0.5 * ((1.0 - beta) * x1 + (1.0 + beta) * x2)).clamp(0.0, 1.0),
+    )
 }
 
 /// Polynomial mutation of each gene with probability `pm`, clamped to [0, 1].
@@ -252,13 +266,18 @@ fn mutate(g: &mut [f64], pm: f64, eta: f64, rng: &mut ChaCha8Rng) {
         if rng.random::<f64>() >= pm {
             continue;
         }
-        let u: f64 = rng.random();
-        let delta = if u < 0.5 {
-            (2.0 * u).powf(1.0 / (eta + 1.0)) - 1.0
-        } else {
-            1.0 - (2.0 * (1.0 - u)).powf(1.0 / (eta + 1.0))
-        };
-        *x = (*x + delta).clamp(0.0, 1.0);
+        *x = (*x + polynomial_step(rng.random(), eta)).clamp(0.0, 1.0);
+    }
+}
+
+/// The polynomial mutation's step for a uniform draw `u` and distribution
+/// index `eta` (Deb & Agrawal 1995): (2u)^(1/(η+1)) − 1 below ½, else
+/// 1 − (2(1 − u))^(1/(η+1)); in (−1, 1), 0 at u = ½.
+fn polynomial_step(u: f64, eta: f64) -> f64 {
+    if u < 0.5 {
+        (2.0 * u).powf(1.0 / (eta + 1.0)) - 1.0
+    } else {
+        1.0 - (2.0 * (1.0 - u)).powf(1.0 / (eta + 1.0))
     }
 }
 
@@ -281,6 +300,31 @@ mod tests {
         mutate(&mut x, 1.0, 20.0, &mut r1);
         mutate(&mut y, 1.0, 20.0, &mut r2);
         assert_eq!(x, y);
+    }
+
+    #[test]
+    fn the_crossover_and_mutation_distributions_by_hand() {
+        // Source: the SBX and polynomial-mutation formulas (Deb & Agrawal
+        // 1995), by hand with η = 2, exponent 1/3:
+        // u = 1/8: (1/4)^(1/3) = 0.629 961; u = 7/8: 4^(1/3) = 1.587 401.
+        let c = 0.25f64.powf(1.0 / 3.0);
+        assert!((c - 0.629_961).abs() < 1e-6);
+        assert_eq!(sbx_spread(0.5, 2.0), 1.0);
+        assert!((sbx_spread(0.125, 2.0) - c).abs() < 1e-15);
+        assert!((sbx_spread(0.875, 2.0) - 1.587_401).abs() < 1e-6);
+        // β = 0.5 on 0.2 and 0.6: 0.3 and 0.5 (the mean 0.4 kept, half the
+        // distance apart); β = 1 gives the parents; clamped to the box.
+        let (c1, c2) = sbx_children(0.2, 0.6, 0.5);
+        assert!(
+            (c1 - 0.3).abs() < 1e-15 && (c2 - 0.5).abs() < 1e-15,
+            "{c1} {c2}"
+        );
+        assert_eq!(sbx_children(0.2, 0.6, 1.0), (0.2, 0.6));
+        assert_eq!(sbx_children(0.1, 0.9, 3.0), (0.0, 1.0));
+        // The mutation's step: 0 at ½, ∓(1 − 0.629 961) at 1/8 and 7/8.
+        assert_eq!(polynomial_step(0.5, 2.0), 0.0);
+        assert!((polynomial_step(0.125, 2.0) + (1.0 - c)).abs() < 1e-15);
+        assert!((polynomial_step(0.875, 2.0) - (1.0 - c)).abs() < 1e-15);
     }
 
     #[test]

@@ -209,6 +209,17 @@ mod tests {
             let z = z_from_s(s, 0.0, 5.0);
             assert!((s_from_z(z, 0.0, 5.0) - s).abs() < 1e-12);
         }
+        // A start on a bound, or beyond it, maps just inside, where the
+        // transform still has a slope: asin(1 − 1e-12) = π/2 − √(2e-12)
+        // (to 1e-12), not π/2, whose slope cos z is 0 and would hold the
+        // parameter on its bound for good.
+        let edge = std::f64::consts::FRAC_PI_2 - 2e-12f64.sqrt();
+        for s in [5.0, 6.0] {
+            assert!((z_from_s(s, 0.0, 5.0) - edge).abs() < 1e-9, "{s}");
+        }
+        for s in [0.0, -1.0] {
+            assert!((z_from_s(s, 0.0, 5.0) + edge).abs() < 1e-9, "{s}");
+        }
         // Any z maps inside the bounds.
         for i in -50..50 {
             let s = s_from_z(i as f64 * 0.37, -1.0, 3.0);

@@ -774,5 +774,13 @@ mod tests {
         }
         assert!(!e.took_off);
         assert_eq!(problem.failures(), 1);
+        assert_eq!(problem.evaluations(), 1);
+        // Two more, the base (which takes off) and the negative mass again:
+        // three evaluations, two of them failed.
+        let mut ok = problem.base().to_vec();
+        ok.push(0.0);
+        assert!(problem.evaluate(&ok).took_off);
+        problem.evaluate(&p);
+        assert_eq!((problem.evaluations(), problem.failures()), (3, 2));
     }
 }

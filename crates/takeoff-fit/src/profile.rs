@@ -376,6 +376,65 @@ mod tests {
     }
 
     #[test]
+    fn a_log_scale_parameter_s_first_step_is_its_standard_error_in_decades() {
+        // Source: the rule in `profile` on the search scale s = log10 d:
+        // ds = dd / (d ln 10), so a standard error of 20% of d is
+        // 0.2 / ln 10 = 0.086 859 decades and the first step half of it,
+        // 0.043 429 decades either side (the floor, 1e-4 of the 5 decades
+        // of 1e5–1e10, is 5e-4). The two-mass model with only d free (so
+        // each grid point is one simulation), at its defaults on its own
+        // record; the standard error is set on a fit's result by hand.
+        let model = takeoff_model::Model::preset("two-mass").unwrap();
+        let truth = model.defaults();
+        let trial = crate::synth::record(&model, &truth, &crate::synth::Recording::new(3)).unwrap();
+        let problem = FitProblem::new(
+            model,
+            truth.clone(),
+            &["d"],
+            trial.measurement(truth[0], "two-mass"),
+            crate::ProblemSettings::DEFAULT,
+        )
+        .unwrap();
+        let (lo, hi) = problem.search_range(0);
+        assert!(((hi - lo) - 5.0).abs() < 1e-12, "{lo}..{hi}");
+        let mut p = truth.clone();
+        p.push(0.0);
+        let art = FitArtefacts::at(&problem, &problem.search_from_params(&p));
+        let d = truth[problem.free()[0]];
+        let (_, out) = crate::synth::spring_mass_fitted(6);
+        let mut result = out.result.clone();
+        let mut r = result.parameters.get("k").unwrap().clone();
+        r.value = d;
+        r.stderr = Some(0.2 * d);
+        result.parameters.0.push(("d".to_string(), r));
+        let opts = ProfileOptions {
+            points: 2,
+            patience: 10,
+        };
+        let prof = profile(&problem, &result, &art, "d", &opts, &|_, _| {}).unwrap();
+        let i = (0..prof.values.len())
+            .min_by(|&a, &b| {
+                (prof.values[a] / d - 1.0)
+                    .abs()
+                    .total_cmp(&(prof.values[b] / d - 1.0).abs())
+            })
+            .unwrap();
+        let decades = |v: f64| (v / d).log10();
+        let want = 0.1 / std::f64::consts::LN_10;
+        assert!((want - 0.043_429).abs() < 1e-6, "{want}");
+        assert!(
+            (decades(prof.values[i - 1]) + want).abs() < 1e-9,
+            "{:?}",
+            prof.values
+        );
+        assert!(
+            (decades(prof.values[i + 1]) - want).abs() < 1e-9,
+            "{:?}",
+            prof.values
+        );
+    }
+
+    #[test]
     fn a_profile_that_finds_a_lower_cost_than_its_estimate_says_by_how_much() {
         // Source: the Profile docs: below_optimum = n_eff ln(lowest cost /
         // the estimate's cost) when below −0.5. Profiled from a point 10 SE

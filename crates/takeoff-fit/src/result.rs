@@ -93,25 +93,37 @@ impl Serialize for Parameters {
 
 impl<'de> Deserialize<'de> for Parameters {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V;
-        impl<'de> serde::de::Visitor<'de> for V {
-            type Value = Parameters;
-            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                f.write_str("an object of parameter results")
-            }
-            fn visit_map<A: serde::de::MapAccess<'de>>(
-                self,
-                mut a: A,
-            ) -> Result<Parameters, A::Error> {
-                let mut out = Vec::new();
-                while let Some((k, v)) = a.next_entry::<String, ParamResult>()? {
-                    out.push((k, v));
-                }
-                Ok(Parameters(out))
-            }
-        }
-        d.deserialize_map(V)
+        ordered_entries(d, "an object of parameter results").map(Parameters)
     }
+}
+
+/// The entries of a JSON object in the order the file gives them (the
+/// model's order, which a map type would lose), each value a `T`; `expecting`
+/// names what a value of another kind should have been. Hand-written because
+/// serde's maps do not keep order without a map crate's feature for this one
+/// use.
+fn ordered_entries<'de, D: serde::Deserializer<'de>, T: Deserialize<'de>>(
+    d: D,
+    expecting: &'static str,
+) -> Result<Vec<(String, T)>, D::Error> {
+    struct V<T>(&'static str, std::marker::PhantomData<T>);
+    impl<'de, T: Deserialize<'de>> serde::de::Visitor<'de> for V<T> {
+        type Value = Vec<(String, T)>;
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str(self.0)
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(
+            self,
+            mut a: A,
+        ) -> Result<Self::Value, A::Error> {
+            let mut out = Vec::new();
+            while let Some((k, v)) = a.next_entry::<String, T>()? {
+                out.push((k, v));
+            }
+            Ok(out)
+        }
+    }
+    d.deserialize_map(V(expecting, std::marker::PhantomData))
 }
 
 /// A pair of strongly correlated free parameters.
@@ -175,24 +187,7 @@ impl<T: Serialize> Serialize for NamedValues<T> {
 
 impl<'de, T: Deserialize<'de>> Deserialize<'de> for NamedValues<T> {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V<T>(std::marker::PhantomData<T>);
-        impl<'de, T: Deserialize<'de>> serde::de::Visitor<'de> for V<T> {
-            type Value = NamedValues<T>;
-            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                f.write_str("an object of values by name")
-            }
-            fn visit_map<A: serde::de::MapAccess<'de>>(
-                self,
-                mut a: A,
-            ) -> Result<NamedValues<T>, A::Error> {
-                let mut out = Vec::new();
-                while let Some((k, v)) = a.next_entry::<String, T>()? {
-                    out.push((k, v));
-                }
-                Ok(NamedValues(out))
-            }
-        }
-        d.deserialize_map(V(std::marker::PhantomData))
+        ordered_entries(d, "an object of values by name").map(NamedValues)
     }
 }
 
@@ -438,5 +433,31 @@ impl FitResult {
             .filter(|(n, _)| n != crate::problem::TOUCHDOWN_SHIFT.name)
             .map(|(_, r)| r.value)
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn named_values_keep_the_file_s_order_and_name_what_they_expected() {
+        // The order of a document's object is the model's order: kept as
+        // written, not sorted.
+        let v: NamedValues<f64> = serde_json::from_str(r#"{"k": 2.0, "alpha0": 1.0}"#).unwrap();
+        assert_eq!(v.0, vec![("k".into(), 2.0), ("alpha0".into(), 1.0)]);
+        assert_eq!(v.get("alpha0"), Some(1.0));
+        assert_eq!(
+            serde_json::to_string(&v).unwrap(),
+            r#"{"k":2.0,"alpha0":1.0}"#
+        );
+        // Another kind of value is refused, naming what was expected.
+        let e = serde_json::from_str::<NamedValues<f64>>("[1.0]").unwrap_err();
+        assert!(e.to_string().contains("an object of values by name"), "{e}");
+        let e = serde_json::from_str::<Parameters>("[1.0]").unwrap_err();
+        assert!(
+            e.to_string().contains("an object of parameter results"),
+            "{e}"
+        );
     }
 }

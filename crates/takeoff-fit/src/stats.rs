@@ -366,6 +366,35 @@ mod tests {
     }
 
     #[test]
+    fn the_second_difference_noise_needs_five_samples_and_is_by_hand() {
+        // Source: the formula, by hand. 0, 1, 0, 0, 2 has second
+        // differences −2, 1, 2: median 1, absolute deviations 3, 0, 1,
+        // median 1, so 1.4826 / √6 = 0.605 269 when white; four samples are
+        // too few.
+        let v = [0.0, 1.0, 0.0, 0.0, 2.0];
+        let got = noise_from_residual_second_differences(&v, 0.0);
+        assert!((got - 1.4826 / 6f64.sqrt()).abs() < 1e-12, "{got}");
+        assert!((got - 0.605_269).abs() < 1e-6, "{got}");
+        assert!(noise_from_residual_second_differences(&v[..4], 0.0).is_nan());
+    }
+
+    #[test]
+    fn autocorrelation_and_ljung_box_by_hand() {
+        // Source: the biased estimator, by hand. 1, −1, 1, −1: mean 0,
+        // c0 = 4; lags 1–3: −3/4, 2/4, −1/4; lag 4 and beyond (no pairs) 0.
+        let v = [1.0, -1.0, 1.0, -1.0];
+        assert_eq!(autocorrelation(&v, 5), vec![-0.75, 0.5, -0.25, 0.0, 0.0]);
+        // A constant has no variance to correlate: 0, not NaN.
+        assert_eq!(autocorrelation(&[3.0; 6], 2), vec![0.0, 0.0]);
+        // Q = n (n + 2) Σ ρ_k² / (n − k) = 4 × 6 × (0.5625/3 + 0.25/2) = 7.5.
+        assert!(
+            (ljung_box(&v, 2) - 7.5).abs() < 1e-12,
+            "{}",
+            ljung_box(&v, 2)
+        );
+    }
+
+    #[test]
     fn detrending_removes_a_drift_and_the_resolution_is_the_smallest_step() {
         let t: Vec<f64> = (0..50).map(|i| i as f64 * 1e-3).collect();
         let v: Vec<f64> = t.iter().map(|t| 3.0 + 40.0 * t).collect();

@@ -205,6 +205,23 @@ fn controls_fit_to_the_noise_and_name_no_effect() {
 }
 
 #[test]
+fn a_swing_mass_without_an_impact_peak_quotes_the_rmse_change_it_reports() {
+    // Source: signature.rs's words for a swing mass on a record with no
+    // impact peak ("improves the shape (RMSE −x N; …)"): the change they
+    // quote is the candidate's `delta_rmse_N`, to the printed 0.1 N.
+    let d = diagnosis("leg-lengthening", "spring-mass");
+    let c = d
+        .candidates
+        .iter()
+        .find(|c| c.effect == "swing-mass")
+        .expect("a swing-mass candidate");
+    let delta = c.delta_rmse_n.expect("the swing mass is refitted");
+    let words = format!("improves the shape (RMSE {delta:+.1} N; ");
+    assert!(c.judgement.contains(&words), "{words} in {}", c.judgement);
+    assert!(!c.signature_present, "{}", c.judgement);
+}
+
+#[test]
 fn a_hidden_centre_of_pressure_shift_is_found_in_the_force_direction() {
     // Source: fixtures/hidden/cop-shift.truth.json (a two-mass start).
     let d = found("cop-shift", "two-mass", "cop-shift");

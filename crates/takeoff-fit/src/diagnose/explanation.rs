@@ -6,6 +6,20 @@ use crate::problem::FitProblem;
 use nalgebra::DVector;
 use takeoff_model::Effect;
 
+/// The phase × component that gains most, and its share of what the phases
+/// that gain gain together (some phases may lose); ("", "", 0) when none
+/// gains.
+fn best_share<'a>(gains: &[(&'a str, &'a str, f64)]) -> (&'a str, &'a str, f64) {
+    let positive: f64 = gains.iter().map(|g| g.2.max(0.0)).sum::<f64>().max(1e-300);
+    let mut best = ("", "", 0.0);
+    for &(name, comp, gain) in gains {
+        if gain / positive > best.2 {
+            best = (name, comp, gain / positive);
+        }
+    }
+    best
+}
+
 /// Where a candidate's sensitivity meets the residual, in words.
 pub(super) fn explain(
     problem: &FitProblem,
@@ -36,14 +50,7 @@ pub(super) fn explain(
             gains.push((name, comp, -2.0 * delta * gr - delta * delta * g2));
         }
     }
-    // Shares of the phases where the effect helps (some phases may lose).
-    let positive: f64 = gains.iter().map(|g| g.2.max(0.0)).sum::<f64>().max(1e-300);
-    let mut best = ("", "", 0.0);
-    for (name, comp, gain) in gains {
-        if gain / positive > best.2 {
-            best = (name, comp, gain / positive);
-        }
-    }
+    let best = best_share(&gains);
     let bw = problem.body_weight();
     let stat = phases
         .iter()
@@ -232,6 +239,22 @@ mod tests {
             impulse_error_ns: 0.0,
             direction_error_deg: None,
         }
+    }
+
+    #[test]
+    fn the_best_phase_is_the_largest_gain_as_a_share_of_the_gains() {
+        // By hand: gains 5, 3 and −1 (a phase that loses): the first holds
+        // 5 / (5 + 3) = 62.5% and is chosen wherever it stands in the list;
+        // nothing gains, nothing is chosen.
+        let g = [
+            ("active", "fx", 5.0),
+            ("late", "fy", 3.0),
+            ("passive", "fy", -1.0),
+        ];
+        assert_eq!(best_share(&g), ("active", "fx", 0.625));
+        let r = [g[2], g[1], g[0]];
+        assert_eq!(best_share(&r), ("active", "fx", 0.625));
+        assert_eq!(best_share(&[("late", "fx", -2.0)]), ("", "", 0.0));
     }
 
     #[test]

@@ -961,6 +961,32 @@ mod tests {
     }
 
     #[test]
+    fn a_record_that_ends_at_take_off_takes_its_flight_from_before_touch_down() {
+        // The record cut 5 ms after take-off: the flight is the 50 ms
+        // recorded before touch-down, less the 10 ms next to it: the samples
+        // at −50 … −11 ms, 40 of them (41 on this time base, where the one
+        // at −10 ms lies a rounding below −0.01 s), and its SD is the
+        // recording's noise.
+        let (f, noise) = floor_of(|m| {
+            let keep = m
+                .time_s
+                .iter()
+                .take_while(|&&t| t <= m.contact_time_s + 0.005)
+                .count();
+            m.time_s.truncate(keep);
+            m.fx_n.truncate(keep);
+            m.fy_n.truncate(keep);
+        });
+        assert!(
+            f.source.starts_with("Fy: flight, 40 samples")
+                || f.source.starts_with("Fy: flight, 41 samples"),
+            "{}",
+            f.source
+        );
+        assert!((f.sy / noise - 1.0).abs() < 0.25, "{} vs {noise}", f.sy);
+    }
+
+    #[test]
     fn flight_samples_count_only_within_300_ms_of_the_contact() {
         // Another stance from 350 ms after the take-off, in a record that
         // runs on: beyond the flight's reach, so the flight still agrees with

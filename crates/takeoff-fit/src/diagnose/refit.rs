@@ -230,6 +230,8 @@ pub(super) fn judge(
         full.measurement().contact_time_s,
         full.measurement().dt(),
     );
+    // The change every report quotes, the same one the signature's words give.
+    let delta_rmse_n = after.rmse_n - result.rmse_n;
     let (present, why) = signature::check(
         &cand.effect,
         &signature::Evidence {
@@ -237,10 +239,10 @@ pub(super) fn judge(
             refit_passive,
             gains: &gains,
             bw: full.body_weight(),
-            delta_rmse_n: after.rmse_n - result.rmse_n,
+            delta_rmse_n,
         },
     );
-    cand.delta_rmse_n = Some(after.rmse_n - result.rmse_n);
+    cand.delta_rmse_n = Some(delta_rmse_n);
     cand.delta_bic = Some(dbe);
     cand.delta_bic_noise = Some(dbn);
     cand.effective_samples = Some(n_eff);

@@ -13,7 +13,7 @@ use crate::problem::FitProblem;
 use crate::stats;
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
-use takeoff_model::{Effect, Model, Vec2};
+use takeoff_model::{Effect, Model, ParamSpec, Vec2};
 
 /// The fit's residual and the directions its parameters can move it in.
 pub(super) struct Baseline<'a> {
@@ -160,14 +160,12 @@ fn score(
         return;
     };
     let spec = &e.params()[k];
-    let neutral = spec.neutral.unwrap_or(spec.default);
-    let span = spec.typical.1 - spec.typical.0;
-    let probe = (neutral + 0.1 * span).clamp(spec.lower, spec.upper);
+    let (neutral, probe) = probe_values(spec);
     let Ok(ik) = me.index_of(spec.name) else {
         return;
     };
     let mut pn = base.to_vec();
-    pn[ik] = neutral.clamp(spec.lower, spec.upper);
+    pn[ik] = neutral;
     let mut pp = base.to_vec();
     pp[ik] = probe;
     base[ik] = probe;
@@ -181,17 +179,7 @@ fn score(
         Some(pi) => &g - baseline.jac * (pi * &g),
         None => g.clone(),
     };
-    let gg = gt.norm_squared();
-    let gr = gt.dot(&rn);
-    // Two-sided: the secant is a linearisation of an often
-    // nonlinear effect, and the other fitted parameters move with
-    // it in the refit, so a sensitivity of the "wrong" sign can
-    // still mean the effect is missing: the refit decides.
-    let score = if gg > 0.0 {
-        gr * gr / (baseline.sigma2 * gg)
-    } else {
-        0.0
-    };
+    let score = score_statistic(&gt, &rn, baseline.sigma2);
     cand.score = score;
     cand.score_p = stats::chi2_sf(score, 1.0);
     cand.explanation = explain(
@@ -203,6 +191,34 @@ fn score(
         &misfit.peaks,
         opts,
     );
+}
+
+/// The score statistic (gᵀr)² / (σ² gᵀg) of a sensitivity `g` (projected
+/// off the fitted directions) against the residual `r` with noise variance
+/// `sigma2`: χ²(1) when the effect is not missing; 0 for a sensitivity of
+/// zero. Two-sided: the secant is a linearisation of an often nonlinear
+/// effect, and the other fitted parameters move with it in the refit, so a
+/// sensitivity of the "wrong" sign can still mean the effect is missing:
+/// the refit decides.
+fn score_statistic(g: &DVector<f64>, r: &DVector<f64>, sigma2: f64) -> f64 {
+    let gg = g.norm_squared();
+    if gg > 0.0 {
+        g.dot(r).powi(2) / (sigma2 * gg)
+    } else {
+        0.0
+    }
+}
+
+/// The switch parameter's neutral value and the probe the score's secant
+/// steps to: a tenth of its typical range from neutral, both within its
+/// bounds.
+fn probe_values(spec: &ParamSpec) -> (f64, f64) {
+    let neutral = spec.neutral.unwrap_or(spec.default);
+    let span = spec.typical.1 - spec.typical.0;
+    (
+        neutral.clamp(spec.lower, spec.upper),
+        (neutral + 0.1 * span).clamp(spec.lower, spec.upper),
+    )
 }
 
 /// The screen's GA: 24 individuals, at most 12 generations, stopped after 6
@@ -297,6 +313,70 @@ mod tests {
             "gain {} of {ssr0}",
             without.screen_gain
         );
+    }
+
+    #[test]
+    fn the_score_is_the_squared_projection_in_noise_variances() {
+        // By hand: g = (1, 2), r = (3, 1): gᵀr = 5, gᵀg = 5, so
+        // 25 / (0.5 × 5) = 10 with σ² = 0.5; the sign of g does not matter;
+        // a zero sensitivity scores 0.
+        let g = DVector::from_vec(vec![1.0, 2.0]);
+        let r = DVector::from_vec(vec![3.0, 1.0]);
+        assert!((score_statistic(&g, &r, 0.5) - 10.0).abs() < 1e-12);
+        assert!((score_statistic(&(-&g), &r, 0.5) - 10.0).abs() < 1e-12);
+        assert_eq!(score_statistic(&DVector::zeros(2), &r, 0.5), 0.0);
+    }
+
+    #[test]
+    fn the_probe_is_a_tenth_of_the_typical_range_from_neutral_within_the_bounds() {
+        // Source: the rule in `probe_values`, by hand. A switch parameter
+        // neutral at 0 with a typical range 2–6 (span 4) is probed at 0.4;
+        // neutral at 1 within bounds 0–1.2, at 1.2 (1.4 clamped); a neutral
+        // value outside the bounds is clamped too.
+        let spec = |neutral: Option<f64>, typical: (f64, f64), lower: f64, upper: f64| ParamSpec {
+            name: "s",
+            unit: "1",
+            description: "a switch",
+            default: 3.0,
+            default_source: "test",
+            lower,
+            upper,
+            typical,
+            scale: takeoff_model::Scale::Linear,
+            neutral,
+        };
+        assert_eq!(
+            probe_values(&spec(Some(0.0), (2.0, 6.0), 0.0, 10.0)),
+            (0.0, 0.4)
+        );
+        assert_eq!(
+            probe_values(&spec(Some(1.0), (2.0, 6.0), 0.0, 1.2)),
+            (1.0, 1.2)
+        );
+        assert_eq!(
+            probe_values(&spec(Some(-1.0), (2.0, 6.0), 0.0, 10.0)),
+            (0.0, 0.0)
+        );
+        // Without a neutral value, from the default (3 + 0.4).
+        let (n, p) = probe_values(&spec(None, (2.0, 6.0), 0.0, 10.0));
+        assert_eq!(n, 3.0);
+        assert!((p - 3.4).abs() < 1e-12, "{p}");
+        // Every built-in effect's switch: its probe lies a tenth of its
+        // typical span from neutral, unless a bound stops it.
+        let reg = takeoff_model::Registry::builtin();
+        for name in reg.names() {
+            let e = reg.get(name).unwrap();
+            let Some(s) = e.params().iter().find(|s| s.neutral.is_some()) else {
+                continue;
+            };
+            let (n, p) = probe_values(s);
+            let want = (s.neutral.unwrap() + 0.1 * (s.typical.1 - s.typical.0)).min(s.upper);
+            assert!(
+                (p - want).abs() <= 1e-12 * want.abs().max(1.0),
+                "{name}: {p} vs {want}"
+            );
+            assert!(p != n, "{name}: the probe must move the switch");
+        }
     }
 
     #[test]

@@ -311,6 +311,13 @@ fn effective(n: usize, rho: f64) -> f64 {
     (n as f64 * (1.0 - r) / (1.0 + r)).max(2.0)
 }
 
+/// Effective samples of the two components (Fx, Fy; `n` samples each at
+/// interval `dt`) for the term fits, from the larger lag-1 `rho` of the two,
+/// capped where the correlation would reach past 5 ms.
+fn term_samples(n: usize, dt: f64, rho: f64) -> f64 {
+    2.0 * effective(n, rho.min((-dt / 0.005).exp()))
+}
+
 /// The missing force of the fit (`artefacts` of `problem`) against the
 /// noise floor `noise_n` (N) and the fit's RMSE `rmse_n` (N); `None` when
 /// the fit has no simulation or fewer than 8 samples in its stance.
@@ -427,7 +434,7 @@ fn estimate(
     let residual = DVector::from_column_slice(artefacts.residuals());
     let q = library::basis(artefacts.jacobian());
     let rho_r = lag1(&artefacts.residuals()[..n]).max(lag1(&artefacts.residuals()[n..]));
-    let n_eff = 2.0 * effective(n, rho_r.min((-dt / 0.005).exp()));
+    let n_eff = term_samples(n, dt, rho_r);
     // The smoothed missing force in the residual's space (model − data is
     // the residual, so the missing force is its negative).
     let mut smoothed = DVector::zeros(2 * n);
@@ -813,6 +820,22 @@ mod tests {
         assert!((effective(100, 0.5) - 100.0 / 3.0).abs() < 1e-12);
         assert_eq!(effective(100, -0.3), 100.0);
         assert_eq!(effective(3, 0.9), 2.0);
+    }
+
+    #[test]
+    fn the_term_fits_count_both_components_and_cap_the_correlation_at_5_ms() {
+        // Source: `term_samples`, by hand. 300 samples a component: white,
+        // 2 × 300; ρ = 0.5, 2 × 300 / 3 = 200; ρ = 0.95 at 1 kHz is capped
+        // at e^(−0.2) = 0.818 731, 2 × 300 × 0.181 269 / 1.818 731 = 59.80;
+        // at 300 Hz the cap e^(−0.6667) = 0.513 417 lies above ρ = 0.5, which
+        // stays: 200 again.
+        assert_eq!(term_samples(300, 1e-3, 0.0), 600.0);
+        assert!((term_samples(300, 1e-3, 0.5) - 200.0).abs() < 1e-9);
+        let cap = (-0.2f64).exp();
+        let want = 600.0 * (1.0 - cap) / (1.0 + cap);
+        assert!((want - 59.80).abs() < 0.01, "{want}");
+        assert!((term_samples(300, 1e-3, 0.95) - want).abs() < 1e-9);
+        assert!((term_samples(300, 1.0 / 300.0, 0.5) - 200.0).abs() < 1e-9);
     }
 
     /// The RMSE of `artefacts` in newtons (the residuals are in body weights).
