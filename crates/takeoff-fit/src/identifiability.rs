@@ -633,8 +633,8 @@ mod tests {
     #[test]
     fn an_estimate_beyond_either_end_of_its_interval_is_outside_and_one_on_an_end_is_not() {
         // Source: the rule "the estimate lies outside its own 95% interval":
-        // 0.36 above [0.25, 0.35] and 0.24 below are outside; 0.35, on the
-        // upper end, is inside.
+        // 0.36 above [0.25, 0.35] and 0.24 below are outside; 0.35 and
+        // 0.25, on its ends, are inside.
         let l = spec("lambda");
         for estimate in [0.36, 0.24] {
             let r = assess(&l, &facts(estimate, [0.25, 0.35]), None);
@@ -645,12 +645,14 @@ mod tests {
                 r.reason
             );
         }
-        let on_end = assess(&l, &facts(0.35, [0.25, 0.35]), None);
-        assert!(
-            !on_end.reason.contains("outside its own"),
-            "{}",
-            on_end.reason
-        );
+        for estimate in [0.35, 0.25] {
+            let on_end = assess(&l, &facts(estimate, [0.25, 0.35]), None);
+            assert!(
+                !on_end.reason.contains("outside its own"),
+                "{estimate}: {}",
+                on_end.reason
+            );
+        }
     }
 
     #[test]

@@ -376,6 +376,33 @@ mod tests {
     }
 
     #[test]
+    fn each_side_of_the_grid_ends_on_its_bound() {
+        // Source: the grid's rule: the last of a side's points is the bound
+        // (unless the side stopped early, which it does not here: steps of
+        // 9.9 N/m about the optimum leave Δ far below the threshold). Two
+        // points a side: lower bound, k − 9.9, k, k + 9.9, upper bound.
+        let (problem, out) = crate::synth::spring_mass_fitted(6);
+        let mut result = out.result.clone();
+        for (name, r) in result.parameters.0.iter_mut() {
+            if name == "k" {
+                r.stderr = Some(10.0);
+            }
+        }
+        let opts = ProfileOptions {
+            points: 2,
+            patience: 10,
+        };
+        let p = profile(&problem, &result, &out.artefacts, "k", &opts, &|_, _| {}).unwrap();
+        let (lo, hi) = problem.search_range(0);
+        let k = p.optimum;
+        let want = [lo, k - 9.9, k, k + 9.9, hi];
+        assert_eq!(p.values.len(), 5, "{:?}", p.values);
+        for (v, w) in p.values.iter().zip(want) {
+            assert!((v - w).abs() < 1e-6, "{:?} vs {want:?}", p.values);
+        }
+    }
+
+    #[test]
     fn a_log_scale_parameter_s_first_step_is_its_standard_error_in_decades() {
         // Source: the rule in `profile` on the search scale s = log10 d:
         // ds = dd / (d ln 10), so a standard error of 20% of d is

@@ -360,6 +360,9 @@ mod tests {
         assert!(!outside_typical(VY, -1.4));
         assert!(!outside_typical(VY, 0.4));
         assert!(outside_typical(VY, 0.6));
+        // The range is closed: its ends are typical.
+        assert!(!outside_typical(ALPHA, 50.0) && !outside_typical(ALPHA, 80.0));
+        assert!(!outside_typical(VY, -1.5) && !outside_typical(VY, 0.5));
         // Not a touch-down parameter: nothing to be outside of.
         assert!(!outside_typical("k_N_per_m", 1e9));
     }

@@ -338,6 +338,49 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_term_not_zero_at_touch_down_adds_its_recorded_step() {
+        // Source: the box filter's rule (`Simulation::sample_record`): a
+        // sample records its point value plus the touch-down step times the
+        // share of its window before the step. The compression rate starts
+        // at 2 m/s: the first sample (share 0.4) gains 0.8, the others
+        // nothing; without the touch-down state, no step.
+        let mut s = States {
+            time: vec![0.001, 0.002, 0.003],
+            compression: vec![0.001, 0.003, 0.005],
+            compression_rate: vec![2.0, 1.9, 1.8],
+            angle: vec![1.2, 1.21, 1.22],
+            swing_displacement: None,
+            swing_velocity: None,
+            touchdown: Some([0.0, 0.0, 2.0, 1.19]),
+            touchdown_share: vec![0.4, 0.0, 0.0],
+        };
+        let col = column(&s, Variable::LegCompressionRate, Shape::Linear);
+        assert_eq!(col, vec![2.0 + 0.4 * 2.0, 1.9, 1.8]);
+        s.touchdown = None;
+        let col = column(&s, Variable::LegCompressionRate, Shape::Linear);
+        assert_eq!(col, vec![2.0, 1.9, 1.8]);
+    }
+
+    #[test]
+    fn a_term_s_delta_bic_is_its_fit_s_deviance_plus_its_parameters_penalty() {
+        // Source: the formula, by hand. The Jacobian spans (1, 1, 0, 0); the
+        // term (0, 0, 1, 0) is orthogonal to it, the residual (0, 0, 2, 1):
+        // amplitude −2 leaves SSR 1 of 5, so with n_eff = 10 and one grid
+        // parameter ΔBIC = 10 ln(1/5) + 2 ln 10 = −11.489.
+        let j = DMatrix::from_column_slice(4, 1, &[1.0, 1.0, 0.0, 0.0]);
+        let q = basis(&j);
+        let col = DVector::from_vec(vec![0.0, 0.0, 1.0, 0.0]);
+        let r = DVector::from_vec(vec![0.0, 0.0, 2.0, 1.0]);
+        let sc = score(3, &col, &q, &r, 1, 10.0).unwrap();
+        assert_eq!(sc.index, 3);
+        assert!((sc.amplitude + 2.0).abs() < 1e-12, "{}", sc.amplitude);
+        assert!((sc.ssr - 1.0).abs() < 1e-12, "{}", sc.ssr);
+        let want = 10.0 * 0.2f64.ln() + 2.0 * 10f64.ln();
+        assert!((want + 11.489).abs() < 1e-3, "{want}");
+        assert!((sc.delta_bic - want).abs() < 1e-9, "{}", sc.delta_bic);
+    }
+
+    #[test]
     fn a_term_the_jacobian_spans_scores_nothing() {
         // Source: algebra. The residual is orthogonal to J; a term equal to
         // J's column is absorbed by the parameters: no projection is left.

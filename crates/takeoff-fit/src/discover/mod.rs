@@ -371,15 +371,11 @@ fn estimate(
     let sa = smooth::smooth(t, &along)?;
     let sc = smooth::smooth(t, &across)?;
     // One bandwidth for both, the wider (a force has one time scale).
-    let (sa, sc) = if (sa.bandwidth_s - sc.bandwidth_s).abs() > 0.0 {
-        let h = sa.bandwidth_s.max(sc.bandwidth_s);
-        (
-            smooth::smooth_with(t, &along, h),
-            smooth::smooth_with(t, &across, h),
-        )
-    } else {
-        (sa, sc)
-    };
+    let h = sa.bandwidth_s.max(sc.bandwidth_s);
+    let (sa, sc) = (
+        smooth::smooth_with(t, &along, h),
+        smooth::smooth_with(t, &across, h),
+    );
     let h = sa.bandwidth_s;
     // The noise left after smoothing, and its correlation.
     let rest: Vec<f64> = along.iter().zip(&sa.values).map(|(a, b)| a - b).collect();
@@ -494,7 +490,7 @@ fn estimate(
         });
     }
     let ambiguous =
-        depends_on.len() >= 2 && (depends_on[1].delta_bic - depends_on[0].delta_bic) < DISTINCT_BIC;
+        depends_on.len() >= 2 && indistinct(depends_on[0].delta_bic, depends_on[1].delta_bic);
     // Each dependence's curves for the figure: the series shows the first,
     // and [`discover`] swaps them when its refits re-rank the dependences.
     let curves: Vec<Curves> = scored_of
@@ -560,6 +556,12 @@ fn proposes(delta_bic: f64) -> bool {
     delta_bic < -DISTINCT_BIC
 }
 
+/// Whether the runner-up's ΔBIC `next` lies within [`DISTINCT_BIC`] of the
+/// best's, `best` (the record cannot tell the two apart).
+fn indistinct(best: f64, next: f64) -> bool {
+    next - best < DISTINCT_BIC
+}
+
 /// [`missing_force`], and when a force is missing along the leg, the best
 /// [`propose::REFIT_TOP`] dependences a leg force can follow refitted as
 /// effects with the whole model (`opts`, warm starts only): the refits
@@ -616,7 +618,7 @@ pub fn discover(
         }
     }
     mf.ambiguous = match (props.first(), props.get(1)) {
-        (Some(a), Some(b)) => b.delta_bic - a.delta_bic < DISTINCT_BIC,
+        (Some(a), Some(b)) => indistinct(a.delta_bic, b.delta_bic),
         _ => mf.ambiguous,
     };
     if let Some(best) = props.first().filter(|p| proposes(p.delta_bic)) {
@@ -894,6 +896,35 @@ mod tests {
     }
 
     #[test]
+    fn two_dependences_within_10_of_delta_bic_cannot_be_told_apart() {
+        // Source: the rule (Kass & Raftery's "very strong" evidence is a
+        // BIC difference of 10 or more): −300 and −295 are indistinct,
+        // −300 and −290.1 too; −300 and −290, and −300 and −250, are not;
+        // nor are −5 and 60 (one better than nothing, one worse).
+        assert!(indistinct(-300.0, -295.0));
+        assert!(indistinct(-300.0, -290.1));
+        assert!(!indistinct(-300.0, -290.0));
+        assert!(!indistinct(-300.0, -250.0));
+        assert!(!indistinct(-5.0, 60.0));
+    }
+
+    #[test]
+    fn a_residual_above_the_floor_without_a_long_stretch_is_no_missing_force() {
+        // Both conditions are needed: an RMSE above 1.15 × the floor (here
+        // said to be twice the noise) and a stretch beyond 3 SE of at least
+        // MIN_STRETCH_S; the model at its truth has the first but not the
+        // second.
+        let (problem, artefacts, noise) = at_truth(|_| 0.0);
+        let m = missing_force(&problem, &artefacts, noise, 2.0 * noise).unwrap();
+        assert!(
+            m.significant_stretch_s < MIN_STRETCH_S,
+            "{} s",
+            m.significant_stretch_s
+        );
+        assert!(!m.present, "{}", m.summary);
+    }
+
+    #[test]
     fn a_record_the_model_explains_has_no_missing_force() {
         // The model at its truth: the residual is the noise; no stretch of
         // the smoothed residual stays beyond 3 SE for MIN_STRETCH_S.
@@ -959,6 +990,13 @@ mod tests {
             out.result.rmse_n
         );
         assert!(p.missing_after);
+        // The proposed effect's force is above half its peak within about
+        // ±1.18 SD (±14 ms) of 60 ms, as the bump added.
+        let [a, b] = m.half_peak_window_s;
+        assert!(
+            (a - 0.046).abs() < 0.008 && (b - 0.074).abs() < 0.008,
+            "{a}–{b} s"
+        );
         // The refit's numbers are recorded on the dependence they refitted.
         assert_eq!(m.depends_on[0].refit_rmse_n, Some(p.rmse_after_n));
         assert_eq!(m.depends_on[0].refit_delta_bic, Some(p.delta_bic));

@@ -187,6 +187,24 @@ mod tests {
     }
 
     #[test]
+    fn the_cross_validated_error_is_a_mean_in_the_signal_s_squared_units() {
+        // Source: for white noise of variance σ² about a constant, a left-out
+        // sample is predicted by a kernel mean of an effective n_w ≥ 1
+        // others (outside its block), so its expected squared error is
+        // σ² (1 + 1/n_w): between σ² and 2 σ² at every bandwidth tried; here
+        // σ = 10 (uniform, ±17.3) over 250 samples, within the sampling
+        // error of such a mean (20%).
+        let t: Vec<f64> = (0..250).map(|i| i as f64 * 1e-3).collect();
+        let mut seed = 11;
+        let y: Vec<f64> = t.iter().map(|_| 50.0 + 34.64 * lcg(&mut seed)).collect();
+        let s = smooth(&t, &y).unwrap();
+        assert_eq!(s.cv_mse.len(), BANDWIDTHS_S.len());
+        for (h, e) in BANDWIDTHS_S.iter().zip(&s.cv_mse) {
+            assert!(*e > 0.8 * 100.0 && *e < 2.0 * 1.2 * 100.0, "h {h}: {e}");
+        }
+    }
+
+    #[test]
     fn too_few_samples_give_none() {
         assert!(smooth(&[0.0, 1.0], &[1.0, 2.0]).is_none());
     }

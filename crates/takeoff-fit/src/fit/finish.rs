@@ -523,6 +523,47 @@ mod tests {
     }
 
     #[test]
+    fn the_rmse_is_of_the_unweighted_forces_per_component_and_pooled() {
+        // Source: the definitions, from the model's forces and the record
+        // sample by sample: weights 3 and 0.25 scale the residuals the
+        // fitter sees, not the RMSE in newtons; the pooled RMSE is
+        // √((SSx + SSy) / 2n).
+        let (p0, _, _) = crate::synth::spring_mass_at_truth(4, |_| {});
+        let problem = FitProblem::new(
+            p0.model().clone(),
+            p0.base().to_vec(),
+            &["k"],
+            p0.measurement().clone(),
+            crate::ProblemSettings::DEFAULT.with_weights(crate::Weights { fx: 3.0, fy: 0.25 }),
+        )
+        .unwrap();
+        let mut p = problem.base().to_vec();
+        p.push(0.0);
+        let art = crate::FitArtefacts::at(&problem, &problem.search_from_params(&p));
+        let g = Goodness::of(&problem, &art);
+        let f = art.forces();
+        let n = problem.n_samples();
+        let sx: f64 = (0..n).map(|i| (f[i].x - problem.fx()[i]).powi(2)).sum();
+        let sy: f64 = (0..n).map(|i| (f[i].y - problem.fy()[i]).powi(2)).sum();
+        let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-9;
+        assert!(close(g.rmse_fx, (sx / n as f64).sqrt()), "{}", g.rmse_fx);
+        assert!(close(g.rmse_fy, (sy / n as f64).sqrt()), "{}", g.rmse_fy);
+        assert!(
+            close(g.rmse, ((sx + sy) / (2 * n) as f64).sqrt()),
+            "{}",
+            g.rmse
+        );
+        // At the truth the RMSE is the recording's noise, 1% BW (7.35 N).
+        assert!((g.rmse / 7.355 - 1.0).abs() < 0.15, "{}", g.rmse);
+        // The result reports each also in body weights.
+        let (problem, out) = crate::synth::spring_mass_fitted(6);
+        let (r, bw) = (&out.result, problem.body_weight());
+        assert!(close(r.rmse_bw * bw, r.rmse_n));
+        assert!(close(r.rmse_fx_bw * bw, r.rmse_fx_n));
+        assert!(close(r.rmse_fy_bw * bw, r.rmse_fy_n));
+    }
+
+    #[test]
     fn the_information_criteria_add_2k_and_k_ln_m_to_the_gaussian_deviance() {
         // Source: AIC = m ln(SSR/m) + 2k, BIC = m ln(SSR/m) + k ln m (the
         // Goodness docs), from the problem's own m, k and the cost.
