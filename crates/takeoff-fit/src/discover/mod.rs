@@ -909,6 +909,20 @@ mod tests {
     }
 
     #[test]
+    fn a_missing_force_needs_an_rmse_beyond_1_15_times_the_floor() {
+        // Source: the floor rule (FLOOR_FACTOR), on both sides of it: the
+        // bump's long stretch beyond 3 SE is there either way; an RMSE said
+        // to be 1.151 × the floor counts, 1.149 × does not.
+        let bump = |t: f64| 400.0 * (-0.5 * ((t - 0.06) / 0.012).powi(2)).exp();
+        let (problem, artefacts, noise) = at_truth(bump);
+        let above = missing_force(&problem, &artefacts, noise, 1.151 * noise).unwrap();
+        assert!(above.present, "{}", above.summary);
+        let below = missing_force(&problem, &artefacts, noise, 1.149 * noise).unwrap();
+        assert!(!below.present, "{}", below.summary);
+        assert!(below.significant_stretch_s >= MIN_STRETCH_S);
+    }
+
+    #[test]
     fn a_residual_above_the_floor_without_a_long_stretch_is_no_missing_force() {
         // Both conditions are needed: an RMSE above 1.15 × the floor (here
         // said to be twice the noise) and a stretch beyond 3 SE of at least

@@ -523,7 +523,7 @@ mod tests {
     }
 
     #[test]
-    fn the_rmse_is_of_the_unweighted_forces_per_component_and_pooled() {
+    fn the_rmse_and_r_squared_are_of_the_unweighted_forces() {
         // Source: the definitions, from the model's forces and the record
         // sample by sample: weights 3 and 0.25 scale the residuals the
         // fitter sees, not the RMSE in newtons; the pooled RMSE is
@@ -553,6 +553,14 @@ mod tests {
             "{}",
             g.rmse
         );
+        // R² = 1 − (SSx + SSy) / SST, SST about the mean of both components
+        // pooled; at the truth, with 7 N of noise on forces of 1–2 kN,
+        // above 0.999.
+        let all: Vec<f64> = problem.fx().iter().chain(problem.fy()).copied().collect();
+        let mean = all.iter().sum::<f64>() / all.len() as f64;
+        let sst: f64 = all.iter().map(|v| (v - mean).powi(2)).sum();
+        assert!(close(1.0 - g.r_squared, (sx + sy) / sst), "{}", g.r_squared);
+        assert!(g.r_squared > 0.999 && g.r_squared < 1.0, "{}", g.r_squared);
         // At the truth the RMSE is the recording's noise, 1% BW (7.35 N).
         assert!((g.rmse / 7.355 - 1.0).abs() < 0.15, "{}", g.rmse);
         // The result reports each also in body weights.
