@@ -833,8 +833,16 @@ mod tests {
             "{}",
             bad.problem
         );
-        for weight in [None, Some(0.0), Some(-686.0), Some(f64::NAN)] {
+        for weight in [
+            None,
+            Some(0.0),
+            Some(-686.0),
+            Some(f64::NAN),
+            Some(f64::INFINITY),
+        ] {
             let bad = find_impossible_force(&fx, &fy, weight).expect("above 50 kN");
+            // The 60 kN sample, not a sample below a ceiling made negative.
+            assert_eq!((bad.index, bad.value_n), (2, 60_000.0), "{weight:?}");
             assert!(
                 bad.problem.contains("above 50 kN"),
                 "{weight:?}: {}",

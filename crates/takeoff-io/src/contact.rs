@@ -884,6 +884,14 @@ impl fmt::Display for Contact {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_standard_deviation_has_n_minus_1_by_hand() {
+        // 1, 2, 3, 4: mean 2.5, squares 2.25 + 0.25 + 0.25 + 2.25 = 5,
+        // 5 / 3 = 1.666 667, √ = 1.290 994; shifted by 100, the same.
+        assert!((std_dev(&[1.0, 2.0, 3.0, 4.0]) - (5.0f64 / 3.0).sqrt()).abs() < 1e-12);
+        assert!((std_dev(&[101.0, 102.0, 103.0, 104.0]) - 1.290_994).abs() < 1e-6);
+    }
     use std::f64::consts::PI;
 
     /// SplitMix64 (Steele, Lea & Flood 2014), a small seeded generator for test noise.
@@ -1217,8 +1225,17 @@ mod tests {
             detect_contact_with_weight(&time, &fy, &o, Some(BW)),
             Err(ContactError::MultipleContacts { .. })
         ));
-        // An unusable weight applies no rule.
-        assert!(detect_contact_with_weight(&time, &fy, &o, Some(f64::NAN)).is_err());
+        // An unusable weight (not a number, infinite, not positive) applies
+        // no rule: both stretches stay contacts.
+        for w in [f64::NAN, f64::INFINITY, 0.0, -BW] {
+            assert!(
+                matches!(
+                    detect_contact_with_weight(&time, &fy, &o, Some(w)),
+                    Err(ContactError::MultipleContacts { ref contacts }) if contacts.len() == 2
+                ),
+                "{w}"
+            );
+        }
     }
 
     #[test]

@@ -667,6 +667,16 @@ pub fn validate_meta(meta: &TrialMeta, path: &Path) -> Result<(), IoError> {
 mod tests {
     use super::*;
 
+    #[test]
+    fn the_source_is_set_by_its_key() {
+        let mut m = TrialMeta::default();
+        m.set("source", "Fukuchi 2017, trial RBDS001").unwrap();
+        assert_eq!(m.source.as_deref(), Some("Fukuchi 2017, trial RBDS001"));
+        m.set("trial", "t1").unwrap();
+        assert_eq!(m.trial.as_deref(), Some("t1"));
+        assert_eq!(m.source.as_deref(), Some("Fukuchi 2017, trial RBDS001"));
+    }
+
     fn p() -> &'static Path {
         Path::new("jump07.json")
     }

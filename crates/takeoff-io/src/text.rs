@@ -449,6 +449,17 @@ pub(crate) fn resolve_mapped(
 mod tests {
     use super::*;
 
+    #[test]
+    fn only_the_default_options_are_default() {
+        // A document leaves the text options out only when none was given.
+        assert!(TextOptions::default().is_default());
+        let rate = TextOptions {
+            rate_hz: Some(300.0),
+            ..TextOptions::default()
+        };
+        assert!(!rate.is_default());
+    }
+
     fn p() -> &'static Path {
         Path::new("lab.txt")
     }

@@ -1109,6 +1109,22 @@ mod tests {
     use super::*;
 
     #[test]
+    fn each_travel_direction_is_its_unit_axis() {
+        // The six directions, each a lab axis with its sign.
+        use TravelDirection::*;
+        for (d, v) in [
+            (PlusX, [1.0, 0.0, 0.0]),
+            (MinusX, [-1.0, 0.0, 0.0]),
+            (PlusY, [0.0, 1.0, 0.0]),
+            (MinusY, [0.0, -1.0, 0.0]),
+            (PlusZ, [0.0, 0.0, 1.0]),
+            (MinusZ, [0.0, 0.0, -1.0]),
+        ] {
+            assert_eq!(d.vector(), v, "{d}");
+        }
+    }
+
+    #[test]
     fn travel_direction_parses() {
         assert_eq!("+y".parse::<TravelDirection>(), Ok(TravelDirection::PlusY));
         assert_eq!("X".parse::<TravelDirection>(), Ok(TravelDirection::PlusX));

@@ -131,6 +131,15 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_unit_vector_needs_a_finite_length_above_zero() {
+        // (3, 4, 0) has length 5; the zero vector and an infinite one have
+        // no direction.
+        assert_eq!(unit([3.0, 4.0, 0.0]), Some([0.6, 0.8, 0.0]));
+        assert_eq!(unit([0.0; 3]), None);
+        assert_eq!(unit([f64::INFINITY, 0.0, 0.0]), None);
+    }
+
+    #[test]
     fn dorn_plate_corners_give_diag_minus1_1_minus1() {
         // Plate 1 of JA1Gait35.c3d (corners in mm); SOURCE.md: GRF = diag(−1, +1, −1)·F.
         let c = [
