@@ -411,23 +411,11 @@ mod tests {
         // of 1e5–1e10, is 5e-4). The two-mass model with only d free (so
         // each grid point is one simulation), at its defaults on its own
         // record; the standard error is set on a fit's result by hand.
-        let model = takeoff_model::Model::preset("two-mass").unwrap();
-        let truth = model.defaults();
-        let trial = crate::synth::record(&model, &truth, &crate::synth::Recording::new(3)).unwrap();
-        let problem = FitProblem::new(
-            model,
-            truth.clone(),
-            &["d"],
-            trial.measurement(truth[0], "two-mass"),
-            crate::ProblemSettings::DEFAULT,
-        )
-        .unwrap();
+        let (problem, art) =
+            crate::synth::preset_at_truth("two-mass", &["d"], 3, crate::ProblemSettings::DEFAULT);
         let (lo, hi) = problem.search_range(0);
         assert!(((hi - lo) - 5.0).abs() < 1e-12, "{lo}..{hi}");
-        let mut p = truth.clone();
-        p.push(0.0);
-        let art = FitArtefacts::at(&problem, &problem.search_from_params(&p));
-        let d = truth[problem.free()[0]];
+        let d = problem.base()[problem.free()[0]];
         let (_, out) = crate::synth::spring_mass_fitted(6);
         let mut result = out.result.clone();
         let mut r = result.parameters.get("k").unwrap().clone();

@@ -382,21 +382,45 @@ pub(crate) fn spring_mass_at_truth(
 pub(crate) fn spring_mass_problem_at_truth(
     m: crate::Measurement,
 ) -> (crate::FitProblem, crate::FitArtefacts, f64) {
-    let model = Model::preset("spring-mass").unwrap();
-    let truth = model.defaults();
     let noise = 0.01 * m.body_weight();
-    let problem = crate::FitProblem::new(
-        model,
-        truth.clone(),
-        &["k"],
-        m,
-        crate::ProblemSettings::DEFAULT,
-    )
-    .unwrap();
+    let model = Model::preset("spring-mass").unwrap();
+    let (problem, artefacts) = problem_at_truth(model, &["k"], m, crate::ProblemSettings::DEFAULT);
+    (problem, artefacts, noise)
+}
+
+/// For the crate's unit tests: the model `preset` at its defaults recorded
+/// with `Recording::new(seed)`, as a problem with `free` free under
+/// `settings`, and its artefacts at the truth (no touch-down shift).
+#[cfg(test)]
+pub(crate) fn preset_at_truth(
+    preset: &str,
+    free: &[&str],
+    seed: u64,
+    settings: crate::ProblemSettings,
+) -> (crate::FitProblem, crate::FitArtefacts) {
+    let model = Model::preset(preset).unwrap();
+    let truth = model.defaults();
+    let trial = record(&model, &truth, &Recording::new(seed)).unwrap();
+    let m = trial.measurement(truth[0], format!("synthetic-{preset}-{seed}"));
+    problem_at_truth(model, free, m, settings)
+}
+
+/// For the crate's unit tests: `model` at its defaults on `m`, as a problem
+/// with `free` free under `settings`, and its artefacts at those defaults
+/// (no touch-down shift).
+#[cfg(test)]
+fn problem_at_truth(
+    model: Model,
+    free: &[&str],
+    m: crate::Measurement,
+    settings: crate::ProblemSettings,
+) -> (crate::FitProblem, crate::FitArtefacts) {
+    let truth = model.defaults();
+    let problem = crate::FitProblem::new(model, truth.clone(), free, m, settings).unwrap();
     let mut p = truth;
     p.push(0.0);
     let artefacts = crate::FitArtefacts::at(&problem, &problem.search_from_params(&p));
-    (problem, artefacts, noise)
+    (problem, artefacts)
 }
 
 /// For the crate's unit tests: the problem of [`spring_mass_at_truth`]

@@ -1054,20 +1054,8 @@ mod tests {
         // displacement over the neighbouring samples (1 ms apart), on the
         // two-mass model at its truth; the difference is O(dt²) of a motion
         // of some 20 ms.
-        let model = takeoff_model::Model::preset("two-mass").unwrap();
-        let truth = model.defaults();
-        let trial = crate::synth::record(&model, &truth, &crate::synth::Recording::new(5)).unwrap();
-        let problem = FitProblem::new(
-            model,
-            truth.clone(),
-            &["k"],
-            trial.measurement(truth[0], "two-mass"),
-            crate::ProblemSettings::DEFAULT,
-        )
-        .unwrap();
-        let mut p = truth;
-        p.push(0.0);
-        let artefacts = FitArtefacts::at(&problem, &problem.search_from_params(&p));
+        let (problem, artefacts) =
+            crate::synth::preset_at_truth("two-mass", &["k"], 5, crate::ProblemSettings::DEFAULT);
         let fr = frame(&problem, &artefacts).unwrap();
         let (t, sd) = (&fr.states.time, fr.states.swing_displacement.unwrap());
         let sv = fr.states.swing_velocity.unwrap();

@@ -528,18 +528,9 @@ mod tests {
         // sample by sample: weights 3 and 0.25 scale the residuals the
         // fitter sees, not the RMSE in newtons; the pooled RMSE is
         // √((SSx + SSy) / 2n).
-        let (p0, _, _) = crate::synth::spring_mass_at_truth(4, |_| {});
-        let problem = FitProblem::new(
-            p0.model().clone(),
-            p0.base().to_vec(),
-            &["k"],
-            p0.measurement().clone(),
-            crate::ProblemSettings::DEFAULT.with_weights(crate::Weights { fx: 3.0, fy: 0.25 }),
-        )
-        .unwrap();
-        let mut p = problem.base().to_vec();
-        p.push(0.0);
-        let art = crate::FitArtefacts::at(&problem, &problem.search_from_params(&p));
+        let weighted =
+            crate::ProblemSettings::DEFAULT.with_weights(crate::Weights { fx: 3.0, fy: 0.25 });
+        let (problem, art) = crate::synth::preset_at_truth("spring-mass", &["k"], 4, weighted);
         let g = Goodness::of(&problem, &art);
         let f = art.forces();
         let n = problem.n_samples();
