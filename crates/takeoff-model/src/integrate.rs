@@ -1460,4 +1460,192 @@ mod tests {
             "{search} evaluations to locate the event"
         );
     }
+
+    #[test]
+    fn settings_outside_their_ranges_are_refused_one_condition_at_a_time() {
+        // Source: the ranges of [`Method`]'s docs: 0 < rtol < 1, 0 < atol <
+        // ∞, 0 < dt < ∞. Each case breaks exactly one condition, so that a
+        // rule joined with `||` instead of `&&` lets it through.
+        let dp = |rtol: f64, atol: f64| Method::DormandPrince { rtol, atol }.validate();
+        assert!(dp(1e-6, 1e-9).is_ok());
+        for (rtol, atol) in [
+            (0.0, 1e-9),
+            (-1e-6, 1e-9),
+            (1.0, 1e-9),
+            (2.0, 1e-9),
+            (f64::NAN, 1e-9),
+            (1e-6, 0.0),
+            (1e-6, -1e-9),
+            (1e-6, f64::INFINITY),
+            (1e-6, f64::NAN),
+        ] {
+            assert!(
+                matches!(dp(rtol, atol), Err(SettingsError::Tolerances { .. })),
+                "rtol {rtol}, atol {atol} accepted"
+            );
+        }
+        for dt in [1e-4, 0.01] {
+            assert!(Method::Rk4 { dt }.validate().is_ok());
+            assert!(Method::FixedDormandPrince { dt }.validate().is_ok());
+        }
+        for dt in [0.0, -1e-4, f64::INFINITY, f64::NAN] {
+            for method in [Method::Rk4 { dt }, Method::FixedDormandPrince { dt }] {
+                assert!(
+                    matches!(method.validate(), Err(SettingsError::FixedStep { .. })),
+                    "{method:?} accepted"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_solution_knows_its_start_and_a_long_span_stops_at_the_time_limit() {
+        // Source: the limits' definition. From t0 = 0.25 s, y' = −y: a span
+        // of 2 s against a 1 s limit stops at 1.25 s as a time limit; a span
+        // of 0.5 s inside the limit is reached, at 0.75 s, with y = e^(−1/2).
+        let lim = Limits {
+            max_duration: 1.0,
+            max_step: 0.1,
+            ..Limits::DEFAULT
+        };
+        let long = integrate(&Decay, 0.25, &[1.0], 2.25, Method::PRECISE, &lim);
+        assert_eq!(long.t_start(), 0.25);
+        let Stop::TimeLimit { t } = long.stop() else {
+            panic!("a 2 s span under a 1 s limit: {:?}", long.stop());
+        };
+        assert!((t - 1.25).abs() < 1e-12, "t = {t}");
+        assert!((long.y_end()[0] - (-1f64).exp()).abs() < 1e-10);
+        let short = integrate(&Decay, 0.25, &[1.0], 0.75, Method::PRECISE, &lim);
+        assert_eq!(short.t_start(), 0.25);
+        let Stop::Reached { t } = short.stop() else {
+            panic!("a 0.5 s span under a 1 s limit: {:?}", short.stop());
+        };
+        assert!((t - 0.75).abs() < 1e-12, "t = {t}");
+        assert!((short.y_end()[0] - (-0.5f64).exp()).abs() < 1e-10);
+    }
+
+    /// y' = 1, with a derivative that is NaN from t = 0.3 s on (a model
+    /// that blows up there), and an event function that never crosses.
+    struct BlowsUp;
+    impl OdeSystem for BlowsUp {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn eval(&self, t: f64, _y: &[f64], dy: &mut [f64]) -> f64 {
+            dy[0] = if t < 0.3 { 1.0 } else { f64::NAN };
+            1.0
+        }
+    }
+
+    #[test]
+    fn a_blow_up_is_approached_by_shorter_steps_before_it_is_reported() {
+        // Source: the controller's rule: a step that meets a non-finite value
+        // is retried a quarter as long while it is longer than the smallest
+        // step (1e-9 s here), so the report comes within a few smallest steps
+        // of the blow-up at 0.3 s, with the state y = t still exact. Giving up
+        // at the first blow-up would stop up to a whole step (10 ms) early.
+        let lim = Limits {
+            min_step: 1e-9,
+            ..Limits::DEFAULT
+        };
+        let sol = integrate(&BlowsUp, 0.0, &[0.0], 1.0, Method::DEFAULT, &lim);
+        let Stop::NonFinite { t } = sol.stop() else {
+            panic!("{:?}", sol.stop());
+        };
+        assert!(t <= 0.3 && 0.3 - t < 1e-8, "stopped at t = {t}");
+        assert!((sol.y_end()[0] - t).abs() < 1e-12);
+        assert!(
+            sol.rejected_steps() >= 5,
+            "{} retries",
+            sol.rejected_steps()
+        );
+    }
+
+    /// y' = 1: finite whatever the state.
+    struct Drift;
+    impl OdeSystem for Drift {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn eval(&self, _t: f64, _y: &[f64], dy: &mut [f64]) -> f64 {
+            dy[0] = 1.0;
+            1.0
+        }
+    }
+
+    #[test]
+    fn a_non_finite_start_stops_at_once_whether_in_the_state_or_its_derivative() {
+        // Source: the rule that a start must be finite, state and derivative
+        // each on its own: a NaN state whose derivative is finite (y' = 1)
+        // stops at t0 after the one evaluation of the start, as does a finite
+        // state whose derivative is NaN.
+        let lim = Limits::DEFAULT;
+        let sol = integrate(&Drift, 0.1, &[f64::NAN], 1.0, Method::DEFAULT, &lim);
+        assert_eq!(sol.stop(), Stop::NonFinite { t: 0.1 });
+        assert_eq!(sol.evaluations(), 1);
+        assert_eq!(sol.steps(), 0);
+        let sol = integrate(&BlowsUp, 0.5, &[0.0], 1.0, Method::DEFAULT, &lim);
+        assert_eq!(sol.stop(), Stop::NonFinite { t: 0.5 });
+        assert_eq!(sol.evaluations(), 1);
+    }
+
+    #[test]
+    fn the_error_norm_is_the_mean_square_over_the_components_by_hand() {
+        // Source: Hairer's norm by hand. Two components, k1 = (1, 2) and the
+        // other stages zero, so the error estimate is h E1 k1; with
+        // atol = 1, rtol = 0 the scales are 1, and the mean square is
+        // (h E1)² (1² + 2²)/2 = 2.5 (h E1)². With rtol = 0.5 and
+        // max(|y|, |y_new|) = (2, 3) the scales are 2 and 2.5:
+        // (h E1)² ((1/2)² + (2/2.5)²)/2 = 0.445 (h E1)².
+        let zero = [[0.0; LANES]; 1];
+        let mut k1 = zero;
+        k1[0][0] = 1.0;
+        k1[0][1] = 2.0;
+        let h = 0.01;
+        let he = h * E1;
+        let k = [&k1, &zero, &zero, &zero, &zero, &zero];
+        let e = error_norm(2, &zero, &zero, k, h, 0.0, 1.0);
+        assert!((e - 2.5 * he * he).abs() < 1e-12 * he * he, "{e}");
+        let mut y = zero;
+        y[0][0] = 2.0;
+        y[0][1] = -1.0;
+        let mut ynew = zero;
+        ynew[0][0] = -1.0;
+        ynew[0][1] = 3.0;
+        let e = error_norm(2, &y, &ynew, k, h, 0.5, 1.0);
+        assert!((e - 0.445 * he * he).abs() < 1e-12 * he * he, "{e}");
+    }
+
+    /// y' = −50 y: the Euler step of the starting heuristic changes f.
+    struct FastDecay;
+    impl OdeSystem for FastDecay {
+        fn dim(&self) -> usize {
+            1
+        }
+        fn eval(&self, _t: f64, y: &[f64], dy: &mut [f64]) -> f64 {
+            dy[0] = -50.0 * y[0];
+            1.0
+        }
+    }
+
+    #[test]
+    fn the_starting_step_follows_the_second_derivative_when_it_dominates() {
+        // Source: HINIT by hand for y' = −50 y, y0 = 1, rtol 1e-6, atol 1e-9:
+        // sk = 1.001e-6, d0 = 1/sk, d1 = 50/sk, h0 = 0.01 d0/d1 = 2e-4; the
+        // Euler step gives y1 = 0.99, f1 = −49.5, so
+        // d2 = |f1 − f0|/sk/h0 = 0.5/(2e-4 sk) = 2500/sk > d1, and
+        // h1 = (0.01 sk/2500)^(1/5) = (4.004e-12)^(1/5) = 0.005 254 1…,
+        // below 100 h0 = 0.02.
+        let lim = Limits {
+            max_step: 1.0,
+            ..Limits::DEFAULT
+        };
+        let h = initial_step(&FastDecay, 0.0, &[1.0], &[-50.0], 1.0, 1e-6, 1e-9, &lim);
+        let expected = (0.01 * 1.001e-6 / 2500.0f64).powf(0.2);
+        assert!((expected - 0.005_254_1).abs() < 1e-7, "{expected}");
+        assert!(
+            (h - expected).abs() < 1e-12 * expected,
+            "h = {h} vs {expected}"
+        );
+    }
 }

@@ -220,6 +220,54 @@ mod tests {
     }
 
     #[test]
+    fn a_measured_impact_must_dip_by_both_its_share_and_its_newtons() {
+        // Source: the rule of `passive_phase_thresholds` by hand, with a peak
+        // of 1000 N and `min_dip` 50 N: the dip must fall below
+        // min(0.98 · 1000, 1000 − 50) = 950 N. A fall to 960 N (4%, but
+        // only 40 N) is noise on the rise; one to 940 N is an impact. A
+        // peak below `min_peak` is not one at all.
+        let at = |f: &'static [f64], min_peak, min_dip| {
+            passive_phase_thresholds(f.len(), |i| f[i], min_peak, min_dip)
+        };
+        const SHALLOW: [f64; 7] = [0.0, 500.0, 1000.0, 960.0, 955.0, 1500.0, 2000.0];
+        const DEEP: [f64; 7] = [0.0, 500.0, 1000.0, 960.0, 940.0, 1500.0, 2000.0];
+        assert_eq!(at(&SHALLOW, 0.0, 50.0), None);
+        assert_eq!(at(&SHALLOW, 0.0, 0.0), Some((2, 4)));
+        assert_eq!(at(&DEEP, 0.0, 50.0), Some((2, 4)));
+        assert_eq!(at(&DEEP, 1000.0, 50.0), Some((2, 4)));
+        assert_eq!(at(&DEEP, 1000.5, 50.0), None);
+        // A flat top (a plate's quantised force) peaks at its first sample.
+        const FLAT: [f64; 7] = [0.0, 1000.0, 1000.0, 900.0, 880.0, 1500.0, 2000.0];
+        assert_eq!(at(&FLAT, 0.0, 50.0), Some((1, 4)));
+    }
+
+    #[test]
+    fn golden_section_takes_the_steps_its_ratio_needs() {
+        // Source: each golden step shrinks the bracket by 1/φ = 0.618…, so
+        // [0, 1] to a width of 1e-10 takes ⌈ln 1e-10 / ln 0.618⌉ = 48 steps:
+        // 2 first evaluations, 48 steps of one each and the two ends, 52; a
+        // bracket [2, 3] of the same width takes the same.
+        use std::cell::Cell;
+        let steps = (1e-10f64.ln() / INV_PHI_TEST.ln()).ceil() as usize;
+        assert_eq!(steps, 48);
+        for (a, b, at) in [(0.0, 1.0, 0.3), (2.0, 3.0, 2.7)] {
+            let n = Cell::new(0);
+            let (t, _) = golden_max(
+                |t| {
+                    n.set(n.get() + 1);
+                    -(t - at) * (t - at)
+                },
+                a,
+                b,
+                1e-10,
+            );
+            assert!((t - at).abs() < 1e-6, "{t} vs {at}");
+            assert_eq!(n.get(), 2 + steps + 2, "on [{a}, {b}]");
+        }
+    }
+    const INV_PHI_TEST: f64 = 0.618_033_988_749_894_8;
+
+    #[test]
     fn brent_agrees_with_golden_section_in_fewer_evaluations() {
         // Source: analytic maxima; golden_max as the reference method.
         use std::cell::Cell;

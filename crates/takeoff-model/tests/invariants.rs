@@ -98,6 +98,101 @@ fn energy_balance_closes_for_the_effects_beyond_the_paper() {
 }
 
 #[test]
+fn energy_balance_closes_for_a_swing_mass_on_a_moving_pivot_and_for_a_discovered_force() {
+    // Source: as above. The swing mass's couplings store c|Δ|^(ν+1)/(ν+1)
+    // and dissipate d Δ̇²|Δ|^ν with Δ measured from the moving pivot C (a
+    // displacement taken from the origin instead is wrong once C moves); a
+    // discovered force A·g(z) along the leg does the work A g(z) ṙ.
+    let registry = takeoff_model::Registry::builtin();
+    let moving = Model::from_effect_names(
+        &["leg-spring", "leg-lengthening", "swing-mass", "cop-shift"],
+        &registry,
+    )
+    .unwrap();
+    let base = Model::from_effect_names(&["leg-spring", "leg-lengthening"], &registry).unwrap();
+    let spec = |variable, shape, amplitude| takeoff_model::DiscoveredSpec {
+        variable,
+        shape,
+        amplitude,
+        amplitude_limit: 1e7,
+        note: String::new(),
+    };
+    use takeoff_model::effects::discovered::{Shape, Variable};
+    let rate = spec(Variable::LegCompressionRate, Shape::Linear, 400.0);
+    let bump = spec(
+        Variable::Time,
+        Shape::Bump {
+            centre: 0.05,
+            width: 0.02,
+        },
+        600.0,
+    );
+    let mut cases = vec![(
+        "swing mass, moving pivot",
+        moving,
+        vec![("cop_shift_m", 0.08)],
+    )];
+    for (what, s) in [("discovered rate", rate), ("discovered bump", bump)] {
+        let effect = std::sync::Arc::new(takeoff_model::Discovered::new(s).unwrap());
+        cases.push((what, base.with_effect(effect).unwrap(), vec![]));
+    }
+    for (what, model, overrides) in cases {
+        let mut p = common::paper_params(&model);
+        for (n, v) in &overrides {
+            model.set(&mut p, n, *v).unwrap();
+        }
+        let sim = model.simulate(&p, &SimSettings::PRECISE).unwrap();
+        assert!(sim.took_off(), "{what}: {:?}", sim.outcome());
+        let e0 = sim.dynamics().energy(0.0, sim.solution().y_start());
+        let te = sim.takeoff_time().unwrap();
+        let mut max_work = 0.0f64;
+        for i in 0..=40 {
+            let t = te * i as f64 / 40.0;
+            let (de, w) = sim.energy_balance(t).unwrap();
+            max_work = max_work.max(w.abs());
+            assert!(
+                (de - w).abs() / e0 < 1e-7,
+                "{what} t = {t}: ΔE {de} vs W {w}"
+            );
+        }
+        // The non-conservative work is large enough for the check to see a
+        // wrong power (at least 1 J against a tolerance of about 1e-4 J).
+        assert!(max_work > 1.0, "{what}: work {max_work} J");
+    }
+}
+
+#[test]
+fn every_effect_names_the_outputs_it_reports_in_order() {
+    // Source: the contract of `Effect::output_names`: the names of
+    // `Effect::outputs`, in order. Only the swing mass reports (its two
+    // displacements); every other built-in effect reports nothing.
+    let registry = takeoff_model::Registry::builtin();
+    let all = [
+        "leg-spring",
+        "leg-lengthening",
+        "leg-damping",
+        "stiffening-spring",
+        "cop-shift",
+        "swing-mass",
+    ];
+    let model = Model::from_effect_names(&all, &registry).unwrap();
+    let declared: Vec<&str> = model
+        .effects()
+        .iter()
+        .flat_map(|e| e.output_names().iter().copied())
+        .collect();
+    assert_eq!(declared, ["swing_dq_m", "swing_ds_m"]);
+    let (d, y0) = Dynamics::new(model.clone(), model.defaults(), false);
+    let reported: Vec<&str> = d.outputs(0.0, &y0).iter().map(|o| o.0).collect();
+    assert_eq!(reported, declared);
+    for e in model.effects() {
+        if e.name() != "swing-mass" {
+            assert!(e.output_names().is_empty(), "{}", e.name());
+        }
+    }
+}
+
+#[test]
 fn impulse_equals_momentum_change_for_all_presets() {
     // Source: Newton, ∫(F_G − m g ŷ) dt = m Δv_cg. The GRF is integrated by
     // Gauss–Legendre quadrature on the dense output, independently of the

@@ -306,3 +306,63 @@ fn an_effects_internal_state_follows_its_equation_and_reaches_the_leg() {
         );
     }
 }
+
+#[test]
+fn every_built_in_effect_describes_itself_and_states_its_signature() {
+    // Source: the contract of `Effect::description` (one paragraph naming
+    // the physics) and `Effect::signature` (a clause a diagnosis quotes
+    // after "…: "). The paragraph names the effect (the last word of its
+    // name: "damping", "shift", "mass", …) and ends a sentence; every effect
+    // but the leg spring itself, which no fit lacks, has a clause of at
+    // least five words in lower case, and no two effects share either.
+    let registry = takeoff_model::Registry::builtin();
+    let names = [
+        "leg-spring",
+        "leg-lengthening",
+        "leg-damping",
+        "stiffening-spring",
+        "cop-shift",
+        "swing-mass",
+    ];
+    let model = Model::from_effect_names(&names, &registry).unwrap();
+    let spec = takeoff_model::DiscoveredSpec {
+        variable: takeoff_model::effects::discovered::Variable::Time,
+        shape: takeoff_model::effects::discovered::Shape::Linear,
+        amplitude: 1.0,
+        amplitude_limit: 1e6,
+        note: String::new(),
+    };
+    let discovered: Arc<dyn Effect> = Arc::new(takeoff_model::Discovered::new(spec).unwrap());
+    let mut effects: Vec<Arc<dyn Effect>> = model.effects().to_vec();
+    effects.push(discovered);
+    let (mut descriptions, mut signatures) = (Vec::new(), Vec::new());
+    for e in &effects {
+        let d = e.description();
+        let key = e.name().rsplit('-').next().unwrap();
+        assert!(
+            d.to_lowercase().contains(key) && d.ends_with('.'),
+            "{}'s description does not name it: {d:?}",
+            e.name()
+        );
+        descriptions.push(d);
+        let s = e.signature();
+        if e.name() == "leg-spring" {
+            assert_eq!(s, "");
+            continue;
+        }
+        assert!(
+            s.split_whitespace().count() >= 5
+                && s.starts_with(|c: char| c.is_lowercase())
+                && !s.ends_with('.'),
+            "{}'s signature is not a clause: {s:?}",
+            e.name()
+        );
+        signatures.push(s);
+    }
+    for list in [&descriptions, &signatures] {
+        let mut sorted = list.clone();
+        sorted.sort();
+        sorted.dedup();
+        assert_eq!(sorted.len(), list.len(), "{list:?}");
+    }
+}

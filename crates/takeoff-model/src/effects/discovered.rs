@@ -431,6 +431,49 @@ mod tests {
         assert!(Discovered::new(bad).is_err());
     }
 
+    #[test]
+    fn each_variable_is_found_by_its_name_and_each_shape_writes_its_formula() {
+        // Source: the names and formulas of the module docs; the leg angle's
+        // square is z² (an angle past the vertical squares to the same
+        // force), every other variable's is the signed z|z|.
+        let all = [
+            Variable::Time,
+            Variable::LegCompression,
+            Variable::LegCompressionRate,
+            Variable::LegAngle,
+            Variable::CompressionTimesRate,
+        ];
+        for v in all {
+            assert_eq!(Variable::from_name(v.name()), Some(v), "{}", v.name());
+        }
+        assert_eq!(Variable::from_name("leg_speed"), None);
+        assert_eq!(Variable::from_name(""), None);
+        let formula = |v, shape| spec(v, shape).formula();
+        assert_eq!(
+            formula(Variable::LegAngle, Shape::Square),
+            "A * leg_angle^2"
+        );
+        assert_eq!(
+            formula(Variable::LegCompression, Shape::Square),
+            "A * leg_compression * |leg_compression|"
+        );
+        assert_eq!(formula(Variable::Time, Shape::Linear), "A * time");
+        assert_eq!(
+            formula(Variable::LegCompression, Shape::Hinge { threshold: 0.01 }),
+            "A * max(0, leg_compression - z0)"
+        );
+        assert_eq!(
+            formula(
+                Variable::Time,
+                Shape::Bump {
+                    centre: 0.05,
+                    width: 0.01
+                }
+            ),
+            "A * exp(-0.5 * ((time - c) / w)^2)"
+        );
+    }
+
     fn spec(variable: Variable, shape: Shape) -> DiscoveredSpec {
         DiscoveredSpec {
             variable,

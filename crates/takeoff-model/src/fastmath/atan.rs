@@ -209,6 +209,24 @@ mod tests {
     }
 
     #[test]
+    fn pairs_whose_product_overflows_or_underflows_go_to_the_library() {
+        // Source: the rule of `atan2`'s guard: a pair whose product |x·y|
+        // overflows to ∞ or underflows to 0 is the library's, bit for bit
+        // (the fast path, given such a pair, differs from it in the last
+        // bits: the guard's product, not a ratio, sends them there).
+        for (y, x) in [
+            (3e200, 1e200),
+            (-7e200, 2e200),
+            (1e200, -3.3e200),
+            (3e-200, 1e-200),
+            (-1e-200, 7e-200),
+            (2e-170, -1.1e-170),
+        ] {
+            assert_eq!(atan2(y, x).to_bits(), y.atan2(x).to_bits(), "({y}, {x})");
+        }
+    }
+
+    #[test]
     fn atan_table_is_the_platform_atan() {
         // Source: atan(k/32) from the C library; the table was computed with
         // mpmath and rounded, so a correctly rounded atan agrees exactly.
