@@ -6,36 +6,64 @@
 //! in this crate's own suite, which is what its mutation runs use
 //! (docs/testing.md). Five of the seven fixtures (the two-mass controls and
 //! the stiffening spring are left to the binary's tests): 3 s in all.
+//!
+//! Each diagnosis is also pinned whole to its golden copy
+//! (`tests/golden/`): the verdict tests below hold what the diagnosis must
+//! conclude, the copies hold every number and sentence on the way (the
+//! noise statistics, the phases, each candidate's refit, score, ΔBIC and
+//! words, the missing force's terms), which the verdicts alone let move
+//! (docs/testing.md, "takeoff-fit: a second fresh sample"). They are
+//! regression values: written by this suite on commit 0ae5e6d's code
+//! (TAKEOFF_UPDATE_GOLDEN=1) after the verdict tests had passed, and
+//! reviewed; a change that moves them on purpose rewrites them the same way
+//! and says why in its commit.
 
 #[path = "fixture/mod.rs"]
 mod fixture;
+#[path = "fixture/golden.rs"]
+mod golden;
 
 use takeoff_fit::diagnose::{candidates_for, diagnose, DiagnoseOptions, Diagnosis};
 use takeoff_fit::{fit, FitProgress};
 use takeoff_model::{Model, Registry};
 
 /// The diagnosis of `fixtures/hidden/NAME.csv` fitted with `start` (every
-/// effect parameter free), seed 1.
+/// effect parameter free), seed 1, pinned: the start's fit and the whole
+/// diagnosis (every number, phase, candidate and sentence) must match their
+/// golden copy in `tests/golden/NAME--START.json`.
 fn diagnosis(name: &str, start: &str) -> Diagnosis {
-    diagnosis_with(name, start, &|_| {})
+    let (fitted, d) = run(name, start, &|_| {});
+    let doc = serde_json::json!({ "fit": fitted, "diagnosis": d });
+    golden::pin(&format!("{name}--{start}"), &doc);
+    d
 }
 
-/// [`diagnosis`], reporting its progress.
+/// The diagnosis of [`diagnosis`], reporting its progress (not pinned).
 fn diagnosis_with(name: &str, start: &str, progress: &(dyn Fn(FitProgress) + Sync)) -> Diagnosis {
+    run(name, start, progress).1
+}
+
+/// The start's fit and its diagnosis.
+fn run(
+    name: &str,
+    start: &str,
+    progress: &(dyn Fn(FitProgress) + Sync),
+) -> (takeoff_fit::FitResult, Diagnosis) {
     let path = fixture::root().join(format!("fixtures/hidden/{name}.csv"));
     let model = Model::preset(start).expect("preset");
     let problem = fixture::problem_of(&path, model).expect("fixture");
     let opts = DiagnoseOptions::new(1);
     let out = fit(&problem, &opts.fit, &|_| {});
     let cands = candidates_for(problem.model(), &Registry::builtin());
-    diagnose(
+    let d = diagnose(
         &problem,
         &out.result,
         &out.artefacts,
         &cands,
         &opts,
         progress,
-    )
+    );
+    (out.result, d)
 }
 
 /// The hidden effect ranks first, significant by each criterion, and takes

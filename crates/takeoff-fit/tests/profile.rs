@@ -7,6 +7,9 @@ use takeoff_fit::synth::{record, Recording};
 use takeoff_fit::{fit, FitOptions, FitOutcome, FitProblem, ProblemSettings};
 use takeoff_model::Model;
 
+#[path = "fixture/golden.rs"]
+mod golden;
+
 fn fitted(model: &Model, truth: &[f64], free: &[&str], seed: u64) -> (FitProblem, FitOutcome) {
     let trial = record(model, truth, &Recording::new(seed)).unwrap();
     let meas = trial.measurement(truth[0], "profile-test");
@@ -64,6 +67,9 @@ fn the_profile_of_a_well_determined_parameter_matches_the_quadratic_interval() {
     let v = r.identifiability.get("k").unwrap();
     assert_eq!(v.verdict, Verdict::Identified, "{}", v.reason);
     assert!(v.reason.contains("profile"), "{}", v.reason);
+    // The whole result, the profile and its bootstrap included, pinned
+    // (regression values: see tests/fixture/golden.rs).
+    golden::pin("profile-k-seed-3", r);
 }
 
 #[test]

@@ -8,6 +8,18 @@ use takeoff_fit::{
 };
 use takeoff_model::{Model, SimSettings};
 
+#[path = "fixture/golden.rs"]
+mod golden;
+
+/// Pins a whole fit result (every parameter, interval, correlation, minimum,
+/// count and word) to its golden copy `tests/golden/recovery-NAME.json`:
+/// regression values written by this suite (TAKEOFF_UPDATE_GOLDEN=1) once
+/// the recovery checks beside it had passed; the recovery checks hold what
+/// must be true, the copy holds everything else the result reports.
+fn pinned(name: &str, r: &FitResult) {
+    golden::pin(&format!("recovery-{name}"), r);
+}
+
 const ALL_NINE: [&str; 9] = [
     "k",
     "eps",
@@ -96,6 +108,7 @@ fn two_mass_parameters_are_recovered_from_noisy_forces() {
     );
     let r = fit_all_nine(&model, &t, 1);
     check_recovery(&model, &t, &r);
+    pinned("two-mass-seed-1", &r);
     // c's truth is 0, on its bound: reported as such, without an error bar.
     let c = r.parameters.get("c").unwrap();
     assert!(c.at_bound && c.stderr.is_none() && c.note.is_some());
@@ -121,6 +134,7 @@ fn the_ga_finds_the_basin_from_far_away() {
     );
     let r = fit_all_nine(&model, &t, 5);
     check_recovery(&model, &t, &r);
+    pinned("two-mass-far-seed-5", &r);
 }
 
 #[test]
@@ -239,4 +253,5 @@ fn spring_mass_stiffness_is_recovered_and_the_experimental_value_is_close() {
         "eps {}",
         exp.eps_m_per_deg
     );
+    pinned("spring-mass-lengthening-seed-6", &r);
 }
