@@ -11,64 +11,17 @@
 //! simulations more accurate, which moves the fits (the demo's k by 4e-5
 //! relative, its RMSE by 1.4e-6; the first rung's 346.6 N to 346.5 N).
 //!
-//! Keys (and their order) and strings must match exactly. Numbers must match
-//! to 1e-9 relative: the run is deterministic and gives the same bits on
-//! one machine, but another CPU or C library may round the last bits of a
-//! `ln` or `exp` differently; 1e-9 absorbs that while a change of any
-//! printed digit of any result still fails. To update the copies on purpose:
+//! The comparison (keys, strings and numbers to 1e-9 relative) is the
+//! crates' (`crates/testing/golden.rs`). To update the copies on purpose:
 //! `takeoff demo --out tests/golden/demo` from the repository root, then
 //! delete the report files written beside them.
 
 mod common;
+#[path = "../crates/testing/golden.rs"]
+mod golden;
 
 use common::*;
-use serde_json::Value;
-use std::path::Path;
-
-/// Relative tolerance of a number (see the module docs).
-const REL_TOL: f64 = 1e-9;
-
-/// Compares `got` with `want`; `path` names the place for the message.
-fn compare(path: &str, got: &Value, want: &Value, diffs: &mut Vec<String>) {
-    match (got, want) {
-        (Value::Object(g), Value::Object(w)) => {
-            let gk: Vec<&String> = g.keys().collect();
-            let wk: Vec<&String> = w.keys().collect();
-            if gk != wk {
-                diffs.push(format!("{path}: keys {gk:?}, golden {wk:?}"));
-                return;
-            }
-            for (k, gv) in g {
-                compare(&format!("{path}.{k}"), gv, &w[k], diffs);
-            }
-        }
-        (Value::Array(g), Value::Array(w)) => {
-            if g.len() != w.len() {
-                diffs.push(format!("{path}: {} items, golden {}", g.len(), w.len()));
-                return;
-            }
-            for (i, (gv, wv)) in g.iter().zip(w).enumerate() {
-                compare(&format!("{path}[{i}]"), gv, wv, diffs);
-            }
-        }
-        (Value::Number(g), Value::Number(w)) => {
-            let (g, w) = (g.as_f64().unwrap(), w.as_f64().unwrap());
-            if (g - w).abs() > REL_TOL * g.abs().max(w.abs()) {
-                diffs.push(format!("{path}: {g:e}, golden {w:e}"));
-            }
-        }
-        (g, w) => {
-            if g != w {
-                diffs.push(format!("{path}: {g}, golden {w}"));
-            }
-        }
-    }
-}
-
-fn read(path: &Path) -> Value {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
-}
+use golden::{assert_same, compare, read};
 
 #[test]
 fn the_demo_documents_match_their_golden_copies() {
@@ -84,17 +37,7 @@ fn the_demo_documents_match_their_golden_copies() {
         let want = read(&root().join("tests/golden/demo").join(name));
         compare(name, &got, &want, &mut diffs);
     }
-    assert!(
-        diffs.is_empty(),
-        "{} differences from tests/golden/demo:\n{}",
-        diffs.len(),
-        diffs
-            .iter()
-            .take(40)
-            .cloned()
-            .collect::<Vec<_>>()
-            .join("\n")
-    );
+    assert_same("tests/golden/demo", &diffs);
 }
 
 #[test]

@@ -20,7 +20,7 @@
 
 #[path = "fixture/mod.rs"]
 mod fixture;
-#[path = "fixture/golden.rs"]
+#[path = "../../testing/golden.rs"]
 mod golden;
 
 use takeoff_fit::diagnose::{candidates_for, diagnose, DiagnoseOptions, Diagnosis};

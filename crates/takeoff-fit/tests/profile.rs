@@ -7,7 +7,7 @@ use takeoff_fit::synth::{record, Recording};
 use takeoff_fit::{fit, FitOptions, FitOutcome, FitProblem, ProblemSettings};
 use takeoff_model::Model;
 
-#[path = "fixture/golden.rs"]
+#[path = "../../testing/golden.rs"]
 mod golden;
 
 fn fitted(model: &Model, truth: &[f64], free: &[&str], seed: u64) -> (FitProblem, FitOutcome) {
@@ -68,7 +68,7 @@ fn the_profile_of_a_well_determined_parameter_matches_the_quadratic_interval() {
     assert_eq!(v.verdict, Verdict::Identified, "{}", v.reason);
     assert!(v.reason.contains("profile"), "{}", v.reason);
     // The whole result, the profile and its bootstrap included, pinned
-    // (regression values: see tests/fixture/golden.rs).
+    // (regression values: see crates/testing/golden.rs).
     golden::pin("profile-k-seed-3", r);
 }
 

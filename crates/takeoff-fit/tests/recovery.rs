@@ -8,7 +8,7 @@ use takeoff_fit::{
 };
 use takeoff_model::{Model, SimSettings};
 
-#[path = "fixture/golden.rs"]
+#[path = "../../testing/golden.rs"]
 mod golden;
 
 /// Pins a whole fit result (every parameter, interval, correlation, minimum,
