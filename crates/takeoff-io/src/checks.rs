@@ -671,6 +671,61 @@ mod tests {
     }
 
     #[test]
+    fn a_contact_that_ends_beyond_the_record_gets_no_braking_verdict() {
+        // The stance has 240 samples (0..=239): a contact said to end at sample 240 or later
+        // lies partly outside the record, so there is no verdict, whatever the mass (and
+        // no sample past the end is read).
+        let t = stance(300.0, -100.0, 1.0);
+        assert_eq!(t.fx_n.len(), 240);
+        for last in [240, 241, 1000] {
+            assert_eq!(
+                check_braking(&t, 20, last, 70.0),
+                None,
+                "a contact ending at sample {last} of a 240-sample record must give no verdict"
+            );
+        }
+        // The same contact inside the record is judged (reversed: 300 N forward first).
+        assert!(check_braking(&t, 20, 239, 70.0).is_some());
+    }
+
+    #[test]
+    fn a_forward_first_half_above_a_fifth_of_body_weight_is_refused() {
+        // By hand: 70 kg weighs 70 × 9.80665 = 686.47 N; the error threshold is
+        // 0.2 × 686.47 = 137.29 N (a fifth of the weight, not 0.2 N more than it).
+        let contact = (20, 219);
+        let refused =
+            |early: f64| check_reversed_fx(&stance(early, -100.0, 1.0), contact.0, contact.1, 70.0);
+        // 300 N forward (0.437 BW): refused, with the numbers.
+        let err = refused(300.0).expect_err("300 N forward is 0.44 BW, above 0.2 BW");
+        let IoError::ReversedFx {
+            early_mean_n,
+            late_mean_n,
+            early_bw,
+            ..
+        } = err
+        else {
+            panic!("expected ReversedFx, got {err}")
+        };
+        assert_eq!((early_mean_n, late_mean_n), (300.0, -100.0));
+        assert!(
+            (early_bw - 300.0 / (70.0 * G)).abs() < 1e-12,
+            "early_bw {early_bw} should be 300 / 686.47 = 0.437"
+        );
+        // Either side of 137.29 N: 1% below is only the warning, 1% above is refused.
+        let threshold = REVERSED_FX_ERROR_BW * 70.0 * G;
+        assert!(
+            refused(0.99 * threshold).is_ok(),
+            "{} N is below 0.2 BW: a warning, not an error",
+            0.99 * threshold
+        );
+        assert!(
+            refused(1.01 * threshold).is_err(),
+            "{} N is above 0.2 BW: refused",
+            1.01 * threshold
+        );
+    }
+
+    #[test]
     fn short_flight_on_either_side_is_a_warning_with_its_consequence() {
         // The 1 kHz stance above: samples 20..=219 loaded, 20 samples of flight either side.
         let t = stance(-300.0, 100.0, 1.0);
@@ -814,6 +869,77 @@ mod tests {
             assert!(check_c3d_mass(&time, &fy, stored).is_none(), "{stored}");
         }
         assert!(check_c3d_mass(&time[1..], &fy, 55.14).is_none());
+    }
+
+    /// 20 samples 1/16 s apart (exact in binary), `stand` on the plate first, then 0 N.
+    fn coarse_standing(stand: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let time: Vec<f64> = (0..20).map(|i| i as f64 * 0.0625).collect();
+        let fy = (0..20)
+            .map(|i| stand.get(i).copied().unwrap_or(0.0))
+            .collect();
+        (time, fy)
+    }
+
+    #[test]
+    fn the_standing_window_is_0_3_s_at_the_mean_sample_interval() {
+        // By hand: 20 samples over 19 × 0.0625 = 1.1875 s, so the interval is
+        // 1.1875 / 19 = 0.0625 s (span over count − 1) and the window
+        // ceil(0.3 / 0.0625) + 1 = ceil(4.8) + 1 = 6 samples (0.3125 s). Six samples of
+        // 700 N then nothing: exactly one window, 700 N = 71.38 kg, against 55 kg stored.
+        // (An interval of span / count, 0.059375 s, would ask for 7 samples and find none.)
+        let (time, fy) = coarse_standing(&[700.0; 6]);
+        let w = check_c3d_mass(&time, &fy, 55.0)
+            .expect("six steady samples of 700 N fill the 6-sample standing window");
+        let TrialWarning::C3dMass {
+            stored_kg,
+            plate_kg,
+            start_s,
+            duration_s,
+        } = w
+        else {
+            panic!("{w:?}")
+        };
+        assert_eq!(stored_kg, 55.0);
+        assert!(
+            (plate_kg - 700.0 / G).abs() < 1e-9,
+            "plate weighing {plate_kg} kg, expected 700 / 9.80665 = 71.38 kg"
+        );
+        assert_eq!(
+            start_s, 0.0,
+            "the standing stretch starts at the first sample"
+        );
+        assert_eq!(
+            duration_s, 0.3125,
+            "the stretch is samples 0 to 5: 5 × 0.0625 s"
+        );
+        // Five samples (0.25 s) are too short.
+        let (time, fy) = coarse_standing(&[700.0; 5]);
+        assert!(
+            check_c3d_mass(&time, &fy, 55.0).is_none(),
+            "0.25 s is no standing"
+        );
+    }
+
+    #[test]
+    fn the_standing_sd_has_k_minus_1_by_hand() {
+        // Six samples 700 ± a, alternating: mean 700, squares 6a², SD with k − 1 = 5:
+        // a·√(6/5) = 1.0954·a. The limit is 3% of 700 = 21 N: a = 19 gives 20.81 N
+        // (steady), a = 20 gives 21.91 N (not steady; with k + 1 it would be 18.52 N).
+        let alternating = |a: f64| -> Vec<f64> {
+            (0..6)
+                .map(|i| if i % 2 == 0 { 700.0 + a } else { 700.0 - a })
+                .collect()
+        };
+        let (time, fy) = coarse_standing(&alternating(19.0));
+        assert!(
+            check_c3d_mass(&time, &fy, 55.0).is_some(),
+            "700 ± 19 N: SD 20.81 N < 21 N, a standing stretch"
+        );
+        let (time, fy) = coarse_standing(&alternating(20.0));
+        assert!(
+            check_c3d_mass(&time, &fy, 55.0).is_none(),
+            "700 ± 20 N: SD 20·√(6/5) = 21.91 N > 21 N (3%), not steady"
+        );
     }
 
     #[test]

@@ -1509,4 +1509,104 @@ mod tests {
             "{two:?}"
         );
     }
+
+    #[test]
+    fn with_too_little_flight_the_noise_is_the_sd_of_the_quietest_10_ms() {
+        // 1 kHz: 12 flight samples, a 150-sample half-sine stance, 13 flight samples at
+        // 1 N. Beyond the 10-sample margins only 5 flight samples remain (fewer than 10),
+        // so the noise is pass 1's: the SD of the 10 ms window (10 samples) with the lowest
+        // median, samples 0..10 = 0, 0, 0, 0, 0, 2, −2, 2, −2, 2 (median 0).
+        // By hand: mean 0.2, Σx² = 20, Σ(x − 0.2)² = 20 − 10 × 0.04 = 19.6, SD
+        // √(19.6 / 9) = 1.4757 N. (A 5-sample window would be samples 0..5, SD 0.)
+        let mut fy = vec![
+            0.0, 0.0, 0.0, 0.0, 0.0, 2.0, -2.0, 2.0, -2.0, 2.0, -2.0, 2.0,
+        ];
+        fy.extend((0..150).map(|k| 2000.0 * (PI * (k as f64 + 0.5) / 150.0).sin()));
+        fy.extend([1.0; 13]);
+        let time: Vec<f64> = (0..fy.len()).map(|i| i as f64 / 1000.0).collect();
+        let c = detect_contact(&time, &fy, &ContactOptions::default()).unwrap();
+        assert_eq!((c.i_touchdown, c.i_takeoff), (12, 161));
+        assert_eq!(c.noise_source, NoiseSource::Flight, "{c:?}");
+        let by_hand = (19.6f64 / 9.0).sqrt();
+        assert!(
+            (c.noise_sd_n - by_hand).abs() < 1e-9,
+            "noise {} N, expected the 10-sample window's SD {by_hand} N",
+            c.noise_sd_n
+        );
+    }
+
+    #[test]
+    fn no_contact_reports_the_on_threshold_as_baseline_plus_floor() {
+        // By hand: a noise-free plate at 5 N with a single-sample spike of 50 N (dropped as
+        // a spike): baseline 5 N, noise 0, so the on-threshold is 5 + max(20, 5 × 0) = 25 N.
+        let time: Vec<f64> = (0..100).map(|i| i as f64 / 1000.0).collect();
+        let mut fy = vec![5.0; 100];
+        fy[40] = 50.0;
+        let err = detect_contact(&time, &fy, &ContactOptions::default()).unwrap_err();
+        let ContactError::NoContact {
+            peak_n,
+            threshold_on_n,
+            baseline_n,
+            noise_sd_n,
+            ..
+        } = err
+        else {
+            panic!("expected NoContact, got {err}")
+        };
+        assert_eq!((peak_n, baseline_n, noise_sd_n), (50.0, 5.0, 0.0));
+        assert_eq!(
+            threshold_on_n, 25.0,
+            "the on-threshold is the baseline (5 N) plus the floor (20 N)"
+        );
+        assert!(
+            err.to_string()
+                .contains("never stays above the threshold 25.0 N (baseline 5.0 N"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn a_record_shorter_than_two_blocks_has_the_lowest_window_as_its_first_baseline() {
+        // 0.6 s at 1 kHz: blocks of 0.5 s = 500 samples, and 600 < 2 × 500, so the first
+        // guess is constant, `lowest` (here 0 N), though the last 100 samples read 30 N
+        // (in blocks they would give a second anchor at 30 N).
+        let time: Vec<f64> = (0..600).map(|i| i as f64 / 1000.0).collect();
+        let fy: Vec<f64> = (0..600).map(|i| if i < 500 { 0.0 } else { 30.0 }).collect();
+        let b = block_baseline(&time, &fy, 10, 0.0, 200.0);
+        assert_eq!(b.len(), 600);
+        assert!(
+            b.iter().all(|&v| v == 0.0),
+            "a record shorter than two blocks has a constant first baseline: {:?} at the end",
+            &b[590..]
+        );
+    }
+
+    #[test]
+    fn a_block_far_above_the_lowest_is_skipped_in_the_first_baseline() {
+        // 1.5 s at 1 kHz, three blocks of 500 samples: flight at 10 N, standing at 700 N,
+        // flight at 20 N. Lowest 10 N, cap 200 N: the standing block lies 690 N above the
+        // lowest and is skipped, so the guess runs straight from (0.2495 s, 10 N) to
+        // (1.2495 s, 20 N). By hand, at sample 749 (0.749 s):
+        // 10 + (20 − 10) × (0.749 − 0.2495) / (1.2495 − 0.2495) = 14.995 N; at 0.1 s 10 N.
+        let time: Vec<f64> = (0..1500).map(|i| i as f64 / 1000.0).collect();
+        let fy: Vec<f64> = (0..1500)
+            .map(|i| match i {
+                0..=499 => 10.0,
+                500..=999 => 700.0,
+                _ => 20.0,
+            })
+            .collect();
+        let b = block_baseline(&time, &fy, 10, 10.0, 200.0);
+        assert!(
+            (b[749] - 14.995).abs() < 1e-9,
+            "the baseline under the standing block should be 14.995 N, between the flights: {}",
+            b[749]
+        );
+        assert_eq!(b[100], 10.0, "before the first anchor: its value");
+        assert_eq!(b[1400], 20.0, "after the last anchor: its value");
+        assert!(
+            b.iter().all(|&v| (10.0..=20.0).contains(&v)),
+            "no sample of the baseline follows the standing block"
+        );
+    }
 }

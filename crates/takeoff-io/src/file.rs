@@ -275,6 +275,60 @@ mod tests {
     }
 
     #[test]
+    fn big_endian_utf16_without_a_mark_is_told_by_its_zeros() {
+        // By hand: the 23 characters of the text are 46 bytes in UTF-16BE, each high byte
+        // 0 and first: 23 NULs, 23 × 3 = 69 ≥ 46 (a third of the bytes or more), the
+        // first byte 0 and the second not. A text with one NUL in 101 bytes is binary.
+        let mut be = Vec::new();
+        for u in "time_s,fx_N,fy_N\n0,1,2\n".encode_utf16() {
+            be.extend_from_slice(&u.to_be_bytes());
+        }
+        assert_eq!((be.len(), be.iter().filter(|b| **b == 0).count()), (46, 23));
+        let p = Path::new("jump07.csv");
+        let err = check_not_utf16(p, &be).unwrap_err();
+        assert!(
+            matches!(&err, IoError::Encoding { found, .. } if found == "UTF-16 (big-endian, without a byte-order mark)"),
+            "UTF-16BE without a mark should be named so: {err}"
+        );
+        let mut one_nul = vec![0u8];
+        one_nul.extend_from_slice(&[b'a'; 100]);
+        let err = check_not_utf16(p, &one_nul).unwrap_err();
+        assert!(
+            matches!(&err, IoError::Encoding { found, .. } if found == "binary data (it holds NUL bytes)"),
+            "1 NUL in 101 bytes is below a third: binary, not UTF-16: {err}"
+        );
+    }
+
+    #[test]
+    fn each_kind_of_file_too_large_gets_its_own_fix() {
+        // The words of FileRole::too_large_fix, and a sidecar over its 1 MiB ends with them.
+        let trial = "cut the record to the take-off (a few seconds of flight, the contact and flight after it) and give that file";
+        assert_eq!(FileRole::TextTrial.too_large_fix(), trial);
+        assert_eq!(FileRole::C3dTrial.too_large_fix(), trial);
+        assert_eq!(
+            FileRole::Sidecar.too_large_fix(),
+            "a sidecar holds a few keys such as {\"mass_kg\": 72.0}; check that this is the sidecar"
+        );
+        assert_eq!(
+            FileRole::Manifest.too_large_fix(),
+            "split the squad into several manifests"
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("big.json");
+        std::fs::write(&path, vec![b' '; (MAX_SIDECAR_BYTES + 1) as usize]).unwrap();
+        let err = read_input(&path, FileRole::Sidecar).unwrap_err();
+        assert!(
+            matches!(&err, IoError::TooLarge { fix, .. } if fix == FileRole::Sidecar.too_large_fix()),
+            "the error should carry the sidecar's fix: {err}"
+        );
+        assert!(
+            err.to_string()
+                .ends_with("; check that this is the sidecar"),
+            "the message should end with the fix: {err}"
+        );
+    }
+
+    #[test]
     fn the_size_limit_is_stated() {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("big.json");

@@ -996,6 +996,12 @@ mod tests {
             fix(352.7)
         );
         assert!(fix(449.0).contains("this looks like pounds"));
+        // The band is open at 450 kg (a 204 kg athlete in pounds): 450 itself is neither.
+        let at_450 = fix(450.0);
+        assert!(
+            !at_450.contains("pounds") && at_450.contains("give the athlete's body mass in kg"),
+            "450 kg is past the pounds band (m < 450): {at_450}"
+        );
         let between = fix(600.0);
         assert!(
             !between.contains("pounds") && !between.contains("grams"),
@@ -1013,5 +1019,29 @@ mod tests {
             ..TrialMeta::default()
         };
         validate_meta(&meta, p()).unwrap();
+    }
+
+    #[test]
+    fn an_angle_below_1_6_looks_like_radians_and_1_6_itself_does_not() {
+        // Radians of a take-off's angle of attack (30–90°) are 0.52–1.57: the band is
+        // 0 < a < 1.6, open at 1.6.
+        let fix = |a: f64| {
+            let meta = TrialMeta {
+                angle_of_attack_deg: Some(a),
+                ..TrialMeta::default()
+            };
+            validate_meta(&meta, p()).unwrap_err().to_string()
+        };
+        assert!(
+            fix(1.59).contains("this looks like radians"),
+            "1.59 is inside the radians band: {}",
+            fix(1.59)
+        );
+        let at_end = fix(1.6);
+        assert!(
+            !at_end.contains("radians")
+                && at_end.contains("give the angle between the leg and the horizontal in degrees"),
+            "1.6 is past the radians band (a < 1.6): {at_end}"
+        );
     }
 }

@@ -119,4 +119,23 @@ mod tests {
             Some("touchdown_velocity_m_s")
         );
     }
+
+    #[test]
+    fn a_prefix_is_a_suggestion_from_three_characters_on() {
+        // By hand: "ang" → "angle_of_attack_deg" is 16 insertions, more than
+        // max(2, 19 / 2) = 9, so only the prefix rule suggests it; "an" (17 edits) is too
+        // short a prefix to mean anything.
+        let keys = ["angle_of_attack_deg"];
+        assert_eq!(name_distance("ang", "angle_of_attack_deg"), 16);
+        assert_eq!(
+            closest("ang", keys),
+            Some("angle_of_attack_deg"),
+            "a 3-character prefix is a likely intention"
+        );
+        assert_eq!(
+            closest("an", keys),
+            None,
+            "a 2-character prefix is not enough for a suggestion"
+        );
+    }
 }

@@ -767,6 +767,20 @@ mod tests {
         );
         let err = parse("time_s,fx_N,fy_N\n").unwrap_err();
         assert!(matches!(err, IoError::TooFewRows { rows: 0, .. }), "{err}");
+        // A header alone without its line end (no '\n' at all: the reservation is for
+        // 0 + 1 rows) is the same: no rows, refused, and no panic.
+        let err = parse("time_s,fx_N,fy_N").unwrap_err();
+        assert!(
+            matches!(
+                err,
+                IoError::TooFewRows {
+                    rows: 0,
+                    min: 10,
+                    ..
+                }
+            ),
+            "a header without a newline has 0 rows: {err}"
+        );
     }
 
     #[test]

@@ -1143,4 +1143,134 @@ mod tests {
         assert_eq!(moment_scale("Nm", 0.001), 1.0);
         assert_eq!(moment_scale("V", 0.001), 0.001);
     }
+
+    /// Two TYPE-2 plates (Dorn corners, mm) with `FORCE_PLATFORM:CHANNEL` of `dims`
+    /// holding `channel` (16-bit integers as stored), and `analog_used` analog channels.
+    fn two_plate_raw(dims: &[u8], channel: Vec<i16>, analog_used: i16) -> Raw {
+        use raw::Data;
+        use testfile::param;
+        let corners: Vec<f32> = [testfile::dorn_corners(0.0), testfile::dorn_corners(902.0)]
+            .iter()
+            .flatten()
+            .flatten()
+            .map(|&v| v as f32)
+            .collect();
+        testfile::raw_of(
+            testfile::header(0, 12, 10, 250.0),
+            vec![
+                param("ANALOG", "USED", &[], Data::Int(vec![analog_used])),
+                param("FORCE_PLATFORM", "USED", &[], Data::Int(vec![2])),
+                param("FORCE_PLATFORM", "TYPE", &[2], Data::Int(vec![2, 2])),
+                param(
+                    "FORCE_PLATFORM",
+                    "CORNERS",
+                    &[3, 4, 2],
+                    Data::Float(corners),
+                ),
+                param(
+                    "FORCE_PLATFORM",
+                    "ORIGIN",
+                    &[3, 2],
+                    Data::Float(vec![0.0; 6]),
+                ),
+                param("FORCE_PLATFORM", "CHANNEL", dims, Data::Int(channel)),
+            ],
+        )
+    }
+
+    /// Each plate's channels as `describe_plates` reads them, and its repair note.
+    fn plate_channels(raw: &Raw) -> (Vec<Vec<usize>>, Option<String>) {
+        let (plates, note) = describe_plates(Path::new("p.c3d"), raw, 0.001).unwrap();
+        (plates.into_iter().map(|p| p.channels).collect(), note)
+    }
+
+    #[test]
+    fn a_short_channel_table_is_read_in_order_only_when_numbered_in_order_and_present() {
+        // Two 6-channel plates and a CHANNEL table of 4 rows (8 values).
+        // Numbered 1 to 8 with 12 analog channels: repaired to 1–6 and 7–12, with a note.
+        let (channels, note) = plate_channels(&two_plate_raw(&[4, 2], (1..=8).collect(), 12));
+        assert_eq!(
+            channels,
+            vec![vec![1, 2, 3, 4, 5, 6], vec![7, 8, 9, 10, 11, 12]]
+        );
+        let note = note.expect("the repair is noted");
+        assert!(
+            note.contains("read as the plates' channels in order (plate 1: 1–6, plate 2: 7–12), 12 of the 12 of ANALOG:USED"),
+            "{note}"
+        );
+        // Not numbered in order (9 to 12 for plate 2): the table is taken as it is (4 rows
+        // each; the plate reader then refuses it by name), no note.
+        let (channels, note) =
+            plate_channels(&two_plate_raw(&[4, 2], vec![1, 2, 3, 4, 9, 10, 11, 12], 12));
+        assert_eq!(
+            channels,
+            vec![vec![1, 2, 3, 4], vec![9, 10, 11, 12]],
+            "a short table not numbered 1, 2, 3, … is not read in order"
+        );
+        assert_eq!(note, None);
+        // Numbered in order, but only 8 analog channels for the 12 the plates need: as it is.
+        let (channels, note) = plate_channels(&two_plate_raw(&[4, 2], (1..=8).collect(), 8));
+        assert_eq!(
+            channels,
+            vec![vec![1, 2, 3, 4], vec![5, 6, 7, 8]],
+            "12 channels in order do not fit the 8 of ANALOG:USED: no repair"
+        );
+        assert_eq!(note, None);
+    }
+
+    #[test]
+    fn force_platform_channel_numbers_are_read_unsigned() {
+        // C3D User Guide: counts and channel numbers stored as 16-bit integers are unsigned
+        // (up to 65535). Channel 40000 is stored as the bit pattern of −25536; it is read as
+        // 40000 (a channel the file lacks, named as such later), not as a negative number.
+        let mut channel: Vec<i16> = (1..=11).collect();
+        channel.push(40000u16 as i16);
+        let (channels, _) = plate_channels(&two_plate_raw(&[6, 2], channel, 12));
+        assert_eq!(channels[0], vec![1, 2, 3, 4, 5, 6]);
+        assert_eq!(
+            channels[1],
+            vec![7, 8, 9, 10, 11, 40000],
+            "CHANNEL's 16-bit values are unsigned counts"
+        );
+    }
+
+    #[test]
+    fn the_markers_tell_the_travel_from_half_a_metre_on() {
+        // The median displacement of the markers along the horizontal axis that moved most,
+        // if at least MIN_MARKER_TRAVEL_M = 0.5 m (metres here: length scale 1).
+        let travel = |moves: Vec<Option<V3>>, scale: f64| {
+            let frames = Frames {
+                analog: Vec::new(),
+                analog_rate_hz: 0.0,
+                per_frame: 0,
+                frames_read: 0,
+                frames_expected: 0,
+                marker_moves: moves,
+                notes: Vec::new(),
+            };
+            travel_from_markers(&frames, 2, scale)
+        };
+        // By hand: y moves 0.4, 0.5, 0.7 (median 0.5, exactly the least), x 0.1: +Y.
+        let moves = vec![
+            Some([0.1, 0.4, 0.0]),
+            Some([0.1, 0.5, 0.0]),
+            None,
+            Some([0.1, 0.7, 0.0]),
+        ];
+        assert_eq!(
+            travel(moves, 1.0),
+            Some(TravelDirection::PlusY),
+            "a median of 0.5 m is enough to tell the travel"
+        );
+        assert_eq!(
+            travel(vec![Some([0.0, 0.499, 0.0]); 3], 1.0),
+            None,
+            "0.499 m is not enough"
+        );
+        // In mm: 2 m back along X; 3 m along Z, the vertical, does not count.
+        assert_eq!(
+            travel(vec![Some([-2000.0, 100.0, 3000.0]); 3], 0.001),
+            Some(TravelDirection::MinusX)
+        );
+    }
 }

@@ -714,3 +714,125 @@ pub(crate) fn read_frames(path: &Path, raw: &Raw, bytes: &[u8]) -> Result<Frames
         notes,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::c3d::testfile::{header, param, raw_of};
+
+    /// Little-endian f32 words, as an Intel float file stores them.
+    fn words(values: &[f32]) -> Vec<u8> {
+        values.iter().flat_map(|v| v.to_le_bytes()).collect()
+    }
+
+    #[test]
+    fn each_marker_moves_from_its_first_valid_position_to_its_last() {
+        // Three markers over three frames, each point x, y, z and its residual word (C3D
+        // User Guide: a negative residual marks the point invalid in that frame; writers
+        // also write an unseen point as 0, 0, 0).
+        // Marker 1: (100, 200, 300) → (600, 175, 300) → (1100, 150, 300): moved by hand
+        // (1000, −50, 0). Marker 2: (10, 20, 30) → (40, 20, 30), then invalid (residual −1)
+        // at (9999, 9999, 9999): moved (30, 0, 0). Marker 3: 0, 0, 0 throughout: never seen.
+        let frames: [[[f32; 4]; 3]; 3] = [
+            [
+                [100.0, 200.0, 300.0, 0.0],
+                [10.0, 20.0, 30.0, 0.0],
+                [0.0; 4],
+            ],
+            [
+                [600.0, 175.0, 300.0, 0.0],
+                [40.0, 20.0, 30.0, 0.0],
+                [0.0; 4],
+            ],
+            [
+                [1100.0, 150.0, 300.0, 0.0],
+                [9999.0, 9999.0, 9999.0, -1.0],
+                [0.0; 4],
+            ],
+        ];
+        let bytes: Vec<u8> = frames
+            .iter()
+            .flatten()
+            .flat_map(|point| words(point))
+            .collect();
+        let raw = raw_of(
+            header(3, 0, 3, 100.0),
+            vec![param("ANALOG", "USED", &[], Data::Int(vec![0]))],
+        );
+        let f = read_frames(Path::new("m.c3d"), &raw, &bytes).unwrap();
+        assert_eq!((f.frames_read, f.frames_expected), (3, 3));
+        assert_eq!(
+            f.marker_moves[0],
+            Some([1000.0, -50.0, 0.0]),
+            "marker 1 moves last − first along each axis"
+        );
+        assert_eq!(
+            f.marker_moves[1],
+            Some([30.0, 0.0, 0.0]),
+            "marker 2's last valid position is frame 2: a negative residual is no position"
+        );
+        assert_eq!(
+            f.marker_moves[2], None,
+            "marker 3 is 0, 0, 0 in every frame: never seen, no movement"
+        );
+    }
+
+    #[test]
+    fn analog_channels_without_a_scale_or_a_rate_are_read_with_the_defaults_and_a_note() {
+        // Two channels, 2 samples each per frame (4 a frame), 2 frames at 250 Hz.
+        // ANALOG:SCALE holds 1 value for the 2 channels: channel 1 × 0.5, channel 2 × 1 (the
+        // default) with a note; OFFSET holds both (no note). ANALOG:RATE is 0: the analog
+        // rate is the frame rate × samples per frame, 250 × 2 = 500 Hz.
+        let raw = raw_of(
+            header(0, 4, 2, 250.0),
+            vec![
+                param("ANALOG", "USED", &[], Data::Int(vec![2])),
+                param("ANALOG", "RATE", &[], Data::Float(vec![0.0])),
+                param("ANALOG", "SCALE", &[1], Data::Float(vec![0.5])),
+                param("ANALOG", "OFFSET", &[2], Data::Int(vec![0, 0])),
+            ],
+        );
+        // Channel fastest: (c1, c2) of sample 1, then of sample 2, per frame.
+        let bytes = words(&[10.0, 10.0, 20.0, 20.0, 30.0, 30.0, 40.0, 40.0]);
+        let f = read_frames(Path::new("a.c3d"), &raw, &bytes).unwrap();
+        assert_eq!(f.per_frame, 2);
+        assert_eq!(
+            f.analog[0],
+            vec![5.0, 10.0, 15.0, 20.0],
+            "channel 1 × SCALE 0.5"
+        );
+        assert_eq!(f.analog[1], vec![10.0, 20.0, 30.0, 40.0], "channel 2 × 1");
+        assert_eq!(
+            f.analog_rate_hz, 500.0,
+            "ANALOG:RATE 0 falls back to 250 Hz × 2 samples per frame"
+        );
+        assert_eq!(
+            f.notes,
+            vec!["ANALOG:SCALE has 1 values for the 2 channels of ANALOG:USED: channels 2 to 2 are read with SCALE 1, so their values may not be in their units".to_string()],
+            "one note, for SCALE (OFFSET has a value for each channel)"
+        );
+    }
+
+    #[test]
+    fn a_float_frame_count_above_the_headers_is_the_count() {
+        // The header says frames 1 to 10; POINT:FRAMES stored as a float says 20 (as files
+        // of more than 65535 frames store it): 20 frames. A negative float is no count.
+        let frames = |v: f32| {
+            raw_of(
+                header(0, 0, 10, 100.0),
+                vec![param("POINT", "FRAMES", &[], Data::Float(vec![v]))],
+            )
+            .frames()
+        };
+        assert_eq!(
+            frames(20.0),
+            20,
+            "POINT:FRAMES 20.0 is more than the header's 10"
+        );
+        assert_eq!(
+            frames(-5.0),
+            10,
+            "a negative POINT:FRAMES leaves the header's 10"
+        );
+    }
+}

@@ -3,7 +3,7 @@
 //! the parameter section at any block, analog-only files.
 
 use super::plate::{cross, plate_axes, V3};
-use super::raw::Processor;
+use super::raw::{Data, Header, Param, Processor, Raw};
 
 /// One synthetic plate.
 #[derive(Clone)]
@@ -551,4 +551,46 @@ pub(crate) fn contact(
         cop.push([cop0[0] + d * travel[0], cop0[1] + d * travel[1], cop0[2]]);
     }
     (grf, cop)
+}
+
+/// A parameter `group:name` with `dims` and `data`, for a [`Raw`] built in memory (no
+/// bytes behind it: `data_offset` 0).
+pub(crate) fn param(group: &str, name: &str, dims: &[u8], data: Data) -> Param {
+    Param {
+        group: group.to_string(),
+        name: name.to_string(),
+        dims: dims.to_vec(),
+        data,
+        data_offset: 0,
+    }
+}
+
+/// A header of `n_points` markers and `analog_per_frame` analog samples per frame,
+/// frames 1 to `last_frame` at `frame_rate`, floating point (scale −1), the data section
+/// in block 1 (so that `read_frames` reads the bytes it is given from their start).
+pub(crate) fn header(
+    n_points: u16,
+    analog_per_frame: u16,
+    last_frame: u16,
+    frame_rate: f32,
+) -> Header {
+    Header {
+        n_points,
+        analog_per_frame,
+        first_frame: 1,
+        last_frame,
+        scale: -1.0,
+        data_block: 1,
+        frame_rate,
+    }
+}
+
+/// Header and parameters of a C3D file built in memory (Intel, no notes).
+pub(crate) fn raw_of(header: Header, params: Vec<Param>) -> Raw {
+    Raw {
+        header,
+        params,
+        processor: Processor::Intel,
+        notes: Vec::new(),
+    }
 }

@@ -400,3 +400,44 @@ fn a_force_platform_parameter_shorter_than_its_plates_is_refused_by_name() {
         "{err}"
     );
 }
+
+#[test]
+fn the_listing_gives_the_peak_on_the_athlete_for_a_force_on_the_plate_file() {
+    // Channels holding the force on the plate (sign −1): the lab force is downwards and
+    // its impulse negative, so the listing turns it round: the take-off's peak is
+    // +2400 N up (the half sine `contact` writes), not the 0 N of the flight.
+    let mut plates = plates(2);
+    for p in &mut plates {
+        p.sign = -1.0;
+    }
+    let bytes = file_bytes(&FileLayout::default(), RATE, &plates, None, true, 4);
+    let c = c3d_contents(Path::new("on-plate.c3d"), &bytes).unwrap();
+    match &c.plates[1].load {
+        PlateLoad::Carries { peak_vertical_n } => assert!(
+            (peak_vertical_n - 2400.0).abs() < 0.1,
+            "the peak on the athlete should be +2400 N, not {peak_vertical_n}"
+        ),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn the_listing_counts_the_frames_a_cut_file_lacks() {
+    // plates(2) writes 252 samples, 4 a frame: 63 frames of 12 channels × 4 samples × 4
+    // bytes = 192 bytes. Cut 3 frames and 92 bytes short: 60 frames read, 3 missing (not
+    // 63 / 60); the whole file misses none.
+    let bytes = file_bytes(&FileLayout::default(), RATE, &plates(2), None, true, 4);
+    let whole = c3d_contents(Path::new("whole.c3d"), &bytes).unwrap();
+    assert_eq!(
+        (whole.frames, whole.frames_missing),
+        (63, 0),
+        "the whole file"
+    );
+    let data = 512 * (usize::from(bytes[16]) - 1);
+    let cut = c3d_contents(Path::new("cut.c3d"), &bytes[..data + 192 * 60 + 100]).unwrap();
+    assert_eq!(
+        (cut.frames, cut.frames_missing),
+        (60, 3),
+        "60 of 63 frames read: 63 − 60 = 3 missing"
+    );
+}

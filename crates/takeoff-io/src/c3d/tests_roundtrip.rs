@@ -127,6 +127,45 @@ fn type4_calibration_matrix_round_trip_to_1e_3_newton() {
 }
 
 #[test]
+fn type4_moments_are_in_point_units_whatever_analog_units_says() {
+    // A type-4 plate's channels are raw (volts here); CAL_MATRIX makes them forces in N
+    // and moments in N·(POINT:UNITS) (m in this file), so ANALOG:UNITS of the raw channels
+    // does not scale the moments. The active plate's moment channels (10 to 12) relabelled
+    // "Nmm" read the same forces and the same COP, to 1e-4 m (× 0.001 would move it by
+    // tens of cm).
+    let dir = tempfile::tempdir().unwrap();
+    let path = tmp(&dir, "type4-nmm.c3d");
+    let plates = two_plates(1.0, 4);
+    write(&path, RATE, &plates, 1.0, None);
+    let mut bytes = std::fs::read(&path).unwrap();
+    let raw = raw::parse(&path, &bytes).unwrap();
+    let units = raw.get("ANALOG", "UNITS").unwrap();
+    assert_eq!(units.dims[0], 4, "4 characters per unit");
+    for channel in 10..=12 {
+        let at = units.data_offset + 4 * (channel - 1);
+        bytes[at..at + 4].copy_from_slice(b"Nmm ");
+    }
+    std::fs::write(&path, &bytes).unwrap();
+    let raw = raw::parse(&path, &bytes).unwrap();
+    let read_units = raw.get("ANALOG", "UNITS").unwrap().strings().unwrap();
+    assert_eq!(read_units[9..12], ["Nmm", "Nmm", "Nmm"], "the patch took");
+    let trial = read_trial_file(
+        &path,
+        &C3dOptions {
+            plate: Some(2),
+            travel: None,
+        },
+    )
+    .unwrap();
+    let (force, cop) = max_errors(&trial, &plates[1]);
+    assert!(force < 1e-3, "force error {force} N");
+    assert!(
+        cop < 1e-4,
+        "COP error {cop} m: type-4 moments must be N·(POINT:UNITS), not ANALOG:UNITS"
+    );
+}
+
+#[test]
 fn analog_scale_is_applied_exactly_once() {
     let dir = tempfile::tempdir().unwrap();
     let plates = two_plates(1.0, 2);
@@ -390,6 +429,28 @@ fn force_platform_zero_subtracts_each_channels_mean_over_its_frames() {
     for (a, b) in raw_trial.fx_n.iter().zip(&zeroed.fx_n) {
         assert!((a - b).abs() < 1e-3, "{a} vs {b}");
     }
+}
+
+#[test]
+fn force_platform_zero_from_frame_0_is_no_window() {
+    // Frames count from 1: FORCE_PLATFORM:ZERO = [0, 11] names no valid window, so no
+    // baseline is subtracted and the forces are as recorded (were frames 1 to 11 taken,
+    // the first 44 samples' mean, 20 × 50 / 44 = 22.7 N, would be subtracted from fy).
+    let dir = tempfile::tempdir().unwrap();
+    let mut plates = two_plates(1.0, 2);
+    for f in plates[1].grf_lab.iter_mut().take(20) {
+        f[2] += 50.0;
+    }
+    let path = tmp(&dir, "zero0.c3d");
+    write(&path, RATE, &plates, 1.0, None);
+    let recorded = read_trial_file(&path, &C3dOptions::default()).unwrap();
+    patch_counts(&path, "FORCE_PLATFORM", "ZERO", &[0, 11]);
+    let trial = read_trial_file(&path, &C3dOptions::default()).unwrap();
+    assert_eq!(
+        trial.fy_n, recorded.fy_n,
+        "ZERO = [0, 11] starts before frame 1: no zeroing"
+    );
+    assert_eq!(trial.fx_n, recorded.fx_n);
 }
 
 #[test]
