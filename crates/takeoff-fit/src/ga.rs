@@ -286,6 +286,38 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_search_stops_its_stall_generations_after_its_last_gain() {
+        // Source: the stall rule: a generation whose best is not below the
+        // last best by 1e-9 relative counts towards the stall, and the search
+        // ends when `stall_generations` such generations follow one another.
+        // One free parameter (k) converges long before 200 generations: the
+        // search ends exactly 5 generations after its last gain.
+        let (problem, _, _) = crate::synth::spring_mass_at_truth(5, |_| {});
+        let base = problem.model().defaults();
+        let problem = problem
+            .with_model(problem.model().clone(), base, &["k"])
+            .unwrap();
+        let settings = GaSettings {
+            population: 12,
+            generations: 200,
+            stall_generations: 5,
+            ..GaSettings::DEFAULT
+        };
+        let out = run(&problem, &settings, 1, None, &|_, _| {});
+        assert!(
+            out.generations < 200,
+            "ran all {} generations",
+            out.generations
+        );
+        let h = &out.history;
+        let last_gain = (1..h.len())
+            .rev()
+            .find(|&g| h[g] < h[g - 1] * (1.0 - 1e-9))
+            .unwrap_or(0);
+        assert_eq!(out.generations - last_gain, 5, "history {h:?}");
+    }
+
+    #[test]
     fn operators_stay_inside_the_unit_box_and_are_seeded() {
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         let (mut a, mut b) = (vec![0.0, 0.5, 1.0], vec![1.0, 0.5, 0.0]);

@@ -86,3 +86,28 @@ impl Measurement {
         a..b.max(a)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_window_holds_the_samples_at_touch_down_and_at_its_end_exactly() {
+        // Source: the window's definition: from the first sample at t ≥ 0
+        // to the last at t ≤ contact + margin, both ends included. Samples
+        // every 1 ms from −2 ms: t = 0 is index 2; contact 3 ms + margin
+        // 1 ms ends at t = 4 ms, index 6; the window is 2..7.
+        let time_s: Vec<f64> = (0..12).map(|i| (i as f64 - 2.0) * 1e-3).collect();
+        let m = Measurement {
+            fx_n: vec![0.0; 12],
+            fy_n: vec![0.0; 12],
+            time_s,
+            contact_time_s: 3e-3,
+            mass_kg: 70.0,
+            checksum: String::new(),
+        };
+        assert_eq!(m.time_s[2], 0.0);
+        assert_eq!(m.window(1e-3), 2..7);
+        assert_eq!(m.window(0.0), 2..6);
+    }
+}

@@ -376,6 +376,30 @@ mod tests {
     }
 
     #[test]
+    fn a_smooth_residuals_correlation_is_capped_at_five_milliseconds() {
+        // Source: the module docs' rule by hand: ρ is capped at
+        // exp(−dt / 5 ms); at the synthetic record's 1 kHz (dt = 1 ms) that
+        // is e^(−0.2) = 0.818 731, so a residual whose lag-1 correlation is
+        // about 1 (a slow sine) counts n (1 − 0.818 731)/(1 + 0.818 731) =
+        // 0.099 668 n samples per component, not the 0.999 clamp's 0.0005 n
+        // (nor the 0.000 5 n of a cap of e^(−dt), 0.999). A white
+        // residual (alternating signs: ρ < 0, taken as 0) counts n.
+        let (problem, _, _) = crate::synth::spring_mass_at_truth(2, |_| {});
+        let n = problem.n_samples();
+        assert!((problem.measurement().dt() - 1e-3).abs() < 1e-9);
+        let rho = (-0.2f64).exp();
+        let smooth: Vec<f64> = (0..2 * n).map(|k| (k as f64 * 1e-3).sin() + 2.0).collect();
+        let want = 2.0 * n as f64 * (1.0 - rho) / (1.0 + rho);
+        let got = effective_samples(&problem, &smooth);
+        assert!((got - want).abs() < 1e-9 * want, "{got} vs {want}");
+        assert!((want / (2 * n) as f64 - 0.099_668).abs() < 1e-6);
+        let white: Vec<f64> = (0..2 * n)
+            .map(|k| if k % 2 == 0 { 1.0 } else { -1.0 })
+            .collect();
+        assert_eq!(effective_samples(&problem, &white), (2 * n) as f64);
+    }
+
+    #[test]
     fn each_side_of_the_grid_ends_on_its_bound() {
         // Source: the grid's rule: the last of a side's points is the bound
         // (unless the side stopped early, which it does not here: steps of

@@ -441,6 +441,20 @@ mod tests {
     use super::*;
 
     #[test]
+    fn every_parameter_is_labelled_fitted_fixed_by_its_source_or_default() {
+        // Source: `label_sources`' rule: free → fitted; fixed → what the
+        // caller says of its name (the sidecar's mass here), else default.
+        let (_, out) = crate::synth::spring_mass_fitted(4);
+        let mut r = out.result;
+        r.label_sources(|name| (name == "mass_kg").then_some(ParamSource::Sidecar));
+        let source = |n: &str| r.parameters.get(n).unwrap().source;
+        assert_eq!(source("k"), Some(ParamSource::Fitted));
+        assert_eq!(source("mass_kg"), Some(ParamSource::Sidecar));
+        assert_eq!(source("leg_length_m"), Some(ParamSource::Default));
+        assert!(r.parameters.0.iter().all(|(_, p)| p.source.is_some()));
+    }
+
+    #[test]
     fn named_values_keep_the_file_s_order_and_name_what_they_expected() {
         // The order of a document's object is the model's order: kept as
         // written, not sorted.

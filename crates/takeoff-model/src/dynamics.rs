@@ -533,11 +533,12 @@ impl OdeSystem for Dynamics {
 mod tests {
     use super::*;
 
+    /// A setup with a leg of 1.25 m (not 1 m, where 0.2 L0 and 0.2/L0 agree).
     fn setup() -> Setup {
         Setup {
             mass: 70.0,
             body_mass: 70.0,
-            leg0: 1.0,
+            leg0: 1.25,
             angle0: 1.0,
             gravity: GRAVITY,
         }
@@ -549,18 +550,38 @@ mod tests {
     }
 
     #[test]
+    fn the_dynamics_checks_the_leg_from_where_the_centre_of_pressure_is() {
+        // Source: cop-shift's pivot at t = 0 is cop_shift_m = 0.2 m behind
+        // the ball, (−0.2, 0); 0.2 r1(t0) = 0.238 m for the 1.19 m leg. A
+        // body at (−0.2, 0.2) is 0.2 m from the pivot (collapsed) and
+        // 0.283 m from the ball (standing, were the pivot not moved); by
+        // 0.06 s (cop_shift_time_s) the pivot is back at the ball.
+        let registry = crate::Registry::builtin();
+        let model = Model::from_effect_names(&["leg-spring", "cop-shift"], &registry).unwrap();
+        let mut p = model.defaults();
+        model.set(&mut p, "cop_shift_m", 0.2).unwrap();
+        model.set(&mut p, "cop_shift_time_s", 0.06).unwrap();
+        let (d, mut y) = Dynamics::new(model, p, false);
+        y[0] = -0.2;
+        y[1] = 0.2;
+        assert_eq!(OdeSystem::check(&d, 0.0, &y), Some(Collapse::LegShortened));
+        assert_eq!(OdeSystem::check(&d, 0.06, &y), None);
+    }
+
+    #[test]
     fn the_leg_collapses_below_a_fifth_of_its_length_from_a_moving_pivot() {
         // The rule (collapse): m1 on or below the ground, or closer to the
-        // pivot than 0.2 r1(t0). The pivot is away from the origin (a
-        // moving centre of pressure), so the distance must be taken from it.
+        // pivot than 0.2 r1(t0) = 0.25 m. The pivot is away from the origin
+        // (a moving centre of pressure), so the distance must be taken from
+        // it.
         let pivot = Pivot {
             pos: Vec2::new(0.5, 0.0),
             vel: Vec2::ZERO,
         };
         let s = setup();
-        let near = state(Vec2::new(0.5, 0.19));
+        let near = state(Vec2::new(0.5, 0.24));
         assert_eq!(collapse(&s, pivot, &near), Some(Collapse::LegShortened));
-        let clear = state(Vec2::new(0.5, 0.21));
+        let clear = state(Vec2::new(0.5, 0.26));
         assert_eq!(collapse(&s, pivot, &clear), None);
         // 0.6 from the origin but 0.1 from the pivot: shortened.
         let off = state(Vec2::new(0.6, 0.0001));

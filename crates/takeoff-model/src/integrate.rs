@@ -1648,4 +1648,36 @@ mod tests {
             "h = {h} vs {expected}"
         );
     }
+
+    #[test]
+    fn a_step_too_small_counts_its_last_rejection_with_its_evaluations() {
+        // Source: the schemes' stage counts, as above: 2 + 6 per attempted
+        // step, the attempt that falls below the smallest step included. A
+        // transient of rate 50/s and a smallest step of 0.1 s: the first
+        // steps are rejected down to the floor, and the stop says so.
+        let lim = Limits {
+            min_step: 0.1,
+            max_step: 1.0,
+            max_duration: 10.0,
+            ..Limits::DEFAULT
+        };
+        let method = Method::DormandPrince {
+            rtol: 1e-10,
+            atol: 1e-12,
+        };
+        let sol = integrate(&Relaxing, 0.0, &[3.0], 2.0, method, &lim);
+        assert!(
+            matches!(sol.stop(), Stop::StepTooSmall { .. }),
+            "{:?}",
+            sol.stop()
+        );
+        assert!(sol.rejected_steps() >= 1);
+        assert_eq!(
+            sol.evaluations(),
+            2 + 6 * (sol.steps() + sol.rejected_steps()),
+            "{} steps, {} rejected",
+            sol.steps(),
+            sol.rejected_steps()
+        );
+    }
 }

@@ -236,6 +236,9 @@ mod tests {
         assert_eq!(at(&DEEP, 0.0, 50.0), Some((2, 4)));
         assert_eq!(at(&DEEP, 1000.0, 50.0), Some((2, 4)));
         assert_eq!(at(&DEEP, 1000.5, 50.0), None);
+        // Exactly 50 N below (integer newtons reach it) is not deeper.
+        const TIED: [f64; 7] = [0.0, 500.0, 1000.0, 960.0, 950.0, 1500.0, 2000.0];
+        assert_eq!(at(&TIED, 0.0, 50.0), None);
         // A flat top (a plate's quantised force) peaks at its first sample.
         const FLAT: [f64; 7] = [0.0, 1000.0, 1000.0, 900.0, 880.0, 1500.0, 2000.0];
         assert_eq!(at(&FLAT, 0.0, 50.0), Some((1, 4)));
@@ -266,6 +269,43 @@ mod tests {
         }
     }
     const INV_PHI_TEST: f64 = 0.618_033_988_749_894_8;
+
+    #[test]
+    fn both_maximisers_return_the_best_point_they_evaluated() {
+        // Source: the methods' contract: the result is the largest value
+        // seen, interior or end, with its argument (checked with coarse
+        // tolerances, where the last two interior points differ).
+        use std::cell::RefCell;
+        type Max = fn(&dyn Fn(f64) -> f64, f64, f64, f64) -> (f64, f64);
+        let golden: Max = |f, a, b, tol| golden_max(f, a, b, tol);
+        let brent: Max = |f, a, b, tol| brent_max(f, a, b, tol);
+        let fs: [fn(f64) -> f64; 3] = [
+            |t| -(t - 0.3) * (t - 0.3),
+            |t| (3.0 * t).sin() * (-t).exp(),
+            |t| -(t - 0.91).abs(),
+        ];
+        for (name, max) in [("golden", golden), ("brent", brent)] {
+            for f in fs {
+                for tol in [0.2, 0.05, 1e-3] {
+                    let seen = RefCell::new(Vec::new());
+                    let g = |t: f64| {
+                        let v = f(t);
+                        seen.borrow_mut().push((t, v));
+                        v
+                    };
+                    let (t, v) = max(&g, 0.0, 1.0, tol);
+                    let best = seen
+                        .borrow()
+                        .iter()
+                        .copied()
+                        .max_by(|a, b| a.1.total_cmp(&b.1))
+                        .unwrap();
+                    assert_eq!(v, best.1, "{name}, tol {tol}: {v} at {t}, best {best:?}");
+                    assert_eq!(v, f(t), "{name}, tol {tol}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn brent_agrees_with_golden_section_in_fewer_evaluations() {

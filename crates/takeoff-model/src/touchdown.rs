@@ -146,6 +146,27 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_touch_down_state_is_in_parameter_vector_order() {
+        // Source: TOUCHDOWN_PARAMS' order: mass, vx, vy, leg, angle; the
+        // paper's means (Fig. 5).
+        assert_eq!(
+            TouchDown::PAPER_MEAN.to_array(),
+            [75.0, 8.2, 0.0, 1.19, 65.0]
+        );
+        let names: Vec<&str> = TOUCHDOWN_PARAMS.iter().map(|p| p.name).collect();
+        assert_eq!(
+            names,
+            [
+                "mass_kg",
+                "vx_m_s",
+                "vy_m_s",
+                "leg_length_m",
+                "angle_of_attack_deg"
+            ]
+        );
+    }
+
+    #[test]
     fn the_touchdown_declarations_obey_the_declaration_rules() {
         // The touch-down state is declared like an effect's parameters but
         // belongs to no effect, so Model::new never checks it.

@@ -5,7 +5,7 @@
 //! (docs/testing.md): every test used the simulation, none the outcome's
 //! own accessors on every variant.
 
-use takeoff_model::{Collapse, Divergence, Outcome, SimSettings, TakeOff};
+use takeoff_model::{Collapse, Divergence, Model, Outcome, SimSettings, TakeOff};
 
 /// One outcome of every kind, each with its own time, and its serialised
 /// tag and its sentence.
@@ -125,4 +125,35 @@ fn the_take_off_criterion_is_named_as_results_record_it() {
     old.as_object_mut().unwrap().remove("takeoff");
     let read: SimSettings = serde_json::from_value(old).unwrap();
     assert_eq!(read.takeoff, TakeOff::LegForce);
+}
+
+#[test]
+fn a_simulation_ends_at_its_take_off_or_where_it_stopped() {
+    // Source: the end of the stance is the outcome's time: the take-off for
+    // the paper's means (0.12 s or so, well below the 1 s limit), and the
+    // collapse's time for a slow, heavy body on a soft leg that falls
+    // through the ground ahead of the foot (tests/edge_cases.rs' FALLING).
+    let model = Model::preset("spring-mass").unwrap();
+    let mut p = model.defaults();
+    let sim = model.simulate(&p, &SimSettings::DEFAULT).unwrap();
+    let te = sim.takeoff_time().unwrap();
+    assert!(te > 0.05 && te < 0.3, "{te}");
+    assert_eq!(sim.end_time(), te);
+    for (n, v) in [
+        ("k", 1000.0),
+        ("vx_m_s", 3.0),
+        ("vy_m_s", -1.0),
+        ("angle_of_attack_deg", 50.0),
+        ("mass_kg", 90.0),
+    ] {
+        model.set(&mut p, n, v).unwrap();
+    }
+    let soft = model.simulate(&p, &SimSettings::DEFAULT).unwrap();
+    assert!(!soft.took_off(), "{:?}", soft.outcome());
+    assert_eq!(soft.end_time(), soft.outcome().time_s());
+    assert!(
+        soft.end_time() > 0.0 && soft.end_time() < 1.0,
+        "{}",
+        soft.end_time()
+    );
 }

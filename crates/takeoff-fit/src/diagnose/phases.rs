@@ -814,6 +814,36 @@ mod tests {
     }
 
     #[test]
+    fn a_plate_is_zero_thresholded_from_a_fifth_of_its_flight_in_exact_zeros() {
+        // Source: ZERO_SHARE = 0.2 of the flight's Fy samples (more than
+        // 10 ms from the contact) exact zeros. One exact zero, which noise
+        // writes by chance, is not a thresholded plate; every other flight
+        // sample zero is.
+        for (one, thresholded) in [(true, false), (false, true)] {
+            let (f, _) = floor_of(|m| {
+                let tc = m.contact_time_s;
+                let mut k = 0;
+                for (v, &t) in m.fy_n.iter_mut().zip(&m.time_s) {
+                    if t < -0.01 || t > tc + 0.01 {
+                        if (one && k == 0) || (!one && k % 2 == 0) {
+                            *v = 0.0;
+                        }
+                        k += 1;
+                    }
+                }
+            });
+            // (The censored estimate may then lose to the in-contact one;
+            // its words still name the zeros.)
+            assert_eq!(
+                f.source.contains("zeros"),
+                thresholded,
+                "one zero only: {one}: {}",
+                f.source
+            );
+        }
+    }
+
+    #[test]
     fn an_rmse_is_at_the_floor_within_fifteen_percent() {
         // Source: NEAR_FLOOR = 1.15; a 10 N floor.
         assert!(near_floor(11.49, 10.0));

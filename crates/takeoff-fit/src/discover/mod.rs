@@ -807,6 +807,14 @@ fn summary(m: &MissingForce, noise_n: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_lag_one_correlation_is_computed_from_three_samples_on() {
+        // Source: by hand: 1, 1, −2 has mean 0, Σ d_i d_(i+1) = 1 − 2 = −1
+        // and Σ d² = 6: −1/6. Two samples give 0 (no estimate).
+        assert!((lag1(&[1.0, 1.0, -2.0]) + 1.0 / 6.0).abs() < 1e-15);
+        assert_eq!(lag1(&[1.0, -1.0]), 0.0);
+    }
     use crate::fit::FitArtefacts;
 
     #[test]

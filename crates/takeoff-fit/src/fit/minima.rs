@@ -400,6 +400,45 @@ mod tests {
     }
 
     #[test]
+    fn end_points_closer_than_a_hundredth_of_the_range_are_one_minimum() {
+        // Source: the reach rule: two end points of equal cost are one
+        // minimum when every free parameter is within max(1.96 √2 SE,
+        // SAME_START (hi − lo)) of the other. A free parameter of the
+        // spring–mass record whose standard error is well below a hundredth
+        // of its search range has that hundredth as its reach: 0.99 of it
+        // apart is one minimum, 1.01 of it two (the range's ends are not
+        // symmetric about 0, so (hi + lo) would not give the same).
+        let (problem, artefacts, _) = crate::synth::spring_mass_at_truth(3, |_| {});
+        let best = artefacts.search().to_vec();
+        let cost = artefacts.cost();
+        let cov = uncertainty::covariance(artefacts.jacobian(), cost).unwrap();
+        let j = (0..problem.n_free())
+            .find(|&j| {
+                let (lo, hi) = problem.search_range(j);
+                1.96 * std::f64::consts::SQRT_2 * cov[(j, j)].sqrt() < 0.5 * SAME_START * (hi - lo)
+            })
+            .expect("a parameter whose reach is the range's hundredth");
+        let (lo, hi) = problem.search_range(j);
+        assert!(
+            lo + hi > 1.02 * (hi - lo) || lo + hi < 0.98 * (hi - lo),
+            "({lo}, {hi})"
+        );
+        let step = SAME_START * (hi - lo);
+        let side = if best[j] + 2.0 * step < hi { 1.0 } else { -1.0 };
+        for (share, count) in [(0.99, 1), (1.01, 2)] {
+            let mut near = best.clone();
+            near[j] += side * share * step;
+            let ends = vec![end(best.clone(), cost, 1), end(near, cost, 2)];
+            let minima = cluster(&problem, ends, 1);
+            assert_eq!(
+                minima.found.len(),
+                count,
+                "{share} of the reach apart in {j}"
+            );
+        }
+    }
+
+    #[test]
     fn a_far_minimum_is_of_equal_cost_within_chi2_times_the_noise_variance_and_not_beyond() {
         // Source: the module docs: the cost tolerance is χ²₀.₉₅(1) σ̂², with
         // σ̂² = SSR/(m − p) of the best end point. A second end point far
