@@ -25,10 +25,6 @@ use serde::{Deserialize, Serialize};
 /// χ²₁(0.95): the 95% threshold of Δ(−2 ln L) for one parameter.
 pub const THRESHOLD_95: f64 = 3.841_458_820_694_124;
 
-/// A lag-1 autocorrelation above exp(−dt/5 ms) is the shape of a misfit,
-/// counted as a correlation time of 5 ms (as the diagnosis's ΔBIC does).
-const MAX_CORRELATION_S: f64 = 0.005;
-
 /// How a profile is computed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ProfileOptions {
@@ -319,7 +315,7 @@ fn cost_at(
 /// n_eff over Fx and Fy of the residual `r` (Fx samples, then Fy).
 pub(crate) fn effective_samples(problem: &FitProblem, r: &[f64]) -> f64 {
     let n = problem.n_samples();
-    let rho_max = (-problem.measurement().dt() / MAX_CORRELATION_S).exp();
+    let rho_max = stats::max_lag1(problem.measurement().dt());
     let lag1 = |v: &[f64]| {
         stats::autocorrelation(v, 1)
             .first()

@@ -105,6 +105,21 @@ pub fn resolution(v: &[f64]) -> Option<f64> {
         .min_by(f64::total_cmp)
 }
 
+/// The longest correlation time a residual is counted with (s): a lag-1
+/// autocorrelation above exp(−dt / 5 ms) is the shape of a misfit, not a
+/// process whose correlation these samples can measure, and is counted as a
+/// correlation time of 5 ms (one independent value per 10 ms), so that the
+/// shortest structure the diagnosis names (an impact peak 10–15 ms wide)
+/// counts as at least one independent value. The diagnosis's ΔBIC, the
+/// profiles and the missing force's term fits all count with it.
+pub const MAX_CORRELATION_S: f64 = 0.005;
+
+/// The largest lag-1 autocorrelation counted at sampling interval `dt`
+/// (s): exp(−dt / [`MAX_CORRELATION_S`]).
+pub fn max_lag1(dt: f64) -> f64 {
+    (-dt / MAX_CORRELATION_S).exp()
+}
+
 /// Effective sample size of `n` samples of a series with lag-1
 /// autocorrelation `rho` (AR(1)): n (1 − ρ)/(1 + ρ), ρ clamped to [0, 0.999]
 /// (a negative ρ is not taken as extra information), at least 1.

@@ -13,9 +13,6 @@ use crate::problem::FitProblem;
 use crate::result::FitResult;
 use crate::stats;
 
-/// The longest correlation time a residual is counted with (s).
-const MAX_CORRELATION_S: f64 = 0.005;
-
 /// The candidates [`refit_best`] refits, in its order: the `opts.refit_top`
 /// of the largest positive screen gain (ties: the earlier one), or of any
 /// gain when the residual is structured.
@@ -187,11 +184,8 @@ pub(super) fn judge(
     let noise_w = noise / full.body_weight();
     let dbn = delta_bic_at_noise(ssr0, ssr1, noise_w, q, m);
     // The rule's ΔBIC: the residual's own variance and its effective samples.
-    // A lag-1 above exp(−dt/5 ms) is the shape of a misfit, not a process
-    // whose correlation length these samples can measure: it is counted as a
-    // correlation time of 5 ms (one independent value per 10 ms), so that the
-    // shortest structure the diagnosis names (an impact peak 10–15 ms wide)
-    // counts as at least one independent value.
+    // A lag-1 above exp(−dt/5 ms) is counted as a correlation time of 5 ms
+    // ([`stats::MAX_CORRELATION_S`]).
     let n_eff = effective_residuals(n1, w1.lag1_fx, w1.lag1_fy, full.measurement().dt());
     let dbe = delta_bic(n_eff, ssr0, ssr1, q);
     let practical = PracticalGain::of(result.rmse_n, after.rmse_n, noise, opts);
@@ -372,7 +366,7 @@ pub(super) fn significant(
 /// `dt` s: Σ n(1 − ρ)/(1 + ρ), with ρ at most exp(−dt / 5 ms) (see
 /// [`judge`]).
 pub(super) fn effective_residuals(n: usize, lag1_fx: f64, lag1_fy: f64, dt: f64) -> f64 {
-    let rho_max = (-dt / MAX_CORRELATION_S).exp();
+    let rho_max = stats::max_lag1(dt);
     stats::effective_samples(n, lag1_fx.min(rho_max))
         + stats::effective_samples(n, lag1_fy.min(rho_max))
 }

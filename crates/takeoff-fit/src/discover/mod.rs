@@ -313,9 +313,10 @@ fn effective(n: usize, rho: f64) -> f64 {
 
 /// Effective samples of the two components (Fx, Fy; `n` samples each at
 /// interval `dt`) for the term fits, from the larger lag-1 `rho` of the two,
-/// capped where the correlation would reach past 5 ms.
+/// capped where the correlation would reach past 5 ms
+/// ([`crate::stats::MAX_CORRELATION_S`]).
 fn term_samples(n: usize, dt: f64, rho: f64) -> f64 {
-    2.0 * effective(n, rho.min((-dt / 0.005).exp()))
+    2.0 * effective(n, rho.min(crate::stats::max_lag1(dt)))
 }
 
 /// The missing force of the fit (`artefacts` of `problem`) against the
