@@ -7,6 +7,9 @@
 //! same, so data made with a = 0.6 have minima at a = +0.6 and a = −0.6 (to
 //! within the noise), and nowhere else on [−1, 1].
 
+#[path = "../../testing/golden.rs"]
+mod golden;
+
 use std::sync::Arc;
 use takeoff_fit::synth::{record, Recording};
 use takeoff_fit::{fit, FitOptions, FitProblem, ProblemSettings, StartSource};
@@ -188,6 +191,9 @@ fn restarts_report_the_seeds_and_the_spread_of_the_optimum() {
         .flat_map(|m| m.from.iter().map(|s| s.seed))
         .collect();
     assert_eq!(seeds.into_iter().collect::<Vec<_>>(), [1, 2, 3]);
+    // The whole result, the runs' report included, pinned (regression
+    // values: see crates/testing/golden.rs).
+    golden::pin("minima-restarts", &r);
 }
 
 #[test]

@@ -38,10 +38,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8], overwrite: bool) -> Result<(), Io
             path: path.to_path_buf(),
         });
     }
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
+    let dir = folder_of(path);
     let name = path
         .file_name()
         .ok_or_else(|| write_err(std::io::Error::other("the path has no file name")))?;
@@ -97,6 +94,17 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
     out
 }
 
+/// The folder that holds `path`: where its temporary file is written, and the folder
+/// opened and synced after the rename. Its parent, or `.` for a bare file name, whose parent
+/// is the empty path (which names the same place for joining but cannot be opened, so that
+/// the rename would never be synced).
+fn folder_of(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -136,5 +144,28 @@ mod tests {
             sha256_hex(b""),
             "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855"
         );
+    }
+
+    #[test]
+    fn a_bare_file_name_is_written_and_synced_in_the_current_folder() {
+        // Rule: the folder of `out.json` is `.`, one that can be opened to sync the
+        // rename; a path with a folder keeps it.
+        // Source: by hand (std::path docs): Path::new("out.json").parent() is Some(""),
+        // and File::open("") fails (ENOENT); "results/out.json" has parent "results",
+        // "/out.json" has parent "/".
+        assert_eq!(
+            folder_of(Path::new("out.json")),
+            Path::new("."),
+            "a bare file name lives in the current folder"
+        );
+        assert!(
+            File::open(folder_of(Path::new("out.json"))).is_ok(),
+            "the folder of a bare file name must open, to sync the rename"
+        );
+        assert_eq!(
+            folder_of(Path::new("results/out.json")),
+            Path::new("results")
+        );
+        assert_eq!(folder_of(Path::new("/out.json")), Path::new("/"));
     }
 }

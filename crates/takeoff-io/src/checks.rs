@@ -1047,4 +1047,105 @@ mod tests {
         step[50] = 1200.0; // a touch-down within one sample: its neighbour after is large
         assert_eq!(find_impossible_force(&fx, &step, None), None);
     }
+
+    #[test]
+    fn a_run_at_exactly_the_clipping_floor_is_clipping() {
+        // Rule: a run of CLIP_RUN (3) equal samples at the extreme is clipping when
+        // |extreme| ≥ CLIP_MIN_N (50 N), the floor itself included; below it, not.
+        // Source: by hand: fy rises 0, 10, 30 to three samples of exactly 50 N at
+        // 3, 4 and 5 ms: the maximum is 50 N = CLIP_MIN_N, a run of 3 from 0.003 s.
+        let text = |top: f64| {
+            let fy = [
+                0.0, 10.0, 30.0, top, top, top, 30.0, 10.0, 0.0, 0.0, 0.0, 0.0,
+            ];
+            let mut s = String::from("time_s,fx_N,fy_N\n");
+            for (i, f) in fy.iter().enumerate() {
+                s += &format!("{},{},{}\n", i as f64 * 0.001, 0.0, f);
+            }
+            s
+        };
+        let t = parse(&text(50.0)).unwrap();
+        assert_eq!(
+            t.warnings,
+            vec![TrialWarning::Clipped {
+                column: "fy_N".into(),
+                value_n: 50.0,
+                start_s: 0.003,
+                samples: 3
+            }],
+            "three samples at exactly 50 N (= CLIP_MIN_N) are a clipped run"
+        );
+        let t = parse(&text(49.0)).unwrap();
+        assert!(
+            t.warnings.is_empty(),
+            "a run at 49 N is below CLIP_MIN_N (50 N), no clipping: {:?}",
+            t.warnings
+        );
+    }
+
+    #[test]
+    fn a_record_exactly_one_standing_window_long_is_checked() {
+        // Rule: the standing window (0.3 s at the mean interval, plus one sample) may be
+        // the whole record.
+        // Source: by hand: 6 samples 0.0625 s apart: interval 0.3125 / 5 = 0.0625 s,
+        // window ceil(0.3 / 0.0625) + 1 = 6 samples = the record. 700 N = 71.38 kg
+        // (700 / 9.80665), 30% above the 55 kg stored: a warning, over the whole record.
+        let time: Vec<f64> = (0..6).map(|i| i as f64 * 0.0625).collect();
+        let fy = [700.0; 6];
+        let w = check_c3d_mass(&time, &fy, 55.0)
+            .expect("a 6-sample record holds exactly one 6-sample standing window");
+        let TrialWarning::C3dMass {
+            plate_kg,
+            start_s,
+            duration_s,
+            ..
+        } = w
+        else {
+            panic!("{w:?}")
+        };
+        assert!(
+            (plate_kg - 700.0 / G).abs() < 1e-9,
+            "plate weighing {plate_kg} kg, expected 700 / 9.80665 = 71.38 kg"
+        );
+        assert_eq!(
+            (start_s, duration_s),
+            (0.0, 0.3125),
+            "the stretch is the whole record: samples 0 to 5"
+        );
+        // One sample fewer is shorter than a window: no verdict.
+        assert!(
+            check_c3d_mass(&time[..5], &fy[..5], 55.0).is_none(),
+            "5 samples (0.25 s) are no standing window"
+        );
+    }
+
+    #[test]
+    fn standing_at_exactly_half_the_stored_weight_is_not_standing() {
+        // Rule: a standing stretch's mean must be above STANDING_MIN_BW (0.5) of the
+        // stored body weight, strictly: at exactly half it is a foot resting on the plate.
+        // Source: by hand: stored 1400 / g = 142.76 kg weighs 1400 N (1400 / 9.80665 ×
+        // 9.80665 rounds back to 1400.0 in f64, asserted below); half of it is 700 N. Six
+        // samples of 700 N (sums 700·k exact, mean 4200 / 6 = 700 exactly, SD 0) are at
+        // the limit, not above it: no standing part, no verdict. At 700.5 N (exact in
+        // binary) they stand: 71.43 kg against 142.76 kg, a warning.
+        let stored = 1400.0 / G;
+        assert_eq!(
+            0.5 * (stored * G),
+            700.0,
+            "the test's premise: half the weight is 700 N"
+        );
+        let (time, fy) = coarse_standing(&[700.0; 6]);
+        assert_eq!(
+            check_c3d_mass(&time, &fy, stored),
+            None,
+            "700 N is exactly half the stored weight of 1400 N: not above it, no standing"
+        );
+        let (time, fy) = coarse_standing(&[700.5; 6]);
+        let w = check_c3d_mass(&time, &fy, stored)
+            .expect("700.5 N is above half the stored weight (700 N): standing");
+        assert!(
+            matches!(w, TrialWarning::C3dMass { plate_kg, .. } if (plate_kg - 700.5 / G).abs() < 1e-9),
+            "the plate weighs 700.5 / 9.80665 = 71.43 kg: {w:?}"
+        );
+    }
 }

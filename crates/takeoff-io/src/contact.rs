@@ -1609,4 +1609,113 @@ mod tests {
             "no sample of the baseline follows the standing block"
         );
     }
+
+    #[test]
+    fn without_a_body_weight_a_fall_of_less_than_ten_floors_is_not_called_downwards() {
+        // Rule: without the body weight, a record is called carried downwards only when its
+        // median less its lowest sample is at least 10 floors (10 × 20 N = 200 N) and
+        // nothing rises a fifth of that fall above the median.
+        // Source: by hand: 1 kHz, 0.4 s, one 150 ms half-sine contact of −100 N: 250 of
+        // the 400 samples are 0, so the median is 0 N, the lowest −100 N and the peak
+        // 0 N; a fall of 100 N < 200 N is no downward contact (a fall of 10 / 20 = 0.5 N
+        // would call it one). The same contact at −250 N falls 250 N ≥ 200 N: downwards.
+        let (time, fy) = signal(1000.0, 0.4, &[(0.1, 0.15, -100.0)]);
+        let err = detect_contact(&time, &fy, &ContactOptions::default()).unwrap_err();
+        assert!(
+            !matches!(err, ContactError::Downwards { .. }),
+            "a fall of 100 N is below 10 floors (200 N) and must not be called downwards: {err}"
+        );
+        let (time, fy) = signal(1000.0, 0.4, &[(0.1, 0.15, -250.0)]);
+        let err = detect_contact(&time, &fy, &ContactOptions::default()).unwrap_err();
+        assert!(
+            matches!(err, ContactError::Downwards { lowest_n, .. } if lowest_n == -250.0),
+            "a fall of 250 N is at least 10 floors (200 N): downwards, lowest -250 N: {err}"
+        );
+    }
+
+    #[test]
+    fn a_baseline_of_minus_0_is_reported_as_0() {
+        // Rule: the contact's baseline is reported as 0 N, never −0 N ("-0.0 N" in the
+        // summary), whatever sign the zero had (a baseline of -0 given as an option, as
+        // JSON's -0.0 is read).
+        // Source: by hand: −0.0 + 0.0 = +0.0 in IEEE 754 (round to nearest); −0.0 − 0.0
+        // would stay −0.0.
+        let (time, fy) = signal(1000.0, 0.4, &[(0.1, 0.15, 2000.0)]);
+        let given = ContactOptions {
+            baseline_n: Some(-0.0),
+            ..Default::default()
+        };
+        let c = detect_contact(&time, &fy, &given).unwrap();
+        assert!(
+            c.baseline_n == 0.0 && c.baseline_n.is_sign_positive(),
+            "the baseline must be reported as +0 N, not {:?}",
+            c.baseline_n
+        );
+        let text = c.to_string();
+        assert!(
+            text.contains("over a baseline of 0.0 N"),
+            "the summary must show a baseline of 0.0 N, not -0.0 N: {text}"
+        );
+    }
+
+    #[test]
+    fn a_flight_stretch_one_sample_longer_than_half_a_second_is_cut_in_two_pieces() {
+        // Rule: a flight stretch longer than a piece of round(0.5 s / dt) samples, dt the
+        // mean interval span / (n − 1), is cut into pieces, each its own anchor.
+        // Source: by hand: 501 samples at 1 kHz span 0.5 s: dt = 0.5 / 500 = 1 ms, a piece
+        // is 500 samples, so the stretch 0..501 is cut into ceil(501 / 500) = 2 pieces of
+        // ceil(501 / 2) = 251: samples 0..251 and 251..501. The flight drifts 10 N/s
+        // (fy = 0.01·i N): medians 1.25 N (sample 125) at 0.125 s and 3.755 N (samples 375,
+        // 376) at 0.3755 s, pooled median 2.5 N. The trimmed SD is about 1.65 N, so 4
+        // standard errors of a 251-sample median are 4 × 1.2533 × 1.65 / √251 = 0.52 N <
+        // 1.25 N: the drift is followed, from 1.25 N before the first anchor to 3.755 N
+        // after the last. (A piece of round(0.5 / (0.5 / 502)) = 502 samples would leave
+        // the stretch whole: one anchor at the pooled median, a constant 2.5 N.)
+        let time: Vec<f64> = (0..501).map(|i| i as f64 / 1000.0).collect();
+        let fy: Vec<f64> = (0..501).map(|i| i as f64 * 0.01).collect();
+        let whole: Range<usize> = 0..501;
+        let b = drifting_baseline(&time, &fy, std::slice::from_ref(&whole));
+        assert!(
+            (b[0] - 1.25).abs() < 1e-9,
+            "before the first piece's middle the baseline is its median 1.25 N, not {}",
+            b[0]
+        );
+        assert!(
+            (b[500] - 3.755).abs() < 1e-9,
+            "after the second piece's middle the baseline is its median 3.755 N, not {}",
+            b[500]
+        );
+        assert!(
+            (b[250] - 2.5).abs() < 1e-9,
+            "at 0.25 s the line from (0.125 s, 1.25 N) to (0.3755 s, 3.755 N) gives 2.5 N, not {}",
+            b[250]
+        );
+    }
+
+    #[test]
+    fn a_steady_offset_is_not_drift() {
+        // Rule: the baseline follows drift only when some piece's median lies more than 4
+        // standard errors from the pooled median of the flight: the distance from the
+        // pooled median, not from 0 N.
+        // Source: by hand: a plate reading 40 N unloaded; flight samples 0..11 are
+        // 34..44 N (median 39 N) and 20..31 are 36..46 N (median 41 N); between them a
+        // stance. The 22 flight samples have pooled median 40 N (the 11th and 12th are
+        // both 40) and a trimmed SD of about 3.6 N: 4 standard errors of an 11-sample
+        // median are 4 × 1.2533 × 3.6 / √11 = 5.4 N > |39 − 40| = |41 − 40| = 1 N. No
+        // drift: the baseline is 40 N throughout. (Measured from 0 N, |39 + 40| = 79 N,
+        // every offset plate would seem to drift, its baseline going 39 to 41 N.)
+        let time: Vec<f64> = (0..32).map(|i| i as f64 / 1000.0).collect();
+        let fy: Vec<f64> = (0..32)
+            .map(|i| match i {
+                0..=10 => 34.0 + i as f64,
+                11..=19 => 1000.0,
+                _ => 36.0 + (i - 20) as f64,
+            })
+            .collect();
+        let b = drifting_baseline(&time, &fy, &[0..11, 20..31]);
+        assert!(
+            b.iter().all(|&v| v == 40.0),
+            "a steady 40 N offset, pieces within noise of it: the baseline must be 40 N throughout, not {b:?}"
+        );
+    }
 }

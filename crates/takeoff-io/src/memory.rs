@@ -150,3 +150,44 @@ fn name_or_default(name: &Path) -> &Path {
         name
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn with_touchdown_sets_the_four_touchdown_values_and_keeps_the_arrays() {
+        // Rule: `with_touchdown(mass, [vx, vy], leg, angle)` sets mass_kg,
+        // touchdown_velocity_m_s, leg_length_m and angle_of_attack_deg to the values given,
+        // and changes neither the name nor the arrays.
+        // Source: by hand: the values given are the values set.
+        let arrays = TrialArrays::new("jump07", vec![0.0, 0.001], vec![-1.0, -2.0], vec![3.0, 4.0])
+            .with_touchdown(72.0, [9.6, -0.3], 1.02, 61.0);
+        assert_eq!(
+            arrays.meta,
+            TrialMeta {
+                mass_kg: Some(72.0),
+                touchdown_velocity_m_s: Some([9.6, -0.3]),
+                leg_length_m: Some(1.02),
+                angle_of_attack_deg: Some(61.0),
+                ..TrialMeta::default()
+            },
+            "the touch-down values must be the ones given, and nothing else set"
+        );
+        assert_eq!(
+            (
+                arrays.name.as_path(),
+                &arrays.time_s[..],
+                &arrays.fx_n[..],
+                &arrays.fy_n[..]
+            ),
+            (
+                Path::new("jump07"),
+                &[0.0, 0.001][..],
+                &[-1.0, -2.0][..],
+                &[3.0, 4.0][..]
+            ),
+            "the name and the arrays are kept"
+        );
+    }
+}

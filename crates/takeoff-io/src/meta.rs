@@ -1044,4 +1044,64 @@ mod tests {
             "1.6 is past the radians band (a < 1.6): {at_end}"
         );
     }
+
+    #[test]
+    fn the_touchdown_velocity_is_set_from_two_numbers() {
+        // Rule: `--set touchdown_velocity_m_s=vx,vy` takes two numbers separated by a
+        // comma, brackets and spaces allowed; another count is refused, naming the count,
+        // and leaves the value as it was.
+        // Source: by hand: "9.6,-0.3" is [9.6, -0.3]; " [9.5, -0.25] " is [9.5, -0.25];
+        // "9.6" is one number.
+        let mut m = TrialMeta::default();
+        m.set("touchdown_velocity_m_s", "9.6,-0.3").unwrap();
+        assert_eq!(
+            m.touchdown_velocity_m_s,
+            Some([9.6, -0.3]),
+            "vx,vy = 9.6,-0.3 sets [9.6, -0.3]"
+        );
+        m.set("touchdown_velocity_m_s", " [9.5, -0.25] ").unwrap();
+        assert_eq!(
+            m.touchdown_velocity_m_s,
+            Some([9.5, -0.25]),
+            "brackets and spaces are allowed around vx, vy"
+        );
+        let err = m
+            .set("touchdown_velocity_m_s", "9.6")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.starts_with("touchdown_velocity_m_s=9.6: expected two numbers vx,vy but found 1"),
+            "one number is not a velocity: {err}"
+        );
+        assert_eq!(
+            m.touchdown_velocity_m_s,
+            Some([9.5, -0.25]),
+            "a refused value leaves the velocity as it was"
+        );
+    }
+
+    #[test]
+    fn an_angle_of_0_is_not_radians() {
+        // Rule: an angle of attack looks like radians only when 0 < a < 1.6 (a take-off's
+        // 30–90° are 0.52–1.57 rad): the band is open at 0, where no take-off angle is.
+        // Source: by hand: 0 > 0 is false, so 0° gets the plain fix; 0.9 is inside the band.
+        let fix = |a: f64| {
+            let meta = TrialMeta {
+                angle_of_attack_deg: Some(a),
+                ..TrialMeta::default()
+            };
+            validate_meta(&meta, p()).unwrap_err().to_string()
+        };
+        let at_0 = fix(0.0);
+        assert!(
+            !at_0.contains("radians")
+                && at_0.contains("give the angle between the leg and the horizontal in degrees"),
+            "0 is not inside the radians band (0 < a < 1.6): {at_0}"
+        );
+        assert!(
+            fix(0.9).contains("this looks like radians"),
+            "0.9 is inside the radians band: {}",
+            fix(0.9)
+        );
+    }
 }

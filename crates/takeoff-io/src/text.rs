@@ -696,4 +696,45 @@ mod tests {
             "\"pipe\" is not a separator; use comma, tab or semicolon"
         );
     }
+
+    #[test]
+    fn a_tab_inside_quotes_is_not_the_separator() {
+        // Rule: the separator is a tab only if a tab stands outside quotes.
+        // Source: by hand: in `"Fx\tN";Fy;t` the only tab is inside the quoted name, the
+        // semicolons are outside: semicolon. In `"a\tb",fx_N,fy_N` neither a tab nor a
+        // semicolon is outside quotes: comma.
+        assert_eq!(
+            Delimiter::detect("\"Fx\tN\";Fy;t"),
+            Delimiter::Semicolon,
+            "a quoted tab is part of a name, not the separator"
+        );
+        assert_eq!(
+            Delimiter::detect("\"a\tb\",fx_N,fy_N"),
+            Delimiter::Comma,
+            "a quoted tab is part of a name, not the separator"
+        );
+    }
+
+    #[test]
+    fn a_mapped_time_column_at_exactly_20_hz_is_a_force_plate_rate() {
+        // Rule: mapped times in s or ms are refused as frame numbers only when their rate
+        // is below MIN_PLAUSIBLE_RATE_HZ (20 Hz); 20 Hz itself is accepted.
+        // Source: by hand: 21 rows at 0, 0.05, …, 1 s span 1 s in 20 steps: the mean step
+        // is 1 / 20 = 0.05 s and the rate 1 / 0.05 = 20 Hz (20.0 in f64, asserted); at
+        // 0.0625 s steps (exact in binary) the rate is 16 Hz, below 20: refused.
+        let rows = |step: f64| -> String {
+            std::iter::once("Time\tFx\tFy\n".to_string())
+                .chain((0..=20).map(|k| format!("{}\t1\t{}\n", k as f64 * step, 700 + k)))
+                .collect()
+        };
+        let options = mapped("time=Time,fx=Fx,fy=Fy", None);
+        let t = read(&rows(0.05), &options)
+            .expect("times 0.05 s apart are 20 Hz, the slowest force-plate rate: accepted");
+        assert_eq!(t.sample_rate_hz, 20.0, "1 s over 20 steps is 20 Hz");
+        let err = read(&rows(0.0625), &options).unwrap_err().to_string();
+        assert!(
+            err.contains("(16.000 Hz), too slow for a force plate"),
+            "16 Hz is below 20 Hz: refused as frame numbers read as seconds: {err}"
+        );
+    }
 }

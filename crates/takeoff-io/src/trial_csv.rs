@@ -866,4 +866,45 @@ mod tests {
             "jump07.csv line 3, column fx_N: \"\u{fffd}\u{fffd}\" is not a number; write a plain number, for example 812.5"
         );
     }
+
+    #[test]
+    fn a_row_against_a_header_with_trailing_separators_gets_the_fix_for_its_shape() {
+        // Rule: when the header ends in separators (empty names), a row with a filled cell
+        // under them is told about the trailing separators; a row short of cells is told
+        // to fill them in.
+        // Source: by hand: header `time_s,fx_N,fy_N,` has 3 columns and 1 trailing empty
+        // name. Row `0,1,2,5` has 4 cells, the 4th filled (5): the trailing-separator fix.
+        // Row `0,1` has 2 cells, fewer than 3: fill in the missing cells.
+        let extra = parse("time_s,fx_N,fy_N,\n0,1,2,5\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            extra.contains("the header ends in separators with no column names"),
+            "a filled cell under a trailing separator: {extra}"
+        );
+        let short = parse("time_s,fx_N,fy_N,\n0,1\n").unwrap_err().to_string();
+        assert!(
+            short.contains("fill in the missing cells or remove the row")
+                && !short.contains("the header ends in separators"),
+            "a row short of cells is a short row, whatever the header's end: {short}"
+        );
+    }
+
+    #[test]
+    fn a_time_column_in_ms_by_any_usual_name_is_pointed_to_time_ms() {
+        // Rule: a missing time_s with a column starting with t and ending in "ms", or
+        // holding "(ms)" or "msec", suggests renaming it to time_ms.
+        // Source: by hand: "Time msec" starts with t and holds "msec" (it neither ends in
+        // "ms" nor holds "(ms)"); "t (ms)" holds "(ms)".
+        for name in ["Time msec", "t (ms)"] {
+            let header = vec![name.to_string(), "fx_N".to_string(), "fy_N".to_string()];
+            let fix = missing_column_fix("time_s", &header);
+            assert!(
+                fix.contains(&format!(
+                    "if column {name:?} holds milliseconds, rename it to time_ms"
+                )),
+                "{name}: {fix}"
+            );
+        }
+    }
 }

@@ -400,6 +400,42 @@ mod tests {
     }
 
     #[test]
+    fn a_failed_simulation_is_never_a_basin_start_unless_every_one_failed() {
+        // Source: the rule in `basin_starts`: individuals whose simulation
+        // failed (cost f64::MAX, as the GA records them) lead no basin; only
+        // when every one failed is the GA's first refined anyway.
+        let (problem, _, _) = crate::synth::spring_mass_at_truth(3, |_| {});
+        let n = problem.n_free();
+        let ind = |g: f64, cost: f64| Individual {
+            genes: vec![g; n],
+            cost,
+        };
+        let ga = |population: Vec<Individual>| crate::ga::GaOutcome {
+            population,
+            initial: Vec::new(),
+            generations: 0,
+            history: Vec::new(),
+        };
+        let mixed = ga(vec![
+            ind(0.1, f64::MAX),
+            ind(0.5, 2.0),
+            ind(0.9, f64::MAX),
+            ind(0.2, 3.0),
+        ]);
+        let starts = basin_starts(&problem, &mixed, 4);
+        assert!(!starts.is_empty());
+        assert!(
+            starts.iter().all(|(i, _)| i.cost < f64::MAX),
+            "{:?}",
+            starts.iter().map(|(i, c)| (i.cost, *c)).collect::<Vec<_>>()
+        );
+        let failed = ga(vec![ind(0.1, f64::MAX), ind(0.9, f64::MAX)]);
+        let starts = basin_starts(&problem, &failed, 4);
+        assert_eq!(starts.len(), 1);
+        assert_eq!(starts[0].0.genes, vec![0.1; n]);
+    }
+
+    #[test]
     fn end_points_closer_than_a_hundredth_of_the_range_are_one_minimum() {
         // Source: the reach rule: two end points of equal cost are one
         // minimum when every free parameter is within max(1.96 √2 SE,

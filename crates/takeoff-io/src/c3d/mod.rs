@@ -43,6 +43,8 @@ pub(crate) mod testfile;
 #[cfg(test)]
 mod tests_layouts;
 #[cfg(test)]
+mod tests_pinned;
+#[cfg(test)]
 mod tests_roundtrip;
 #[cfg(test)]
 mod tests_twin;
@@ -1271,6 +1273,38 @@ mod tests {
         assert_eq!(
             travel(vec![Some([-2000.0, 100.0, 3000.0]); 3], 0.001),
             Some(TravelDirection::MinusX)
+        );
+    }
+
+    #[test]
+    fn the_travel_from_forces_counts_the_contact_samples_only() {
+        // Rule: the contact for the travel direction is where F_up > 0.2 × its peak; the
+        // flight around it (a plate's small vertical offset, an unzeroed shear channel)
+        // does not count.
+        // Source: by hand: lab Z up. 100 samples of flight at F_up 5 N with 300 N along X
+        // (an offset), 100 of contact at 2000 N with −400 N along Y over its first 50
+        // samples (braking) and +400 N over its last 50, X 0 N, then the same flight.
+        // Contact: F_up > 0.2 × 2000 = 400 N, the 100 contact samples: Σ Y² = 100 × 400²
+        // = 1.6e7 N² > Σ X² = 0, axis Y; the first half sums −400 × 50 = −20 000 N
+        // (braking): +Y. Counting the flight too (F_up > 0.2 / 2000 = 1e-4 N) would give
+        // Σ X² = 200 × 300² = 1.8e7 > 1.6e7, axis X, first 150 samples summing
+        // +300 × 100 = +30 000 N: −X.
+        let flight = || (0..100).map(|_| [300.0, 0.0, 5.0]);
+        let contact = (0..100).map(|i| [0.0, if i < 50 { -400.0 } else { 400.0 }, 2000.0]);
+        let force: Vec<V3> = flight().chain(contact).chain(flight()).collect();
+        let n = force.len();
+        let lab = PlateLab {
+            force,
+            cop: vec![None; n],
+            centre: [0.0; 3],
+            up: 2,
+            zero_note: None,
+        };
+        assert_eq!(
+            travel_from_forces(&lab),
+            TravelDirection::PlusY,
+            "the contact (F_up > 400 N) brakes along −Y first: travel +Y; the flight's 300 N \
+             along X must not count"
         );
     }
 }

@@ -197,4 +197,24 @@ mod tests {
         let out = calibrate(&cal, [1.0, 10.0, 0.0, 0.0, 0.0, 0.0]);
         assert_eq!(out, [21.0, 10.0, 0.0, 0.0, 0.0, 0.0]);
     }
+
+    #[test]
+    fn a_raised_plate_has_the_axes_of_the_same_plate_on_the_floor() {
+        // Rule: the plate's axes come from differences of its corners, so lifting every
+        // corner by the same height changes nothing.
+        // Source: by hand: the Dorn corners 100 mm up (z = 100 for all four): x̂ from
+        // c1 − c2 = (−600, 0, 0), ŷ from c1 − c4 = (0, 900, 0), as on the floor:
+        // diag(−1, 1, −1). (A sum in z, 200, would tilt x̂ to (−0.95, 0, 0.32).)
+        let c = [
+            [0.0, -2707.0, 100.0],
+            [600.0, -2707.0, 100.0],
+            [600.0, -3607.0, 100.0],
+            [0.0, -3607.0, 100.0],
+        ];
+        assert_eq!(
+            plate_axes(&c).unwrap(),
+            [[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]],
+            "a plate 100 mm up is as level as on the floor"
+        );
+    }
 }

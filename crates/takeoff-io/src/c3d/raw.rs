@@ -835,4 +835,69 @@ mod tests {
             "a negative POINT:FRAMES leaves the header's 10"
         );
     }
+
+    #[test]
+    fn integer_markers_are_read_as_16_bit_words_times_the_point_scale() {
+        // Rule: an integer file's marker coordinates are signed 16-bit words (low byte
+        // first on Intel) times |POINT:SCALE| from the header.
+        // Source: by hand: scale 0.5; marker 1 at (100, 200, 300) then (140, 180, 300)
+        // (residual 0): (50, 100, 150) mm then (70, 90, 150) mm, moved (20, −10, 0).
+        let mut h = header(1, 0, 2, 100.0);
+        h.scale = 0.5;
+        let raw = raw_of(h, vec![param("ANALOG", "USED", &[], Data::Int(vec![0]))]);
+        let bytes: Vec<u8> = [100i16, 200, 300, 0, 140, 180, 300, 0]
+            .iter()
+            .flat_map(|v| v.to_le_bytes())
+            .collect();
+        let f = read_frames(Path::new("i.c3d"), &raw, &bytes).unwrap();
+        assert_eq!(
+            f.marker_moves[0],
+            Some([20.0, -10.0, 0.0]),
+            "(140 − 100, 180 − 200, 0) × 0.5 = (20, −10, 0)"
+        );
+    }
+
+    #[test]
+    fn the_analog_samples_follow_the_markers_of_their_frame() {
+        // Rule: a frame holds its markers (4 words each) and then its analog samples.
+        // Source: by hand: 1 marker, 1 channel, 1 sample a frame, float: a frame is
+        // 5 words, x, y, z, residual, sample; the samples are 7 and 8.
+        let raw = raw_of(
+            header(1, 1, 2, 100.0),
+            vec![
+                param("ANALOG", "USED", &[], Data::Int(vec![1])),
+                param("ANALOG", "RATE", &[], Data::Float(vec![100.0])),
+                param("ANALOG", "SCALE", &[1], Data::Float(vec![1.0])),
+                param("ANALOG", "OFFSET", &[1], Data::Int(vec![0])),
+            ],
+        );
+        let bytes = words(&[10.0, 20.0, 30.0, 0.0, 7.0, 11.0, 20.0, 30.0, 0.0, 8.0]);
+        let f = read_frames(Path::new("m.c3d"), &raw, &bytes).unwrap();
+        assert_eq!(
+            f.analog[0],
+            vec![7.0, 8.0],
+            "the sample after the marker's 4 words"
+        );
+        assert_eq!(f.marker_moves[0], Some([1.0, 0.0, 0.0]));
+    }
+
+    #[test]
+    fn trial_fields_count_frames_past_65535() {
+        // Rule: TRIAL:ACTUAL_START_FIELD and END_FIELD are two 16-bit words, low + high ×
+        // 65536, and the frames are end − start + 1.
+        // Source: by hand: start [1, 0] = 1, end [4464, 1] = 4464 + 65536 = 70000:
+        // 70000 frames.
+        let raw = raw_of(
+            header(0, 0, 1, 100.0),
+            vec![
+                param("TRIAL", "ACTUAL_START_FIELD", &[2], Data::Int(vec![1, 0])),
+                param("TRIAL", "ACTUAL_END_FIELD", &[2], Data::Int(vec![4464, 1])),
+            ],
+        );
+        assert_eq!(
+            raw.frames(),
+            70_000,
+            "4464 + 1 × 65536 − 1 + 1 = 70000 frames"
+        );
+    }
 }

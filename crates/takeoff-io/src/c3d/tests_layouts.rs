@@ -441,3 +441,110 @@ fn the_listing_counts_the_frames_a_cut_file_lacks() {
         "60 of 63 frames read: 63 − 60 = 3 missing"
     );
 }
+
+#[test]
+fn a_cut_file_without_a_frame_rate_gives_the_missing_frames_without_seconds() {
+    // Rule: a truncated file's missing stretch in seconds is (frames missing) / (frame
+    // rate), and none when the file gives no frame rate (0 in the header and POINT:RATE).
+    // Source: by hand: plates(2) writes 63 frames of 12 channels × 4 samples × 4 bytes =
+    // 192 bytes; cut 3 frames and 92 bytes short, 60 frames are read and 3 are missing;
+    // with a frame rate of 0 there are no seconds to give (3 / 0 would be infinite).
+    let layout = FileLayout {
+        no_frame_rate: true,
+        ..FileLayout::default()
+    };
+    let bytes = file_bytes(&layout, RATE, &plates(2), None, true, 4);
+    let data = 512 * (usize::from(bytes[16]) - 1);
+    let trial = read(&bytes[..data + 192 * 60 + 100]).unwrap();
+    let cut: Vec<&TrialWarning> = trial
+        .warnings
+        .iter()
+        .filter(|w| matches!(w, TrialWarning::C3dTruncated { .. }))
+        .collect();
+    assert_eq!(
+        cut,
+        vec![&TrialWarning::C3dTruncated {
+            frames_read: 60,
+            frames_expected: 63,
+            missing_s: None,
+        }],
+        "60 of 63 frames read, and no missing seconds without a frame rate"
+    );
+    let text = cut[0].to_string();
+    assert!(
+        text.starts_with("the C3D file ends 3 frames before the 63 frames"),
+        "without a frame rate the warning gives frames, not seconds: {text}"
+    );
+}
+
+#[test]
+fn an_analog_rate_of_0_without_a_frame_rate_is_refused_as_no_rate() {
+    // Rule: ANALOG:RATE must resolve to more than 0 Hz. ANALOG:RATE 0 falls back to the
+    // frame rate × analog samples per frame; with a frame rate of 0 too it stays 0 Hz,
+    // which is no rate at all ("give ANALOG:RATE"), not a rate out of range.
+    // Source: by hand: ANALOG:RATE 0, header and POINT:RATE 0: 0 × 4 = 0 Hz.
+    let layout = FileLayout {
+        no_frame_rate: true,
+        ..FileLayout::default()
+    };
+    let mut bytes = file_bytes(&layout, RATE, &plates(2), None, true, 4);
+    let raw = raw::parse(Path::new("synthetic.c3d"), &bytes).unwrap();
+    let p = raw.get("ANALOG", "RATE").unwrap();
+    assert!(
+        matches!(p.data, raw::Data::Float(_)),
+        "ANALOG:RATE is a float"
+    );
+    let at = p.data_offset;
+    bytes[at..at + 4].copy_from_slice(&0.0f32.to_le_bytes());
+    let err = read(&bytes).unwrap_err();
+    assert!(
+        matches!(err, IoError::C3dImplausible { ref parameter, .. } if parameter == "ANALOG:RATE"),
+        "{err}"
+    );
+    let msg = err.to_string();
+    assert!(
+        msg.contains("ANALOG:RATE is 0 Hz; give ANALOG:RATE, the rate the plate was sampled at"),
+        "an analog rate of 0 Hz is no rate (give one), not a rate out of range: {msg}"
+    );
+}
+
+#[test]
+fn a_parameter_section_of_several_blocks_is_read_whole_without_a_data_block() {
+    // Rule: the parameter section is as long as byte 2 of its first block says (512
+    // bytes a block), also when the header names no data block.
+    // Source: by hand: file_bytes writes the section in as many blocks as byte 2 says (2
+    // or more here, asserted); with the header's data block (word 9) and its analog
+    // samples per frame set to 0, the file is parameters only, and every parameter is
+    // still read.
+    let mut bytes = file_bytes(&FileLayout::default(), RATE, &plates(2), None, true, 4);
+    let whole = raw::parse(Path::new("p.c3d"), &bytes).unwrap();
+    assert!(
+        bytes[512 + 2] >= 2,
+        "the test's premise: a section of 2 or more blocks"
+    );
+    bytes[16..18].copy_from_slice(&0u16.to_le_bytes());
+    bytes[4..6].copy_from_slice(&0u16.to_le_bytes());
+    let params_only = raw::parse(Path::new("p.c3d"), &bytes).unwrap();
+    assert_eq!(
+        params_only.params.len(),
+        whole.params.len(),
+        "every parameter of the {} blocks is read",
+        bytes[514]
+    );
+}
+
+#[test]
+fn a_file_cut_before_its_first_frame_without_markers_names_the_data_section() {
+    // Rule: a file that holds not one whole frame is truncated; without markers the
+    // message names the data section, not marker data.
+    // Source: by hand: plates(2) has 63 frames and no markers; cut 100 bytes into the
+    // data section, no frame of 192 bytes is whole.
+    let bytes = file_bytes(&FileLayout::default(), RATE, &plates(2), None, true, 4);
+    let data = 512 * (usize::from(bytes[16]) - 1);
+    let err = read(&bytes[..data + 100]).unwrap_err();
+    let msg = err.to_string();
+    assert!(
+        msg.contains("the data section (63 frames)") && !msg.contains("marker"),
+        "a file without markers is cut in its data section, not its marker data: {msg}"
+    );
+}

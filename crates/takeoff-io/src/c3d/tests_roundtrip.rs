@@ -730,3 +730,71 @@ fn messages_never_show_the_readers_internals() {
         assert!(!msg.contains(internal), "{msg}");
     }
 }
+
+/// Two copies of `two_plates`' take-off on two plates 902 mm apart (the same axes, so the
+/// same lab forces), written with the channel signs `signs` (+1: the force on the athlete,
+/// −1: on the plate).
+fn twin_plates(signs: [f64; 2]) -> Vec<PlateSpec> {
+    let active = two_plates(1.0, 2).remove(1);
+    let mut first = active.clone();
+    first.corners = dorn_corners(902.0);
+    first.cop_lab.iter_mut().for_each(|c| c[1] += 0.902);
+    first.sign = signs[0];
+    let mut second = active;
+    second.sign = signs[1];
+    vec![first, second]
+}
+
+#[test]
+fn of_plates_with_equal_impulses_the_first_is_chosen() {
+    // Rule: without a plate asked for, the readable plate with the largest |vertical
+    // impulse| is chosen; of equals, the first.
+    // Source: by hand: the two plates hold the same channel values (the same force in the
+    // same plate axes; only the position and so the moments differ), so their impulses
+    // are equal to the last bit: plate 1, not 2.
+    let dir = tempfile::tempdir().unwrap();
+    let path = tmp(&dir, "twins.c3d");
+    write(&path, RATE, &twin_plates([1.0, 1.0]), 1.0, None);
+    let bytes = std::fs::read(&path).unwrap();
+    let (_, plate) = parse_plate(&path, &bytes, &C3dOptions::default()).unwrap();
+    assert_eq!(
+        plate.k + 1,
+        1,
+        "two plates with equal impulses: the first must be chosen"
+    );
+}
+
+#[test]
+fn the_impulse_that_chooses_the_plate_is_signless() {
+    // Rule: the plate is chosen by the size of its vertical impulse, ∫ F_up dt = Σ F_up ·
+    // dt, whatever the software's sign convention: a force on the plate (−) weighs as
+    // much as the same force on the athlete (+).
+    // Source: by hand: plate 1 stores the take-off as the force on the plate (every
+    // channel negated, exactly), plate 2 the same take-off as the force on the athlete:
+    // impulses −J and +J, |−J| = |J|, a tie, so plate 1 (the first) is chosen and turned
+    // to face the athlete, giving exactly plate 2's forces. (Σ F_up + dt instead of
+    // Σ F_up · dt would weigh |−S + 0.001| < |S + 0.001| and choose plate 2.)
+    let dir = tempfile::tempdir().unwrap();
+    let path = tmp(&dir, "mirrored.c3d");
+    write(&path, RATE, &twin_plates([-1.0, 1.0]), 1.0, None);
+    let bytes = std::fs::read(&path).unwrap();
+    let (trial, plate) = parse_plate(&path, &bytes, &C3dOptions::default()).unwrap();
+    assert_eq!(
+        plate.k + 1,
+        1,
+        "the force-on-the-plate plate has the same |impulse| and comes first: plate 1"
+    );
+    let second = C3dOptions {
+        plate: Some(2),
+        travel: None,
+    };
+    let (other, _) = parse_plate(&path, &bytes, &second).unwrap();
+    assert_eq!(
+        trial.fy_n, other.fy_n,
+        "plate 1, turned to face the athlete, holds plate 2's vertical force"
+    );
+    assert!(
+        trial.fy_n.iter().any(|f| *f > 2000.0),
+        "the vertical force is upwards, on the athlete"
+    );
+}
