@@ -294,6 +294,10 @@ mod tests {
         assert_eq!(quantile(&mut v, 0.5), 3.0);
         assert_eq!(quantile(&mut v, 0.25), 2.0);
         assert!((quantile(&mut v, 0.1) - 1.4).abs() < 1e-12);
+        // The ends are the extremes (q = 1 has no upper neighbour).
+        assert_eq!(quantile(&mut v, 1.0), 5.0);
+        assert_eq!(quantile(&mut v, 0.0), 1.0);
+        assert!(quantile(&mut [], 0.5).is_nan());
     }
 
     #[test]

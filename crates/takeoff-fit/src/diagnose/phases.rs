@@ -844,6 +844,35 @@ mod tests {
     }
 
     #[test]
+    fn the_flight_reaches_three_hundred_milliseconds_before_the_contact() {
+        // Source: the rule of `noise_floor`: flight samples are those more
+        // than 10 ms and less than FLIGHT_REACH_S = 300 ms from the contact.
+        // With 400 ms of flight prepended at 1 kHz, about 299 samples before
+        // touch-down count (not the 279 of a reach ending at −290 ms), and
+        // about 39 after take-off (the record's own 50 ms less 10 ms).
+        let (f, _) = floor_of(|m| {
+            let (t0, dt) = (m.time_s[0], m.dt());
+            let k = 400;
+            let mut t: Vec<f64> = (0..k).map(|i| t0 - (k - i) as f64 * dt).collect();
+            let wiggle = |i: usize| if i % 2 == 0 { 5.0 } else { -5.0 };
+            let mut fy: Vec<f64> = (0..k).map(wiggle).collect();
+            let mut fx: Vec<f64> = (0..k).map(wiggle).collect();
+            t.append(&mut m.time_s);
+            fy.append(&mut m.fy_n);
+            fx.append(&mut m.fx_n);
+            (m.time_s, m.fy_n, m.fx_n) = (t, fy, fx);
+        });
+        let n: usize = f
+            .source
+            .split("flight, ")
+            .nth(1)
+            .and_then(|s| s.split(' ').next())
+            .and_then(|s| s.parse().ok())
+            .unwrap_or_else(|| panic!("no count in {}", f.source));
+        assert!((330..=345).contains(&n), "{n} flight samples: {}", f.source);
+    }
+
+    #[test]
     fn an_rmse_is_at_the_floor_within_fifteen_percent() {
         // Source: NEAR_FLOOR = 1.15; a 10 N floor.
         assert!(near_floor(11.49, 10.0));
