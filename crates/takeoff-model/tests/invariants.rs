@@ -166,16 +166,7 @@ fn every_effect_names_the_outputs_it_reports_in_order() {
     // Source: the contract of `Effect::output_names`: the names of
     // `Effect::outputs`, in order. Only the swing mass reports (its two
     // displacements); every other built-in effect reports nothing.
-    let registry = takeoff_model::Registry::builtin();
-    let all = [
-        "leg-spring",
-        "leg-lengthening",
-        "leg-damping",
-        "stiffening-spring",
-        "cop-shift",
-        "swing-mass",
-    ];
-    let model = Model::from_effect_names(&all, &registry).unwrap();
+    let model = common::all_effects();
     let declared: Vec<&str> = model
         .effects()
         .iter()

@@ -12,6 +12,7 @@
 //! this suite on commit c964d47's code (`TAKEOFF_UPDATE_GOLDEN=1 cargo test
 //! --release -p takeoff-model --test pinned`) and reviewed.
 
+mod common;
 #[path = "../../testing/golden.rs"]
 mod golden;
 
@@ -41,18 +42,7 @@ fn models() -> Vec<Case> {
             Model::from_effect_names(&["leg-spring", "leg-lengthening", extra], &registry).unwrap();
         v.push((format!("spring-mass-lengthening+{extra}"), m, overrides));
     }
-    let all = Model::from_effect_names(
-        &[
-            "leg-spring",
-            "leg-lengthening",
-            "leg-damping",
-            "stiffening-spring",
-            "cop-shift",
-            "swing-mass",
-        ],
-        &registry,
-    )
-    .unwrap();
+    let all = common::all_effects();
     v.push((
         "all six effects".to_string(),
         all,

@@ -22,6 +22,8 @@
 //! ds/dt = −s/τ, s(0) = 1, which pushes along the leg with F0 s: its value
 //! at any time is e^(−t/τ) (analytic), and it must reach the leg force.
 
+mod common;
+
 use takeoff_model::{
     BodySpec, Effect, Hooks, Model, Own, ParamSpec, Registry, Scale, Setup, SimSettings, Snapshot,
     Vec2,
@@ -315,16 +317,7 @@ fn every_built_in_effect_describes_itself_and_states_its_signature() {
     // name: "damping", "shift", "mass", …) and ends a sentence; every effect
     // but the leg spring itself, which no fit lacks, has a clause of at
     // least five words in lower case, and no two effects share either.
-    let registry = takeoff_model::Registry::builtin();
-    let names = [
-        "leg-spring",
-        "leg-lengthening",
-        "leg-damping",
-        "stiffening-spring",
-        "cop-shift",
-        "swing-mass",
-    ];
-    let model = Model::from_effect_names(&names, &registry).unwrap();
+    let model = common::all_effects();
     let spec = takeoff_model::DiscoveredSpec {
         variable: takeoff_model::effects::discovered::Variable::Time,
         shape: takeoff_model::effects::discovered::Shape::Linear,

@@ -594,3 +594,45 @@ pub(crate) fn raw_of(header: Header, params: Vec<Param>) -> Raw {
         notes: Vec::new(),
     }
 }
+
+/// A Dorn-like plate (R = diag(−1, 1, −1), travel +Y) with a take-off at
+/// `rate` ([`contact`]: 50 ms flight, 150 ms contact, 50 ms flight) and an
+/// idle plate beside it, both of `plate_type` with `sign`. A type-3 plate's
+/// ORIGIN holds its sensors' offsets a, b, az0 (210, 260, −45 mm).
+pub(crate) fn two_plates(rate: f64, sign: f64, plate_type: u8) -> Vec<PlateSpec> {
+    let origin = |o: V3| {
+        if plate_type == 3 {
+            [210.0, 260.0, -45.0]
+        } else {
+            o
+        }
+    };
+    let centre = [0.3, -3.157, 0.0];
+    let (grf, cop) = contact(
+        rate,
+        0.05,
+        0.15,
+        0.05,
+        [0.0, 1.0, 0.0],
+        [centre[0] + 0.03, centre[1] - 0.1, 0.0],
+    );
+    let idle = PlateSpec {
+        plate_type,
+        corners: dorn_corners(902.0),
+        origin: origin([0.0, 0.0, 69.0]),
+        grf_lab: vec![[0.0; 3]; grf.len()],
+        cop_lab: vec![[0.3, -2.255, 0.0]; grf.len()],
+        tz: 0.0,
+        sign,
+    };
+    let active = PlateSpec {
+        plate_type,
+        corners: dorn_corners(0.0),
+        origin: origin([4.0, -6.0, 69.0]),
+        grf_lab: grf,
+        cop_lab: cop,
+        tz: 1.5,
+        sign,
+    };
+    vec![idle, active]
+}

@@ -20,52 +20,12 @@
 mod golden;
 
 use super::raw::Processor;
-use super::testfile::{contact, dorn_corners, file_bytes, FileLayout, PlateSpec};
+use super::testfile::{file_bytes, two_plates, FileLayout};
 use super::{C3dOptions, TravelDirection};
 use crate::read::read_trial_file;
 use serde_json::{json, Map, Value};
 
 const RATE: f64 = 1000.0;
-
-/// A Dorn-like active plate of `plate_type` with `sign`, and an idle one
-/// (a type-3 plate's ORIGIN holds its sensors' offsets a, b, az0).
-fn plates(plate_type: u8, sign: f64) -> Vec<PlateSpec> {
-    let origin = |o: [f64; 3]| {
-        if plate_type == 3 {
-            [210.0, 260.0, -45.0]
-        } else {
-            o
-        }
-    };
-    let centre = [0.3, -3.157, 0.0];
-    let (grf, cop) = contact(
-        RATE,
-        0.05,
-        0.15,
-        0.05,
-        [0.0, 1.0, 0.0],
-        [centre[0] + 0.03, centre[1] - 0.1, 0.0],
-    );
-    let idle = PlateSpec {
-        plate_type,
-        corners: dorn_corners(902.0),
-        origin: origin([0.0, 0.0, 69.0]),
-        grf_lab: vec![[0.0; 3]; grf.len()],
-        cop_lab: vec![[0.3, -2.255, 0.0]; grf.len()],
-        tz: 0.0,
-        sign,
-    };
-    let active = PlateSpec {
-        plate_type,
-        corners: dorn_corners(0.0),
-        origin: origin([4.0, -6.0, 69.0]),
-        grf_lab: grf,
-        cop_lab: cop,
-        tz: 1.5,
-        sign,
-    };
-    vec![idle, active]
-}
 
 /// Sum, least and largest of `v`.
 fn summary(v: &[f64]) -> Value {
@@ -229,7 +189,7 @@ fn every_layout_reads_as_its_golden_copy() {
         let bytes = file_bytes(
             &layout,
             RATE,
-            &plates(plate_type, sign),
+            &two_plates(RATE, sign, plate_type),
             Some(72.5),
             true,
             per_frame,

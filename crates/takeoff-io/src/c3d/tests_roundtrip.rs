@@ -13,37 +13,9 @@ fn tmp(dir: &tempfile::TempDir, name: &str) -> PathBuf {
     dir.path().join(name)
 }
 
-/// A Dorn-like plate (R = diag(−1, 1, −1), travel +Y) with a contact, and an idle one.
+/// [`testfile::two_plates`] at this file's rate.
 fn two_plates(sign: f64, plate_type: u8) -> Vec<PlateSpec> {
-    let corners = dorn_corners(0.0);
-    let centre = [0.3, -3.157, 0.0];
-    let (grf, cop) = contact(
-        RATE,
-        0.05,
-        0.15,
-        0.05,
-        [0.0, 1.0, 0.0],
-        [centre[0] + 0.03, centre[1] - 0.1, 0.0],
-    );
-    let idle = PlateSpec {
-        plate_type,
-        corners: dorn_corners(902.0),
-        origin: [0.0, 0.0, 69.0],
-        grf_lab: vec![[0.0; 3]; grf.len()],
-        cop_lab: vec![[0.3, -2.255, 0.0]; grf.len()],
-        tz: 0.0,
-        sign,
-    };
-    let active = PlateSpec {
-        plate_type,
-        corners,
-        origin: [4.0, -6.0, 69.0],
-        grf_lab: grf,
-        cop_lab: cop,
-        tz: 1.5,
-        sign,
-    };
-    vec![idle, active]
+    testfile::two_plates(RATE, sign, plate_type)
 }
 
 /// Largest |difference| between the trial and the known lab forces and COP (travel +Y,

@@ -1,7 +1,22 @@
 //! Helpers shared by the model's integration tests.
 #![allow(dead_code)]
 
-use takeoff_model::{Model, SimSettings, Simulation};
+use takeoff_model::{Model, Registry, SimSettings, Simulation};
+
+/// Every built-in effect, in the canonical order.
+pub const ALL_EFFECTS: [&str; 6] = [
+    "leg-spring",
+    "leg-lengthening",
+    "leg-damping",
+    "stiffening-spring",
+    "cop-shift",
+    "swing-mass",
+];
+
+/// The model of [`ALL_EFFECTS`] at its defaults.
+pub fn all_effects() -> Model {
+    Model::from_effect_names(&ALL_EFFECTS, &Registry::builtin()).unwrap()
+}
 
 /// The paper's mean values with k = 15 kN/m (the plausibility case):
 /// m = 75 kg, r0 = 1.19 m, vx = 8.2 m/s, vy = 0, α0 = 65°, Table 1 means.
