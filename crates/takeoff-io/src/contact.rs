@@ -885,6 +885,44 @@ impl fmt::Display for Contact {
 mod tests {
     use super::*;
 
+    /// The names documents and messages print for each noise source (module docs, rule 1).
+    /// Rule 5 by hand, about a baseline that differs from sample to sample (a drifting
+    /// plate): each sample is measured from its own baseline. Touch-down between samples 1
+    /// and 2: 40 − 20 = 20 N and 100 − 10 = 90 N, so 55 N is crossed halfway, at 1.5 ms
+    /// (from sample 2's baseline at sample 1 it would be (55 − 30)/(90 − 30) of the way).
+    /// Take-off between samples 2 and 3: 90 N and 40 − 20 = 20 N, halfway again, 2.5 ms.
+    #[test]
+    fn crossings_measure_each_sample_from_its_own_baseline() {
+        let time = [0.0, 0.001, 0.002, 0.003];
+        let up_fy = [0.0, 40.0, 100.0, 100.0];
+        let up_base = [0.0, 20.0, 10.0, 10.0];
+        let t_up = crossing_up(&time, &up_fy, &up_base, 2, 55.0);
+        assert!((t_up - 0.0015).abs() < 1e-15, "{t_up}");
+        let down_fy = [0.0, 0.0, 100.0, 40.0];
+        let down_base = [0.0, 0.0, 10.0, 20.0];
+        let t_down = crossing_down(&time, &down_fy, &down_base, 2, 55.0);
+        assert!((t_down - 0.0025).abs() < 1e-15, "{t_down}");
+        // A force that does not fall (or rise) across the pair: the sample itself.
+        assert_eq!(
+            crossing_down(&time, &[0.0, 0.0, 50.0, 60.0], &[0.0; 4], 2, 55.0),
+            0.002
+        );
+        assert_eq!(
+            crossing_up(&time, &[0.0, 60.0, 50.0, 0.0], &[0.0; 4], 2, 55.0),
+            0.002
+        );
+        // At the record's edges: the first and the last sample's times.
+        assert_eq!(crossing_down(&time, &down_fy, &down_base, 3, 55.0), 0.003);
+        assert_eq!(crossing_up(&time, &up_fy, &up_base, 0, 55.0), 0.0);
+    }
+
+    #[test]
+    fn each_noise_source_has_its_own_name() {
+        assert_eq!(NoiseSource::Flight.name(), "flight");
+        assert_eq!(NoiseSource::Censored.name(), "censored");
+        assert_eq!(NoiseSource::Unknown.name(), "unknown");
+    }
+
     #[test]
     fn the_standard_deviation_has_n_minus_1_by_hand() {
         // 1, 2, 3, 4: mean 2.5, squares 2.25 + 0.25 + 0.25 + 2.25 = 5,
