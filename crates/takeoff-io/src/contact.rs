@@ -916,6 +916,184 @@ mod tests {
         assert_eq!(crossing_up(&time, &up_fy, &up_base, 0, 55.0), 0.0);
     }
 
+    /// Rule 3 by hand, at 1 s per sample so that every time difference is exact (on 50 N,
+    /// off 30 N above a zero baseline; contacts of at least 5 s, flights of at least 3 s):
+    /// the spike at 2 is dropped; 7–15 (40 N reaches below on but above off; 30 N at 6 is
+    /// not above off); 19–24 lasts exactly 5 s and stays; 28–30 is too short; 32–33 sits
+    /// exactly at on and starts nothing; 35–39 is cut by the end and stays. With flights
+    /// of at least 5 s, 19–24 and 28–30 join 7–15 (gaps of 4 s) but 35–39 (a gap of
+    /// exactly 5 s) does not. A least peak of exactly 100 N keeps the 100 N contacts.
+    #[test]
+    fn debouncing_by_hand() {
+        let mut fy = vec![0.0; 40];
+        fy[2] = 100.0;
+        fy[6] = 30.0;
+        fy[7] = 40.0;
+        fy[8..=14].fill(100.0);
+        fy[15] = 40.0;
+        fy[19..=24].fill(60.0);
+        fy[28..=30].fill(100.0);
+        fy[32..=33].fill(50.0);
+        fy[35..=39].fill(100.0);
+        let time: Vec<f64> = (0..40).map(f64::from).collect();
+        let base = vec![0.0; 40];
+        let mut o = ContactOptions {
+            min_contact_s: 5.0,
+            min_flight_s: 3.0,
+            ..ContactOptions::default()
+        };
+        let c = contacts(&time, &fy, &base, 50.0, 30.0, &o, Some(100.0));
+        assert_eq!(c.all, vec![(7, 15), (19, 24), (35, 39)]);
+        assert_eq!(c.loaded, vec![(7, 15), (35, 39)]);
+        let c = contacts(&time, &fy, &base, 50.0, 30.0, &o, None);
+        assert_eq!(c.loaded, c.all);
+        o.min_flight_s = 5.0;
+        let c = contacts(&time, &fy, &base, 50.0, 30.0, &o, None);
+        assert_eq!(c.all, vec![(7, 30), (35, 39)]);
+    }
+
+    /// Rule 1's flight: every sample at least `margin` from a contact. Contacts 5–8 and
+    /// 12–13 of 20 samples, margin 2: 0..3 and 16..20 (the gap 11..10 between them is
+    /// empty). A contact from the first sample leaves 7..10; one to the last, 0..4.
+    #[test]
+    fn flight_stretches_by_hand() {
+        assert_eq!(
+            flight_stretches(20, &[(5, 8), (12, 13)], 2),
+            vec![0..3, 16..20]
+        );
+        assert_eq!(flight_stretches(10, &[(0, 4)], 2), vec![7..10]);
+        assert_eq!(flight_stretches(10, &[(6, 9)], 2), vec![0..4]);
+        assert_eq!(flight_stretches(10, &[], 2), vec![0..10]);
+    }
+
+    /// Straight lines between anchors at 1 s (10 N) and 3 s (30 N), constant beyond them:
+    /// 10, 10, 20, 30, 30 at 0–4 s; no anchor gives the fallback.
+    #[test]
+    fn interpolation_by_hand() {
+        let time = [0.0, 1.0, 2.0, 3.0, 4.0];
+        assert_eq!(
+            interpolate(&time, &[(1.0, 10.0), (3.0, 30.0)], -1.0),
+            vec![10.0, 10.0, 20.0, 30.0, 30.0]
+        );
+        assert_eq!(interpolate(&time, &[], -1.0), vec![-1.0; 5]);
+    }
+
+    /// The first guess's window: windows of 4 every 2 samples of 5 5 5 1 1 1 1 1 9 9 have
+    /// medians 5, 1, 1, 5; the first lowest (from sample 2: 5 1 1 1, mean 2, squares
+    /// 9 + 1 + 1 + 1 = 12, 12/3 = 4) gives median 1 and sd 2, not the later, quieter tie.
+    #[test]
+    fn the_lowest_window_is_the_first_of_equal_medians() {
+        let fy = [5.0, 5.0, 5.0, 1.0, 1.0, 1.0, 1.0, 1.0, 9.0, 9.0];
+        assert_eq!(lowest_window(&fy, 4), (1.0, 2.0));
+    }
+
+    /// The trimmed sd of 0, 1, …, 19: one sample cut at each end (n/20), the sd of the 18
+    /// consecutive integers 1–18 (variance 18·19/12 = 28.5) over 0.7893; below 20 samples
+    /// the plain sd (0–9: variance 10·11/12 = 9.1667).
+    #[test]
+    fn the_trimmed_sd_by_hand() {
+        let mut v: Vec<f64> = (0..20).map(f64::from).collect();
+        assert!((trimmed_sd(&mut v) - 28.5f64.sqrt() / 0.7893).abs() < 1e-12);
+        let mut w: Vec<f64> = (0..10).map(f64::from).collect();
+        assert!((trimmed_sd(&mut w) - (110.0f64 / 12.0).sqrt()).abs() < 1e-12);
+    }
+
+    /// A normal censored at T = 1 N with half the samples zero: σ = T / Φ⁻¹(0.75) =
+    /// 1 / 0.674 490 = 1.482 602 (A&S 26.2.23 within 4.5e-4 of the quantile); no threshold
+    /// (every flight sample zero) is unknown.
+    #[test]
+    fn the_censored_sd_by_hand() {
+        let z = |threshold_n| ZeroThreshold {
+            threshold_n,
+            zero_share: 0.5,
+            flight_samples: 100,
+        };
+        let (sd, source) = censored_sd(&z(Some(1.0)));
+        assert_eq!(source, NoiseSource::Censored);
+        assert!((1.0 / sd - 0.674_490).abs() < 4.5e-4, "{sd}");
+        assert_eq!(censored_sd(&z(None)), (0.0, NoiseSource::Unknown));
+    }
+
+    /// Each input check and its words: unequal lengths, fewer than 10 samples, the first
+    /// value that is not finite (counted through the times, then the forces), time that
+    /// does not increase.
+    #[test]
+    fn each_input_check_by_hand() {
+        let t: Vec<f64> = (0..10).map(f64::from).collect();
+        let f = vec![0.0; 10];
+        let problem = |time: &[f64], fy: &[f64]| match check_input(time, fy) {
+            Err(ContactError::InvalidInput { problem }) => problem,
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(problem(&t[..3], &f[..2]), "3 times but 2 forces");
+        assert_eq!(
+            problem(&t[..9], &f[..9]),
+            "only 9 samples (at least 10 needed)"
+        );
+        let mut bad = f.clone();
+        bad[2] = f64::NAN;
+        assert_eq!(problem(&t, &bad), "value 12 is not finite");
+        let mut back = t.clone();
+        back[5] = 4.0;
+        assert_eq!(problem(&back, &f), "time does not increase after sample 4");
+        assert_eq!(check_input(&t, &f), Ok(()));
+    }
+
+    /// Each option's range at its edges: 0 is allowed where the docs say ≥ 0, refused
+    /// where they say > 0; on must exceed off; contacts count from 1; the baseline must
+    /// be finite.
+    #[test]
+    fn each_option_check_at_its_edges() {
+        let ok = ContactOptions::default();
+        let refused = |o: ContactOptions| match check_options(&o) {
+            Err(ContactError::InvalidOptions { problem }) => problem,
+            other => panic!("{o:?}: {other:?}"),
+        };
+        let with = |f: &dyn Fn(&mut ContactOptions)| {
+            let mut o = ok.clone();
+            f(&mut o);
+            o
+        };
+        for edge in [
+            with(&|o| o.min_contact_s = 0.0),
+            with(&|o| o.min_flight_s = 0.0),
+            with(&|o| o.off_noise_sds = 0.0),
+            with(&|o| o.min_peak_bw = 0.0),
+            with(&|o| o.baseline_n = Some(-5.0)),
+            with(&|o| o.which = Some(1)),
+        ] {
+            assert_eq!(check_options(&edge), Ok(()), "{edge:?}");
+        }
+        let cases: [(&dyn Fn(&mut ContactOptions), &str); 11] = [
+            (&|o| o.min_contact_s = -1e-9, "min_contact_s"),
+            (&|o| o.min_contact_s = f64::INFINITY, "min_contact_s"),
+            (&|o| o.min_flight_s = -1e-9, "min_flight_s"),
+            (&|o| o.min_flight_s = f64::NAN, "min_flight_s"),
+            (&|o| o.floor_n = 0.0, "floor_n"),
+            (&|o| o.floor_n = f64::INFINITY, "floor_n"),
+            (&|o| o.off_noise_sds = -1e-9, "off_noise_sds"),
+            (
+                &|o| o.on_noise_sds = o.off_noise_sds,
+                "off_noise_sds < on_noise_sds",
+            ),
+            (
+                &|o| o.on_noise_sds = f64::INFINITY,
+                "off_noise_sds < on_noise_sds",
+            ),
+            (&|o| o.min_peak_bw = -1e-9, "min_peak_bw"),
+            (&|o| o.baseline_n = Some(f64::NAN), "baseline_n"),
+        ];
+        for (change, words) in cases {
+            let problem = refused(with(change));
+            assert!(problem.contains(words), "{problem}");
+        }
+        assert_eq!(
+            refused(with(&|o| o.which = Some(0))),
+            "contacts are counted from 1"
+        );
+        assert!(refused(with(&|o| o.min_peak_bw = f64::INFINITY)).contains("min_peak_bw"));
+    }
+
     #[test]
     fn each_noise_source_has_its_own_name() {
         assert_eq!(NoiseSource::Flight.name(), "flight");
