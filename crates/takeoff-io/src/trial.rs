@@ -279,3 +279,49 @@ impl Trial {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn trial() -> Trial {
+        Trial {
+            path: PathBuf::from("plate/trial 1.csv"),
+            time_s: vec![0.0, 0.001, 0.002],
+            fx_n: vec![1.0, 2.0, 3.0],
+            fy_n: vec![10.0, 20.0, 30.0],
+            extra: vec![Channel {
+                name: "fz_N".to_string(),
+                values: vec![-1.0, -2.0, -3.0],
+            }],
+            sample_rate_hz: 1000.0,
+            meta: TrialMeta::default(),
+            checksum: String::new(),
+            warnings: Vec::new(),
+        }
+    }
+
+    /// Each column name answers with its own channel (the three required ones, an
+    /// extra by its header name); another name with none.
+    #[test]
+    fn each_channel_by_its_column_name() {
+        let t = trial();
+        assert_eq!(t.channel("time_s"), Some(&[0.0, 0.001, 0.002][..]));
+        assert_eq!(t.channel("fx_N"), Some(&[1.0, 2.0, 3.0][..]));
+        assert_eq!(t.channel("fy_N"), Some(&[10.0, 20.0, 30.0][..]));
+        assert_eq!(t.channel("fz_N"), Some(&[-1.0, -2.0, -3.0][..]));
+        assert_eq!(t.channel("fy_n"), None);
+        assert_eq!((t.len(), t.is_empty()), (3, false));
+    }
+
+    /// A contact that cannot be found names the trial's file (3 samples are too few).
+    #[test]
+    fn a_contact_error_names_the_file() {
+        let e = trial()
+            .detect_contact(&ContactOptions::default())
+            .unwrap_err();
+        let text = e.to_string();
+        assert!(text.contains("trial 1.csv"), "{text}");
+        assert!(text.contains("only 3 samples"), "{text}");
+    }
+}
