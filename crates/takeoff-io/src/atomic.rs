@@ -109,6 +109,27 @@ fn folder_of(path: &Path) -> PathBuf {
 mod tests {
     use super::*;
 
+    /// A temporary name already taken (a leftover of an earlier run of this process id)
+    /// is skipped for the next: the write succeeds, the leftover is left alone, and no
+    /// temporary file of this write remains.
+    #[test]
+    fn a_taken_temporary_name_is_skipped() {
+        let dir = tempfile::tempdir().unwrap();
+        let taken = dir
+            .path()
+            .join(format!(".out.json.{}.0.tmp", std::process::id()));
+        fs::write(&taken, b"leftover").unwrap();
+        let path = dir.path().join("out.json");
+        write_atomic(&path, b"new", false).unwrap();
+        assert_eq!(fs::read(&path).unwrap(), b"new");
+        assert_eq!(fs::read(&taken).unwrap(), b"leftover");
+        let names: Vec<String> = fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(names.len(), 2, "{names:?}");
+    }
+
     #[test]
     fn writes_refuses_and_overwrites() {
         let dir = tempfile::tempdir().unwrap();

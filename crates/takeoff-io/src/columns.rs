@@ -400,6 +400,8 @@ mod tests {
             ("fx=Fx,fy=Fz:BW", "fy=Fz:BW: unknown force unit \"BW\" (body weights: give the factor m·g instead, e.g. *706.3 for 72 kg); use N, kN, daN or lbf, or a factor such as *1000"),
             ("fx=Fx,fy=Fz*k", "fy=Fz*k: \"k\" after '*' is not a number; write the factor as a plain number, e.g. fy=Fz*1000"),
             ("fx=Fx*-1,fy=Fz", "fx=Fx*-1: the factor must be a positive number; flip the sign with a leading '-' instead: fx=-Fx"),
+            // A factor of exactly 0 would zero the channel: not positive either.
+            ("fx=Fx,fy=Fz*0", "fy=Fz*0: the factor must be a positive number; flip the sign with a leading '-' instead: fy=-Fz"),
             ("time=T:min,fx=Fx,fy=Fz", "time=T:min: unknown time unit \"min\"; use s, ms or frame (frame numbers, with the sampling rate given)"),
             ("time=-T,fx=Fx,fy=Fz", "time=-T: time takes no sign or factor; give its unit instead: time=NAME:s, time=NAME:ms or time=NAME:frame"),
             ("time=,fx=Fx,fy=Fz", "time= names no column; write the column's header name after time="),
