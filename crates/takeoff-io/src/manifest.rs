@@ -313,6 +313,22 @@ mod tests {
         parse_manifest(Path::new("squad/manifest.csv"), text.as_bytes())
     }
 
+    /// A number that parses but is not finite (`inf`, `NaN`) is not a number for a
+    /// manifest cell: the error names the file, the line and the column.
+    #[test]
+    fn a_cell_that_is_not_finite_is_refused() {
+        for bad in ["inf", "NaN", "-inf"] {
+            let e = parse(&format!("{HEADER}a1,a/j1.csv,{bad},9.1,-0.35,0.98,62\n")).unwrap_err();
+            assert!(matches!(e, IoError::NotANumber { .. }), "{bad}: {e:?}");
+            let text = e.to_string();
+            assert!(
+                text.contains("manifest.csv") && text.contains("line 2"),
+                "{text}"
+            );
+            assert!(text.contains("mass_kg"), "{text}");
+        }
+    }
+
     #[test]
     fn parses_rows_and_resolves_paths() {
         let m = parse(&format!(

@@ -155,6 +155,39 @@ fn name_or_default(name: &Path) -> &Path {
 mod tests {
     use super::*;
 
+    /// Arrays of one length make a trial with the arrays as given, its name and its
+    /// metadata; a force array of another length is refused, naming the column and both
+    /// lengths.
+    #[test]
+    fn arrays_of_one_length_make_a_trial_and_others_are_refused() {
+        let time_s: Vec<f64> = (0..20).map(|i| f64::from(i) / 1000.0).collect();
+        let fy: Vec<f64> = (0..20).map(|i| 100.0 * f64::from(i)).collect();
+        let arrays = TrialArrays::new("jump07", time_s.clone(), vec![-5.0; 20], fy.clone())
+            .with_touchdown(72.0, [9.6, -0.3], 1.02, 61.0);
+        let t = trial_of_arrays(&arrays).unwrap();
+        assert_eq!(t.path, Path::new("jump07"));
+        assert_eq!((t.time_s.len(), t.fy_n[19], t.fx_n[3]), (20, 1900.0, -5.0));
+        assert!(
+            (t.sample_rate_hz - 1000.0).abs() < 1e-9,
+            "{}",
+            t.sample_rate_hz
+        );
+        assert_eq!(t.meta.mass_kg, Some(72.0));
+        for (short_fx, column) in [(true, "fx_N"), (false, "fy_N")] {
+            let mut bad = arrays.clone();
+            if short_fx {
+                bad.fx_n.pop();
+            } else {
+                bad.fy_n.pop();
+            }
+            let text = trial_of_arrays(&bad).unwrap_err().to_string();
+            assert!(
+                text.contains(&format!("{column} has 19 values but time_s has 20")),
+                "{text}"
+            );
+        }
+    }
+
     #[test]
     fn with_touchdown_sets_the_four_touchdown_values_and_keeps_the_arrays() {
         // Rule: `with_touchdown(mass, [vx, vy], leg, angle)` sets mass_kg,
