@@ -498,6 +498,60 @@ mod tests {
 
     const FULL: &str = r#"{"mass_kg": 75, "touchdown_velocity_m_s": [8.2, -0.1], "leg_length_m": 1.19, "angle_of_attack_deg": 65}"#;
 
+    /// Where each touch-down value came from, one override at a time: vx or vy alone is
+    /// set for its own component only, the whole velocity for both; a C3D value beats the
+    /// sidecar; an override beats the C3D.
+    #[test]
+    fn each_value_source_one_override_at_a_time() {
+        use ValueSource::{C3d, Set, Sidecar};
+        let none = MetaOverrides::default();
+        let c3d = TrialMeta {
+            mass_kg: Some(70.0),
+            ..TrialMeta::default()
+        };
+        let s = sources(&none, &TrialMeta::default());
+        assert_eq!((s.mass_kg, s.vx_m_s, s.vy_m_s), (Sidecar, Sidecar, Sidecar));
+        assert_eq!(sources(&none, &c3d).mass_kg, C3d);
+        let vy_only = MetaOverrides {
+            vy_m_s: Some(-0.2),
+            ..MetaOverrides::default()
+        };
+        let s = sources(&vy_only, &TrialMeta::default());
+        assert_eq!((s.vx_m_s, s.vy_m_s), (Sidecar, Set));
+        let vx_only = MetaOverrides {
+            vx_m_s: Some(9.0),
+            ..MetaOverrides::default()
+        };
+        let s = sources(&vx_only, &TrialMeta::default());
+        assert_eq!((s.vx_m_s, s.vy_m_s), (Set, Sidecar));
+        let mut both = MetaOverrides::default();
+        both.meta.touchdown_velocity_m_s = Some([9.0, -0.2]);
+        both.meta.mass_kg = Some(71.0);
+        let s = sources(&both, &c3d);
+        assert_eq!((s.mass_kg, s.vx_m_s, s.vy_m_s), (Set, Set, Set));
+        assert_eq!((s.leg_length_m, s.angle_of_attack_deg), (Sidecar, Sidecar));
+    }
+
+    /// A C3D trial may be larger than a text trial's limit (256 MiB; C3D's is 1 GiB): a
+    /// 257 MiB `.c3d` (sparse, all zeros) is read as a C3D file and refused for its
+    /// header, not for its size; a `.csv` of the same size is refused as too large.
+    #[test]
+    fn a_c3d_trial_has_its_own_size_limit() {
+        let dir = tempfile::tempdir().unwrap();
+        let size = 257u64 << 20;
+        for (name, too_large) in [("big.c3d", false), ("big.csv", true)] {
+            let path = dir.path().join(name);
+            std::fs::File::create(&path).unwrap().set_len(size).unwrap();
+            let e = read_trial_file(&path, &C3dOptions::default()).unwrap_err();
+            assert_eq!(
+                matches!(e, IoError::TooLarge { .. }),
+                too_large,
+                "{name}: {e}"
+            );
+            std::fs::remove_file(&path).unwrap();
+        }
+    }
+
     /// A 1 kHz record with half-sine contacts of `peak` N over (start, end) s.
     fn contacts_csv(peak: f64, contacts: &[(f64, f64)], total_s: f64) -> String {
         let mut s = String::from("time_s,fx_N,fy_N\n");
