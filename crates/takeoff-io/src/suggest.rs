@@ -120,6 +120,21 @@ mod tests {
         );
     }
 
+    /// Long names allow half the longer name's length in edits: "angle_of_atack" is 5
+    /// edits from "angle_of_attack_deg" (one t, then _deg), within 19 / 2 = 9, and not a
+    /// prefix of it; "legs_lengths_mm" is 3 from "leg_length_m" (an s, an s, an m) within
+    /// 15 / 2 = 7. Past half, nothing: "xxxxx_of_xxxxxx_deg" is 11 edits from
+    /// "angle_of_attack_deg", more than 9.
+    #[test]
+    fn long_names_allow_half_their_length_in_edits() {
+        let keys = ["mass_kg", "leg_length_m", "angle_of_attack_deg"];
+        assert_eq!(name_distance("angle_of_atack", "angle_of_attack_deg"), 5);
+        assert_eq!(closest("angle_of_atack", keys), Some("angle_of_attack_deg"));
+        assert_eq!(name_distance("legs_lengths_mm", "leg_length_m"), 3);
+        assert_eq!(closest("legs_lengths_mm", keys), Some("leg_length_m"));
+        assert_eq!(closest("xxxxx_of_xxxxxx_deg", keys), None);
+    }
+
     #[test]
     fn a_prefix_is_a_suggestion_from_three_characters_on() {
         // By hand: "ang" → "angle_of_attack_deg" is 16 insertions, more than

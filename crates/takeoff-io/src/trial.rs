@@ -312,6 +312,11 @@ mod tests {
         assert_eq!(t.channel("fz_N"), Some(&[-1.0, -2.0, -3.0][..]));
         assert_eq!(t.channel("fy_n"), None);
         assert_eq!((t.len(), t.is_empty()), (3, false));
+        let empty = Trial {
+            time_s: Vec::new(),
+            ..trial()
+        };
+        assert_eq!((empty.len(), empty.is_empty()), (0, true));
     }
 
     /// A contact that cannot be found names the trial's file (3 samples are too few).
