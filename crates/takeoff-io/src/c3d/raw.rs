@@ -900,4 +900,418 @@ mod tests {
             "4464 + 1 × 65536 − 1 + 1 = 70000 frames"
         );
     }
+
+    /// `v` with the low 16 bits of its IEEE pattern set: written little-endian, its first
+    /// two bytes are 0xFF, so that read as SGI/MIPS (big-endian) or as a DEC F-float (whose
+    /// high byte is byte 1) it is a NaN, which `guess_processor` never takes; read as Intel
+    /// it is `v` to 1e-2 relative.
+    fn nan_but_for_intel(v: f32) -> f32 {
+        f32::from_bits(v.to_bits() | 0xFFFF)
+    }
+
+    /// A header block whose Intel reading holds `points` markers (word 2), the scale `scale`
+    /// (bytes 12–15) and the frame rate `rate` (bytes 20–23).
+    fn intel_header(points: u16, scale: f32, rate: f32) -> Vec<u8> {
+        let mut h = vec![0u8; 512];
+        h[2..4].copy_from_slice(&points.to_le_bytes());
+        h[12..16].copy_from_slice(&scale.to_le_bytes());
+        h[20..24].copy_from_slice(&rate.to_le_bytes());
+        h
+    }
+
+    #[test]
+    fn a_guessed_processor_needs_a_scale_between_1e_9_and_1e6_a_rate_below_1e6_and_fewer_than_20000_markers(
+    ) {
+        // Rule: a parameter section naming no processor is read in the first format (Intel,
+        // DEC, SGI/MIPS) in which the header's scale is finite, non-zero, |scale| < 1e6 and
+        // > 1e-9, the frame rate is in [0, 1e6) and the markers are fewer than 20000.
+        // Source: by hand: each header below is plausible as Intel but for one field at
+        // (or just inside) its bound, and its scale or rate is a NaN read as DEC or as
+        // SGI/MIPS (`nan_but_for_intel`): so the guess is Intel when the field is inside,
+        // and none at all when it is at the bound (1e6 and 1e-9 are exact f32 values, the
+        // bounds themselves, excluded).
+        let guess = |points: u16, scale: f32, rate: f32| {
+            guess_processor(&intel_header(points, scale, rate))
+        };
+        let rate = nan_but_for_intel(250.0);
+        let scale = nan_but_for_intel(-1.0);
+        let below = |v: f32| f32::from_bits(v.to_bits() - 1);
+        let above = |v: f32| f32::from_bits(v.to_bits() + 1);
+        assert_eq!(guess(0, scale, rate), Some(Processor::Intel), "the premise");
+        assert_eq!(guess(0, 1e6, rate), None, "|scale| 1e6 is too large");
+        assert_eq!(guess(0, -1e6, rate), None, "|scale| 1e6 is too large");
+        assert_eq!(
+            guess(0, below(1e6), rate),
+            Some(Processor::Intel),
+            "|scale| just below 1e6"
+        );
+        assert_eq!(guess(0, 1e-9, rate), None, "|scale| 1e-9 is too small");
+        assert_eq!(
+            guess(0, above(1e-9), rate),
+            Some(Processor::Intel),
+            "|scale| just above 1e-9"
+        );
+        assert_eq!(guess(0, scale, -5.0), None, "a negative frame rate");
+        assert_eq!(guess(0, scale, 1e6), None, "a frame rate of 1e6");
+        assert_eq!(
+            guess(0, scale, below(1e6)),
+            Some(Processor::Intel),
+            "a frame rate just below 1e6"
+        );
+        assert_eq!(
+            guess(0, scale, 0.0),
+            Some(Processor::Intel),
+            "a frame rate of 0: an analog-only file"
+        );
+        assert_eq!(guess(20000, scale, rate), None, "20000 markers");
+        assert_eq!(
+            guess(19999, scale, rate),
+            Some(Processor::Intel),
+            "19999 markers"
+        );
+    }
+
+    /// The first bytes of a parameter section (Intel) and a group `POINT` (id 1) whose
+    /// record ends at byte 14, followed by `POINT:RATE` = 250.0 (a float, no dimensions)
+    /// from byte 14 to byte 29, the next record's offset pointing at byte 29.
+    fn point_rate_section() -> Vec<u8> {
+        let mut s = vec![0, 0, 1, 0x54];
+        // Group: name length 5, id −1, "POINT", offset 3 (from byte 11 to 14), no description.
+        s.extend([5, 0xFF]);
+        s.extend(b"POINT");
+        s.extend(3u16.to_le_bytes());
+        s.push(0);
+        assert_eq!(s.len(), 14);
+        // Parameter: name length 4, id 1, "RATE", offset 9 (from byte 20 to 29), type 4,
+        // no dimensions, 250.0, no description.
+        s.extend([4, 1]);
+        s.extend(b"RATE");
+        s.extend(9u16.to_le_bytes());
+        s.extend([4, 0]);
+        s.extend(250.0f32.to_le_bytes());
+        s.push(0);
+        assert_eq!(s.len(), 29);
+        s
+    }
+
+    #[test]
+    fn a_record_that_points_at_the_sections_last_byte_ends_the_walk() {
+        // Rule: the walk reads a record only where at least its two leading bytes (name
+        // length, id) lie in the section.
+        // Source: by hand: the section is cut one byte after POINT:RATE, whose offset
+        // points at byte 29, the section's last (length 30): one byte is no record, so the
+        // walk ends there with POINT:RATE read (reading byte 30 would panic).
+        let mut s = point_rate_section();
+        s.push(7);
+        let mut notes = Vec::new();
+        let params = walk(&s, 512, Processor::Intel, &mut notes).unwrap();
+        assert_eq!(params.len(), 1);
+        assert_eq!(
+            (params[0].group.as_str(), params[0].name.as_str()),
+            ("POINT", "RATE")
+        );
+        assert_eq!(params[0].data, Data::Float(vec![250.0]));
+        assert_eq!(
+            params[0].data_offset,
+            512 + 24,
+            "the data at byte 24 of a section at 512"
+        );
+        assert!(notes.is_empty(), "{notes:?}");
+    }
+
+    #[test]
+    fn a_record_of_id_0_or_of_no_name_ends_the_walk() {
+        // Rule (C3D User Guide): a record with a name length of 0 or an id of 0 is the
+        // end of the parameter section; nothing after it is read.
+        // Source: by hand: after POINT:RATE a well-formed parameter record "JUNK" (one
+        // float, 1.0) with id 0, or the same record with id 1 and a name length of 0: the
+        // walk stops at it, one parameter read (read on, it would add a second).
+        for (name_len, id) in [(4u8, 0u8), (0, 1)] {
+            let mut s = point_rate_section();
+            s.extend([name_len, id]);
+            s.extend(&b"JUNK"[..usize::from(name_len)]);
+            s.extend(9u16.to_le_bytes());
+            s.extend([4, 0]);
+            s.extend(1.0f32.to_le_bytes());
+            s.push(0);
+            s.extend([0, 0]);
+            let mut notes = Vec::new();
+            let params = walk(&s, 512, Processor::Intel, &mut notes).unwrap();
+            assert_eq!(
+                params.len(),
+                1,
+                "name length {name_len}, id {id}: the end of the section"
+            );
+            assert!(notes.is_empty(), "{notes:?}");
+        }
+    }
+
+    #[test]
+    fn a_record_that_runs_past_the_section_is_noted_at_its_byte_in_the_file() {
+        // Rule: a record that runs past the section ends the walk; the parameters before
+        // it are kept, and the note names the record's byte in the file (section start +
+        // index).
+        // Source: by hand: after POINT:RATE (bytes 14–28) a record at byte 29 declaring 10
+        // floats (40 bytes) with only 4 present: damaged at 512 + 29 = 541.
+        let mut s = point_rate_section();
+        s.extend([4, 1]);
+        s.extend(b"BAD!");
+        s.extend(50u16.to_le_bytes());
+        s.extend([4, 1, 10]);
+        s.extend(1.0f32.to_le_bytes());
+        let mut notes = Vec::new();
+        let params = walk(&s, 512, Processor::Intel, &mut notes).unwrap();
+        assert_eq!(params.len(), 1, "POINT:RATE, before the damage, is kept");
+        assert_eq!(
+            notes,
+            vec![
+                "the parameter section is damaged at byte 541: the parameters before it were read"
+                    .to_string()
+            ]
+        );
+    }
+
+    #[test]
+    fn the_data_section_starts_where_the_header_says_else_at_point_data_start() {
+        // Rule: the data section's first block is the header's word 9 when it is not 0,
+        // else POINT:DATA_START, else 0 (unknown).
+        // Source: by hand: header 3 with DATA_START 7: 3; header 0 with DATA_START 7: 7;
+        // header 0 without: 0.
+        let with = |block: u16, params: Vec<Param>| {
+            let mut h = header(0, 0, 1, 100.0);
+            h.data_block = block;
+            raw_of(h, params).data_block()
+        };
+        let start = || vec![param("POINT", "DATA_START", &[], Data::Int(vec![7]))];
+        assert_eq!(with(3, start()), 3, "the header's word 9 first");
+        assert_eq!(with(0, start()), 7, "word 9 is 0: POINT:DATA_START");
+        assert_eq!(with(0, Vec::new()), 0, "neither");
+    }
+
+    #[test]
+    fn frame_counts_from_the_parameters_beyond_the_headers() {
+        // Rule: the frames are the most of the header's (last − first + 1), POINT:FRAMES
+        // (16-bit unsigned, or a finite float ≥ 0), POINT:LONG_FRAMES and TRIAL's
+        // ACTUAL_END_FIELD − ACTUAL_START_FIELD + 1 (one word each, or two: low + high ×
+        // 65536) when the end is not before the start.
+        // Source: by hand, header frames 1 to 10 (10 frames) unless said.
+        let frames =
+            |last: u16, params: Vec<Param>| raw_of(header(0, 0, last, 100.0), params).frames();
+        let p = |group: &str, name: &str, data: Data| param(group, name, &[], data);
+        assert_eq!(
+            frames(
+                10,
+                vec![p("POINT", "FRAMES", Data::Float(vec![f32::INFINITY]))]
+            ),
+            10,
+            "an infinite POINT:FRAMES is no count"
+        );
+        assert_eq!(
+            frames(
+                10,
+                vec![p("POINT", "FRAMES", Data::Int(vec![40000u16 as i16]))]
+            ),
+            40_000,
+            "POINT:FRAMES 40000 stored as a 16-bit word (−25536 signed) is unsigned"
+        );
+        assert_eq!(
+            frames(
+                10,
+                vec![p("POINT", "LONG_FRAMES", Data::Float(vec![70000.0]))]
+            ),
+            70_000,
+            "POINT:LONG_FRAMES 70000"
+        );
+        let trial = |start: Vec<i16>, end: Vec<i16>| {
+            vec![
+                p("TRIAL", "ACTUAL_START_FIELD", Data::Int(start)),
+                p("TRIAL", "ACTUAL_END_FIELD", Data::Int(end)),
+            ]
+        };
+        assert_eq!(
+            frames(10, trial(vec![1], vec![200])),
+            200,
+            "single-word fields 1 to 200: 200 frames"
+        );
+        assert_eq!(
+            frames(0, trial(vec![5], vec![5])),
+            1,
+            "fields 5 to 5 are one frame (the header's frames 1 to 0 are none)"
+        );
+        assert_eq!(
+            frames(0, trial(vec![6], vec![5])),
+            0,
+            "an end before the start counts nothing"
+        );
+    }
+
+    #[test]
+    fn a_frame_rate_must_be_finite_and_above_0() {
+        // Rule: the frame rate is the header's if finite and > 0, else POINT:RATE if finite
+        // and > 0, else 0 (none).
+        // Source: by hand.
+        let rate = |header_rate: f32, point_rate: Option<f32>| {
+            let params = point_rate
+                .map(|r| vec![param("POINT", "RATE", &[], Data::Float(vec![r]))])
+                .unwrap_or_default();
+            raw_of(header(0, 0, 1, header_rate), params).frame_rate()
+        };
+        assert_eq!(
+            rate(-100.0, Some(250.0)),
+            250.0,
+            "a negative header rate: POINT:RATE"
+        );
+        assert_eq!(
+            rate(f32::INFINITY, Some(250.0)),
+            250.0,
+            "an infinite header rate"
+        );
+        assert_eq!(
+            rate(0.0, Some(-100.0)),
+            0.0,
+            "a negative POINT:RATE is no rate"
+        );
+        assert_eq!(rate(0.0, Some(f32::INFINITY)), 0.0, "nor an infinite one");
+        assert_eq!(rate(0.0, Some(0.0)), 0.0);
+        assert_eq!(rate(0.0, None), 0.0);
+        assert_eq!(rate(120.0, Some(250.0)), 120.0, "the header's first");
+    }
+
+    #[test]
+    fn a_scale_of_0_is_an_integer_file() {
+        // Rule (C3D User Guide): the data are floats only when the header's scale is
+        // negative; a scale of 0 (written by some analog-only exporters) is an integer file
+        // of 2-byte words.
+        let mut h = header(0, 0, 1, 100.0);
+        h.scale = 0.0;
+        let raw = raw_of(h, Vec::new());
+        assert!(!raw.is_float());
+        assert_eq!(raw.word(), 2);
+    }
+
+    #[test]
+    fn strings_of_width_0_are_none() {
+        // Rule: a character parameter's strings are dims[0] characters wide; a width of 0
+        // gives no strings (and never a zero-width split, which would panic).
+        let p = param("ANALOG", "UNITS", &[0, 2], Data::Char(b"Nmm ".to_vec()));
+        assert_eq!(p.strings(), Some(Vec::new()));
+        let p = param(
+            "ANALOG",
+            "UNITS",
+            &[4, 2],
+            Data::Char(b"Nmm\0 V  ".to_vec()),
+        );
+        assert_eq!(
+            p.strings(),
+            Some(vec!["Nmm".to_string(), "V".to_string()]),
+            "padding of spaces and NULs is trimmed"
+        );
+    }
+
+    #[test]
+    fn a_negative_analog_rate_is_kept_where_nothing_can_replace_it() {
+        // Rule: ANALOG:RATE ≤ 0 is replaced by frame rate × samples per channel per frame,
+        // but only when both are known; otherwise it is kept as it is (and refused later,
+        // naming its value).
+        // Source: by hand: ANALOG:RATE −5 with 2 samples a frame but a frame rate of 0:
+        // −5 Hz (not 0 × 2 = 0); with a frame rate of 100 but no analog channel: −5 Hz
+        // (not 100 × 0 = 0); with both, 100 × 2 = 200 Hz.
+        let rate = |frame_rate: f32, used: i16| {
+            let analog = if used == 0 { 0 } else { 2 };
+            let raw = raw_of(
+                header(0, analog, 2, frame_rate),
+                vec![
+                    param("ANALOG", "USED", &[], Data::Int(vec![used])),
+                    param("ANALOG", "RATE", &[], Data::Float(vec![-5.0])),
+                ],
+            );
+            read_frames(Path::new("r.c3d"), &raw, &words(&[1.0; 4]))
+                .unwrap()
+                .analog_rate_hz
+        };
+        assert_eq!(rate(0.0, 1), -5.0, "no frame rate to derive one from");
+        assert_eq!(rate(100.0, 0), -5.0, "no analog samples per frame");
+        assert_eq!(rate(100.0, 1), 200.0, "100 Hz × 2 samples a frame");
+    }
+
+    #[test]
+    fn frames_without_any_data_are_not_a_truncated_file() {
+        // Rule: a file is cut short only when its frames hold data; frames of 0 bytes (no
+        // markers, no analog samples) are no truncation.
+        // Source: by hand: frames 1 to 10, no markers, no analog samples, no data bytes.
+        let raw = raw_of(
+            header(0, 0, 10, 100.0),
+            vec![param("ANALOG", "USED", &[], Data::Int(vec![0]))],
+        );
+        let f = read_frames(Path::new("empty.c3d"), &raw, &[]).unwrap();
+        assert_eq!(f.frames_expected, 10);
+        assert!(f.analog.is_empty());
+    }
+
+    #[test]
+    fn analog_samples_per_frame_must_be_a_multiple_of_the_channels() {
+        // Rule: the header's analog samples per frame are channels × samples per channel.
+        // Source: by hand: 12 samples a frame for ANALOG:USED 5 is not a whole number.
+        let raw = raw_of(
+            header(0, 12, 1, 100.0),
+            vec![param("ANALOG", "USED", &[], Data::Int(vec![5]))],
+        );
+        let err = read_frames(Path::new("m.c3d"), &raw, &[0; 48]).unwrap_err();
+        assert!(
+            err.to_string().contains(
+                "the header has 12 analog samples per frame, which is not a multiple of the 5 channels of ANALOG:USED"
+            ),
+            "{err}"
+        );
+    }
+
+    /// A header block (Intel key) placing the parameters in `block`.
+    fn header_block(block: u8) -> Vec<u8> {
+        let mut h = vec![0u8; 512];
+        h[0] = block;
+        h[1] = 0x50;
+        h
+    }
+
+    #[test]
+    fn a_file_must_hold_its_header_and_its_first_parameter_block() {
+        // Rule: a C3D file holds at least its header block (512 bytes) and the first block
+        // of its parameter section (512 bytes at 512 × (block − 1)); parameters start in
+        // block 2 or later.
+        // Source: by hand: 511 bytes: the header needs 512; the header alone (512 bytes)
+        // or cut at 1023: the parameter section of block 2 needs 1024 bytes; block 1 is
+        // the header's own.
+        let cut = |bytes: &[u8]| match parse(Path::new("c.c3d"), bytes).unwrap_err() {
+            IoError::C3dTruncated {
+                what,
+                expected_bytes,
+                found_bytes,
+                ..
+            } => (what, expected_bytes, found_bytes),
+            other => panic!("{other}"),
+        };
+        let mut bytes = header_block(2);
+        assert_eq!(
+            cut(&bytes[..511]),
+            ("the header block".to_string(), 512, 511)
+        );
+        assert_eq!(
+            cut(&bytes),
+            ("the parameter section".to_string(), 1024, 512),
+            "a header without parameters"
+        );
+        bytes.resize(1023, 0);
+        assert_eq!(
+            cut(&bytes),
+            ("the parameter section".to_string(), 1024, 1023)
+        );
+        let mut early = header_block(1);
+        early.resize(2048, 0);
+        let err = parse(Path::new("c.c3d"), &early).unwrap_err();
+        assert!(
+            err.to_string()
+                .contains("the header places the parameters in block 1, before block 2"),
+            "{err}"
+        );
+    }
 }

@@ -141,6 +141,14 @@ pub(crate) struct FileLayout {
     /// fewer writes the plates' channels numbered 1 to rows × plates in order,
     /// as some exporters do).
     pub channel_rows: usize,
+    /// `FORCE_PLATFORM:CORNERS` and `ORIGIN` as 16-bit integers (the mm values rounded),
+    /// not floats, as some exporters store them (legal in C3D: any numeric type). Only for
+    /// files in mm (no type-4 plate, whose file is in m).
+    pub geometry_as_int: bool,
+    /// Parameters written after all the others, `(group, name, dims, data)`, so that each
+    /// is the one [`Raw::get`] finds (the last of its name): a parameter the writer does
+    /// not write (a new group is declared for it), or another value for one it writes.
+    pub extra: Vec<(&'static str, &'static str, Vec<u8>, Data)>,
 }
 
 impl Default for FileLayout {
@@ -155,6 +163,8 @@ impl Default for FileLayout {
             other_scale: 1.0,
             unsigned: false,
             channel_rows: 8,
+            geometry_as_int: false,
+            extra: Vec::new(),
         }
     }
 }
@@ -238,6 +248,29 @@ impl Params {
         self.bytes.push(dims.len() as u8);
         self.bytes.extend(dims);
         self.bytes.extend(data);
+        self.bytes.push(0);
+    }
+
+    /// A parameter of any stored type, its data as [`Data`] holds it.
+    fn data(&mut self, id: i8, name: &str, dims: &[u8], data: &Data) {
+        let (ty, bytes): (i8, Vec<u8>) = match data {
+            Data::Char(v) => (-1, v.clone()),
+            Data::Byte(v) => (1, v.clone()),
+            Data::Int(v) => (
+                2,
+                v.iter().flat_map(|&x| self.layout.u16(x as u16)).collect(),
+            ),
+            Data::Float(v) => (4, v.iter().flat_map(|&x| self.layout.f32(x)).collect()),
+        };
+        self.bytes.push(name.len() as u8);
+        self.bytes.push(id as u8);
+        self.bytes.extend(name.as_bytes());
+        let off = 2 + 1 + 1 + dims.len() + bytes.len() + 1;
+        self.bytes.extend(self.layout.u16(off as u16));
+        self.bytes.push(ty as u8);
+        self.bytes.push(dims.len() as u8);
+        self.bytes.extend(dims);
+        self.bytes.extend(bytes);
         self.bytes.push(0);
     }
 
@@ -409,12 +442,19 @@ pub(crate) fn file_bytes(
             .iter()
             .flat_map(|pl| pl.corners.iter().flatten().map(|v| (v * unit) as f32))
             .collect();
-        p.param(3, "CORNERS", &[3, 4, np as u8], Value::Float(corners));
         let origin: Vec<f32> = plates
             .iter()
             .flat_map(|pl| pl.origin.iter().map(|v| (v * unit) as f32))
             .collect();
-        p.param(3, "ORIGIN", &[3, np as u8], Value::Float(origin));
+        let geometry = |v: Vec<f32>| {
+            if layout.geometry_as_int {
+                Value::Int(v.iter().map(|x| x.round() as i16).collect())
+            } else {
+                Value::Float(v)
+            }
+        };
+        p.param(3, "CORNERS", &[3, 4, np as u8], geometry(corners));
+        p.param(3, "ORIGIN", &[3, np as u8], geometry(origin));
         let mut channel = Vec::new();
         let rows = layout.channel_rows;
         if rows < 8 {
@@ -452,6 +492,18 @@ pub(crate) fn file_bytes(
     }
     if let Some(m) = body_mass {
         p.param(4, "BODYMASS", &[], Value::Float(vec![m]));
+    }
+    let mut groups: Vec<&str> = vec!["POINT", "ANALOG", "FORCE_PLATFORM", "PROCESSING"];
+    for (group, name, dims, data) in &layout.extra {
+        let id = match groups.iter().position(|g| g == group) {
+            Some(i) => i + 1,
+            None => {
+                groups.push(group);
+                p.group(groups.len() as i8, group);
+                groups.len()
+            }
+        };
+        p.data(id as i8, name, dims, data);
     }
     let mut params = vec![0u8, 0, 0, 83 + processor_code(layout.processor)];
     params.extend(p.bytes);
