@@ -47,6 +47,8 @@ mod tests_pinned;
 #[cfg(test)]
 mod tests_roundtrip;
 #[cfg(test)]
+mod tests_rules;
+#[cfg(test)]
 mod tests_twin;
 
 use std::path::Path;
