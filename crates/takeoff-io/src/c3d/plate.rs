@@ -217,4 +217,38 @@ mod tests {
             "a plate 100 mm up is as level as on the floor"
         );
     }
+
+    #[test]
+    fn the_origin_is_turned_round_only_when_its_depth_is_positive() {
+        // Rule: ORIGIN (a, b, c) is negated when c > 0 (as ezc3d does), so that the surface
+        // lies at c ≤ 0; with c = 0 (transducer at the surface) or c < 0 it is as stored,
+        // a and b included.
+        // Source: by hand.
+        assert_eq!(surface_offset([0.004, -0.006, 0.0]), [0.004, -0.006, 0.0]);
+        assert_eq!(
+            surface_offset([0.004, -0.006, -0.04]),
+            [0.004, -0.006, -0.04]
+        );
+        assert_eq!(
+            surface_offset([0.004, -0.006, 0.04]),
+            [-0.004, 0.006, -0.04]
+        );
+    }
+
+    #[test]
+    fn the_cop_needs_a_vertical_force_of_at_least_the_threshold() {
+        // Rule: the COP is defined where |Fz| ≥ min_fz (either sign), else None.
+        // Source: by hand: M = (2, −3, 0) N·m at the surface centre (offset 0): the COP is
+        // (−My/Fz, Mx/Fz) = (0.3, 0.2) m for Fz = 10 N, (−0.3, −0.2) for −10 N.
+        let m = [2.0, -3.0, 0.0];
+        assert_eq!(
+            cop_plate([0.0, 0.0, 10.0], m, [0.0; 3], 10.0),
+            Some([0.3, 0.2, 0.0])
+        );
+        assert_eq!(
+            cop_plate([0.0, 0.0, -10.0], m, [0.0; 3], 10.0),
+            Some([-0.3, -0.2, 0.0])
+        );
+        assert_eq!(cop_plate([0.0, 0.0, 9.99], m, [0.0; 3], 10.0), None);
+    }
 }

@@ -981,3 +981,68 @@ fn the_vertical_impulse_is_the_sum_of_the_up_forces_times_the_sample_interval() 
     };
     assert!((vertical_impulse(&lab, 1000.0) - 6.0).abs() < 1e-12);
 }
+
+#[test]
+fn type_1_cop_channels_in_cm_or_m_are_read_in_their_own_unit() {
+    // Rule: a type-1 plate's COP channels (4 and 5) are in their own ANALOG:UNITS (mm,
+    // cm or m), whatever POINT:UNITS says (mm here).
+    // Source: by hand: the take-off plate's COP channels (10 and 11) hold mm; read with
+    // ANALOG:SCALE 0.1 they are cm, with 0.001 m (the same position, other numbers), and
+    // labelled so the COP is the mm file's to the f32 rounding of the scale (< 1e-6 m);
+    // read as N·(POINT:UNITS) or as mm they would be 10 or 1000 times too near the centre.
+    let plates = two_plates(RATE, 1.0, 1);
+    let layout = |extra| FileLayout {
+        extra,
+        ..FileLayout::default()
+    };
+    let mm = read(
+        &file_bytes(&layout(Vec::new()), RATE, &plates, None, true, 4),
+        &plate(2),
+    )
+    .unwrap();
+    for (unit, scale) in [("cm", 0.1f32), ("m", 0.001)] {
+        let mut scales = vec![1.0f32; 12];
+        scales[9..11].copy_from_slice(&[scale; 2]);
+        let units: Vec<u8> = [
+            "N", "N", "N", "mm", "mm", "Nmm", "N", "N", "N", unit, unit, "Nmm",
+        ]
+        .into_iter()
+        .flat_map(|u| format!("{u:4}").into_bytes())
+        .collect();
+        let extra = vec![
+            ("ANALOG", "SCALE", vec![12], Data::Float(scales)),
+            ("ANALOG", "UNITS", vec![4, 12], Data::Char(units)),
+        ];
+        let t = read(
+            &file_bytes(&layout(extra), RATE, &plates, None, true, 4),
+            &plate(2),
+        )
+        .unwrap();
+        assert_eq!(t.fy_n, mm.fy_n, "{unit}");
+        for name in ["cop_x_m", "cop_z_m"] {
+            let worst = t
+                .channel(name)
+                .unwrap()
+                .iter()
+                .zip(mm.channel(name).unwrap())
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            assert!(worst < 1e-6, "{unit}: {name} {worst} m from the mm file");
+        }
+    }
+}
+
+#[test]
+fn a_channel_table_in_order_only_in_part_is_not_repaired() {
+    // Rule: the in-order repair needs every value of the table's rows × plates to be
+    // 1, 2, 3, …
+    // Source: by hand: a 4-row table for 2 plates (8 values) reading 1 to 6, then 9, 10:
+    // the seventh is 9, not 7: no repair, the table as it is (the first 4 + 2 = 6 values
+    // alone would look in order).
+    let short = fp("CHANNEL", &[4, 2], Data::Int(vec![1, 2, 3, 4, 5, 6, 9, 10]));
+    let (plates, note) = describe(&plates_raw(vec![short], &[])).unwrap();
+    assert_eq!(note, None);
+    assert_eq!(
+        (plates[0].channels.clone(), plates[1].channels.clone()),
+        (vec![1, 2, 3, 4], vec![5, 6, 9, 10])
+    );
+}
