@@ -144,7 +144,6 @@ pub fn c3d_contents(path: &Path, bytes: &[u8]) -> Result<C3dContents, IoError> {
         .get("ANALOG", "LABELS")
         .and_then(super::raw::Param::strings)
         .unwrap_or_default();
-    let usable_rate = rate > 0.0 && rate.is_finite();
     let layout_err = Layout::of(path, &opened).err();
     let plates = opened
         .plates
@@ -161,7 +160,9 @@ pub fn c3d_contents(path: &Path, bytes: &[u8]) -> Result<C3dContents, IoError> {
                     reason: without_path(path, &e),
                 },
                 (None, Ok(lab)) => {
-                    let sign = if usable_rate && vertical_impulse(&lab, rate) < 0.0 {
+                    // Layout::of has checked the rate (10 Hz to 200 kHz): the impulse's
+                    // sign is defined.
+                    let sign = if vertical_impulse(&lab, rate) < 0.0 {
                         -1.0
                     } else {
                         1.0

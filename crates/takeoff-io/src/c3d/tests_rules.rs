@@ -1046,3 +1046,40 @@ fn a_channel_table_in_order_only_in_part_is_not_repaired() {
         (vec![1, 2, 3, 4], vec![5, 6, 9, 10])
     );
 }
+
+#[test]
+fn a_converted_plate_reports_its_number_samples_peak_and_contact() {
+    // Rule: `convert_c3d_plate` writes the chosen plate as a CSV and reports it: its
+    // number (from 1) and type, the samples and rate, the largest vertical force on the
+    // athlete and the contact; an existing CSV is replaced only when allowed.
+    // Source: by hand: two_plates at 1 kHz: 252 samples, the take-off on plate 2 (the
+    // largest impulse), a half sine peaking at 2400 N (its sample at 125 ms is the top,
+    // exact in f32) over the 150 ms from 50 ms.
+    let dir = tempfile::tempdir().unwrap();
+    let c3d = dir.path().join("jump.c3d");
+    std::fs::write(&c3d, two_plate_bytes(Vec::new())).unwrap();
+    let out = dir.path().join("jump.csv");
+    let done = convert_c3d_plate(&c3d, &C3dOptions::default(), &out, false).unwrap();
+    assert_eq!((done.plate, done.plate_type), (2, 2));
+    assert_eq!((done.samples, done.rate_hz), (252, RATE));
+    assert!(
+        (done.peak_vertical_n - 2400.0).abs() < 1e-3,
+        "{}",
+        done.peak_vertical_n
+    );
+    let [on, off] = done.contact_s.expect("a contact");
+    assert!((off - on - 0.15).abs() < 2e-3, "{on} to {off} s");
+    assert_eq!(done.no_contact, None);
+    assert!(
+        done.source
+            .contains("plate 2 of 2 (TYPE 2, the largest vertical impulse)"),
+        "{}",
+        done.source
+    );
+    let csv = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 252, "a header and every sample");
+    let err = convert_c3d_plate(&c3d, &plate(2), &out, false).unwrap_err();
+    assert!(matches!(err, IoError::AlreadyExists { .. }), "{err}");
+    let again = convert_c3d_plate(&c3d, &plate(2), &out, true).unwrap();
+    assert_eq!(again.plate, 2, "replaced when allowed");
+}
