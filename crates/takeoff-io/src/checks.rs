@@ -140,7 +140,7 @@ pub fn find_impossible_force(
         for (i, &v) in values.iter().enumerate() {
             if v.abs() > ceiling {
                 let bw = weight_n
-                    .filter(|w| *w > 0.0)
+                    .filter(|w| w.is_finite() && *w > 0.0)
                     .map(|w| format!(" {} body weights,", force_words(v / w)))
                     .unwrap_or_default();
                 return Some(ImpossibleSample {
@@ -1147,5 +1147,605 @@ mod tests {
             matches!(w, TrialWarning::C3dMass { plate_kg, .. } if (plate_kg - 700.5 / G).abs() < 1e-9),
             "the plate weighs 700.5 / 9.80665 = 71.43 kg: {w:?}"
         );
+    }
+
+    /// Boundaries and arms of the checks, each with a hand-computed consequence.
+    mod thresholds {
+        use super::*;
+        use crate::contact::NoiseSource;
+        use crate::meta::TrialMeta;
+        use std::path::PathBuf;
+
+        /// A mass whose weight m·g is exactly 640 N in f64 (asserted where used): 5% of it
+        /// is exactly 32 N, 20% exactly 128 N.
+        const M640: f64 = 65.261_837_630_587_41;
+
+        /// A trial at 1 kHz (sample i at i ms) with these forces.
+        fn trial(fx: &[f64], fy: &[f64]) -> Trial {
+            assert_eq!(fx.len(), fy.len());
+            Trial {
+                path: PathBuf::from("jump07.csv"),
+                time_s: (0..fx.len()).map(|i| i as f64 / 1000.0).collect(),
+                fx_n: fx.to_vec(),
+                fy_n: fy.to_vec(),
+                extra: Vec::new(),
+                sample_rate_hz: 1000.0,
+                meta: TrialMeta::default(),
+                checksum: String::new(),
+                warnings: Vec::new(),
+            }
+        }
+
+        /// `fy` with fx all zero.
+        fn vertical(fy: &[f64]) -> Trial {
+            trial(&vec![0.0; fy.len()], fy)
+        }
+
+        #[test]
+        fn the_weight_of_m640_is_exactly_640_n() {
+            // The premise of the tests below that use M640.
+            assert_eq!(M640 * G, 640.0);
+            assert_eq!(REVERSED_FX_MIN_BW * (M640 * G), 32.0);
+            assert_eq!(MIN_PEAK_BW * (M640 * G), 128.0);
+        }
+
+        #[test]
+        fn a_forward_first_half_at_exactly_five_percent_of_body_weight_is_no_warning() {
+            // Rule: check_braking warns when the first half's mean forward force is above
+            // REVERSED_FX_MIN_BW (5%) of the body weight, strictly.
+            // Source: by hand: M640 weighs 640 N, 5% is 32 N (exact). Contact 0..=7: mid =
+            // 0 + 8 / 2 = 4; the first half is four samples of 32 N (sum 128, mean 32
+            // exactly), the second four of −100 N. At 32 N: not above, nothing; at 32.5 N
+            // (sum 130, mean 32.5): above, and the warning carries both means.
+            let at = |early: f64| {
+                let mut fx = vec![early; 4];
+                fx.extend([-100.0; 4]);
+                check_braking(&trial(&fx, &[0.0; 8]), 0, 7, M640)
+            };
+            assert_eq!(
+                at(32.0),
+                None,
+                "a mean of exactly 5% of the weight (32 N of 640 N) is not above it"
+            );
+            assert_eq!(
+                at(32.5),
+                Some(TrialWarning::ReversedFx {
+                    early_mean_n: 32.5,
+                    late_mean_n: -100.0
+                }),
+                "32.5 N is above 5% of 640 N"
+            );
+        }
+
+        #[test]
+        fn a_first_half_that_pushes_exactly_as_much_as_the_second_is_not_reversed() {
+            // Rule: the first half must push forward more than the second, strictly.
+            // Source: by hand: 8 samples of 100 N (70 kg: 5% BW = 34.3 N, well below):
+            // early = late = 100: no warning. 100 then 99: early 100 > late 99: a warning.
+            let fx = [100.0; 8];
+            assert_eq!(check_braking(&trial(&fx, &[0.0; 8]), 0, 7, 70.0), None);
+            let fx = [100.0, 100.0, 100.0, 100.0, 99.0, 99.0, 99.0, 99.0];
+            assert_eq!(
+                check_braking(&trial(&fx, &[0.0; 8]), 0, 7, 70.0),
+                Some(TrialWarning::ReversedFx {
+                    early_mean_n: 100.0,
+                    late_mean_n: 99.0
+                })
+            );
+        }
+
+        #[test]
+        fn the_second_half_runs_to_the_contacts_last_sample() {
+            // Rule: the halves are first..mid and mid..=last (the last sample included).
+            // Source: by hand: contact 0..=7, mid 4; fx 300 ×4, then −100, −100, −100, 60:
+            // late mean (−300 + 60) / 4 = −60 (without the last sample it would be −100).
+            let fx = [300.0, 300.0, 300.0, 300.0, -100.0, -100.0, -100.0, 60.0];
+            assert_eq!(
+                check_braking(&trial(&fx, &[0.0; 8]), 0, 7, 70.0),
+                Some(TrialWarning::ReversedFx {
+                    early_mean_n: 300.0,
+                    late_mean_n: -60.0
+                })
+            );
+        }
+
+        #[test]
+        fn a_contact_of_five_samples_is_judged_and_one_of_four_is_not() {
+            // Rule: a contact needs last > first + 3 (five samples or more) for a verdict.
+            // Source: by hand: fx 300, 300, 300, −100, −100, −100. Contact 0..=4: mid =
+            // 0 + 5 / 2 = 2; early (300 + 300) / 2 = 300, late (300 − 100 − 100) / 3 =
+            // 33.3: reversed. Contact 0..=3 (four samples): no verdict, though its halves
+            // (300 and 100) would warn.
+            let fx = [300.0, 300.0, 300.0, -100.0, -100.0, -100.0];
+            let t = trial(&fx, &[0.0; 6]);
+            let w = check_braking(&t, 0, 4, 70.0).expect("five samples are judged");
+            assert_eq!(
+                w,
+                TrialWarning::ReversedFx {
+                    early_mean_n: 300.0,
+                    late_mean_n: 100.0 / 3.0
+                }
+            );
+            assert_eq!(check_braking(&t, 0, 3, 70.0), None, "four samples are too few");
+        }
+
+        #[test]
+        fn a_mass_of_zero_or_below_gives_no_braking_verdict() {
+            // Rule: without a positive mass there is no body weight to compare with.
+            // Source: by hand: 300 N forward then −100 N is reversed for 70 kg; for 0 kg
+            // the threshold would be 0 N and for −70 kg negative: no verdict either way.
+            let t = stance(300.0, -100.0, 1.0);
+            assert!(check_braking(&t, 20, 219, 70.0).is_some());
+            for mass in [0.0, -70.0] {
+                assert_eq!(check_braking(&t, 20, 219, mass), None, "{mass} kg");
+                assert!(check_reversed_fx(&t, 20, 219, mass).is_ok(), "{mass} kg");
+            }
+        }
+
+        #[test]
+        fn the_reversed_axis_is_refused_with_the_fix_for_the_file_kind() {
+            // Rule: the refusal's fix is the direction of travel for a C3D, negating fx_N
+            // otherwise.
+            // Source: by hand: 300 N forward is 0.44 BW of 70 kg, above 0.2 BW.
+            let mut t = stance(300.0, -100.0, 1.0);
+            let fix = |t: &Trial| match check_reversed_fx(t, 20, 219, 70.0) {
+                Err(IoError::ReversedFx { fix, .. }) => fix,
+                other => panic!("{other:?}"),
+            };
+            assert_eq!(
+                fix(&t),
+                "negate fx_N (multiply the column by -1) so that x points in the running direction"
+            );
+            t.path = PathBuf::from("jump07.C3D");
+            assert_eq!(
+                fix(&t),
+                "give the direction of travel the other way round (e.g. --travel=-y for +y), or negate fx_N"
+            );
+        }
+
+        #[test]
+        fn forces_at_exactly_the_ceiling_are_possible() {
+            // Rule: a force is impossible above the ceiling (50 kN, or 100 BW), strictly.
+            // Source: by hand: a smooth 0, 25, 50, 25, 0 kN passes (50 kN is the ceiling);
+            // 50 001 N is above it. With a weight of 400 N the ceiling is 100 × 400 =
+            // 40 000 N: 40 000 passes, 40 001 N is 100.0025 BW ("100.0"), for 400 / g =
+            // 40.79 kg ("40.8").
+            let fx = [0.0; 5];
+            let fy = [0.0, 25_000.0, 50_000.0, 25_000.0, 0.0];
+            assert_eq!(find_impossible_force(&fx, &fy, None), None);
+            let fy = [0.0, 25_000.0, 50_001.0, 25_000.0, 0.0];
+            let bad = find_impossible_force(&fx, &fy, None).expect("above 50 kN");
+            assert_eq!((bad.column, bad.index, bad.value_n), ("fy_N", 2, 50_001.0));
+            assert_eq!(
+                bad.problem,
+                "is above 50 kN: no force plate measures that from a jump (a take-off peaks at 2–15 body weights, a few kN)"
+            );
+            let fy = [0.0, 20_000.0, 40_000.0, 20_000.0, 0.0];
+            assert_eq!(find_impossible_force(&fx, &fy, Some(400.0)), None);
+            let fy = [0.0, 20_000.0, 40_001.0, 20_000.0, 0.0];
+            let bad = find_impossible_force(&fx, &fy, Some(400.0)).expect("above 100 BW");
+            assert_eq!(
+                bad.problem,
+                "is 100.0 body weights, more than 100 body weights (40000 N for 40.8 kg): no force plate measures that from a jump (a take-off peaks at 2–15 body weights, a few kN)"
+            );
+        }
+
+        #[test]
+        fn a_weight_that_is_no_weight_gives_no_body_weights_in_the_words() {
+            // Rule: with a weight that is not positive and finite the ceiling is 50 kN and
+            // the words name no body weights.
+            // Source: by hand: 60 kN between 30 kN samples (no spike) is above 50 kN; 0 N,
+            // −686 N, ∞ and NaN are no weights, so the problem is the plain one.
+            let fx = [0.0; 5];
+            let fy = [0.0, 30_000.0, 60_000.0, 30_000.0, 0.0];
+            for weight in [0.0, -686.0, f64::INFINITY, f64::NAN] {
+                let bad = find_impossible_force(&fx, &fy, Some(weight)).expect("above 50 kN");
+                assert_eq!(
+                    bad.problem,
+                    "is above 50 kN: no force plate measures that from a jump (a take-off peaks at 2–15 body weights, a few kN)",
+                    "weight {weight}"
+                );
+            }
+        }
+
+        #[test]
+        fn a_spike_of_exactly_the_spike_floor_is_checked() {
+            // Rule: samples of at least SPIKE_MIN_N (1000 N) are checked for spikes; smaller
+            // ones, however sharp, are left to the contact detector.
+            // Source: by hand: 1000 N between zeros is more than 50 × 0: a spike; 999 N and
+            // a 3 N blip between zeros are below the floor: none.
+            let spike = |v: f64| {
+                let fy = [0.0, 0.0, v, 0.0, 0.0];
+                find_impossible_force(&[0.0; 5], &fy, None)
+            };
+            let bad = spike(1000.0).expect("1000 N is at the spike floor");
+            assert_eq!((bad.column, bad.index, bad.value_n), ("fy_N", 2, 1000.0));
+            assert_eq!(spike(999.0), None);
+            assert_eq!(spike(3.0), None);
+        }
+
+        #[test]
+        fn a_sample_exactly_fifty_times_its_neighbour_is_no_spike() {
+            // Rule: a spike is more than SPIKE_RATIO (50) times its larger neighbour,
+            // strictly; the problem names both neighbours.
+            // Source: by hand: neighbours 40 N before and 30 N after: 50 × 40 = 2000 N
+            // exactly is no spike, 2001 N is.
+            let fy = |v: f64| [0.0, 40.0, v, 30.0, 0.0];
+            assert_eq!(find_impossible_force(&[0.0; 5], &fy(2000.0), None), None);
+            let bad = find_impossible_force(&[0.0; 5], &fy(2001.0), None).expect("a spike");
+            assert_eq!((bad.column, bad.index, bad.value_n), ("fy_N", 2, 2001.0));
+            assert_eq!(
+                bad.problem,
+                "is more than 50 times its neighbours (40.0 N before, 30.0 N after): a single sample no force plate measures (a spike or a transmission error)"
+            );
+        }
+
+        #[test]
+        fn a_spike_at_either_end_of_the_record_names_its_one_neighbour() {
+            // Rule: the first sample has only a neighbour after, the last only one before.
+            // Source: by hand: 3000 N next to 20 N is 150 times it.
+            let bad = find_impossible_force(&[0.0; 4], &[3000.0, 20.0, 0.0, 0.0], None)
+                .expect("a spike at the start");
+            assert_eq!(bad.index, 0);
+            assert!(
+                bad.problem
+                    .contains("(the record's first sample, 20.0 N after)"),
+                "{}",
+                bad.problem
+            );
+            let bad = find_impossible_force(&[0.0; 4], &[0.0, 0.0, 20.0, 3000.0], None)
+                .expect("a spike at the end");
+            assert_eq!(bad.index, 3);
+            assert!(
+                bad.problem
+                    .contains("(20.0 N before, the record's last sample)"),
+                "{}",
+                bad.problem
+            );
+        }
+
+        #[test]
+        fn a_peak_of_exactly_a_fifth_of_body_weight_is_newtons() {
+            // Rule: a peak below MIN_PEAK_BW (0.2) body weights is not newtons; at it, it is.
+            // Source: by hand: M640 weighs 640 N, a fifth is 128 N. A peak of 128 N passes;
+            // 127.5 N (0.19921875 BW, exact) fits neither kN (199 BW) nor BW (127.5 BW):
+            // the plain fix.
+            let t = vertical(&[0.0, 64.0, 128.0, 64.0, 0.0]);
+            assert!(check_force_units_with_mass(&t, M640).is_ok());
+            let t = vertical(&[0.0, 64.0, 127.5, 64.0, 0.0]);
+            match check_force_units_with_mass(&t, M640) {
+                Err(IoError::ForceUnits {
+                    peak, peak_bw, fix, ..
+                }) => {
+                    assert_eq!((peak, peak_bw), (127.5, 0.199_218_75));
+                    assert_eq!(
+                        fix,
+                        "check that the file holds a contact and that the forces are in newtons"
+                    );
+                }
+                other => panic!("{other:?}"),
+            }
+        }
+
+        #[test]
+        fn a_downward_force_of_exactly_a_fifth_of_body_weight_is_the_force_on_the_plate() {
+            // Rule: a record that reaches MIN_PEAK_BW (0.2) body weights downwards, but not
+            // upwards, has the plate's sign convention.
+            // Source: by hand: M640 weighs 640 N: −128 N is 0.2 BW downwards, the peak 0 N.
+            // At −127.5 N it is too small for that: not the sign but the unit (and no unit
+            // fits: 127.5 kN would be 199 BW).
+            let t = vertical(&[0.0, -64.0, -128.0, -64.0, 0.0]);
+            match check_force_units_with_mass(&t, M640) {
+                Err(IoError::ForceSign {
+                    extreme_n,
+                    extreme_bw,
+                    peak_n,
+                    mass_kg,
+                    ..
+                }) => {
+                    assert_eq!((extreme_n, extreme_bw, peak_n), (-128.0, 0.2, 0.0));
+                    assert_eq!(mass_kg, M640);
+                }
+                other => panic!("{other:?}"),
+            }
+            let t = vertical(&[0.0, -64.0, -127.5, -64.0, 0.0]);
+            let err = check_force_units_with_mass(&t, M640).unwrap_err();
+            assert!(
+                matches!(&err, IoError::ForceUnits { fix, .. } if fix == "check that the file holds a contact and that the forces are in newtons"),
+                "{err}"
+            );
+        }
+
+        #[test]
+        fn kilonewtons_with_an_undershoot_are_not_called_downwards() {
+            // Rule: "downwards and in kilonewtons" needs the downward extreme to be larger
+            // than the peak, strictly, and plausible as kN.
+            // Source: by hand, 70 kg (686.47 N): a peak of 2.4 (kN: 3.5 BW; BW: 2.4) with
+            // an undershoot of −1.0 (1 kN would be 1.46 BW, plausible, but 1 < 2.4); and
+            // −1.2 against a peak of 1.2 (equal, not larger). Both get the upward fix.
+            for (fy, kn) in [
+                (vec![-1.0, 0.0, 1.2, 2.4, 1.2, 0.0], "2400 N = 3.5"),
+                (vec![-1.2, 0.0, 1.2, 0.0], "1200 N = 1.7"),
+            ] {
+                let err = check_force_units_with_mass(&vertical(&fy), 70.0).unwrap_err();
+                let IoError::ForceUnits { fix, .. } = &err else {
+                    panic!("{err}")
+                };
+                assert!(
+                    fix.starts_with(&format!(
+                        "they look like kilonewtons (× 1000 gives a peak of {kn} body weights) or body weights"
+                    )),
+                    "{fy:?}: {fix}"
+                );
+                assert!(!fix.contains("downwards"), "{fy:?}: {fix}");
+            }
+        }
+
+        #[test]
+        fn a_downward_record_implausible_in_kilonewtons_gets_the_plain_fix() {
+            // Rule: downwards and in kN only when −low × 1000 is a plausible peak.
+            // Source: by hand, 70 kg: −20 is 0.03 BW (not the sign); as kN it would be
+            // 20 000 N = 29 BW, above 15 BW: the plain fix.
+            let t = vertical(&[0.0, -10.0, -20.0, -10.0, 0.0]);
+            let err = check_force_units_with_mass(&t, 70.0).unwrap_err();
+            assert!(
+                matches!(&err, IoError::ForceUnits { fix, .. } if fix == "check that the file holds a contact and that the forces are in newtons"),
+                "{err}"
+            );
+        }
+
+        #[test]
+        fn downward_kilonewtons_carry_the_upward_peak_in_body_weights() {
+            // Rule: the downward-kN error reports the (upward) peak and its body weights.
+            // Source: by hand, 70 kg: peak 0.3, low −2.4 (2400 N = 3.5 BW): peak_bw =
+            // 0.3 / 686.4655.
+            let t = vertical(&[0.3, 0.0, -1.2, -2.4, -1.2, 0.0]);
+            match check_force_units_with_mass(&t, 70.0) {
+                Err(IoError::ForceUnits {
+                    peak, peak_bw, fix, ..
+                }) => {
+                    assert_eq!(peak, 0.3);
+                    assert_eq!(peak_bw, 0.3 / (70.0 * G));
+                    assert!(fix.contains("multiply fy_N by -1000"), "{fix}");
+                }
+                other => panic!("{other:?}"),
+            }
+        }
+
+        #[test]
+        fn no_unit_check_without_a_positive_mass() {
+            // Rule: a mass that is NaN, 0 or negative is no mass: nothing is checked.
+            // Source: by hand: −300 N everywhere would be the sign for 70 kg (0.44 BW).
+            let t = vertical(&[-300.0; 6]);
+            assert!(matches!(
+                check_force_units_with_mass(&t, 70.0),
+                Err(IoError::ForceSign { .. })
+            ));
+            for mass in [f64::NAN, 0.0, -70.0] {
+                assert!(check_force_units_with_mass(&t, mass).is_ok(), "{mass}");
+            }
+        }
+
+        #[test]
+        fn the_checks_with_mass_run_only_for_a_plausible_mass() {
+            // Rule: check_with_mass checks units and ceiling only for a mass within
+            // limits::MASS_KG (20–200 kg, inclusive).
+            // Source: by hand: a peak of 2.4 is kN for any mass in range; out of range
+            // (10, 250 kg) or absent, nothing is checked.
+            let mut t = vertical(&[0.0, 1.2, 2.4, 1.2, 0.0]);
+            for mass in [20.0, 70.0, 200.0] {
+                t.meta.mass_kg = Some(mass);
+                assert!(
+                    matches!(check_with_mass(&t), Err(IoError::ForceUnits { .. })),
+                    "{mass} kg"
+                );
+            }
+            for mass in [Some(10.0), Some(250.0), None] {
+                t.meta.mass_kg = mass;
+                assert!(check_with_mass(&t).is_ok(), "{mass:?}");
+            }
+            // The ceiling too: 60 kN is above 100 BW of 40 kg (39 227 N).
+            let mut t = vertical(&[0.0, 30_000.0, 60_000.0, 30_000.0, 0.0]);
+            t.meta.mass_kg = Some(40.0);
+            assert!(matches!(
+                check_with_mass(&t),
+                Err(IoError::ImpossibleForce { .. })
+            ));
+        }
+
+        #[test]
+        fn the_force_ceiling_with_a_mass_names_the_sample_and_its_time() {
+            // Rule: check_force_ceiling uses 100 BW of the mass, and names the sample by
+            // its number (from 1) and time; no positive finite mass, no check.
+            // Source: by hand: 100 BW of 70 kg is 68 646 N, of 40 kg 39 227 N; 60 kN is
+            // sample 3 (index 2), at 2 ms.
+            let t = vertical(&[0.0, 30_000.0, 60_000.0, 30_000.0, 0.0]);
+            assert!(check_force_ceiling(&t, 70.0).is_ok());
+            match check_force_ceiling(&t, 40.0) {
+                Err(IoError::ImpossibleForce {
+                    at, value, time_s, ..
+                }) => {
+                    assert_eq!(at.column.as_deref(), Some("fy_N, sample 3"));
+                    assert_eq!(at.path, PathBuf::from("jump07.csv"));
+                    assert_eq!((value.as_str(), time_s), ("60000.0", 0.002));
+                }
+                other => panic!("{other:?}"),
+            }
+            for mass in [0.0, -40.0, f64::INFINITY, f64::NAN] {
+                assert!(check_force_ceiling(&t, mass).is_ok(), "{mass}");
+            }
+        }
+
+        /// A contact of the 240-sample `stance` from `touchdown_s` to 0.2185 s.
+        fn contact_from(touchdown_s: f64, cut_at_start: bool) -> Contact {
+            Contact {
+                touchdown_s,
+                takeoff_s: 0.2185,
+                i_touchdown: 20,
+                i_takeoff: 219,
+                threshold_on_n: 50.0,
+                threshold_off_n: 30.0,
+                baseline_n: 0.0,
+                baseline_drift_n: 0.0,
+                noise_sd_n: 1.0,
+                noise_source: NoiseSource::Flight,
+                zero_threshold: None,
+                cut_at_start,
+                cut_at_end: false,
+                window: 0..240,
+                contacts_in_record: 1,
+            }
+        }
+
+        #[test]
+        fn exactly_twenty_ms_of_flight_is_enough() {
+            // Rule: flight shorter than MIN_FLIGHT_S (20 ms) is a warning, strictly.
+            // Source: by hand: the record starts at 0 s; a touch-down at 0.020 s leaves
+            // 0.020 − 0 = 0.020 s exactly: nothing. At 0.0199 s: a warning.
+            let t = stance(-300.0, 100.0, 1.0);
+            assert_eq!(check_flight(&t, &contact_from(0.020, false)), vec![]);
+            assert_eq!(check_flight(&t, &contact_from(0.0199, false)).len(), 1);
+        }
+
+        #[test]
+        fn a_contact_cut_at_the_start_is_at_the_edge() {
+            // Rule: a contact that touches the first sample is ContactAtEdge on that side,
+            // with the edge's time and the contact time, whatever the flight.
+            // Source: by hand: first sample at 0 s; contact 0.0205..0.2185 s = 0.198 s.
+            let t = stance(-300.0, 100.0, 1.0);
+            let w = check_flight(&t, &contact_from(0.0205, true));
+            let [TrialWarning::ContactAtEdge {
+                side,
+                edge_s,
+                contact_time_s,
+            }] = w[..]
+            else {
+                panic!("{w:?}")
+            };
+            assert_eq!((side, edge_s), (FlightSide::Before, 0.0));
+            assert!((contact_time_s - 0.198).abs() < 1e-12, "{contact_time_s}");
+        }
+
+        /// 20 samples 1/16 s apart from `t0` (exact in binary), with these forces.
+        fn coarse(t0: f64, fy: &[f64]) -> (Vec<f64>, Vec<f64>) {
+            let time = (0..fy.len()).map(|i| t0 + i as f64 * 0.0625).collect();
+            (time, fy.to_vec())
+        }
+
+        #[test]
+        fn a_standing_sd_of_exactly_three_percent_of_the_mean_is_not_steady() {
+            // Rule: a standing window's SD must be below STANDING_MAX_CV (3%) of its mean,
+            // strictly.
+            // Source: by hand: the 6-sample window 836, 764, 812, 788, 800, 800 has mean
+            // 4800 / 6 = 800 and deviations ±36, ±12, 0, 0: squares 2 × (1296 + 144) =
+            // 2880, SD √(2880 / 5) = √576 = 24 = 3% of 800 (0.03 × 800 rounds to 24.0,
+            // asserted). Sums of integers are exact. With ±11 instead of ±12 the SD is
+            // √(2834 / 5) = 23.8 < 24: standing, 800 N = 81.58 kg against 55 kg.
+            assert_eq!(STANDING_MAX_CV * 800.0, 24.0);
+            let mut fy = vec![836.0, 764.0, 812.0, 788.0, 800.0, 800.0];
+            fy.resize(20, 0.0);
+            let (time, f) = coarse(0.0, &fy);
+            assert_eq!(
+                check_c3d_mass(&time, &f, 55.0),
+                None,
+                "SD 24 N is exactly 3% of 800 N: not below it, no standing"
+            );
+            fy[2] = 811.0;
+            fy[3] = 789.0;
+            let (time, f) = coarse(0.0, &fy);
+            let w = check_c3d_mass(&time, &f, 55.0).expect("SD 23.8 N < 24 N: standing");
+            assert!(
+                matches!(w, TrialWarning::C3dMass { plate_kg, .. } if plate_kg == 800.0 / G),
+                "{w:?}"
+            );
+        }
+
+        #[test]
+        fn a_record_of_two_samples_can_hold_a_standing_window() {
+            // Rule: two samples are enough when they span the standing window.
+            // Source: by hand: 0 and 0.3125 s: interval 0.3125 s, window
+            // ceil(0.3 / 0.3125) + 1 = 2 samples; 700 N twice (SD 0) is 71.38 kg
+            // against 55 kg. Fewer than two samples: no verdict.
+            let w = check_c3d_mass(&[0.0, 0.3125], &[700.0, 700.0], 55.0)
+                .expect("two samples 0.3125 s apart fill a 2-sample window");
+            assert_eq!(
+                w,
+                TrialWarning::C3dMass {
+                    stored_kg: 55.0,
+                    plate_kg: 700.0 / G,
+                    start_s: 0.0,
+                    duration_s: 0.3125
+                }
+            );
+            assert_eq!(check_c3d_mass(&[0.0], &[700.0], 55.0), None);
+            assert_eq!(check_c3d_mass(&[], &[], 55.0), None);
+        }
+
+        #[test]
+        fn times_that_go_backwards_give_no_standing_verdict() {
+            // Rule: a mean interval that is not positive gives no verdict.
+            // Source: by hand: the 20 coarse times reversed step by −0.0625 s; 700 N
+            // throughout would otherwise be standing at 71.38 kg against 55 kg.
+            let (mut time, fy) = coarse(0.0, &[700.0; 20]);
+            assert!(check_c3d_mass(&time, &fy, 55.0).is_some());
+            time.reverse();
+            assert_eq!(check_c3d_mass(&time, &fy, 55.0), None);
+        }
+
+        #[test]
+        fn a_standing_stretch_inside_the_record_is_found_with_its_times() {
+            // Rule: the steadiest window and the qualifying windows next to it make the
+            // stretch; its mean is the weighing, its first and last samples its times.
+            // Source: by hand: 20 samples 1/16 s apart from t = 10 s (interval
+            // 1.1875 / 19 = 0.0625 s, window 6 samples). Samples 0–3 are 50 N (below half
+            // of 55 kg's weight), 4–11 stand: 702, 700 ×6, 698; then 0 N. Windows 4, 5, 6
+            // qualify, 5 (all 700) is the steadiest; the stretch is samples 4–11: mean
+            // 5600 / 8 = 700 N (71.38 kg), from 10.25 s for 11 × 0.0625 − 4 × 0.0625 =
+            // 0.4375 s.
+            let mut fy = vec![50.0; 4];
+            fy.extend([702.0, 700.0, 700.0, 700.0, 700.0, 700.0, 700.0, 698.0]);
+            fy.resize(20, 0.0);
+            let (time, f) = coarse(10.0, &fy);
+            assert_eq!(
+                check_c3d_mass(&time, &f, 55.0),
+                Some(TrialWarning::C3dMass {
+                    stored_kg: 55.0,
+                    plate_kg: 700.0 / G,
+                    start_s: 10.25,
+                    duration_s: 0.4375
+                })
+            );
+            // Five standing samples (0.25 s) are too short, wherever the record starts.
+            let mut fy = vec![50.0; 4];
+            fy.extend([700.0; 5]);
+            fy.resize(20, 0.0);
+            let (time, f) = coarse(10.0, &fy);
+            assert_eq!(check_c3d_mass(&time, &f, 55.0), None);
+        }
+
+        #[test]
+        fn of_two_standing_stretches_the_steadier_relative_to_its_mean_is_used() {
+            // Rule: the best window has the least SD / mean (not the least SD).
+            // Source: by hand: samples 0–5 alternate 700 ± 10 (SD 10·√1.2 = 10.95 N,
+            // 1.56% of 700), 10–15 alternate 1400 ± 15 (SD 16.43 N, 1.17% of 1400), zeros
+            // between and after. The second is steadier relative to its mean: the plate
+            // weighs 1400 / g = 142.76 kg, from 0.625 s for 0.3125 s.
+            let mut fy = vec![0.0; 20];
+            for i in 0..6 {
+                let sign = if i % 2 == 0 { 1.0 } else { -1.0 };
+                fy[i] = 700.0 + sign * 10.0;
+                fy[10 + i] = 1400.0 + sign * 15.0;
+            }
+            let (time, f) = coarse(0.0, &fy);
+            assert_eq!(
+                check_c3d_mass(&time, &f, 55.0),
+                Some(TrialWarning::C3dMass {
+                    stored_kg: 55.0,
+                    plate_kg: 1400.0 / G,
+                    start_s: 0.625,
+                    duration_s: 0.3125
+                })
+            );
+        }
     }
 }
