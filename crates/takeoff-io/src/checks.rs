@@ -1266,7 +1266,11 @@ mod tests {
                     late_mean_n: 100.0 / 3.0
                 }
             );
-            assert_eq!(check_braking(&t, 0, 3, 70.0), None, "four samples are too few");
+            assert_eq!(
+                check_braking(&t, 0, 3, 70.0),
+                None,
+                "four samples are too few"
+            );
         }
 
         #[test]

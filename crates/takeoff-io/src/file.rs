@@ -372,4 +372,136 @@ mod tests {
         let msg = err.to_string();
         assert!(msg.contains("1 MiB (1048577 bytes)"), "{msg}");
     }
+
+    /// Each role's limit and words, each kind of path, each encoding.
+    mod roles_and_kinds {
+        use super::*;
+
+        #[test]
+        fn the_limits_are_their_stated_sizes() {
+            // Rule: 256 MiB text trial, 1 GiB C3D, 1 MiB sidecar, 16 MiB manifest.
+            assert_eq!(MAX_TEXT_TRIAL_BYTES, 268_435_456);
+            assert_eq!(MAX_C3D_TRIAL_BYTES, 1_073_741_824);
+            assert_eq!(MAX_SIDECAR_BYTES, 1_048_576);
+            assert_eq!(MAX_MANIFEST_BYTES, 16_777_216);
+            assert_eq!(FileRole::TextTrial.limit(), MAX_TEXT_TRIAL_BYTES);
+            assert_eq!(FileRole::C3dTrial.limit(), MAX_C3D_TRIAL_BYTES);
+            assert_eq!(FileRole::Sidecar.limit(), MAX_SIDECAR_BYTES);
+            assert_eq!(FileRole::Manifest.limit(), MAX_MANIFEST_BYTES);
+        }
+
+        #[test]
+        fn each_role_is_named_in_messages() {
+            assert_eq!(FileRole::TextTrial.noun(), "trial file");
+            assert_eq!(FileRole::C3dTrial.noun(), "trial file");
+            assert_eq!(FileRole::Sidecar.noun(), "sidecar");
+            assert_eq!(FileRole::Manifest.noun(), "manifest");
+        }
+
+        #[test]
+        fn what_is_not_a_regular_file_gets_the_fix_for_its_role_and_kind() {
+            // Rule: a sidecar that is no file is to be removed or renamed, whatever it is;
+            // a folder given for a trial or manifest is to be replaced by a file in it;
+            // anything else, saved to a regular file first.
+            let p = Path::new("data/x");
+            let fix = |role, kind| match not_a_file(p, role, kind) {
+                IoError::NotAFile {
+                    role, kind, fix, ..
+                } => (role, kind, fix),
+                other => panic!("{other}"),
+            };
+            assert_eq!(
+                fix(FileRole::Sidecar, "a folder"),
+                (
+                    "sidecar".to_string(),
+                    "a folder".to_string(),
+                    "the sidecar must be a JSON file; remove or rename data/x (or write the metadata into a file of that name)".to_string()
+                )
+            );
+            assert_eq!(
+                fix(FileRole::Manifest, "a folder").2,
+                "give the manifest inside the folder, not the folder itself"
+            );
+            assert_eq!(
+                fix(FileRole::C3dTrial, "a device").2,
+                "save the data to a regular file first and give that (takeoff reads a trial file whole, and a pipe or device may never end)"
+            );
+        }
+
+        #[test]
+        fn a_folder_given_as_a_sidecar_is_to_be_removed_or_renamed() {
+            let dir = tempfile::tempdir().unwrap();
+            let err = read_input(dir.path(), FileRole::Sidecar).unwrap_err();
+            assert!(
+                matches!(&err, IoError::NotAFile { kind, fix, .. } if kind == "a folder" && fix.starts_with("the sidecar must be a JSON file; remove or rename")),
+                "{err}"
+            );
+        }
+
+        #[test]
+        fn each_kind_of_path_is_named() {
+            let dir = tempfile::tempdir().unwrap();
+            let file = dir.path().join("t.csv");
+            std::fs::write(&file, b"x").unwrap();
+            let kind = |p: &Path| not_a_file_kind(&std::fs::metadata(p).unwrap());
+            assert_eq!(kind(&file), None);
+            assert_eq!(kind(dir.path()), Some("a folder"));
+            #[cfg(unix)]
+            assert_eq!(kind(Path::new("/dev/null")), Some("a device"));
+            assert!(exists(&file).is_some_and(|m| m.is_file()));
+            assert!(exists(dir.path()).is_some_and(|m| m.is_dir()));
+            assert!(exists(&dir.path().join("missing.csv")).is_none());
+        }
+
+        #[test]
+        fn a_nul_second_byte_alone_is_binary_not_utf16() {
+            // Rule: little-endian UTF-16 without a mark needs a third of the bytes NUL (and
+            // the second NUL); one NUL is binary data.
+            // Source: by hand: 'a', NUL, then 99 × 'a': 1 NUL of 101 bytes, 3 < 101.
+            let mut bytes = vec![b'a', 0];
+            bytes.extend([b'a'; 99]);
+            let err = check_not_utf16(Path::new("jump07.csv"), &bytes).unwrap_err();
+            assert!(
+                matches!(&err, IoError::Encoding { found, .. } if found == "binary data (it holds NUL bytes)"),
+                "{err}"
+            );
+            let err = check_not_utf16(Path::new("jump07.csv"), &[0xFE, 0xFF, 0, b'a']).unwrap_err();
+            assert!(
+                matches!(&err, IoError::Encoding { found, .. } if found == "UTF-16 (big-endian, with a byte-order mark)"),
+                "{err}"
+            );
+        }
+
+        #[test]
+        fn sizes_from_a_gibibyte_are_named_in_gib() {
+            assert_eq!(size_words(1 << 30), "1 GiB");
+            assert_eq!(size_words((1 << 30) - 1), "1024 MiB");
+            assert_eq!(size_words(3 << 29), "1.5 GiB");
+            assert_eq!(size_words(1 << 20), "1 MiB");
+        }
+
+        #[test]
+        fn a_file_larger_than_its_size_says_is_too_large_once_read() {
+            // Rule: the limit holds for the bytes read, not only the size the file states
+            // (a file that grows; here a /proc file, which states 0 bytes).
+            // Source: /proc/kallsyms states a size of 0 and holds megabytes on Linux;
+            // reading stops at 1 MiB + 1 byte for a sidecar. Where it is absent or small,
+            // there is nothing to check.
+            let path = Path::new("/proc/kallsyms");
+            let Ok(meta) = std::fs::metadata(path) else {
+                return;
+            };
+            let Ok(all) = std::fs::read(path) else {
+                return;
+            };
+            if !meta.is_file() || meta.len() != 0 || (all.len() as u64) < 2 * MAX_SIDECAR_BYTES {
+                return;
+            }
+            let err = read_input(path, FileRole::Sidecar).unwrap_err();
+            assert!(
+                matches!(&err, IoError::TooLarge { size, .. } if size == "1 MiB (1048577 bytes)"),
+                "{err}"
+            );
+        }
+    }
 }

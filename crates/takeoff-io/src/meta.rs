@@ -1104,4 +1104,318 @@ mod tests {
             fix(0.9)
         );
     }
+
+    /// Each key, arm and boundary of the sidecar, `--set` and the plausibility ranges.
+    mod keys_and_ranges {
+        use super::*;
+
+        #[test]
+        fn each_value_source_has_its_serialised_name() {
+            // Rule: as_str is the name serde writes: sidecar, c3d, set.
+            for (source, name) in [
+                (ValueSource::Sidecar, "sidecar"),
+                (ValueSource::C3d, "c3d"),
+                (ValueSource::Set, "set"),
+            ] {
+                assert_eq!(source.as_str(), name);
+                assert_eq!(
+                    serde_json::to_string(&source).unwrap(),
+                    format!("\"{name}\"")
+                );
+            }
+        }
+
+        #[test]
+        fn merged_returns_the_overridden_copy_and_leaves_the_original() {
+            // Rule: merged is merge on a copy.
+            let base = full();
+            let row = TrialMeta {
+                mass_kg: Some(80.0),
+                citation: Some("CC-BY 4.0".into()),
+                ..Default::default()
+            };
+            let out = base.merged(&row);
+            assert_eq!(out.mass_kg, Some(80.0));
+            assert_eq!(out.citation.as_deref(), Some("CC-BY 4.0"));
+            assert_eq!(out.leg_length_m, Some(1.02));
+            assert_eq!(out.jump_distance_m, Some(7.45));
+            assert_eq!(base, full(), "the original is unchanged");
+        }
+
+        #[test]
+        fn every_key_can_be_set_from_text() {
+            // Rule: --set key=value sets each of the nine keys.
+            let mut m = TrialMeta::default();
+            for (key, value) in [
+                ("mass_kg", "72.5"),
+                ("touchdown_velocity_m_s", "9.6,-0.3"),
+                ("leg_length_m", "1.02"),
+                ("angle_of_attack_deg", "61"),
+                ("athlete", "A"),
+                ("trial", "jump07"),
+                ("jump_distance_m", "7.45"),
+                ("source", "synthetic"),
+                ("citation", "CC-BY 4.0"),
+            ] {
+                m.set(key, value).unwrap();
+            }
+            assert_eq!(
+                m,
+                TrialMeta {
+                    citation: Some("CC-BY 4.0".into()),
+                    ..full()
+                }
+            );
+        }
+
+        #[test]
+        fn an_unknown_key_far_from_every_known_one_lists_them() {
+            // Rule: an unknown key gets the closest known key, or else the whole list.
+            let keys = META_KEYS.join(", ");
+            let err = TrialMeta::default().set("qqqqqqqqqq", "1").unwrap_err();
+            assert_eq!(
+                err.to_string(),
+                format!("qqqqqqqqqq=1: unknown key; use one of the known keys: {keys}")
+            );
+            let err = TrialMeta::default().set("mass", "1").unwrap_err();
+            assert_eq!(
+                err.to_string(),
+                format!("mass=1: unknown key; did you mean mass_kg? (known keys: {keys})")
+            );
+        }
+
+        #[test]
+        fn text_that_is_not_a_number_gets_the_fix_for_its_kind() {
+            // Rule: empty → fill in; a decimal comma → a dot; digits with other text →
+            // a plain number without units; no digits → a plain number.
+            // Source: by hand: "abc,def" has a comma but "abc.def" is no number either.
+            assert_eq!(number_fix("  "), "fill in the value or remove the row");
+            assert_eq!(number_fix("12,5"), "use a dot as the decimal separator");
+            assert_eq!(
+                number_fix("1,2,5"),
+                "write a plain number without units or other text, for example 812.5"
+            );
+            assert_eq!(
+                number_fix("72 kg"),
+                "write a plain number without units or other text, for example 812.5"
+            );
+            assert_eq!(
+                number_fix("abc,def"),
+                "write a plain number, for example 812.5"
+            );
+            assert_eq!(number_fix("n/a"), "write a plain number, for example 812.5");
+        }
+
+        #[test]
+        fn the_sidecar_is_beside_the_trial_with_the_json_extension() {
+            assert_eq!(
+                sidecar_path(Path::new("data/jump07.csv")),
+                PathBuf::from("data/jump07.json")
+            );
+            assert_eq!(
+                sidecar_path(Path::new("jump07.c3d")),
+                PathBuf::from("jump07.json")
+            );
+        }
+
+        #[test]
+        fn a_sidecar_written_reads_back_and_is_not_overwritten() {
+            // Rule: write_sidecar writes sidecar_bytes atomically and refuses to replace a
+            // file; read_sidecar reads it back.
+            let dir = tempfile::tempdir().unwrap();
+            let path = dir.path().join("jump07.json");
+            let meta = TrialMeta {
+                citation: Some("CC-BY 4.0".into()),
+                ..full()
+            };
+            write_sidecar(&path, &meta).unwrap();
+            assert_eq!(std::fs::read(&path).unwrap(), sidecar_bytes(&meta));
+            assert_eq!(read_sidecar(&path).unwrap(), meta);
+            assert!(matches!(
+                write_sidecar(&path, &TrialMeta::default()),
+                Err(IoError::AlreadyExists { .. })
+            ));
+            assert_eq!(read_sidecar(&path).unwrap(), meta);
+        }
+
+        #[test]
+        fn a_null_value_of_an_unknown_key_is_still_an_unknown_key() {
+            // Rule: null counts as absent only for a known key.
+            let err = parse_sidecar(p(), br#"{"mass": null}"#).unwrap_err();
+            assert!(
+                matches!(&err, IoError::SidecarUnknownKey { key, .. } if key == "mass"),
+                "{err}"
+            );
+            assert_eq!(
+                parse_sidecar(p(), br#"{"citation": null}"#).unwrap(),
+                TrialMeta::default()
+            );
+        }
+
+        #[test]
+        fn the_text_keys_are_read_and_a_number_there_is_taken_as_text() {
+            // Rule: athlete, trial, source and citation are texts; a number is written as
+            // its JSON text; anything else is a type error.
+            let m = parse_sidecar(
+                p(),
+                br#"{"athlete": 12, "trial": 7.5, "source": "lab", "citation": "CC-BY 4.0"}"#,
+            )
+            .unwrap();
+            assert_eq!(m.athlete.as_deref(), Some("12"));
+            assert_eq!(m.trial.as_deref(), Some("7.5"));
+            assert_eq!(m.source.as_deref(), Some("lab"));
+            assert_eq!(m.citation.as_deref(), Some("CC-BY 4.0"));
+            let err = parse_sidecar(p(), br#"{"citation": true}"#).unwrap_err();
+            assert_eq!(
+                err.to_string(),
+                "jump07.json, key citation: expected a text in quotes, found true; write it as \"citation\": \"...\""
+            );
+        }
+
+        #[test]
+        fn every_number_key_is_read() {
+            let m = parse_sidecar(
+                p(),
+                br#"{"mass_kg": 72.5, "leg_length_m": 1.02, "angle_of_attack_deg": 61, "jump_distance_m": 7.45, "touchdown_velocity_m_s": [9.6, -0.3]}"#,
+            )
+            .unwrap();
+            assert_eq!(
+                m,
+                TrialMeta {
+                    mass_kg: Some(72.5),
+                    leg_length_m: Some(1.02),
+                    angle_of_attack_deg: Some(61.0),
+                    jump_distance_m: Some(7.45),
+                    touchdown_velocity_m_s: Some([9.6, -0.3]),
+                    ..Default::default()
+                }
+            );
+            let err = parse_sidecar(p(), br#"{"leg_length_m": [1]}"#).unwrap_err();
+            assert_eq!(
+                err.to_string(),
+                "jump07.json, key leg_length_m: expected a number in m, found an array of 1 values; write a number in m"
+            );
+        }
+
+        #[test]
+        fn a_non_finite_word_after_a_multibyte_character_is_a_syntax_error() {
+            // Rule: serde_json's error column counts bytes; inside a multi-byte character
+            // it is moved back to the character's start, and the token is read from there.
+            // Source: by hand: in `{"mass_kg": €Infinity}` the value starts with '€' (3
+            // bytes): the token at '€' is empty, so this is a plain syntax error, not
+            // "Infinity is not a JSON number".
+            let err = parse_sidecar(p(), "{\"mass_kg\": \u{20ac}Infinity}".as_bytes()).unwrap_err();
+            assert!(matches!(err, IoError::SidecarSyntax { .. }), "{err}");
+        }
+
+        fn implausible(meta: TrialMeta) -> String {
+            validate_meta(&meta, Path::new("jump07.csv"))
+                .unwrap_err()
+                .to_string()
+        }
+
+        fn ok(meta: TrialMeta) {
+            validate_meta(&meta, Path::new("jump07.csv")).unwrap();
+        }
+
+        #[test]
+        fn a_mass_of_exactly_1000_kg_is_not_called_grams() {
+            // Rule: above 1000 (strictly) a mass looks like grams or newtons.
+            let mass = |m: f64| TrialMeta {
+                mass_kg: Some(m),
+                ..Default::default()
+            };
+            assert_eq!(
+                implausible(mass(1000.0)),
+                "jump07.csv, mass_kg = 1000: outside 20–200 kg; give the athlete's body mass in kg"
+            );
+            assert_eq!(
+                implausible(mass(1000.5)),
+                "jump07.csv, mass_kg = 1000.5: outside 20–200 kg; this looks like grams or newtons: give the body mass in kg"
+            );
+            ok(mass(20.0));
+            ok(mass(200.0));
+        }
+
+        #[test]
+        fn a_touchdown_speed_of_exactly_15_m_s_is_plausible() {
+            // Rule: |v| above limits::MAX_SPEED_M_S (15 m/s), strictly, is implausible; vx
+            // must be above 0.
+            // Source: by hand: [12, −9] has |v| = √(144 + 81) = 15 exactly (asserted);
+            // [12, −9.01] has 15.0072; [0, −3] has vx = 0.
+            let v = |vx: f64, vy: f64| TrialMeta {
+                touchdown_velocity_m_s: Some([vx, vy]),
+                ..Default::default()
+            };
+            assert_eq!(12.0f64.hypot(-9.0), 15.0);
+            ok(v(12.0, -9.0));
+            assert_eq!(
+                implausible(v(12.0, -9.01)),
+                "jump07.csv, touchdown_velocity_m_s = [12, -9.01]: the speed 15.01 m/s is above 15 m/s; give the velocity in m/s (km/h ÷ 3.6)"
+            );
+            assert!(
+                implausible(v(0.0, -3.0)).contains("the horizontal velocity vx is not positive"),
+                "{}",
+                implausible(v(0.0, -3.0))
+            );
+        }
+
+        #[test]
+        fn each_implausible_angle_gets_the_fix_of_its_band() {
+            // Rule: 0 < a < 1.6 radians; 90 < a < 180 measured from the other side; else
+            // the plain fix. 30 and 90 themselves are plausible.
+            let angle = |a: f64| TrialMeta {
+                angle_of_attack_deg: Some(a),
+                ..Default::default()
+            };
+            let plain = "give the angle between the leg and the horizontal in degrees";
+            let other_side = "the angle is measured between the leg and the horizontal ahead of the body; use 180° minus this value";
+            assert_eq!(
+                implausible(angle(20.0)),
+                format!("jump07.csv, angle_of_attack_deg = 20: outside 30–90°; {plain}")
+            );
+            assert!(implausible(angle(179.5)).ends_with(other_side));
+            assert!(
+                implausible(angle(180.0)).ends_with(plain),
+                "{}",
+                implausible(angle(180.0))
+            );
+            assert!(implausible(angle(-10.0)).ends_with(plain));
+            ok(angle(30.0));
+            ok(angle(90.0));
+        }
+
+        #[test]
+        fn a_leg_length_of_exactly_50_is_not_called_millimetres() {
+            // Rule: above 50 (strictly) a leg length looks like mm or cm.
+            let leg = |r: f64| TrialMeta {
+                leg_length_m: Some(r),
+                ..Default::default()
+            };
+            assert_eq!(
+                implausible(leg(50.0)),
+                "jump07.csv, leg_length_m = 50: outside 0.5–1.5 m; give the distance from the centre of gravity to the ball of the foot in m"
+            );
+            assert!(implausible(leg(50.5))
+                .ends_with("this looks like millimetres or centimetres: give the leg length in m"));
+            ok(leg(0.5));
+            ok(leg(1.5));
+        }
+
+        #[test]
+        fn a_jump_distance_is_above_0_and_at_most_10_m() {
+            // Rule: 0 < d ≤ 10 m.
+            let d = |d: f64| TrialMeta {
+                jump_distance_m: Some(d),
+                ..Default::default()
+            };
+            ok(d(10.0));
+            ok(d(0.01));
+            assert_eq!(
+                implausible(d(10.5)),
+                "jump07.csv, jump_distance_m = 10.5: outside 0–10 m; give the measured distance in m"
+            );
+            assert!(implausible(d(0.0)).contains("outside 0–10 m"));
+        }
+    }
 }

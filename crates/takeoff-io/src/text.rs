@@ -737,4 +737,154 @@ mod tests {
             "16 Hz is below 20 Hz: refused as frame numbers read as seconds: {err}"
         );
     }
+
+    /// Each arm and boundary of the separator, the options and the time checks.
+    mod arms {
+        use super::*;
+
+        #[test]
+        fn separators_are_named_in_words() {
+            assert_eq!(Delimiter::Comma.to_string(), "comma");
+            assert_eq!(Delimiter::Tab.to_string(), "tab");
+            assert_eq!(Delimiter::Semicolon.to_string(), "semicolon");
+        }
+
+        #[test]
+        fn a_quoted_semicolon_is_no_separator_and_a_tab_outranks_a_semicolon() {
+            // Rule: a semicolon counts only outside quotes; a tab anywhere outside quotes
+            // makes the separator a tab, even with semicolons.
+            assert_eq!(Delimiter::detect("\"a;b\",fx_N,fy_N"), Delimiter::Comma);
+            assert_eq!(Delimiter::detect("\"a;b\";fx_N"), Delimiter::Semicolon);
+            assert_eq!(Delimiter::detect("a;b\tc"), Delimiter::Tab);
+            assert_eq!(Delimiter::detect("\"a\";\"b\""), Delimiter::Semicolon);
+        }
+
+        #[test]
+        fn a_rate_of_zero_or_infinity_is_refused() {
+            // Rule: the rate must be finite and above 0.
+            let text = table(&["Time", "Fx", "Fy"], "\t", '.', "\n");
+            for (rate, words) in [(0.0, "0"), (f64::INFINITY, "inf"), (f64::NAN, "NaN")] {
+                let err =
+                    read(&text, &mapped("time=Time:frame,fx=Fx,fy=Fy", Some(rate))).unwrap_err();
+                assert_eq!(
+                    err.to_string(),
+                    format!("lab.txt: a sampling rate of {words} Hz; give the rate in Hz as a positive number, e.g. 1000")
+                );
+            }
+        }
+
+        #[test]
+        fn a_rate_with_a_time_column_in_ms_names_the_unit() {
+            let text = table(&["Time", "Fx", "Fy"], "\t", '.', "\n");
+            let err = read(&text, &mapped("time=Time:ms,fx=Fx,fy=Fy", Some(300.0))).unwrap_err();
+            assert_eq!(
+                err.to_string(),
+                "lab.txt: a sampling rate (300 Hz) is given but time=Time is in ms: the file's times give the rate; drop the rate, or write time=NAME:frame if the column counts frames"
+            );
+        }
+
+        #[test]
+        fn blank_lines_before_the_header_count_in_the_line_numbers() {
+            // Rule: line numbers are the file's, blank lines before the header included.
+            // Source: by hand: without them the row at index 3 is line 5 (the test
+            // `a_non_numeric_cell_names_its_line_and_column`); after two blank lines it is
+            // line 7.
+            let text = "\n  \n".to_string()
+                + &table(&["Time", "Fx", "Fz"], "\t", ',', "\n").replacen("\t709,25", "\tn/a", 1);
+            let err = read(&text, &mapped("time=Time,fx=Fx,fy=Fz", None)).unwrap_err();
+            assert_eq!(
+                err.to_string(),
+                "lab.txt line 7, column Fz: \"n/a\" is not a number; write a plain number, for example 812.5"
+            );
+            let t = read(
+                &text.replacen("\tn/a", "\t709,25", 1),
+                &mapped("time=Time,fx=Fx,fy=Fz", None),
+            )
+            .unwrap();
+            assert_eq!((t.len(), t.fy_n[3]), (20, 709.25));
+        }
+
+        #[test]
+        fn plain_times_in_milliseconds_are_refused_as_too_slow() {
+            // Rule: without a mapping, times stepping slower than 20 Hz are milliseconds
+            // written as seconds; 20 Hz itself is a plate's rate.
+            // Source: by hand: times 0, 1, 2, … "s" step by 1 s (1 Hz); 0, 0.05, … step by
+            // 0.05 s: 1 / 0.05 = 20 Hz.
+            let rows = |step: f64| -> String {
+                std::iter::once("time_s,fx_N,fy_N\n".to_string())
+                    .chain((0..=20).map(|k| format!("{},1,{}\n", k as f64 * step, 700 + k)))
+                    .collect()
+            };
+            let err = read(&rows(1.0), &TextOptions::default()).unwrap_err();
+            assert!(matches!(err, IoError::TimeUnits { .. }), "{err}");
+            assert_eq!(
+                err.to_string(),
+                "lab.txt column time_s: the times step by 1 s (1.000 Hz), too slow for a force plate: the times look like milliseconds; divide the times by 1000, or name the column time_ms (read in milliseconds)"
+            );
+            let t = read(&rows(0.05), &TextOptions::default()).unwrap();
+            assert_eq!(t.sample_rate_hz, 20.0);
+        }
+
+        #[test]
+        fn mapped_times_in_ms_that_step_too_slowly_are_named_in_ms() {
+            // Rule: a mapped time column in ms below 20 Hz is taken for frame numbers; the
+            // step is given in ms.
+            // Source: by hand: 0, 100, 200, … ms step by 100 ms: 10 Hz.
+            let text: String = std::iter::once("T\tFx\tFy\n".to_string())
+                .chain((0..15).map(|k| format!("{}\t1\t{}\n", 100 * k, 700 + k)))
+                .collect();
+            let err = read(&text, &mapped("time=T:ms,fx=Fx,fy=Fy", None)).unwrap_err();
+            assert_eq!(
+                err.to_string(),
+                "lab.txt: the times in T step by 100 ms (10.000 Hz), too slow for a force plate; if they are frame numbers, write time=T:frame and give the rate"
+            );
+        }
+
+        #[test]
+        fn the_first_line_is_the_first_that_is_not_blank() {
+            // Rule: (its number from 1, its text without the line end).
+            assert_eq!(
+                first_line(b"\n  \r\nTime\tFx\r\nx"),
+                (3, "Time\tFx".to_string())
+            );
+            assert_eq!(first_line(b"a;b\n"), (1, "a;b".to_string()));
+            assert_eq!(first_line(b"\n\n"), (1, String::new()));
+            assert_eq!(first_line(b""), (1, String::new()));
+        }
+
+        #[test]
+        fn skipping_lines_keeps_what_follows_them() {
+            assert_eq!(skip_lines(b"a\nb\nc", 0), b"a\nb\nc");
+            assert_eq!(skip_lines(b"a\nb\nc", 1), b"b\nc");
+            assert_eq!(skip_lines(b"\n\nc", 2), b"c");
+            assert_eq!(skip_lines(b"a\nb", 5), b"");
+        }
+
+        #[test]
+        fn a_column_is_found_by_its_exact_name_first_then_by_any_case() {
+            let header: Vec<String> = ["fx", "FX", "Time"].map(String::from).to_vec();
+            assert_eq!(find_column(&header, "FX"), Some(1));
+            assert_eq!(find_column(&header, " fx "), Some(0));
+            assert_eq!(find_column(&header, "TIME"), Some(2));
+            assert_eq!(find_column(&header, "fy"), None);
+        }
+
+        #[test]
+        fn the_dialect_is_the_given_separator_or_the_detected_one() {
+            // Rule: a decimal comma wherever the separator is not a comma.
+            let d = dialect(&TextOptions::default(), "a;b", 4);
+            assert_eq!(
+                (d.delimiter, d.decimal_comma, d.header_line),
+                (b';', true, 4)
+            );
+            let d = dialect(&TextOptions::default(), "a,b", 1);
+            assert_eq!((d.delimiter, d.decimal_comma), (b',', false));
+            let given = TextOptions {
+                delimiter: Some(Delimiter::Tab),
+                ..Default::default()
+            };
+            let d = dialect(&given, "a;b", 1);
+            assert_eq!((d.delimiter, d.decimal_comma), (b'\t', true));
+        }
+    }
 }

@@ -907,4 +907,366 @@ mod tests {
             );
         }
     }
+
+    /// Boundaries and arms of the table reader, each with a hand-computed consequence.
+    mod shapes {
+        use super::*;
+
+        /// `parse_table` over `text` with this delimiter (a decimal comma where it is not a
+        /// comma), the header on line `header_line`, the takeoff columns.
+        fn table(text: &str, delimiter: u8, header_line: u64) -> Result<Table, IoError> {
+            let dialect = Dialect {
+                delimiter,
+                decimal_comma: delimiter != b',',
+                header_line,
+            };
+            parse_table(p(), text.as_bytes(), text.as_bytes(), dialect, |h| {
+                resolve_columns(p(), h).map(Resolved::takeoff)
+            })
+        }
+
+        fn ragged_fix(err: IoError) -> (usize, usize, String) {
+            match err {
+                IoError::RaggedRow {
+                    expected,
+                    found,
+                    fix,
+                    ..
+                } => (expected, found, fix),
+                other => panic!("{other}"),
+            }
+        }
+
+        #[test]
+        fn each_ragged_row_gets_the_fix_for_its_shape() {
+            // Rule: a row with more cells than the header is told about the header's
+            // trailing separators if it has some, else (comma-separated) about decimal
+            // commas, else to remove or name the extra cells; a row with fewer cells, to
+            // fill them in.
+            // Source: by hand: the header time_s, fx_N, fy_N has 3 columns; `0,1,2,5` has
+            // 4 cells, `0,1` 2.
+            let trailing = "the header ends in separators with no column names, so the cells under them are ignored only when empty; remove the trailing separators or name the columns";
+            let comma = "if the numbers use a decimal comma (12,5), use a dot; otherwise remove the extra cells";
+            let extra = "remove the extra cells, or name their columns in the header";
+            let short = "fill in the missing cells or remove the row";
+            let cases: [(&str, u8, usize, &str); 6] = [
+                ("time_s,fx_N,fy_N,\n0,1,2,5\n", b',', 4, trailing),
+                ("time_s;fx_N;fy_N;\n0;1;2;5\n", b';', 4, trailing),
+                ("time_s,fx_N,fy_N\n0,1,2,5\n", b',', 4, comma),
+                ("time_s;fx_N;fy_N\n0;1;2;5\n", b';', 4, extra),
+                ("time_s,fx_N,fy_N\n0,1\n", b',', 2, short),
+                ("time_s;fx_N;fy_N\n0;1\n", b';', 2, short),
+            ];
+            for (text, delimiter, found, fix) in cases {
+                let err = table(text, delimiter, 1).err().expect("a ragged row");
+                assert_eq!(
+                    err.to_string(),
+                    format!(
+                        "jump07.csv line 2: the row has {found} cells but the header has 3; {fix}"
+                    ),
+                    "{text:?}"
+                );
+                assert_eq!(ragged_fix(err), (3, found, fix.to_string()), "{text:?}");
+            }
+        }
+
+        /// `rows` rows of 1 kHz time and forces, each followed by `after`.
+        fn rows(header: &str, n: usize, after: &str) -> String {
+            let mut s = format!("{header}\n");
+            for i in 0..n {
+                s += &format!("{},{},{}{after}\n", i as f64 / 1000.0, 10 + i, 700 + i);
+            }
+            s
+        }
+
+        #[test]
+        fn empty_cells_past_the_header_are_ignored_as_many_as_its_trailing_separators() {
+            // Rule: empty cells after the last named column are ignored, as many as the
+            // header has empty names at its end, and at least one; more are a ragged row.
+            // Source: by hand: a header without trailing separators takes one empty cell
+            // (`0,10,700,`) but not two (5 cells); one with two (`fy_N,,`) takes two but
+            // not three (6 cells).
+            let t = parse(&rows("time_s,fx_N,fy_N", 12, ",")).unwrap();
+            assert_eq!((t.len(), t.extra.len(), t.fy_n[11]), (12, 0, 711.0));
+            let (_, found, fix) =
+                ragged_fix(parse(&rows("time_s,fx_N,fy_N", 12, ",,")).unwrap_err());
+            assert_eq!(found, 5);
+            assert!(
+                fix.starts_with("if the numbers use a decimal comma"),
+                "{fix}"
+            );
+            let t = parse(&rows("time_s,fx_N,fy_N,,", 12, ",,")).unwrap();
+            assert_eq!((t.len(), t.extra.len(), t.fx_n[3]), (12, 0, 13.0));
+            let (expected, found, fix) =
+                ragged_fix(parse(&rows("time_s,fx_N,fy_N,,", 12, ",,,")).unwrap_err());
+            assert_eq!((expected, found), (3, 6));
+            assert!(fix.starts_with("the header ends in separators"), "{fix}");
+        }
+
+        #[test]
+        fn an_empty_column_name_is_named_by_its_position() {
+            // Rule: an empty name inside the header (not at its end) is an error with its
+            // position counted from 1; a header that is one empty name is that too.
+            // Source: by hand: `time_s,,fx_N,fy_N` has the empty name second; a first line
+            // of spaces is one name, empty once trimmed, at position 1.
+            match parse(&rows("time_s,,fx_N,fy_N", 12, "")).unwrap_err() {
+                IoError::EmptyColumnName {
+                    at,
+                    position,
+                    found,
+                    ..
+                } => {
+                    assert_eq!((at.line, position), (Some(1), 2));
+                    assert_eq!(found, ["time_s", "", "fx_N", "fy_N"]);
+                }
+                other => panic!("{other}"),
+            }
+            match parse(&format!("   \n{}", rows("time_s,fx_N,fy_N", 12, ""))).unwrap_err() {
+                IoError::EmptyColumnName {
+                    position, found, ..
+                } => {
+                    assert_eq!((position, found), (1, vec![String::new()]));
+                }
+                other => panic!("{other}"),
+            }
+        }
+
+        #[test]
+        fn a_line_of_spaces_is_skipped_and_a_lone_cell_is_a_short_row() {
+            // Rule: a line holding only spaces is no row; a line with one cell that is not
+            // blank is a row of one cell, and a row whose first cell is blank is read.
+            // Source: by hand: 12 rows with a line of spaces after the 5th (line 7) read
+            // as 12 rows, the next row on line 8; a row `5` has 1 cell of 3; a row
+            // `,10,700` has an empty time.
+            let text = rows("time_s,fx_N,fy_N", 12, "").replacen("0.005,", "   \n0.005,", 1);
+            let t = parse(&text).unwrap();
+            assert_eq!((t.len(), t.time_s[5], t.fy_n[5]), (12, 0.005, 705.0));
+            let text = rows("time_s,fx_N,fy_N", 12, "").replacen("0.005,15,705", "5", 1);
+            let (_, found, fix) = ragged_fix(parse(&text).unwrap_err());
+            assert_eq!(
+                (found, fix.as_str()),
+                (1, "fill in the missing cells or remove the row")
+            );
+            let text = rows("time_s,fx_N,fy_N", 12, "").replacen("0.005,", ",", 1);
+            let err = parse(&text).unwrap_err();
+            assert_eq!(
+                err.to_string(),
+                "jump07.csv line 7, column time_s: \"\" is not a number; fill in the value or remove the row"
+            );
+        }
+
+        #[test]
+        fn line_numbers_count_from_the_tables_header_line() {
+            // Rule: a table whose header is on line h numbers its rows from h + 1.
+            // Source: by hand: header on line 3 (two lines before it in the file), the
+            // 2nd row holds "x": line 3 + 2 = 5.
+            let text = "time_s,fx_N,fy_N\n0,1,2\n0.001,x,2\n";
+            let err = table(text, b',', 3).err().expect("not a number");
+            assert_eq!(err.line(), Some(5));
+            assert!(
+                err.to_string()
+                    .starts_with("jump07.csv line 5, column fx_N:"),
+                "{err}"
+            );
+        }
+
+        #[test]
+        fn exactly_min_rows_rows_are_enough() {
+            // Rule: a trial needs at least MIN_ROWS (10) rows; 10 are enough, 9 are not.
+            let t = parse(&rows("time_s,fx_N,fy_N", 10, "")).unwrap();
+            assert_eq!((t.len(), MIN_ROWS), (10, 10));
+            assert!(matches!(
+                parse(&rows("time_s,fx_N,fy_N", 9, "")),
+                Err(IoError::TooFewRows { rows: 9, .. })
+            ));
+        }
+
+        #[test]
+        fn a_time_ms_column_is_read_in_milliseconds() {
+            // Rule: without time_s, a column time_ms is read and divided by 1000; with
+            // both, time_s is the time and time_ms an extra channel.
+            // Source: by hand: times 0, 1, …, 11 ms are 0, 0.001, …, 0.011 s: 1000 Hz.
+            let mut text = String::from("time_ms,fx_N,fy_N\n");
+            for i in 0..12 {
+                text += &format!("{i},1,{}\n", 700 + i);
+            }
+            let t = parse(&text).unwrap();
+            assert_eq!(t.time_s[3], 0.003);
+            assert_eq!(t.time_s[11], 0.011);
+            assert!(
+                (t.sample_rate_hz - 1000.0).abs() < 1e-9,
+                "{}",
+                t.sample_rate_hz
+            );
+            assert!(t.extra.is_empty());
+            let mut text = String::from("time_s,time_ms,fx_N,fy_N\n");
+            for i in 0..12 {
+                text += &format!("{},{i},1,{}\n", i as f64 / 500.0, 700 + i);
+            }
+            let t = parse(&text).unwrap();
+            assert_eq!(t.time_s[3], 0.006, "time_s is read as seconds");
+            assert_eq!(t.extra.len(), 1);
+            assert_eq!(t.extra[0].name, "time_ms");
+            assert_eq!(t.extra[0].values[3], 3.0);
+        }
+
+        #[test]
+        fn a_force_column_in_body_weights_or_kilonewtons_gets_its_conversion() {
+            // Rule: fy_BW and fx_kN (any case) are named with the factor to newtons.
+            let err = parse(&csv("time_s,fx_N,fy_BW", 12)).unwrap_err();
+            assert!(
+                err.to_string().ends_with(
+                    "column fy_BW is not in newtons: multiply by the body weight m·g (mass in kg × 9.81) and name the column fy_N"
+                ),
+                "{err}"
+            );
+            let err = parse(&csv("time_s,fx_KN,fy_N", 12)).unwrap_err();
+            assert!(
+                err.to_string().ends_with(
+                    "column fx_KN is not in newtons: multiply by 1000 and name the column fx_N"
+                ),
+                "{err}"
+            );
+        }
+
+        #[test]
+        fn time_that_goes_backwards_names_both_times() {
+            // Rule: a time not above the one before is named with both values.
+            // Source: by hand: the row at 0.005 s (line 7) written as 0.001 s follows
+            // 0.004 s.
+            let text = rows("time_s,fx_N,fy_N", 12, "").replacen("0.005,", "0.001,", 1);
+            assert_eq!(
+                parse(&text).unwrap_err().to_string(),
+                "jump07.csv line 7, column time_s: time goes from 0.004 s to 0.001 s (goes backwards); sort the rows by time or cut the file into separate trials"
+            );
+        }
+
+        #[test]
+        fn the_rate_of_a_record_that_starts_late_is_from_its_span() {
+            // Rule: the rate is (rows − 1) / (last time − first time).
+            // Source: by hand: 12 rows from 5 s to 5.011 s: 11 / 0.011 s = 1000 Hz.
+            let mut text = String::from("time_s,fx_N,fy_N\n");
+            for i in 0..12 {
+                text += &format!("{},1,{}\n", 5.0 + i as f64 / 1000.0, 700 + i);
+            }
+            let t = parse(&text).unwrap();
+            assert!(
+                (t.sample_rate_hz - 1000.0).abs() < 1e-6,
+                "{}",
+                t.sample_rate_hz
+            );
+        }
+
+        /// 12 rows at 1024 Hz (times k / 1024, exact), the 6th (index 5) moved by `shift`
+        /// of an interval.
+        fn shifted(shift: f64) -> String {
+            let mut s = String::from("time_s,fx_N,fy_N\n");
+            for k in 0..12 {
+                let t = (k as f64 + if k == 5 { shift } else { 0.0 }) / 1024.0;
+                s += &format!("{t},1,{}\n", 700 + k);
+            }
+            s
+        }
+
+        #[test]
+        fn an_interval_exactly_a_quarter_off_the_mean_is_regular() {
+            // Rule: an interval is irregular when it deviates from the mean interval by more
+            // than SAMPLING_TOLERANCE (25%), strictly.
+            // Source: by hand: times k / 1024 with the 6th at 5.25 / 1024: intervals
+            // 1.25 and 0.75 of the mean 1 / 1024 (11 / 1024 over 11), deviations exactly
+            // 0.25 / 1024 (all exact in binary): regular, 1024 Hz. At 5.375 / 1024 the
+            // interval is 1.375 / 1024 = 0.001343 s against 0.000977 s: irregular, on the
+            // 6th row's line 7.
+            let t = parse(&shifted(0.25)).unwrap();
+            assert_eq!(t.sample_rate_hz, 1024.0);
+            assert_eq!(
+                parse(&shifted(0.375)).unwrap_err().to_string(),
+                "jump07.csv line 7, column time_s: irregular sampling: the interval before this line is 0.001343 s but the file's mean interval is 0.000977 s (1024.0 Hz); resample the trial to a uniform rate, or cut out the gap"
+            );
+        }
+
+        #[test]
+        fn of_several_plates_the_largest_vertical_impulse_is_read_unless_one_is_asked() {
+            // Rule: a table with several plates reads the one asked for, or else the one
+            // whose |Σ fy| × |scale| is largest; its columns are scaled, the others kept.
+            // Source: by hand: 12 rows; plate 1 fy = 100 (Σ 1200, × 1), plate 2 fy = 60
+            // (Σ 720, × 2 = 1440): plate 2, its fy 120 N and its fx −3 (× −1).
+            let mut text = String::from("time_s,fx1,fy1,fx2,fy2\n");
+            for i in 0..12 {
+                text += &format!("{},5,100,3,60\n", i as f64 / 1000.0);
+            }
+            let read = |asked: Option<usize>, plates: Vec<PlateColumns>| {
+                parse_table(p(), text.as_bytes(), text.as_bytes(), Dialect::CSV, |_| {
+                    Ok(Resolved {
+                        time: Some((0, TimeUnit::Seconds)),
+                        rate_hz: None,
+                        plates,
+                        asked,
+                    })
+                })
+                .map_err(|e| e.to_string())
+                .unwrap()
+            };
+            let two = || {
+                vec![
+                    PlateColumns {
+                        label: "1_".into(),
+                        fx: (1, 1.0),
+                        fy: (2, 1.0),
+                    },
+                    PlateColumns {
+                        label: "2_".into(),
+                        fx: (3, -1.0),
+                        fy: (4, 2.0),
+                    },
+                ]
+            };
+            let t = read(None, two());
+            assert_eq!(t.choice, (1, "the largest vertical impulse"));
+            assert_eq!((t.trial.fx_n[0], t.trial.fy_n[0]), (-3.0, 120.0));
+            let names: Vec<&str> = t.trial.extra.iter().map(|c| c.name.as_str()).collect();
+            assert_eq!(names, ["fx1", "fy1"]);
+            assert_eq!(t.lines[0], 2);
+            let t = read(Some(0), two());
+            assert_eq!(t.choice, (0, "as requested"));
+            assert_eq!((t.trial.fx_n[0], t.trial.fy_n[0]), (5.0, 100.0));
+            let t = read(None, two().into_iter().take(1).collect());
+            assert_eq!(t.choice, (0, "the only one"));
+        }
+
+        #[test]
+        fn a_table_checks_its_forces_naming_the_line() {
+            // Rule: Table::check_forces refuses a force no plate measures, by its line.
+            // Source: by hand: 60 kN at 0.002 s, the 3rd row (line 4), between 0 N rows
+            // (above 50 kN; no spike test reaches it first).
+            let text =
+                rows("time_s,fx_N,fy_N", 12, "").replacen("0.002,12,702", "0.002,12,60000", 1);
+            let t = table(&text, b',', 1).map_err(|e| e.to_string()).unwrap();
+            let err = t.check_forces().unwrap_err();
+            assert!(
+                err.to_string().starts_with(
+                    "jump07.csv line 4, column fy_N: 60000.0 N at 0.002 s is above 50 kN"
+                ),
+                "{err}"
+            );
+            assert!(table(&rows("time_s,fx_N,fy_N", 12, ""), b',', 1)
+                .map_err(|e| e.to_string())
+                .unwrap()
+                .check_forces()
+                .is_ok());
+        }
+
+        #[test]
+        fn a_decimal_comma_is_read_only_where_allowed_and_alone() {
+            // Rule: parse_cell reads `12,5` as 12.5 only with decimal commas, and only with
+            // one comma and no dot.
+            assert_eq!(parse_cell(b" 12,5 ", true), Some(12.5));
+            assert_eq!(parse_cell(b"-0,25", true), Some(-0.25));
+            assert_eq!(parse_cell(b"12,5", false), None);
+            assert_eq!(parse_cell(b"1,2,5", true), None);
+            assert_eq!(parse_cell(b"1.2,5", true), None);
+            assert_eq!(parse_cell(b"abc", true), None);
+            assert_eq!(parse_cell(b" 7.5 ", false), Some(7.5));
+        }
+    }
 }
