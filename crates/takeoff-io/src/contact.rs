@@ -1064,7 +1064,8 @@ mod tests {
         ] {
             assert_eq!(check_options(&edge), Ok(()), "{edge:?}");
         }
-        let cases: [(&dyn Fn(&mut ContactOptions), &str); 11] = [
+        type Change<'a> = &'a dyn Fn(&mut ContactOptions);
+        let cases: [(Change, &str); 11] = [
             (&|o| o.min_contact_s = -1e-9, "min_contact_s"),
             (&|o| o.min_contact_s = f64::INFINITY, "min_contact_s"),
             (&|o| o.min_flight_s = -1e-9, "min_flight_s"),
