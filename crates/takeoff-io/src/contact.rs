@@ -1289,6 +1289,45 @@ mod tests {
         assert!((c.touchdown_s - 0.3).abs() < 1e-3);
     }
 
+    /// A contact cut by the end of a record whose unloaded plate reads 300 N (no noise):
+    /// the error gives the off-threshold as the baseline plus the floor's half, 310 N, at
+    /// the last sample's time.
+    #[test]
+    fn a_cut_contact_names_its_threshold_above_the_baseline() {
+        let (time, mut fy) = signal(1000.0, 0.3, &[(0.2, 0.2, 2000.0)]);
+        fy.iter_mut().for_each(|f| *f += 300.0);
+        match detect_contact(&time, &fy, &ContactOptions::default()).unwrap_err() {
+            ContactError::CutOff {
+                at_start: false,
+                time_s,
+                threshold_off_n,
+            } => {
+                assert_eq!(time_s, time[time.len() - 1]);
+                assert!((threshold_off_n - 310.0).abs() < 1e-9, "{threshold_off_n}");
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    /// The first guess of a drifting baseline by hand: 2 s at 100 Hz of 500 + 10 t N, in
+    /// blocks of 50 samples, each anchored at its middle time by its lowest 5-sample
+    /// median (the block's first, at sample start + 2): (0.245 s, 500.2 N), (0.745 s,
+    /// 505.2 N), … At 0.99 s, 505.2 + 10 × 0.245 = 507.65 N. A block of 2000 N (a stance,
+    /// more than 200 N above the lowest 500 N) is no anchor: the line runs from the
+    /// block before it to the one after.
+    #[test]
+    fn the_block_baseline_by_hand() {
+        let time: Vec<f64> = (0..200).map(|i| f64::from(i) * 0.01).collect();
+        let mut fy: Vec<f64> = time.iter().map(|t| 500.0 + 10.0 * t).collect();
+        let b = block_baseline(&time, &fy, 5, 500.0, 200.0);
+        assert!((b[99] - 507.65).abs() < 1e-9, "{}", b[99]);
+        assert!((b[0] - 500.2).abs() < 1e-9, "{}", b[0]);
+        fy[100..150].fill(2000.0);
+        let b = block_baseline(&time, &fy, 5, 500.0, 200.0);
+        // From (0.745, 505.2) to (1.745, 515.2): at 1.25 s, 505.2 + 10 × 0.505.
+        assert!((b[125] - 510.25).abs() < 1e-9, "{}", b[125]);
+    }
+
     #[test]
     fn flight_only_has_no_contact() {
         let (time, mut fy) = signal(1000.0, 0.5, &[]);

@@ -1083,3 +1083,45 @@ fn a_converted_plate_reports_its_number_samples_peak_and_contact() {
     let again = convert_c3d_plate(&c3d, &plate(2), &out, true).unwrap();
     assert_eq!(again.plate, 2, "replaced when allowed");
 }
+
+#[test]
+fn a_plate_in_a_lab_with_y_up_gives_the_same_trial_as_with_z_up() {
+    // Rule: the lab's vertical is the plate normal's largest component, whichever axis
+    // it is, and the COP is placed at the plate's centre in all three lab coordinates.
+    // Source: by hand: the same take-off written twice, once in a Z-up lab and once
+    // turned by −90° about X, (x, y, z) → (x, z, −y) (a rotation: the same trial), so
+    // that Y is up and the plate's centre lies at z = 3.157 m. Forces and COP along the
+    // travel and to the right are the same (to the f32 storage, < 1e-3); placing the
+    // COP without the centre's z would move it 2 × 3.157 m to the side.
+    let turn = |v: V3| [v[0], v[2], -v[1]];
+    let (grf, cop) =
+        super::testfile::contact(RATE, 0.05, 0.15, 0.05, [1.0, 0.0, 0.0], [0.33, -3.157, 0.0]);
+    let z_up = PlateSpec {
+        plate_type: 2,
+        corners: dorn_corners(0.0),
+        origin: [4.0, -6.0, 69.0],
+        grf_lab: grf,
+        cop_lab: cop,
+        tz: 0.0,
+        sign: 1.0,
+    };
+    let y_up = PlateSpec {
+        corners: z_up.corners.map(turn),
+        grf_lab: z_up.grf_lab.iter().copied().map(turn).collect(),
+        cop_lab: z_up.cop_lab.iter().copied().map(turn).collect(),
+        ..z_up.clone()
+    };
+    let a = read(&bytes_of(&[z_up], Vec::new()), &C3dOptions::default()).unwrap();
+    let b = read(&bytes_of(&[y_up], Vec::new()), &C3dOptions::default()).unwrap();
+    for name in ["fx_N", "fy_N", "fz_N", "cop_x_m", "cop_z_m"] {
+        let (u, v) = (a.channel(name).unwrap(), b.channel(name).unwrap());
+        let worst = u
+            .iter()
+            .zip(v)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-3, "{name}: {worst}");
+    }
+    let lateral = b.channel("cop_z_m").unwrap();
+    assert!(lateral.iter().all(|z| z.abs() > 3.0), "{:?}", &lateral[..3]);
+}
