@@ -1108,6 +1108,9 @@ mod tests {
         // 5 / 3 = 1.666 667, √ = 1.290 994; shifted by 100, the same.
         assert!((std_dev(&[1.0, 2.0, 3.0, 4.0]) - (5.0f64 / 3.0).sqrt()).abs() < 1e-12);
         assert!((std_dev(&[101.0, 102.0, 103.0, 104.0]) - 1.290_994).abs() < 1e-6);
+        // Two samples are enough: 1 and 3, squares 1 + 1 = 2, 2 / 1, √2; one is not.
+        assert!((std_dev(&[1.0, 3.0]) - 2.0f64.sqrt()).abs() < 1e-15);
+        assert_eq!(std_dev(&[7.0]), 0.0);
     }
     use std::f64::consts::PI;
 
