@@ -1153,32 +1153,12 @@ mod tests {
     fn two_plate_raw(dims: &[u8], channel: Vec<i16>, analog_used: i16) -> Raw {
         use raw::Data;
         use testfile::param;
-        let corners: Vec<f32> = [testfile::dorn_corners(0.0), testfile::dorn_corners(902.0)]
-            .iter()
-            .flatten()
-            .flatten()
-            .map(|&v| v as f32)
-            .collect();
-        testfile::raw_of(
-            testfile::header(0, 12, 10, 250.0),
+        testfile::plates_raw(
             vec![
                 param("ANALOG", "USED", &[], Data::Int(vec![analog_used])),
-                param("FORCE_PLATFORM", "USED", &[], Data::Int(vec![2])),
-                param("FORCE_PLATFORM", "TYPE", &[2], Data::Int(vec![2, 2])),
-                param(
-                    "FORCE_PLATFORM",
-                    "CORNERS",
-                    &[3, 4, 2],
-                    Data::Float(corners),
-                ),
-                param(
-                    "FORCE_PLATFORM",
-                    "ORIGIN",
-                    &[3, 2],
-                    Data::Float(vec![0.0; 6]),
-                ),
                 param("FORCE_PLATFORM", "CHANNEL", dims, Data::Int(channel)),
             ],
+            &[],
         )
     }
 

@@ -9,7 +9,7 @@ use std::path::Path;
 use super::plate::V3;
 use super::raw::{Data, Param};
 use super::testfile::{
-    dorn_corners, file_bytes, header, param, raw_of, two_plates, FileLayout, PlateSpec,
+    dorn_corners, file_bytes, header, param, plates_raw, raw_of, two_plates, FileLayout, PlateSpec,
 };
 use super::*;
 
@@ -221,47 +221,6 @@ fn corners_and_origin_stored_as_signed_integers_read_as_the_same_plate() {
         [600.0 * 0.001, -3607.0 * 0.001, 0.0],
         "corner 3 of plate 2 at (600, −3607, 0) mm"
     );
-}
-
-/// FORCE_PLATFORM for two type-2 plates with 12 analog channels: USED 2, TYPE, CORNERS
-/// (the Dorn plates, mm), ORIGIN (1, 2, 3) and (4, 5, 6) mm and CHANNEL 1–6, 7–12 (6 × 2),
-/// each replaced by the parameter of its name in `replace`, and left out if in `omit`.
-fn plates_raw(replace: Vec<Param>, omit: &[&str]) -> Raw {
-    let corners: Vec<f32> = [dorn_corners(902.0), dorn_corners(0.0)]
-        .iter()
-        .flatten()
-        .flatten()
-        .map(|&v| v as f32)
-        .collect();
-    let mut params = vec![
-        param("ANALOG", "USED", &[], Data::Int(vec![12])),
-        param("FORCE_PLATFORM", "USED", &[], Data::Int(vec![2])),
-        param("FORCE_PLATFORM", "TYPE", &[2], Data::Int(vec![2, 2])),
-        param(
-            "FORCE_PLATFORM",
-            "CORNERS",
-            &[3, 4, 2],
-            Data::Float(corners),
-        ),
-        param(
-            "FORCE_PLATFORM",
-            "ORIGIN",
-            &[3, 2],
-            Data::Float(vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0]),
-        ),
-        param(
-            "FORCE_PLATFORM",
-            "CHANNEL",
-            &[6, 2],
-            Data::Int((1..=12).collect()),
-        ),
-    ];
-    params.retain(|p| !omit.contains(&p.name.as_str()));
-    for r in replace {
-        params.retain(|p| p.name != r.name);
-        params.push(r);
-    }
-    raw_of(header(0, 12, 10, 250.0), params)
 }
 
 fn describe(raw: &Raw) -> Result<(Vec<PlateDesc>, Option<String>), IoError> {
